@@ -1,0 +1,15 @@
+add_executable(heft
+  main.cpp
+  cli_args.cpp
+  commands.cpp
+  common.cpp
+  json_file.cpp
+  version.cpp
+  cmd_params.cpp
+  cmd_stereo.cpp
+  cmd_sim.cpp
+  cmd_gui.cpp
+)
+target_link_libraries(heft PRIVATE heft_ui heft_hw heft_core nlohmann_json::nlohmann_json Qt6::Core)
+target_compile_definitions(heft PRIVATE HEFT_VERSION="${PROJECT_VERSION}" HEFT_GIT_REVISION="${HEFT_GIT_REVISION}")
+install(TARGETS heft RUNTIME DESTINATION bin)

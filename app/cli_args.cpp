@@ -1,0 +1,61 @@
+#include "app/cli_args.h"
+
+#include "core/error.h"
+
+#include <charconv>
+
+namespace heft::app {
+
+Args::Args(int argc, char** argv, int first, std::set<std::string> valued, std::set<std::string> flags) {
+    valued.insert("set");
+    for (int i = first; i < argc; ++i) {
+        std::string a = argv[i];
+        if (a.rfind("--", 0) != 0) {
+            positional_.push_back(a);
+            continue;
+        }
+        std::string name = a.substr(2), value;
+        bool inlineValue = false;
+        if (auto eq = name.find('='); eq != std::string::npos) {
+            value = name.substr(eq + 1);
+            name = name.substr(0, eq);
+            inlineValue = true;
+        }
+        if (flags.count(name)) {
+            if (inlineValue) throw Error("option --" + name + " takes no value");
+            flags_.insert(name);
+        } else if (valued.count(name)) {
+            if (!inlineValue) {
+                if (i + 1 >= argc) throw Error("option --" + name + " needs a value");
+                value = argv[++i];
+            }
+            if (name == "set") sets_.push_back(value);
+            else values_[name] = value;
+        } else {
+            throw Error("unknown option --" + name);
+        }
+    }
+}
+
+std::string Args::get(const std::string& name, const std::string& fallback) const {
+    auto it = values_.find(name);
+    return it == values_.end() ? fallback : it->second;
+}
+
+std::string Args::require(const std::string& name) const {
+    auto it = values_.find(name);
+    if (it == values_.end()) throw Error("missing required option --" + name);
+    return it->second;
+}
+
+int Args::getInt(const std::string& name, int fallback) const {
+    auto it = values_.find(name);
+    if (it == values_.end()) return fallback;
+    int v = 0;
+    const std::string& s = it->second;
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || p != s.data() + s.size()) throw Error("--" + name + ": '" + s + "' is not an integer");
+    return v;
+}
+
+}  // namespace heft::app

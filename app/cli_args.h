@@ -1,0 +1,30 @@
+#pragma once
+// Command-line options of one `heft` command: --name value pairs, --flag switches and repeated
+// --set name=value assignments. Unknown options are an error that names them.
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace heft::app {
+
+class Args {
+public:
+    // `valued` lists options that take a value, `flags` those that do not.
+    Args(int argc, char** argv, int first, std::set<std::string> valued, std::set<std::string> flags);
+    bool has(const std::string& name) const { return values_.count(name) || flags_.count(name); }
+    std::string get(const std::string& name, const std::string& fallback) const;
+    std::string require(const std::string& name) const;  // throws heft::Error when absent
+    int getInt(const std::string& name, int fallback) const;
+    const std::vector<std::string>& assignments() const { return sets_; }
+    const std::vector<std::string>& positional() const { return positional_; }
+
+private:
+    std::map<std::string, std::string> values_;
+    std::set<std::string> flags_;
+    std::vector<std::string> sets_;
+    std::vector<std::string> positional_;
+};
+
+}  // namespace heft::app

@@ -1,0 +1,8 @@
+#include "app/commands.h"
+#include "ui/gui_main.h"
+
+namespace heft::app {
+
+int runGui(int argc, char** argv) { return ui::runGuiApplication(argc, argv); }
+
+}  // namespace heft::app

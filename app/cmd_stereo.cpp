@@ -1,0 +1,214 @@
+// stereo-match, stereo-eval, stereo-thresholds: Algorithm 1 on a pair, over a recording, and the
+// paper's threshold study.
+#include "app/commands.h"
+#include "app/common.h"
+#include "app/json_file.h"
+#include "core/error.h"
+#include "core/eval/scorer.h"
+#include "hw/recording.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <numeric>
+
+namespace heft::app {
+
+namespace {
+
+cv::Mat readImage(const std::string& path, const char* which) {
+    cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+    if (img.empty()) throw Error(path + ": cannot read the " + std::string(which) + " image (missing or not an image)");
+    return img;
+}
+
+nlohmann::json scoreJson(const eval::StereoScore& s) {
+    return {{"features", s.features},
+            {"scored", s.scored},
+            {"incorrect", s.incorrect},
+            {"incorrect_rate", s.incorrectRate()},
+            {"mean_relative_depth_error", s.meanRelativeDepthError()},
+            {"mean_depth_error_m", s.meanDepthError_m()}};
+}
+
+struct Distribution {
+    double mean = 0, sd = 0;
+    size_t n = 0;
+};
+
+Distribution describe(const std::vector<float>& v) {
+    Distribution d;
+    d.n = v.size();
+    if (v.empty()) return d;
+    d.mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+    double ss = 0;
+    for (float x : v) ss += (x - d.mean) * (x - d.mean);
+    d.sd = std::sqrt(ss / double(v.size()));
+    return d;
+}
+
+double percentile(std::vector<float> v, double q) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
+}
+
+// Percentage of pairs with a value below each threshold: the curves of the paper's Figure 3.
+nlohmann::json cumulative(const std::vector<float>& v, double step, double max) {
+    nlohmann::json rows = nlohmann::json::array();
+    std::vector<float> s(v);
+    std::sort(s.begin(), s.end());
+    for (double x = 0; x <= max + 1e-9; x += step) {
+        double frac = s.empty() ? 0 : double(std::upper_bound(s.begin(), s.end(), float(x)) - s.begin()) / double(s.size());
+        rows.push_back({{"threshold", x}, {"percent", 100.0 * frac}});
+    }
+    return rows;
+}
+
+}  // namespace
+
+int runStereoMatch(int argc, char** argv) {
+    Args args(argc, argv, 1, pipelineOptions({"calib", "left", "right", "json", "gt-disparity", "tolerance"}), {});
+    hw::Settings settings;
+    applySettings(settings, args);
+    std::string leftPath = args.require("left"), rightPath = args.require("right");
+    std::string calibPath = args.require("calib"), jsonPath = args.require("json");
+    cv::Mat left = readImage(leftPath, "left"), right = readImage(rightPath, "right");
+    if (left.size() != right.size())
+        throw Error(rightPath + ": size " + std::to_string(right.cols) + "x" + std::to_string(right.rows) +
+                    " differs from the left image's " + std::to_string(left.cols) + "x" + std::to_string(left.rows));
+    StereoCalibration calib = StereoCalibration::load(calibPath, left.size());
+    if (calib.imageSize() != left.size())
+        throw Error(calibPath + ": calibrated for " + std::to_string(calib.imageSize().width) + "x" +
+                    std::to_string(calib.imageSize().height) + " images, but " + leftPath + " is " +
+                    std::to_string(left.cols) + "x" + std::to_string(left.rows));
+    cv::Mat l, r;
+    calib.rectify(left, right, l, r);
+    auto t0 = std::chrono::steady_clock::now();
+    StereoFeatureExtractor extractor(settings.sift, settings.stereo, calib);
+    StereoFeatureSet set = extractor.process(l, r);
+    double total = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+    nlohmann::json doc;
+    doc["count"] = set.features.size();
+    doc["mode"] = settings.stereo.mode;
+    doc["left_features"] = set.leftCount;
+    doc["right_features"] = set.rightCount;
+    doc["calibration"] = {{"origin", calib.origin()}, {"fx", calib.fx()}, {"baseline_m", calib.baseline_m()},
+                          {"rectified_on_load", calib.needsRemap()}};
+    nlohmann::json features = nlohmann::json::array();
+    for (const auto& f : set.features) features.push_back(featureJson(f));
+    doc["features"] = std::move(features);
+    doc["timings_ms"] = {{"sift_left", set.siftLeft_ms}, {"sift_right", set.siftRight_ms},
+                         {"sift_pair", set.sift_ms}, {"match", set.match_ms}, {"total", total}};
+    if (args.has("gt-disparity")) {
+        std::string gtPath = args.get("gt-disparity", "");
+        cv::Mat disp = cv::imread(gtPath, cv::IMREAD_UNCHANGED);
+        if (disp.empty() || disp.type() != CV_32FC1)
+            throw Error(gtPath + ": not a single-channel float disparity image (PFM)");
+        if (disp.size() != left.size()) throw Error(gtPath + ": size differs from " + leftPath);
+        double tol = std::stod(args.get("tolerance", "2"));
+        auto score = eval::Scorer::scoreStereo(set, disp, calib, tol);
+        doc["evaluation"] = scoreJson(score);
+        doc["evaluation"]["tolerance_px"] = tol;
+        std::cout << set.features.size() << " stereo features, " << score.incorrect << " of " << score.scored
+                  << " scored incorrect (" << 100.0 * score.incorrectRate() << "%)\n";
+    } else {
+        std::cout << set.features.size() << " stereo features (" << set.leftCount << " left, " << set.rightCount
+                  << " right SIFT features)\n";
+    }
+    writeJson(doc, jsonPath);
+    return 0;
+}
+
+int runStereoEval(int argc, char** argv) {
+    Args args(argc, argv, 1, pipelineOptions({"recording", "json", "frames", "tolerance"}), {});
+    hw::Settings settings;
+    applySettings(settings, args);
+    std::string dir = args.require("recording"), jsonPath = args.require("json");
+    int maxFrames = args.getInt("frames", 0);
+    double tol = std::stod(args.get("tolerance", "2"));
+    hw::RecordingSource rec(dir);
+    if (!rec.hasGroundTruth()) throw Error(dir + ": the recording has no ground truth (gt/surfaces.csv)");
+    StereoFeatureExtractor extractor(settings.sift, settings.stereo, rec.calibration());
+    eval::StereoScore total;
+    nlohmann::json perFrame = nlohmann::json::array();
+    size_t frames = 0;
+    double siftMs = 0, matchMs = 0;
+    while (auto frame = rec.next()) {
+        StereoFeatureSet set = extractor.process(frame->left, frame->right);
+        auto s = eval::Scorer::scoreStereo(set, *rec.groundTruth(), rec.calibration(), tol);
+        total.add(s);
+        siftMs += set.sift_ms;
+        matchMs += set.match_ms;
+        perFrame.push_back({{"index", frame->index}, {"features", s.features}, {"incorrect", s.incorrect},
+                            {"incorrect_rate", s.incorrectRate()}});
+        ++frames;
+        progress("stereo-eval: frame " + std::to_string(frames) + "/" + std::to_string(rec.frameCount()) + ", " +
+                 std::to_string(s.features) + " features");
+        if (maxFrames > 0 && int(frames) >= maxFrames) break;
+    }
+    progressDone();
+    nlohmann::json doc = scoreJson(total);
+    doc["frames"] = frames;
+    doc["mode"] = settings.stereo.mode;
+    doc["features_per_frame"] = frames ? double(total.features) / double(frames) : 0.0;
+    doc["incorrect_rate"] = total.incorrectRate();
+    doc["tolerance_px"] = tol;
+    doc["timings_ms"] = {{"sift_pair_mean", frames ? siftMs / frames : 0}, {"match_mean", frames ? matchMs / frames : 0}};
+    doc["per_frame"] = std::move(perFrame);
+    writeJson(doc, jsonPath);
+    std::cout << frames << " frames, " << doc["features_per_frame"].get<double>() << " features per frame, incorrect rate "
+              << 100.0 * total.incorrectRate() << "%, mean depth error of correct features "
+              << 100.0 * total.meanRelativeDepthError() << "% of depth\n";
+    return 0;
+}
+
+int runStereoThresholds(int argc, char** argv) {
+    Args args(argc, argv, 1, pipelineOptions({"recording", "json", "frames"}), {});
+    hw::Settings settings;
+    applySettings(settings, args);
+    std::string dir = args.require("recording"), jsonPath = args.require("json");
+    int maxFrames = args.getInt("frames", 0);
+    hw::RecordingSource rec(dir);
+    if (!rec.hasGroundTruth()) throw Error(dir + ": the recording has no ground truth (gt/surfaces.csv)");
+    SiftExtractor sift(settings.sift);
+    eval::ThresholdSamples samples;
+    int frames = 0;
+    while (auto frame = rec.next()) {
+        ImageFeatures l, r;
+        sift.extractPair(frame->left, frame->right, l, r);
+        eval::Scorer::sampleThresholds(l, r, *rec.groundTruth(), rec.calibration(), unsigned(frame->index), samples);
+        ++frames;
+        progress("stereo-thresholds: frame " + std::to_string(frames) + "/" + std::to_string(rec.frameCount()));
+        if (maxFrames > 0 && frames >= maxFrames) break;
+    }
+    progressDone();
+    Distribution ori = describe(samples.correspondingOrientation), desc = describe(samples.correspondingDescriptor);
+    Distribution rnd = describe(samples.randomDescriptor);
+    nlohmann::json doc;
+    doc["frames"] = frames;
+    doc["corresponding_pairs"] = ori.n;
+    doc["random_pairs"] = rnd.n;
+    doc["orientation"] = {{"mean_deg", ori.mean}, {"sd_deg", ori.sd},
+                          {"suggested_threshold_deg", ori.mean + 3 * ori.sd}, {"paper_threshold_deg", 13.0}};
+    doc["descriptor"] = {{"corresponding_mean", desc.mean},
+                         {"corresponding_sd", desc.sd},
+                         {"random_mean", rnd.mean},
+                         {"random_sd", rnd.sd},
+                         {"suggested_threshold_90pct", percentile(samples.correspondingDescriptor, 0.9)},
+                         {"paper_threshold", 300.0}};
+    doc["figure3"] = {{"corresponding", cumulative(samples.correspondingDescriptor, 25, 700)},
+                      {"non_corresponding", cumulative(samples.randomDescriptor, 25, 700)}};
+    writeJson(doc, jsonPath);
+    std::cout << ori.n << " corresponding pairs: orientation difference " << ori.mean << " +- " << ori.sd
+              << " deg (threshold mean+3sd = " << ori.mean + 3 * ori.sd << "), 90% of descriptor distances below "
+              << percentile(samples.correspondingDescriptor, 0.9) << "; random pairs " << rnd.mean << " +- " << rnd.sd
+              << '\n';
+    return 0;
+}
+
+}  // namespace heft::app

@@ -1,0 +1,24 @@
+#include "app/commands.h"
+
+namespace heft::app {
+
+const std::vector<Command>& commands() {
+    static const std::vector<Command> table = {
+        {"gui", "[--set name=value ...]", "Open the Heft window (the default with no command)", runGui},
+        {"demo", "[--frames N] [--seed S] [--textures DIR] [--json OUT]",
+         "The main job on the simulated rig: a short session with stereo features per frame and a summary", runDemo},
+        {"stereo-match", "--calib FILE --left L --right R [--mode paper|improved] [--gt-disparity PFM] --json OUT",
+         "Algorithm 1 on one stereo pair: SIFT left/right, epipolar matching, triangulation", runStereoMatch},
+        {"sim-record", "--frames N --out DIR [--seed S] [--textures DIR] [--scene FILE]",
+         "Render a simulated session to a recording folder, with ground truth", runSimRecord},
+        {"stereo-eval", "--recording DIR [--mode paper|improved] [--frames N] --json OUT",
+         "Algorithm 1 over a recording, scored against its ground truth (2 px rule)", runStereoEval},
+        {"stereo-thresholds", "--recording DIR [--frames N] --json OUT",
+         "The paper's Figure 3 study: descriptor and orientation distributions and the thresholds they suggest",
+         runStereoThresholds},
+        {"params", "[--json OUT]", "Every parameter with its default, unit and description", runParams},
+    };
+    return table;
+}
+
+}  // namespace heft::app

@@ -1,0 +1,26 @@
+#pragma once
+// The table of `heft` commands. Each takes its arguments after the command name and returns the
+// process exit code; failures throw heft::Error, which main() prints.
+#include <string>
+#include <vector>
+
+namespace heft::app {
+
+struct Command {
+    const char* name;
+    const char* usage;
+    const char* summary;
+    int (*run)(int argc, char** argv);  // argv[0] is the command name
+};
+
+const std::vector<Command>& commands();
+
+int runParams(int argc, char** argv);
+int runStereoMatch(int argc, char** argv);
+int runStereoEval(int argc, char** argv);
+int runStereoThresholds(int argc, char** argv);
+int runSimRecord(int argc, char** argv);
+int runDemo(int argc, char** argv);
+int runGui(int argc, char** argv);
+
+}  // namespace heft::app

@@ -1,0 +1,12 @@
+# heft_core: the engine and the algorithms. No Qt here (OpenCV, Eigen, SQLite, PCL only).
+add_library(heft_core STATIC
+  params.cpp
+  ground_truth.cpp
+  calibration.cpp
+  sift_features.cpp
+  stereo_matcher.cpp
+  eval/scorer.cpp
+)
+target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d
+                      opencv_flann opencv_imgcodecs Eigen3::Eigen Threads::Threads)

@@ -1,0 +1,55 @@
+#pragma once
+// A rectified stereo pair: shared focal length and image row geometry, a horizontal baseline.
+// Reads raw calibrations and rectifies them: OpenCV's stereo YAML (M1 D1 M2 D2 R T, in one file
+// or the sample's intrinsics.yml + extrinsics.yml), Middlebury calib.txt, EuRoC sensor.yaml pairs.
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include <string>
+
+namespace heft {
+
+class StereoCalibration {
+public:
+    StereoCalibration() = default;
+    // An ideal rectified pair (what the simulator renders).
+    static StereoCalibration rectified(cv::Size size, double fx, double fy, double cx, double cy, double baseline_m);
+    // A raw pair: intrinsics, distortion, and the pose of the right camera in the left's frame as
+    // OpenCV writes it (X_right = R X_left + T). Throws heft::Error when it is not rectifiable.
+    static StereoCalibration fromRaw(cv::Size size, const cv::Mat& M1, const cv::Mat& D1, const cv::Mat& M2,
+                                     const cv::Mat& D2, const cv::Mat& R, const cv::Mat& T,
+                                     const std::string& origin);
+    // Detects the format from the file. sizeHint is used when the file does not state the size.
+    static StereoCalibration load(const std::string& path, cv::Size sizeHint = {});
+
+    // Writes OpenCV's stereo YAML (M1 D1 M2 D2 R T plus the image size); load() reads it back.
+    void save(const std::string& path) const;
+
+    cv::Size imageSize() const { return size_; }
+    double fx() const { return fx_; }
+    double fy() const { return fy_; }
+    double cxLeft() const { return cxLeft_; }
+    double cxRight() const { return cxRight_; }
+    double cy() const { return cy_; }
+    double baseline_m() const { return baseline_; }
+    bool needsRemap() const { return !mapLeftX_.empty(); }
+    const std::string& origin() const { return origin_; }
+
+    // Disparity as the matcher measures it (xl - xr) for a point at depth Z, and back.
+    double disparityAtDepth(double z_m) const { return fx_ * baseline_ / z_m - (cxLeft_ - cxRight_); }
+    double depthAtDisparity(double disparity_px) const;  // <= 0 when not in front of the rig
+    // 3D point in the left camera frame (metres; x right, y down, z forward). NaN when d_eff <= 0.
+    Eigen::Vector3d triangulate(double xl, double yl, double xr) const;
+
+    // Remaps raw images into the rectified geometry (no-op for an already rectified pair).
+    void rectify(const cv::Mat& left, const cv::Mat& right, cv::Mat& leftOut, cv::Mat& rightOut) const;
+
+private:
+    cv::Size size_;
+    double fx_ = 0, fy_ = 0, cxLeft_ = 0, cxRight_ = 0, cy_ = 0, baseline_ = 0;
+    cv::Mat M1_, D1_, M2_, D2_, R_, T_;  // the raw model, kept for save()
+    cv::Mat mapLeftX_, mapLeftY_, mapRightX_, mapRightY_;
+    std::string origin_;
+};
+
+}  // namespace heft

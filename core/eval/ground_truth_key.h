@@ -1,0 +1,15 @@
+#pragma once
+// The key that unlocks ground truth. Only the evaluation functions named here may make one.
+namespace heft {
+class GroundTruth;
+}
+
+namespace heft::eval {
+
+class GroundTruthKey {
+private:
+    GroundTruthKey() = default;
+    friend class Scorer;
+};
+
+}  // namespace heft::eval

@@ -1,0 +1,55 @@
+#pragma once
+// Evaluation against ground truth: the only code that may read a GroundTruth (it owns the key).
+#include "core/calibration.h"
+#include "core/eval/ground_truth_key.h"
+#include "core/ground_truth.h"
+#include "core/sift_features.h"
+#include "core/stereo_matcher.h"
+
+#include <opencv2/core/mat.hpp>
+
+#include <vector>
+
+namespace heft::eval {
+
+struct StereoScore {
+    size_t features = 0;    // all stereo features of the frame(s)
+    size_t scored = 0;      // those whose left keypoint has a true depth / disparity
+    size_t incorrect = 0;   // |disparity - true disparity| > tolerance
+    double depthErrorSum = 0;       // sum over correct features of |Z - Z_true| / Z_true
+    double absDepthErrorSum_m = 0;  // sum over correct features of |Z - Z_true|
+    void add(const StereoScore& o);
+    double incorrectRate() const { return scored ? double(incorrect) / double(scored) : 0.0; }
+    double meanRelativeDepthError() const { return scored > incorrect ? depthErrorSum / double(scored - incorrect) : 0.0; }
+    double meanDepthError_m() const { return scored > incorrect ? absDepthErrorSum_m / double(scored - incorrect) : 0.0; }
+};
+
+// Descriptor distances and orientation differences of corresponding and non-corresponding
+// left/right SIFT pairs (the paper's Figure 3 study).
+struct ThresholdSamples {
+    std::vector<float> correspondingDescriptor, correspondingOrientation;
+    std::vector<float> randomDescriptor, randomOrientation;
+};
+
+class Scorer {
+public:
+    // Simulated frames: true disparity from the rendered depth at the left keypoint.
+    static StereoScore scoreStereo(const StereoFeatureSet& set, const GroundTruth& truth,
+                                   const StereoCalibration& calib, double tolerance_px = 2.0);
+    // Real pairs with a ground-truth disparity map (Middlebury's disp0GT.pfm; inf/NaN unknown).
+    static StereoScore scoreStereo(const StereoFeatureSet& set, const cv::Mat& trueDisparity,
+                                   const StereoCalibration& calib, double tolerance_px = 2.0);
+    // Adds the pairs of one frame: a left keypoint corresponds to the right keypoint within
+    // tolerance_px of its true match on the same row band; random pairs take any other right
+    // keypoint of the frame (seeded).
+    static void sampleThresholds(const ImageFeatures& left, const ImageFeatures& right, const GroundTruth& truth,
+                                 const StereoCalibration& calib, unsigned seed, ThresholdSamples& out,
+                                 double tolerance_px = 1.0);
+    // Ground-truth surface id at a pixel (0 outside the image).
+    static uint16_t surfaceAt(const GroundTruth& truth, cv::Point2f pt);
+
+private:
+    static GroundTruthKey key() { return GroundTruthKey(); }
+};
+
+}  // namespace heft::eval

@@ -1,0 +1,29 @@
+#pragma once
+// What an algorithm stage may see of one moment of a session: the two rectified images, when and
+// which frame it is, and the arm's reported state. Ground truth is deliberately not here
+// (see ground_truth.h).
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include <cstdint>
+#include <optional>
+
+namespace heft {
+
+// The gripper pose as the arm reports it: in the world frame, metres.
+struct ArmState {
+    double time_s = 0.0;
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+    bool moving = false;
+};
+
+struct StereoFrame {
+    int64_t index = 0;
+    double time_s = 0.0;
+    cv::Mat left;   // CV_8UC3 or CV_8UC1, rectified
+    cv::Mat right;  // same size and type as left
+    std::optional<ArmState> arm;
+};
+
+}  // namespace heft

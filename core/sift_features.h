@@ -1,0 +1,45 @@
+#pragma once
+// SIFT keypoints and descriptors of one image (OpenCV's SIFT, descriptors scaled like Lowe's:
+// unit vector x 512, so the papers' descriptor distances apply).
+#include "core/params.h"
+
+#include <opencv2/core/mat.hpp>
+#include <opencv2/core/types.hpp>
+
+#include <vector>
+
+namespace heft {
+
+#define HEFT_SIFT_PARAMS(X)                                                                         \
+    X(int, max_features, 0, "count", "Keep the strongest N SIFT features per image (0: keep all)") \
+    X(int, octave_layers, 3, "count", "SIFT scale layers per octave (Lowe: 3)")                    \
+    X(double, contrast_threshold, 0.04, "1", "SIFT contrast threshold (Lowe: 0.04 for 3 layers)")  \
+    X(double, edge_threshold, 10.0, "1", "SIFT edge (principal curvature ratio) threshold (Lowe: 10)") \
+    X(double, sigma, 1.6, "px", "SIFT base blur of the first octave (Lowe: 1.6)")                  \
+    X(bool, parallel_pair, true, "", "Extract the left and right images on two threads")
+
+struct SiftParams {
+    HEFT_SIFT_PARAMS(HEFT_PARAM_FIELD)
+    void bind(ParamSet& set, const std::string& prefix = "sift.");
+};
+
+struct ImageFeatures {
+    std::vector<cv::KeyPoint> keypoints;
+    cv::Mat descriptors;  // CV_32F, one 128-value row per keypoint
+};
+
+class SiftExtractor {
+public:
+    explicit SiftExtractor(SiftParams params = {}) : params_(params) {}
+    // Accepts grey or BGR images; throws heft::Error on an empty image.
+    ImageFeatures extract(const cv::Mat& image) const;
+    // Both images of a pair; on two threads when params.parallel_pair. Times in milliseconds.
+    void extractPair(const cv::Mat& left, const cv::Mat& right, ImageFeatures& outLeft, ImageFeatures& outRight,
+                     double* leftMs = nullptr, double* rightMs = nullptr) const;
+    const SiftParams& params() const { return params_; }
+
+private:
+    SiftParams params_;
+};
+
+}  // namespace heft

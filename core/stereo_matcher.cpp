@@ -1,0 +1,255 @@
+#include "core/stereo_matcher.h"
+
+#include "core/error.h"
+
+#include <opencv2/core/hal/hal.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace heft {
+
+void StereoParams::bind(ParamSet& set, const std::string& prefix) {
+    auto& params = *this;
+    HEFT_STEREO_PARAMS(HEFT_PARAM_BIND)
+}
+
+void StereoParams::validate() const {
+    if (mode != "paper" && mode != "improved")
+        throw Error("stereo.mode must be 'paper' or 'improved', got '" + mode + "'");
+    if (max_disparity_px <= min_disparity_px)
+        throw Error("stereo.max_disparity_px must exceed stereo.min_disparity_px");
+    if (row_tolerance_px < 0) throw Error("stereo.row_tolerance_px must not be negative");
+    if (uniqueness_ratio <= 0 || uniqueness_ratio > 1) throw Error("stereo.uniqueness_ratio must be in (0, 1]");
+}
+
+double orientationDifference(double a, double b) {
+    double d = std::fmod(std::abs(a - b), 360.0);
+    return d > 180.0 ? 360.0 - d : d;
+}
+
+namespace {
+
+// Keypoints bucketed by integer row and sorted by x inside each row: the epipolar search visits
+// only the rows of the band and the x range of the disparity window, never all pairs.
+class RowIndex {
+public:
+    RowIndex(const std::vector<cv::KeyPoint>& kps, int rows) : kps_(kps), rows_(size_t(rows)) {
+        for (int i = 0; i < int(kps.size()); ++i) {
+            int r = int(std::lround(kps[i].pt.y));
+            if (r >= 0 && r < rows) rows_[r].push_back(i);
+        }
+        for (auto& row : rows_)
+            std::sort(row.begin(), row.end(), [&](int a, int b) { return kps_[a].pt.x < kps_[b].pt.x; });
+    }
+    // Calls f(index) for keypoints with |y - y0| <= tol and xMin <= x <= xMax.
+    template <class F>
+    void forEach(float y0, float tol, float xMin, float xMax, F&& f) const {
+        int r0 = std::max(0, int(std::floor(y0 - tol - 0.5f))), r1 = std::min(int(rows_.size()) - 1, int(std::ceil(y0 + tol + 0.5f)));
+        for (int r = r0; r <= r1; ++r) {
+            const auto& row = rows_[r];
+            auto it = std::lower_bound(row.begin(), row.end(), xMin, [&](int i, float x) { return kps_[i].pt.x < x; });
+            for (; it != row.end() && kps_[*it].pt.x <= xMax; ++it)
+                if (std::abs(kps_[*it].pt.y - y0) <= tol) f(*it);
+        }
+    }
+
+private:
+    const std::vector<cv::KeyPoint>& kps_;
+    std::vector<std::vector<int>> rows_;
+};
+
+struct Nearest {
+    int best = -1;
+    float bestDist = std::numeric_limits<float>::infinity();
+    float secondDist = std::numeric_limits<float>::infinity();
+};
+
+float descriptorDistance(const cv::Mat& a, int i, const cv::Mat& b, int j) {
+    return std::sqrt(cv::hal::normL2Sqr_(a.ptr<float>(i), b.ptr<float>(j), a.cols));
+}
+
+// Normalised cross-correlation of a small left patch with right patches shifted along the row.
+// A parabola through the best score and its neighbours gives the sub-pixel right x; the peak score
+// says whether the two patches show the same surface (it drops where the keypoint straddles a
+// depth discontinuity, whose two sides shift by different disparities).
+struct PatchMatch {
+    float xRight = 0;
+    float score = -1;  // peak NCC; -1 when the patch leaves the image or the peak is on the border
+};
+
+PatchMatch refineByCorrelation(const cv::Mat& L, const cv::Mat& R, cv::Point2f pl, float xr, int halfWin, int search) {
+    PatchMatch out{xr, -1.f};
+    int cyl = int(std::lround(pl.y)), cxl = int(std::lround(pl.x));
+    // The right patch is centred where the left keypoint's rounding puts it.
+    int cxr = int(std::lround(xr - (pl.x - float(cxl))));
+    cv::Rect lRect(cxl - halfWin, cyl - halfWin, 2 * halfWin + 1, 2 * halfWin + 1);
+    cv::Rect rRect(cxr - halfWin - search, cyl - halfWin, 2 * halfWin + 1 + 2 * search, 2 * halfWin + 1);
+    cv::Rect bounds(0, 0, L.cols, L.rows);
+    if ((lRect & bounds) != lRect || (rRect & bounds) != rRect) return out;
+    cv::Mat scores;
+    cv::matchTemplate(R(rRect), L(lRect), scores, cv::TM_CCOEFF_NORMED);
+    const float* s = scores.ptr<float>(0);
+    int best = int(std::max_element(s, s + scores.cols) - s);
+    if (best == 0 || best == scores.cols - 1) return out;
+    float a = s[best - 1], b = s[best], c = s[best + 1];
+    float denom = a - 2 * b + c;
+    float offset = denom < 0 ? 0.5f * (a - c) / denom : 0.f;
+    out.xRight = float(cxr - search + best) + offset + (pl.x - float(cxl));
+    out.score = b;
+    return out;
+}
+
+// Block matching at one pixel over the whole disparity window: the disparity whose right patch
+// correlates best (NCC) with the left patch. NaN when the window leaves the image.
+float blockMatchDisparity(const cv::Mat& L, const cv::Mat& R, cv::Point2f p, int halfWin, float minD, float maxD) {
+    int cy = int(std::lround(p.y)), cx = int(std::lround(p.x));
+    int d0 = std::max(0, int(std::ceil(minD))), d1 = std::min(int(std::floor(maxD)), cx - halfWin);
+    cv::Rect patch(cx - halfWin, cy - halfWin, 2 * halfWin + 1, 2 * halfWin + 1);
+    if (d1 <= d0 || (patch & cv::Rect(0, 0, L.cols, L.rows)) != patch) return std::numeric_limits<float>::quiet_NaN();
+    cv::Rect strip(cx - d1 - halfWin, cy - halfWin, d1 - d0 + 2 * halfWin + 1, 2 * halfWin + 1);
+    cv::Mat scores;
+    cv::matchTemplate(R(strip), L(patch), scores, cv::TM_CCOEFF_NORMED);
+    const float* s = scores.ptr<float>(0);
+    return float(d1 - int(std::max_element(s, s + scores.cols) - s));  // strip column k is disparity d1 - k
+}
+
+}  // namespace
+
+StereoMatcher::StereoMatcher(StereoParams params, StereoCalibration calibration)
+    : params_(std::move(params)), calib_(std::move(calibration)) {
+    params_.validate();
+}
+
+StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeatures& R, const cv::Mat& leftImage,
+                                      const cv::Mat& rightImage) const {
+    auto t0 = std::chrono::steady_clock::now();
+    StereoFeatureSet out;
+    out.leftCount = L.keypoints.size();
+    out.rightCount = R.keypoints.size();
+    const bool improved = params_.improved();
+    float minD = float(params_.min_disparity_px), maxD = float(params_.max_disparity_px);
+    if (improved) {
+        // Depth limits of the workspace become disparity limits.
+        if (params_.max_depth_m > 0) minD = std::max(minD, float(calib_.disparityAtDepth(params_.max_depth_m)));
+        if (params_.min_depth_m > 0) maxD = std::min(maxD, float(calib_.disparityAtDepth(params_.min_depth_m)));
+    }
+    const float tol = float(improved ? params_.improved_row_tolerance_px : params_.row_tolerance_px);
+    const double oriGate = improved ? params_.improved_orientation_threshold_deg : params_.orientation_threshold_deg;
+    const double descGate = improved ? params_.improved_descriptor_threshold : params_.descriptor_threshold;
+    int rows = std::max(calib_.imageSize().height, 1);
+    for (const auto& kp : L.keypoints) rows = std::max(rows, int(kp.pt.y) + 2);
+    for (const auto& kp : R.keypoints) rows = std::max(rows, int(kp.pt.y) + 2);
+    RowIndex rightRows(R.keypoints, rows);
+    std::optional<RowIndex> leftRows;
+    if (improved && params_.left_right_check) leftRows.emplace(L.keypoints, rows);
+
+    cv::Mat greyL, greyR;
+    if (improved && params_.subpixel && !leftImage.empty() && !rightImage.empty()) {
+        if (leftImage.channels() == 3) cv::cvtColor(leftImage, greyL, cv::COLOR_BGR2GRAY); else greyL = leftImage;
+        if (rightImage.channels() == 3) cv::cvtColor(rightImage, greyR, cv::COLOR_BGR2GRAY); else greyR = rightImage;
+    }
+
+    std::vector<int> kept;
+    for (int i = 0; i < int(L.keypoints.size()); ++i) {
+        const cv::KeyPoint& kl = L.keypoints[i];
+        Nearest n;
+        rightRows.forEach(kl.pt.y, tol, kl.pt.x - maxD, kl.pt.x - minD, [&](int j) {
+            if (!(kl.pt.x - R.keypoints[j].pt.x > minD)) return;  // strictly positive disparity
+            // Improved mode gates by orientation before choosing the nearest; the paper takes the
+            // nearest first and then tests its orientation.
+            if (improved && orientationDifference(kl.angle, R.keypoints[j].angle) > oriGate)
+                return;
+            float d = descriptorDistance(L.descriptors, i, R.descriptors, j);
+            if (d < n.bestDist) {
+                // OpenCV's SIFT may emit one location twice with two orientations: a duplicate of
+                // the best is not a rival for the uniqueness test.
+                bool sameSpot = n.best >= 0 && cv::norm(R.keypoints[n.best].pt - R.keypoints[j].pt) < 1.0;
+                if (!sameSpot) n.secondDist = n.bestDist;
+                n.bestDist = d;
+                n.best = j;
+            } else if (d < n.secondDist && cv::norm(R.keypoints[n.best].pt - R.keypoints[j].pt) >= 1.0) {
+                n.secondDist = d;
+            }
+        });
+        if (n.best < 0) continue;
+        const cv::KeyPoint& kr = R.keypoints[n.best];
+        double oriDiff = orientationDifference(kl.angle, kr.angle);
+        if (oriDiff > oriGate) continue;
+        if (n.bestDist > descGate) continue;
+        if (improved) {
+            if (n.bestDist >= params_.uniqueness_ratio * n.secondDist) continue;
+            if (leftRows) {
+                int back = -1;
+                float backDist = std::numeric_limits<float>::infinity();
+                leftRows->forEach(kr.pt.y, tol, kr.pt.x + minD, kr.pt.x + maxD, [&](int k) {
+                    float d = descriptorDistance(R.descriptors, n.best, L.descriptors, k);
+                    if (d < backDist) backDist = d, back = k;
+                });
+                if (back != i && !(back >= 0 && cv::norm(L.keypoints[back].pt - kl.pt) < 1.0)) continue;
+            }
+        }
+        StereoFeature f;
+        f.left = kl;
+        f.right = kr;
+        f.xRight = kr.pt.x;
+        if (!greyL.empty()) {
+            PatchMatch pm = refineByCorrelation(greyL, greyR, kl.pt, kr.pt.x, params_.patch_half_size_px, 3);
+            if (pm.score < params_.min_patch_correlation) continue;
+            f.xRight = pm.xRight;
+            if (params_.disparity_agreement_px > 0) {
+                // Block matching at the keypoint and around it must agree with the SIFT disparity:
+                // a keypoint beside a depth edge sees its two sides move apart.
+                const float r = float(params_.edge_probe_px), d = kl.pt.x - f.xRight;
+                const cv::Point2f probes[5] = {{0, 0}, {r, 0}, {-r, 0}, {0, r}, {0, -r}};
+                const int hw = params_.patch_half_size_px;
+                const float tolD = float(params_.disparity_agreement_px);
+                int disagree = 0;
+                for (int k = 0; k < (r > 0 ? 5 : 1); ++k) {
+                    float bm = blockMatchDisparity(greyL, greyR, kl.pt + probes[k], hw, minD, maxD);
+                    if (std::isfinite(bm) && std::abs(bm - d) > tolD) disagree += k == 0 ? 99 : 1;
+                }
+                bool agree = disagree <= params_.edge_probe_outliers;
+                if (!agree) continue;
+            }
+        }
+        f.descriptorDistance = n.bestDist;
+        f.orientationDifference = float(oriDiff);
+        f.leftIndex = i;
+        f.rightIndex = n.best;
+        f.position_m = calib_.triangulate(kl.pt.x, kl.pt.y, f.xRight);
+        if (!std::isfinite(f.position_m.z())) continue;
+        out.features.push_back(f);
+        kept.push_back(i);
+    }
+    out.descriptors.create(int(kept.size()), L.descriptors.cols > 0 ? L.descriptors.cols : 128, CV_32F);
+    for (size_t k = 0; k < kept.size(); ++k) L.descriptors.row(kept[k]).copyTo(out.descriptors.row(int(k)));
+    out.match_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+StereoFeatureExtractor::StereoFeatureExtractor(SiftParams sift, StereoParams stereo, StereoCalibration calibration)
+    : sift_(sift), matcher_(std::move(stereo), std::move(calibration)) {}
+
+StereoFeatureSet StereoFeatureExtractor::process(const cv::Mat& left, const cv::Mat& right) const {
+    if (left.empty() || right.empty()) throw Error("stereo frame: empty image");
+    if (left.size() != right.size())
+        throw Error("stereo frame: left " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                    " and right " + std::to_string(right.cols) + "x" + std::to_string(right.rows) + " differ in size");
+    auto t0 = std::chrono::steady_clock::now();
+    ImageFeatures fl, fr;
+    double lm = 0, rm = 0;
+    sift_.extractPair(left, right, fl, fr, &lm, &rm);
+    double siftMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    StereoFeatureSet out = matcher_.match(fl, fr, left, right);
+    out.siftLeft_ms = lm;
+    out.siftRight_ms = rm;
+    out.sift_ms = siftMs;
+    return out;
+}
+
+}  // namespace heft

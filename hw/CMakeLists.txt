@@ -1,0 +1,14 @@
+# heft_hw: where frames and arm states come from. Knows nothing of the GUI.
+add_library(heft_hw STATIC
+  arm.cpp
+  recording.cpp
+  resources.cpp
+  settings.cpp
+  sim/renderer.cpp
+  sim/scene.cpp
+  sim/sim_arm.cpp
+  sim/sim_rig.cpp
+  sim/texture_set.cpp
+)
+target_link_libraries(heft_hw PUBLIC heft_core)
+target_compile_definitions(heft_hw PRIVATE HEFT_SOURCE_RESOURCES="${PROJECT_SOURCE_DIR}/resources")

@@ -1,0 +1,42 @@
+#pragma once
+// An arm: reports timestamped gripper poses and executes motion commands (a path and a speed)
+// inside hard workspace and speed limits. A command outside the limits is refused whole.
+#include "core/frame.h"
+
+#include <Eigen/Geometry>
+
+#include <string>
+#include <vector>
+
+namespace heft::hw {
+
+struct ArmLimits {
+    Eigen::AlignedBox3d workspace_m;  // gripper positions allowed, world frame
+    double maxSpeed_mps = 0.25;
+};
+
+struct MotionCommand {
+    std::vector<Eigen::Vector3d> waypoints_m;  // world frame; the gripper moves through them in order
+    double speed_mps = 0.1;
+};
+
+// Empty when the command is within the limits, otherwise a message naming the offending value.
+std::string checkMotion(const MotionCommand& command, const ArmLimits& limits);
+
+// The square of the paper: side `side_m` in the vertical x-z plane through `centre`, starting at
+// the lower-left corner and returning to it.
+MotionCommand squarePath(const Eigen::Vector3d& centre, double side_m, double speed_mps);
+
+class Arm {
+public:
+    virtual ~Arm() = default;
+    virtual std::string name() const = 0;
+    virtual ArmState state() const = 0;  // as the arm reports it (may lag and be noisy)
+    virtual const ArmLimits& limits() const = 0;
+    // Throws heft::Error (and moves nothing) when the command breaks a limit.
+    virtual void execute(const MotionCommand& command) = 0;
+    virtual void stop() = 0;  // emergency stop: holds the current position
+    virtual bool busy() const = 0;
+};
+
+}  // namespace heft::hw

@@ -1,0 +1,12 @@
+#include "hw/settings.h"
+
+namespace heft::hw {
+
+void Settings::bindAll() {
+    registry_ = ParamSet();
+    sift.bind(registry_);
+    stereo.bind(registry_);
+    sim.bind(registry_);
+}
+
+}  // namespace heft::hw

@@ -1,0 +1,25 @@
+#pragma once
+// Every tunable of Heft in one place: each stage's Params, bound into one registry under
+// "<group>.<name>", for --set, `heft params` and the GUI's settings panel.
+#include "core/params.h"
+#include "core/sift_features.h"
+#include "core/stereo_matcher.h"
+#include "hw/sim/sim_params.h"
+
+namespace heft::hw {
+
+struct Settings {
+    SiftParams sift;
+    StereoParams stereo;
+    sim::SimParams sim;
+
+    Settings() { bindAll(); }
+    Settings(const Settings&) = delete;  // the registry holds pointers into this object
+    Settings& operator=(const Settings&) = delete;
+    ParamSet& registry() { return registry_; }
+private:
+    void bindAll();
+    ParamSet registry_;
+};
+
+}  // namespace heft::hw

@@ -1,0 +1,325 @@
+#include "hw/sim/sim_rig.h"
+
+#include "core/error.h"
+#include "hw/resources.h"
+
+#include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <numeric>
+
+namespace heft::hw::sim {
+
+void SimParams::bind(ParamSet& set, const std::string& prefix) {
+    auto& params = *this;
+    HEFT_SIM_PARAMS(HEFT_PARAM_BIND)
+}
+
+namespace {
+
+// Texture roles, fixed by the scene's texture seed: the arm, the gripper and the marker each get
+// an image of their own; held objects take non-overlapping cells (a 3x3 grid of each remaining
+// image) from the front of the list, the background from the back, so objects stay visually
+// unique (the paper's assumption) as long as there are cells enough.
+struct TextureRoles {
+    int arm = 0, gripper = 0, marker = 0;
+    std::vector<int> pool;
+    cv::Rect2d cell(const TextureSet& set, int r, int& image) const {
+        int P = int(pool.size());
+        image = pool[r % P];
+        int c = (r / P) % 9;
+        const cv::Mat& img = set.level(image, 0);
+        double w = img.cols / 3.0, h = img.rows / 3.0;
+        return {(c % 3) * w, (c / 3) * h, w, h};
+    }
+    int cells() const { return int(pool.size()) * 9; }
+};
+
+TextureRoles assignRoles(const TextureSet& set, unsigned seed) {
+    std::vector<int> perm(set.size());
+    std::iota(perm.begin(), perm.end(), 0);
+    std::mt19937 rng(seed);
+    std::shuffle(perm.begin(), perm.end(), rng);
+    TextureRoles r;
+    int n = set.size();
+    r.arm = perm[0];
+    r.gripper = perm[1 % n];
+    r.marker = perm[2 % n];
+    for (int i = 3; i < n; ++i) r.pool.push_back(perm[i]);
+    if (r.pool.empty()) r.pool = perm;
+    return r;
+}
+
+TextureSlot cellSlot(const TextureSet& set, const TextureRoles& roles, int r) {
+    TextureSlot s;
+    s.region = roles.cell(set, r, s.image);
+    return s;
+}
+
+Eigen::Matrix3d yawAxes(double yaw_deg) {
+    return Eigen::AngleAxisd(yaw_deg * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
+}  // namespace
+
+SimRig::SimRig(SceneDescription scene, SimParams params, std::shared_ptr<const TextureSet> textures)
+    : scene_(std::move(scene)), params_(std::move(params)), textures_(std::move(textures)), renderer_(*textures_) {
+    if (params_.object != "cube" && params_.object != "can" && params_.object != "none")
+        throw Error("sim.object must be cube, can or none, got '" + params_.object + "'");
+    if (params_.width < 64 || params_.height < 48) throw Error("sim.width/sim.height are too small");
+    if (params_.focal_px <= 0 || params_.baseline_m <= 0 || params_.frame_rate_hz <= 0)
+        throw Error("sim.focal_px, sim.baseline_m and sim.frame_rate_hz must be positive");
+    if (params_.object_index < 0) throw Error("sim.object_index must not be negative");
+    cv::Size size(params_.width, params_.height);
+    double cx = (size.width - 1) / 2.0, cy = (size.height - 1) / 2.0;
+    left_ = PinholeCamera::lookAt(scene_.cameraPosition, scene_.cameraLookAt, params_.focal_px, params_.focal_px, cx,
+                                  cy, size);
+    right_ = left_;
+    right_.t_cw = left_.t_cw - Eigen::Vector3d(params_.baseline_m, 0, 0);
+    calib_ = StereoCalibration::rectified(size, params_.focal_px, params_.focal_px, cx, cy, params_.baseline_m);
+
+    ArmLimits limits;
+    limits.workspace_m = Eigen::AlignedBox3d(scene_.workspaceMin, scene_.workspaceMax);
+    limits.maxSpeed_mps = scene_.maxSpeed_mps;
+    Eigen::Vector3d home = defaultMotion().waypoints_m.front();
+    arm_ = std::make_unique<SimArm>(limits, home, params_.gripper_lag_s, params_.gripper_noise_m,
+                                    unsigned(params_.seed) * 7919u + 13u);
+    buildStatic();
+}
+
+std::string SimRig::description() const {
+    return "simulated rig (scene " + scene_.path + ", textures " + textures_->origin() + ", object " +
+           params_.object + " #" + std::to_string(params_.object_index) + ")";
+}
+
+MotionCommand SimRig::defaultMotion() const {
+    return squarePath(scene_.pathCentre, scene_.pathSide, params_.arm_speed_mps);
+}
+
+uint16_t SimRig::addSurface(SurfaceClass cls, const std::string& name) {
+    uint16_t id = uint16_t(surfaces_.size() + 1);
+    surfaces_.push_back({id, cls, name});
+    return id;
+}
+
+void SimRig::buildStatic() {
+    const TextureSet& tex = *textures_;
+    TextureRoles roles = assignRoles(tex, scene_.textureSeed);
+    std::mt19937 rng(scene_.textureSeed);
+    int backCell = roles.cells() - 1;  // background cells count down from the end
+    auto nextBackground = [&] {
+        TextureSlot s = cellSlot(tex, roles, backCell);
+        backCell = backCell > 0 ? backCell - 1 : roles.cells() - 1;
+        return s;
+    };
+
+    // Table top and its front edge.
+    uint16_t table = addSurface(SurfaceClass::Table, "table");
+    Eigen::Vector3d tc(scene_.tableCentre.x(), scene_.tableCentre.y(), 0);
+    TextureSlot tableTex = tex.pick(rng, scene_.tableSize.x() / scene_.tableSize.y(), 0.9, 1.0);
+    static_.push_back(makeQuad(tc, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), scene_.tableSize.x(),
+                               scene_.tableSize.y(), tableTex, table));
+    Eigen::Vector3d edge = tc + Eigen::Vector3d(0, -scene_.tableSize.y() / 2, -scene_.tableEdgeHeight / 2);
+    static_.push_back(makeQuad(edge, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), scene_.tableSize.x(),
+                               scene_.tableEdgeHeight, nextBackground(), table));
+
+    // The wall behind, in posters.
+    double tw = (scene_.wallX.y() - scene_.wallX.x()) / scene_.wallTilesX;
+    double th = (scene_.wallZ.y() - scene_.wallZ.x()) / scene_.wallTilesZ;
+    for (int i = 0; i < scene_.wallTilesX; ++i)
+        for (int j = 0; j < scene_.wallTilesZ; ++j) {
+            uint16_t id = addSurface(SurfaceClass::Background, "wall poster " + std::to_string(i) + "," + std::to_string(j));
+            Eigen::Vector3d c(scene_.wallX.x() + (i + 0.5) * tw, scene_.wallY, scene_.wallZ.x() + (j + 0.5) * th);
+            static_.push_back(makeQuad(c, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), tw, th,
+                                       tex.pick(rng, tw / th, 0.6, 1.0), id));
+        }
+
+    // Clutter on the table.
+    int k = 0;
+    for (const auto& b : scene_.background) {
+        std::string name = "background " + std::to_string(k++);
+        if (b.type == BackgroundItem::Type::Box) {
+            uint16_t id = addSurface(SurfaceClass::Background, name + " (box)");
+            std::vector<TextureSlot> faces;
+            for (int f = 0; f < 6; ++f) faces.push_back(nextBackground());
+            addBox(static_, Eigen::Vector3d(b.centre.x(), b.centre.y(), b.size.z() / 2), yawAxes(b.yaw_deg),
+                   b.size / 2, faces, {id});
+        } else {
+            uint16_t id = addSurface(SurfaceClass::Background, name + " (cylinder)");
+            addCylinder(static_, Eigen::Vector3d(b.centre.x(), b.centre.y(), 0), b.radius, b.height, 32,
+                        nextBackground(), nextBackground(), id, id);
+        }
+    }
+
+    // The arm's own textures (one image for the links, one for the gripper, one for the marker).
+    const char* linkNames[4] = {"arm base", "arm upper link", "arm forearm", "arm wrist"};
+    for (int i = 0; i < 4; ++i) {
+        linkSurf_[i] = addSurface(SurfaceClass::Arm, linkNames[i]);
+        std::vector<TextureSlot> faces;
+        for (int f = 0; f < 6; ++f) faces.push_back(tex.pickFrom(roles.arm, rng, 4.0, 0.3, 0.9));
+        linkTex_.push_back(faces);
+    }
+    palmSurf_ = addSurface(SurfaceClass::Gripper, "gripper palm");
+    fingerSurf_ = addSurface(SurfaceClass::Gripper, "gripper fingers");
+    for (int f = 0; f < 6; ++f) palmTex_.push_back(tex.pickFrom(roles.gripper, rng, 2.5, 0.3, 0.6));
+    for (int f = 0; f < 6; ++f) fingerTex_.push_back(tex.pickFrom(roles.gripper, rng, 0.4, 0.2, 0.5));
+    markerSurf_ = addSurface(SurfaceClass::Marker, "gripper marker");
+    markerTex_ = tex.pickFrom(roles.marker, rng, scene_.markerSize.x() / scene_.markerSize.y(), 0.3, 0.5);
+
+    // Held object: six cells (cube faces; a can uses the first two for side and caps).
+    if (params_.object != "none") {
+        const char* faceNames[6] = {"+x", "-x", "+y", "-y", "top", "bottom"};
+        for (int f = 0; f < 6; ++f) {
+            objectTex_.push_back(cellSlot(tex, roles, params_.object_index * 6 + f));
+            objectSurf_.push_back(addSurface(SurfaceClass::HeldObject,
+                                             "held " + params_.object + " " + std::to_string(params_.object_index) +
+                                                 (params_.object == "cube" ? std::string(" face ") + faceNames[f]
+                                                                           : std::string(f ? " cap" : " side"))));
+        }
+    }
+    if (params_.distractor) {
+        distractorSurf_ = addSurface(SurfaceClass::Distractor, "distractor");
+        // Cells of a different object index than any taught in a 10-object experiment.
+        for (int f = 0; f < 6; ++f) distractorTex_.push_back(nextBackground());
+    }
+}
+
+void SimRig::addLink(std::vector<Facet>& out, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,
+                     int link) const {
+    Eigen::Vector3d dir = b - a;
+    double len = dir.norm();
+    if (len < 1e-6) return;
+    dir /= len;
+    Eigen::Vector3d side = dir.cross(Eigen::Vector3d::UnitZ());
+    if (side.norm() < 1e-6) side = Eigen::Vector3d::UnitX();
+    side.normalize();
+    Eigen::Matrix3d axes;
+    axes.col(0) = side;
+    axes.col(1) = dir.cross(side);  // completes a right-handed frame with dir as z
+    axes.col(2) = dir;
+    addBox(out, (a + b) / 2, axes, Eigen::Vector3d(width / 2, width / 2, len / 2), linkTex_[link], {linkSurf_[link]});
+}
+
+void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
+    const Eigen::Vector3d g = arm_->truePosition();
+    bool can = params_.object == "can";
+    double hx = can ? scene_.canRadius : scene_.cubeSize / 2;
+    double hz = can ? scene_.canHeight / 2 : scene_.cubeSize / 2;
+    const auto& P = scene_.palm;
+    Eigen::Vector3d palm = g + Eigen::Vector3d(0, 0, hz + 0.005 + P.z() / 2);
+    addBox(out, palm, Eigen::Matrix3d::Identity(), P / 2, palmTex_, {palmSurf_});
+    double fingerX = hx + scene_.fingerThickness / 2 + 0.001;
+    double palmBottom = palm.z() - P.z() / 2;
+    for (double s : {-1.0, 1.0}) {
+        Eigen::Vector3d c(g.x() + s * fingerX, g.y(), palmBottom - scene_.fingerLength / 2);
+        addBox(out, c, Eigen::Matrix3d::Identity(),
+               Eigen::Vector3d(scene_.fingerThickness, scene_.fingerDepth, scene_.fingerLength) / 2, fingerTex_,
+               {fingerSurf_});
+    }
+    if (params_.marker) {
+        Eigen::Vector3d c = palm + Eigen::Vector3d(0, -P.y() / 2 - 0.001, 0);
+        out.push_back(makeQuad(c, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), scene_.markerSize.x(),
+                               scene_.markerSize.y(), markerTex_, markerSurf_));
+    }
+    // The arm: base pillar, then a two-link chain solved in the vertical plane through the
+    // shoulder and the wrist (elbow up), then the wrist down to the palm.
+    Eigen::Vector3d base = scene_.armBase;
+    Eigen::Vector3d shoulder = base + Eigen::Vector3d(0, 0, scene_.shoulderHeight);
+    Eigen::Vector3d palmTop = palm + Eigen::Vector3d(0, 0, P.z() / 2);
+    Eigen::Vector3d wrist = palmTop + Eigen::Vector3d(0, 0, scene_.wristLength);
+    Eigen::Vector3d sw = wrist - shoulder;
+    double d = std::clamp(sw.norm(), 1e-6, scene_.upperLength + scene_.foreLength - 1e-6);
+    Eigen::Vector3d dir = sw.normalized();
+    double a = (scene_.upperLength * scene_.upperLength - scene_.foreLength * scene_.foreLength + d * d) / (2 * d);
+    double h = std::sqrt(std::max(0.0, scene_.upperLength * scene_.upperLength - a * a));
+    Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ().dot(dir) * dir;
+    if (up.norm() < 1e-6) up = Eigen::Vector3d::UnitX();
+    Eigen::Vector3d elbow = shoulder + a * dir + h * up.normalized();
+    addLink(out, base, shoulder, scene_.linkWidth * 1.3, 0);
+    addLink(out, shoulder, elbow, scene_.linkWidth, 1);
+    addLink(out, elbow, wrist, scene_.linkWidth * 0.85, 2);
+    addLink(out, wrist, palmTop, scene_.linkWidth * 0.6, 3);
+
+    auto addObject = [&](const Eigen::Vector3d& c, const std::vector<TextureSlot>& tex, const std::vector<uint16_t>& surf) {
+        if (can) {
+            addCylinder(out, c - Eigen::Vector3d(0, 0, hz), scene_.canRadius, scene_.canHeight, 32, tex[0], tex[1],
+                        surf[0], surf[std::min<size_t>(1, surf.size() - 1)]);
+        } else {
+            addBox(out, c, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(scene_.cubeSize / 2), tex, surf);
+        }
+    };
+    if (!objectTex_.empty()) addObject(g, objectTex_, objectSurf_);
+    if (params_.distractor) {
+        double w = params_.distractor_speed_mps / scene_.distractorRadius;
+        Eigen::Vector3d c = scene_.distractorCentre +
+                            scene_.distractorRadius * Eigen::Vector3d(std::cos(w * t), 0, std::sin(w * t));
+        addObject(c, distractorTex_, {distractorSurf_});
+    }
+}
+
+double SimRig::gainAt(double t, std::mt19937& rng) const {
+    std::normal_distribution<double> n(0.0, 1.0);
+    return 1.0 + params_.illumination_variation * std::sin(2 * M_PI * t / params_.illumination_period_s) +
+           params_.illumination_flicker * n(rng);
+}
+
+cv::Mat SimRig::finish(const cv::Mat& colour, std::mt19937& rng) const {
+    cv::Mat img = colour;
+    if (params_.blur_sigma > 0) cv::GaussianBlur(colour, img, cv::Size(0, 0), params_.blur_sigma);
+    if (params_.noise_sigma > 0) {
+        cv::Mat noise(img.size(), CV_32FC3);
+        cv::RNG cvRng(uint64_t(rng()) << 32 | rng());
+        cvRng.fill(noise, cv::RNG::NORMAL, 0.0, params_.noise_sigma);
+        img = img + noise;
+    }
+    cv::Mat out;
+    img.convertTo(out, CV_8UC3);
+    return out;
+}
+
+void SimRig::renderAt(double t, cv::Mat& left, cv::Mat& right, GroundTruth* truth) {
+    std::vector<Facet> facets = static_;
+    buildDynamic(t, facets);
+    // One generator per frame, seeded by (seed, time), so any frame renders the same in any order.
+    std::mt19937 rng(unsigned(params_.seed) * 1000003u + unsigned(std::lround(t * 1000.0)));
+    Lighting light;
+    light.gain = gainAt(t, rng);
+    cv::Vec3f bg(float(scene_.backgroundColour.x()), float(scene_.backgroundColour.y()),
+                 float(scene_.backgroundColour.z()));
+    RenderOutput l, r;
+    renderer_.render(facets, left_, light, bg, truth != nullptr, l);
+    Lighting rightLight = light;
+    rightLight.gain *= 0.985;  // the two cameras' exposures never agree exactly
+    renderer_.render(facets, right_, rightLight, bg, false, r);
+    left = finish(l.colour, rng);
+    right = finish(r.colour, rng);
+    if (truth) {
+        cv::Mat depth = l.depth.clone();
+        depth.setTo(0, depth == std::numeric_limits<float>::infinity());
+        *truth = GroundTruth(l.labels, depth);
+    }
+}
+
+std::optional<StereoFrame> SimRig::next() {
+    StereoFrame f;
+    f.index = index_;
+    f.time_s = double(index_) / params_.frame_rate_hz;
+    arm_->advanceTo(f.time_s);
+    renderAt(f.time_s, f.left, f.right, &truth_);
+    f.arm = arm_->state();
+    ++index_;
+    return f;
+}
+
+std::shared_ptr<const TextureSet> loadTextures(const SimParams& params) {
+    if (params.textures.empty()) return std::make_shared<TextureSet>(TextureSet::procedural(24, 20111207u));
+    return std::make_shared<TextureSet>(TextureSet::fromFolder(params.textures));
+}
+
+std::unique_ptr<SimRig> makeSimRig(const SimParams& params) {
+    std::string scene = params.scene.empty() ? resourcePath("scenes/default.yml") : params.scene;
+    return std::make_unique<SimRig>(SceneDescription::load(scene), params, loadTextures(params));
+}
+
+}  // namespace heft::hw::sim

@@ -1,0 +1,73 @@
+#pragma once
+// The simulated stereo rig with an arm: the default source. Renders a rectified pair like the
+// paper's Bumblebee2 (640x480, 0.12 m baseline, ~500 px focal) of a cluttered table-top scene,
+// the arm holding an object and moving it, with sensor noise, blur and illumination changes, and
+// produces per-frame ground truth (surface labels and depth of the left image).
+#include "hw/sim/renderer.h"
+#include "hw/sim/scene.h"
+#include "hw/sim/sim_arm.h"
+#include "hw/sim/sim_params.h"
+#include "hw/sim/texture_set.h"
+#include "hw/stereo_source.h"
+
+#include <memory>
+#include <random>
+
+namespace heft::hw::sim {
+
+class SimRig : public StereoSource {
+public:
+    // Throws heft::Error on an unknown object kind or bad parameters.
+    SimRig(SceneDescription scene, SimParams params, std::shared_ptr<const TextureSet> textures);
+
+    std::string description() const override;
+    const StereoCalibration& calibration() const override { return calib_; }
+    double frameRate_hz() const override { return params_.frame_rate_hz; }
+    std::optional<StereoFrame> next() override;
+    const GroundTruth* groundTruth() const override { return &truth_; }
+    const std::vector<Surface>* surfaces() const override { return &surfaces_; }
+
+    SimArm& arm() { return *arm_; }
+    const SceneDescription& scene() const { return scene_; }
+    const SimParams& params() const { return params_; }
+    // The paper's square path at the configured speed (what `heft demo` and sim-record run).
+    MotionCommand defaultMotion() const;
+    // Pose of the left camera in the world (X_cam = R X_world + t).
+    const PinholeCamera& leftCamera() const { return left_; }
+    // Renders the scene as it is at time t without advancing (for benchmarks).
+    void renderAt(double t, cv::Mat& left, cv::Mat& right, GroundTruth* truth);
+
+private:
+    uint16_t addSurface(SurfaceClass cls, const std::string& name);
+    void buildStatic();
+    void buildDynamic(double t, std::vector<Facet>& out) const;
+    void addLink(std::vector<Facet>& out, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,
+                 int linkIndex) const;
+    cv::Mat finish(const cv::Mat& colour, std::mt19937& rng) const;
+    double gainAt(double t, std::mt19937& rng) const;
+
+    SceneDescription scene_;
+    SimParams params_;
+    std::shared_ptr<const TextureSet> textures_;
+    Renderer renderer_;
+    StereoCalibration calib_;
+    PinholeCamera left_, right_;
+    std::unique_ptr<SimArm> arm_;
+    std::vector<Surface> surfaces_;
+    std::vector<Facet> static_;
+    // Texture slots and surface ids of the moving parts, fixed at construction.
+    std::vector<std::vector<TextureSlot>> linkTex_;
+    std::vector<TextureSlot> palmTex_, fingerTex_, objectTex_, distractorTex_;
+    TextureSlot markerTex_;
+    uint16_t linkSurf_[4] = {}, palmSurf_ = 0, fingerSurf_ = 0, markerSurf_ = 0, distractorSurf_ = 0;
+    std::vector<uint16_t> objectSurf_;
+    int64_t index_ = 0;
+    GroundTruth truth_;
+};
+
+// A rig from settings: resolves the scene file and the texture set. Throws heft::Error.
+std::unique_ptr<SimRig> makeSimRig(const SimParams& params);
+// The texture set the params name (folder of photos, or the procedural set).
+std::shared_ptr<const TextureSet> loadTextures(const SimParams& params);
+
+}  // namespace heft::hw::sim

@@ -1,0 +1,14 @@
+# heft_ui: Qt6 widgets. Holds no algorithm: it shows what the engine publishes.
+set(CMAKE_AUTOMOC ON)
+add_library(heft_ui STATIC
+  gui_main.cpp
+  image_convert.cpp
+  live_engine.cpp
+  main_window.cpp
+  stereo_view.cpp
+  live_frame.h
+  live_engine.h
+  main_window.h
+  stereo_view.h
+)
+target_link_libraries(heft_ui PUBLIC heft_hw Qt6::Core Qt6::Gui Qt6::Widgets)

@@ -1,0 +1,10 @@
+#pragma once
+// cv::Mat (8-bit grey or BGR) to a QImage that owns its pixels.
+#include <QImage>
+#include <opencv2/core/mat.hpp>
+
+namespace heft::ui {
+
+QImage toQImage(const cv::Mat& image);
+
+}  // namespace heft::ui
