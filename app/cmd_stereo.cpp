@@ -12,7 +12,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <numeric>
 
 namespace heft::app {
@@ -125,16 +127,23 @@ int runStereoMatch(int argc, char** argv) {
 }
 
 int runStereoEval(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"recording", "json", "frames", "tolerance"}), {});
+    Args args(argc, argv, 1, pipelineOptions({"recording", "json", "frames", "tolerance", "incorrect-csv"}), {});
     hw::Settings settings;
     applySettings(settings, args);
     std::string dir = args.require("recording"), jsonPath = args.require("json");
     int maxFrames = args.getInt("frames", 0);
     double tol = std::stod(args.get("tolerance", "2"));
+    std::ofstream incorrectCsv;
+    if (args.has("incorrect-csv")) {
+        incorrectCsv.open(args.get("incorrect-csv", ""));
+        if (!incorrectCsv) throw Error(args.get("incorrect-csv", "") + ": cannot be written");
+        incorrectCsv << "frame,xl,yl,xr,disparity,surface_class,surface\n";
+    }
     hw::RecordingSource rec(dir);
     if (!rec.hasGroundTruth()) throw Error(dir + ": the recording has no ground truth (gt/surfaces.csv)");
     StereoFeatureExtractor extractor(settings.sift, settings.stereo, rec.calibration());
     eval::StereoScore total;
+    std::map<std::string, std::pair<size_t, size_t>> byClass;  // surface class -> (scored, incorrect)
     nlohmann::json perFrame = nlohmann::json::array();
     size_t frames = 0;
     double siftMs = 0, matchMs = 0;
@@ -142,6 +151,22 @@ int runStereoEval(int argc, char** argv) {
         StereoFeatureSet set = extractor.process(frame->left, frame->right);
         auto s = eval::Scorer::scoreStereo(set, *rec.groundTruth(), rec.calibration(), tol);
         total.add(s);
+        auto verdicts = eval::Scorer::classifyStereo(set, *rec.groundTruth(), rec.calibration(), tol);
+        for (size_t k = 0; k < verdicts.size(); ++k) {
+            if (verdicts[k] < 0) continue;
+            uint16_t id = eval::Scorer::surfaceAt(*rec.groundTruth(), set.features[k].left.pt);
+            std::string cls = "unknown";
+            for (const auto& sf : *rec.surfaces())
+                if (sf.id == id) cls = surfaceClassName(sf.cls);
+            auto& c = byClass[cls];
+            c.first += 1;
+            c.second += verdicts[k];
+            if (verdicts[k] == 1 && incorrectCsv.is_open()) {
+                const auto& f = set.features[k];
+                incorrectCsv << frame->index << ',' << f.left.pt.x << ',' << f.left.pt.y << ',' << f.xRight << ','
+                             << f.disparity() << ',' << cls << ',' << id << '\n';
+            }
+        }
         siftMs += set.sift_ms;
         matchMs += set.match_ms;
         perFrame.push_back({{"index", frame->index}, {"features", s.features}, {"incorrect", s.incorrect},
@@ -160,6 +185,9 @@ int runStereoEval(int argc, char** argv) {
     doc["tolerance_px"] = tol;
     doc["timings_ms"] = {{"sift_pair_mean", frames ? siftMs / frames : 0}, {"match_mean", frames ? matchMs / frames : 0}};
     doc["per_frame"] = std::move(perFrame);
+    for (const auto& [cls, c] : byClass)
+        doc["by_surface_class"][cls] = {{"scored", c.first}, {"incorrect", c.second},
+                                        {"incorrect_rate", c.first ? double(c.second) / double(c.first) : 0.0}};
     writeJson(doc, jsonPath);
     std::cout << frames << " frames, " << doc["features_per_frame"].get<double>() << " features per frame, incorrect rate "
               << 100.0 * total.incorrectRate() << "%, mean depth error of correct features "
@@ -193,9 +221,16 @@ int runStereoThresholds(int argc, char** argv) {
     doc["frames"] = frames;
     doc["corresponding_pairs"] = ori.n;
     doc["random_pairs"] = rnd.n;
+    auto fractionWithin = [](const std::vector<float>& v, float t) {
+        return v.empty() ? 0.0 : double(std::count_if(v.begin(), v.end(), [t](float x) { return x <= t; })) / double(v.size());
+    };
     doc["orientation"] = {{"mean_deg", ori.mean}, {"sd_deg", ori.sd},
+                          {"median_deg", percentile(samples.correspondingOrientation, 0.5)},
+                          {"p90_deg", percentile(samples.correspondingOrientation, 0.9)},
+                          {"fraction_within_paper_threshold", fractionWithin(samples.correspondingOrientation, 13.f)},
                           {"suggested_threshold_deg", ori.mean + 3 * ori.sd}, {"paper_threshold_deg", 13.0}};
     doc["descriptor"] = {{"corresponding_mean", desc.mean},
+                         {"fraction_within_paper_threshold", fractionWithin(samples.correspondingDescriptor, 300.f)},
                          {"corresponding_sd", desc.sd},
                          {"random_mean", rnd.mean},
                          {"random_sd", rnd.sd},

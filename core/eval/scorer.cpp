@@ -55,6 +55,20 @@ StereoScore Scorer::scoreStereo(const StereoFeatureSet& set, const GroundTruth& 
     });
 }
 
+std::vector<int8_t> Scorer::classifyStereo(const StereoFeatureSet& set, const GroundTruth& truth,
+                                           const StereoCalibration& calib, double tol) {
+    const cv::Mat& depth = truth.depth(key());
+    std::vector<int8_t> out;
+    out.reserve(set.features.size());
+    for (const auto& f : set.features) {
+        cv::Point p(int(std::lround(f.left.pt.x)), int(std::lround(f.left.pt.y)));
+        float z = inside(depth, p) ? depth.at<float>(p) : 0.f;
+        if (!(z > 0)) out.push_back(-1);
+        else out.push_back(std::abs(f.disparity() - calib.disparityAtDepth(z)) > tol ? 1 : 0);
+    }
+    return out;
+}
+
 StereoScore Scorer::scoreStereo(const StereoFeatureSet& set, const cv::Mat& trueDisparity,
                                 const StereoCalibration& calib, double tol) {
     return score(set, calib, tol, [&](cv::Point2f pt) {
@@ -80,14 +94,28 @@ void Scorer::sampleThresholds(const ImageFeatures& left, const ImageFeatures& ri
         if (!inside(depth, p)) continue;
         float z = depth.at<float>(p);
         if (!(z > 0)) continue;
+        // Only where the depth is smooth around the keypoint: at a depth edge the keypoint's
+        // pixel and its blob may belong to different surfaces, and no one pair is "the" match.
+        bool smooth = true;
+        for (int dy = -2; dy <= 2 && smooth; ++dy)
+            for (int dx = -2; dx <= 2 && smooth; ++dx) {
+                cv::Point q(p.x + dx, p.y + dy);
+                float zq = inside(depth, q) ? depth.at<float>(q) : 0.f;
+                smooth = zq > 0 && std::abs(zq - z) < 0.02f * z;
+            }
+        if (!smooth) continue;
         float xTrue = kl.pt.x - float(calib.disparityAtDepth(z));
+        // The same physical feature seen by both cameras: a right keypoint at the true location
+        // and of similar scale. OpenCV's SIFT gives one location several orientations, so among
+        // those the nearest descriptor is the feature's twin.
         int best = -1;
-        float bestErr = float(tol);
+        float bestDist = std::numeric_limits<float>::infinity();
         for (int j = 0; j < int(right.keypoints.size()); ++j) {
             const auto& kr = right.keypoints[j];
-            float err = std::hypot(kr.pt.x - xTrue, kr.pt.y - kl.pt.y);
-            // Same location and similar scale: the same physical feature seen by both cameras.
-            if (err <= bestErr && std::abs(std::log(kr.size / kl.size)) < 0.3f) bestErr = err, best = j;
+            if (std::hypot(kr.pt.x - xTrue, kr.pt.y - kl.pt.y) > tol) continue;
+            if (std::abs(std::log(kr.size / kl.size)) >= 0.3f) continue;
+            float d = dist(i, j);
+            if (d < bestDist) bestDist = d, best = j;
         }
         if (best >= 0) {
             out.correspondingDescriptor.push_back(dist(i, best));

@@ -36,6 +36,9 @@ public:
     // Simulated frames: true disparity from the rendered depth at the left keypoint.
     static StereoScore scoreStereo(const StereoFeatureSet& set, const GroundTruth& truth,
                                    const StereoCalibration& calib, double tolerance_px = 2.0);
+    // Per feature: -1 unscored (no true depth), 0 correct, 1 incorrect.
+    static std::vector<int8_t> classifyStereo(const StereoFeatureSet& set, const GroundTruth& truth,
+                                              const StereoCalibration& calib, double tolerance_px = 2.0);
     // Real pairs with a ground-truth disparity map (Middlebury's disp0GT.pfm; inf/NaN unknown).
     static StereoScore scoreStereo(const StereoFeatureSet& set, const cv::Mat& trueDisparity,
                                    const StereoCalibration& calib, double tolerance_px = 2.0);

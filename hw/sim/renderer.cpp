@@ -47,12 +47,6 @@ Eigen::Vector3d facetCentroid(const Facet& f) {
     return f.origin + st.x() * f.u + st.y() * f.v;
 }
 
-double polygonArea(const std::vector<cv::Point2d>& p) {
-    double a = 0;
-    for (size_t i = 0; i < p.size(); ++i) a += p[i].x * p[(i + 1) % p.size()].y - p[(i + 1) % p.size()].x * p[i].y;
-    return std::abs(a) / 2;
-}
-
 }  // namespace
 
 void Renderer::render(const std::vector<Facet>& facets, const PinholeCamera& camera, const Lighting& light,
@@ -71,7 +65,10 @@ void Renderer::render(const std::vector<Facet>& facets, const PinholeCamera& cam
     for (size_t i = 0; i < facets.size(); ++i) dist[i] = (facetCentroid(facets[i]) - eye).norm();
     std::vector<size_t> order(facets.size());
     std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return dist[a] > dist[b]; });
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        if (facets[a].backdrop != facets[b].backdrop) return facets[a].backdrop;
+        return dist[a] > dist[b];
+    });
     for (size_t i : order) drawFacet(facets[i], camera, light, withLabels, out);
 }
 
@@ -86,7 +83,29 @@ void Renderer::drawFacet(const Facet& f, const PinholeCamera& cam, const Lightin
 
     std::vector<Eigen::Vector3d> poly;
     poly.reserve(f.polygon.size());
-    for (const auto& st : f.polygon) poly.push_back(o + st.x() * u + st.y() * v);
+    // On-screen scale at the facet's centre: pixels per unit of s and of t.
+    Eigen::Vector2d c(0, 0);
+    for (const auto& st : f.polygon) c += st;
+    c /= double(f.polygon.size());
+    auto project = [&](const Eigen::Vector2d& st) {
+        Eigen::Vector3d p = o + st.x() * u + st.y() * v;
+        return Eigen::Vector2d(cam.fx * p.x() / p.z(), cam.fy * p.y() / p.z());
+    };
+    const double eps = 0.01;
+    double du = 1e-6, dv = 1e-6;
+    if ((o + c.x() * u + c.y() * v).z() > kNear_m) {
+        Eigen::Vector2d pc = project(c);
+        du = std::max(du, (project(c + Eigen::Vector2d(eps, 0)) - pc).norm() / eps);
+        dv = std::max(dv, (project(c + Eigen::Vector2d(0, eps)) - pc).norm() / eps);
+    }
+    Eigen::Vector2d margin(0, 0);
+    if (f.seamless) margin = Eigen::Vector2d(1.5 / du, 1.5 / dv);
+    for (const auto& st : f.polygon) {
+        // Grow about a pixel outwards from the polygon's centre (the unit square for tiles).
+        Eigen::Vector2d g = st + Eigen::Vector2d(st.x() < 0.5 ? -margin.x() : margin.x(),
+                                                 st.y() < 0.5 ? -margin.y() : margin.y());
+        poly.push_back(o + g.x() * u + g.y() * v);
+    }
     poly = clipNear(poly);
     if (poly.size() < 3) return;
     std::vector<cv::Point2d> img;
@@ -102,14 +121,10 @@ void Renderer::drawFacet(const Facet& f, const PinholeCamera& cam, const Lightin
     box &= cv::Rect(0, 0, cam.size.width, cam.size.height);
     if (box.empty()) return;
 
-    // Mip level: about one texel per pixel on screen.
+    // Mip level from the most minified direction (about one texel per pixel along it), so that
+    // slanted surfaces do not alias into patterns that differ between the two views.
     const TextureSlot& tex = f.texture;
-    Eigen::Vector2d stMin(1e9, 1e9), stMax(-1e9, -1e9);
-    std::vector<cv::Point2d> stPoly;
-    for (const auto& st : f.polygon) stPoly.emplace_back(st.x(), st.y());
-    double texelArea = polygonArea(stPoly) * tex.region.width * tex.region.height;
-    double screenArea = std::max(polygonArea(img), 1e-6);
-    double texelsPerPixel = std::sqrt(texelArea / screenArea);
+    double texelsPerPixel = std::max(tex.region.width / std::max(du, 1e-6), tex.region.height / std::max(dv, 1e-6));
     int level = texelsPerPixel > 1 ? int(std::floor(std::log2(texelsPerPixel))) : 0;
     level = std::min(level, textures_.levelCount(tex.image) - 1);
     const cv::Mat& texture = textures_.level(tex.image, level);
@@ -143,6 +158,8 @@ void Renderer::drawFacet(const Facet& f, const PinholeCamera& cam, const Lightin
     // 1/Z is affine in the pixel coordinates on a plane.
     double ia = n.x() / cam.fx / planeD, ib = n.y() / cam.fy / planeD;
     double ic = (n.z() - n.x() * cam.cx / cam.fx - n.y() * cam.cy / cam.fy) / planeD;
+    const float k = float(shade * f.contrast);
+    const cv::Vec3f t = f.tint * float(shade * (1.0 - f.contrast));
     for (int y = 0; y < box.height; ++y) {
         const uint8_t* m = mask.ptr<uint8_t>(y);
         const cv::Vec3b* src = patch.ptr<cv::Vec3b>(y);
@@ -155,9 +172,11 @@ void Renderer::drawFacet(const Facet& f, const PinholeCamera& cam, const Lightin
             double invZ = ia * (x + box.x) + ib * gy + ic;
             if (invZ <= 0) continue;
             float z = float(1.0 / invZ);
-            if (z >= zb[x]) continue;
+            // A small tolerance lets coplanar tiles of one surface overdraw each other's
+            // anti-aliased borders instead of leaving seams.
+            if (z > zb[x] * 1.00001f) continue;
             float alpha = m[x] * (1.0f / 255.0f);
-            cv::Vec3f c(float(src[x][0] * shade), float(src[x][1] * shade), float(src[x][2] * shade));
+            cv::Vec3f c(src[x][0] * k + t[0], src[x][1] * k + t[1], src[x][2] * k + t[2]);
             dst[x] = alpha * c + (1.0f - alpha) * dst[x];
             if (m[x] >= 128) {
                 zb[x] = z;
@@ -180,6 +199,21 @@ Facet makeQuad(const Eigen::Vector3d& centre, const Eigen::Vector3d& normal, con
     f.texture = tex;
     f.surface = surface;
     return f;
+}
+
+void addSubdividedQuad(std::vector<Facet>& out, const Facet& quad, int nu, int nv) {
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            Facet f = quad;
+            f.origin = quad.origin + quad.u * (double(i) / nu) + quad.v * (double(j) / nv);
+            f.u = quad.u / nu;
+            f.v = quad.v / nv;
+            f.seamless = true;
+            f.texture.region = cv::Rect2d(quad.texture.region.x + quad.texture.region.width * i / nu,
+                                          quad.texture.region.y + quad.texture.region.height * j / nv,
+                                          quad.texture.region.width / nu, quad.texture.region.height / nv);
+            out.push_back(f);
+        }
 }
 
 void addBox(std::vector<Facet>& out, const Eigen::Vector3d& c, const Eigen::Matrix3d& axes, const Eigen::Vector3d& he,
@@ -213,6 +247,7 @@ void addCylinder(std::vector<Facet>& out, const Eigen::Vector3d& base, double r,
         f.texture.region.x = side.region.x + side.region.width * k / segments;
         f.texture.region.width = side.region.width / segments;
         f.surface = sideSurface;
+        f.seamless = true;  // the strips tile one smooth surface
         out.push_back(f);
     }
     for (int top = 0; top < 2; ++top) {

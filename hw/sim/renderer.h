@@ -22,6 +22,15 @@ struct Facet {
     TextureSlot texture;
     uint16_t surface = 0;
     double albedo = 1.0;
+    // Texture contrast: 1 shows the texture as it is; less washes it towards `tint` (BGR).
+    double contrast = 1.0;
+    cv::Vec3f tint{128, 128, 128};
+    // Tiles of one larger quad: coverage grows by a pixel so that shared edges show no seams
+    // (the texture mapping continues across the edge, so the overlap draws the right texels).
+    bool seamless = false;
+    // Backdrops (wall, table top) are drawn before everything else, so that the anti-aliased
+    // edges of objects and posters blend over them rather than over the empty background.
+    bool backdrop = false;
 };
 
 struct PinholeCamera {
@@ -65,6 +74,9 @@ private:
 // A w x h rectangle centred at `centre`, facing `normal`, with its texture's up along `up`.
 Facet makeQuad(const Eigen::Vector3d& centre, const Eigen::Vector3d& normal, const Eigen::Vector3d& up, double w,
                double h, TextureSlot tex, uint16_t surface);
+// A large quad as nu x nv tiles, each with its own mip level (near and far parts of a slanted
+// table differ in on-screen scale).
+void addSubdividedQuad(std::vector<Facet>& out, const Facet& quad, int nu, int nv);
 // The six faces of a box with the given axes (unit, orthogonal) and half extents.
 void addBox(std::vector<Facet>& out, const Eigen::Vector3d& centre, const Eigen::Matrix3d& axes,
             const Eigen::Vector3d& halfExtents, const std::vector<TextureSlot>& faceTextures,

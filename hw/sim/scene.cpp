@@ -72,11 +72,14 @@ SceneDescription SceneDescription::load(const std::string& path) {
     s.tableCentre = r.vec2(table, "centre");
     s.tableSize = r.vec2(table, "size");
     s.tableEdgeHeight = r.number(table, "edge_height");
+    if (!table["contrast"].empty()) s.tableContrast = r.number(table, "contrast");
+    if (!table["colour"].empty()) s.tableColour = r.vec3(table, "colour");
     auto wall = r.section(fs, "wall");
     s.wallY = r.number(wall, "y");
     s.wallX = r.vec2(wall, "x_range");
     s.wallZ = r.vec2(wall, "z_range");
     auto tiles = r.vec2(wall, "tiles");
+    if (!wall["poster_fill"].empty()) s.posterFill = r.number(wall, "poster_fill");
     s.wallTilesX = std::max(1, int(tiles.x())), s.wallTilesZ = std::max(1, int(tiles.y()));
     cv::FileNode bg = fs["background"];
     if (!bg.empty()) {

@@ -24,9 +24,12 @@ struct SceneDescription {
     Eigen::Vector3d backgroundColour{60, 60, 60};
     Eigen::Vector2d tableCentre, tableSize;
     double tableEdgeHeight = 0.04;
+    double tableContrast = 0.3;                       // relative contrast of the top's grain
+    Eigen::Vector3d tableColour{90, 120, 150};        // BGR of the top's material
     double wallY = 1.0;
     Eigen::Vector2d wallX, wallZ;
     int wallTilesX = 4, wallTilesZ = 3;
+    double posterFill = 1.0;  // fraction of its tile a poster covers (1: posters edge to edge)
     std::vector<BackgroundItem> background;
     Eigen::Vector3d armBase;
     double shoulderHeight = 0.5, upperLength = 0.5, foreLength = 0.45, wristLength = 0.08, linkWidth = 0.07;

@@ -18,6 +18,9 @@ void SimParams::bind(ParamSet& set, const std::string& prefix) {
 
 namespace {
 
+const char* const kTableMaterial = "material:table";
+const char* const kWallMaterial = "material:wall";
+
 // Texture roles, fixed by the scene's texture seed: the arm, the gripper and the marker each get
 // an image of their own; held objects take non-overlapping cells (a 3x3 grid of each remaining
 // image) from the front of the list, the background from the back, so objects stay visually
@@ -37,12 +40,12 @@ struct TextureRoles {
 };
 
 TextureRoles assignRoles(const TextureSet& set, unsigned seed) {
-    std::vector<int> perm(set.size());
+    std::vector<int> perm(std::max(1, set.photoCount()));
     std::iota(perm.begin(), perm.end(), 0);
     std::mt19937 rng(seed);
     std::shuffle(perm.begin(), perm.end(), rng);
     TextureRoles r;
-    int n = set.size();
+    int n = int(perm.size());
     r.arm = perm[0];
     r.gripper = perm[1 % n];
     r.marker = perm[2 % n];
@@ -117,22 +120,43 @@ void SimRig::buildStatic() {
     // Table top and its front edge.
     uint16_t table = addSurface(SurfaceClass::Table, "table");
     Eigen::Vector3d tc(scene_.tableCentre.x(), scene_.tableCentre.y(), 0);
-    TextureSlot tableTex = tex.pick(rng, scene_.tableSize.x() / scene_.tableSize.y(), 0.9, 1.0);
-    static_.push_back(makeQuad(tc, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), scene_.tableSize.x(),
-                               scene_.tableSize.y(), tableTex, table));
+    // The table top is a plain material (see loadTextures), not a photo: a photo of windows or
+    // bricks on the table would make the floor of the scene one repeating pattern.
+    TextureSlot tableTex;
+    tableTex.image = std::max(0, tex.find(kTableMaterial));
+    tableTex.region = cv::Rect2d(0, 0, tex.level(tableTex.image, 0).cols, tex.level(tableTex.image, 0).rows);
+    Facet top = makeQuad(tc, Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), scene_.tableSize.x(),
+                         scene_.tableSize.y(), tableTex, table);
+    top.backdrop = true;
+    addSubdividedQuad(static_, top, 8, 8);
     Eigen::Vector3d edge = tc + Eigen::Vector3d(0, -scene_.tableSize.y() / 2, -scene_.tableEdgeHeight / 2);
     static_.push_back(makeQuad(edge, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), scene_.tableSize.x(),
                                scene_.tableEdgeHeight, nextBackground(), table));
 
-    // The wall behind, in posters.
-    double tw = (scene_.wallX.y() - scene_.wallX.x()) / scene_.wallTilesX;
-    double th = (scene_.wallZ.y() - scene_.wallZ.x()) / scene_.wallTilesZ;
+    // The wall behind: a plain painted material with posters on it. Posters keep gaps between
+    // them: two photos meeting edge to edge would draw long straight seams along image rows,
+    // which no stereo matcher can place.
+    uint16_t wall = addSurface(SurfaceClass::Background, "wall");
+    double ww = scene_.wallX.y() - scene_.wallX.x(), wh = scene_.wallZ.y() - scene_.wallZ.x();
+    TextureSlot wallTex;
+    wallTex.image = std::max(0, tex.find(kWallMaterial));
+    wallTex.region = cv::Rect2d(0, 0, tex.level(wallTex.image, 0).cols, tex.level(wallTex.image, 0).rows);
+    Facet wallFacet = makeQuad(Eigen::Vector3d(scene_.wallX.x() + ww / 2, scene_.wallY, scene_.wallZ.x() + wh / 2),
+                               -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), ww, wh, wallTex, wall);
+    wallFacet.backdrop = true;
+    addSubdividedQuad(static_, wallFacet, 4, 3);
+    double tw = ww / scene_.wallTilesX, th = wh / scene_.wallTilesZ;
+    // Posters fill scene.wall.poster_fill of their tile, placed at random within it.
+    double fill = std::clamp(scene_.posterFill, 0.1, 1.0);
+    std::uniform_real_distribution<double> jitter(-(1 - fill) / 2, (1 - fill) / 2);
     for (int i = 0; i < scene_.wallTilesX; ++i)
         for (int j = 0; j < scene_.wallTilesZ; ++j) {
             uint16_t id = addSurface(SurfaceClass::Background, "wall poster " + std::to_string(i) + "," + std::to_string(j));
-            Eigen::Vector3d c(scene_.wallX.x() + (i + 0.5) * tw, scene_.wallY, scene_.wallZ.x() + (j + 0.5) * th);
-            static_.push_back(makeQuad(c, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), tw, th,
-                                       tex.pick(rng, tw / th, 0.6, 1.0), id));
+            Eigen::Vector3d c(scene_.wallX.x() + (i + 0.5 + jitter(rng)) * tw, scene_.wallY - 0.002,
+                              scene_.wallZ.x() + (j + 0.5 + jitter(rng)) * th);
+            double pw = tw * fill, ph = th * fill;
+            static_.push_back(makeQuad(c, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), pw, ph,
+                                       tex.pick(rng, pw / ph, 0.6, 1.0), id));
         }
 
     // Clutter on the table.
@@ -154,10 +178,15 @@ void SimRig::buildStatic() {
 
     // The arm's own textures (one image for the links, one for the gripper, one for the marker).
     const char* linkNames[4] = {"arm base", "arm upper link", "arm forearm", "arm wrist"};
+    // Each long face gets a crop with the face's own aspect ratio, so the texture is not
+    // stretched into streaks that repeat along the image rows.
+    const double linkLength[4] = {scene_.shoulderHeight, scene_.upperLength, scene_.foreLength, scene_.wristLength};
+    const double linkWidth[4] = {scene_.linkWidth * 1.3, scene_.linkWidth, scene_.linkWidth * 0.85, scene_.linkWidth * 0.6};
     for (int i = 0; i < 4; ++i) {
         linkSurf_[i] = addSurface(SurfaceClass::Arm, linkNames[i]);
         std::vector<TextureSlot> faces;
-        for (int f = 0; f < 6; ++f) faces.push_back(tex.pickFrom(roles.arm, rng, 4.0, 0.3, 0.9));
+        for (int f = 0; f < 4; ++f) faces.push_back(tex.pickFrom(roles.arm, rng, linkWidth[i] / linkLength[i], 0.5, 0.95));
+        for (int f = 4; f < 6; ++f) faces.push_back(tex.pickFrom(roles.arm, rng, 1.0, 0.1, 0.2));
         linkTex_.push_back(faces);
     }
     palmSurf_ = addSurface(SurfaceClass::Gripper, "gripper palm");
@@ -236,6 +265,7 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
     Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ().dot(dir) * dir;
     if (up.norm() < 1e-6) up = Eigen::Vector3d::UnitX();
     Eigen::Vector3d elbow = shoulder + a * dir + h * up.normalized();
+    // Widths as in buildStatic(), which sized the textures.
     addLink(out, base, shoulder, scene_.linkWidth * 1.3, 0);
     addLink(out, shoulder, elbow, scene_.linkWidth, 1);
     addLink(out, elbow, wrist, scene_.linkWidth * 0.85, 2);
@@ -312,14 +342,20 @@ std::optional<StereoFrame> SimRig::next() {
     return f;
 }
 
-std::shared_ptr<const TextureSet> loadTextures(const SimParams& params) {
-    if (params.textures.empty()) return std::make_shared<TextureSet>(TextureSet::procedural(24, 20111207u));
-    return std::make_shared<TextureSet>(TextureSet::fromFolder(params.textures));
+std::shared_ptr<const TextureSet> loadTextures(const SimParams& params, const SceneDescription& scene) {
+    auto set = std::make_shared<TextureSet>(params.textures.empty() ? TextureSet::procedural(24, 20111207u)
+                                                                     : TextureSet::fromFolder(params.textures));
+    set->addMaterial(kTableMaterial, cv::Scalar(scene.tableColour.x(), scene.tableColour.y(), scene.tableColour.z()),
+                     scene.tableContrast, scene.textureSeed);
+    set->addMaterial(kWallMaterial, cv::Scalar(190, 200, 205), 0.6, scene.textureSeed + 1);
+    return set;
 }
 
 std::unique_ptr<SimRig> makeSimRig(const SimParams& params) {
     std::string scene = params.scene.empty() ? resourcePath("scenes/default.yml") : params.scene;
-    return std::make_unique<SimRig>(SceneDescription::load(scene), params, loadTextures(params));
+    SceneDescription description = SceneDescription::load(scene);
+    auto textures = loadTextures(params, description);
+    return std::make_unique<SimRig>(std::move(description), params, std::move(textures));
 }
 
 }  // namespace heft::hw::sim

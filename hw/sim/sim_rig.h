@@ -67,7 +67,8 @@ private:
 
 // A rig from settings: resolves the scene file and the texture set. Throws heft::Error.
 std::unique_ptr<SimRig> makeSimRig(const SimParams& params);
-// The texture set the params name (folder of photos, or the procedural set).
-std::shared_ptr<const TextureSet> loadTextures(const SimParams& params);
+// The texture set the params name (folder of photos, or the procedural set), plus the scene's
+// materials.
+std::shared_ptr<const TextureSet> loadTextures(const SimParams& params, const SceneDescription& scene);
 
 }  // namespace heft::hw::sim

@@ -83,6 +83,35 @@ TextureSet TextureSet::procedural(int count, unsigned seed) {
     return set;
 }
 
+int TextureSet::addMaterial(const std::string& name, const cv::Scalar& bgr, double contrast, unsigned seed) {
+    const int n = 1024;
+    cv::Mat acc = cv::Mat::zeros(n, n, CV_32F);
+    cv::RNG rng(seed);
+    double amplitude = 1.0, total = 0;
+    for (int cells = 4; cells <= n / 2; cells *= 2, amplitude *= 0.6) {
+        cv::Mat coarse(cells, cells, CV_32F), up;
+        rng.fill(coarse, cv::RNG::UNIFORM, -1.0, 1.0);
+        cv::resize(coarse, up, cv::Size(n, n), 0, 0, cv::INTER_CUBIC);
+        acc += up * amplitude;
+        total += amplitude;
+    }
+    acc /= total;
+    std::vector<cv::Mat> ch(3);
+    for (int c = 0; c < 3; ++c) ch[c] = bgr[c] * (1.0 + contrast * acc);
+    cv::Mat img;
+    cv::merge(ch, img);
+    img.convertTo(img, CV_8UC3);
+    add(name, img);
+    ++materials_;
+    return size() - 1;
+}
+
+int TextureSet::find(const std::string& name) const {
+    for (int i = 0; i < size(); ++i)
+        if (names_[i] == name) return i;
+    return -1;
+}
+
 const cv::Mat& TextureSet::level(int image, int level) const {
     const auto& pyr = levels_.at(image);
     return pyr[std::clamp(level, 0, int(pyr.size()) - 1)];
@@ -101,7 +130,7 @@ TextureSlot TextureSet::pickFrom(int image, std::mt19937& rng, double aspect, do
 }
 
 TextureSlot TextureSet::pick(std::mt19937& rng, double aspect, double minF, double maxF) const {
-    int image = int(std::uniform_int_distribution<int>(0, size() - 1)(rng));
+    int image = int(std::uniform_int_distribution<int>(0, std::max(1, photoCount()) - 1)(rng));
     return pickFrom(image, rng, aspect, minF, maxF);
 }
 

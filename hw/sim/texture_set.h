@@ -23,7 +23,13 @@ public:
     // `count` synthetic images rich in corners and blobs at many scales; deterministic per seed.
     static TextureSet procedural(int count, unsigned seed);
 
+    // Appends a non-repeating fractal-noise material (wood, cloth) of the given BGR colour and
+    // relative contrast; returns its index. Such materials are not handed out by pick().
+    int addMaterial(const std::string& name, const cv::Scalar& bgr, double contrast, unsigned seed);
+    int find(const std::string& name) const;  // -1 when absent
+
     int size() const { return int(levels_.size()); }
+    int photoCount() const { return size() - materials_; }
     // Mip level `level` of image i (level 0 is the original, each level halves).
     const cv::Mat& level(int image, int level) const;
     int levelCount(int image) const { return int(levels_[image].size()); }
@@ -41,6 +47,7 @@ private:
     std::vector<std::vector<cv::Mat>> levels_;
     std::vector<std::string> names_;
     std::string origin_;
+    int materials_ = 0;
 };
 
 }  // namespace heft::hw::sim

@@ -15,12 +15,15 @@ table:
   centre: [0.0, 0.1]              # x, y of the table top's centre
   size: [1.6, 1.3]                # x, y extent
   edge_height: 0.04
+  contrast: 0.3                   # the top is a plain material: fractal grain of this contrast
+  colour: [90, 120, 150]          # BGR
 
 wall:
   y: 0.95
   x_range: [-1.6, 1.6]
   z_range: [-0.8, 1.3]
   tiles: [4, 3]                   # posters across and up, each its own texture
+  poster_fill: 0.92               # each poster covers this fraction of its tile; the wall shows between
 
 background:
   - { type: box, centre: [-0.45, 0.35], size: [0.20, 0.15, 0.25], yaw_deg: 15 }
