@@ -250,7 +250,7 @@ void StereoCalibration::save(const std::string& path) const {
 }
 
 double StereoCalibration::depthAtDisparity(double d) const {
-    double eff = d + (cxLeft_ - cxRight_);
+    double eff = d + (cxRight_ - cxLeft_);
     return eff > 0 ? fx_ * baseline_ / eff : 0.0;
 }
 

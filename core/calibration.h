@@ -36,7 +36,8 @@ public:
     const std::string& origin() const { return origin_; }
 
     // Disparity as the matcher measures it (xl - xr) for a point at depth Z, and back.
-    double disparityAtDepth(double z_m) const { return fx_ * baseline_ / z_m - (cxLeft_ - cxRight_); }
+    // (xl - cxL) - (xr - cxR) = f B / Z, so d = f B / Z - (cxR - cxL): Middlebury's doffs.
+    double disparityAtDepth(double z_m) const { return fx_ * baseline_ / z_m - (cxRight_ - cxLeft_); }
     double depthAtDisparity(double disparity_px) const;  // <= 0 when not in front of the rig
     // 3D point in the left camera frame (metres; x right, y down, z forward). NaN when d_eff <= 0.
     Eigen::Vector3d triangulate(double xl, double yl, double xr) const;

@@ -59,7 +59,7 @@ TextureSet TextureSet::procedural(int count, unsigned seed) {
         // Shapes at many scales give SIFT blobs and corners at every octave.
         for (int i = 0; i < 260; ++i) {
             double scale = std::pow(2.0, 1.0 + u(rng) * 5.0);  // 2 .. 64 px
-            int kind = int(u(rng) * 5);
+            int kind = int(u(rng) * 4);  // no text: repeated glyphs along a row would be ambiguous for stereo
             if (kind == 0) cv::circle(img, pt(), int(scale), colour(), cv::FILLED, cv::LINE_AA);
             else if (kind == 1) {
                 cv::RotatedRect r(pt(), cv::Size2f(float(scale * 2), float(scale * (0.4 + u(rng)))), float(u(rng) * 180));

@@ -1,0 +1,35 @@
+#pragma once
+// Small helpers shared by the unit tests.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+namespace heft::test {
+
+inline std::filesystem::path sharedData(const std::string& relative) {
+    return std::filesystem::path(HEFT_SHARED_DATA) / relative;
+}
+
+// A fresh, empty folder under the system temp directory.
+inline std::filesystem::path scratchDir(const std::string& name) {
+    auto dir = std::filesystem::temp_directory_path() /
+               ("heft-test-" + name + "-" + std::to_string(std::random_device{}()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+inline void writeText(const std::filesystem::path& p, const std::string& text) {
+    std::ofstream(p) << text;
+}
+
+}  // namespace heft::test
+
+#define HEFT_REQUIRE_SHARED(rel)                                                           \
+    do {                                                                                   \
+        if (!std::filesystem::exists(heft::test::sharedData(rel)))                         \
+            GTEST_SKIP() << "shared data " << heft::test::sharedData(rel) << " is absent"; \
+    } while (0)
