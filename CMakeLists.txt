@@ -45,3 +45,5 @@ if(HEFT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+install(DIRECTORY resources/ DESTINATION share/heft PATTERN "*.qrc" EXCLUDE)

@@ -144,6 +144,7 @@ int runStereoEval(int argc, char** argv) {
     StereoFeatureExtractor extractor(settings.sift, settings.stereo, rec.calibration());
     eval::StereoScore total;
     std::map<std::string, std::pair<size_t, size_t>> byClass;  // surface class -> (scored, incorrect)
+    size_t edgeScored = 0, edgeIncorrect = 0;  // features within 2 px of a depth discontinuity
     nlohmann::json perFrame = nlohmann::json::array();
     size_t frames = 0;
     double siftMs = 0, matchMs = 0;
@@ -161,6 +162,10 @@ int runStereoEval(int argc, char** argv) {
             auto& c = byClass[cls];
             c.first += 1;
             c.second += verdicts[k];
+            if (eval::Scorer::nearDepthEdge(*rec.groundTruth(), set.features[k].left.pt)) {
+                ++edgeScored;
+                edgeIncorrect += verdicts[k];
+            }
             if (verdicts[k] == 1 && incorrectCsv.is_open()) {
                 const auto& f = set.features[k];
                 incorrectCsv << frame->index << ',' << f.left.pt.x << ',' << f.left.pt.y << ',' << f.xRight << ','
@@ -185,6 +190,11 @@ int runStereoEval(int argc, char** argv) {
     doc["tolerance_px"] = tol;
     doc["timings_ms"] = {{"sift_pair_mean", frames ? siftMs / frames : 0}, {"match_mean", frames ? matchMs / frames : 0}};
     doc["per_frame"] = std::move(perFrame);
+    doc["at_depth_edges"] = {{"scored", edgeScored}, {"incorrect", edgeIncorrect}};
+    doc["away_from_depth_edges"] = {
+        {"scored", total.scored - edgeScored},
+        {"incorrect", total.incorrect - edgeIncorrect},
+        {"incorrect_rate", total.scored > edgeScored ? double(total.incorrect - edgeIncorrect) / double(total.scored - edgeScored) : 0.0}};
     for (const auto& [cls, c] : byClass)
         doc["by_surface_class"][cls] = {{"scored", c.first}, {"incorrect", c.second},
                                         {"incorrect_rate", c.first ? double(c.second) / double(c.first) : 0.0}};

@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <chrono>
-#include <thread>
+#include <opencv2/core/utility.hpp>
 
 namespace heft {
 
@@ -44,22 +44,22 @@ void SiftExtractor::extractPair(const cv::Mat& left, const cv::Mat& right, Image
         timed(right, outRight, rightMs);
         return;
     }
-    std::exception_ptr rightError;
-    std::thread worker([&] {
-        try {
-            timed(right, outRight, rightMs);
-        } catch (...) {
-            rightError = std::current_exception();
+    // Through OpenCV's parallel framework, not two std::threads: Debian's OpenCV runs on TBB,
+    // whose shared arena would make two outside threads queue for its slots (measured 2x slower
+    // than left-then-right). As two tasks, the images and SIFT's own inner loops share the cores.
+    std::exception_ptr errors[2];
+    cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+        for (int i = r.start; i < r.end; ++i) {
+            try {
+                if (i == 0) timed(left, outLeft, leftMs);
+                else timed(right, outRight, rightMs);
+            } catch (...) {
+                errors[i] = std::current_exception();
+            }
         }
-    });
-    try {
-        timed(left, outLeft, leftMs);
-    } catch (...) {
-        worker.join();
-        throw;
-    }
-    worker.join();
-    if (rightError) std::rethrow_exception(rightError);
+    }, 2);
+    for (auto& e : errors)
+        if (e) std::rethrow_exception(e);
 }
 
 }  // namespace heft

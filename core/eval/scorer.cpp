@@ -96,14 +96,7 @@ void Scorer::sampleThresholds(const ImageFeatures& left, const ImageFeatures& ri
         if (!(z > 0)) continue;
         // Only where the depth is smooth around the keypoint: at a depth edge the keypoint's
         // pixel and its blob may belong to different surfaces, and no one pair is "the" match.
-        bool smooth = true;
-        for (int dy = -2; dy <= 2 && smooth; ++dy)
-            for (int dx = -2; dx <= 2 && smooth; ++dx) {
-                cv::Point q(p.x + dx, p.y + dy);
-                float zq = inside(depth, q) ? depth.at<float>(q) : 0.f;
-                smooth = zq > 0 && std::abs(zq - z) < 0.02f * z;
-            }
-        if (!smooth) continue;
+        if (nearDepthEdge(truth, kl.pt)) continue;
         float xTrue = kl.pt.x - float(calib.disparityAtDepth(z));
         // The same physical feature seen by both cameras: a right keypoint at the true location
         // and of similar scale. OpenCV's SIFT gives one location several orientations, so among
@@ -127,6 +120,20 @@ void Scorer::sampleThresholds(const ImageFeatures& left, const ImageFeatures& ri
             out.randomOrientation.push_back(float(orientationDifference(kl.angle, right.keypoints[j].angle)));
         }
     }
+}
+
+bool Scorer::nearDepthEdge(const GroundTruth& truth, cv::Point2f pt, int radius) {
+    const cv::Mat& depth = truth.depth(key());
+    cv::Point p(int(std::lround(pt.x)), int(std::lround(pt.y)));
+    float z = inside(depth, p) ? depth.at<float>(p) : 0.f;
+    if (!(z > 0)) return true;
+    for (int dy = -radius; dy <= radius; ++dy)
+        for (int dx = -radius; dx <= radius; ++dx) {
+            cv::Point q(p.x + dx, p.y + dy);
+            float zq = inside(depth, q) ? depth.at<float>(q) : 0.f;
+            if (!(zq > 0) || std::abs(zq - z) >= 0.02f * z) return true;
+        }
+    return false;
 }
 
 uint16_t Scorer::surfaceAt(const GroundTruth& truth, cv::Point2f pt) {

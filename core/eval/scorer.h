@@ -48,6 +48,9 @@ public:
     static void sampleThresholds(const ImageFeatures& left, const ImageFeatures& right, const GroundTruth& truth,
                                  const StereoCalibration& calib, unsigned seed, ThresholdSamples& out,
                                  double tolerance_px = 1.0);
+    // True when the depth within radius_px of pt jumps by more than 2% (or has holes): the
+    // keypoint's pixel and its blob may then belong to different surfaces.
+    static bool nearDepthEdge(const GroundTruth& truth, cv::Point2f pt, int radius_px = 2);
     // Ground-truth surface id at a pixel (0 outside the image).
     static uint16_t surfaceAt(const GroundTruth& truth, cv::Point2f pt);
 

@@ -6,6 +6,7 @@
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include <random>
 
@@ -29,18 +30,24 @@ const SimFrame& frame() {
     return f;
 }
 
+// Arg 0: left then right, or both on two threads. Arg 1: OpenCV's own worker threads (0: its
+// default, all cores; 1: none), since OpenCV's SIFT already spreads one image over the cores.
 void BM_SiftPair(benchmark::State& state) {
     SiftParams p;
     p.parallel_pair = state.range(0) != 0;
+    int previous = cv::getNumThreads();
+    if (state.range(1) > 0) cv::setNumThreads(int(state.range(1)));
     SiftExtractor sift(p);
     for (auto _ : state) {
         ImageFeatures l, r;
         sift.extractPair(frame().left, frame().right, l, r);
         benchmark::DoNotOptimize(l.keypoints.data());
     }
-    state.SetLabel(p.parallel_pair ? "left and right in parallel" : "left then right");
+    cv::setNumThreads(previous);
+    state.SetLabel(std::string(p.parallel_pair ? "left and right in parallel" : "left then right") +
+                   (state.range(1) > 0 ? ", OpenCV threads " + std::to_string(state.range(1)) : ", OpenCV threads default"));
 }
-BENCHMARK(BM_SiftPair)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SiftPair)->Args({0, 0})->Args({1, 0})->Args({0, 1})->Args({1, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_StereoFrame(benchmark::State& state) {
     StereoParams sp;

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Set up a Debian 12 machine, build Heft in Release, and run the whole test suite.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+./packaging/install-deps.sh
+cmake --preset release
+cmake --build --preset release
+ctest --preset release
