@@ -9,6 +9,9 @@ add_executable(heft
   cmd_stereo.cpp
   cmd_sim.cpp
   cmd_gui.cpp
+  cmd_teach.cpp
+  cmd_experiment.cpp
+  teach_session.cpp
 )
 target_link_libraries(heft PRIVATE heft_ui heft_hw heft_core nlohmann_json::nlohmann_json Qt6::Core)
 target_compile_definitions(heft PRIVATE HEFT_VERSION="${PROJECT_VERSION}" HEFT_GIT_REVISION="${HEFT_GIT_REVISION}")

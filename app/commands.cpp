@@ -16,6 +16,12 @@ const std::vector<Command>& commands() {
         {"stereo-thresholds", "--recording DIR [--frames N] --json OUT",
          "The paper's Figure 3 study: descriptor and orientation distributions and the thresholds they suggest",
          runStereoThresholds},
+        {"train-arm", "--source sim --db DB [--seed S] [--snapshots N] [--textures DIR]",
+         "Arm training: the motion with an empty gripper; stores the arm feature database", runTrainArm},
+        {"teach", "--source sim --object NAME --db DB [--seed S] [--snapshots N] [--replace]",
+         "Teach one object: snapshots, arm separation, motion filter; stores its labelled features", runTeach},
+        {"experiment", "table1|table2|table3 [--objects N] [--seed S] [--textures DIR] [--snapshots N] --json OUT",
+         "The paper's Tables 1-3 end to end on the simulated rig, scored against ground truth", runExperiment},
         {"params", "[--json OUT]", "Every parameter with its default, unit and description", runParams},
     };
     return table;

@@ -21,6 +21,9 @@ int runStereoEval(int argc, char** argv);
 int runStereoThresholds(int argc, char** argv);
 int runSimRecord(int argc, char** argv);
 int runDemo(int argc, char** argv);
+int runTrainArm(int argc, char** argv);
+int runTeach(int argc, char** argv);
+int runExperiment(int argc, char** argv);
 int runGui(int argc, char** argv);
 
 }  // namespace heft::app

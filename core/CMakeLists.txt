@@ -6,6 +6,16 @@ add_library(heft_core STATIC
   sift_features.cpp
   stereo_matcher.cpp
   eval/scorer.cpp
+  eval/feature_counts.cpp
+  teach/trajectory_tracker.cpp
+  teach/snapshot.cpp
+  teach/snapshotter.cpp
+  teach/arm_database.cpp
+  teach/motion_filter.cpp
+  teach/refiner.cpp
+  teach/teaching_engine.cpp
+  teach/engine_runner.cpp
+  teach/feature_store.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d

@@ -6,6 +6,11 @@ void Settings::bindAll() {
     registry_ = ParamSet();
     sift.bind(registry_);
     stereo.bind(registry_);
+    tracker.bind(registry_);
+    snapshot.bind(registry_);
+    arm.bind(registry_);
+    motion.bind(registry_);
+    refine.bind(registry_);
     sim.bind(registry_);
 }
 

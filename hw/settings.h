@@ -4,6 +4,12 @@
 #include "core/params.h"
 #include "core/sift_features.h"
 #include "core/stereo_matcher.h"
+#include "core/teach/arm_database.h"
+#include "core/teach/motion_filter.h"
+#include "core/teach/refiner.h"
+#include "core/teach/snapshotter.h"
+#include "core/teach/teaching_engine.h"
+#include "core/teach/trajectory_tracker.h"
 #include "hw/sim/sim_params.h"
 
 namespace heft::hw {
@@ -11,7 +17,14 @@ namespace heft::hw {
 struct Settings {
     SiftParams sift;
     StereoParams stereo;
+    TrackerParams tracker;
+    SnapshotParams snapshot;
+    ArmParams arm;
+    MotionParams motion;
+    RefineParams refine;
     sim::SimParams sim;
+
+    TeachParams teach() const { return {sift, stereo, tracker, snapshot, motion}; }
 
     Settings() { bindAll(); }
     Settings(const Settings&) = delete;  // the registry holds pointers into this object

@@ -142,4 +142,18 @@ uint16_t Scorer::surfaceAt(const GroundTruth& truth, cv::Point2f pt) {
     return inside(labels, p) ? labels.at<uint16_t>(p) : 0;
 }
 
+std::vector<SurfaceClass> Scorer::classesAt(const GroundTruth& truth, const std::vector<Surface>& surfaces,
+                                            const std::vector<cv::Point2f>& points) {
+    std::vector<SurfaceClass> out;
+    out.reserve(points.size());
+    for (auto pt : points) {
+        uint16_t id = surfaceAt(truth, pt);
+        SurfaceClass c = SurfaceClass::Background;
+        for (const auto& s : surfaces)
+            if (s.id == id) c = s.cls;
+        out.push_back(c);
+    }
+    return out;
+}
+
 }  // namespace heft::eval

@@ -53,6 +53,9 @@ public:
     static bool nearDepthEdge(const GroundTruth& truth, cv::Point2f pt, int radius_px = 2);
     // Ground-truth surface id at a pixel (0 outside the image).
     static uint16_t surfaceAt(const GroundTruth& truth, cv::Point2f pt);
+    // The class of the surface at each left-image point (Background where no surface is known).
+    static std::vector<SurfaceClass> classesAt(const GroundTruth& truth, const std::vector<Surface>& surfaces,
+                                               const std::vector<cv::Point2f>& points);
 
 private:
     static GroundTruthKey key() { return GroundTruthKey(); }

@@ -27,7 +27,8 @@ namespace heft::hw::sim {
     X(double, illumination_flicker, 0.01, "1", "Frame-to-frame random gain change, standard deviation")          \
     X(double, blur_sigma, 0.6, "px", "Optical blur before the noise")                                            \
     X(double, gripper_lag_s, 0.0, "s", "Latency of the gripper pose the arm reports")                            \
-    X(double, gripper_noise_m, 0.0, "m", "Standard deviation of the noise on the reported gripper position")
+    X(double, gripper_noise_m, 0.0, "m", "Standard deviation of the noise on the reported gripper position")      \
+    X(int, fail_after_frames, 0, "frames", "Fault injection: the camera stops delivering after this many frames (0: never)")
 
 struct SimParams {
     HEFT_SIM_PARAMS(HEFT_PARAM_FIELD)

@@ -231,12 +231,16 @@ void SimRig::addLink(std::vector<Facet>& out, const Eigen::Vector3d& a, const Ei
 }
 
 void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
-    const Eigen::Vector3d g = arm_->truePosition();
+    // The arm's position is the commanded gripper reference, the centre of a cube held between
+    // the fingers: the arm takes the same pose whatever it holds (as a real arm following a
+    // path would), and a can hangs lower, its top where a cube's would be.
+    const Eigen::Vector3d ref = arm_->truePosition();
     bool can = params_.object == "can";
     double hx = can ? scene_.canRadius : scene_.cubeSize / 2;
     double hz = can ? scene_.canHeight / 2 : scene_.cubeSize / 2;
+    const Eigen::Vector3d g = ref - Eigen::Vector3d(0, 0, hz - scene_.cubeSize / 2);  // the held object's centre
     const auto& P = scene_.palm;
-    Eigen::Vector3d palm = g + Eigen::Vector3d(0, 0, hz + 0.005 + P.z() / 2);
+    Eigen::Vector3d palm = ref + Eigen::Vector3d(0, 0, scene_.cubeSize / 2 + 0.005 + P.z() / 2);
     addBox(out, palm, Eigen::Matrix3d::Identity(), P / 2, palmTex_, {palmSurf_});
     double fingerX = hx + scene_.fingerThickness / 2 + 0.001;
     double palmBottom = palm.z() - P.z() / 2;
@@ -332,6 +336,9 @@ void SimRig::renderAt(double t, cv::Mat& left, cv::Mat& right, GroundTruth* trut
 }
 
 std::optional<StereoFrame> SimRig::next() {
+    if (params_.fail_after_frames > 0 && index_ >= params_.fail_after_frames)
+        throw Error("simulated camera stopped delivering frames after frame " + std::to_string(index_ - 1) +
+                    " (sim.fail_after_frames)");
     StereoFrame f;
     f.index = index_;
     f.time_s = double(index_) / params_.frame_rate_hz;
@@ -351,10 +358,13 @@ std::shared_ptr<const TextureSet> loadTextures(const SimParams& params, const Sc
     return set;
 }
 
-std::unique_ptr<SimRig> makeSimRig(const SimParams& params) {
-    std::string scene = params.scene.empty() ? resourcePath("scenes/default.yml") : params.scene;
-    SceneDescription description = SceneDescription::load(scene);
-    auto textures = loadTextures(params, description);
+SceneDescription loadScene(const SimParams& params) {
+    return SceneDescription::load(params.scene.empty() ? resourcePath("scenes/default.yml") : params.scene);
+}
+
+std::unique_ptr<SimRig> makeSimRig(const SimParams& params, std::shared_ptr<const TextureSet> textures) {
+    SceneDescription description = loadScene(params);
+    if (!textures) textures = loadTextures(params, description);
     return std::make_unique<SimRig>(std::move(description), params, std::move(textures));
 }
 

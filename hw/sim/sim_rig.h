@@ -65,8 +65,11 @@ private:
     GroundTruth truth_;
 };
 
-// A rig from settings: resolves the scene file and the texture set. Throws heft::Error.
-std::unique_ptr<SimRig> makeSimRig(const SimParams& params);
+// A rig from settings: resolves the scene file and (unless given one loaded for the same params)
+// the texture set. Throws heft::Error.
+std::unique_ptr<SimRig> makeSimRig(const SimParams& params, std::shared_ptr<const TextureSet> textures = nullptr);
+// The scene file the params name (or the installed default).
+SceneDescription loadScene(const SimParams& params);
 // The texture set the params name (folder of photos, or the procedural set), plus the scene's
 // materials.
 std::shared_ptr<const TextureSet> loadTextures(const SimParams& params, const SceneDescription& scene);

@@ -1,0 +1,215 @@
+// heft experiment table1|table2|table3: the evaluation of paper 1 (Tables 1-3) end to end on the
+// simulated rig: train the arm database, teach N objects along the square path, score every
+// snapshot feature against the simulator's ground truth, and print the table beside the paper's.
+#include "app/commands.h"
+#include "app/common.h"
+#include "app/json_file.h"
+#include "app/teach_session.h"
+#include "core/error.h"
+#include "core/teach/feature_store.h"
+#include "core/teach/refiner.h"
+#include "hw/sim/sim_rig.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+
+namespace heft::app {
+
+namespace {
+
+struct Row {
+    std::string config;
+    eval::FeatureCounts total;  // summed over objects
+    std::vector<eval::FeatureCounts> perObject;
+};
+
+struct PaperRow {
+    const char* config;
+    double ta, to, fa, fo;
+};
+
+// Sushkov & Sammut (2011), Tables 1-3: per-object averages over 10 objects, 18 snapshots each.
+std::vector<PaperRow> paperRows(const std::string& table) {
+    if (table == "table1") return {{"baseline", 328, 378, 8, 40}};
+    if (table == "table2") return {{"filtering disabled", 289, 312, 3, 366}, {"filtering enabled", 289, 282, 6, 38}};
+    return {{"refinement disabled", 253, 446, 1, 380}, {"refinement enabled", 581, 494, 6, 72}};
+}
+
+Row score(const std::string& config, const std::vector<TaughtObject>& objects,
+          const std::vector<std::vector<std::vector<SurfaceClass>>>& truth, const eval::Labeller& label) {
+    Row row{config, {}, {}};
+    for (size_t o = 0; o < objects.size(); ++o) {
+        eval::FeatureCounts c;
+        for (size_t s = 0; s < objects[o].snapshots.size(); ++s)
+            c.add(eval::countFeatures(objects[o].snapshots[s], truth[o][s], label));
+        row.perObject.push_back(c);
+        row.total.add(c);
+    }
+    return row;
+}
+
+nlohmann::json countsJson(const eval::FeatureCounts& c) {
+    return {{"true_arm", c.true_arm},
+            {"true_object", c.true_object},
+            {"false_arm", c.false_arm},
+            {"false_object", c.false_object},
+            {"object_precision", c.objectPrecision()},
+            {"arm_precision", c.armPrecision()},
+            {"false_object_on", {{"arm", c.false_object_on_arm},
+                                 {"marker", c.false_object_on_marker},
+                                 {"distractor", c.false_object_on_distractor},
+                                 {"background", c.false_object_on_background}}}};
+}
+
+void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
+    auto paper = paperRows(table);
+    std::printf("\n%s: per-object averages over %d objects (paper: 10 objects)\n", table.c_str(), n);
+    std::printf("  %-22s", "");
+    for (const auto& r : rows) std::printf(" | %-21s", r.config.c_str());
+    std::printf("\n  %-22s", "");
+    for (size_t i = 0; i < rows.size(); ++i) std::printf(" | %9s %11s", "Heft", "paper");
+    std::printf("\n");
+    const char* names[] = {"True Arm Features", "True Object Features", "False Arm Features", "False Object Features"};
+    for (int k = 0; k < 4; ++k) {
+        std::printf("  %-22s", names[k]);
+        for (size_t i = 0; i < rows.size(); ++i) {
+            eval::FeatureCounts c = rows[i].total.scaled(1.0 / n);
+            double mine[] = {c.true_arm, c.true_object, c.false_arm, c.false_object};
+            double theirs[] = {paper[i].ta, paper[i].to, paper[i].fa, paper[i].fo};
+            std::printf(" | %9.1f %11.0f", mine[k], theirs[k]);
+        }
+        std::printf("\n");
+    }
+    std::printf("  %-22s", "object precision");
+    for (size_t i = 0; i < rows.size(); ++i)
+        std::printf(" | %9.3f %11.3f", rows[i].total.objectPrecision(), paper[i].to / (paper[i].to + paper[i].fo));
+    std::printf("\n  %-22s", "arm precision");
+    for (size_t i = 0; i < rows.size(); ++i)
+        std::printf(" | %9.3f %11.3f", rows[i].total.armPrecision(), paper[i].ta / (paper[i].ta + paper[i].fa));
+    std::printf("\n");
+}
+
+}  // namespace
+
+int runExperiment(int argc, char** argv) {
+    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots"}), {});
+    if (args.positional().size() != 1) throw Error("name one experiment: table1, table2 or table3");
+    std::string table = args.positional()[0];
+    if (table != "table1" && table != "table2" && table != "table3")
+        throw Error("unknown experiment '" + table + "' (table1, table2, table3)");
+    hw::Settings settings;
+    applySettings(settings, args);
+    int n = args.getInt("objects", 10);
+    if (n < 1) throw Error("--objects must be at least 1");
+    if (table == "table3" && n < 2) throw Error("table3 compares objects with each other: --objects must be at least 2");
+    int snapshots = args.getInt("snapshots", 18);
+    if (snapshots < 0) throw Error("--snapshots must not be negative (0: the rig's own frame rate)");
+    std::string jsonPath = args.require("json");
+    installInterruptHandler();
+
+    auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
+    // The arm database: the same motion with an empty gripper, no distractor and no marker (in
+    // Table 3 the marker is what the arm database has never seen).
+    SessionRequest armReq;
+    armReq.kind = SessionKind::ArmTraining;
+    armReq.sim = settings.sim;
+    armReq.sim.object = "none";
+    armReq.sim.distractor = false;
+    armReq.sim.marker = false;
+    armReq.snapshots = snapshots;
+    armReq.textures = textures;
+    armReq.progressLabel = table + " arm training";
+    SessionOutcome armRun = runSimSession(settings, armReq);
+    ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
+    auto arm = std::make_shared<const ArmDatabase>(armFeatures.descriptors, armFeatures.groups, settings.arm);
+
+    std::vector<TaughtObject> objects;
+    std::vector<std::vector<std::vector<SurfaceClass>>> truth;
+    nlohmann::json sessions = nlohmann::json::array();
+    double seconds = armRun.seconds;
+    for (int i = 0; i < n; ++i) {
+        SessionRequest req;
+        req.kind = SessionKind::ObjectTeaching;
+        req.sim = settings.sim;
+        req.sim.object = i % 2 == 0 ? "cube" : "can";
+        req.sim.object_index = i;
+        req.sim.distractor = table == "table2";
+        req.sim.marker = table == "table3";
+        req.arm = arm;
+        req.snapshots = snapshots;
+        req.scoreWithTruth = true;
+        req.textures = textures;
+        req.progressLabel = table + " object " + std::to_string(i + 1) + "/" + std::to_string(n);
+        SessionOutcome run = runSimSession(settings, req);
+        std::string name = req.sim.object + " " + std::to_string(i);
+        sessions.push_back({{"object", name}, {"frames", run.frames}, {"snapshots", run.snapshots.size()},
+                            {"seconds", run.seconds}, {"ms_per_frame", run.meanTimings.total_ms}});
+        seconds += run.seconds;
+        if (std::getenv("HEFT_DEBUG_FO")) {
+            for (size_t si = 0; si < run.snapshots.size(); ++si)
+                for (size_t k = 0; k < run.snapshots[si].features.size(); ++k) {
+                    const auto& f = run.snapshots[si].features[k];
+                    std::fprintf(stderr, "FEAT %d %zu %d %d %.3f %.4f %d %.1f %.1f %.3f\n", i, si, int(f.label),
+                                 int(run.truth[si][k]), f.armRatio, f.pathDistance_m, int(f.pathKept),
+                                 f.feature.left.pt.x, f.feature.left.pt.y, f.feature.position_m.z());
+                }
+        }
+        objects.push_back({name, std::move(run.snapshots)});
+        truth.push_back(std::move(run.truth));
+    }
+
+    auto asLabelled = [](const SnapshotFeature& f) { return f.label; };
+    std::vector<Row> rows;
+    if (table == "table1") {
+        rows.push_back(score("baseline", objects, truth, asLabelled));
+    } else if (table == "table2") {
+        rows.push_back(score("filtering disabled", objects, truth, [](const SnapshotFeature& f) { return labelWith(f, false); }));
+        rows.push_back(score("filtering enabled", objects, truth, [](const SnapshotFeature& f) { return labelWith(f, true); }));
+    } else {
+        rows.push_back(score("refinement disabled", objects, truth, asLabelled));
+        RefineParams refine = settings.refine;
+        refine.enabled = true;
+        RefineReport report = refineAcrossObjects(objects, refine);
+        std::fprintf(stderr, "refinement: %zu snapshot pairs compared, %zu object features marked arm\n",
+                     report.compared, report.marked);
+        rows.push_back(score("refinement enabled", objects, truth, asLabelled));
+    }
+    printTable(table, rows, n);
+
+    nlohmann::json jrows = nlohmann::json::array(), jpaper = nlohmann::json::array();
+    for (const auto& r : rows) {
+        nlohmann::json j = countsJson(r.total.scaled(1.0 / n));
+        j["config"] = r.config;
+        j["totals"] = countsJson(r.total);
+        nlohmann::json per = nlohmann::json::array();
+        for (size_t o = 0; o < r.perObject.size(); ++o) {
+            nlohmann::json po = countsJson(r.perObject[o]);
+            po["object"] = objects[o].name;
+            per.push_back(po);
+        }
+        j["per_object"] = per;
+        jrows.push_back(j);
+    }
+    for (const auto& p : paperRows(table))
+        jpaper.push_back({{"config", p.config}, {"true_arm", p.ta}, {"true_object", p.to}, {"false_arm", p.fa},
+                          {"false_object", p.fo}});
+    nlohmann::json doc = {{"experiment", table},
+                          {"objects", n},
+                          {"snapshots_per_object", snapshots},
+                          {"seed", settings.sim.seed},
+                          {"textures", settings.sim.textures.empty() ? "procedural" : settings.sim.textures},
+                          {"stereo_mode", settings.stereo.mode},
+                          {"frame_rate_hz", armRun.frameRate_hz},
+                          {"arm_speed_mps", armRun.armSpeed_mps},
+                          {"arm_database_features", armFeatures.descriptors.rows},
+                          {"rows", jrows},
+                          {"paper", jpaper},
+                          {"sessions", sessions},
+                          {"seconds", seconds}};
+    writeJson(doc, jsonPath);
+    std::printf("\n%d sessions in %.0f s -> %s\n", n + 1, seconds, jsonPath.c_str());
+    return 0;
+}
+
+}  // namespace heft::app

@@ -1,0 +1,128 @@
+#include "app/teach_session.h"
+
+#include "app/common.h"
+#include "core/error.h"
+#include "core/eval/scorer.h"
+#include "core/teach/engine_runner.h"
+#include "hw/sim/sim_rig.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <map>
+#include <mutex>
+
+namespace heft::app {
+
+namespace {
+std::atomic<bool> gInterrupted{false};
+extern "C" void onSignal(int) { gInterrupted = true; }
+}  // namespace
+
+void installInterruptHandler() {
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+}
+
+bool interrupted() { return gInterrupted.load(); }
+
+double frameRateForSnapshots(const hw::sim::SimParams& sim, int snapshots, int interval) {
+    double pathLength_m = 4.0 * hw::sim::loadScene(sim).pathSide;
+    return double(snapshots) * interval * sim.arm_speed_mps / pathLength_m;
+}
+
+SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest& req) {
+    hw::sim::SimParams simParams = req.sim;
+    if (req.snapshots > 0) simParams.frame_rate_hz = frameRateForSnapshots(simParams, req.snapshots, settings.snapshot.interval_frames);
+    auto rig = hw::sim::makeSimRig(simParams, req.textures);
+    hw::MotionCommand motion = rig->defaultMotion();
+    rig->arm().execute(motion);
+
+    SessionSetup setup;
+    setup.kind = req.kind;
+    setup.calibration = rig->calibration();
+    setup.frameRate_hz = rig->frameRate_hz();
+    setup.commandedSpeed_mps = motion.speed_mps;
+    setup.workspace = rig->arm().limits().workspace_m;
+    const auto& cam = rig->leftCamera();
+    Eigen::Isometry3d cameraFromWorld = Eigen::Isometry3d::Identity();
+    cameraFromWorld.linear() = cam.R_cw;
+    cameraFromWorld.translation() = cam.t_cw;
+    setup.worldFromCamera = cameraFromWorld.inverse();
+    setup.armDatabase = req.arm;
+    TeachingEngine engine(settings.teach(), setup);
+
+    SessionOutcome out;
+    out.source = rig->description();
+    out.armSpeed_mps = engine.armSpeed_mps();
+    out.frameRate_hz = setup.frameRate_hz;
+    std::mutex mutex;
+    std::map<int64_t, GroundTruth> truthOf;  // frames queued but not yet processed
+    std::vector<Surface> surfaces = *rig->surfaces();
+    StageTimings sum;
+    int64_t processed = 0;
+    auto listener = [&](std::shared_ptr<const FrameResult> r) {
+        std::lock_guard lock(mutex);
+        ++processed;
+        sum.sift_ms += r->timings.sift_ms, sum.match_ms += r->timings.match_ms, sum.track_ms += r->timings.track_ms;
+        sum.snapshot_ms += r->timings.snapshot_ms, sum.total_ms += r->timings.total_ms;
+        if (r->snapshot) {
+            out.snapshots.push_back(*r->snapshot);
+            if (req.scoreWithTruth) {
+                std::vector<cv::Point2f> pts;
+                for (const auto& f : r->snapshot->features) pts.push_back(f.feature.left.pt);
+                out.truth.push_back(eval::Scorer::classesAt(truthOf.at(r->frame), surfaces, pts));
+            }
+        }
+        truthOf.erase(truthOf.begin(), truthOf.upper_bound(r->frame));
+        std::string line = req.progressLabel + ": frame " + std::to_string(r->sessionFrame + 1) + ", " +
+                           std::to_string(r->stereoFeatures) + " stereo features, " +
+                           std::to_string(r->liveTrajectories) + " trajectories, " +
+                           std::to_string(out.snapshots.size()) + " snapshots";
+        if (r->snapshot)
+            line += " (last: " + std::to_string(r->snapshot->count(FeatureLabel::Object)) + " object, " +
+                    std::to_string(r->snapshot->count(FeatureLabel::Arm)) + " arm)";
+        progress(line);
+    };
+
+    auto t0 = std::chrono::steady_clock::now();
+    {
+        EngineRunner runner(engine, 4, listener);
+        try {
+            bool first = true;
+            while (first || rig->arm().busy()) {
+                first = false;
+                if (interrupted()) {
+                    runner.cancel();
+                    progressDone();
+                    throw Error("interrupted after " + std::to_string(out.frames) + " frames: the session was cancelled");
+                }
+                auto frame = rig->next();
+                if (!frame) throw Error("the source ended before the arm finished its motion");
+                if (req.scoreWithTruth) {
+                    std::lock_guard lock(mutex);
+                    truthOf.emplace(frame->index, *rig->groundTruth());
+                }
+                if (!runner.push(std::move(*frame))) break;  // the engine failed: wait() says why
+                ++out.frames;
+            }
+        } catch (const Error& e) {
+            runner.cancel();
+            runner.wait();
+            progressDone();
+            throw Error(std::string(e.what()) + "; " + std::to_string(out.snapshots.size()) +
+                        " snapshots were taken and discarded, nothing was stored");
+        }
+        runner.finish();
+        runner.wait();
+    }
+    progressDone();
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (processed > 0) {
+        double n = double(processed);
+        out.meanTimings = {sum.sift_ms / n, sum.match_ms / n, sum.track_ms / n, sum.snapshot_ms / n, sum.total_ms / n};
+    }
+    return out;
+}
+
+}  // namespace heft::app

@@ -1,0 +1,48 @@
+#pragma once
+// One teaching session on the simulated rig, run through the threaded engine: the rig renders and
+// commands the arm on this thread, the engine runs on its own. Ground truth, when asked for, is
+// read only here, by evaluation, for the frames that took a snapshot.
+#include "core/eval/feature_counts.h"
+#include "core/teach/teaching_engine.h"
+#include "hw/settings.h"
+#include "hw/sim/texture_set.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace heft::app {
+
+struct SessionOutcome {
+    std::vector<Snapshot> snapshots;
+    std::vector<std::vector<SurfaceClass>> truth;  // per snapshot, per feature (when scored)
+    int64_t frames = 0;
+    double seconds = 0;
+    double armSpeed_mps = 0, frameRate_hz = 0;
+    StageTimings meanTimings;
+    std::string source;
+};
+
+struct SessionRequest {
+    SessionKind kind = SessionKind::ObjectTeaching;
+    hw::sim::SimParams sim;                   // the rig for this session
+    std::shared_ptr<const ArmDatabase> arm;   // object sessions
+    int snapshots = 18;                       // frame rate chosen so the path gives this many (0: sim's rate)
+    bool scoreWithTruth = false;
+    std::string progressLabel;
+    std::shared_ptr<const hw::sim::TextureSet> textures;  // loaded once for many sessions (optional)
+};
+
+// The frame rate at which the rig's path yields `snapshots` snapshots of `interval` frames.
+double frameRateForSnapshots(const hw::sim::SimParams& sim, int snapshots, int interval);
+
+// Runs the rig's default motion to its end. Throws heft::Error when the source fails or the
+// session is interrupted (SIGINT/SIGTERM); nothing is returned then.
+SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest& request);
+
+// Installs SIGINT/SIGTERM handlers that cancel a running session cleanly.
+void installInterruptHandler();
+bool interrupted();
+
+}  // namespace heft::app

@@ -1,0 +1,102 @@
+#include "core/teach/arm_database.h"
+
+#include "core/error.h"
+#include "core/teach/descriptor.h"
+
+#include <opencv2/flann.hpp>
+
+#include <cmath>
+#include <unordered_map>
+
+namespace heft {
+
+void ArmParams::bind(ParamSet& set, const std::string& prefix) {
+    auto& params = *this;
+    HEFT_ARM_PARAMS(HEFT_PARAM_BIND)
+}
+
+void ArmParams::validate() const {
+    if (!(ratio > 0 && ratio <= 1)) throw Error("arm.ratio must be in (0, 1]");
+    if (kd_trees < 1 || checks < 1) throw Error("arm.kd_trees and arm.checks must be positive");
+}
+
+ArmDatabase::ArmDatabase(cv::Mat descriptors, std::vector<int64_t> groups, ArmParams params)
+    : descriptors_(std::move(descriptors)), groups_(std::move(groups)), params_(params) {
+    params_.validate();
+    if (!groups_.empty() && groups_.size() != size_t(descriptors_.rows))
+        throw Error("arm database: " + std::to_string(groups_.size()) + " point ids for " +
+                    std::to_string(descriptors_.rows) + " descriptors");
+    if (groups_.empty())
+        for (int i = 0; i < descriptors_.rows; ++i) groups_.push_back(i);
+    if (descriptors_.empty())
+        throw Error("the arm feature database is empty: run `heft train-arm` first (with the arm in view)");
+    if (descriptors_.cols != kSiftDescriptorSize || descriptors_.type() != CV_32F)
+        throw Error("the arm feature database holds " + std::to_string(descriptors_.cols) +
+                    "-value descriptors; Heft's SIFT features have " + std::to_string(kSiftDescriptorSize));
+    if (!descriptors_.isContinuous()) descriptors_ = descriptors_.clone();
+    // Small databases are searched exhaustively: exact, and as fast as a tree at that size.
+    if (descriptors_.rows >= 2000)
+        index_ = std::make_unique<cv::flann::Index>(descriptors_, cv::flann::KDTreeIndexParams(params_.kd_trees));
+    else
+        index_ = std::make_unique<cv::flann::Index>(descriptors_, cv::flann::LinearIndexParams());
+    mergeCopies();
+}
+
+void ArmDatabase::mergeCopies() {
+    int n = descriptors_.rows;
+    std::vector<int> parent(static_cast<size_t>(n), 0);
+    for (int i = 0; i < n; ++i) parent[size_t(i)] = i;
+    auto root = [&](int i) {
+        while (parent[size_t(i)] != i) i = parent[size_t(i)] = parent[size_t(parent[size_t(i)])];
+        return i;
+    };
+    auto unite = [&](int a, int b) { parent[size_t(root(a))] = root(b); };
+    std::unordered_map<int64_t, int> firstOfGroup;
+    for (int i = 0; i < n; ++i) {
+        auto [it, fresh] = firstOfGroup.emplace(groups_[size_t(i)], i);
+        if (!fresh) unite(i, it->second);
+    }
+    int k = std::min(std::max(2, params_.neighbours), n);
+    cv::Mat indices(n, k, CV_32S), distSq(n, k, CV_32F);
+    index_->knnSearch(descriptors_, indices, distSq, k, cv::flann::SearchParams(params_.checks));
+    float limit = float(params_.same_point_distance * params_.same_point_distance);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < k; ++j) {
+            int o = indices.at<int>(i, j);
+            if (o >= 0 && o != i && distSq.at<float>(i, j) <= limit) unite(i, o);
+        }
+    points_ = 0;
+    for (int i = 0; i < n; ++i) {
+        groups_[size_t(i)] = root(i);
+        points_ += root(i) == i;
+    }
+}
+
+ArmDatabase::~ArmDatabase() = default;
+
+std::vector<RatioMatch> ArmDatabase::match(const cv::Mat& queries) const {
+    std::vector<RatioMatch> out(size_t(queries.rows));
+    if (queries.empty()) return out;
+    if (queries.cols != kSiftDescriptorSize || queries.type() != CV_32F)
+        throw Error("arm database query: expected 128-float SIFT descriptors");
+    int k = std::min(std::max(2, params_.neighbours), descriptors_.rows);
+    cv::Mat indices(queries.rows, k, CV_32S), distSq(queries.rows, k, CV_32F);
+    index_->knnSearch(queries, indices, distSq, k, cv::flann::SearchParams(params_.checks));
+    for (int i = 0; i < queries.rows; ++i) {
+        RatioMatch& m = out[size_t(i)];
+        m.nearest = indices.at<int>(i, 0);
+        // FLANN's L2 distances are squared.
+        m.nearestDistance = std::sqrt(std::max(0.f, distSq.at<float>(i, 0)));
+        if (k < 2) continue;
+        // The nearest of another point; when all k neighbours are copies of the nearest point,
+        // the k-th distance bounds it from below (the ratio is then at most this, never less).
+        int j = 1;
+        int64_t g = groups_[size_t(m.nearest)];
+        while (j < k - 1 && indices.at<int>(i, j) >= 0 && groups_[size_t(indices.at<int>(i, j))] == g) ++j;
+        m.secondDistance = std::sqrt(std::max(0.f, distSq.at<float>(i, j)));
+        m.ratio = m.secondDistance > 0 ? m.nearestDistance / m.secondDistance : 1.f;
+    }
+    return out;
+}
+
+}  // namespace heft

@@ -1,0 +1,106 @@
+#include "core/teach/motion_filter.h"
+
+#include "core/error.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace heft {
+
+void MotionParams::bind(ParamSet& set, const std::string& prefix) {
+    auto& params = *this;
+    HEFT_MOTION_PARAMS(HEFT_PARAM_BIND)
+}
+
+void MotionParams::validate() const {
+    if (reference != "arm-features" && reference != "kinematics")
+        throw Error("motion.reference must be arm-features or kinematics, got '" + reference + "'");
+    if (path_threshold_m < 0 || kinematics_threshold_m < 0) throw Error("motion thresholds must not be negative");
+    if (min_common_frames < 2) throw Error("motion.min_common_frames must be at least 2");
+    if (workspace_margin_m < 0) throw Error("motion.workspace_margin_m must not be negative");
+    if (kinematics_max_lag_s < 0 || kinematics_lag_step_s <= 0)
+        throw Error("motion.kinematics_max_lag_s must not be negative and the step must be positive");
+}
+
+std::optional<double> normalisedPathDistance(const std::deque<PathPoint>& a, const std::deque<PathPoint>& b,
+                                             int minCommon) {
+    // Both paths are in frame order: walk them together, collecting the common frames.
+    thread_local std::vector<std::pair<const PathPoint*, const PathPoint*>> common;
+    common.clear();
+    size_t i = 0, j = 0;
+    while (i < a.size() && j < b.size()) {
+        if (a[i].frame < b[j].frame) ++i;
+        else if (b[j].frame < a[i].frame) ++j;
+        else common.emplace_back(&a[i++], &b[j++]);
+    }
+    if (int(common.size()) < minCommon) return std::nullopt;
+    // Eq. 2: relative to the last matching frame m; eq. 3: mean |p_a - q_a|.
+    Eigen::Vector3f pm = common.back().first->position_m, qm = common.back().second->position_m;
+    double sum = 0;
+    for (auto [p, q] : common) sum += ((p->position_m - pm) - (q->position_m - qm)).norm();
+    return sum / double(common.size());
+}
+
+namespace {
+
+// The reported gripper position at time t, linearly interpolated; nothing outside the samples.
+std::optional<Eigen::Vector3d> gripperAt(const std::deque<GripperSample>& g, double t) {
+    if (g.empty() || t < g.front().time_s || t > g.back().time_s) return std::nullopt;
+    auto it = std::lower_bound(g.begin(), g.end(), t, [](const GripperSample& s, double v) { return s.time_s < v; });
+    if (it == g.begin()) return it->position_m;
+    auto prev = it - 1;
+    double span = it->time_s - prev->time_s;
+    double w = span > 0 ? (t - prev->time_s) / span : 0.0;
+    return prev->position_m + w * (it->position_m - prev->position_m);
+}
+
+}  // namespace
+
+std::optional<double> kinematicPathDistance(const std::deque<PathPoint>& path, const std::deque<GripperSample>& gripper,
+                                            int minCommon, double maxLag, double step) {
+    std::optional<double> best;
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> common;
+    for (double lag = 0; lag <= maxLag + 1e-9; lag += step) {
+        common.clear();
+        for (const auto& p : path)
+            if (auto g = gripperAt(gripper, p.time_s + lag)) common.emplace_back(p.position_m.cast<double>(), *g);
+        if (int(common.size()) < minCommon) continue;
+        Eigen::Vector3d pm = common.back().first, qm = common.back().second;
+        double sum = 0;
+        for (const auto& [p, q] : common) sum += ((p - pm) - (q - qm)).norm();
+        double d = sum / double(common.size());
+        if (!best || d < *best) best = d;
+    }
+    return best;
+}
+
+MotionFilter::MotionFilter(MotionParams params, std::optional<Eigen::AlignedBox3d> workspace,
+                           std::optional<Eigen::Isometry3d> worldFromCamera)
+    : params_(std::move(params)), workspace_(workspace), worldFromCamera_(worldFromCamera) {
+    params_.validate();
+    if (workspace_) {
+        Eigen::Vector3d m = Eigen::Vector3d::Constant(params_.workspace_margin_m);
+        workspace_ = Eigen::AlignedBox3d(workspace_->min() - m, workspace_->max() + m);
+    }
+}
+
+bool MotionFilter::inWorkspace(const Eigen::Vector3d& p) const {
+    if (!params_.workspace_filter || !workspace_ || !worldFromCamera_) return true;
+    return workspace_->contains(*worldFromCamera_ * p);
+}
+
+std::optional<double> MotionFilter::distanceToArm(const Trajectory& t, const std::vector<const Trajectory*>& arm,
+                                                  const std::deque<GripperSample>& gripper) const {
+    if (params_.kinematics())
+        return kinematicPathDistance(t.path, gripper, params_.min_common_frames, params_.kinematics_max_lag_s,
+                                     params_.kinematics_lag_step_s);
+    std::optional<double> best;
+    for (const Trajectory* a : arm) {
+        if (a->id == t.id) continue;
+        auto d = normalisedPathDistance(t.path, a->path, params_.min_common_frames);
+        if (d && (!best || *d < *best)) best = d;
+    }
+    return best;
+}
+
+}  // namespace heft

@@ -1,0 +1,77 @@
+#pragma once
+// Background motion filter (paper 1, section 3.5). Features outside the workspace volume are
+// dropped; every other trajectory's 3D path is compared with the arm's trajectories by the
+// normalised path distance (eq. 2: positions relative to the last matching frame; eq. 3: the mean
+// distance over the matching frames) and kept only when it is within the threshold of some arm
+// trajectory. The paper's future work is the option `motion.reference=kinematics`: compare with
+// the gripper path the arm reports instead, searching over the arm's unknown latency.
+#include "core/frame.h"
+#include "core/params.h"
+#include "core/teach/trajectory.h"
+
+#include <Eigen/Geometry>
+
+#include <deque>
+#include <optional>
+#include <vector>
+
+namespace heft {
+
+#define HEFT_MOTION_PARAMS(X)                                                                                       \
+    X(bool, enabled, true, "", "Compare trajectory paths with the arm's and drop those that differ (paper Table 2)") \
+    X(std::string, reference, "arm-features", "",                                                                  \
+      "arm-features: the arm's trajectories (paper); kinematics: the gripper path the arm reports")                \
+    X(double, path_threshold_m, 0.0096, "m", "Max eq. 3 distance to an arm path (paper: 0.21 + 3 x 0.25 cm)")      \
+    X(int, min_common_frames, 3, "frames", "Paths are compared over at least this many matching frames")           \
+    X(bool, workspace_filter, true, "", "Drop features outside the workspace volume")                              \
+    X(double, workspace_margin_m, 0.15, "m", "Workspace volume: the gripper's workspace grown by this on every side") \
+    X(double, kinematics_max_lag_s, 0.3, "s", "kinematics: latency of the reported gripper pose searched up to this") \
+    X(double, kinematics_lag_step_s, 0.01, "s", "kinematics: step of the latency search")                          \
+    X(double, kinematics_threshold_m, 0.015, "m", "kinematics: max eq. 3 distance to the gripper path")
+
+struct MotionParams {
+    HEFT_MOTION_PARAMS(HEFT_PARAM_FIELD)
+    void bind(ParamSet& set, const std::string& prefix = "motion.");
+    void validate() const;
+    bool kinematics() const { return reference == "kinematics"; }
+};
+
+// Eq. 2-3: mean distance between two paths normalised to their last common frame, over their
+// common frames. Nothing when they share fewer than minCommon frames.
+std::optional<double> normalisedPathDistance(const std::deque<PathPoint>& a, const std::deque<PathPoint>& b,
+                                             int minCommon);
+
+// The gripper positions the arm reported, in the left camera frame, with their times.
+struct GripperSample {
+    double time_s;
+    Eigen::Vector3d position_m;
+};
+
+// Eq. 3 against the reported gripper path, shifted by the latency (searched in [0, maxLag]) that
+// fits best: the reported pose at time t + lag is where the gripper was at t. Nothing when fewer
+// than minCommon trajectory points fall inside the reported span.
+std::optional<double> kinematicPathDistance(const std::deque<PathPoint>& path, const std::deque<GripperSample>& gripper,
+                                            int minCommon, double maxLag_s, double lagStep_s);
+
+class MotionFilter {
+public:
+    // workspace: in the world frame; worldFromCamera: the left camera's pose. Without either, the
+    // workspace test passes everything.
+    MotionFilter(MotionParams params, std::optional<Eigen::AlignedBox3d> workspace,
+                 std::optional<Eigen::Isometry3d> worldFromCamera);
+    bool inWorkspace(const Eigen::Vector3d& cameraPoint_m) const;
+    // Distance of a trajectory's path to the nearest reference: the arm trajectories, or the
+    // gripper path. Nothing when no reference shares enough frames with it.
+    std::optional<double> distanceToArm(const Trajectory& t, const std::vector<const Trajectory*>& armTrajectories,
+                                        const std::deque<GripperSample>& gripper) const;
+    double threshold_m() const { return params_.kinematics() ? params_.kinematics_threshold_m : params_.path_threshold_m; }
+    const MotionParams& params() const { return params_; }
+    const std::optional<Eigen::Isometry3d>& worldFromCamera() const { return worldFromCamera_; }
+
+private:
+    MotionParams params_;
+    std::optional<Eigen::AlignedBox3d> workspace_;
+    std::optional<Eigen::Isometry3d> worldFromCamera_;
+};
+
+}  // namespace heft

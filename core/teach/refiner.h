@@ -1,0 +1,42 @@
+#pragma once
+// Cross-object refinement (paper 1, section 3.6). Every snapshot of one object is compared with
+// randomly sampled snapshots of the other objects; an object feature whose nearest object feature
+// in such a snapshot is closer than ratio x the second nearest is common to two objects, so it is
+// taken to be a misclassified arm or background feature and marked arm. The strict variant asks
+// for matches in snapshots of several different objects (for objects that share some features).
+#include "core/params.h"
+#include "core/teach/snapshot.h"
+
+#include <string>
+#include <vector>
+
+namespace heft {
+
+#define HEFT_REFINE_PARAMS(X)                                                                                  \
+    X(bool, enabled, false, "", "Compare each object's snapshots with other objects' (paper Table 3)")        \
+    X(double, ratio, 0.8, "1", "Lowe's ratio for a feature common to two snapshots")                          \
+    X(int, sampled_snapshots, 0, "count", "Snapshots of other objects compared with each snapshot (0: all)")  \
+    X(int, min_objects, 1, "count", "Mark a feature only when it matches snapshots of this many other objects") \
+    X(int, seed, 1, "", "Seed of the snapshot sampling")
+
+struct RefineParams {
+    HEFT_REFINE_PARAMS(HEFT_PARAM_FIELD)
+    void bind(ParamSet& set, const std::string& prefix = "refine.");
+    void validate() const;
+};
+
+struct TaughtObject {
+    std::string name;
+    std::vector<Snapshot> snapshots;
+};
+
+struct RefineReport {
+    size_t compared = 0;  // snapshot pairs compared
+    size_t marked = 0;    // object features marked arm
+};
+
+// Sets refinedAway on the object features that match other objects and relabels them arm.
+// Decisions are made on the labels before refinement, so the order of objects does not matter.
+RefineReport refineAcrossObjects(std::vector<TaughtObject>& objects, const RefineParams& params);
+
+}  // namespace heft

@@ -1,0 +1,44 @@
+#pragma once
+// A snapshot (paper 1, section 3.3): the head features of the trajectories that moved enough,
+// taken every few frames, each with its label and the reasons for it, so that a stage's effect can
+// be read off (and evaluated with that stage on or off) without running the session again.
+#include "core/stereo_matcher.h"
+
+#include <opencv2/core/mat.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace heft {
+
+enum class FeatureLabel : uint8_t { Arm = 0, Object = 1, Background = 2 };
+const char* featureLabelName(FeatureLabel l);
+
+struct SnapshotFeature {
+    StereoFeature feature;
+    int64_t trajectoryId = 0;
+    FeatureLabel label = FeatureLabel::Object;  // under the session's parameters
+    // Why: each stage's verdict.
+    bool inWorkspace = true;
+    float armRatio = NAN;         // nearest / second-nearest arm-database distance (NaN: no database)
+    bool armMatch = false;        // armRatio below the ratio threshold (Lowe's test)
+    bool onArmTrajectory = false; // its trajectory's features mostly match the arm database
+    float pathDistance_m = NAN;   // eq. 3 to the nearest reference path (NaN: not compared)
+    bool pathKept = true;         // within the motion filter's threshold (true when not compared)
+    bool refinedAway = false;     // marked arm by cross-object refinement
+};
+
+// The label a feature gets with the background motion filter on or off (refinement included).
+FeatureLabel labelWith(const SnapshotFeature& f, bool motionFilter);
+
+struct Snapshot {
+    int number = 0;  // 0, 1, ... within its session
+    int64_t frame = 0;
+    double time_s = 0;
+    std::vector<SnapshotFeature> features;
+    cv::Mat descriptors;  // row i: descriptor of features[i], CV_32F x 128
+    size_t count(FeatureLabel l) const;
+};
+
+}  // namespace heft

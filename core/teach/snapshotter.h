@@ -1,0 +1,51 @@
+#pragma once
+// The snapshot rule of paper 1, section 3.3: every N frames, the latest features of the
+// trajectories that moved at least ArmSpeed x (TimeSinceLastSnapshot - 1) since the previous
+// snapshot.
+//
+// The unit of time: frames, with ArmSpeed in metres per frame. In seconds, "- 1" would be longer
+// than the whole 5-frame interval at any frame rate above 5 Hz, the threshold would be negative
+// and every static background feature would be snapshotted. In frames the rule asks a trajectory
+// to have moved as far as the arm moves in all but one frame of the interval, which leaves a
+// frame of slack for a feature first seen a frame late, at any frame rate.
+#include "core/params.h"
+#include "core/teach/trajectory_tracker.h"
+
+#include <vector>
+
+namespace heft {
+
+#define HEFT_SNAPSHOT_PARAMS(X)                                                                  \
+    X(int, interval_frames, 5, "frames", "A snapshot every this many frames (paper: 5)")         \
+    X(double, slack_frames, 1.0, "frames", "The '- 1' of the rule: frames of motion not required") \
+    X(int, max_head_age_frames, 0, "frames", "Only trajectories seen this recently take part (0: this frame)")
+
+struct SnapshotParams {
+    HEFT_SNAPSHOT_PARAMS(HEFT_PARAM_FIELD)
+    void bind(ParamSet& set, const std::string& prefix = "snapshot.");
+    void validate() const;
+};
+
+class Snapshotter {
+public:
+    // frameInterval_s: time between frames (1 / frame rate) to turn ArmSpeed into metres per frame.
+    Snapshotter(SnapshotParams params, double armSpeed_mps, double frameInterval_s);
+    // True when `frame` (counted from the session's first frame, 0-based) is a snapshot frame.
+    bool due(int64_t framesSinceStart) const;
+    // The session's first frame: the first snapshot measures motion since then.
+    void begin(int64_t firstFrame) { firstFrame_ = firstFrame, lastSnapshotFrame_ = -1; }
+    // The minimum displacement for a snapshot taken `framesSinceLast` frames after the previous one.
+    double threshold_m(double framesSinceLast) const;
+    // The ids of the trajectories that take part in the snapshot at `frame`; then marks every live
+    // trajectory's current position as its position at this snapshot.
+    std::vector<int64_t> take(TrajectoryTracker& tracker, int64_t frame);
+    const SnapshotParams& params() const { return params_; }
+
+private:
+    SnapshotParams params_;
+    double armSpeedPerFrame_m_;
+    int64_t lastSnapshotFrame_ = -1;
+    int64_t firstFrame_ = -1;
+};
+
+}  // namespace heft

@@ -1,0 +1,159 @@
+#include "core/teach/teaching_engine.h"
+
+#include "core/error.h"
+
+#include <chrono>
+
+namespace heft {
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double resolveArmSpeed(const TeachParams& p, const SessionSetup& s) {
+    double v = p.tracker.arm_speed_mps > 0 ? p.tracker.arm_speed_mps : s.commandedSpeed_mps;
+    if (!(v > 0))
+        throw Error("ArmSpeed is unknown: the arm reports no commanded speed; set tracker.arm_speed_mps");
+    return v;
+}
+
+}  // namespace
+
+const char* sessionKindName(SessionKind k) { return k == SessionKind::ArmTraining ? "arm training" : "object teaching"; }
+
+TeachingEngine::TeachingEngine(const TeachParams& params, SessionSetup setup)
+    : params_(params),
+      setup_(std::move(setup)),
+      armSpeed_(resolveArmSpeed(params_, setup_)),
+      stereo_(params_.sift, params_.stereo, setup_.calibration),
+      tracker_(params_.tracker, armSpeed_),
+      snapshotter_(params_.snapshot, armSpeed_, 1.0 / setup_.frameRate_hz),
+      motion_(params_.motion, setup_.workspace, setup_.worldFromCamera) {
+    params_.stereo.validate();
+    if (!(setup_.frameRate_hz > 0)) throw Error("the session needs a positive frame rate");
+    if (setup_.kind == SessionKind::ObjectTeaching && !setup_.armDatabase)
+        throw Error("object teaching needs an arm feature database: run `heft train-arm` first");
+}
+
+void TeachingEngine::rememberGripper(const StereoFrame& frame) {
+    if (!frame.arm || !setup_.worldFromCamera) return;
+    Eigen::Vector3d p = setup_.worldFromCamera->inverse() * frame.arm->position_m;
+    gripper_.push_back({frame.arm->time_s, p});
+    // Keep what a path window plus the largest latency can reach.
+    double keep_s = (params_.tracker.path_window + 2) / setup_.frameRate_hz + params_.motion.kinematics_max_lag_s;
+    while (!gripper_.empty() && gripper_.back().time_s - gripper_.front().time_s > keep_s) gripper_.pop_front();
+}
+
+std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& frame) {
+    auto t0 = std::chrono::steady_clock::now();
+    auto r = std::make_shared<FrameResult>();
+    r->frame = frame.index;
+    r->time_s = frame.time_s;
+    r->sessionFrame = sessionFrame_;
+    if (sessionFrame_ == 0) snapshotter_.begin(frame.index);
+    rememberGripper(frame);
+
+    StereoFeatureSet set = stereo_.process(frame.left, frame.right);
+    r->leftFeatures = set.leftCount, r->rightFeatures = set.rightCount, r->stereoFeatures = set.features.size();
+    r->timings.sift_ms = set.sift_ms, r->timings.match_ms = set.match_ms;
+
+    auto t1 = std::chrono::steady_clock::now();
+    r->tracker = tracker_.update(set, frame.index, frame.time_s);
+    r->liveTrajectories = tracker_.size();
+    r->tracks = trackViews();
+    r->timings.track_ms = msSince(t1);
+
+    if (snapshotter_.due(sessionFrame_)) {
+        auto t2 = std::chrono::steady_clock::now();
+        auto s = takeSnapshot(frame.index, frame.time_s);
+        r->timings.snapshot_ms = msSince(t2);
+        snapshots_.push_back(s);
+        r->snapshot = s;
+    }
+    ++sessionFrame_;
+    r->timings.total_ms = msSince(t0);
+    return r;
+}
+
+std::shared_ptr<Snapshot> TeachingEngine::takeSnapshot(int64_t frame, double time_s) {
+    auto s = std::make_shared<Snapshot>();
+    s->number = int(snapshots_.size());
+    s->frame = frame;
+    s->time_s = time_s;
+    std::vector<int64_t> ids = snapshotter_.take(tracker_, frame);
+    s->descriptors.create(int(ids.size()), kSiftDescriptorSize, CV_32F);
+    for (size_t i = 0; i < ids.size(); ++i) {
+        const Trajectory* t = tracker_.find(ids[i]);
+        SnapshotFeature f;
+        f.feature = t->head;
+        f.trajectoryId = t->id;
+        std::copy(t->descriptor.begin(), t->descriptor.end(), s->descriptors.ptr<float>(int(i)));
+        s->features.push_back(f);
+    }
+    label(*s);
+    return s;
+}
+
+void TeachingEngine::label(Snapshot& s) {
+    for (auto& f : s.features) f.inWorkspace = motion_.inWorkspace(f.feature.position_m);
+    if (setup_.kind == SessionKind::ArmTraining) {
+        // The gripper is empty: whatever moved inside the workspace is arm.
+        for (auto& f : s.features) f.label = f.inWorkspace ? FeatureLabel::Arm : FeatureLabel::Background;
+        return;
+    }
+    // Arm separation (section 3.4), and the arm votes that find the arm's trajectories (3.5).
+    std::vector<RatioMatch> m = setup_.armDatabase->match(s.descriptors);
+    for (size_t i = 0; i < s.features.size(); ++i) {
+        auto& f = s.features[i];
+        f.armRatio = m[i].ratio;
+        f.armMatch = setup_.armDatabase->isArm(m[i]);
+        Trajectory* t = tracker_.find(f.trajectoryId);
+        ++t->votes;
+        t->armVotes += f.armMatch;
+    }
+    std::vector<const Trajectory*> arm;
+    int64_t recent = s.frame - params_.tracker.path_window;
+    tracker_.forEach([&](const Trajectory& t) {
+        if (t.isArm() && t.headFrame >= recent) arm.push_back(&t);
+    });
+    bool haveReference = params_.motion.kinematics() ? !gripper_.empty() : !arm.empty();
+    for (auto& f : s.features) {
+        if (f.inWorkspace && !f.armMatch) {
+            const Trajectory* t = tracker_.find(f.trajectoryId);
+            f.onArmTrajectory = t->isArm();
+            if (auto d = motion_.distanceToArm(*t, arm, gripper_)) {
+                f.pathDistance_m = float(*d);
+                f.pathKept = *d <= motion_.threshold_m();
+            } else {
+                // No arm path shares enough frames with it: it cannot be shown to move with the
+                // arm. With no reference at all the filter has nothing to judge by and keeps it.
+                f.pathKept = !haveReference;
+            }
+        }
+        f.label = labelWith(f, params_.motion.enabled);
+    }
+}
+
+std::vector<TrackView> TeachingEngine::trackViews() const {
+    std::vector<TrackView> views;
+    const auto& c = setup_.calibration;
+    auto project = [&](const Eigen::Vector3f& p) {
+        return cv::Point2f(float(c.fx() * p.x() / p.z() + c.cxLeft()), float(c.fy() * p.y() / p.z() + c.cy()));
+    };
+    for (int64_t id : tracker_.lastAssignment()) {
+        const Trajectory* t = id > 0 ? tracker_.find(id) : nullptr;
+        if (!t) continue;
+        TrackView v;
+        v.id = t->id;
+        v.pt = t->head.left.pt;
+        v.length = t->length;
+        size_t n = std::min<size_t>(t->path.size(), 12);
+        for (size_t k = t->path.size() - n; k < t->path.size(); ++k) v.trail.push_back(project(t->path[k].position_m));
+        views.push_back(std::move(v));
+    }
+    return views;
+}
+
+}  // namespace heft

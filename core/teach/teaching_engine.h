@@ -1,0 +1,101 @@
+#pragma once
+// One teaching session over any stereo source (paper 1, sections 3.2-3.5): stereo features,
+// trajectories, snapshots, arm separation and the background motion filter, frame by frame.
+// An arm-training session labels every snapshot feature arm (the gripper is empty); an object
+// session separates arm from object features with the arm database. Results are immutable and
+// shared, so a GUI or a CLI can hold them while the engine goes on.
+#include "core/calibration.h"
+#include "core/frame.h"
+#include "core/sift_features.h"
+#include "core/stereo_matcher.h"
+#include "core/teach/arm_database.h"
+#include "core/teach/motion_filter.h"
+#include "core/teach/snapshot.h"
+#include "core/teach/snapshotter.h"
+#include "core/teach/trajectory_tracker.h"
+
+#include <Eigen/Geometry>
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace heft {
+
+enum class SessionKind { ArmTraining, ObjectTeaching };
+const char* sessionKindName(SessionKind k);
+
+struct TeachParams {
+    SiftParams sift;
+    StereoParams stereo;
+    TrackerParams tracker;
+    SnapshotParams snapshot;
+    MotionParams motion;
+};
+
+struct SessionSetup {
+    SessionKind kind = SessionKind::ObjectTeaching;
+    StereoCalibration calibration;
+    double frameRate_hz = 15;
+    double commandedSpeed_mps = 0;                     // of the arm's motion; ArmSpeed unless tracker.arm_speed_mps
+    std::optional<Eigen::AlignedBox3d> workspace;      // the gripper's workspace, world frame
+    std::optional<Eigen::Isometry3d> worldFromCamera;  // pose of the left camera
+    std::shared_ptr<const ArmDatabase> armDatabase;    // needed by object sessions
+};
+
+// A trajectory extended in this frame, as the live view draws it.
+struct TrackView {
+    int64_t id = 0;
+    cv::Point2f pt;                  // left image
+    int64_t length = 0;              // features in the trajectory
+    std::vector<cv::Point2f> trail;  // recent left-image positions, oldest first
+};
+
+struct StageTimings {
+    double sift_ms = 0, match_ms = 0, track_ms = 0, snapshot_ms = 0, total_ms = 0;
+};
+
+struct FrameResult {
+    int64_t frame = 0;
+    double time_s = 0;
+    int64_t sessionFrame = 0;  // 0-based count within the session
+    size_t leftFeatures = 0, rightFeatures = 0, stereoFeatures = 0;
+    TrackerUpdate tracker;
+    size_t liveTrajectories = 0;
+    std::vector<TrackView> tracks;
+    std::shared_ptr<const Snapshot> snapshot;  // set on the frames that took one
+    StageTimings timings;
+};
+
+class TeachingEngine {
+public:
+    // Throws heft::Error on bad parameters or an object session without an arm database.
+    TeachingEngine(const TeachParams& params, SessionSetup setup);
+    std::shared_ptr<const FrameResult> process(const StereoFrame& frame);
+
+    SessionKind kind() const { return setup_.kind; }
+    double armSpeed_mps() const { return armSpeed_; }
+    const std::vector<std::shared_ptr<const Snapshot>>& snapshots() const { return snapshots_; }
+    const TrajectoryTracker& tracker() const { return tracker_; }
+    int64_t framesProcessed() const { return sessionFrame_; }
+
+private:
+    std::shared_ptr<Snapshot> takeSnapshot(int64_t frame, double time_s);
+    void label(Snapshot& s);
+    std::vector<TrackView> trackViews() const;
+    void rememberGripper(const StereoFrame& frame);
+
+    TeachParams params_;
+    SessionSetup setup_;
+    double armSpeed_;
+    StereoFeatureExtractor stereo_;
+    TrajectoryTracker tracker_;
+    Snapshotter snapshotter_;
+    MotionFilter motion_;
+    std::deque<GripperSample> gripper_;  // camera frame
+    std::vector<std::shared_ptr<const Snapshot>> snapshots_;
+    int64_t sessionFrame_ = 0;
+};
+
+}  // namespace heft

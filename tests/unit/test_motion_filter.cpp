@@ -1,0 +1,105 @@
+#include "core/error.h"
+#include "core/teach/motion_filter.h"
+
+#include <gtest/gtest.h>
+
+using namespace heft;
+
+namespace {
+
+std::deque<PathPoint> line(int firstFrame, int frames, Eigen::Vector3f start, Eigen::Vector3f step, double fps = 10) {
+    std::deque<PathPoint> p;
+    for (int i = 0; i < frames; ++i)
+        p.push_back({firstFrame + i, (firstFrame + i) / fps, start + float(i) * step});
+    return p;
+}
+
+Trajectory trajectory(int64_t id, std::deque<PathPoint> path) {
+    Trajectory t;
+    t.id = id;
+    t.path = std::move(path);
+    return t;
+}
+
+}  // namespace
+
+TEST(MotionFilter, PathsAreComparedRelativeToTheirLastCommonFrame) {
+    // Same motion, 30 cm apart: eq. 2 removes the offset.
+    auto a = line(0, 10, {0, 0, 1}, {0.01f, 0, 0});
+    auto b = line(0, 10, {0.3f, 0.2f, 1.1f}, {0.01f, 0, 0});
+    EXPECT_NEAR(*normalisedPathDistance(a, b, 3), 0.0, 1e-6);
+}
+
+TEST(MotionFilter, OnlyMatchingFramesCount) {
+    auto a = line(0, 10, {0, 0, 1}, {0.01f, 0, 0});
+    auto b = line(7, 10, {0, 0, 1}, {0.01f, 0, 0});  // shares frames 7, 8, 9
+    EXPECT_NEAR(*normalisedPathDistance(a, b, 3), 0.0, 1e-6);
+    EXPECT_FALSE(normalisedPathDistance(a, b, 4));
+}
+
+TEST(MotionFilter, APathAt0_9cmIsKeptAndOneAt1_1cmDropped) {
+    // Two frames: the normalised positions differ only at the first, so eq. 3 is half the offset
+    // there: a 1.8 cm (2.2 cm) drift gives 0.9 cm (1.1 cm).
+    MotionParams p;
+    p.min_common_frames = 2;
+    MotionFilter filter(p, std::nullopt, std::nullopt);
+    Trajectory arm = trajectory(1, line(0, 2, {0, 0, 1}, {0.02f, 0, 0}));
+    for (auto [drift, kept] : {std::pair{0.018f, true}, std::pair{0.022f, false}}) {
+        Trajectory t = trajectory(2, line(0, 2, {0.5f, 0, 1}, {0.02f + drift, 0, 0}));
+        auto d = filter.distanceToArm(t, {&arm}, {});
+        ASSERT_TRUE(d);
+        EXPECT_NEAR(*d, drift / 2, 1e-6);
+        EXPECT_EQ(*d <= filter.threshold_m(), kept) << drift;
+    }
+}
+
+TEST(MotionFilter, TheNearestArmTrajectoryDecides) {
+    MotionFilter filter({}, std::nullopt, std::nullopt);
+    Trajectory up = trajectory(1, line(0, 10, {0, 0, 1}, {0, -0.01f, 0}));
+    Trajectory right = trajectory(2, line(0, 10, {0, 0, 1}, {0.01f, 0, 0}));
+    Trajectory t = trajectory(3, line(0, 10, {0.2f, 0.1f, 1}, {0.01f, 0, 0}));
+    EXPECT_NEAR(*filter.distanceToArm(t, {&up, &right}, {}), 0.0, 1e-6);
+    EXPECT_GT(*filter.distanceToArm(t, {&up}, {}), 0.02);
+}
+
+TEST(MotionFilter, KinematicsWithLatencyAreMatched) {
+    // The gripper turns a corner at t = 1 s; the arm reports where it was 0.2 s earlier.
+    auto truePos = [](double t) {
+        return t < 1.0 ? Eigen::Vector3d(0.1 * t, 0, 1) : Eigen::Vector3d(0.1, 0.1 * (t - 1.0), 1);
+    };
+    std::deque<GripperSample> g;
+    for (int i = 0; i < 40; ++i) g.push_back({i / 10.0, truePos(i / 10.0 - 0.2)});
+    std::deque<PathPoint> path;
+    for (int f = 5; f < 15; ++f)
+        path.push_back({f, f / 10.0, (truePos(f / 10.0) + Eigen::Vector3d(0.3, 0, 0)).cast<float>()});
+    EXPECT_NEAR(*kinematicPathDistance(path, g, 3, 0.3, 0.01), 0.0, 1e-5);
+    EXPECT_GT(*kinematicPathDistance(path, g, 3, 0.0, 0.01), 0.005);  // latency ignored
+    std::deque<PathPoint> other;
+    for (int f = 5; f < 15; ++f) other.push_back({f, f / 10.0, Eigen::Vector3f(0.3f, 0.01f * f, 1)});
+    EXPECT_GT(*kinematicPathDistance(other, g, 3, 0.3, 0.01), 0.01);
+}
+
+TEST(MotionFilter, FeaturesOutsideTheWorkspaceAreDropped) {
+    MotionParams p;
+    p.workspace_margin_m = 0.1;
+    Eigen::Isometry3d worldFromCamera = Eigen::Isometry3d::Identity();
+    worldFromCamera.translation() = Eigen::Vector3d(0, 0, -1);  // camera 1 m behind the origin
+    MotionFilter filter(p, Eigen::AlignedBox3d(Eigen::Vector3d(-0.2, -0.2, -0.2), Eigen::Vector3d(0.2, 0.2, 0.2)),
+                        worldFromCamera);
+    EXPECT_TRUE(filter.inWorkspace({0, 0, 1}));
+    EXPECT_TRUE(filter.inWorkspace({0.29, 0, 1}));
+    EXPECT_FALSE(filter.inWorkspace({0.31, 0, 1}));
+    EXPECT_FALSE(filter.inWorkspace({0, 0, 2}));
+    p.workspace_filter = false;
+    MotionFilter off(p, Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()), worldFromCamera);
+    EXPECT_TRUE(off.inWorkspace({0, 0, 5}));
+}
+
+TEST(MotionFilter, BadParametersAreRefused) {
+    MotionParams p;
+    p.reference = "telepathy";
+    EXPECT_THROW(MotionFilter(p, std::nullopt, std::nullopt), Error);
+    p = {};
+    p.min_common_frames = 1;
+    EXPECT_THROW(MotionFilter(p, std::nullopt, std::nullopt), Error);
+}

@@ -1,0 +1,54 @@
+#include "core/error.h"
+#include "core/teach/snapshotter.h"
+#include "teach_fixtures.h"
+
+#include <gtest/gtest.h>
+
+using namespace heft;
+using heft::test::descriptorAt;
+using heft::test::featureSet;
+using heft::test::randomDescriptor;
+
+TEST(Snapshotter, EveryFifthFrame) {
+    Snapshotter s({}, 0.1, 0.1);
+    EXPECT_FALSE(s.due(0));
+    EXPECT_FALSE(s.due(4));
+    EXPECT_TRUE(s.due(5));
+    EXPECT_TRUE(s.due(10));
+}
+
+TEST(Snapshotter, ThresholdIsArmSpeedPerFrameTimesFramesLessOne) {
+    // 0.1 m/s at 10 Hz: 1 cm per frame; 5 frames since the last snapshot: 4 cm.
+    Snapshotter s({}, 0.1, 0.1);
+    EXPECT_NEAR(s.threshold_m(5), 0.04, 1e-12);
+    EXPECT_NEAR(s.threshold_m(1), 0.0, 1e-12);
+    EXPECT_NEAR(s.threshold_m(0), 0.0, 1e-12);  // never negative
+}
+
+TEST(Snapshotter, OnlyTrajectoriesThatMovedEnoughAndAreFresh) {
+    TrackerParams tp;
+    tp.position_tolerance_m = 0;
+    TrajectoryTracker tracker(tp, 0.1);
+    Snapshotter snap({}, 0.1, 0.1);
+    snap.begin(0);
+    cv::Mat moving = randomDescriptor(1), slow = randomDescriptor(2), stale = randomDescriptor(3);
+    for (int f = 0; f <= 5; ++f) {
+        std::vector<heft::test::FeatureSpec> specs = {
+            {{0.009 * f, 0, 1}, 0, descriptorAt(moving, 20, unsigned(10 + f))},  // 4.5 cm by frame 5
+            {{0.5 + 0.007 * f, 0, 1}, 0, descriptorAt(slow, 20, unsigned(20 + f))}};  // 3.5 cm
+        if (f < 4) specs.push_back({{-0.5 + 0.009 * f, 0, 1}, 0, descriptorAt(stale, 20, unsigned(30 + f))});
+        tracker.update(featureSet(specs), f, f * 0.1);
+    }
+    auto ids = snap.take(tracker, 5);
+    ASSERT_EQ(ids.size(), 1u);
+    EXPECT_NEAR(tracker.find(ids[0])->head.position_m.x(), 0.045, 1e-9);
+    // The next snapshot measures from here: no motion since, nothing qualifies.
+    EXPECT_TRUE(snap.take(tracker, 10).empty());
+}
+
+TEST(Snapshotter, BadParametersAreRefused) {
+    SnapshotParams p;
+    p.interval_frames = 0;
+    EXPECT_THROW(Snapshotter(p, 0.1, 0.1), Error);
+    EXPECT_THROW(Snapshotter({}, 0.1, 0.0), Error);
+}
