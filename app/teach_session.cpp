@@ -59,6 +59,7 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
     std::mutex mutex;
     std::map<int64_t, GroundTruth> truthOf;  // frames queued but not yet processed
     std::vector<Surface> surfaces = *rig->surfaces();
+    out.surfaces = surfaces;
     StageTimings sum;
     int64_t processed = 0;
     auto listener = [&](std::shared_ptr<const FrameResult> r) {
@@ -71,7 +72,11 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
             if (req.scoreWithTruth) {
                 std::vector<cv::Point2f> pts;
                 for (const auto& f : r->snapshot->features) pts.push_back(f.feature.left.pt);
-                out.truth.push_back(eval::Scorer::classesAt(truthOf.at(r->frame), surfaces, pts));
+                const GroundTruth& gt = truthOf.at(r->frame);
+                out.truth.push_back(eval::Scorer::classesAt(gt, surfaces, pts));
+                std::vector<uint16_t> ids;
+                for (auto p : pts) ids.push_back(eval::Scorer::surfaceAt(gt, p));
+                out.truthSurface.push_back(std::move(ids));
             }
         }
         truthOf.erase(truthOf.begin(), truthOf.upper_bound(r->frame));

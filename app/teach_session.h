@@ -17,6 +17,8 @@ namespace heft::app {
 struct SessionOutcome {
     std::vector<Snapshot> snapshots;
     std::vector<std::vector<SurfaceClass>> truth;  // per snapshot, per feature (when scored)
+    std::vector<std::vector<uint16_t>> truthSurface;  // the surface ids behind `truth`
+    std::vector<Surface> surfaces;
     int64_t frames = 0;
     double seconds = 0;
     double armSpeed_mps = 0, frameRate_hz = 0;

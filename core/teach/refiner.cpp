@@ -4,6 +4,8 @@
 #include "core/teach/descriptor.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <set>
@@ -19,6 +21,7 @@ void RefineParams::validate() const {
     if (!(ratio > 0 && ratio <= 1)) throw Error("refine.ratio must be in (0, 1]");
     if (sampled_snapshots < 0) throw Error("refine.sampled_snapshots must not be negative");
     if (min_objects < 1) throw Error("refine.min_objects must be at least 1");
+    if (max_distance < 0) throw Error("refine.max_distance must not be negative");
 }
 
 namespace {
@@ -32,14 +35,15 @@ std::vector<int> objectRows(const Snapshot& s) {
 }
 
 // True when descriptor q's nearest among rows of b is closer than ratio x the second nearest.
-bool ratioMatch(const float* q, const Snapshot& b, const std::vector<int>& rows, double ratio) {
+bool ratioMatch(const float* q, const Snapshot& b, const std::vector<int>& rows, double ratio, double maxDistance) {
     float d1 = std::numeric_limits<float>::infinity(), d2 = d1;
     for (int r : rows) {
         float d = descriptorDistanceSq(q, b.descriptors.ptr<float>(r));
         if (d < d1) d2 = d1, d1 = d;
         else if (d < d2) d2 = d;
     }
-    return rows.size() >= 2 && std::sqrt(d1) < ratio * std::sqrt(d2);
+    if (rows.size() < 2 || !(std::sqrt(d1) < ratio * std::sqrt(d2))) return false;
+    return maxDistance <= 0 || std::sqrt(d1) <= maxDistance;
 }
 
 }  // namespace
@@ -77,7 +81,7 @@ RefineReport refineAcrossObjects(std::vector<TaughtObject>& objects, const Refin
             for (const Ref* b : sample) {
                 ++report.compared;
                 for (int r : aRows)
-                    if (ratioMatch(a.descriptors.ptr<float>(r), *b->snapshot, b->rows, params.ratio))
+                    if (ratioMatch(a.descriptors.ptr<float>(r), *b->snapshot, b->rows, params.ratio, params.max_distance))
                         objMarks[si][size_t(r)].insert(b->object);
             }
         }

@@ -4,6 +4,12 @@
 // in such a snapshot is closer than ratio x the second nearest is common to two objects, so it is
 // taken to be a misclassified arm or background feature and marked arm. The strict variant asks
 // for matches in snapshots of several different objects (for objects that share some features).
+//
+// The ratio alone is not enough when every snapshot is compared with every snapshot of nine
+// other objects: a snapshot holds a few dozen object features, so the nearest of them is now and
+// then well ahead of the second by chance, and over 162 comparisons most true object features
+// would meet such a chance match once. A feature common to two objects is the same physical
+// thing seen again, so it must also be as close as the tracker asks a feature seen again to be.
 #include "core/params.h"
 #include "core/teach/snapshot.h"
 
@@ -15,6 +21,8 @@ namespace heft {
 #define HEFT_REFINE_PARAMS(X)                                                                                  \
     X(bool, enabled, false, "", "Compare each object's snapshots with other objects' (paper Table 3)")        \
     X(double, ratio, 0.8, "1", "Lowe's ratio for a feature common to two snapshots")                          \
+    X(double, max_distance, 250.0, "SIFT units",                                                              \
+      "A common feature is also this close (the tracker's threshold; 0: the ratio alone, as the paper)")      \
     X(int, sampled_snapshots, 0, "count", "Snapshots of other objects compared with each snapshot (0: all)")  \
     X(int, min_objects, 1, "count", "Mark a feature only when it matches snapshots of this many other objects") \
     X(int, seed, 1, "", "Seed of the snapshot sampling")

@@ -24,6 +24,7 @@ struct SnapshotFeature {
     float armRatio = NAN;         // nearest / second-nearest arm-database distance (NaN: no database)
     bool armMatch = false;        // armRatio below the ratio threshold (Lowe's test)
     bool onArmTrajectory = false; // its trajectory's features mostly match the arm database
+    int16_t trajectoryArmVotes = 0, trajectoryVotes = 0;  // its trajectory's arm matches / snapshots so far
     float pathDistance_m = NAN;   // eq. 3 to the nearest reference path (NaN: not compared)
     bool pathKept = true;         // within the motion filter's threshold (true when not compared)
     bool refinedAway = false;     // marked arm by cross-object refinement

@@ -112,6 +112,8 @@ void TeachingEngine::label(Snapshot& s) {
         Trajectory* t = tracker_.find(f.trajectoryId);
         ++t->votes;
         t->armVotes += f.armMatch;
+        f.trajectoryArmVotes = int16_t(std::min(t->armVotes, 32767));
+        f.trajectoryVotes = int16_t(std::min(t->votes, 32767));
     }
     std::vector<const Trajectory*> arm;
     int64_t recent = s.frame - params_.tracker.path_window;

@@ -117,6 +117,11 @@ SceneDescription SceneDescription::load(const std::string& path) {
     s.fingerLength = r.number(grip, "finger_length");
     s.fingerThickness = r.number(grip, "finger_thickness");
     s.fingerDepth = r.number(grip, "finger_depth");
+    if (!grip["finger_texture"].empty()) {
+        std::string t = std::string(grip["finger_texture"]);
+        if (t != "plain" && t != "photo") r.fail("gripper.finger_texture", "must be plain or photo, got '" + t + "'");
+        s.fingersTextured = t == "photo";
+    }
     auto obj = r.section(fs, "object");
     s.cubeSize = r.number(obj, "cube_size");
     s.canRadius = r.number(obj, "can_radius");

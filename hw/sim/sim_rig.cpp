@@ -20,24 +20,54 @@ namespace {
 
 const char* const kTableMaterial = "material:table";
 const char* const kWallMaterial = "material:wall";
+const char* const kFingerMaterial = "material:finger";
 
 // Texture roles, fixed by the scene's texture seed: the arm, the gripper and the marker each get
-// an image of their own; held objects take non-overlapping cells (a 3x3 grid of each remaining
-// image) from the front of the list, the background from the back, so objects stay visually
-// unique (the paper's assumption) as long as there are cells enough.
+// an image of their own. The other images are split in two: held objects (and the distractor)
+// are printed with cells of the first half (a 4x4 grid of each image), the most textured cells
+// first, as the paper's objects carry rich images; the background (clutter and wall posters)
+// uses the second half. So no object shares its images with the background or with another
+// object (the paper's assumption) while there are cells enough (66 for ten objects and the distractor).
+constexpr int kCellGrid = 4;
+constexpr int kObjectSlots = 10;  // object indices 0-9 have cells of their own; the distractor comes next
+
 struct TextureRoles {
     int arm = 0, gripper = 0, marker = 0;
-    std::vector<int> pool;
-    cv::Rect2d cell(const TextureSet& set, int r, int& image) const {
-        int P = int(pool.size());
-        image = pool[r % P];
-        int c = (r / P) % 9;
-        const cv::Mat& img = set.level(image, 0);
-        double w = img.cols / 3.0, h = img.rows / 3.0;
-        return {(c % 3) * w, (c / 3) * h, w, h};
-    }
-    int cells() const { return int(pool.size()) * 9; }
+    std::vector<int> objectImages, backgroundImages;
+    std::vector<TextureSlot> objectCells;      // richest first
+    std::vector<TextureSlot> backgroundCells;
 };
+
+double richness(const cv::Mat& image, const cv::Rect& r) {
+    cv::Mat grey, gx, gy;
+    cv::Mat crop = image(r & cv::Rect(0, 0, image.cols, image.rows));
+    if (crop.channels() == 3) cv::cvtColor(crop, grey, cv::COLOR_BGR2GRAY);
+    else grey = crop;
+    cv::Sobel(grey, gx, CV_32F, 1, 0);
+    cv::Sobel(grey, gy, CV_32F, 0, 1);
+    cv::Mat mag;
+    cv::magnitude(gx, gy, mag);
+    return cv::mean(mag)[0];
+}
+
+std::vector<TextureSlot> cellsOf(const TextureSet& set, const std::vector<int>& images, bool rankByRichness) {
+    std::vector<std::pair<double, TextureSlot>> cells;
+    for (int image : images) {
+        const cv::Mat& img = set.level(image, 0);
+        double w = img.cols / double(kCellGrid), h = img.rows / double(kCellGrid);
+        for (int c = 0; c < kCellGrid * kCellGrid; ++c) {
+            TextureSlot s;
+            s.image = image;
+            s.region = cv::Rect2d((c % kCellGrid) * w, (c / kCellGrid) * h, w, h);
+            double score = rankByRichness ? richness(img, cv::Rect(s.region)) : 0.0;
+            cells.emplace_back(score, s);
+        }
+    }
+    std::stable_sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<TextureSlot> out;
+    for (auto& c : cells) out.push_back(c.second);
+    return out;
+}
 
 TextureRoles assignRoles(const TextureSet& set, unsigned seed) {
     std::vector<int> perm(std::max(1, set.photoCount()));
@@ -49,15 +79,22 @@ TextureRoles assignRoles(const TextureSet& set, unsigned seed) {
     r.arm = perm[0];
     r.gripper = perm[1 % n];
     r.marker = perm[2 % n];
-    for (int i = 3; i < n; ++i) r.pool.push_back(perm[i]);
-    if (r.pool.empty()) r.pool = perm;
+    std::vector<int> pool(perm.begin() + std::min(3, n), perm.end());
+    if (pool.size() < 2) pool = perm;
+    size_t half = (pool.size() + 1) / 2;
+    r.objectImages.assign(pool.begin(), pool.begin() + long(half));
+    r.backgroundImages.assign(pool.begin() + long(std::min(half, pool.size() - 1)), pool.end());
+    r.objectCells = cellsOf(set, r.objectImages, true);
+    r.backgroundCells = cellsOf(set, r.backgroundImages, false);
+    std::shuffle(r.backgroundCells.begin(), r.backgroundCells.end(), rng);
     return r;
 }
 
-TextureSlot cellSlot(const TextureSet& set, const TextureRoles& roles, int r) {
-    TextureSlot s;
-    s.region = roles.cell(set, r, s.image);
-    return s;
+// Face f of the object with this index (the distractor is index kObjectSlots). The cells are
+// dealt round the eleven slots by richness, so every object and the distractor are about as
+// richly textured as each other.
+TextureSlot objectCell(const TextureRoles& roles, int index, int face) {
+    return roles.objectCells[size_t(face * (kObjectSlots + 1) + index) % roles.objectCells.size()];
 }
 
 Eigen::Matrix3d yawAxes(double yaw_deg) {
@@ -110,12 +147,8 @@ void SimRig::buildStatic() {
     const TextureSet& tex = *textures_;
     TextureRoles roles = assignRoles(tex, scene_.textureSeed);
     std::mt19937 rng(scene_.textureSeed);
-    int backCell = roles.cells() - 1;  // background cells count down from the end
-    auto nextBackground = [&] {
-        TextureSlot s = cellSlot(tex, roles, backCell);
-        backCell = backCell > 0 ? backCell - 1 : roles.cells() - 1;
-        return s;
-    };
+    size_t backCell = 0;
+    auto nextBackground = [&] { return roles.backgroundCells[backCell++ % roles.backgroundCells.size()]; };
 
     // Table top and its front edge.
     uint16_t table = addSurface(SurfaceClass::Table, "table");
@@ -156,7 +189,10 @@ void SimRig::buildStatic() {
                               scene_.wallZ.x() + (j + 0.5 + jitter(rng)) * th);
             double pw = tw * fill, ph = th * fill;
             static_.push_back(makeQuad(c, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), pw, ph,
-                                       tex.pick(rng, pw / ph, 0.6, 1.0), id));
+                                       tex.pickFrom(roles.backgroundImages[size_t(i * scene_.wallTilesZ + j) %
+                                                                           roles.backgroundImages.size()],
+                                                    rng, pw / ph, 0.6, 1.0),
+                                       id));
         }
 
     // Clutter on the table.
@@ -192,7 +228,16 @@ void SimRig::buildStatic() {
     palmSurf_ = addSurface(SurfaceClass::Gripper, "gripper palm");
     fingerSurf_ = addSurface(SurfaceClass::Gripper, "gripper fingers");
     for (int f = 0; f < 6; ++f) palmTex_.push_back(tex.pickFrom(roles.gripper, rng, 2.5, 0.3, 0.6));
-    for (int f = 0; f < 6; ++f) fingerTex_.push_back(tex.pickFrom(roles.gripper, rng, 0.4, 0.2, 0.5));
+    for (int f = 0; f < 6; ++f) {
+        if (scene_.fingersTextured) {
+            fingerTex_.push_back(tex.pickFrom(roles.gripper, rng, 0.4, 0.2, 0.5));
+            continue;
+        }
+        TextureSlot metal;
+        metal.image = std::max(0, tex.find(kFingerMaterial));
+        metal.region = cv::Rect2d(0, 0, tex.level(metal.image, 0).cols, tex.level(metal.image, 0).rows);
+        fingerTex_.push_back(metal);
+    }
     markerSurf_ = addSurface(SurfaceClass::Marker, "gripper marker");
     markerTex_ = tex.pickFrom(roles.marker, rng, scene_.markerSize.x() / scene_.markerSize.y(), 0.3, 0.5);
 
@@ -200,7 +245,7 @@ void SimRig::buildStatic() {
     if (params_.object != "none") {
         const char* faceNames[6] = {"+x", "-x", "+y", "-y", "top", "bottom"};
         for (int f = 0; f < 6; ++f) {
-            objectTex_.push_back(cellSlot(tex, roles, params_.object_index * 6 + f));
+            objectTex_.push_back(objectCell(roles, params_.object_index, f));
             objectSurf_.push_back(addSurface(SurfaceClass::HeldObject,
                                              "held " + params_.object + " " + std::to_string(params_.object_index) +
                                                  (params_.object == "cube" ? std::string(" face ") + faceNames[f]
@@ -209,8 +254,8 @@ void SimRig::buildStatic() {
     }
     if (params_.distractor) {
         distractorSurf_ = addSurface(SurfaceClass::Distractor, "distractor");
-        // Cells of a different object index than any taught in a 10-object experiment.
-        for (int f = 0; f < 6; ++f) distractorTex_.push_back(nextBackground());
+        // Object cells of its own, after those of the ten objects of an experiment.
+        for (int f = 0; f < 6; ++f) distractorTex_.push_back(objectCell(roles, kObjectSlots, f));
     }
 }
 
@@ -251,7 +296,9 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
                {fingerSurf_});
     }
     if (params_.marker) {
-        Eigen::Vector3d c = palm + Eigen::Vector3d(0, -P.y() / 2 - 0.001, 0);
+        // A card taped to the palm's camera side, its lower edge at the palm's: taller than the
+        // palm, it stands up in front of the wrist.
+        Eigen::Vector3d c = palm + Eigen::Vector3d(0, -P.y() / 2 - 0.001, -P.z() / 2 + scene_.markerSize.y() / 2);
         out.push_back(makeQuad(c, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), scene_.markerSize.x(),
                                scene_.markerSize.y(), markerTex_, markerSurf_));
     }
@@ -355,6 +402,7 @@ std::shared_ptr<const TextureSet> loadTextures(const SimParams& params, const Sc
     set->addMaterial(kTableMaterial, cv::Scalar(scene.tableColour.x(), scene.tableColour.y(), scene.tableColour.z()),
                      scene.tableContrast, scene.textureSeed);
     set->addMaterial(kWallMaterial, cv::Scalar(190, 200, 205), 0.6, scene.textureSeed + 1);
+    set->addMaterial(kFingerMaterial, cv::Scalar(150, 150, 155), 0.15, scene.textureSeed + 2);
     return set;
 }
 

@@ -8,7 +8,7 @@ texture_seed: 7
 
 camera:
   position: [0.0, -1.0, 0.62]     # left camera centre; the right camera is baseline_m to its right
-  look_at: [0.0, -0.1, 0.30]
+  look_at: [0.0, -0.3, 0.36]
   background_colour: [60, 60, 60] # BGR where nothing is drawn
 
 table:
@@ -36,7 +36,7 @@ background:
   - { type: cylinder, centre: [0.62, -0.22], radius: 0.045, height: 0.20 }
 
 arm:
-  base: [0.45, 0.30, 0.0]
+  base: [0.45, 0.10, 0.0]
   shoulder_height: 0.50
   upper_length: 0.50
   fore_length: 0.45
@@ -48,6 +48,9 @@ gripper:
   finger_length: 0.09
   finger_thickness: 0.015
   finger_depth: 0.035
+  # Fingers of plain machined metal, or "photo" for the gripper's image (thin textured strips give
+  # features whose support always straddles what is around them).
+  finger_texture: plain
 
 object:
   cube_size: 0.07
@@ -55,17 +58,17 @@ object:
   can_height: 0.12
 
 path:                             # the paper's square, in the vertical x-z plane
-  centre: [0.0, -0.15, 0.33]
+  centre: [0.0, -0.35, 0.33]
   side: 0.50
 
 workspace:                        # the arm's hard limits for the gripper position
-  min: [-0.35, -0.40, 0.03]
+  min: [-0.35, -0.50, 0.03]
   max: [0.35, 0.10, 0.70]
   max_speed: 0.25                 # m/s
 
 distractor:                       # circles in the middle of the workspace (paper Table 2)
-  centre: [0.0, -0.24, 0.33]
+  centre: [0.0, -0.25, 0.33]     # 10 cm behind the path's plane
   radius: 0.10
 
-marker:                           # on the palm's camera-facing side (paper Table 3)
-  size: [0.05, 0.03]
+marker:                           # a card on the palm's camera-facing side (paper Table 3)
+  size: [0.07, 0.05]

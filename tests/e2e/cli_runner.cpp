@@ -23,11 +23,9 @@ std::string slurp(const std::filesystem::path& p) {
 }
 }  // namespace
 
-CliResult runHeft(const std::vector<std::string>& args) {
-    auto dir = scratch("cli");
-    std::string cmd = quote(HEFT_EXECUTABLE);
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " > " + quote((dir / "out").string()) + " 2> " + quote((dir / "err").string()) + " < /dev/null";
+namespace {
+
+CliResult runShell(const std::filesystem::path& dir, const std::string& cmd) {
     int status = std::system(cmd.c_str());
     CliResult r;
     r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -35,6 +33,26 @@ CliResult runHeft(const std::vector<std::string>& args) {
     r.err = slurp(dir / "err");
     std::filesystem::remove_all(dir);
     return r;
+}
+
+std::string heftCommand(const std::vector<std::string>& args, const std::filesystem::path& dir) {
+    std::string cmd = quote(HEFT_EXECUTABLE);
+    for (const auto& a : args) cmd += " " + quote(a);
+    return cmd + " > " + quote((dir / "out").string()) + " 2> " + quote((dir / "err").string()) + " < /dev/null";
+}
+
+}  // namespace
+
+CliResult runHeft(const std::vector<std::string>& args) {
+    auto dir = scratch("cli");
+    return runShell(dir, heftCommand(args, dir));
+}
+
+CliResult runHeftInterrupted(const std::vector<std::string>& args, double seconds) {
+    auto dir = scratch("cli");
+    std::string cmd = "sh -c " + quote("(exec " + heftCommand(args, dir) + ") & p=$!; sleep " + std::to_string(seconds) +
+                                       "; kill -INT $p; wait $p");
+    return runShell(dir, cmd);
 }
 
 nlohmann::json readJson(const std::filesystem::path& p) {

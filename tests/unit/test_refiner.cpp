@@ -69,3 +69,18 @@ TEST(Refiner, BadParametersAreRefused) {
     p.ratio = 1.5;
     EXPECT_THROW(refineAcrossObjects(none, p), Error);
 }
+
+TEST(Refiner, AChanceRatioMatchFarAwayIsNotACommonFeature) {
+    cv::Mat q = randomDescriptor(1);
+    // b's nearest is 300 away, its second 420: ratio 0.71, but 300 is beyond the tracker's 250.
+    std::vector<TaughtObject> objects = {{"a", {snapshot({q, randomDescriptor(2)})}},
+                                         {"b", {snapshot({descriptorAt(q, 300, 3), descriptorAt(q, 420, 4)})}}};
+    RefineParams p;
+    std::vector<TaughtObject> copy = objects;
+    refineAcrossObjects(copy, p);
+    EXPECT_FALSE(copy[0].snapshots[0].features[0].refinedAway);
+    p.max_distance = 0;  // the paper's ratio alone
+    copy = objects;
+    refineAcrossObjects(copy, p);
+    EXPECT_TRUE(copy[0].snapshots[0].features[0].refinedAway);
+}
