@@ -122,7 +122,7 @@ int runExperiment(int argc, char** argv) {
     armReq.progressLabel = table + " arm training";
     SessionOutcome armRun = runSimSession(settings, armReq);
     ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
-    auto arm = std::make_shared<const ArmDatabase>(armFeatures.descriptors, armFeatures.groups, settings.arm);
+    auto arm = std::make_shared<const ArmDatabase>(armFeatures, settings.arm);
 
     std::vector<TaughtObject> objects;
     std::vector<std::vector<std::vector<SurfaceClass>>> truth;
@@ -150,11 +150,11 @@ int runExperiment(int argc, char** argv) {
             for (size_t si = 0; si < run.snapshots.size(); ++si)
                 for (size_t k = 0; k < run.snapshots[si].features.size(); ++k) {
                     const auto& f = run.snapshots[si].features[k];
-                    std::fprintf(stderr, "FEAT %d %zu %d %d %.3f %.4f %d %.1f %.1f %.3f %lld %d %d %.1f %d\n", i, si,
+                    std::fprintf(stderr, "FEAT %d %zu %d %d %.3f %.4f %d %.1f %.1f %.3f %lld %d %d %.1f %d %d\n", i, si,
                                  int(f.label), int(run.truth[si][k]), f.armRatio, f.pathDistance_m, int(f.pathKept),
                                  f.feature.left.pt.x, f.feature.left.pt.y, f.feature.position_m.z(),
                                  static_cast<long long>(f.trajectoryId), f.trajectoryArmVotes, f.trajectoryVotes,
-                                 f.feature.left.size, int(run.truthSurface[si][k]));
+                                 f.feature.left.size, int(run.truthSurface[si][k]), int(f.pathFrames));
                 }
         }
         objects.push_back({name, std::move(run.snapshots)});

@@ -73,7 +73,7 @@ int runTeach(int argc, char** argv) {
     if (!store.arm) throw Error(db + " holds no arm feature database: run `heft train-arm --db " + db + "` first");
     if (store.object(name) && !args.has("replace"))
         throw Error(db + " already holds an object named '" + name + "' (--replace re-teaches it)");
-    auto arm = std::make_shared<const ArmDatabase>(store.arm->descriptors, store.arm->groups, settings.arm);
+    auto arm = std::make_shared<const ArmDatabase>(*store.arm, settings.arm);
     installInterruptHandler();
 
     SessionRequest req;

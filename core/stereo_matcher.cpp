@@ -105,17 +105,53 @@ PatchMatch refineByCorrelation(const cv::Mat& L, const cv::Mat& R, cv::Point2f p
 }
 
 // Block matching at one pixel over the whole disparity window: the disparity whose right patch
-// correlates best (NCC) with the left patch. NaN when the window leaves the image.
+// correlates best (NCC) with the left patch. NaN when the window leaves the image. Written out
+// rather than through cv::matchTemplate, whose set-up cost per call dominated at thousands of
+// small calls per frame: the right patch's sums slide with the disparity, the cross term is the
+// only full patch product.
 float blockMatchDisparity(const cv::Mat& L, const cv::Mat& R, cv::Point2f p, int halfWin, float minD, float maxD) {
     int cy = int(std::lround(p.y)), cx = int(std::lround(p.x));
     int d0 = std::max(0, int(std::ceil(minD))), d1 = std::min(int(std::floor(maxD)), cx - halfWin);
     cv::Rect patch(cx - halfWin, cy - halfWin, 2 * halfWin + 1, 2 * halfWin + 1);
     if (d1 <= d0 || (patch & cv::Rect(0, 0, L.cols, L.rows)) != patch) return std::numeric_limits<float>::quiet_NaN();
-    cv::Rect strip(cx - d1 - halfWin, cy - halfWin, d1 - d0 + 2 * halfWin + 1, 2 * halfWin + 1);
-    cv::Mat scores;
-    cv::matchTemplate(R(strip), L(patch), scores, cv::TM_CCOEFF_NORMED);
-    const float* s = scores.ptr<float>(0);
-    return float(d1 - int(std::max_element(s, s + scores.cols) - s));  // strip column k is disparity d1 - k
+    const int w = 2 * halfWin + 1, n = w * w;
+    thread_local std::vector<float> lz;
+    lz.resize(size_t(n));
+    float meanL = 0;
+    for (int y = 0; y < w; ++y) {
+        const uchar* row = L.ptr<uchar>(cy - halfWin + y) + cx - halfWin;
+        for (int x = 0; x < w; ++x) meanL += (lz[size_t(y * w + x)] = row[x]);
+    }
+    meanL /= float(n);
+    float varL = 0;
+    for (auto& v : lz) v -= meanL, varL += v * v;
+    // Column sums of the right image over the patch rows, for the sliding mean and variance.
+    const int x0 = cx - d1 - halfWin, x1 = cx - d0 + halfWin;  // right columns touched
+    thread_local std::vector<float> colSum, colSq;
+    colSum.assign(size_t(x1 - x0 + 1), 0.f);
+    colSq.assign(size_t(x1 - x0 + 1), 0.f);
+    for (int y = 0; y < w; ++y) {
+        const uchar* row = R.ptr<uchar>(cy - halfWin + y);
+        for (int x = x0; x <= x1; ++x) colSum[size_t(x - x0)] += row[x], colSq[size_t(x - x0)] += float(row[x]) * row[x];
+    }
+    float best = -2.f;
+    int bestD = d0;
+    for (int d = d0; d <= d1; ++d) {
+        int left = cx - d - halfWin - x0;  // first column of the right patch, in colSum
+        float sum = 0, sq = 0;
+        for (int k = 0; k < w; ++k) sum += colSum[size_t(left + k)], sq += colSq[size_t(left + k)];
+        float varR = sq - sum * sum / float(n);
+        if (varR <= 1e-6f || varL <= 1e-6f) continue;
+        float cross = 0;
+        for (int y = 0; y < w; ++y) {
+            const uchar* row = R.ptr<uchar>(cy - halfWin + y) + cx - d - halfWin;
+            const float* l = &lz[size_t(y * w)];
+            for (int x = 0; x < w; ++x) cross += l[x] * row[x];
+        }
+        float ncc = cross / std::sqrt(varL * varR);
+        if (ncc > best) best = ncc, bestD = d;
+    }
+    return best > -2.f ? float(bestD) : std::numeric_limits<float>::quiet_NaN();
 }
 
 }  // namespace
@@ -209,7 +245,7 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
                 const int hw = params_.patch_half_size_px;
                 const float tolD = float(params_.disparity_agreement_px);
                 int disagree = 0;
-                for (int k = 0; k < (r > 0 ? 5 : 1); ++k) {
+                for (int k = 0; k < (r > 0 ? 5 : 1) && disagree <= params_.edge_probe_outliers; ++k) {
                     float bm = blockMatchDisparity(greyL, greyR, kl.pt + probes[k], hw, minD, maxD);
                     if (std::isfinite(bm) && std::abs(bm - d) > tolD) disagree += k == 0 ? 99 : 1;
                 }

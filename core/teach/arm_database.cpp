@@ -5,6 +5,7 @@
 
 #include <opencv2/flann.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -18,6 +19,7 @@ void ArmParams::bind(ParamSet& set, const std::string& prefix) {
 void ArmParams::validate() const {
     if (!(ratio > 0 && ratio <= 1)) throw Error("arm.ratio must be in (0, 1]");
     if (kd_trees < 1 || checks < 1) throw Error("arm.kd_trees and arm.checks must be positive");
+    if (shape_radius_m < 0) throw Error("arm.shape_radius_m must not be negative");
 }
 
 ArmDatabase::ArmDatabase(cv::Mat descriptors, std::vector<int64_t> groups, ArmParams params)
@@ -72,7 +74,43 @@ void ArmDatabase::mergeCopies() {
     }
 }
 
+ArmDatabase::ArmDatabase(const ArmFeatures& f, ArmParams params) : ArmDatabase(f.descriptors, f.groups, params) {
+    if (f.positions_m.size() == size_t(descriptors_.rows) && f.snapshotOf.size() == f.positions_m.size()) {
+        positions_ = f.positions_m;
+        snapshotOf_ = f.snapshotOf;
+    }
+}
+
 ArmDatabase::~ArmDatabase() = default;
+
+std::optional<ArmDatabase::ShapeFrame> ArmDatabase::alignShape(int snapshot, const std::vector<RatioMatch>& matches,
+                                                               const std::vector<Eigen::Vector3f>& positions) const {
+    if (params_.shape_radius_m <= 0 || positions_.empty()) return std::nullopt;
+    std::vector<float> dx, dy, dz;
+    for (size_t i = 0; i < matches.size(); ++i) {
+        int n = matches[i].nearest;
+        if (!isArm(matches[i]) || n < 0 || snapshotOf_[size_t(n)] != snapshot) continue;
+        Eigen::Vector3f d = positions[i] - positions_[size_t(n)];
+        dx.push_back(d.x()), dy.push_back(d.y()), dz.push_back(d.z());
+    }
+    if (dx.size() < 3) return std::nullopt;  // too few to trust an offset
+    auto median = [](std::vector<float>& v) {
+        std::nth_element(v.begin(), v.begin() + long(v.size() / 2), v.end());
+        return v[v.size() / 2];
+    };
+    ShapeFrame f;
+    f.snapshot = snapshot;
+    f.offset_m = Eigen::Vector3f(median(dx), median(dy), median(dz));
+    return f;
+}
+
+bool ArmDatabase::onArmShape(const ShapeFrame& frame, const Eigen::Vector3f& p) const {
+    float r2 = float(params_.shape_radius_m * params_.shape_radius_m);
+    Eigen::Vector3f q = p - frame.offset_m;
+    for (size_t i = 0; i < positions_.size(); ++i)
+        if (snapshotOf_[i] == frame.snapshot && (positions_[i] - q).squaredNorm() <= r2) return true;
+    return false;
+}
 
 std::vector<RatioMatch> ArmDatabase::match(const cv::Mat& queries) const {
     std::vector<RatioMatch> out(size_t(queries.rows));

@@ -9,10 +9,13 @@
 // another training trajectory). Otherwise a point's own copies would make every ratio near 1.
 #include "core/params.h"
 
+#include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace cv::flann { class Index; }
@@ -25,7 +28,20 @@ namespace heft {
     X(int, checks, 128, "count", "FLANN leaves searched per query (more: closer to exact)")             \
     X(int, neighbours, 24, "count", "Neighbours fetched per query to find the nearest of another point")  \
     X(double, same_point_distance, 250.0, "SIFT units",                                                   \
-      "Database features this close are copies of one point (the tracker's descriptor threshold)")
+      "Database features this close are copies of one point (the tracker's descriptor threshold)")     \
+    X(double, shape_radius_m, 0.01, "m",                                                                 \
+      "A feature this close to where training saw the arm at the same pose is arm (0: descriptors only, as the paper)")
+
+// What training stored: each arm feature's descriptor, its training trajectory, and where it was
+// (left camera frame) at which training snapshot.
+struct ArmFeatures {
+    cv::Mat descriptors;                        // CV_32F, one row per arm feature
+    std::vector<int64_t> groups;                // training trajectory of each row
+    std::vector<Eigen::Vector3f> positions_m;   // empty in stores written before positions were kept
+    std::vector<int> snapshotOf;                // training snapshot number of each row
+    std::string source;                         // where it was trained
+    int snapshots = 0;
+};
 
 struct ArmParams {
     HEFT_ARM_PARAMS(HEFT_PARAM_FIELD)
@@ -45,6 +61,8 @@ public:
     // (training trajectory) of each row, or empty when every row is its own point. Throws
     // heft::Error when it is empty, of another descriptor size or type.
     ArmDatabase(cv::Mat descriptors, std::vector<int64_t> groups, ArmParams params = {});
+    // With the training positions too: enables the arm-shape test.
+    ArmDatabase(const ArmFeatures& features, ArmParams params);
     ~ArmDatabase();
     ArmDatabase(const ArmDatabase&) = delete;
     ArmDatabase& operator=(const ArmDatabase&) = delete;
@@ -52,6 +70,20 @@ public:
     // Nearest and second nearest of each query row.
     std::vector<RatioMatch> match(const cv::Mat& queries) const;
     bool isArm(const RatioMatch& m) const { return m.ratio < params_.ratio; }
+
+    // The arm-shape test (Heft's addition, for features at the arm's edges whose descriptors
+    // take in the held object behind them and so match nothing trained with an empty gripper):
+    // training saw the arm at the same pose at the same snapshot of the same motion. The offset
+    // between the two runs is the median displacement of this snapshot's arm matches that come
+    // from that training snapshot; a feature within shape_radius_m of a training arm feature
+    // after the offset lies on the arm. Nothing when the test cannot be made.
+    struct ShapeFrame {
+        int snapshot = -1;
+        Eigen::Vector3f offset_m = Eigen::Vector3f::Zero();
+    };
+    std::optional<ShapeFrame> alignShape(int snapshot, const std::vector<RatioMatch>& matches,
+                                         const std::vector<Eigen::Vector3f>& positions_m) const;
+    bool onArmShape(const ShapeFrame& frame, const Eigen::Vector3f& position_m) const;
     size_t size() const { return size_t(descriptors_.rows); }
     size_t points() const { return points_; }  // distinct physical points
     const cv::Mat& descriptors() const { return descriptors_; }
@@ -61,6 +93,8 @@ private:
     void mergeCopies();
     cv::Mat descriptors_;
     std::vector<int64_t> groups_;  // point of each row, after merging copies
+    std::vector<Eigen::Vector3f> positions_;
+    std::vector<int> snapshotOf_;
     size_t points_ = 0;
     ArmParams params_;
     std::unique_ptr<cv::flann::Index> index_;

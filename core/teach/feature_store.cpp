@@ -67,6 +67,8 @@ ArmFeatures armFeaturesFrom(const std::vector<Snapshot>& snapshots, const std::s
             if (s.features[i].label == FeatureLabel::Arm) {
                 a.descriptors.push_back(s.descriptors.row(int(i)));
                 a.groups.push_back(s.features[i].trajectoryId);
+                a.positions_m.push_back(s.features[i].feature.position_m.cast<float>());
+                a.snapshotOf.push_back(s.number);
             }
     return a;
 }
@@ -91,6 +93,15 @@ FeatureStore FeatureStore::load(const std::string& path) {
             std::vector<double> g;
             arm["groups"] >> g;
             for (double v : g) a.groups.push_back(int64_t(v));
+            cv::Mat pos;
+            arm["positions"] >> pos;
+            std::vector<int> snap;
+            arm["snapshot_of"] >> snap;
+            if (pos.rows == a.descriptors.rows && pos.cols == 3 && snap.size() == size_t(pos.rows)) {
+                for (int i = 0; i < pos.rows; ++i)
+                    a.positions_m.emplace_back(pos.at<float>(i, 0), pos.at<float>(i, 1), pos.at<float>(i, 2));
+                a.snapshotOf = snap;
+            }
             a.source = std::string(arm["source"]);
             a.snapshots = int(arm["snapshots"]);
             store.arm = std::move(a);
@@ -115,8 +126,11 @@ void FeatureStore::save(const std::string& path) const {
         fs << "heft_feature_store" << kFormat << "descriptor_size" << kSiftDescriptorSize;
         if (arm) {
             std::vector<double> g(arm->groups.begin(), arm->groups.end());
+            cv::Mat pos(int(arm->positions_m.size()), 3, CV_32F);
+            for (int i = 0; i < pos.rows; ++i)
+                for (int k = 0; k < 3; ++k) pos.at<float>(i, k) = arm->positions_m[size_t(i)][k];
             fs << "arm" << "{" << "source" << arm->source << "snapshots" << arm->snapshots << "descriptors"
-               << arm->descriptors << "groups" << g << "}";
+               << arm->descriptors << "groups" << g << "positions" << pos << "snapshot_of" << arm->snapshotOf << "}";
         }
         fs << "objects" << "[";
         for (const auto& o : objects) {

@@ -2,6 +2,7 @@
 // The teaching results on disk until the SQLite object database lands: one OpenCV YAML file
 // holding the arm feature database and every taught object's labelled snapshots. Saved whole to a
 // temporary file and renamed, so an interrupted save never damages what was there.
+#include "core/teach/arm_database.h"
 #include "core/teach/refiner.h"
 #include "core/teach/snapshot.h"
 
@@ -12,13 +13,6 @@
 #include <vector>
 
 namespace heft {
-
-struct ArmFeatures {
-    cv::Mat descriptors;          // CV_32F, one row per arm feature
-    std::vector<int64_t> groups;  // training trajectory of each row
-    std::string source;           // where it was trained
-    int snapshots = 0;
-};
 
 // The arm features of a training session's snapshots (Background-labelled features left out).
 ArmFeatures armFeaturesFrom(const std::vector<Snapshot>& snapshots, const std::string& source);

@@ -17,6 +17,7 @@ void MotionParams::validate() const {
         throw Error("motion.reference must be arm-features or kinematics, got '" + reference + "'");
     if (path_threshold_m < 0 || kinematics_threshold_m < 0) throw Error("motion thresholds must not be negative");
     if (min_common_frames < 2) throw Error("motion.min_common_frames must be at least 2");
+    if (min_arm_support < 0) throw Error("motion.min_arm_support must not be negative");
     if (workspace_margin_m < 0) throw Error("motion.workspace_margin_m must not be negative");
     if (kinematics_max_lag_s < 0 || kinematics_lag_step_s <= 0)
         throw Error("motion.kinematics_max_lag_s must not be negative and the step must be positive");
@@ -87,6 +88,20 @@ MotionFilter::MotionFilter(MotionParams params, std::optional<Eigen::AlignedBox3
 bool MotionFilter::inWorkspace(const Eigen::Vector3d& p) const {
     if (!params_.workspace_filter || !workspace_ || !worldFromCamera_) return true;
     return workspace_->contains(*worldFromCamera_ * p);
+}
+
+std::vector<const Trajectory*> MotionFilter::consistentArm(const std::vector<const Trajectory*>& arm) const {
+    if (params_.min_arm_support <= 0) return arm;
+    std::vector<int> support(arm.size(), 0);
+    for (size_t i = 0; i < arm.size(); ++i)
+        for (size_t j = i + 1; j < arm.size(); ++j) {
+            auto d = normalisedPathDistance(arm[i]->path, arm[j]->path, params_.min_common_frames);
+            if (d && *d <= params_.path_threshold_m) ++support[i], ++support[j];
+        }
+    std::vector<const Trajectory*> out;
+    for (size_t i = 0; i < arm.size(); ++i)
+        if (support[i] >= params_.min_arm_support) out.push_back(arm[i]);
+    return out;
 }
 
 std::optional<double> MotionFilter::distanceToArm(const Trajectory& t, const std::vector<const Trajectory*>& arm,

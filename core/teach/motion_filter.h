@@ -23,6 +23,8 @@ namespace heft {
       "arm-features: the arm's trajectories (paper); kinematics: the gripper path the arm reports")                \
     X(double, path_threshold_m, 0.0096, "m", "Max eq. 3 distance to an arm path (paper: 0.21 + 3 x 0.25 cm)")      \
     X(int, min_common_frames, 3, "frames", "Paths are compared over at least this many matching frames")           \
+    X(int, min_arm_support, 2, "count",                                                                            \
+      "An arm trajectory is a reference only when this many other arm trajectories move like it")                \
     X(bool, workspace_filter, true, "", "Drop features outside the workspace volume")                              \
     X(double, workspace_margin_m, 0.15, "m", "Workspace volume: the gripper's workspace grown by this on every side") \
     X(double, kinematics_max_lag_s, 0.3, "s", "kinematics: latency of the reported gripper pose searched up to this") \
@@ -64,6 +66,9 @@ public:
     // gripper path. Nothing when no reference shares enough frames with it.
     std::optional<double> distanceToArm(const Trajectory& t, const std::vector<const Trajectory*>& armTrajectories,
                                         const std::deque<GripperSample>& gripper) const;
+    // The arm trajectories that are fit to be references: those that this many others move like.
+    // One chance arm-database match on a moving background object must not make it "the arm".
+    std::vector<const Trajectory*> consistentArm(const std::vector<const Trajectory*>& armTrajectories) const;
     double threshold_m() const { return params_.kinematics() ? params_.kinematics_threshold_m : params_.path_threshold_m; }
     const MotionParams& params() const { return params_; }
     const std::optional<Eigen::Isometry3d>& worldFromCamera() const { return worldFromCamera_; }

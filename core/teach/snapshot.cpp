@@ -13,7 +13,7 @@ const char* featureLabelName(FeatureLabel l) {
 
 FeatureLabel labelWith(const SnapshotFeature& f, bool motionFilter) {
     if (!f.inWorkspace) return FeatureLabel::Background;
-    if (f.armMatch || f.refinedAway) return FeatureLabel::Arm;
+    if (f.armMatch || f.armShape || f.refinedAway) return FeatureLabel::Arm;
     if (motionFilter && !f.pathKept) return FeatureLabel::Background;
     return FeatureLabel::Object;
 }

@@ -23,9 +23,11 @@ struct SnapshotFeature {
     bool inWorkspace = true;
     float armRatio = NAN;         // nearest / second-nearest arm-database distance (NaN: no database)
     bool armMatch = false;        // armRatio below the ratio threshold (Lowe's test)
+    bool armShape = false;        // where training saw the arm at this pose (arm.shape_radius_m)
     bool onArmTrajectory = false; // its trajectory's features mostly match the arm database
     int16_t trajectoryArmVotes = 0, trajectoryVotes = 0;  // its trajectory's arm matches / snapshots so far
     float pathDistance_m = NAN;   // eq. 3 to the nearest reference path (NaN: not compared)
+    int16_t pathFrames = 0;       // frames in its trajectory's path window
     bool pathKept = true;         // within the motion filter's threshold (true when not compared)
     bool refinedAway = false;     // marked arm by cross-object refinement
 };

@@ -115,16 +115,23 @@ void TeachingEngine::label(Snapshot& s) {
         f.trajectoryArmVotes = int16_t(std::min(t->armVotes, 32767));
         f.trajectoryVotes = int16_t(std::min(t->votes, 32767));
     }
+    std::vector<Eigen::Vector3f> positions;
+    for (const auto& f : s.features) positions.push_back(f.feature.position_m.cast<float>());
+    if (auto shape = setup_.armDatabase->alignShape(s.number, m, positions))
+        for (size_t i = 0; i < s.features.size(); ++i)
+            if (!s.features[i].armMatch) s.features[i].armShape = setup_.armDatabase->onArmShape(*shape, positions[i]);
     std::vector<const Trajectory*> arm;
     int64_t recent = s.frame - params_.tracker.path_window;
     tracker_.forEach([&](const Trajectory& t) {
         if (t.isArm() && t.headFrame >= recent) arm.push_back(&t);
     });
+    if (!params_.motion.kinematics()) arm = motion_.consistentArm(arm);
     bool haveReference = params_.motion.kinematics() ? !gripper_.empty() : !arm.empty();
     for (auto& f : s.features) {
-        if (f.inWorkspace && !f.armMatch) {
+        if (f.inWorkspace && !f.armMatch && !f.armShape) {
             const Trajectory* t = tracker_.find(f.trajectoryId);
             f.onArmTrajectory = t->isArm();
+            f.pathFrames = int16_t(t->path.size());
             if (auto d = motion_.distanceToArm(*t, arm, gripper_)) {
                 f.pathDistance_m = float(*d);
                 f.pathKept = *d <= motion_.threshold_m();

@@ -117,6 +117,9 @@ SceneDescription SceneDescription::load(const std::string& path) {
     s.fingerLength = r.number(grip, "finger_length");
     s.fingerThickness = r.number(grip, "finger_thickness");
     s.fingerDepth = r.number(grip, "finger_depth");
+    if (!grip["object_gap"].empty()) s.objectGap = r.number(grip, "object_gap");
+    if (s.objectGap < 0 || s.objectGap > s.fingerLength - 0.01)
+        r.fail("gripper.object_gap", "must be between 0 and finger_length - 1 cm");
     if (!grip["finger_texture"].empty()) {
         std::string t = std::string(grip["finger_texture"]);
         if (t != "plain" && t != "photo") r.fail("gripper.finger_texture", "must be plain or photo, got '" + t + "'");

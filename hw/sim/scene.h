@@ -35,6 +35,7 @@ struct SceneDescription {
     double shoulderHeight = 0.5, upperLength = 0.5, foreLength = 0.45, wristLength = 0.08, linkWidth = 0.07;
     Eigen::Vector3d palm;
     double fingerLength = 0.09, fingerThickness = 0.015, fingerDepth = 0.035;
+    double objectGap = 0.03;  // between the palm and the held object's top
     bool fingersTextured = false;  // photo texture on the fingers, or plain machined metal
     double cubeSize = 0.07, canRadius = 0.033, canHeight = 0.12;
     Eigen::Vector3d pathCentre;

@@ -239,7 +239,7 @@ void SimRig::buildStatic() {
         fingerTex_.push_back(metal);
     }
     markerSurf_ = addSurface(SurfaceClass::Marker, "gripper marker");
-    markerTex_ = tex.pickFrom(roles.marker, rng, scene_.markerSize.x() / scene_.markerSize.y(), 0.3, 0.5);
+    markerTex_ = tex.pickFrom(roles.marker, rng, scene_.markerSize.x() / scene_.markerSize.y(), 0.5, 0.8);
 
     // Held object: six cells (cube faces; a can uses the first two for side and caps).
     if (params_.object != "none") {
@@ -285,7 +285,8 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
     double hz = can ? scene_.canHeight / 2 : scene_.cubeSize / 2;
     const Eigen::Vector3d g = ref - Eigen::Vector3d(0, 0, hz - scene_.cubeSize / 2);  // the held object's centre
     const auto& P = scene_.palm;
-    Eigen::Vector3d palm = ref + Eigen::Vector3d(0, 0, scene_.cubeSize / 2 + 0.005 + P.z() / 2);
+    // Held by the finger tips: the object's top is scene.gripper.object_gap below the palm.
+    Eigen::Vector3d palm = ref + Eigen::Vector3d(0, 0, scene_.cubeSize / 2 + scene_.objectGap + P.z() / 2);
     addBox(out, palm, Eigen::Matrix3d::Identity(), P / 2, palmTex_, {palmSurf_});
     double fingerX = hx + scene_.fingerThickness / 2 + 0.001;
     double palmBottom = palm.z() - P.z() / 2;

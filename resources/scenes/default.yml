@@ -48,6 +48,7 @@ gripper:
   finger_length: 0.09
   finger_thickness: 0.015
   finger_depth: 0.035
+  object_gap: 0.03                # the object is held by the finger tips, this far below the palm
   # Fingers of plain machined metal, or "photo" for the gripper's image (thin textured strips give
   # features whose support always straddles what is around them).
   finger_texture: plain
@@ -71,4 +72,4 @@ distractor:                       # circles in the middle of the workspace (pape
   radius: 0.10
 
 marker:                           # a card on the palm's camera-facing side (paper Table 3)
-  size: [0.07, 0.05]
+  size: [0.08, 0.06]

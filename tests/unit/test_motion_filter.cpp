@@ -103,3 +103,16 @@ TEST(MotionFilter, BadParametersAreRefused) {
     p.min_common_frames = 1;
     EXPECT_THROW(MotionFilter(p, std::nullopt, std::nullopt), Error);
 }
+
+TEST(MotionFilter, ALoneArmTrajectoryIsNoReference) {
+    // Three trajectories on the gripper move together; one "arm" trajectory on a moving
+    // background object (a chance arm-database match) moves alone.
+    Trajectory g1 = trajectory(1, line(0, 8, {0, 0, 1}, {0.01f, 0, 0}));
+    Trajectory g2 = trajectory(2, line(0, 8, {0.05f, 0, 1}, {0.01f, 0, 0}));
+    Trajectory g3 = trajectory(3, line(0, 8, {0.1f, 0, 1}, {0.01f, 0, 0}));
+    Trajectory lone = trajectory(4, line(0, 8, {0.3f, 0, 1}, {0, 0.01f, 0}));
+    MotionFilter filter({}, std::nullopt, std::nullopt);
+    auto refs = filter.consistentArm({&g1, &g2, &g3, &lone});
+    ASSERT_EQ(refs.size(), 3u);
+    for (auto* r : refs) EXPECT_NE(r->id, 4);
+}
