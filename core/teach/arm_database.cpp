@@ -20,6 +20,7 @@ void ArmParams::validate() const {
     if (!(ratio > 0 && ratio <= 1)) throw Error("arm.ratio must be in (0, 1]");
     if (kd_trees < 1 || checks < 1) throw Error("arm.kd_trees and arm.checks must be positive");
     if (shape_radius_m < 0) throw Error("arm.shape_radius_m must not be negative");
+    if (max_distance < 0) throw Error("arm.max_distance must not be negative");
 }
 
 ArmDatabase::ArmDatabase(cv::Mat descriptors, std::vector<int64_t> groups, ArmParams params)

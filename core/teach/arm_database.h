@@ -29,6 +29,8 @@ namespace heft {
     X(int, neighbours, 24, "count", "Neighbours fetched per query to find the nearest of another point")  \
     X(double, same_point_distance, 250.0, "SIFT units",                                                   \
       "Database features this close are copies of one point (the tracker's descriptor threshold)")     \
+    X(double, max_distance, 250.0, "SIFT units",                                                         \
+      "An arm match is also this close (the tracker's threshold: the same point seen again; 0: ratio only)") \
     X(double, shape_radius_m, 0.01, "m",                                                                 \
       "A feature this close to where training saw the arm at the same pose is arm (0: descriptors only, as the paper)")
 
@@ -69,7 +71,12 @@ public:
 
     // Nearest and second nearest of each query row.
     std::vector<RatioMatch> match(const cv::Mat& queries) const;
-    bool isArm(const RatioMatch& m) const { return m.ratio < params_.ratio; }
+    // Lowe's ratio test, plus (Heft's addition) an absolute cap: among a thousand arm features
+    // some are by chance well ahead of the rest for an object feature; the same arm point seen
+    // again is as close as the tracker asks a feature seen again to be.
+    bool isArm(const RatioMatch& m) const {
+        return m.ratio < params_.ratio && (params_.max_distance <= 0 || m.nearestDistance <= params_.max_distance);
+    }
 
     // The arm-shape test (Heft's addition, for features at the arm's edges whose descriptors
     // take in the held object behind them and so match nothing trained with an empty gripper):

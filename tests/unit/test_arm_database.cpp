@@ -35,9 +35,11 @@ struct TwoFeatures {
 }  // namespace
 
 TEST(ArmDatabase, LowesRatioSeparatesArmFeatures) {
+    ArmParams ratioOnly;
+    ratioOnly.max_distance = 0;  // the paper's test alone; the query is 400 from its nearest
     for (float ratio : {0.79f, 0.81f}) {
         TwoFeatures f(ratio);
-        ArmDatabase arm(f.db, {});
+        ArmDatabase arm(f.db, {}, ratioOnly);
         auto m = arm.match(f.query);
         ASSERT_EQ(m.size(), 1u);
         EXPECT_NEAR(m[0].ratio, ratio, 1e-3);
@@ -49,20 +51,30 @@ TEST(ArmDatabase, LowesRatioSeparatesArmFeatures) {
 TEST(ArmDatabase, CopiesOfOnePointDoNotCountAsTheSecondNearest) {
     TwoFeatures f(0.5f);
     cv::Mat db = f.db.clone();
+    ArmParams ratioOnly;
+    ratioOnly.max_distance = 0;
     // A second copy of the nearest point (a later training snapshot of it), slightly different.
     db.push_back(cv::Mat(descriptorAt(f.db.row(0), 10, 9)));
-    ArmDatabase grouped(db, {7, 8, 7});
+    ArmDatabase grouped(db, {7, 8, 7}, ratioOnly);
     EXPECT_TRUE(grouped.isArm(grouped.match(f.query)[0]));
     EXPECT_EQ(grouped.points(), 2u);
     // Without trajectory ids the copy is still found by its descriptor...
-    ArmDatabase byDescriptor(db, {});
+    ArmDatabase byDescriptor(db, {}, ratioOnly);
     EXPECT_TRUE(byDescriptor.isArm(byDescriptor.match(f.query)[0]));
     // ...and with neither, the copy is taken for another point and spoils the ratio.
-    ArmParams naive;
+    ArmParams naive = ratioOnly;
     naive.same_point_distance = 0;
     ArmDatabase ungrouped(db, {}, naive);
     EXPECT_EQ(ungrouped.points(), 3u);
     EXPECT_FALSE(ungrouped.isArm(ungrouped.match(f.query)[0]));
+}
+
+TEST(ArmDatabase, AGoodRatioFarAwayIsNoArmMatch) {
+    TwoFeatures f(0.5f);  // ratio 0.5, but 400 from the nearest: beyond the 250 cap
+    ArmDatabase capped(f.db, {});
+    EXPECT_FALSE(capped.isArm(capped.match(f.query)[0]));
+    cv::Mat near = descriptorAt(f.db.row(0), 200, 5);
+    EXPECT_TRUE(capped.isArm(capped.match(near)[0]));
 }
 
 TEST(ArmDatabase, LargeDatabasesUseTheKdTreeAndStillFindExactDuplicates) {
