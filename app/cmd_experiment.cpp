@@ -93,7 +93,7 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
 }  // namespace
 
 int runExperiment(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots"}), {});
+    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots"}), {"native-rate"});
     if (args.positional().size() != 1) throw Error("name one experiment: table1, table2 or table3");
     std::string table = args.positional()[0];
     if (table != "table1" && table != "table2" && table != "table3")
@@ -103,8 +103,8 @@ int runExperiment(int argc, char** argv) {
     int n = args.getInt("objects", 10);
     if (n < 1) throw Error("--objects must be at least 1");
     if (table == "table3" && n < 2) throw Error("table3 compares objects with each other: --objects must be at least 2");
-    int snapshots = args.getInt("snapshots", 18);
-    if (snapshots < 0) throw Error("--snapshots must not be negative (0: the rig's own frame rate)");
+    int snapshots = args.getInt("snapshots", 0);
+    if (snapshots < 0) throw Error("--snapshots must not be negative (0: the whole square)");
     std::string jsonPath = args.require("json");
     installInterruptHandler();
 
@@ -117,7 +117,8 @@ int runExperiment(int argc, char** argv) {
     armReq.sim.object = "none";
     armReq.sim.distractor = false;
     armReq.sim.marker = false;
-    armReq.snapshots = snapshots;
+    armReq.maxSnapshots = snapshots;
+    armReq.nativeRate = args.has("native-rate");
     armReq.textures = textures;
     armReq.progressLabel = table + " arm training";
     SessionOutcome armRun = runSimSession(settings, armReq);
@@ -137,7 +138,8 @@ int runExperiment(int argc, char** argv) {
         req.sim.distractor = table == "table2";
         req.sim.marker = table == "table3";
         req.arm = arm;
-        req.snapshots = snapshots;
+        req.maxSnapshots = snapshots;
+        req.nativeRate = args.has("native-rate");
         req.scoreWithTruth = true;
         req.textures = textures;
         req.progressLabel = table + " object " + std::to_string(i + 1) + "/" + std::to_string(n);
@@ -198,7 +200,7 @@ int runExperiment(int argc, char** argv) {
                           {"false_object", p.fo}});
     nlohmann::json doc = {{"experiment", table},
                           {"objects", n},
-                          {"snapshots_per_object", snapshots},
+                          {"snapshots_per_object", objects.empty() ? 0 : objects[0].snapshots.size()},
                           {"seed", settings.sim.seed},
                           {"textures", settings.sim.textures.empty() ? "procedural" : settings.sim.textures},
                           {"stereo_mode", settings.stereo.mode},

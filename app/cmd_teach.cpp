@@ -32,7 +32,7 @@ void printCounts(const char* what, const eval::FeatureCounts& c) {
 }  // namespace
 
 int runTrainArm(int argc, char** argv) {
-    Args args(argc, argv, 1, teachOptions({}), {});
+    Args args(argc, argv, 1, teachOptions({}), {"native-rate"});
     requireSimSource(args);
     hw::Settings settings;
     applySettings(settings, args);
@@ -45,7 +45,8 @@ int runTrainArm(int argc, char** argv) {
     req.sim = settings.sim;
     req.sim.object = "none";
     req.sim.distractor = false;
-    req.snapshots = args.getInt("snapshots", 18);
+    req.maxSnapshots = args.getInt("snapshots", 0);
+    req.nativeRate = args.has("native-rate");
     req.progressLabel = "train-arm";
     SessionOutcome run = runSimSession(settings, req);
 
@@ -62,7 +63,7 @@ int runTrainArm(int argc, char** argv) {
 }
 
 int runTeach(int argc, char** argv) {
-    Args args(argc, argv, 1, teachOptions({"object"}), {"replace"});
+    Args args(argc, argv, 1, teachOptions({"object"}), {"replace", "native-rate"});
     requireSimSource(args);
     hw::Settings settings;
     applySettings(settings, args);
@@ -81,7 +82,8 @@ int runTeach(int argc, char** argv) {
     req.sim = settings.sim;
     if (req.sim.object == "none") throw Error("sim.object is none: the gripper must hold an object to teach it");
     req.arm = arm;
-    req.snapshots = args.getInt("snapshots", 18);
+    req.maxSnapshots = args.getInt("snapshots", 0);
+    req.nativeRate = args.has("native-rate");
     req.scoreWithTruth = true;  // the simulator knows; the summary says how well it went
     req.progressLabel = "teach " + name;
     SessionOutcome run = runSimSession(settings, req);

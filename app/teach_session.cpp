@@ -33,7 +33,8 @@ double frameRateForSnapshots(const hw::sim::SimParams& sim, int snapshots, int i
 
 SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest& req) {
     hw::sim::SimParams simParams = req.sim;
-    if (req.snapshots > 0) simParams.frame_rate_hz = frameRateForSnapshots(simParams, req.snapshots, settings.snapshot.interval_frames);
+    if (!req.nativeRate)
+        simParams.frame_rate_hz = frameRateForSnapshots(simParams, kSnapshotsPerPath, settings.snapshot.interval_frames);
     auto rig = hw::sim::makeSimRig(simParams, req.textures);
     hw::MotionCommand motion = rig->defaultMotion();
     rig->arm().execute(motion);
@@ -62,12 +63,14 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
     out.surfaces = surfaces;
     StageTimings sum;
     int64_t processed = 0;
+    std::atomic<size_t> snapshotsTaken{0};
     auto listener = [&](std::shared_ptr<const FrameResult> r) {
         std::lock_guard lock(mutex);
         ++processed;
         sum.sift_ms += r->timings.sift_ms, sum.match_ms += r->timings.match_ms, sum.track_ms += r->timings.track_ms;
         sum.snapshot_ms += r->timings.snapshot_ms, sum.total_ms += r->timings.total_ms;
         if (r->snapshot) {
+            ++snapshotsTaken;
             out.snapshots.push_back(*r->snapshot);
             if (req.scoreWithTruth) {
                 std::vector<cv::Point2f> pts;
@@ -95,7 +98,9 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
         EngineRunner runner(engine, 4, listener);
         try {
             bool first = true;
-            while (first || rig->arm().busy()) {
+            auto enough = [&] { return req.maxSnapshots > 0 && snapshotsTaken >= size_t(req.maxSnapshots); };
+            int64_t framesNeeded = req.maxSnapshots > 0 ? int64_t(req.maxSnapshots) * settings.snapshot.interval_frames + 1 : 0;
+            while ((first || rig->arm().busy()) && !enough() && (framesNeeded == 0 || out.frames < framesNeeded)) {
                 first = false;
                 if (interrupted()) {
                     runner.cancel();
@@ -122,6 +127,10 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
         runner.wait();
     }
     progressDone();
+    if (req.maxSnapshots > 0 && out.snapshots.size() > size_t(req.maxSnapshots)) {
+        out.snapshots.resize(size_t(req.maxSnapshots));
+        if (!out.truth.empty()) out.truth.resize(size_t(req.maxSnapshots)), out.truthSurface.resize(size_t(req.maxSnapshots));
+    }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (processed > 0) {
         double n = double(processed);

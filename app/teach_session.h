@@ -30,12 +30,15 @@ struct SessionRequest {
     SessionKind kind = SessionKind::ObjectTeaching;
     hw::sim::SimParams sim;                   // the rig for this session
     std::shared_ptr<const ArmDatabase> arm;   // object sessions
-    int snapshots = 18;                       // frame rate chosen so the path gives this many (0: sim's rate)
+    int maxSnapshots = 0;                     // stop after this many snapshots (0: at the end of the path)
+    bool nativeRate = false;                  // keep sim.frame_rate_hz instead of the paper's 18 per square
     bool scoreWithTruth = false;
     std::string progressLabel;
     std::shared_ptr<const hw::sim::TextureSet> textures;  // loaded once for many sessions (optional)
 };
 
+// The paper's 18 snapshots along the square: the frame rate that gives them.
+constexpr int kSnapshotsPerPath = 18;
 // The frame rate at which the rig's path yields `snapshots` snapshots of `interval` frames.
 double frameRateForSnapshots(const hw::sim::SimParams& sim, int snapshots, int interval);
 

@@ -1,0 +1,69 @@
+// The paper's Tables 1-3, run small (two objects, six snapshots each) on the shared photographs,
+// asserting the shape of each result. The full experiments are `heft experiment` (see README).
+#include "cli_runner.h"
+
+#include <gtest/gtest.h>
+
+using namespace heft::test;
+
+namespace {
+
+nlohmann::json experiment(const std::string& table) {
+    auto out = scratch("exp-" + table) / "out.json";
+    auto r = runHeft({"experiment", table, "--objects", "2", "--snapshots", "6", "--mode", "improved", "--textures",
+                      shared("textures").string(), "--json", out.string()});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("paper"), std::string::npos);  // printed beside the paper's table
+    return readJson(out);
+}
+
+const nlohmann::json& row(const nlohmann::json& j, const std::string& config) {
+    for (const auto& r : j["rows"])
+        if (r["config"] == config) return r;
+    ADD_FAILURE() << "no row " << config;
+    static nlohmann::json none = nlohmann::json::object();
+    return none;
+}
+
+double v(const nlohmann::json& r, const char* key) { return r.at(key).get<double>(); }
+
+}  // namespace
+
+TEST(CliExperiment, Table1SeparatesObjectFromArm) {
+    HEFT_SKIP_WITHOUT("textures");
+    auto j = experiment("table1");
+    EXPECT_EQ(j["objects"].get<int>(), 2);
+    const auto& r = row(j, "baseline");
+    EXPECT_GE(v(r, "true_object"), 30.0);
+    EXPECT_GE(v(r, "true_arm"), 100.0);
+    EXPECT_GE(v(r, "object_precision"), 0.9);
+    EXPECT_GE(v(r, "arm_precision"), 0.95);
+}
+
+TEST(CliExperiment, Table2TheMotionFilterRemovesTheDistractor) {
+    HEFT_SKIP_WITHOUT("textures");
+    auto j = experiment("table2");
+    const auto& off = row(j, "filtering disabled");
+    const auto& on = row(j, "filtering enabled");
+    EXPECT_GT(off["false_object_on"]["distractor"].get<double>(), 5.0);
+    EXPECT_GE(v(off, "false_object"), 3.0 * v(on, "false_object"));
+    EXPECT_GE(v(on, "true_object"), 0.8 * v(off, "true_object"));
+}
+
+TEST(CliExperiment, Table3RefinementRemovesTheMarker) {
+    HEFT_SKIP_WITHOUT("textures");
+    auto j = experiment("table3");
+    const auto& off = row(j, "refinement disabled");
+    const auto& on = row(j, "refinement enabled");
+    EXPECT_GT(off["false_object_on"]["marker"].get<double>(), 5.0);
+    EXPECT_LE(v(on, "false_object"), 0.5 * v(off, "false_object"));
+    EXPECT_GE(v(on, "true_object"), 0.8 * v(off, "true_object"));
+}
+
+TEST(CliExperiment, BadArgumentsAreRefused) {
+    auto r = runHeft({"experiment", "table3", "--objects", "1", "--json", "/tmp/x.json"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("at least 2"), std::string::npos);
+    auto none = runHeft({"experiment", "--json", "/tmp/x.json"});
+    EXPECT_EQ(none.exitCode, 2);
+}
