@@ -9,10 +9,13 @@ using namespace heft::test;
 namespace fs = std::filesystem;
 
 namespace {
-void expectRefusal(const CliResult& r, const std::string& fragment) {
-    EXPECT_EQ(r.exitCode, 2) << r.err;
-    EXPECT_NE(r.err.find(fragment), std::string::npos) << "stderr: " << r.err;
-    EXPECT_NE(r.err.find("error"), std::string::npos);
+// A refusal: exit code 2 and an error message that names the fragment.
+::testing::AssertionResult refused(const CliResult& r, const std::string& fragment) {
+    if (r.exitCode != 2) return ::testing::AssertionFailure() << "exit code " << r.exitCode << ", stderr: " << r.err;
+    if (r.err.find(fragment) == std::string::npos)
+        return ::testing::AssertionFailure() << "stderr does not name '" << fragment << "': " << r.err;
+    if (r.err.find("error") == std::string::npos) return ::testing::AssertionFailure() << "no error in: " << r.err;
+    return ::testing::AssertionSuccess();
 }
 fs::path smallRecording() {
     auto dir = scratch("err") / "rec";
@@ -26,22 +29,22 @@ TEST(CliErrors, MissingOrUnreadableImages) {
     auto rec = smallRecording();
     auto json = (rec.parent_path() / "o.json").string();
     std::string calib = (rec / "calib.yml").string(), left = (rec / "left/000000.png").string();
-    expectRefusal(runHeft({"stereo-match", "--calib", calib, "--left", "/no/such.png", "--right", left, "--json", json}),
-                  "/no/such.png");
+    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", calib, "--left", "/no/such.png", "--right", left, "--json", json}),
+                  "/no/such.png"));
     auto notImage = rec.parent_path() / "text.png";
     std::ofstream(notImage) << "not an image";
-    expectRefusal(runHeft({"stereo-match", "--calib", calib, "--left", left, "--right", notImage.string(), "--json",
+    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", calib, "--left", left, "--right", notImage.string(), "--json",
                            json}),
-                  notImage.string());
+                  notImage.string()));
 }
 
 TEST(CliErrors, LeftAndRightOfDifferentSizes) {
     auto rec = smallRecording();
     HEFT_SKIP_WITHOUT("stereo/middlebury-motorcycle/im1.png");
-    expectRefusal(runHeft({"stereo-match", "--calib", (rec / "calib.yml").string(), "--left",
+    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", (rec / "calib.yml").string(), "--left",
                            (rec / "left/000000.png").string(), "--right",
                            shared("stereo/middlebury-motorcycle/im1.png").string(), "--json", "/tmp/x.json"}),
-                  "differs");
+                  "differs"));
 }
 
 TEST(CliErrors, MalformedOrUnrectifiableCalibration) {
@@ -49,35 +52,35 @@ TEST(CliErrors, MalformedOrUnrectifiableCalibration) {
     auto bad = rec.parent_path() / "bad.yml";
     std::ofstream(bad) << "%YAML:1.0\nM1: [1, 2\n";
     std::string l = (rec / "left/000000.png").string(), r = (rec / "right/000000.png").string();
-    expectRefusal(runHeft({"stereo-match", "--calib", bad.string(), "--left", l, "--right", r, "--json", "/tmp/x.json"}),
-                  bad.string());
+    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", bad.string(), "--left", l, "--right", r, "--json", "/tmp/x.json"}),
+                  bad.string()));
     auto vertical = rec.parent_path() / "vertical.yml";
     std::ofstream(vertical) << "%YAML:1.0\nimage_width: 640\nimage_height: 480\n"
                                "M1: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [500, 0, 320, 0, 500, 240, 0, 0, 1]\n"
                                "M2: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [500, 0, 320, 0, 500, 240, 0, 0, 1]\n"
                                "R: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
                                "T: !!opencv-matrix\n  rows: 3\n  cols: 1\n  dt: d\n  data: [0, -0.12, 0]\n";
-    expectRefusal(runHeft({"stereo-match", "--calib", vertical.string(), "--left", l, "--right", r, "--json",
+    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", vertical.string(), "--left", l, "--right", r, "--json",
                            "/tmp/x.json"}),
-                  "vertical");
-    expectRefusal(runHeft({"stereo-match", "--calib", "/no/calib.yml", "--left", l, "--right", r, "--json", "/tmp/x.json"}),
-                  "/no/calib.yml");
+                  "vertical"));
+    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", "/no/calib.yml", "--left", l, "--right", r, "--json", "/tmp/x.json"}),
+                  "/no/calib.yml"));
 }
 
 TEST(CliErrors, RecordingWithMissingFrames) {
     auto rec = smallRecording();
     fs::remove(rec / "left/000001.png");
-    expectRefusal(runHeft({"stereo-eval", "--recording", rec.string(), "--json", (rec.parent_path() / "e.json").string()}),
-                  "left/000001.png");
-    expectRefusal(runHeft({"stereo-eval", "--recording", "/no/recording", "--json", "/tmp/x.json"}), "/no/recording");
+    EXPECT_TRUE(refused(runHeft({"stereo-eval", "--recording", rec.string(), "--json", (rec.parent_path() / "e.json").string()}),
+                  "left/000001.png"));
+    EXPECT_TRUE(refused(runHeft({"stereo-eval", "--recording", "/no/recording", "--json", "/tmp/x.json"}), "/no/recording"));
 }
 
 TEST(CliErrors, BadOptionsAndParameters) {
-    expectRefusal(runHeft({"demo", "--frames", "many"}), "--frames");
-    expectRefusal(runHeft({"demo", "--bogus"}), "--bogus");
-    expectRefusal(runHeft({"demo", "--set", "stereo.mode=fancy"}), "stereo.mode");
-    expectRefusal(runHeft({"demo", "--set", "sim.no_such=1"}), "sim.no_such");
-    expectRefusal(runHeft({"sim-record", "--frames", "2"}), "--out");
+    EXPECT_TRUE(refused(runHeft({"demo", "--frames", "many"}), "--frames"));
+    EXPECT_TRUE(refused(runHeft({"demo", "--bogus"}), "--bogus"));
+    EXPECT_TRUE(refused(runHeft({"demo", "--set", "stereo.mode=fancy"}), "stereo.mode"));
+    EXPECT_TRUE(refused(runHeft({"demo", "--set", "sim.no_such=1"}), "sim.no_such"));
+    EXPECT_TRUE(refused(runHeft({"sim-record", "--frames", "2"}), "--out"));
     auto unknown = runHeft({"frobnicate"});
     EXPECT_EQ(unknown.exitCode, 2);
     EXPECT_NE(unknown.err.find("unknown command"), std::string::npos);
@@ -86,6 +89,6 @@ TEST(CliErrors, BadOptionsAndParameters) {
 TEST(CliErrors, RecordingRefusesToOverwrite) {
     auto rec = smallRecording();
     auto before = fs::file_size(rec / "frames.csv");
-    expectRefusal(runHeft({"sim-record", "--frames", "1", "--out", rec.string()}), "already holds a recording");
+    EXPECT_TRUE(refused(runHeft({"sim-record", "--frames", "1", "--out", rec.string()}), "already holds a recording"));
     EXPECT_EQ(fs::file_size(rec / "frames.csv"), before);  // nothing already stored is lost
 }
