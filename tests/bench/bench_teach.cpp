@@ -62,8 +62,7 @@ StereoFeatureSet redetect(const StereoFeatureSet& prev, int n, std::mt19937& rng
 // existing points and 500 new ones. Compare with BM_StereoFrame (SIFT of a pair).
 void BM_TrackerUpdate(benchmark::State& state) {
     std::mt19937 rng(1);
-    TrackerParams p;
-    p.max_unseen_s = 1e6;  // keep every trajectory alive: the count is the benchmark's subject
+    TrackerParams p;  // the defaults: the grid's cell is the radius after max_unseen_s (11 cm)
     TrajectoryTracker tracker(p, 0.1);
     StereoFeatureSet population = randomScene(int(state.range(0)), rng);
     tracker.update(population, 0, 0.0);
@@ -72,8 +71,10 @@ void BM_TrackerUpdate(benchmark::State& state) {
     frame.features.insert(frame.features.end(), fresh.features.begin(), fresh.features.end());
     cv::vconcat(frame.descriptors, fresh.descriptors, frame.descriptors);
     int64_t f = 1;
+    // Frames a millisecond apart, so that no trajectory retires during the benchmark and the
+    // population stays at 20,000 (each search still covers the 27 cells around the feature).
     for (auto _ : state) {
-        tracker.update(frame, f, double(f) / 15.0);
+        tracker.update(frame, f, double(f) * 1e-3);
         ++f;
     }
     state.counters["live_trajectories"] = double(tracker.size());
