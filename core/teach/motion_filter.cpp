@@ -109,10 +109,14 @@ std::optional<double> MotionFilter::distanceToArm(const Trajectory& t, const std
     if (params_.kinematics())
         return kinematicPathDistance(t.path, gripper, params_.min_common_frames, params_.kinematics_max_lag_s,
                                      params_.kinematics_lag_step_s);
+    // Over a few frames a circling object and a straight-moving arm look alike; a trajectory
+    // with a longer path is compared over more of it.
+    int need = std::clamp(int(t.path.size()), params_.min_common_frames,
+                          std::max(params_.min_common_frames, params_.full_common_frames));
     std::optional<double> best;
     for (const Trajectory* a : arm) {
         if (a->id == t.id) continue;
-        auto d = normalisedPathDistance(t.path, a->path, params_.min_common_frames);
+        auto d = normalisedPathDistance(t.path, a->path, need);
         if (d && (!best || *d < *best)) best = d;
     }
     return best;

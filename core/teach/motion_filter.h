@@ -23,6 +23,8 @@ namespace heft {
       "arm-features: the arm's trajectories (paper); kinematics: the gripper path the arm reports")                \
     X(double, path_threshold_m, 0.0096, "m", "Max eq. 3 distance to an arm path (paper: 0.21 + 3 x 0.25 cm)")      \
     X(int, min_common_frames, 3, "frames", "Paths are compared over at least this many matching frames")           \
+    X(int, full_common_frames, 6, "frames",                                                                        \
+      "A trajectory this long must share this many frames with its reference (a short overlap hides a turn)")    \
     X(int, min_arm_support, 2, "count",                                                                            \
       "An arm trajectory is a reference only when this many other arm trajectories move like it")                \
     X(bool, workspace_filter, true, "", "Drop features outside the workspace volume")                              \
