@@ -116,3 +116,18 @@ TEST(MotionFilter, ALoneArmTrajectoryIsNoReference) {
     ASSERT_EQ(refs.size(), 3u);
     for (auto* r : refs) EXPECT_NE(r->id, 4);
 }
+
+TEST(MotionFilter, ALongTrajectoryIsComparedOverMoreThanItsLastFrames) {
+    // The arm reference exists only for the last 3 frames; the candidate moved like it there but
+    // went another way before. With a 10-frame path it must share 6 frames: no verdict from 3.
+    MotionFilter filter({}, std::nullopt, std::nullopt);
+    Trajectory arm = trajectory(1, line(7, 3, {0, 0, 1}, {0.01f, 0, 0}));
+    std::deque<PathPoint> path = line(0, 7, {0.3f, -0.07f, 1}, {0, 0.01f, 0});
+    for (auto& p : line(7, 3, {0.3f, 0, 1}, {0.01f, 0, 0})) path.push_back(p);
+    Trajectory t = trajectory(2, path);
+    EXPECT_FALSE(filter.distanceToArm(t, {&arm}, {}));
+    MotionParams lenient;
+    lenient.full_common_frames = 3;
+    MotionFilter last3(lenient, std::nullopt, std::nullopt);
+    EXPECT_NEAR(*last3.distanceToArm(t, {&arm}, {}), 0.0, 1e-6);
+}
