@@ -11,7 +11,8 @@
 #include "hw/sim/sim_rig.h"
 
 #include <cstdio>
-#include <cstdlib>
+#include <fstream>
+#include <optional>
 #include <iostream>
 
 namespace heft::app {
@@ -47,6 +48,23 @@ Row score(const std::string& config, const std::vector<TaughtObject>& objects,
         row.total.add(c);
     }
     return row;
+}
+
+// One row per snapshot feature: where it is, what it was labelled and why, and what it truly is.
+void writeFeatureRows(std::ofstream& out, const std::string& object, const SessionOutcome& run) {
+    for (size_t si = 0; si < run.snapshots.size(); ++si)
+        for (size_t k = 0; k < run.snapshots[si].features.size(); ++k) {
+            const SnapshotFeature& f = run.snapshots[si].features[k];
+            std::string surface;
+            for (const auto& sf : run.surfaces)
+                if (sf.id == run.truthSurface[si][k]) surface = sf.name;
+            out << '"' << object << "\"," << si << ',' << f.feature.left.pt.x << ',' << f.feature.left.pt.y << ','
+                << f.feature.position_m.z() << ',' << f.feature.left.size << ',' << f.trajectoryId << ','
+                << featureLabelName(f.label) << ',' << surfaceClassName(run.truth[si][k]) << ",\"" << surface << "\","
+                << f.armRatio << ',' << f.armMatch << ',' << f.armShape << ',' << f.inWorkspace << ','
+                << f.pathDistance_m << ',' << f.pathFrames << ',' << f.pathKept << ',' << f.trajectoryArmVotes << ','
+                << f.trajectoryVotes << '\n';
+        }
 }
 
 nlohmann::json countsJson(const eval::FeatureCounts& c) {
@@ -93,7 +111,7 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
 }  // namespace
 
 int runExperiment(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots"}), {"native-rate"});
+    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots", "features-csv"}), {"native-rate"});
     if (args.positional().size() != 1) throw Error("name one experiment: table1, table2 or table3");
     std::string table = args.positional()[0];
     if (table != "table1" && table != "table2" && table != "table3")
@@ -106,6 +124,13 @@ int runExperiment(int argc, char** argv) {
     int snapshots = args.getInt("snapshots", 0);
     if (snapshots < 0) throw Error("--snapshots must not be negative (0: the whole square)");
     std::string jsonPath = args.require("json");
+    std::optional<std::ofstream> csv;
+    if (args.has("features-csv")) {
+        csv.emplace(args.require("features-csv"));
+        if (!*csv) throw Error("cannot write " + args.require("features-csv"));
+        *csv << "object,snapshot,x_px,y_px,depth_m,size_px,trajectory,label,truth,surface,arm_ratio,arm_match,"
+                "arm_shape,in_workspace,path_distance_m,path_frames,path_kept,trajectory_arm_votes,trajectory_votes\n";
+    }
     installInterruptHandler();
 
     auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
@@ -148,17 +173,7 @@ int runExperiment(int argc, char** argv) {
         sessions.push_back({{"object", name}, {"frames", run.frames}, {"snapshots", run.snapshots.size()},
                             {"seconds", run.seconds}, {"ms_per_frame", run.meanTimings.total_ms}});
         seconds += run.seconds;
-        if (std::getenv("HEFT_DEBUG_FO")) {
-            for (size_t si = 0; si < run.snapshots.size(); ++si)
-                for (size_t k = 0; k < run.snapshots[si].features.size(); ++k) {
-                    const auto& f = run.snapshots[si].features[k];
-                    std::fprintf(stderr, "FEAT %d %zu %d %d %.3f %.4f %d %.1f %.1f %.3f %lld %d %d %.1f %d %d\n", i, si,
-                                 int(f.label), int(run.truth[si][k]), f.armRatio, f.pathDistance_m, int(f.pathKept),
-                                 f.feature.left.pt.x, f.feature.left.pt.y, f.feature.position_m.z(),
-                                 static_cast<long long>(f.trajectoryId), f.trajectoryArmVotes, f.trajectoryVotes,
-                                 f.feature.left.size, int(run.truthSurface[si][k]), int(f.pathFrames));
-                }
-        }
+        if (csv) writeFeatureRows(*csv, name, run);
         objects.push_back({name, std::move(run.snapshots)});
         truth.push_back(std::move(run.truth));
     }

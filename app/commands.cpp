@@ -20,7 +20,7 @@ const std::vector<Command>& commands() {
          "Arm training: the motion with an empty gripper; stores the arm feature database", runTrainArm},
         {"teach", "--source sim --object NAME --db DB [--seed S] [--snapshots N] [--native-rate] [--replace]",
          "Teach one object: snapshots, arm separation, motion filter; stores its labelled features", runTeach},
-        {"experiment", "table1|table2|table3 [--objects N] [--seed S] [--textures DIR] [--snapshots N] [--native-rate] --json OUT",
+        {"experiment", "table1|table2|table3 [--objects N] [--seed S] [--textures DIR] [--snapshots N] [--native-rate] [--features-csv OUT] --json OUT",
          "The paper's Tables 1-3 end to end on the simulated rig, scored against ground truth", runExperiment},
         {"params", "[--json OUT]", "Every parameter with its default, unit and description", runParams},
     };

@@ -31,7 +31,7 @@ namespace heft {
       "Database features this close are copies of one point (the tracker's descriptor threshold)")     \
     X(double, max_distance, 250.0, "SIFT units",                                                         \
       "An arm match is also this close (the tracker's threshold: the same point seen again; 0: ratio only)") \
-    X(double, shape_radius_m, 0.01, "m",                                                                 \
+    X(double, shape_radius_m, 0.03, "m",                                                                 \
       "A feature this close to where training saw the arm at the same pose is arm (0: descriptors only, as the paper)")
 
 // What training stored: each arm feature's descriptor, its training trajectory, and where it was

@@ -137,6 +137,20 @@ MotionCommand SimRig::defaultMotion() const {
     return squarePath(scene_.pathCentre, scene_.pathSide, params_.arm_speed_mps);
 }
 
+unsigned SimRig::sessionSeed() const {
+    // Sessions with different contents (an arm training run, each object's teaching run) see
+    // different sensor noise and flicker even with one --seed, as two runs of a real camera do:
+    // an arm database must not match the teaching run's arm by sharing its noise.
+    uint32_t h = 2166136261u;
+    auto mix = [&](uint32_t v) { h = (h ^ v) * 16777619u; };
+    mix(uint32_t(params_.seed));
+    for (char c : params_.object) mix(uint8_t(c));
+    mix(uint32_t(params_.object_index));
+    mix(params_.distractor ? 1u : 0u);
+    mix(params_.marker ? 2u : 0u);
+    return h;
+}
+
 uint16_t SimRig::addSurface(SurfaceClass cls, const std::string& name) {
     uint16_t id = uint16_t(surfaces_.size() + 1);
     surfaces_.push_back({id, cls, name});
@@ -364,7 +378,7 @@ void SimRig::renderAt(double t, cv::Mat& left, cv::Mat& right, GroundTruth* trut
     std::vector<Facet> facets = static_;
     buildDynamic(t, facets);
     // One generator per frame, seeded by (seed, time), so any frame renders the same in any order.
-    std::mt19937 rng(unsigned(params_.seed) * 1000003u + unsigned(std::lround(t * 1000.0)));
+    std::mt19937 rng(sessionSeed() * 1000003u + unsigned(std::lround(t * 1000.0)));
     Lighting light;
     light.gain = gainAt(t, rng);
     cv::Vec3f bg(float(scene_.backgroundColour.x()), float(scene_.backgroundColour.y()),

@@ -39,6 +39,7 @@ public:
 
 private:
     uint16_t addSurface(SurfaceClass cls, const std::string& name);
+    unsigned sessionSeed() const;
     void buildStatic();
     void buildDynamic(double t, std::vector<Facet>& out) const;
     void addLink(std::vector<Facet>& out, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,
