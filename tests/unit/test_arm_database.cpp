@@ -98,3 +98,32 @@ TEST(ArmDatabase, EmptyOrForeignDatabasesAreRefused) {
         EXPECT_NE(std::string(e.what()).find("64"), std::string::npos);
     }
 }
+
+TEST(ArmDatabase, TheArmShapeTestFindsTheArmWhereTrainingSawIt) {
+    // Training saw four arm features at snapshot 2; this run's arm is 5 cm to the right.
+    ArmFeatures trained;
+    for (unsigned i = 0; i < 4; ++i) {
+        trained.descriptors.push_back(randomDescriptor(10 + i));
+        trained.groups.push_back(i);
+        trained.positions_m.emplace_back(0.1f * float(i), 0.f, 1.f);
+        trained.snapshotOf.push_back(2);
+    }
+    ArmDatabase arm(trained, {});
+    cv::Mat queries;
+    std::vector<Eigen::Vector3f> positions;
+    for (int i = 0; i < 3; ++i) {  // three arm features seen again
+        queries.push_back(cv::Mat(descriptorAt(trained.descriptors.row(i), 50, 20 + i)));
+        positions.push_back(trained.positions_m[size_t(i)] + Eigen::Vector3f(0.05f, 0, 0));
+    }
+    auto matches = arm.match(queries);
+    auto frame = arm.alignShape(2, matches, positions);
+    ASSERT_TRUE(frame);
+    EXPECT_NEAR(frame->offset_m.x(), 0.05f, 1e-5);
+    // The fourth arm feature, whose look changed: found by where it is, not by its descriptor.
+    EXPECT_TRUE(arm.onArmShape(*frame, Eigen::Vector3f(0.35f + 0.01f, 0.f, 1.f)));
+    EXPECT_FALSE(arm.onArmShape(*frame, Eigen::Vector3f(0.35f, 0.1f, 1.f)));
+    // Another snapshot number, or too few matches: no test.
+    EXPECT_FALSE(arm.alignShape(3, matches, positions));
+    matches.resize(2), positions.resize(2);
+    EXPECT_FALSE(arm.alignShape(2, matches, positions));
+}
