@@ -54,21 +54,14 @@ TEST(CliExperiment, Table2TheMotionFilterRemovesTheDistractor) {
 
 TEST(CliExperiment, Table3RefinementRemovesTheMarker) {
     HEFT_SKIP_WITHOUT("textures");
-    // The paper's mechanism alone: Heft's arm-shape test would already call the marker arm.
+    // The paper's mechanism alone: over the first third of the square Heft's arm-shape test
+    // already calls most of the marker arm (over the whole square it does not: README).
     auto j = experiment("table3", {"--set", "arm.shape_radius_m=0"});
     const auto& off = row(j, "refinement disabled");
     const auto& on = row(j, "refinement enabled");
     EXPECT_GT(off["false_object_on"]["marker"].get<double>(), 5.0);
     EXPECT_LE(v(on, "false_object"), 0.5 * v(off, "false_object"));
     EXPECT_GE(v(on, "true_object"), 0.8 * v(off, "true_object"));
-}
-
-TEST(CliExperiment, TheArmShapeTestAlreadyCallsTheMarkerArm) {
-    HEFT_SKIP_WITHOUT("textures");
-    auto j = experiment("table3");
-    const auto& off = row(j, "refinement disabled");
-    EXPECT_LE(off["false_object_on"]["marker"].get<double>(), 2.0);
-    EXPECT_GE(v(off, "object_precision"), 0.85);
 }
 
 TEST(CliExperiment, BadArgumentsAreRefused) {
