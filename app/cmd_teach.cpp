@@ -4,6 +4,7 @@
 #include "app/teach_session.h"
 #include "core/error.h"
 #include "core/teach/feature_store.h"
+#include "core/teach/refiner.h"
 
 #include <cstdio>
 #include <iostream>
@@ -96,6 +97,12 @@ int runTeach(int argc, char** argv) {
     for (const auto& s : object.snapshots) objectFeatures += s.count(FeatureLabel::Object);
     if (TaughtObject* old = store.object(name)) *old = std::move(object);
     else store.objects.push_back(std::move(object));
+    if (settings.refine.enabled && store.objects.size() > 1) {
+        // Cross-object refinement over everything the database holds, this object included.
+        RefineReport report = refineAcrossObjects(store.objects, settings.refine);
+        std::printf("refinement across %zu objects: %zu snapshot pairs compared, %zu object features marked arm\n",
+                    store.objects.size(), report.compared, report.marked);
+    }
     store.save(db);
     std::printf("taught '%s': %lld frames at %.2f Hz, %zu snapshots, %zu object features -> %s (%zu objects)\n"
                 "  %.1f s (%.0f ms per frame: SIFT %.0f, matching %.1f, tracking %.1f, snapshots %.1f)\n",

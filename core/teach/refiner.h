@@ -19,7 +19,7 @@
 namespace heft {
 
 #define HEFT_REFINE_PARAMS(X)                                                                                  \
-    X(bool, enabled, false, "", "Compare each object's snapshots with other objects' (paper Table 3)")        \
+    X(bool, enabled, false, "", "teach: refine every stored object against the others after teaching (Table 3)") \
     X(double, ratio, 0.8, "1", "Lowe's ratio for a feature common to two snapshots")                          \
     X(double, max_distance, 250.0, "SIFT units",                                                              \
       "A common feature is also this close (the tracker's threshold; 0: the ratio alone, as the paper)")      \

@@ -51,6 +51,17 @@ TEST(CliTeach, TrainThenTeachStoresLabelledSnapshots) {
     EXPECT_EQ(slurp(db), stored);
 }
 
+TEST(CliTeach, RefinementAcrossTheStoredObjects) {
+    auto db = copyOf(trainedArm(), "teach-refine");
+    auto a = runHeft({"teach", "--source", "sim", "--object", "a", "--db", db.string(), "--snapshots", "3"});
+    ASSERT_EQ(a.exitCode, 0) << a.err;
+    auto b = runHeft({"teach", "--source", "sim", "--object", "b", "--db", db.string(), "--snapshots", "3", "--set",
+                      "sim.object=can", "--set", "sim.object_index=1", "--set", "refine.enabled=true"});
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    EXPECT_NE(b.out.find("refinement across 2 objects"), std::string::npos) << b.out;
+    EXPECT_NE(b.out.find("(2 objects)"), std::string::npos) << b.out;
+}
+
 TEST(CliTeach, TeachingWithoutAnArmDatabaseIsRefused) {
     auto db = scratch("teach-noarm") / "db.yml";
     auto r = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string()});
