@@ -23,23 +23,32 @@ void MotionParams::validate() const {
         throw Error("motion.kinematics_max_lag_s must not be negative and the step must be positive");
 }
 
+namespace {
+
+// Eq. 2-3 over matched positions (first path, second path), in frame order: both relative to their
+// last matched position, then the mean distance between them.
+double meanNormalisedDistance(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& common) {
+    const Eigen::Vector3d pm = common.back().first, qm = common.back().second;
+    double sum = 0;
+    for (const auto& [p, q] : common) sum += ((p - pm) - (q - qm)).norm();
+    return sum / double(common.size());
+}
+
+}  // namespace
+
 std::optional<double> normalisedPathDistance(const std::deque<PathPoint>& a, const std::deque<PathPoint>& b,
                                              int minCommon) {
     // Both paths are in frame order: walk them together, collecting the common frames.
-    thread_local std::vector<std::pair<const PathPoint*, const PathPoint*>> common;
+    thread_local std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> common;
     common.clear();
     size_t i = 0, j = 0;
     while (i < a.size() && j < b.size()) {
         if (a[i].frame < b[j].frame) ++i;
         else if (b[j].frame < a[i].frame) ++j;
-        else common.emplace_back(&a[i++], &b[j++]);
+        else common.emplace_back(a[i++].position_m.cast<double>(), b[j++].position_m.cast<double>());
     }
     if (int(common.size()) < minCommon) return std::nullopt;
-    // Eq. 2: relative to the last matching frame m; eq. 3: mean |p_a - q_a|.
-    Eigen::Vector3f pm = common.back().first->position_m, qm = common.back().second->position_m;
-    double sum = 0;
-    for (auto [p, q] : common) sum += ((p->position_m - pm) - (q->position_m - qm)).norm();
-    return sum / double(common.size());
+    return meanNormalisedDistance(common);
 }
 
 namespace {
@@ -66,10 +75,7 @@ std::optional<double> kinematicPathDistance(const std::deque<PathPoint>& path, c
         for (const auto& p : path)
             if (auto g = gripperAt(gripper, p.time_s + lag)) common.emplace_back(p.position_m.cast<double>(), *g);
         if (int(common.size()) < minCommon) continue;
-        Eigen::Vector3d pm = common.back().first, qm = common.back().second;
-        double sum = 0;
-        for (const auto& [p, q] : common) sum += ((p - pm) - (q - qm)).norm();
-        double d = sum / double(common.size());
+        double d = meanNormalisedDistance(common);
         if (!best || d < *best) best = d;
     }
     return best;

@@ -19,7 +19,7 @@ namespace heft {
     X(double, arm_speed_mps, 0.0, "m/s",                                                                        \
       "ArmSpeed of eq. 1 and of the snapshot rule: the fastest the held object moves (0: the arm's commanded speed)") \
     X(double, position_tolerance_m, 0.01, "m",                                                                  \
-      "Added to eq. 1's radius: the stereo triangulation noise of a feature (paper: 0, see tracker.cpp)")      \
+      "Added to eq. 1's radius: the stereo triangulation noise of a feature (paper: 0)")      \
     X(double, orientation_threshold_deg, 5.0, "deg", "oriThreshold (paper: 1.3 + 3 x 1.2 after 3 frames)")     \
     X(double, descriptor_threshold, 250.0, "SIFT units", "ftrVecThreshold (paper: 100 + 3 x 50 after 3 frames)") \
     X(double, max_unseen_s, 1.0, "s", "A trajectory not extended for this long is retired (bounds memory)")    \
