@@ -28,6 +28,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d flann 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(SQLite3 REQUIRED)
 find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets)
 
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

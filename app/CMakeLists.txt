@@ -11,6 +11,7 @@ add_executable(heft
   cmd_gui.cpp
   cmd_teach.cpp
   cmd_experiment.cpp
+  cmd_db.cpp
   teach_session.cpp
 )
 target_link_libraries(heft PRIVATE heft_ui heft_hw heft_core nlohmann_json::nlohmann_json Qt6::Core)

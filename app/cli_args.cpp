@@ -30,7 +30,7 @@ Args::Args(int argc, char** argv, int first, std::set<std::string> valued, std::
                 value = argv[++i];
             }
             if (name == "set") sets_.push_back(value);
-            else values_[name] = value;
+            else values_[name] = value, all_[name].push_back(value);
         } else {
             throw Error("unknown option --" + name);
         }
@@ -40,6 +40,11 @@ Args::Args(int argc, char** argv, int first, std::set<std::string> valued, std::
 std::string Args::get(const std::string& name, const std::string& fallback) const {
     auto it = values_.find(name);
     return it == values_.end() ? fallback : it->second;
+}
+
+std::vector<std::string> Args::getAll(const std::string& name) const {
+    auto it = all_.find(name);
+    return it == all_.end() ? std::vector<std::string>() : it->second;
 }
 
 std::string Args::require(const std::string& name) const {

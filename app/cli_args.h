@@ -16,12 +16,14 @@ public:
     bool has(const std::string& name) const { return values_.count(name) || flags_.count(name); }
     std::string get(const std::string& name, const std::string& fallback) const;
     std::string require(const std::string& name) const;  // throws heft::Error when absent
+    std::vector<std::string> getAll(const std::string& name) const;  // every value of a repeated option
     int getInt(const std::string& name, int fallback) const;
     const std::vector<std::string>& assignments() const { return sets_; }
     const std::vector<std::string>& positional() const { return positional_; }
 
 private:
-    std::map<std::string, std::string> values_;
+    std::map<std::string, std::string> values_;  // the last value of each
+    std::map<std::string, std::vector<std::string>> all_;
     std::set<std::string> flags_;
     std::vector<std::string> sets_;
     std::vector<std::string> positional_;

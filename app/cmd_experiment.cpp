@@ -6,7 +6,6 @@
 #include "app/json_file.h"
 #include "app/teach_session.h"
 #include "core/error.h"
-#include "core/teach/feature_store.h"
 #include "core/teach/refiner.h"
 #include "hw/sim/sim_rig.h"
 

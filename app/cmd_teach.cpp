@@ -1,9 +1,10 @@
-// train-arm and teach: real teaching sessions on the simulated rig, stored in a feature database.
+// train-arm and teach: real teaching sessions on the simulated rig, stored snapshot by snapshot
+// in the object database (one transaction each: a killed session keeps what it committed).
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/teach_session.h"
+#include "core/db/object_database.h"
 #include "core/error.h"
-#include "core/teach/feature_store.h"
 #include "core/teach/refiner.h"
 
 #include <cstdio>
@@ -20,7 +21,7 @@ void requireSimSource(const Args& args) {
 }
 
 std::set<std::string> teachOptions(std::set<std::string> more) {
-    more.insert({"source", "db", "snapshots"});
+    more.insert({"source", "db", "snapshots", "busy-timeout-ms"});
     return pipelineOptions(std::move(more));
 }
 
@@ -30,6 +31,12 @@ void printCounts(const char* what, const eval::FeatureCounts& c) {
                 what, c.true_arm, c.true_object, c.false_arm, c.false_object, c.objectPrecision(), c.armPrecision());
 }
 
+std::string sourceOf(const hw::Settings& settings) {
+    return "sim (seed " + std::to_string(settings.sim.seed) + ", object " + settings.sim.object + " #" +
+           std::to_string(settings.sim.object_index) +
+           (settings.sim.textures.empty() ? std::string() : ", textures " + settings.sim.textures) + ")";
+}
+
 }  // namespace
 
 int runTrainArm(int argc, char** argv) {
@@ -37,8 +44,8 @@ int runTrainArm(int argc, char** argv) {
     requireSimSource(args);
     hw::Settings settings;
     applySettings(settings, args);
-    std::string db = args.require("db");
-    FeatureStore store = FeatureStore::load(db);  // refuses a foreign file before the session runs
+    std::string path = args.require("db");
+    db::ObjectDatabase database(path, db::ObjectDatabase::Access::ReadWrite, args.getInt("busy-timeout-ms", 5000));
     installInterruptHandler();
 
     SessionRequest req;
@@ -49,17 +56,20 @@ int runTrainArm(int argc, char** argv) {
     req.maxSnapshots = args.getInt("snapshots", 0);
     req.nativeRate = args.has("native-rate");
     req.progressLabel = "train-arm";
+    int64_t session = database.beginSession(db::SessionKind::ArmTraining, "", sourceOf(settings),
+                                            settingsJson(settings).dump());
+    req.onSnapshot = [&](const Snapshot& s) { database.addSnapshot(session, s); };
     SessionOutcome run = runSimSession(settings, req);
 
-    store.arm = armFeaturesFrom(run.snapshots, run.source);
-    if (store.arm->descriptors.empty())
-        throw Error("the training session found no moving arm features; the database is unchanged");
-    store.save(db);
+    ArmFeatures arm = armFeaturesFrom(run.snapshots, run.source);
+    if (arm.descriptors.empty())
+        throw Error("the training session found no moving arm features; the arm database is unchanged");
+    database.endSession(session, run.frames, run.frameRate_hz, false);
     std::printf("arm training: %lld frames at %.2f Hz, ArmSpeed %.3f m/s, %zu snapshots, %d arm features -> %s\n"
                 "  %.1f s (%.0f ms per frame: SIFT %.0f, matching %.1f, tracking %.1f)\n",
                 static_cast<long long>(run.frames), run.frameRate_hz, run.armSpeed_mps, run.snapshots.size(),
-                store.arm->descriptors.rows, db.c_str(), run.seconds, run.meanTimings.total_ms,
-                run.meanTimings.sift_ms, run.meanTimings.match_ms, run.meanTimings.track_ms);
+                arm.descriptors.rows, path.c_str(), run.seconds, run.meanTimings.total_ms, run.meanTimings.sift_ms,
+                run.meanTimings.match_ms, run.meanTimings.track_ms);
     return 0;
 }
 
@@ -68,48 +78,52 @@ int runTeach(int argc, char** argv) {
     requireSimSource(args);
     hw::Settings settings;
     applySettings(settings, args);
-    std::string db = args.require("db");
+    std::string path = args.require("db");
     std::string name = args.require("object");
     if (name.empty()) throw Error("--object needs a name");
-    FeatureStore store = FeatureStore::load(db);
-    if (!store.arm) throw Error(db + " holds no arm feature database: run `heft train-arm --db " + db + "` first");
-    if (store.object(name) && !args.has("replace"))
-        throw Error(db + " already holds an object named '" + name + "' (--replace re-teaches it)");
-    auto arm = std::make_shared<const ArmDatabase>(*store.arm, settings.arm);
+    if (settings.sim.object == "none") throw Error("sim.object is none: the gripper must hold an object to teach it");
+    db::ObjectDatabase database(path, db::ObjectDatabase::Access::ReadWrite, args.getInt("busy-timeout-ms", 5000));
+    std::optional<ArmFeatures> armFeatures = database.armFeatures();
+    if (!armFeatures) throw Error(path + " holds no arm feature database: run `heft train-arm --db " + path + "` first");
+    if (database.taught(name) && !args.has("replace"))
+        throw Error(path + " already holds an object named '" + name + "' (--replace re-teaches it)");
+    auto arm = std::make_shared<const ArmDatabase>(*armFeatures, settings.arm);
     installInterruptHandler();
 
     SessionRequest req;
     req.kind = SessionKind::ObjectTeaching;
     req.sim = settings.sim;
-    if (req.sim.object == "none") throw Error("sim.object is none: the gripper must hold an object to teach it");
     req.arm = arm;
     req.maxSnapshots = args.getInt("snapshots", 0);
     req.nativeRate = args.has("native-rate");
     req.scoreWithTruth = true;  // the simulator knows; the summary says how well it went
     req.progressLabel = "teach " + name;
+    int64_t session = database.beginSession(db::SessionKind::ObjectTeaching, name, sourceOf(settings),
+                                            settingsJson(settings).dump());
+    req.onSnapshot = [&](const Snapshot& s) { database.addSnapshot(session, s); };
     SessionOutcome run = runSimSession(settings, req);
 
     eval::FeatureCounts counts;
     for (size_t i = 0; i < run.snapshots.size(); ++i)
         counts.add(eval::countFeatures(run.snapshots[i], run.truth[i], [](const SnapshotFeature& f) { return f.label; }));
-    TaughtObject object{name, std::move(run.snapshots)};
     size_t objectFeatures = 0;
-    for (const auto& s : object.snapshots) objectFeatures += s.count(FeatureLabel::Object);
-    if (TaughtObject* old = store.object(name)) *old = std::move(object);
-    else store.objects.push_back(std::move(object));
-    if (settings.refine.enabled && store.objects.size() > 1) {
+    for (const auto& s : run.snapshots) objectFeatures += s.count(FeatureLabel::Object);
+    // The new session replaces the object's earlier ones (--replace, or sessions interrupted).
+    database.endSession(session, run.frames, run.frameRate_hz, true);
+    size_t objects = database.objects().size();
+    if (settings.refine.enabled && objects > 1) {
         // Cross-object refinement over everything the database holds, this object included.
-        RefineReport report = refineAcrossObjects(store.objects, settings.refine);
+        std::vector<TaughtObject> all = database.taughtObjects();
+        RefineReport report = refineAcrossObjects(all, settings.refine);
+        database.updateLabels(all);
         std::printf("refinement across %zu objects: %zu snapshot pairs compared, %zu object features marked arm\n",
-                    store.objects.size(), report.compared, report.marked);
+                    all.size(), report.compared, report.marked);
     }
-    store.save(db);
     std::printf("taught '%s': %lld frames at %.2f Hz, %zu snapshots, %zu object features -> %s (%zu objects)\n"
                 "  %.1f s (%.0f ms per frame: SIFT %.0f, matching %.1f, tracking %.1f, snapshots %.1f)\n",
-                name.c_str(), static_cast<long long>(run.frames), run.frameRate_hz, store.object(name)->snapshots.size(),
-                objectFeatures, db.c_str(), store.objects.size(), run.seconds, run.meanTimings.total_ms,
-                run.meanTimings.sift_ms, run.meanTimings.match_ms, run.meanTimings.track_ms,
-                run.meanTimings.snapshot_ms);
+                name.c_str(), static_cast<long long>(run.frames), run.frameRate_hz, run.snapshots.size(),
+                objectFeatures, path.c_str(), objects, run.seconds, run.meanTimings.total_ms, run.meanTimings.sift_ms,
+                run.meanTimings.match_ms, run.meanTimings.track_ms, run.meanTimings.snapshot_ms);
     printCounts("against the simulator's ground truth", counts);
     return 0;
 }

@@ -22,6 +22,8 @@ const std::vector<Command>& commands() {
          "Teach one object: snapshots, arm separation, motion filter; stores its labelled features", runTeach},
         {"experiment", "table1|table2|table3 [--objects N] [--seed S] [--textures DIR] [--snapshots N] [--native-rate] [--features-csv OUT] --json OUT",
          "The paper's Tables 1-3 end to end on the simulated rig, scored against ground truth", runExperiment},
+        {"db", "info|check|export|import|merge|migrate|rename|delete DB [...]",
+         "The object database: summary, integrity check, JSON export/import, merging databases", runDb},
         {"params", "[--json OUT]", "Every parameter with its default, unit and description", runParams},
     };
     return table;

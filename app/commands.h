@@ -25,5 +25,6 @@ int runTrainArm(int argc, char** argv);
 int runTeach(int argc, char** argv);
 int runExperiment(int argc, char** argv);
 int runGui(int argc, char** argv);
+int runDb(int argc, char** argv);
 
 }  // namespace heft::app

@@ -45,4 +45,10 @@ void progressDone() {
     if (isatty(STDERR_FILENO)) std::cerr << '\n';
 }
 
+nlohmann::json settingsJson(hw::Settings& settings) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& p : settings.registry().list()) j[p.name] = settings.registry().get(p.name);
+    return j;
+}
+
 }  // namespace heft::app

@@ -64,14 +64,22 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
     StageTimings sum;
     int64_t processed = 0;
     std::atomic<size_t> snapshotsTaken{0};
+    std::string sinkError;  // guarded by mutex
     auto listener = [&](std::shared_ptr<const FrameResult> r) {
         std::lock_guard lock(mutex);
         ++processed;
         sum.sift_ms += r->timings.sift_ms, sum.match_ms += r->timings.match_ms, sum.track_ms += r->timings.track_ms;
         sum.snapshot_ms += r->timings.snapshot_ms, sum.total_ms += r->timings.total_ms;
-        if (r->snapshot) {
+        if (r->snapshot && (req.maxSnapshots == 0 || snapshotsTaken < size_t(req.maxSnapshots))) {
             ++snapshotsTaken;
             out.snapshots.push_back(*r->snapshot);
+            if (req.onSnapshot && sinkError.empty()) {
+                try {
+                    req.onSnapshot(*r->snapshot);
+                } catch (const std::exception& e) {
+                    sinkError = e.what();
+                }
+            }
             if (req.scoreWithTruth) {
                 std::vector<cv::Point2f> pts;
                 for (const auto& f : r->snapshot->features) pts.push_back(f.feature.left.pt);
@@ -102,6 +110,10 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
             int64_t framesNeeded = req.maxSnapshots > 0 ? int64_t(req.maxSnapshots) * settings.snapshot.interval_frames + 1 : 0;
             while ((first || rig->arm().busy()) && !enough() && (framesNeeded == 0 || out.frames < framesNeeded)) {
                 first = false;
+                {
+                    std::lock_guard lock(mutex);
+                    if (!sinkError.empty()) throw Error("storing a snapshot failed: " + sinkError);
+                }
                 if (interrupted()) {
                     runner.cancel();
                     progressDone();
@@ -120,11 +132,16 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
             runner.cancel();
             runner.wait();
             progressDone();
-            throw Error(std::string(e.what()) + "; " + std::to_string(out.snapshots.size()) +
-                        " snapshots were taken and discarded, nothing was stored");
+            throw Error(std::string(e.what()) + "; " + std::to_string(out.snapshots.size()) + " snapshots were taken" +
+                        (req.onSnapshot ? " (those stored stay stored; the session is marked incomplete)"
+                                        : " and discarded, nothing was stored"));
         }
         runner.finish();
         runner.wait();
+        if (!sinkError.empty()) {
+            progressDone();
+            throw Error("storing a snapshot failed: " + sinkError);
+        }
     }
     progressDone();
     if (req.maxSnapshots > 0 && out.snapshots.size() > size_t(req.maxSnapshots)) {

@@ -35,6 +35,9 @@ struct SessionRequest {
     bool scoreWithTruth = false;
     std::string progressLabel;
     std::shared_ptr<const hw::sim::TextureSet> textures;  // loaded once for many sessions (optional)
+    // Called on the engine's thread with each snapshot as it is taken (to store it at once); an
+    // exception it throws stops the session with its message.
+    std::function<void(const Snapshot&)> onSnapshot;
 };
 
 // The paper's 18 snapshots along the square: the frame rate that gives them.
@@ -42,8 +45,9 @@ constexpr int kSnapshotsPerPath = 18;
 // The frame rate at which the rig's path yields `snapshots` snapshots of `interval` frames.
 double frameRateForSnapshots(const hw::sim::SimParams& sim, int snapshots, int interval);
 
-// Runs the rig's default motion to its end. Throws heft::Error when the source fails or the
-// session is interrupted (SIGINT/SIGTERM); nothing is returned then.
+// Runs the rig's default motion to its end. Throws heft::Error when the source fails, the
+// snapshot sink fails, or the session is interrupted (SIGINT/SIGTERM); nothing is returned then
+// (what onSnapshot stored stays stored).
 SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest& request);
 
 // Installs SIGINT/SIGTERM handlers that cancel a running session cleanly.

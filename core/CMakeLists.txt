@@ -15,8 +15,13 @@ add_library(heft_core STATIC
   teach/refiner.cpp
   teach/teaching_engine.cpp
   teach/engine_runner.cpp
-  teach/feature_store.cpp
+  db/statement.cpp
+  db/sqlite_error.cpp
+  db/schema.cpp
+  db/object_database.cpp
+  db/db_json.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d
-                      opencv_flann opencv_imgcodecs Eigen3::Eigen Threads::Threads)
+                      opencv_flann opencv_imgcodecs Eigen3::Eigen Threads::Threads
+                      SQLite::SQLite3 nlohmann_json::nlohmann_json)

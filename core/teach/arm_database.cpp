@@ -1,4 +1,5 @@
 #include "core/teach/arm_database.h"
+#include "core/teach/snapshot.h"
 
 #include "core/error.h"
 #include "core/teach/descriptor.h"
@@ -136,6 +137,21 @@ std::vector<RatioMatch> ArmDatabase::match(const cv::Mat& queries) const {
         m.ratio = m.secondDistance > 0 ? m.nearestDistance / m.secondDistance : 1.f;
     }
     return out;
+}
+
+ArmFeatures armFeaturesFrom(const std::vector<Snapshot>& snapshots, const std::string& source) {
+    ArmFeatures a;
+    a.source = source;
+    a.snapshots = int(snapshots.size());
+    for (const auto& s : snapshots)
+        for (size_t i = 0; i < s.features.size(); ++i)
+            if (s.features[i].label == FeatureLabel::Arm) {
+                a.descriptors.push_back(s.descriptors.row(int(i)));
+                a.groups.push_back(s.features[i].trajectoryId);
+                a.positions_m.push_back(s.features[i].feature.position_m.cast<float>());
+                a.snapshotOf.push_back(s.number);
+            }
+    return a;
 }
 
 }  // namespace heft

@@ -22,6 +22,8 @@ namespace cv::flann { class Index; }
 
 namespace heft {
 
+struct Snapshot;
+
 #define HEFT_ARM_PARAMS(X)                                                                                  \
     X(double, ratio, 0.8, "1", "Lowe's ratio: nearest / second-nearest arm-database distance below this is arm") \
     X(int, kd_trees, 4, "count", "FLANN randomised KD-trees of the arm database")                         \
@@ -106,5 +108,8 @@ private:
     ArmParams params_;
     std::unique_ptr<cv::flann::Index> index_;
 };
+
+// The arm features of a training session's snapshots (Background-labelled features left out).
+ArmFeatures armFeaturesFrom(const std::vector<Snapshot>& snapshots, const std::string& source);
 
 }  // namespace heft

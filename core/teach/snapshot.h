@@ -36,9 +36,11 @@ struct SnapshotFeature {
 FeatureLabel labelWith(const SnapshotFeature& f, bool motionFilter);
 
 struct Snapshot {
+    int64_t id = 0;  // row in the object database (0: not stored)
     int number = 0;  // 0, 1, ... within its session
     int64_t frame = 0;
     double time_s = 0;
+    cv::Size imageSize;  // of the left image the features were found in
     std::vector<SnapshotFeature> features;
     cv::Mat descriptors;  // row i: descriptor of features[i], CV_32F x 128
     size_t count(FeatureLabel l) const;

@@ -82,6 +82,7 @@ std::shared_ptr<Snapshot> TeachingEngine::takeSnapshot(int64_t frame, double tim
     s->number = int(snapshots_.size());
     s->frame = frame;
     s->time_s = time_s;
+    s->imageSize = setup_.calibration.imageSize();
     std::vector<int64_t> ids = snapshotter_.take(tracker_, frame);
     s->descriptors.create(int(ids.size()), kSiftDescriptorSize, CV_32F);
     for (size_t i = 0; i < ids.size(); ++i) {

@@ -1,0 +1,158 @@
+// heft db info|check|export|import|merge|migrate|rename|delete: inspect and maintain object databases.
+#include "app/commands.h"
+#include "app/common.h"
+#include "app/json_file.h"
+#include "core/db/db_json.h"
+#include "core/db/object_database.h"
+#include "core/error.h"
+
+#include <cstdio>
+#include <filesystem>
+
+namespace heft::app {
+
+namespace {
+
+using db::ObjectDatabase;
+
+std::string onlyPositional(const Args& args, const char* what) {
+    if (args.positional().size() != 1) throw Error(std::string("heft db ") + what + " takes one database: DB");
+    return args.positional()[0];
+}
+
+nlohmann::json infoJson(const db::DatabaseInfo& i, const std::string& path) {
+    nlohmann::json objects = nlohmann::json::array();
+    for (const auto& o : i.perObject)
+        objects.push_back({{"name", o.name}, {"sessions", o.sessions}, {"snapshots", o.snapshots},
+                           {"object_features", o.objectFeatures}});
+    return {{"path", path}, {"schema_version", i.schemaVersion}, {"objects", i.objects}, {"sessions", i.sessions},
+            {"incomplete_sessions", i.incompleteSessions}, {"snapshots", i.snapshots}, {"features", i.features},
+            {"object_features", i.objectFeatures}, {"arm_features", i.armFeatures}, {"arm_session", i.armSession},
+            {"test_images", i.testImages}, {"labelled_images", i.labelledImages}, {"experiments", i.experiments},
+            {"file_bytes", i.fileBytes}, {"per_object", objects}};
+}
+
+int info(int argc, char** argv) {
+    Args args(argc, argv, 2, {"json"}, {});
+    std::string path = onlyPositional(args, "info");
+    ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
+    db::DatabaseInfo i = database.info();
+    if (args.has("json")) writeJson(infoJson(i, path), args.require("json"));
+    std::printf("%s: Heft database, schema version %d, %.1f MiB\n", path.c_str(), i.schemaVersion,
+                double(i.fileBytes) / (1024.0 * 1024.0));
+    std::printf("  %lld objects, %lld sessions (%lld incomplete), %lld snapshots, %lld features (%lld object)\n",
+                (long long)i.objects, (long long)i.sessions, (long long)i.incompleteSessions, (long long)i.snapshots,
+                (long long)i.features, (long long)i.objectFeatures);
+    std::printf("  arm database: %s\n", i.armSession ? (std::to_string(i.armFeatures) + " arm features (session " +
+                                                        std::to_string(i.armSession) + ")").c_str()
+                                                      : "none (run heft train-arm)");
+    std::printf("  %lld test images (%lld labelled), %lld experiment results\n", (long long)i.testImages,
+                (long long)i.labelledImages, (long long)i.experiments);
+    for (const auto& o : i.perObject)
+        std::printf("  object '%s': %lld sessions, %lld snapshots, %lld object features\n", o.name.c_str(),
+                    (long long)o.sessions, (long long)o.snapshots, (long long)o.objectFeatures);
+    return 0;
+}
+
+int check(int argc, char** argv) {
+    Args args(argc, argv, 2, {"json"}, {});
+    std::string path = onlyPositional(args, "check");
+    ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
+    std::vector<std::string> problems = database.check();
+    if (args.has("json")) writeJson({{"path", path}, {"ok", problems.empty()}, {"problems", problems}}, args.require("json"));
+    if (problems.empty()) {
+        db::DatabaseInfo i = database.info();
+        std::printf("%s: ok (%lld snapshots, %lld features; %lld incomplete sessions)\n", path.c_str(),
+                    (long long)i.snapshots, (long long)i.features, (long long)i.incompleteSessions);
+        return 0;
+    }
+    std::fprintf(stderr, "%s: %zu problems\n", path.c_str(), problems.size());
+    for (const auto& p : problems) std::fprintf(stderr, "  %s\n", p.c_str());
+    return 1;
+}
+
+int exportDb(int argc, char** argv) {
+    Args args(argc, argv, 2, {"json"}, {});
+    std::string path = onlyPositional(args, "export");
+    ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
+    db::writeJson(database.contents(), args.require("json"));
+    std::printf("exported %s -> %s\n", path.c_str(), args.require("json").c_str());
+    return 0;
+}
+
+int importDb(int argc, char** argv) {
+    Args args(argc, argv, 2, {"json"}, {});
+    std::string path = onlyPositional(args, "import");
+    db::DatabaseContents c = db::readJson(args.require("json"));  // read and checked before the database is touched
+    ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
+    database.import(c);
+    std::printf("imported %zu objects, %zu sessions, %zu test images into %s\n", c.objects.size(), c.sessions.size(),
+                c.testImages.size(), path.c_str());
+    return 0;
+}
+
+int merge(int argc, char** argv) {
+    Args args(argc, argv, 2, {}, {});
+    if (args.positional().size() < 2) throw Error("heft db merge DB SOURCE...: name the target and at least one source");
+    std::string path = args.positional()[0];
+    db::DatabaseContents all;
+    for (size_t k = 1; k < args.positional().size(); ++k) {
+        const std::string& src = args.positional()[k];
+        std::error_code ec;
+        if (std::filesystem::exists(path) && std::filesystem::equivalent(src, path, ec))
+            throw Error(src + " is the target database itself");
+        ObjectDatabase source(src, ObjectDatabase::Access::ReadOnly);
+        db::DatabaseContents c = source.contents();
+        if (all.armSession == 0) all.armSession = c.armSession;
+        for (auto& o : c.objects) all.objects.push_back(std::move(o));
+        for (auto& s : c.sessions) all.sessions.push_back(std::move(s));
+        for (auto& t : c.testImages) all.testImages.push_back(std::move(t));
+        for (auto& e : c.experiments) all.experiments.push_back(std::move(e));
+    }
+    // Session ids of different sources may collide: only the first source's arm session is kept.
+    ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
+    database.import(all);
+    std::printf("merged %zu sources into %s: %zu objects now\n", args.positional().size() - 1, path.c_str(),
+                database.objects().size());
+    return 0;
+}
+
+int migrate(int argc, char** argv) {
+    Args args(argc, argv, 2, {}, {});
+    std::string path = onlyPositional(args, "migrate");
+    if (!std::filesystem::exists(path)) throw Error(path + ": no such database");
+    ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
+    std::printf("%s: schema version %d\n", path.c_str(), database.schemaVersion());
+    return 0;
+}
+
+int rename(int argc, char** argv) {
+    Args args(argc, argv, 2, {"object", "to"}, {});
+    ObjectDatabase database(onlyPositional(args, "rename"), ObjectDatabase::Access::ReadWrite);
+    database.renameObject(args.require("object"), args.require("to"));
+    return 0;
+}
+
+int remove(int argc, char** argv) {
+    Args args(argc, argv, 2, {"object"}, {});
+    ObjectDatabase database(onlyPositional(args, "delete"), ObjectDatabase::Access::ReadWrite);
+    database.deleteObject(args.require("object"));
+    return 0;
+}
+
+}  // namespace
+
+int runDb(int argc, char** argv) {
+    struct Sub {
+        const char* name;
+        int (*run)(int, char**);
+    };
+    static const Sub subs[] = {{"info", info},       {"check", check},     {"export", exportDb}, {"import", importDb},
+                               {"merge", merge},     {"migrate", migrate}, {"rename", rename},   {"delete", remove}};
+    std::string want = argc > 1 ? argv[1] : "";
+    for (const auto& s : subs)
+        if (want == s.name) return s.run(argc, argv);
+    throw Error("heft db: unknown subcommand '" + want + "' (info, check, export, import, merge, migrate, rename, delete)");
+}
+
+}  // namespace heft::app

@@ -1,0 +1,231 @@
+#include "core/db/db_json.h"
+
+#include "core/db/schema.h"
+#include "core/error.h"
+#include "core/teach/descriptor.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+namespace heft::db {
+
+namespace {
+
+using nlohmann::json;
+
+constexpr char kB64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+
+std::string base64(const std::vector<uint8_t>& in) {
+    std::string out;
+    out.reserve((in.size() + 2) / 3 * 4);
+    for (size_t i = 0; i < in.size(); i += 3) {
+        uint32_t v = uint32_t(in[i]) << 16 | (i + 1 < in.size() ? uint32_t(in[i + 1]) << 8 : 0) |
+                     (i + 2 < in.size() ? uint32_t(in[i + 2]) : 0);
+        out += kB64[v >> 18 & 63];
+        out += kB64[v >> 12 & 63];
+        out += i + 1 < in.size() ? kB64[v >> 6 & 63] : '=';
+        out += i + 2 < in.size() ? kB64[v & 63] : '=';
+    }
+    return out;
+}
+
+std::vector<uint8_t> unbase64(const std::string& in) {
+    std::vector<uint8_t> out;
+    uint32_t v = 0;
+    int bits = 0;
+    for (char c : in) {
+        const char* p = c ? std::strchr(kB64, c) : nullptr;
+        if (!p) {
+            if (c == '=') break;
+            throw Error("invalid base64 image data");
+        }
+        v = v << 6 | uint32_t(p - kB64);
+        bits += 6;
+        if (bits >= 8) bits -= 8, out.push_back(uint8_t(v >> bits & 0xff));
+    }
+    return out;
+}
+
+std::string pngBase64(const cv::Mat& m) {
+    if (m.empty()) return "";
+    std::vector<uint8_t> buf;
+    cv::imencode(".png", m, buf);
+    return base64(buf);
+}
+
+cv::Mat fromPngBase64(const std::string& s, int flags) {
+    if (s.empty()) return {};
+    std::vector<uint8_t> buf = unbase64(s);
+    cv::Mat m = cv::imdecode(buf, flags);
+    if (m.empty()) throw Error("an image does not decode as PNG");
+    return m;
+}
+
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+double numOr(const json& j, const char* key) {
+    auto it = j.find(key);
+    return it == j.end() || it->is_null() ? double(NAN) : it->get<double>();
+}
+
+json featureJson(const SnapshotFeature& f, const float* d) {
+    std::vector<float> desc(d, d + kSiftDescriptorSize);
+    const auto& p = f.feature;
+    return {{"label", featureLabelName(f.label)}, {"trajectory", f.trajectoryId},
+            {"left", {p.left.pt.x, p.left.pt.y}}, {"right", {num(p.xRight), num(p.right.pt.y)}},
+            {"size", p.left.size}, {"angle", p.left.angle}, {"octave", p.left.octave}, {"response", p.left.response},
+            {"position_m", {num(p.position_m.x()), num(p.position_m.y()), num(p.position_m.z())}},
+            {"in_workspace", f.inWorkspace}, {"arm_ratio", num(f.armRatio)}, {"arm_match", f.armMatch},
+            {"arm_shape", f.armShape}, {"on_arm_trajectory", f.onArmTrajectory},
+            {"path_distance_m", num(f.pathDistance_m)}, {"path_frames", f.pathFrames}, {"path_kept", f.pathKept},
+            {"refined_away", f.refinedAway}, {"trajectory_arm_votes", f.trajectoryArmVotes},
+            {"trajectory_votes", f.trajectoryVotes}, {"descriptor", desc}};
+}
+
+FeatureLabel labelFromName(const std::string& n) {
+    for (auto l : {FeatureLabel::Arm, FeatureLabel::Object, FeatureLabel::Background})
+        if (n == featureLabelName(l)) return l;
+    throw Error("unknown feature label '" + n + "'");
+}
+
+SnapshotFeature featureFromJson(const json& j, float* d) {
+    SnapshotFeature f;
+    f.label = labelFromName(j.at("label").get<std::string>());
+    f.trajectoryId = j.value("trajectory", int64_t(0));
+    auto& p = f.feature;
+    p.left = cv::KeyPoint(j.at("left")[0].get<float>(), j.at("left")[1].get<float>(), j.at("size").get<float>(),
+                          j.at("angle").get<float>(), j.at("response").get<float>(), j.at("octave").get<int>());
+    p.right = p.left;
+    const json& r = j.at("right");
+    if (!r[0].is_null()) p.xRight = r[0].get<float>(), p.right.pt = {p.xRight, r[1].get<float>()};
+    const json& x = j.at("position_m");
+    auto c = [&](int k) { return x[size_t(k)].is_null() ? double(NAN) : x[size_t(k)].get<double>(); };
+    p.position_m = Eigen::Vector3d(c(0), c(1), c(2));
+    f.inWorkspace = j.value("in_workspace", true), f.armMatch = j.value("arm_match", false);
+    f.armShape = j.value("arm_shape", false), f.onArmTrajectory = j.value("on_arm_trajectory", false);
+    f.pathKept = j.value("path_kept", true), f.refinedAway = j.value("refined_away", false);
+    f.armRatio = float(numOr(j, "arm_ratio")), f.pathDistance_m = float(numOr(j, "path_distance_m"));
+    f.pathFrames = j.value("path_frames", int16_t(0));
+    f.trajectoryArmVotes = j.value("trajectory_arm_votes", int16_t(0));
+    f.trajectoryVotes = j.value("trajectory_votes", int16_t(0));
+    const json& desc = j.at("descriptor");
+    if (!desc.is_array() || desc.size() != size_t(kSiftDescriptorSize))
+        throw Error("a descriptor has " + std::to_string(desc.size()) + " values; Heft uses " +
+                    std::to_string(kSiftDescriptorSize) + "-value SIFT descriptors");
+    for (int k = 0; k < kSiftDescriptorSize; ++k) d[k] = desc[size_t(k)].get<float>();
+    return f;
+}
+
+}  // namespace
+
+void writeJson(const DatabaseContents& c, const std::string& path) {
+    json j;
+    j["heft_database"] = kJsonFormat;
+    j["schema_version"] = currentSchemaVersion();
+    j["descriptor"] = {{"type", "sift"}, {"length", kSiftDescriptorSize}};
+    j["arm_session"] = c.armSession;
+    j["objects"] = json::array();
+    for (const auto& o : c.objects) j["objects"].push_back({{"name", o.name}, {"notes", o.notes}, {"created", o.created}});
+    j["sessions"] = json::array();
+    for (const auto& s : c.sessions) {
+        json js = {{"id", s.id}, {"kind", sessionKindName(s.kind)}, {"object", s.object}, {"source", s.source},
+                   {"parameters", s.parameters}, {"started", s.started}, {"ended", s.ended}, {"frames", s.frames},
+                   {"frame_rate_hz", s.frameRate_hz}, {"snapshots", json::array()}};
+        for (const auto& snap : s.snapshots) {
+            json jn = {{"number", snap.number}, {"frame", snap.frame}, {"time_s", snap.time_s},
+                       {"image_size", {snap.imageSize.width, snap.imageSize.height}}, {"features", json::array()}};
+            for (size_t i = 0; i < snap.features.size(); ++i)
+                jn["features"].push_back(featureJson(snap.features[i], snap.descriptors.ptr<float>(int(i))));
+            js["snapshots"].push_back(std::move(jn));
+        }
+        j["sessions"].push_back(std::move(js));
+    }
+    j["test_images"] = json::array();
+    for (const auto& t : c.testImages) {
+        json classes = json::object();
+        for (const auto& [v, cl] : t.classes) classes[std::to_string(v)] = {{"kind", cl.kind}, {"object", cl.object}};
+        j["test_images"].push_back({{"name", t.name}, {"source", t.source}, {"calibration", t.calibration},
+                                    {"left_png", pngBase64(t.left)}, {"right_png", pngBase64(t.right)},
+                                    {"labels_png", pngBase64(t.labels)}, {"classes", classes},
+                                    {"labelled_by", t.labelledBy}});
+    }
+    j["experiments"] = json::array();
+    for (const auto& e : c.experiments)
+        j["experiments"].push_back(
+            {{"name", e.name}, {"created", e.created}, {"parameters", e.parameters}, {"result", e.result}});
+    std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp);
+        if (!out) throw Error("cannot write " + tmp);
+        out << j.dump();
+        if (!out) throw Error("cannot write " + tmp + " (disk full?)");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw Error("cannot replace " + path);
+}
+
+DatabaseContents readJson(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw Error(path + ": cannot read");
+    json j = json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("heft_database"))
+        throw Error(path + " is not a Heft database export (JSON with \"heft_database\")");
+    if (j["heft_database"].get<int>() > kJsonFormat)
+        throw Error(path + " was exported by a newer Heft (format " + j["heft_database"].dump() + ")");
+    DatabaseContents c;
+    try {
+        const json& d = j.at("descriptor");
+        if (d.value("type", "") != "sift" || d.value("length", 0) != kSiftDescriptorSize)
+            throw Error("its descriptors are " + d.dump() + ", Heft uses sift of length " +
+                        std::to_string(kSiftDescriptorSize));
+        c.armSession = j.value("arm_session", int64_t(0));
+        for (const auto& o : j.at("objects"))
+            c.objects.push_back({0, o.at("name").get<std::string>(), o.value("notes", ""), o.value("created", "")});
+        for (const auto& js : j.at("sessions")) {
+            SessionRecord s;
+            s.id = js.at("id").get<int64_t>();
+            s.kind = sessionKindFromName(js.at("kind").get<std::string>());
+            s.object = js.value("object", ""), s.source = js.value("source", "");
+            s.parameters = js.value("parameters", "{}"), s.started = js.at("started").get<std::string>();
+            s.ended = js.value("ended", ""), s.frames = js.value("frames", int64_t(0));
+            s.frameRate_hz = js.value("frame_rate_hz", 0.0);
+            for (const auto& jn : js.at("snapshots")) {
+                Snapshot snap;
+                snap.number = jn.at("number").get<int>(), snap.frame = jn.at("frame").get<int64_t>();
+                snap.time_s = jn.at("time_s").get<double>();
+                snap.imageSize = cv::Size(jn.at("image_size")[0].get<int>(), jn.at("image_size")[1].get<int>());
+                const json& fs = jn.at("features");
+                snap.descriptors.create(int(fs.size()), kSiftDescriptorSize, CV_32F);
+                for (size_t i = 0; i < fs.size(); ++i)
+                    snap.features.push_back(featureFromJson(fs[i], snap.descriptors.ptr<float>(int(i))));
+                s.snapshots.push_back(std::move(snap));
+            }
+            c.sessions.push_back(std::move(s));
+        }
+        for (const auto& jt : j.value("test_images", json::array())) {
+            TestImage t;
+            t.name = jt.at("name").get<std::string>(), t.source = jt.value("source", "");
+            t.calibration = jt.value("calibration", "");
+            t.left = fromPngBase64(jt.at("left_png").get<std::string>(), cv::IMREAD_COLOR);
+            t.right = fromPngBase64(jt.value("right_png", ""), cv::IMREAD_COLOR);
+            t.labels = fromPngBase64(jt.value("labels_png", ""), cv::IMREAD_GRAYSCALE);
+            for (auto it = jt.at("classes").begin(); it != jt.at("classes").end(); ++it)
+                t.classes[std::stoi(it.key())] = {it->value("kind", ""), it->value("object", "")};
+            t.labelledBy = jt.value("labelled_by", "");
+            c.testImages.push_back(std::move(t));
+        }
+        for (const auto& je : j.value("experiments", json::array()))
+            c.experiments.push_back({0, je.at("name").get<std::string>(), je.value("created", ""),
+                                     je.value("parameters", "{}"), je.at("result").get<std::string>()});
+    } catch (const json::exception& e) {
+        throw Error(path + ": malformed Heft export (" + e.what() + ")");
+    } catch (const Error& e) {
+        throw Error(path + ": " + e.what());
+    }
+    return c;
+}
+
+}  // namespace heft::db

@@ -1,0 +1,783 @@
+#include "core/db/object_database.h"
+
+#include "core/db/schema.h"
+#include "core/db/sqlite_error.h"
+#include "core/db/statement.h"
+#include "core/error.h"
+#include "core/teach/descriptor.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <sqlite3.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <map>
+#include <set>
+
+namespace heft::db {
+
+namespace {
+
+enum FeatureFlag : int {
+    kInWorkspace = 1,
+    kArmMatch = 2,
+    kArmShape = 4,
+    kOnArmTrajectory = 8,
+    kPathKept = 16,
+    kRefinedAway = 32,
+};
+
+int flagsOf(const SnapshotFeature& f) {
+    return (f.inWorkspace ? kInWorkspace : 0) | (f.armMatch ? kArmMatch : 0) | (f.armShape ? kArmShape : 0) |
+           (f.onArmTrajectory ? kOnArmTrajectory : 0) | (f.pathKept ? kPathKept : 0) |
+           (f.refinedAway ? kRefinedAway : 0);
+}
+
+void setFlags(SnapshotFeature& f, int flags) {
+    f.inWorkspace = flags & kInWorkspace, f.armMatch = flags & kArmMatch, f.armShape = flags & kArmShape;
+    f.onArmTrajectory = flags & kOnArmTrajectory, f.pathKept = flags & kPathKept, f.refinedAway = flags & kRefinedAway;
+}
+
+// OpenCV's SIFT descriptors are whole numbers in [0, 255]: stored as bytes when they are, which
+// is lossless and a quarter of the size; anything else is stored as float32.
+std::vector<uint8_t> encodeDescriptor(const float* d, int n) {
+    bool bytes = true;
+    for (int i = 0; i < n && bytes; ++i) bytes = d[i] >= 0 && d[i] <= 255 && d[i] == std::floor(d[i]);
+    if (bytes) {
+        std::vector<uint8_t> out(static_cast<size_t>(n));
+        for (int i = 0; i < n; ++i) out[size_t(i)] = uint8_t(d[i]);
+        return out;
+    }
+    std::vector<uint8_t> out(size_t(n) * 4);
+    std::memcpy(out.data(), d, out.size());
+    return out;
+}
+
+void decodeDescriptor(const void* blob, size_t bytes, int n, float* out) {
+    if (bytes == size_t(n)) {
+        const auto* b = static_cast<const uint8_t*>(blob);
+        for (int i = 0; i < n; ++i) out[i] = float(b[i]);
+    } else {
+        std::memcpy(out, blob, size_t(n) * 4);
+    }
+}
+
+std::vector<uint8_t> png(const cv::Mat& image) {
+    std::vector<uint8_t> out;
+    if (!cv::imencode(".png", image, out)) throw Error("cannot encode an image as PNG");
+    return out;
+}
+
+cv::Mat unpng(const void* data, size_t bytes, int flags) {
+    if (!data || bytes == 0) return {};
+    cv::Mat buf(1, int(bytes), CV_8U, const_cast<void*>(data));
+    return cv::imdecode(buf, flags);
+}
+
+std::string classesJson(const std::map<int, LabelClass>& classes) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [v, c] : classes) j[std::to_string(v)] = {{"kind", c.kind}, {"object", c.object}};
+    return j.dump();
+}
+
+std::map<int, LabelClass> classesFromJson(const std::string& text) {
+    std::map<int, LabelClass> out;
+    auto j = nlohmann::json::parse(text, nullptr, false);
+    if (!j.is_object()) return out;
+    for (auto it = j.begin(); it != j.end(); ++it)
+        out[std::stoi(it.key())] = {it->value("kind", ""), it->value("object", "")};
+    return out;
+}
+
+}  // namespace
+
+const char* sessionKindName(SessionKind k) {
+    switch (k) {
+    case SessionKind::ArmTraining: return "arm_training";
+    case SessionKind::ObjectTeaching: return "object_teaching";
+    case SessionKind::Image: return "image";
+    case SessionKind::Manual: return "manual";
+    case SessionKind::Test: return "test";
+    }
+    return "?";
+}
+
+SessionKind sessionKindFromName(const std::string& n) {
+    for (auto k : {SessionKind::ArmTraining, SessionKind::ObjectTeaching, SessionKind::Image, SessionKind::Manual,
+                   SessionKind::Test})
+        if (n == sessionKindName(k)) return k;
+    throw Error("unknown session kind '" + n + "'");
+}
+
+std::string nowIso8601() {
+    std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return buf;
+}
+
+// Every statement the database runs, prepared once per connection.
+struct ObjectDatabase::Statements {
+    Statements(sqlite3* db)
+        : begin(db, "BEGIN IMMEDIATE"), commit(db, "COMMIT"), rollback(db, "ROLLBACK"),
+          getMeta(db, "SELECT value FROM meta WHERE key = ?"),
+          setMeta(db, "INSERT INTO meta(key, value) VALUES(?, ?) ON CONFLICT(key) DO UPDATE SET value = excluded.value"),
+          bumpRevision(db, "INSERT INTO meta(key, value) VALUES('revision', '1') ON CONFLICT(key) DO UPDATE SET "
+                           "value = CAST(value AS INTEGER) + 1"),
+          objects(db, "SELECT id, name, notes, created FROM objects ORDER BY id"),
+          objectByName(db, "SELECT id, name, notes, created FROM objects WHERE name = ?"),
+          insertObject(db, "INSERT INTO objects(name, notes, created) VALUES(?, ?, ?)"),
+          renameObject(db, "UPDATE objects SET name = ? WHERE name = ?"),
+          deleteObject(db, "DELETE FROM objects WHERE name = ?"),
+          taught(db, "SELECT count(*) FROM sessions s JOIN objects o ON s.object_id = o.id WHERE o.name = ? AND "
+                     "s.ended IS NOT NULL"),
+          insertSession(db, "INSERT INTO sessions(kind, object_id, source, parameters, started, ended, frames, "
+                            "frame_rate_hz) VALUES(?, ?, ?, ?, ?, ?, ?, ?)"),
+          endSession(db, "UPDATE sessions SET ended = ?, frames = ?, frame_rate_hz = ? WHERE id = ?"),
+          sessionById(db, "SELECT kind, object_id FROM sessions WHERE id = ?"),
+          deleteOtherSessions(db, "DELETE FROM sessions WHERE object_id = ? AND id <> ?"),
+          sessions(db, "SELECT s.id, s.kind, coalesce(o.name, ''), s.source, s.parameters, s.started, "
+                       "coalesce(s.ended, ''), s.frames, s.frame_rate_hz FROM sessions s LEFT JOIN objects o ON "
+                       "s.object_id = o.id ORDER BY s.id"),
+          insertSnapshot(db, "INSERT INTO snapshots(session_id, number, frame, time_s, image_width, image_height) "
+                             "VALUES(?, ?, ?, ?, ?, ?)"),
+          insertFeature(db, "INSERT INTO features(snapshot_id, ordinal, label, trajectory, left_x, left_y, right_x, "
+                            "right_y, size, angle, octave, response, x, y, z, flags, arm_ratio, path_distance_m, "
+                            "path_frames, trajectory_arm_votes, trajectory_votes, descriptor, descriptor_len) "
+                            "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"),
+          snapshotsOf(db, "SELECT id, number, frame, time_s, image_width, image_height FROM snapshots WHERE "
+                          "session_id = ? ORDER BY number"),
+          featuresOf(db, "SELECT ordinal, label, trajectory, left_x, left_y, right_x, right_y, size, angle, octave, "
+                         "response, x, y, z, flags, arm_ratio, path_distance_m, path_frames, trajectory_arm_votes, "
+                         "trajectory_votes, descriptor, descriptor_len FROM features WHERE snapshot_id = ? ORDER BY "
+                         "ordinal"),
+          updateLabel(db, "UPDATE features SET label = ?, flags = ? WHERE snapshot_id = ? AND ordinal = ?"),
+          objectFeatures(db, "SELECT o.id, o.name, s.id, s.image_width, s.image_height, f.left_x, f.left_y, f.x, f.y, "
+                             "f.z, f.descriptor, f.descriptor_len FROM features f JOIN snapshots s ON f.snapshot_id = "
+                             "s.id JOIN sessions se ON s.session_id = se.id JOIN objects o ON se.object_id = o.id "
+                             "WHERE f.label = 1 AND se.ended IS NOT NULL AND se.kind IN ('object_teaching', 'image', "
+                             "'manual') ORDER BY o.id, s.id, f.ordinal"),
+          insertTestImage(db, "INSERT INTO test_images(name, source, left_png, right_png, calibration, width, height, "
+                              "created) VALUES(?, ?, ?, ?, ?, ?, ?, ?)"),
+          setLabels(db, "INSERT INTO test_labels(image_id, mask_png, classes, labelled_by, updated) VALUES(?, ?, ?, "
+                        "?, ?) ON CONFLICT(image_id) DO UPDATE SET mask_png = excluded.mask_png, classes = "
+                        "excluded.classes, labelled_by = excluded.labelled_by, updated = excluded.updated"),
+          testImages(db, "SELECT t.id, t.name, t.source, t.left_png, t.right_png, t.calibration, l.mask_png, "
+                         "coalesce(l.classes, '{}'), coalesce(l.labelled_by, '') FROM test_images t LEFT JOIN "
+                         "test_labels l ON l.image_id = t.id ORDER BY t.id"),
+          testImageNames(db, "SELECT id, name, source, '', '', calibration, NULL, '{}', '' FROM test_images ORDER BY id"),
+          testImageByName(db, "SELECT id FROM test_images WHERE name = ?"),
+          insertExperiment(db, "INSERT INTO experiments(name, created, parameters, result) VALUES(?, ?, ?, ?)"),
+          experiments(db, "SELECT id, name, created, parameters, result FROM experiments ORDER BY id") {}
+
+    Statement begin, commit, rollback, getMeta, setMeta, bumpRevision;
+    Statement objects, objectByName, insertObject, renameObject, deleteObject, taught;
+    Statement insertSession, endSession, sessionById, deleteOtherSessions, sessions;
+    Statement insertSnapshot, insertFeature, snapshotsOf, featuresOf, updateLabel, objectFeatures;
+    Statement insertTestImage, setLabels, testImages, testImageNames, testImageByName;
+    Statement insertExperiment, experiments;
+};
+
+// BEGIN IMMEDIATE ... COMMIT, rolled back when the scope is left by an exception.
+class ObjectDatabase::Transaction {
+public:
+    explicit Transaction(ObjectDatabase& db) : db_(db) { db_.st_->begin.run(); }
+    ~Transaction() {
+        if (!done_) {
+            try {
+                db_.st_->rollback.run();
+            } catch (...) {
+            }
+        }
+    }
+    void commit() {
+        db_.bumpRevision();
+        db_.st_->commit.run();
+        done_ = true;
+    }
+
+private:
+    ObjectDatabase& db_;
+    bool done_ = false;
+};
+
+ObjectDatabase::ObjectDatabase(const std::string& path, Access access, int busyTimeout_ms) : path_(path) {
+    try {
+        open(access, busyTimeout_ms);
+    } catch (...) {
+        st_.reset();
+        sqlite3_close_v2(db_);
+        throw;
+    }
+}
+
+ObjectDatabase::~ObjectDatabase() {
+    st_.reset();
+    sqlite3_close_v2(db_);
+}
+
+void ObjectDatabase::exec(const char* sql) {
+    char* err = nullptr;
+    int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &err);
+    sqlite3_free(err);
+    if (rc != SQLITE_OK) throwSqlite(db_, std::string("running ") + std::string(sql).substr(0, 40), rc);
+}
+
+void ObjectDatabase::open(Access access, int busyTimeout_ms) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    bool exists = fs::exists(path_, ec);
+    if (exists && fs::is_directory(path_, ec)) throw Error(path_ + " is a folder, not a Heft database");
+    if (!exists && access == Access::ReadOnly) throw Error(path_ + ": no such database");
+    int flags = access == Access::ReadOnly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    if (sqlite3_open_v2(path_.c_str(), &db_, flags, nullptr) != SQLITE_OK) throwSqlite(db_, "opening the file");
+    sqlite3_extended_result_codes(db_, 1);
+    sqlite3_busy_timeout(db_, busyTimeout_ms);
+
+    // Read-only probes first: a foreign file must not be touched.
+    int64_t appId = 0, version = 0, tables = 0;
+    {
+        Statement a(db_, "PRAGMA application_id");
+        if (a.step()) appId = a.integer(0);
+        Statement v(db_, "PRAGMA user_version");
+        if (v.step()) version = v.integer(0);
+        Statement t(db_, "SELECT count(*) FROM sqlite_master");
+        if (t.step()) tables = t.integer(0);
+    }
+    bool fresh = appId == 0 && tables == 0 && version == 0;
+    if (!fresh && appId != kApplicationId)
+        throw Error(path_ + " is an SQLite database but not a Heft database (left untouched)");
+    if (version > currentSchemaVersion())
+        throw Error(path_ + " was written by a newer Heft (schema version " + std::to_string(version) +
+                    ", this program reads up to " + std::to_string(currentSchemaVersion()) + "); left untouched");
+    if (access == Access::ReadOnly) {
+        if (fresh) throw Error(path_ + " is empty, not a Heft database");
+        if (version < currentSchemaVersion())
+            throw Error(path_ + " has schema version " + std::to_string(version) + " (current " +
+                        std::to_string(currentSchemaVersion()) + "): run `heft db migrate " + path_ +
+                        "` to bring it up to date");
+        exec("PRAGMA foreign_keys = ON");
+        st_ = std::make_unique<Statements>(db_);
+        return;
+    }
+    // WAL: readers never block the writer, and a killed writer leaves the last commit intact.
+    {
+        Statement wal(db_, "PRAGMA journal_mode = WAL");
+        if (!wal.step() || wal.text(0) != "wal") throw Error(path_ + ": cannot switch the database to WAL mode");
+    }
+    exec("PRAGMA synchronous = NORMAL");
+    exec("PRAGMA foreign_keys = ON");
+    if (version < currentSchemaVersion()) {
+        // All migrations in one transaction: a failure leaves the file at its old version.
+        exec("BEGIN IMMEDIATE");
+        try {
+            if (fresh) exec(("PRAGMA application_id = " + std::to_string(kApplicationId)).c_str());
+            for (size_t k = size_t(version); k < migrations().size(); ++k) exec(std::string(migrations()[k]).c_str());
+            exec(("PRAGMA user_version = " + std::to_string(currentSchemaVersion())).c_str());
+            exec("INSERT OR IGNORE INTO meta(key, value) VALUES('revision', '0')");
+            exec("COMMIT");
+        } catch (...) {
+            sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+            throw;
+        }
+    }
+    st_ = std::make_unique<Statements>(db_);
+}
+
+int ObjectDatabase::schemaVersion() const {
+    Statement v(db_, "PRAGMA user_version");
+    return v.step() ? int(v.integer(0)) : 0;
+}
+
+int64_t ObjectDatabase::revision() const {
+    auto& s = st_->getMeta;
+    s.bind(1, "revision");
+    int64_t r = s.step() ? std::stoll(s.text(0)) : 0;
+    s.reset();
+    return r;
+}
+
+void ObjectDatabase::bumpRevision() { st_->bumpRevision.run(); }
+
+std::vector<ObjectRecord> ObjectDatabase::objects() const {
+    std::vector<ObjectRecord> out;
+    auto& s = st_->objects;
+    while (s.step()) out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3)});
+    s.reset();
+    return out;
+}
+
+std::optional<ObjectRecord> ObjectDatabase::object(const std::string& name) const {
+    auto& s = st_->objectByName;
+    s.bind(1, name);
+    std::optional<ObjectRecord> out;
+    if (s.step()) out = ObjectRecord{s.integer(0), s.text(1), s.text(2), s.text(3)};
+    s.reset();
+    return out;
+}
+
+bool ObjectDatabase::taught(const std::string& name) const {
+    auto& s = st_->taught;
+    s.bind(1, name);
+    bool t = s.step() && s.integer(0) > 0;
+    s.reset();
+    return t;
+}
+
+void ObjectDatabase::renameObject(const std::string& from, const std::string& to) {
+    if (to.empty()) throw Error("an object needs a name");
+    if (!object(from)) throw Error(path_ + " holds no object named '" + from + "'");
+    if (object(to)) throw Error(path_ + " already holds an object named '" + to + "'");
+    Transaction t(*this);
+    st_->renameObject.bind(1, to).bind(2, from).run();
+    t.commit();
+}
+
+void ObjectDatabase::deleteObject(const std::string& name) {
+    if (!object(name)) throw Error(path_ + " holds no object named '" + name + "'");
+    Transaction t(*this);
+    st_->deleteObject.bind(1, name).run();
+    t.commit();
+}
+
+int64_t ObjectDatabase::ensureObject(const std::string& name, const std::string& notes, const std::string& created) {
+    if (auto o = object(name)) return o->id;
+    st_->insertObject.bind(1, name).bind(2, notes).bind(3, created).run();
+    return sqlite3_last_insert_rowid(db_);
+}
+
+int64_t ObjectDatabase::beginSession(SessionKind kind, const std::string& objectName, const std::string& source,
+                                     const std::string& parametersJson) {
+    if ((kind == SessionKind::ArmTraining) != objectName.empty())
+        throw Error(kind == SessionKind::ArmTraining ? "an arm-training session has no object"
+                                                     : "a teaching session needs an object name");
+    Transaction t(*this);
+    auto& s = st_->insertSession;
+    s.bind(1, sessionKindName(kind));
+    if (objectName.empty()) s.bindNull(2);
+    else s.bind(2, ensureObject(objectName, "", nowIso8601()));
+    s.bind(3, source).bind(4, parametersJson).bind(5, nowIso8601()).bindNull(6).bind(7, int64_t(0)).bind(8, 0.0);
+    s.run();
+    int64_t id = sqlite3_last_insert_rowid(db_);
+    t.commit();
+    return id;
+}
+
+int64_t ObjectDatabase::insertSnapshot(int64_t sessionId, const Snapshot& snap) {
+    if (snap.descriptors.rows != int(snap.features.size()) ||
+        (snap.descriptors.rows > 0 && (snap.descriptors.type() != CV_32F || snap.descriptors.cols != kSiftDescriptorSize)))
+        throw Error("snapshot " + std::to_string(snap.number) + ": descriptors do not match its features");
+    st_->insertSnapshot.bind(1, sessionId).bind(2, int64_t(snap.number)).bind(3, snap.frame).bind(4, snap.time_s)
+        .bind(5, int64_t(snap.imageSize.width)).bind(6, int64_t(snap.imageSize.height)).run();
+    int64_t snapshotId = sqlite3_last_insert_rowid(db_);
+    auto& f = st_->insertFeature;
+    for (size_t i = 0; i < snap.features.size(); ++i) {
+        const SnapshotFeature& sf = snap.features[i];
+        const StereoFeature& p = sf.feature;
+        auto finite = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
+        bool hasRight = std::isfinite(p.position_m.z());
+        std::vector<uint8_t> d = encodeDescriptor(snap.descriptors.ptr<float>(int(i)), kSiftDescriptorSize);
+        f.bind(1, snapshotId).bind(2, int64_t(i)).bind(3, int64_t(sf.label)).bind(4, sf.trajectoryId);
+        f.bind(5, double(p.left.pt.x)).bind(6, double(p.left.pt.y));
+        if (hasRight) f.bind(7, double(p.xRight)).bind(8, double(p.right.pt.y));
+        else f.bindNull(7).bindNull(8);
+        f.bind(9, double(p.left.size)).bind(10, double(p.left.angle)).bind(11, int64_t(p.left.octave));
+        f.bind(12, double(p.left.response));
+        f.bind(13, finite(p.position_m.x())).bind(14, finite(p.position_m.y())).bind(15, finite(p.position_m.z()));
+        f.bind(16, int64_t(flagsOf(sf))).bind(17, finite(sf.armRatio)).bind(18, finite(sf.pathDistance_m));
+        f.bind(19, int64_t(sf.pathFrames)).bind(20, int64_t(sf.trajectoryArmVotes)).bind(21, int64_t(sf.trajectoryVotes));
+        f.bindBlob(22, d.data(), d.size()).bind(23, int64_t(kSiftDescriptorSize));
+        f.run();
+    }
+    return snapshotId;
+}
+
+int64_t ObjectDatabase::addSnapshot(int64_t sessionId, const Snapshot& snap) {
+    Transaction t(*this);
+    int64_t id = insertSnapshot(sessionId, snap);
+    t.commit();
+    return id;
+}
+
+void ObjectDatabase::endSession(int64_t sessionId, int64_t frames, double frameRate_hz, bool replaceOthers) {
+    auto& q = st_->sessionById;
+    q.bind(1, sessionId);
+    if (!q.step()) {
+        q.reset();
+        throw Error(path_ + ": no session " + std::to_string(sessionId));
+    }
+    std::string kind = q.text(0);
+    std::optional<int64_t> objectId;
+    if (!q.isNull(1)) objectId = q.integer(1);
+    q.reset();
+    Transaction t(*this);
+    st_->endSession.bind(1, nowIso8601()).bind(2, frames).bind(3, frameRate_hz).bind(4, sessionId).run();
+    if (replaceOthers && objectId) st_->deleteOtherSessions.bind(1, *objectId).bind(2, sessionId).run();
+    if (kind == "arm_training") st_->setMeta.bind(1, "arm_session").bind(2, std::to_string(sessionId)).run();
+    t.commit();
+}
+
+std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
+    std::vector<Snapshot> out;
+    // Two statements interleave (snapshots, then each one's features): read the snapshots first.
+    auto& s = st_->snapshotsOf;
+    s.bind(1, sessionId);
+    while (s.step()) {
+        Snapshot snap;
+        snap.id = s.integer(0), snap.number = int(s.integer(1)), snap.frame = s.integer(2), snap.time_s = s.real(3);
+        snap.imageSize = cv::Size(int(s.integer(4)), int(s.integer(5)));
+        out.push_back(std::move(snap));
+    }
+    s.reset();
+    auto& f = st_->featuresOf;
+    for (auto& snap : out) {
+        f.bind(1, snap.id);
+        std::vector<std::vector<float>> rows;
+        while (f.step()) {
+            SnapshotFeature sf;
+            sf.label = FeatureLabel(f.integer(1));
+            sf.trajectoryId = f.integer(2);
+            StereoFeature& p = sf.feature;
+            p.left = cv::KeyPoint(float(f.real(3)), float(f.real(4)), float(f.real(7)), float(f.real(8)),
+                                  float(f.real(10)), int(f.integer(9)));
+            p.right = p.left;
+            if (!f.isNull(5)) p.xRight = float(f.real(5)), p.right.pt = {p.xRight, float(f.real(6))};
+            auto orNan = [&](int c) { return f.isNull(c) ? double(NAN) : f.real(c); };
+            p.position_m = Eigen::Vector3d(orNan(11), orNan(12), orNan(13));
+            setFlags(sf, int(f.integer(14)));
+            sf.armRatio = float(orNan(15)), sf.pathDistance_m = float(orNan(16));
+            sf.pathFrames = int16_t(f.integer(17)), sf.trajectoryArmVotes = int16_t(f.integer(18));
+            sf.trajectoryVotes = int16_t(f.integer(19));
+            size_t bytes = 0;
+            const void* blob = f.blob(20, &bytes);
+            int n = int(f.integer(21));
+            if (n != kSiftDescriptorSize || (bytes != size_t(n) && bytes != size_t(n) * 4)) {
+                f.reset();
+                throw Error(path_ + ": snapshot " + std::to_string(snap.id) + " has a descriptor of " +
+                            std::to_string(n) + " values; Heft uses " + std::to_string(kSiftDescriptorSize) +
+                            "-value SIFT descriptors");
+            }
+            std::vector<float> row(static_cast<size_t>(n));
+            decodeDescriptor(blob, bytes, n, row.data());
+            rows.push_back(std::move(row));
+            snap.features.push_back(sf);
+        }
+        f.reset();
+        snap.descriptors.create(int(rows.size()), kSiftDescriptorSize, CV_32F);
+        for (size_t i = 0; i < rows.size(); ++i)
+            std::copy(rows[i].begin(), rows[i].end(), snap.descriptors.ptr<float>(int(i)));
+    }
+    return out;
+}
+
+std::vector<SessionRecord> ObjectDatabase::sessions(bool withSnapshots) const {
+    std::vector<SessionRecord> out;
+    auto& s = st_->sessions;
+    while (s.step()) {
+        SessionRecord r;
+        r.id = s.integer(0), r.kind = sessionKindFromName(s.text(1)), r.object = s.text(2), r.source = s.text(3);
+        r.parameters = s.text(4), r.started = s.text(5), r.ended = s.text(6), r.frames = s.integer(7);
+        r.frameRate_hz = s.real(8);
+        out.push_back(std::move(r));
+    }
+    s.reset();
+    if (withSnapshots)
+        for (auto& r : out) r.snapshots = snapshotsOf(r.id);
+    return out;
+}
+
+std::optional<ArmFeatures> ObjectDatabase::armFeatures() const {
+    auto& m = st_->getMeta;
+    m.bind(1, "arm_session");
+    int64_t id = m.step() ? std::stoll(m.text(0)) : 0;
+    m.reset();
+    if (id == 0) return std::nullopt;
+    std::string source;
+    for (const auto& s : sessions(false))
+        if (s.id == id) source = s.source;
+    return armFeaturesFrom(snapshotsOf(id), source);
+}
+
+std::vector<TaughtObject> ObjectDatabase::taughtObjects() const {
+    std::vector<TaughtObject> out;
+    std::map<std::string, size_t> index;
+    for (const auto& o : objects()) index[o.name] = out.size(), out.push_back({o.name, {}});
+    for (const auto& s : sessions(false)) {
+        if (!s.complete() || s.object.empty() || s.kind == SessionKind::Test) continue;
+        auto snaps = snapshotsOf(s.id);
+        auto& dst = out[index.at(s.object)].snapshots;
+        for (auto& sn : snaps) dst.push_back(std::move(sn));
+    }
+    std::erase_if(out, [](const TaughtObject& o) { return o.snapshots.empty(); });
+    return out;
+}
+
+void ObjectDatabase::updateLabels(const std::vector<TaughtObject>& objects) {
+    Transaction t(*this);
+    auto& u = st_->updateLabel;
+    for (const auto& o : objects)
+        for (const auto& s : o.snapshots) {
+            if (s.id == 0) throw Error("updateLabels: snapshot " + std::to_string(s.number) + " is not stored");
+            for (size_t i = 0; i < s.features.size(); ++i)
+                u.bind(1, int64_t(s.features[i].label)).bind(2, int64_t(flagsOf(s.features[i]))).bind(3, s.id)
+                    .bind(4, int64_t(i)).run();
+        }
+    t.commit();
+}
+
+ObjectFeatureSet ObjectDatabase::objectFeatures() const {
+    ObjectFeatureSet out;
+    std::map<int64_t, int> objectIndex;
+    std::vector<float> values;
+    auto& s = st_->objectFeatures;
+    while (s.step()) {
+        int64_t oid = s.integer(0);
+        auto [it, added] = objectIndex.emplace(oid, int(out.objectNames.size()));
+        if (added) out.objectNames.push_back(s.text(1));
+        out.objectOf.push_back(it->second);
+        out.snapshotOf.push_back(s.integer(2));
+        out.imageSizeOf.emplace_back(int(s.integer(3)), int(s.integer(4)));
+        out.keypoints.emplace_back(float(s.real(5)), float(s.real(6)));
+        auto orNan = [&](int c) { return s.isNull(c) ? NAN : float(s.real(c)); };
+        out.positions_m.emplace_back(orNan(7), orNan(8), orNan(9));
+        size_t bytes = 0;
+        const void* blob = s.blob(10, &bytes);
+        int n = int(s.integer(11));
+        if (n != kSiftDescriptorSize) {
+            s.reset();
+            throw Error(path_ + ": a feature has a descriptor of " + std::to_string(n) + " values; Heft uses " +
+                        std::to_string(kSiftDescriptorSize));
+        }
+        size_t at = values.size();
+        values.resize(at + size_t(n));
+        decodeDescriptor(blob, bytes, n, values.data() + at);
+    }
+    s.reset();
+    out.descriptors = cv::Mat(int(out.objectOf.size()), kSiftDescriptorSize, CV_32F);
+    if (!values.empty()) std::memcpy(out.descriptors.data, values.data(), values.size() * sizeof(float));
+    return out;
+}
+
+int64_t ObjectDatabase::addTestImage(const TestImage& image) {
+    if (image.left.empty()) throw Error("test image '" + image.name + "' has no pixels");
+    if (!image.right.empty() && image.right.size() != image.left.size())
+        throw Error("test image '" + image.name + "': left and right differ in size");
+    if (!image.labels.empty() && (image.labels.size() != image.left.size() || image.labels.type() != CV_8U))
+        throw Error("test image '" + image.name + "': the label mask is " + std::to_string(image.labels.cols) + "x" +
+                    std::to_string(image.labels.rows) + ", the image " + std::to_string(image.left.cols) + "x" +
+                    std::to_string(image.left.rows));
+    auto& q = st_->testImageByName;
+    q.bind(1, image.name);
+    bool exists = q.step();
+    q.reset();
+    if (exists) throw Error(path_ + " already holds a test image named '" + image.name + "'");
+    Transaction t(*this);
+    int64_t id = insertTestImage(image, image.name);
+    t.commit();
+    return id;
+}
+
+int64_t ObjectDatabase::insertTestImage(const TestImage& image, const std::string& name) {
+    std::vector<uint8_t> l = png(image.left), r = image.right.empty() ? std::vector<uint8_t>() : png(image.right);
+    auto& s = st_->insertTestImage;
+    s.bind(1, name).bind(2, image.source).bindBlob(3, l.data(), l.size());
+    if (r.empty()) s.bindNull(4);
+    else s.bindBlob(4, r.data(), r.size());
+    s.bind(5, image.calibration).bind(6, int64_t(image.left.cols)).bind(7, int64_t(image.left.rows))
+        .bind(8, nowIso8601()).run();
+    int64_t id = sqlite3_last_insert_rowid(db_);
+    if (!image.labels.empty()) {
+        std::vector<uint8_t> m = png(image.labels);
+        st_->setLabels.bind(1, id).bindBlob(2, m.data(), m.size()).bind(3, classesJson(image.classes))
+            .bind(4, image.labelledBy).bind(5, nowIso8601()).run();
+    }
+    return id;
+}
+
+void ObjectDatabase::setLabels(int64_t imageId, const cv::Mat& labels, const std::map<int, LabelClass>& classes,
+                               const std::string& labelledBy) {
+    if (labels.type() != CV_8U) throw Error("a label mask is one 8-bit channel");
+    std::vector<uint8_t> m = png(labels);
+    Transaction t(*this);
+    st_->setLabels.bind(1, imageId).bindBlob(2, m.data(), m.size()).bind(3, classesJson(classes))
+        .bind(4, labelledBy).bind(5, nowIso8601()).run();
+    t.commit();
+}
+
+std::vector<TestImage> ObjectDatabase::testImages(bool withPixels) const {
+    std::vector<TestImage> out;
+    auto& s = withPixels ? st_->testImages : st_->testImageNames;
+    while (s.step()) {
+        TestImage t;
+        t.id = s.integer(0), t.name = s.text(1), t.source = s.text(2), t.calibration = s.text(5);
+        size_t bytes = 0;
+        if (withPixels) {
+            const void* b = s.blob(3, &bytes);
+            t.left = unpng(b, bytes, cv::IMREAD_COLOR);
+            b = s.blob(4, &bytes);
+            t.right = unpng(b, bytes, cv::IMREAD_COLOR);
+            b = s.blob(6, &bytes);
+            t.labels = unpng(b, bytes, cv::IMREAD_GRAYSCALE);
+            if (t.left.empty()) {
+                s.reset();
+                throw Error(path_ + ": test image '" + t.name + "' cannot be decoded");
+            }
+        }
+        t.classes = classesFromJson(s.text(7));
+        t.labelledBy = s.text(8);
+        out.push_back(std::move(t));
+    }
+    s.reset();
+    return out;
+}
+
+int64_t ObjectDatabase::addExperiment(const std::string& name, const std::string& parametersJson,
+                                      const std::string& resultJson) {
+    Transaction t(*this);
+    st_->insertExperiment.bind(1, name).bind(2, nowIso8601()).bind(3, parametersJson).bind(4, resultJson).run();
+    int64_t id = sqlite3_last_insert_rowid(db_);
+    t.commit();
+    return id;
+}
+
+std::vector<ExperimentRecord> ObjectDatabase::experiments() const {
+    std::vector<ExperimentRecord> out;
+    auto& s = st_->experiments;
+    while (s.step()) out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3), s.text(4)});
+    s.reset();
+    return out;
+}
+
+DatabaseInfo ObjectDatabase::info() const {
+    DatabaseInfo i;
+    i.schemaVersion = schemaVersion();
+    auto count = [&](const char* sql) {
+        Statement q(db_, sql);
+        return q.step() ? q.integer(0) : int64_t(0);
+    };
+    i.objects = count("SELECT count(*) FROM objects");
+    i.sessions = count("SELECT count(*) FROM sessions");
+    i.incompleteSessions = count("SELECT count(*) FROM sessions WHERE ended IS NULL");
+    i.snapshots = count("SELECT count(*) FROM snapshots");
+    i.features = count("SELECT count(*) FROM features");
+    i.objectFeatures = count("SELECT count(*) FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions "
+                             "se ON s.session_id = se.id WHERE f.label = 1 AND se.object_id IS NOT NULL");
+    i.armSession = count("SELECT coalesce((SELECT CAST(value AS INTEGER) FROM meta WHERE key = 'arm_session'), 0)");
+    i.armFeatures = count(("SELECT count(*) FROM features f JOIN snapshots s ON f.snapshot_id = s.id WHERE f.label = 0 "
+                           "AND s.session_id = " + std::to_string(i.armSession)).c_str());
+    i.testImages = count("SELECT count(*) FROM test_images");
+    i.labelledImages = count("SELECT count(*) FROM test_labels");
+    i.experiments = count("SELECT count(*) FROM experiments");
+    Statement per(db_, "SELECT o.name, (SELECT count(*) FROM sessions WHERE object_id = o.id), (SELECT count(*) FROM "
+                       "snapshots s JOIN sessions se ON s.session_id = se.id WHERE se.object_id = o.id), (SELECT "
+                       "count(*) FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON "
+                       "s.session_id = se.id WHERE se.object_id = o.id AND f.label = 1) FROM objects o ORDER BY o.id");
+    while (per.step()) i.perObject.push_back({per.text(0), per.integer(1), per.integer(2), per.integer(3)});
+    std::error_code ec;
+    i.fileBytes = int64_t(std::filesystem::file_size(path_, ec));
+    auto wal = std::filesystem::file_size(path_ + "-wal", ec);
+    if (!ec) i.fileBytes += int64_t(wal);
+    return i;
+}
+
+std::vector<std::string> ObjectDatabase::check() const {
+    std::vector<std::string> problems;
+    {
+        Statement q(db_, "PRAGMA integrity_check");
+        while (q.step())
+            if (q.text(0) != "ok") problems.push_back("integrity: " + q.text(0));
+    }
+    {
+        Statement q(db_, "PRAGMA foreign_key_check");
+        while (q.step()) problems.push_back("foreign key: a row of " + q.text(0) + " refers to a missing " + q.text(2));
+    }
+    auto rows = [&](const char* sql, const std::string& what) {
+        Statement q(db_, sql);
+        while (q.step()) problems.push_back(what + " " + q.text(0));
+    };
+    rows("SELECT id FROM sessions WHERE ended IS NOT NULL AND ended < started", "session ends before it starts:");
+    rows("SELECT session_id FROM snapshots GROUP BY session_id HAVING max(number) + 1 <> count(*) OR min(number) <> 0",
+         "snapshot numbers are not 0..n-1 in session");
+    rows("SELECT snapshot_id FROM features GROUP BY snapshot_id HAVING max(ordinal) + 1 <> count(*) OR min(ordinal) <> 0",
+         "feature ordinals are not 0..n-1 in snapshot");
+    rows("SELECT DISTINCT descriptor_len FROM features WHERE descriptor_len <> 128", "descriptor length is not 128:");
+    rows("SELECT f.id FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON s.session_id = "
+         "se.id WHERE se.kind IN ('arm_training', 'object_teaching') AND (f.z IS NULL OR f.z <= 0)",
+         "stereo feature without a 3D position in front of the camera:");
+    rows("SELECT f.id FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON s.session_id = "
+         "se.id WHERE se.kind = 'arm_training' AND f.label = 1",
+         "arm-training feature labelled object:");
+    rows("SELECT value FROM meta WHERE key = 'arm_session' AND CAST(value AS INTEGER) NOT IN (SELECT id FROM sessions "
+         "WHERE kind = 'arm_training' AND ended IS NOT NULL)",
+         "the arm database names a session that is not a complete arm training:");
+    rows("SELECT 'missing' WHERE NOT EXISTS (SELECT 1 FROM meta WHERE key = 'revision')", "meta revision is");
+    // Label masks must decode to the image's size.
+    Statement labels(db_, "SELECT t.name, t.width, t.height, l.mask_png FROM test_labels l JOIN test_images t ON "
+                          "l.image_id = t.id");
+    while (labels.step()) {
+        size_t bytes = 0;
+        const void* b = labels.blob(3, &bytes);
+        cv::Mat m = unpng(b, bytes, cv::IMREAD_UNCHANGED);
+        if (m.empty() || m.type() != CV_8U || m.cols != labels.integer(1) || m.rows != labels.integer(2))
+            problems.push_back("label mask of test image '" + labels.text(0) + "' is not an 8-bit mask of its size");
+    }
+    return problems;
+}
+
+DatabaseContents ObjectDatabase::contents() const {
+    DatabaseContents c;
+    c.objects = objects();
+    c.sessions = sessions(true);
+    c.armSession = info().armSession;
+    c.testImages = testImages(true);
+    c.experiments = experiments();
+    return c;
+}
+
+void ObjectDatabase::import(const DatabaseContents& c) {
+    Transaction t(*this);
+    for (const auto& o : c.objects) ensureObject(o.name, o.notes, o.created);
+    int64_t armSession = 0;
+    for (const auto& s : c.sessions) {
+        if ((s.kind == SessionKind::ArmTraining) != s.object.empty() && s.kind != SessionKind::Test)
+            throw Error("session " + std::to_string(s.id) + " (" + sessionKindName(s.kind) +
+                        ") and its object do not go together; nothing was imported");
+        auto& q = st_->insertSession;
+        q.bind(1, sessionKindName(s.kind));
+        if (s.object.empty()) q.bindNull(2);
+        else q.bind(2, ensureObject(s.object, "", nowIso8601()));
+        q.bind(3, s.source).bind(4, s.parameters).bind(5, s.started);
+        if (s.ended.empty()) q.bindNull(6);
+        else q.bind(6, s.ended);
+        q.bind(7, s.frames).bind(8, s.frameRate_hz).run();
+        int64_t id = sqlite3_last_insert_rowid(db_);
+        if (s.id == c.armSession) armSession = id;
+        for (const auto& snap : s.snapshots) insertSnapshot(id, snap);
+    }
+    if (armSession != 0 && info().armSession == 0)
+        st_->setMeta.bind(1, "arm_session").bind(2, std::to_string(armSession)).run();
+    for (const auto& img : c.testImages) {
+        std::string name = img.name;
+        for (int k = 2;; ++k) {
+            auto& q = st_->testImageByName;
+            q.bind(1, name);
+            bool taken = q.step();
+            q.reset();
+            if (!taken) break;
+            name = img.name + " #" + std::to_string(k);
+        }
+        insertTestImage(img, name);
+    }
+    for (const auto& e : c.experiments)
+        st_->insertExperiment.bind(1, e.name).bind(2, e.created).bind(3, e.parameters).bind(4, e.result).run();
+    t.commit();
+}
+
+}  // namespace heft::db

@@ -1,0 +1,126 @@
+#pragma once
+// The object feature database: one SQLite file (WAL, foreign keys on) holding objects, teaching
+// sessions, snapshots and their features, the arm feature database, test sets with ground-truth
+// labels and experiment results. This class owns the connection and every prepared statement.
+//
+// Every write that belongs together is one transaction: a snapshot with its features, the end of
+// a session with the removal of the sessions it replaces, a refinement's relabelling, an import.
+// A killed writer loses at most the transaction in flight.
+//
+// Opening refuses, without changing the file: a file that is not SQLite, an SQLite file that is
+// not a Heft database, a Heft database newer than this program. A database locked by another
+// writer is waited for (busy timeout), then refused with a message saying so.
+#include "core/db/records.h"
+#include "core/teach/arm_database.h"
+#include "core/teach/refiner.h"
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+struct sqlite3;
+
+namespace heft::db {
+
+class Statement;
+
+struct DatabaseInfo {
+    int schemaVersion = 0;
+    int64_t objects = 0, sessions = 0, incompleteSessions = 0, snapshots = 0, features = 0;
+    int64_t objectFeatures = 0, armFeatures = 0, testImages = 0, labelledImages = 0, experiments = 0;
+    int64_t fileBytes = 0;
+    int64_t armSession = 0;
+    struct Object {
+        std::string name;
+        int64_t sessions = 0, snapshots = 0, objectFeatures = 0;
+    };
+    std::vector<Object> perObject;
+};
+
+// All object-labelled features of the complete sessions, as recognition needs them.
+struct ObjectFeatureSet {
+    std::vector<std::string> objectNames;  // index = object index below
+    cv::Mat descriptors;                   // CV_32F x 128
+    std::vector<int> objectOf;             // per row
+    std::vector<int64_t> snapshotOf;       // per row: snapshot id (a rigid view of the object)
+    std::vector<cv::Point2f> keypoints;    // left image positions
+    std::vector<Eigen::Vector3f> positions_m;  // left camera frame; NaN for image-learned features
+    std::vector<cv::Size> imageSizeOf;     // per row: the snapshot's image size
+};
+
+class ObjectDatabase {
+public:
+    enum class Access { ReadOnly, ReadWrite };  // ReadWrite creates a missing file
+    ObjectDatabase(const std::string& path, Access access, int busyTimeout_ms = 5000);
+    ~ObjectDatabase();
+    ObjectDatabase(const ObjectDatabase&) = delete;
+    ObjectDatabase& operator=(const ObjectDatabase&) = delete;
+
+    const std::string& path() const { return path_; }
+    int schemaVersion() const;
+    // Bumped by every committed change (of this or another connection): recognition indexes
+    // built at one revision stay valid until it changes.
+    int64_t revision() const;
+
+    // Objects
+    std::vector<ObjectRecord> objects() const;
+    std::optional<ObjectRecord> object(const std::string& name) const;
+    // True when the object has a complete session (it has been taught).
+    bool taught(const std::string& name) const;
+    void renameObject(const std::string& from, const std::string& to);
+    void deleteObject(const std::string& name);
+
+    // Sessions, snapshot by snapshot. beginSession creates the object if needed.
+    int64_t beginSession(SessionKind kind, const std::string& object, const std::string& source,
+                         const std::string& parametersJson);
+    int64_t addSnapshot(int64_t sessionId, const Snapshot& snapshot);
+    // Marks the session complete; with replaceOthers, the object's other sessions (or, for arm
+    // training, nothing) are deleted in the same transaction. An arm-training session becomes the
+    // active arm feature database.
+    void endSession(int64_t sessionId, int64_t frames, double frameRate_hz, bool replaceOthers);
+    std::vector<SessionRecord> sessions(bool withSnapshots) const;
+
+    // The active arm feature database (its Arm-labelled features), if any.
+    std::optional<ArmFeatures> armFeatures() const;
+    // The complete object sessions' snapshots, one TaughtObject per object (snapshots carry ids).
+    std::vector<TaughtObject> taughtObjects() const;
+    // Writes the labels and refinement flags of these snapshots' features back (one transaction).
+    void updateLabels(const std::vector<TaughtObject>& objects);
+    ObjectFeatureSet objectFeatures() const;
+
+    // Test sets and experiments
+    int64_t addTestImage(const TestImage& image);
+    void setLabels(int64_t imageId, const cv::Mat& labels, const std::map<int, LabelClass>& classes,
+                   const std::string& labelledBy);
+    std::vector<TestImage> testImages(bool withPixels = true) const;
+    int64_t addExperiment(const std::string& name, const std::string& parametersJson, const std::string& resultJson);
+    std::vector<ExperimentRecord> experiments() const;
+
+    // Whole-database operations
+    DatabaseInfo info() const;
+    // SQLite's integrity and foreign-key checks and Heft's own invariants; empty when all hold.
+    std::vector<std::string> check() const;
+    DatabaseContents contents() const;
+    // Adds everything in `contents` (objects by name: sessions of an object already here are
+    // added to it) in one transaction. The arm database becomes `contents`' when this has none.
+    void import(const DatabaseContents& contents);
+
+private:
+    struct Statements;
+    class Transaction;
+    void open(Access access, int busyTimeout_ms);
+    void exec(const char* sql);
+    void bumpRevision();
+    int64_t insertSnapshot(int64_t sessionId, const Snapshot& snapshot);
+    int64_t insertTestImage(const TestImage& image, const std::string& name);
+    int64_t ensureObject(const std::string& name, const std::string& notes, const std::string& created);
+    std::vector<Snapshot> snapshotsOf(int64_t sessionId) const;
+
+    std::string path_;
+    sqlite3* db_ = nullptr;
+    std::unique_ptr<Statements> st_;
+};
+
+}  // namespace heft::db

@@ -1,0 +1,89 @@
+#include "core/db/schema.h"
+
+namespace heft::db {
+
+namespace {
+
+// Version 1: the teaching results. Features belong to snapshots, snapshots to sessions, object
+// sessions to objects; deleting an object deletes all of it. The arm feature database is the
+// arm-training session named by meta 'arm_session'.
+constexpr std::string_view kV1 = R"sql(
+CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE objects(
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE CHECK(length(name) > 0),
+  notes TEXT NOT NULL DEFAULT '',
+  created TEXT NOT NULL);
+CREATE TABLE sessions(
+  id INTEGER PRIMARY KEY,
+  kind TEXT NOT NULL CHECK(kind IN ('arm_training', 'object_teaching', 'image', 'manual', 'test')),
+  object_id INTEGER REFERENCES objects(id) ON DELETE CASCADE,
+  source TEXT NOT NULL DEFAULT '',
+  parameters TEXT NOT NULL DEFAULT '{}',
+  started TEXT NOT NULL,
+  ended TEXT,
+  frames INTEGER NOT NULL DEFAULT 0,
+  frame_rate_hz REAL NOT NULL DEFAULT 0,
+  CHECK((kind = 'arm_training') = (object_id IS NULL) OR kind = 'test'));
+CREATE INDEX sessions_object ON sessions(object_id);
+CREATE TABLE snapshots(
+  id INTEGER PRIMARY KEY,
+  session_id INTEGER NOT NULL REFERENCES sessions(id) ON DELETE CASCADE,
+  number INTEGER NOT NULL,
+  frame INTEGER NOT NULL,
+  time_s REAL NOT NULL,
+  image_width INTEGER NOT NULL DEFAULT 0,
+  image_height INTEGER NOT NULL DEFAULT 0,
+  UNIQUE(session_id, number));
+CREATE TABLE features(
+  id INTEGER PRIMARY KEY,
+  snapshot_id INTEGER NOT NULL REFERENCES snapshots(id) ON DELETE CASCADE,
+  ordinal INTEGER NOT NULL,
+  label INTEGER NOT NULL CHECK(label IN (0, 1, 2)),
+  trajectory INTEGER NOT NULL DEFAULT 0,
+  left_x REAL NOT NULL, left_y REAL NOT NULL, right_x REAL, right_y REAL,
+  size REAL NOT NULL, angle REAL NOT NULL, octave INTEGER NOT NULL, response REAL NOT NULL,
+  x REAL, y REAL, z REAL,
+  flags INTEGER NOT NULL DEFAULT 0,
+  arm_ratio REAL, path_distance_m REAL, path_frames INTEGER NOT NULL DEFAULT 0,
+  trajectory_arm_votes INTEGER NOT NULL DEFAULT 0, trajectory_votes INTEGER NOT NULL DEFAULT 0,
+  descriptor BLOB NOT NULL,
+  descriptor_len INTEGER NOT NULL CHECK(length(descriptor) IN (descriptor_len, 4 * descriptor_len)),
+  UNIQUE(snapshot_id, ordinal));
+)sql";
+
+// Version 2: test sets with their ground-truth labels (the labelling tool's output) and the
+// results of experiments.
+constexpr std::string_view kV2 = R"sql(
+CREATE TABLE test_images(
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE,
+  source TEXT NOT NULL DEFAULT '',
+  left_png BLOB NOT NULL,
+  right_png BLOB,
+  calibration TEXT NOT NULL DEFAULT '',
+  width INTEGER NOT NULL,
+  height INTEGER NOT NULL,
+  created TEXT NOT NULL);
+CREATE TABLE test_labels(
+  image_id INTEGER PRIMARY KEY REFERENCES test_images(id) ON DELETE CASCADE,
+  mask_png BLOB NOT NULL,
+  classes TEXT NOT NULL,
+  labelled_by TEXT NOT NULL DEFAULT '',
+  updated TEXT NOT NULL);
+CREATE TABLE experiments(
+  id INTEGER PRIMARY KEY,
+  name TEXT NOT NULL,
+  created TEXT NOT NULL,
+  parameters TEXT NOT NULL DEFAULT '{}',
+  result TEXT NOT NULL);
+)sql";
+
+}  // namespace
+
+const std::vector<std::string_view>& migrations() {
+    static const std::vector<std::string_view> all{kV1, kV2};
+    return all;
+}
+
+}  // namespace heft::db

@@ -1,0 +1,17 @@
+#pragma once
+// The object database's schema as forward migrations: migration k takes a database from
+// user_version k to k+1, so a file written by any earlier Heft opens in this one.
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace heft::db {
+
+// 'HEFT' in PRAGMA application_id marks a Heft database.
+constexpr int32_t kApplicationId = 0x48454654;
+
+// migrations()[k] is the SQL from version k to k+1; the current version is migrations().size().
+const std::vector<std::string_view>& migrations();
+inline int currentSchemaVersion() { return int(migrations().size()); }
+
+}  // namespace heft::db

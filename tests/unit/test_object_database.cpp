@@ -1,0 +1,359 @@
+// The SQLite object database: round trips, one transaction per write, refusals that leave the
+// file untouched, forward migrations from every earlier schema version, check, export/import.
+#include "core/db/db_json.h"
+#include "core/db/object_database.h"
+#include "core/db/schema.h"
+#include "core/error.h"
+#include "teach_fixtures.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace heft;
+using namespace heft::db;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratchDb(const std::string& name) {
+    fs::path dir = fs::temp_directory_path() / ("heft-db-test-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    fs::path p = dir / (name + ".heftdb");
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
+    return p;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// A snapshot of n features: SIFT-like integral descriptors, labels cycling arm/object/background
+// (arm/background only for an arm-training snapshot).
+Snapshot makeSnapshot(int number, int n, unsigned seed, bool armTraining = false) {
+    Snapshot s;
+    s.number = number, s.frame = 5 * number, s.time_s = 0.2 * number, s.imageSize = {640, 480};
+    s.descriptors.create(n, kSiftDescriptorSize, CV_32F);
+    for (int i = 0; i < n; ++i) {
+        cv::Mat d = test::randomDescriptor(seed * 100 + unsigned(i));
+        for (int k = 0; k < d.cols; ++k) s.descriptors.at<float>(i, k) = std::min(255.f, std::round(d.at<float>(k)));
+        SnapshotFeature f;
+        f.feature.left = cv::KeyPoint(10.f + i, 20.f + i, 3.5f, 45.f + i, 0.02f, 1);
+        f.feature.right = f.feature.left;
+        f.feature.xRight = f.feature.left.pt.x - 30.f;
+        f.feature.right.pt.x = f.feature.xRight;
+        f.feature.position_m = Eigen::Vector3d(0.01 * i, -0.02, 0.7 + 0.001 * i);
+        f.trajectoryId = 1000 + i;
+        f.label = FeatureLabel(i % 3);
+        if (armTraining && f.label == FeatureLabel::Object) f.label = FeatureLabel::Background;
+        f.armRatio = 0.5f + 0.01f * float(i), f.armMatch = i % 2, f.pathKept = i % 4 != 0;
+        f.pathDistance_m = 0.001f * float(i), f.pathFrames = int16_t(i), f.trajectoryVotes = int16_t(2 * i);
+        s.features.push_back(f);
+    }
+    return s;
+}
+
+void fillTaught(ObjectDatabase& db, const std::string& object, int snapshots, int features) {
+    int64_t s = db.beginSession(SessionKind::ObjectTeaching, object, "test", "{}");
+    for (int k = 0; k < snapshots; ++k) db.addSnapshot(s, makeSnapshot(k, features, unsigned(k + 7)));
+    db.endSession(s, 10 * snapshots, 4.5, true);
+}
+
+void expectSameSnapshot(const Snapshot& a, const Snapshot& b) {
+    ASSERT_EQ(a.features.size(), b.features.size());
+    EXPECT_EQ(a.number, b.number);
+    EXPECT_EQ(a.frame, b.frame);
+    EXPECT_EQ(a.imageSize, b.imageSize);
+    EXPECT_EQ(cv::norm(a.descriptors, b.descriptors, cv::NORM_INF), 0.0);
+    for (size_t i = 0; i < a.features.size(); ++i) {
+        const auto &x = a.features[i], &y = b.features[i];
+        EXPECT_EQ(x.label, y.label);
+        EXPECT_EQ(x.trajectoryId, y.trajectoryId);
+        EXPECT_FLOAT_EQ(x.feature.left.pt.x, y.feature.left.pt.x);
+        EXPECT_FLOAT_EQ(x.feature.xRight, y.feature.xRight);
+        EXPECT_FLOAT_EQ(x.feature.left.angle, y.feature.left.angle);
+        EXPECT_EQ(x.feature.left.octave, y.feature.left.octave);
+        EXPECT_NEAR((x.feature.position_m - y.feature.position_m).norm(), 0.0, 1e-12);
+        EXPECT_EQ(x.armMatch, y.armMatch);
+        EXPECT_EQ(x.pathKept, y.pathKept);
+        EXPECT_FLOAT_EQ(x.armRatio, y.armRatio);
+        EXPECT_EQ(x.trajectoryVotes, y.trajectoryVotes);
+    }
+}
+
+void rawExec(const fs::path& p, const std::string& sql) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(p.c_str(), &db), SQLITE_OK);
+    char* err = nullptr;
+    EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+    sqlite3_free(err);
+    sqlite3_close(db);
+}
+
+std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST(ObjectDatabase, SnapshotsRoundTripExactly) {
+    auto p = scratchDb("roundtrip");
+    Snapshot original = makeSnapshot(0, 12, 3);
+    {
+        ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+        int64_t s = db.beginSession(SessionKind::ObjectTeaching, "mug", "test", R"({"a": 1})");
+        db.addSnapshot(s, original);
+        db.endSession(s, 10, 4.5, true);
+    }
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadOnly);
+    auto objects = db.taughtObjects();
+    ASSERT_EQ(objects.size(), 1u);
+    EXPECT_EQ(objects[0].name, "mug");
+    ASSERT_EQ(objects[0].snapshots.size(), 1u);
+    expectSameSnapshot(objects[0].snapshots[0], original);
+    EXPECT_GT(objects[0].snapshots[0].id, 0);
+    EXPECT_TRUE(db.check().empty());
+    auto sessions = db.sessions(false);
+    ASSERT_EQ(sessions.size(), 1u);
+    EXPECT_EQ(sessions[0].parameters, R"({"a": 1})");
+    EXPECT_TRUE(sessions[0].complete());
+}
+
+TEST(ObjectDatabase, NonIntegralDescriptorsAreStoredAsFloats) {
+    auto p = scratchDb("floats");
+    Snapshot s = makeSnapshot(0, 3, 1);
+    s.descriptors.at<float>(1, 5) = 12.25f;
+    {
+        ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+        int64_t id = db.beginSession(SessionKind::ObjectTeaching, "o", "test", "{}");
+        db.addSnapshot(id, s);
+        db.endSession(id, 1, 1, true);
+    }
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadOnly);
+    EXPECT_FLOAT_EQ(db.taughtObjects()[0].snapshots[0].descriptors.at<float>(1, 5), 12.25f);
+}
+
+TEST(ObjectDatabase, IncompleteSessionsAreKeptButNotTaught) {
+    auto p = scratchDb("incomplete");
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+    int64_t s = db.beginSession(SessionKind::ObjectTeaching, "mug", "test", "{}");
+    db.addSnapshot(s, makeSnapshot(0, 4, 1));
+    // Killed here: the snapshot is committed, the session is not complete.
+    EXPECT_FALSE(db.taught("mug"));
+    EXPECT_TRUE(db.taughtObjects().empty());
+    EXPECT_EQ(db.info().incompleteSessions, 1);
+    EXPECT_EQ(db.info().snapshots, 1);
+    // A new session replaces it when it ends.
+    fillTaught(db, "mug", 2, 5);
+    EXPECT_TRUE(db.taught("mug"));
+    EXPECT_EQ(db.info().sessions, 1);
+    EXPECT_EQ(db.taughtObjects()[0].snapshots.size(), 2u);
+    EXPECT_TRUE(db.check().empty());
+}
+
+TEST(ObjectDatabase, ArmDatabaseIsTheLastCompleteTraining) {
+    auto p = scratchDb("arm");
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+    EXPECT_FALSE(db.armFeatures());
+    int64_t s = db.beginSession(SessionKind::ArmTraining, "", "rig", "{}");
+    db.addSnapshot(s, makeSnapshot(0, 9, 2, true));
+    EXPECT_FALSE(db.armFeatures());  // not until the session ends
+    db.endSession(s, 5, 4.5, false);
+    auto arm = db.armFeatures();
+    ASSERT_TRUE(arm);
+    EXPECT_EQ(arm->descriptors.rows, 3);  // labels cycle arm/object/background: features 0, 3, 6
+    EXPECT_EQ(arm->source, "rig");
+    EXPECT_EQ(db.info().armFeatures, 3);
+    EXPECT_THROW(db.beginSession(SessionKind::ArmTraining, "mug", "rig", "{}"), Error);
+}
+
+TEST(ObjectDatabase, UpdateLabelsAndObjectFeatures) {
+    auto p = scratchDb("labels");
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+    fillTaught(db, "a", 2, 6);
+    fillTaught(db, "b", 1, 6);
+    int64_t before = db.revision();
+    auto objects = db.taughtObjects();
+    objects[0].snapshots[0].features[1].label = FeatureLabel::Arm;  // was object
+    objects[0].snapshots[0].features[1].refinedAway = true;
+    db.updateLabels(objects);
+    EXPECT_GT(db.revision(), before);
+    auto again = db.taughtObjects();
+    EXPECT_EQ(again[0].snapshots[0].features[1].label, FeatureLabel::Arm);
+    EXPECT_TRUE(again[0].snapshots[0].features[1].refinedAway);
+    ObjectFeatureSet set = db.objectFeatures();
+    // Object-labelled features: ordinals 1 and 4 of 6 per snapshot, minus the one relabelled.
+    EXPECT_EQ(set.descriptors.rows, 2 * 2 + 2 - 1);
+    EXPECT_EQ(set.objectNames, (std::vector<std::string>{"a", "b"}));
+    EXPECT_EQ(set.objectOf.back(), 1);
+}
+
+TEST(ObjectDatabase, RefusesAFileThatIsNotSqliteWithoutTouchingIt) {
+    auto p = scratchDb("text");
+    std::ofstream(p) << "my notes, not a database\n";
+    std::string e = errorOf([&] { ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite); });
+    EXPECT_NE(e.find("not an SQLite database"), std::string::npos) << e;
+    EXPECT_EQ(slurp(p), "my notes, not a database\n");
+    EXPECT_FALSE(fs::exists(p.string() + "-wal"));
+}
+
+TEST(ObjectDatabase, RefusesAForeignSqliteFile) {
+    auto p = scratchDb("foreign");
+    rawExec(p, "CREATE TABLE contacts(name TEXT); INSERT INTO contacts VALUES('x');");
+    std::string before = slurp(p);
+    std::string e = errorOf([&] { ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite); });
+    EXPECT_NE(e.find("not a Heft database"), std::string::npos) << e;
+    EXPECT_EQ(slurp(p), before);
+}
+
+TEST(ObjectDatabase, RefusesANewerSchema) {
+    auto p = scratchDb("newer");
+    { ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite); }
+    rawExec(p, "PRAGMA user_version = " + std::to_string(currentSchemaVersion() + 1));
+    std::string e = errorOf([&] { ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite); });
+    EXPECT_NE(e.find("newer Heft"), std::string::npos) << e;
+}
+
+TEST(ObjectDatabase, ALockedDatabaseIsRefusedAfterTheBusyTimeout) {
+    auto p = scratchDb("locked");
+    { ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite); }
+    sqlite3* other = nullptr;
+    ASSERT_EQ(sqlite3_open(p.c_str(), &other), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(other, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr), SQLITE_OK);
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite, 200);
+    auto t0 = std::chrono::steady_clock::now();
+    std::string e = errorOf([&] { db.beginSession(SessionKind::ObjectTeaching, "mug", "t", "{}"); });
+    double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_NE(e.find("locked by another writer"), std::string::npos) << e;
+    EXPECT_GE(waited, 0.15);
+    sqlite3_exec(other, "ROLLBACK", nullptr, nullptr, nullptr);
+    sqlite3_close(other);
+    EXPECT_NO_THROW(db.beginSession(SessionKind::ObjectTeaching, "mug", "t", "{}"));
+}
+
+TEST(ObjectDatabase, ReadOnlyNeedsAnExistingDatabase) {
+    auto p = scratchDb("missing");
+    std::string e = errorOf([&] { ObjectDatabase db(p, ObjectDatabase::Access::ReadOnly); });
+    EXPECT_NE(e.find("no such database"), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(p));
+}
+
+// A database written at every earlier schema version opens, migrates and keeps its data.
+TEST(ObjectDatabase, MigratesForwardFromEveryEarlierVersion) {
+    for (int v = 1; v < currentSchemaVersion(); ++v) {
+        auto p = scratchDb("v" + std::to_string(v));
+        std::string sql = "PRAGMA application_id = " + std::to_string(kApplicationId) + ";";
+        for (int k = 0; k < v; ++k) sql += std::string(migrations()[size_t(k)]);
+        sql += "PRAGMA user_version = " + std::to_string(v) + ";";
+        // Data as a version-1 Heft wrote it.
+        sql += "INSERT INTO meta VALUES('revision', '3');"
+               "INSERT INTO objects(name, created) VALUES('old', '2026-01-01T00:00:00Z');"
+               "INSERT INTO sessions(kind, object_id, started, ended) VALUES('object_teaching', 1, "
+               "'2026-01-01T00:00:00Z', '2026-01-01T00:01:00Z');"
+               "INSERT INTO snapshots(session_id, number, frame, time_s) VALUES(1, 0, 0, 0);"
+               "INSERT INTO features(snapshot_id, ordinal, label, left_x, left_y, size, angle, octave, response, x, "
+               "y, z, descriptor, descriptor_len) VALUES(1, 0, 1, 1, 2, 3, 4, 0, 0.1, 0, 0, 0.7, zeroblob(128), 128);";
+        rawExec(p, sql);
+        std::string e = errorOf([&] { ObjectDatabase db(p, ObjectDatabase::Access::ReadOnly); });
+        EXPECT_NE(e.find("heft db migrate"), std::string::npos) << e;
+        ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+        EXPECT_EQ(db.schemaVersion(), currentSchemaVersion()) << "from version " << v;
+        EXPECT_TRUE(db.check().empty()) << "from version " << v;
+        auto objects = db.taughtObjects();
+        ASSERT_EQ(objects.size(), 1u);
+        EXPECT_EQ(objects[0].snapshots[0].features.size(), 1u);
+        EXPECT_NO_THROW(db.addExperiment("after-migration", "{}", "{}"));
+    }
+}
+
+TEST(ObjectDatabase, CheckFindsBrokenInvariants) {
+    auto p = scratchDb("broken");
+    {
+        ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+        fillTaught(db, "a", 3, 4);
+    }
+    rawExec(p, "PRAGMA foreign_keys = ON; DELETE FROM snapshots WHERE number = 1; UPDATE features SET z = NULL WHERE id = 2;");
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadOnly);
+    auto problems = db.check();
+    ASSERT_EQ(problems.size(), 2u) << ::testing::PrintToString(problems);
+    EXPECT_NE(problems[0].find("snapshot numbers"), std::string::npos) << problems[0];
+    EXPECT_NE(problems[1].find("without a 3D position"), std::string::npos) << problems[1];
+}
+
+TEST(ObjectDatabase, TestImagesWithLabels) {
+    auto p = scratchDb("testimages");
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+    TestImage t;
+    t.name = "scene 1";
+    t.left = cv::Mat(48, 64, CV_8UC3, cv::Scalar(10, 20, 30));
+    t.labels = cv::Mat::zeros(48, 64, CV_8U);
+    t.labels(cv::Rect(5, 5, 10, 10)) = 2;
+    t.classes[2] = {"object", "mug"};
+    db.addTestImage(t);
+    EXPECT_THROW(db.addTestImage(t), Error);  // the name is taken
+    TestImage wrong = t;
+    wrong.name = "scene 2";
+    wrong.labels = cv::Mat::zeros(10, 10, CV_8U);
+    std::string e = errorOf([&] { db.addTestImage(wrong); });
+    EXPECT_NE(e.find("label mask is 10x10"), std::string::npos) << e;
+    auto images = db.testImages();
+    ASSERT_EQ(images.size(), 1u);
+    EXPECT_EQ(images[0].labels.at<uint8_t>(7, 7), 2);
+    EXPECT_EQ(images[0].classes.at(2).object, "mug");
+    EXPECT_TRUE(db.check().empty());
+}
+
+TEST(ObjectDatabase, JsonExportImportAndMergeKeepEverything) {
+    auto a = scratchDb("export-a");
+    auto json = a.string() + ".json";
+    {
+        ObjectDatabase db(a, ObjectDatabase::Access::ReadWrite);
+        int64_t s = db.beginSession(SessionKind::ArmTraining, "", "rig", "{}");
+        db.addSnapshot(s, makeSnapshot(0, 6, 9, true));
+        db.endSession(s, 5, 4.5, false);
+        fillTaught(db, "mug", 2, 5);
+        db.addExperiment("fig8", "{}", R"({"x": 1})");
+        writeJson(db.contents(), json);
+    }
+    auto b = scratchDb("export-b");
+    {
+        ObjectDatabase db(b, ObjectDatabase::Access::ReadWrite);
+        fillTaught(db, "cup", 1, 5);
+        db.import(readJson(json));
+        auto objects = db.taughtObjects();
+        ASSERT_EQ(objects.size(), 2u);
+        EXPECT_EQ(objects[1].name, "mug");
+        ObjectDatabase src(a, ObjectDatabase::Access::ReadOnly);
+        expectSameSnapshot(objects[1].snapshots[1], src.taughtObjects()[0].snapshots[1]);
+        ASSERT_TRUE(db.armFeatures());
+        EXPECT_EQ(db.armFeatures()->descriptors.rows, 2);
+        EXPECT_EQ(db.experiments().size(), 1u);
+        EXPECT_TRUE(db.check().empty());
+    }
+    // A malformed export is refused before anything is written.
+    std::ofstream(json) << R"({"heft_database": 1, "descriptor": {"type": "sift", "length": 64}})";
+    std::string e = errorOf([&] { readJson(json); });
+    EXPECT_NE(e.find("length"), std::string::npos) << e;
+}
+
+TEST(ObjectDatabase, RenameAndDelete) {
+    auto p = scratchDb("rename");
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+    fillTaught(db, "a", 1, 3);
+    fillTaught(db, "b", 1, 3);
+    EXPECT_THROW(db.renameObject("a", "b"), Error);
+    db.renameObject("a", "c");
+    EXPECT_TRUE(db.taught("c"));
+    db.deleteObject("b");
+    EXPECT_EQ(db.info().snapshots, 1);
+    EXPECT_EQ(db.info().sessions, 1);
+    EXPECT_TRUE(db.check().empty());
+}
