@@ -48,10 +48,10 @@ CliResult runHeft(const std::vector<std::string>& args) {
     return runShell(dir, heftCommand(args, dir));
 }
 
-CliResult runHeftInterrupted(const std::vector<std::string>& args, double seconds) {
+CliResult runHeftInterrupted(const std::vector<std::string>& args, double seconds, const std::string& signal) {
     auto dir = scratch("cli");
     std::string cmd = "sh -c " + quote("(exec " + heftCommand(args, dir) + ") & p=$!; sleep " + std::to_string(seconds) +
-                                       "; kill -INT $p; wait $p");
+                                       "; kill -" + signal + " $p; wait $p");
     return runShell(dir, cmd);
 }
 

@@ -15,8 +15,8 @@ struct CliResult {
 };
 
 CliResult runHeft(const std::vector<std::string>& args);
-// Starts heft, sends it SIGINT after `seconds`, and waits for it to end.
-CliResult runHeftInterrupted(const std::vector<std::string>& args, double seconds);
+// Starts heft, sends it a signal (INT, KILL, ...) after `seconds`, and waits for it to end.
+CliResult runHeftInterrupted(const std::vector<std::string>& args, double seconds, const std::string& signal = "INT");
 nlohmann::json readJson(const std::filesystem::path& p);
 std::filesystem::path scratch(const std::string& name);
 std::filesystem::path shared(const std::string& relative);

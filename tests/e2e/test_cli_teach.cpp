@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <sqlite3.h>
+
 #include <fstream>
+#include <iostream>
+#include <random>
 
 using namespace heft::test;
 namespace fs = std::filesystem;
@@ -19,7 +23,7 @@ std::string slurp(const fs::path& p) {
 // An arm database trained once for the tests that need one (4 snapshots: 21 frames).
 fs::path trainedArm() {
     static fs::path db = [] {
-        auto p = scratch("teach") / "arm.yml";
+        auto p = scratch("teach") / "arm.heftdb";
         auto r = runHeft({"train-arm", "--source", "sim", "--db", p.string(), "--snapshots", "4"});
         EXPECT_EQ(r.exitCode, 0) << r.err;
         return p;
@@ -28,9 +32,27 @@ fs::path trainedArm() {
 }
 
 fs::path copyOf(const fs::path& db, const std::string& name) {
-    auto p = scratch(name) / "db.yml";
+    auto p = scratch(name) / "db.heftdb";
     fs::copy_file(db, p);
     return p;
+}
+
+nlohmann::json dbInfo(const fs::path& db) {
+    auto out = db.parent_path() / "info.json";
+    auto r = runHeft({"db", "info", db.string(), "--json", out.string()});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return r.exitCode == 0 ? readJson(out) : nlohmann::json::object();
+}
+
+int64_t objectSnapshots(const nlohmann::json& info, const std::string& name) {
+    for (const auto& o : info["per_object"])
+        if (o["name"] == name) return o["snapshots"].get<int64_t>();
+    return 0;
+}
+
+void expectCheckPasses(const fs::path& db) {
+    auto r = runHeft({"db", "check", db.string()});
+    EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
 }
 
 }  // namespace
@@ -42,13 +64,25 @@ TEST(CliTeach, TrainThenTeachStoresLabelledSnapshots) {
     EXPECT_NE(r.out.find("taught 'mug'"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("4 snapshots"), std::string::npos) << r.out;
     EXPECT_NE(r.err.find("snapshots"), std::string::npos);  // the progress line
-    std::string stored = slurp(db);
-    EXPECT_NE(stored.find("name: mug"), std::string::npos);
+    auto info = dbInfo(db);
+    EXPECT_EQ(info["objects"], 1);
+    EXPECT_EQ(objectSnapshots(info, "mug"), 4);
+    EXPECT_GT(info["object_features"].get<int>(), 20);
+    EXPECT_GT(info["arm_features"].get<int>(), 100);
+    expectCheckPasses(db);
     // Teaching it again needs --replace; the refusal leaves the file as it was.
+    std::string stored = slurp(db);
     auto again = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "4"});
     EXPECT_NE(again.exitCode, 0);
     EXPECT_NE(again.err.find("--replace"), std::string::npos);
     EXPECT_EQ(slurp(db), stored);
+    // --replace swaps the old session for the new one.
+    auto replaced = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "3",
+                             "--replace"});
+    ASSERT_EQ(replaced.exitCode, 0) << replaced.err;
+    info = dbInfo(db);
+    EXPECT_EQ(objectSnapshots(info, "mug"), 3);
+    EXPECT_EQ(info["sessions"], 2);  // arm training + the new teaching session
 }
 
 TEST(CliTeach, RefinementAcrossTheStoredObjects) {
@@ -60,27 +94,31 @@ TEST(CliTeach, RefinementAcrossTheStoredObjects) {
     ASSERT_EQ(b.exitCode, 0) << b.err;
     EXPECT_NE(b.out.find("refinement across 2 objects"), std::string::npos) << b.out;
     EXPECT_NE(b.out.find("(2 objects)"), std::string::npos) << b.out;
+    expectCheckPasses(db);
 }
 
 TEST(CliTeach, TeachingWithoutAnArmDatabaseIsRefused) {
-    auto db = scratch("teach-noarm") / "db.yml";
+    auto db = scratch("teach-noarm") / "db.heftdb";
     auto r = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string()});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("train-arm"), std::string::npos) << r.err;
-    EXPECT_FALSE(fs::exists(db));
 }
 
 TEST(CliTeach, AnArmDatabaseOfAnotherDescriptorSizeIsRefused) {
-    auto db = scratch("teach-64") / "db.yml";
-    std::ofstream(db) << "%YAML:1.0\nheft_feature_store: 1\ndescriptor_size: 64\narm:\n  source: other\n"
-                         "  snapshots: 1\n  descriptors: !!opencv-matrix\n    rows: 2\n    cols: 64\n    dt: f\n"
-                         "    data: [" + [] { std::string s; for (int i = 0; i < 128; ++i) s += (i ? ", " : "") + std::string("1."); return s; }() +
-                         "]\n  groups: [1., 2.]\nobjects: []\n";
+    auto db = copyOf(trainedArm(), "teach-64");
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(h, "UPDATE features SET descriptor = zeroblob(64), descriptor_len = 64", nullptr, nullptr,
+                           nullptr), SQLITE_OK);
+    sqlite3_close(h);
     std::string before = slurp(db);
     auto r = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string()});
     EXPECT_EQ(r.exitCode, 2);
-    EXPECT_NE(r.err.find("64-value descriptors"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("64 values"), std::string::npos) << r.err;
     EXPECT_EQ(slurp(db), before);
+    auto check = runHeft({"db", "check", db.string()});
+    EXPECT_EQ(check.exitCode, 1);
+    EXPECT_NE(check.err.find("descriptor length is not 128"), std::string::npos) << check.err;
 }
 
 TEST(CliTeach, AForeignFileIsLeftUntouched) {
@@ -88,36 +126,108 @@ TEST(CliTeach, AForeignFileIsLeftUntouched) {
     std::ofstream(db) << "not a database\n";
     auto r = runHeft({"train-arm", "--source", "sim", "--db", db.string(), "--snapshots", "2"});
     EXPECT_EQ(r.exitCode, 2);
-    EXPECT_NE(r.err.find("not a Heft feature database"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("not an SQLite database"), std::string::npos) << r.err;
     EXPECT_EQ(slurp(db), "not a database\n");
 }
 
-TEST(CliTeach, ASourceThatStopsLosesNothingStored) {
+TEST(CliTeach, ASourceThatStopsKeepsTheCommittedSnapshots) {
     auto db = copyOf(trainedArm(), "teach-stop");
-    std::string before = slurp(db);
     auto r = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "4", "--set",
-                      "sim.fail_after_frames=8"});
+                      "sim.fail_after_frames=16"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("stopped delivering frames"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("nothing was stored"), std::string::npos) << r.err;
-    EXPECT_EQ(slurp(db), before);
+    EXPECT_NE(r.err.find("marked incomplete"), std::string::npos) << r.err;
+    auto info = dbInfo(db);
+    EXPECT_EQ(info["incomplete_sessions"], 1);
+    EXPECT_GE(objectSnapshots(info, "mug"), 1);  // frames 0-15 with a 5-frame interval
+    EXPECT_GT(info["arm_features"].get<int>(), 100);  // the arm database is untouched
+    expectCheckPasses(db);
+    // Not taught: teaching it again needs no --replace, and replaces the interrupted session.
+    auto again = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "2"});
+    ASSERT_EQ(again.exitCode, 0) << again.err;
+    info = dbInfo(db);
+    EXPECT_EQ(info["incomplete_sessions"], 0);
+    EXPECT_EQ(objectSnapshots(info, "mug"), 2);
 }
 
-TEST(CliTeach, ASessionCancelledHalfWayLosesNothingStored) {
+TEST(CliTeach, ASessionCancelledHalfWayKeepsTheDatabaseValid) {
     auto db = copyOf(trainedArm(), "teach-cancel");
-    std::string before = slurp(db);
     auto r = runHeftInterrupted({"teach", "--source", "sim", "--object", "mug", "--db", db.string()}, 3.0);
     EXPECT_NE(r.exitCode, 0);
     EXPECT_NE(r.err.find("cancelled"), std::string::npos) << r.err;
-    EXPECT_EQ(slurp(db), before);
-    EXPECT_FALSE(fs::exists(db.string() + ".tmp"));
+    auto info = dbInfo(db);
+    EXPECT_EQ(info["incomplete_sessions"], 1);
+    EXPECT_GT(info["arm_features"].get<int>(), 100);
+    expectCheckPasses(db);
+}
+
+// Killed (SIGKILL) at random moments, 20 times: the database passes `heft db check` every time,
+// and every snapshot committed by an earlier run is still there.
+TEST(CliTeach, KilledAtRandomMomentsNeverCorruptsTheDatabase) {
+    auto db = copyOf(trainedArm(), "teach-kill");
+    std::mt19937 rng(20111207u);
+    std::uniform_real_distribution<double> delay(0.3, 3.5);
+    std::map<std::string, int64_t> committed;
+    int64_t total = 0;
+    for (int run = 0; run < 20; ++run) {
+        std::string name = "obj" + std::to_string(run);
+        double after = delay(rng);
+        auto r = runHeftInterrupted({"teach", "--source", "sim", "--object", name, "--db", db.string(), "--snapshots",
+                                     "8", "--set", "sim.object_index=" + std::to_string(run % 10)},
+                                    after, "KILL");
+        auto check = runHeft({"db", "check", db.string()});
+        ASSERT_EQ(check.exitCode, 0) << "after a kill at " << after << " s: " << check.out << check.err;
+        auto info = dbInfo(db);
+        for (const auto& [object, snapshots] : committed)
+            EXPECT_EQ(objectSnapshots(info, object), snapshots) << object << " lost snapshots at run " << run;
+        committed[name] = objectSnapshots(info, name);
+        total += committed[name];
+        EXPECT_GT(info["arm_features"].get<int>(), 100);
+    }
+    EXPECT_GT(total, 0) << "no run lived long enough to commit a snapshot";
+    std::cout << "[ kill test ] " << total << " snapshots committed over 20 killed runs\n";
 }
 
 TEST(CliTeach, UnknownSourceOrExperimentIsAClearError) {
-    auto r = runHeft({"train-arm", "--source", "firewire", "--db", "/tmp/x.yml"});
+    auto r = runHeft({"train-arm", "--source", "firewire", "--db", "/tmp/x.heftdb"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("firewire"), std::string::npos);
     auto e = runHeft({"experiment", "table9", "--json", "/tmp/x.json"});
     EXPECT_EQ(e.exitCode, 2);
     EXPECT_NE(e.err.find("table9"), std::string::npos);
+}
+
+TEST(CliDb, InfoCheckExportImportMerge) {
+    auto a = copyOf(trainedArm(), "db-a");
+    ASSERT_EQ(runHeft({"teach", "--source", "sim", "--object", "mug", "--db", a.string(), "--snapshots", "2"}).exitCode, 0);
+    auto dir = a.parent_path();
+    auto json = dir / "a.json";
+    auto e = runHeft({"db", "export", a.string(), "--json", json.string()});
+    ASSERT_EQ(e.exitCode, 0) << e.err;
+    auto exported = readJson(json);
+    EXPECT_EQ(exported["objects"][0]["name"], "mug");
+    EXPECT_EQ(exported["sessions"][1]["snapshots"][0]["features"][0]["descriptor"].size(), 128u);
+    auto b = dir / "b.heftdb";
+    auto i = runHeft({"db", "import", b.string(), "--json", json.string()});
+    ASSERT_EQ(i.exitCode, 0) << i.err;
+    EXPECT_EQ(dbInfo(b)["object_features"], dbInfo(a)["object_features"]);
+    // A database taught elsewhere merged in: both objects, one arm database.
+    auto c = copyOf(trainedArm(), "db-c");
+    ASSERT_EQ(runHeft({"teach", "--source", "sim", "--object", "cup", "--db", c.string(), "--snapshots", "2", "--set",
+                       "sim.object_index=3"}).exitCode, 0);
+    auto m = runHeft({"db", "merge", b.string(), c.string()});
+    ASSERT_EQ(m.exitCode, 0) << m.err;
+    auto info = dbInfo(b);
+    EXPECT_EQ(info["objects"], 2);
+    EXPECT_EQ(objectSnapshots(info, "cup"), 2);
+    EXPECT_EQ(info["arm_features"], dbInfo(a)["arm_features"]);
+    expectCheckPasses(b);
+    auto self = runHeft({"db", "merge", b.string(), b.string()});
+    EXPECT_EQ(self.exitCode, 2);
+    // Text output names what it found.
+    auto text = runHeft({"db", "info", b.string()});
+    EXPECT_NE(text.out.find("object 'cup'"), std::string::npos) << text.out;
+    auto bad = runHeft({"db", "info", (dir / "missing.heftdb").string()});
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("no such database"), std::string::npos) << bad.err;
 }
