@@ -26,5 +26,7 @@ int runTeach(int argc, char** argv);
 int runExperiment(int argc, char** argv);
 int runGui(int argc, char** argv);
 int runDb(int argc, char** argv);
+int runLearnImage(int argc, char** argv);
+int runRecognize(int argc, char** argv);
 
 }  // namespace heft::app

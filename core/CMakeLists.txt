@@ -20,6 +20,8 @@ add_library(heft_core STATIC
   db/schema.cpp
   db/object_database.cpp
   db/db_json.cpp
+  recog/recognizer.cpp
+  recog/test_set.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d

@@ -11,6 +11,7 @@ void Settings::bindAll() {
     arm.bind(registry_);
     motion.bind(registry_);
     refine.bind(registry_);
+    recog.bind(registry_);
     sim.bind(registry_);
 }
 

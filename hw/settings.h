@@ -2,6 +2,7 @@
 // Every tunable of Heft in one place: each stage's Params, bound into one registry under
 // "<group>.<name>", for --set, `heft params` and the GUI's settings panel.
 #include "core/params.h"
+#include "core/recog/recognition_params.h"
 #include "core/sift_features.h"
 #include "core/stereo_matcher.h"
 #include "core/teach/arm_database.h"
@@ -22,6 +23,7 @@ struct Settings {
     ArmParams arm;
     MotionParams motion;
     RefineParams refine;
+    RecognitionParams recog;
     sim::SimParams sim;
 
     TeachParams teach() const { return {sift, stereo, tracker, snapshot, motion}; }

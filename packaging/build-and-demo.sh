@@ -12,6 +12,7 @@ textures=()
 if [ -d ../shared/data/textures ]; then textures=(--textures ../shared/data/textures); fi
 "$heft" demo --frames 10 "${textures[@]}" "$@"
 db=build/demo.heftdb
-rm -f "$db"
+rm -f "$db" "$db-wal" "$db-shm"
 "$heft" train-arm --source sim --db "$db" "${textures[@]}" --mode improved
 "$heft" teach --source sim --object "cube 0" --db "$db" "${textures[@]}" --mode improved
+"$heft" db info "$db"

@@ -160,7 +160,7 @@ struct ObjectDatabase::Statements {
                          "ordinal"),
           updateLabel(db, "UPDATE features SET label = ?, flags = ? WHERE snapshot_id = ? AND ordinal = ?"),
           objectFeatures(db, "SELECT o.id, o.name, s.id, s.image_width, s.image_height, f.left_x, f.left_y, f.x, f.y, "
-                             "f.z, f.descriptor, f.descriptor_len FROM features f JOIN snapshots s ON f.snapshot_id = "
+                             "f.z, f.descriptor, f.descriptor_len, se.id, f.trajectory FROM features f JOIN snapshots s ON f.snapshot_id = "
                              "s.id JOIN sessions se ON s.session_id = se.id JOIN objects o ON se.object_id = o.id "
                              "WHERE f.label = 1 AND se.ended IS NOT NULL AND se.kind IN ('object_teaching', 'image', "
                              "'manual') ORDER BY o.id, s.id, f.ordinal"),
@@ -543,6 +543,7 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
         if (added) out.objectNames.push_back(s.text(1));
         out.objectOf.push_back(it->second);
         out.snapshotOf.push_back(s.integer(2));
+        out.pointOf.push_back(s.integer(12) << 32 ^ s.integer(13));
         out.imageSizeOf.emplace_back(int(s.integer(3)), int(s.integer(4)));
         out.keypoints.emplace_back(float(s.real(5)), float(s.real(6)));
         auto orNan = [&](int c) { return s.isNull(c) ? NAN : float(s.real(c)); };

@@ -45,6 +45,7 @@ struct ObjectFeatureSet {
     cv::Mat descriptors;                   // CV_32F x 128
     std::vector<int> objectOf;             // per row
     std::vector<int64_t> snapshotOf;       // per row: snapshot id (a rigid view of the object)
+    std::vector<int64_t> pointOf;          // per row: one id per physical point (session, trajectory)
     std::vector<cv::Point2f> keypoints;    // left image positions
     std::vector<Eigen::Vector3f> positions_m;  // left camera frame; NaN for image-learned features
     std::vector<cv::Size> imageSizeOf;     // per row: the snapshot's image size

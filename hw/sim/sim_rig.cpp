@@ -397,6 +397,34 @@ void SimRig::renderAt(double t, cv::Mat& left, cv::Mat& right, GroundTruth* trut
     }
 }
 
+std::vector<std::vector<uint16_t>> SimRig::addClutter(const std::vector<ClutterObject>& objects) {
+    TextureRoles roles = assignRoles(*textures_, scene_.textureSeed);
+    const char* faceNames[6] = {"+x", "-x", "+y", "-y", "top", "bottom"};
+    std::vector<std::vector<uint16_t>> ids;
+    for (const auto& c : objects) {
+        std::vector<TextureSlot> tex;
+        std::vector<uint16_t> surf;
+        for (int f = 0; f < 6; ++f) {
+            tex.push_back(objectCell(roles, c.objectIndex, f));
+            surf.push_back(addSurface(SurfaceClass::Distractor,
+                                      "clutter cube " + std::to_string(c.objectIndex) + " face " + faceNames[f]));
+        }
+        addBox(static_, c.centre_m, yawAxes(c.yaw_deg), Eigen::Vector3d::Constant(scene_.cubeSize / 2), tex, surf);
+        ids.push_back(std::move(surf));
+    }
+    return ids;
+}
+
+StereoFrame SimRig::frameAt(double t) {
+    StereoFrame f;
+    f.index = int64_t(std::lround(t * params_.frame_rate_hz));
+    f.time_s = t;
+    arm_->advanceTo(t);
+    renderAt(t, f.left, f.right, &truth_);
+    f.arm = arm_->state();
+    return f;
+}
+
 std::optional<StereoFrame> SimRig::next() {
     if (params_.fail_after_frames > 0 && index_ >= params_.fail_after_frames)
         throw Error("simulated camera stopped delivering frames after frame " + std::to_string(index_ - 1) +

@@ -15,6 +15,13 @@
 
 namespace heft::hw::sim {
 
+// Another object of the set standing still in the scene (test scenes: clutter that occludes).
+struct ClutterObject {
+    int objectIndex = 0;        // which object's images (as sim.object_index)
+    Eigen::Vector3d centre_m;   // world frame
+    double yaw_deg = 0;         // about the vertical
+};
+
 class SimRig : public StereoSource {
 public:
     // Throws heft::Error on an unknown object kind or bad parameters.
@@ -34,6 +41,11 @@ public:
     MotionCommand defaultMotion() const;
     // Pose of the left camera in the world (X_cam = R X_world + t).
     const PinholeCamera& leftCamera() const { return left_; }
+    // Places cubes of other objects in the scene; their surfaces are Distractor-class, named
+    // "clutter cube k face f". Returns the surface ids of each object's faces.
+    std::vector<std::vector<uint16_t>> addClutter(const std::vector<ClutterObject>& objects);
+    // The arm advanced to time t (of the running motion) and that frame rendered, with truth.
+    StereoFrame frameAt(double t);
     // Renders the scene as it is at time t without advancing (for benchmarks).
     void renderAt(double t, cv::Mat& left, cv::Mat& right, GroundTruth* truth);
 

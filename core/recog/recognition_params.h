@@ -1,0 +1,28 @@
+#pragma once
+// Parameters of recognition (see recognizer.h), apart so the settings registry needs no more.
+#include "core/params.h"
+
+#include <string>
+
+namespace heft {
+
+#define HEFT_RECOG_PARAMS(X)                                                                                   \
+    X(double, ratio, 0.8, "1", "Lowe's ratio: nearest / nearest-of-another-object distance below this matches") \
+    X(double, max_distance, 0.0, "SIFT units", "A match is also this close (0: the ratio alone, as the paper)") \
+    X(int, min_matches, 5, "count", "Matches an object needs before its geometry is checked")                 \
+    X(int, min_inliers, 5, "count", "Inliers of the geometric check an object needs to be detected")           \
+    X(double, ransac_px, 3.0, "px", "Homography check: reprojection error of an inlier")                       \
+    X(double, refine_px, 1.5, "px", "Homography refinement: inliers re-fitted at this error, then re-selected") \
+    X(double, ransac_m, 0.01, "m", "Rigid 3D check: distance of an inlier after the transform")              \
+    X(int, ransac_iterations, 2000, "count", "RANSAC iterations of the rigid 3D check")                       \
+    X(int, kd_trees, 4, "count", "FLANN randomised KD-trees over the database")                              \
+    X(int, checks, 256, "count", "FLANN leaves searched per query")                                         \
+    X(int, neighbours, 32, "count", "Neighbours fetched to find the nearest of another object")
+
+struct RecognitionParams {
+    HEFT_RECOG_PARAMS(HEFT_PARAM_FIELD)
+    void bind(ParamSet& set, const std::string& prefix = "recog.");
+    void validate() const;
+};
+
+}  // namespace heft

@@ -1,0 +1,294 @@
+#include "core/recog/recognizer.h"
+
+#include "core/error.h"
+#include "core/teach/descriptor.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/flann.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <random>
+
+namespace heft {
+
+void RecognitionParams::bind(ParamSet& set, const std::string& prefix) {
+    auto& params = *this;
+    HEFT_RECOG_PARAMS(HEFT_PARAM_BIND)
+}
+
+void RecognitionParams::validate() const {
+    if (ratio <= 0 || ratio > 1) throw Error("recog.ratio must be in (0, 1], got " + paramToString(ratio));
+    if (min_matches < 3 || min_inliers < 3) throw Error("recog.min_matches and recog.min_inliers must be at least 3");
+    if (ransac_px <= 0 || ransac_m <= 0 || refine_px <= 0) throw Error("recog.ransac_px, refine_px and ransac_m must be positive");
+    if (ransac_iterations < 1 || kd_trees < 1 || checks < 1 || neighbours < 2)
+        throw Error("recog.ransac_iterations, kd_trees, checks must be positive and recog.neighbours at least 2");
+}
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Below this many features an exact linear search is as fast as the KD-trees.
+constexpr int kLinearBelow = 4000;
+
+std::vector<double> reprojectionErrors(const cv::Mat& H, const std::vector<cv::Point2f>& src,
+                                       const std::vector<cv::Point2f>& dst) {
+    std::vector<cv::Point2f> proj;
+    cv::perspectiveTransform(src, proj, H);
+    std::vector<double> e(src.size());
+    for (size_t i = 0; i < src.size(); ++i) e[i] = cv::norm(proj[i] - dst[i]);
+    return e;
+}
+
+}  // namespace
+
+Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
+    : set_(std::move(features)), params_(params) {
+    params_.validate();
+    if (set_.descriptors.rows > 0 && set_.descriptors.cols != kSiftDescriptorSize)
+        throw Error("the object database's descriptors have " + std::to_string(set_.descriptors.cols) +
+                    " values; Heft uses " + std::to_string(kSiftDescriptorSize));
+    if (set_.descriptors.rows < 2) return;
+    if (set_.descriptors.rows < kLinearBelow)
+        index_ = std::make_unique<cv::flann::Index>(set_.descriptors, cv::flann::LinearIndexParams());
+    else
+        index_ = std::make_unique<cv::flann::Index>(set_.descriptors, cv::flann::KDTreeIndexParams(params_.kd_trees));
+}
+
+Recognizer::~Recognizer() = default;
+
+void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest) const {
+    int n = scene.descriptors.rows;
+    nearest.assign(size_t(n), -1);
+    if (!index_ || n == 0) return;
+    int k = std::min(params_.neighbours, set_.descriptors.rows);
+    cv::Mat idx(n, k, CV_32S), dist(n, k, CV_32F);
+    index_->knnSearch(scene.descriptors, idx, dist, k, cv::flann::SearchParams(params_.checks));
+    bool oneObject = set_.objectNames.size() < 2;
+    for (int i = 0; i < n; ++i) {
+        const int* id = idx.ptr<int>(i);
+        const float* d2 = dist.ptr<float>(i);  // squared L2
+        int first = id[0];
+        if (first < 0) continue;
+        float second = d2[k - 1];  // a lower bound when no other object is among the k: conservative
+        for (int j = 1; j < k; ++j) {
+            int c = id[j];
+            if (c < 0) break;
+            bool other = oneObject ? set_.pointOf[size_t(c)] != set_.pointOf[size_t(first)]
+                                   : set_.objectOf[size_t(c)] != set_.objectOf[size_t(first)];
+            if (other) {
+                second = d2[j];
+                break;
+            }
+        }
+        double best = std::sqrt(double(d2[0]));
+        double ratio = second > 0 ? best / std::sqrt(double(second)) : 1.0;
+        if (ratio >= params_.ratio) continue;
+        if (params_.max_distance > 0 && best > params_.max_distance) continue;
+        nearest[size_t(i)] = first;
+    }
+}
+
+// The learned view with the most matches; the matches to it as (scene, database) index pairs.
+static std::vector<std::pair<int, int>> viewMatches(const std::vector<std::pair<int, int>>& all,
+                                                    const std::vector<int64_t>& snapshotOf, int rank,
+                                                    int64_t* view) {
+    std::map<int64_t, int> counts;
+    for (auto [s, f] : all) ++counts[snapshotOf[size_t(f)]];
+    std::vector<std::pair<int, int64_t>> order;
+    for (auto [v, c] : counts) order.emplace_back(c, v);
+    std::sort(order.begin(), order.end(), [](auto a, auto b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+    std::vector<std::pair<int, int>> out;
+    if (size_t(rank) >= order.size()) return out;
+    *view = order[size_t(rank)].second;
+    for (auto [s, f] : all)
+        if (snapshotOf[size_t(f)] == *view) out.emplace_back(s, f);
+    return out;
+}
+
+void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<int>& nearest, Detection& d) const {
+    std::vector<std::pair<int, int>> all;
+    for (size_t i = 0; i < nearest.size(); ++i)
+        if (nearest[i] >= 0 && set_.objectOf[size_t(nearest[i])] == d.objectIndex) all.emplace_back(int(i), nearest[i]);
+    auto pairs = viewMatches(all, set_.snapshotOf, 0, &d.view);
+    d.viewMatches = int(pairs.size());
+    if (d.viewMatches < std::max(4, params_.min_matches)) {
+        d.rejectedBecause = "too few matches in one view (" + std::to_string(d.viewMatches) + " < " +
+                            std::to_string(std::max(4, params_.min_matches)) + ")";
+        return;
+    }
+    std::vector<cv::Point2f> src, dst;
+    for (auto [s, f] : pairs) src.push_back(set_.keypoints[size_t(f)]), dst.push_back(scene.points[size_t(s)]);
+    cv::Mat mask;
+    // The model is found at the tight threshold (a scene is rarely one plane: a loose model
+    // bends to fit two), and inliers are then taken at ransac_px.
+    cv::Mat H = cv::findHomography(src, dst, cv::USAC_MAGSAC, params_.refine_px, mask, 10000, 0.9999);
+    if (H.empty()) {
+        d.rejectedBecause = "no homography fits the matches";
+        return;
+    }
+    // Re-fit on the matches that agree closely, then take as inliers those within ransac_px:
+    // RANSAC's model comes from a minimal sample and is only as good as those four points.
+    for (int iter = 0; iter < 3; ++iter) {
+        std::vector<double> e = reprojectionErrors(H, src, dst);
+        std::vector<cv::Point2f> s2, d2;
+        for (size_t i = 0; i < e.size(); ++i)
+            if (e[i] < params_.refine_px) s2.push_back(src[i]), d2.push_back(dst[i]);
+        if (s2.size() < 8) break;
+        cv::Mat refit = cv::findHomography(s2, d2, 0);
+        if (refit.empty()) break;
+        H = refit;
+    }
+    std::vector<double> e = reprojectionErrors(H, src, dst);
+    for (size_t i = 0; i < e.size(); ++i)
+        if (e[i] < params_.ransac_px) d.inlierFeatures.push_back(pairs[i].first), d.inlierViewPoints.push_back(src[i]);
+    d.inliers = int(d.inlierFeatures.size());
+    d.homography = H;
+    cv::Size sz = set_.imageSizeOf[size_t(pairs[0].second)];
+    std::vector<cv::Point2f> corners{{0, 0}, {float(sz.width), 0}, {float(sz.width), float(sz.height)}, {0, float(sz.height)}};
+    cv::perspectiveTransform(corners, d.corners, H);
+    if (d.inliers < params_.min_inliers) {
+        d.rejectedBecause = "too few inliers (" + std::to_string(d.inliers) + " < " + std::to_string(params_.min_inliers) + ")";
+        return;
+    }
+    if (cv::determinant(H(cv::Rect(0, 0, 2, 2))) <= 0 || !cv::isContourConvex(d.corners))
+        d.rejectedBecause = "the homography folds the view over (not a physical pose)";
+}
+
+void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<int>& nearest, Detection& d) const {
+    std::vector<std::pair<int, int>> all;
+    for (size_t i = 0; i < nearest.size(); ++i)
+        if (nearest[i] >= 0 && set_.objectOf[size_t(nearest[i])] == d.objectIndex &&
+            std::isfinite(set_.positions_m[size_t(nearest[i])].z()) && std::isfinite(scene.positions_m[i].z()))
+            all.emplace_back(int(i), nearest[i]);
+    std::mt19937 rng(12345u);
+    int bestInliers = -1;
+    // The three views with most matches are tried; the one with most inliers wins.
+    for (int rank = 0; rank < 3; ++rank) {
+        int64_t view = 0;
+        auto pairs = viewMatches(all, set_.snapshotOf, rank, &view);
+        if (int(pairs.size()) < params_.min_matches) {
+            if (rank == 0)
+                d.viewMatches = int(pairs.size()), d.rejectedBecause = "too few matches in one view (" +
+                                                                       std::to_string(pairs.size()) + " < " +
+                                                                       std::to_string(params_.min_matches) + ")";
+            break;
+        }
+        Eigen::Matrix3Xd P(3, long(pairs.size())), Q(3, long(pairs.size()));
+        for (size_t i = 0; i < pairs.size(); ++i) {
+            P.col(long(i)) = set_.positions_m[size_t(pairs[i].second)].cast<double>();
+            Q.col(long(i)) = scene.positions_m[size_t(pairs[i].first)].cast<double>();
+        }
+        auto inliersOf = [&](const Eigen::Matrix4d& T, std::vector<long>* out) {
+            int n = 0;
+            for (long i = 0; i < P.cols(); ++i)
+                if (((T.topLeftCorner<3, 3>() * P.col(i) + T.topRightCorner<3, 1>()) - Q.col(i)).norm() < params_.ransac_m) {
+                    ++n;
+                    if (out) out->push_back(i);
+                }
+            return n;
+        };
+        std::uniform_int_distribution<long> pick(0, P.cols() - 1);
+        Eigen::Matrix4d best = Eigen::Matrix4d::Identity();
+        int bestCount = -1;
+        for (int it = 0; it < params_.ransac_iterations; ++it) {
+            long a = pick(rng), b = pick(rng), c = pick(rng);
+            if (a == b || b == c || a == c) continue;
+            Eigen::Matrix3d p, q;
+            p << P.col(a), P.col(b), P.col(c);
+            q << Q.col(a), Q.col(b), Q.col(c);
+            // Distances are preserved by a rigid motion: a cheap test before fitting.
+            if (std::abs((p.col(0) - p.col(1)).norm() - (q.col(0) - q.col(1)).norm()) > 2 * params_.ransac_m) continue;
+            Eigen::Matrix4d T = Eigen::umeyama(p, q, false);
+            int n = inliersOf(T, nullptr);
+            if (n > bestCount) bestCount = n, best = T;
+        }
+        if (bestCount < 3) continue;
+        std::vector<long> in;
+        inliersOf(best, &in);
+        Eigen::Matrix3Xd pi(3, long(in.size())), qi(3, long(in.size()));
+        for (size_t i = 0; i < in.size(); ++i) pi.col(long(i)) = P.col(in[i]), qi.col(long(i)) = Q.col(in[i]);
+        Eigen::Matrix4d refit = Eigen::umeyama(pi, qi, false);
+        in.clear();
+        int n = inliersOf(refit, &in);
+        if (n <= bestInliers) continue;
+        bestInliers = n;
+        d.view = view, d.viewMatches = int(pairs.size()), d.inliers = n;
+        d.inlierFeatures.clear();
+        Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+        d.inlierViewPoints.clear();
+        for (long i : in) {
+            d.inlierFeatures.push_back(pairs[size_t(i)].first), centroid += Q.col(i);
+            d.inlierViewPoints.push_back(set_.keypoints[size_t(pairs[size_t(i)].second)]);
+        }
+        d.pose = Eigen::Isometry3d(refit);
+        d.position_m = centroid / std::max(1, n);
+        d.rejectedBecause.clear();
+    }
+    if (bestInliers >= 0 && d.inliers < params_.min_inliers)
+        d.rejectedBecause = "too few inliers of a rigid transform (" + std::to_string(d.inliers) + " < " +
+                            std::to_string(params_.min_inliers) + ")";
+    else if (bestInliers < 0 && d.rejectedBecause.empty())
+        d.rejectedBecause = "no rigid transform fits the matches";
+}
+
+Recognition Recognizer::recognize(const SceneFeatures& scene) const {
+    if (scene.descriptors.rows != int(scene.points.size()))
+        throw Error("recognition: descriptors and points differ in number");
+    bool stereo = !scene.positions_m.empty();
+    if (stereo && scene.positions_m.size() != scene.points.size())
+        throw Error("recognition: 3D positions and points differ in number");
+    Recognition r;
+    auto t0 = std::chrono::steady_clock::now();
+    std::vector<int> nearest;
+    matchAll(scene, nearest);
+    r.matchedObject.assign(nearest.size(), -1);
+    r.confirmedObject.assign(nearest.size(), -1);
+    std::vector<int> votes(set_.objectNames.size(), 0);
+    for (size_t i = 0; i < nearest.size(); ++i)
+        if (nearest[i] >= 0) r.matchedObject[i] = set_.objectOf[size_t(nearest[i])], ++votes[size_t(r.matchedObject[i])];
+    r.match_ms = msSince(t0);
+    auto t1 = std::chrono::steady_clock::now();
+    for (size_t o = 0; o < votes.size(); ++o) {
+        if (votes[o] == 0) continue;
+        Detection d;
+        d.object = set_.objectNames[o], d.objectIndex = int(o), d.matches = votes[o];
+        if (votes[o] < params_.min_matches)
+            d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
+        else if (stereo)
+            checkRigid(scene, nearest, d);
+        else
+            checkImage(scene, nearest, d);
+        if (d.rejectedBecause.empty()) {
+            for (int i : d.inlierFeatures) r.confirmedObject[size_t(i)] = d.objectIndex;
+            r.detections.push_back(std::move(d));
+        } else {
+            r.rejected.push_back(std::move(d));
+        }
+    }
+    auto byInliers = [](const Detection& a, const Detection& b) { return a.inliers != b.inliers ? a.inliers > b.inliers : a.matches > b.matches; };
+    std::sort(r.detections.begin(), r.detections.end(), byInliers);
+    std::sort(r.rejected.begin(), r.rejected.end(), byInliers);
+    r.geometry_ms = msSince(t1);
+    return r;
+}
+
+const Recognizer& RecognizerCache::get(const db::ObjectDatabase& database) {
+    int64_t revision = database.revision();
+    if (!recognizer_ || path_ != database.path() || revision != revision_) {
+        recognizer_ = std::make_unique<Recognizer>(database.objectFeatures(), params_);
+        path_ = database.path(), revision_ = revision;
+        ++builds_;
+    }
+    return *recognizer_;
+}
+
+}  // namespace heft

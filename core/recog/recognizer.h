@@ -1,0 +1,94 @@
+#pragma once
+// Recognition of learned objects (paper 1, section 4): scene features are matched to the object
+// database with Lowe's method, each match votes for its object, and an object is detected only
+// when a geometric check holds: a RANSAC rigid 3D transform from a learned view's 3D points to
+// the scene's (stereo features; it is also the object's pose in the camera frame), or a RANSAC
+// homography from a learned image to the scene image (plain SIFT).
+//
+// Lowe's second nearest is "the closest neighbour known to come from a different object" (Lowe
+// 2004, 7.1): the database holds each object point many times (once per snapshot that saw it),
+// so the second nearest feature overall would usually be the same point again.
+#include "core/db/object_database.h"
+#include "core/recog/recognition_params.h"
+
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cv::flann { class Index; }
+
+namespace heft {
+
+// What recognition looks at: features of one test frame.
+struct SceneFeatures {
+    std::vector<cv::Point2f> points;           // left image
+    std::vector<Eigen::Vector3f> positions_m;  // left camera frame; empty for a single image
+    cv::Mat descriptors;                       // CV_32F x 128
+    cv::Size imageSize;
+};
+
+struct Detection {
+    std::string object;
+    int objectIndex = -1;
+    int matches = 0;        // scene features matched to this object (all views)
+    int viewMatches = 0;    // of them, to the view the check used
+    int inliers = 0;
+    int64_t view = 0;       // the learned snapshot the geometry was fitted to
+    std::string rejectedBecause;  // empty when detected
+    // Stereo: transform from the view's camera frame to the scene's; position = the centroid of
+    // the inlier scene points (where a grasp would go).
+    std::optional<Eigen::Isometry3d> pose;
+    std::optional<Eigen::Vector3d> position_m;
+    cv::Mat homography;                // image: view -> scene (3x3 CV_64F)
+    std::vector<cv::Point2f> corners;  // image: the view's corners in the scene
+    std::vector<int> inlierFeatures;   // scene feature indices
+    std::vector<cv::Point2f> inlierViewPoints;  // the view's keypoints they matched (same order)
+};
+
+struct Recognition {
+    std::vector<Detection> detections;  // best first
+    std::vector<Detection> rejected;
+    std::vector<int> matchedObject;     // per scene feature: object index of its Lowe match, -1 none
+    std::vector<int> confirmedObject;   // per scene feature: object of a detection it is an inlier of, -1 none
+    double match_ms = 0, geometry_ms = 0;
+};
+
+class Recognizer {
+public:
+    // Builds the FLANN index over every object feature once. Throws heft::Error on bad params.
+    Recognizer(db::ObjectFeatureSet features, RecognitionParams params);
+    ~Recognizer();
+    Recognition recognize(const SceneFeatures& scene) const;
+    const std::vector<std::string>& objectNames() const { return set_.objectNames; }
+    size_t featureCount() const { return size_t(set_.descriptors.rows); }
+
+private:
+    void matchAll(const SceneFeatures& scene, std::vector<int>& nearest) const;
+    void checkImage(const SceneFeatures& scene, const std::vector<int>& matches, Detection& d) const;
+    void checkRigid(const SceneFeatures& scene, const std::vector<int>& matches, Detection& d) const;
+
+    db::ObjectFeatureSet set_;
+    RecognitionParams params_;
+    std::unique_ptr<cv::flann::Index> index_;
+};
+
+// A recognizer for a database, rebuilt only when the database's revision changes.
+class RecognizerCache {
+public:
+    explicit RecognizerCache(RecognitionParams params) : params_(params) {}
+    const Recognizer& get(const db::ObjectDatabase& database);
+    int builds() const { return builds_; }
+
+private:
+    RecognitionParams params_;
+    std::unique_ptr<Recognizer> recognizer_;
+    std::string path_;
+    int64_t revision_ = -1;
+    int builds_ = 0;
+};
+
+}  // namespace heft

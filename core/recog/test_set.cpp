@@ -1,0 +1,158 @@
+#include "core/recog/test_set.h"
+
+#include "core/calibration.h"
+#include "core/error.h"
+#include "core/teach/descriptor.h"
+
+#include <opencv2/core.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+
+namespace heft {
+
+std::string rectifiedCalibrationJson(double fx, double fy, double cx, double cy, double baseline_m) {
+    return nlohmann::json{{"fx", fx}, {"fy", fy}, {"cx", cx}, {"cy", cy}, {"baseline_m", baseline_m}}.dump();
+}
+
+TestFrame prepareTestFrame(const db::TestImage& image, const SiftParams& sift, const StereoParams& stereo) {
+    TestFrame f;
+    f.name = image.name;
+    f.scene.imageSize = image.left.size();
+    if (!image.right.empty()) {
+        auto j = nlohmann::json::parse(image.calibration, nullptr, false);
+        if (!j.is_object() || !j.contains("fx") || !j.contains("baseline_m"))
+            throw Error("test image '" + image.name + "' is a stereo pair without a rectified calibration");
+        StereoCalibration calib = StereoCalibration::rectified(image.left.size(), j["fx"], j.value("fy", j["fx"].get<double>()),
+                                                               j["cx"], j["cy"], j["baseline_m"]);
+        StereoFeatureSet set = StereoFeatureExtractor(sift, stereo, calib).process(image.left, image.right);
+        for (const auto& s : set.features)
+            f.scene.points.push_back(s.left.pt), f.scene.positions_m.push_back(s.position_m.cast<float>());
+        f.scene.descriptors = set.descriptors;
+    } else {
+        ImageFeatures im = SiftExtractor(sift).extract(image.left);
+        for (const auto& k : im.keypoints) f.scene.points.push_back(k.pt);
+        f.scene.descriptors = im.descriptors;
+    }
+    for (auto p : f.scene.points) {
+        std::string object;
+        if (!image.labels.empty()) {
+            int v = image.labels.at<uint8_t>(cv::Point(std::clamp(int(std::lround(p.x)), 0, image.labels.cols - 1),
+                                                       std::clamp(int(std::lround(p.y)), 0, image.labels.rows - 1)));
+            auto it = image.classes.find(v);
+            if (it != image.classes.end() && it->second.kind == "object") object = it->second.object;
+        }
+        f.truthObject.push_back(object);
+    }
+    return f;
+}
+
+MeanCi meanCi(const std::vector<double>& v) {
+    MeanCi m;
+    m.n = int(v.size());
+    if (v.empty()) return m;
+    double sum = 0;
+    for (double x : v) sum += x;
+    m.mean = sum / double(v.size());
+    double var = 0;
+    for (double x : v) var += (x - m.mean) * (x - m.mean);
+    double se = v.size() > 1 ? std::sqrt(var / double(v.size() - 1) / double(v.size())) : 0.0;
+    m.lo = m.mean - 1.96 * se, m.hi = m.mean + 1.96 * se;
+    return m;
+}
+
+TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFrame>& frames) {
+    TestSetScore out;
+    const auto& names = recognizer.objectNames();
+    std::map<std::string, ObjectScore> per;
+    std::set<std::string> allNames(names.begin(), names.end());
+    for (const auto& f : frames)
+        for (const auto& t : f.truthObject)
+            if (!t.empty()) allNames.insert(t);
+    out.confusionNames.assign(allNames.begin(), allNames.end());
+    std::map<std::string, int> nameIndex;
+    for (size_t i = 0; i < out.confusionNames.size(); ++i) nameIndex[out.confusionNames[i]] = int(i);
+    out.confusion.assign(out.confusionNames.size(), std::vector<int>(out.confusionNames.size(), 0));
+    std::vector<double> detected, confirmed, falses;
+    double totalMs = 0;
+    for (const auto& f : frames) {
+        Recognition r = recognizer.recognize(f.scene);
+        totalMs += r.match_ms + r.geometry_ms;
+        int objectFeatures = 0, right = 0, rightConfirmed = 0, background = 0, falseMatches = 0;
+        std::set<std::string> present;
+        for (size_t i = 0; i < f.truthObject.size(); ++i) {
+            const std::string& truth = f.truthObject[i];
+            int m = r.matchedObject[i], c = r.confirmedObject[i];
+            if (truth.empty()) {
+                ++background;
+                if (m >= 0) ++falseMatches;
+                continue;
+            }
+            present.insert(truth);
+            ++objectFeatures;
+            ObjectScore& o = per[truth];
+            o.object = truth;
+            ++o.features;
+            if (m >= 0 && names[size_t(m)] == truth) ++right, ++o.matchedRight;
+            else if (m >= 0) ++o.matchedWrong, ++out.wrongObject;
+            if (c >= 0 && names[size_t(c)] == truth) ++rightConfirmed;
+        }
+        std::set<std::string> found;
+        for (const auto& d : r.detections) found.insert(d.object);
+        for (const auto& t : present) {
+            ObjectScore& o = per[t];
+            ++o.images;
+            if (found.count(t)) ++o.detectedIn;
+            for (const auto& d : found) ++out.confusion[size_t(nameIndex[t])][size_t(nameIndex[d])];
+        }
+        for (const auto& d : found)
+            if (!present.count(d)) ++out.falseDetections;
+        out.objectFeatures += objectFeatures, out.backgroundFeatures += background, out.falseMatches += falseMatches;
+        if (objectFeatures > 0) {
+            detected.push_back(double(right) / objectFeatures);
+            confirmed.push_back(double(rightConfirmed) / objectFeatures);
+        }
+        if (background > 0) falses.push_back(double(falseMatches) / background);
+    }
+    out.detected = meanCi(detected);
+    out.detectedConfirmed = meanCi(confirmed);
+    out.falsePerImage = meanCi(falses);
+    out.falseRate = out.backgroundFeatures ? double(out.falseMatches) / out.backgroundFeatures : 0.0;
+    for (auto& [n, o] : per) out.perObject.push_back(o);
+    out.meanRecognition_ms = frames.empty() ? 0 : totalMs / double(frames.size());
+    return out;
+}
+
+db::ObjectFeatureSet featureSetOf(const std::vector<TaughtObject>& objects, int maxSnapshots) {
+    db::ObjectFeatureSet set;
+    std::vector<cv::Mat> rows;
+    for (size_t o = 0; o < objects.size(); ++o) {
+        set.objectNames.push_back(objects[o].name);
+        size_t n = objects[o].snapshots.size();
+        if (maxSnapshots > 0) n = std::min(n, size_t(maxSnapshots));
+        for (size_t s = 0; s < n; ++s) {
+            const Snapshot& snap = objects[o].snapshots[s];
+            int64_t view = snap.id ? snap.id : int64_t(o) * 100000 + snap.number + 1;
+            for (size_t i = 0; i < snap.features.size(); ++i) {
+                const SnapshotFeature& f = snap.features[i];
+                if (f.label != FeatureLabel::Object) continue;
+                set.objectOf.push_back(int(o));
+                set.snapshotOf.push_back(view);
+                set.pointOf.push_back(int64_t(o) << 32 ^ f.trajectoryId);
+                set.keypoints.push_back(f.feature.left.pt);
+                set.positions_m.push_back(f.feature.position_m.cast<float>());
+                set.imageSizeOf.push_back(snap.imageSize);
+                rows.push_back(snap.descriptors.row(int(i)));
+            }
+        }
+    }
+    if (!rows.empty()) cv::vconcat(rows, set.descriptors);
+    else set.descriptors = cv::Mat(0, kSiftDescriptorSize, CV_32F);
+    return set;
+}
+
+}  // namespace heft
