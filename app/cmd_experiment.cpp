@@ -3,6 +3,7 @@
 // snapshot feature against the simulator's ground truth, and print the table beside the paper's.
 #include "app/commands.h"
 #include "app/common.h"
+#include "app/experiment_fig8.h"
 #include "app/json_file.h"
 #include "app/teach_session.h"
 #include "core/error.h"
@@ -110,13 +111,15 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
 }  // namespace
 
 int runExperiment(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots", "features-csv"}), {"native-rate"});
-    if (args.positional().size() != 1) throw Error("name one experiment: table1, table2 or table3");
+    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots", "features-csv", "scenes", "out"}),
+              {"native-rate"});
+    if (args.positional().size() != 1) throw Error("name one experiment: table1, table2, table3 or fig8");
     std::string table = args.positional()[0];
-    if (table != "table1" && table != "table2" && table != "table3")
-        throw Error("unknown experiment '" + table + "' (table1, table2, table3)");
+    if (table != "table1" && table != "table2" && table != "table3" && table != "fig8")
+        throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8)");
     hw::Settings settings;
     applySettings(settings, args);
+    if (table == "fig8") return runFig8(args, settings);
     int n = args.getInt("objects", 10);
     if (n < 1) throw Error("--objects must be at least 1");
     if (table == "table3" && n < 2) throw Error("table3 compares objects with each other: --objects must be at least 2");

@@ -156,4 +156,21 @@ std::vector<SurfaceClass> Scorer::classesAt(const GroundTruth& truth, const std:
     return out;
 }
 
+cv::Mat Scorer::labelMask(const GroundTruth& truth, const std::vector<Surface>& surfaces,
+                          const std::map<uint16_t, uint8_t>& valueOfSurface) {
+    const cv::Mat& ids = truth.labels(key());
+    std::vector<uint8_t> lut(65536, 0);
+    for (const auto& s : surfaces) {
+        auto it = valueOfSurface.find(s.id);
+        if (it != valueOfSurface.end()) lut[s.id] = it->second;
+    }
+    cv::Mat mask(ids.size(), CV_8U);
+    for (int y = 0; y < ids.rows; ++y) {
+        const uint16_t* in = ids.ptr<uint16_t>(y);
+        uint8_t* out = mask.ptr<uint8_t>(y);
+        for (int x = 0; x < ids.cols; ++x) out[x] = lut[in[x]];
+    }
+    return mask;
+}
+
 }  // namespace heft::eval

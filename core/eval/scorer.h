@@ -8,6 +8,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include <map>
 #include <vector>
 
 namespace heft::eval {
@@ -56,6 +57,10 @@ public:
     // The class of the surface at each left-image point (Background where no surface is known).
     static std::vector<SurfaceClass> classesAt(const GroundTruth& truth, const std::vector<Surface>& surfaces,
                                                const std::vector<cv::Point2f>& points);
+    // A label mask for a test set (CV_8U): each pixel the value valueOf gives its surface (0 where
+    // no surface is known). This is how evaluation turns the simulator's truth into labels.
+    static cv::Mat labelMask(const GroundTruth& truth, const std::vector<Surface>& surfaces,
+                             const std::map<uint16_t, uint8_t>& valueOfSurface);
 
 private:
     static GroundTruthKey key() { return GroundTruthKey(); }

@@ -401,11 +401,15 @@ std::vector<std::vector<uint16_t>> SimRig::addClutter(const std::vector<ClutterO
     TextureRoles roles = assignRoles(*textures_, scene_.textureSeed);
     const char* faceNames[6] = {"+x", "-x", "+y", "-y", "top", "bottom"};
     std::vector<std::vector<uint16_t>> ids;
-    for (const auto& c : objects) {
+    for (size_t n = 0; n < objects.size(); ++n) {
+        const ClutterObject& c = objects[n];
         std::vector<TextureSlot> tex;
         std::vector<uint16_t> surf;
         for (int f = 0; f < 6; ++f) {
-            tex.push_back(objectCell(roles, c.objectIndex, f));
+            // Unknown objects take background cells, dealt from the end so posters rarely share them.
+            size_t nb = roles.backgroundCells.size();
+            tex.push_back(c.objectIndex >= 0 ? objectCell(roles, c.objectIndex, f)
+                                             : roles.backgroundCells[nb - 1 - (n * 6 + size_t(f) + surfaces_.size()) % nb]);
             surf.push_back(addSurface(SurfaceClass::Distractor,
                                       "clutter cube " + std::to_string(c.objectIndex) + " face " + faceNames[f]));
         }

@@ -17,7 +17,8 @@ namespace heft::hw::sim {
 
 // Another object of the set standing still in the scene (test scenes: clutter that occludes).
 struct ClutterObject {
-    int objectIndex = 0;        // which object's images (as sim.object_index)
+    int objectIndex = -1;       // which object's images (as sim.object_index); -1: an unknown object
+                                // with images of the background's (never those of the set's objects)
     Eigen::Vector3d centre_m;   // world frame
     double yaw_deg = 0;         // about the vertical
 };
@@ -42,7 +43,7 @@ public:
     // Pose of the left camera in the world (X_cam = R X_world + t).
     const PinholeCamera& leftCamera() const { return left_; }
     // Places cubes of other objects in the scene; their surfaces are Distractor-class, named
-    // "clutter cube k face f". Returns the surface ids of each object's faces.
+    // "clutter cube k face f" (k = -1: unknown). Returns the surface ids of each object's faces.
     std::vector<std::vector<uint16_t>> addClutter(const std::vector<ClutterObject>& objects);
     // The arm advanced to time t (of the running motion) and that frame rendered, with truth.
     StereoFrame frameAt(double t);
