@@ -14,6 +14,7 @@ add_executable(heft
   cmd_db.cpp
   cmd_recog.cpp
   cmd_fig8.cpp
+  cmd_compare.cpp
   teach_session.cpp
 )
 target_link_libraries(heft PRIVATE heft_ui heft_hw heft_core nlohmann_json::nlohmann_json Qt6::Core)

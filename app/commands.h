@@ -28,5 +28,6 @@ int runGui(int argc, char** argv);
 int runDb(int argc, char** argv);
 int runLearnImage(int argc, char** argv);
 int runRecognize(int argc, char** argv);
+int runCompare(int argc, char** argv);
 
 }  // namespace heft::app
