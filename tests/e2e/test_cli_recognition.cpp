@@ -145,7 +145,7 @@ TEST(CliRecognition, Fig8SmallAndCompareAgree) {
     auto cjson = dir / "compare.json";
     auto c = runHeft({"compare", "--db", (dir / "dbs/auto.heftdb").string(), "--db", (dir / "dbs/manual.heftdb").string(),
                       "--testset", (dir / "dbs/testset.heftdb").string(), "--json", cjson.string(), "--csv",
-                      (dir / "compare.csv").string()});
+                      (dir / "compare.csv").string(), "--mode", "improved"});
     ASSERT_EQ(c.exitCode, 0) << c.err;
     auto cj = readJson(cjson);
     ASSERT_EQ(cj["databases"].size(), 2u);
