@@ -96,6 +96,7 @@ int merge(int argc, char** argv) {
     if (args.positional().size() < 2) throw Error("heft db merge DB SOURCE...: name the target and at least one source");
     std::string path = args.positional()[0];
     db::DatabaseContents all;
+    int64_t offset = 0;  // session ids renumbered so that those of different sources never collide
     for (size_t k = 1; k < args.positional().size(); ++k) {
         const std::string& src = args.positional()[k];
         std::error_code ec;
@@ -103,13 +104,15 @@ int merge(int argc, char** argv) {
             throw Error(src + " is the target database itself");
         ObjectDatabase source(src, ObjectDatabase::Access::ReadOnly);
         db::DatabaseContents c = source.contents();
-        if (all.armSession == 0) all.armSession = c.armSession;
+        int64_t most = 0;
+        for (auto& s : c.sessions) most = std::max(most, s.id), s.id += offset;
+        if (all.armSession == 0 && c.armSession != 0) all.armSession = c.armSession + offset;  // the first source's
+        offset += most;
         for (auto& o : c.objects) all.objects.push_back(std::move(o));
         for (auto& s : c.sessions) all.sessions.push_back(std::move(s));
         for (auto& t : c.testImages) all.testImages.push_back(std::move(t));
         for (auto& e : c.experiments) all.experiments.push_back(std::move(e));
     }
-    // Session ids of different sources may collide: only the first source's arm session is kept.
     ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
     database.import(all);
     std::printf("merged %zu sources into %s: %zu objects now\n", args.positional().size() - 1, path.c_str(),

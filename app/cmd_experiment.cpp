@@ -136,18 +136,8 @@ int runExperiment(int argc, char** argv) {
     installInterruptHandler();
 
     auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
-    // The arm database: the same motion with an empty gripper, no distractor and no marker (in
-    // Table 3 the marker is what the arm database has never seen).
-    SessionRequest armReq;
-    armReq.kind = SessionKind::ArmTraining;
-    armReq.sim = settings.sim;
-    armReq.sim.object = "none";
-    armReq.sim.distractor = false;
-    armReq.sim.marker = false;
-    armReq.maxSnapshots = snapshots;
-    armReq.nativeRate = args.has("native-rate");
-    armReq.textures = textures;
-    armReq.progressLabel = table + " arm training";
+    SessionRequest armReq = armTrainingRequest(settings.sim, snapshots, args.has("native-rate"), textures,
+                                               table + " arm training");
     SessionOutcome armRun = runSimSession(settings, armReq);
     ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
     auto arm = std::make_shared<const ArmDatabase>(armFeatures, settings.arm);

@@ -168,12 +168,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
     installInterruptHandler();
     auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
 
-    SessionRequest armReq;
-    armReq.kind = SessionKind::ArmTraining;
-    armReq.sim = settings.sim;
-    armReq.sim.object = "none", armReq.sim.distractor = false, armReq.sim.marker = false;
-    armReq.maxSnapshots = snapshots, armReq.nativeRate = nativeRate, armReq.textures = textures;
-    armReq.progressLabel = "fig8 arm training";
+    SessionRequest armReq = armTrainingRequest(settings.sim, snapshots, nativeRate, textures, "fig8 arm training");
     SessionOutcome armRun = runSimSession(settings, armReq);
     auto arm = std::make_shared<const ArmDatabase>(armFeaturesFrom(armRun.snapshots, armRun.source), settings.arm);
 

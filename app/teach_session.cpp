@@ -31,6 +31,17 @@ double frameRateForSnapshots(const hw::sim::SimParams& sim, int snapshots, int i
     return double(snapshots) * interval * sim.arm_speed_mps / pathLength_m;
 }
 
+SessionRequest armTrainingRequest(const hw::sim::SimParams& sim, int maxSnapshots, bool nativeRate,
+                                  std::shared_ptr<const hw::sim::TextureSet> textures, std::string progressLabel) {
+    SessionRequest req;
+    req.kind = SessionKind::ArmTraining;
+    req.sim = sim;
+    req.sim.object = "none", req.sim.distractor = false, req.sim.marker = false;
+    req.maxSnapshots = maxSnapshots, req.nativeRate = nativeRate, req.textures = std::move(textures);
+    req.progressLabel = std::move(progressLabel);
+    return req;
+}
+
 SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest& req) {
     hw::sim::SimParams simParams = req.sim;
     if (!req.nativeRate)

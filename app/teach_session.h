@@ -45,6 +45,11 @@ constexpr int kSnapshotsPerPath = 18;
 // The frame rate at which the rig's path yields `snapshots` snapshots of `interval` frames.
 double frameRateForSnapshots(const hw::sim::SimParams& sim, int snapshots, int interval);
 
+// An experiment's arm training: the motion with an empty gripper, no distractor and no marker
+// (in Table 3 the marker is what the arm database has never seen).
+SessionRequest armTrainingRequest(const hw::sim::SimParams& sim, int maxSnapshots, bool nativeRate,
+                                  std::shared_ptr<const hw::sim::TextureSet> textures, std::string progressLabel);
+
 // Runs the rig's default motion to its end. Throws heft::Error when the source fails, the
 // snapshot sink fails, or the session is interrupted (SIGINT/SIGTERM); nothing is returned then
 // (what onSnapshot stored stays stored).

@@ -671,8 +671,8 @@ DatabaseInfo ObjectDatabase::info() const {
     i.objectFeatures = count("SELECT count(*) FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions "
                              "se ON s.session_id = se.id WHERE f.label = 1 AND se.object_id IS NOT NULL");
     i.armSession = count("SELECT coalesce((SELECT CAST(value AS INTEGER) FROM meta WHERE key = 'arm_session'), 0)");
-    i.armFeatures = count(("SELECT count(*) FROM features f JOIN snapshots s ON f.snapshot_id = s.id WHERE f.label = 0 "
-                           "AND s.session_id = " + std::to_string(i.armSession)).c_str());
+    i.armFeatures = count("SELECT count(*) FROM features f JOIN snapshots s ON f.snapshot_id = s.id WHERE f.label = 0 "
+                          "AND s.session_id = (SELECT CAST(value AS INTEGER) FROM meta WHERE key = 'arm_session')");
     i.testImages = count("SELECT count(*) FROM test_images");
     i.labelledImages = count("SELECT count(*) FROM test_labels");
     i.experiments = count("SELECT count(*) FROM experiments");
@@ -759,7 +759,7 @@ void ObjectDatabase::import(const DatabaseContents& c) {
         else q.bind(6, s.ended);
         q.bind(7, s.frames).bind(8, s.frameRate_hz).run();
         int64_t id = sqlite3_last_insert_rowid(db_);
-        if (s.id == c.armSession) armSession = id;
+        if (s.id == c.armSession && armSession == 0) armSession = id;
         for (const auto& snap : s.snapshots) insertSnapshot(id, snap);
     }
     if (armSession != 0 && info().armSession == 0)
