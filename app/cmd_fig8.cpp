@@ -144,7 +144,8 @@ nlohmann::json scoreJson(const TestSetScore& s) {
             {"detected_confirmed_ci95", {s.detectedConfirmed.lo, s.detectedConfirmed.hi}},
             {"images", s.detected.n}, {"object_features", s.objectFeatures}, {"background_features", s.backgroundFeatures},
             {"false_matches", s.falseMatches}, {"wrong_object_matches", s.wrongObject},
-            {"false_detections", s.falseDetections}, {"per_object", per},
+            {"false_detections", s.falseDetections}, {"false_on_arm", s.falseOnArm},
+            {"false_near_object", s.falseNearObject}, {"per_object", per},
             {"confusion", {{"objects", s.confusionNames}, {"counts", s.confusion}}},
             {"recognition_ms_per_image", s.meanRecognition_ms}};
 }

@@ -5,6 +5,7 @@
 #include "core/teach/descriptor.h"
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -38,15 +39,27 @@ TestFrame prepareTestFrame(const db::TestImage& image, const SiftParams& sift, c
         for (const auto& k : im.keypoints) f.scene.points.push_back(k.pt);
         f.scene.descriptors = im.descriptors;
     }
+    cv::Mat distance;  // to the nearest object pixel
+    if (!image.labels.empty()) {
+        cv::Mat notObject = image.labels < 2;
+        cv::distanceTransform(notObject, distance, cv::DIST_L2, 3);
+    }
     for (auto p : f.scene.points) {
         std::string object;
+        bool arm = false;
+        float d = INFINITY;
         if (!image.labels.empty()) {
             int v = image.labels.at<uint8_t>(cv::Point(std::clamp(int(std::lround(p.x)), 0, image.labels.cols - 1),
                                                        std::clamp(int(std::lround(p.y)), 0, image.labels.rows - 1)));
             auto it = image.classes.find(v);
             if (it != image.classes.end() && it->second.kind == "object") object = it->second.object;
+            arm = it != image.classes.end() && it->second.kind == "arm";
+            d = distance.at<float>(cv::Point(std::clamp(int(std::lround(p.x)), 0, distance.cols - 1),
+                                             std::clamp(int(std::lround(p.y)), 0, distance.rows - 1)));
         }
         f.truthObject.push_back(object);
+        f.onArm.push_back(arm);
+        f.objectDistance_px.push_back(d);
     }
     return f;
 }
@@ -89,7 +102,11 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
             int m = r.matchedObject[i], c = r.confirmedObject[i];
             if (truth.empty()) {
                 ++background;
-                if (m >= 0) ++falseMatches;
+                if (m >= 0) {
+                    ++falseMatches;
+                    if (f.onArm[i]) ++out.falseOnArm;
+                    if (f.objectDistance_px[i] <= TestSetScore::kNearObject_px) ++out.falseNearObject;
+                }
                 continue;
             }
             present.insert(truth);

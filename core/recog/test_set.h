@@ -19,6 +19,8 @@ struct TestFrame {
     std::string name;
     SceneFeatures scene;
     std::vector<std::string> truthObject;  // per feature: the object, "" for background or arm
+    std::vector<uint8_t> onArm;            // per feature: labelled arm
+    std::vector<float> objectDistance_px;  // per feature: to the nearest object-labelled pixel
 };
 
 // Stereo features when the image has a right image and a calibration, plain SIFT otherwise.
@@ -45,6 +47,9 @@ struct TestSetScore {
     MeanCi falsePerImage;
     int objectFeatures = 0, backgroundFeatures = 0, falseMatches = 0, wrongObject = 0;
     int falseDetections = 0;   // detections of an object the image does not show
+    int falseOnArm = 0;        // false matches on arm-labelled features
+    int falseNearObject = 0;   // false matches within kNearObject_px of an object's outline
+    static constexpr float kNearObject_px = 8.f;
     std::vector<ObjectScore> perObject;
     std::vector<std::vector<int>> confusion;  // [true object][detected object] over images, names = confusionNames
     std::vector<std::string> confusionNames;
