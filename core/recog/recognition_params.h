@@ -13,7 +13,7 @@ namespace heft {
     X(int, min_matches, 5, "count", "Matches an object needs before its geometry is checked")                 \
     X(int, min_inliers, 5, "count", "Inliers of the geometric check an object needs to be detected")           \
     X(double, ransac_px, 3.0, "px", "Homography check: reprojection error of an inlier")                       \
-    X(double, refine_px, 1.5, "px", "Homography refinement: inliers re-fitted at this error, then re-selected") \
+    X(double, model_px, 1.0, "px", "Homography check: the model is fitted to the matches within this error") \
     X(double, ransac_m, 0.01, "m", "Rigid 3D check: distance of an inlier after the transform")              \
     X(int, ransac_iterations, 2000, "count", "RANSAC iterations of the rigid 3D check")                       \
     X(int, kd_trees, 4, "count", "FLANN randomised KD-trees over the database")                              \

@@ -25,7 +25,7 @@ void RecognitionParams::bind(ParamSet& set, const std::string& prefix) {
 void RecognitionParams::validate() const {
     if (ratio <= 0 || ratio > 1) throw Error("recog.ratio must be in (0, 1], got " + paramToString(ratio));
     if (min_matches < 3 || min_inliers < 3) throw Error("recog.min_matches and recog.min_inliers must be at least 3");
-    if (ransac_px <= 0 || ransac_m <= 0 || refine_px <= 0) throw Error("recog.ransac_px, refine_px and ransac_m must be positive");
+    if (ransac_px <= 0 || ransac_m <= 0 || model_px <= 0) throw Error("recog.ransac_px, model_px and ransac_m must be positive");
     if (ransac_iterations < 1 || kd_trees < 1 || checks < 1 || neighbours < 2)
         throw Error("recog.ransac_iterations, kd_trees, checks must be positive and recog.neighbours at least 2");
 }
@@ -127,25 +127,14 @@ void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<int>& 
     }
     std::vector<cv::Point2f> src, dst;
     for (auto [s, f] : pairs) src.push_back(set_.keypoints[size_t(f)]), dst.push_back(scene.points[size_t(s)]);
+    // The model is found at the tight threshold by locally optimised RANSAC (graph-cut LO, SPRT):
+    // a scene is rarely exactly one plane (or the lens not exactly a pinhole), and a loose model
+    // bends to fit the misfitting part too. Inliers are then those within ransac_px.
     cv::Mat mask;
-    // The model is found at the tight threshold (a scene is rarely one plane: a loose model
-    // bends to fit two), and inliers are then taken at ransac_px.
-    cv::Mat H = cv::findHomography(src, dst, cv::USAC_MAGSAC, params_.refine_px, mask, 10000, 0.9999);
+    cv::Mat H = cv::findHomography(src, dst, cv::USAC_ACCURATE, params_.model_px, mask, 10000, 0.9999);
     if (H.empty()) {
         d.rejectedBecause = "no homography fits the matches";
         return;
-    }
-    // Re-fit on the matches that agree closely, then take as inliers those within ransac_px:
-    // RANSAC's model comes from a minimal sample and is only as good as those four points.
-    for (int iter = 0; iter < 3; ++iter) {
-        std::vector<double> e = reprojectionErrors(H, src, dst);
-        std::vector<cv::Point2f> s2, d2;
-        for (size_t i = 0; i < e.size(); ++i)
-            if (e[i] < params_.refine_px) s2.push_back(src[i]), d2.push_back(dst[i]);
-        if (s2.size() < 8) break;
-        cv::Mat refit = cv::findHomography(s2, d2, 0);
-        if (refit.empty()) break;
-        H = refit;
     }
     std::vector<double> e = reprojectionErrors(H, src, dst);
     for (size_t i = 0; i < e.size(); ++i)

@@ -97,9 +97,10 @@ TEST(CliRecognition, GraffitiHomographyAgainstTheGroundTruth) {
         }
     std::cout << "[ graf ] " << d["inliers"] << " inliers, " << fraction << " agree with the truth within 3 px, "
               << "mean homography error " << sum / n << " px\n";
+    // The criteria; a plain ratio test with RANSAC at 3 px gives about 71% and 2.0 px here.
     EXPECT_GE(d["inliers"].get<int>(), 300);
-    EXPECT_GE(fraction, 0.70);
-    EXPECT_LT(sum / n, 2.1);
+    EXPECT_GE(fraction, 0.90);
+    EXPECT_LT(sum / n, 1.5);
 }
 
 TEST(CliRecognition, BadInputIsAClearError) {
