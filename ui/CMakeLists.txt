@@ -6,9 +6,12 @@ add_library(heft_ui STATIC
   live_engine.cpp
   main_window.cpp
   stereo_view.cpp
+  point_cloud_view.cpp
   live_frame.h
   live_engine.h
   main_window.h
   stereo_view.h
 )
-target_link_libraries(heft_ui PUBLIC heft_hw Qt6::Core Qt6::Gui Qt6::Widgets)
+target_link_libraries(heft_ui PUBLIC heft_hw Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets
+                      PRIVATE ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS heft_ui MODULES ${VTK_LIBRARIES})

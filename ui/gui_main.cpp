@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "hw/settings.h"
 #include "ui/main_window.h"
+#include "ui/point_cloud_view.h"
 
 #include <QApplication>
 #include <QMessageBox>
@@ -23,6 +24,7 @@ int runGuiApplication(int argc, char** argv) {
         return 2;
     }
     int qargc = 1;
+    PointCloudView::setDefaultSurfaceFormat();  // before the QApplication (VTK needs OpenGL 3.2 core)
     QApplication app(qargc, argv);
     MainWindow window(settings);
     window.resize(1300, 560);
