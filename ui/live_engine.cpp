@@ -50,7 +50,9 @@ void LiveEngine::loop() {
             out->matchMs = set.match_ms;
             for (const auto& f : set.features)
                 out->features.push_back({QPointF(f.left.pt.x, f.left.pt.y), QPointF(f.xRight, f.right.pt.y),
-                                         float(f.position_m.z())});
+                                         float(f.position_m.z()),
+                                         QVector3D(float(f.position_m.x()), float(f.position_m.y()),
+                                                   float(f.position_m.z()))});
             if (frame->arm) {
                 Eigen::Vector3d p = cam.R_cw * frame->arm->position_m + cam.t_cw;
                 out->gripperImage = QPointF(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);

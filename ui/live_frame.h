@@ -4,6 +4,7 @@
 #include <QMetaType>
 #include <QPointF>
 #include <QVector>
+#include <QVector3D>
 
 #include <memory>
 
@@ -12,6 +13,7 @@ namespace heft::ui {
 struct LiveFeature {
     QPointF left, right;
     float depth_m = 0;
+    QVector3D position_m;  // left camera frame
 };
 
 struct LiveFrame {

@@ -13,6 +13,7 @@ namespace heft::ui {
 
 class LiveEngine;
 class StereoView;
+class PointCloudView;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -20,6 +21,7 @@ public:
     explicit MainWindow(const hw::Settings& settings, QWidget* parent = nullptr);
     ~MainWindow() override;
     StereoView* stereoView() const { return view_; }
+    PointCloudView* cloudView() const { return cloud_; }
     LiveEngine* engine() const { return engine_; }
 
 public slots:
@@ -29,6 +31,7 @@ public slots:
 private:
     void onFrameAvailable();
     StereoView* view_ = nullptr;
+    PointCloudView* cloud_ = nullptr;
     LiveEngine* engine_ = nullptr;
     QLabel* stats_ = nullptr;
     QAction* startAction_ = nullptr;

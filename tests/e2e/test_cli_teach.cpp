@@ -166,7 +166,9 @@ TEST(CliTeach, ASessionCancelledHalfWayKeepsTheDatabaseValid) {
 TEST(CliTeach, KilledAtRandomMomentsNeverCorruptsTheDatabase) {
     auto db = copyOf(trainedArm(), "teach-kill");
     std::mt19937 rng(20111207u);
-    std::uniform_real_distribution<double> delay(0.3, 3.5);
+    // From before the first frame to well into the session (a loaded machine needs seconds for the
+    // first snapshot).
+    std::uniform_real_distribution<double> delay(0.3, 8.0);
     std::map<std::string, int64_t> committed;
     int64_t total = 0;
     for (int run = 0; run < 20; ++run) {

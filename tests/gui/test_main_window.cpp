@@ -1,7 +1,8 @@
-// The window runs the engine on its own thread and shows its frames (offscreen platform).
+// The window runs the engine on its own thread and shows its frames, in 2D and 3D (under Xvfb).
 #include "hw/settings.h"
 #include "ui/live_engine.h"
 #include "ui/main_window.h"
+#include "ui/point_cloud_view.h"
 #include "ui/stereo_view.h"
 
 #include <QtTest/QtTest>
@@ -22,10 +23,16 @@ private slots:
         QVERIFY(frame->features.size() > 100);
         QImage shot = window.grab().toImage();
         QVERIFY(!shot.isNull());
+        QTRY_VERIFY_WITH_TIMEOUT(window.cloudView()->pointCount() > 100, 10000);  // the 3D view follows
         window.stop();
         QVERIFY(!window.engine()->running());
     }
 };
 
-QTEST_MAIN(MainWindowTest)
+int main(int argc, char** argv) {
+    heft::ui::PointCloudView::setDefaultSurfaceFormat();
+    QApplication app(argc, argv);
+    MainWindowTest t;
+    return QTest::qExec(&t, argc, argv);
+}
 #include "test_main_window.moc"
