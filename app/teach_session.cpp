@@ -26,11 +26,6 @@ void installInterruptHandler() {
 
 bool interrupted() { return gInterrupted.load(); }
 
-double frameRateForSnapshots(const hw::sim::SimParams& sim, int snapshots, int interval) {
-    double pathLength_m = 4.0 * hw::sim::loadScene(sim).pathSide;
-    return double(snapshots) * interval * sim.arm_speed_mps / pathLength_m;
-}
-
 SessionRequest armTrainingRequest(const hw::sim::SimParams& sim, int maxSnapshots, bool nativeRate,
                                   std::shared_ptr<const hw::sim::TextureSet> textures, std::string progressLabel) {
     SessionRequest req;
@@ -50,18 +45,7 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
     hw::MotionCommand motion = rig->defaultMotion();
     rig->arm().execute(motion);
 
-    SessionSetup setup;
-    setup.kind = req.kind;
-    setup.calibration = rig->calibration();
-    setup.frameRate_hz = rig->frameRate_hz();
-    setup.commandedSpeed_mps = motion.speed_mps;
-    setup.workspace = rig->arm().limits().workspace_m;
-    const auto& cam = rig->leftCamera();
-    Eigen::Isometry3d cameraFromWorld = Eigen::Isometry3d::Identity();
-    cameraFromWorld.linear() = cam.R_cw;
-    cameraFromWorld.translation() = cam.t_cw;
-    setup.worldFromCamera = cameraFromWorld.inverse();
-    setup.armDatabase = req.arm;
+    SessionSetup setup = hw::sim::sessionSetupFor(*rig, motion, req.kind, req.arm);
     TeachingEngine engine(settings.teach(), setup);
 
     SessionOutcome out;

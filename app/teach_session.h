@@ -5,6 +5,7 @@
 #include "core/eval/feature_counts.h"
 #include "core/teach/teaching_engine.h"
 #include "hw/settings.h"
+#include "hw/sim/sim_session.h"
 #include "hw/sim/texture_set.h"
 
 #include <functional>
@@ -40,10 +41,8 @@ struct SessionRequest {
     std::function<void(const Snapshot&)> onSnapshot;
 };
 
-// The paper's 18 snapshots along the square: the frame rate that gives them.
-constexpr int kSnapshotsPerPath = 18;
-// The frame rate at which the rig's path yields `snapshots` snapshots of `interval` frames.
-double frameRateForSnapshots(const hw::sim::SimParams& sim, int snapshots, int interval);
+using hw::sim::frameRateForSnapshots;
+using hw::sim::kSnapshotsPerPath;
 
 // An experiment's arm training: the motion with an empty gripper, no distractor and no marker
 // (in Table 3 the marker is what the arm database has never seen).

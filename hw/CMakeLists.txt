@@ -8,6 +8,7 @@ add_library(heft_hw STATIC
   sim/scene.cpp
   sim/sim_arm.cpp
   sim/sim_rig.cpp
+  sim/sim_session.cpp
   sim/texture_set.cpp
 )
 target_link_libraries(heft_hw PUBLIC heft_core)

@@ -1,9 +1,14 @@
 #include "ui/live_engine.h"
 
+#include "core/error.h"
 #include "core/stereo_matcher.h"
 #include "hw/settings.h"
 #include "hw/sim/sim_rig.h"
+#include "core/db/object_database.h"
+#include "hw/sim/sim_session.h"
 #include "ui/image_convert.h"
+
+#include <map>
 
 namespace heft::ui {
 
@@ -15,8 +20,111 @@ LiveEngine::~LiveEngine() { stop(); }
 
 void LiveEngine::start() {
     if (running_) return;
+    if (thread_.joinable()) thread_.join();  // a session that ended by itself
     running_ = true;
     thread_ = std::thread([this] { loop(); });
+}
+
+void LiveEngine::startSession(const SessionPlan& plan) {
+    if (running_) return;
+    if (thread_.joinable()) thread_.join();  // a session that ended by itself
+    running_ = true;
+    thread_ = std::thread([this, plan] { sessionLoop(plan); });
+}
+
+void LiveEngine::publish(std::shared_ptr<LiveFrame> out) {
+    bool wasEmpty;
+    {
+        std::lock_guard lock(mutex_);
+        wasEmpty = !pending_;
+        pending_ = std::move(out);
+    }
+    ++processed_;
+    if (wasEmpty) emit frameAvailable();
+}
+
+void LiveEngine::sessionLoop(SessionPlan plan) {
+    try {
+        db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        std::shared_ptr<const ArmDatabase> arm;
+        hw::sim::SimParams sim = settings_.sim;
+        if (plan.armTraining) {
+            sim.object = "none", sim.distractor = false;
+        } else {
+            auto features = database.armFeatures();
+            if (!features) throw Error(plan.database.toStdString() + " holds no arm feature database: train the arm first");
+            if (plan.object.isEmpty()) throw Error("name the object to teach");
+            if (database.taught(plan.object.toStdString()))
+                throw Error("the database already holds an object named '" + plan.object.toStdString() + "'");
+            arm = std::make_shared<const ArmDatabase>(*features, settings_.arm);
+        }
+        sim.frame_rate_hz = hw::sim::frameRateForSnapshots(sim, hw::sim::kSnapshotsPerPath, settings_.snapshot.interval_frames);
+        auto rig = hw::sim::makeSimRig(sim);
+        hw::MotionCommand motion = rig->defaultMotion();
+        rig->arm().execute(motion);
+        SessionKind kind = plan.armTraining ? SessionKind::ArmTraining : SessionKind::ObjectTeaching;
+        TeachingEngine engine(settings_.teach(), hw::sim::sessionSetupFor(*rig, motion, kind, arm));
+        int64_t session = database.beginSession(plan.armTraining ? db::SessionKind::ArmTraining : db::SessionKind::ObjectTeaching,
+                                                plan.armTraining ? std::string() : plan.object.toStdString(),
+                                                rig->description(), "{}");
+        QString title = plan.armTraining ? tr("arm training") : tr("teaching %1").arg(plan.object);
+        int planned = plan.maxSnapshots > 0 ? plan.maxSnapshots : hw::sim::kSnapshotsPerPath;
+        std::map<int64_t, int> labelOf;
+        int snapshots = 0, object = 0, armCount = 0, rejected = 0;
+        int64_t frames = 0;
+        bool first = true;
+        while (running_ && (first || rig->arm().busy()) && snapshots < planned) {
+            first = false;
+            auto frame = rig->next();
+            if (!frame) break;
+            ++frames;
+            auto r = engine.process(*frame);
+            auto out = std::make_shared<LiveFrame>();
+            out->index = frame->index, out->time_s = frame->time_s, out->session = title;
+            out->left = toQImage(frame->left), out->right = toQImage(frame->right);
+            out->leftSift = int(r->leftFeatures), out->rightSift = int(r->rightFeatures);
+            out->siftMs = r->timings.sift_ms, out->matchMs = r->timings.match_ms;
+            if (r->snapshot) {
+                database.addSnapshot(session, *r->snapshot);
+                ++snapshots;
+                for (const auto& f : r->snapshot->features) {
+                    labelOf[f.trajectoryId] = int(f.label);
+                    out->snapshot.push_back({QPointF(f.feature.left.pt.x, f.feature.left.pt.y), int(f.label)});
+                    if (f.label == FeatureLabel::Object) ++object;
+                    else if (f.label == FeatureLabel::Arm) ++armCount;
+                    else ++rejected;
+                }
+            }
+            for (const auto& t : r->tracks) {
+                LiveTrack lt;
+                lt.id = t.id, lt.head = QPointF(t.pt.x, t.pt.y), lt.length = t.length;
+                lt.head_m = QVector3D(t.head_m.x(), t.head_m.y(), t.head_m.z());
+                for (const auto& q : t.trail) lt.trail.push_back(QPointF(q.x, q.y));
+                auto it = labelOf.find(t.id);
+                if (it != labelOf.end()) lt.label = it->second;
+                out->tracks.push_back(std::move(lt));
+            }
+            out->snapshots = snapshots, out->plannedSnapshots = planned;
+            out->objectFeatures = object, out->armFeatures = armCount, out->rejectedFeatures = rejected;
+            if (frame->arm) {
+                const auto& cam = rig->leftCamera();
+                Eigen::Vector3d p = cam.R_cw * frame->arm->position_m + cam.t_cw;
+                out->gripperImage = QPointF(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);
+            }
+            publish(std::move(out));
+        }
+        if (!running_) {
+            rig->arm().stop();
+            emit sessionFinished(tr("%1 stopped after %2 snapshots (stored, marked incomplete)").arg(title).arg(snapshots));
+        } else {
+            database.endSession(session, frames, rig->frameRate_hz(), true);
+            emit sessionFinished(tr("%1: %2 snapshots, %3 object, %4 arm, %5 rejected features stored in %6")
+                                     .arg(title).arg(snapshots).arg(object).arg(armCount).arg(rejected).arg(plan.database));
+        }
+    } catch (const std::exception& e) {
+        emit failed(QString::fromStdString(e.what()));
+    }
+    running_ = false;
 }
 
 void LiveEngine::stop() {
@@ -57,14 +165,7 @@ void LiveEngine::loop() {
                 Eigen::Vector3d p = cam.R_cw * frame->arm->position_m + cam.t_cw;
                 out->gripperImage = QPointF(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);
             }
-            bool wasEmpty;
-            {
-                std::lock_guard lock(mutex_);
-                wasEmpty = !pending_;
-                pending_ = std::move(out);
-            }
-            ++processed_;
-            if (wasEmpty) emit frameAvailable();
+            publish(std::move(out));
         }
     } catch (const std::exception& e) {
         emit failed(QString::fromStdString(e.what()));

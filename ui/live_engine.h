@@ -13,12 +13,22 @@ namespace heft::hw { struct Settings; }
 
 namespace heft::ui {
 
+// A teaching session the window asks for: stored snapshot by snapshot into `database`.
+struct SessionPlan {
+    bool armTraining = true;
+    QString object;      // for object teaching
+    QString database;    // path of the object database
+    int maxSnapshots = 0;  // 0: the whole square (18)
+};
+
 class LiveEngine : public QObject {
     Q_OBJECT
 public:
     explicit LiveEngine(const hw::Settings& settings, QObject* parent = nullptr);
     ~LiveEngine() override;
-    void start();
+    void start();  // preview: stereo features only
+    void startSession(const SessionPlan& plan);
+    // Stops the engine and the arm now (the session stays stored as far as it got, incomplete).
     void stop();
     bool running() const { return running_; }
     // The newest frame not yet taken, or null.
@@ -28,9 +38,12 @@ public:
 signals:
     void frameAvailable();
     void failed(QString message);
+    void sessionFinished(QString summary);
 
 private:
     void loop();
+    void sessionLoop(SessionPlan plan);
+    void publish(std::shared_ptr<LiveFrame> out);
     const hw::Settings& settings_;
     std::thread thread_;
     std::atomic<bool> running_{false};

@@ -16,6 +16,22 @@ struct LiveFeature {
     QVector3D position_m;  // left camera frame
 };
 
+// A trajectory extended in this frame; label from its latest snapshot (-1: not snapshotted yet,
+// else FeatureLabel: 0 arm, 1 object, 2 background).
+struct LiveTrack {
+    qint64 id = 0;
+    QPointF head;
+    QVector<QPointF> trail;  // oldest first
+    QVector3D head_m;
+    int label = -1;
+    qint64 length = 0;
+};
+
+struct LiveSnapshotFeature {
+    QPointF at;
+    int label = 1;
+};
+
 struct LiveFrame {
     qint64 index = 0;
     double time_s = 0;
@@ -24,6 +40,12 @@ struct LiveFrame {
     int leftSift = 0, rightSift = 0;
     double siftMs = 0, matchMs = 0;
     QPointF gripperImage;  // the reported gripper position projected into the left image
+    // Teaching sessions only:
+    QString session;                         // "arm training" / "teaching NAME"; empty in preview
+    QVector<LiveTrack> tracks;
+    QVector<LiveSnapshotFeature> snapshot;   // the features of a snapshot taken in this frame
+    int snapshots = 0, plannedSnapshots = 0;
+    int objectFeatures = 0, armFeatures = 0, rejectedFeatures = 0;  // totals so far
 };
 
 using LiveFramePtr = std::shared_ptr<const LiveFrame>;

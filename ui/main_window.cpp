@@ -1,10 +1,24 @@
 #include "ui/main_window.h"
 
+#include "core/db/object_database.h"
+#include "ui/label_colours.h"
 #include "ui/live_engine.h"
 #include "ui/point_cloud_view.h"
 #include "ui/stereo_view.h"
 
 #include <QAction>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QStandardPaths>
+#include <QVBoxLayout>
 #include <QDockWidget>
 #include <QLabel>
 #include <QMessageBox>
@@ -21,10 +35,15 @@ MainWindow::MainWindow(const hw::Settings& settings, QWidget* parent) : QMainWin
     setCentralWidget(view_);
     engine_ = new LiveEngine(settings, this);
     cloud_ = new PointCloudView(this);
+    cloud_->setMinimumSize(360, 300);
     auto* dock = new QDockWidget(tr("3D view"), this);
     dock->setObjectName("dock3d");
     dock->setWidget(cloud_);
     addDockWidget(Qt::RightDockWidgetArea, dock);
+    auto* teachDock = new QDockWidget(tr("Teaching"), this);
+    teachDock->setObjectName("dockTeaching");
+    teachDock->setWidget(makeTeachingPanel());
+    addDockWidget(Qt::LeftDockWidgetArea, teachDock);
     auto* bar = addToolBar(tr("Session"));
     startAction_ = bar->addAction(tr("Start"), this, &MainWindow::start);
     stopAction_ = bar->addAction(tr("Stop"), this, &MainWindow::stop);
@@ -33,13 +52,31 @@ MainWindow::MainWindow(const hw::Settings& settings, QWidget* parent) : QMainWin
     matches->setChecked(true);
     connect(matches, &QAction::toggled, view_, &StereoView::setShowMatches);
     stopAction_->setEnabled(false);
+    // Always visible, always enabled: stops the engine and the arm whatever is running.
+    auto* estop = new QPushButton(tr("EMERGENCY STOP"), this);
+    estop->setObjectName("emergencyStop");
+    estop->setStyleSheet("QPushButton { background: #c62828; color: white; font-weight: bold; padding: 4px 12px; }");
+    connect(estop, &QPushButton::clicked, this, &MainWindow::emergencyStop);
+    bar->addWidget(estop);
+    connect(engine_, &LiveEngine::sessionFinished, this, [this](const QString& msg) {
+        lastMessage_ = msg;
+        stats_->setText(msg);
+        setBusy(false);
+        refreshDatabase();
+        emit sessionEnded(true);
+    }, Qt::QueuedConnection);
     stats_ = new QLabel(tr("Simulated rig ready"), this);
     statusBar()->addWidget(stats_, 1);
     connect(engine_, &LiveEngine::frameAvailable, this, &MainWindow::onFrameAvailable, Qt::QueuedConnection);
     connect(engine_, &LiveEngine::failed, this, [this](const QString& msg) {
         stop();
-        QMessageBox::critical(this, tr("Heft"), msg);
+        lastMessage_ = msg;
+        stats_->setText(msg);
+        setBusy(false);
+        emit sessionEnded(false);
+        if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS")) QMessageBox::critical(this, tr("Heft"), msg);
     }, Qt::QueuedConnection);
+    refreshDatabase();
 }
 
 MainWindow::~MainWindow() { engine_->stop(); }
@@ -56,6 +93,110 @@ void MainWindow::stop() {
     stopAction_->setEnabled(false);
 }
 
+QWidget* MainWindow::makeTeachingPanel() {
+    auto* panel = new QWidget(this);
+    auto* layout = new QVBoxLayout(panel);
+    auto* form = new QFormLayout;
+    database_ = new QLineEdit(QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation))
+                                  .filePath("objects.heftdb"), panel);
+    auto* browse = new QPushButton(tr("..."), panel);
+    connect(browse, &QPushButton::clicked, this, [this] {
+        QString f = QFileDialog::getSaveFileName(this, tr("Object database"), database_->text(),
+                                                 tr("Heft databases (*.heftdb)"), nullptr, QFileDialog::DontConfirmOverwrite);
+        if (!f.isEmpty()) database_->setText(f), refreshDatabase();
+    });
+    auto* row = new QHBoxLayout;
+    row->addWidget(database_);
+    row->addWidget(browse);
+    form->addRow(tr("Database"), row);
+    snapshots_ = new QSpinBox(panel);
+    snapshots_->setRange(0, 100);
+    snapshots_->setSpecialValueText(tr("whole square (18)"));
+    form->addRow(tr("Snapshots"), snapshots_);
+    layout->addLayout(form);
+    trainButton_ = new QPushButton(tr("1. Train the arm (empty gripper)"), panel);
+    connect(trainButton_, &QPushButton::clicked, this, &MainWindow::trainArm);
+    layout->addWidget(trainButton_);
+    auto* teachRow = new QHBoxLayout;
+    object_ = new QLineEdit(panel);
+    object_->setPlaceholderText(tr("name of the object in the gripper"));
+    teachButton_ = new QPushButton(tr("2. Teach"), panel);
+    connect(teachButton_, &QPushButton::clicked, this, &MainWindow::teachObject);
+    connect(object_, &QLineEdit::returnPressed, this, &MainWindow::teachObject);
+    teachRow->addWidget(object_);
+    teachRow->addWidget(teachButton_);
+    layout->addLayout(teachRow);
+    progress_ = new QProgressBar(panel);
+    progress_->setFormat(tr("%v / %m snapshots"));
+    progress_->setValue(0);
+    layout->addWidget(progress_);
+    counts_ = new QLabel(panel);
+    counts_->setWordWrap(true);
+    layout->addWidget(counts_);
+    layout->addWidget(new QLabel(tr("Objects in the database:"), panel));
+    objects_ = new QListWidget(panel);
+    layout->addWidget(objects_, 1);
+    return panel;
+}
+
+void MainWindow::setBusy(bool busy) {
+    trainButton_->setEnabled(!busy);
+    teachButton_->setEnabled(!busy);
+    startAction_->setEnabled(!busy);
+    stopAction_->setEnabled(busy);
+}
+
+void MainWindow::startSession(bool armTraining) {
+    if (engine_->running()) engine_->stop();
+    SessionPlan plan;
+    plan.armTraining = armTraining;
+    plan.object = object_->text().trimmed();
+    plan.database = database_->text();
+    plan.maxSnapshots = snapshots_->value();
+    QDir().mkpath(QFileInfo(plan.database).absolutePath());
+    progress_->setRange(0, plan.maxSnapshots > 0 ? plan.maxSnapshots : 18);
+    progress_->setValue(0);
+    setBusy(true);
+    engine_->startSession(plan);
+}
+
+void MainWindow::trainArm() { startSession(true); }
+
+void MainWindow::teachObject() {
+    if (object_->text().trimmed().isEmpty()) {
+        lastMessage_ = tr("Name the object in the gripper first");
+        stats_->setText(lastMessage_);
+        object_->setFocus();
+        return;
+    }
+    startSession(false);
+}
+
+void MainWindow::emergencyStop() {
+    engine_->stop();  // joins the engine thread: the arm is stopped by the session before it ends
+    setBusy(false);
+    stats_->setText(tr("Emergency stop: engine and arm stopped"));
+}
+
+void MainWindow::refreshDatabase() {
+    objects_->clear();
+    QString path = database_->text();
+    if (!QFileInfo::exists(path)) {
+        objects_->addItem(tr("(no database yet: train the arm to create it)"));
+        return;
+    }
+    try {
+        db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        db::DatabaseInfo info = database.info();
+        objects_->addItem(tr("arm database: %1 features").arg(info.armFeatures));
+        for (const auto& o : info.perObject)
+            objects_->addItem(tr("%1: %2 snapshots, %3 object features")
+                                  .arg(QString::fromStdString(o.name)).arg(o.snapshots).arg(o.objectFeatures));
+    } catch (const std::exception& e) {
+        objects_->addItem(QString::fromStdString(e.what()));
+    }
+}
+
 void MainWindow::onFrameAvailable() {
     LiveFramePtr f = engine_->take();
     if (!f) return;
@@ -65,6 +206,14 @@ void MainWindow::onFrameAvailable() {
     for (const auto& feature : f->features) {
         float t = std::clamp((feature.depth_m - 0.4f) / 1.6f, 0.f, 1.f);
         scene.points.push_back({feature.position_m, QColor::fromHsvF(0.66f * t, 0.8f, 1.0f)});
+    }
+    if (!f->session.isEmpty()) {
+        // Teaching: trajectory heads by label instead of the raw stereo features.
+        scene.points.clear();
+        for (const auto& t : f->tracks) scene.points.push_back({t.head_m, labelColour(t.label)});
+        progress_->setValue(std::min(f->snapshots, progress_->maximum()));
+        counts_->setText(tr("%1: %2 object, %3 arm, %4 rejected features so far")
+                             .arg(f->session).arg(f->objectFeatures).arg(f->armFeatures).arg(f->rejectedFeatures));
     }
     cloud_->setScene(scene);
     stats_->setText(tr("frame %1  t=%2 s   SIFT %3 / %4   stereo features %5   SIFT %6 ms, matching %7 ms")

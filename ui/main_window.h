@@ -6,6 +6,11 @@
 
 class QAction;
 class QLabel;
+class QLineEdit;
+class QListWidget;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
 
 namespace heft::hw { struct Settings; }
 
@@ -24,18 +29,42 @@ public:
     PointCloudView* cloudView() const { return cloud_; }
     LiveEngine* engine() const { return engine_; }
 
+    // The teaching controls (for tests and scripting).
+    QLineEdit* databaseEdit() const { return database_; }
+    QLineEdit* objectEdit() const { return object_; }
+    QSpinBox* snapshotsSpin() const { return snapshots_; }
+    QListWidget* objectList() const { return objects_; }
+    const QString& lastSessionMessage() const { return lastMessage_; }
+
 public slots:
     void start();
     void stop();
+    void trainArm();
+    void teachObject();
+    void emergencyStop();
+    void refreshDatabase();
+
+signals:
+    void sessionEnded(bool ok);
 
 private:
     void onFrameAvailable();
+    QWidget* makeTeachingPanel();
+    void startSession(bool armTraining);
+    void setBusy(bool busy);
     StereoView* view_ = nullptr;
     PointCloudView* cloud_ = nullptr;
     LiveEngine* engine_ = nullptr;
     QLabel* stats_ = nullptr;
     QAction* startAction_ = nullptr;
     QAction* stopAction_ = nullptr;
+    QLineEdit *database_ = nullptr, *object_ = nullptr;
+    QSpinBox* snapshots_ = nullptr;
+    QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr;
+    QProgressBar* progress_ = nullptr;
+    QLabel* counts_ = nullptr;
+    QListWidget* objects_ = nullptr;
+    QString lastMessage_;
 };
 
 }  // namespace heft::ui

@@ -1,5 +1,7 @@
 #include "ui/stereo_view.h"
 
+#include "ui/label_colours.h"
+
 #include <QPainter>
 
 namespace heft::ui {
@@ -37,6 +39,20 @@ void StereoView::paintEvent(QPaintEvent*) {
     p.setRenderHint(QPainter::Antialiasing);
     QPen pen(QColor(60, 220, 90));
     pen.setWidthF(1.2 / scale);
+    // Teaching: trajectory trails coloured by label (paper 1, Figure 5) and the snapshot's features.
+    for (const auto& t : frame_->tracks) {
+        QPen trail(labelColour(t.label));
+        trail.setWidthF(1.5 / scale);
+        p.setPen(trail);
+        if (t.trail.size() > 1) p.drawPolyline(t.trail.data(), int(t.trail.size()));
+        p.drawEllipse(t.head, 2, 2);
+    }
+    for (const auto& f : frame_->snapshot) {
+        QPen mark(labelColour(f.label));
+        mark.setWidthF(2 / scale);
+        p.setPen(mark);
+        p.drawRect(QRectF(f.at - QPointF(5, 5), QSizeF(10, 10)));
+    }
     for (const auto& f : frame_->features) {
         p.setPen(pen);
         p.drawEllipse(f.left, 3, 3);

@@ -158,6 +158,7 @@ std::vector<TrackView> TeachingEngine::trackViews() const {
         TrackView v;
         v.id = t->id;
         v.pt = t->head.left.pt;
+        v.head_m = t->head.position_m.cast<float>();
         v.length = t->length;
         size_t n = std::min<size_t>(t->path.size(), 12);
         for (size_t k = t->path.size() - n; k < t->path.size(); ++k) v.trail.push_back(project(t->path[k].position_m));

@@ -48,6 +48,7 @@ struct SessionSetup {
 struct TrackView {
     int64_t id = 0;
     cv::Point2f pt;                  // left image
+    Eigen::Vector3f head_m;          // left camera frame
     int64_t length = 0;              // features in the trajectory
     std::vector<cv::Point2f> trail;  // recent left-image positions, oldest first
 };

@@ -1,0 +1,27 @@
+#include "hw/sim/sim_session.h"
+
+namespace heft::hw::sim {
+
+double frameRateForSnapshots(const SimParams& sim, int snapshots, int interval) {
+    double pathLength_m = 4.0 * loadScene(sim).pathSide;
+    return double(snapshots) * interval * sim.arm_speed_mps / pathLength_m;
+}
+
+SessionSetup sessionSetupFor(SimRig& rig, const MotionCommand& motion, SessionKind kind,
+                             std::shared_ptr<const ArmDatabase> arm) {
+    SessionSetup setup;
+    setup.kind = kind;
+    setup.calibration = rig.calibration();
+    setup.frameRate_hz = rig.frameRate_hz();
+    setup.commandedSpeed_mps = motion.speed_mps;
+    setup.workspace = rig.arm().limits().workspace_m;
+    const auto& cam = rig.leftCamera();
+    Eigen::Isometry3d cameraFromWorld = Eigen::Isometry3d::Identity();
+    cameraFromWorld.linear() = cam.R_cw;
+    cameraFromWorld.translation() = cam.t_cw;
+    setup.worldFromCamera = cameraFromWorld.inverse();
+    setup.armDatabase = std::move(arm);
+    return setup;
+}
+
+}  // namespace heft::hw::sim

@@ -1,0 +1,94 @@
+// The operator's teaching workflow through the window's widgets, under Xvfb: train the arm, name
+// and teach an object, see it in the database list; the emergency stop stops a running session
+// and leaves a valid database.
+#include "core/db/object_database.h"
+#include "hw/settings.h"
+#include "ui/live_engine.h"
+#include "ui/main_window.h"
+#include "ui/point_cloud_view.h"
+#include "ui/stereo_view.h"
+
+#include <QApplication>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QSpinBox>
+#include <QTemporaryDir>
+#include <QtTest/QtTest>
+
+using namespace heft;
+
+class TeachingWorkflowTest : public QObject {
+    Q_OBJECT
+private slots:
+    void trainTeachAndBrowse() {
+        QTemporaryDir dir;
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        window.resize(1600, 700);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QString db = dir.filePath("objects.heftdb");
+        window.databaseEdit()->setText(db);
+        window.snapshotsSpin()->setValue(3);
+        QSignalSpy ended(&window, &ui::MainWindow::sessionEnded);
+
+        // Teaching before the arm is trained is refused with a message.
+        window.objectEdit()->setText("mug");
+        window.teachObject();
+        QVERIFY(ended.wait(60000));
+        QCOMPARE(ended.takeFirst().at(0).toBool(), false);
+        QVERIFY2(window.lastSessionMessage().contains("train the arm"), qPrintable(window.lastSessionMessage()));
+
+        auto* train = window.findChild<QPushButton*>();
+        QVERIFY(train);
+        window.trainArm();
+        QVERIFY(ended.wait(180000));
+        QCOMPARE(ended.takeFirst().at(0).toBool(), true);
+        QVERIFY(window.objectList()->item(0)->text().startsWith("arm database"));
+
+        window.teachObject();
+        // Trails and snapshot markers appear while it runs.
+        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() && !window.stereoView()->frame()->tracks.isEmpty(), 60000);
+        QVERIFY(ended.wait(180000));
+        QCOMPARE(ended.takeFirst().at(0).toBool(), true);
+        QVERIFY2(window.lastSessionMessage().contains("3 snapshots"), qPrintable(window.lastSessionMessage()));
+        QCOMPARE(window.objectList()->count(), 2);
+        QVERIFY(window.objectList()->item(1)->text().startsWith("mug: 3 snapshots"));
+        QVERIFY(window.cloudView()->pointCount() > 10);
+        if (qEnvironmentVariableIsSet("HEFT_GUI_SHOTS"))
+            window.grab().save(qEnvironmentVariable("HEFT_GUI_SHOTS") + "/teaching.png");
+
+        db::ObjectDatabase stored(db.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        QVERIFY(stored.taught("mug"));
+        QCOMPARE(stored.taughtObjects()[0].snapshots.size(), size_t(3));
+        QVERIFY(stored.check().empty());
+    }
+
+    void emergencyStopStopsASession() {
+        QTemporaryDir dir;
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        window.show();
+        window.databaseEdit()->setText(dir.filePath("objects.heftdb"));
+        window.trainArm();  // the whole square
+        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        auto* estop = window.findChild<QPushButton*>("emergencyStop");
+        QVERIFY(estop && estop->isVisible() && estop->isEnabled());
+        QTest::mouseClick(estop, Qt::LeftButton);
+        QVERIFY(!window.engine()->running());
+        db::ObjectDatabase stored(dir.filePath("objects.heftdb").toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        QVERIFY(stored.check().empty());
+        QVERIFY(!stored.armFeatures());  // the interrupted training is not the arm database
+    }
+};
+
+int main(int argc, char** argv) {
+    qputenv("HEFT_NO_DIALOGS", "1");
+    heft::ui::PointCloudView::setDefaultSurfaceFormat();
+    QApplication app(argc, argv);
+    TeachingWorkflowTest t;
+    return QTest::qExec(&t, argc, argv);
+}
+#include "test_teaching_workflow.moc"
