@@ -111,7 +111,7 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
 }  // namespace
 
 int runExperiment(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots", "features-csv", "scenes", "out"}),
+    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots", "features-csv", "scenes", "out", "occlusion"}),
               {"native-rate"});
     if (args.positional().size() != 1) throw Error("name one experiment: table1, table2, table3 or fig8");
     std::string table = args.positional()[0];

@@ -91,7 +91,7 @@ Snapshot manualSnapshot(hw::Settings& settings, hw::sim::SimRig& rig, const Snap
 }
 
 db::TestImage testScene(hw::Settings& settings, const std::vector<Taught>& objects, size_t target, int k,
-                        bool nativeRate, std::shared_ptr<const hw::sim::TextureSet> textures) {
+                        double occlusion, bool nativeRate, std::shared_ptr<const hw::sim::TextureSet> textures) {
     std::mt19937 rng(unsigned(settings.sim.seed) * 7919u + unsigned(target) * 131u + unsigned(k));
     auto rig = rigFor(settings, objects[target], nativeRate, textures, settings.sim.seed * 1000 + int(target) * 9 + k + 17);
     double duration = rig->defaultMotion().waypoints_m.size() > 1
@@ -102,15 +102,20 @@ db::TestImage testScene(hw::Settings& settings, const std::vector<Taught>& objec
     Eigen::Vector3d g = rig->arm().truePosition();
     // Three unknown objects (clutter the database has never seen): one in front that covers part
     // of the target, two beside it.
-    std::vector<int> others(3, -1);
     std::uniform_real_distribution<double> u(0, 1);
     auto side = [&] { return u(rng) < 0.5 ? -1.0 : 1.0; };
     std::vector<hw::sim::ClutterObject> clutter;
-    for (size_t c = 0; c < others.size(); ++c) {
-        Eigen::Vector3d at = c == 0 ? g + Eigen::Vector3d(side() * (0.035 + 0.02 * u(rng)), -(0.09 + 0.04 * u(rng)),
-                                                          -0.02 + 0.03 * u(rng))
-                                    : g + Eigen::Vector3d(side() * (0.10 + 0.06 * u(rng)), -0.02 + 0.10 * u(rng),
-                                                          -0.04 + 0.08 * u(rng));
+    // The box in front hides `occlusion` of the target's width in the image: placed in the left
+    // camera's frame (x right, z forward) so that its near edge covers that much of the target.
+    const auto& cam = rig->leftCamera();
+    Eigen::Vector3d pt = cam.R_cw * g + cam.t_cw;
+    double h = hw::sim::loadScene(rig->params()).cubeSize / 2;
+    double zo = pt.z() - (0.09 + 0.04 * u(rng));
+    double s = side(), edge = (pt.x() + s * h) / pt.z() - s * 2 * occlusion * h / pt.z();
+    Eigen::Vector3d po(zo * edge + s * h, pt.y() + (-0.01 + 0.02 * u(rng)), zo);
+    if (occlusion > 0) clutter.push_back({-1, cam.R_cw.transpose() * (po - cam.t_cw), 0.0});
+    for (int c = 0; c < 2; ++c) {
+        Eigen::Vector3d at = g + Eigen::Vector3d(side() * (0.10 + 0.06 * u(rng)), -0.02 + 0.10 * u(rng), -0.04 + 0.08 * u(rng));
         clutter.push_back({-1, at, -40 + 80 * u(rng)});
     }
     rig->addClutter(clutter);  // background to the labels
@@ -158,6 +163,13 @@ int runFig8(const Args& args, hw::Settings& settings) {
     int scenes = args.getInt("scenes", kScenesPerObject);
     if (scenes < 1) throw Error("--scenes must be at least 1");
     bool nativeRate = args.has("native-rate");
+    double occlusion = 0;
+    try {
+        occlusion = std::stod(args.get("occlusion", "0.3"));
+    } catch (const std::exception&) {
+        throw Error("--occlusion: '" + args.get("occlusion", "") + "' is not a number");
+    }
+    if (!(occlusion >= 0 && occlusion < 1)) throw Error("--occlusion is the fraction of the target hidden, in [0, 1)");
     std::string jsonPath = args.require("json");
     std::string outDir = args.get("out", "");
     if (!outDir.empty()) {
@@ -209,7 +221,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
     for (size_t o = 0; o < objects.size(); ++o)
         for (int k = 0; k < scenes; ++k) {
             if (interrupted()) throw Error("interrupted: fig8 was cancelled");
-            testImages.push_back(testScene(settings, objects, o, k, nativeRate, textures));
+            testImages.push_back(testScene(settings, objects, o, k, occlusion, nativeRate, textures));
             frames.push_back(prepareTestFrame(testImages.back(), settings.sift, settings.stereo));
             progress("fig8 test scenes: " + std::to_string(frames.size()) + "/" + std::to_string(objects.size() * size_t(scenes)));
         }
@@ -242,7 +254,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
     manualJson["snapshots"] = kManualSnapshots;
     manualJson["database_features"] = manualRec.featureCount();
     nlohmann::json doc = {{"experiment", "fig8"}, {"objects", n}, {"scenes_per_object", scenes},
-                          {"test_images", frames.size()}, {"seed", settings.sim.seed},
+                          {"test_images", frames.size()}, {"occlusion", occlusion}, {"seed", settings.sim.seed},
                           {"textures", settings.sim.textures.empty() ? "procedural" : settings.sim.textures},
                           {"stereo_mode", settings.stereo.mode}, {"auto", autoRows}, {"manual", manualJson},
                           {"auto_final", scoreJson(last)},

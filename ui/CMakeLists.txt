@@ -7,6 +7,8 @@ add_library(heft_ui STATIC
   main_window.cpp
   stereo_view.cpp
   point_cloud_view.cpp
+  settings_panel.cpp
+  rig_panel.cpp
   live_frame.h
   live_engine.h
   main_window.h

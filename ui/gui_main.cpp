@@ -4,6 +4,7 @@
 #include "hw/settings.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
+#include "ui/settings_panel.h"
 
 #include <QApplication>
 #include <QMessageBox>
@@ -15,6 +16,9 @@ namespace heft::ui {
 
 int runGuiApplication(int argc, char** argv) {
     hw::Settings settings;
+    QCoreApplication::setOrganizationName("heft");
+    QCoreApplication::setApplicationName("heft");
+    SettingsPanel::restoreSaved(settings);  // what the operator set last time; --set wins
     // `heft gui --set name=value ...`: the same parameters as the headless commands.
     try {
         for (int i = 1; i < argc; ++i)

@@ -43,6 +43,25 @@ void LiveEngine::publish(std::shared_ptr<LiveFrame> out) {
     if (wasEmpty) emit frameAvailable();
 }
 
+void LiveEngine::describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps) {
+    out.source = QString::fromStdString(rig.description());
+    const auto& c = rig.calibration();
+    out.resolution = QSize(c.imageSize().width, c.imageSize().height);
+    out.frameRate_hz = rig.frameRate_hz(), out.focal_px = c.fx(), out.baseline_m = c.baseline_m();
+    out.rectified = !c.needsRemap();
+    const auto& limits = rig.arm().limits();
+    auto q = [](const Eigen::Vector3d& v) { return QVector3D(float(v.x()), float(v.y()), float(v.z())); };
+    out.workspaceMin_m = q(limits.workspace_m.min()), out.workspaceMax_m = q(limits.workspace_m.max());
+    out.maxSpeed_mps = limits.maxSpeed_mps, out.commandedSpeed_mps = speed_mps;
+    if (frame.arm) {
+        out.gripper_m = q(frame.arm->position_m);
+        out.armMoving = rig.arm().busy();
+        const auto& cam = rig.leftCamera();
+        Eigen::Vector3d p = cam.R_cw * frame.arm->position_m + cam.t_cw;
+        out.gripperImage = QPointF(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);
+    }
+}
+
 void LiveEngine::sessionLoop(SessionPlan plan) {
     try {
         db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);
@@ -106,11 +125,7 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
             }
             out->snapshots = snapshots, out->plannedSnapshots = planned;
             out->objectFeatures = object, out->armFeatures = armCount, out->rejectedFeatures = rejected;
-            if (frame->arm) {
-                const auto& cam = rig->leftCamera();
-                Eigen::Vector3d p = cam.R_cw * frame->arm->position_m + cam.t_cw;
-                out->gripperImage = QPointF(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);
-            }
+            describeRig(*out, *rig, *frame, motion.speed_mps);
             publish(std::move(out));
         }
         if (!running_) {
@@ -142,7 +157,6 @@ void LiveEngine::loop() {
         auto rig = hw::sim::makeSimRig(settings_.sim);
         rig->arm().execute(rig->defaultMotion());
         StereoFeatureExtractor extractor(settings_.sift, settings_.stereo, rig->calibration());
-        const auto& cam = rig->leftCamera();
         while (running_) {
             auto frame = rig->next();
             if (!frame) break;
@@ -161,10 +175,7 @@ void LiveEngine::loop() {
                                          float(f.position_m.z()),
                                          QVector3D(float(f.position_m.x()), float(f.position_m.y()),
                                                    float(f.position_m.z()))});
-            if (frame->arm) {
-                Eigen::Vector3d p = cam.R_cw * frame->arm->position_m + cam.t_cw;
-                out->gripperImage = QPointF(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);
-            }
+            describeRig(*out, *rig, *frame, rig->defaultMotion().speed_mps);
             publish(std::move(out));
         }
     } catch (const std::exception& e) {

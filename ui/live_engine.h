@@ -9,7 +9,9 @@
 #include <mutex>
 #include <thread>
 
+namespace heft { struct StereoFrame; }
 namespace heft::hw { struct Settings; }
+namespace heft::hw::sim { class SimRig; }
 
 namespace heft::ui {
 
@@ -44,6 +46,7 @@ private:
     void loop();
     void sessionLoop(SessionPlan plan);
     void publish(std::shared_ptr<LiveFrame> out);
+    static void describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps);
     const hw::Settings& settings_;
     std::thread thread_;
     std::atomic<bool> running_{false};

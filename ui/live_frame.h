@@ -3,6 +3,8 @@
 #include <QImage>
 #include <QMetaType>
 #include <QPointF>
+#include <QSize>
+#include <QString>
 #include <QVector>
 #include <QVector3D>
 
@@ -40,6 +42,15 @@ struct LiveFrame {
     int leftSift = 0, rightSift = 0;
     double siftMs = 0, matchMs = 0;
     QPointF gripperImage;  // the reported gripper position projected into the left image
+    // The rig, for the camera and arm panels.
+    QString source;
+    QSize resolution;
+    double frameRate_hz = 0, focal_px = 0, baseline_m = 0;
+    bool rectified = true;
+    QVector3D gripper_m;         // reported gripper position, world frame
+    bool armMoving = false;
+    QVector3D workspaceMin_m, workspaceMax_m;
+    double maxSpeed_mps = 0, commandedSpeed_mps = 0;
     // Teaching sessions only:
     QString session;                         // "arm training" / "teaching NAME"; empty in preview
     QVector<LiveTrack> tracks;

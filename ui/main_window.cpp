@@ -4,9 +4,15 @@
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
 #include "ui/point_cloud_view.h"
+#include "ui/rig_panel.h"
+#include "ui/settings_panel.h"
 #include "ui/stereo_view.h"
 
 #include <QAction>
+#include <QCloseEvent>
+#include <QDateTime>
+#include <QPlainTextEdit>
+#include <QSettings>
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -29,21 +35,26 @@
 
 namespace heft::ui {
 
-MainWindow::MainWindow(const hw::Settings& settings, QWidget* parent) : QMainWindow(parent) {
+MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(parent) {
     setWindowTitle(tr("Heft"));
     view_ = new StereoView(this);
     setCentralWidget(view_);
     engine_ = new LiveEngine(settings, this);
     cloud_ = new PointCloudView(this);
     cloud_->setMinimumSize(360, 300);
-    auto* dock = new QDockWidget(tr("3D view"), this);
-    dock->setObjectName("dock3d");
-    dock->setWidget(cloud_);
-    addDockWidget(Qt::RightDockWidgetArea, dock);
-    auto* teachDock = new QDockWidget(tr("Teaching"), this);
-    teachDock->setObjectName("dockTeaching");
-    teachDock->setWidget(makeTeachingPanel());
-    addDockWidget(Qt::LeftDockWidgetArea, teachDock);
+    addDock(tr("3D view"), "dock3d", cloud_, Qt::RightDockWidgetArea);
+    addDock(tr("Teaching"), "dockTeaching", makeTeachingPanel(), Qt::LeftDockWidgetArea);
+    rig_ = new RigPanel(settings, this);
+    auto* rigDock = addDock(tr("Camera and arm"), "dockRig", rig_, Qt::LeftDockWidgetArea);
+    settingsPanel_ = new SettingsPanel(settings, this);
+    auto* settingsDock = addDock(tr("Settings"), "dockSettings", settingsPanel_, Qt::RightDockWidgetArea);
+    log_ = new QPlainTextEdit(this);
+    log_->setReadOnly(true);
+    log_->setMaximumBlockCount(2000);
+    addDock(tr("Log"), "dockLog", log_, Qt::BottomDockWidgetArea);
+    tabifyDockWidget(rigDock, findChild<QDockWidget*>("dockTeaching"));
+    tabifyDockWidget(settingsDock, findChild<QDockWidget*>("dock3d"));
+    connect(settingsPanel_, &SettingsPanel::refused, this, [this](const QString& m) { log(m), stats_->setText(m); });
     auto* bar = addToolBar(tr("Session"));
     startAction_ = bar->addAction(tr("Start"), this, &MainWindow::start);
     stopAction_ = bar->addAction(tr("Stop"), this, &MainWindow::stop);
@@ -60,6 +71,7 @@ MainWindow::MainWindow(const hw::Settings& settings, QWidget* parent) : QMainWin
     bar->addWidget(estop);
     connect(engine_, &LiveEngine::sessionFinished, this, [this](const QString& msg) {
         lastMessage_ = msg;
+        log(msg);
         stats_->setText(msg);
         setBusy(false);
         refreshDatabase();
@@ -71,15 +83,48 @@ MainWindow::MainWindow(const hw::Settings& settings, QWidget* parent) : QMainWin
     connect(engine_, &LiveEngine::failed, this, [this](const QString& msg) {
         stop();
         lastMessage_ = msg;
+        log(tr("error: %1").arg(msg));
         stats_->setText(msg);
         setBusy(false);
         emit sessionEnded(false);
         if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS")) QMessageBox::critical(this, tr("Heft"), msg);
     }, Qt::QueuedConnection);
     refreshDatabase();
+    QSettings saved;
+    restoreGeometry(saved.value("window/geometry").toByteArray());
+    restoreState(saved.value("window/state").toByteArray());
 }
 
 MainWindow::~MainWindow() { engine_->stop(); }
+
+QDockWidget* MainWindow::addDock(const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area) {
+    auto* dock = new QDockWidget(title, this);
+    dock->setObjectName(name);
+    dock->setWidget(w);
+    addDockWidget(area, dock);
+    return dock;
+}
+
+void MainWindow::log(const QString& line) {
+    log_->appendPlainText(QDateTime::currentDateTime().toString("hh:mm:ss  ") + line);
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+    if (engine_->running() && !qEnvironmentVariableIsSet("HEFT_NO_DIALOGS")) {
+        auto answer = QMessageBox::question(this, tr("Heft"),
+                                            tr("A session is running. Stop it and close? The snapshots stored so far "
+                                               "are kept; the session is marked incomplete."));
+        if (answer != QMessageBox::Yes) {
+            e->ignore();
+            return;
+        }
+    }
+    engine_->stop();
+    QSettings saved;
+    saved.setValue("window/geometry", saveGeometry());
+    saved.setValue("window/state", saveState());
+    e->accept();
+}
 
 void MainWindow::start() {
     engine_->start();
@@ -140,6 +185,7 @@ QWidget* MainWindow::makeTeachingPanel() {
 }
 
 void MainWindow::setBusy(bool busy) {
+    if (!busy && settingsPanel_) settingsPanel_->setEnabled(true);
     trainButton_->setEnabled(!busy);
     teachButton_->setEnabled(!busy);
     startAction_->setEnabled(!busy);
@@ -148,6 +194,28 @@ void MainWindow::setBusy(bool busy) {
 
 void MainWindow::startSession(bool armTraining) {
     if (engine_->running()) engine_->stop();
+    if (!armTraining) {
+        // Refuse what would fail or overwrite before anything starts.
+        QString name = object_->text().trimmed();
+        try {
+            if (QFileInfo::exists(database_->text())) {
+                db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadOnly);
+                if (database.taught(name.toStdString())) {
+                    lastMessage_ = tr("The database already holds an object named '%1': choose another name").arg(name);
+                    log(lastMessage_), stats_->setText(lastMessage_);
+                    emit sessionEnded(false);
+                    return;
+                }
+            }
+        } catch (const std::exception& e) {
+            lastMessage_ = QString::fromStdString(e.what());
+            log(lastMessage_), stats_->setText(lastMessage_);
+            emit sessionEnded(false);
+            return;
+        }
+    }
+    settingsPanel_->setEnabled(false);  // the engine reads the parameters while it runs
+    log(armTraining ? tr("arm training started") : tr("teaching '%1' started").arg(object_->text().trimmed()));
     SessionPlan plan;
     plan.armTraining = armTraining;
     plan.object = object_->text().trimmed();
@@ -166,6 +234,8 @@ void MainWindow::teachObject() {
     if (object_->text().trimmed().isEmpty()) {
         lastMessage_ = tr("Name the object in the gripper first");
         stats_->setText(lastMessage_);
+        log(lastMessage_);
+        emit sessionEnded(false);
         object_->setFocus();
         return;
     }
@@ -176,6 +246,7 @@ void MainWindow::emergencyStop() {
     engine_->stop();  // joins the engine thread: the arm is stopped by the session before it ends
     setBusy(false);
     stats_->setText(tr("Emergency stop: engine and arm stopped"));
+    log(tr("EMERGENCY STOP: engine and arm stopped"));
 }
 
 void MainWindow::refreshDatabase() {
@@ -201,6 +272,7 @@ void MainWindow::onFrameAvailable() {
     LiveFramePtr f = engine_->take();
     if (!f) return;
     view_->showFrame(f);
+    rig_->showFrame(*f);
     // Stereo features in 3D, coloured from near (warm) to far (cold).
     Scene3D scene;
     for (const auto& feature : f->features) {

@@ -5,9 +5,11 @@
 #include <memory>
 
 class QAction;
+class QDockWidget;
 class QLabel;
 class QLineEdit;
 class QListWidget;
+class QPlainTextEdit;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
@@ -19,14 +21,19 @@ namespace heft::ui {
 class LiveEngine;
 class StereoView;
 class PointCloudView;
+class RigPanel;
+class SettingsPanel;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
-    explicit MainWindow(const hw::Settings& settings, QWidget* parent = nullptr);
+    explicit MainWindow(hw::Settings& settings, QWidget* parent = nullptr);
     ~MainWindow() override;
     StereoView* stereoView() const { return view_; }
     PointCloudView* cloudView() const { return cloud_; }
+    RigPanel* rigPanel() const { return rig_; }
+    SettingsPanel* settingsPanel() const { return settingsPanel_; }
+    QPlainTextEdit* logView() const { return log_; }
     LiveEngine* engine() const { return engine_; }
 
     // The teaching controls (for tests and scripting).
@@ -47,13 +54,21 @@ public slots:
 signals:
     void sessionEnded(bool ok);
 
+protected:
+    void closeEvent(QCloseEvent* e) override;
+
 private:
     void onFrameAvailable();
+    void log(const QString& line);
+    QDockWidget* addDock(const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area);
     QWidget* makeTeachingPanel();
     void startSession(bool armTraining);
     void setBusy(bool busy);
     StereoView* view_ = nullptr;
     PointCloudView* cloud_ = nullptr;
+    RigPanel* rig_ = nullptr;
+    SettingsPanel* settingsPanel_ = nullptr;
+    QPlainTextEdit* log_ = nullptr;
     LiveEngine* engine_ = nullptr;
     QLabel* stats_ = nullptr;
     QAction* startAction_ = nullptr;

@@ -6,10 +6,15 @@
 #include "ui/live_engine.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
+#include "ui/rig_panel.h"
+#include "ui/settings_panel.h"
 #include "ui/stereo_view.h"
 
 #include <QApplication>
+#include <QLabel>
 #include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QTreeWidget>
 #include <QListWidget>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -64,6 +69,41 @@ private slots:
         QVERIFY(stored.taught("mug"));
         QCOMPARE(stored.taughtObjects()[0].snapshots.size(), size_t(3));
         QVERIFY(stored.check().empty());
+
+        // The rig panel followed the arm; the log has the sessions.
+        QVERIFY(window.rigPanel()->gripperLabel()->text().startsWith("x "));
+        QVERIFY(window.logView()->toPlainText().contains("teaching 'mug' started"));
+        // A duplicate name and an empty one are refused at once, before anything runs.
+        window.teachObject();
+        QCOMPARE(ended.count(), 1);
+        QCOMPARE(ended.takeFirst().at(0).toBool(), false);
+        QVERIFY(!window.engine()->running());
+        QVERIFY2(window.lastSessionMessage().contains("already holds an object named 'mug'"),
+                 qPrintable(window.lastSessionMessage()));
+        window.objectEdit()->setText("  ");
+        window.teachObject();
+        QCOMPARE(ended.takeFirst().at(0).toBool(), false);
+        QVERIFY(window.lastSessionMessage().contains("Name the object"));
+    }
+
+    void settingsPanelRefusesBadValues() {
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        QTreeWidget* tree = window.settingsPanel()->tree();
+        QTreeWidgetItem* ratio = nullptr;
+        for (int g = 0; g < tree->topLevelItemCount(); ++g)
+            for (int i = 0; i < tree->topLevelItem(g)->childCount(); ++i)
+                if (tree->topLevelItem(g)->child(i)->data(0, Qt::UserRole).toString() == "arm.ratio")
+                    ratio = tree->topLevelItem(g)->child(i);
+        QVERIFY(ratio);
+        QCOMPARE(ratio->text(2), QString("1"));
+        ratio->setText(1, "0.7");
+        QCOMPARE(settings.arm.ratio, 0.7);
+        QSignalSpy refused(window.settingsPanel(), &ui::SettingsPanel::refused);
+        ratio->setText(1, "lots");
+        QCOMPARE(refused.count(), 1);
+        QCOMPARE(ratio->text(1), QString("0.7"));  // reverted
+        QCOMPARE(settings.arm.ratio, 0.7);
     }
 
     void emergencyStopStopsASession() {
@@ -86,6 +126,8 @@ private slots:
 
 int main(int argc, char** argv) {
     qputenv("HEFT_NO_DIALOGS", "1");
+    QTemporaryDir config;  // QSettings of the test stay out of the user's
+    qputenv("XDG_CONFIG_HOME", config.path().toUtf8());
     heft::ui::PointCloudView::setDefaultSurfaceFormat();
     QApplication app(argc, argv);
     TeachingWorkflowTest t;
