@@ -5,6 +5,7 @@
 #include "hw/settings.h"
 #include "hw/sim/sim_rig.h"
 #include "core/db/object_database.h"
+#include "core/recog/recognizer.h"
 #include "hw/sim/sim_session.h"
 #include "ui/image_convert.h"
 
@@ -18,11 +19,11 @@ LiveEngine::LiveEngine(const hw::Settings& settings, QObject* parent) : QObject(
 
 LiveEngine::~LiveEngine() { stop(); }
 
-void LiveEngine::start() {
+void LiveEngine::start(const QString& recognitionDatabase) {
     if (running_) return;
     if (thread_.joinable()) thread_.join();  // a session that ended by itself
     running_ = true;
-    thread_ = std::thread([this] { loop(); });
+    thread_ = std::thread([this, recognitionDatabase] { loop(recognitionDatabase); });
 }
 
 void LiveEngine::startSession(const SessionPlan& plan) {
@@ -152,16 +153,46 @@ LiveFramePtr LiveEngine::take() {
     return std::exchange(pending_, nullptr);
 }
 
-void LiveEngine::loop() {
+void LiveEngine::loop(QString recognitionDatabase) {
     try {
         auto rig = hw::sim::makeSimRig(settings_.sim);
         rig->arm().execute(rig->defaultMotion());
         StereoFeatureExtractor extractor(settings_.sift, settings_.stereo, rig->calibration());
+        std::unique_ptr<db::ObjectDatabase> database;
+        RecognizerCache recognizers(settings_.recog);
+        QString note;
+        if (!recognitionDatabase.isEmpty()) {
+            try {
+                database = std::make_unique<db::ObjectDatabase>(recognitionDatabase.toStdString(),
+                                                                db::ObjectDatabase::Access::ReadOnly);
+            } catch (const Error& e) {
+                note = QString::fromStdString(e.what());
+            }
+        }
         while (running_) {
             auto frame = rig->next();
             if (!frame) break;
             StereoFeatureSet set = extractor.process(frame->left, frame->right);
             auto out = std::make_shared<LiveFrame>();
+            out->recognitionNote = note;
+            if (database) {
+                // Rebuilt only when the database changed (a teaching session elsewhere).
+                const Recognizer& rec = recognizers.get(*database);
+                SceneFeatures scene;
+                for (const auto& f : set.features)
+                    scene.points.push_back(f.left.pt), scene.positions_m.push_back(f.position_m.cast<float>());
+                scene.descriptors = set.descriptors;
+                scene.imageSize = frame->left.size();
+                Recognition r = rec.recognize(scene);
+                for (const auto& d : r.detections) {
+                    LiveDetection ld;
+                    ld.object = QString::fromStdString(d.object), ld.matches = d.matches, ld.inliers = d.inliers;
+                    for (int i : d.inlierFeatures) ld.inliers_px.push_back(QPointF(scene.points[size_t(i)].x, scene.points[size_t(i)].y));
+                    if (d.position_m) ld.position_m = QVector3D(float(d.position_m->x()), float(d.position_m->y()), float(d.position_m->z()));
+                    out->detections.push_back(std::move(ld));
+                }
+                if (rec.featureCount() == 0) out->recognitionNote = tr("the database holds no object features yet");
+            }
             out->index = frame->index;
             out->time_s = frame->time_s;
             out->left = toQImage(frame->left);

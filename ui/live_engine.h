@@ -28,7 +28,8 @@ class LiveEngine : public QObject {
 public:
     explicit LiveEngine(const hw::Settings& settings, QObject* parent = nullptr);
     ~LiveEngine() override;
-    void start();  // preview: stereo features only
+    // Preview: stereo features, and recognition against `database` when it is not empty.
+    void start(const QString& recognitionDatabase = QString());
     void startSession(const SessionPlan& plan);
     // Stops the engine and the arm now (the session stays stored as far as it got, incomplete).
     void stop();
@@ -43,7 +44,7 @@ signals:
     void sessionFinished(QString summary);
 
 private:
-    void loop();
+    void loop(QString recognitionDatabase);
     void sessionLoop(SessionPlan plan);
     void publish(std::shared_ptr<LiveFrame> out);
     static void describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps);

@@ -34,6 +34,14 @@ struct LiveSnapshotFeature {
     int label = 1;
 };
 
+// A recognised object in this frame (preview with recognition on).
+struct LiveDetection {
+    QString object;
+    int matches = 0, inliers = 0;
+    QVector<QPointF> inliers_px;
+    QVector3D position_m;
+};
+
 struct LiveFrame {
     qint64 index = 0;
     double time_s = 0;
@@ -57,6 +65,8 @@ struct LiveFrame {
     QVector<LiveSnapshotFeature> snapshot;   // the features of a snapshot taken in this frame
     int snapshots = 0, plannedSnapshots = 0;
     int objectFeatures = 0, armFeatures = 0, rejectedFeatures = 0;  // totals so far
+    QVector<LiveDetection> detections;
+    QString recognitionNote;  // why recognition is not running, when it is not
 };
 
 using LiveFramePtr = std::shared_ptr<const LiveFrame>;

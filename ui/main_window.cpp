@@ -58,6 +58,9 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     auto* bar = addToolBar(tr("Session"));
     startAction_ = bar->addAction(tr("Start"), this, &MainWindow::start);
     stopAction_ = bar->addAction(tr("Stop"), this, &MainWindow::stop);
+    recognize_ = bar->addAction(tr("Recognize"));
+    recognize_->setCheckable(true);
+    recognize_->setToolTip(tr("Preview: find the database's objects in every frame"));
     auto* matches = bar->addAction(tr("Show correspondences"));
     matches->setCheckable(true);
     matches->setChecked(true);
@@ -127,7 +130,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
 }
 
 void MainWindow::start() {
-    engine_->start();
+    engine_->start(recognize_->isChecked() ? database_->text() : QString());
     startAction_->setEnabled(false);
     stopAction_->setEnabled(true);
 }
@@ -287,15 +290,22 @@ void MainWindow::onFrameAvailable() {
         counts_->setText(tr("%1: %2 object, %3 arm, %4 rejected features so far")
                              .arg(f->session).arg(f->objectFeatures).arg(f->armFeatures).arg(f->rejectedFeatures));
     }
+    for (const auto& d : f->detections) {
+        // A detection as a box at its position in the 3D view.
+        QVector3D h(0.04f, 0.04f, 0.04f);
+        scene.boxes.push_back({d.position_m - h, d.position_m + h, QColor(255, 60, 200)});
+    }
     cloud_->setScene(scene);
-    stats_->setText(tr("frame %1  t=%2 s   SIFT %3 / %4   stereo features %5   SIFT %6 ms, matching %7 ms")
+    if (!f->recognitionNote.isEmpty()) stats_->setText(tr("recognition off: %1").arg(f->recognitionNote));
+    else stats_->setText(tr("frame %1  t=%2 s   SIFT %3 / %4   stereo features %5   SIFT %6 ms, matching %7 ms")
                         .arg(f->index)
                         .arg(f->time_s, 0, 'f', 2)
                         .arg(f->leftSift)
                         .arg(f->rightSift)
                         .arg(f->features.size())
                         .arg(f->siftMs, 0, 'f', 0)
-                        .arg(f->matchMs, 0, 'f', 1));
+                        .arg(f->matchMs, 0, 'f', 1) +
+                    (f->detections.isEmpty() ? QString() : tr("   recognised: %1").arg(f->detections.front().object)));
 }
 
 }  // namespace heft::ui

@@ -35,6 +35,7 @@ public:
     SettingsPanel* settingsPanel() const { return settingsPanel_; }
     QPlainTextEdit* logView() const { return log_; }
     LiveEngine* engine() const { return engine_; }
+    QAction* recognizeAction() const { return recognize_; }
 
     // The teaching controls (for tests and scripting).
     QLineEdit* databaseEdit() const { return database_; }
@@ -73,6 +74,7 @@ private:
     QLabel* stats_ = nullptr;
     QAction* startAction_ = nullptr;
     QAction* stopAction_ = nullptr;
+    QAction* recognize_ = nullptr;
     QLineEdit *database_ = nullptr, *object_ = nullptr;
     QSpinBox* snapshots_ = nullptr;
     QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr;

@@ -64,6 +64,20 @@ void StereoView::paintEvent(QPaintEvent*) {
             p.drawLine(f.left, f.right + QPointF(img.width(), 0));
         }
     }
+    // Recognised objects: their inliers and their names at the inliers' centre.
+    for (const auto& d : frame_->detections) {
+        QPen in(QColor(255, 60, 200));
+        in.setWidthF(2 / scale);
+        p.setPen(in);
+        QPointF centre;
+        for (const auto& q : d.inliers_px) p.drawEllipse(q, 4, 4), centre += q;
+        if (!d.inliers_px.isEmpty()) centre /= d.inliers_px.size();
+        QFont font = p.font();
+        font.setPointSizeF(12 / scale);
+        font.setBold(true);
+        p.setFont(font);
+        p.drawText(centre + QPointF(8, -8), tr("%1 (%2 inliers, %3 m)").arg(d.object).arg(d.inliers).arg(d.position_m.z(), 0, 'f', 2));
+    }
     QPen gripper(QColor(255, 200, 40));
     gripper.setWidthF(2 / scale);
     p.setPen(gripper);

@@ -84,6 +84,17 @@ private slots:
         window.teachObject();
         QCOMPARE(ended.takeFirst().at(0).toBool(), false);
         QVERIFY(window.lastSessionMessage().contains("Name the object"));
+
+        // The preview with recognition on finds the object the rig holds, by name, with a position.
+        window.recognizeAction()->setChecked(true);
+        window.start();
+        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() && !window.stereoView()->frame()->detections.isEmpty(), 60000);
+        auto detection = window.stereoView()->frame()->detections.front();
+        QCOMPARE(detection.object, QString("mug"));
+        QVERIFY(detection.position_m.z() > 0.4f && detection.position_m.z() < 1.2f);
+        if (qEnvironmentVariableIsSet("HEFT_GUI_SHOTS"))
+            window.grab().save(qEnvironmentVariable("HEFT_GUI_SHOTS") + "/recognition.png");
+        window.stop();
     }
 
     void settingsPanelRefusesBadValues() {
