@@ -9,6 +9,7 @@ add_library(heft_ui STATIC
   point_cloud_view.cpp
   settings_panel.cpp
   rig_panel.cpp
+  gui_script.cpp
   live_frame.h
   live_engine.h
   main_window.h

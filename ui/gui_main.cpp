@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "hw/settings.h"
+#include "ui/gui_script.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
 #include "ui/settings_panel.h"
@@ -20,9 +21,14 @@ int runGuiApplication(int argc, char** argv) {
     QCoreApplication::setApplicationName("heft");
     SettingsPanel::restoreSaved(settings);  // what the operator set last time; --set wins
     // `heft gui --set name=value ...`: the same parameters as the headless commands.
+    QString script, screenshots;
     try {
-        for (int i = 1; i < argc; ++i)
+        for (int i = 1; i < argc; ++i) {
             if (!std::strcmp(argv[i], "--set") && i + 1 < argc) settings.registry().setAssignment(argv[++i]);
+            else if (!std::strcmp(argv[i], "--script") && i + 1 < argc) script = argv[++i];
+            else if (!std::strcmp(argv[i], "--screenshot") && i + 1 < argc) screenshots = argv[++i];
+            else if (std::strcmp(argv[i], "gui") != 0) throw heft::Error(std::string("unknown option ") + argv[i]);
+        }
     } catch (const heft::Error& e) {
         std::cerr << "heft gui: error: " << e.what() << '\n';
         return 2;
@@ -33,7 +39,17 @@ int runGuiApplication(int argc, char** argv) {
     MainWindow window(settings);
     window.resize(1300, 560);
     window.show();
-    return app.exec();
+    if (script.isEmpty()) return app.exec();
+    qputenv("HEFT_NO_DIALOGS", "1");  // unattended: messages go to the log and stderr
+    try {
+        GuiScript run(window, script, screenshots);
+        QObject::connect(&run, &GuiScript::finished, &app, [&](int code) { app.exit(code); });
+        run.start();
+        return app.exec();
+    } catch (const heft::Error& e) {
+        std::cerr << "heft gui: error: " << e.what() << '\n';
+        return 2;
+    }
 }
 
 }  // namespace heft::ui

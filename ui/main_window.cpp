@@ -1,6 +1,7 @@
 #include "ui/main_window.h"
 
 #include "core/db/object_database.h"
+#include "hw/settings.h"
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
 #include "ui/point_cloud_view.h"
@@ -35,7 +36,7 @@
 
 namespace heft::ui {
 
-MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(parent) {
+MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(parent), settings_(settings) {
     setWindowTitle(tr("Heft"));
     view_ = new StereoView(this);
     setCentralWidget(view_);
@@ -106,6 +107,18 @@ QDockWidget* MainWindow::addDock(const QString& title, const char* name, QWidget
     dock->setWidget(w);
     addDockWidget(area, dock);
     return dock;
+}
+
+bool MainWindow::setParameter(const QString& assignment) {
+    try {
+        settings_.registry().setAssignment(assignment.toStdString());
+        log(tr("set %1").arg(assignment));
+        return true;
+    } catch (const std::exception& e) {
+        lastMessage_ = QString::fromStdString(e.what());
+        log(lastMessage_);
+        return false;
+    }
 }
 
 void MainWindow::log(const QString& line) {

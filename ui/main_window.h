@@ -43,6 +43,8 @@ public:
     QSpinBox* snapshotsSpin() const { return snapshots_; }
     QListWidget* objectList() const { return objects_; }
     const QString& lastSessionMessage() const { return lastMessage_; }
+    // "name=value" into the parameter registry; false (and lastSessionMessage) when refused.
+    bool setParameter(const QString& assignment);
 
 public slots:
     void start();
@@ -70,6 +72,7 @@ private:
     RigPanel* rig_ = nullptr;
     SettingsPanel* settingsPanel_ = nullptr;
     QPlainTextEdit* log_ = nullptr;
+    hw::Settings& settings_;
     LiveEngine* engine_ = nullptr;
     QLabel* stats_ = nullptr;
     QAction* startAction_ = nullptr;

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# `heft gui --script` end to end under Xvfb: a scripted session runs unattended, exits 0 and
+# leaves a screenshot of each main view; a bad script line exits 2 and says which.
+set -euo pipefail
+heft="$1"
+dir=$(mktemp -d)
+trap 'rm -rf "$dir"' EXIT
+export XDG_CONFIG_HOME="$dir/config"
+cat > "$dir/run.script" <<SCRIPT
+database $dir/objects.heftdb
+snapshots 2
+train-arm
+teach cube 0
+recognize on
+preview 2
+screenshot s
+quit
+SCRIPT
+xvfb-run -a -s "-screen 0 1920x1080x24" "$heft" gui --script "$dir/run.script" --screenshot "$dir/shots"
+for view in window stereo 3d; do
+  test -s "$dir/shots/s-$view.png" || { echo "missing screenshot s-$view.png"; exit 1; }
+done
+"$heft" db check "$dir/objects.heftdb"
+printf 'database %s/objects.heftdb\nfly to the moon\n' "$dir" > "$dir/bad.script"
+set +e
+out=$(xvfb-run -a -s "-screen 0 1920x1080x24" "$heft" gui --script "$dir/bad.script" 2>&1)
+rc=$?
+set -e
+[ "$rc" -eq 2 ] || { echo "bad script exited $rc"; exit 1; }
+echo "$out" | grep -q "unknown command 'fly'" || { echo "no message for the bad line: $out"; exit 1; }
+echo "gui script smoke: ok"

@@ -1,0 +1,89 @@
+#include "ui/gui_script.h"
+
+#include "core/error.h"
+#include "ui/main_window.h"
+#include "ui/point_cloud_view.h"
+#include "ui/stereo_view.h"
+
+#include <QAction>
+#include <QDir>
+#include <QFile>
+#include <QLineEdit>
+#include <QSpinBox>
+#include <QTextStream>
+#include <QTimer>
+
+#include <iostream>
+
+namespace heft::ui {
+
+GuiScript::GuiScript(MainWindow& window, const QString& path, QString screenshotDir, QObject* parent)
+    : QObject(parent), window_(window), dir_(std::move(screenshotDir)) {
+    QFile f(path);
+    if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) throw Error(path.toStdString() + ": cannot read the script");
+    QTextStream in(&f);
+    while (!in.atEnd()) {
+        QString line = in.readLine().trimmed();
+        if (!line.isEmpty() && !line.startsWith('#')) lines_ << line;
+    }
+    if (!dir_.isEmpty()) QDir().mkpath(dir_);
+    connect(&window_, &MainWindow::sessionEnded, this, [this](bool ok) {
+        if (!waiting_) return;
+        waiting_ = false;
+        if (!ok) return fail(window_.lastSessionMessage());
+        std::cerr << "heft gui: " << window_.lastSessionMessage().toStdString() << '\n';
+        QTimer::singleShot(0, this, &GuiScript::next);
+    });
+}
+
+void GuiScript::start() { QTimer::singleShot(500, this, &GuiScript::next); }
+
+void GuiScript::fail(const QString& why) {
+    std::cerr << "heft gui: script line " << at_ << ": " << why.toStdString() << '\n';
+    emit finished(2);
+}
+
+void GuiScript::screenshot(const QString& name) {
+    if (dir_.isEmpty()) return;
+    window_.grab().save(QDir(dir_).filePath(name + "-window.png"));
+    window_.stereoView()->grab().save(QDir(dir_).filePath(name + "-stereo.png"));
+    window_.cloudView()->grabFramebuffer().save(QDir(dir_).filePath(name + "-3d.png"));
+}
+
+void GuiScript::next() {
+    if (at_ >= lines_.size()) return emit finished(0);
+    const QString line = lines_[at_++];
+    const QString cmd = line.section(' ', 0, 0), arg = line.section(' ', 1).trimmed();
+    std::cerr << "heft gui: " << line.toStdString() << '\n';
+    if (cmd == "database") {
+        window_.databaseEdit()->setText(arg);
+        window_.refreshDatabase();
+    } else if (cmd == "snapshots") {
+        window_.snapshotsSpin()->setValue(arg.toInt());
+    } else if (cmd == "train-arm" || cmd == "teach") {
+        waiting_ = true;
+        if (cmd == "teach") window_.objectEdit()->setText(arg), window_.teachObject();
+        else window_.trainArm();
+        return;  // sessionEnded continues
+    } else if (cmd == "recognize") {
+        window_.recognizeAction()->setChecked(arg == "on");
+    } else if (cmd == "preview") {
+        window_.start();
+        QTimer::singleShot(int(arg.toDouble() * 1000), this, [this] {
+            window_.stop();
+            next();
+        });
+        return;
+    } else if (cmd == "set") {
+        if (!window_.setParameter(arg)) return fail(window_.lastSessionMessage());
+    } else if (cmd == "screenshot") {
+        screenshot(arg);
+    } else if (cmd == "quit") {
+        return emit finished(0);
+    } else {
+        return fail("unknown command '" + cmd + "'");
+    }
+    QTimer::singleShot(0, this, &GuiScript::next);
+}
+
+}  // namespace heft::ui
