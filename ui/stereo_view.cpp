@@ -36,34 +36,51 @@ void StereoView::paintEvent(QPaintEvent*) {
     p.scale(scale, scale);
     p.drawImage(QPointF(0, 0), frame_->left);
     p.drawImage(QPointF(img.width(), 0), frame_->right);
-    p.setRenderHint(QPainter::Antialiasing);
-    QPen pen(QColor(60, 220, 90));
-    pen.setWidthF(1.2 / scale);
-    // Teaching: trajectory trails coloured by label (paper 1, Figure 5) and the snapshot's features.
-    for (const auto& t : frame_->tracks) {
-        QPen trail(labelColour(t.label));
-        trail.setWidthF(1.5 / scale);
-        p.setPen(trail);
-        if (t.trail.size() > 1) p.drawPolyline(t.trail.data(), int(t.trail.size()));
-        p.drawEllipse(t.head, 2, 2);
+    // Aliased cosmetic pens, one state change per colour, primitives in batches: a frame of 2000
+    // trails must cost the GUI thread only a few milliseconds (heft_gui_bench).
+    auto cosmetic = [](QColor c, double width) {
+        QPen pen(c);
+        pen.setCosmetic(true);
+        pen.setWidthF(width <= 1 ? 0 : width);  // 0: the rasteriser's one-pixel fast path
+        return pen;
+    };
+    if (showMatches_ && !frame_->features.isEmpty()) {
+        QVector<QLineF> lines;
+        lines.reserve(frame_->features.size());
+        for (const auto& f : frame_->features) lines.push_back(QLineF(f.left, f.right + QPointF(img.width(), 0)));
+        // Opaque and dim: blending a translucent pen costs 15x as much on the raster engine.
+        p.setPen(cosmetic(QColor(40, 110, 60), 1));
+        p.drawLines(lines);
     }
-    for (const auto& f : frame_->snapshot) {
-        QPen mark(labelColour(f.label));
-        mark.setWidthF(2 / scale);
-        p.setPen(mark);
-        p.drawRect(QRectF(f.at - QPointF(5, 5), QSizeF(10, 10)));
-    }
-    for (const auto& f : frame_->features) {
-        p.setPen(pen);
-        p.drawEllipse(f.left, 3, 3);
-        p.drawEllipse(f.right + QPointF(img.width(), 0), 3, 3);
-        if (showMatches_) {
-            QPen thin(QColor(60, 220, 90, 70));
-            thin.setWidthF(0.8 / scale);
-            p.setPen(thin);
-            p.drawLine(f.left, f.right + QPointF(img.width(), 0));
+    if (!frame_->features.isEmpty()) {
+        QVector<QRectF> marks;
+        marks.reserve(2 * frame_->features.size());
+        for (const auto& f : frame_->features) {
+            marks.push_back(QRectF(f.left - QPointF(2.5, 2.5), QSizeF(5, 5)));
+            marks.push_back(QRectF(f.right + QPointF(img.width() - 2.5, -2.5), QSizeF(5, 5)));
         }
+        p.setPen(cosmetic(QColor(60, 220, 90), 1));
+        p.setBrush(Qt::NoBrush);
+        p.drawRects(marks);
     }
+    // Teaching: trajectory trails coloured by label (paper 1, Figure 5) and the snapshot's features.
+    for (int label = -1; label <= 2; ++label) {
+        p.setPen(cosmetic(labelColour(label), 1));
+        QVector<QRectF> heads;
+        QVector<QLineF> segments;
+        for (const auto& t : frame_->tracks) {
+            if (t.label != label) continue;
+            for (qsizetype k = 1; k < t.trail.size(); ++k) segments.push_back(QLineF(t.trail[k - 1], t.trail[k]));
+            heads.push_back(QRectF(t.head - QPointF(1.5, 1.5), QSizeF(3, 3)));
+        }
+        p.drawLines(segments);
+        p.drawRects(heads);
+        QVector<QRectF> marks;
+        for (const auto& f : frame_->snapshot)
+            if (f.label == label) marks.push_back(QRectF(f.at - QPointF(5, 5), QSizeF(10, 10)));
+        p.drawRects(marks);
+    }
+    p.setRenderHint(QPainter::Antialiasing);
     // Recognised objects: their inliers and their names at the inliers' centre.
     for (const auto& d : frame_->detections) {
         QPen in(QColor(255, 60, 200));
@@ -78,9 +95,7 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.setFont(font);
         p.drawText(centre + QPointF(8, -8), tr("%1 (%2 inliers, %3 m)").arg(d.object).arg(d.inliers).arg(d.position_m.z(), 0, 'f', 2));
     }
-    QPen gripper(QColor(255, 200, 40));
-    gripper.setWidthF(2 / scale);
-    p.setPen(gripper);
+    p.setPen(cosmetic(QColor(255, 200, 40), 2));
     p.drawLine(frame_->gripperImage - QPointF(8, 0), frame_->gripperImage + QPointF(8, 0));
     p.drawLine(frame_->gripperImage - QPointF(0, 8), frame_->gripperImage + QPointF(0, 8));
 }
