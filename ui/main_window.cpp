@@ -19,6 +19,7 @@
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
+#include <QInputDialog>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QProgressBar>
@@ -197,6 +198,28 @@ QWidget* MainWindow::makeTeachingPanel() {
     layout->addWidget(new QLabel(tr("Objects in the database:"), panel));
     objects_ = new QListWidget(panel);
     layout->addWidget(objects_, 1);
+    auto* actions = new QHBoxLayout;
+    auto* rename = new QPushButton(tr("Rename..."), panel);
+    auto* remove = new QPushButton(tr("Delete..."), panel);
+    connect(rename, &QPushButton::clicked, this, [this] {
+        auto* item = objects_->currentItem();
+        if (!item || item->data(Qt::UserRole).toString().isEmpty()) return;
+        bool ok = false;
+        QString to = QInputDialog::getText(this, tr("Rename object"), tr("New name:"), QLineEdit::Normal,
+                                           item->data(Qt::UserRole).toString(), &ok);
+        if (ok) renameSelected(to);
+    });
+    connect(remove, &QPushButton::clicked, this, [this] {
+        auto* item = objects_->currentItem();
+        if (!item || item->data(Qt::UserRole).toString().isEmpty()) return;
+        if (QMessageBox::question(this, tr("Delete object"),
+                                  tr("Delete '%1' and all its snapshots from the database? This cannot be undone.")
+                                      .arg(item->data(Qt::UserRole).toString())) == QMessageBox::Yes)
+            deleteSelected();
+    });
+    actions->addWidget(rename);
+    actions->addWidget(remove);
+    layout->addLayout(actions);
     return panel;
 }
 
@@ -276,12 +299,49 @@ void MainWindow::refreshDatabase() {
         db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadOnly);
         db::DatabaseInfo info = database.info();
         objects_->addItem(tr("arm database: %1 features").arg(info.armFeatures));
-        for (const auto& o : info.perObject)
-            objects_->addItem(tr("%1: %2 snapshots, %3 object features")
-                                  .arg(QString::fromStdString(o.name)).arg(o.snapshots).arg(o.objectFeatures));
+        for (const auto& o : info.perObject) {
+            auto* item = new QListWidgetItem(tr("%1: %2 snapshots, %3 object features")
+                                                 .arg(QString::fromStdString(o.name)).arg(o.snapshots).arg(o.objectFeatures),
+                                             objects_);
+            item->setData(Qt::UserRole, QString::fromStdString(o.name));
+        }
     } catch (const std::exception& e) {
         objects_->addItem(QString::fromStdString(e.what()));
     }
+}
+
+bool MainWindow::renameSelected(const QString& to) {
+    auto* item = objects_->currentItem();
+    QString from = item ? item->data(Qt::UserRole).toString() : QString();
+    if (from.isEmpty() || engine_->running()) return false;
+    try {
+        db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        database.renameObject(from.toStdString(), to.trimmed().toStdString());
+        log(tr("renamed '%1' to '%2'").arg(from, to.trimmed()));
+    } catch (const std::exception& e) {
+        lastMessage_ = QString::fromStdString(e.what());
+        log(lastMessage_), stats_->setText(lastMessage_);
+        return false;
+    }
+    refreshDatabase();
+    return true;
+}
+
+bool MainWindow::deleteSelected() {
+    auto* item = objects_->currentItem();
+    QString name = item ? item->data(Qt::UserRole).toString() : QString();
+    if (name.isEmpty() || engine_->running()) return false;
+    try {
+        db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        database.deleteObject(name.toStdString());
+        log(tr("deleted '%1'").arg(name));
+    } catch (const std::exception& e) {
+        lastMessage_ = QString::fromStdString(e.what());
+        log(lastMessage_), stats_->setText(lastMessage_);
+        return false;
+    }
+    refreshDatabase();
+    return true;
 }
 
 void MainWindow::onFrameAvailable() {

@@ -53,6 +53,9 @@ public slots:
     void teachObject();
     void emergencyStop();
     void refreshDatabase();
+    // The selected object of the database list, renamed or deleted (after the operator confirms).
+    bool renameSelected(const QString& to);
+    bool deleteSelected();
 
 signals:
     void sessionEnded(bool ok);

@@ -95,6 +95,17 @@ private slots:
         if (qEnvironmentVariableIsSet("HEFT_GUI_SHOTS"))
             window.grab().save(qEnvironmentVariable("HEFT_GUI_SHOTS") + "/recognition.png");
         window.stop();
+
+        // The database browser renames (a taken name is refused) and deletes.
+        window.objectList()->setCurrentRow(1);
+        QVERIFY(window.renameSelected("blue mug"));
+        QVERIFY(window.objectList()->item(1)->text().startsWith("blue mug: 3 snapshots"));
+        window.objectList()->setCurrentRow(1);
+        QVERIFY(window.deleteSelected());
+        QCOMPARE(window.objectList()->count(), 1);
+        db::ObjectDatabase after(db.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        QVERIFY(after.objects().empty());
+        QVERIFY(after.armFeatures());  // the arm database stays
     }
 
     void settingsPanelRefusesBadValues() {
