@@ -10,6 +10,8 @@ namespace heft {
     X(double, ratio, 0.8, "1", "Lowe's ratio: nearest / nearest-of-another-object distance below this matches") \
     X(double, max_distance, 250.0, "SIFT units",                                                            \
       "A match is also this close (the tracker's threshold: the same point seen again; 0: the ratio alone, as the paper)") \
+    X(std::string, second_nearest, "object", "",                                                             \
+      "Lowe's second nearest: of another object (object) or of another physical point (point, stricter)")   \
     X(int, min_matches, 5, "count", "Matches an object needs before its geometry is checked")                 \
     X(int, min_inliers, 5, "count", "Inliers of the geometric check an object needs to be detected")           \
     X(double, ransac_px, 3.0, "px", "Homography check: reprojection error of an inlier")                       \

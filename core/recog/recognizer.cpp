@@ -24,6 +24,8 @@ void RecognitionParams::bind(ParamSet& set, const std::string& prefix) {
 
 void RecognitionParams::validate() const {
     if (ratio <= 0 || ratio > 1) throw Error("recog.ratio must be in (0, 1], got " + paramToString(ratio));
+    if (second_nearest != "object" && second_nearest != "point")
+        throw Error("recog.second_nearest must be object or point, got '" + second_nearest + "'");
     if (min_matches < 3 || min_inliers < 3) throw Error("recog.min_matches and recog.min_inliers must be at least 3");
     if (ransac_px <= 0 || ransac_m <= 0 || model_px <= 0) throw Error("recog.ransac_px, model_px and ransac_m must be positive");
     if (ransac_iterations < 1 || kd_trees < 1 || checks < 1 || neighbours < 2)
@@ -72,7 +74,9 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest)
     int k = std::min(params_.neighbours, set_.descriptors.rows);
     cv::Mat idx(n, k, CV_32S), dist(n, k, CV_32F);
     index_->knnSearch(scene.descriptors, idx, dist, k, cv::flann::SearchParams(params_.checks));
-    bool oneObject = set_.objectNames.size() < 2;
+    // Lowe's second nearest: of another object (his 7.1), or of another physical point (strict);
+    // with one object only the latter exists.
+    bool byPoint = params_.second_nearest == "point" || set_.objectNames.size() < 2;
     for (int i = 0; i < n; ++i) {
         const int* id = idx.ptr<int>(i);
         const float* d2 = dist.ptr<float>(i);  // squared L2
@@ -82,7 +86,7 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest)
         for (int j = 1; j < k; ++j) {
             int c = id[j];
             if (c < 0) break;
-            bool other = oneObject ? set_.pointOf[size_t(c)] != set_.pointOf[size_t(first)]
+            bool other = byPoint ? set_.pointOf[size_t(c)] != set_.pointOf[size_t(first)]
                                    : set_.objectOf[size_t(c)] != set_.objectOf[size_t(first)];
             if (other) {
                 second = d2[j];

@@ -1,0 +1,132 @@
+// Recognition with hand-made databases: Lowe's test against the nearest of another object, the
+// rigid 3D check recovering a known pose among outliers, the homography check, and the reasons a
+// rejected object gets.
+#include "core/error.h"
+#include "core/recog/recognizer.h"
+#include "core/recog/test_set.h"
+#include "teach_fixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <random>
+
+using namespace heft;
+
+namespace {
+
+// Object o: n points on a 10 cm patch at 0.7 m, one view (snapshot), random descriptors.
+void addObject(db::ObjectFeatureSet& set, const std::string& name, int n, unsigned seed,
+               std::vector<Eigen::Vector3f>* points = nullptr, std::vector<cv::Mat>* descriptors = nullptr) {
+    int o = int(set.objectNames.size());
+    set.objectNames.push_back(name);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-0.05f, 0.05f);
+    for (int i = 0; i < n; ++i) {
+        Eigen::Vector3f p(u(rng), u(rng), 0.7f + u(rng));
+        cv::Mat d = test::randomDescriptor(seed * 1000 + unsigned(i));
+        set.objectOf.push_back(o), set.snapshotOf.push_back(o + 1), set.pointOf.push_back(int64_t(o) << 32 | i);
+        set.positions_m.push_back(p);
+        set.keypoints.emplace_back(320 + 500 * p.x() / p.z(), 240 + 500 * p.y() / p.z());
+        set.imageSizeOf.emplace_back(640, 480);
+        set.descriptors.push_back(d);
+        if (points) points->push_back(p);
+        if (descriptors) descriptors->push_back(d);
+    }
+}
+
+}  // namespace
+
+TEST(Recognizer, RigidCheckRecoversThePoseAmongOutliers) {
+    db::ObjectFeatureSet set;
+    std::vector<Eigen::Vector3f> pts;
+    std::vector<cv::Mat> desc;
+    addObject(set, "mug", 30, 1, &pts, &desc);
+    addObject(set, "cup", 30, 2);
+    Recognizer rec(set, RecognitionParams{});
+    // The mug moved: 20 degrees about y and 5 cm to the right; 10 of its points seen again, plus
+    // 40 unrelated scene features.
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(20 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(0.05, 0, 0.02);
+    SceneFeatures scene;
+    for (int i = 0; i < 10; ++i) {
+        Eigen::Vector3f q = (T * pts[size_t(i)].cast<double>()).cast<float>();
+        scene.positions_m.push_back(q);
+        scene.points.emplace_back(320 + 500 * q.x() / q.z(), 240 + 500 * q.y() / q.z());
+        scene.descriptors.push_back(test::descriptorAt(desc[size_t(i)], 80, 77u + unsigned(i)));
+    }
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+    for (int i = 0; i < 40; ++i) {
+        Eigen::Vector3f q(u(rng), u(rng), 1.0f + u(rng));
+        scene.positions_m.push_back(q);
+        scene.points.emplace_back(320 + 500 * q.x() / q.z(), 240 + 500 * q.y() / q.z());
+        scene.descriptors.push_back(test::randomDescriptor(9000u + unsigned(i)));
+    }
+    Recognition r = rec.recognize(scene);
+    ASSERT_EQ(r.detections.size(), 1u);
+    const Detection& d = r.detections[0];
+    EXPECT_EQ(d.object, "mug");
+    EXPECT_EQ(d.inliers, 10);
+    ASSERT_TRUE(d.pose);
+    EXPECT_LT((d.pose->translation() - T.translation()).norm(), 1e-4);
+    EXPECT_LT(Eigen::AngleAxisd(d.pose->linear().transpose() * T.linear()).angle(), 1e-3);
+    for (int i = 10; i < 50; ++i) EXPECT_EQ(r.matchedObject[size_t(i)], -1) << "random feature " << i << " matched";
+}
+
+TEST(Recognizer, FewMatchesAreRejectedWithTheReason) {
+    db::ObjectFeatureSet set;
+    std::vector<Eigen::Vector3f> pts;
+    std::vector<cv::Mat> desc;
+    addObject(set, "mug", 10, 3, &pts, &desc);
+    addObject(set, "cup", 10, 4);
+    Recognizer rec(set, RecognitionParams{});
+    SceneFeatures scene;
+    for (int i = 0; i < 3; ++i) {
+        scene.positions_m.push_back(pts[size_t(i)]);
+        scene.points.push_back(set.keypoints[size_t(i)]);
+        scene.descriptors.push_back(desc[size_t(i)]);
+    }
+    Recognition r = rec.recognize(scene);
+    EXPECT_TRUE(r.detections.empty());
+    ASSERT_EQ(r.rejected.size(), 1u);
+    EXPECT_NE(r.rejected[0].rejectedBecause.find("too few matches (3 < 5)"), std::string::npos)
+        << r.rejected[0].rejectedBecause;
+}
+
+// Lowe's test against the nearest of another object: a feature as close to two objects is
+// ambiguous; one that is close to one object only matches it.
+TEST(Recognizer, RatioAgainstTheNearestOfAnotherObject) {
+    db::ObjectFeatureSet set;
+    std::vector<cv::Mat> a, b;
+    addObject(set, "a", 5, 5, nullptr, &a);
+    addObject(set, "b", 5, 6, nullptr, &b);
+    Recognizer rec(set, RecognitionParams{});
+    SceneFeatures scene;
+    scene.points.assign(2, cv::Point2f(10, 10));
+    scene.descriptors.push_back(test::descriptorAt(a[0], 50, 1));  // close to a[0] only
+    cv::Mat mid = (a[1] + b[1]) / 2;                                 // as close to a[1] as to b[1]
+    scene.descriptors.push_back(mid);
+    Recognition r = rec.recognize(scene);
+    EXPECT_EQ(r.matchedObject[0], 0);
+    EXPECT_EQ(r.matchedObject[1], -1);
+}
+
+TEST(Recognizer, BadParametersAreRefused) {
+    RecognitionParams p;
+    p.ratio = 1.5;
+    EXPECT_THROW(Recognizer(db::ObjectFeatureSet{}, p), Error);
+    p = RecognitionParams{};
+    p.second_nearest = "nearest";
+    EXPECT_THROW(Recognizer(db::ObjectFeatureSet{}, p), Error);
+}
+
+TEST(TestSet, MeanCiIsTheNormalIntervalOfTheMean) {
+    MeanCi m = meanCi({0.4, 0.6, 0.5, 0.5});
+    EXPECT_DOUBLE_EQ(m.mean, 0.5);
+    double se = std::sqrt((0.01 + 0.01) / 3.0 / 4.0);
+    EXPECT_NEAR(m.hi - m.mean, 1.96 * se, 1e-12);
+    EXPECT_EQ(meanCi({}).n, 0);
+}
