@@ -65,6 +65,10 @@ void GuiScript::next() {
         if (cmd == "teach") window_.objectEdit()->setText(arg), window_.teachObject();
         else window_.trainArm();
         return;  // sessionEnded continues
+    } else if (cmd == "refine") {
+        waiting_ = true;
+        window_.refineObjects();
+        return;
     } else if (cmd == "recognize") {
         window_.recognizeAction()->setChecked(arg == "on");
     } else if (cmd == "preview") {

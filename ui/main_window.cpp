@@ -1,6 +1,8 @@
 #include "ui/main_window.h"
 
 #include "core/db/object_database.h"
+#include "core/error.h"
+#include "core/teach/refiner.h"
 #include "hw/settings.h"
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
@@ -22,6 +24,11 @@
 #include <QInputDialog>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QMenu>
+#include <QPointer>
+#include <QThread>
+#include <QApplication>
+#include <QMenuBar>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
@@ -67,6 +74,20 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     matches->setCheckable(true);
     matches->setChecked(true);
     connect(matches, &QAction::toggled, view_, &StereoView::setShowMatches);
+    // Overlays of the stereo view, in the View menu.
+    QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
+    const std::pair<const char*, StereoView::Overlay> overlays[] = {
+        {QT_TR_NOOP("Stereo features"), StereoView::Features}, {QT_TR_NOOP("Trajectory trails"), StereoView::Trails},
+        {QT_TR_NOOP("Snapshot markers"), StereoView::Snapshots}, {QT_TR_NOOP("Gripper position"), StereoView::Gripper},
+        {QT_TR_NOOP("Detections"), StereoView::Detections}};
+    for (const auto& [label, overlay] : overlays) {
+        QAction* a = viewMenu->addAction(tr(label));
+        a->setCheckable(true);
+        a->setChecked(true);
+        connect(a, &QAction::toggled, view_, [this, o = overlay](bool on) { view_->setOverlay(o, on); });
+    }
+    viewMenu->addSeparator();
+    viewMenu->addAction(tr("Reset 3D view"), cloud_, &PointCloudView::resetView);
     stopAction_->setEnabled(false);
     // Always visible, always enabled: stops the engine and the arm whatever is running.
     auto* estop = new QPushButton(tr("EMERGENCY STOP"), this);
@@ -188,6 +209,10 @@ QWidget* MainWindow::makeTeachingPanel() {
     teachRow->addWidget(object_);
     teachRow->addWidget(teachButton_);
     layout->addLayout(teachRow);
+    auto* refine = new QPushButton(tr("3. Refine across the taught objects"), panel);
+    refine->setObjectName("refine");
+    connect(refine, &QPushButton::clicked, this, &MainWindow::refineObjects);
+    layout->addWidget(refine);
     progress_ = new QProgressBar(panel);
     progress_->setFormat(tr("%v / %m snapshots"));
     progress_->setValue(0);
@@ -308,6 +333,41 @@ void MainWindow::refreshDatabase() {
     } catch (const std::exception& e) {
         objects_->addItem(QString::fromStdString(e.what()));
     }
+}
+
+void MainWindow::refineObjects() {
+    if (engine_->running()) return;
+    QString path = database_->text();
+    RefineParams params = settings_.refine;
+    params.enabled = true;
+    setBusy(true);
+    log(tr("refinement started"));
+    QPointer<MainWindow> self(this);  // the window may close while the worker runs
+    QThread* worker = QThread::create([self, path, params] {
+        QString message;
+        bool ok = true;
+        try {
+            db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+            std::vector<TaughtObject> objects = database.taughtObjects();
+            if (objects.size() < 2) throw Error("refinement compares objects: teach at least two first");
+            RefineReport report = refineAcrossObjects(objects, params);
+            database.updateLabels(objects);
+            message = MainWindow::tr("refinement across %1 objects: %2 snapshot pairs compared, %3 object features marked arm")
+                          .arg(objects.size()).arg(report.compared).arg(report.marked);
+        } catch (const std::exception& e) {
+            message = QString::fromStdString(e.what()), ok = false;
+        }
+        QMetaObject::invokeMethod(qApp, [self, message, ok] {
+            if (!self) return;
+            self->lastMessage_ = message;
+            self->log(message), self->stats_->setText(message);
+            self->setBusy(false);
+            self->refreshDatabase();
+            emit self->sessionEnded(ok);
+        }, Qt::QueuedConnection);
+    });
+    connect(worker, &QThread::finished, worker, &QObject::deleteLater);
+    worker->start();
 }
 
 bool MainWindow::renameSelected(const QString& to) {

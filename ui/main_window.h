@@ -56,6 +56,9 @@ public slots:
     // The selected object of the database list, renamed or deleted (after the operator confirms).
     bool renameSelected(const QString& to);
     bool deleteSelected();
+    // Cross-object refinement (paper 1, 3.6) over everything the database holds, on a worker
+    // thread; sessionEnded reports it.
+    void refineObjects();
 
 signals:
     void sessionEnded(bool ok);

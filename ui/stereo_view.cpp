@@ -16,6 +16,11 @@ void StereoView::showFrame(LiveFramePtr frame) {
     update();
 }
 
+void StereoView::setOverlay(Overlay o, bool on) {
+    overlays_ = on ? overlays_ | o : overlays_ & ~o;
+    update();
+}
+
 void StereoView::setShowMatches(bool on) {
     showMatches_ = on;
     update();
@@ -44,7 +49,7 @@ void StereoView::paintEvent(QPaintEvent*) {
         pen.setWidthF(width <= 1 ? 0 : width);  // 0: the rasteriser's one-pixel fast path
         return pen;
     };
-    if (showMatches_ && !frame_->features.isEmpty()) {
+    if (showMatches_ && overlay(Features) && !frame_->features.isEmpty()) {
         QVector<QLineF> lines;
         lines.reserve(frame_->features.size());
         for (const auto& f : frame_->features) lines.push_back(QLineF(f.left, f.right + QPointF(img.width(), 0)));
@@ -52,7 +57,7 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.setPen(cosmetic(QColor(40, 110, 60), 1));
         p.drawLines(lines);
     }
-    if (!frame_->features.isEmpty()) {
+    if (overlay(Features) && !frame_->features.isEmpty()) {
         QVector<QRectF> marks;
         marks.reserve(2 * frame_->features.size());
         for (const auto& f : frame_->features) {
@@ -69,7 +74,7 @@ void StereoView::paintEvent(QPaintEvent*) {
         QVector<QRectF> heads;
         QVector<QLineF> segments;
         for (const auto& t : frame_->tracks) {
-            if (t.label != label) continue;
+            if (t.label != label || !overlay(Trails)) continue;
             for (qsizetype k = 1; k < t.trail.size(); ++k) segments.push_back(QLineF(t.trail[k - 1], t.trail[k]));
             heads.push_back(QRectF(t.head - QPointF(1.5, 1.5), QSizeF(3, 3)));
         }
@@ -77,12 +82,13 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.drawRects(heads);
         QVector<QRectF> marks;
         for (const auto& f : frame_->snapshot)
-            if (f.label == label) marks.push_back(QRectF(f.at - QPointF(5, 5), QSizeF(10, 10)));
+            if (f.label == label && overlay(Snapshots)) marks.push_back(QRectF(f.at - QPointF(5, 5), QSizeF(10, 10)));
         p.drawRects(marks);
     }
     p.setRenderHint(QPainter::Antialiasing);
     // Recognised objects: their inliers and their names at the inliers' centre.
     for (const auto& d : frame_->detections) {
+        if (!overlay(Detections)) break;
         QPen in(QColor(255, 60, 200));
         in.setWidthF(2 / scale);
         p.setPen(in);
@@ -95,6 +101,7 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.setFont(font);
         p.drawText(centre + QPointF(8, -8), tr("%1 (%2 inliers, %3 m)").arg(d.object).arg(d.inliers).arg(d.position_m.z(), 0, 'f', 2));
     }
+    if (!overlay(Gripper)) return;
     p.setPen(cosmetic(QColor(255, 200, 40), 2));
     p.drawLine(frame_->gripperImage - QPointF(8, 0), frame_->gripperImage + QPointF(8, 0));
     p.drawLine(frame_->gripperImage - QPointF(0, 8), frame_->gripperImage + QPointF(0, 8));

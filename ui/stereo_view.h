@@ -14,6 +14,10 @@ public:
     void showFrame(LiveFramePtr frame);
     LiveFramePtr frame() const { return frame_; }
     void setShowMatches(bool on);
+    // Overlays the operator can toggle.
+    enum Overlay { Features = 1, Trails = 2, Snapshots = 4, Gripper = 8, Detections = 16 };
+    void setOverlay(Overlay o, bool on);
+    bool overlay(Overlay o) const { return overlays_ & o; }
     QSize sizeHint() const override { return {1280, 480}; }
 
 protected:
@@ -22,6 +26,7 @@ protected:
 private:
     LiveFramePtr frame_;
     bool showMatches_ = true;
+    int overlays_ = Features | Trails | Snapshots | Gripper | Detections;
 };
 
 }  // namespace heft::ui

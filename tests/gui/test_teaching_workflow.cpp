@@ -96,6 +96,12 @@ private slots:
             window.grab().save(qEnvironmentVariable("HEFT_GUI_SHOTS") + "/recognition.png");
         window.stop();
 
+        // Refinement needs two objects: refused with a message, the database unchanged.
+        window.refineObjects();
+        QVERIFY(ended.wait(30000));
+        QCOMPARE(ended.takeFirst().at(0).toBool(), false);
+        QVERIFY2(window.lastSessionMessage().contains("at least two"), qPrintable(window.lastSessionMessage()));
+
         // The database browser renames (a taken name is refused) and deletes.
         window.objectList()->setCurrentRow(1);
         QVERIFY(window.renameSelected("blue mug"));
