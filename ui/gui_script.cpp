@@ -11,7 +11,10 @@
 #include <QLineEdit>
 #include <QSpinBox>
 #include <QTextStream>
+#include <QElapsedTimer>
 #include <QTimer>
+
+#include <memory>
 
 #include <iostream>
 
@@ -77,6 +80,28 @@ void GuiScript::next() {
             window_.stop();
             next();
         });
+        return;
+    } else if (cmd == "expect-recognized") {
+        // Preview until a frame shows NAME recognised, or fail after the seconds given.
+        QString name = arg.section(' ', 0, -2), seconds = arg.section(' ', -1);
+        window_.recognizeAction()->setChecked(true);
+        window_.start();
+        auto* timer = new QTimer(this);
+        auto deadline = std::make_shared<QElapsedTimer>();
+        deadline->start();
+        connect(timer, &QTimer::timeout, this, [this, timer, deadline, name, limit = seconds.toDouble()] {
+            auto f = window_.stereoView()->frame();
+            bool seen = false;
+            if (f)
+                for (const auto& d : f->detections) seen |= d.object == name;
+            if (!seen && deadline->elapsed() < limit * 1000) return;
+            timer->deleteLater();
+            window_.stop();
+            if (!seen) return fail("'" + name + "' was not recognised within " + QString::number(limit) + " s");
+            std::cerr << "heft gui: recognised " << name.toStdString() << '\n';
+            next();
+        });
+        timer->start(100);
         return;
     } else if (cmd == "set") {
         if (!window_.setParameter(arg)) return fail(window_.lastSessionMessage());

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# `heft gui --script` end to end under Xvfb: a scripted session runs unattended, exits 0 and
-# leaves a screenshot of each main view; a bad script line exits 2 and says which.
+# `heft gui --script` end to end under Xvfb: three objects taught, refined and recognised through
+# the window unattended; it exits 0 and leaves a screenshot of each main view; a bad script line
+# exits 2 and says which.
 set -euo pipefail
 heft="$1"
 dir=$(mktemp -d)
@@ -8,11 +9,22 @@ trap 'rm -rf "$dir"' EXIT
 export XDG_CONFIG_HOME="$dir/config"
 cat > "$dir/run.script" <<SCRIPT
 database $dir/objects.heftdb
-snapshots 2
+snapshots 3
 train-arm
 teach cube 0
+set sim.object=can
+set sim.object_index=1
+teach can 1
+set sim.object=cube
+set sim.object_index=2
+teach cube 2
+refine
+expect-recognized cube 2 30
+set sim.object=cube
+set sim.object_index=0
+expect-recognized cube 0 30
 recognize on
-preview 2
+preview 1
 screenshot s
 quit
 SCRIPT
