@@ -72,7 +72,7 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     recognize_->setToolTip(tr("Preview: find the database's objects in every frame"));
     auto* matches = bar->addAction(tr("Show correspondences"));
     matches->setCheckable(true);
-    matches->setChecked(true);
+    matches->setChecked(false);
     connect(matches, &QAction::toggled, view_, &StereoView::setShowMatches);
     // Overlays of the stereo view, in the View menu.
     QMenu* viewMenu = menuBar()->addMenu(tr("&View"));

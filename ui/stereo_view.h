@@ -25,7 +25,7 @@ protected:
 
 private:
     LiveFramePtr frame_;
-    bool showMatches_ = true;
+    bool showMatches_ = false;  // dense: the operator turns them on
     int overlays_ = Features | Trails | Snapshots | Gripper | Detections;
 };
 
