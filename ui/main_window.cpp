@@ -370,14 +370,13 @@ void MainWindow::refineObjects() {
     worker->start();
 }
 
-bool MainWindow::renameSelected(const QString& to) {
+bool MainWindow::editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit) {
     auto* item = objects_->currentItem();
-    QString from = item ? item->data(Qt::UserRole).toString() : QString();
-    if (from.isEmpty() || engine_->running()) return false;
+    QString name = item ? item->data(Qt::UserRole).toString() : QString();
+    if (name.isEmpty() || engine_->running()) return false;
     try {
         db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadWrite);
-        database.renameObject(from.toStdString(), to.trimmed().toStdString());
-        log(tr("renamed '%1' to '%2'").arg(from, to.trimmed()));
+        log(edit(database, name.toStdString()));
     } catch (const std::exception& e) {
         lastMessage_ = QString::fromStdString(e.what());
         log(lastMessage_), stats_->setText(lastMessage_);
@@ -387,21 +386,18 @@ bool MainWindow::renameSelected(const QString& to) {
     return true;
 }
 
+bool MainWindow::renameSelected(const QString& to) {
+    return editSelected([&](db::ObjectDatabase& database, const std::string& from) {
+        database.renameObject(from, to.trimmed().toStdString());
+        return tr("renamed '%1' to '%2'").arg(QString::fromStdString(from), to.trimmed());
+    });
+}
+
 bool MainWindow::deleteSelected() {
-    auto* item = objects_->currentItem();
-    QString name = item ? item->data(Qt::UserRole).toString() : QString();
-    if (name.isEmpty() || engine_->running()) return false;
-    try {
-        db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadWrite);
-        database.deleteObject(name.toStdString());
-        log(tr("deleted '%1'").arg(name));
-    } catch (const std::exception& e) {
-        lastMessage_ = QString::fromStdString(e.what());
-        log(lastMessage_), stats_->setText(lastMessage_);
-        return false;
-    }
-    refreshDatabase();
-    return true;
+    return editSelected([](db::ObjectDatabase& database, const std::string& name) {
+        database.deleteObject(name);
+        return tr("deleted '%1'").arg(QString::fromStdString(name));
+    });
 }
 
 void MainWindow::onFrameAvailable() {

@@ -2,7 +2,9 @@
 // The Heft window: for now the live stereo view of the simulated rig with its statistics.
 #include <QMainWindow>
 
+#include <functional>
 #include <memory>
+#include <string>
 
 class QAction;
 class QDockWidget;
@@ -15,6 +17,7 @@ class QPushButton;
 class QSpinBox;
 
 namespace heft::hw { struct Settings; }
+namespace heft::db { class ObjectDatabase; }
 
 namespace heft::ui {
 
@@ -73,6 +76,8 @@ private:
     QWidget* makeTeachingPanel();
     void startSession(bool armTraining);
     void setBusy(bool busy);
+    // Runs an edit of the selected object in the database; its message goes to the log.
+    bool editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit);
     StereoView* view_ = nullptr;
     PointCloudView* cloud_ = nullptr;
     RigPanel* rig_ = nullptr;
