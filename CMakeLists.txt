@@ -34,11 +34,16 @@ find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets OpenGLWidgets)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
              RenderingUI InteractionStyle)
 
-execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE HEFT_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT HEFT_GIT_REVISION)
-  set(HEFT_GIT_REVISION "unknown")
-endif()
+# PCL's headers only so far (the version report); the RGB-D issue links its libraries.
+find_package(PCL 1.12 QUIET COMPONENTS common)
+
+# The git revision, refreshed on every build (cmake/git_revision.cmake rewrites it only on change).
+set(HEFT_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(heft_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${HEFT_GENERATED_DIR}/heft_git_revision.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${HEFT_GENERATED_DIR}/heft_git_revision.h
+  COMMENT "Git revision")
 
 add_subdirectory(core)
 add_subdirectory(hw)
@@ -50,4 +55,5 @@ if(HEFT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-install(DIRECTORY resources/ DESTINATION share/heft PATTERN "*.qrc" EXCLUDE)
+include(packaging/install.cmake)
+include(packaging/cpack.cmake)

@@ -15,8 +15,15 @@ add_executable(heft
   cmd_recog.cpp
   cmd_fig8.cpp
   cmd_compare.cpp
+  cmd_paths.cpp
   teach_session.cpp
 )
-target_link_libraries(heft PRIVATE heft_ui heft_hw heft_core nlohmann_json::nlohmann_json Qt6::Core)
-target_compile_definitions(heft PRIVATE HEFT_VERSION="${PROJECT_VERSION}" HEFT_GIT_REVISION="${HEFT_GIT_REVISION}")
-install(TARGETS heft RUNTIME DESTINATION bin)
+target_link_libraries(heft PRIVATE heft_ui heft_hw heft_core nlohmann_json::nlohmann_json Qt6::Core VTK::CommonCore)
+add_dependencies(heft heft_git_revision)
+target_include_directories(heft PRIVATE ${HEFT_GENERATED_DIR})
+target_compile_definitions(heft PRIVATE HEFT_VERSION="${PROJECT_VERSION}")
+if(PCL_FOUND)
+  target_include_directories(heft SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(heft PRIVATE HEFT_HAVE_PCL_HEADERS)
+endif()
+install(TARGETS heft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -32,6 +32,7 @@ const std::vector<Command>& commands() {
         {"db", "info|check|export|import|merge|migrate|rename|delete DB [...]",
          "The object database: summary, integrity check, JSON export/import, merging databases", runDb},
         {"params", "[--json OUT]", "Every parameter with its default, unit and description", runParams},
+        {"paths", "[--json OUT]", "Where Heft finds its resources and keeps databases, recordings and settings", runPaths},
     };
     return table;
 }

@@ -29,5 +29,6 @@ int runDb(int argc, char** argv);
 int runLearnImage(int argc, char** argv);
 int runRecognize(int argc, char** argv);
 int runCompare(int argc, char** argv);
+int runPaths(int argc, char** argv);
 
 }  // namespace heft::app

@@ -16,7 +16,8 @@ void usage(std::ostream& out) {
         << "usage: heft [command] [options]   (no command: the GUI)\n\ncommands:\n";
     for (const auto& c : heft::app::commands()) {
         std::string name = c.name;
-        out << "  " << name << std::string(name.size() < 18 ? 18 - name.size() : 1, ' ') << c.summary << '\n';
+        out << "  " << name << std::string(name.size() < 18 ? 18 - name.size() : 1, ' ') << c.summary << '\n'
+            << "      heft " << name << ' ' << c.usage << '\n';
     }
     out << "\n  --set name=value works with every command that runs a pipeline; `heft params` lists the names.\n"
         << "  heft <command> --help shows a command's options. heft --version shows the build.\n";

@@ -12,4 +12,5 @@ add_library(heft_hw STATIC
   sim/texture_set.cpp
 )
 target_link_libraries(heft_hw PUBLIC heft_core)
-target_compile_definitions(heft_hw PRIVATE HEFT_SOURCE_RESOURCES="${PROJECT_SOURCE_DIR}/resources")
+target_compile_definitions(heft_hw PRIVATE HEFT_SOURCE_RESOURCES="${PROJECT_SOURCE_DIR}/resources"
+                                          HEFT_BUILD_DIR="${PROJECT_BINARY_DIR}")

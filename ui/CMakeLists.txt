@@ -10,6 +10,7 @@ add_library(heft_ui STATIC
   settings_panel.cpp
   rig_panel.cpp
   gui_script.cpp
+  user_paths.cpp
   live_frame.h
   live_engine.h
   main_window.h

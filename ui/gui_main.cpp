@@ -6,6 +6,7 @@
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
 #include "ui/settings_panel.h"
+#include "ui/user_paths.h"
 
 #include <QApplication>
 #include <QMessageBox>
@@ -17,8 +18,7 @@ namespace heft::ui {
 
 int runGuiApplication(int argc, char** argv) {
     hw::Settings settings;
-    QCoreApplication::setOrganizationName("heft");
-    QCoreApplication::setApplicationName("heft");
+    setApplicationIdentity();
     SettingsPanel::restoreSaved(settings);  // what the operator set last time; --set wins
     // `heft gui --set name=value ...`: the same parameters as the headless commands.
     QString script, screenshots;

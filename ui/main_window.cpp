@@ -9,6 +9,7 @@
 #include "ui/point_cloud_view.h"
 #include "ui/rig_panel.h"
 #include "ui/settings_panel.h"
+#include "ui/user_paths.h"
 #include "ui/stereo_view.h"
 
 #include <QAction>
@@ -32,7 +33,6 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSpinBox>
-#include <QStandardPaths>
 #include <QVBoxLayout>
 #include <QDockWidget>
 #include <QLabel>
@@ -180,8 +180,7 @@ QWidget* MainWindow::makeTeachingPanel() {
     auto* panel = new QWidget(this);
     auto* layout = new QVBoxLayout(panel);
     auto* form = new QFormLayout;
-    database_ = new QLineEdit(QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation))
-                                  .filePath("objects.heftdb"), panel);
+    database_ = new QLineEdit(QDir(userDatabasesDir()).filePath("objects.heftdb"), panel);
     auto* browse = new QPushButton(tr("..."), panel);
     connect(browse, &QPushButton::clicked, this, [this] {
         QString f = QFileDialog::getSaveFileName(this, tr("Object database"), database_->text(),

@@ -1,0 +1,16 @@
+#pragma once
+// Where Heft keeps a user's files, by the XDG conventions (QStandardPaths): databases and
+// recordings under the data location (~/.local/share/heft), settings under the config location
+// (~/.config/heft/heft.conf). One definition for the window and the commands.
+#include <QString>
+
+namespace heft::ui {
+
+// Sets the organisation and application names every QSettings and QStandardPaths lookup uses.
+void setApplicationIdentity();
+QString userDataDir();       // ~/.local/share/heft
+QString userDatabasesDir();  // ~/.local/share/heft/databases
+QString userRecordingsDir(); // ~/.local/share/heft/recordings
+QString userSettingsFile();  // ~/.config/heft/heft.conf
+
+}  // namespace heft::ui
