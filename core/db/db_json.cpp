@@ -82,7 +82,7 @@ json featureJson(const SnapshotFeature& f, const float* d) {
             {"in_workspace", f.inWorkspace}, {"arm_ratio", num(f.armRatio)}, {"arm_match", f.armMatch},
             {"arm_shape", f.armShape}, {"on_arm_trajectory", f.onArmTrajectory},
             {"path_distance_m", num(f.pathDistance_m)}, {"path_frames", f.pathFrames}, {"path_kept", f.pathKept},
-            {"refined_away", f.refinedAway}, {"trajectory_arm_votes", f.trajectoryArmVotes},
+            {"refined_away", f.refinedAway}, {"operator_set", f.operatorSet}, {"trajectory_arm_votes", f.trajectoryArmVotes},
             {"trajectory_votes", f.trajectoryVotes}, {"descriptor", desc}};
 }
 
@@ -108,6 +108,7 @@ SnapshotFeature featureFromJson(const json& j, float* d) {
     f.inWorkspace = j.value("in_workspace", true), f.armMatch = j.value("arm_match", false);
     f.armShape = j.value("arm_shape", false), f.onArmTrajectory = j.value("on_arm_trajectory", false);
     f.pathKept = j.value("path_kept", true), f.refinedAway = j.value("refined_away", false);
+    f.operatorSet = j.value("operator_set", false);
     f.armRatio = float(numOr(j, "arm_ratio")), f.pathDistance_m = float(numOr(j, "path_distance_m"));
     f.pathFrames = j.value("path_frames", int16_t(0));
     f.trajectoryArmVotes = j.value("trajectory_arm_votes", int16_t(0));
@@ -140,6 +141,7 @@ void writeJson(const DatabaseContents& c, const std::string& path) {
                        {"image_size", {snap.imageSize.width, snap.imageSize.height}}, {"features", json::array()}};
             for (size_t i = 0; i < snap.features.size(); ++i)
                 jn["features"].push_back(featureJson(snap.features[i], snap.descriptors.ptr<float>(int(i))));
+            if (!snap.imageJpeg.empty()) jn["image_jpeg_base64"] = base64(snap.imageJpeg);
             js["snapshots"].push_back(std::move(jn));
         }
         j["sessions"].push_back(std::move(js));
@@ -201,6 +203,7 @@ DatabaseContents readJson(const std::string& path) {
                 snap.descriptors.create(int(fs.size()), kSiftDescriptorSize, CV_32F);
                 for (size_t i = 0; i < fs.size(); ++i)
                     snap.features.push_back(featureFromJson(fs[i], snap.descriptors.ptr<float>(int(i))));
+                if (jn.contains("image_jpeg_base64")) snap.imageJpeg = unbase64(jn.at("image_jpeg_base64").get<std::string>());
                 s.snapshots.push_back(std::move(snap));
             }
             c.sessions.push_back(std::move(s));

@@ -30,17 +30,19 @@ enum FeatureFlag : int {
     kOnArmTrajectory = 8,
     kPathKept = 16,
     kRefinedAway = 32,
+    kOperatorSet = 64,
 };
 
 int flagsOf(const SnapshotFeature& f) {
     return (f.inWorkspace ? kInWorkspace : 0) | (f.armMatch ? kArmMatch : 0) | (f.armShape ? kArmShape : 0) |
            (f.onArmTrajectory ? kOnArmTrajectory : 0) | (f.pathKept ? kPathKept : 0) |
-           (f.refinedAway ? kRefinedAway : 0);
+           (f.refinedAway ? kRefinedAway : 0) | (f.operatorSet ? kOperatorSet : 0);
 }
 
 void setFlags(SnapshotFeature& f, int flags) {
     f.inWorkspace = flags & kInWorkspace, f.armMatch = flags & kArmMatch, f.armShape = flags & kArmShape;
     f.onArmTrajectory = flags & kOnArmTrajectory, f.pathKept = flags & kPathKept, f.refinedAway = flags & kRefinedAway;
+    f.operatorSet = flags & kOperatorSet;
 }
 
 // OpenCV's SIFT descriptors are whole numbers in [0, 255]: stored as bytes when they are, which
@@ -152,8 +154,16 @@ struct ObjectDatabase::Statements {
                             "right_y, size, angle, octave, response, x, y, z, flags, arm_ratio, path_distance_m, "
                             "path_frames, trajectory_arm_votes, trajectory_votes, descriptor, descriptor_len) "
                             "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"),
-          snapshotsOf(db, "SELECT id, number, frame, time_s, image_width, image_height FROM snapshots WHERE "
-                          "session_id = ? ORDER BY number"),
+          insertImage(db, "INSERT INTO snapshot_images(snapshot_id, jpeg) VALUES(?, ?)"),
+          snapshotsOf(db, "SELECT s.id, s.number, s.frame, s.time_s, s.image_width, s.image_height, i.jpeg FROM "
+                          "snapshots s LEFT JOIN snapshot_images i ON i.snapshot_id = s.id WHERE s.session_id = ? "
+                          "ORDER BY s.number"),
+          snapshotImage(db, "SELECT jpeg FROM snapshot_images WHERE snapshot_id = ?"),
+          snapshotSession(db, "SELECT session_id, number FROM snapshots WHERE id = ?"),
+          deleteSnapshot(db, "DELETE FROM snapshots WHERE id = ?"),
+          // Two steps keep (session_id, number) unique at every row: negate, then shift down.
+          negateLater(db, "UPDATE snapshots SET number = -number WHERE session_id = ? AND number > ?"),
+          shiftDown(db, "UPDATE snapshots SET number = -number - 1 WHERE session_id = ? AND number < 0"),
           featuresOf(db, "SELECT ordinal, label, trajectory, left_x, left_y, right_x, right_y, size, angle, octave, "
                          "response, x, y, z, flags, arm_ratio, path_distance_m, path_frames, trajectory_arm_votes, "
                          "trajectory_votes, descriptor, descriptor_len FROM features WHERE snapshot_id = ? ORDER BY "
@@ -180,7 +190,8 @@ struct ObjectDatabase::Statements {
     Statement begin, commit, rollback, getMeta, setMeta, bumpRevision;
     Statement objects, objectByName, insertObject, renameObject, deleteObject, taught;
     Statement insertSession, endSession, sessionById, deleteOtherSessions, sessions;
-    Statement insertSnapshot, insertFeature, snapshotsOf, featuresOf, updateLabel, objectFeatures;
+    Statement insertSnapshot, insertFeature, insertImage, snapshotsOf, snapshotImage, snapshotSession;
+    Statement deleteSnapshot, negateLater, shiftDown, featuresOf, updateLabel, objectFeatures;
     Statement insertTestImage, setLabels, testImages, testImageNames, testImageByName;
     Statement insertExperiment, experiments;
 };
@@ -377,6 +388,8 @@ int64_t ObjectDatabase::insertSnapshot(int64_t sessionId, const Snapshot& snap) 
     st_->insertSnapshot.bind(1, sessionId).bind(2, int64_t(snap.number)).bind(3, snap.frame).bind(4, snap.time_s)
         .bind(5, int64_t(snap.imageSize.width)).bind(6, int64_t(snap.imageSize.height)).run();
     int64_t snapshotId = sqlite3_last_insert_rowid(db_);
+    if (!snap.imageJpeg.empty())
+        st_->insertImage.bind(1, snapshotId).bindBlob(2, snap.imageJpeg.data(), snap.imageJpeg.size()).run();
     auto& f = st_->insertFeature;
     for (size_t i = 0; i < snap.features.size(); ++i) {
         const SnapshotFeature& sf = snap.features[i];
@@ -433,6 +446,11 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
         Snapshot snap;
         snap.id = s.integer(0), snap.number = int(s.integer(1)), snap.frame = s.integer(2), snap.time_s = s.real(3);
         snap.imageSize = cv::Size(int(s.integer(4)), int(s.integer(5)));
+        if (!s.isNull(6)) {
+            size_t bytes = 0;
+            const auto* b = static_cast<const unsigned char*>(s.blob(6, &bytes));
+            snap.imageJpeg.assign(b, b + bytes);
+        }
         out.push_back(std::move(snap));
     }
     s.reset();
@@ -529,6 +547,56 @@ void ObjectDatabase::updateLabels(const std::vector<TaughtObject>& objects) {
                 u.bind(1, int64_t(s.features[i].label)).bind(2, int64_t(flagsOf(s.features[i]))).bind(3, s.id)
                     .bind(4, int64_t(i)).run();
         }
+    t.commit();
+}
+
+std::optional<TaughtObject> ObjectDatabase::taughtObject(const std::string& name) const {
+    for (auto& o : taughtObjects())
+        if (o.name == name) return std::move(o);
+    return std::nullopt;
+}
+
+cv::Mat ObjectDatabase::snapshotImage(int64_t snapshotId, int imreadFlags) const {
+    auto& q = st_->snapshotImage;
+    q.bind(1, snapshotId);
+    cv::Mat image;
+    if (q.step()) {
+        size_t bytes = 0;
+        const void* b = q.blob(0, &bytes);
+        image = unpng(b, bytes, imreadFlags);  // imdecode reads JPEG as well
+    }
+    q.reset();
+    return image;
+}
+
+void ObjectDatabase::applyReview(const std::vector<SnapshotReview>& edits) {
+    Transaction t(*this);
+    for (const auto& e : edits) {
+        auto& q = st_->snapshotSession;
+        q.bind(1, e.snapshotId);
+        if (!q.step()) {
+            q.reset();
+            throw Error(path_ + ": no snapshot " + std::to_string(e.snapshotId) + " (nothing was changed)");
+        }
+        int64_t session = q.integer(0), number = q.integer(1);
+        q.reset();
+        if (e.drop) {
+            st_->deleteSnapshot.bind(1, e.snapshotId).run();
+            st_->negateLater.bind(1, session).bind(2, number).run();
+            st_->shiftDown.bind(1, session).run();
+            continue;
+        }
+        for (const auto& [ordinal, label] : e.labels) {
+            // The feature's stage verdicts stay as they were; the operator's label wins over them.
+            Statement flags(db_, "SELECT flags FROM features WHERE snapshot_id = ? AND ordinal = ?");
+            flags.bind(1, e.snapshotId).bind(2, int64_t(ordinal));
+            if (!flags.step())
+                throw Error(path_ + ": snapshot " + std::to_string(e.snapshotId) + " has no feature " +
+                            std::to_string(ordinal) + " (nothing was changed)");
+            int64_t f = flags.integer(0) | kOperatorSet;
+            st_->updateLabel.bind(1, int64_t(label)).bind(2, f).bind(3, e.snapshotId).bind(4, int64_t(ordinal)).run();
+        }
+    }
     t.commit();
 }
 

@@ -26,6 +26,13 @@ namespace heft::db {
 
 class Statement;
 
+// The operator's verdict on one stored snapshot: labels by feature ordinal, or drop it whole.
+struct SnapshotReview {
+    int64_t snapshotId = 0;
+    std::vector<std::pair<int, FeatureLabel>> labels;
+    bool drop = false;
+};
+
 struct DatabaseInfo {
     int schemaVersion = 0;
     int64_t objects = 0, sessions = 0, incompleteSessions = 0, snapshots = 0, features = 0;
@@ -89,6 +96,14 @@ public:
     std::vector<TaughtObject> taughtObjects() const;
     // Writes the labels and refinement flags of these snapshots' features back (one transaction).
     void updateLabels(const std::vector<TaughtObject>& objects);
+    // One object's complete sessions' snapshots (with their images), if it is taught.
+    std::optional<TaughtObject> taughtObject(const std::string& name) const;
+    // A snapshot's left image (empty when none was kept); imreadFlags as cv::imdecode's, e.g.
+    // cv::IMREAD_REDUCED_COLOR_4 for a quarter-size thumbnail decoded at a quarter of the cost.
+    cv::Mat snapshotImage(int64_t snapshotId, int imreadFlags) const;
+    // The operator's review of snapshots, in one transaction: labels set by hand (kept over every
+    // stage's verdict, refinement included) and snapshots dropped (the others renumbered).
+    void applyReview(const std::vector<SnapshotReview>& edits);
     ObjectFeatureSet objectFeatures() const;
 
     // Test sets and experiments

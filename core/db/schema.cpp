@@ -81,8 +81,15 @@ CREATE TABLE experiments(
 
 }  // namespace
 
+// Version 3: the left image of each snapshot (JPEG), for the operator's review and thumbnails.
+constexpr std::string_view kV3 = R"sql(
+CREATE TABLE snapshot_images(
+  snapshot_id INTEGER PRIMARY KEY REFERENCES snapshots(id) ON DELETE CASCADE,
+  jpeg BLOB NOT NULL CHECK(length(jpeg) > 0));
+)sql";
+
 const std::vector<std::string_view>& migrations() {
-    static const std::vector<std::string_view> all{kV1, kV2};
+    static const std::vector<std::string_view> all{kV1, kV2, kV3};
     return all;
 }
 

@@ -12,6 +12,7 @@ const char* featureLabelName(FeatureLabel l) {
 }
 
 FeatureLabel labelWith(const SnapshotFeature& f, bool motionFilter) {
+    if (f.operatorSet) return f.label;
     if (!f.inWorkspace) return FeatureLabel::Background;
     if (f.armMatch || f.armShape || f.refinedAway) return FeatureLabel::Arm;
     if (motionFilter && !f.pathKept) return FeatureLabel::Background;

@@ -30,6 +30,7 @@ struct SnapshotFeature {
     int16_t pathFrames = 0;       // frames in its trajectory's path window
     bool pathKept = true;         // within the motion filter's threshold (true when not compared)
     bool refinedAway = false;     // marked arm by cross-object refinement
+    bool operatorSet = false;     // `label` is the operator's (snapshot review): it wins over every stage
 };
 
 // The label a feature gets with the background motion filter on or off (refinement included).
@@ -43,6 +44,7 @@ struct Snapshot {
     cv::Size imageSize;  // of the left image the features were found in
     std::vector<SnapshotFeature> features;
     cv::Mat descriptors;  // row i: descriptor of features[i], CV_32F x 128
+    std::vector<unsigned char> imageJpeg;  // the left image at the snapshot (empty: not kept)
     size_t count(FeatureLabel l) const;
 };
 

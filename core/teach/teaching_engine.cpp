@@ -2,6 +2,8 @@
 
 #include "core/error.h"
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <chrono>
 
 namespace heft {
@@ -68,6 +70,9 @@ std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& fr
     if (snapshotter_.due(sessionFrame_)) {
         auto t2 = std::chrono::steady_clock::now();
         auto s = takeSnapshot(frame.index, frame.time_s);
+        // The image the operator reviews the snapshot on (a few ms per snapshot, not per frame).
+        if (int q = params_.snapshot.image_quality; q > 0 && !frame.left.empty())
+            cv::imencode(".jpg", frame.left, s->imageJpeg, {cv::IMWRITE_JPEG_QUALITY, q});
         r->timings.snapshot_ms = msSince(t2);
         snapshots_.push_back(s);
         r->snapshot = s;

@@ -7,6 +7,7 @@
 #include "teach_fixtures.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <sqlite3.h>
 
 #include <filesystem>
@@ -53,6 +54,8 @@ Snapshot makeSnapshot(int number, int n, unsigned seed, bool armTraining = false
         f.pathDistance_m = 0.001f * float(i), f.pathFrames = int16_t(i), f.trajectoryVotes = int16_t(2 * i);
         s.features.push_back(f);
     }
+    if (!armTraining)  // a small image, so that round trips carry images too
+        cv::imencode(".jpg", cv::Mat(24, 32, CV_8UC3, cv::Scalar(seed % 255, 80, 160)), s.imageJpeg);
     return s;
 }
 
@@ -67,6 +70,7 @@ void expectSameSnapshot(const Snapshot& a, const Snapshot& b) {
     EXPECT_EQ(a.number, b.number);
     EXPECT_EQ(a.frame, b.frame);
     EXPECT_EQ(a.imageSize, b.imageSize);
+    EXPECT_EQ(a.imageJpeg, b.imageJpeg);
     EXPECT_EQ(cv::norm(a.descriptors, b.descriptors, cv::NORM_INF), 0.0);
     for (size_t i = 0; i < a.features.size(); ++i) {
         const auto &x = a.features[i], &y = b.features[i];
@@ -356,4 +360,64 @@ TEST(ObjectDatabase, RenameAndDelete) {
     EXPECT_EQ(db.info().snapshots, 1);
     EXPECT_EQ(db.info().sessions, 1);
     EXPECT_TRUE(db.check().empty());
+}
+
+// A snapshot's image is stored with it (in the same transaction) and read back, full or reduced.
+TEST(ObjectDatabase, KeepsSnapshotImages) {
+    fs::path p = scratchDb("images");
+    ObjectDatabase db(p.string(), ObjectDatabase::Access::ReadWrite);
+    int64_t s = db.beginSession(SessionKind::ObjectTeaching, "cup", "test", "{}");
+    Snapshot a = makeSnapshot(0, 6, 3);
+    Snapshot b = makeSnapshot(1, 6, 4);
+    b.imageJpeg.clear();
+    cv::Mat image(480, 640, CV_8UC3, cv::Scalar(40, 120, 200));
+    cv::imencode(".jpg", image, a.imageJpeg);
+    int64_t withImage = db.addSnapshot(s, a);
+    int64_t without = db.addSnapshot(s, b);
+    db.endSession(s, 10, 4.5, true);
+    cv::Mat full = db.snapshotImage(withImage, cv::IMREAD_COLOR);
+    ASSERT_EQ(full.size(), cv::Size(640, 480));
+    EXPECT_LT(cv::norm(full, image, cv::NORM_INF), 8.0);  // JPEG, nearly exact on a flat image
+    EXPECT_EQ(db.snapshotImage(withImage, cv::IMREAD_REDUCED_COLOR_4).size(), cv::Size(160, 120));
+    EXPECT_TRUE(db.snapshotImage(without, cv::IMREAD_COLOR).empty());
+    auto cup = db.taughtObject("cup");
+    ASSERT_TRUE(cup);
+    EXPECT_EQ(cup->snapshots[0].imageJpeg, a.imageJpeg);
+    EXPECT_TRUE(cup->snapshots[1].imageJpeg.empty());
+    EXPECT_FALSE(db.taughtObject("plate"));
+}
+
+// The operator's review: labels set by hand win over the stages (and over refinement's relabelling),
+// a dropped snapshot goes with its features and image, the rest are renumbered, check() passes;
+// an edit naming a missing snapshot changes nothing.
+TEST(ObjectDatabase, AppliesTheOperatorsReviewInOneTransaction) {
+    fs::path p = scratchDb("review");
+    ObjectDatabase db(p.string(), ObjectDatabase::Access::ReadWrite);
+    fillTaught(db, "cup", 4, 9);
+    auto cup = *db.taughtObject("cup");
+    int64_t keep = cup.snapshots[1].id, drop = cup.snapshots[2].id;
+    ASSERT_EQ(cup.snapshots[1].features[1].label, FeatureLabel::Object);
+    ASSERT_EQ(cup.snapshots[1].features[0].label, FeatureLabel::Arm);
+    int64_t before = db.revision();
+    db.applyReview({{keep, {{1, FeatureLabel::Background}, {0, FeatureLabel::Object}}, false}, {drop, {}, true}});
+    EXPECT_GT(db.revision(), before);
+    auto after = *db.taughtObject("cup");
+    ASSERT_EQ(after.snapshots.size(), 3u);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(after.snapshots[size_t(k)].number, k);
+    EXPECT_EQ(after.snapshots[2].id, cup.snapshots[3].id);
+    const auto& f0 = after.snapshots[1].features[0];
+    const auto& f1 = after.snapshots[1].features[1];
+    EXPECT_EQ(f1.label, FeatureLabel::Background);
+    EXPECT_EQ(f0.label, FeatureLabel::Object);
+    EXPECT_TRUE(f0.operatorSet && f1.operatorSet);
+    EXPECT_FALSE(after.snapshots[1].features[2].operatorSet);
+    EXPECT_EQ(f0.armMatch, cup.snapshots[1].features[0].armMatch);  // the stage's verdict is kept
+    EXPECT_EQ(labelWith(f0, true), FeatureLabel::Object);            // but the operator's label wins
+    EXPECT_TRUE(db.check().empty());
+
+    std::string bytes = slurp(p);
+    EXPECT_THROW(db.applyReview({{keep, {{2, FeatureLabel::Arm}}, false}, {999999, {}, true}}), Error);
+    auto unchanged = *db.taughtObject("cup");
+    EXPECT_EQ(unchanged.snapshots[1].features[2].label, after.snapshots[1].features[2].label);
+    EXPECT_FALSE(unchanged.snapshots[1].features[2].operatorSet);
 }
