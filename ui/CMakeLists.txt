@@ -11,6 +11,7 @@ add_library(heft_ui STATIC
   rig_panel.cpp
   gui_script.cpp
   user_paths.cpp
+  snapshot_review.cpp
   live_frame.h
   live_engine.h
   main_window.h

@@ -9,6 +9,7 @@
 #include "hw/sim/sim_session.h"
 #include "ui/image_convert.h"
 
+#include <array>
 #include <map>
 
 namespace heft::ui {
@@ -54,12 +55,31 @@ void LiveEngine::describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoF
     auto q = [](const Eigen::Vector3d& v) { return QVector3D(float(v.x()), float(v.y()), float(v.z())); };
     out.workspaceMin_m = q(limits.workspace_m.min()), out.workspaceMax_m = q(limits.workspace_m.max());
     out.maxSpeed_mps = limits.maxSpeed_mps, out.commandedSpeed_mps = speed_mps;
+    out.pathSide_m = rig.scene().pathSide;
+    const auto& cam = rig.leftCamera();
+    auto toCamera = [&](const Eigen::Vector3d& w) { return Eigen::Vector3d(cam.R_cw * w + cam.t_cw); };
+    auto project = [&](const Eigen::Vector3d& p) {
+        return QPointF(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);
+    };
+    // The workspace box: its corners in the camera frame, its edges in the image (all in front).
+    const auto& box = limits.workspace_m;
+    std::array<Eigen::Vector3d, 8> corners;
+    for (int i = 0; i < 8; ++i) {
+        Eigen::Vector3d w((i & 1 ? box.max() : box.min()).x(), (i & 2 ? box.max() : box.min()).y(),
+                          (i & 4 ? box.max() : box.min()).z());
+        corners[size_t(i)] = toCamera(w);
+        out.workspaceCorners_m.push_back(q(corners[size_t(i)]));
+    }
+    for (int i = 0; i < 8; ++i)
+        for (int axis : {1, 2, 4})
+            if (!(i & axis) && corners[size_t(i)].z() > 0.05 && corners[size_t(i | axis)].z() > 0.05)
+                out.workspaceEdges.push_back(QLineF(project(corners[size_t(i)]), project(corners[size_t(i | axis)])));
     if (frame.arm) {
         out.gripper_m = q(frame.arm->position_m);
         out.armMoving = rig.arm().busy();
-        const auto& cam = rig.leftCamera();
-        Eigen::Vector3d p = cam.R_cw * frame.arm->position_m + cam.t_cw;
-        out.gripperImage = QPointF(cam.fx * p.x() / p.z() + cam.cx, cam.fy * p.y() / p.z() + cam.cy);
+        Eigen::Vector3d p = toCamera(frame.arm->position_m);
+        out.gripperCamera_m = q(p);
+        out.gripperImage = project(p);
     }
 }
 
@@ -89,11 +109,16 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
                                                 rig->description(), "{}");
         QString title = plan.armTraining ? tr("arm training") : tr("teaching %1").arg(plan.object);
         int planned = plan.maxSnapshots > 0 ? plan.maxSnapshots : hw::sim::kSnapshotsPerPath;
-        std::map<int64_t, int> labelOf;
+        struct Verdict {
+            int label;
+            QString why;
+        };
+        std::map<int64_t, Verdict> labelOf;
         int snapshots = 0, object = 0, armCount = 0, rejected = 0;
         int64_t frames = 0;
         bool first = true;
         while (running_ && (first || rig->arm().busy()) && snapshots < planned) {
+            if (waitWhilePaused()) continue;
             first = false;
             auto frame = rig->next();
             if (!frame) break;
@@ -104,12 +129,16 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
             out->left = toQImage(frame->left), out->right = toQImage(frame->right);
             out->leftSift = int(r->leftFeatures), out->rightSift = int(r->rightFeatures);
             out->siftMs = r->timings.sift_ms, out->matchMs = r->timings.match_ms;
+            out->trackMs = r->timings.track_ms, out->snapshotMs = r->timings.snapshot_ms;
+            out->totalMs = r->timings.total_ms;
             if (r->snapshot) {
                 database.addSnapshot(session, *r->snapshot);
                 ++snapshots;
                 for (const auto& f : r->snapshot->features) {
-                    labelOf[f.trajectoryId] = int(f.label);
-                    out->snapshot.push_back({QPointF(f.feature.left.pt.x, f.feature.left.pt.y), int(f.label)});
+                    labelOf[f.trajectoryId] = {int(f.label), QString::fromStdString(labelReason(f))};
+                    const auto& p = f.feature.position_m;
+                    out->snapshot.push_back({QPointF(f.feature.left.pt.x, f.feature.left.pt.y),
+                                             QVector3D(float(p.x()), float(p.y()), float(p.z())), int(f.label)});
                     if (f.label == FeatureLabel::Object) ++object;
                     else if (f.label == FeatureLabel::Arm) ++armCount;
                     else ++rejected;
@@ -120,8 +149,9 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
                 lt.id = t.id, lt.head = QPointF(t.pt.x, t.pt.y), lt.length = t.length;
                 lt.head_m = QVector3D(t.head_m.x(), t.head_m.y(), t.head_m.z());
                 for (const auto& q : t.trail) lt.trail.push_back(QPointF(q.x, q.y));
+                for (const auto& q : t.trail_m) lt.trail_m.push_back(QVector3D(q.x(), q.y(), q.z()));
                 auto it = labelOf.find(t.id);
-                if (it != labelOf.end()) lt.label = it->second;
+                if (it != labelOf.end()) lt.label = it->second.label, lt.why = it->second.why;
                 out->tracks.push_back(std::move(lt));
             }
             out->snapshots = snapshots, out->plannedSnapshots = planned;
@@ -134,6 +164,7 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
             emit sessionFinished(tr("%1 stopped after %2 snapshots (stored, marked incomplete)").arg(title).arg(snapshots));
         } else {
             database.endSession(session, frames, rig->frameRate_hz(), true);
+            if (!plan.armTraining) emit objectStored(plan.object);
             emit sessionFinished(tr("%1: %2 snapshots, %3 object, %4 arm, %5 rejected features stored in %6")
                                      .arg(title).arg(snapshots).arg(object).arg(armCount).arg(rejected).arg(plan.database));
         }
@@ -143,8 +174,15 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
     running_ = false;
 }
 
+bool LiveEngine::waitWhilePaused() {
+    if (!paused_) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return true;
+}
+
 void LiveEngine::stop() {
     running_ = false;
+    paused_ = false;
     if (thread_.joinable()) thread_.join();
 }
 
@@ -170,6 +208,7 @@ void LiveEngine::loop(QString recognitionDatabase) {
             }
         }
         while (running_) {
+            if (waitWhilePaused()) continue;
             auto frame = rig->next();
             if (!frame) break;
             StereoFeatureSet set = extractor.process(frame->left, frame->right);
@@ -201,6 +240,7 @@ void LiveEngine::loop(QString recognitionDatabase) {
             out->rightSift = int(set.rightCount);
             out->siftMs = set.sift_ms;
             out->matchMs = set.match_ms;
+            out->totalMs = set.sift_ms + set.match_ms;
             for (const auto& f : set.features)
                 out->features.push_back({QPointF(f.left.pt.x, f.left.pt.y), QPointF(f.xRight, f.right.pt.y),
                                          float(f.position_m.z()),

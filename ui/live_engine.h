@@ -34,6 +34,10 @@ public:
     // Stops the engine and the arm now (the session stays stored as far as it got, incomplete).
     void stop();
     bool running() const { return running_; }
+    // Holds the session where it is: no frames are taken, so the simulated arm (which moves with
+    // the simulation clock) holds too. stop() still works while paused.
+    void setPaused(bool paused) { paused_ = paused; }
+    bool paused() const { return paused_; }
     // The newest frame not yet taken, or null.
     LiveFramePtr take();
     qint64 framesProcessed() const { return processed_; }
@@ -42,15 +46,19 @@ signals:
     void frameAvailable();
     void failed(QString message);
     void sessionFinished(QString summary);
+    // A teaching session that ran to its end and is stored complete (the operator reviews it).
+    void objectStored(QString object);
 
 private:
     void loop(QString recognitionDatabase);
     void sessionLoop(SessionPlan plan);
     void publish(std::shared_ptr<LiveFrame> out);
+    bool waitWhilePaused();  // true (after a short sleep) while paused
     static void describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps);
     const hw::Settings& settings_;
     std::thread thread_;
     std::atomic<bool> running_{false};
+    std::atomic<bool> paused_{false};
     std::atomic<qint64> processed_{0};
     std::mutex mutex_;
     LiveFramePtr pending_;

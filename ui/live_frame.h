@@ -2,6 +2,7 @@
 // What the engine thread hands the GUI for one frame: immutable once published.
 #include <QImage>
 #include <QMetaType>
+#include <QLineF>
 #include <QPointF>
 #include <QSize>
 #include <QString>
@@ -24,13 +25,16 @@ struct LiveTrack {
     qint64 id = 0;
     QPointF head;
     QVector<QPointF> trail;  // oldest first
+    QVector<QVector3D> trail_m;  // the same, left camera frame
     QVector3D head_m;
     int label = -1;
     qint64 length = 0;
+    QString why;  // the reason for its label (from its latest snapshot)
 };
 
 struct LiveSnapshotFeature {
     QPointF at;
+    QVector3D position_m;  // left camera frame
     int label = 1;
 };
 
@@ -48,8 +52,11 @@ struct LiveFrame {
     QImage left, right;
     QVector<LiveFeature> features;
     int leftSift = 0, rightSift = 0;
-    double siftMs = 0, matchMs = 0;
+    double siftMs = 0, matchMs = 0, trackMs = 0, snapshotMs = 0, totalMs = 0;  // per stage, this frame
     QPointF gripperImage;  // the reported gripper position projected into the left image
+    QVector3D gripperCamera_m;        // the same, left camera frame
+    QVector<QLineF> workspaceEdges;   // the workspace box's 12 edges in the left image
+    QVector<QVector3D> workspaceCorners_m;  // its 8 corners, left camera frame (bit k of i: max along axis k)
     // The rig, for the camera and arm panels.
     QString source;
     QSize resolution;
@@ -59,6 +66,7 @@ struct LiveFrame {
     bool armMoving = false;
     QVector3D workspaceMin_m, workspaceMax_m;
     double maxSpeed_mps = 0, commandedSpeed_mps = 0;
+    double pathSide_m = 0;  // the square path's side
     // Teaching sessions only:
     QString session;                         // "arm training" / "teaching NAME"; empty in preview
     QVector<LiveTrack> tracks;

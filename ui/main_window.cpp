@@ -4,15 +4,19 @@
 #include "core/error.h"
 #include "core/teach/refiner.h"
 #include "hw/settings.h"
+#include "ui/image_convert.h"
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
 #include "ui/point_cloud_view.h"
 #include "ui/rig_panel.h"
 #include "ui/settings_panel.h"
+#include "ui/snapshot_review.h"
 #include "ui/user_paths.h"
 #include "ui/stereo_view.h"
 
 #include <QAction>
+#include <QActionGroup>
+#include <QElapsedTimer>
 #include <QCloseEvent>
 #include <QDateTime>
 #include <QPlainTextEdit>
@@ -40,6 +44,8 @@
 #include <QStatusBar>
 #include <QToolBar>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include <algorithm>
 
 namespace heft::ui {
@@ -51,7 +57,22 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     engine_ = new LiveEngine(settings, this);
     cloud_ = new PointCloudView(this);
     cloud_->setMinimumSize(360, 300);
-    addDock(tr("3D view"), "dock3d", cloud_, Qt::RightDockWidgetArea);
+    auto* cloudPanel = new QWidget(this);
+    auto* cloudLayout = new QVBoxLayout(cloudPanel);
+    cloudLayout->setContentsMargins(0, 0, 0, 0);
+    cloudLayout->addWidget(cloud_, 1);
+    pickInfo_ = new QLabel(tr("Click a point to see its feature; drag to rotate, wheel to zoom"), cloudPanel);
+    pickInfo_->setWordWrap(true);
+    cloudLayout->addWidget(pickInfo_);
+    addDock(tr("3D view"), "dock3d", cloudPanel, Qt::RightDockWidgetArea);
+    connect(cloud_, &PointCloudView::picked, this, [this](int index) { pickInfo_->setText(describePoint(index)); });
+    review_ = new SnapshotReview(this);
+    reviewDock_ = addDock(tr("Snapshot review"), "dockReview", review_, Qt::RightDockWidgetArea);
+    connect(review_, &SnapshotReview::saved, this, [this](const QString& m) {
+        lastMessage_ = m;
+        log(m);
+        refreshDatabase();
+    });
     addDock(tr("Teaching"), "dockTeaching", makeTeachingPanel(), Qt::LeftDockWidgetArea);
     rig_ = new RigPanel(settings, this);
     auto* rigDock = addDock(tr("Camera and arm"), "dockRig", rig_, Qt::LeftDockWidgetArea);
@@ -63,10 +84,23 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     addDock(tr("Log"), "dockLog", log_, Qt::BottomDockWidgetArea);
     tabifyDockWidget(rigDock, findChild<QDockWidget*>("dockTeaching"));
     tabifyDockWidget(settingsDock, findChild<QDockWidget*>("dock3d"));
+    tabifyDockWidget(findChild<QDockWidget*>("dock3d"), reviewDock_);
+    connect(rig_, &RigPanel::startRequested, this, &MainWindow::start);
+    connect(rig_, &RigPanel::stopRequested, this, &MainWindow::stop);
+    connect(rig_, &RigPanel::pauseRequested, this, &MainWindow::setPaused);
+    connect(rig_, &RigPanel::calibrationChanged, this, [this](const QString& m) {
+        lastMessage_ = m;
+        log(m), stats_->setText(m);
+    });
     connect(settingsPanel_, &SettingsPanel::refused, this, [this](const QString& m) { log(m), stats_->setText(m); });
     auto* bar = addToolBar(tr("Session"));
     startAction_ = bar->addAction(tr("Start"), this, &MainWindow::start);
     stopAction_ = bar->addAction(tr("Stop"), this, &MainWindow::stop);
+    pause_ = bar->addAction(tr("Pause"));
+    pause_->setCheckable(true);
+    pause_->setEnabled(false);
+    pause_->setToolTip(tr("Hold the session and the arm; press again to go on"));
+    connect(pause_, &QAction::toggled, this, &MainWindow::setPaused);
     recognize_ = bar->addAction(tr("Recognize"));
     recognize_->setCheckable(true);
     recognize_->setToolTip(tr("Preview: find the database's objects in every frame"));
@@ -79,13 +113,26 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     const std::pair<const char*, StereoView::Overlay> overlays[] = {
         {QT_TR_NOOP("Stereo features"), StereoView::Features}, {QT_TR_NOOP("Trajectory trails"), StereoView::Trails},
         {QT_TR_NOOP("Snapshot markers"), StereoView::Snapshots}, {QT_TR_NOOP("Gripper position"), StereoView::Gripper},
-        {QT_TR_NOOP("Detections"), StereoView::Detections}};
+        {QT_TR_NOOP("Detections"), StereoView::Detections}, {QT_TR_NOOP("Workspace region"), StereoView::Workspace}};
     for (const auto& [label, overlay] : overlays) {
         QAction* a = viewMenu->addAction(tr(label));
         a->setCheckable(true);
         a->setChecked(true);
         connect(a, &QAction::toggled, view_, [this, o = overlay](bool on) { view_->setOverlay(o, on); });
     }
+    viewMenu->addSeparator();
+    auto* layouts = new QActionGroup(this);
+    const std::pair<const char*, StereoView::Layout> shown[] = {{QT_TR_NOOP("Both images"), StereoView::Layout::SideBySide},
+                                                                {QT_TR_NOOP("Left image only"), StereoView::Layout::LeftOnly},
+                                                                {QT_TR_NOOP("Right image only"), StereoView::Layout::RightOnly}};
+    for (const auto& [label, l] : shown) {
+        QAction* a = viewMenu->addAction(tr(label));
+        a->setCheckable(true);
+        a->setChecked(l == StereoView::Layout::SideBySide);
+        layouts->addAction(a);
+        connect(a, &QAction::triggered, view_, [this, l = l] { view_->setLayout(l); });
+    }
+    viewMenu->addAction(tr("Fit images (reset zoom)"), QKeySequence(Qt::Key_0), view_, &StereoView::resetZoom);
     viewMenu->addSeparator();
     viewMenu->addAction(tr("Reset 3D view"), cloud_, &PointCloudView::resetView);
     stopAction_->setEnabled(false);
@@ -106,6 +153,15 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     stats_ = new QLabel(tr("Simulated rig ready"), this);
     statusBar()->addWidget(stats_, 1);
     connect(engine_, &LiveEngine::frameAvailable, this, &MainWindow::onFrameAvailable, Qt::QueuedConnection);
+    connect(engine_, &LiveEngine::objectStored, this, [this](const QString& object) {
+        // The operator reviews what was just stored: labels to override, snapshots to drop.
+        if (review_->load(database_->text(), object)) {
+            reviewDock_->show(), reviewDock_->raise();
+            log(tr("review the %1 snapshots of '%2' (Snapshot review), then Save review").arg(review_->snapshotCount()).arg(object));
+        } else {
+            log(review_->message());
+        }
+    }, Qt::QueuedConnection);
     connect(engine_, &LiveEngine::failed, this, [this](const QString& msg) {
         stop();
         lastMessage_ = msg;
@@ -168,12 +224,32 @@ void MainWindow::start() {
     engine_->start(recognize_->isChecked() ? database_->text() : QString());
     startAction_->setEnabled(false);
     stopAction_->setEnabled(true);
+    pause_->setEnabled(true);
+    rig_->setRunning(true, false);
 }
 
 void MainWindow::stop() {
     engine_->stop();
+    if (refineCancel_) *refineCancel_ = true;
     startAction_->setEnabled(true);
     stopAction_->setEnabled(false);
+    {
+        QSignalBlocker block(pause_);
+        pause_->setChecked(false);
+    }
+    pause_->setEnabled(false);
+    rig_->setRunning(false, false);
+}
+
+void MainWindow::setPaused(bool paused) {
+    if (!engine_->running()) paused = false;
+    engine_->setPaused(paused);
+    {
+        QSignalBlocker block(pause_);
+        pause_->setChecked(paused);
+    }
+    rig_->setRunning(engine_->running(), paused);
+    log(paused ? tr("paused: the session and the arm hold") : tr("resumed"));
 }
 
 QWidget* MainWindow::makeTeachingPanel() {
@@ -221,6 +297,7 @@ QWidget* MainWindow::makeTeachingPanel() {
     layout->addWidget(counts_);
     layout->addWidget(new QLabel(tr("Objects in the database:"), panel));
     objects_ = new QListWidget(panel);
+    objects_->setIconSize(QSize(80, 60));
     layout->addWidget(objects_, 1);
     auto* actions = new QHBoxLayout;
     auto* rename = new QPushButton(tr("Rename..."), panel);
@@ -241,6 +318,12 @@ QWidget* MainWindow::makeTeachingPanel() {
                                       .arg(item->data(Qt::UserRole).toString())) == QMessageBox::Yes)
             deleteSelected();
     });
+    auto* review = new QPushButton(tr("Review..."), panel);
+    review->setObjectName("reviewObject");
+    review->setToolTip(tr("Each snapshot's features over its image: override labels, drop snapshots"));
+    connect(review, &QPushButton::clicked, this, &MainWindow::reviewSelected);
+    connect(objects_, &QListWidget::itemDoubleClicked, this, &MainWindow::reviewSelected);
+    actions->addWidget(review);
     actions->addWidget(rename);
     actions->addWidget(remove);
     layout->addLayout(actions);
@@ -253,6 +336,12 @@ void MainWindow::setBusy(bool busy) {
     teachButton_->setEnabled(!busy);
     startAction_->setEnabled(!busy);
     stopAction_->setEnabled(busy);
+    pause_->setEnabled(busy && engine_->running());
+    rig_->setRunning(busy, false);
+    if (!busy) {
+        QSignalBlocker block(pause_);
+        pause_->setChecked(false);
+    }
 }
 
 void MainWindow::startSession(bool armTraining) {
@@ -284,6 +373,7 @@ void MainWindow::startSession(bool armTraining) {
     plan.object = object_->text().trimmed();
     plan.database = database_->text();
     plan.maxSnapshots = snapshots_->value();
+    gripperPath_.clear();
     QDir().mkpath(QFileInfo(plan.database).absolutePath());
     progress_->setRange(0, plan.maxSnapshots > 0 ? plan.maxSnapshots : 18);
     progress_->setValue(0);
@@ -307,6 +397,7 @@ void MainWindow::teachObject() {
 
 void MainWindow::emergencyStop() {
     engine_->stop();  // joins the engine thread: the arm is stopped by the session before it ends
+    if (refineCancel_) *refineCancel_ = true;
     setBusy(false);
     stats_->setText(tr("Emergency stop: engine and arm stopped"));
     log(tr("EMERGENCY STOP: engine and arm stopped"));
@@ -323,11 +414,17 @@ void MainWindow::refreshDatabase() {
         db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadOnly);
         db::DatabaseInfo info = database.info();
         objects_->addItem(tr("arm database: %1 features").arg(info.armFeatures));
+        auto thumbnails = database.thumbnailSnapshots();
         for (const auto& o : info.perObject) {
             auto* item = new QListWidgetItem(tr("%1: %2 snapshots, %3 object features")
                                                  .arg(QString::fromStdString(o.name)).arg(o.snapshots).arg(o.objectFeatures),
                                              objects_);
             item->setData(Qt::UserRole, QString::fromStdString(o.name));
+            if (auto it = thumbnails.find(o.name); it != thumbnails.end()) {
+                // An eighth-size decode: a thumbnail costs a fraction of a full image.
+                cv::Mat small = database.snapshotImage(it->second, cv::IMREAD_REDUCED_COLOR_8);
+                if (!small.empty()) item->setIcon(QIcon(QPixmap::fromImage(toQImage(small))));
+            }
         }
     } catch (const std::exception& e) {
         objects_->addItem(QString::fromStdString(e.what()));
@@ -340,9 +437,13 @@ void MainWindow::refineObjects() {
     RefineParams params = settings_.refine;
     params.enabled = true;
     setBusy(true);
-    log(tr("refinement started"));
+    progress_->setRange(0, 0);  // busy: refinement reports no steps
+    progress_->setFormat(tr("refining"));
+    log(tr("refinement started (Stop cancels it: nothing is written)"));
+    auto cancel = std::make_shared<std::atomic<bool>>(false);
+    refineCancel_ = cancel;
     QPointer<MainWindow> self(this);  // the window may close while the worker runs
-    QThread* worker = QThread::create([self, path, params] {
+    QThread* worker = QThread::create([self, path, params, cancel] {
         QString message;
         bool ok = true;
         try {
@@ -350,6 +451,7 @@ void MainWindow::refineObjects() {
             std::vector<TaughtObject> objects = database.taughtObjects();
             if (objects.size() < 2) throw Error("refinement compares objects: teach at least two first");
             RefineReport report = refineAcrossObjects(objects, params);
+            if (*cancel) throw Error("refinement cancelled: the database is unchanged");
             database.updateLabels(objects);
             message = MainWindow::tr("refinement across %1 objects: %2 snapshot pairs compared, %3 object features marked arm")
                           .arg(objects.size()).arg(report.compared).arg(report.marked);
@@ -360,6 +462,9 @@ void MainWindow::refineObjects() {
             if (!self) return;
             self->lastMessage_ = message;
             self->log(message), self->stats_->setText(message);
+            self->refineCancel_.reset();
+            self->progress_->setRange(0, 1), self->progress_->setValue(ok ? 1 : 0);
+            self->progress_->setFormat(ok ? MainWindow::tr("refined") : MainWindow::tr("not refined"));
             self->setBusy(false);
             self->refreshDatabase();
             emit self->sessionEnded(ok);
@@ -399,41 +504,122 @@ bool MainWindow::deleteSelected() {
     });
 }
 
+bool MainWindow::reviewSelected() {
+    auto* item = objects_->currentItem();
+    QString name = item ? item->data(Qt::UserRole).toString() : QString();
+    if (name.isEmpty()) return false;
+    if (!review_->load(database_->text(), name)) {
+        lastMessage_ = review_->message();
+        log(lastMessage_), stats_->setText(lastMessage_);
+        return false;
+    }
+    reviewDock_->show(), reviewDock_->raise();
+    log(review_->message());
+    return true;
+}
+
 void MainWindow::onFrameAvailable() {
     LiveFramePtr f = engine_->take();
     if (!f) return;
+    lastFrame_ = f;
     view_->showFrame(f);
     rig_->showFrame(*f);
-    // Stereo features in 3D, coloured from near (warm) to far (cold).
-    Scene3D scene;
-    for (const auto& feature : f->features) {
-        float t = std::clamp((feature.depth_m - 0.4f) / 1.6f, 0.f, 1.f);
-        scene.points.push_back({feature.position_m, QColor::fromHsvF(0.66f * t, 0.8f, 1.0f)});
-    }
     if (!f->session.isEmpty()) {
-        // Teaching: trajectory heads by label instead of the raw stereo features.
-        scene.points.clear();
-        for (const auto& t : f->tracks) scene.points.push_back({t.head_m, labelColour(t.label)});
+        progress_->setFormat(tr("%v / %m snapshots"));
         progress_->setValue(std::min(f->snapshots, progress_->maximum()));
         counts_->setText(tr("%1: %2 object, %3 arm, %4 rejected features so far")
                              .arg(f->session).arg(f->objectFeatures).arg(f->armFeatures).arg(f->rejectedFeatures));
+        if (gripperPath_.size() < 5000) gripperPath_.push_back(f->gripperCamera_m);
     }
-    for (const auto& d : f->detections) {
-        // A detection as a box at its position in the 3D view.
-        QVector3D h(0.04f, 0.04f, 0.04f);
-        scene.boxes.push_back({d.position_m - h, d.position_m + h, QColor(255, 60, 200)});
+    updateScene3D(*f);
+    if (!f->recognitionNote.isEmpty()) {
+        stats_->setText(tr("recognition off: %1").arg(f->recognitionNote));
+        return;
     }
-    cloud_->setScene(scene);
-    if (!f->recognitionNote.isEmpty()) stats_->setText(tr("recognition off: %1").arg(f->recognitionNote));
-    else stats_->setText(tr("frame %1  t=%2 s   SIFT %3 / %4   stereo features %5   SIFT %6 ms, matching %7 ms")
+    // Per-stage timings of the engine for this frame, the rate the GUI receives, what drawing costs.
+    QString stages = tr("SIFT %1 ms, matching %2 ms").arg(f->siftMs, 0, 'f', 0).arg(f->matchMs, 0, 'f', 1);
+    if (!f->session.isEmpty())
+        stages += tr(", tracking %1 ms, snapshot %2 ms, total %3 ms")
+                      .arg(f->trackMs, 0, 'f', 1).arg(f->snapshotMs, 0, 'f', 1).arg(f->totalMs, 0, 'f', 0);
+    stats_->setText(tr("frame %1  t=%2 s   SIFT %3 / %4   stereo features %5   %6   %7 fps, view drawn in %8 ms")
                         .arg(f->index)
                         .arg(f->time_s, 0, 'f', 2)
                         .arg(f->leftSift)
                         .arg(f->rightSift)
                         .arg(f->features.size())
-                        .arg(f->siftMs, 0, 'f', 0)
-                        .arg(f->matchMs, 0, 'f', 1) +
+                        .arg(stages)
+                        .arg(rig_->measuredFps(), 0, 'f', 1)
+                        .arg(view_->lastPaintMs(), 0, 'f', 1) +
                     (f->detections.isEmpty() ? QString() : tr("   recognised: %1").arg(f->detections.front().object)));
+}
+
+void MainWindow::updateScene3D(const LiveFrame& f) {
+    Scene3D scene;
+    if (f.session.isEmpty()) {
+        // Preview: stereo features, coloured from near (warm) to far (cold).
+        for (const auto& feature : f.features) {
+            float t = std::clamp((feature.depth_m - 0.4f) / 1.6f, 0.f, 1.f);
+            scene.points.push_back({feature.position_m, QColor::fromHsvF(0.66f * t, 0.8f, 1.0f)});
+        }
+    } else {
+        // Teaching: trajectory heads and their recent 3D paths by label, then the snapshot's features.
+        for (const auto& t : f.tracks) {
+            scene.points.push_back({t.head_m, labelColour(t.label)});
+            if (t.trail_m.size() >= 2) scene.lines.push_back({{t.trail_m.begin(), t.trail_m.end()}, labelColour(t.label).darker(130)});
+        }
+        for (const auto& s : f.snapshot) scene.points.push_back({s.position_m, QColor(255, 255, 255)});
+        if (gripperPath_.size() >= 2) scene.lines.push_back({gripperPath_, QColor(255, 200, 40)});
+    }
+    // The workspace box (its 12 edges) and the two cameras' frustums, all in the left camera frame.
+    if (f.workspaceCorners_m.size() == 8)
+        for (int i = 0; i < 8; ++i)
+            for (int axis : {1, 2, 4})
+                if (!(i & axis)) scene.lines.push_back({{f.workspaceCorners_m[i], f.workspaceCorners_m[i | axis]}, QColor(90, 160, 255)});
+    if (f.focal_px > 0 && !f.resolution.isEmpty()) {
+        const float depth = 0.12f;
+        float hx = float(f.resolution.width()) / 2 / float(f.focal_px) * depth;
+        float hy = float(f.resolution.height()) / 2 / float(f.focal_px) * depth;
+        for (float cx : {0.f, float(f.baseline_m)}) {
+            QVector3D c(cx, 0, 0);
+            QVector3D k[4] = {{cx - hx, -hy, depth}, {cx + hx, -hy, depth}, {cx + hx, hy, depth}, {cx - hx, hy, depth}};
+            for (int i = 0; i < 4; ++i) {
+                scene.lines.push_back({{c, k[i]}, QColor(200, 200, 200)});
+                scene.lines.push_back({{k[i], k[(i + 1) % 4]}, QColor(200, 200, 200)});
+            }
+        }
+    }
+    for (const auto& d : f.detections) {
+        // A detection as a box at its position in the 3D view.
+        QVector3D h(0.04f, 0.04f, 0.04f);
+        scene.boxes.push_back({d.position_m - h, d.position_m + h, QColor(255, 60, 200)});
+    }
+    cloud_->setScene(scene);
+}
+
+QString MainWindow::describePoint(int index) const {
+    if (!lastFrame_ || index < 0) return {};
+    const LiveFrame& f = *lastFrame_;
+    auto xyz = [](const QVector3D& p) {
+        return QString("(%1, %2, %3) m").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3);
+    };
+    if (f.session.isEmpty()) {
+        if (index >= f.features.size()) return {};
+        const auto& p = f.features[index];
+        return tr("stereo feature at (%1, %2) px, disparity %3 px, 3D %4")
+            .arg(p.left.x(), 0, 'f', 1).arg(p.left.y(), 0, 'f', 1).arg(p.left.x() - p.right.x(), 0, 'f', 1)
+            .arg(xyz(p.position_m));
+    }
+    if (index < f.tracks.size()) {
+        const auto& t = f.tracks[index];
+        return tr("trajectory %1 (%2 features) at %3; %4")
+            .arg(t.id).arg(t.length).arg(xyz(t.head_m))
+            .arg(t.why.isEmpty() ? tr("not in a snapshot yet") : t.why);
+    }
+    index -= int(f.tracks.size());
+    if (index < f.snapshot.size())
+        return tr("snapshot feature at %1, labelled %2").arg(xyz(f.snapshot[index].position_m))
+            .arg(QString(featureLabelName(FeatureLabel(f.snapshot[index].label))));
+    return {};
 }
 
 }  // namespace heft::ui

@@ -1,6 +1,10 @@
 #pragma once
 // The Heft window: for now the live stereo view of the simulated rig with its statistics.
 #include <QMainWindow>
+#include <QVector3D>
+
+#include <atomic>
+#include <vector>
 
 #include <functional>
 #include <memory>
@@ -26,6 +30,8 @@ class StereoView;
 class PointCloudView;
 class RigPanel;
 class SettingsPanel;
+class SnapshotReview;
+struct LiveFrame;
 
 class MainWindow : public QMainWindow {
     Q_OBJECT
@@ -39,6 +45,10 @@ public:
     QPlainTextEdit* logView() const { return log_; }
     LiveEngine* engine() const { return engine_; }
     QAction* recognizeAction() const { return recognize_; }
+    QAction* pauseAction() const { return pause_; }
+    SnapshotReview* snapshotReview() const { return review_; }
+    QLabel* pickLabel() const { return pickInfo_; }
+    QLabel* statusLabel() const { return stats_; }
 
     // The teaching controls (for tests and scripting).
     QLineEdit* databaseEdit() const { return database_; }
@@ -59,6 +69,11 @@ public slots:
     // The selected object of the database list, renamed or deleted (after the operator confirms).
     bool renameSelected(const QString& to);
     bool deleteSelected();
+    // Opens the selected object's snapshots in the review panel.
+    bool reviewSelected();
+    void setPaused(bool paused);
+    // What is known about point `index` of the 3D view's scene (the last frame shown).
+    QString describePoint(int index) const;
     // Cross-object refinement (paper 1, 3.6) over everything the database holds, on a worker
     // thread; sessionEnded reports it.
     void refineObjects();
@@ -78,7 +93,15 @@ private:
     void setBusy(bool busy);
     // Runs an edit of the selected object in the database; its message goes to the log.
     bool editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit);
+    void updateScene3D(const LiveFrame& f);
     StereoView* view_ = nullptr;
+    SnapshotReview* review_ = nullptr;
+    QDockWidget* reviewDock_ = nullptr;
+    QLabel* pickInfo_ = nullptr;
+    QAction* pause_ = nullptr;
+    std::shared_ptr<const LiveFrame> lastFrame_;
+    std::vector<QVector3D> gripperPath_;  // this session's, left camera frame
+    std::shared_ptr<std::atomic<bool>> refineCancel_;
     PointCloudView* cloud_ = nullptr;
     RigPanel* rig_ = nullptr;
     SettingsPanel* settingsPanel_ = nullptr;

@@ -247,6 +247,7 @@ void PointCloudView::mousePressEvent(QMouseEvent* e) {
     auto& i = *vtk_->interactor;
     i.SetEventInformationFlipY(int(e->position().x() * dpr), int(e->position().y() * dpr),
                                e->modifiers() & Qt::ControlModifier, e->modifiers() & Qt::ShiftModifier);
+    pressAt_ = e->position().toPoint();
     if (e->button() == Qt::LeftButton) i.InvokeEvent(vtkCommand::LeftButtonPressEvent);
     else if (e->button() == Qt::RightButton) i.InvokeEvent(vtkCommand::RightButtonPressEvent);
     else if (e->button() == Qt::MiddleButton) i.InvokeEvent(vtkCommand::MiddleButtonPressEvent);
@@ -267,6 +268,8 @@ void PointCloudView::mouseReleaseEvent(QMouseEvent* e) {
     else if (e->button() == Qt::RightButton) i.InvokeEvent(vtkCommand::RightButtonReleaseEvent);
     else if (e->button() == Qt::MiddleButton) i.InvokeEvent(vtkCommand::MiddleButtonReleaseEvent);
     update();
+    if (e->button() == Qt::LeftButton && (e->position().toPoint() - pressAt_).manhattanLength() < 4)
+        if (int index = pick(e->position().toPoint()); index >= 0) emit picked(index);
 }
 
 void PointCloudView::wheelEvent(QWheelEvent* e) {

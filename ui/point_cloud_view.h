@@ -46,6 +46,11 @@ public:
     // Index into the scene's points of the point under a widget position (-1: none).
     int pick(QPoint at);
 
+signals:
+    // A click (press and release without dragging) on a point: its index in the scene's points.
+    void picked(int pointIndex);
+
+public:
     // VTK needs an OpenGL 3.2 core context: call before the QApplication is made.
     static void setDefaultSurfaceFormat();
 
@@ -62,6 +67,7 @@ private:
     struct Vtk;
     std::unique_ptr<Vtk> vtk_;
     bool cameraSet_ = false;
+    QPoint pressAt_;
 };
 
 }  // namespace heft::ui

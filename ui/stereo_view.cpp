@@ -2,13 +2,38 @@
 
 #include "ui/label_colours.h"
 
+#include <QElapsedTimer>
+#include <QMouseEvent>
 #include <QPainter>
+#include <QToolTip>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
 
 namespace heft::ui {
+
+namespace {
+
+const char* labelText(int label) {
+    switch (label) {
+        case 0: return "arm";
+        case 1: return "object";
+        case 2: return "background";
+        default: return "not snapshotted yet";
+    }
+}
+
+QString xyz(const QVector3D& p) {
+    return QString("(%1, %2, %3) m").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3);
+}
+
+}  // namespace
 
 StereoView::StereoView(QWidget* parent) : QWidget(parent) {
     setMinimumSize(640, 240);
     setAutoFillBackground(false);
+    setMouseTracking(true);  // hover descriptions
 }
 
 void StereoView::showFrame(LiveFramePtr frame) {
@@ -26,7 +51,108 @@ void StereoView::setShowMatches(bool on) {
     update();
 }
 
+void StereoView::setLayout(Layout l) {
+    layout_ = l;
+    resetZoom();
+}
+
+double StereoView::scale() const {
+    if (!frame_ || frame_->left.isNull()) return 1;
+    double w = frame_->left.width() * (layout_ == Layout::SideBySide ? 2 : 1), h = frame_->left.height();
+    return std::min(width() / w, height() / h) * zoom_;
+}
+
+QPointF StereoView::origin() const {
+    if (!frame_ || frame_->left.isNull()) return {};
+    double s = scale();
+    double w = frame_->left.width() * (layout_ == Layout::SideBySide ? 2 : 1), h = frame_->left.height();
+    return QPointF((width() - w * s) / 2, (height() - h * s) / 2) + pan_;
+}
+
+void StereoView::setZoom(double zoom, QPointF about) {
+    zoom = std::clamp(zoom, 1.0, 16.0);
+    double s0 = scale();
+    QPointF image = (about - origin()) / s0;
+    zoom_ = zoom;
+    pan_ = {};
+    QPointF wanted = about - image * scale();
+    pan_ = zoom_ == 1 ? QPointF() : wanted - origin();
+    update();
+}
+
+void StereoView::resetZoom() {
+    zoom_ = 1, pan_ = {};
+    update();
+}
+
+std::optional<QPointF> StereoView::toLeftImage(QPointF widget) const {
+    if (!frame_ || frame_->left.isNull() || layout_ == Layout::RightOnly) return std::nullopt;
+    QPointF p = (widget - origin()) / scale();
+    if (p.x() < 0 || p.y() < 0 || p.x() >= frame_->left.width() || p.y() >= frame_->left.height()) return std::nullopt;
+    return p;
+}
+
+QPointF StereoView::fromLeftImage(QPointF image) const { return origin() + image * scale(); }
+
+QString StereoView::describeAt(QPointF widget) const {
+    auto at = toLeftImage(widget);
+    if (!at) return {};
+    double reach = 6 / scale(), best = reach * reach;
+    const LiveTrack* track = nullptr;
+    for (const auto& t : frame_->tracks) {
+        QPointF d = t.head - *at;
+        if (double d2 = d.x() * d.x() + d.y() * d.y(); d2 < best) best = d2, track = &t;
+    }
+    if (track)
+        return tr("trajectory %1: %2 features long\n3D %3 (left camera)\nlabel: %4")
+            .arg(track->id).arg(track->length).arg(xyz(track->head_m))
+            .arg(track->why.isEmpty() ? QString(labelText(track->label)) : track->why);
+    const LiveFeature* feature = nullptr;
+    for (const auto& f : frame_->features) {
+        QPointF d = f.left - *at;
+        if (double d2 = d.x() * d.x() + d.y() * d.y(); d2 < best) best = d2, feature = &f;
+    }
+    if (feature)
+        return tr("stereo feature at (%1, %2) px, disparity %3 px\n3D %4 (left camera)")
+            .arg(feature->left.x(), 0, 'f', 1).arg(feature->left.y(), 0, 'f', 1)
+            .arg(feature->left.x() - feature->right.x(), 0, 'f', 1).arg(xyz(feature->position_m));
+    return {};
+}
+
+void StereoView::wheelEvent(QWheelEvent* e) {
+    double steps = e->angleDelta().y() / 120.0;
+    setZoom(zoom_ * std::pow(1.25, steps), e->position());
+    e->accept();
+}
+
+void StereoView::mousePressEvent(QMouseEvent* e) {
+    if (e->button() == Qt::LeftButton && zoom_ > 1) dragFrom_ = e->position();
+}
+
+void StereoView::mouseMoveEvent(QMouseEvent* e) {
+    if (dragFrom_) {
+        pan_ += e->position() - *dragFrom_;
+        dragFrom_ = e->position();
+        update();
+        return;
+    }
+    QString text = describeAt(e->position());
+    if (text.isEmpty()) QToolTip::hideText();
+    else QToolTip::showText(e->globalPosition().toPoint(), text, this);
+}
+
+void StereoView::mouseReleaseEvent(QMouseEvent*) { dragFrom_.reset(); }
+
+void StereoView::mouseDoubleClickEvent(QMouseEvent*) { resetZoom(); }
+
 void StereoView::paintEvent(QPaintEvent*) {
+    QElapsedTimer clock;
+    clock.start();
+    struct Timed {
+        QElapsedTimer& c;
+        double& ms;
+        ~Timed() { ms = c.nsecsElapsed() / 1e6; }
+    } timed{clock, paintMs_};
     QPainter p(this);
     p.fillRect(rect(), QColor(30, 30, 30));
     if (!frame_ || frame_->left.isNull()) {
@@ -34,13 +160,14 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.drawText(rect(), Qt::AlignCenter, tr("No frames yet: press Start"));
         return;
     }
-    const QSizeF img = frame_->left.size();
-    double scale = std::min(width() / (2 * img.width()), height() / img.height());
-    QPointF origin((width() - 2 * img.width() * scale) / 2, (height() - img.height() * scale) / 2);
-    p.translate(origin);
-    p.scale(scale, scale);
-    p.drawImage(QPointF(0, 0), frame_->left);
-    p.drawImage(QPointF(img.width(), 0), frame_->right);
+    const double w = frame_->left.width();
+    const bool leftShown = layout_ != Layout::RightOnly, rightShown = layout_ != Layout::LeftOnly;
+    const double rightAt = layout_ == Layout::SideBySide ? w : 0;  // x of the right image's origin
+    const double s = scale();
+    p.translate(origin());
+    p.scale(s, s);
+    if (leftShown) p.drawImage(QPointF(0, 0), frame_->left);
+    if (rightShown) p.drawImage(QPointF(rightAt, 0), frame_->right);
     // Aliased cosmetic pens, one state change per colour, primitives in batches: a frame of 2000
     // trails must cost the GUI thread only a few milliseconds (heft_gui_bench).
     auto cosmetic = [](QColor c, double width) {
@@ -49,10 +176,16 @@ void StereoView::paintEvent(QPaintEvent*) {
         pen.setWidthF(width <= 1 ? 0 : width);  // 0: the rasteriser's one-pixel fast path
         return pen;
     };
-    if (showMatches_ && overlay(Features) && !frame_->features.isEmpty()) {
+    if (overlay(Workspace) && leftShown && !frame_->workspaceEdges.isEmpty()) {
+        QPen pen = cosmetic(QColor(90, 160, 255), 1);
+        pen.setStyle(Qt::DashLine);
+        p.setPen(pen);
+        p.drawLines(frame_->workspaceEdges);
+    }
+    if (showMatches_ && overlay(Features) && layout_ == Layout::SideBySide && !frame_->features.isEmpty()) {
         QVector<QLineF> lines;
         lines.reserve(frame_->features.size());
-        for (const auto& f : frame_->features) lines.push_back(QLineF(f.left, f.right + QPointF(img.width(), 0)));
+        for (const auto& f : frame_->features) lines.push_back(QLineF(f.left, f.right + QPointF(w, 0)));
         // Opaque and dim: blending a translucent pen costs 15x as much on the raster engine.
         p.setPen(cosmetic(QColor(40, 110, 60), 1));
         p.drawLines(lines);
@@ -61,15 +194,16 @@ void StereoView::paintEvent(QPaintEvent*) {
         QVector<QRectF> marks;
         marks.reserve(2 * frame_->features.size());
         for (const auto& f : frame_->features) {
-            marks.push_back(QRectF(f.left - QPointF(2.5, 2.5), QSizeF(5, 5)));
-            marks.push_back(QRectF(f.right + QPointF(img.width() - 2.5, -2.5), QSizeF(5, 5)));
+            if (leftShown) marks.push_back(QRectF(f.left - QPointF(2.5, 2.5), QSizeF(5, 5)));
+            if (rightShown) marks.push_back(QRectF(f.right + QPointF(rightAt - 2.5, -2.5), QSizeF(5, 5)));
         }
         p.setPen(cosmetic(QColor(60, 220, 90), 1));
         p.setBrush(Qt::NoBrush);
         p.drawRects(marks);
     }
-    // Teaching: trajectory trails coloured by label (paper 1, Figure 5) and the snapshot's features.
-    for (int label = -1; label <= 2; ++label) {
+    // Teaching: trajectory trails coloured by label (paper 1, Figure 5) and the snapshot's features
+    // (left-image positions: drawn where the left image is).
+    for (int label = -1; label <= 2 && leftShown; ++label) {
         p.setPen(cosmetic(labelColour(label), 1));
         QVector<QRectF> heads;
         QVector<QLineF> segments;
@@ -88,20 +222,20 @@ void StereoView::paintEvent(QPaintEvent*) {
     p.setRenderHint(QPainter::Antialiasing);
     // Recognised objects: their inliers and their names at the inliers' centre.
     for (const auto& d : frame_->detections) {
-        if (!overlay(Detections)) break;
+        if (!overlay(Detections) || !leftShown) break;
         QPen in(QColor(255, 60, 200));
-        in.setWidthF(2 / scale);
+        in.setWidthF(2 / s);
         p.setPen(in);
         QPointF centre;
         for (const auto& q : d.inliers_px) p.drawEllipse(q, 4, 4), centre += q;
         if (!d.inliers_px.isEmpty()) centre /= d.inliers_px.size();
         QFont font = p.font();
-        font.setPointSizeF(12 / scale);
+        font.setPointSizeF(12 / s);
         font.setBold(true);
         p.setFont(font);
-        p.drawText(centre + QPointF(8, -8), tr("%1 (%2 inliers, %3 m)").arg(d.object).arg(d.inliers).arg(d.position_m.z(), 0, 'f', 2));
+        p.drawText(centre + QPointF(8, -8), tr("%1 (%2 inliers, %3)").arg(d.object).arg(d.inliers).arg(xyz(d.position_m)));
     }
-    if (!overlay(Gripper)) return;
+    if (!overlay(Gripper) || !leftShown) return;
     p.setPen(cosmetic(QColor(255, 200, 40), 2));
     p.drawLine(frame_->gripperImage - QPointF(8, 0), frame_->gripperImage + QPointF(8, 0));
     p.drawLine(frame_->gripperImage - QPointF(0, 8), frame_->gripperImage + QPointF(0, 8));

@@ -1,9 +1,13 @@
 #pragma once
-// The live stereo view: left and right images side by side, stereo features on both, a line for
-// each correspondence, and the gripper's reported position.
+// The live stereo view: left and right images (side by side, or one of them), stereo features,
+// correspondences, trajectory trails coloured by label, snapshot markers, the workspace region and
+// the gripper's reported position. Wheel zooms about the cursor, dragging pans, a double click
+// fits the images again; hovering a trajectory or feature shows what is known about it.
 #include "ui/live_frame.h"
 
 #include <QWidget>
+
+#include <optional>
 
 namespace heft::ui {
 
@@ -15,18 +19,45 @@ public:
     LiveFramePtr frame() const { return frame_; }
     void setShowMatches(bool on);
     // Overlays the operator can toggle.
-    enum Overlay { Features = 1, Trails = 2, Snapshots = 4, Gripper = 8, Detections = 16 };
+    enum Overlay { Features = 1, Trails = 2, Snapshots = 4, Gripper = 8, Detections = 16, Workspace = 32 };
     void setOverlay(Overlay o, bool on);
     bool overlay(Overlay o) const { return overlays_ & o; }
+    enum class Layout { SideBySide, LeftOnly, RightOnly };
+    void setLayout(Layout l);
+    Layout imageLayout() const { return layout_; }
+    // Zoom factor over the fitted view (1: both images fit) and the pan in widget pixels.
+    void setZoom(double zoom, QPointF about);
+    double zoom() const { return zoom_; }
+    void resetZoom();
+    // Widget position -> left-image pixel (nullopt outside the left image), and back.
+    std::optional<QPointF> toLeftImage(QPointF widget) const;
+    QPointF fromLeftImage(QPointF image) const;
+    // What hovering at a widget position shows (empty: nothing there).
+    QString describeAt(QPointF widget) const;
+    // What the last paint cost the GUI thread, in milliseconds.
+    double lastPaintMs() const { return paintMs_; }
     QSize sizeHint() const override { return {1280, 480}; }
 
 protected:
     void paintEvent(QPaintEvent*) override;
+    void wheelEvent(QWheelEvent* e) override;
+    void mousePressEvent(QMouseEvent* e) override;
+    void mouseMoveEvent(QMouseEvent* e) override;
+    void mouseReleaseEvent(QMouseEvent* e) override;
+    void mouseDoubleClickEvent(QMouseEvent* e) override;
 
 private:
+    // Image-to-widget: scale and origin of the left image's (0, 0).
+    double scale() const;
+    QPointF origin() const;
     LiveFramePtr frame_;
     bool showMatches_ = false;  // dense: the operator turns them on
-    int overlays_ = Features | Trails | Snapshots | Gripper | Detections;
+    int overlays_ = Features | Trails | Snapshots | Gripper | Detections | Workspace;
+    Layout layout_ = Layout::SideBySide;
+    double zoom_ = 1;
+    QPointF pan_;
+    std::optional<QPointF> dragFrom_;
+    double paintMs_ = 0;
 };
 
 }  // namespace heft::ui

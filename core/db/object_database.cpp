@@ -569,6 +569,15 @@ cv::Mat ObjectDatabase::snapshotImage(int64_t snapshotId, int imreadFlags) const
     return image;
 }
 
+std::map<std::string, int64_t> ObjectDatabase::thumbnailSnapshots() const {
+    std::map<std::string, int64_t> out;
+    Statement q(db_, "SELECT o.name, s.id FROM snapshots s JOIN snapshot_images i ON i.snapshot_id = s.id JOIN "
+                     "sessions se ON s.session_id = se.id JOIN objects o ON se.object_id = o.id WHERE se.ended IS "
+                     "NOT NULL ORDER BY o.id, se.id DESC, s.number");
+    while (q.step()) out.emplace(q.text(0), q.integer(1));  // the first row per object wins
+    return out;
+}
+
 void ObjectDatabase::applyReview(const std::vector<SnapshotReview>& edits) {
     Transaction t(*this);
     for (const auto& e : edits) {

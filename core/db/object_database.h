@@ -15,6 +15,7 @@
 #include "core/teach/refiner.h"
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -101,6 +102,8 @@ public:
     // A snapshot's left image (empty when none was kept); imreadFlags as cv::imdecode's, e.g.
     // cv::IMREAD_REDUCED_COLOR_4 for a quarter-size thumbnail decoded at a quarter of the cost.
     cv::Mat snapshotImage(int64_t snapshotId, int imreadFlags) const;
+    // Per taught object, the first snapshot that kept an image (for thumbnails).
+    std::map<std::string, int64_t> thumbnailSnapshots() const;
     // The operator's review of snapshots, in one transaction: labels set by hand (kept over every
     // stage's verdict, refinement included) and snapshots dropped (the others renumbered).
     void applyReview(const std::vector<SnapshotReview>& edits);

@@ -1,5 +1,7 @@
 #include "core/teach/snapshot.h"
 
+#include <cstdio>
+
 namespace heft {
 
 const char* featureLabelName(FeatureLabel l) {
@@ -17,6 +19,35 @@ FeatureLabel labelWith(const SnapshotFeature& f, bool motionFilter) {
     if (f.armMatch || f.armShape || f.refinedAway) return FeatureLabel::Arm;
     if (motionFilter && !f.pathKept) return FeatureLabel::Background;
     return FeatureLabel::Object;
+}
+
+std::string labelReason(const SnapshotFeature& f) {
+    char buf[160];
+    auto path = [&] {
+        if (std::isnan(f.pathDistance_m)) return std::string("its path was not compared");
+        std::snprintf(buf, sizeof buf, "its path is %.1f cm from the arm's over %d frames", 100 * f.pathDistance_m,
+                      int(f.pathFrames));
+        return std::string(buf);
+    };
+    std::string name = featureLabelName(f.label);
+    if (f.operatorSet) return name + ": set by the operator";
+    if (!f.inWorkspace) return name + ": outside the arm's workspace";
+    if (f.label == FeatureLabel::Arm) {
+        if (f.refinedAway) return name + ": cross-object refinement found it on another object too";
+        if (f.armMatch) {
+            std::snprintf(buf, sizeof buf, "%s: matches the arm database (ratio %.2f)", name.c_str(), f.armRatio);
+            return buf;
+        }
+        if (f.armShape) return name + ": where arm training saw the arm at this pose";
+        return name + ": its trajectory mostly matches the arm database";
+    }
+    if (f.label == FeatureLabel::Background) return name + ": " + path() + ", beyond the motion filter's threshold";
+    std::string r = name + ": moves with the arm; " + path();
+    if (!std::isnan(f.armRatio)) {
+        std::snprintf(buf, sizeof buf, "; no arm match (ratio %.2f)", f.armRatio);
+        r += buf;
+    }
+    return r;
 }
 
 size_t Snapshot::count(FeatureLabel l) const {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace heft {
@@ -35,6 +36,8 @@ struct SnapshotFeature {
 
 // The label a feature gets with the background motion filter on or off (refinement included).
 FeatureLabel labelWith(const SnapshotFeature& f, bool motionFilter);
+// Why the feature got its label, for an operator: "arm: matches the arm database (ratio 0.62)".
+std::string labelReason(const SnapshotFeature& f);
 
 struct Snapshot {
     int64_t id = 0;  // row in the object database (0: not stored)

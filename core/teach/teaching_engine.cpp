@@ -166,7 +166,10 @@ std::vector<TrackView> TeachingEngine::trackViews() const {
         v.head_m = t->head.position_m.cast<float>();
         v.length = t->length;
         size_t n = std::min<size_t>(t->path.size(), 12);
-        for (size_t k = t->path.size() - n; k < t->path.size(); ++k) v.trail.push_back(project(t->path[k].position_m));
+        for (size_t k = t->path.size() - n; k < t->path.size(); ++k) {
+            v.trail.push_back(project(t->path[k].position_m));
+            v.trail_m.push_back(t->path[k].position_m.cast<float>());
+        }
         views.push_back(std::move(v));
     }
     return views;

@@ -51,6 +51,7 @@ struct TrackView {
     Eigen::Vector3f head_m;          // left camera frame
     int64_t length = 0;              // features in the trajectory
     std::vector<cv::Point2f> trail;  // recent left-image positions, oldest first
+    std::vector<Eigen::Vector3f> trail_m;  // the same positions in the left camera frame
 };
 
 struct StageTimings {

@@ -32,7 +32,7 @@ std::shared_ptr<LiveFrame> benchFrame() {
             QPointF p(x(rng), y(rng));
             f->features.push_back({p, p - QPointF(40, 0), 0.8f, {}});
         }
-        for (int i = 0; i < 80; ++i) f->snapshot.push_back({QPointF(x(rng), y(rng)), i % 3});
+        for (int i = 0; i < 80; ++i) f->snapshot.push_back({QPointF(x(rng), y(rng)), {}, i % 3});
         return f;
 }
 
