@@ -336,7 +336,7 @@ void MainWindow::setBusy(bool busy) {
     teachButton_->setEnabled(!busy);
     startAction_->setEnabled(!busy);
     stopAction_->setEnabled(busy);
-    pause_->setEnabled(busy && engine_->running());
+    pause_->setEnabled(busy);
     rig_->setRunning(busy, false);
     if (!busy) {
         QSignalBlocker block(pause_);
@@ -437,6 +437,7 @@ void MainWindow::refineObjects() {
     RefineParams params = settings_.refine;
     params.enabled = true;
     setBusy(true);
+    pause_->setEnabled(false);  // nothing to hold: refinement runs to its end or is cancelled
     progress_->setRange(0, 0);  // busy: refinement reports no steps
     progress_->setFormat(tr("refining"));
     log(tr("refinement started (Stop cancels it: nothing is written)"));

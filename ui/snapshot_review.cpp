@@ -47,6 +47,7 @@ SnapshotReview::SnapshotReview(QWidget* parent) : QWidget(parent) {
     right->addWidget(summary_);
     auto* buttons = new QHBoxLayout;
     drop_ = new QPushButton(tr("Drop snapshot"), this);
+    drop_->setObjectName("dropSnapshot");
     save_ = new QPushButton(tr("Save review"), this);
     save_->setObjectName("saveReview");
     discard_ = new QPushButton(tr("Discard changes"), this);

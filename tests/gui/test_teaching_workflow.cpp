@@ -8,9 +8,13 @@
 #include "ui/point_cloud_view.h"
 #include "ui/rig_panel.h"
 #include "ui/settings_panel.h"
+#include "ui/snapshot_review.h"
 #include "ui/stereo_view.h"
 
+#include <QAction>
 #include <QApplication>
+#include <QFileInfo>
+#include <QWheelEvent>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPlainTextEdit>
@@ -56,6 +60,21 @@ private slots:
         window.teachObject();
         // Trails and snapshot markers appear while it runs.
         QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() && !window.stereoView()->frame()->tracks.isEmpty(), 60000);
+        {
+            // Hovering a trajectory's head describes it; the wheel zooms about the cursor.
+            ui::StereoView* view = window.stereoView();
+            ui::LiveFramePtr shown = view->frame();
+            QPointF at = view->fromLeftImage(shown->tracks.front().head);
+            QVERIFY2(view->describeAt(at).startsWith("trajectory"), qPrintable(view->describeAt(at)));
+            QPointF before = *view->toLeftImage(at);
+            QWheelEvent wheel(at, view->mapToGlobal(at), QPoint(), QPoint(0, 240), Qt::NoButton, Qt::NoModifier,
+                              Qt::NoScrollPhase, false);
+            QApplication::sendEvent(view, &wheel);
+            QVERIFY(view->zoom() > 1.4);
+            QVERIFY((*view->toLeftImage(at) - before).manhattanLength() < 0.5);
+            view->resetZoom();
+            QCOMPARE(view->zoom(), 1.0);
+        }
         QVERIFY(ended.wait(180000));
         QCOMPARE(ended.takeFirst().at(0).toBool(), true);
         QVERIFY2(window.lastSessionMessage().contains("3 snapshots"), qPrintable(window.lastSessionMessage()));
@@ -96,6 +115,36 @@ private slots:
             window.grab().save(qEnvironmentVariable("HEFT_GUI_SHOTS") + "/recognition.png");
         window.stop();
 
+        // The database browser shows a thumbnail; the review panel opened on the new object. A click
+        // on a feature changes its label, a snapshot is dropped, Save writes both.
+        QVERIFY(!window.objectList()->item(1)->icon().isNull());
+        ui::SnapshotReview* review = window.snapshotReview();
+        QCOMPARE(review->object(), QString("mug"));
+        QCOMPARE(review->snapshotCount(), 3);
+        review->selectSnapshot(0);
+        Snapshot first = stored.taughtObjects()[0].snapshots[0];
+        QVERIFY(!first.imageJpeg.empty());
+        int wasLabel = int(first.features[0].label);
+        QPointF featureAt(first.features[0].feature.left.pt.x, first.features[0].feature.left.pt.y);
+        QTRY_VERIFY(review->canvas()->isVisible() && review->canvas()->width() > 100);
+        QTest::mouseClick(review->canvas(), Qt::LeftButton, {}, review->canvas()->fromImage(featureAt).toPoint());
+        QVERIFY(review->labelOf(0) != wasLabel);
+        int setLabel = review->labelOf(0);
+        review->selectSnapshot(2);
+        QTest::mouseClick(review->findChild<QPushButton*>("dropSnapshot"), Qt::LeftButton);
+        QCOMPARE(review->pendingChanges(), 2);
+        QTest::mouseClick(review->findChild<QPushButton*>("saveReview"), Qt::LeftButton);
+        QVERIFY2(review->message().contains("1 labels set by hand, 1 snapshots dropped"), qPrintable(review->message()));
+        {
+            db::ObjectDatabase reviewed(db.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+            auto mug = *reviewed.taughtObject("mug");
+            QCOMPARE(mug.snapshots.size(), size_t(2));
+            QCOMPARE(int(mug.snapshots[0].features[0].label), setLabel);
+            QVERIFY(mug.snapshots[0].features[0].operatorSet);
+            QVERIFY(reviewed.check().empty());
+        }
+        QVERIFY(window.objectList()->item(1)->text().startsWith("mug: 2 snapshots"));
+
         // Refinement needs two objects: refused with a message, the database unchanged.
         window.refineObjects();
         QVERIFY(ended.wait(30000));
@@ -105,7 +154,7 @@ private slots:
         // The database browser renames (a taken name is refused) and deletes.
         window.objectList()->setCurrentRow(1);
         QVERIFY(window.renameSelected("blue mug"));
-        QVERIFY(window.objectList()->item(1)->text().startsWith("blue mug: 3 snapshots"));
+        QVERIFY(window.objectList()->item(1)->text().startsWith("blue mug: 2 snapshots"));
         window.objectList()->setCurrentRow(1);
         QVERIFY(window.deleteSelected());
         QCOMPARE(window.objectList()->count(), 1);
@@ -144,11 +193,38 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
         auto* estop = window.findChild<QPushButton*>("emergencyStop");
         QVERIFY(estop && estop->isVisible() && estop->isEnabled());
+        // Pause holds the session (no frames taken, the arm holds); resume goes on.
+        window.pauseAction()->trigger();
+        QVERIFY(window.engine()->paused());
+        QTest::qWait(300);
+        qint64 held = window.engine()->framesProcessed();
+        QTest::qWait(800);
+        QVERIFY(window.engine()->framesProcessed() <= held + 1);
+        window.pauseAction()->trigger();
+        QVERIFY(!window.engine()->paused());
+        QTRY_VERIFY_WITH_TIMEOUT(window.engine()->framesProcessed() > held + 1, 30000);
         QTest::mouseClick(estop, Qt::LeftButton);
         QVERIFY(!window.engine()->running());
         db::ObjectDatabase stored(dir.filePath("objects.heftdb").toStdString(), db::ObjectDatabase::Access::ReadOnly);
         QVERIFY(stored.check().empty());
         QVERIFY(!stored.armFeatures());  // the interrupted training is not the arm database
+    }
+
+    // The camera panel loads a calibration for the simulated rig, or says why not and keeps its own.
+    void cameraPanelLoadsCalibration() {
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        double focal = settings.sim.focal_px;
+        QVERIFY(!window.rigPanel()->loadCalibration("/nonexistent/calib.yml"));
+        QVERIFY2(window.rigPanel()->message().contains("/nonexistent/calib.yml"), qPrintable(window.rigPanel()->message()));
+        QCOMPARE(settings.sim.focal_px, focal);
+        QVERIFY(window.statusLabel()->text().contains("did not load"));
+        QString calib = QString(HEFT_SHARED_DATA) + "/stereo/middlebury-motorcycle/calib.txt";
+        if (!QFileInfo::exists(calib)) QSKIP("../shared/data/stereo/middlebury-motorcycle is absent");
+        QVERIFY2(window.rigPanel()->loadCalibration(calib), qPrintable(window.rigPanel()->message()));
+        QCOMPARE(settings.sim.focal_px, 994.978);  // the file's
+        QCOMPARE(settings.sim.width, 741);
+        QVERIFY(window.rigPanel()->calibrationLabel()->text().contains("calib.txt"));
     }
 };
 
