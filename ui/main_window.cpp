@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "core/teach/refiner.h"
 #include "hw/settings.h"
+#include "ui/experiment_runner.h"
 #include "ui/image_convert.h"
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
@@ -135,6 +136,39 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     viewMenu->addAction(tr("Fit images (reset zoom)"), QKeySequence(Qt::Key_0), view_, &StereoView::resetZoom);
     viewMenu->addSeparator();
     viewMenu->addAction(tr("Reset 3D view"), cloud_, &PointCloudView::resetView);
+    // The paper's evaluation, run from the window on the simulated rig.
+    heftExecutable_ = QCoreApplication::applicationFilePath();
+    experiments_ = new ExperimentRunner(this);
+    QMenu* expMenu = menuBar()->addMenu(tr("&Experiments"));
+    const std::pair<const char*, const char*> runs[] = {{"table1", QT_TR_NOOP("Table 1: arm and object features...")},
+                                                        {"table2", QT_TR_NOOP("Table 2: a moving distractor...")},
+                                                        {"table3", QT_TR_NOOP("Table 3: refinement across objects...")},
+                                                        {"fig8", QT_TR_NOOP("Figure 8: autonomous vs manual database...")}};
+    for (const auto& [name, label] : runs)
+        expMenu->addAction(tr(label), this, [this, name = QString(name)] {
+            bool ok = true;
+            int objects = 3;
+            if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS"))
+                objects = QInputDialog::getInt(this, tr("Experiment %1").arg(name), tr("Objects (the paper: 10)"), 3, 2, 10, 1, &ok);
+            if (!ok) return;
+            QString out = QDir(userDataDir()).filePath(
+                QString("experiments/%1-%2.json").arg(name, QDateTime::currentDateTime().toString("yyyyMMdd-hhmmss")));
+            runExperiment(name, objects, out);
+        });
+    connect(experiments_, &ExperimentRunner::progress, this, [this](int value, int maximum, const QString& line) {
+        if (maximum > 0) progress_->setRange(0, maximum), progress_->setValue(value);
+        progress_->setFormat(tr("%v / %m"));
+        counts_->setText(line);
+    });
+    connect(experiments_, &ExperimentRunner::finished, this, [this](bool ok, const QString& message) {
+        lastMessage_ = message;
+        log(message), stats_->setText(message.section('\n', 0, 0));
+        counts_->setText(message);
+        progress_->setRange(0, 1), progress_->setValue(ok ? 1 : 0);
+        progress_->setFormat(ok ? tr("done") : tr("not done"));
+        setBusy(false);
+        emit sessionEnded(ok);
+    });
     stopAction_->setEnabled(false);
     // Always visible, always enabled: stops the engine and the arm whatever is running.
     auto* estop = new QPushButton(tr("EMERGENCY STOP"), this);
@@ -231,6 +265,7 @@ void MainWindow::start() {
 void MainWindow::stop() {
     engine_->stop();
     if (refineCancel_) *refineCancel_ = true;
+    experiments_->cancel();
     startAction_->setEnabled(true);
     stopAction_->setEnabled(false);
     {
@@ -398,6 +433,7 @@ void MainWindow::teachObject() {
 void MainWindow::emergencyStop() {
     engine_->stop();  // joins the engine thread: the arm is stopped by the session before it ends
     if (refineCancel_) *refineCancel_ = true;
+    experiments_->cancel();
     setBusy(false);
     stats_->setText(tr("Emergency stop: engine and arm stopped"));
     log(tr("EMERGENCY STOP: engine and arm stopped"));
@@ -503,6 +539,28 @@ bool MainWindow::deleteSelected() {
         database.deleteObject(name);
         return tr("deleted '%1'").arg(QString::fromStdString(name));
     });
+}
+
+void MainWindow::runExperiment(const QString& name, int objects, const QString& jsonOut, const QStringList& extraArgs) {
+    if (engine_->running() || experiments_->running()) {
+        lastMessage_ = tr("Stop what is running before starting an experiment");
+        log(lastMessage_), stats_->setText(lastMessage_);
+        emit sessionEnded(false);
+        return;
+    }
+    QDir().mkpath(QFileInfo(jsonOut).absolutePath());
+    setBusy(true);
+    pause_->setEnabled(false);
+    progress_->setRange(0, 0);
+    progress_->setFormat(tr("starting"));
+    log(tr("experiment %1 with %2 objects started (Stop cancels it)").arg(name).arg(objects));
+    // The experiment runs with the parameters as the window has them: every one changed is passed on.
+    QStringList args{"--objects", QString::number(objects)};
+    for (const auto& p : settings_.registry().list())
+        if (std::string v = settings_.registry().get(p.name); v != p.defaultValue)
+            args << "--set" << QString::fromStdString(p.name + "=" + v);
+    args << extraArgs;
+    experiments_->start(heftExecutable_, name, args, jsonOut);
 }
 
 bool MainWindow::reviewSelected() {

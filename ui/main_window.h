@@ -1,6 +1,7 @@
 #pragma once
 // The Heft window: for now the live stereo view of the simulated rig with its statistics.
 #include <QMainWindow>
+#include <QStringList>
 #include <QVector3D>
 
 #include <atomic>
@@ -31,6 +32,7 @@ class PointCloudView;
 class RigPanel;
 class SettingsPanel;
 class SnapshotReview;
+class ExperimentRunner;
 struct LiveFrame;
 
 class MainWindow : public QMainWindow {
@@ -72,6 +74,12 @@ public slots:
     // Opens the selected object's snapshots in the review panel.
     bool reviewSelected();
     void setPaused(bool paused);
+    // One of the paper's experiments (table1, table2, table3, fig8) with `objects` objects, run
+    // by the heft executable in a child process; the result JSON goes to jsonOut. sessionEnded
+    // reports it; Stop cancels it.
+    void runExperiment(const QString& name, int objects, const QString& jsonOut, const QStringList& extraArgs = {});
+    void setHeftExecutable(const QString& path) { heftExecutable_ = path; }
+    QProgressBar* progressBar() const { return progress_; }
     // What is known about point `index` of the 3D view's scene (the last frame shown).
     QString describePoint(int index) const;
     // Cross-object refinement (paper 1, 3.6) over everything the database holds, on a worker
@@ -102,6 +110,8 @@ private:
     std::shared_ptr<const LiveFrame> lastFrame_;
     std::vector<QVector3D> gripperPath_;  // this session's, left camera frame
     std::shared_ptr<std::atomic<bool>> refineCancel_;
+    ExperimentRunner* experiments_ = nullptr;
+    QString heftExecutable_;
     PointCloudView* cloud_ = nullptr;
     RigPanel* rig_ = nullptr;
     SettingsPanel* settingsPanel_ = nullptr;

@@ -20,6 +20,7 @@
 #include <QPlainTextEdit>
 #include <QTreeWidget>
 #include <QListWidget>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QSpinBox>
@@ -208,6 +209,33 @@ private slots:
         db::ObjectDatabase stored(dir.filePath("objects.heftdb").toStdString(), db::ObjectDatabase::Access::ReadOnly);
         QVERIFY(stored.check().empty());
         QVERIFY(!stored.armFeatures());  // the interrupted training is not the arm database
+    }
+
+    // An experiment from the Experiments menu runs in a child process: its progress drives the bar,
+    // its result lands in the log; Stop cancels another one at once and leaves no result file.
+    void experimentFromTheWindow() {
+        QTemporaryDir dir;
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        window.setHeftExecutable(HEFT_EXECUTABLE);
+        window.show();
+        QSignalSpy ended(&window, &ui::MainWindow::sessionEnded);
+        QString out = dir.filePath("table1.json");
+        window.runExperiment("table1", 2, out, {"--snapshots", "3"});
+        QTRY_VERIFY_WITH_TIMEOUT(window.progressBar()->maximum() > 0 && window.progressBar()->value() > 0, 120000);
+        QVERIFY(ended.wait(300000));
+        QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
+        QVERIFY(QFileInfo::exists(out));
+        QVERIFY2(window.logView()->toPlainText().contains("baseline: true arm"), qPrintable(window.logView()->toPlainText()));
+
+        QString cancelled = dir.filePath("fig8.json");
+        window.runExperiment("fig8", 2, cancelled);
+        QTest::qWait(500);
+        window.stop();
+        QVERIFY(ended.wait(30000));
+        QCOMPARE(ended.takeFirst().at(0).toBool(), false);
+        QVERIFY(window.lastSessionMessage().contains("cancelled"));
+        QVERIFY(!QFileInfo::exists(cancelled));
     }
 
     // The camera panel loads a calibration for the simulated rig, or says why not and keeps its own.
