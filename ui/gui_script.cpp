@@ -3,7 +3,10 @@
 #include "core/error.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
+#include "ui/snapshot_review.h"
 #include "ui/stereo_view.h"
+
+#include <QListWidget>
 
 #include <QAction>
 #include <QDir>
@@ -51,6 +54,8 @@ void GuiScript::screenshot(const QString& name) {
     window_.grab().save(QDir(dir_).filePath(name + "-window.png"));
     window_.stereoView()->grab().save(QDir(dir_).filePath(name + "-stereo.png"));
     window_.cloudView()->grabFramebuffer().save(QDir(dir_).filePath(name + "-3d.png"));
+    if (window_.snapshotReview()->snapshotCount() > 0)
+        window_.snapshotReview()->grab().save(QDir(dir_).filePath(name + "-review.png"));
 }
 
 void GuiScript::next() {
@@ -102,6 +107,29 @@ void GuiScript::next() {
             next();
         });
         timer->start(100);
+        return;
+    } else if (cmd == "review") {
+        // Opens NAME's snapshots in the review panel, as the browser's Review button does.
+        auto items = window_.objectList()->findItems(arg + ":", Qt::MatchStartsWith);
+        if (items.isEmpty()) return fail("the database list has no object '" + arg + "'");
+        window_.objectList()->setCurrentItem(items.front());
+        if (!window_.reviewSelected()) return fail(window_.lastSessionMessage());
+    } else if (cmd == "view") {
+        // view both|left|right [ZOOM]: the stereo view's layout and zoom (about its centre).
+        auto* view = window_.stereoView();
+        QString which = arg.section(' ', 0, 0);
+        if (which == "left") view->setLayout(StereoView::Layout::LeftOnly);
+        else if (which == "right") view->setLayout(StereoView::Layout::RightOnly);
+        else if (which == "both") view->setLayout(StereoView::Layout::SideBySide);
+        else return fail("view takes both, left or right, not '" + which + "'");
+        if (QString z = arg.section(' ', 1, 1); !z.isEmpty()) view->setZoom(z.toDouble(), QPointF(view->width() / 2.0, view->height() / 2.0));
+    } else if (cmd == "experiment") {
+        // experiment NAME OBJECTS [more arguments]: runs it as the Experiments menu does, waits.
+        QStringList words = arg.split(' ', Qt::SkipEmptyParts);
+        if (words.size() < 2) return fail("experiment takes NAME OBJECTS");
+        QString out = QDir(dir_.isEmpty() ? QDir::tempPath() : dir_).filePath(words[0] + ".json");
+        waiting_ = true;
+        window_.runExperiment(words[0], words[1].toInt(), out, words.mid(2));
         return;
     } else if (cmd == "set") {
         if (!window_.setParameter(arg)) return fail(window_.lastSessionMessage());

@@ -82,7 +82,8 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     log_ = new QPlainTextEdit(this);
     log_->setReadOnly(true);
     log_->setMaximumBlockCount(2000);
-    addDock(tr("Log"), "dockLog", log_, Qt::BottomDockWidgetArea);
+    auto* logDock = addDock(tr("Log"), "dockLog", log_, Qt::BottomDockWidgetArea);
+    resizeDocks({logDock}, {110}, Qt::Vertical);  // the stereo view gets the height (until the layout is restored)
     tabifyDockWidget(rigDock, findChild<QDockWidget*>("dockTeaching"));
     tabifyDockWidget(settingsDock, findChild<QDockWidget*>("dock3d"));
     tabifyDockWidget(findChild<QDockWidget*>("dock3d"), reviewDock_);

@@ -180,7 +180,10 @@ void StereoView::paintEvent(QPaintEvent*) {
         QPen pen = cosmetic(QColor(90, 160, 255), 1);
         pen.setStyle(Qt::DashLine);
         p.setPen(pen);
+        p.save();
+        p.setClipRect(QRectF(QPointF(0, 0), QSizeF(frame_->left.size())));  // edges leave the image
         p.drawLines(frame_->workspaceEdges);
+        p.restore();
     }
     if (showMatches_ && overlay(Features) && layout_ == Layout::SideBySide && !frame_->features.isEmpty()) {
         QVector<QLineF> lines;

@@ -25,11 +25,13 @@ set sim.object_index=0
 expect-recognized cube 0 30
 recognize on
 preview 1
+review can 1
+view left 2
 screenshot s
 quit
 SCRIPT
 xvfb-run -a -s "-screen 0 1920x1080x24" "$heft" gui --script "$dir/run.script" --screenshot "$dir/shots"
-for view in window stereo 3d; do
+for view in window stereo 3d review; do
   test -s "$dir/shots/s-$view.png" || { echo "missing screenshot s-$view.png"; exit 1; }
 done
 "$heft" db check "$dir/objects.heftdb"
