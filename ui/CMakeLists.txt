@@ -12,6 +12,7 @@ add_library(heft_ui STATIC
   gui_script.cpp
   user_paths.cpp
   snapshot_review.cpp
+  scene_of_frame.cpp
   experiment_runner.cpp
   live_frame.h
   live_engine.h

@@ -228,6 +228,11 @@ void LiveEngine::loop(QString recognitionDatabase) {
                     ld.object = QString::fromStdString(d.object), ld.matches = d.matches, ld.inliers = d.inliers;
                     for (int i : d.inlierFeatures) ld.inliers_px.push_back(QPointF(scene.points[size_t(i)].x, scene.points[size_t(i)].y));
                     if (d.position_m) ld.position_m = QVector3D(float(d.position_m->x()), float(d.position_m->y()), float(d.position_m->z()));
+                    if (d.pose) {
+                        Eigen::AngleAxisd r(d.pose->rotation());
+                        ld.rotationAxis = QVector3D(float(r.axis().x()), float(r.axis().y()), float(r.axis().z()));
+                        ld.rotation_deg = r.angle() * 180.0 / M_PI;
+                    }
                     out->detections.push_back(std::move(ld));
                 }
                 if (rec.featureCount() == 0) out->recognitionNote = tr("the database holds no object features yet");

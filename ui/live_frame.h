@@ -44,6 +44,9 @@ struct LiveDetection {
     int matches = 0, inliers = 0;
     QVector<QPointF> inliers_px;
     QVector3D position_m;
+    // The rotation from the learned view to the scene, as an axis and an angle.
+    QVector3D rotationAxis;
+    double rotation_deg = 0;
 };
 
 struct LiveFrame {

@@ -67,6 +67,17 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     speed_->setValue(settings_.sim.arm_speed_mps);
     // The speed of the next session's square path (the workspace's speed limit still applies).
     connect(speed_, &QDoubleSpinBox::valueChanged, this, [this](double v) { settings_.sim.arm_speed_mps = v; });
+    side_ = new QDoubleSpinBox(arm);
+    side_->setObjectName("pathSide");
+    side_->setRange(0, 1.0);
+    side_->setSingleStep(0.05);
+    side_->setDecimals(2);
+    side_->setSuffix(" m");
+    side_->setSpecialValueText(tr("the scene's"));
+    side_->setValue(settings_.sim.path_side_m);
+    side_->setToolTip(tr("Side of the square path of the next session; the arm refuses a path that leaves its workspace. "
+                         "Train the arm and teach with the same path."));
+    connect(side_, &QDoubleSpinBox::valueChanged, this, [this](double v) { settings_.sim.path_side_m = v; });
     pause_ = new QPushButton(tr("Pause"), arm);
     pause_->setObjectName("pauseArm");
     pause_->setCheckable(true);
@@ -78,6 +89,7 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     af->addRow(tr("State"), armState_);
     af->addRow(tr("Gripper"), gripper_);
     af->addRow(tr("Motion"), motion_);
+    af->addRow(tr("Path side"), side_);
     af->addRow(tr("Speed"), speed_);
     af->addRow(tr("Limits"), limits_);
     af->addRow(QString(), pause_);

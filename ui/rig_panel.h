@@ -41,7 +41,7 @@ private:
     hw::Settings& settings_;
     QLabel *source_, *resolution_, *rate_, *calibration_, *exposure_;
     QLabel *armState_, *gripper_, *motion_, *limits_;
-    QDoubleSpinBox* speed_;
+    QDoubleSpinBox *speed_, *side_;
     QPushButton *start_, *stop_, *pause_;
     QString calibrationFile_, message_;
     QElapsedTimer clock_;

@@ -236,7 +236,9 @@ void StereoView::paintEvent(QPaintEvent*) {
         font.setPointSizeF(12 / s);
         font.setBold(true);
         p.setFont(font);
-        p.drawText(centre + QPointF(8, -8), tr("%1 (%2 inliers, %3)").arg(d.object).arg(d.inliers).arg(xyz(d.position_m)));
+        p.drawText(centre + QPointF(8, -8), tr("%1 (%2 inliers) at %3, turned %4° from its view")
+                                                .arg(d.object).arg(d.inliers).arg(xyz(d.position_m))
+                                                .arg(d.rotation_deg, 0, 'f', 0));
     }
     if (!overlay(Gripper) || !leftShown) return;
     p.setPen(cosmetic(QColor(255, 200, 40), 2));

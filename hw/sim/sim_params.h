@@ -18,6 +18,7 @@ namespace heft::hw::sim {
     X(std::string, object, "cube", "", "Held object: cube (7 cm, an image per side), can (6.6 x 12 cm), none")   \
     X(int, object_index, 0, "", "Which object of the set: chooses its images")                                  \
     X(double, arm_speed_mps, 0.1, "m/s", "Gripper speed along the path")                                         \
+    X(double, path_side_m, 0.0, "m", "Side of the square path (0: the scene file's)")                             \
     X(bool, distractor, false, "", "An object of the same size circles in the middle of the workspace (Table 2)") \
     X(double, distractor_speed_mps, 0.1, "m/s", "Speed of the distractor along its circle")                      \
     X(bool, marker, false, "", "A small textured marker on the gripper (Table 3)")                               \

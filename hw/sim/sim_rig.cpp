@@ -454,7 +454,11 @@ std::shared_ptr<const TextureSet> loadTextures(const SimParams& params, const Sc
 }
 
 SceneDescription loadScene(const SimParams& params) {
-    return SceneDescription::load(params.scene.empty() ? resourcePath("scenes/default.yml") : params.scene);
+    SceneDescription s = SceneDescription::load(params.scene.empty() ? resourcePath("scenes/default.yml") : params.scene);
+    if (params.path_side_m < 0)
+        throw Error("sim.path_side_m must be positive (or 0 for the scene's), not " + std::to_string(params.path_side_m));
+    if (params.path_side_m > 0) s.pathSide = params.path_side_m;
+    return s;
 }
 
 std::unique_ptr<SimRig> makeSimRig(const SimParams& params, std::shared_ptr<const TextureSet> textures) {

@@ -1,6 +1,8 @@
 // What a frame costs the GUI thread: the stereo view painting a 640x480 pair with 2000 trajectory
 // trails (12 positions each), 1000 stereo features with correspondences and a snapshot's markers.
 //   QT_QPA_PLATFORM=offscreen build/release/tests/heft_gui_bench
+#include "ui/point_cloud_view.h"
+#include "ui/scene_of_frame.h"
 #include "ui/stereo_view.h"
 
 #include <QApplication>
@@ -24,8 +26,12 @@ std::shared_ptr<LiveFrame> benchFrame() {
             LiveTrack t;
             t.id = i, t.label = i % 4 - 1;
             QPointF p(x(rng), y(rng));
-            for (int k = 0; k < 12; ++k) t.trail.push_back(p += QPointF(d(rng), d(rng)));
-            t.head = p;
+            QVector3D q(float(x(rng) / 640 - 0.5), float(y(rng) / 480 - 0.5), 0.8f);
+            for (int k = 0; k < 12; ++k) {
+                t.trail.push_back(p += QPointF(d(rng), d(rng)));
+                t.trail_m.push_back(q += QVector3D(float(d(rng)), float(d(rng)), 0) * 0.001f);
+            }
+            t.head = p, t.head_m = q;
             f->tracks.push_back(t);
         }
         for (int i = 0; i < 1000; ++i) {
@@ -41,6 +47,18 @@ std::shared_ptr<LiveFrame> benchFrame() {
 class StereoViewBench : public QObject {
     Q_OBJECT
 private slots:
+    // The 3D view's share of a frame on the GUI thread: the scene built from the frame and handed
+    // to VTK (2000 heads, 2000 trails of 12 points, workspace, frustums). Rendering is VTK's.
+    void scene3DOfAFrameWith2000Trails() {
+        auto f = benchFrame();
+        f->focal_px = 500, f->resolution = QSize(640, 480), f->baseline_m = 0.12;
+        for (int i = 0; i < 8; ++i) f->workspaceCorners_m.push_back(QVector3D(i & 1, i & 2, i & 4) * 0.2f);
+        std::vector<QVector3D> path(300, QVector3D(0, 0, 0.8f));
+        PointCloudView cloud;
+        QBENCHMARK { cloud.setScene(sceneOf(*f, path)); }
+        QCOMPARE(cloud.pointCount(), size_t(2080));
+    }
+
     // Without the correspondence lines (the teaching view: trails, features, snapshot markers).
     void paintTeachingFrameWith2000Trails() {
         StereoView view;
@@ -84,6 +102,7 @@ private slots:
 
 int main(int argc, char** argv) {
     qputenv("QT_QPA_PLATFORM", "offscreen");
+    PointCloudView::setDefaultSurfaceFormat();
     QApplication app(argc, argv);
     StereoViewBench b;
     return QTest::qExec(&b, argc, argv);
