@@ -147,6 +147,7 @@ nlohmann::json scoreJson(const TestSetScore& s) {
             {"false", s.falseRate}, {"false_per_image", {{"mean", s.falsePerImage.mean}, {"ci95", {s.falsePerImage.lo, s.falsePerImage.hi}}}},
             {"detected_confirmed", s.detectedConfirmed.mean},
             {"detected_confirmed_ci95", {s.detectedConfirmed.lo, s.detectedConfirmed.hi}},
+            {"false_confirmed", s.falseConfirmedRate},
             {"images", s.detected.n}, {"object_features", s.objectFeatures}, {"background_features", s.backgroundFeatures},
             {"false_matches", s.falseMatches}, {"wrong_object_matches", s.wrongObject},
             {"false_detections", s.falseDetections}, {"false_on_arm", s.falseOnArm},
@@ -239,8 +240,9 @@ int runFig8(const Args& args, hw::Settings& settings) {
         row["database_features"] = rec.featureCount();
         row.erase("per_object"), row.erase("confusion");
         autoRows.push_back(row);
-        std::printf("  %2d snapshots: detected %.3f [%.3f, %.3f], false %.4f (%zu database features)\n", k,
-                    s.detected.mean, s.detected.lo, s.detected.hi, s.falseRate, rec.featureCount());
+        std::printf("  %2d snapshots: detected %.3f [%.3f, %.3f], false %.4f; geometrically confirmed %.3f, false "
+                    "%.4f (%zu database features)\n", k, s.detected.mean, s.detected.lo, s.detected.hi, s.falseRate,
+                    s.detectedConfirmed.mean, s.falseConfirmedRate, rec.featureCount());
         last = s;
     }
     Recognizer manualRec(featureSetOf(manualDb), settings.recog);

@@ -76,6 +76,8 @@ void LiveEngine::describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoF
                 out.workspaceEdges.push_back(QLineF(project(corners[size_t(i)]), project(corners[size_t(i | axis)])));
     if (frame.arm) {
         out.gripper_m = q(frame.arm->position_m);
+        Eigen::Vector3d rpy = frame.arm->orientation.toRotationMatrix().eulerAngles(0, 1, 2) * (180.0 / M_PI);
+        out.gripperRpy_deg = q(rpy);
         out.armMoving = rig.arm().busy();
         Eigen::Vector3d p = toCamera(frame.arm->position_m);
         out.gripperCamera_m = q(p);

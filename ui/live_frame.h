@@ -66,6 +66,7 @@ struct LiveFrame {
     double frameRate_hz = 0, focal_px = 0, baseline_m = 0;
     bool rectified = true;
     QVector3D gripper_m;         // reported gripper position, world frame
+    QVector3D gripperRpy_deg;    // its reported orientation: roll, pitch, yaw (world frame)
     bool armMoving = false;
     QVector3D workspaceMin_m, workspaceMax_m;
     double maxSpeed_mps = 0, commandedSpeed_mps = 0;

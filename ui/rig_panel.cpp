@@ -155,10 +155,13 @@ void RigPanel::showFrame(const LiveFrame& f) {
     armState_->setText(pause_->isChecked() ? tr("simulated arm: paused (holding)")
                        : f.armMoving       ? tr("simulated arm: moving")
                                            : tr("simulated arm: idle"));
-    gripper_->setText(QString("x %1  y %2  z %3 m")
+    gripper_->setText(tr("x %1  y %2  z %3 m; roll %4  pitch %5  yaw %6 deg")
                           .arg(f.gripper_m.x(), 0, 'f', 3)
                           .arg(f.gripper_m.y(), 0, 'f', 3)
-                          .arg(f.gripper_m.z(), 0, 'f', 3));
+                          .arg(f.gripper_m.z(), 0, 'f', 3)
+                          .arg(f.gripperRpy_deg.x(), 0, 'f', 1)
+                          .arg(f.gripperRpy_deg.y(), 0, 'f', 1)
+                          .arg(f.gripperRpy_deg.z(), 0, 'f', 1));
     motion_->setText(tr("square path, side %1 m, in the plane facing the cameras, at %2 m/s")
                          .arg(f.pathSide_m, 0, 'f', 2).arg(f.commandedSpeed_mps, 0, 'f', 2));
     limits_->setText(tr("workspace x %1..%2, y %3..%4, z %5..%6 m; at most %7 m/s")

@@ -102,6 +102,7 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
             int m = r.matchedObject[i], c = r.confirmedObject[i];
             if (truth.empty()) {
                 ++background;
+                if (c >= 0) ++out.falseConfirmed;
                 if (m >= 0) {
                     ++falseMatches;
                     if (f.onArm[i]) ++out.falseOnArm;
@@ -139,6 +140,7 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
     out.detectedConfirmed = meanCi(confirmed);
     out.falsePerImage = meanCi(falses);
     out.falseRate = out.backgroundFeatures ? double(out.falseMatches) / out.backgroundFeatures : 0.0;
+    out.falseConfirmedRate = out.backgroundFeatures ? double(out.falseConfirmed) / out.backgroundFeatures : 0.0;
     for (auto& [n, o] : per) out.perObject.push_back(o);
     out.meanRecognition_ms = frames.empty() ? 0 : totalMs / double(frames.size());
     return out;

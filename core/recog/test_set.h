@@ -45,6 +45,8 @@ struct TestSetScore {
     MeanCi detectedConfirmed;  // the same, counting only inliers of accepted detections
     double falseRate = 0;      // background and arm features matched to any object / those features (pooled)
     MeanCi falsePerImage;
+    double falseConfirmedRate = 0;  // background and arm features that are inliers of an accepted detection
+    int falseConfirmed = 0;
     int objectFeatures = 0, backgroundFeatures = 0, falseMatches = 0, wrongObject = 0;
     int falseDetections = 0;   // detections of an object the image does not show
     int falseOnArm = 0;        // false matches on arm-labelled features
