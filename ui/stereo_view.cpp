@@ -24,6 +24,18 @@ const char* labelText(int label) {
     }
 }
 
+// The element of `items` whose `at` member lies nearest `to`, within `reach` (null: none).
+template <class T>
+const T* nearest(const QVector<T>& items, QPointF T::*at, QPointF to, double reach) {
+    const T* best = nullptr;
+    double bestD2 = reach * reach;
+    for (const auto& item : items) {
+        QPointF d = item.*at - to;
+        if (double d2 = d.x() * d.x() + d.y() * d.y(); d2 < bestD2) bestD2 = d2, best = &item;
+    }
+    return best;
+}
+
 QString xyz(const QVector3D& p) {
     return QString("(%1, %2, %3) m").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3);
 }
@@ -97,22 +109,12 @@ QPointF StereoView::fromLeftImage(QPointF image) const { return origin() + image
 QString StereoView::describeAt(QPointF widget) const {
     auto at = toLeftImage(widget);
     if (!at) return {};
-    double reach = 6 / scale(), best = reach * reach;
-    const LiveTrack* track = nullptr;
-    for (const auto& t : frame_->tracks) {
-        QPointF d = t.head - *at;
-        if (double d2 = d.x() * d.x() + d.y() * d.y(); d2 < best) best = d2, track = &t;
-    }
-    if (track)
+    double reach = 6 / scale();
+    if (const LiveTrack* track = nearest(frame_->tracks, &LiveTrack::head, *at, reach))
         return tr("trajectory %1: %2 features long\n3D %3 (left camera)\nlabel: %4")
             .arg(track->id).arg(track->length).arg(xyz(track->head_m))
             .arg(track->why.isEmpty() ? QString(labelText(track->label)) : track->why);
-    const LiveFeature* feature = nullptr;
-    for (const auto& f : frame_->features) {
-        QPointF d = f.left - *at;
-        if (double d2 = d.x() * d.x() + d.y() * d.y(); d2 < best) best = d2, feature = &f;
-    }
-    if (feature)
+    if (const LiveFeature* feature = nearest(frame_->features, &LiveFeature::left, *at, reach))
         return tr("stereo feature at (%1, %2) px, disparity %3 px\n3D %4 (left camera)")
             .arg(feature->left.x(), 0, 'f', 1).arg(feature->left.y(), 0, 'f', 1)
             .arg(feature->left.x() - feature->right.x(), 0, 'f', 1).arg(xyz(feature->position_m));
