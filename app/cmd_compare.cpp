@@ -2,11 +2,10 @@
 // test set, side by side (the numbers the GUI's comparison view draws).
 #include "app/commands.h"
 #include "app/common.h"
-#include "app/experiment_fig8.h"
 #include "app/json_file.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
-#include "core/recog/test_set.h"
+#include "core/recog/comparison.h"
 
 #include <cstdio>
 #include <fstream>
@@ -15,7 +14,7 @@
 namespace heft::app {
 
 int runCompare(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"db", "testset", "json", "csv"}), {});
+    Args args(argc, argv, 1, pipelineOptions({"db", "testset", "json", "csv"}), {"curve"});
     hw::Settings settings;
     applySettings(settings, args);
     std::vector<std::string> dbs = args.getAll("db");
@@ -25,16 +24,10 @@ int runCompare(int argc, char** argv) {
     // Open everything first: a bad file is reported before any work is done.
     std::vector<std::unique_ptr<db::ObjectDatabase>> open;
     for (const auto& p : dbs) open.push_back(std::make_unique<db::ObjectDatabase>(p, db::ObjectDatabase::Access::ReadOnly));
-    db::ObjectDatabase testset(testsetPath, db::ObjectDatabase::Access::ReadOnly);
-    std::vector<db::TestImage> images = testset.testImages(true);
-    std::vector<TestFrame> frames;
-    for (const auto& img : images) {
-        if (img.labels.empty()) continue;  // unlabelled images cannot score anything
-        frames.push_back(prepareTestFrame(img, settings.sift, settings.stereo));
-        progress("compare: test image " + std::to_string(frames.size()) + "/" + std::to_string(images.size()));
-    }
+    std::vector<TestFrame> frames = loadTestSet(testsetPath, settings.sift, settings.stereo, [](size_t done, size_t total) {
+        progress("compare: test image " + std::to_string(done) + "/" + std::to_string(total));
+    });
     progressDone();
-    if (frames.empty()) throw Error(testsetPath + " holds no labelled test images");
 
     nlohmann::json results = nlohmann::json::array();
     std::optional<std::ofstream> csv;
@@ -44,16 +37,13 @@ int runCompare(int argc, char** argv) {
         *csv << "database,object,features,matched_right,matched_wrong,detected_fraction,images,detected_in\n";
     }
     for (size_t i = 0; i < open.size(); ++i) {
-        Recognizer rec(open[i]->objectFeatures(), settings.recog);
-        TestSetScore s = scoreTestSet(rec, frames);
-        nlohmann::json j = scoreJson(s);
-        j["path"] = dbs[i];
-        j["objects"] = rec.objectNames().size();
-        j["database_features"] = rec.featureCount();
-        results.push_back(j);
+        DatabaseScore d = scoreDatabase(*open[i], frames, settings.recog, args.has("curve"));
+        d.path = dbs[i];
+        results.push_back(databaseScoreJson(d));
+        const TestSetScore& s = d.score;
         std::printf("%s: detected %.3f [%.3f, %.3f], false %.4f, %d false detections (%zu objects, %zu features)\n",
                     dbs[i].c_str(), s.detected.mean, s.detected.lo, s.detected.hi, s.falseRate, s.falseDetections,
-                    rec.objectNames().size(), rec.featureCount());
+                    d.objects, d.features);
         if (csv)
             for (const auto& o : s.perObject)
                 *csv << '"' << dbs[i] << "\",\"" << o.object << "\"," << o.features << ',' << o.matchedRight << ','

@@ -137,25 +137,6 @@ db::TestImage testScene(hw::Settings& settings, const std::vector<Taught>& objec
 
 }  // namespace
 
-nlohmann::json scoreJson(const TestSetScore& s) {
-    nlohmann::json per = nlohmann::json::array();
-    for (const auto& o : s.perObject)
-        per.push_back({{"object", o.object}, {"features", o.features}, {"matched_right", o.matchedRight},
-                       {"matched_wrong", o.matchedWrong}, {"detected_fraction", o.features ? double(o.matchedRight) / o.features : 0.0},
-                       {"images", o.images}, {"detected_in", o.detectedIn}});
-    return {{"detected", s.detected.mean}, {"ci95", {s.detected.lo, s.detected.hi}},
-            {"false", s.falseRate}, {"false_per_image", {{"mean", s.falsePerImage.mean}, {"ci95", {s.falsePerImage.lo, s.falsePerImage.hi}}}},
-            {"detected_confirmed", s.detectedConfirmed.mean},
-            {"detected_confirmed_ci95", {s.detectedConfirmed.lo, s.detectedConfirmed.hi}},
-            {"false_confirmed", s.falseConfirmedRate},
-            {"images", s.detected.n}, {"object_features", s.objectFeatures}, {"background_features", s.backgroundFeatures},
-            {"false_matches", s.falseMatches}, {"wrong_object_matches", s.wrongObject},
-            {"false_detections", s.falseDetections}, {"false_on_arm", s.falseOnArm},
-            {"false_near_object", s.falseNearObject}, {"per_object", per},
-            {"confusion", {{"objects", s.confusionNames}, {"counts", s.confusion}}},
-            {"recognition_ms_per_image", s.meanRecognition_ms}};
-}
-
 int runFig8(const Args& args, hw::Settings& settings) {
     int n = args.getInt("objects", 10);
     if (n < 1) throw Error("--objects must be at least 1");

@@ -30,5 +30,6 @@ int runLearnImage(int argc, char** argv);
 int runRecognize(int argc, char** argv);
 int runCompare(int argc, char** argv);
 int runPaths(int argc, char** argv);
+int runLabels(int argc, char** argv);
 
 }  // namespace heft::app

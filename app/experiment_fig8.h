@@ -1,7 +1,7 @@
 #pragma once
-// heft experiment fig8 (paper 1, Figure 8) and the JSON of a test-set score it shares with compare.
+// heft experiment fig8 (paper 1, Figure 8).
 #include "app/cli_args.h"
-#include "core/recog/test_set.h"
+#include "core/recog/comparison.h"
 #include "hw/settings.h"
 
 #include <nlohmann/json.hpp>
@@ -9,6 +9,5 @@
 namespace heft::app {
 
 int runFig8(const Args& args, hw::Settings& settings);
-nlohmann::json scoreJson(const TestSetScore& score);
 
 }  // namespace heft::app

@@ -22,6 +22,8 @@ add_library(heft_core STATIC
   db/db_json.cpp
   recog/recognizer.cpp
   recog/test_set.cpp
+  recog/comparison.cpp
+  label/label_files.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d

@@ -13,12 +13,15 @@ add_library(heft_ui STATIC
   user_paths.cpp
   snapshot_review.cpp
   scene_of_frame.cpp
+  label_canvas.cpp
+  labelling_panel.cpp
+  compare_panel.cpp
   experiment_runner.cpp
   live_frame.h
   live_engine.h
   main_window.h
   stereo_view.h
 )
-target_link_libraries(heft_ui PUBLIC heft_hw Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets
+target_link_libraries(heft_ui PUBLIC heft_hw Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg
                       PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS heft_ui MODULES ${VTK_LIBRARIES})

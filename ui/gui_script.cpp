@@ -3,6 +3,8 @@
 #include "core/error.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
+#include "ui/compare_panel.h"
+#include "ui/labelling_panel.h"
 #include "ui/snapshot_review.h"
 #include "ui/stereo_view.h"
 
@@ -56,6 +58,8 @@ void GuiScript::screenshot(const QString& name) {
     window_.cloudView()->grabFramebuffer().save(QDir(dir_).filePath(name + "-3d.png"));
     if (window_.snapshotReview()->snapshotCount() > 0)
         window_.snapshotReview()->grab().save(QDir(dir_).filePath(name + "-review.png"));
+    if (window_.labellingPanel()->isVisible()) window_.labellingPanel()->grab().save(QDir(dir_).filePath(name + "-labelling.png"));
+    if (window_.comparePanel()->isVisible()) window_.comparePanel()->grab().save(QDir(dir_).filePath(name + "-compare.png"));
 }
 
 void GuiScript::next() {
@@ -130,6 +134,23 @@ void GuiScript::next() {
         QString out = QDir(dir_.isEmpty() ? QDir::tempPath() : dir_).filePath(words[0] + ".json");
         waiting_ = true;
         window_.runExperiment(words[0], words[1].toInt(), out, words.mid(2));
+        return;
+    } else if (cmd == "labelling") {
+        // labelling TESTSET: opens the test set in the labelling mode.
+        window_.showLabelling();
+        if (!window_.labellingPanel()->openTestSet(arg)) return fail(window_.labellingPanel()->message());
+    } else if (cmd == "compare") {
+        // compare A B TESTSET: the comparison mode on two databases and a test set; waits for it.
+        QStringList w = arg.split(' ', Qt::SkipEmptyParts);
+        if (w.size() != 3) return fail("compare takes A B TESTSET");
+        window_.showComparison();
+        auto* panel = window_.comparePanel();
+        panel->setInputs(w[0], w[1], w[2]);
+        connect(panel, &ComparePanel::finished, this, [this](bool ok, const QString& m) {
+            if (!ok) return fail(m);
+            QTimer::singleShot(0, this, &GuiScript::next);
+        }, Qt::SingleShotConnection);
+        panel->compare();
         return;
     } else if (cmd == "set") {
         if (!window_.setParameter(arg)) return fail(window_.lastSessionMessage());

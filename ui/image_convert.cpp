@@ -11,4 +11,10 @@ QImage toQImage(const cv::Mat& m) {
     return {};
 }
 
+cv::Mat toBgrMat(const QImage& image) {
+    if (image.isNull()) return {};
+    QImage bgr = image.convertToFormat(QImage::Format_BGR888);
+    return cv::Mat(bgr.height(), bgr.width(), CV_8UC3, const_cast<uchar*>(bgr.constBits()), size_t(bgr.bytesPerLine())).clone();
+}
+
 }  // namespace heft::ui

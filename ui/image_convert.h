@@ -6,5 +6,7 @@
 namespace heft::ui {
 
 QImage toQImage(const cv::Mat& image);
+// A QImage to an 8-bit BGR cv::Mat that owns its pixels.
+cv::Mat toBgrMat(const QImage& image);
 
 }  // namespace heft::ui

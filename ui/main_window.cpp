@@ -4,7 +4,9 @@
 #include "core/error.h"
 #include "core/teach/refiner.h"
 #include "hw/settings.h"
+#include "ui/compare_panel.h"
 #include "ui/experiment_runner.h"
+#include "ui/labelling_panel.h"
 #include "ui/image_convert.h"
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
@@ -88,6 +90,18 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     tabifyDockWidget(rigDock, findChild<QDockWidget*>("dockTeaching"));
     tabifyDockWidget(settingsDock, findChild<QDockWidget*>("dock3d"));
     tabifyDockWidget(findChild<QDockWidget*>("dock3d"), reviewDock_);
+    // Labelling and comparison: modes of the window, as docks (Tools menu).
+    labelling_ = new LabellingPanel(this);
+    labellingDock_ = addDock(tr("Labelling"), "dockLabelling", labelling_, Qt::RightDockWidgetArea);
+    compare_ = new ComparePanel(settings, this);
+    compareDock_ = addDock(tr("Compare databases"), "dockCompare", compare_, Qt::RightDockWidgetArea);
+    tabifyDockWidget(reviewDock_, labellingDock_);
+    tabifyDockWidget(labellingDock_, compareDock_);
+    connect(labelling_, &LabellingPanel::messageChanged, this, [this](const QString& m) { log(m), stats_->setText(m); });
+    connect(compare_, &ComparePanel::finished, this, [this](bool ok, const QString& m) {
+        lastMessage_ = m;
+        log(ok ? tr("comparison: %1").arg(m) : tr("comparison refused: %1").arg(m));
+    });
     connect(rig_, &RigPanel::startRequested, this, &MainWindow::start);
     connect(rig_, &RigPanel::stopRequested, this, &MainWindow::stop);
     connect(rig_, &RigPanel::pauseRequested, this, &MainWindow::setPaused);
@@ -138,6 +152,19 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     viewMenu->addAction(tr("Fit images (reset zoom)"), QKeySequence(Qt::Key_0), view_, &StereoView::resetZoom);
     viewMenu->addSeparator();
     viewMenu->addAction(tr("Reset 3D view"), cloud_, &PointCloudView::resetView);
+    QMenu* toolsMenu = menuBar()->addMenu(tr("&Tools"));
+    toolsMenu->addAction(tr("Label test images"), QKeySequence(tr("Ctrl+L")), this, &MainWindow::showLabelling);
+    toolsMenu->addAction(tr("Compare databases"), QKeySequence(tr("Ctrl+K")), this, &MainWindow::showComparison);
+    toolsMenu->addAction(tr("Grab the live frame as a test image"), this, [this] {
+        if (!lastFrame_ || lastFrame_->left.isNull()) return log(tr("no live frame yet: press Start"));
+        const LiveFrame& f = *lastFrame_;
+        std::string calib = QString("{\"fx\": %1, \"fy\": %1, \"cx\": %2, \"cy\": %3, \"baseline_m\": %4}")
+                                .arg(f.focal_px).arg((f.resolution.width() - 1) / 2.0).arg((f.resolution.height() - 1) / 2.0)
+                                .arg(f.baseline_m).toStdString();
+        showLabelling();
+        labelling_->addFrame(toBgrMat(f.left), toBgrMat(f.right), calib,
+                             QString("live frame %1").arg(f.index).toStdString());
+    });
     // The paper's evaluation, run from the window on the simulated rig.
     heftExecutable_ = QCoreApplication::applicationFilePath();
     experiments_ = new ExperimentRunner(this);
@@ -453,6 +480,9 @@ void MainWindow::refreshDatabase() {
         db::DatabaseInfo info = database.info();
         objects_->addItem(tr("arm database: %1 features").arg(info.armFeatures));
         auto thumbnails = database.thumbnailSnapshots();
+        QStringList names;
+        for (const auto& o : info.perObject) names << QString::fromStdString(o.name);
+        labelling_->setKnownObjects(names);
         for (const auto& o : info.perObject) {
             auto* item = new QListWidgetItem(tr("%1: %2 snapshots, %3 object features")
                                                  .arg(QString::fromStdString(o.name)).arg(o.snapshots).arg(o.objectFeatures),
@@ -564,6 +594,9 @@ void MainWindow::runExperiment(const QString& name, int objects, const QString& 
     args << extraArgs;
     experiments_->start(heftExecutable_, name, args, jsonOut);
 }
+
+void MainWindow::showLabelling() { labellingDock_->show(), labellingDock_->raise(); }
+void MainWindow::showComparison() { compareDock_->show(), compareDock_->raise(); }
 
 bool MainWindow::reviewSelected() {
     auto* item = objects_->currentItem();

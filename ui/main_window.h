@@ -33,6 +33,8 @@ class RigPanel;
 class SettingsPanel;
 class SnapshotReview;
 class ExperimentRunner;
+class LabellingPanel;
+class ComparePanel;
 struct LiveFrame;
 
 class MainWindow : public QMainWindow {
@@ -49,6 +51,11 @@ public:
     QAction* recognizeAction() const { return recognize_; }
     QAction* pauseAction() const { return pause_; }
     SnapshotReview* snapshotReview() const { return review_; }
+    LabellingPanel* labellingPanel() const { return labelling_; }
+    ComparePanel* comparePanel() const { return compare_; }
+    // Shows and raises the labelling or comparison mode.
+    void showLabelling();
+    void showComparison();
     QLabel* pickLabel() const { return pickInfo_; }
     QLabel* statusLabel() const { return stats_; }
 
@@ -111,6 +118,9 @@ private:
     std::vector<QVector3D> gripperPath_;  // this session's, left camera frame
     std::shared_ptr<std::atomic<bool>> refineCancel_;
     ExperimentRunner* experiments_ = nullptr;
+    LabellingPanel* labelling_ = nullptr;
+    ComparePanel* compare_ = nullptr;
+    QDockWidget *labellingDock_ = nullptr, *compareDock_ = nullptr;
     QString heftExecutable_;
     PointCloudView* cloud_ = nullptr;
     RigPanel* rig_ = nullptr;

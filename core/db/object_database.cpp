@@ -681,11 +681,26 @@ int64_t ObjectDatabase::insertTestImage(const TestImage& image, const std::strin
 
 void ObjectDatabase::setLabels(int64_t imageId, const cv::Mat& labels, const std::map<int, LabelClass>& classes,
                                const std::string& labelledBy) {
-    if (labels.type() != CV_8U) throw Error("a label mask is one 8-bit channel");
-    std::vector<uint8_t> m = png(labels);
+    setLabels({{imageId, labels, classes, labelledBy}});
+}
+
+void ObjectDatabase::setLabels(const std::vector<LabelWrite>& writes) {
+    std::vector<std::vector<uint8_t>> pngs;
+    for (const auto& w : writes) {
+        if (w.labels.type() != CV_8U) throw Error("a label mask is one 8-bit channel");
+        Statement size(db_, "SELECT name, width, height FROM test_images WHERE id = ?");
+        size.bind(1, w.imageId);
+        if (!size.step()) throw Error(path_ + ": no test image " + std::to_string(w.imageId) + " (nothing was changed)");
+        if (w.labels.cols != size.integer(1) || w.labels.rows != size.integer(2))
+            throw Error("the label mask for test image '" + size.text(0) + "' is " + std::to_string(w.labels.cols) + "x" +
+                        std::to_string(w.labels.rows) + ", the image " + std::to_string(size.integer(1)) + "x" +
+                        std::to_string(size.integer(2)) + " (nothing was changed)");
+        pngs.push_back(png(w.labels));
+    }
     Transaction t(*this);
-    st_->setLabels.bind(1, imageId).bindBlob(2, m.data(), m.size()).bind(3, classesJson(classes))
-        .bind(4, labelledBy).bind(5, nowIso8601()).run();
+    for (size_t i = 0; i < writes.size(); ++i)
+        st_->setLabels.bind(1, writes[i].imageId).bindBlob(2, pngs[i].data(), pngs[i].size())
+            .bind(3, classesJson(writes[i].classes)).bind(4, writes[i].labelledBy).bind(5, nowIso8601()).run();
     t.commit();
 }
 

@@ -27,6 +27,13 @@ namespace heft::db {
 
 class Statement;
 
+struct LabelWrite {
+    int64_t imageId = 0;
+    cv::Mat labels;  // CV_8U, the image's size
+    std::map<int, LabelClass> classes;
+    std::string labelledBy;
+};
+
 // The operator's verdict on one stored snapshot: labels by feature ordinal, or drop it whole.
 struct SnapshotReview {
     int64_t snapshotId = 0;
@@ -113,6 +120,8 @@ public:
     int64_t addTestImage(const TestImage& image);
     void setLabels(int64_t imageId, const cv::Mat& labels, const std::map<int, LabelClass>& classes,
                    const std::string& labelledBy);
+    // Several images' labels in one transaction; each mask must have its image's size.
+    void setLabels(const std::vector<LabelWrite>& writes);
     std::vector<TestImage> testImages(bool withPixels = true) const;
     int64_t addExperiment(const std::string& name, const std::string& parametersJson, const std::string& resultJson);
     std::vector<ExperimentRecord> experiments() const;

@@ -1,0 +1,79 @@
+#include "core/recog/comparison.h"
+
+#include "core/db/object_database.h"
+#include "core/error.h"
+#include "core/recog/recognizer.h"
+
+#include <algorithm>
+
+namespace heft {
+
+std::vector<TestFrame> loadTestSet(const std::string& path, const SiftParams& sift, const StereoParams& stereo,
+                                   const std::function<void(size_t, size_t)>& progress) {
+    db::ObjectDatabase testset(path, db::ObjectDatabase::Access::ReadOnly);
+    std::vector<db::TestImage> images = testset.testImages(true);
+    std::vector<TestFrame> frames;
+    for (const auto& img : images) {
+        if (img.labels.empty()) continue;  // unlabelled images cannot score anything
+        frames.push_back(prepareTestFrame(img, sift, stereo));
+        if (progress) progress(frames.size(), images.size());
+    }
+    if (frames.empty()) throw Error(path + " holds no labelled test images");
+    return frames;
+}
+
+DatabaseScore scoreDatabase(const db::ObjectDatabase& database, const std::vector<TestFrame>& frames,
+                            const RecognitionParams& params, bool curve) {
+    DatabaseScore out;
+    out.path = database.path();
+    Recognizer all(database.objectFeatures(), params);
+    out.objects = all.objectNames().size(), out.features = all.featureCount();
+    out.score = scoreTestSet(all, frames);
+    if (!curve) return out;
+    std::vector<TaughtObject> objects = database.taughtObjects();
+    size_t most = 0;
+    for (const auto& o : objects) most = std::max(most, o.snapshots.size());
+    for (size_t k = 1; k <= most; ++k) {
+        Recognizer rec(featureSetOf(objects, int(k)), params);
+        out.bySnapshots.push_back(scoreTestSet(rec, frames));
+    }
+    return out;
+}
+
+nlohmann::json scoreJson(const TestSetScore& s) {
+    nlohmann::json per = nlohmann::json::array();
+    for (const auto& o : s.perObject)
+        per.push_back({{"object", o.object}, {"features", o.features}, {"matched_right", o.matchedRight},
+                       {"matched_wrong", o.matchedWrong}, {"detected_fraction", o.features ? double(o.matchedRight) / o.features : 0.0},
+                       {"images", o.images}, {"detected_in", o.detectedIn}});
+    return {{"detected", s.detected.mean}, {"ci95", {s.detected.lo, s.detected.hi}},
+            {"false", s.falseRate}, {"false_per_image", {{"mean", s.falsePerImage.mean}, {"ci95", {s.falsePerImage.lo, s.falsePerImage.hi}}}},
+            {"detected_confirmed", s.detectedConfirmed.mean},
+            {"detected_confirmed_ci95", {s.detectedConfirmed.lo, s.detectedConfirmed.hi}},
+            {"false_confirmed", s.falseConfirmedRate},
+            {"images", s.detected.n}, {"object_features", s.objectFeatures}, {"background_features", s.backgroundFeatures},
+            {"false_matches", s.falseMatches}, {"wrong_object_matches", s.wrongObject},
+            {"false_detections", s.falseDetections}, {"false_on_arm", s.falseOnArm},
+            {"false_near_object", s.falseNearObject}, {"per_object", per},
+            {"confusion", {{"objects", s.confusionNames}, {"counts", s.confusion}}},
+            {"recognition_ms_per_image", s.meanRecognition_ms}};
+}
+
+nlohmann::json databaseScoreJson(const DatabaseScore& s) {
+    nlohmann::json j = scoreJson(s.score);
+    j["path"] = s.path;
+    j["objects"] = s.objects;
+    j["database_features"] = s.features;
+    if (!s.bySnapshots.empty()) {
+        nlohmann::json curve = nlohmann::json::array();
+        for (size_t k = 0; k < s.bySnapshots.size(); ++k) {
+            const auto& c = s.bySnapshots[k];
+            curve.push_back({{"snapshots", k + 1}, {"detected", c.detected.mean}, {"ci95", {c.detected.lo, c.detected.hi}},
+                             {"false", c.falseRate}});
+        }
+        j["by_snapshots"] = curve;
+    }
+    return j;
+}
+
+}  // namespace heft

@@ -1,0 +1,37 @@
+#pragma once
+// Object databases scored on one labelled test set with the same recognizer: what `heft compare`
+// writes and the window's comparison view draws, so that both show the same numbers.
+#include "core/recog/recognition_params.h"
+#include "core/recog/test_set.h"
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace heft {
+
+namespace db { class ObjectDatabase; }
+
+// The labelled test images of a test-set database, their features extracted (unlabelled ones are
+// skipped). Throws heft::Error naming the file when it holds none.
+std::vector<TestFrame> loadTestSet(const std::string& path, const SiftParams& sift, const StereoParams& stereo,
+                                   const std::function<void(size_t done, size_t total)>& progress = {});
+
+struct DatabaseScore {
+    std::string path;
+    size_t objects = 0, features = 0;
+    TestSetScore score;                  // everything the database holds
+    std::vector<TestSetScore> bySnapshots;  // [k - 1]: each object's first k snapshots (Figure 8's curve)
+};
+
+// Scores the database; with curve, also after each number of snapshots up to its largest.
+DatabaseScore scoreDatabase(const db::ObjectDatabase& database, const std::vector<TestFrame>& frames,
+                            const RecognitionParams& params, bool curve);
+
+nlohmann::json scoreJson(const TestSetScore& score);
+// {"path", "objects", "database_features", ...scoreJson, "by_snapshots": [{"snapshots", "detected", "ci95", "false"}]}
+nlohmann::json databaseScoreJson(const DatabaseScore& s);
+
+}  // namespace heft

@@ -1,0 +1,317 @@
+#include "ui/compare_panel.h"
+
+#include "core/db/object_database.h"
+#include "core/recog/comparison.h"
+#include "core/recog/recognizer.h"
+#include "hw/settings.h"
+#include "ui/image_convert.h"
+
+#include <QApplication>
+#include <QAreaSeries>
+#include <QRegularExpression>
+#include <QBarCategoryAxis>
+#include <QBarSeries>
+#include <QBarSet>
+#include <QChart>
+#include <QChartView>
+#include <QComboBox>
+#include <QDir>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QLineSeries>
+#include <QPainter>
+#include <QPointer>
+#include <QPushButton>
+#include <QSvgGenerator>
+#include <QTableWidget>
+#include <QTabWidget>
+#include <QThread>
+#include <QVBoxLayout>
+#include <QValueAxis>
+
+#include <fstream>
+
+namespace heft::ui {
+
+struct ComparisonResult {
+    QString testset;
+    std::vector<TestFrame> frames;
+    std::vector<db::TestImage> images;  // the labelled ones, in the frames' order (for drawing)
+    DatabaseScore scores[2];
+    std::unique_ptr<Recognizer> recognizers[2];
+};
+
+ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWidget(parent), settings_(settings) {
+    auto* layout = new QVBoxLayout(this);
+    auto* form = new QFormLayout;
+    a_ = new QLineEdit(this), b_ = new QLineEdit(this), testset_ = new QLineEdit(this);
+    a_->setPlaceholderText(tr("e.g. the autonomous database (auto.heftdb)"));
+    b_->setPlaceholderText(tr("e.g. the manual database (manual.heftdb)"));
+    testset_->setPlaceholderText(tr("a labelled test set (testset.heftdb)"));
+    form->addRow(tr("Database A"), a_);
+    form->addRow(tr("Database B"), b_);
+    form->addRow(tr("Test set"), testset_);
+    layout->addLayout(form);
+    auto* row = new QHBoxLayout;
+    run_ = new QPushButton(tr("Compare"), this);
+    auto* plots = new QPushButton(tr("Save plots..."), this);
+    auto* numbers = new QPushButton(tr("Save numbers..."), this);
+    row->addWidget(run_);
+    row->addStretch(1);
+    row->addWidget(plots);
+    row->addWidget(numbers);
+    layout->addLayout(row);
+    summary_ = new QLabel(tr("Pick two databases and a labelled test set"), this);
+    summary_->setWordWrap(true);
+    layout->addWidget(summary_);
+    tabs_ = new QTabWidget(this);
+    bars_ = new QChartView(this), curve_ = new QChartView(this);
+    bars_->setRenderHint(QPainter::Antialiasing), curve_->setRenderHint(QPainter::Antialiasing);
+    tabs_->addTab(bars_, tr("Per object"));
+    tabs_->addTab(curve_, tr("Figure 8"));
+    auto* confusion = new QWidget(this);
+    auto* cl = new QHBoxLayout(confusion);
+    confusionA_ = new QTableWidget(confusion), confusionB_ = new QTableWidget(confusion);
+    cl->addWidget(confusionA_), cl->addWidget(confusionB_);
+    tabs_->addTab(confusion, tr("Confusion"));
+    auto* matches = new QWidget(this);
+    auto* ml = new QVBoxLayout(matches);
+    image_ = new QComboBox(matches);
+    ml->addWidget(image_);
+    auto* pair = new QHBoxLayout;
+    matchesA_ = new QLabel(matches), matchesB_ = new QLabel(matches);
+    for (auto* l : {matchesA_, matchesB_}) l->setAlignment(Qt::AlignCenter), l->setMinimumSize(320, 240), pair->addWidget(l);
+    ml->addLayout(pair, 1);
+    ml->addWidget(new QLabel(tr("green: matched to the right object; red: to another object; orange: a background or "
+                                "arm feature matched (false); grey: an object feature not matched"), matches));
+    tabs_->addTab(matches, tr("Matches"));
+    layout->addWidget(tabs_, 1);
+    connect(run_, &QPushButton::clicked, this, &ComparePanel::compare);
+    connect(image_, &QComboBox::currentIndexChanged, this, &ComparePanel::showMatches);
+    connect(plots, &QPushButton::clicked, this, [this] {
+        QString d = QFileDialog::getExistingDirectory(this, tr("Save the plots to"));
+        if (!d.isEmpty()) savePlots(d);
+    });
+    connect(numbers, &QPushButton::clicked, this, [this] {
+        QString f = QFileDialog::getSaveFileName(this, tr("Save the numbers"), "compare.json", tr("JSON (*.json)"));
+        if (!f.isEmpty()) saveNumbers(f, QString(f).replace(QRegularExpression("\\.json$"), "") + ".csv");
+    });
+}
+
+ComparePanel::~ComparePanel() = default;
+
+void ComparePanel::setInputs(const QString& a, const QString& b, const QString& testset) {
+    a_->setText(a), b_->setText(b), testset_->setText(testset);
+}
+
+const DatabaseScore* ComparePanel::score(int which) const {
+    return result_ && which >= 0 && which < 2 ? &result_->scores[which] : nullptr;
+}
+
+void ComparePanel::compare() {
+    if (running_) return;
+    running_ = true;
+    run_->setEnabled(false);
+    summary_->setText(tr("scoring both databases on the test set..."));
+    std::string a = a_->text().toStdString(), b = b_->text().toStdString(), t = testset_->text().toStdString();
+    SiftParams sift = settings_.sift;
+    StereoParams stereo = settings_.stereo;
+    RecognitionParams recog = settings_.recog;
+    QPointer<ComparePanel> self(this);
+    QThread* worker = QThread::create([self, a, b, t, sift, stereo, recog] {
+        auto r = std::make_shared<ComparisonResult>();
+        QString error;
+        try {
+            // Open everything first: a bad file is reported before any work is done.
+            db::ObjectDatabase da(a, db::ObjectDatabase::Access::ReadOnly), dbb(b, db::ObjectDatabase::Access::ReadOnly);
+            r->testset = QString::fromStdString(t);
+            r->frames = loadTestSet(t, sift, stereo);
+            for (auto& img : db::ObjectDatabase(t, db::ObjectDatabase::Access::ReadOnly).testImages(true))
+                if (!img.labels.empty()) r->images.push_back(std::move(img));
+            const db::ObjectDatabase* dbs[2] = {&da, &dbb};
+            for (int i = 0; i < 2; ++i) {
+                r->scores[i] = scoreDatabase(*dbs[i], r->frames, recog, i == 0);
+                r->recognizers[i] = std::make_unique<Recognizer>(dbs[i]->objectFeatures(), recog);
+            }
+        } catch (const std::exception& e) {
+            error = QString::fromStdString(e.what());
+        }
+        QMetaObject::invokeMethod(qApp, [self, r, error] {
+            if (!self) return;
+            self->running_ = false;
+            self->run_->setEnabled(true);
+            if (!error.isEmpty()) {
+                self->summary_->setText(tr("Not compared: %1").arg(error));
+                emit self->finished(false, error);
+                return;
+            }
+            self->result_ = r;
+            self->present();
+            emit self->finished(true, self->summary_->text());
+        }, Qt::QueuedConnection);
+    });
+    connect(worker, &QThread::finished, worker, &QObject::deleteLater);
+    worker->start();
+}
+
+void ComparePanel::present() {
+    const auto& A = result_->scores[0];
+    const auto& B = result_->scores[1];
+    summary_->setText(tr("A %1: detected %2 [%3, %4], false %5\nB %6: detected %7 [%8, %9], false %10  (%11 test images)")
+                          .arg(QString::fromStdString(A.path)).arg(A.score.detected.mean, 0, 'f', 3)
+                          .arg(A.score.detected.lo, 0, 'f', 3).arg(A.score.detected.hi, 0, 'f', 3)
+                          .arg(A.score.falseRate, 0, 'f', 4)
+                          .arg(QString::fromStdString(B.path)).arg(B.score.detected.mean, 0, 'f', 3)
+                          .arg(B.score.detected.lo, 0, 'f', 3).arg(B.score.detected.hi, 0, 'f', 3)
+                          .arg(B.score.falseRate, 0, 'f', 4).arg(result_->frames.size()));
+    // Per object: detected fraction of each database.
+    auto* chart = new QChart;
+    barSeries_ = new QBarSeries;
+    QStringList objects;
+    for (const auto& o : A.score.perObject) objects << QString::fromStdString(o.object);
+    for (const auto& o : B.score.perObject)
+        if (!objects.contains(QString::fromStdString(o.object))) objects << QString::fromStdString(o.object);
+    for (int i = 0; i < 2; ++i) {
+        const auto& s = result_->scores[i];
+        auto* set = new QBarSet(i == 0 ? tr("A") : tr("B"));
+        for (const auto& name : objects) {
+            double v = 0;
+            for (const auto& o : s.score.perObject)
+                if (QString::fromStdString(o.object) == name && o.features) v = double(o.matchedRight) / o.features;
+            *set << v;
+        }
+        barSeries_->append(set);
+    }
+    chart->addSeries(barSeries_);
+    auto* cats = new QBarCategoryAxis;
+    cats->append(objects);
+    chart->addAxis(cats, Qt::AlignBottom);
+    barSeries_->attachAxis(cats);
+    auto* yb = new QValueAxis;
+    yb->setRange(0, 1);
+    yb->setTitleText(tr("object features matched to the right object"));
+    chart->addAxis(yb, Qt::AlignLeft);
+    barSeries_->attachAxis(yb);
+    chart->setTitle(tr("Per object; false matches of background features: A %1%, B %2%")
+                        .arg(100 * A.score.falseRate, 0, 'f', 2).arg(100 * B.score.falseRate, 0, 'f', 2));
+    QChart* old = bars_->chart();
+    bars_->setChart(chart);
+    delete old;
+
+    // Figure 8: A's curve with its 95% band, B as a line.
+    auto* fig = new QChart;
+    curveA_ = new QLineSeries;
+    curveA_->setName(tr("A (autonomous): detected"));
+    auto* lo = new QLineSeries, *hi = new QLineSeries;
+    for (size_t k = 0; k < A.bySnapshots.size(); ++k) {
+        const auto& c = A.bySnapshots[k].detected;
+        curveA_->append(double(k + 1), c.mean), lo->append(double(k + 1), c.lo), hi->append(double(k + 1), c.hi);
+    }
+    auto* band = new QAreaSeries(hi, lo);
+    band->setName(tr("A: 95% confidence"));
+    band->setColor(QColor(60, 130, 220, 60));
+    band->setBorderColor(QColor(60, 130, 220, 90));
+    lineB_ = new QLineSeries;
+    lineB_->setName(tr("B (e.g. manual): detected"));
+    double last = std::max<double>(1, double(A.bySnapshots.size()));
+    lineB_->append(1, B.score.detected.mean), lineB_->append(last, B.score.detected.mean);
+    QPen dashed(QColor(220, 90, 40));
+    dashed.setStyle(Qt::DashLine), dashed.setWidthF(2);
+    lineB_->setPen(dashed);
+    fig->addSeries(band), fig->addSeries(curveA_), fig->addSeries(lineB_);
+    auto* x = new QValueAxis;
+    x->setRange(1, last), x->setTitleText(tr("snapshots per object")), x->setLabelFormat("%d");
+    auto* y = new QValueAxis;
+    y->setRange(0, 1), y->setTitleText(tr("detected fraction of object features"));
+    fig->addAxis(x, Qt::AlignBottom), fig->addAxis(y, Qt::AlignLeft);
+    for (auto* s : std::initializer_list<QAbstractSeries*>{band, curveA_, lineB_}) s->attachAxis(x), s->attachAxis(y);
+    fig->setTitle(tr("Figure 8: recognition vs snapshots"));
+    old = curve_->chart();
+    curve_->setChart(fig);
+    delete old;
+
+    // Confusion matrices: rows the object shown, columns the object detected (images).
+    QTableWidget* tables[2] = {confusionA_, confusionB_};
+    for (int i = 0; i < 2; ++i) {
+        const auto& s = result_->scores[i].score;
+        QTableWidget* t = tables[i];
+        t->clear();
+        t->setRowCount(int(s.confusionNames.size())), t->setColumnCount(int(s.confusionNames.size()));
+        QStringList names;
+        for (const auto& n : s.confusionNames) names << QString::fromStdString(n);
+        t->setHorizontalHeaderLabels(names), t->setVerticalHeaderLabels(names);
+        for (size_t r = 0; r < s.confusion.size(); ++r)
+            for (size_t c = 0; c < s.confusion[r].size(); ++c)
+                t->setItem(int(r), int(c), new QTableWidgetItem(QString::number(s.confusion[r][c])));
+        t->setToolTip(i == 0 ? tr("A: rows the object shown, columns the objects detected") : tr("B: the same"));
+    }
+    QSignalBlocker block(image_);
+    image_->clear();
+    for (const auto& f : result_->frames) image_->addItem(QString::fromStdString(f.name));
+    showMatches(0);
+}
+
+void ComparePanel::showMatches(int index) {
+    if (!result_ || index < 0 || index >= int(result_->frames.size())) return;
+    const TestFrame& f = result_->frames[size_t(index)];
+    QLabel* out[2] = {matchesA_, matchesB_};
+    for (int i = 0; i < 2; ++i) {
+        Recognition r = result_->recognizers[i]->recognize(f.scene);
+        const auto& names = result_->recognizers[i]->objectNames();
+        QImage img = toQImage(result_->images[size_t(index)].left).convertToFormat(QImage::Format_RGB32);
+        QPainter p(&img);
+        for (size_t k = 0; k < f.truthObject.size(); ++k) {
+            int m = r.matchedObject[k];
+            QColor c;
+            if (f.truthObject[k].empty()) {
+                if (m < 0) continue;
+                c = QColor(255, 150, 0);
+            } else if (m < 0) c = QColor(160, 160, 160);
+            else c = names[size_t(m)] == f.truthObject[k] ? QColor(60, 220, 90) : QColor(230, 40, 40);
+            p.setPen(QPen(c, 2));
+            p.drawEllipse(QPointF(f.scene.points[k].x, f.scene.points[k].y), 4, 4);
+        }
+        p.end();
+        out[i]->setPixmap(QPixmap::fromImage(img).scaled(out[i]->size(), Qt::KeepAspectRatio, Qt::SmoothTransformation));
+        out[i]->setToolTip(i == 0 ? tr("A's matches") : tr("B's matches"));
+    }
+}
+
+bool ComparePanel::savePlots(const QString& dir) {
+    if (!result_) return false;
+    QDir().mkpath(dir);
+    const std::pair<QChartView*, const char*> plots[] = {{bars_, "per-object"}, {curve_, "figure8"}};
+    for (const auto& [view, name] : plots) {
+        if (!view->grab().save(QDir(dir).filePath(QString(name) + ".png"))) return false;
+        QSvgGenerator svg;
+        svg.setFileName(QDir(dir).filePath(QString(name) + ".svg"));
+        svg.setSize(view->size());
+        svg.setViewBox(QRect(QPoint(0, 0), view->size()));
+        QPainter p(&svg);
+        view->render(&p);
+    }
+    summary_->setText(summary_->text().section("\n\n", 0, 0) + tr("\n\nplots saved to %1 (PNG and SVG)").arg(dir));
+    return true;
+}
+
+bool ComparePanel::saveNumbers(const QString& jsonPath, const QString& csvPath) {
+    if (!result_) return false;
+    nlohmann::json dbs = nlohmann::json::array();
+    for (const auto& s : result_->scores) dbs.push_back(databaseScoreJson(s));
+    nlohmann::json doc = {{"testset", result_->testset.toStdString()}, {"test_images", result_->frames.size()}, {"databases", dbs}};
+    std::ofstream js(jsonPath.toStdString());
+    js << doc.dump(2) << '\n';
+    std::ofstream csv(csvPath.toStdString());
+    csv << "database,object,features,matched_right,matched_wrong,detected_fraction,images,detected_in\n";
+    for (const auto& s : result_->scores)
+        for (const auto& o : s.score.perObject)
+            csv << '"' << s.path << "\",\"" << o.object << "\"," << o.features << ',' << o.matchedRight << ',' << o.matchedWrong
+                << ',' << (o.features ? double(o.matchedRight) / o.features : 0.0) << ',' << o.images << ',' << o.detectedIn << '\n';
+    return bool(js) && bool(csv);
+}
+
+}  // namespace heft::ui

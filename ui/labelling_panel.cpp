@@ -1,0 +1,410 @@
+#include "ui/labelling_panel.h"
+
+#include "core/db/object_database.h"
+#include "core/error.h"
+#include "core/label/label_files.h"
+#include "core/sift_features.h"
+#include "ui/image_convert.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QHBoxLayout>
+#include <QInputDialog>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QToolBar>
+#include <QUndoCommand>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace heft::ui {
+
+struct LabellingPanel::Image {
+    db::TestImage image;
+    QImage shown;
+    std::vector<cv::Point2f> features;  // SIFT keypoints of the left image (computed when first opened)
+    bool featuresReady = false;
+    bool dirty = false;
+};
+
+namespace {
+
+// One edit of the mask: redo shows `after`, undo `before` (the canvas did it already on push).
+class MaskEdit : public QUndoCommand {
+public:
+    MaskEdit(LabelCanvas* canvas, cv::Mat before, cv::Mat after)
+        : QUndoCommand(QObject::tr("label edit")), canvas_(canvas), before_(std::move(before)), after_(std::move(after)) {}
+    void undo() override { canvas_->setMask(before_); }
+    void redo() override {
+        if (first_) first_ = false;
+        else canvas_->setMask(after_);
+    }
+
+private:
+    LabelCanvas* canvas_;
+    cv::Mat before_, after_;
+    bool first_ = true;
+};
+
+}  // namespace
+
+LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
+    auto* layout = new QVBoxLayout(this);
+    auto* fileRow = new QHBoxLayout;
+    pathEdit_ = new QLineEdit(this);
+    pathEdit_->setPlaceholderText(tr("test-set database (.heftdb)"));
+    auto* open = new QPushButton(tr("Open"), this);
+    auto* add = new QPushButton(tr("Add images..."), this);
+    auto* exp = new QPushButton(tr("Export..."), this);
+    auto* imp = new QPushButton(tr("Import..."), this);
+    fileRow->addWidget(pathEdit_, 1);
+    for (auto* b : {open, add, exp, imp}) fileRow->addWidget(b);
+    layout->addLayout(fileRow);
+    connect(open, &QPushButton::clicked, this, [this] { openTestSet(pathEdit_->text()); });
+    connect(pathEdit_, &QLineEdit::returnPressed, this, [this] { openTestSet(pathEdit_->text()); });
+    connect(add, &QPushButton::clicked, this, [this] {
+        addImages(QFileDialog::getOpenFileNames(this, tr("Test images"), QString(), tr("Images (*.png *.jpg *.jpeg *.bmp *.tif)")));
+    });
+    connect(exp, &QPushButton::clicked, this, [this] {
+        QString d = QFileDialog::getExistingDirectory(this, tr("Export labels to"));
+        if (!d.isEmpty()) exportLabels(d);
+    });
+    connect(imp, &QPushButton::clicked, this, [this] {
+        QString d = QFileDialog::getExistingDirectory(this, tr("Import labels from"));
+        if (!d.isEmpty()) importLabels(d);
+    });
+
+    auto* tools = new QToolBar(this);
+    auto* group = new QActionGroup(this);
+    auto tool = [&](const QString& name, const QKeySequence& key, LabelCanvas::Tool t) {
+        QAction* a = tools->addAction(name);
+        a->setCheckable(true);
+        a->setShortcut(key);
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        a->setToolTip(tr("%1 (%2)").arg(name, key.toString()));
+        group->addAction(a);
+        connect(a, &QAction::triggered, this, [this, t] { canvas_->setTool(t); });
+        addAction(a);
+        return a;
+    };
+    tool(tr("Polygon"), QKeySequence(Qt::Key_P), LabelCanvas::Tool::Polygon)->setChecked(true);
+    tool(tr("Brush"), QKeySequence(Qt::Key_B), LabelCanvas::Tool::Brush);
+    tool(tr("Feature"), QKeySequence(Qt::Key_F), LabelCanvas::Tool::Feature);
+    auto action = [&](const QString& name, const QKeySequence& key, auto slot) {
+        QAction* a = tools->addAction(name);
+        a->setShortcut(key);
+        a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+        a->setToolTip(tr("%1 (%2)").arg(name, key.toString()));
+        connect(a, &QAction::triggered, this, slot);
+        addAction(a);
+        return a;
+    };
+    action(tr("Grab-cut"), QKeySequence(Qt::Key_G), [this] { grabCut(); });
+    tools->addSeparator();
+    undo_ = new QUndoStack(this);
+    action(tr("Undo"), QKeySequence::Undo, [this] { undo_->undo(); });
+    action(tr("Redo"), QKeySequence::Redo, [this] { undo_->redo(); });
+    action(tr("Save"), QKeySequence::Save, [this] { save(); });
+    tools->addSeparator();
+    action(tr("Previous"), QKeySequence(Qt::Key_PageUp), [this] { selectImage(currentImage() - 1); });
+    action(tr("Next"), QKeySequence(Qt::Key_PageDown), [this] { selectImage(currentImage() + 1); });
+    action(tr("Next unlabelled"), QKeySequence(Qt::Key_N), [this] {
+        for (int i = 1; i <= imageCount(); ++i) {
+            int k = (currentImage() + i) % std::max(1, imageCount());
+            if (images_[size_t(k)].image.labels.empty()) return void(selectImage(k));
+        }
+        say(tr("every image is labelled"));
+    });
+    layout->addWidget(tools);
+
+    auto* classRow = new QHBoxLayout;
+    classBox_ = new QComboBox(this);
+    classBox_->setObjectName("labelClass");
+    brush_ = new QSpinBox(this);
+    brush_->setRange(1, 60);
+    brush_->setValue(8);
+    brush_->setSuffix(" px");
+    auto* newObject = new QPushButton(tr("New object..."), this);
+    classRow->addWidget(new QLabel(tr("Class"), this));
+    classRow->addWidget(classBox_, 1);
+    classRow->addWidget(newObject);
+    classRow->addWidget(new QLabel(tr("Brush"), this));
+    classRow->addWidget(brush_);
+    layout->addLayout(classRow);
+    connect(brush_, &QSpinBox::valueChanged, this, [this](int v) { canvas_->setBrushRadius(v); });
+    connect(classBox_, &QComboBox::currentIndexChanged, this, [this] {
+        if (classBox_->currentIndex() >= 0) canvas_->setCurrentClass(classBox_->currentData().toInt());
+    });
+    connect(newObject, &QPushButton::clicked, this, [this] {
+        QString name = QInputDialog::getText(this, tr("New object"), tr("Object name:")).trimmed();
+        if (!name.isEmpty()) setCurrentClass("object", name);
+    });
+
+    auto* body = new QHBoxLayout;
+    list_ = new QListWidget(this);
+    list_->setFixedWidth(200);
+    body->addWidget(list_);
+    canvas_ = new LabelCanvas(this);
+    body->addWidget(canvas_, 1);
+    layout->addLayout(body, 1);
+    progress_ = new QLabel(tr("No test set open"), this);
+    layout->addWidget(progress_);
+    connect(list_, &QListWidget::currentRowChanged, this, [this](int row) {
+        if (row >= 0 && row != currentImage()) selectImage(row);
+    });
+    connect(canvas_, &LabelCanvas::edited, this, [this](cv::Mat before, cv::Mat after) {
+        undo_->push(new MaskEdit(canvas_, std::move(before), std::move(after)));
+        if (int k = currentImage(); k >= 0) images_[size_t(k)].dirty = true;
+        refreshList();
+    });
+}
+
+LabellingPanel::~LabellingPanel() = default;
+
+void LabellingPanel::say(const QString& m) {
+    message_ = m;
+    emit messageChanged(m);
+}
+
+bool LabellingPanel::openTestSet(const QString& path) {
+    try {
+        db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        std::vector<Image> loaded;
+        for (auto& t : database.testImages(true)) {
+            Image im;
+            im.image = std::move(t);
+            im.shown = toQImage(im.image.left);
+            loaded.push_back(std::move(im));
+        }
+        images_ = std::move(loaded);
+    } catch (const std::exception& e) {
+        say(tr("cannot open the test set: %1").arg(QString::fromStdString(e.what())));
+        return false;
+    }
+    path_ = path;
+    pathEdit_->setText(path);
+    list_->setCurrentRow(-1);
+    refreshList();
+    if (!images_.empty()) selectImage(0);
+    say(tr("%1: %2 test images").arg(path).arg(images_.size()));
+    return true;
+}
+
+bool LabellingPanel::addImages(const QStringList& files) {
+    if (path_.isEmpty()) return say(tr("open a test set first")), false;
+    QString failed;
+    try {
+        db::ObjectDatabase database(path_.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        for (const auto& f : files) {
+            db::TestImage t;
+            t.left = cv::imread(f.toStdString(), cv::IMREAD_COLOR);
+            if (t.left.empty()) {
+                failed += (failed.isEmpty() ? "" : ", ") + f;
+                continue;
+            }
+            t.name = QFileInfo(f).completeBaseName().toStdString();
+            t.source = f.toStdString();
+            database.addTestImage(t);
+        }
+    } catch (const std::exception& e) {
+        say(QString::fromStdString(e.what()));
+        return false;
+    }
+    openTestSet(path_);
+    if (!failed.isEmpty()) return say(tr("not added (missing or not an image): %1").arg(failed)), false;
+    return true;
+}
+
+bool LabellingPanel::addFrame(const cv::Mat& left, const cv::Mat& right, const std::string& calibrationJson,
+                              const std::string& name) {
+    if (path_.isEmpty()) return say(tr("open a test set first")), false;
+    try {
+        db::ObjectDatabase database(path_.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        db::TestImage t;
+        t.left = left, t.right = right, t.calibration = calibrationJson, t.name = name, t.source = "live source";
+        database.addTestImage(t);
+    } catch (const std::exception& e) {
+        say(QString::fromStdString(e.what()));
+        return false;
+    }
+    openTestSet(path_);
+    selectImage(imageCount() - 1);
+    return true;
+}
+
+void LabellingPanel::setKnownObjects(const QStringList& names) {
+    known_ = names;
+    refreshClasses();
+}
+
+int LabellingPanel::imageCount() const { return int(images_.size()); }
+int LabellingPanel::currentImage() const { return list_->currentRow(); }
+
+void LabellingPanel::refreshList() {
+    int unlabelled = 0;
+    QSignalBlocker block(list_);
+    int row = list_->currentRow();
+    list_->clear();
+    for (const auto& im : images_) {
+        bool labelled = !im.image.labels.empty();
+        unlabelled += !labelled;
+        list_->addItem(QString("%1 %2%3").arg(labelled ? "  " : "\u2022 ", QString::fromStdString(im.image.name),
+                                              im.dirty ? tr(" (unsaved)") : QString()));
+    }
+    list_->setCurrentRow(row);
+    progress_->setText(images_.empty() ? tr("No test images") : tr("image %1 of %2, %3 unlabelled (\u2022)")
+                                                                    .arg(row + 1).arg(images_.size()).arg(unlabelled));
+}
+
+void LabellingPanel::refreshClasses() {
+    QSignalBlocker block(classBox_);
+    QString current = classBox_->currentText();
+    classBox_->clear();
+    for (const auto& [v, c] : classes_)
+        classBox_->addItem(c.first == "object" ? tr("object: %1").arg(QString::fromStdString(c.second))
+                                               : QString::fromStdString(c.first), v);
+    int index = classBox_->findText(current);
+    classBox_->setCurrentIndex(index >= 0 ? index : std::min(2, classBox_->count() - 1));
+    if (classBox_->currentIndex() >= 0) canvas_->setCurrentClass(classBox_->currentData().toInt());
+}
+
+bool LabellingPanel::selectImage(int row) {
+    if (row < 0 || row >= imageCount()) return false;
+    if (int k = currentImage(); k >= 0 && k < imageCount() && k != row) {
+        // Edits of the image left stay with it (unsaved) until Save.
+        images_[size_t(k)].image.labels = images_[size_t(k)].dirty ? canvas_->mask().clone() : images_[size_t(k)].image.labels;
+    }
+    Image& im = images_[size_t(row)];
+    if (!im.featuresReady) {
+        ImageFeatures f = SiftExtractor(SiftParams{}).extract(im.image.left);
+        for (const auto& k : f.keypoints) im.features.push_back(k.pt);
+        im.featuresReady = true;
+    }
+    classes_.clear();
+    classes_[kBackgroundClass] = {"background", ""};
+    classes_[kArmClass] = {"arm", ""};
+    for (const auto& [v, c] : im.image.classes) classes_[v] = {c.kind, c.object};
+    for (const auto& name : known_) {
+        bool have = false;
+        for (const auto& [v, c] : classes_) have |= c.first == "object" && c.second == name.toStdString();
+        if (!have) classes_[std::max(kFirstObjectClass, classes_.rbegin()->first + 1)] = {"object", name.toStdString()};
+    }
+    {
+        QSignalBlocker block(list_);
+        list_->setCurrentRow(row);
+    }
+    canvas_->setImage(im.shown, im.features);
+    canvas_->setMask(im.image.labels.empty() ? cv::Mat(im.image.left.size(), CV_8U, cv::Scalar(0)) : im.image.labels);
+    undo_->clear();
+    refreshClasses();
+    refreshList();
+    return true;
+}
+
+void LabellingPanel::setCurrentClass(const QString& kind, const QString& object) {
+    int value = -1;
+    for (const auto& [v, c] : classes_)
+        if (c.first == kind.toStdString() && (kind != "object" || c.second == object.toStdString())) value = v;
+    if (value < 0) {
+        if (kind != "object") return;
+        value = std::max(kFirstObjectClass, classes_.rbegin()->first + 1);
+        classes_[value] = {"object", object.toStdString()};
+        refreshClasses();
+    }
+    classBox_->setCurrentIndex(classBox_->findData(value));
+    canvas_->setCurrentClass(value);
+}
+
+bool LabellingPanel::save() {
+    int k = currentImage();
+    if (k < 0) return false;
+    Image& im = images_[size_t(k)];
+    std::map<int, db::LabelClass> classes;
+    for (const auto& [v, c] : classes_) classes[v] = {c.first, c.second};
+    try {
+        db::ObjectDatabase database(path_.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        database.setLabels(im.image.id, canvas_->mask(), classes, "operator");
+    } catch (const std::exception& e) {
+        say(tr("not saved: %1").arg(QString::fromStdString(e.what())));
+        return false;
+    }
+    im.image.labels = canvas_->mask().clone(), im.image.classes = classes, im.dirty = false;
+    refreshList();
+    say(tr("labels of '%1' saved").arg(QString::fromStdString(im.image.name)));
+    return true;
+}
+
+bool LabellingPanel::exportLabels(const QString& dir) {
+    std::vector<db::TestImage> all;
+    for (const auto& im : images_) all.push_back(im.image);
+    try {
+        int n = heft::exportLabels(all, dir.toStdString());
+        say(tr("%1 label masks exported to %2").arg(n).arg(dir));
+        return true;
+    } catch (const std::exception& e) {
+        say(QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+bool LabellingPanel::importLabels(const QString& dir) {
+    try {
+        std::vector<LabelFile> files = readLabelFiles(dir.toStdString());
+        std::vector<db::LabelWrite> writes;
+        for (auto& f : files) {
+            int64_t id = 0;
+            for (const auto& im : images_)
+                if (im.image.name == f.image) id = im.image.id;
+            if (!id) throw Error(path_.toStdString() + " has no test image named '" + f.image + "' (nothing was imported)");
+            writes.push_back({id, f.mask, f.classes, f.labelledBy});
+        }
+        db::ObjectDatabase database(path_.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        database.setLabels(writes);
+        int row = currentImage();
+        openTestSet(path_);
+        selectImage(row);
+        say(tr("%1 label masks imported").arg(writes.size()));
+        return true;
+    } catch (const std::exception& e) {
+        say(QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void LabellingPanel::grabCut() {
+    int k = currentImage();
+    if (k < 0) return;
+    int value = classBox_->currentData().toInt();
+    cv::Mat mask = canvas_->mask();
+    cv::Mat strokes = mask == value;
+    cv::Rect box = cv::boundingRect(strokes);
+    if (box.area() == 0) return say(tr("grab-cut needs a stroke of the class first (brush or polygon)"));
+    // Seeds: the strokes are certain foreground, a margin around them probable foreground, the rest
+    // certain background.
+    int mx = box.width / 3 + 10, my = box.height / 3 + 10;
+    box = cv::Rect(box.x - mx, box.y - my, box.width + 2 * mx, box.height + 2 * my) & cv::Rect(0, 0, mask.cols, mask.rows);
+    cv::Mat gc(mask.size(), CV_8U, cv::Scalar(cv::GC_BGD));
+    gc(box).setTo(cv::GC_PR_FGD);
+    gc.setTo(cv::GC_FGD, strokes);
+    cv::Mat bgModel, fgModel;
+    cv::grabCut(images_[size_t(k)].image.left, gc, box, bgModel, fgModel, 3, cv::GC_INIT_WITH_MASK);
+    cv::Mat result = mask.clone();
+    result.setTo(value, (gc == cv::GC_FGD) | (gc == cv::GC_PR_FGD));
+    cv::Mat before = mask.clone();
+    canvas_->setMask(result);
+    undo_->push(new MaskEdit(canvas_, before, result.clone()));
+    images_[size_t(k)].dirty = true;
+    refreshList();
+    say(tr("grab-cut grew the strokes to %1 pixels").arg(cv::countNonZero(result == value)));
+}
+
+}  // namespace heft::ui
