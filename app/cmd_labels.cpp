@@ -6,6 +6,7 @@
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/label/label_files.h"
+#include "core/label/manual_database.h"
 #include "core/sift_features.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -86,17 +87,38 @@ int agreeCommand(const Args& args) {
     return 0;
 }
 
+// Snapshots of a taught object as test images to segment by hand (the manual baseline).
+int snapshotsCommand(const Args& args) {
+    db::ObjectDatabase source(args.require("from"), db::ObjectDatabase::Access::ReadOnly);
+    auto images = snapshotImagesFor(source, args.require("object"), args.getInt("count", 6));
+    db::ObjectDatabase set(args.require("db"), db::ObjectDatabase::Access::ReadWrite);
+    for (const auto& t : images) set.addTestImage(t);
+    std::cout << images.size() << " snapshots of '" << args.require("object") << "' added to " << args.require("db") << '\n';
+    return 0;
+}
+
+int manualCommand(const Args& args) {
+    db::ObjectDatabase source(args.require("from"), db::ObjectDatabase::Access::ReadOnly);
+    db::ObjectDatabase set(args.require("db"), db::ObjectDatabase::Access::ReadOnly);
+    db::ObjectDatabase out(args.require("out"), db::ObjectDatabase::Access::ReadWrite);
+    int n = buildManualDatabase(source, set.testImages(true), out);
+    std::cout << n << " hand-segmented snapshots written to " << args.require("out") << '\n';
+    return 0;
+}
+
 }  // namespace
 
 int runLabels(int argc, char** argv) {
-    if (argc < 2) throw Error("heft labels needs export, import, add or agree");
+    if (argc < 2) throw Error("heft labels needs export, import, add, agree, snapshots or manual");
     std::string sub = argv[1];
-    Args args(argc, argv, 2, pipelineOptions({"db", "out", "dir", "image", "right", "name", "truth", "json"}), {});
+    Args args(argc, argv, 2, pipelineOptions({"db", "out", "dir", "image", "right", "name", "truth", "json", "from", "object", "count"}), {});
     if (sub == "export") return exportCommand(args);
     if (sub == "import") return importCommand(args);
     if (sub == "add") return addCommand(args);
     if (sub == "agree") return agreeCommand(args);
-    throw Error("unknown labels command '" + sub + "' (export, import, add, agree)");
+    if (sub == "snapshots") return snapshotsCommand(args);
+    if (sub == "manual") return manualCommand(args);
+    throw Error("unknown labels command '" + sub + "' (export, import, add, agree, snapshots, manual)");
 }
 
 }  // namespace heft::app

@@ -29,7 +29,7 @@ const std::vector<Command>& commands() {
          runRecognize},
         {"compare", "--db A --db B --testset T --json OUT [--csv OUT] [--curve]",
          "Score two databases with the same recognizer on one labelled test set, side by side", runCompare},
-        {"labels", "export --db T --out DIR | import --db T --dir DIR | add --db T --image I [--right R] [--name N] | agree --db T --truth T2 [--json OUT]",
+        {"labels", "export --db T --out DIR | import --db T --dir DIR | add --db T --image I [--right R] [--name N] | agree --db T --truth T2 [--json OUT] | snapshots --db T --from DB --object NAME [--count 6] | manual --db T --from DB --out M",
          "Test images and their ground-truth labels as PNG masks + JSON; agreement of two labellings", runLabels},
         {"db", "info|check|export|import|merge|migrate|rename|delete DB [...]",
          "The object database: summary, integrity check, JSON export/import, merging databases", runDb},

@@ -24,6 +24,7 @@ add_library(heft_core STATIC
   recog/test_set.cpp
   recog/comparison.cpp
   label/label_files.cpp
+  label/manual_database.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d

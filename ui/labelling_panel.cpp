@@ -3,6 +3,7 @@
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/label/label_files.h"
+#include "core/label/manual_database.h"
 #include "core/sift_features.h"
 #include "ui/image_convert.h"
 
@@ -81,6 +82,24 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
     connect(imp, &QPushButton::clicked, this, [this] {
         QString d = QFileDialog::getExistingDirectory(this, tr("Import labels from"));
         if (!d.isEmpty()) importLabels(d);
+    });
+
+    auto* manualRow = new QHBoxLayout;
+    auto* snaps = new QPushButton(tr("Snapshots of an object..."), this);
+    snaps->setToolTip(tr("Six snapshots of a taught object of the teaching database become images to segment by hand"));
+    auto* build = new QPushButton(tr("Build manual database..."), this);
+    build->setToolTip(tr("The labelled snapshots' features, labelled by your masks, into a manual database (the paper's baseline)"));
+    manualRow->addWidget(snaps);
+    manualRow->addWidget(build);
+    manualRow->addStretch(1);
+    layout->addLayout(manualRow);
+    connect(snaps, &QPushButton::clicked, this, [this] {
+        QString object = QInputDialog::getItem(this, tr("Segment snapshots by hand"), tr("Object:"), known_, 0, false);
+        if (!object.isEmpty()) addSnapshotsOf(teachingDatabase_, object);
+    });
+    connect(build, &QPushButton::clicked, this, [this] {
+        QString out = QFileDialog::getSaveFileName(this, tr("Manual database"), "manual.heftdb", tr("Heft databases (*.heftdb)"));
+        if (!out.isEmpty()) buildManualDatabase(teachingDatabase_, out);
     });
 
     auto* tools = new QToolBar(this);
@@ -239,6 +258,37 @@ bool LabellingPanel::addFrame(const cv::Mat& left, const cv::Mat& right, const s
     openTestSet(path_);
     selectImage(imageCount() - 1);
     return true;
+}
+
+bool LabellingPanel::addSnapshotsOf(const QString& source, const QString& object, int count) {
+    if (path_.isEmpty()) return say(tr("open a test set first")), false;
+    try {
+        db::ObjectDatabase src(source.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        auto images = snapshotImagesFor(src, object.toStdString(), count);
+        db::ObjectDatabase database(path_.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        for (const auto& t : images) database.addTestImage(t);
+        say(tr("%1 snapshots of '%2' added: segment the object in each, then Build manual database").arg(images.size()).arg(object));
+    } catch (const std::exception& e) {
+        say(QString::fromStdString(e.what()));
+        return false;
+    }
+    openTestSet(path_);
+    return true;
+}
+
+bool LabellingPanel::buildManualDatabase(const QString& source, const QString& out) {
+    try {
+        if (int k = currentImage(); k >= 0 && images_[size_t(k)].dirty) save();
+        db::ObjectDatabase src(source.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        db::ObjectDatabase set(path_.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        db::ObjectDatabase manual(out.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        int n = heft::buildManualDatabase(src, set.testImages(true), manual);
+        say(tr("manual database %1: %2 hand-segmented snapshots").arg(out).arg(n));
+        return true;
+    } catch (const std::exception& e) {
+        say(QString::fromStdString(e.what()));
+        return false;
+    }
 }
 
 void LabellingPanel::setKnownObjects(const QStringList& names) {

@@ -47,6 +47,11 @@ public:
     bool exportLabels(const QString& dir);
     bool importLabels(const QString& dir);
     void grabCut();
+    // The paper's manual baseline: `count` snapshots of a taught object of `source` become test
+    // images to label; then their labelled features go into a manual database `out`.
+    bool addSnapshotsOf(const QString& source, const QString& object, int count = 6);
+    bool buildManualDatabase(const QString& source, const QString& out);
+    void setTeachingDatabase(const QString& path) { teachingDatabase_ = path; }
     LabelCanvas* canvas() const { return canvas_; }
     QUndoStack* undoStack() const { return undo_; }
     QListWidget* imageList() const { return list_; }
@@ -60,7 +65,7 @@ private:
     void say(const QString& m);
     void refreshList();
     void refreshClasses();
-    QString path_, message_;
+    QString path_, message_, teachingDatabase_;
     struct Image;
     std::vector<Image> images_;
     std::map<int, std::pair<std::string, std::string>> classes_;  // value -> kind, object (the current image's)

@@ -483,6 +483,7 @@ void MainWindow::refreshDatabase() {
         QStringList names;
         for (const auto& o : info.perObject) names << QString::fromStdString(o.name);
         labelling_->setKnownObjects(names);
+        labelling_->setTeachingDatabase(path);
         for (const auto& o : info.perObject) {
             auto* item = new QListWidgetItem(tr("%1: %2 snapshots, %3 object features")
                                                  .arg(QString::fromStdString(o.name)).arg(o.snapshots).arg(o.objectFeatures),

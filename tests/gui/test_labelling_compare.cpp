@@ -142,6 +142,56 @@ private slots:
         QVERIFY(panel->importLabels(out));
     }
 
+    // The manual baseline: two snapshots of a taught object segmented through the widgets (a polygon
+    // over the left half of the image), then a manual database whose features follow the masks.
+    void segmentSnapshotsByHandIntoAManualDatabase() {
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        window.resize(1800, 1000);
+        window.show();
+        window.showLabelling();
+        ui::LabellingPanel* panel = window.labellingPanel();
+        QString source = fig8Dir_ + "/auto.heftdb";
+        db::ObjectDatabase src(source.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        std::string object = src.taughtObjects().front().name;
+        QVERIFY(panel->openTestSet(dir_.filePath("manual-set.heftdb")));
+        QVERIFY2(panel->addSnapshotsOf(source, QString::fromStdString(object), 2), qPrintable(panel->message()));
+        QCOMPARE(panel->imageCount(), 2);
+        QVERIFY(!panel->addSnapshotsOf(source, "no such object"));
+        QVERIFY(panel->message().contains("no such object"));
+        ui::LabelCanvas* canvas = panel->canvas();
+        QTRY_VERIFY(canvas->isVisible() && canvas->width() > 300);
+        for (int row = 0; row < 2; ++row) {
+            QVERIFY(panel->selectImage(row));
+            panel->setCurrentClass("object", QString::fromStdString(object));
+            canvas->setTool(ui::LabelCanvas::Tool::Polygon);
+            for (QPointF c : {QPointF(0, 0), QPointF(319, 0), QPointF(319, 479), QPointF(0, 479)})
+                QTest::mouseClick(canvas, Qt::LeftButton, {}, canvas->fromImage(c).toPoint());
+            QTest::keyClick(canvas, Qt::Key_Return);
+            QVERIFY(panel->save());
+        }
+        QString manual = dir_.filePath("hand.heftdb");
+        QVERIFY2(panel->buildManualDatabase(source, manual), qPrintable(panel->message()));
+        db::ObjectDatabase m(manual.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        auto taught = m.taughtObject(object);
+        QVERIFY(taught);
+        QCOMPARE(taught->snapshots.size(), size_t(2));
+        int objectFeatures = 0, checked = 0;
+        for (const auto& s : taught->snapshots)
+            for (const auto& f : s.features) {
+                bool left = f.feature.left.pt.x < 318.5;
+                bool right = f.feature.left.pt.x > 320.5;
+                if (left) {
+                    QVERIFY(f.label == FeatureLabel::Object);
+                    ++objectFeatures;
+                }
+                if (right) QVERIFY(f.label == FeatureLabel::Background);
+                checked += left || right;
+            }
+        QVERIFY(objectFeatures > 10 && checked > 20);
+        QVERIFY(m.check().empty());
+    }
+
     void comparisonShowsTheCommandsNumbers() {
         QFile f(fig8Dir_ + "/fig8.json");
         QVERIFY(f.open(QIODevice::ReadOnly));
