@@ -3,6 +3,7 @@
 #include "cli_runner.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -155,6 +156,25 @@ TEST(CliRecognition, Fig8SmallAndCompareAgree) {
     EXPECT_NEAR(cj["databases"][1]["detected"].get<double>(), j["manual"]["detected"].get<double>(), 1e-9);
     EXPECT_TRUE(fs::exists(dir / "compare.csv"));
     EXPECT_EQ(runHeft({"db", "check", (dir / "dbs/auto.heftdb").string()}).exitCode, 0);
+
+    // The test set's labels as PNG masks + JSON, imported into a copy, agree with the original at
+    // every feature; a mask of the wrong size is refused and leaves the copy as it was.
+    auto testset = (dir / "dbs/testset.heftdb").string(), copy = (dir / "copy.heftdb").string();
+    ASSERT_EQ(runHeft({"labels", "export", "--db", testset, "--out", (dir / "labels").string()}).exitCode, 0);
+    fs::copy_file(testset, copy);
+    ASSERT_EQ(runHeft({"labels", "import", "--db", copy, "--dir", (dir / "labels").string()}).exitCode, 0);
+    auto agree = runHeft({"labels", "agree", "--db", copy, "--truth", testset, "--json", (dir / "agree.json").string()});
+    ASSERT_EQ(agree.exitCode, 0) << agree.err;
+    EXPECT_DOUBLE_EQ(readJson(dir / "agree.json")["agreement"].get<double>(), 1.0);
+    fs::path mask;
+    for (const auto& e : fs::directory_iterator(dir / "labels"))
+        if (e.path().extension() == ".png" && (mask.empty() || e.path() < mask)) mask = e.path();
+    cv::imwrite(mask.string(), cv::Mat(5, 7, CV_8U, cv::Scalar(0)));
+    auto bad = runHeft({"labels", "import", "--db", copy, "--dir", (dir / "labels").string()});
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("7x5"), std::string::npos) << bad.err;
+    auto again = runHeft({"labels", "agree", "--db", copy, "--truth", testset, "--json", (dir / "agree2.json").string()});
+    EXPECT_DOUBLE_EQ(readJson(dir / "agree2.json")["agreement"].get<double>(), 1.0);
 
     // Stereo recognition of the first object held by the default rig: detected, with a pose.
     std::vector<std::string> rec{"sim-record", "--frames", "1", "--out", (dir / "rec").string()};
