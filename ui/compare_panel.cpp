@@ -193,7 +193,7 @@ void ComparePanel::present() {
     barSeries_->attachAxis(cats);
     auto* yb = new QValueAxis;
     yb->setRange(0, 1);
-    yb->setTitleText(tr("object features matched to the right object"));
+    yb->setTitleText(tr("detected fraction"));
     chart->addAxis(yb, Qt::AlignLeft);
     barSeries_->attachAxis(yb);
     chart->setTitle(tr("Per object; false matches of background features: A %1%, B %2%")
@@ -253,6 +253,7 @@ void ComparePanel::present() {
     image_->clear();
     for (const auto& f : result_->frames) image_->addItem(QString::fromStdString(f.name));
     showMatches(0);
+    tabs_->setCurrentIndex(1);  // the paper's figure first
 }
 
 void ComparePanel::showMatches(int index) {

@@ -1,5 +1,7 @@
 #include "ui/label_canvas.h"
 
+#include "ui/image_fit.h"
+
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QPainter>
@@ -53,18 +55,9 @@ void LabelCanvas::refreshOverlay() {
     update();
 }
 
-double LabelCanvas::scale() const {
-    if (image_.isNull()) return 1;
-    return std::min(width() / double(image_.width()), height() / double(image_.height()));
-}
-
-QPointF LabelCanvas::fromImage(QPointF image) const {
-    double s = scale();
-    QPointF origin((width() - image_.width() * s) / 2, (height() - image_.height() * s) / 2);
-    return origin + image * s;
-}
-
-QPointF LabelCanvas::toImage(QPointF widget) const { return (widget - fromImage({0, 0})) / scale(); }
+double LabelCanvas::scale() const { return ImageFit::of(size(), image_.size()).scale; }
+QPointF LabelCanvas::fromImage(QPointF image) const { return ImageFit::of(size(), image_.size()).fromImage(image); }
+QPointF LabelCanvas::toImage(QPointF widget) const { return ImageFit::of(size(), image_.size()).toImage(widget); }
 
 void LabelCanvas::closePolygon() {
     if (polygon_.size() >= 3 && !mask_.empty()) {

@@ -2,6 +2,7 @@
 
 #include "core/db/object_database.h"
 #include "ui/image_convert.h"
+#include "ui/image_fit.h"
 #include "ui/label_colours.h"
 
 #include <QHBoxLayout>
@@ -254,18 +255,9 @@ void SnapshotCanvas::show(const QImage& image, QSize imageSize, std::vector<Mark
     update();
 }
 
-double SnapshotCanvas::scale() const {
-    if (imageSize_.isEmpty()) return 1;
-    return std::min(width() / double(imageSize_.width()), height() / double(imageSize_.height()));
-}
-
-QPointF SnapshotCanvas::fromImage(QPointF image) const {
-    double s = scale();
-    QPointF origin((width() - imageSize_.width() * s) / 2, (height() - imageSize_.height() * s) / 2);
-    return origin + image * s;
-}
-
-QPointF SnapshotCanvas::toImage(QPointF widget) const { return (widget - fromImage({0, 0})) / scale(); }
+double SnapshotCanvas::scale() const { return ImageFit::of(size(), imageSize_).scale; }
+QPointF SnapshotCanvas::fromImage(QPointF image) const { return ImageFit::of(size(), imageSize_).fromImage(image); }
+QPointF SnapshotCanvas::toImage(QPointF widget) const { return ImageFit::of(size(), imageSize_).toImage(widget); }
 
 int SnapshotCanvas::markAt(QPointF at, double reach_px) const {
     int best = -1;
