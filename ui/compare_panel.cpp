@@ -184,16 +184,18 @@ void ComparePanel::present() {
                 if (QString::fromStdString(o.object) == name && o.features) v = double(o.matchedRight) / o.features;
             *set << v;
         }
+        *set << s.score.falseRate;  // the last category: background and arm features matched
         barSeries_->append(set);
     }
     chart->addSeries(barSeries_);
     auto* cats = new QBarCategoryAxis;
     cats->append(objects);
+    cats->append(tr("false matches"));
     chart->addAxis(cats, Qt::AlignBottom);
     barSeries_->attachAxis(cats);
     auto* yb = new QValueAxis;
     yb->setRange(0, 1);
-    yb->setTitleText(tr("detected fraction"));
+    yb->setTitleText(tr("fraction of features"));
     chart->addAxis(yb, Qt::AlignLeft);
     barSeries_->attachAxis(yb);
     chart->setTitle(tr("Per object; false matches of background features: A %1%, B %2%")
@@ -226,7 +228,7 @@ void ComparePanel::present() {
     auto* x = new QValueAxis;
     x->setRange(1, last), x->setTitleText(tr("snapshots per object")), x->setLabelFormat("%d");
     auto* y = new QValueAxis;
-    y->setRange(0, 1), y->setTitleText(tr("detected fraction of object features"));
+    y->setRange(0, 1), y->setTitleText(tr("detected fraction"));
     fig->addAxis(x, Qt::AlignBottom), fig->addAxis(y, Qt::AlignLeft);
     for (auto* s : std::initializer_list<QAbstractSeries*>{band, curveA_, lineB_}) s->attachAxis(x), s->attachAxis(y);
     fig->setTitle(tr("Figure 8: recognition vs snapshots"));
