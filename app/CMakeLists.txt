@@ -17,6 +17,7 @@ add_executable(heft
   cmd_compare.cpp
   cmd_paths.cpp
   cmd_labels.cpp
+  cmd_calibrate.cpp
   teach_session.cpp
 )
 target_link_libraries(heft PRIVATE heft_ui heft_hw heft_core nlohmann_json::nlohmann_json Qt6::Core VTK::CommonCore)

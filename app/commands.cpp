@@ -33,6 +33,8 @@ const std::vector<Command>& commands() {
          "Test images and their ground-truth labels as PNG masks + JSON; agreement of two labellings", runLabels},
         {"db", "info|check|export|import|merge|migrate|rename|delete DB [...]",
          "The object database: summary, integrity check, JSON export/import, merging databases", runDb},
+        {"calibrate", "--images LIST|FOLDER [--board 9x6] [--square 0.025] --out calib.yml [--json OUT] [--ros DIR]",
+         "Stereo calibration from chessboard pairs: corners, intrinsics, extrinsics, rectification", runCalibrate},
         {"params", "[--json OUT]", "Every parameter with its default, unit and description", runParams},
         {"paths", "[--json OUT]", "Where Heft finds its resources and keeps databases, recordings and settings", runPaths},
     };

@@ -31,5 +31,6 @@ int runRecognize(int argc, char** argv);
 int runCompare(int argc, char** argv);
 int runPaths(int argc, char** argv);
 int runLabels(int argc, char** argv);
+int runCalibrate(int argc, char** argv);
 
 }  // namespace heft::app

@@ -25,6 +25,7 @@ add_library(heft_core STATIC
   recog/comparison.cpp
   label/label_files.cpp
   label/manual_database.cpp
+  calib/stereo_calibrator.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d

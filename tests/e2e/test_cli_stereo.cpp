@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 using namespace heft::test;
+namespace fs = std::filesystem;
 
 namespace {
 nlohmann::json matchMiddlebury(const std::string& mode) {
@@ -53,4 +54,34 @@ TEST(CliStereoMatch, EurocRawPairIsRectifiedOnLoad) {
     EXPECT_GT(j["count"].get<int>(), 50);
     // A static room 1-10 m away: every triangulated point lies in front of the rig.
     for (const auto& f : j["features"]) EXPECT_GT(f["Z"].get<double>(), 0.2);
+}
+
+// heft calibrate on OpenCV's chessboard pairs (real images): every pair found, stereo RMS under
+// 0.5 px, the left focal length within 1% of OpenCV's own left_intrinsics.yml (535.9 px); the file
+// loads as a calibration, ROS camera_info is written; a bad board size is refused.
+TEST(CliCalibrate, OpenCvChessboardPairs) {
+    auto data = shared("stereo/opencv-chessboard");
+    if (!fs::exists(data / "stereo_calib.xml")) GTEST_SKIP() << "../shared/data/stereo/opencv-chessboard is absent";
+    auto dir = scratch("calibrate");
+    auto r = runHeft({"calibrate", "--images", (data / "stereo_calib.xml").string(), "--board", "9x6", "--square", "0.025",
+                      "--out", (dir / "calib.yml").string(), "--json", (dir / "calib.json").string(), "--ros",
+                      (dir / "ros").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto j = readJson(dir / "calib.json");
+    EXPECT_EQ(j["pairs_found"], 13);
+    EXPECT_EQ(j["pairs_used"], 13);
+    EXPECT_LT(j["rms"].get<double>(), 0.5);
+    EXPECT_NEAR(j["left"]["fx"].get<double>(), 535.9157, 0.01 * 535.9157);
+    EXPECT_NEAR(j["left"]["fy"].get<double>(), 535.9157, 0.01 * 535.9157);
+    EXPECT_GT(j["baseline"].get<double>(), 0.02);
+    EXPECT_TRUE(fs::exists(dir / "ros/left.yaml") && fs::exists(dir / "ros/right.yaml"));
+    // The same folder without the list pairs leftNN/rightNN by name.
+    auto f = runHeft({"calibrate", "--images", data.string(), "--out", (dir / "calib2.yml").string(), "--json",
+                      (dir / "calib2.json").string()});
+    ASSERT_EQ(f.exitCode, 0) << f.err;
+    EXPECT_EQ(readJson(dir / "calib2.json")["pairs_found"], 13);
+    auto bad = runHeft({"calibrate", "--images", (data / "stereo_calib.xml").string(), "--board", "nine", "--out",
+                        (dir / "bad.yml").string()});
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("--board"), std::string::npos) << bad.err;
 }
