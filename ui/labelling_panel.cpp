@@ -276,19 +276,25 @@ bool LabellingPanel::addSnapshotsOf(const QString& source, const QString& object
     return true;
 }
 
-bool LabellingPanel::buildManualDatabase(const QString& source, const QString& out) {
+bool LabellingPanel::attempt(const std::function<QString()>& work) {
     try {
-        if (int k = currentImage(); k >= 0 && images_[size_t(k)].dirty) save();
-        db::ObjectDatabase src(source.toStdString(), db::ObjectDatabase::Access::ReadOnly);
-        db::ObjectDatabase set(path_.toStdString(), db::ObjectDatabase::Access::ReadOnly);
-        db::ObjectDatabase manual(out.toStdString(), db::ObjectDatabase::Access::ReadWrite);
-        int n = heft::buildManualDatabase(src, set.testImages(true), manual);
-        say(tr("manual database %1: %2 hand-segmented snapshots").arg(out).arg(n));
+        say(work());
         return true;
     } catch (const std::exception& e) {
         say(QString::fromStdString(e.what()));
         return false;
     }
+}
+
+bool LabellingPanel::buildManualDatabase(const QString& source, const QString& out) {
+    return attempt([&] {
+        if (int k = currentImage(); k >= 0 && images_[size_t(k)].dirty) save();
+        db::ObjectDatabase src(source.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        db::ObjectDatabase set(path_.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+        db::ObjectDatabase manual(out.toStdString(), db::ObjectDatabase::Access::ReadWrite);
+        int n = heft::buildManualDatabase(src, set.testImages(true), manual);
+        return tr("manual database %1: %2 hand-segmented snapshots").arg(out).arg(n);
+    });
 }
 
 void LabellingPanel::setKnownObjects(const QStringList& names) {
@@ -396,14 +402,10 @@ bool LabellingPanel::save() {
 bool LabellingPanel::exportLabels(const QString& dir) {
     std::vector<db::TestImage> all;
     for (const auto& im : images_) all.push_back(im.image);
-    try {
+    return attempt([&] {
         int n = heft::exportLabels(all, dir.toStdString());
-        say(tr("%1 label masks exported to %2").arg(n).arg(dir));
-        return true;
-    } catch (const std::exception& e) {
-        say(QString::fromStdString(e.what()));
-        return false;
-    }
+        return tr("%1 label masks exported to %2").arg(n).arg(dir);
+    });
 }
 
 bool LabellingPanel::importLabels(const QString& dir) {

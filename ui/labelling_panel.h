@@ -10,6 +10,7 @@
 #include <QStringList>
 #include <QWidget>
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -63,6 +64,8 @@ signals:
 
 private:
     void say(const QString& m);
+    // Runs work and says its message, or says why it failed; false then.
+    bool attempt(const std::function<QString()>& work);
     void refreshList();
     void refreshClasses();
     QString path_, message_, teachingDatabase_;
