@@ -30,12 +30,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets OpenGLWidgets Charts Svg)
+# PCL for the RGB-D path (paper 2): never its visualization module (Qt5 through VTK).
+# Before VTK: PCL's own find_package(VTK) rewrites VTK_LIBRARIES, which the 3D view links.
+find_package(PCL 1.12 REQUIRED COMPONENTS common io filters sample_consensus search kdtree segmentation)
 # VTK without its Qt modules (Debian builds them against Qt5): the 3D view drives VTK itself.
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel RenderingCore RenderingOpenGL2
              RenderingUI InteractionStyle)
 
-# PCL's headers only so far (the version report); the RGB-D issue links its libraries.
-find_package(PCL 1.12 QUIET COMPONENTS common)
 
 # The git revision, refreshed on every build (cmake/git_revision.cmake rewrites it only on change).
 set(HEFT_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)

@@ -18,9 +18,10 @@ add_executable(heft
   cmd_paths.cpp
   cmd_labels.cpp
   cmd_calibrate.cpp
+  cmd_extract.cpp
   teach_session.cpp
 )
-target_link_libraries(heft PRIVATE heft_ui heft_hw heft_core nlohmann_json::nlohmann_json Qt6::Core VTK::CommonCore)
+target_link_libraries(heft PRIVATE heft_ui heft_hw heft_rgbd heft_core nlohmann_json::nlohmann_json Qt6::Core VTK::CommonCore)
 add_dependencies(heft heft_git_revision)
 target_include_directories(heft PRIVATE ${HEFT_GENERATED_DIR})
 target_compile_definitions(heft PRIVATE HEFT_VERSION="${PROJECT_VERSION}")

@@ -35,6 +35,10 @@ const std::vector<Command>& commands() {
          "The object database: summary, integrity check, JSON export/import, merging databases", runDb},
         {"calibrate", "--images LIST|FOLDER [--board 9x6] [--square 0.025] --out calib.yml [--json OUT] [--ros DIR]",
          "Stereo calibration from chessboard pairs: corners, intrinsics, extrinsics, rectification", runCalibrate},
+        {"extract", "--cloud FILE.pcd [--method euclidean|lccp] --json OUT [--labels-out FILE.pcd]",
+         "Table-top objects from a point cloud: voxel grid, RANSAC plane, Euclidean clustering (or LCCP)", runExtract},
+        {"extract-eval", "--cloud FILE.pcd [--method euclidean|lccp] --json OUT",
+         "The extraction scored against the cloud's per-point labels (mOSD): recall50, precision50, IoU", runExtractEval},
         {"params", "[--json OUT]", "Every parameter with its default, unit and description", runParams},
         {"paths", "[--json OUT]", "Where Heft finds its resources and keeps databases, recordings and settings", runPaths},
     };

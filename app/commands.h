@@ -32,5 +32,7 @@ int runCompare(int argc, char** argv);
 int runPaths(int argc, char** argv);
 int runLabels(int argc, char** argv);
 int runCalibrate(int argc, char** argv);
+int runExtract(int argc, char** argv);
+int runExtractEval(int argc, char** argv);
 
 }  // namespace heft::app

@@ -26,8 +26,21 @@ add_library(heft_core STATIC
   label/label_files.cpp
   label/manual_database.cpp
   calib/stereo_calibrator.cpp
+  rgbd/extract_params.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d
                       opencv_flann opencv_imgcodecs Eigen3::Eigen Threads::Threads
                       SQLite::SQLite3 nlohmann_json::nlohmann_json)
+
+# heft_rgbd: table-top extraction with PCL, apart so that only what needs PCL compiles against it.
+add_library(heft_rgbd STATIC rgbd/table_top.cpp)
+# PCL's own libraries only: its CMake targets bring VTK's Qt5 modules, which clash with Qt 6 (the
+# shared libraries find their VTK at run time by themselves).
+set(HEFT_PCL_LIBRARIES)
+foreach(lib common io filters sample_consensus search kdtree segmentation features octree)
+  list(APPEND HEFT_PCL_LIBRARIES $<TARGET_FILE:pcl_${lib}>)
+endforeach()
+target_link_libraries(heft_rgbd PUBLIC heft_core PRIVATE ${HEFT_PCL_LIBRARIES})
+target_include_directories(heft_rgbd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(heft_rgbd PRIVATE ${PCL_DEFINITIONS})

@@ -12,6 +12,7 @@ void Settings::bindAll() {
     motion.bind(registry_);
     refine.bind(registry_);
     recog.bind(registry_);
+    extract.bind(registry_);
     sim.bind(registry_);
 }
 

@@ -3,6 +3,7 @@
 // "<group>.<name>", for --set, `heft params` and the GUI's settings panel.
 #include "core/params.h"
 #include "core/recog/recognition_params.h"
+#include "core/rgbd/extract_params.h"
 #include "core/sift_features.h"
 #include "core/stereo_matcher.h"
 #include "core/teach/arm_database.h"
@@ -24,6 +25,7 @@ struct Settings {
     MotionParams motion;
     RefineParams refine;
     RecognitionParams recog;
+    ExtractParams extract;
     sim::SimParams sim;
 
     TeachParams teach() const { return {sift, stereo, tracker, snapshot, motion}; }
