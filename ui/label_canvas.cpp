@@ -3,12 +3,14 @@
 #include "ui/image_fit.h"
 
 #include <QKeyEvent>
+#include <QWheelEvent>
 #include <QMouseEvent>
 #include <QPainter>
 
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 namespace heft::ui {
@@ -55,9 +57,43 @@ void LabelCanvas::refreshOverlay() {
     update();
 }
 
-double LabelCanvas::scale() const { return ImageFit::of(size(), image_.size()).scale; }
-QPointF LabelCanvas::fromImage(QPointF image) const { return ImageFit::of(size(), image_.size()).fromImage(image); }
-QPointF LabelCanvas::toImage(QPointF widget) const { return ImageFit::of(size(), image_.size()).toImage(widget); }
+// The fitted image, zoomed about the widget's centre, then panned.
+static ImageFit zoomed(QSize widget, QSize image, double zoom, QPointF pan) {
+    ImageFit f = ImageFit::of(widget, image);
+    QPointF centre(widget.width() / 2.0, widget.height() / 2.0);
+    f.origin = centre + (f.origin - centre) * zoom + pan;
+    f.scale *= zoom;
+    return f;
+}
+
+double LabelCanvas::scale() const { return zoomed(size(), image_.size(), zoom_, pan_).scale; }
+QPointF LabelCanvas::fromImage(QPointF image) const { return zoomed(size(), image_.size(), zoom_, pan_).fromImage(image); }
+QPointF LabelCanvas::toImage(QPointF widget) const { return zoomed(size(), image_.size(), zoom_, pan_).toImage(widget); }
+
+void LabelCanvas::setZoom(double zoom, QPointF about) {
+    QPointF image = toImage(about);
+    zoom_ = std::clamp(zoom, 1.0, 16.0);
+    pan_ = {};
+    pan_ = zoom_ == 1 ? QPointF() : about - fromImage(image);  // the pixel under `about` stays there
+    update();
+}
+
+bool LabelCanvas::event(QEvent* e) {
+    // The canvas's own keys win over the window's shortcuts while it has the focus.
+    if (e->type() == QEvent::ShortcutOverride) {
+        int key = static_cast<QKeyEvent*>(e)->key();
+        if (key == Qt::Key_0 || key == Qt::Key_Return || key == Qt::Key_Enter || key == Qt::Key_Escape) {
+            e->accept();
+            return true;
+        }
+    }
+    return QWidget::event(e);
+}
+
+void LabelCanvas::wheelEvent(QWheelEvent* e) {
+    setZoom(zoom_ * std::pow(1.25, e->angleDelta().y() / 120.0), e->position());
+    e->accept();
+}
 
 void LabelCanvas::closePolygon() {
     if (polygon_.size() >= 3 && !mask_.empty()) {
@@ -73,6 +109,10 @@ void LabelCanvas::closePolygon() {
 }
 
 void LabelCanvas::mousePressEvent(QMouseEvent* e) {
+    if (e->button() == Qt::RightButton) {
+        panFrom_ = e->position();
+        return;
+    }
     if (mask_.empty() || e->button() != Qt::LeftButton) return;
     QPointF at = toImage(e->position());
     if (tool_ == Tool::Polygon) {
@@ -103,6 +143,12 @@ void LabelCanvas::mousePressEvent(QMouseEvent* e) {
 }
 
 void LabelCanvas::mouseMoveEvent(QMouseEvent* e) {
+    if (panFrom_) {
+        pan_ += e->position() - *panFrom_;
+        panFrom_ = e->position();
+        update();
+        return;
+    }
     if (!painting_) return;
     QPointF at = toImage(e->position());
     cv::circle(mask_, cv::Point(int(at.x()), int(at.y())), brush_, cv::Scalar(class_), cv::FILLED);
@@ -110,6 +156,7 @@ void LabelCanvas::mouseMoveEvent(QMouseEvent* e) {
 }
 
 void LabelCanvas::mouseReleaseEvent(QMouseEvent*) {
+    panFrom_.reset();
     if (!painting_) return;
     painting_ = false;
     emit edited(strokeStart_, mask_.clone());
@@ -124,6 +171,7 @@ void LabelCanvas::mouseDoubleClickEvent(QMouseEvent* e) {
 void LabelCanvas::keyPressEvent(QKeyEvent* e) {
     if (tool_ == Tool::Polygon && (e->key() == Qt::Key_Return || e->key() == Qt::Key_Enter)) closePolygon();
     else if (e->key() == Qt::Key_Escape) polygon_.clear(), update();
+    else if (e->key() == Qt::Key_0) setZoom(1, {});
     else QWidget::keyPressEvent(e);
 }
 

@@ -2,13 +2,15 @@
 // The labelling canvas: a test image with its label mask over it (one colour per class) and its
 // SIFT features coloured by the class under them. Tools: polygon (click the corners, double click
 // or Enter closes it and fills it with the current class), brush (drag), feature (a click sets the
-// feature under it to the current class, or back to background when it has it already).
+// feature under it to the current class, or back to background when it has it already). The wheel
+// zooms about the cursor, a right-button drag pans, 0 fits the image again.
 #include <QImage>
 #include <QWidget>
 
 #include <opencv2/core/mat.hpp>
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 namespace heft::ui {
@@ -30,6 +32,8 @@ public:
     QPointF toImage(QPointF widget) const;
     QPointF fromImage(QPointF image) const;
     const std::vector<cv::Point2f>& features() const { return features_; }
+    void setZoom(double zoom, QPointF about);
+    double zoom() const { return zoom_; }
     QSize sizeHint() const override { return {800, 600}; }
 
 signals:
@@ -43,6 +47,8 @@ protected:
     void mouseReleaseEvent(QMouseEvent* e) override;
     void mouseDoubleClickEvent(QMouseEvent* e) override;
     void keyPressEvent(QKeyEvent* e) override;
+    void wheelEvent(QWheelEvent* e) override;
+    bool event(QEvent* e) override;
 
 private:
     double scale() const;
@@ -54,6 +60,9 @@ private:
     Tool tool_ = Tool::Polygon;
     int class_ = 2, brush_ = 8;
     bool painting_ = false;
+    double zoom_ = 1;
+    QPointF pan_;                       // widget pixels, on top of the fitted, zoomed image
+    std::optional<QPointF> panFrom_;
 };
 
 // The colour of a class value (0 background, 1 arm, 2.. objects).

@@ -26,6 +26,7 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QUndoStack>
+#include <QWheelEvent>
 #include <QtTest/QtTest>
 
 #include <opencv2/imgcodecs.hpp>
@@ -126,6 +127,18 @@ private slots:
         double agreement = labelAgreement(mine.labels == mineObject, truth.labels == objectValue, canvas->features());
         qInfo() << "object/not-object agreement with the simulator:" << agreement << "over" << canvas->features().size() << "features";
         QVERIFY(agreement >= 0.95);
+
+        // The wheel zooms about the cursor (the pixel under it stays), 0 fits again.
+        QPointF at(canvas->width() * 0.3, canvas->height() * 0.6);
+        QPointF before = canvas->toImage(at);
+        QWheelEvent wheel(at, canvas->mapToGlobal(at), QPoint(), QPoint(0, 360), Qt::NoButton, Qt::NoModifier,
+                          Qt::NoScrollPhase, false);
+        QApplication::sendEvent(canvas, &wheel);
+        QVERIFY(canvas->zoom() > 1.9);
+        QVERIFY((canvas->toImage(at) - before).manhattanLength() < 0.5);
+        canvas->setFocus();
+        QTest::keyClick(canvas, Qt::Key_0);
+        QCOMPARE(canvas->zoom(), 1.0);
 
         // Export and import round trip; a mask of the wrong size is refused and changes nothing.
         QString out = dir_.filePath("labels");
