@@ -165,7 +165,8 @@ int runFig8(const Args& args, hw::Settings& settings) {
 
     SessionRequest armReq = armTrainingRequest(settings.sim, snapshots, nativeRate, textures, "fig8 arm training");
     SessionOutcome armRun = runSimSession(settings, armReq);
-    auto arm = std::make_shared<const ArmDatabase>(armFeaturesFrom(armRun.snapshots, armRun.source), settings.arm);
+    ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
+    auto arm = std::make_shared<const ArmDatabase>(armFeatures, settings.arm);
 
     std::vector<Taught> objects;
     for (int i = 0; i < n; ++i) {
@@ -214,7 +215,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
     for (const auto& t : autoDb) most = std::max(most, int(t.snapshots.size()));
     TestSetScore last;
     for (int k = 1; k <= most; ++k) {
-        Recognizer rec(featureSetOf(autoDb, k), settings.recog);
+        Recognizer rec(featureSetOf(autoDb, k, armFeatures.descriptors), settings.recog);
         TestSetScore s = scoreTestSet(rec, frames);
         nlohmann::json row = scoreJson(s);
         row["snapshots"] = k;
@@ -226,7 +227,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
                     s.detectedConfirmed.mean, s.falseConfirmedRate, rec.featureCount());
         last = s;
     }
-    Recognizer manualRec(featureSetOf(manualDb), settings.recog);
+    Recognizer manualRec(featureSetOf(manualDb, 0, armFeatures.descriptors), settings.recog);
     TestSetScore manual = scoreTestSet(manualRec, frames);
     std::printf("  manual (%d snapshots): detected %.3f [%.3f, %.3f], false %.4f (%zu database features)\n",
                 kManualSnapshots, manual.detected.mean, manual.detected.lo, manual.detected.hi, manual.falseRate,
@@ -257,6 +258,10 @@ int runFig8(const Args& args, hw::Settings& settings) {
             a.endSession(id, objects[o].run.frames, objects[o].run.frameRate_hz, true);
         }
         db::ObjectDatabase m((fs::path(outDir) / "manual.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
+        // The same arm database: both databases are recognised with the arm as a negative.
+        int64_t manualArm = m.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
+        for (const auto& s : armRun.snapshots) m.addSnapshot(manualArm, s);
+        m.endSession(manualArm, armRun.frames, armRun.frameRate_hz, false);
         for (const auto& t : manualDb) {
             int64_t id = m.beginSession(db::SessionKind::Manual, t.name, "ground-truth segmentation of teaching frames", params);
             for (const auto& s : t.snapshots) m.addSnapshot(id, s);

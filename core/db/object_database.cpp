@@ -640,6 +640,7 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
     s.reset();
     out.descriptors = cv::Mat(int(out.objectOf.size()), kSiftDescriptorSize, CV_32F);
     if (!values.empty()) std::memcpy(out.descriptors.data, values.data(), values.size() * sizeof(float));
+    if (auto arm = armFeatures()) out.negatives = arm->descriptors;
     return out;
 }
 

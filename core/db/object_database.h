@@ -64,6 +64,7 @@ struct ObjectFeatureSet {
     std::vector<cv::Point2f> keypoints;    // left image positions
     std::vector<Eigen::Vector3f> positions_m;  // left camera frame; NaN for image-learned features
     std::vector<cv::Size> imageSizeOf;     // per row: the snapshot's image size
+    cv::Mat negatives;  // CV_32F x 128: features known to be no object's (the arm database), may be empty
 };
 
 class ObjectDatabase {

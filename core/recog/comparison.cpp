@@ -33,8 +33,9 @@ DatabaseScore scoreDatabase(const db::ObjectDatabase& database, const std::vecto
     std::vector<TaughtObject> objects = database.taughtObjects();
     size_t most = 0;
     for (const auto& o : objects) most = std::max(most, o.snapshots.size());
+    auto arm = database.armFeatures();
     for (size_t k = 1; k <= most; ++k) {
-        Recognizer rec(featureSetOf(objects, int(k)), params);
+        Recognizer rec(featureSetOf(objects, int(k), arm ? arm->descriptors : cv::Mat()), params);
         out.bySnapshots.push_back(scoreTestSet(rec, frames));
     }
     return out;

@@ -59,10 +59,16 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
         throw Error("the object database's descriptors have " + std::to_string(set_.descriptors.cols) +
                     " values; Heft uses " + std::to_string(kSiftDescriptorSize));
     if (set_.descriptors.rows < 2) return;
-    if (set_.descriptors.rows < kLinearBelow)
-        index_ = std::make_unique<cv::flann::Index>(set_.descriptors, cv::flann::LinearIndexParams());
+    // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's).
+    objectRows_ = set_.descriptors.rows;
+    if (params_.arm_negatives && set_.negatives.rows > 0 && set_.negatives.cols == set_.descriptors.cols)
+        cv::vconcat(set_.descriptors, set_.negatives, indexed_);
     else
-        index_ = std::make_unique<cv::flann::Index>(set_.descriptors, cv::flann::KDTreeIndexParams(params_.kd_trees));
+        indexed_ = set_.descriptors;
+    if (indexed_.rows < kLinearBelow)
+        index_ = std::make_unique<cv::flann::Index>(indexed_, cv::flann::LinearIndexParams());
+    else
+        index_ = std::make_unique<cv::flann::Index>(indexed_, cv::flann::KDTreeIndexParams(params_.kd_trees));
 }
 
 Recognizer::~Recognizer() = default;
@@ -71,7 +77,7 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest)
     int n = scene.descriptors.rows;
     nearest.assign(size_t(n), -1);
     if (!index_ || n == 0) return;
-    int k = std::min(params_.neighbours, set_.descriptors.rows);
+    int k = std::min(params_.neighbours, indexed_.rows);
     cv::Mat idx(n, k, CV_32S), dist(n, k, CV_32F);
     index_->knnSearch(scene.descriptors, idx, dist, k, cv::flann::SearchParams(params_.checks));
     // Lowe's second nearest: of another object (his 7.1), or of another physical point (strict);
@@ -81,13 +87,14 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest)
         const int* id = idx.ptr<int>(i);
         const float* d2 = dist.ptr<float>(i);  // squared L2
         int first = id[0];
-        if (first < 0) continue;
+        if (first < 0 || first >= objectRows_) continue;  // nearest to nothing, or to the arm
         float second = d2[k - 1];  // a lower bound when no other object is among the k: conservative
         for (int j = 1; j < k; ++j) {
             int c = id[j];
             if (c < 0) break;
-            bool other = byPoint ? set_.pointOf[size_t(c)] != set_.pointOf[size_t(first)]
-                                   : set_.objectOf[size_t(c)] != set_.objectOf[size_t(first)];
+            bool other = c >= objectRows_ ||
+                         (byPoint ? set_.pointOf[size_t(c)] != set_.pointOf[size_t(first)]
+                                  : set_.objectOf[size_t(c)] != set_.objectOf[size_t(first)]);
             if (other) {
                 second = d2[j];
                 break;

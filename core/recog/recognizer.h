@@ -74,6 +74,8 @@ private:
     db::ObjectFeatureSet set_;
     RecognitionParams params_;
     std::unique_ptr<cv::flann::Index> index_;
+    cv::Mat indexed_;     // what index_ searches: the objects' descriptors, then the negatives
+    int objectRows_ = 0;
 };
 
 // A recognizer for a database, rebuilt only when the database's revision changes.

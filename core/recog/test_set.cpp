@@ -146,8 +146,9 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
     return out;
 }
 
-db::ObjectFeatureSet featureSetOf(const std::vector<TaughtObject>& objects, int maxSnapshots) {
+db::ObjectFeatureSet featureSetOf(const std::vector<TaughtObject>& objects, int maxSnapshots, const cv::Mat& negatives) {
     db::ObjectFeatureSet set;
+    set.negatives = negatives;
     std::vector<cv::Mat> rows;
     for (size_t o = 0; o < objects.size(); ++o) {
         set.objectNames.push_back(objects[o].name);

@@ -62,6 +62,7 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
 
 // The object features of these taught objects, their first maxSnapshots snapshots each (0: all),
 // as recognition needs them (in-memory databases of experiments).
-db::ObjectFeatureSet featureSetOf(const std::vector<TaughtObject>& objects, int maxSnapshots = 0);
+db::ObjectFeatureSet featureSetOf(const std::vector<TaughtObject>& objects, int maxSnapshots = 0,
+                                  const cv::Mat& negatives = {});
 
 }  // namespace heft

@@ -130,3 +130,28 @@ TEST(TestSet, MeanCiIsTheNormalIntervalOfTheMean) {
     EXPECT_NEAR(m.hi - m.mean, 1.96 * se, 1e-12);
     EXPECT_EQ(meanCi({}).n, 0);
 }
+
+// The arm database as negatives: a scene feature nearest to an arm feature matches no object,
+// even when an object's feature is next (the arm's texture seen again); off, it would.
+TEST(Recognizer, ArmFeaturesAreNegatives) {
+    db::ObjectFeatureSet set;
+    std::vector<cv::Mat> desc;
+    addObject(set, "mug", 20, 11, nullptr, &desc);
+    addObject(set, "cup", 20, 12);
+    // An arm feature that looks like mug feature 0 (distance 60), and a scene feature between them,
+    // nearer the arm (40) than the mug (~100).
+    cv::Mat armD = test::descriptorAt(desc[0], 60, 3u);
+    set.negatives = armD.clone();
+    SceneFeatures scene;
+    scene.descriptors = test::descriptorAt(armD, 40, 4u);
+    scene.points.emplace_back(320, 240);
+    scene.positions_m.emplace_back(0, 0, 0.7f);
+    scene.imageSize = {640, 480};
+    RecognitionParams on;
+    Recognition withArm = Recognizer(set, on).recognize(scene);
+    EXPECT_EQ(withArm.matchedObject[0], -1);
+    RecognitionParams off;
+    off.arm_negatives = false;
+    Recognition without = Recognizer(set, off).recognize(scene);
+    EXPECT_EQ(without.matchedObject[0], 0);  // the mug, by Lowe's test against the cup alone
+}
