@@ -35,6 +35,15 @@
 
 using namespace heft;
 
+namespace {
+
+void showLarge(ui::MainWindow& window) {
+    window.resize(1800, 1000);
+    window.show();
+}
+
+}  // namespace
+
 class LabellingCompareTest : public QObject {
     Q_OBJECT
     QTemporaryDir dir_;
@@ -63,8 +72,7 @@ private slots:
 
         hw::Settings settings;
         ui::MainWindow window(settings);
-        window.resize(1800, 1000);
-        window.show();
+        showLarge(window);
         window.showLabelling();
         window.activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(&window));  // shortcuts need an active window
@@ -160,8 +168,7 @@ private slots:
     void segmentSnapshotsByHandIntoAManualDatabase() {
         hw::Settings settings;
         ui::MainWindow window(settings);
-        window.resize(1800, 1000);
-        window.show();
+        showLarge(window);
         window.showLabelling();
         ui::LabellingPanel* panel = window.labellingPanel();
         QString source = fig8Dir_ + "/auto.heftdb";
@@ -214,8 +221,7 @@ private slots:
 
         hw::Settings settings;
         ui::MainWindow window(settings);
-        window.resize(1800, 1000);
-        window.show();
+        showLarge(window);
         window.showComparison();
         ui::ComparePanel* panel = window.comparePanel();
         QSignalSpy done(panel, &ui::ComparePanel::finished);
