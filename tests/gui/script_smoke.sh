@@ -4,6 +4,7 @@
 # exits 2 and says which.
 set -euo pipefail
 heft="$1"
+with_xvfb="$2"
 dir=$(mktemp -d)
 trap 'rm -rf "$dir"' EXIT
 export XDG_CONFIG_HOME="$dir/config"
@@ -30,16 +31,16 @@ view left 2
 screenshot s
 quit
 SCRIPT
-xvfb-run -a -s "-screen 0 1920x1080x24" "$heft" gui --script "$dir/run.script" --screenshot "$dir/shots"
+"$with_xvfb" 1920x1080 "$heft" gui --script "$dir/run.script" --screenshot "$dir/shots"
 for view in window stereo 3d review; do
   test -s "$dir/shots/s-$view.png" || { echo "missing screenshot s-$view.png"; exit 1; }
 done
 "$heft" db check "$dir/objects.heftdb"
 printf 'database %s/objects.heftdb\nfly to the moon\n' "$dir" > "$dir/bad.script"
 set +e
-out=$(xvfb-run -a -s "-screen 0 1920x1080x24" "$heft" gui --script "$dir/bad.script" 2>&1)
+out=$("$with_xvfb" 1920x1080 "$heft" gui --script "$dir/bad.script" 2>&1)
 rc=$?
 set -e
-[ "$rc" -eq 2 ] || { echo "bad script exited $rc"; exit 1; }
+[ "$rc" -eq 2 ] || { echo "bad script exited $rc: $out"; exit 1; }
 echo "$out" | grep -q "unknown command 'fly'" || { echo "no message for the bad line: $out"; exit 1; }
 echo "gui script smoke: ok"

@@ -54,9 +54,10 @@ grep -q "\"settings\": \"$work/home/.config/heft/heft.conf\"" "$work/paths.json"
 run demo --frames 3 --json "$work/demo.json" | tail -3
 grep -q '"frames"' "$work/demo.json" || fail "demo wrote no frames"
 # The window from the installed copy, under Xvfb where the suite has it: a preview and a screenshot.
-if command -v xvfb-run >/dev/null; then
+with_xvfb="$(cd "$(dirname "$0")/../support" && pwd)/with_xvfb.sh"
+if command -v Xvfb >/dev/null; then
   printf 'preview 1\nscreenshot installed\nquit\n' >"$work/gui.script"
-  env -i PATH=/usr/bin:/bin HOME="$work/home" xvfb-run -a -s "-screen 0 1280x1024x24" \
+  env -i PATH=/usr/bin:/bin HOME="$work/home" "$with_xvfb" 1280x1024 \
     "$root/usr/bin/heft" gui --script "$work/gui.script" --screenshot "$work/shots" || fail "the installed window"
   ls "$work/shots"/installed*.png >/dev/null || fail "the installed window saved no screenshot"
 fi
