@@ -24,7 +24,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 # Explicit OpenCV components: a bare find_package(OpenCV) fails together with VTK (opencv_viz).
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d flann imgcodecs)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d flann imgcodecs videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)

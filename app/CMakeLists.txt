@@ -15,6 +15,7 @@ add_executable(heft
   cmd_recog.cpp
   cmd_fig8.cpp
   cmd_compare.cpp
+  cmd_record.cpp
   cmd_paths.cpp
   cmd_labels.cpp
   cmd_calibrate.cpp

@@ -2,6 +2,8 @@
 
 #include "core/error.h"
 
+#include <cmath>
+
 #include <charconv>
 
 namespace heft::app {
@@ -61,6 +63,19 @@ int Args::getInt(const std::string& name, int fallback) const {
     auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || p != s.data() + s.size()) throw Error("--" + name + ": '" + s + "' is not an integer");
     return v;
+}
+
+double Args::getDouble(const std::string& name, double fallback) const {
+    auto it = values_.find(name);
+    if (it == values_.end()) return fallback;
+    const std::string& s = it->second;
+    try {
+        size_t used = 0;
+        double v = std::stod(s, &used);
+        if (used == s.size() && std::isfinite(v)) return v;
+    } catch (const std::exception&) {
+    }
+    throw Error("--" + name + ": '" + s + "' is not a number");
 }
 
 }  // namespace heft::app

@@ -18,6 +18,7 @@ public:
     std::string require(const std::string& name) const;  // throws heft::Error when absent
     std::vector<std::string> getAll(const std::string& name) const;  // every value of a repeated option
     int getInt(const std::string& name, int fallback) const;
+    double getDouble(const std::string& name, double fallback) const;  // throws on a non-number
     const std::vector<std::string>& assignments() const { return sets_; }
     const std::vector<std::string>& positional() const { return positional_; }
 

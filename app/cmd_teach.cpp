@@ -1,4 +1,4 @@
-// train-arm and teach: real teaching sessions on the simulated rig, stored snapshot by snapshot
+// train-arm and teach: real teaching sessions on the simulated rig or a recording of one, stored snapshot by snapshot
 // in the object database (one transaction each: a killed session keeps what it committed).
 #include "app/commands.h"
 #include "app/common.h"
@@ -6,6 +6,7 @@
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/teach/refiner.h"
+#include "hw/recording.h"
 
 #include <cstdio>
 #include <iostream>
@@ -14,10 +15,21 @@ namespace heft::app {
 
 namespace {
 
-void requireSimSource(const Args& args) {
+// Teaching needs the arm's states with each frame: the simulated rig, or a recording of a session.
+std::string sessionSource(const Args& args) {
     std::string source = args.get("source", "sim");
-    if (source != "sim")
-        throw Error("--source " + source + ": only the simulated rig ('sim') can run a teaching session so far");
+    if (source != "sim" && source.rfind("recording:", 0) != 0)
+        throw Error("--source " + source +
+                    ": a teaching session needs the arm's states with its frames: 'sim' or 'recording:DIR' "
+                    "(a live arm and camera record first with `heft record`)");
+    if (source == "recording:") throw Error("--source recording: needs a folder (recording:DIR)");
+    if (source != "sim") hw::RecordingSource check(source.substr(10));  // a bad folder fails before the database is touched
+    return source;
+}
+
+SessionOutcome runSession(const hw::Settings& settings, const SessionRequest& req, const std::string& source) {
+    if (source == "sim") return runSimSession(settings, req);
+    return runRecordingSession(settings, req, source.substr(std::string("recording:").size()));
 }
 
 std::set<std::string> teachOptions(std::set<std::string> more) {
@@ -31,7 +43,8 @@ void printCounts(const char* what, const eval::FeatureCounts& c) {
                 what, c.true_arm, c.true_object, c.false_arm, c.false_object, c.objectPrecision(), c.armPrecision());
 }
 
-std::string sourceOf(const hw::Settings& settings) {
+std::string sourceOf(const hw::Settings& settings, const std::string& source) {
+    if (source != "sim") return source;
     return "sim (seed " + std::to_string(settings.sim.seed) + ", object " + settings.sim.object + " #" +
            std::to_string(settings.sim.object_index) +
            (settings.sim.textures.empty() ? std::string() : ", textures " + settings.sim.textures) + ")";
@@ -41,7 +54,7 @@ std::string sourceOf(const hw::Settings& settings) {
 
 int runTrainArm(int argc, char** argv) {
     Args args(argc, argv, 1, teachOptions({}), {"native-rate"});
-    requireSimSource(args);
+    std::string source = sessionSource(args);
     hw::Settings settings;
     applySettings(settings, args);
     std::string path = args.require("db");
@@ -56,10 +69,10 @@ int runTrainArm(int argc, char** argv) {
     req.maxSnapshots = args.getInt("snapshots", 0);
     req.nativeRate = args.has("native-rate");
     req.progressLabel = "train-arm";
-    int64_t session = database.beginSession(db::SessionKind::ArmTraining, "", sourceOf(settings),
+    int64_t session = database.beginSession(db::SessionKind::ArmTraining, "", sourceOf(settings, source),
                                             settingsJson(settings).dump());
     req.onSnapshot = [&](const Snapshot& s) { database.addSnapshot(session, s); };
-    SessionOutcome run = runSimSession(settings, req);
+    SessionOutcome run = runSession(settings, req, source);
 
     ArmFeatures arm = armFeaturesFrom(run.snapshots, run.source);
     if (arm.descriptors.empty())
@@ -75,13 +88,13 @@ int runTrainArm(int argc, char** argv) {
 
 int runTeach(int argc, char** argv) {
     Args args(argc, argv, 1, teachOptions({"object"}), {"replace", "native-rate"});
-    requireSimSource(args);
+    std::string source = sessionSource(args);
     hw::Settings settings;
     applySettings(settings, args);
     std::string path = args.require("db");
     std::string name = args.require("object");
     if (name.empty()) throw Error("--object needs a name");
-    if (settings.sim.object == "none") throw Error("sim.object is none: the gripper must hold an object to teach it");
+    if (source == "sim" && settings.sim.object == "none") throw Error("sim.object is none: the gripper must hold an object to teach it");
     db::ObjectDatabase database(path, db::ObjectDatabase::Access::ReadWrite, args.getInt("busy-timeout-ms", 5000));
     std::optional<ArmFeatures> armFeatures = database.armFeatures();
     if (!armFeatures) throw Error(path + " holds no arm feature database: run `heft train-arm --db " + path + "` first");
@@ -98,13 +111,13 @@ int runTeach(int argc, char** argv) {
     req.nativeRate = args.has("native-rate");
     req.scoreWithTruth = true;  // the simulator knows; the summary says how well it went
     req.progressLabel = "teach " + name;
-    int64_t session = database.beginSession(db::SessionKind::ObjectTeaching, name, sourceOf(settings),
+    int64_t session = database.beginSession(db::SessionKind::ObjectTeaching, name, sourceOf(settings, source),
                                             settingsJson(settings).dump());
     req.onSnapshot = [&](const Snapshot& s) { database.addSnapshot(session, s); };
-    SessionOutcome run = runSimSession(settings, req);
+    SessionOutcome run = runSession(settings, req, source);
 
     eval::FeatureCounts counts;
-    for (size_t i = 0; i < run.snapshots.size(); ++i)
+    for (size_t i = 0; i < run.truth.size() && i < run.snapshots.size(); ++i)
         counts.add(eval::countFeatures(run.snapshots[i], run.truth[i], [](const SnapshotFeature& f) { return f.label; }));
     size_t objectFeatures = 0;
     for (const auto& s : run.snapshots) objectFeatures += s.count(FeatureLabel::Object);
@@ -124,7 +137,8 @@ int runTeach(int argc, char** argv) {
                 name.c_str(), static_cast<long long>(run.frames), run.frameRate_hz, run.snapshots.size(),
                 objectFeatures, path.c_str(), objects, run.seconds, run.meanTimings.total_ms, run.meanTimings.sift_ms,
                 run.meanTimings.match_ms, run.meanTimings.track_ms, run.meanTimings.snapshot_ms);
-    printCounts("against the simulator's ground truth", counts);
+    if (run.truth.size() == run.snapshots.size() && !run.snapshots.empty())
+        printCounts("against the simulator's ground truth", counts);
     return 0;
 }
 

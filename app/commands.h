@@ -34,5 +34,7 @@ int runLabels(int argc, char** argv);
 int runCalibrate(int argc, char** argv);
 int runExtract(int argc, char** argv);
 int runExtractEval(int argc, char** argv);
+int runRecord(int argc, char** argv);
+int runTrackEval(int argc, char** argv);
 
 }  // namespace heft::app

@@ -4,6 +4,7 @@
 #include "core/error.h"
 #include "core/eval/scorer.h"
 #include "core/teach/engine_runner.h"
+#include "hw/recording.h"
 #include "hw/sim/sim_rig.h"
 
 #include <atomic>
@@ -37,6 +38,19 @@ SessionRequest armTrainingRequest(const hw::sim::SimParams& sim, int maxSnapshot
     return req;
 }
 
+namespace {
+
+// The frames of one session and what the engine must know of them.
+struct SessionFeed {
+    hw::StereoSource* source = nullptr;
+    SessionSetup setup;
+    std::function<bool()> armBusy;  // the simulated rig: the session lasts while the arm moves
+};
+
+SessionOutcome runFeed(const hw::Settings& settings, const SessionRequest& req, SessionFeed& feed);
+
+}  // namespace
+
 SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest& req) {
     hw::sim::SimParams simParams = req.sim;
     if (!req.nativeRate)
@@ -44,17 +58,53 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
     auto rig = hw::sim::makeSimRig(simParams, req.textures);
     hw::MotionCommand motion = rig->defaultMotion();
     rig->arm().execute(motion);
+    SessionFeed feed;
+    feed.source = rig.get();
+    feed.setup = hw::sim::sessionSetupFor(*rig, motion, req.kind, req.arm);
+    feed.armBusy = [r = rig.get()] { return r->arm().busy(); };
+    return runFeed(settings, req, feed);
+}
 
-    SessionSetup setup = hw::sim::sessionSetupFor(*rig, motion, req.kind, req.arm);
-    TeachingEngine engine(settings.teach(), setup);
+SessionOutcome runRecordingSession(const hw::Settings& settings, const SessionRequest& req, const std::string& dir) {
+    hw::RecordingSource rec(dir);
+    SessionFeed feed;
+    feed.source = &rec;
+    feed.setup = recordingSetup(rec, req.kind, req.arm);
+    SessionRequest r = req;
+    r.scoreWithTruth = req.scoreWithTruth && rec.hasGroundTruth();
+    return runFeed(settings, r, feed);
+}
+
+SessionSetup recordingSetup(const hw::RecordingSource& rec, SessionKind kind, std::shared_ptr<const ArmDatabase> arm) {
+    const hw::RecordingMeta& m = rec.meta();
+    SessionSetup setup;
+    setup.kind = kind;
+    setup.calibration = rec.calibration();
+    setup.frameRate_hz = m.frameRate_hz;
+    setup.commandedSpeed_mps = m.armSpeed_mps;
+    setup.workspace = m.workspace;
+    Eigen::Isometry3d cameraFromWorld = Eigen::Isometry3d::Identity();
+    cameraFromWorld.linear() = m.R_cw;
+    cameraFromWorld.translation() = m.t_cw;
+    setup.worldFromCamera = cameraFromWorld.inverse();
+    setup.armDatabase = std::move(arm);
+    return setup;
+}
+
+namespace {
+
+SessionOutcome runFeed(const hw::Settings& settings, const SessionRequest& req, SessionFeed& feed) {
+    hw::StereoSource& src = *feed.source;
+    TeachingEngine engine(settings.teach(), feed.setup);
+    const SessionSetup& setup = feed.setup;
 
     SessionOutcome out;
-    out.source = rig->description();
+    out.source = src.description();
     out.armSpeed_mps = engine.armSpeed_mps();
     out.frameRate_hz = setup.frameRate_hz;
     std::mutex mutex;
     std::map<int64_t, GroundTruth> truthOf;  // frames queued but not yet processed
-    std::vector<Surface> surfaces = *rig->surfaces();
+    std::vector<Surface> surfaces = src.surfaces() ? *src.surfaces() : std::vector<Surface>{};
     out.surfaces = surfaces;
     StageTimings sum;
     int64_t processed = 0;
@@ -103,7 +153,8 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
             bool first = true;
             auto enough = [&] { return req.maxSnapshots > 0 && snapshotsTaken >= size_t(req.maxSnapshots); };
             int64_t framesNeeded = req.maxSnapshots > 0 ? int64_t(req.maxSnapshots) * settings.snapshot.interval_frames + 1 : 0;
-            while ((first || rig->arm().busy()) && !enough() && (framesNeeded == 0 || out.frames < framesNeeded)) {
+            while ((first || !feed.armBusy || feed.armBusy()) && !enough() &&
+                   (framesNeeded == 0 || out.frames < framesNeeded)) {
                 first = false;
                 {
                     std::lock_guard lock(mutex);
@@ -114,11 +165,14 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
                     progressDone();
                     throw Error("interrupted after " + std::to_string(out.frames) + " frames: the session was cancelled");
                 }
-                auto frame = rig->next();
-                if (!frame) throw Error("the source ended before the arm finished its motion");
+                auto frame = src.next();
+                if (!frame) {
+                    if (feed.armBusy) throw Error("the source ended before the arm finished its motion");
+                    break;  // a recording ends where it ends
+                }
                 if (req.scoreWithTruth) {
                     std::lock_guard lock(mutex);
-                    truthOf.emplace(frame->index, *rig->groundTruth());
+                    truthOf.emplace(frame->index, *src.groundTruth());
                 }
                 if (!runner.push(std::move(*frame))) break;  // the engine failed: wait() says why
                 ++out.frames;
@@ -150,5 +204,7 @@ SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest&
     }
     return out;
 }
+
+}  // namespace
 
 }  // namespace heft::app

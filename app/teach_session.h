@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+namespace heft::hw { class RecordingSource; }
+
 namespace heft::app {
 
 struct SessionOutcome {
@@ -53,6 +55,14 @@ SessionRequest armTrainingRequest(const hw::sim::SimParams& sim, int maxSnapshot
 // snapshot sink fails, or the session is interrupted (SIGINT/SIGTERM); nothing is returned then
 // (what onSnapshot stored stays stored).
 SessionOutcome runSimSession(const hw::Settings& settings, const SessionRequest& request);
+
+// The same session replayed from a Heft recording (hw/recording.h): its frames, timestamps and
+// arm states, scored with its ground truth when it has some. Deterministic: the same recording
+// gives the same snapshots and labels, and a recording of a simulated session gives what the live
+// session gave.
+SessionOutcome runRecordingSession(const hw::Settings& settings, const SessionRequest& request, const std::string& dir);
+// The engine's view of a recording: calibration, frame rate, commanded speed, workspace, camera pose.
+SessionSetup recordingSetup(const hw::RecordingSource& rec, SessionKind kind, std::shared_ptr<const ArmDatabase> arm);
 
 // Installs SIGINT/SIGTERM handlers that cancel a running session cleanly.
 void installInterruptHandler();

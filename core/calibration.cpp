@@ -242,6 +242,15 @@ StereoCalibration StereoCalibration::load(const std::string& path, cv::Size size
     return loadOpenCv(path, sizeHint);
 }
 
+StereoCalibration StereoCalibration::rectifiedGeometry() const {
+    if (!needsRemap()) return *this;
+    cv::Mat M1 = (cv::Mat_<double>(3, 3) << fx_, 0, cxLeft_, 0, fy_, cy_, 0, 0, 1);
+    cv::Mat M2 = (cv::Mat_<double>(3, 3) << fx_, 0, cxRight_, 0, fy_, cy_, 0, 0, 1);
+    cv::Mat T = (cv::Mat_<double>(3, 1) << -baseline_, 0, 0);
+    return fromRaw(size_, M1, cv::Mat::zeros(1, 5, CV_64F), M2, cv::Mat::zeros(1, 5, CV_64F), cv::Mat::eye(3, 3, CV_64F),
+                   T, origin_ + " (rectified)");
+}
+
 void StereoCalibration::save(const std::string& path) const {
     cv::FileStorage f(path, cv::FileStorage::WRITE);
     if (!f.isOpened()) throw Error("cannot write calibration file " + path);

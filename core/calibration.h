@@ -22,6 +22,10 @@ public:
     // Detects the format from the file. sizeHint is used when the file does not state the size.
     static StereoCalibration load(const std::string& path, cv::Size sizeHint = {});
 
+    // The calibration of the images rectify() produces: distortion-free, row-aligned, no remap.
+    // A recording of rectified frames stores this one.
+    StereoCalibration rectifiedGeometry() const;
+
     // Writes OpenCV's stereo YAML (M1 D1 M2 D2 R T plus the image size); load() reads it back.
     void save(const std::string& path) const;
 

@@ -4,6 +4,10 @@ add_library(heft_hw STATIC
   recording.cpp
   resources.cpp
   settings.cpp
+  source_spec.cpp
+  sources/image_list_source.cpp
+  sources/uvc_stereo_source.cpp
+  sources/v4l2_camera.cpp
   sim/renderer.cpp
   sim/scene.cpp
   sim/sim_arm.cpp
@@ -11,6 +15,6 @@ add_library(heft_hw STATIC
   sim/sim_session.cpp
   sim/texture_set.cpp
 )
-target_link_libraries(heft_hw PUBLIC heft_core)
+target_link_libraries(heft_hw PUBLIC heft_core PRIVATE opencv_videoio)
 target_compile_definitions(heft_hw PRIVATE HEFT_SOURCE_RESOURCES="${PROJECT_SOURCE_DIR}/resources"
                                           HEFT_BUILD_DIR="${PROJECT_BINARY_DIR}")

@@ -32,12 +32,19 @@ RecordingWriter::RecordingWriter(const std::string& dir, const StereoCalibration
         fs::create_directories(fs::path(dir) / "gt" / "depth", ec);
     }
     if (ec) throw Error(dir + ": cannot create the recording folder (" + ec.message() + ")");
-    calib.save((fs::path(dir) / "calib.yml").string());
+    calib.rectifiedGeometry().save((fs::path(dir) / "calib.yml").string());
     cv::FileStorage m((fs::path(dir) / "meta.yml").string(), cv::FileStorage::WRITE);
     cv::Mat R, t;
     cv::eigen2cv(meta.R_cw, R);
     cv::eigen2cv(meta.t_cw, t);
     m << "description" << meta.description << "frame_rate_hz" << meta.frameRate_hz << "R_cw" << R << "t_cw" << t;
+    if (meta.armSpeed_mps > 0) m << "arm_speed_mps" << meta.armSpeed_mps;
+    if (meta.workspace) {
+        cv::Mat lo, hi;
+        cv::eigen2cv(Eigen::Vector3d(meta.workspace->min()), lo);
+        cv::eigen2cv(Eigen::Vector3d(meta.workspace->max()), hi);
+        m << "workspace_min_m" << lo << "workspace_max_m" << hi;
+    }
     m.release();
     if (surfaces) {
         std::ofstream s(fs::path(dir) / "gt" / "surfaces.csv");
@@ -59,11 +66,12 @@ void RecordingWriter::write(const StereoFrame& f, const GroundTruth* truth) {
     char buf[256];
     if (f.arm) {
         const auto& a = *f.arm;
-        std::snprintf(buf, sizeof buf, "%lld,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%d\n",
+        // Full precision: a replayed session must see exactly the poses the live one saw.
+        std::snprintf(buf, sizeof buf, "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d\n",
                       static_cast<long long>(f.index), f.time_s, a.position_m.x(), a.position_m.y(), a.position_m.z(),
                       a.orientation.w(), a.orientation.x(), a.orientation.y(), a.orientation.z(), a.moving ? 1 : 0);
     } else {
-        std::snprintf(buf, sizeof buf, "%lld,%.6f,,,,,,,,\n", static_cast<long long>(f.index), f.time_s);
+        std::snprintf(buf, sizeof buf, "%lld,%.17g,,,,,,,,\n", static_cast<long long>(f.index), f.time_s);
     }
     csv_ << buf;
     csv_.flush();
@@ -85,6 +93,16 @@ RecordingSource::RecordingSource(const std::string& dir) : dir_(dir) {
         if (!m["t_cw"].empty()) m["t_cw"] >> t;
         if (R.rows == 3 && R.cols == 3) cv::cv2eigen(R, meta_.R_cw);
         if (t.total() == 3) cv::cv2eigen(t.reshape(1, 3), meta_.t_cw);
+        if (!m["arm_speed_mps"].empty()) m["arm_speed_mps"] >> meta_.armSpeed_mps;
+        cv::Mat lo, hi;
+        if (!m["workspace_min_m"].empty()) m["workspace_min_m"] >> lo;
+        if (!m["workspace_max_m"].empty()) m["workspace_max_m"] >> hi;
+        if (lo.total() == 3 && hi.total() == 3) {
+            Eigen::Vector3d a, b;
+            cv::cv2eigen(lo.reshape(1, 3), a);
+            cv::cv2eigen(hi.reshape(1, 3), b);
+            meta_.workspace = Eigen::AlignedBox3d(a, b);
+        }
     }
     std::ifstream csv(d / "frames.csv");
     std::string line;

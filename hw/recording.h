@@ -1,7 +1,8 @@
 #pragma once
 // Recordings: plain folders other tools can read.
 //   calib.yml            the rig's calibration (OpenCV stereo YAML: M1 D1 M2 D2 R T, image size)
-//   meta.yml             source description, frame rate, left camera pose in the world (R_cw, t_cw)
+//   meta.yml             source description, frame rate, left camera pose in the world (R_cw, t_cw),
+//                        the arm's commanded speed and workspace box when an arm was recorded
 //   frames.csv           index,time_s,arm_x,arm_y,arm_z,arm_qw,arm_qx,arm_qy,arm_qz,arm_moving
 //   left/000000.png      rectified left image of frame 0 (right/ likewise)
 //   gt/labels/000000.png 16-bit surface id of each left pixel (simulated recordings only)
@@ -9,7 +10,7 @@
 //   gt/surfaces.csv      id,class,name of every surface id
 #include "hw/stereo_source.h"
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <fstream>
 #include <string>
@@ -22,11 +23,14 @@ struct RecordingMeta {
     double frameRate_hz = 15.0;
     Eigen::Matrix3d R_cw = Eigen::Matrix3d::Identity();  // world -> left camera
     Eigen::Vector3d t_cw = Eigen::Vector3d::Zero();
+    double armSpeed_mps = 0;                      // the commanded speed of the arm's motion (0: none)
+    std::optional<Eigen::AlignedBox3d> workspace; // the gripper's workspace, world frame
 };
 
 class RecordingWriter {
 public:
-    // Creates dir (and its sub-folders); refuses a folder that already holds a recording.
+    // Creates dir (and its sub-folders); refuses a folder that already holds a recording. Frames
+    // are written rectified, so calib.yml holds the rectified geometry of `calib`.
     RecordingWriter(const std::string& dir, const StereoCalibration& calib, const RecordingMeta& meta,
                     const std::vector<Surface>* surfaces);
     void write(const StereoFrame& frame, const GroundTruth* truth);
