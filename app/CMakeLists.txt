@@ -14,6 +14,7 @@ add_executable(heft
   cmd_db.cpp
   cmd_recog.cpp
   cmd_fig8.cpp
+  cmd_arm.cpp
   cmd_compare.cpp
   cmd_record.cpp
   cmd_paths.cpp

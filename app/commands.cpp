@@ -45,6 +45,11 @@ const std::vector<Command>& commands() {
          "Table-top objects from a point cloud: voxel grid, RANSAC plane, Euclidean clustering (or LCCP)", runExtract},
         {"extract-eval", "--cloud FILE.pcd [--method euclidean|lccp] --json OUT",
          "The extraction scored against the cloud's per-point labels (mOSD): recall50, precision50, IoU", runExtractEval},
+        {"arm", "--arm jsonl:HOST:PORT|ur:HOST [--state] [--square SIDE [--centre x,y,z] | --waypoints \"x,y,z;...\"] [--speed V]",
+         "Drive a real arm through its driver: limits checked before sending, watchdog, Ctrl-C stops it", runArm},
+        {"arm-server", "[--port 7070] [--bind 127.0.0.1]",
+         "Serve the simulated arm over Heft's JSON-lines arm protocol (loopback only unless --bind says otherwise)",
+         runArmServer},
         {"params", "[--json OUT]", "Every parameter with its default, unit and description", runParams},
         {"paths", "[--json OUT]", "Where Heft finds its resources and keeps databases, recordings and settings", runPaths},
     };

@@ -36,5 +36,7 @@ int runExtract(int argc, char** argv);
 int runExtractEval(int argc, char** argv);
 int runRecord(int argc, char** argv);
 int runTrackEval(int argc, char** argv);
+int runArm(int argc, char** argv);
+int runArmServer(int argc, char** argv);
 
 }  // namespace heft::app

@@ -1,6 +1,13 @@
 # heft_hw: where frames and arm states come from. Knows nothing of the GUI.
 add_library(heft_hw STATIC
   arm.cpp
+  arm_drivers/arm_state_history.cpp
+  arm_drivers/driver_params.cpp
+  arm_drivers/jsonl_arm.cpp
+  arm_drivers/jsonl_arm_server.cpp
+  arm_drivers/network_arm.cpp
+  arm_drivers/ur_arm.cpp
+  net/tcp_socket.cpp
   recording.cpp
   resources.cpp
   settings.cpp
@@ -15,6 +22,6 @@ add_library(heft_hw STATIC
   sim/sim_session.cpp
   sim/texture_set.cpp
 )
-target_link_libraries(heft_hw PUBLIC heft_core PRIVATE opencv_videoio)
+target_link_libraries(heft_hw PUBLIC heft_core PRIVATE opencv_videoio nlohmann_json::nlohmann_json)
 target_compile_definitions(heft_hw PRIVATE HEFT_SOURCE_RESOURCES="${PROJECT_SOURCE_DIR}/resources"
                                           HEFT_BUILD_DIR="${PROJECT_BINARY_DIR}")

@@ -16,6 +16,15 @@ std::string checkMotion(const MotionCommand& c, const ArmLimits& limits) {
                       limits.maxSpeed_mps);
         return buf;
     }
+    if (!(c.acceleration_mps2 > 0)) {
+        std::snprintf(buf, sizeof buf, "acceleration %.3f m/s^2 must be positive", c.acceleration_mps2);
+        return buf;
+    }
+    if (c.acceleration_mps2 > limits.maxAcceleration_mps2) {
+        std::snprintf(buf, sizeof buf, "acceleration %.3f m/s^2 exceeds the arm's limit of %.3f m/s^2",
+                      c.acceleration_mps2, limits.maxAcceleration_mps2);
+        return buf;
+    }
     for (size_t i = 0; i < c.waypoints_m.size(); ++i) {
         const auto& p = c.waypoints_m[i];
         if (!p.allFinite() || !limits.workspace_m.contains(p)) {

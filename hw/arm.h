@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,11 +14,13 @@ namespace heft::hw {
 struct ArmLimits {
     Eigen::AlignedBox3d workspace_m;  // gripper positions allowed, world frame
     double maxSpeed_mps = 0.25;
+    double maxAcceleration_mps2 = 1.0;
 };
 
 struct MotionCommand {
     std::vector<Eigen::Vector3d> waypoints_m;  // world frame; the gripper moves through them in order
     double speed_mps = 0.1;
+    double acceleration_mps2 = 0.25;  // at the start and end of each segment
 };
 
 // Empty when the command is within the limits, otherwise a message naming the offending value.
@@ -37,6 +40,11 @@ public:
     virtual void execute(const MotionCommand& command) = 0;
     virtual void stop() = 0;  // emergency stop: holds the current position
     virtual bool busy() const = 0;
+    // The pose at time t_s (the camera's clock), for frames that arrive between arm reports.
+    virtual std::optional<ArmState> stateAt(double /*t_s*/) const { return state(); }
+    // Why the arm stopped on its own (a lost connection, a refused command); empty when all is well.
+    virtual std::string fault() const { return {}; }
+    virtual bool connected() const { return true; }
 };
 
 }  // namespace heft::hw

@@ -14,6 +14,7 @@ void Settings::bindAll() {
     recog.bind(registry_);
     extract.bind(registry_);
     sim.bind(registry_);
+    driver.bind(registry_);
 }
 
 }  // namespace heft::hw

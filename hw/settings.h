@@ -12,6 +12,7 @@
 #include "core/teach/snapshotter.h"
 #include "core/teach/teaching_engine.h"
 #include "core/teach/trajectory_tracker.h"
+#include "hw/arm_drivers/driver_params.h"
 #include "hw/sim/sim_params.h"
 
 namespace heft::hw {
@@ -27,6 +28,7 @@ struct Settings {
     RecognitionParams recog;
     ExtractParams extract;
     sim::SimParams sim;
+    DriverParams driver;
 
     TeachParams teach() const { return {sift, stereo, tracker, snapshot, motion}; }
 
