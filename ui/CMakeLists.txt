@@ -9,6 +9,7 @@ add_library(heft_ui STATIC
   point_cloud_view.cpp
   settings_panel.cpp
   rig_panel.cpp
+  calibration_dialog.cpp
   gui_script.cpp
   user_paths.cpp
   snapshot_review.cpp

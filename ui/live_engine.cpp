@@ -6,10 +6,14 @@
 #include "hw/sim/sim_rig.h"
 #include "core/db/object_database.h"
 #include "core/recog/recognizer.h"
+#include "hw/recording.h"
 #include "hw/sim/sim_session.h"
+#include "hw/source_spec.h"
+#include "hw/sources/uvc_stereo_source.h"
 #include "ui/image_convert.h"
 
 #include <array>
+#include <cmath>
 #include <map>
 
 namespace heft::ui {
@@ -19,6 +23,40 @@ LiveEngine::LiveEngine(const hw::Settings& settings, QObject* parent) : QObject(
 }
 
 LiveEngine::~LiveEngine() { stop(); }
+
+void LiveEngine::setSource(const QString& spec, const QString& calib) {
+    sourceSpec_ = spec.trimmed().isEmpty() ? QString("sim") : spec.trimmed();
+    sourceCalib_ = calib;
+}
+
+void LiveEngine::setRecording(const QString& dir) {
+    std::lock_guard lock(mutex_);
+    recordDir_ = dir;
+}
+
+void LiveEngine::setCameraControls(double exposure, double gain) {
+    exposure_ = exposure;
+    gain_ = gain;
+}
+
+void LiveEngine::describeSource(LiveFrame& out, const hw::StereoSource& src, const StereoFrame& frame) {
+    out.source = QString::fromStdString(src.description());
+    const auto& c = src.calibration();
+    out.resolution = QSize(frame.left.cols, frame.left.rows);
+    out.frameRate_hz = src.frameRate_hz(), out.focal_px = c.fx(), out.baseline_m = c.baseline_m();
+    out.rectified = !c.needsRemap();
+    out.hasArm = frame.arm.has_value();
+    if (frame.arm) {
+        const auto& p = frame.arm->position_m;
+        out.gripper_m = QVector3D(float(p.x()), float(p.y()), float(p.z()));
+        out.armMoving = frame.arm->moving;
+    }
+    if (auto* uvc = dynamic_cast<const hw::UvcStereoSource*>(&src)) {
+        out.pairingError_ms = uvc->sideBySide() ? -1 : uvc->lastPairingError_s() * 1000;
+        out.cameraFps = uvc->measuredFps();
+        out.cameraState = uvc->state() == hw::UvcState::Streaming ? tr("streaming") : tr("reconnecting");
+    }
+}
 
 void LiveEngine::start(const QString& recognitionDatabase) {
     if (running_) return;
@@ -195,9 +233,15 @@ LiveFramePtr LiveEngine::take() {
 
 void LiveEngine::loop(QString recognitionDatabase) {
     try {
-        auto rig = hw::sim::makeSimRig(settings_.sim);
-        rig->arm().execute(rig->defaultMotion());
-        StereoFeatureExtractor extractor(settings_.sift, settings_.stereo, rig->calibration());
+        hw::SourceOptions options;
+        options.calib = sourceCalib_.toStdString();
+        hw::OpenedSource opened = hw::openSource(sourceSpec_.toStdString(), settings_, options);
+        hw::StereoSource& src = *opened.source;
+        hw::sim::SimRig* rig = opened.rig;
+        StereoFeatureExtractor extractor(settings_.sift, settings_.stereo, src.calibration());
+        std::unique_ptr<hw::RecordingWriter> writer;
+        QString writerDir;
+        double exposure = exposure_, gain = gain_;
         std::unique_ptr<db::ObjectDatabase> database;
         RecognizerCache recognizers(settings_.recog);
         QString note;
@@ -209,10 +253,58 @@ void LiveEngine::loop(QString recognitionDatabase) {
                 note = QString::fromStdString(e.what());
             }
         }
+        qint64 frames = 0;
         while (running_) {
             if (waitWhilePaused()) continue;
-            auto frame = rig->next();
-            if (!frame) break;
+            if (auto* uvc = dynamic_cast<hw::UvcStereoSource*>(&src)) {
+                if (double e = exposure_; !std::isnan(e) && e != exposure) uvc->setControl(hw::CameraControl::Exposure, exposure = e);
+                if (double g = gain_; !std::isnan(g) && g != gain) uvc->setControl(hw::CameraControl::Gain, gain = g);
+            }
+            auto frame = src.next();
+            if (!frame) {
+                emit sessionFinished(tr("the source %1 ended after %2 frames").arg(sourceSpec_).arg(frames));
+                break;
+            }
+            ++frames;
+            QString wantDir;
+            {
+                std::lock_guard lock(mutex_);
+                wantDir = recordDir_;
+            }
+            if (wantDir != writerDir) {
+                writer.reset();
+                writerDir = wantDir;
+                if (!wantDir.isEmpty()) {
+                    try {
+                        hw::RecordingMeta meta;
+                        meta.description = src.description();
+                        meta.frameRate_hz = src.frameRate_hz();
+                        if (rig) {
+                            meta.R_cw = rig->leftCamera().R_cw, meta.t_cw = rig->leftCamera().t_cw;
+                            meta.armSpeed_mps = rig->defaultMotion().speed_mps;
+                            meta.workspace = rig->arm().limits().workspace_m;
+                        }
+                        writer = std::make_unique<hw::RecordingWriter>(wantDir.toStdString(), src.calibration(), meta,
+                                                                       src.surfaces());
+                    } catch (const std::exception& e) {
+                        emit failed(tr("recording not started: %1").arg(QString::fromStdString(e.what())));
+                        std::lock_guard lock(mutex_);
+                        recordDir_.clear();
+                        writerDir.clear();
+                    }
+                }
+            }
+            if (writer) {
+                try {
+                    writer->write(*frame, src.groundTruth());
+                } catch (const std::exception& e) {
+                    emit failed(tr("recording stopped: %1").arg(QString::fromStdString(e.what())));
+                    writer.reset();
+                    std::lock_guard lock(mutex_);
+                    recordDir_.clear();
+                    writerDir.clear();
+                }
+            }
             StereoFeatureSet set = extractor.process(frame->left, frame->right);
             auto out = std::make_shared<LiveFrame>();
             out->recognitionNote = note;
@@ -253,7 +345,9 @@ void LiveEngine::loop(QString recognitionDatabase) {
                                          float(f.position_m.z()),
                                          QVector3D(float(f.position_m.x()), float(f.position_m.y()),
                                                    float(f.position_m.z()))});
-            describeRig(*out, *rig, *frame, rig->defaultMotion().speed_mps);
+            if (rig) describeRig(*out, *rig, *frame, rig->defaultMotion().speed_mps);
+            else describeSource(*out, src, *frame);
+            if (writer) out->recordingDir = writerDir, out->recordedFrames = writer->framesWritten();
             publish(std::move(out));
         }
     } catch (const std::exception& e) {

@@ -11,6 +11,7 @@
 
 namespace heft { struct StereoFrame; }
 namespace heft::hw { struct Settings; }
+namespace heft::hw { class StereoSource; }
 namespace heft::hw::sim { class SimRig; }
 
 namespace heft::ui {
@@ -28,6 +29,15 @@ class LiveEngine : public QObject {
 public:
     explicit LiveEngine(const hw::Settings& settings, QObject* parent = nullptr);
     ~LiveEngine() override;
+    // The source of the next preview (hw/source_spec.h): "sim" (default), "recording:DIR",
+    // "euroc:DIR", "uvc:DEV[,DEV]", ...; calib is the calibration for folder: and uvc: sources.
+    void setSource(const QString& spec, const QString& calib = QString());
+    const QString& sourceSpec() const { return sourceSpec_; }
+    // Records the preview's frames into `dir` from the next frame on (a new folder); an empty dir
+    // ends the recording. Failures arrive through failed().
+    void setRecording(const QString& dir);
+    // Live cameras: exposure and gain for the next frames (NaN: leave as is).
+    void setCameraControls(double exposure, double gain);
     // Preview: stereo features, and recognition against `database` when it is not empty.
     void start(const QString& recognitionDatabase = QString());
     void startSession(const SessionPlan& plan);
@@ -55,6 +65,7 @@ private:
     void publish(std::shared_ptr<LiveFrame> out);
     bool waitWhilePaused();  // true (after a short sleep) while paused
     static void describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps);
+    static void describeSource(LiveFrame& out, const hw::StereoSource& source, const StereoFrame& frame);
     const hw::Settings& settings_;
     std::thread thread_;
     std::atomic<bool> running_{false};
@@ -62,6 +73,9 @@ private:
     std::atomic<qint64> processed_{0};
     std::mutex mutex_;
     LiveFramePtr pending_;
+    QString sourceSpec_ = "sim", sourceCalib_;
+    QString recordDir_;  // guarded by mutex_
+    std::atomic<double> exposure_{0.0 / 0.0}, gain_{0.0 / 0.0};
 };
 
 }  // namespace heft::ui

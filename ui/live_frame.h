@@ -79,6 +79,13 @@ struct LiveFrame {
     int objectFeatures = 0, armFeatures = 0, rejectedFeatures = 0;  // totals so far
     QVector<LiveDetection> detections;
     QString recognitionNote;  // why recognition is not running, when it is not
+    // Sources other than the simulated rig, and recording.
+    bool hasArm = true;             // the source reports arm states (the rig, recordings of it)
+    double pairingError_ms = -1;    // live cameras paired in software (-1: not paired)
+    double cameraFps = 0;           // live cameras: the rate they deliver
+    QString cameraState;            // live cameras: streaming / reconnecting
+    QString recordingDir;           // where this frame was recorded, if it was
+    qint64 recordedFrames = 0;
 };
 
 using LiveFramePtr = std::shared_ptr<const LiveFrame>;

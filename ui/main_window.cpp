@@ -104,6 +104,17 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     });
     connect(rig_, &RigPanel::startRequested, this, &MainWindow::start);
     connect(rig_, &RigPanel::stopRequested, this, &MainWindow::stop);
+    connect(rig_, &RigPanel::sourceChanged, this, [this](const QString& spec, const QString& calib) {
+        engine_->setSource(spec, calib);
+        log(tr("source for the next start: %1").arg(spec));
+    });
+    connect(rig_, &RigPanel::recordingRequested, this, [this](const QString& dir) {
+        engine_->setRecording(dir);
+        log(dir.isEmpty() ? tr("recording stopped") : tr("recording into %1").arg(dir));
+    });
+    connect(rig_, &RigPanel::cameraControlsChanged, this,
+            [this](double exposure, double gain) { engine_->setCameraControls(exposure, gain); });
+    connect(rig_, &RigPanel::armMessage, this, [this](const QString& m) { log(m); });
     connect(rig_, &RigPanel::pauseRequested, this, &MainWindow::setPaused);
     connect(rig_, &RigPanel::calibrationChanged, this, [this](const QString& m) {
         lastMessage_ = m;
@@ -460,6 +471,7 @@ void MainWindow::teachObject() {
 }
 
 void MainWindow::emergencyStop() {
+    rig_->emergencyStop();  // a real arm first: it is the one that can hurt
     engine_->stop();  // joins the engine thread: the arm is stopped by the session before it ends
     if (refineCancel_) *refineCancel_ = true;
     experiments_->cancel();

@@ -1,9 +1,17 @@
 #include "ui/rig_panel.h"
 
 #include "core/calibration.h"
+#include "hw/arm_drivers/network_arm.h"
 #include "hw/settings.h"
+#include "ui/calibration_dialog.h"
+#include "ui/user_paths.h"
 
+#include <QComboBox>
+#include <QDateTime>
+#include <QDir>
 #include <QDoubleSpinBox>
+#include <QLineEdit>
+#include <QTimer>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
@@ -42,13 +50,68 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     runRow->addWidget(stop_);
     connect(start_, &QPushButton::clicked, this, &RigPanel::startRequested);
     connect(stop_, &QPushButton::clicked, this, &RigPanel::stopRequested);
+    sourceSpec_ = new QComboBox(camera);
+    sourceSpec_->setObjectName("sourceSpec");
+    sourceSpec_->setEditable(true);
+    sourceSpec_->addItems({"sim"});
+    sourceSpec_->setToolTip(tr("sim, recording:DIR, euroc:DIR, middlebury:DIR, folder:DIR or uvc:DEV[,DEV] "
+                               "(live cameras and folders use the calibration loaded below); applies at the next start"));
+    auto emitSource = [this] { emit sourceChanged(sourceSpec(), calibrationFile_); };
+    connect(sourceSpec_, &QComboBox::currentTextChanged, this, emitSource);
+    auto* openRow = new QHBoxLayout;
+    auto* openRecording = new QPushButton(tr("Recording..."), camera);
+    auto* openEuroc = new QPushButton(tr("EuRoC..."), camera);
+    for (auto [button, kind] : {std::pair{openRecording, QString("recording")}, std::pair{openEuroc, QString("euroc")}}) {
+        connect(button, &QPushButton::clicked, this, [this, kind] {
+            QString d = QFileDialog::getExistingDirectory(this, tr("Open a %1 folder").arg(kind), userRecordingsDir());
+            if (!d.isEmpty()) setSourceSpec(kind + ":" + d);
+        });
+        openRow->addWidget(button);
+    }
+    record_ = new QPushButton(tr("Record"), camera);
+    record_->setObjectName("record");
+    record_->setCheckable(true);
+    record_->setToolTip(tr("Record the running source (frames, times, arm states, calibration) into a new folder "
+                           "under the recordings location; replay it with the source recording:DIR"));
+    connect(record_, &QPushButton::toggled, this, [this](bool on) {
+        if (on && !recording_) startRecording();
+        else if (!on && recording_) stopRecording();
+    });
+    recordState_ = new QLabel(tr("not recording"), camera);
+    recordState_->setObjectName("recordState");
+    recordState_->setWordWrap(true);
+    auto* calibrate = new QPushButton(tr("Calibrate..."), camera);
+    calibrate->setObjectName("calibrateCameras");
+    connect(calibrate, &QPushButton::clicked, this, [this] { openCalibrationDialog()->show(); });
+    auto* controls = new QHBoxLayout;
+    exposureSpin_ = new QDoubleSpinBox(camera);
+    gainSpin_ = new QDoubleSpinBox(camera);
+    exposureSpin_->setObjectName("exposure");
+    gainSpin_->setObjectName("gain");
+    exposureSpin_->setRange(-1, 10000), gainSpin_->setRange(-1, 1000);
+    exposureSpin_->setSpecialValueText(tr("auto")), gainSpin_->setSpecialValueText(tr("auto"));
+    exposureSpin_->setValue(-1), gainSpin_->setValue(-1);
+    exposureSpin_->setPrefix(tr("exposure ")), gainSpin_->setPrefix(tr("gain "));
+    auto emitControls = [this] {
+        emit cameraControlsChanged(exposureSpin_->value() < 0 ? NAN : exposureSpin_->value(),
+                                   gainSpin_->value() < 0 ? NAN : gainSpin_->value());
+    };
+    connect(exposureSpin_, &QDoubleSpinBox::valueChanged, this, emitControls);
+    connect(gainSpin_, &QDoubleSpinBox::valueChanged, this, emitControls);
+    controls->addWidget(exposureSpin_);
+    controls->addWidget(gainSpin_);
+    cf->addRow(tr("Open"), sourceSpec_);
+    cf->addRow(QString(), openRow);
     cf->addRow(tr("Source"), source_);
     cf->addRow(tr("Resolution"), resolution_);
     cf->addRow(tr("Frame rate"), rate_);
     cf->addRow(tr("Calibration"), calibration_);
     cf->addRow(QString(), loadCalib);
+    cf->addRow(QString(), calibrate);
     cf->addRow(tr("Exposure, gain"), exposure_);
+    cf->addRow(QString(), controls);
     cf->addRow(QString(), runRow);
+    cf->addRow(record_, recordState_);
     layout->addWidget(camera);
 
     auto* arm = new QGroupBox(tr("Arm"), this);
@@ -94,9 +157,165 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     af->addRow(tr("Limits"), limits_);
     af->addRow(QString(), pause_);
     layout->addWidget(arm);
+
+    auto* real = new QGroupBox(tr("Real arm"), this);
+    auto* rf = new QFormLayout(real);
+    driverSpec_ = new QLineEdit(real);
+    driverSpec_->setObjectName("armDriver");
+    driverSpec_->setPlaceholderText("jsonl:127.0.0.1:7070  or  ur:192.168.1.10");
+    driverSpec_->setToolTip(tr("Heft's JSON-lines protocol (heft arm-server serves the simulated arm) or a Universal "
+                               "Robots controller; every command is checked against driver.* limits before it is sent"));
+    connectArm_ = new QPushButton(tr("Connect"), real);
+    connectArm_->setObjectName("connectArm");
+    connect(connectArm_, &QPushButton::clicked, this, [this] {
+        if (driverArm_) disconnectArm();
+        else connectArm(driverSpec_->text());
+    });
+    runArm_ = new QPushButton(tr("Run the square"), real);
+    runArm_->setObjectName("runArmSquare");
+    connect(runArm_, &QPushButton::clicked, this, [this] { runSquareOnArm(); });
+    driverState_ = new QLabel(tr("not connected"), real);
+    driverState_->setObjectName("driverState");
+    driverState_->setWordWrap(true);
+    auto* driverRow = new QHBoxLayout;
+    driverRow->addWidget(driverSpec_, 1);
+    driverRow->addWidget(connectArm_);
+    rf->addRow(tr("Driver"), driverRow);
+    rf->addRow(tr("State"), driverState_);
+    rf->addRow(QString(), runArm_);
+    layout->addWidget(real);
+    armTimer_ = new QTimer(this);
+    armTimer_->setInterval(100);
+    connect(armTimer_, &QTimer::timeout, this, &RigPanel::updateDriverState);
+    armTimer_->start();
     layout->addStretch(1);
     setRunning(false, false);
     clock_.start();
+}
+
+RigPanel::~RigPanel() {
+    if (connecting_.joinable()) connecting_.join();
+    if (driverArm_) driverArm_->stop();
+}
+
+void RigPanel::setSourceSpec(const QString& spec) { sourceSpec_->setCurrentText(spec); }
+
+QString RigPanel::sourceSpec() const {
+    QString s = sourceSpec_->currentText().trimmed();
+    return s.isEmpty() ? QString("sim") : s;
+}
+
+void RigPanel::startRecording(const QString& dirIn) {
+    QString dir = dirIn;
+    if (dir.isEmpty()) {
+        QDir().mkpath(userRecordingsDir());
+        dir = userRecordingsDir() + "/" + QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss");
+    }
+    recording_ = true;
+    {
+        QSignalBlocker block(record_);
+        record_->setChecked(true);
+    }
+    record_->setText(tr("Stop recording"));
+    recordState_->setText(tr("recording into %1 from the next frame").arg(dir));
+    emit recordingRequested(dir);
+}
+
+void RigPanel::stopRecording() {
+    recording_ = false;
+    {
+        QSignalBlocker block(record_);
+        record_->setChecked(false);
+    }
+    record_->setText(tr("Record"));
+    recordState_->setText(recordState_->text().replace(tr("recording into"), tr("recorded into")));
+    emit recordingRequested(QString());
+}
+
+CalibrationDialog* RigPanel::openCalibrationDialog() {
+    auto* d = new CalibrationDialog([this] { return std::pair{lastLeft_, lastRight_}; }, this);
+    d->setAttribute(Qt::WA_DeleteOnClose);
+    connect(d, &CalibrationDialog::saved, this, [this](const QString& path) { loadCalibration(path); });
+    return d;
+}
+
+void RigPanel::connectArm(const QString& spec) {
+    if (connecting_.joinable()) return;  // one attempt at a time
+    driverState_->setText(tr("connecting to %1 ...").arg(spec));
+    connectArm_->setEnabled(false);
+    hw::DriverParams params = settings_.driver;
+    // Connecting may take up to driver.connect_timeout_s: never on the GUI thread.
+    connecting_ = std::thread([this, spec, params] {
+        std::shared_ptr<hw::Arm> arm;
+        QString error;
+        try {
+            arm = hw::connectArm(spec.toStdString(), params);
+        } catch (const std::exception& e) {
+            error = QString::fromStdString(e.what());
+        }
+        QMetaObject::invokeMethod(this, [this, arm, error, spec]() mutable {
+            if (connecting_.joinable()) connecting_.join();
+            connectArm_->setEnabled(true);
+            if (!arm) {
+                driverState_->setText(tr("not connected: %1").arg(error));
+                emit armMessage(tr("arm %1: %2").arg(spec, error));
+                return;
+            }
+            driverArm_ = std::move(arm);
+            connectArm_->setText(tr("Disconnect"));
+            emit armMessage(tr("connected to %1").arg(QString::fromStdString(driverArm_->name())));
+            updateDriverState();
+        }, Qt::QueuedConnection);
+    });
+}
+
+void RigPanel::disconnectArm() {
+    if (!driverArm_) return;
+    driverArm_->stop();
+    driverArm_.reset();
+    connectArm_->setText(tr("Connect"));
+    driverState_->setText(tr("not connected"));
+}
+
+bool RigPanel::runSquareOnArm() {
+    if (!driverArm_) {
+        driverState_->setText(tr("connect an arm first"));
+        return false;
+    }
+    double side = side_->value() > 0 ? side_->value() : 0.2;
+    hw::MotionCommand m = hw::squarePath(driverArm_->state().position_m, side, speed_->value());
+    m.acceleration_mps2 = settings_.driver.acceleration_mps2;
+    try {
+        driverArm_->execute(m);
+        emit armMessage(tr("square of %1 m at %2 m/s sent to the arm").arg(side).arg(speed_->value()));
+        return true;
+    } catch (const std::exception& e) {
+        driverState_->setText(QString::fromStdString(e.what()));
+        emit armMessage(QString::fromStdString(e.what()));
+        return false;
+    }
+}
+
+void RigPanel::emergencyStop() {
+    if (driverArm_) {
+        driverArm_->stop();
+        emit armMessage(tr("EMERGENCY STOP sent to %1").arg(QString::fromStdString(driverArm_->name())));
+    }
+}
+
+void RigPanel::updateDriverState() {
+    runArm_->setEnabled(driverArm_ != nullptr);
+    if (!driverArm_) return;
+    ArmState s = driverArm_->state();
+    QString state = !driverArm_->connected() ? tr("disconnected: %1").arg(QString::fromStdString(driverArm_->fault()))
+                    : driverArm_->busy()     ? tr("moving")
+                                             : tr("standing");
+    if (driverArm_->connected() && !driverArm_->fault().empty())
+        state += " (" + QString::fromStdString(driverArm_->fault()) + ")";
+    driverState_->setText(tr("%1: %2; gripper x %3 y %4 z %5 m")
+                              .arg(QString::fromStdString(driverArm_->name()), state)
+                              .arg(s.position_m.x(), 0, 'f', 3).arg(s.position_m.y(), 0, 'f', 3)
+                              .arg(s.position_m.z(), 0, 'f', 3));
 }
 
 void RigPanel::setRunning(bool running, bool paused) {
@@ -126,6 +345,7 @@ bool RigPanel::loadCalibration(const QString& path) {
         resolution_->setText(QString("%1 x %2").arg(c.imageSize().width).arg(c.imageSize().height));
         message_ = tr("calibration loaded from %1").arg(path);
         emit calibrationChanged(message_);
+        emit sourceChanged(sourceSpec(), calibrationFile_);  // folder: and uvc: sources use it
         return true;
     } catch (const std::exception& e) {
         message_ = tr("The calibration %1 did not load: %2. The rig keeps its calibration.")
@@ -144,6 +364,12 @@ void RigPanel::showFrame(const LiveFrame& f) {
     }
     lastFrame_ = f.index;
     clock_.restart();
+    lastLeft_ = f.left, lastRight_ = f.right;
+    if (f.recordedFrames > 0)
+        recordState_->setText(tr("recording into %1: %2 frames").arg(f.recordingDir).arg(f.recordedFrames));
+    if (f.pairingError_ms >= 0 || !f.cameraState.isEmpty())
+        exposure_->setText(tr("%1; the cameras deliver %2 Hz; stereo pairing error %3 ms")
+                               .arg(f.cameraState).arg(f.cameraFps, 0, 'f', 1).arg(f.pairingError_ms, 0, 'f', 1));
     source_->setText(f.source);
     resolution_->setText(QString("%1 x %2").arg(f.resolution.width()).arg(f.resolution.height()));
     rate_->setText(tr("%1 Hz configured, %2 Hz processed").arg(f.frameRate_hz, 0, 'f', 2).arg(fps_, 0, 'f', 2));
@@ -152,6 +378,10 @@ void RigPanel::showFrame(const LiveFrame& f) {
                                   .arg(f.focal_px, 0, 'f', 1)
                                   .arg(f.baseline_m, 0, 'f', 3)
                                   .arg(f.rectified ? tr("rectified") : tr("rectified on load")));
+    if (!f.hasArm) {
+        armState_->setText(tr("this source has no arm (%1)").arg(f.source));
+        return;
+    }
     armState_->setText(pause_->isChecked() ? tr("simulated arm: paused (holding)")
                        : f.armMoving       ? tr("simulated arm: moving")
                                            : tr("simulated arm: idle"));

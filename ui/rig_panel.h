@@ -6,13 +6,20 @@
 #include "ui/live_frame.h"
 
 #include <QElapsedTimer>
+#include <QImage>
 #include <QWidget>
 
+#include <memory>
+#include <thread>
+
+class QComboBox;
 class QLabel;
+class QLineEdit;
 class QDoubleSpinBox;
 class QPushButton;
+class QTimer;
 
-namespace heft::hw { struct Settings; }
+namespace heft::hw { struct Settings; class Arm; }
 
 namespace heft::ui {
 
@@ -20,6 +27,7 @@ class RigPanel : public QWidget {
     Q_OBJECT
 public:
     RigPanel(hw::Settings& settings, QWidget* parent = nullptr);
+    ~RigPanel() override;
     void showFrame(const LiveFrame& frame);
     double measuredFps() const { return fps_; }
     QLabel* gripperLabel() const { return gripper_; }
@@ -31,18 +39,50 @@ public:
     const QString& message() const { return message_; }
     void setRunning(bool running, bool paused);
 
+    // The source the next start opens (hw/source_spec.h forms), with the loaded calibration for
+    // sources that need one (folder:, uvc:).
+    void setSourceSpec(const QString& spec);
+    QString sourceSpec() const;
+    // Starts recording the running source into dir (empty: a new folder under the recordings
+    // location), or stops it.
+    void startRecording(const QString& dir = QString());
+    void stopRecording();
+    bool recording() const { return recording_; }
+    // The calibration dialog, collecting views from the newest frame.
+    class CalibrationDialog* openCalibrationDialog();
+
+    // A real arm through its driver ("jsonl:HOST:PORT", "ur:HOST"); connects in the background.
+    void connectArm(const QString& spec);
+    void disconnectArm();
+    hw::Arm* driverArm() const { return driverArm_.get(); }
+    bool runSquareOnArm();  // the path side and speed above, around the arm's current position
+    // Stops the real arm now (the window's emergency stop calls this too).
+    void emergencyStop();
+
 signals:
     void startRequested();
     void stopRequested();
     void pauseRequested(bool paused);
     void calibrationChanged(QString message);
+    void sourceChanged(QString spec, QString calibration);
+    void recordingRequested(QString dir);  // empty: stop recording
+    void cameraControlsChanged(double exposure, double gain);
+    void armMessage(QString message);  // for the log
 
 private:
     hw::Settings& settings_;
     QLabel *source_, *resolution_, *rate_, *calibration_, *exposure_;
-    QLabel *armState_, *gripper_, *motion_, *limits_;
-    QDoubleSpinBox *speed_, *side_;
-    QPushButton *start_, *stop_, *pause_;
+    QLabel *armState_, *gripper_, *motion_, *limits_, *recordState_, *driverState_;
+    QDoubleSpinBox *speed_, *side_, *exposureSpin_, *gainSpin_;
+    QPushButton *start_, *stop_, *pause_, *record_, *connectArm_, *runArm_;
+    QComboBox* sourceSpec_;
+    QLineEdit* driverSpec_;
+    QTimer* armTimer_;
+    std::shared_ptr<hw::Arm> driverArm_;
+    std::thread connecting_;
+    bool recording_ = false;
+    QImage lastLeft_, lastRight_;
+    void updateDriverState();
     QString calibrationFile_, message_;
     QElapsedTimer clock_;
     qint64 lastFrame_ = -1;

@@ -44,42 +44,67 @@ std::vector<std::pair<std::string, std::string>> stereoImagePairs(const std::str
     return pairs;
 }
 
+bool detectChessboard(const cv::Mat& grey, const ChessboardSpec& board, std::vector<cv::Point2f>& corners) {
+    const cv::TermCriteria subpix(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01);
+    if (!cv::findChessboardCorners(grey, board.innerCorners, corners,
+                                   cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE))
+        return false;
+    cv::cornerSubPix(grey, corners, cv::Size(11, 11), cv::Size(-1, -1), subpix);
+    return true;
+}
+
 StereoCalibrationResult calibrateStereo(const std::vector<std::pair<std::string, std::string>>& pairs,
                                         const ChessboardSpec& board) {
-    StereoCalibrationResult r;
-    std::vector<std::vector<cv::Point2f>> leftCorners, rightCorners;
-    std::vector<std::vector<cv::Point3f>> objectPoints;
-    std::vector<cv::Point3f> model;
-    for (int y = 0; y < board.innerCorners.height; ++y)
-        for (int x = 0; x < board.innerCorners.width; ++x)
-            model.emplace_back(float(x * board.square_m), float(y * board.square_m), 0.f);
-    const cv::TermCriteria subpix(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01);
+    cv::Size size;
+    std::vector<ChessboardView> views;
+    std::vector<std::string> rejected;
     for (const auto& [lp, rp] : pairs) {
         cv::Mat images[2] = {cv::imread(lp, cv::IMREAD_GRAYSCALE), cv::imread(rp, cv::IMREAD_GRAYSCALE)};
         for (int k = 0; k < 2; ++k)
             if (images[k].empty()) throw Error((k ? rp : lp) + ": missing or not an image");
-        if (r.imageSize.empty()) r.imageSize = images[0].size();
+        if (size.empty()) size = images[0].size();
         for (int k = 0; k < 2; ++k)
-            if (images[k].size() != r.imageSize)
+            if (images[k].size() != size)
                 throw Error((k ? rp : lp) + ": " + std::to_string(images[k].cols) + "x" + std::to_string(images[k].rows) +
-                            ", the first image is " + std::to_string(r.imageSize.width) + "x" + std::to_string(r.imageSize.height));
-        std::vector<cv::Point2f> corners[2];
+                            ", the first image is " + std::to_string(size.width) + "x" + std::to_string(size.height));
+        ChessboardView v;
+        v.name = fs::path(lp).filename().string();
         bool found = true;
         for (int k = 0; k < 2 && found; ++k) {
-            found = cv::findChessboardCorners(images[k], board.innerCorners, corners[k],
-                                              cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE);
-            if (found) cv::cornerSubPix(images[k], corners[k], cv::Size(11, 11), cv::Size(-1, -1), subpix);
-            else r.rejected.push_back(fs::path(k ? rp : lp).filename().string() + ": no whole chessboard found");
+            found = detectChessboard(images[k], board, k ? v.right : v.left);
+            if (!found) rejected.push_back(fs::path(k ? rp : lp).filename().string() + ": no whole chessboard found");
         }
-        if (!found) continue;
-        ++r.pairsFound;
-        leftCorners.push_back(corners[0]), rightCorners.push_back(corners[1]), objectPoints.push_back(model);
+        if (found) views.push_back(std::move(v));
     }
-    r.pairsUsed = r.pairsFound;
-    if (r.pairsUsed < 3)
-        throw Error("only " + std::to_string(r.pairsUsed) + " of " + std::to_string(pairs.size()) +
+    if (views.size() < 3)
+        throw Error("only " + std::to_string(views.size()) + " of " + std::to_string(pairs.size()) +
                     " pairs show the whole " + std::to_string(board.innerCorners.width) + "x" +
                     std::to_string(board.innerCorners.height) + " board in both images; calibration needs 3");
+    StereoCalibrationResult r = calibrateStereoViews(views, size, board);
+    r.rejected = rejected;
+    return r;
+}
+
+StereoCalibrationResult calibrateStereoViews(const std::vector<ChessboardView>& views, cv::Size imageSize,
+                                             const ChessboardSpec& board) {
+    StereoCalibrationResult r;
+    r.imageSize = imageSize;
+    if (views.size() < 3)
+        throw Error("calibration needs at least 3 views of the whole board in both images, there are " +
+                    std::to_string(views.size()));
+    std::vector<cv::Point3f> model;
+    for (int y = 0; y < board.innerCorners.height; ++y)
+        for (int x = 0; x < board.innerCorners.width; ++x)
+            model.emplace_back(float(x * board.square_m), float(y * board.square_m), 0.f);
+    std::vector<std::vector<cv::Point2f>> leftCorners, rightCorners;
+    std::vector<std::vector<cv::Point3f>> objectPoints;
+    for (const auto& v : views) {
+        if (v.left.size() != model.size() || v.right.size() != model.size())
+            throw Error(v.name + ": the view's corners are not those of a " + std::to_string(board.innerCorners.width) +
+                        "x" + std::to_string(board.innerCorners.height) + " board");
+        leftCorners.push_back(v.left), rightCorners.push_back(v.right), objectPoints.push_back(model);
+    }
+    r.pairsFound = r.pairsUsed = int(views.size());
     // Each camera first (square pixels, as OpenCV's calibration sample with -a 1), then the pair
     // with those intrinsics fixed: the extrinsics are fitted to well-determined cameras.
     std::vector<cv::Mat> rv, tv;

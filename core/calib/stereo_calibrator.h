@@ -37,6 +37,20 @@ struct StereoCalibrationResult {
     double baseline_m() const { return cv::norm(T); }
 };
 
+// One chessboard view seen by both cameras: the sub-pixel corners in each image.
+struct ChessboardView {
+    std::string name;
+    std::vector<cv::Point2f> left, right;
+};
+
+// The board's inner corners in a grey image, sub-pixel refined; false when the whole board is not seen.
+bool detectChessboard(const cv::Mat& grey, const ChessboardSpec& board, std::vector<cv::Point2f>& corners);
+
+// The calibration of views collected one by one (the camera panel's dialog does that live).
+// Throws heft::Error with fewer than 3 views.
+StereoCalibrationResult calibrateStereoViews(const std::vector<ChessboardView>& views, cv::Size imageSize,
+                                             const ChessboardSpec& board);
+
 // Throws heft::Error (naming the file) for an unreadable image or images of different sizes, and
 // when fewer than 3 pairs show the whole board in both images.
 StereoCalibrationResult calibrateStereo(const std::vector<std::pair<std::string, std::string>>& pairs,
