@@ -1,5 +1,6 @@
 // arm and arm-server: drive a real (or served simulated) arm through its driver from the command
 // line, with the driver's limits and watchdog, and Ctrl-C as an emergency stop.
+#include "app/arm_motion.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/teach_session.h"
@@ -35,10 +36,12 @@ Eigen::Vector3d parsePoint(const std::string& text, const std::string& what) {
     return {v[0], v[1], v[2]};
 }
 
+}  // namespace
+
 std::optional<hw::MotionCommand> motionFromArgs(const Args& args, const hw::Settings& settings, const hw::Arm& arm) {
     hw::MotionCommand m;
     if (args.has("square")) {
-        double side = std::stod(args.require("square"));
+        double side = args.getDouble("square", 0);
         Eigen::Vector3d centre = args.has("centre") ? parsePoint(args.require("centre"), "--centre") : arm.state().position_m;
         m = hw::squarePath(centre, side, 0.1);
     } else if (args.has("waypoints")) {
@@ -53,6 +56,8 @@ std::optional<hw::MotionCommand> motionFromArgs(const Args& args, const hw::Sett
     m.acceleration_mps2 = settings.driver.acceleration_mps2;
     return m;
 }
+
+namespace {
 
 void printState(const ArmState& s) {
     std::printf("gripper (%+.4f %+.4f %+.4f) m, orientation wxyz (%.3f %.3f %.3f %.3f), %s\n", s.position_m.x(),

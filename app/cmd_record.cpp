@@ -1,10 +1,12 @@
 // record and track-eval: any source into a recording folder, and the tracker over any source.
+#include "app/arm_motion.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
 #include "app/teach_session.h"
 #include "core/error.h"
 #include "core/teach/trajectory_tracker.h"
+#include "hw/arm_drivers/network_arm.h"
 #include "hw/recording.h"
 #include "hw/sim/sim_rig.h"
 #include "hw/sim/sim_session.h"
@@ -25,13 +27,27 @@ hw::SourceOptions sourceOptions(const Args& args) {
     o.calib = args.get("calib", "");
     o.frameRate_hz = args.getDouble("fps", 15.0);
     if (!(o.frameRate_hz > 0)) throw Error("--fps must be positive");
+    if (args.has("camera-size")) {
+        std::string s = args.require("camera-size");
+        auto x = s.find('x');
+        try {
+            if (x == std::string::npos) throw std::invalid_argument("no x");
+            o.width = std::stoi(s.substr(0, x)), o.height = std::stoi(s.substr(x + 1));
+        } catch (const std::exception&) {
+            throw Error("--camera-size: '" + s + "' is not WIDTHxHEIGHT");
+        }
+        if (o.width <= 0 || o.height <= 0) throw Error("--camera-size: '" + s + "' must be positive");
+    }
+    o.cameraFps = args.getDouble("camera-fps", 0);
     return o;
 }
 
 }  // namespace
 
 int runRecord(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"source", "out", "frames", "calib", "fps"}), {"arm-training", "native-rate"});
+    Args args(argc, argv, 1, pipelineOptions({"source", "out", "frames", "calib", "fps", "camera-size", "camera-fps", "arm", "square",
+                                              "centre", "speed"}),
+              {"arm-training", "native-rate"});
     hw::Settings settings;
     applySettings(settings, args);
     std::string spec = args.get("source", "sim"), out = args.require("out");
@@ -57,24 +73,56 @@ int runRecord(int argc, char** argv) {
         meta.armSpeed_mps = opened.rig->defaultMotion().speed_mps;
         meta.workspace = opened.rig->arm().limits().workspace_m;
     }
+    // A real arm beside the source: its pose at each frame's capture time, and optionally the
+    // square it runs while the cameras record (the teaching motion, replayed by `heft teach`).
+    std::unique_ptr<hw::Arm> arm;
+    std::optional<hw::MotionCommand> motion;
+    if (args.has("arm")) {
+        if (opened.rig) throw Error("--arm: the simulated rig has its own arm; --arm goes with real sources");
+        arm = hw::connectArm(args.require("arm"), settings.driver);
+        motion = motionFromArgs(args, settings, *arm);
+        meta.workspace = arm->limits().workspace_m;
+        if (motion) meta.armSpeed_mps = motion->speed_mps;
+    } else if (args.has("square") || args.has("centre")) {
+        throw Error("--square needs --arm (the arm that runs it)");
+    }
     hw::RecordingWriter writer(out, src.calibration(), meta, src.surfaces());
     installInterruptHandler();
+    if (motion) arm->execute(*motion);  // refused before anything moves when it breaks a limit
+    auto stopArm = [&] {
+        if (arm && arm->busy()) arm->stop();
+    };
     auto t0 = std::chrono::steady_clock::now();
     bool first = true;
     while (maxFrames == 0 || writer.framesWritten() < maxFrames) {
         // The simulated session lasts while the arm moves, as a teaching session does.
         if (opened.rig && !first && !opened.rig->arm().busy()) break;
+        if (motion && !first && !arm->busy()) break;  // the arm's motion is the session
         first = false;
         if (interrupted()) {
-            std::cerr << "record: interrupted; the " << writer.framesWritten() << " frames written are kept\n";
+            stopArm();
+            std::cerr << "record: interrupted" << (arm ? " (arm stopped)" : "") << "; the " << writer.framesWritten()
+                      << " frames written are kept\n";
             break;
         }
-        auto frame = src.next();
+        std::optional<StereoFrame> frame;
+        try {
+            frame = src.next();
+        } catch (const std::exception&) {
+            stopArm();  // the cameras failed: the arm does not go on alone
+            throw;
+        }
         if (!frame) break;
+        if (arm) {
+            if (!arm->connected()) throw Error(arm->name() + ": " + arm->fault() + "; the recording stops here");
+            double t = src.captureClock_s().value_or(hw::NetworkArm::now());
+            frame->arm = arm->stateAt(t);
+        }
         writer.write(*frame, src.groundTruth());
         progress("record: frame " + std::to_string(writer.framesWritten()));
     }
     progressDone();
+    stopArm();
     if (writer.framesWritten() == 0) throw Error("--source " + spec + " delivered no frames; " + out + " holds none");
     double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("recorded %lld frames of %s at %.2f Hz to %s in %.1f s\n", static_cast<long long>(writer.framesWritten()),
@@ -83,7 +131,7 @@ int runRecord(int argc, char** argv) {
 }
 
 int runTrackEval(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"source", "json", "frames", "calib", "fps", "speed"}), {});
+    Args args(argc, argv, 1, pipelineOptions({"source", "json", "frames", "calib", "fps", "camera-size", "camera-fps", "speed"}), {});
     hw::Settings settings;
     applySettings(settings, args);
     std::string spec = args.require("source"), jsonPath = args.require("json");

@@ -16,7 +16,7 @@ const std::vector<Command>& commands() {
         {"stereo-thresholds", "--recording DIR [--frames N] --json OUT",
          "The paper's Figure 3 study: descriptor and orientation distributions and the thresholds they suggest",
          runStereoThresholds},
-        {"record", "--source SRC --out DIR [--frames N] [--calib FILE] [--fps F] [--arm-training] [--native-rate]",
+        {"record", "--source SRC --out DIR [--frames N] [--calib FILE] [--camera-size WxH] [--camera-fps F] [--arm SPEC [--square SIDE [--centre x,y,z] --speed V]] [--arm-training] [--native-rate]",
          "Record any source (sim, euroc:DIR, uvc:DEV, ...) into a recording folder: frames, times, arm states, calibration",
          runRecord},
         {"track-eval", "--source SRC --json OUT [--frames N] [--speed MPS] [--calib FILE]",

@@ -51,7 +51,7 @@ OpenedSource openSource(const std::string& spec, const Settings& settings, const
             start = comma + 1;
         }
         UvcParams p;
-        p.width = options.width, p.height = options.height;
+        p.width = options.width, p.height = options.height, p.fps = options.cameraFps;
         out.source = std::make_unique<UvcStereoSource>(std::move(devices), StereoCalibration::load(options.calib), p);
     } else {
         throw Error("--source " + spec + ": unknown source kind '" + kind + "'; the forms are\n" + sourceForms());

@@ -20,6 +20,7 @@ struct SourceOptions {
     std::string calib;          // folder: and uvc: sources (folder: defaults to DIR/calib.yml)
     double frameRate_hz = 15;   // folder: sources, which have no timestamps
     int width = 0, height = 0;  // uvc: requested resolution (0: the device's default)
+    double cameraFps = 0;       // uvc: requested frame rate (0: the device's default)
 };
 
 struct OpenedSource {

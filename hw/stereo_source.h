@@ -22,6 +22,9 @@ public:
     // still needs eval's key: only evaluation can look inside.
     virtual const GroundTruth* groundTruth() const { return nullptr; }
     virtual const std::vector<Surface>* surfaces() const { return nullptr; }
+    // Live sources: when the frame last returned by next() was captured, on the monotonic clock
+    // arm drivers stamp their states with (so the arm's pose can be looked up at that moment).
+    virtual std::optional<double> captureClock_s() const { return std::nullopt; }
 };
 
 }  // namespace heft::hw

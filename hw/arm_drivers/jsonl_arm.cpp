@@ -33,6 +33,10 @@ JsonLinesArm::JsonLinesArm(const std::string& host, int port, const DriverParams
         }
     }
     startIo();
+    if (!waitForFirstState(params.connect_timeout_s)) {
+        stopIo();
+        throw Error(where_ + ": the arm sent no state within " + std::to_string(params.connect_timeout_s) + " s of the handshake");
+    }
 }
 
 JsonLinesArm::~JsonLinesArm() { stopIo(); }

@@ -26,6 +26,18 @@ void NetworkArm::startIo() {
     io_ = std::thread([this] { ioLoop(); });
 }
 
+bool NetworkArm::waitForFirstState(double timeout_s) const {
+    double end = now() + timeout_s;
+    for (;;) {
+        {
+            std::lock_guard lock(stateMutex_);
+            if (history_.size() > 0) return true;
+        }
+        if (now() > end || !connected_) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+}
+
 void NetworkArm::stopIo() {
     if (busy_ && connected_) {
         std::lock_guard lock(sendMutex_);

@@ -34,6 +34,8 @@ protected:
     NetworkArm(std::string name, DriverParams params);
     void startIo();     // the last line of a driver's constructor
     void stopIo();      // the first line of a driver's destructor
+    // Waits until the arm has reported where it is; false when it has not within timeout_s.
+    bool waitForFirstState(double timeout_s) const;
     // Protocol hooks. pollState runs on the I/O thread: it waits up to timeout_s for messages and
     // hands each state to onState; false when the connection is gone.
     virtual bool pollState(double timeout_s) = 0;

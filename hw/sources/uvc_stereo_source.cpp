@@ -23,6 +23,7 @@ UvcStereoSource::UvcStereoSource(std::vector<std::unique_ptr<CameraDevice>> devi
         if (!d->open()) throw Error("uvc: cannot open " + d->name() + "; " + describeVideoDevices());
         if (params_.width > 0) d->set(CameraControl::Width, params_.width);
         if (params_.height > 0) d->set(CameraControl::Height, params_.height);
+        if (params_.fps > 0) d->set(CameraControl::FrameRate, params_.fps);
     }
     double fps = devices_[0]->get(CameraControl::FrameRate);
     if (fps > 0) frameRate_ = fps;

@@ -16,6 +16,7 @@ struct UvcParams {
     int reconnect_attempts = 20;         // reopen tries after a device stops delivering
     double reconnect_interval_s = 0.25;  // s between the tries
     int width = 0, height = 0;           // px requested of each device (0: its default)
+    double fps = 0;                      // Hz requested of each device (0: its default)
 };
 
 enum class UvcState { Streaming, Reconnecting, Failed };
@@ -29,6 +30,7 @@ public:
     const StereoCalibration& calibration() const override { return calib_; }
     double frameRate_hz() const override { return frameRate_; }
     std::optional<StereoFrame> next() override;
+    std::optional<double> captureClock_s() const override { return lastTime_ >= 0 ? std::optional(lastTime_) : std::nullopt; }
 
     double lastPairingError_s() const { return pairingError_; }
     double measuredFps() const { return fps_; }

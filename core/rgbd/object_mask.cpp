@@ -1,0 +1,50 @@
+#include "core/rgbd/object_mask.h"
+
+#include "core/error.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+namespace heft {
+
+std::string ProjectedMask::how() const {
+    return std::to_string(projectedPoints) + " points projected, each drawn as a disc of " +
+           std::to_string(discRadius_px) + " px, closed with a " + std::to_string(2 * closing_px + 1) +
+           " px ellipse, inner holes filled";
+}
+
+ProjectedMask projectClusterMask(const Cloud& cloud, const std::vector<uint32_t>& labels, uint32_t cluster,
+                                 const Eigen::Isometry3d& T, const CameraIntrinsics2& cam, double depthFocal_px) {
+    ProjectedMask out;
+    out.mask = cv::Mat::zeros(cam.size, CV_8UC1);
+    double meanDepth = 0;
+    std::vector<cv::Point> pts;
+    for (size_t i = 0; i < cloud.xyz.size() && i < labels.size(); ++i) {
+        if (labels[i] != cluster || !cloud.xyz[i].allFinite()) continue;
+        Eigen::Vector3d p = T * cloud.xyz[i].cast<double>();
+        if (p.z() <= 0) continue;
+        int u = int(std::lround(cam.fx * p.x() / p.z() + cam.cx)), v = int(std::lround(cam.fy * p.y() / p.z() + cam.cy));
+        if (u < 0 || v < 0 || u >= cam.size.width || v >= cam.size.height) continue;
+        pts.emplace_back(u, v);
+        meanDepth += p.z();
+    }
+    if (pts.empty())
+        throw Error("cluster " + std::to_string(cluster) + ": no point projects into the camera image; its mask is empty");
+    out.projectedPoints = int(pts.size());
+    // Neighbouring depth pixels land this far apart in the camera (ratio of focal lengths), the
+    // disc covers half of it from each side, the closing the rest (holes in the cloud included).
+    double gap = cam.fx / depthFocal_px;
+    out.discRadius_px = std::max(1, int(std::ceil(gap)));
+    out.closing_px = std::max(2, int(std::ceil(3 * gap)));
+    for (const auto& p : pts) cv::circle(out.mask, p, out.discRadius_px, 255, cv::FILLED);
+    cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * out.closing_px + 1, 2 * out.closing_px + 1));
+    cv::morphologyEx(out.mask, out.mask, cv::MORPH_CLOSE, k);
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(out.mask.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    cv::drawContours(out.mask, contours, -1, 255, cv::FILLED);
+    out.box = cv::boundingRect(out.mask);
+    return out;
+}
+
+}  // namespace heft

@@ -1,0 +1,36 @@
+#pragma once
+// A cluster of the depth sensor's cloud as a mask in the high-resolution camera (paper 2, III-A):
+// its points projected with the calibrated extrinsics and the camera's intrinsics. The projected
+// points are much sparser than the camera's pixels (the camera has ~2.7x the depth sensor's
+// resolution and the cloud is voxelised), so the mask is filled: each point is drawn as a disc as
+// large as the gap between neighbouring points, then a morphological closing fills what is left,
+// and holes inside the outline are filled. No convex hull: it would swallow background between
+// the arms of a concave object.
+#include "core/rgbd/table_top.h"
+
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include <string>
+
+namespace heft {
+
+struct CameraIntrinsics2 {
+    double fx = 0, fy = 0, cx = 0, cy = 0;
+    cv::Size size;
+};
+
+struct ProjectedMask {
+    cv::Mat mask;            // CV_8UC1, 255 inside
+    int projectedPoints = 0; // cluster points that fell inside the image
+    int discRadius_px = 0, closing_px = 0;
+    cv::Rect box;            // the mask's bounding box
+    std::string how() const;
+};
+
+// Throws heft::Error when no point of the cluster projects into the image (the mask would be empty).
+ProjectedMask projectClusterMask(const Cloud& cloud, const std::vector<uint32_t>& labels, uint32_t cluster,
+                                 const Eigen::Isometry3d& cameraFromCloud, const CameraIntrinsics2& camera,
+                                 double depthFocal_px);
+
+}  // namespace heft
