@@ -21,6 +21,7 @@ add_executable(heft
   cmd_labels.cpp
   cmd_calibrate.cpp
   cmd_extract.cpp
+  experiment_rgbd.cpp
   teach_session.cpp
 )
 target_link_libraries(heft PRIVATE heft_ui heft_hw heft_rgbd heft_core nlohmann_json::nlohmann_json Qt6::Core VTK::CommonCore)

@@ -4,6 +4,7 @@
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/experiment_fig8.h"
+#include "app/experiment_rgbd.h"
 #include "app/json_file.h"
 #include "app/teach_session.h"
 #include "core/error.h"
@@ -113,13 +114,17 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
 int runExperiment(int argc, char** argv) {
     Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots", "features-csv", "scenes", "out", "occlusion"}),
               {"native-rate"});
-    if (args.positional().size() != 1) throw Error("name one experiment: table1, table2, table3 or fig8");
+    if (args.positional().size() != 1)
+        throw Error("name one experiment: table1, table2, table3, fig8, rgbd or radial-shapes");
     std::string table = args.positional()[0];
-    if (table != "table1" && table != "table2" && table != "table3" && table != "fig8")
-        throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8)");
+    if (table != "table1" && table != "table2" && table != "table3" && table != "fig8" && table != "rgbd" &&
+        table != "radial-shapes")
+        throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8, rgbd, radial-shapes)");
     hw::Settings settings;
     applySettings(settings, args);
     if (table == "fig8") return runFig8(args, settings);
+    if (table == "rgbd") return runRgbdExperiment(args, settings);
+    if (table == "radial-shapes") return runRadialShapes(args, settings);
     int n = args.getInt("objects", 10);
     if (n < 1) throw Error("--objects must be at least 1");
     if (table == "table3" && n < 2) throw Error("table3 compares objects with each other: --objects must be at least 2");

@@ -27,6 +27,10 @@ add_library(heft_core STATIC
   label/manual_database.cpp
   calib/stereo_calibrator.cpp
   rgbd/extract_params.cpp
+  rgbd/bag_of_words.cpp
+  rgbd/object_mask.cpp
+  rgbd/rgbd_classifier.cpp
+  rgbd/rgbd_features.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d
@@ -34,7 +38,7 @@ target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_feature
                       SQLite::SQLite3 nlohmann_json::nlohmann_json)
 
 # heft_rgbd: table-top extraction with PCL, apart so that only what needs PCL compiles against it.
-add_library(heft_rgbd STATIC rgbd/table_top.cpp)
+add_library(heft_rgbd STATIC rgbd/table_top.cpp rgbd/rgbd_pipeline.cpp)
 # PCL's own libraries only: its CMake targets bring VTK's Qt5 modules, which clash with Qt 6 (the
 # shared libraries find their VTK at run time by themselves).
 set(HEFT_PCL_LIBRARIES)

@@ -9,6 +9,7 @@ add_library(heft_hw STATIC
   arm_drivers/ur_arm.cpp
   net/tcp_socket.cpp
   recording.cpp
+  rgbd/rgbd_sim.cpp
   resources.cpp
   settings.cpp
   source_spec.cpp

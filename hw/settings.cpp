@@ -13,8 +13,10 @@ void Settings::bindAll() {
     refine.bind(registry_);
     recog.bind(registry_);
     extract.bind(registry_);
+    rgbd.bind(registry_);
     sim.bind(registry_);
     driver.bind(registry_);
+    rgbdSim.bind(registry_);
 }
 
 }  // namespace heft::hw

@@ -4,6 +4,7 @@
 #include "core/params.h"
 #include "core/recog/recognition_params.h"
 #include "core/rgbd/extract_params.h"
+#include "core/rgbd/rgbd_features.h"
 #include "core/sift_features.h"
 #include "core/stereo_matcher.h"
 #include "core/teach/arm_database.h"
@@ -13,6 +14,7 @@
 #include "core/teach/teaching_engine.h"
 #include "core/teach/trajectory_tracker.h"
 #include "hw/arm_drivers/driver_params.h"
+#include "hw/rgbd/rgbd_sim.h"
 #include "hw/sim/sim_params.h"
 
 namespace heft::hw {
@@ -27,8 +29,10 @@ struct Settings {
     RefineParams refine;
     RecognitionParams recog;
     ExtractParams extract;
+    RgbdFeatureParams rgbd;
     sim::SimParams sim;
     DriverParams driver;
+    sim::RgbdSimParams rgbdSim;
 
     TeachParams teach() const { return {sift, stereo, tracker, snapshot, motion}; }
 

@@ -5,6 +5,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -69,9 +70,44 @@ void cyColor(const cv::Mat& hsv, const cv::KeyPoint& kp, const RgbdFeatureParams
     normalise();
 }
 
+// SIFT's orientation assignment for a given keypoint: the peak of a 36-bin histogram of gradient
+// directions in a Gaussian window of 1.5 x its scale, in OpenCV's convention (degrees from +x
+// towards +y, i.e. clockwise as seen: what SIFT's compute() rotates its descriptor by).
+float dominantOrientation(const cv::Mat& grey, const cv::KeyPoint& kp) {
+    double sigma = 1.5 * kp.size / 2.0;
+    int r = int(std::ceil(3 * sigma));
+    struct G { double angle, weight; };
+    std::vector<G> grads;
+    float hist[36] = {};
+    int cx = int(std::lround(kp.pt.x)), cy = int(std::lround(kp.pt.y));
+    for (int y = std::max(1, cy - r); y <= std::min(grey.rows - 2, cy + r); ++y)
+        for (int x = std::max(1, cx - r); x <= std::min(grey.cols - 2, cx + r); ++x) {
+            double dx = double(grey.at<uint8_t>(y, x + 1)) - grey.at<uint8_t>(y, x - 1);
+            double dy = double(grey.at<uint8_t>(y + 1, x)) - grey.at<uint8_t>(y - 1, x);  // y down, as OpenCV's angle
+            double w = std::exp(-((x - cx) * (x - cx) + (y - cy) * (y - cy)) / (2 * sigma * sigma)) * std::hypot(dx, dy);
+            if (w <= 0) continue;
+            double a = std::atan2(dy, dx) * 180.0 / M_PI;
+            if (a < 0) a += 360;
+            grads.push_back({a, w});
+            hist[int(a / 10) % 36] += float(w);
+        }
+    int best = int(std::max_element(hist, hist + 36) - hist);
+    // Refined as the weighted mean direction of the gradients within 20 degrees of the peak bin
+    // (a histogram peak alone is off by up to half a bin, differently for different edges).
+    double centre = best * 10 + 5, sx = 0, sy = 0;
+    for (const auto& g : grads) {
+        double d = std::remainder(g.angle - centre, 360.0);
+        if (std::abs(d) > 20) continue;
+        sx += g.weight * std::cos(g.angle * M_PI / 180), sy += g.weight * std::sin(g.angle * M_PI / 180);
+    }
+    double a = std::atan2(sy, sx) * 180.0 / M_PI;
+    return float(a < 0 ? a + 360 : a);
+}
+
 }  // namespace
 
-ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const RgbdFeatureParams& p) {
+ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const RgbdFeatureParams& p,
+                             const std::vector<cv::KeyPoint>* at) {
     auto t0 = std::chrono::steady_clock::now();
     p.validate();
     if (mask.size() != bgr.size()) throw Error("the object mask is not the image's size");
@@ -90,7 +126,15 @@ ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const Rgbd
 
     auto sift = cv::SIFT::create(0, 3, p.contrast_threshold);
     std::vector<cv::KeyPoint> kps;
-    sift->detect(grey, kps, m);
+    if (at) {
+        for (auto k : *at) {
+            k.pt -= cv::Point2f(float(roi.x), float(roi.y));
+            k.angle = dominantOrientation(grey, k);
+            kps.push_back(k);
+        }
+    } else {
+        sift->detect(grey, kps, m);
+    }
     if (p.radial()) {
         // SIFT repeats a location once per dominant orientation; Radial gives each one direction.
         std::set<std::tuple<int, int, int>> seen;
@@ -98,7 +142,7 @@ ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const Rgbd
         for (auto k : kps) {
             if (!seen.insert({int(std::lround(k.pt.x * 4)), int(std::lround(k.pt.y * 4)), k.octave}).second) continue;
             double dx = k.pt.x - centre.x, dy = k.pt.y - centre.y;
-            // OpenCV's angle: degrees, measured in image coordinates (y down), as SIFT's own.
+            // OpenCV's angle convention: degrees from +x towards +y (clockwise as seen).
             double ang = std::atan2(dy, dx) * 180.0 / M_PI;
             k.angle = float(ang < 0 ? ang + 360 : ang);
             unique.push_back(k);

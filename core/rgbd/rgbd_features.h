@@ -41,7 +41,10 @@ struct ObjectView {
     double ms = 0;
 };
 
-// Throws heft::Error when the mask is empty or not the image's size.
-ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const RgbdFeatureParams& params);
+// Throws heft::Error when the mask is empty or not the image's size. `at`: describe these
+// keypoints (image coordinates, their size) instead of detecting SIFT's; Local then gives each the
+// dominant gradient direction of its neighbourhood, as SIFT's detector would.
+ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const RgbdFeatureParams& params,
+                             const std::vector<cv::KeyPoint>* at = nullptr);
 
 }  // namespace heft
