@@ -137,7 +137,9 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
                 if (n < kMinVisiblePoints) continue;
                 ++present;
                 auto it = segmentOf.find(o);
-                if (it == segmentOf.end()) continue;  // not segmented: counts as not recognised
+                if (it == segmentOf.end()) {
+                    continue;  // not segmented: counts as not recognised
+                }
                 ++segmentedPresent;
                 ObjectView v = extractObjectView(sc.capture.image, sc.segments[size_t(it->second)].mask.mask, fp);
                 for (RgbdFeature f : {RgbdFeature::Gray, RgbdFeature::CyColor, RgbdFeature::Fused})

@@ -49,17 +49,37 @@ RgbdSimulator::RgbdSimulator(RgbdSimParams params, unsigned seed) : params_(std:
     tableMaterial_ = textures_->addMaterial("rgbd table", cv::Scalar(120, 135, 150), 0.35, seed + 7);
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0, 1);
+    // Objects come in pairs printed with the same artwork (a product family): the second is
+    // smaller and shows the middle part of the first one's faces at the same print scale. Their
+    // local appearance is the same; their shape and extent are not, which is what Radial sees.
+    int images = std::max(1, std::min(textures_->photoCount(), (params_.objects + 1) / 2));
     for (int m = 0; m < params_.objects; ++m) {
         RgbdObjectModel o;
-        o.cylinder = m % 3 == 2;
-        int image = m % textures_->photoCount();
-        if (o.cylinder) {
-            double d = 0.06 + 0.04 * u(rng), h = 0.08 + 0.12 * u(rng);
+        int pair = m / 2, image = pair % images;
+        o.cylinder = pair % 3 == 2;
+        auto crop = [](TextureSlot t, double fu, double fv) {
+            t.region = cv::Rect2d(t.region.x + t.region.width * (1 - fu) / 2, t.region.y + t.region.height * (1 - fv) / 2,
+                                  t.region.width * fu, t.region.height * fv);
+            return t;
+        };
+        if (m % 2 == 1) {
+            const RgbdObjectModel& big = models_.back();
+            double fx = 0.55 + 0.25 * u(rng), fy = o.cylinder ? fx : 0.55 + 0.25 * u(rng), fz = 0.6 + 0.3 * u(rng);
+            o.size_m = {big.size_m.x() * fx, big.size_m.y() * fy, big.size_m.z() * fz};
+            if (o.cylinder) {
+                o.faces = {crop(big.faces[0], fx, fz), crop(big.faces[1], fx, fx)};
+            } else {
+                double f[6][2] = {{fy, fz}, {fy, fz}, {fx, fz}, {fx, fz}, {fx, fy}, {fx, fy}};
+                for (int k = 0; k < 6; ++k) o.faces.push_back(crop(big.faces[size_t(k)], f[k][0], f[k][1]));
+            }
+            o.name = std::string(o.cylinder ? "cylinder " : "box ") + std::to_string(m) + " (small " + big.name + ")";
+        } else if (o.cylinder) {
+            double d = 0.07 + 0.04 * u(rng), h = 0.10 + 0.10 * u(rng);
             o.size_m = {d, d, h};
             o.name = "cylinder " + std::to_string(m);
             o.faces = {textures_->pickFrom(image, rng, M_PI * d / h, 0.6, 0.95), textures_->pickFrom(image, rng, 1.0, 0.3, 0.5)};
         } else {
-            o.size_m = {0.06 + 0.08 * u(rng), 0.05 + 0.07 * u(rng), 0.05 + 0.13 * u(rng)};
+            o.size_m = {0.08 + 0.07 * u(rng), 0.07 + 0.06 * u(rng), 0.05 + 0.13 * u(rng)};
             o.name = "box " + std::to_string(m);
             const auto& s = o.size_m;
             double aspects[6] = {s.y() / s.z(), s.y() / s.z(), s.x() / s.z(), s.x() / s.z(), s.x() / s.y(), s.x() / s.y()};
@@ -100,7 +120,8 @@ std::vector<PlacedObject> RgbdSimulator::clutteredScene(int count, unsigned seed
             PlacedObject p{m, Eigen::Vector2d(ux(rng), uy(rng)), yaw(rng)};
             bool free = true;
             for (const auto& q : out)
-                if ((q.xy_m - p.xy_m).norm() < radius(m) + radius(q.model) + 0.01) free = false;
+                // Apart by more than the clustering distance (4 cm): occluding, not touching.
+                if ((q.xy_m - p.xy_m).norm() < radius(m) + radius(q.model) + 0.05) free = false;
             if (free) {
                 out.push_back(p);
                 break;

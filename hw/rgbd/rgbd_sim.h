@@ -28,8 +28,8 @@ namespace heft::hw::sim {
     X(int, camera_height, 1200, "px", "High-resolution camera resolution")                                      \
     X(double, camera_focal_px, 1400.0, "px", "High-resolution camera focal length")                             \
     X(double, camera_offset_m, 0.06, "m", "The camera sits this far right of the depth sensor (same mount)")    \
-    X(double, height_m, 0.70, "m", "Sensor height above the table")                                             \
-    X(double, distance_m, 0.45, "m", "Horizontal distance from the sensor to the scene centre")                \
+    X(double, height_m, 0.62, "m", "Sensor height above the table")                                             \
+    X(double, distance_m, 0.15, "m", "Horizontal distance from the sensor to the scene centre (small: nearly top-down)") \
     X(bool, depth_noise, true, "", "Kinect depth noise, quantisation and holes (off: exact depth)")             \
     X(double, dropout, 0.01, "fraction", "Depth points lost at random")                                         \
     X(double, image_noise, 2.0, "grey levels", "Gaussian noise of the colour images")                           \
