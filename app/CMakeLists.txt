@@ -17,6 +17,7 @@ add_executable(heft
   cmd_arm.cpp
   cmd_compare.cpp
   cmd_record.cpp
+  cmd_rgbd.cpp
   cmd_paths.cpp
   cmd_labels.cpp
   cmd_calibrate.cpp

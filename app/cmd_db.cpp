@@ -29,7 +29,7 @@ nlohmann::json infoJson(const db::DatabaseInfo& i, const std::string& path) {
             {"incomplete_sessions", i.incompleteSessions}, {"snapshots", i.snapshots}, {"features", i.features},
             {"object_features", i.objectFeatures}, {"arm_features", i.armFeatures}, {"arm_session", i.armSession},
             {"test_images", i.testImages}, {"labelled_images", i.labelledImages}, {"experiments", i.experiments},
-            {"file_bytes", i.fileBytes}, {"per_object", objects}};
+            {"rgbd_views", i.rgbdViews}, {"file_bytes", i.fileBytes}, {"per_object", objects}};
 }
 
 int info(int argc, char** argv) {
@@ -46,8 +46,8 @@ int info(int argc, char** argv) {
     std::printf("  arm database: %s\n", i.armSession ? (std::to_string(i.armFeatures) + " arm features (session " +
                                                         std::to_string(i.armSession) + ")").c_str()
                                                       : "none (run heft train-arm)");
-    std::printf("  %lld test images (%lld labelled), %lld experiment results\n", (long long)i.testImages,
-                (long long)i.labelledImages, (long long)i.experiments);
+    std::printf("  %lld test images (%lld labelled), %lld experiment results, %lld RGB-D views\n", (long long)i.testImages,
+                (long long)i.labelledImages, (long long)i.experiments, (long long)i.rgbdViews);
     for (const auto& o : i.perObject)
         std::printf("  object '%s': %lld sessions, %lld snapshots, %lld object features\n", o.name.c_str(),
                     (long long)o.sessions, (long long)o.snapshots, (long long)o.objectFeatures);
@@ -112,6 +112,7 @@ int merge(int argc, char** argv) {
         for (auto& s : c.sessions) all.sessions.push_back(std::move(s));
         for (auto& t : c.testImages) all.testImages.push_back(std::move(t));
         for (auto& e : c.experiments) all.experiments.push_back(std::move(e));
+        for (auto& v : c.rgbdViews) all.rgbdViews.push_back(std::move(v));
     }
     ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
     database.import(all);

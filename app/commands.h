@@ -37,6 +37,8 @@ int runExtractEval(int argc, char** argv);
 int runRecord(int argc, char** argv);
 int runTrackEval(int argc, char** argv);
 int runArm(int argc, char** argv);
+int runRgbdTeach(int argc, char** argv);
+int runRgbdRecognize(int argc, char** argv);
 int runArmServer(int argc, char** argv);
 
 }  // namespace heft::app

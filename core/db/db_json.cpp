@@ -159,6 +159,17 @@ void writeJson(const DatabaseContents& c, const std::string& path) {
     for (const auto& e : c.experiments)
         j["experiments"].push_back(
             {{"name", e.name}, {"created", e.created}, {"parameters", e.parameters}, {"result", e.result}});
+    j["rgbd_views"] = json::array();
+    for (const auto& v : c.rgbdViews) {
+        auto rows = [](const cv::Mat& m) {
+            json a = json::array();
+            for (int r = 0; r < m.rows; ++r) a.push_back(std::vector<float>(m.ptr<float>(r), m.ptr<float>(r) + m.cols));
+            return a;
+        };
+        j["rgbd_views"].push_back({{"object", v.object}, {"created", v.created}, {"source", v.source},
+                                   {"orientation", v.orientation}, {"position_m", {v.x_m, v.y_m, v.z_m}},
+                                   {"gray", rows(v.gray)}, {"cycolor", rows(v.color)}, {"image_jpeg_png", pngBase64(v.image)}});
+    }
     std::string tmp = path + ".tmp";
     {
         std::ofstream out(tmp);
@@ -219,6 +230,26 @@ DatabaseContents readJson(const std::string& path) {
                 t.classes[std::stoi(it.key())] = {it->value("kind", ""), it->value("object", "")};
             t.labelledBy = jt.value("labelled_by", "");
             c.testImages.push_back(std::move(t));
+        }
+        for (const auto& jv : j.value("rgbd_views", json::array())) {
+            RgbdViewRecord v;
+            v.object = jv.at("object").get<std::string>(), v.created = jv.value("created", "");
+            v.source = jv.value("source", ""), v.orientation = jv.value("orientation", "radial");
+            auto p = jv.at("position_m").get<std::vector<double>>();
+            if (p.size() == 3) v.x_m = p[0], v.y_m = p[1], v.z_m = p[2];
+            auto mat = [](const json& rows, int cols, const std::string& what) {
+                cv::Mat m(int(rows.size()), cols, CV_32F);
+                for (int r = 0; r < m.rows; ++r) {
+                    auto row = rows[size_t(r)].get<std::vector<float>>();
+                    if (int(row.size()) != cols) throw Error("an RGB-D " + what + " descriptor does not have " + std::to_string(cols) + " values");
+                    std::copy(row.begin(), row.end(), m.ptr<float>(r));
+                }
+                return m;
+            };
+            v.gray = mat(jv.at("gray"), 128, "Gray-SIFT");
+            v.color = mat(jv.at("cycolor"), 32, "CyColor");
+            v.image = fromPngBase64(jv.value("image_jpeg_png", ""), cv::IMREAD_COLOR);
+            c.rgbdViews.push_back(std::move(v));
         }
         for (const auto& je : j.value("experiments", json::array()))
             c.experiments.push_back({0, je.at("name").get<std::string>(), je.value("created", ""),

@@ -185,6 +185,10 @@ struct ObjectDatabase::Statements {
           testImageNames(db, "SELECT id, name, source, '', '', calibration, NULL, '{}', '' FROM test_images ORDER BY id"),
           testImageByName(db, "SELECT id FROM test_images WHERE name = ?"),
           insertExperiment(db, "INSERT INTO experiments(name, created, parameters, result) VALUES(?, ?, ?, ?)"),
+          insertRgbdView(db, "INSERT INTO rgbd_views(object_id, created, source, orientation, keypoints, gray, color, "
+                             "x_m, y_m, z_m, jpeg) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+          rgbdViews(db, "SELECT v.id, o.name, v.created, v.source, v.orientation, v.keypoints, v.gray, v.color, v.x_m, "
+                        "v.y_m, v.z_m, v.jpeg FROM rgbd_views v JOIN objects o ON o.id = v.object_id ORDER BY v.id"),
           experiments(db, "SELECT id, name, created, parameters, result FROM experiments ORDER BY id") {}
 
     Statement begin, commit, rollback, getMeta, setMeta, bumpRevision;
@@ -194,6 +198,7 @@ struct ObjectDatabase::Statements {
     Statement deleteSnapshot, negateLater, shiftDown, featuresOf, updateLabel, objectFeatures;
     Statement insertTestImage, setLabels, testImages, testImageNames, testImageByName;
     Statement insertExperiment, experiments;
+    Statement insertRgbdView, rgbdViews;
 };
 
 // BEGIN IMMEDIATE ... COMMIT, rolled back when the scope is left by an exception.
@@ -769,6 +774,7 @@ DatabaseInfo ObjectDatabase::info() const {
     i.testImages = count("SELECT count(*) FROM test_images");
     i.labelledImages = count("SELECT count(*) FROM test_labels");
     i.experiments = count("SELECT count(*) FROM experiments");
+    i.rgbdViews = count("SELECT count(*) FROM rgbd_views");
     Statement per(db_, "SELECT o.name, (SELECT count(*) FROM sessions WHERE object_id = o.id), (SELECT count(*) FROM "
                        "snapshots s JOIN sessions se ON s.session_id = se.id WHERE se.object_id = o.id), (SELECT "
                        "count(*) FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON "
@@ -832,7 +838,67 @@ DatabaseContents ObjectDatabase::contents() const {
     c.armSession = info().armSession;
     c.testImages = testImages(true);
     c.experiments = experiments();
+    c.rgbdViews = rgbdViews(true);
     return c;
+}
+
+namespace {
+void checkRgbdView(const RgbdViewRecord& v) {
+    if (v.object.empty()) throw Error("an RGB-D view needs its object's name");
+    if (v.orientation != "radial" && v.orientation != "local")
+        throw Error("RGB-D view of '" + v.object + "': orientation must be radial or local");
+    if (v.gray.empty() || v.gray.type() != CV_32F || v.gray.cols != 128)
+        throw Error("RGB-D view of '" + v.object + "': no Gray-SIFT descriptors (an untextured object?)");
+    if (v.color.type() != CV_32F || v.color.cols != 32 || v.color.rows != v.gray.rows)
+        throw Error("RGB-D view of '" + v.object + "': CyColor descriptors do not match the keypoints");
+}
+}  // namespace
+
+void ObjectDatabase::insertRgbdView(const RgbdViewRecord& v) {
+    checkRgbdView(v);
+    cv::Mat g = v.gray.isContinuous() ? v.gray : v.gray.clone(), c = v.color.isContinuous() ? v.color : v.color.clone();
+    auto& q = st_->insertRgbdView;
+    q.bind(1, ensureObject(v.object, "", nowIso8601())).bind(2, v.created.empty() ? nowIso8601() : v.created);
+    q.bind(3, v.source).bind(4, v.orientation).bind(5, int64_t(g.rows));
+    q.bindBlob(6, g.data, g.total() * g.elemSize()).bindBlob(7, c.data, c.total() * c.elemSize());
+    q.bind(8, v.x_m).bind(9, v.y_m).bind(10, v.z_m);
+    std::vector<uint8_t> jpeg;
+    if (!v.image.empty() && cv::imencode(".jpg", v.image, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90}))
+        q.bindBlob(11, jpeg.data(), jpeg.size());
+    else
+        q.bindNull(11);
+    q.run();
+}
+
+int64_t ObjectDatabase::addRgbdView(const RgbdViewRecord& v) {
+    Transaction t(*this);
+    insertRgbdView(v);
+    int64_t id = sqlite3_last_insert_rowid(db_);
+    t.commit();
+    return id;
+}
+
+std::vector<RgbdViewRecord> ObjectDatabase::rgbdViews(bool withImages) const {
+    std::vector<RgbdViewRecord> out;
+    auto& q = st_->rgbdViews;
+    while (q.step()) {
+        RgbdViewRecord v;
+        v.id = q.integer(0), v.object = q.text(1), v.created = q.text(2), v.source = q.text(3), v.orientation = q.text(4);
+        int n = int(q.integer(5));
+        size_t bytes = 0;
+        const void* g = q.blob(6, &bytes);
+        v.gray = cv::Mat(n, 128, CV_32F, const_cast<void*>(g)).clone();
+        const void* c = q.blob(7, &bytes);
+        v.color = cv::Mat(n, 32, CV_32F, const_cast<void*>(c)).clone();
+        v.x_m = q.real(8), v.y_m = q.real(9), v.z_m = q.real(10);
+        if (withImages) {
+            const void* j = q.blob(11, &bytes);
+            if (j && bytes > 0) v.image = cv::imdecode(cv::Mat(1, bytes, CV_8U, const_cast<void*>(j)), cv::IMREAD_COLOR);
+        }
+        out.push_back(std::move(v));
+    }
+    q.reset();
+    return out;
 }
 
 void ObjectDatabase::import(const DatabaseContents& c) {
@@ -871,6 +937,7 @@ void ObjectDatabase::import(const DatabaseContents& c) {
     }
     for (const auto& e : c.experiments)
         st_->insertExperiment.bind(1, e.name).bind(2, e.created).bind(3, e.parameters).bind(4, e.result).run();
+    for (const auto& v : c.rgbdViews) insertRgbdView(v);
     t.commit();
 }
 

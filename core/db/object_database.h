@@ -45,6 +45,7 @@ struct DatabaseInfo {
     int schemaVersion = 0;
     int64_t objects = 0, sessions = 0, incompleteSessions = 0, snapshots = 0, features = 0;
     int64_t objectFeatures = 0, armFeatures = 0, testImages = 0, labelledImages = 0, experiments = 0;
+    int64_t rgbdViews = 0;
     int64_t fileBytes = 0;
     int64_t armSession = 0;
     struct Object {
@@ -127,6 +128,11 @@ public:
     int64_t addExperiment(const std::string& name, const std::string& parametersJson, const std::string& resultJson);
     std::vector<ExperimentRecord> experiments() const;
 
+    // RGB-D views (paper 2): added in one transaction each (the object is created if needed).
+    // Throws heft::Error for a view without keypoints or with descriptors of the wrong width.
+    int64_t addRgbdView(const RgbdViewRecord& view);
+    std::vector<RgbdViewRecord> rgbdViews(bool withImages = false) const;
+
     // Whole-database operations
     DatabaseInfo info() const;
     // SQLite's integrity and foreign-key checks and Heft's own invariants; empty when all hold.
@@ -144,6 +150,7 @@ private:
     void bumpRevision();
     int64_t insertSnapshot(int64_t sessionId, const Snapshot& snapshot);
     int64_t insertTestImage(const TestImage& image, const std::string& name);
+    void insertRgbdView(const RgbdViewRecord& view);
     int64_t ensureObject(const std::string& name, const std::string& notes, const std::string& created);
     std::vector<Snapshot> snapshotsOf(int64_t sessionId) const;
 

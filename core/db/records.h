@@ -54,12 +54,23 @@ struct ExperimentRecord {
     std::string name, created, parameters, result;
 };
 
+// One view of an object learned from an RGB-D capture (paper 2).
+struct RgbdViewRecord {
+    int64_t id = 0;
+    std::string object, created, source;
+    std::string orientation = "radial";  // the keypoint orientation scheme of the descriptors
+    cv::Mat gray, color;                 // CV_32F: 128 and 32 (CyColor) values per keypoint
+    double x_m = 0, y_m = 0, z_m = 0;    // the object's centroid, depth sensor frame
+    cv::Mat image;                       // the masked view it was learned from (may be empty)
+};
+
 struct DatabaseContents {
     std::vector<ObjectRecord> objects;
     std::vector<SessionRecord> sessions;
     int64_t armSession = 0;  // id in `sessions` of the active arm database (0: none)
     std::vector<TestImage> testImages;
     std::vector<ExperimentRecord> experiments;
+    std::vector<RgbdViewRecord> rgbdViews;
 };
 
 // Current time as ISO 8601 UTC (for created/started/ended).

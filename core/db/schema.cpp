@@ -88,8 +88,26 @@ CREATE TABLE snapshot_images(
   jpeg BLOB NOT NULL CHECK(length(jpeg) > 0));
 )sql";
 
+// Version 4: objects learned by RGB-D extraction (paper 2): each view's Gray-SIFT and CyColor
+// descriptors (float32 rows), the orientation scheme they were computed with, the object's 3D
+// position, and the masked image it was learned from.
+constexpr std::string_view kV4 = R"sql(
+CREATE TABLE rgbd_views(
+  id INTEGER PRIMARY KEY,
+  object_id INTEGER NOT NULL REFERENCES objects(id) ON DELETE CASCADE,
+  created TEXT NOT NULL,
+  source TEXT NOT NULL,
+  orientation TEXT NOT NULL CHECK(orientation IN ('radial', 'local')),
+  keypoints INTEGER NOT NULL CHECK(keypoints > 0),
+  gray BLOB NOT NULL CHECK(length(gray) = keypoints * 128 * 4),
+  color BLOB NOT NULL CHECK(length(color) = keypoints * 32 * 4),
+  x_m REAL, y_m REAL, z_m REAL,
+  jpeg BLOB);
+CREATE INDEX rgbd_views_object ON rgbd_views(object_id);
+)sql";
+
 const std::vector<std::string_view>& migrations() {
-    static const std::vector<std::string_view> all{kV1, kV2, kV3};
+    static const std::vector<std::string_view> all{kV1, kV2, kV3, kV4};
     return all;
 }
 
