@@ -13,15 +13,7 @@
 
 namespace heft::app {
 
-RgbdFrame rgbdFrameOf(const hw::sim::RgbdCapture& c) {
-    RgbdFrame f;
-    f.cloud = c.cloud;
-    f.image = c.image;
-    f.imageFromCloud = c.imageFromDepth;
-    f.camera = {c.imageCamera.fx, c.imageCamera.fy, c.imageCamera.cx, c.imageCamera.cy, c.imageCamera.size};
-    f.depthFocal_px = c.depthCamera.fx;
-    return f;
-}
+RgbdFrame rgbdFrameOf(const hw::sim::RgbdCapture& c) { return c.frame(); }
 
 int truthOfSegment(const hw::sim::RgbdCapture& c, const Extraction& e, int cluster) {
     std::map<int, int> votes;

@@ -9,6 +9,7 @@ add_library(heft_ui STATIC
   point_cloud_view.cpp
   settings_panel.cpp
   rig_panel.cpp
+  rgbd_panel.cpp
   calibration_dialog.cpp
   gui_script.cpp
   user_paths.cpp
@@ -23,6 +24,6 @@ add_library(heft_ui STATIC
   main_window.h
   stereo_view.h
 )
-target_link_libraries(heft_ui PUBLIC heft_hw Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg
+target_link_libraries(heft_ui PUBLIC heft_hw heft_rgbd Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg
                       PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS heft_ui MODULES ${VTK_LIBRARIES})

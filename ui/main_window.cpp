@@ -11,6 +11,7 @@
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
 #include "ui/point_cloud_view.h"
+#include "ui/rgbd_panel.h"
 #include "ui/rig_panel.h"
 #include "ui/scene_of_frame.h"
 #include "ui/settings_panel.h"
@@ -95,8 +96,15 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     labellingDock_ = addDock(tr("Labelling"), "dockLabelling", labelling_, Qt::RightDockWidgetArea);
     compare_ = new ComparePanel(settings, this);
     compareDock_ = addDock(tr("Compare databases"), "dockCompare", compare_, Qt::RightDockWidgetArea);
+    rgbd_ = new RgbdPanel(settings, this);
+    auto* rgbdDock = addDock(tr("RGB-D teaching"), "dockRgbd", rgbd_, Qt::RightDockWidgetArea);
     tabifyDockWidget(reviewDock_, labellingDock_);
     tabifyDockWidget(labellingDock_, compareDock_);
+    tabifyDockWidget(compareDock_, rgbdDock);
+    rgbd_->setDatabase(database_->text());
+    connect(database_, &QLineEdit::textChanged, rgbd_, &RgbdPanel::setDatabase);
+    connect(rgbd_, &RgbdPanel::messageChanged, this, [this](const QString& m) { log(m), stats_->setText(m); });
+    connect(rgbd_, &RgbdPanel::objectsLearned, this, [this] { refreshDatabase(); });
     connect(labelling_, &LabellingPanel::messageChanged, this, [this](const QString& m) { log(m), stats_->setText(m); });
     connect(compare_, &ComparePanel::finished, this, [this](bool ok, const QString& m) {
         lastMessage_ = m;

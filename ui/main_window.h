@@ -45,6 +45,7 @@ public:
     StereoView* stereoView() const { return view_; }
     PointCloudView* cloudView() const { return cloud_; }
     RigPanel* rigPanel() const { return rig_; }
+    class RgbdPanel* rgbdPanel() const { return rgbd_; }
     SettingsPanel* settingsPanel() const { return settingsPanel_; }
     QPlainTextEdit* logView() const { return log_; }
     LiveEngine* engine() const { return engine_; }
@@ -124,6 +125,7 @@ private:
     QString heftExecutable_;
     PointCloudView* cloud_ = nullptr;
     RigPanel* rig_ = nullptr;
+    class RgbdPanel* rgbd_ = nullptr;
     SettingsPanel* settingsPanel_ = nullptr;
     QPlainTextEdit* log_ = nullptr;
     hw::Settings& settings_;

@@ -154,6 +154,16 @@ void RgbdSimulator::addObject(std::vector<Facet>& facets, const PlacedObject& p,
     addBox(facets, centre, axes, o.size_m / 2, o.faces, surfaces);
 }
 
+RgbdFrame RgbdCapture::frame() const {
+    RgbdFrame f;
+    f.cloud = cloud;
+    f.image = image;
+    f.imageFromCloud = imageFromDepth;
+    f.camera = {imageCamera.fx, imageCamera.fy, imageCamera.cx, imageCamera.cy, imageCamera.size};
+    f.depthFocal_px = depthCamera.fx;
+    return f;
+}
+
 RgbdCapture RgbdSimulator::capture(const std::vector<PlacedObject>& scene, unsigned seed) const {
     std::vector<Facet> facets;
     Facet table = makeQuad(Eigen::Vector3d(0, 0.05, 0), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(), 1.2, 0.9,

@@ -6,6 +6,7 @@
 // rotations and distances, close enough to occlude each other. Ground truth (the object behind each
 // depth point and each camera pixel) is for evaluation only. Deterministic per seed.
 #include "core/params.h"
+#include "core/rgbd/rgbd_pipeline.h"
 #include "core/rgbd/table_top.h"
 #include "hw/sim/renderer.h"
 #include "hw/sim/texture_set.h"
@@ -64,6 +65,8 @@ struct RgbdCapture {
     // Ground truth, for evaluation: object index + 1 per depth point and per image pixel (0: none).
     std::vector<uint16_t> pointObject;
     cv::Mat imageObject;  // CV_16UC1
+    // What the pipeline sees of it (no ground truth).
+    RgbdFrame frame() const;
 };
 
 class RgbdSimulator {

@@ -23,13 +23,7 @@ struct Fixture {
         for (int m = 0; m < params.objects; ++m) training.push_back(frameOf(sim->capture(sim->trainingScene(m, 7u + m), 3u + m)));
         scene = frameOf(sim->capture(sim->clutteredScene(5, 11), 12));
     }
-    static RgbdFrame frameOf(const hw::sim::RgbdCapture& c) {
-        RgbdFrame f;
-        f.cloud = c.cloud, f.image = c.image, f.imageFromCloud = c.imageFromDepth;
-        f.camera = {c.imageCamera.fx, c.imageCamera.fy, c.imageCamera.cx, c.imageCamera.cy, c.imageCamera.size};
-        f.depthFocal_px = c.depthCamera.fx;
-        return f;
-    }
+    static RgbdFrame frameOf(const hw::sim::RgbdCapture& c) { return c.frame(); }
 };
 
 Fixture& fixture() {

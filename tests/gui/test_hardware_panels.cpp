@@ -2,6 +2,7 @@
 // real chessboard pairs, recording the running source and replaying it as the source, and a real
 // arm driver connected to the served simulated arm on loopback, with the emergency stop.
 #include "core/calibration.h"
+#include "core/db/object_database.h"
 #include "hw/arm.h"
 #include "hw/arm_drivers/jsonl_arm_server.h"
 #include "hw/recording.h"
@@ -10,9 +11,11 @@
 #include "ui/live_engine.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
+#include "ui/rgbd_panel.h"
 #include "ui/rig_panel.h"
 #include "ui/stereo_view.h"
 
+#include <QDockWidget>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
@@ -141,6 +144,44 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(logged("client left; arm stopped"), 5000);
         stop = true;
         serving.join();
+    }
+
+    void teachesFromAnRgbdCapture() {
+        heft::hw::Settings settings;
+        settings.rgbdSim.objects = 4;
+        heft::ui::MainWindow window(settings);
+        window.resize(1600, 1000);
+        window.show();
+        auto* panel = window.rgbdPanel();
+        QVERIFY(panel);
+        QString db = scratch_.filePath("rgbd.heftdb");
+        QCOMPARE(panel->learnNamed(db), -1);  // nothing captured yet: a message, no crash
+        QVERIFY(panel->message().contains("capture"));
+        const char* names[] = {"tea box", "small tea box"};
+        for (int k = 0; k < 2; ++k) {
+            panel->captureSimulatedObject(k);
+            QTRY_VERIFY_WITH_TIMEOUT(!panel->busy(), 60000);
+            QVERIFY2(panel->clusterCount() >= 1, qPrintable(panel->message()));
+            QVERIFY(!panel->overlay().isNull());
+            panel->setClusterName(0, names[k]);
+            QCOMPARE(panel->learnNamed(db), 1);
+        }
+        {
+            heft::db::ObjectDatabase d(db.toStdString(), heft::db::ObjectDatabase::Access::ReadOnly);
+            QCOMPARE(int(d.rgbdViews().size()), 2);
+            QVERIFY(d.object("tea box").has_value());
+        }
+        // A scene: every cluster is named with what the database holds.
+        panel->captureSimulatedScene(3, 3);
+        QTRY_VERIFY_WITH_TIMEOUT(!panel->busy(), 60000);
+        QVERIFY(panel->clusterCount() >= 2);
+        QVERIFY(panel->recognize(db));
+        QVERIFY(panel->recognizedAs(0).contains("tea box"));
+        if (qEnvironmentVariableIsSet("HEFT_SCREENSHOTS")) {
+            window.findChild<QDockWidget*>("dockRgbd")->raise();
+            QTest::qWait(200);
+            window.grab().save(qEnvironmentVariable("HEFT_SCREENSHOTS") + "/rgbd.png");
+        }
     }
 
 private:
