@@ -35,6 +35,7 @@ struct Scene {
     Extraction extraction;
     std::vector<RgbdSegment> segments;  // masks only; views per orientation below
     std::vector<int> truth;             // per segment
+    std::vector<cv::Point2f> centre;    // per segment: the Radial origin
     std::map<int, int> visible;         // object -> depth points seen (objects present)
 };
 
@@ -69,6 +70,11 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
             } catch (const Error& e) {
                 seg.problem = e.what();
             }
+            sc.centre.push_back(seg.mask.mask.empty()
+                                    ? cv::Point2f()
+                                    : objectCentreInImage(frame.cloud, sc.extraction.labels, uint32_t(c.id),
+                                                          sc.extraction.plane, frame.imageFromCloud, frame.camera,
+                                                          seg.mask.mask));
             sc.segments.push_back(seg);
             sc.truth.push_back(truthOfSegment(sc.capture, sc.extraction, c.id));
         }
@@ -111,7 +117,8 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
                 continue;
             }
             classifier.addView(sim.objects()[size_t(m)].name,
-                               extractObjectView(sc.capture.image, sc.segments[size_t(best)].mask.mask, fp));
+                               extractObjectView(sc.capture.image, sc.segments[size_t(best)].mask.mask, fp, nullptr,
+                                                 &sc.centre[size_t(best)]));
         }
         classifier.build();
         double train_s = std::chrono::duration<double>(Clock::now() - tt).count();
@@ -133,7 +140,8 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
                     continue;  // not segmented: counts as not recognised
                 }
                 ++segmentedPresent;
-                ObjectView v = extractObjectView(sc.capture.image, sc.segments[size_t(it->second)].mask.mask, fp);
+                ObjectView v = extractObjectView(sc.capture.image, sc.segments[size_t(it->second)].mask.mask, fp, nullptr,
+                                                 &sc.centre[size_t(it->second)]);
                 for (RgbdFeature f : {RgbdFeature::Gray, RgbdFeature::CyColor, RgbdFeature::Fused})
                     if (classifier.classify(v, f).object == o) ++correct[f];
             }

@@ -47,4 +47,30 @@ ProjectedMask projectClusterMask(const Cloud& cloud, const std::vector<uint32_t>
     return out;
 }
 
+cv::Point2f objectCentreInImage(const Cloud& cloud, const std::vector<uint32_t>& labels, uint32_t cluster,
+                                const std::array<double, 4>& plane, const Eigen::Isometry3d& T,
+                                const CameraIntrinsics2& cam, const cv::Mat& mask) {
+    Eigen::Vector3d n(plane[0], plane[1], plane[2]);
+    double norm = n.norm();
+    std::vector<std::pair<double, Eigen::Vector3d>> pts;  // height above the plane, point
+    double top = -1e9;
+    for (size_t i = 0; i < cloud.xyz.size() && i < labels.size(); ++i) {
+        if (labels[i] != cluster || !cloud.xyz[i].allFinite()) continue;
+        Eigen::Vector3d p = cloud.xyz[i].cast<double>();
+        double h = norm > 0 ? (n.dot(p) + plane[3]) / norm : 0;
+        pts.emplace_back(h, p);
+        top = std::max(top, std::abs(h));
+    }
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (const auto& [h, p] : pts)
+        if (std::abs(h) >= top - 0.01) sum += p, ++count;
+    if (count > 0) {
+        Eigen::Vector3d c = T * (sum / count);
+        if (c.z() > 0) return {float(cam.fx * c.x() / c.z() + cam.cx), float(cam.fy * c.y() / c.z() + cam.cy)};
+    }
+    cv::Moments m = cv::moments(mask, true);
+    return m.m00 > 0 ? cv::Point2f(float(m.m10 / m.m00), float(m.m01 / m.m00)) : cv::Point2f(0, 0);
+}
+
 }  // namespace heft

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 
+#include <array>
 #include <string>
 
 namespace heft {
@@ -32,5 +33,13 @@ struct ProjectedMask {
 ProjectedMask projectClusterMask(const Cloud& cloud, const std::vector<uint32_t>& labels, uint32_t cluster,
                                  const Eigen::Isometry3d& cameraFromCloud, const CameraIntrinsics2& camera,
                                  double depthFocal_px);
+
+// Where the object's vertical axis meets the image: the centre of its top (the cluster's points
+// within 1 cm of its highest point above the table plane), projected. Unlike the mask's centroid
+// it does not move with the side faces perspective shows, nor with a turn about that axis; the
+// Radial scheme orients keypoints away from it. Falls back to the mask's centroid.
+cv::Point2f objectCentreInImage(const Cloud& cloud, const std::vector<uint32_t>& labels, uint32_t cluster,
+                                const std::array<double, 4>& plane, const Eigen::Isometry3d& cameraFromCloud,
+                                const CameraIntrinsics2& camera, const cv::Mat& mask);
 
 }  // namespace heft

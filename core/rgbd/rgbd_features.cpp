@@ -24,6 +24,7 @@ void RgbdFeatureParams::validate() const {
     if (vocabulary_gray < 2 || vocabulary_color < 2) throw Error("rgbd.vocabulary_* must be at least 2 words");
     if (!(fused_weight_gray >= 0 && fused_weight_gray <= 1)) throw Error("rgbd.fused_weight_gray must be 0..1");
     if (max_keypoints < 10) throw Error("rgbd.max_keypoints must be at least 10");
+    if (mask_erode_px < 0) throw Error("rgbd.mask_erode_px must not be negative");
     if (!(cycolor_radius > 0)) throw Error("rgbd.cycolor_radius must be positive");
 }
 
@@ -107,7 +108,7 @@ float dominantOrientation(const cv::Mat& grey, const cv::KeyPoint& kp) {
 }  // namespace
 
 ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const RgbdFeatureParams& p,
-                             const std::vector<cv::KeyPoint>* at) {
+                             const std::vector<cv::KeyPoint>* at, const cv::Point2f* centreIn) {
     auto t0 = std::chrono::steady_clock::now();
     p.validate();
     if (mask.size() != bgr.size()) throw Error("the object mask is not the image's size");
@@ -121,7 +122,8 @@ ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const Rgbd
     cv::Mat m = mask(roi);
     cv::Moments mo = cv::moments(m, true);
     ObjectView view;
-    cv::Point2f centre(float(mo.m10 / mo.m00), float(mo.m01 / mo.m00));
+    cv::Point2f centre = centreIn ? *centreIn - cv::Point2f(float(roi.x), float(roi.y))
+                                  : cv::Point2f(float(mo.m10 / mo.m00), float(mo.m01 / mo.m00));
     view.centre = centre + cv::Point2f(float(roi.x), float(roi.y));
 
     auto sift = cv::SIFT::create(0, 3, p.contrast_threshold);
@@ -133,7 +135,10 @@ ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const Rgbd
             kps.push_back(k);
         }
     } else {
-        sift->detect(grey, kps, m);
+        cv::Mat inner = m;
+        if (p.mask_erode_px > 0)
+            cv::erode(m, inner, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * p.mask_erode_px + 1, 2 * p.mask_erode_px + 1)));
+        sift->detect(grey, kps, inner);
     }
     if (p.radial()) {
         // SIFT repeats a location once per dominant orientation; Radial gives each one direction.

@@ -17,6 +17,7 @@ namespace heft {
     X(std::string, orientation, "radial", "", "Keypoint orientation: radial (paper 2) or local (SIFT's dominant gradient)") \
     X(double, contrast_threshold, 0.03, "", "SIFT contrast threshold on the masked grey image")                 \
     X(int, max_keypoints, 1500, "count", "Strongest keypoints kept per object view")                           \
+    X(int, mask_erode_px, 6, "px", "Keypoints are detected this far inside the mask (its filled border holds table)") \
     X(double, cycolor_radius, 1.5, "x keypoint size", "CyColor: the patch's half side, in keypoint sizes")     \
     X(double, cycolor_grey_saturation, 0.15, "0..1", "CyColor: pixels less saturated than this count as grey") \
     X(int, vocabulary_gray, 200, "words", "Bag of Words: Gray-SIFT vocabulary size (k-means)")                 \
@@ -44,7 +45,9 @@ struct ObjectView {
 // Throws heft::Error when the mask is empty or not the image's size. `at`: describe these
 // keypoints (image coordinates, their size) instead of detecting SIFT's; Local then gives each the
 // dominant gradient direction of its neighbourhood, as SIFT's detector would.
+// `centre`: the Radial scheme's origin in image coordinates (objectCentreInImage); without it the
+// mask's centroid.
 ObjectView extractObjectView(const cv::Mat& bgr, const cv::Mat& mask, const RgbdFeatureParams& params,
-                             const std::vector<cv::KeyPoint>* at = nullptr);
+                             const std::vector<cv::KeyPoint>* at = nullptr, const cv::Point2f* centre = nullptr);
 
 }  // namespace heft

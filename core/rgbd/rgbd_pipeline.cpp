@@ -20,7 +20,9 @@ RgbdSegmentation segmentObjects(const RgbdFrame& frame, const ExtractParams& ext
                                         frame.camera, frame.depthFocal_px);
             auto t1 = Clock::now();
             out.mask_ms += std::chrono::duration<double, std::milli>(t1 - t0).count();
-            s.view = extractObjectView(frame.image, s.mask.mask, features);
+            cv::Point2f centre = objectCentreInImage(frame.cloud, out.extraction.labels, uint32_t(c.id),
+                                                     out.extraction.plane, frame.imageFromCloud, frame.camera, s.mask.mask);
+            s.view = extractObjectView(frame.image, s.mask.mask, features, nullptr, &centre);
             out.features_ms += std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
             if (s.view.keypoints.size() < 5)
                 s.problem = "cluster " + std::to_string(c.id) + ": only " + std::to_string(s.view.keypoints.size()) +
