@@ -19,6 +19,7 @@ add_library(heft_core STATIC
   db/sqlite_error.cpp
   db/schema.cpp
   db/object_database.cpp
+  db/rgbd_views.cpp
   db/db_json.cpp
   recog/recognizer.cpp
   recog/test_set.cpp

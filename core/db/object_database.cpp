@@ -1,5 +1,6 @@
 #include "core/db/object_database.h"
 
+#include "core/db/object_database_statements.h"
 #include "core/db/schema.h"
 #include "core/db/sqlite_error.h"
 #include "core/db/statement.h"
@@ -126,104 +127,6 @@ std::string nowIso8601() {
 }
 
 // Every statement the database runs, prepared once per connection.
-struct ObjectDatabase::Statements {
-    Statements(sqlite3* db)
-        : begin(db, "BEGIN IMMEDIATE"), commit(db, "COMMIT"), rollback(db, "ROLLBACK"),
-          getMeta(db, "SELECT value FROM meta WHERE key = ?"),
-          setMeta(db, "INSERT INTO meta(key, value) VALUES(?, ?) ON CONFLICT(key) DO UPDATE SET value = excluded.value"),
-          bumpRevision(db, "INSERT INTO meta(key, value) VALUES('revision', '1') ON CONFLICT(key) DO UPDATE SET "
-                           "value = CAST(value AS INTEGER) + 1"),
-          objects(db, "SELECT id, name, notes, created FROM objects ORDER BY id"),
-          objectByName(db, "SELECT id, name, notes, created FROM objects WHERE name = ?"),
-          insertObject(db, "INSERT INTO objects(name, notes, created) VALUES(?, ?, ?)"),
-          renameObject(db, "UPDATE objects SET name = ? WHERE name = ?"),
-          deleteObject(db, "DELETE FROM objects WHERE name = ?"),
-          taught(db, "SELECT count(*) FROM sessions s JOIN objects o ON s.object_id = o.id WHERE o.name = ? AND "
-                     "s.ended IS NOT NULL"),
-          insertSession(db, "INSERT INTO sessions(kind, object_id, source, parameters, started, ended, frames, "
-                            "frame_rate_hz) VALUES(?, ?, ?, ?, ?, ?, ?, ?)"),
-          endSession(db, "UPDATE sessions SET ended = ?, frames = ?, frame_rate_hz = ? WHERE id = ?"),
-          sessionById(db, "SELECT kind, object_id FROM sessions WHERE id = ?"),
-          deleteOtherSessions(db, "DELETE FROM sessions WHERE object_id = ? AND id <> ?"),
-          sessions(db, "SELECT s.id, s.kind, coalesce(o.name, ''), s.source, s.parameters, s.started, "
-                       "coalesce(s.ended, ''), s.frames, s.frame_rate_hz FROM sessions s LEFT JOIN objects o ON "
-                       "s.object_id = o.id ORDER BY s.id"),
-          insertSnapshot(db, "INSERT INTO snapshots(session_id, number, frame, time_s, image_width, image_height) "
-                             "VALUES(?, ?, ?, ?, ?, ?)"),
-          insertFeature(db, "INSERT INTO features(snapshot_id, ordinal, label, trajectory, left_x, left_y, right_x, "
-                            "right_y, size, angle, octave, response, x, y, z, flags, arm_ratio, path_distance_m, "
-                            "path_frames, trajectory_arm_votes, trajectory_votes, descriptor, descriptor_len) "
-                            "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"),
-          insertImage(db, "INSERT INTO snapshot_images(snapshot_id, jpeg) VALUES(?, ?)"),
-          snapshotsOf(db, "SELECT s.id, s.number, s.frame, s.time_s, s.image_width, s.image_height, i.jpeg FROM "
-                          "snapshots s LEFT JOIN snapshot_images i ON i.snapshot_id = s.id WHERE s.session_id = ? "
-                          "ORDER BY s.number"),
-          snapshotImage(db, "SELECT jpeg FROM snapshot_images WHERE snapshot_id = ?"),
-          snapshotSession(db, "SELECT session_id, number FROM snapshots WHERE id = ?"),
-          deleteSnapshot(db, "DELETE FROM snapshots WHERE id = ?"),
-          // Two steps keep (session_id, number) unique at every row: negate, then shift down.
-          negateLater(db, "UPDATE snapshots SET number = -number WHERE session_id = ? AND number > ?"),
-          shiftDown(db, "UPDATE snapshots SET number = -number - 1 WHERE session_id = ? AND number < 0"),
-          featuresOf(db, "SELECT ordinal, label, trajectory, left_x, left_y, right_x, right_y, size, angle, octave, "
-                         "response, x, y, z, flags, arm_ratio, path_distance_m, path_frames, trajectory_arm_votes, "
-                         "trajectory_votes, descriptor, descriptor_len FROM features WHERE snapshot_id = ? ORDER BY "
-                         "ordinal"),
-          updateLabel(db, "UPDATE features SET label = ?, flags = ? WHERE snapshot_id = ? AND ordinal = ?"),
-          objectFeatures(db, "SELECT o.id, o.name, s.id, s.image_width, s.image_height, f.left_x, f.left_y, f.x, f.y, "
-                             "f.z, f.descriptor, f.descriptor_len, se.id, f.trajectory FROM features f JOIN snapshots s ON f.snapshot_id = "
-                             "s.id JOIN sessions se ON s.session_id = se.id JOIN objects o ON se.object_id = o.id "
-                             "WHERE f.label = 1 AND se.ended IS NOT NULL AND se.kind IN ('object_teaching', 'image', "
-                             "'manual') ORDER BY o.id, s.id, f.ordinal"),
-          insertTestImage(db, "INSERT INTO test_images(name, source, left_png, right_png, calibration, width, height, "
-                              "created) VALUES(?, ?, ?, ?, ?, ?, ?, ?)"),
-          setLabels(db, "INSERT INTO test_labels(image_id, mask_png, classes, labelled_by, updated) VALUES(?, ?, ?, "
-                        "?, ?) ON CONFLICT(image_id) DO UPDATE SET mask_png = excluded.mask_png, classes = "
-                        "excluded.classes, labelled_by = excluded.labelled_by, updated = excluded.updated"),
-          testImages(db, "SELECT t.id, t.name, t.source, t.left_png, t.right_png, t.calibration, l.mask_png, "
-                         "coalesce(l.classes, '{}'), coalesce(l.labelled_by, '') FROM test_images t LEFT JOIN "
-                         "test_labels l ON l.image_id = t.id ORDER BY t.id"),
-          testImageNames(db, "SELECT id, name, source, '', '', calibration, NULL, '{}', '' FROM test_images ORDER BY id"),
-          testImageByName(db, "SELECT id FROM test_images WHERE name = ?"),
-          insertExperiment(db, "INSERT INTO experiments(name, created, parameters, result) VALUES(?, ?, ?, ?)"),
-          insertRgbdView(db, "INSERT INTO rgbd_views(object_id, created, source, orientation, keypoints, gray, color, "
-                             "x_m, y_m, z_m, jpeg) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
-          rgbdViews(db, "SELECT v.id, o.name, v.created, v.source, v.orientation, v.keypoints, v.gray, v.color, v.x_m, "
-                        "v.y_m, v.z_m, v.jpeg FROM rgbd_views v JOIN objects o ON o.id = v.object_id ORDER BY v.id"),
-          experiments(db, "SELECT id, name, created, parameters, result FROM experiments ORDER BY id") {}
-
-    Statement begin, commit, rollback, getMeta, setMeta, bumpRevision;
-    Statement objects, objectByName, insertObject, renameObject, deleteObject, taught;
-    Statement insertSession, endSession, sessionById, deleteOtherSessions, sessions;
-    Statement insertSnapshot, insertFeature, insertImage, snapshotsOf, snapshotImage, snapshotSession;
-    Statement deleteSnapshot, negateLater, shiftDown, featuresOf, updateLabel, objectFeatures;
-    Statement insertTestImage, setLabels, testImages, testImageNames, testImageByName;
-    Statement insertExperiment, experiments;
-    Statement insertRgbdView, rgbdViews;
-};
-
-// BEGIN IMMEDIATE ... COMMIT, rolled back when the scope is left by an exception.
-class ObjectDatabase::Transaction {
-public:
-    explicit Transaction(ObjectDatabase& db) : db_(db) { db_.st_->begin.run(); }
-    ~Transaction() {
-        if (!done_) {
-            try {
-                db_.st_->rollback.run();
-            } catch (...) {
-            }
-        }
-    }
-    void commit() {
-        db_.bumpRevision();
-        db_.st_->commit.run();
-        done_ = true;
-    }
-
-private:
-    ObjectDatabase& db_;
-    bool done_ = false;
-};
-
 ObjectDatabase::ObjectDatabase(const std::string& path, Access access, int busyTimeout_ms) : path_(path) {
     try {
         open(access, busyTimeout_ms);
@@ -840,65 +743,6 @@ DatabaseContents ObjectDatabase::contents() const {
     c.experiments = experiments();
     c.rgbdViews = rgbdViews(true);
     return c;
-}
-
-namespace {
-void checkRgbdView(const RgbdViewRecord& v) {
-    if (v.object.empty()) throw Error("an RGB-D view needs its object's name");
-    if (v.orientation != "radial" && v.orientation != "local")
-        throw Error("RGB-D view of '" + v.object + "': orientation must be radial or local");
-    if (v.gray.empty() || v.gray.type() != CV_32F || v.gray.cols != 128)
-        throw Error("RGB-D view of '" + v.object + "': no Gray-SIFT descriptors (an untextured object?)");
-    if (v.color.type() != CV_32F || v.color.cols != 32 || v.color.rows != v.gray.rows)
-        throw Error("RGB-D view of '" + v.object + "': CyColor descriptors do not match the keypoints");
-}
-}  // namespace
-
-void ObjectDatabase::insertRgbdView(const RgbdViewRecord& v) {
-    checkRgbdView(v);
-    cv::Mat g = v.gray.isContinuous() ? v.gray : v.gray.clone(), c = v.color.isContinuous() ? v.color : v.color.clone();
-    auto& q = st_->insertRgbdView;
-    q.bind(1, ensureObject(v.object, "", nowIso8601())).bind(2, v.created.empty() ? nowIso8601() : v.created);
-    q.bind(3, v.source).bind(4, v.orientation).bind(5, int64_t(g.rows));
-    q.bindBlob(6, g.data, g.total() * g.elemSize()).bindBlob(7, c.data, c.total() * c.elemSize());
-    q.bind(8, v.x_m).bind(9, v.y_m).bind(10, v.z_m);
-    std::vector<uint8_t> jpeg;
-    if (!v.image.empty() && cv::imencode(".jpg", v.image, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90}))
-        q.bindBlob(11, jpeg.data(), jpeg.size());
-    else
-        q.bindNull(11);
-    q.run();
-}
-
-int64_t ObjectDatabase::addRgbdView(const RgbdViewRecord& v) {
-    Transaction t(*this);
-    insertRgbdView(v);
-    int64_t id = sqlite3_last_insert_rowid(db_);
-    t.commit();
-    return id;
-}
-
-std::vector<RgbdViewRecord> ObjectDatabase::rgbdViews(bool withImages) const {
-    std::vector<RgbdViewRecord> out;
-    auto& q = st_->rgbdViews;
-    while (q.step()) {
-        RgbdViewRecord v;
-        v.id = q.integer(0), v.object = q.text(1), v.created = q.text(2), v.source = q.text(3), v.orientation = q.text(4);
-        int n = int(q.integer(5));
-        size_t bytes = 0;
-        const void* g = q.blob(6, &bytes);
-        v.gray = cv::Mat(n, 128, CV_32F, const_cast<void*>(g)).clone();
-        const void* c = q.blob(7, &bytes);
-        v.color = cv::Mat(n, 32, CV_32F, const_cast<void*>(c)).clone();
-        v.x_m = q.real(8), v.y_m = q.real(9), v.z_m = q.real(10);
-        if (withImages) {
-            const void* j = q.blob(11, &bytes);
-            if (j && bytes > 0) v.image = cv::imdecode(cv::Mat(1, bytes, CV_8U, const_cast<void*>(j)), cv::IMREAD_COLOR);
-        }
-        out.push_back(std::move(v));
-    }
-    q.reset();
-    return out;
 }
 
 void ObjectDatabase::import(const DatabaseContents& c) {
