@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include <fstream>
 
 using namespace heft::test;
@@ -86,6 +89,8 @@ TEST(CliRgbd, BadInputIsRefusedClearly) {
         f << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 8\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 8\nDATA ascii\n";
         for (int i = 0; i < 8; ++i) f << (i & 1) * 0.01 << ' ' << ((i >> 1) & 1) * 0.01 << ' ' << 1 + ((i >> 2) & 1) * 0.01 << '\n';
     }
+    fs::path image = dir / "image.png";  // 8-bit colour: a fine camera image, not a TUM depth image
+    cv::imwrite(image.string(), cv::Mat(480, 640, CV_8UC3, cv::Scalar(40, 90, 160)));
     fs::path calib = dir / "calib.yml";
     {
         std::ofstream f(calib);
@@ -93,7 +98,7 @@ TEST(CliRgbd, BadInputIsRefusedClearly) {
              "image_width: 640\nimage_height: 480\n";
     }
     auto r = runHeft({"rgbd-teach", "--db", db.string(), "--name", "x", "--cloud", pcd.string(), "--image",
-                      shared("recognition/box.png").string(), "--rgbd-calib", calib.string()});
+                      image.string(), "--rgbd-calib", calib.string()});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_FALSE(fs::exists(db)) << "nothing is stored from a bad capture";
     r = runHeft({"rgbd-teach", "--db", db.string(), "--name", "x", "--cloud", (dir / "missing.pcd").string(), "--image",
@@ -105,8 +110,8 @@ TEST(CliRgbd, BadInputIsRefusedClearly) {
     EXPECT_NE(r.err.find("objects 0.."), std::string::npos) << r.err;
     r = runHeft({"rgbd-recognize", "--db", db.string(), "--sim-scene", "1", "--json", (dir / "o.json").string()});
     EXPECT_EQ(r.exitCode, 2);
-    r = runHeft({"rgbd-teach", "--db", db.string(), "--name", "x", "--tum-rgb", shared("recognition/box.png").string(),
-                 "--tum-depth", shared("recognition/box.png").string()});
+    r = runHeft({"rgbd-teach", "--db", db.string(), "--name", "x", "--tum-rgb", image.string(), "--tum-depth",
+                 image.string()});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("16-bit"), std::string::npos) << r.err;
 }
