@@ -8,7 +8,7 @@
 #include "app/json_file.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
-#include "core/rgbd/rgbd_classifier.h"
+#include "core/rgbd/rgbd_database.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -136,26 +136,6 @@ Capture captureFrom(const Args& args, hw::Settings& settings) {
     return c;
 }
 
-RgbdClassifier classifierOf(const db::ObjectDatabase& database, const RgbdFeatureParams& params) {
-    RgbdClassifier classifier(params);
-    std::set<std::string> other;
-    for (const auto& v : database.rgbdViews()) {
-        if (v.orientation != params.orientation) {
-            other.insert(v.orientation);
-            continue;
-        }
-        ObjectView view;
-        view.gray = v.gray, view.color = v.color;
-        classifier.addView(v.object, view);
-    }
-    if (classifier.names().empty())
-        throw Error(database.path() + " holds no RGB-D views with " + params.orientation + " orientation" +
-                    (other.empty() ? std::string(" (teach with heft rgbd-teach)")
-                                   : " (it has " + *other.begin() + " ones: --set rgbd.orientation=" + *other.begin() + ")"));
-    classifier.build();
-    return classifier;
-}
-
 }  // namespace
 
 int runRgbdTeach(int argc, char** argv) {
@@ -179,17 +159,11 @@ int runRgbdTeach(int argc, char** argv) {
         throw Error("--cluster " + std::to_string(pick) + ": the capture has " + std::to_string(order.size()) + " clusters");
     const RgbdSegment& s = seg.segments[size_t(order[size_t(pick - 1)])];
     if (!s.problem.empty()) throw Error(s.problem + "; nothing was learned");
-    db::RgbdViewRecord v;
-    v.object = name, v.source = c.source, v.orientation = settings.rgbd.orientation;
-    v.gray = s.view.gray, v.color = s.view.color;
-    v.x_m = s.cluster.centroid.x(), v.y_m = s.cluster.centroid.y(), v.z_m = s.cluster.centroid.z();
-    cv::Mat masked = cv::Mat::zeros(c.frame.image.size(), c.frame.image.type());
-    c.frame.image.copyTo(masked, s.mask.mask);
-    v.image = masked(s.mask.box).clone();
+    db::RgbdViewRecord v = rgbdViewRecord(s, c.frame.image, name, c.source, settings.rgbd.orientation);
     db::ObjectDatabase database(path, db::ObjectDatabase::Access::ReadWrite);
     int64_t id = database.addRgbdView(v);
     // Usable: the classifier over everything the database holds, this view included.
-    RgbdClassifier classifier = classifierOf(database, settings.rgbd);
+    RgbdClassifier classifier = rgbdClassifierOf(database, settings.rgbd);
     double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     std::printf("learned '%s' from %s: cluster of %zu points at (%.3f %.3f %.3f) m, %zu keypoints (%s orientation); "
                 "mask: %s\n  %zu objects in %s; capture to usable object in %.2f s (extraction %.0f ms, features %.0f ms)\n",
@@ -212,7 +186,7 @@ int runRgbdRecognize(int argc, char** argv) {
     RgbdFeature f = feature == "gray" ? RgbdFeature::Gray : feature == "cycolor" ? RgbdFeature::CyColor : RgbdFeature::Fused;
     if (feature != "gray" && feature != "cycolor" && feature != "fused") throw Error("--feature must be gray, cycolor or fused");
     db::ObjectDatabase database(args.require("db"), db::ObjectDatabase::Access::ReadOnly);
-    RgbdClassifier classifier = classifierOf(database, settings.rgbd);
+    RgbdClassifier classifier = rgbdClassifierOf(database, settings.rgbd);
     auto t0 = Clock::now();
     Capture c = captureFrom(args, settings);
     RgbdSegmentation seg = segmentObjects(c.frame, settings.extract, settings.rgbd);

@@ -32,11 +32,10 @@ namespace {
 
 struct Scene {
     hw::sim::RgbdCapture capture;
-    Extraction extraction;
-    std::vector<RgbdSegment> segments;  // masks only; views per orientation below
-    std::vector<int> truth;             // per segment
-    std::vector<cv::Point2f> centre;    // per segment: the Radial origin
-    std::map<int, int> visible;         // object -> depth points seen (objects present)
+    RgbdFrame frame;
+    RgbdSegmentation seg;         // masks once; views per orientation scheme
+    std::vector<int> truth;       // per segment
+    std::map<int, int> visible;   // object -> depth points seen (objects present)
 };
 
 constexpr int kMinVisiblePoints = 300;  // an object less visible than this is not counted
@@ -58,26 +57,9 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
     auto prepare = [&](const std::vector<hw::sim::PlacedObject>& placed, unsigned s) {
         Scene sc;
         sc.capture = sim.capture(placed, s);
-        RgbdFrame frame = rgbdFrameOf(sc.capture);
-        RgbdFeatureParams noFeatures = settings.rgbd;
-        sc.extraction = extractTableTop(frame.cloud, settings.extract);
-        for (const auto& c : sc.extraction.clusters) {
-            RgbdSegment seg;
-            seg.cluster = c;
-            try {
-                seg.mask = projectClusterMask(frame.cloud, sc.extraction.labels, uint32_t(c.id), frame.imageFromCloud,
-                                              frame.camera, frame.depthFocal_px);
-            } catch (const Error& e) {
-                seg.problem = e.what();
-            }
-            sc.centre.push_back(seg.mask.mask.empty()
-                                    ? cv::Point2f()
-                                    : objectCentreInImage(frame.cloud, sc.extraction.labels, uint32_t(c.id),
-                                                          sc.extraction.plane, frame.imageFromCloud, frame.camera,
-                                                          seg.mask.mask));
-            sc.segments.push_back(seg);
-            sc.truth.push_back(truthOfSegment(sc.capture, sc.extraction, c.id));
-        }
+        sc.frame = sc.capture.frame();
+        sc.seg = maskObjects(sc.frame, settings.extract);
+        for (const auto& seg : sc.seg.segments) sc.truth.push_back(truthOfSegment(sc.capture, sc.seg.extraction, seg.cluster.id));
         for (uint16_t o : sc.capture.pointObject)
             if (o > 0) ++sc.visible[o - 1];
         return sc;
@@ -105,31 +87,24 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
         auto tt = Clock::now();
         for (int m = 0; m < nObjects; ++m) {
             Scene& sc = training[size_t(m)];
+            describeObjects(sc.frame, sc.seg, fp);
             // Self-supervised: the training view's largest cluster is the object.
-            int best = -1;
-            for (size_t i = 0; i < sc.segments.size(); ++i)
-                if (sc.segments[i].problem.empty() &&
-                    (best < 0 || sc.segments[i].cluster.points > sc.segments[size_t(best)].cluster.points))
-                    best = int(i);
-            if (best < 0) {
-                ++trainingFailures;
-                classifier.addView(sim.objects()[size_t(m)].name, ObjectView{});
-                continue;
-            }
-            classifier.addView(sim.objects()[size_t(m)].name,
-                               extractObjectView(sc.capture.image, sc.segments[size_t(best)].mask.mask, fp, nullptr,
-                                                 &sc.centre[size_t(best)]));
+            int best = largestSegment(sc.seg);
+            if (best < 0) ++trainingFailures;
+            classifier.addView(sim.objects()[size_t(m)].name, best < 0 ? ObjectView{} : sc.seg.segments[size_t(best)].view);
         }
         classifier.build();
         double train_s = std::chrono::duration<double>(Clock::now() - tt).count();
         std::map<RgbdFeature, int> correct;
         present = segmentedPresent = 0;
         for (auto& sc : tests) {
+            describeObjects(sc.frame, sc.seg, fp);
+            const auto& segs = sc.seg.segments;
             std::map<int, int> segmentOf;  // object -> its largest segment
-            for (size_t i = 0; i < sc.segments.size(); ++i) {
+            for (size_t i = 0; i < segs.size(); ++i) {
                 int o = sc.truth[i];
-                if (o < 0 || !sc.segments[i].problem.empty()) continue;
-                if (!segmentOf.count(o) || sc.segments[i].cluster.points > sc.segments[size_t(segmentOf[o])].cluster.points)
+                if (o < 0 || !segs[i].problem.empty()) continue;
+                if (!segmentOf.count(o) || segs[i].cluster.points > segs[size_t(segmentOf[o])].cluster.points)
                     segmentOf[o] = int(i);
             }
             for (const auto& [o, n] : sc.visible) {
@@ -140,8 +115,7 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
                     continue;  // not segmented: counts as not recognised
                 }
                 ++segmentedPresent;
-                ObjectView v = extractObjectView(sc.capture.image, sc.segments[size_t(it->second)].mask.mask, fp, nullptr,
-                                                 &sc.centre[size_t(it->second)]);
+                const ObjectView& v = segs[size_t(it->second)].view;
                 for (RgbdFeature f : {RgbdFeature::Gray, RgbdFeature::CyColor, RgbdFeature::Fused})
                     if (classifier.classify(v, f).object == o) ++correct[f];
             }

@@ -83,10 +83,7 @@ SessionSetup recordingSetup(const hw::RecordingSource& rec, SessionKind kind, st
     setup.frameRate_hz = m.frameRate_hz;
     setup.commandedSpeed_mps = m.armSpeed_mps;
     setup.workspace = m.workspace;
-    Eigen::Isometry3d cameraFromWorld = Eigen::Isometry3d::Identity();
-    cameraFromWorld.linear() = m.R_cw;
-    cameraFromWorld.translation() = m.t_cw;
-    setup.worldFromCamera = cameraFromWorld.inverse();
+    setup.worldFromCamera = worldFromCamera(m.R_cw, m.t_cw);
     setup.armDatabase = std::move(arm);
     return setup;
 }

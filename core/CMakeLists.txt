@@ -31,6 +31,7 @@ add_library(heft_core STATIC
   rgbd/bag_of_words.cpp
   rgbd/object_mask.cpp
   rgbd/rgbd_classifier.cpp
+  rgbd/rgbd_database.cpp
   rgbd/rgbd_features.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})

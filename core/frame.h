@@ -18,6 +18,14 @@ struct ArmState {
     bool moving = false;
 };
 
+// A camera's pose in the world from its extrinsics (X_camera = R_cw X_world + t_cw).
+inline Eigen::Isometry3d worldFromCamera(const Eigen::Matrix3d& R_cw, const Eigen::Vector3d& t_cw) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = R_cw.transpose();
+    pose.translation() = -R_cw.transpose() * t_cw;
+    return pose;
+}
+
 struct StereoFrame {
     int64_t index = 0;
     double time_s = 0.0;

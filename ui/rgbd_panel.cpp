@@ -1,7 +1,7 @@
 #include "ui/rgbd_panel.h"
 
 #include "core/db/object_database.h"
-#include "core/rgbd/rgbd_classifier.h"
+#include "core/rgbd/rgbd_database.h"
 #include "hw/rgbd/rgbd_sim.h"
 #include "hw/settings.h"
 #include "ui/image_convert.h"
@@ -18,7 +18,6 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
-#include <set>
 
 namespace heft::ui {
 
@@ -212,14 +211,8 @@ int RgbdPanel::learnNamed(const QString& database) {
                 say(tr("cluster %1 cannot be learned: %2").arg(row + 1).arg(QString::fromStdString(s.problem)));
                 return -1;
             }
-            db::RgbdViewRecord v;
-            v.object = name.toStdString(), v.source = "window: RGB-D capture", v.orientation = settings_.rgbd.orientation;
-            v.gray = s.view.gray, v.color = s.view.color;
-            v.x_m = s.cluster.centroid.x(), v.y_m = s.cluster.centroid.y(), v.z_m = s.cluster.centroid.z();
-            cv::Mat masked = cv::Mat::zeros(frame_->image.size(), frame_->image.type());
-            frame_->image.copyTo(masked, s.mask.mask);
-            v.image = masked(s.mask.box).clone();
-            db.addRgbdView(v);
+            db.addRgbdView(rgbdViewRecord(s, frame_->image, name.toStdString(), "window: RGB-D capture",
+                                          settings_.rgbd.orientation));
             ++learned;
         }
         say(learned ? tr("learned %1 objects into %2").arg(learned).arg(database)
@@ -239,18 +232,7 @@ bool RgbdPanel::recognize(const QString& database) {
     }
     try {
         db::ObjectDatabase db(database.toStdString(), db::ObjectDatabase::Access::ReadOnly);
-        RgbdClassifier classifier(settings_.rgbd);
-        for (const auto& v : db.rgbdViews())
-            if (v.orientation == settings_.rgbd.orientation) {
-                ObjectView view;
-                view.gray = v.gray, view.color = v.color;
-                classifier.addView(v.object, view);
-            }
-        if (classifier.names().empty()) {
-            say(tr("%1 holds no RGB-D objects yet (%2 orientation)").arg(database).arg(QString::fromStdString(settings_.rgbd.orientation)));
-            return false;
-        }
-        classifier.build();
+        RgbdClassifier classifier = rgbdClassifierOf(db, settings_.rgbd);
         for (int row = 0; row < table_->rowCount(); ++row) {
             const RgbdSegment& s = segmentation_->segments[size_t(rowSegment_[size_t(row)])];
             if (!s.problem.empty()) continue;

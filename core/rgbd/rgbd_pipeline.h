@@ -23,6 +23,7 @@ struct RgbdFrame {
 struct RgbdSegment {
     Extraction::Cluster cluster;      // its id, points and 3D centroid (depth sensor frame, metres)
     ProjectedMask mask;
+    cv::Point2f centre;               // the Radial scheme's origin (objectCentreInImage)
     ObjectView view;
     std::string problem;              // why it has no view (empty mask, no features), or empty
 };
@@ -36,6 +37,10 @@ struct RgbdSegmentation {
 // Throws heft::Error when the cloud has no plane. A cluster that gives no usable view keeps its
 // reason in `problem` (the others are still described).
 RgbdSegmentation segmentObjects(const RgbdFrame& frame, const ExtractParams& extract, const RgbdFeatureParams& features);
+// The same in two steps, for describing one capture with several feature settings: the clusters
+// and their masks and centres, then (again and again) their views.
+RgbdSegmentation maskObjects(const RgbdFrame& frame, const ExtractParams& extract);
+void describeObjects(const RgbdFrame& frame, RgbdSegmentation& segmentation, const RgbdFeatureParams& features);
 // The largest segment with a view (the object of a training scene); -1 when there is none.
 int largestSegment(const RgbdSegmentation& s);
 

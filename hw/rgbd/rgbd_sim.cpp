@@ -1,6 +1,7 @@
 #include "hw/rgbd/rgbd_sim.h"
 
 #include "core/error.h"
+#include "core/frame.h"
 
 #include <opencv2/core.hpp>
 
@@ -183,12 +184,7 @@ RgbdCapture RgbdSimulator::capture(const std::vector<PlacedObject>& scene, unsig
     std::mt19937 rng(seed);
     RgbdCapture out;
     out.depthCamera = depth_, out.imageCamera = image_;
-    Eigen::Isometry3d worldFromDepth = Eigen::Isometry3d::Identity(), imageFromWorld = Eigen::Isometry3d::Identity();
-    worldFromDepth.linear() = depth_.R_cw.transpose();
-    worldFromDepth.translation() = -depth_.R_cw.transpose() * depth_.t_cw;
-    imageFromWorld.linear() = image_.R_cw;
-    imageFromWorld.translation() = image_.t_cw;
-    out.imageFromDepth = imageFromWorld * worldFromDepth;
+    out.imageFromDepth = worldFromCamera(image_.R_cw, image_.t_cw).inverse() * worldFromCamera(depth_.R_cw, depth_.t_cw);
 
     cv::Mat noise(c.colour.size(), CV_32FC3);
     cv::RNG cvRng(seed * 2654435761u + 1);

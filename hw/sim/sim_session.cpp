@@ -15,11 +15,7 @@ SessionSetup sessionSetupFor(SimRig& rig, const MotionCommand& motion, SessionKi
     setup.frameRate_hz = rig.frameRate_hz();
     setup.commandedSpeed_mps = motion.speed_mps;
     setup.workspace = rig.arm().limits().workspace_m;
-    const auto& cam = rig.leftCamera();
-    Eigen::Isometry3d cameraFromWorld = Eigen::Isometry3d::Identity();
-    cameraFromWorld.linear() = cam.R_cw;
-    cameraFromWorld.translation() = cam.t_cw;
-    setup.worldFromCamera = cameraFromWorld.inverse();
+    setup.worldFromCamera = heft::worldFromCamera(rig.leftCamera().R_cw, rig.leftCamera().t_cw);
     setup.armDatabase = std::move(arm);
     return setup;
 }
