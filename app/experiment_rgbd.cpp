@@ -96,6 +96,10 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
         classifier.build();
         double train_s = std::chrono::duration<double>(Clock::now() - tt).count();
         std::map<RgbdFeature, int> correct;
+        // confusion[f][truth][given]; column nObjects: present but not segmented.
+        std::map<RgbdFeature, std::vector<std::vector<int>>> confusion;
+        for (RgbdFeature f : {RgbdFeature::Gray, RgbdFeature::CyColor, RgbdFeature::Fused})
+            confusion[f].assign(size_t(nObjects), std::vector<int>(size_t(nObjects) + 1, 0));
         present = segmentedPresent = 0;
         for (auto& sc : tests) {
             describeObjects(sc.frame, sc.seg, fp);
@@ -112,12 +116,16 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
                 ++present;
                 auto it = segmentOf.find(o);
                 if (it == segmentOf.end()) {
+                    for (auto& [f, c] : confusion) ++c[size_t(o)][size_t(nObjects)];
                     continue;  // not segmented: counts as not recognised
                 }
                 ++segmentedPresent;
                 const ObjectView& v = segs[size_t(it->second)].view;
-                for (RgbdFeature f : {RgbdFeature::Gray, RgbdFeature::CyColor, RgbdFeature::Fused})
-                    if (classifier.classify(v, f).object == o) ++correct[f];
+                for (RgbdFeature f : {RgbdFeature::Gray, RgbdFeature::CyColor, RgbdFeature::Fused}) {
+                    int given = classifier.classify(v, f).object;
+                    if (given == o) ++correct[f];
+                    if (given >= 0) ++confusion[f][size_t(o)][size_t(given)];
+                }
             }
         }
         for (RgbdFeature f : {RgbdFeature::Gray, RgbdFeature::CyColor, RgbdFeature::Fused}) {
@@ -127,7 +135,8 @@ int runRgbdExperiment(const Args& args, hw::Settings& settings) {
                             {"recognition_rate", rate},
                             {"correct", correct[f]},
                             {"objects", present},
-                            {"training_s", train_s}});
+                            {"training_s", train_s},
+                            {"confusion", confusion[f]}});
             std::printf("  %-7s %-8s recognition rate %.3f (%d of %d objects in %d scenes)\n", orientation,
                         rgbdFeatureName(f), rate, correct[f], present, nScenes);
         }

@@ -4,9 +4,15 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace heft {
+
+namespace {
+constexpr double kTopPercentile = 0.97;  // of the cluster's heights: its top, robust to stray points
+constexpr double kTopBand_m = 0.01;      // points this close to the top height are the top
+}  // namespace
 
 std::string ProjectedMask::how() const {
     return std::to_string(projectedPoints) + " points projected, each drawn as a disc of " +
@@ -53,19 +59,21 @@ cv::Point2f objectCentreInImage(const Cloud& cloud, const std::vector<uint32_t>&
     Eigen::Vector3d n(plane[0], plane[1], plane[2]);
     double norm = n.norm();
     std::vector<std::pair<double, Eigen::Vector3d>> pts;  // height above the plane, point
-    double top = -1e9;
     for (size_t i = 0; i < cloud.xyz.size() && i < labels.size(); ++i) {
         if (labels[i] != cluster || !cloud.xyz[i].allFinite()) continue;
         Eigen::Vector3d p = cloud.xyz[i].cast<double>();
-        double h = norm > 0 ? (n.dot(p) + plane[3]) / norm : 0;
-        pts.emplace_back(h, p);
-        top = std::max(top, std::abs(h));
+        pts.emplace_back(norm > 0 ? std::abs(n.dot(p) + plane[3]) / norm : 0.0, p);
     }
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    int count = 0;
-    for (const auto& [h, p] : pts)
-        if (std::abs(h) >= top - 0.01) sum += p, ++count;
-    if (count > 0) {
+    if (!pts.empty()) {
+        std::vector<double> heights;
+        for (const auto& hp : pts) heights.push_back(hp.first);
+        auto at = heights.begin() + std::ptrdiff_t(kTopPercentile * double(heights.size() - 1));
+        std::nth_element(heights.begin(), at, heights.end());
+        double top = *at;
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        int count = 0;
+        for (const auto& [h, p] : pts)
+            if (std::abs(h - top) <= kTopBand_m) sum += p, ++count;  // strays far above left out
         Eigen::Vector3d c = T * (sum / count);
         if (c.z() > 0) return {float(cam.fx * c.x() / c.z() + cam.cx), float(cam.fy * c.y() / c.z() + cam.cy)};
     }

@@ -35,7 +35,9 @@ ProjectedMask projectClusterMask(const Cloud& cloud, const std::vector<uint32_t>
                                  double depthFocal_px);
 
 // Where the object's vertical axis meets the image: the centre of its top (the cluster's points
-// within 1 cm of its highest point above the table plane), projected. Unlike the mask's centroid
+// within 1 cm of its top height above the table plane), projected. The top height is a high
+// percentile, not the highest point: a few stray depth points above the object (mixed pixels
+// at its edge) would otherwise stand for its top and drag the centre away. Unlike the mask's centroid
 // it does not move with the side faces perspective shows, nor with a turn about that axis; the
 // Radial scheme orients keypoints away from it. Falls back to the mask's centroid.
 cv::Point2f objectCentreInImage(const Cloud& cloud, const std::vector<uint32_t>& labels, uint32_t cluster,

@@ -51,27 +51,30 @@ RgbdSimulator::RgbdSimulator(RgbdSimParams params, unsigned seed) : params_(std:
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0, 1);
     // Objects come in pairs printed with the same artwork (a product family): the second is
-    // smaller and shows the middle part of the first one's faces at the same print scale. Their
-    // local appearance is the same; their shape and extent are not, which is what Radial sees.
+    // smaller and shows a corner part of the first one's faces at the same print scale. Their
+    // local appearance is the same (Local sees one a part of the other); where it lies from the
+    // object's centre, their layout and outline, is not, and that is what Radial sees.
     int images = std::max(1, std::min(textures_->photoCount(), (params_.objects + 1) / 2));
     for (int m = 0; m < params_.objects; ++m) {
         RgbdObjectModel o;
         int pair = m / 2, image = pair % images;
         o.cylinder = pair % 3 == 2;
-        auto crop = [](TextureSlot t, double fu, double fv) {
-            t.region = cv::Rect2d(t.region.x + t.region.width * (1 - fu) / 2, t.region.y + t.region.height * (1 - fv) / 2,
+        // The part of a face's artwork the small one shows: fu x fv of it, at the corner (cu, cv).
+        auto crop = [](TextureSlot t, double fu, double fv, int cu, int cv) {
+            t.region = cv::Rect2d(t.region.x + t.region.width * (1 - fu) * cu, t.region.y + t.region.height * (1 - fv) * cv,
                                   t.region.width * fu, t.region.height * fv);
             return t;
         };
+        int cu = u(rng) < 0.5 ? 0 : 1, cv = u(rng) < 0.5 ? 0 : 1;
         if (m % 2 == 1) {
             const RgbdObjectModel& big = models_.back();
             double fx = 0.55 + 0.25 * u(rng), fy = o.cylinder ? fx : 0.55 + 0.25 * u(rng), fz = 0.6 + 0.3 * u(rng);
             o.size_m = {big.size_m.x() * fx, big.size_m.y() * fy, big.size_m.z() * fz};
             if (o.cylinder) {
-                o.faces = {crop(big.faces[0], fx, fz), crop(big.faces[1], fx, fx)};
+                o.faces = {crop(big.faces[0], fx, fz, cu, cv), crop(big.faces[1], fx, fx, cu, cv)};
             } else {
                 double f[6][2] = {{fy, fz}, {fy, fz}, {fx, fz}, {fx, fz}, {fx, fy}, {fx, fy}};
-                for (int k = 0; k < 6; ++k) o.faces.push_back(crop(big.faces[size_t(k)], f[k][0], f[k][1]));
+                for (int k = 0; k < 6; ++k) o.faces.push_back(crop(big.faces[size_t(k)], f[k][0], f[k][1], cu, cv));
             }
             o.name = std::string(o.cylinder ? "cylinder " : "box ") + std::to_string(m) + " (small " + big.name + ")";
         } else if (o.cylinder) {

@@ -123,3 +123,25 @@ TEST(RgbdFeatures, ProjectedMasksAreFilled) {
     EXPECT_NE(m.how().find("disc"), std::string::npos);
 }
 
+
+TEST(RgbdFeatures, RadialCentreIsTheTopsCentreDespiteStrayPoints) {
+    // A 10 cm box on a table 1 m below the camera (plane -z + 1 = 0): its top at 0.9 m centred on
+    // x = 7 cm, one side face seen, and three stray points 5 cm above the top far to the left (mixed
+    // pixels at a depth edge). The centre must be the top's, not the strays'.
+    Cloud cloud;
+    std::vector<uint32_t> labels;
+    auto add = [&](float x, float y, float z) { cloud.xyz.emplace_back(x, y, z), labels.push_back(2); };
+    for (int y = 0; y <= 20; ++y)
+        for (int x = 0; x <= 20; ++x) add(0.02f + 0.005f * x, -0.05f + 0.005f * y, 0.9f);
+    for (int y = 0; y <= 20; ++y)
+        for (int z = 1; z <= 20; ++z) add(0.02f, -0.05f + 0.005f * y, 0.9f + 0.005f * z);
+    for (int k = 0; k < 3; ++k) add(-0.10f, 0.01f * k, 0.85f);
+    cloud.width = int(cloud.xyz.size());
+    CameraIntrinsics2 cam{1000, 1000, 400, 300, cv::Size(800, 600)};
+    cv::Mat mask = cv::Mat::zeros(cam.size, CV_8UC1);
+    cv::Point2f c = objectCentreInImage(cloud, labels, 2, {0, 0, -1, 1}, Eigen::Isometry3d::Identity(), cam, mask);
+    // Within 6 px: the top band takes in the side face's upper centimetre (the strays alone would
+    // put the centre 190 px to the left).
+    EXPECT_NEAR(c.x, 400 + 1000 * 0.07 / 0.9, 6.0);
+    EXPECT_NEAR(c.y, 300, 2.0);
+}
