@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <fstream>
+#include <map>
+#include <string>
 
 using namespace heft::test;
 namespace fs = std::filesystem;
@@ -33,11 +35,16 @@ TEST(CliRgbd, ExperimentRecognisesObjectsFromOneView) {
     auto d = readJson(json);
     EXPECT_EQ(d["rows"].size(), 6u);  // radial|local x gray|cycolor|fused
     EXPECT_GE(d["segmentation_rate"].get<double>(), 0.9);
+    std::map<std::string, double> rate;
     for (const auto& row : d["rows"]) {
         EXPECT_TRUE(row.contains("orientation") && row.contains("feature") && row.contains("recognition_rate"));
-        double chance = 1.0 / 6;
-        if (row["feature"] == "fused") EXPECT_GT(row["recognition_rate"].get<double>(), 3 * chance) << row.dump();
+        EXPECT_EQ(row["confusion"].size(), 6u);
+        rate[row["orientation"].get<std::string>() + " " + row["feature"].get<std::string>()] = row["recognition_rate"];
     }
+    // The paper's result, small: Fused + Radial at least 0.79, Radial above Local (23 objects in 5 scenes).
+    EXPECT_GE(rate["radial fused"], 0.79);
+    EXPECT_GT(rate["radial fused"], rate["local fused"]);
+    EXPECT_GT(rate["radial gray"], rate["local gray"]);
 }
 
 TEST(CliRgbd, TeachThenRecognizeInTheSameDatabase) {
