@@ -51,13 +51,17 @@ void loadRgbdCalibration(const std::string& path, RgbdFrame& f) {
     K.convertTo(K, CV_64F);
     f.camera = {K.at<double>(0, 0), K.at<double>(1, 1), K.at<double>(0, 2), K.at<double>(1, 2), cv::Size(w, h)};
     f.imageFromCloud = Eigen::Isometry3d::Identity();
+    // Either may be left out (identity rotation, no offset); one that is there must have its shape.
+    if (!R.empty() && (R.rows != 3 || R.cols != 3)) throw Error(path + ": R must be 3x3");
+    if (!T.empty() && T.total() != 3) throw Error(path + ": T must be 3x1 (metres)");
     if (!R.empty()) {
-        if (R.rows != 3 || R.cols != 3 || T.total() != 3) throw Error(path + ": R must be 3x3 and T 3x1");
-        R.convertTo(R, CV_64F), T.convertTo(T, CV_64F);
-        for (int i = 0; i < 3; ++i) {
+        R.convertTo(R, CV_64F);
+        for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) f.imageFromCloud.linear()(i, j) = R.at<double>(i, j);
-            f.imageFromCloud.translation()(i) = T.at<double>(i);
-        }
+    }
+    if (!T.empty()) {
+        T.convertTo(T, CV_64F);
+        for (int i = 0; i < 3; ++i) f.imageFromCloud.translation()(i) = T.at<double>(i);
     }
     double depthFocal = 0;
     fs["depth_focal"] >> depthFocal;

@@ -121,4 +121,28 @@ TEST(CliRgbd, BadInputIsRefusedClearly) {
                  image.string()});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("16-bit"), std::string::npos) << r.err;
+
+    // A table with a box on it, but the camera 5 m to the side (calibration T): the box's mask is
+    // empty after projection.
+    fs::path scene = dir / "table-and-box.pcd";
+    {
+        std::ofstream f(scene);
+        f << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 10400\nHEIGHT 1\n"
+             "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 10400\nDATA ascii\n";
+        for (int i = 0; i < 100; ++i)
+            for (int j = 0; j < 100; ++j) f << -0.5 + 0.01 * i << ' ' << -0.5 + 0.01 * j << " 1\n";
+        for (int i = 0; i < 20; ++i)
+            for (int j = 0; j < 20; ++j) f << -0.05 + 0.005 * i << ' ' << -0.05 + 0.005 * j << " 0.9\n";
+    }
+    fs::path away = dir / "camera-away.yml";
+    {
+        std::ofstream f(away);
+        f << "%YAML:1.0\ncamera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [500, 0, 320, 0, 500, 240, 0, 0, 1]\n"
+             "image_width: 640\nimage_height: 480\nT: !!opencv-matrix\n  rows: 3\n  cols: 1\n  dt: d\n  data: [5, 0, 0]\n";
+    }
+    r = runHeft({"rgbd-teach", "--db", db.string(), "--name", "x", "--cloud", scene.string(), "--image", image.string(),
+                 "--rgbd-calib", away.string()});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("mask is empty"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(db)) << "nothing is stored from a capture with no usable object";
 }
