@@ -82,7 +82,8 @@ Snapshot manualSnapshot(hw::Settings& settings, hw::sim::SimRig& rig, const Snap
     for (size_t k = 0; k < keep.size(); ++k) {
         SnapshotFeature f;
         f.feature = set.features[size_t(keep[k])];
-        f.trajectoryId = int64_t(k);
+        // No trajectories in a still image: each feature its own point (none shared between snapshots).
+        f.trajectoryId = int64_t(auto_.number) * 100000 + int64_t(k);
         f.label = FeatureLabel::Object;
         s.features.push_back(f);
         set.descriptors.row(keep[k]).copyTo(s.descriptors.row(int(k)));

@@ -21,6 +21,7 @@ add_library(heft_core STATIC
   db/object_database.cpp
   db/rgbd_views.cpp
   db/db_json.cpp
+  recog/object_frame.cpp
   recog/recognizer.cpp
   recog/test_set.cpp
   recog/comparison.cpp

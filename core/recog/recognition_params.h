@@ -14,6 +14,8 @@ namespace heft {
       "Lowe's second nearest: of another object (object) or of another physical point (point, stricter)")   \
     X(bool, arm_negatives, true, "",                                                                        \
       "The arm database's features compete as neighbours: a scene feature nearest the arm is no object's") \
+    X(bool, object_frame, true, "",                                                                         \
+      "Rigid check: an object's snapshots in one frame (aligned by the trajectories they share), not one at a time") \
     X(int, min_matches, 5, "count", "Matches an object needs before its geometry is checked")                 \
     X(int, min_inliers, 5, "count", "Inliers of the geometric check an object needs to be detected")           \
     X(double, ransac_px, 3.0, "px", "Homography check: reprojection error of an inlier")                       \

@@ -37,7 +37,8 @@ struct Detection {
     int matches = 0;        // scene features matched to this object (all views)
     int viewMatches = 0;    // of them, to the view the check used
     int inliers = 0;
-    int64_t view = 0;       // the learned snapshot the geometry was fitted to
+    int64_t view = 0;       // the learned snapshot the geometry was fitted to (with recog.object_frame,
+                            // its object's reference snapshot, whose frame the aligned ones share)
     std::string rejectedBecause;  // empty when detected
     // Stereo: transform from the view's camera frame to the scene's; position = the centroid of
     // the inlier scene points (where a grasp would go).

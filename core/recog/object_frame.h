@@ -1,0 +1,24 @@
+#pragma once
+// One frame per object for the rigid check. Each snapshot's 3D points are in the camera frame of
+// its own moment; the held object moved between snapshots, so a rigid transform can only be
+// fitted to the matches of one snapshot at a time, and a test image's few features of the object
+// spread over many snapshots. The trajectories that two snapshots share are the same physical
+// points seen twice: a rigid transform between them (RANSAC) brings the later snapshot into the
+// earlier one's frame. Snapshots are added one by one to a growing model of the object (each
+// point at the mean of its aligned sightings), the best-connected first.
+#include "core/db/object_database.h"
+
+namespace heft {
+
+struct ObjectFrameParams {
+    double tolerance_m = 0.005;  // a shared point agrees with the transform this closely
+    int min_shared = 4;          // points a snapshot must share with the model (and agree on)
+};
+
+// Rewrites `set` in place: for each object, the positions of every snapshot that could be aligned
+// are in its reference snapshot's frame (the one with most features), and their snapshotOf is the
+// reference's id (one view for the rigid check). Image-learned features (no 3D) are left alone.
+// Returns the number of snapshots merged into another's frame.
+int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& params = {});
+
+}  // namespace heft
