@@ -22,6 +22,7 @@ add_library(heft_core STATIC
   db/rgbd_views.cpp
   db/db_json.cpp
   recog/object_frame.cpp
+  recog/rigid_ransac.cpp
   recog/recognizer.cpp
   recog/test_set.cpp
   recog/comparison.cpp

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/recog/object_frame.h"
+#include "core/recog/rigid_ransac.h"
 #include "core/teach/descriptor.h"
 
 #include <opencv2/calib3d.hpp>
@@ -189,38 +190,10 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<int>& 
             P.col(long(i)) = set_.positions_m[size_t(pairs[i].second)].cast<double>();
             Q.col(long(i)) = scene.positions_m[size_t(pairs[i].first)].cast<double>();
         }
-        auto inliersOf = [&](const Eigen::Matrix4d& T, std::vector<long>* out) {
-            int n = 0;
-            for (long i = 0; i < P.cols(); ++i)
-                if (((T.topLeftCorner<3, 3>() * P.col(i) + T.topRightCorner<3, 1>()) - Q.col(i)).norm() < params_.ransac_m) {
-                    ++n;
-                    if (out) out->push_back(i);
-                }
-            return n;
-        };
-        std::uniform_int_distribution<long> pick(0, P.cols() - 1);
-        Eigen::Matrix4d best = Eigen::Matrix4d::Identity();
-        int bestCount = -1;
-        for (int it = 0; it < params_.ransac_iterations; ++it) {
-            long a = pick(rng), b = pick(rng), c = pick(rng);
-            if (a == b || b == c || a == c) continue;
-            Eigen::Matrix3d p, q;
-            p << P.col(a), P.col(b), P.col(c);
-            q << Q.col(a), Q.col(b), Q.col(c);
-            // Distances are preserved by a rigid motion: a cheap test before fitting.
-            if (std::abs((p.col(0) - p.col(1)).norm() - (q.col(0) - q.col(1)).norm()) > 2 * params_.ransac_m) continue;
-            Eigen::Matrix4d T = Eigen::umeyama(p, q, false);
-            int n = inliersOf(T, nullptr);
-            if (n > bestCount) bestCount = n, best = T;
-        }
-        if (bestCount < 3) continue;
-        std::vector<long> in;
-        inliersOf(best, &in);
-        Eigen::Matrix3Xd pi(3, long(in.size())), qi(3, long(in.size()));
-        for (size_t i = 0; i < in.size(); ++i) pi.col(long(i)) = P.col(in[i]), qi.col(long(i)) = Q.col(in[i]);
-        Eigen::Matrix4d refit = Eigen::umeyama(pi, qi, false);
-        in.clear();
-        int n = inliersOf(refit, &in);
+        RigidFit fit;
+        if (!fitRigidRansac(P, Q, params_.ransac_m, params_.ransac_iterations, rng, fit)) continue;
+        const std::vector<long>& in = fit.inliers;
+        int n = int(in.size());
         if (n <= bestInliers) continue;
         bestInliers = n;
         d.view = view, d.viewMatches = int(pairs.size()), d.inliers = n;
@@ -231,7 +204,7 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<int>& 
             d.inlierFeatures.push_back(pairs[size_t(i)].first), centroid += Q.col(i);
             d.inlierViewPoints.push_back(set_.keypoints[size_t(pairs[size_t(i)].second)]);
         }
-        d.pose = Eigen::Isometry3d(refit);
+        d.pose = fit.transform;
         d.position_m = centroid / std::max(1, n);
         d.rejectedBecause.clear();
     }
