@@ -2,6 +2,8 @@
 
 #include "core/recog/rigid_ransac.h"
 
+#include <opencv2/core.hpp>
+
 #include <map>
 #include <random>
 #include <set>
@@ -15,7 +17,9 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
     std::map<int, std::map<int64_t, std::vector<size_t>>> byObject;
     for (size_t r = 0; r < rows; ++r)
         if (set.positions_m[r].allFinite()) byObject[set.objectOf[r]][set.snapshotOf[r]].push_back(r);
-    constexpr int kIterations = 300;  // few shared points: ample
+    constexpr int kIterations = 300;         // few shared points: ample
+    constexpr double kMatchDistance = 250;  // SIFT units: the tracker's "same point seen again"
+    constexpr double kRatio = 0.8;           // Lowe's
     std::mt19937 rng(2011u);
     int merged = 0;
     for (auto& [object, snapshots] : byObject) {
@@ -36,34 +40,63 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
         std::map<int64_t, Eigen::Isometry3d> pose{{ref, Eigen::Isometry3d::Identity()}};
         std::set<int64_t> unaligned;  // tried, no transform agreed: each stays its own view
         addToModel(snapshots[ref], Eigen::Isometry3d::Identity(), {});
+        std::vector<size_t> modelRows;  // rows of the aligned snapshots: what descriptors are matched to
+        for (size_t i : snapshots[ref]) modelRows.push_back(i);
+        // A snapshot's correspondences with the model, as (its row, model point): the trajectories it
+        // shares with it, then its other features by descriptor (Lowe's ratio against another point).
+        auto correspondences = [&](const std::vector<size_t>& r) {
+            std::vector<std::pair<size_t, int64_t>> out;
+            for (size_t i : r) {
+                if (model.count(set.pointOf[i])) {
+                    out.emplace_back(i, set.pointOf[i]);
+                    continue;
+                }
+                if (set.descriptors.rows != int(rows)) continue;
+                double best = 1e30, second = 1e30;
+                int64_t bestPoint = -1;
+                for (size_t j : modelRows) {
+                    double d = cv::norm(set.descriptors.row(int(i)), set.descriptors.row(int(j)), cv::NORM_L2);
+                    if (d < best) {
+                        if (set.pointOf[j] != bestPoint) second = best;
+                        best = d, bestPoint = set.pointOf[j];
+                    } else if (d < second && set.pointOf[j] != bestPoint) {
+                        second = d;
+                    }
+                }
+                if (bestPoint >= 0 && model.count(bestPoint) && best <= kMatchDistance && best < kRatio * second)
+                    out.emplace_back(i, bestPoint);
+            }
+            return out;
+        };
         while (true) {
-            // The unaligned snapshot sharing most points with the model goes next.
+            // The unaligned snapshot with most correspondences with the model goes next.
             int64_t next = 0;
-            size_t bestShared = 0;
+            bool any = false;
+            std::vector<std::pair<size_t, int64_t>> pairs;
             for (const auto& [s, r] : snapshots) {
                 if (pose.count(s) || unaligned.count(s)) continue;
-                size_t shared = 0;
-                for (size_t i : r) shared += model.count(set.pointOf[i]);
-                if (shared > bestShared) bestShared = shared, next = s;
+                auto c = correspondences(r);
+                if (!any || c.size() > pairs.size()) pairs = std::move(c), next = s, any = true;
             }
-            if (int(bestShared) < params.min_shared) break;
-            std::vector<size_t> rowsShared;
-            for (size_t i : snapshots[next])
-                if (model.count(set.pointOf[i])) rowsShared.push_back(i);
-            Eigen::Matrix3Xd p(3, long(rowsShared.size())), q(3, long(rowsShared.size()));
-            for (size_t k = 0; k < rowsShared.size(); ++k) {
-                const auto& m = model.at(set.pointOf[rowsShared[k]]);
-                p.col(long(k)) = set.positions_m[rowsShared[k]].cast<double>();
+            if (!any || int(pairs.size()) < params.min_shared) break;
+            Eigen::Matrix3Xd p(3, long(pairs.size())), q(3, long(pairs.size()));
+            for (size_t k = 0; k < pairs.size(); ++k) {
+                const auto& m = model.at(pairs[k].second);
+                p.col(long(k)) = set.positions_m[pairs[k].first].cast<double>();
                 q.col(long(k)) = m.first / m.second;
             }
             RigidFit fit;
             if (fitRigidRansac(p, q, params.tolerance_m, kIterations, rng, fit) && int(fit.inliers.size()) >= params.min_shared) {
+                // The trajectories it shares that disagree with the fit are not added to the model.
                 std::set<int64_t> outliers;
-                for (size_t i : rowsShared) outliers.insert(set.pointOf[i]);
-                for (long k : fit.inliers) outliers.erase(set.pointOf[rowsShared[size_t(k)]]);
+                std::vector<bool> in(pairs.size(), false);
+                for (long k : fit.inliers) in[size_t(k)] = true;
+                for (size_t k = 0; k < pairs.size(); ++k)
+                    if (!in[k] && set.pointOf[pairs[k].first] == pairs[k].second) outliers.insert(pairs[k].second);
                 const Eigen::Isometry3d& T = fit.transform;
                 pose[next] = T;
                 addToModel(snapshots[next], T, outliers);
+                modelRows.insert(modelRows.end(), snapshots[next].begin(), snapshots[next].end());
                 ++merged;
             } else {
                 unaligned.insert(next);

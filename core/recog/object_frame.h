@@ -3,16 +3,17 @@
 // its own moment; the held object moved between snapshots, so a rigid transform can only be
 // fitted to the matches of one snapshot at a time, and a test image's few features of the object
 // spread over many snapshots. The trajectories that two snapshots share are the same physical
-// points seen twice: a rigid transform between them (RANSAC) brings the later snapshot into the
-// earlier one's frame. Snapshots are added one by one to a growing model of the object (each
-// point at the mean of its aligned sightings), the best-connected first.
+// points seen twice, and so are features whose descriptors match (Lowe's ratio, for the points a
+// trajectory lost): a rigid transform between them (RANSAC) brings a snapshot into the frame of
+// the others. Snapshots are added one by one to a growing model of the object (each point at the
+// mean of its aligned sightings), the best-connected first.
 #include "core/db/object_database.h"
 
 namespace heft {
 
 struct ObjectFrameParams {
     double tolerance_m = 0.005;  // a shared point agrees with the transform this closely
-    int min_shared = 4;          // points a snapshot must share with the model (and agree on)
+    int min_shared = 4;          // corresponding points a snapshot needs with the model (and agreeing)
 };
 
 // Rewrites `set` in place: for each object, the positions of every snapshot that could be aligned

@@ -1,5 +1,6 @@
 // One frame per object for the rigid check: snapshots that share trajectories are brought into
-// the reference snapshot's frame; one that shares none keeps its own view.
+// the reference snapshot's frame; one that shares none joins by its descriptors, or else keeps
+// its own view.
 #include "core/recog/object_frame.h"
 
 #include <gtest/gtest.h>
@@ -42,7 +43,7 @@ TEST(ObjectFrame, SnapshotsSharingTrajectoriesJoinOneFrame) {
     addSnapshot(set, points, 10, Eigen::Isometry3d::Identity(), 0, 19);  // the reference: most features
     addSnapshot(set, points, 11, moved(15, 0.02), 10, 25);               // shares 10..19 with it
     addSnapshot(set, points, 12, moved(30, 0.05), 20, 29);               // shares 20..25 with 11 only
-    addSnapshot(set, points, 13, moved(45, 0.08), 0, 9, 1000);           // other trajectories: nothing shared
+    addSnapshot(set, points, 13, moved(45, 0.08), 0, 9, 1000);           // other trajectories, no descriptors: nothing shared
     // A wrong sighting in 11: its point 10 is somewhere else (RANSAC leaves it out).
     set.positions_m[20] += Eigen::Vector3f(0.03f, 0, 0);
 
@@ -56,6 +57,31 @@ TEST(ObjectFrame, SnapshotsSharingTrajectoriesJoinOneFrame) {
         EXPECT_EQ(set.snapshotOf[i], 10);
         if (i == 20) continue;
         EXPECT_LT((set.positions_m[i].cast<double>() - points[size_t(point)]).norm(), 1e-4) << "row " << i;
+    }
+}
+
+TEST(ObjectFrame, ASnapshotWithoutSharedTrajectoriesJoinsByDescriptors) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-0.04, 0.04);
+    std::uniform_real_distribution<float> d(0, 40);
+    std::vector<Eigen::Vector3d> points;
+    cv::Mat pointDescriptor(30, 128, CV_32F);
+    for (int k = 0; k < 30; ++k) {
+        points.emplace_back(u(rng), u(rng), 0.6 + u(rng));
+        for (int c = 0; c < 128; ++c) pointDescriptor.at<float>(k, c) = d(rng);
+    }
+    db::ObjectFeatureSet set;
+    set.objectNames = {"cube"};
+    Eigen::Isometry3d moved = Eigen::Isometry3d::Identity();
+    moved.rotate(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitY())).pretranslate(Eigen::Vector3d(0.03, 0, 0.02));
+    addSnapshot(set, points, 10, Eigen::Isometry3d::Identity(), 0, 19);
+    addSnapshot(set, points, 11, moved, 5, 22, 1000);  // other trajectories, the same physical points
+    for (size_t i = 0; i < set.pointOf.size(); ++i) set.descriptors.push_back(pointDescriptor.row(int(set.pointOf[i] % 1000)));
+
+    EXPECT_EQ(alignSnapshotsPerObject(set), 1);
+    for (size_t i = 0; i < set.pointOf.size(); ++i) {
+        EXPECT_EQ(set.snapshotOf[i], 10);
+        EXPECT_LT((set.positions_m[i].cast<double>() - points[size_t(set.pointOf[i] % 1000)]).norm(), 1e-4) << "row " << i;
     }
 }
 
