@@ -42,30 +42,38 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
         addToModel(snapshots[ref], Eigen::Isometry3d::Identity(), {});
         std::vector<size_t> modelRows;  // rows of the aligned snapshots: what descriptors are matched to
         for (size_t i : snapshots[ref]) modelRows.push_back(i);
+        // Each unaligned row's nearest and second nearest model rows by descriptor, of different
+        // points, kept up to date as the model grows (each pair of rows compared once).
+        struct Nearest { double best = 1e30, second = 1e30; int64_t point = -1; };
+        std::map<size_t, Nearest> nearest;
+        std::map<int64_t, size_t> scanned;  // snapshot -> model rows it has been compared with
+        const bool haveDescriptors = set.descriptors.rows == int(rows);
         // A snapshot's correspondences with the model, as (its row, model point): the trajectories it
         // shares with it, then its other features by descriptor (Lowe's ratio against another point).
-        auto correspondences = [&](const std::vector<size_t>& r) {
+        auto correspondences = [&](int64_t snapshot, const std::vector<size_t>& r) {
             std::vector<std::pair<size_t, int64_t>> out;
+            size_t& from = scanned[snapshot];
             for (size_t i : r) {
                 if (model.count(set.pointOf[i])) {
                     out.emplace_back(i, set.pointOf[i]);
                     continue;
                 }
-                if (set.descriptors.rows != int(rows)) continue;
-                double best = 1e30, second = 1e30;
-                int64_t bestPoint = -1;
-                for (size_t j : modelRows) {
+                if (!haveDescriptors) continue;
+                Nearest& n = nearest[i];
+                for (size_t k = from; k < modelRows.size(); ++k) {
+                    size_t j = modelRows[k];
                     double d = cv::norm(set.descriptors.row(int(i)), set.descriptors.row(int(j)), cv::NORM_L2);
-                    if (d < best) {
-                        if (set.pointOf[j] != bestPoint) second = best;
-                        best = d, bestPoint = set.pointOf[j];
-                    } else if (d < second && set.pointOf[j] != bestPoint) {
-                        second = d;
+                    if (d < n.best) {
+                        if (set.pointOf[j] != n.point) n.second = n.best;
+                        n.best = d, n.point = set.pointOf[j];
+                    } else if (d < n.second && set.pointOf[j] != n.point) {
+                        n.second = d;
                     }
                 }
-                if (bestPoint >= 0 && model.count(bestPoint) && best <= kMatchDistance && best < kRatio * second)
-                    out.emplace_back(i, bestPoint);
+                if (n.point >= 0 && model.count(n.point) && n.best <= kMatchDistance && n.best < kRatio * n.second)
+                    out.emplace_back(i, n.point);
             }
+            from = modelRows.size();
             return out;
         };
         while (true) {
@@ -75,7 +83,7 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
             std::vector<std::pair<size_t, int64_t>> pairs;
             for (const auto& [s, r] : snapshots) {
                 if (pose.count(s) || unaligned.count(s)) continue;
-                auto c = correspondences(r);
+                auto c = correspondences(s, r);
                 if (!any || c.size() > pairs.size()) pairs = std::move(c), next = s, any = true;
             }
             if (!any || int(pairs.size()) < params.min_shared) break;
