@@ -17,9 +17,8 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
     std::map<int, std::map<int64_t, std::vector<size_t>>> byObject;
     for (size_t r = 0; r < rows; ++r)
         if (set.positions_m[r].allFinite()) byObject[set.objectOf[r]][set.snapshotOf[r]].push_back(r);
-    constexpr int kIterations = 300;         // few shared points: ample
-    constexpr double kMatchDistance = 250;  // SIFT units: the tracker's "same point seen again"
-    constexpr double kRatio = 0.8;           // Lowe's
+    constexpr int kIterations = 300;  // few shared points: ample
+    const double maxDistance = params.max_distance > 0 ? params.max_distance : 1e30;
     std::mt19937 rng(2011u);
     int merged = 0;
     for (auto& [object, snapshots] : byObject) {
@@ -70,7 +69,7 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
                         n.second = d;
                     }
                 }
-                if (n.point >= 0 && model.count(n.point) && n.best <= kMatchDistance && n.best < kRatio * n.second)
+                if (n.point >= 0 && model.count(n.point) && n.best <= maxDistance && n.best < params.ratio * n.second)
                     out.emplace_back(i, n.point);
             }
             from = modelRows.size();

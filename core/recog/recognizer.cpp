@@ -61,7 +61,7 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
         throw Error("the object database's descriptors have " + std::to_string(set_.descriptors.cols) +
                     " values; Heft uses " + std::to_string(kSiftDescriptorSize));
     if (set_.descriptors.rows < 2) return;
-    if (params_.object_frame) alignSnapshotsPerObject(set_, {params_.ransac_m / 2, 4});
+    if (params_.object_frame) alignSnapshotsPerObject(set_, {params_.ransac_m / 2, 4, params_.ratio, params_.max_distance});
     // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's).
     objectRows_ = set_.descriptors.rows;
     if (params_.arm_negatives && set_.negatives.rows > 0 && set_.negatives.cols == set_.descriptors.cols)
