@@ -223,15 +223,16 @@ int runFig8(const Args& args, hw::Settings& settings) {
         row["database_features"] = rec.featureCount();
         row.erase("per_object"), row.erase("confusion");
         autoRows.push_back(row);
-        std::printf("  %2d snapshots: detected %.3f [%.3f, %.3f], false %.4f; geometrically confirmed %.3f, false "
-                    "%.4f (%zu database features)\n", k, s.detected.mean, s.detected.lo, s.detected.hi, s.falseRate,
-                    s.detectedConfirmed.mean, s.falseConfirmedRate, rec.featureCount());
+        std::printf("  %2d snapshots: detected %.3f [%.3f, %.3f], false %.4f; ratio test alone %.3f, false %.4f; "
+                    "inliers alone %.3f (%zu database features)\n", k, s.detected.mean, s.detected.lo, s.detected.hi,
+                    s.falseRate, s.detectedRatioOnly.mean, s.falseRatioOnlyRate, s.detectedConfirmed.mean, rec.featureCount());
         last = s;
     }
     Recognizer manualRec(featureSetOf(manualDb, 0, armFeatures.descriptors), settings.recog);
     TestSetScore manual = scoreTestSet(manualRec, frames);
-    std::printf("  manual (%d snapshots): detected %.3f [%.3f, %.3f], false %.4f (%zu database features)\n",
-                kManualSnapshots, manual.detected.mean, manual.detected.lo, manual.detected.hi, manual.falseRate,
+    std::printf("  manual (%d snapshots): detected %.3f [%.3f, %.3f], false %.4f; ratio test alone %.3f, false %.4f "
+                "(%zu database features)\n", kManualSnapshots, manual.detected.mean, manual.detected.lo, manual.detected.hi,
+                manual.falseRate, manual.detectedRatioOnly.mean, manual.falseRatioOnlyRate,
                 manualRec.featureCount());
     std::printf("  paper: autonomous 0.65 after 18 snapshots, manual 0.56, no false matches\n");
 

@@ -37,7 +37,7 @@ nlohmann::json matrixJson(const cv::Mat& m) {
 
 nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene) {
     nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"view_matches", d.viewMatches},
-                        {"inliers", d.inliers}, {"view", d.view}};
+                        {"inliers", d.inliers}, {"top_down_matches", d.topDownMatches}, {"view", d.view}};
     if (!d.rejectedBecause.empty()) j["reason"] = d.rejectedBecause;
     if (d.pose) {
         Eigen::Matrix3d R = d.pose->linear();
@@ -64,7 +64,8 @@ nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene) {
 
 void draw(const std::string& path, cv::Mat image, const SceneFeatures& scene, const Recognition& r) {
     for (size_t i = 0; i < scene.points.size(); ++i)
-        if (r.matchedObject[i] >= 0) cv::circle(image, scene.points[i], 2, {0, 200, 255}, 1, cv::LINE_AA);
+        if (r.recognizedObject[i] >= 0) cv::circle(image, scene.points[i], 3, {255, 120, 0}, 1, cv::LINE_AA);
+        else if (r.matchedObject[i] >= 0) cv::circle(image, scene.points[i], 2, {0, 200, 255}, 1, cv::LINE_AA);
     for (const auto& d : r.detections) {
         for (int i : d.inlierFeatures) cv::circle(image, scene.points[size_t(i)], 3, {0, 255, 0}, 2, cv::LINE_AA);
         cv::Point2f at = d.inlierFeatures.empty() ? cv::Point2f(10, 20) : scene.points[size_t(d.inlierFeatures[0])];

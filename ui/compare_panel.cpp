@@ -268,7 +268,7 @@ void ComparePanel::showMatches(int index) {
         QImage img = toQImage(result_->images[size_t(index)].left).convertToFormat(QImage::Format_RGB32);
         QPainter p(&img);
         for (size_t k = 0; k < f.truthObject.size(); ++k) {
-            int m = r.matchedObject[k];
+            int m = r.recognizedObject[k];
             QColor c;
             if (f.truthObject[k].empty()) {
                 if (m < 0) continue;

@@ -52,6 +52,8 @@ nlohmann::json scoreJson(const TestSetScore& s) {
             {"detected_confirmed", s.detectedConfirmed.mean},
             {"detected_confirmed_ci95", {s.detectedConfirmed.lo, s.detectedConfirmed.hi}},
             {"false_confirmed", s.falseConfirmedRate},
+            {"ratio_only", {{"detected", s.detectedRatioOnly.mean}, {"ci95", {s.detectedRatioOnly.lo, s.detectedRatioOnly.hi}},
+                            {"false", s.falseRatioOnlyRate}}},
             {"images", s.detected.n}, {"object_features", s.objectFeatures}, {"background_features", s.backgroundFeatures},
             {"false_matches", s.falseMatches}, {"wrong_object_matches", s.wrongObject},
             {"false_detections", s.falseDetections}, {"false_on_arm", s.falseOnArm},

@@ -105,6 +105,8 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
                 addToModel(snapshots[next], T, outliers);
                 modelRows.insert(modelRows.end(), snapshots[next].begin(), snapshots[next].end());
                 ++merged;
+                // The model grew: a snapshot that had too little in common with it may have enough now.
+                unaligned.clear();
             } else {
                 unaligned.insert(next);
             }

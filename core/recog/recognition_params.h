@@ -16,6 +16,10 @@ namespace heft {
       "The arm database's features compete as neighbours: a scene feature nearest the arm is no object's") \
     X(bool, object_frame, true, "",                                                                         \
       "Rigid check: an object's snapshots in one frame (aligned by the trajectories they share), not one at a time") \
+    X(bool, top_down, true, "",                                                                             \
+      "Lowe's top-down matching: with a pose accepted, scene features that lie where one of the object's points " \
+      "falls (recog.ransac_m, or recog.ransac_px for an image) and look like it (recog.top_down_distance) are the object's too") \
+    X(double, top_down_distance, 250.0, "SIFT units", "Top-down matching: descriptor distance to the point the pose puts there") \
     X(int, min_matches, 5, "count", "Matches an object needs before its geometry is checked")                 \
     X(int, min_inliers, 5, "count", "Inliers of the geometric check an object needs to be detected")           \
     X(double, ransac_px, 3.0, "px", "Homography check: reprojection error of an inlier")                       \

@@ -6,6 +6,7 @@
 #include "core/teach/descriptor.h"
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/hal/hal.hpp>
 #include <opencv2/flann.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -30,6 +31,7 @@ void RecognitionParams::validate() const {
         throw Error("recog.second_nearest must be object or point, got '" + second_nearest + "'");
     if (min_matches < 3 || min_inliers < 3) throw Error("recog.min_matches and recog.min_inliers must be at least 3");
     if (ransac_px <= 0 || ransac_m <= 0 || model_px <= 0) throw Error("recog.ransac_px, model_px and ransac_m must be positive");
+    if (!(top_down_distance > 0)) throw Error("recog.top_down_distance must be positive, got " + paramToString(top_down_distance));
     if (ransac_iterations < 1 || kd_trees < 1 || checks < 1 || neighbours < 2)
         throw Error("recog.ransac_iterations, kd_trees, checks must be positive and recog.neighbours at least 2");
 }
@@ -64,6 +66,7 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
     if (params_.object_frame) alignSnapshotsPerObject(set_, {params_.ransac_m / 2, 4, params_.ratio, params_.max_distance});
     // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's).
     objectRows_ = set_.descriptors.rows;
+    for (int r = 0; r < objectRows_; ++r) rowsOfView_[set_.snapshotOf[size_t(r)]].push_back(r);
     if (params_.arm_negatives && set_.negatives.rows > 0 && set_.negatives.cols == set_.descriptors.cols)
         cv::vconcat(set_.descriptors, set_.negatives, indexed_);
     else
@@ -215,6 +218,58 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<int>& 
         d.rejectedBecause = "no rigid transform fits the matches";
 }
 
+// Lowe (2004, 7.4): an accepted pose predicts where each of the view's points lies in the scene;
+// a scene feature there that looks like the point is the object's, even where the ratio test
+// refused it (a similar feature elsewhere in the database) or its nearest neighbour was in
+// another view. The pose already rules out the clutter, which is why the ratio is not needed.
+void Recognizer::matchTopDown(const SceneFeatures& scene, Detection& d, std::vector<int>& recognized) const {
+    auto it = rowsOfView_.find(d.view);
+    if (it == rowsOfView_.end() || (!d.pose && d.homography.empty())) return;
+    const bool stereo = d.pose.has_value();
+    std::vector<int> rows;
+    std::vector<Eigen::Vector3f> placed;  // stereo: the view's points in the scene's frame
+    std::vector<cv::Point2f> projected;   // image: the view's keypoints in the scene image
+    for (int r : it->second) {
+        if (set_.objectOf[size_t(r)] != d.objectIndex) continue;
+        if (stereo && !set_.positions_m[size_t(r)].allFinite()) continue;
+        rows.push_back(r);
+    }
+    if (rows.empty()) return;
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = -lo;
+    if (stereo) {
+        Eigen::Isometry3f T = d.pose->cast<float>();
+        for (int r : rows) placed.push_back(T * set_.positions_m[size_t(r)]);
+        for (const auto& p : placed) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    } else {
+        std::vector<cv::Point2f> points;
+        for (int r : rows) points.push_back(set_.keypoints[size_t(r)]);
+        cv::perspectiveTransform(points, projected, d.homography);
+    }
+    const float tol = float(stereo ? params_.ransac_m : params_.ransac_px), tol2 = tol * tol;
+    const float maxDescriptor2 = float(params_.top_down_distance * params_.top_down_distance);
+    lo.array() -= tol, hi.array() += tol;
+    for (int i = 0; i < scene.descriptors.rows; ++i) {
+        if (recognized[size_t(i)] >= 0) continue;
+        float best = INFINITY;
+        const float* sd = scene.descriptors.ptr<float>(i);
+        if (stereo) {
+            const Eigen::Vector3f& q = scene.positions_m[size_t(i)];
+            if (!q.allFinite() || (q.array() < lo.array()).any() || (q.array() > hi.array()).any()) continue;
+            for (size_t k = 0; k < rows.size(); ++k)
+                if ((placed[k] - q).squaredNorm() < tol2)
+                    best = std::min(best, cv::hal::normL2Sqr_(sd, set_.descriptors.ptr<float>(rows[k]), set_.descriptors.cols));
+        } else {
+            cv::Point2f q = scene.points[size_t(i)];
+            for (size_t k = 0; k < rows.size(); ++k) {
+                cv::Point2f e = projected[k] - q;
+                if (e.dot(e) < tol2)
+                    best = std::min(best, cv::hal::normL2Sqr_(sd, set_.descriptors.ptr<float>(rows[k]), set_.descriptors.cols));
+            }
+        }
+        if (best <= maxDescriptor2) recognized[size_t(i)] = d.objectIndex, ++d.topDownMatches;
+    }
+}
+
 Recognition Recognizer::recognize(const SceneFeatures& scene) const {
     if (scene.descriptors.rows != int(scene.points.size()))
         throw Error("recognition: descriptors and points differ in number");
@@ -252,6 +307,13 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
     auto byInliers = [](const Detection& a, const Detection& b) { return a.inliers != b.inliers ? a.inliers > b.inliers : a.matches > b.matches; };
     std::sort(r.detections.begin(), r.detections.end(), byInliers);
     std::sort(r.rejected.begin(), r.rejected.end(), byInliers);
+    // The best detection claims its features first.
+    r.recognizedObject.assign(nearest.size(), -1);
+    for (auto& d : r.detections) {
+        for (int i : d.inlierFeatures)
+            if (r.recognizedObject[size_t(i)] < 0) r.recognizedObject[size_t(i)] = d.objectIndex;
+        if (params_.top_down) matchTopDown(scene, d, r.recognizedObject);
+    }
     r.geometry_ms = msSince(t1);
     return r;
 }

@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -46,6 +47,7 @@ struct Detection {
     std::optional<Eigen::Vector3d> position_m;
     cv::Mat homography;                // image: view -> scene (3x3 CV_64F)
     std::vector<cv::Point2f> corners;  // image: the view's corners in the scene
+    int topDownMatches = 0;            // scene features added by top-down matching (recog.top_down)
     std::vector<int> inlierFeatures;   // scene feature indices
     std::vector<cv::Point2f> inlierViewPoints;  // the view's keypoints they matched (same order)
 };
@@ -55,6 +57,10 @@ struct Recognition {
     std::vector<Detection> rejected;
     std::vector<int> matchedObject;     // per scene feature: object index of its Lowe match, -1 none
     std::vector<int> confirmedObject;   // per scene feature: object of a detection it is an inlier of, -1 none
+    // Per scene feature: the recognizer's answer, -1 none. The inliers of accepted detections and
+    // the features top-down matching finds where their poses put the objects' points; a ratio
+    // match no pose agrees with is no object's.
+    std::vector<int> recognizedObject;
     double match_ms = 0, geometry_ms = 0;
 };
 
@@ -71,12 +77,14 @@ private:
     void matchAll(const SceneFeatures& scene, std::vector<int>& nearest) const;
     void checkImage(const SceneFeatures& scene, const std::vector<int>& matches, Detection& d) const;
     void checkRigid(const SceneFeatures& scene, const std::vector<int>& matches, Detection& d) const;
+    void matchTopDown(const SceneFeatures& scene, Detection& d, std::vector<int>& recognized) const;
 
     db::ObjectFeatureSet set_;
     RecognitionParams params_;
     std::unique_ptr<cv::flann::Index> index_;
     cv::Mat indexed_;     // what index_ searches: the objects' descriptors, then the negatives
     int objectRows_ = 0;
+    std::map<int64_t, std::vector<int>> rowsOfView_;  // learned view (after recog.object_frame) -> its rows
 };
 
 // A recognizer for a database, rebuilt only when the database's revision changes.

@@ -90,19 +90,20 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
     std::map<std::string, int> nameIndex;
     for (size_t i = 0; i < out.confusionNames.size(); ++i) nameIndex[out.confusionNames[i]] = int(i);
     out.confusion.assign(out.confusionNames.size(), std::vector<int>(out.confusionNames.size(), 0));
-    std::vector<double> detected, confirmed, falses;
+    std::vector<double> detected, confirmed, ratioOnly, falses;
     double totalMs = 0;
     for (const auto& f : frames) {
         Recognition r = recognizer.recognize(f.scene);
         totalMs += r.match_ms + r.geometry_ms;
-        int objectFeatures = 0, right = 0, rightConfirmed = 0, background = 0, falseMatches = 0;
+        int objectFeatures = 0, right = 0, rightConfirmed = 0, rightRatio = 0, background = 0, falseMatches = 0;
         std::set<std::string> present;
         for (size_t i = 0; i < f.truthObject.size(); ++i) {
             const std::string& truth = f.truthObject[i];
-            int m = r.matchedObject[i], c = r.confirmedObject[i];
+            int m = r.recognizedObject[i], c = r.confirmedObject[i], ratio = r.matchedObject[i];
             if (truth.empty()) {
                 ++background;
                 if (c >= 0) ++out.falseConfirmed;
+                if (ratio >= 0) ++out.falseRatioOnly;
                 if (m >= 0) {
                     ++falseMatches;
                     if (f.onArm[i]) ++out.falseOnArm;
@@ -118,6 +119,7 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
             if (m >= 0 && names[size_t(m)] == truth) ++right, ++o.matchedRight;
             else if (m >= 0) ++o.matchedWrong, ++out.wrongObject;
             if (c >= 0 && names[size_t(c)] == truth) ++rightConfirmed;
+            if (ratio >= 0 && names[size_t(ratio)] == truth) ++rightRatio;
         }
         std::set<std::string> found;
         for (const auto& d : r.detections) found.insert(d.object);
@@ -133,11 +135,14 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
         if (objectFeatures > 0) {
             detected.push_back(double(right) / objectFeatures);
             confirmed.push_back(double(rightConfirmed) / objectFeatures);
+            ratioOnly.push_back(double(rightRatio) / objectFeatures);
         }
         if (background > 0) falses.push_back(double(falseMatches) / background);
     }
     out.detected = meanCi(detected);
     out.detectedConfirmed = meanCi(confirmed);
+    out.detectedRatioOnly = meanCi(ratioOnly);
+    out.falseRatioOnlyRate = out.backgroundFeatures ? double(out.falseRatioOnly) / out.backgroundFeatures : 0.0;
     out.falsePerImage = meanCi(falses);
     out.falseRate = out.backgroundFeatures ? double(out.falseMatches) / out.backgroundFeatures : 0.0;
     out.falseConfirmedRate = out.backgroundFeatures ? double(out.falseConfirmed) / out.backgroundFeatures : 0.0;

@@ -40,13 +40,18 @@ struct ObjectScore {
     int images = 0, detectedIn = 0;  // images it is in / of them, where it was detected (geometry)
 };
 
+// "Matched" is the recognizer's answer (Recognition::recognizedObject: Lowe's method whole, ratio
+// test, pose and top-down matching); the ratio test alone and the inliers alone are kept beside it.
 struct TestSetScore {
-    MeanCi detected;           // per image: object features matched to the right object / object features
+    MeanCi detected;           // per image: object features recognised as the right object / object features
     MeanCi detectedConfirmed;  // the same, counting only inliers of accepted detections
-    double falseRate = 0;      // background and arm features matched to any object / those features (pooled)
+    MeanCi detectedRatioOnly;  // the same, counting every match of the ratio test (no geometry)
+    double falseRate = 0;      // background and arm features recognised as any object / those features (pooled)
     MeanCi falsePerImage;
     double falseConfirmedRate = 0;  // background and arm features that are inliers of an accepted detection
     int falseConfirmed = 0;
+    double falseRatioOnlyRate = 0;  // background and arm features the ratio test matches to any object
+    int falseRatioOnly = 0;
     int objectFeatures = 0, backgroundFeatures = 0, falseMatches = 0, wrongObject = 0;
     int falseDetections = 0;   // detections of an object the image does not show
     int falseOnArm = 0;        // false matches on arm-labelled features

@@ -96,3 +96,34 @@ TEST(ObjectFrame, ImageFeaturesAndSingleSnapshotsAreLeftAlone) {
     EXPECT_EQ(alignSnapshotsPerObject(set), 0);
     EXPECT_EQ(set.snapshotOf[4], 2);
 }
+
+// A snapshot that could not be aligned is tried again once the model has grown: here its first
+// correspondences are half wrong (too few agree), and the next snapshot brings the points it
+// shares in the right places.
+TEST(ObjectFrame, ASnapshotThatFailedIsRetriedWhenTheModelGrows) {
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(-0.04, 0.04);
+    std::vector<Eigen::Vector3d> points;
+    for (int k = 0; k < 30; ++k) points.emplace_back(u(rng), u(rng), 0.6 + u(rng));
+    auto moved = [](double deg, double dx) {
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.rotate(Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d(0.1, 1, 0.2).normalized()));
+        T.pretranslate(Eigen::Vector3d(dx, 0, 0.01));
+        return T;
+    };
+    db::ObjectFeatureSet set;
+    set.objectNames = {"can"};
+    addSnapshot(set, points, 10, Eigen::Isometry3d::Identity(), 0, 19);  // the reference
+    addSnapshot(set, points, 11, moved(15, 0.02), 15, 29);               // shares 15..19 with it: 5, right
+    addSnapshot(set, points, 12, moved(30, 0.04), 8, 13);                // shares 8..13 with it: 6, ...
+    addSnapshot(set, points, 12, moved(30, 0.04), 20, 29);               // ... and 20..29 with 11 only
+    const size_t first12 = 20 + 15;
+    for (size_t k = 0; k < 3; ++k) set.positions_m[first12 + k] += Eigen::Vector3f(0.03f * float(k + 1), 0.02f, 0);  // 8..10 wrong
+
+    EXPECT_EQ(alignSnapshotsPerObject(set), 2);
+    for (size_t i = 0; i < set.snapshotOf.size(); ++i) {
+        EXPECT_EQ(set.snapshotOf[i], 10) << "row " << i;
+        if (i >= first12 && i < first12 + 3) continue;
+        EXPECT_LT((set.positions_m[i].cast<double>() - points[size_t(set.pointOf[i])]).norm(), 1e-4) << "row " << i;
+    }
+}

@@ -76,6 +76,54 @@ TEST(Recognizer, RigidCheckRecoversThePoseAmongOutliers) {
     for (int i = 10; i < 50; ++i) EXPECT_EQ(r.matchedObject[size_t(i)], -1) << "random feature " << i << " matched";
 }
 
+// Lowe's top-down matching: once the pose is accepted, a feature where the pose puts one of the
+// mug's points and looking like it is the mug's, though the ratio test refused it (a look-alike
+// in another object); a feature the ratio test gives the mug but where no mug point lies is not.
+TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
+    db::ObjectFeatureSet set;
+    std::vector<Eigen::Vector3f> pts;
+    std::vector<cv::Mat> desc;
+    addObject(set, "mug", 30, 21, &pts, &desc);
+    addObject(set, "cup", 30, 22);
+    // The bowl has look-alikes of the mug's points 10..19 (printed with the same pattern).
+    set.objectNames.push_back("bowl");
+    for (int i = 10; i < 20; ++i) {
+        set.objectOf.push_back(2), set.snapshotOf.push_back(3), set.pointOf.push_back(int64_t(2) << 32 | i);
+        set.positions_m.emplace_back(0.3f, 0.f, 0.9f + 0.01f * float(i));
+        set.keypoints.emplace_back(10.f * float(i), 10.f), set.imageSizeOf.emplace_back(640, 480);
+        set.descriptors.push_back(test::descriptorAt(desc[size_t(i)], 40, 500u + unsigned(i)));
+    }
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(-0.04, 0.01, 0.05);
+    SceneFeatures scene;
+    auto add = [&](const Eigen::Vector3f& q, const cv::Mat& d) {
+        scene.positions_m.push_back(q);
+        scene.points.emplace_back(320 + 500 * q.x() / q.z(), 240 + 500 * q.y() / q.z());
+        scene.descriptors.push_back(d);
+    };
+    for (int i = 0; i < 20; ++i)  // the mug's points 0..19 where the pose puts them
+        add((T * pts[size_t(i)].cast<double>()).cast<float>(), test::descriptorAt(desc[size_t(i)], 80, 900u + unsigned(i)));
+    for (int i = 20; i < 26; ++i)  // look-alikes of the mug's points 20..25 elsewhere in the scene
+        add(Eigen::Vector3f(-0.3f + 0.05f * float(i - 20), 0.2f, 1.1f), test::descriptorAt(desc[size_t(i)], 80, 950u + unsigned(i)));
+    scene.imageSize = {640, 480};
+
+    Recognition r = Recognizer(set, RecognitionParams{}).recognize(scene);
+    ASSERT_FALSE(r.detections.empty());
+    EXPECT_EQ(r.detections[0].object, "mug");
+    EXPECT_EQ(r.detections[0].topDownMatches, 10);
+    for (int i = 0; i < 20; ++i) EXPECT_EQ(r.recognizedObject[size_t(i)], 0) << "mug point " << i;
+    for (int i = 10; i < 20; ++i) EXPECT_EQ(r.matchedObject[size_t(i)], -1) << "the ratio test refuses point " << i;
+    for (int i = 20; i < 26; ++i) {
+        EXPECT_EQ(r.matchedObject[size_t(i)], 0) << "the ratio test gives look-alike " << i << " to the mug";
+        EXPECT_EQ(r.recognizedObject[size_t(i)], -1) << "no mug point lies where look-alike " << i << " is";
+    }
+    RecognitionParams off;
+    off.top_down = false;
+    Recognition plain = Recognizer(set, off).recognize(scene);
+    for (int i = 10; i < 20; ++i) EXPECT_EQ(plain.recognizedObject[size_t(i)], -1) << "point " << i;
+}
+
 TEST(Recognizer, FewMatchesAreRejectedWithTheReason) {
     db::ObjectFeatureSet set;
     std::vector<Eigen::Vector3f> pts;
