@@ -6,15 +6,51 @@
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/recog/comparison.h"
+#include "core/recog/recognizer.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <optional>
 
 namespace heft::app {
 
+namespace {
+
+// Every scene feature of every test image, for each database: what the labels say it is, its
+// nearest database feature and the recognizer's answers (for finding where recognition fails).
+void writeMatchesCsv(const std::string& path, const std::vector<std::string>& names,
+                     const std::vector<std::unique_ptr<db::ObjectDatabase>>& dbs, const std::vector<TestFrame>& frames,
+                     const RecognitionParams& params) {
+    std::ofstream out(path);
+    if (!out) throw Error("cannot write " + path);
+    out << "database,image,feature,x_px,y_px,z_m,truth,on_arm,object_distance_px,nearest_object,nearest_view,"
+           "nearest_distance,nearest_ratio,size_m,nearest_size_m,ratio_match,inlier_of,recognized\n";
+    for (size_t d = 0; d < dbs.size(); ++d) {
+        Recognizer rec(dbs[d]->objectFeatures(), params);
+        const auto& set = rec.features();
+        auto name = [&](int object) { return object >= 0 ? rec.objectNames()[size_t(object)] : std::string(); };
+        for (const auto& f : frames) {
+            Recognition r = rec.recognize(f.scene);
+            for (size_t i = 0; i < f.truthObject.size(); ++i) {
+                int row = r.nearestRow[i];
+                float z = f.scene.positions_m.empty() ? NAN : f.scene.positions_m[i].z();
+                out << '"' << names[d] << "\",\"" << f.name << "\"," << i << ',' << f.scene.points[i].x << ','
+                    << f.scene.points[i].y << ',' << z << ",\"" << f.truthObject[i] << "\"," << int(f.onArm[i]) << ','
+                    << f.objectDistance_px[i] << ",\"" << (row >= 0 ? name(set.objectOf[size_t(row)]) : "") << "\","
+                    << (row >= 0 ? set.snapshotOf[size_t(row)] : -1) << ',' << r.nearestDistance[i] << ','
+                    << r.nearestRatio[i] << ',' << (f.scene.sizes_m.empty() ? 0.f : f.scene.sizes_m[i]) << ','
+                    << (row >= 0 ? rec.physicalSizes_m()[size_t(row)] : 0.f) << ",\"" << name(r.matchedObject[i]) << "\",\"" << name(r.confirmedObject[i])
+                    << "\",\"" << name(r.recognizedObject[i]) << "\"\n";
+            }
+        }
+    }
+}
+
+}  // namespace
+
 int runCompare(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"db", "testset", "json", "csv"}), {"curve"});
+    Args args(argc, argv, 1, pipelineOptions({"db", "testset", "json", "csv", "matches"}), {"curve"});
     hw::Settings settings;
     applySettings(settings, args);
     std::vector<std::string> dbs = args.getAll("db");
@@ -50,6 +86,7 @@ int runCompare(int argc, char** argv) {
                      << o.matchedWrong << ',' << (o.features ? double(o.matchedRight) / o.features : 0.0) << ','
                      << o.images << ',' << o.detectedIn << '\n';
     }
+    if (args.has("matches")) writeMatchesCsv(args.require("matches"), dbs, open, frames, settings.recog);
     writeJson({{"testset", testsetPath}, {"test_images", frames.size()}, {"databases", results}}, jsonPath);
     return 0;
 }

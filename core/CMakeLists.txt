@@ -21,6 +21,7 @@ add_library(heft_core STATIC
   db/object_database.cpp
   db/rgbd_views.cpp
   db/db_json.cpp
+  recog/feature_size.cpp
   recog/object_frame.cpp
   recog/rigid_ransac.cpp
   recog/recognizer.cpp

@@ -531,6 +531,7 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
         out.pointOf.push_back(s.integer(12) << 32 ^ s.integer(13));
         out.imageSizeOf.emplace_back(int(s.integer(3)), int(s.integer(4)));
         out.keypoints.emplace_back(float(s.real(5)), float(s.real(6)));
+        out.sizes_px.push_back(s.isNull(14) ? 0.f : float(s.real(14)));
         auto orNan = [&](int c) { return s.isNull(c) ? NAN : float(s.real(c)); };
         out.positions_m.emplace_back(orNan(7), orNan(8), orNan(9));
         size_t bytes = 0;

@@ -63,6 +63,7 @@ struct ObjectFeatureSet {
     std::vector<int64_t> snapshotOf;       // per row: snapshot id (a rigid view of the object)
     std::vector<int64_t> pointOf;          // per row: one id per physical point (session, trajectory)
     std::vector<cv::Point2f> keypoints;    // left image positions
+    std::vector<float> sizes_px;           // per row: the keypoint's diameter in its image (0: unknown)
     std::vector<Eigen::Vector3f> positions_m;  // left camera frame; NaN for image-learned features
     std::vector<cv::Size> imageSizeOf;     // per row: the snapshot's image size
     cv::Mat negatives;  // CV_32F x 128: features known to be no object's (the arm database), may be empty

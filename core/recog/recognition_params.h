@@ -12,6 +12,10 @@ namespace heft {
       "A match is also this close (the tracker's threshold: the same point seen again; 0: the ratio alone, as the paper)") \
     X(std::string, second_nearest, "object", "",                                                             \
       "Lowe's second nearest: of another object (object) or of another physical point (point, stricter)")   \
+    X(std::string, size_check, "match", "",                                                            \
+      "Stereo: a database feature whose physical size (feature_size.h) differs from the scene feature's by more than " \
+      "recog.size_tolerance is no candidate (candidates), or the match is refused (match), or sizes are ignored (off)") \
+    X(double, size_tolerance, 1.3, "factor", "Physical sizes of a scene feature and its match agree within this factor") \
     X(bool, arm_negatives, true, "",                                                                        \
       "The arm database's features compete as neighbours: a scene feature nearest the arm is no object's") \
     X(bool, object_frame, true, "",                                                                         \

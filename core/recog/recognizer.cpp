@@ -1,6 +1,7 @@
 #include "core/recog/recognizer.h"
 
 #include "core/error.h"
+#include "core/recog/feature_size.h"
 #include "core/recog/object_frame.h"
 #include "core/recog/rigid_ransac.h"
 #include "core/teach/descriptor.h"
@@ -27,6 +28,9 @@ void RecognitionParams::bind(ParamSet& set, const std::string& prefix) {
 
 void RecognitionParams::validate() const {
     if (ratio <= 0 || ratio > 1) throw Error("recog.ratio must be in (0, 1], got " + paramToString(ratio));
+    if (size_check != "candidates" && size_check != "match" && size_check != "off")
+        throw Error("recog.size_check must be candidates, match or off, got '" + size_check + "'");
+    if (!(size_tolerance > 1)) throw Error("recog.size_tolerance is a factor above 1, got " + paramToString(size_tolerance));
     if (second_nearest != "object" && second_nearest != "point")
         throw Error("recog.second_nearest must be object or point, got '" + second_nearest + "'");
     if (min_matches < 3 || min_inliers < 3) throw Error("recog.min_matches and recog.min_inliers must be at least 3");
@@ -62,6 +66,7 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
     if (set_.descriptors.rows > 0 && set_.descriptors.cols != kSiftDescriptorSize)
         throw Error("the object database's descriptors have " + std::to_string(set_.descriptors.cols) +
                     " values; Heft uses " + std::to_string(kSiftDescriptorSize));
+    sizes_m_ = physicalSizes(set_);
     if (set_.descriptors.rows < 2) return;
     if (params_.object_frame) alignSnapshotsPerObject(set_, {params_.ransac_m / 2, 4, params_.ratio, params_.max_distance});
     // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's).
@@ -79,9 +84,12 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
 
 Recognizer::~Recognizer() = default;
 
-void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest) const {
+void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest, Recognition& r) const {
     int n = scene.descriptors.rows;
     nearest.assign(size_t(n), -1);
+    r.nearestRow.assign(size_t(n), -1);
+    r.nearestDistance.assign(size_t(n), INFINITY);
+    r.nearestRatio.assign(size_t(n), 1.f);
     if (!index_ || n == 0) return;
     int k = std::min(params_.neighbours, indexed_.rows);
     cv::Mat idx(n, k, CV_32S), dist(n, k, CV_32F);
@@ -89,15 +97,29 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest)
     // Lowe's second nearest: of another object (his 7.1), or of another physical point (strict);
     // with one object only the latter exists.
     bool byPoint = params_.second_nearest == "point" || set_.objectNames.size() < 2;
+    const bool sizes = params_.size_check != "off" && scene.sizes_m.size() == size_t(n);
+    const float maxLogSize = float(std::log(params_.size_tolerance));
+    // A database feature whose physical size differs from the scene feature's is another thing.
+    auto sizeDisagrees = [&](int i, int row) {
+        if (!sizes || row < 0 || row >= objectRows_) return false;
+        float a = scene.sizes_m[size_t(i)], b = sizes_m_[size_t(row)];
+        return a > 0 && b > 0 && std::abs(std::log(a / b)) > maxLogSize;
+    };
+    const bool filterCandidates = params_.size_check == "candidates";
     for (int i = 0; i < n; ++i) {
         const int* id = idx.ptr<int>(i);
         const float* d2 = dist.ptr<float>(i);  // squared L2
-        int first = id[0];
+        int at = 0;
+        if (filterCandidates)
+            while (at < k && id[at] >= 0 && sizeDisagrees(i, id[at])) ++at;
+        if (at >= k) continue;
+        int first = id[at];
         if (first < 0 || first >= objectRows_) continue;  // nearest to nothing, or to the arm
         float second = d2[k - 1];  // a lower bound when no other object is among the k: conservative
-        for (int j = 1; j < k; ++j) {
+        for (int j = at + 1; j < k; ++j) {
             int c = id[j];
             if (c < 0) break;
+            if (filterCandidates && sizeDisagrees(i, c)) continue;
             bool other = c >= objectRows_ ||
                          (byPoint ? set_.pointOf[size_t(c)] != set_.pointOf[size_t(first)]
                                   : set_.objectOf[size_t(c)] != set_.objectOf[size_t(first)]);
@@ -106,10 +128,12 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest)
                 break;
             }
         }
-        double best = std::sqrt(double(d2[0]));
+        double best = std::sqrt(double(d2[at]));
         double ratio = second > 0 ? best / std::sqrt(double(second)) : 1.0;
+        r.nearestRow[size_t(i)] = first, r.nearestDistance[size_t(i)] = float(best), r.nearestRatio[size_t(i)] = float(ratio);
         if (ratio >= params_.ratio) continue;
         if (params_.max_distance > 0 && best > params_.max_distance) continue;
+        if (sizeDisagrees(i, first)) continue;
         nearest[size_t(i)] = first;
     }
 }
@@ -279,7 +303,7 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
     Recognition r;
     auto t0 = std::chrono::steady_clock::now();
     std::vector<int> nearest;
-    matchAll(scene, nearest);
+    matchAll(scene, nearest, r);
     r.matchedObject.assign(nearest.size(), -1);
     r.confirmedObject.assign(nearest.size(), -1);
     std::vector<int> votes(set_.objectNames.size(), 0);
@@ -314,6 +338,9 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
             if (r.recognizedObject[size_t(i)] < 0) r.recognizedObject[size_t(i)] = d.objectIndex;
         if (params_.top_down) matchTopDown(scene, d, r.recognizedObject);
     }
+    // Where no pose speaks, Lowe's ratio test (with the size check) is the answer.
+    for (size_t i = 0; i < nearest.size(); ++i)
+        if (r.recognizedObject[i] < 0) r.recognizedObject[i] = r.matchedObject[i];
     r.geometry_ms = msSince(t1);
     return r;
 }

@@ -28,6 +28,7 @@ namespace heft {
 struct SceneFeatures {
     std::vector<cv::Point2f> points;           // left image
     std::vector<Eigen::Vector3f> positions_m;  // left camera frame; empty for a single image
+    std::vector<float> sizes_m;                // stereo: each feature's physical size (see feature_size.h); may be empty
     cv::Mat descriptors;                       // CV_32F x 128
     cv::Size imageSize;
 };
@@ -58,9 +59,14 @@ struct Recognition {
     std::vector<int> matchedObject;     // per scene feature: object index of its Lowe match, -1 none
     std::vector<int> confirmedObject;   // per scene feature: object of a detection it is an inlier of, -1 none
     // Per scene feature: the recognizer's answer, -1 none. The inliers of accepted detections and
-    // the features top-down matching finds where their poses put the objects' points; a ratio
-    // match no pose agrees with is no object's.
+    // the features top-down matching finds where their poses put the objects' points first (the
+    // best detection first), then the ratio test's matches.
     std::vector<int> recognizedObject;
+    // Per scene feature, whatever the tests decided: the nearest object feature (row of
+    // Recognizer::features(), -1 when the nearest was the arm's or none), its distance (SIFT
+    // units) and Lowe's ratio against the nearest of another object (or point).
+    std::vector<int> nearestRow;
+    std::vector<float> nearestDistance, nearestRatio;
     double match_ms = 0, geometry_ms = 0;
 };
 
@@ -72,9 +78,11 @@ public:
     Recognition recognize(const SceneFeatures& scene) const;
     const std::vector<std::string>& objectNames() const { return set_.objectNames; }
     size_t featureCount() const { return size_t(set_.descriptors.rows); }
+    const db::ObjectFeatureSet& features() const { return set_; }  // as indexed (after recog.object_frame)
+    const std::vector<float>& physicalSizes_m() const { return sizes_m_; }  // per row of features(), 0: unknown
 
 private:
-    void matchAll(const SceneFeatures& scene, std::vector<int>& nearest) const;
+    void matchAll(const SceneFeatures& scene, std::vector<int>& nearest, Recognition& r) const;
     void checkImage(const SceneFeatures& scene, const std::vector<int>& matches, Detection& d) const;
     void checkRigid(const SceneFeatures& scene, const std::vector<int>& matches, Detection& d) const;
     void matchTopDown(const SceneFeatures& scene, Detection& d, std::vector<int>& recognized) const;
@@ -84,7 +92,8 @@ private:
     std::unique_ptr<cv::flann::Index> index_;
     cv::Mat indexed_;     // what index_ searches: the objects' descriptors, then the negatives
     int objectRows_ = 0;
-    std::map<int64_t, std::vector<int>> rowsOfView_;  // learned view (after recog.object_frame) -> its rows
+    std::map<int64_t, std::vector<int>> rowsOfView_;
+    std::vector<float> sizes_m_;  // per object row: physical size, 0 unknown  // learned view (after recog.object_frame) -> its rows
 };
 
 // A recognizer for a database, rebuilt only when the database's revision changes.

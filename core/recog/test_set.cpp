@@ -1,5 +1,7 @@
 #include "core/recog/test_set.h"
 
+#include "core/recog/feature_size.h"
+
 #include "core/calibration.h"
 #include "core/error.h"
 #include "core/teach/descriptor.h"
@@ -31,8 +33,10 @@ TestFrame prepareTestFrame(const db::TestImage& image, const SiftParams& sift, c
         StereoCalibration calib = StereoCalibration::rectified(image.left.size(), j["fx"], j.value("fy", j["fx"].get<double>()),
                                                                j["cx"], j["cy"], j["baseline_m"]);
         StereoFeatureSet set = StereoFeatureExtractor(sift, stereo, calib).process(image.left, image.right);
-        for (const auto& s : set.features)
+        for (const auto& s : set.features) {
             f.scene.points.push_back(s.left.pt), f.scene.positions_m.push_back(s.position_m.cast<float>());
+            f.scene.sizes_m.push_back(physicalSize(s.left.size, float(s.position_m.z()), calib.fx()));
+        }
         f.scene.descriptors = set.descriptors;
     } else {
         ImageFeatures im = SiftExtractor(sift).extract(image.left);
@@ -169,6 +173,7 @@ db::ObjectFeatureSet featureSetOf(const std::vector<TaughtObject>& objects, int 
                 set.snapshotOf.push_back(view);
                 set.pointOf.push_back(int64_t(o) << 32 ^ f.trajectoryId);
                 set.keypoints.push_back(f.feature.left.pt);
+                set.sizes_px.push_back(f.feature.left.size);
                 set.positions_m.push_back(f.feature.position_m.cast<float>());
                 set.imageSizeOf.push_back(snap.imageSize);
                 rows.push_back(snap.descriptors.row(int(i)));

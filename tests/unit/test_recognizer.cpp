@@ -78,7 +78,9 @@ TEST(Recognizer, RigidCheckRecoversThePoseAmongOutliers) {
 
 // Lowe's top-down matching: once the pose is accepted, a feature where the pose puts one of the
 // mug's points and looking like it is the mug's, though the ratio test refused it (a look-alike
-// in another object); a feature the ratio test gives the mug but where no mug point lies is not.
+// in another object); a feature the ratio test gives the mug where no mug point lies is no inlier
+// and not top-down matched (the recognizer's answer keeps the ratio test's word for it: a second
+// mug may stand there).
 TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
     db::ObjectFeatureSet set;
     std::vector<Eigen::Vector3f> pts;
@@ -116,12 +118,41 @@ TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
     for (int i = 10; i < 20; ++i) EXPECT_EQ(r.matchedObject[size_t(i)], -1) << "the ratio test refuses point " << i;
     for (int i = 20; i < 26; ++i) {
         EXPECT_EQ(r.matchedObject[size_t(i)], 0) << "the ratio test gives look-alike " << i << " to the mug";
-        EXPECT_EQ(r.recognizedObject[size_t(i)], -1) << "no mug point lies where look-alike " << i << " is";
+        EXPECT_EQ(r.confirmedObject[size_t(i)], -1) << "no mug point lies where look-alike " << i << " is";
+        EXPECT_EQ(r.recognizedObject[size_t(i)], 0) << "look-alike " << i;
     }
     RecognitionParams off;
     off.top_down = false;
     Recognition plain = Recognizer(set, off).recognize(scene);
     for (int i = 10; i < 20; ++i) EXPECT_EQ(plain.recognizedObject[size_t(i)], -1) << "point " << i;
+}
+
+// A scene feature that looks like a mug feature but is twice its physical size (a poster of the
+// mug's print across the room, say) is no match; with the check off it is.
+TEST(Recognizer, SizeCheckRefusesAMatchOfAnotherPhysicalSize) {
+    db::ObjectFeatureSet set;
+    std::vector<Eigen::Vector3f> pts;
+    std::vector<cv::Mat> desc;
+    addObject(set, "mug", 10, 31, &pts, &desc);
+    addObject(set, "cup", 10, 32);
+    set.sizes_px.assign(set.positions_m.size(), 8.f);  // 8 px at 0.65-0.75 m, focal 500: 1.0-1.2 cm
+    SceneFeatures scene;
+    for (int i = 0; i < 2; ++i) {
+        Eigen::Vector3f q = pts[size_t(i)] + Eigen::Vector3f(0, 0, 1.0f);  // a metre further away
+        scene.positions_m.push_back(q);
+        scene.points.emplace_back(320 + 500 * q.x() / q.z(), 240 + 500 * q.y() / q.z());
+        scene.descriptors.push_back(test::descriptorAt(desc[size_t(i)], 50, 70u + unsigned(i)));
+    }
+    // Feature 0 is 8 px seen at ~1.7 m: 2.7 cm, more than twice the size. Feature 1 is 3 px: 1.0 cm, the same.
+    scene.sizes_m = {8.f * scene.positions_m[0].z() / 500.f, 3.f * scene.positions_m[1].z() / 500.f};
+    Recognition r = Recognizer(set, RecognitionParams{}).recognize(scene);
+    EXPECT_EQ(r.matchedObject[0], -1);
+    EXPECT_EQ(r.matchedObject[1], 0);
+    RecognitionParams off;
+    off.size_check = "off";
+    EXPECT_EQ(Recognizer(set, off).recognize(scene).matchedObject[0], 0);
+    off.size_check = "bigger";
+    EXPECT_THROW(Recognizer(set, off), Error);
 }
 
 TEST(Recognizer, FewMatchesAreRejectedWithTheReason) {
