@@ -16,7 +16,7 @@ struct ObjectFrameParams {
     double tolerance_m = 0.005;   // a shared point agrees with the transform this closely
     int min_shared = 4;           // corresponding points a snapshot needs with the model (and agreeing)
     double ratio = 0.8;           // descriptor match: Lowe's ratio against another point (recog.ratio)
-    double max_distance = 250.0;  // descriptor match: SIFT units, 0 for none (recog.max_distance)
+    double max_distance = 0.0;    // descriptor match: SIFT units, 0 for none (recog.max_distance)
 };
 
 // Rewrites `set` in place: for each object, the positions of every snapshot that could be aligned

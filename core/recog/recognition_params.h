@@ -8,7 +8,7 @@ namespace heft {
 
 #define HEFT_RECOG_PARAMS(X)                                                                                   \
     X(double, ratio, 0.8, "1", "Lowe's ratio: nearest / nearest-of-another-object distance below this matches") \
-    X(double, max_distance, 250.0, "SIFT units",                                                            \
+    X(double, max_distance, 0.0, "SIFT units",                                                            \
       "A match is also this close (the tracker's threshold: the same point seen again; 0: the ratio alone, as the paper)") \
     X(std::string, second_nearest, "object", "",                                                             \
       "Lowe's second nearest: of another object (object) or of another physical point (point, stricter)")   \
@@ -23,12 +23,17 @@ namespace heft {
     X(bool, top_down, true, "",                                                                             \
       "Lowe's top-down matching: with a pose accepted, scene features that lie where one of the object's points " \
       "falls (recog.ransac_m, or recog.ransac_px for an image) and look like it (recog.top_down_distance) are the object's too") \
-    X(double, top_down_distance, 250.0, "SIFT units", "Top-down matching: descriptor distance to the point the pose puts there") \
-    X(int, min_matches, 5, "count", "Matches an object needs before its geometry is checked")                 \
-    X(int, min_inliers, 5, "count", "Inliers of the geometric check an object needs to be detected")           \
+    X(double, top_down_distance, 400.0, "SIFT units",                                                        \
+      "Top-down matching: descriptor distance to the point the pose puts there (the gate stereo.improved_descriptor_threshold " \
+      "uses where geometry guards the match)")                                                              \
+    X(int, min_matches, 3, "count", "Matches an object needs before its geometry is checked (Lowe: three)")    \
+    X(int, min_inliers, 3, "count",                                                                         \
+      "Inliers of the rigid 3D check an object needs to be detected (three fix a pose; each match has passed the size check)") \
+    X(int, min_homography_inliers, 5, "count", "Inliers of the homography check (four fit any homography)")  \
     X(double, ransac_px, 3.0, "px", "Homography check: reprojection error of an inlier")                       \
     X(double, model_px, 1.0, "px", "Homography check: the model is fitted to the matches within this error") \
-    X(double, ransac_m, 0.01, "m", "Rigid 3D check: distance of an inlier after the transform")              \
+    X(double, ransac_m, 0.02, "m",                                                                          \
+      "Rigid 3D check: distance of an inlier after the transform (3 sd of stereo depth at 0.7 m: 0.5 px of disparity is 4 mm)") \
     X(int, ransac_iterations, 2000, "count", "RANSAC iterations of the rigid 3D check")                       \
     X(int, kd_trees, 4, "count", "FLANN randomised KD-trees over the database")                              \
     X(int, checks, 256, "count", "FLANN leaves searched per query")                                         \

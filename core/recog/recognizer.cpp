@@ -34,6 +34,9 @@ void RecognitionParams::validate() const {
     if (second_nearest != "object" && second_nearest != "point")
         throw Error("recog.second_nearest must be object or point, got '" + second_nearest + "'");
     if (min_matches < 3 || min_inliers < 3) throw Error("recog.min_matches and recog.min_inliers must be at least 3");
+    if (min_homography_inliers < 5)
+        throw Error("recog.min_homography_inliers must be at least 5 (four fit any homography), got " +
+                    std::to_string(min_homography_inliers));
     if (ransac_px <= 0 || ransac_m <= 0 || model_px <= 0) throw Error("recog.ransac_px, model_px and ransac_m must be positive");
     if (!(top_down_distance > 0)) throw Error("recog.top_down_distance must be positive, got " + paramToString(top_down_distance));
     if (ransac_iterations < 1 || kd_trees < 1 || checks < 1 || neighbours < 2)
@@ -185,8 +188,9 @@ void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<int>& 
     cv::Size sz = set_.imageSizeOf[size_t(pairs[0].second)];
     std::vector<cv::Point2f> corners{{0, 0}, {float(sz.width), 0}, {float(sz.width), float(sz.height)}, {0, float(sz.height)}};
     cv::perspectiveTransform(corners, d.corners, H);
-    if (d.inliers < params_.min_inliers) {
-        d.rejectedBecause = "too few inliers (" + std::to_string(d.inliers) + " < " + std::to_string(params_.min_inliers) + ")";
+    if (d.inliers < params_.min_homography_inliers) {
+        d.rejectedBecause = "too few inliers (" + std::to_string(d.inliers) + " < " +
+                            std::to_string(params_.min_homography_inliers) + ")";
         return;
     }
     if (cv::determinant(H(cv::Rect(0, 0, 2, 2))) <= 0 || !cv::isContourConvex(d.corners))

@@ -163,7 +163,7 @@ TEST(Recognizer, FewMatchesAreRejectedWithTheReason) {
     addObject(set, "cup", 10, 4);
     Recognizer rec(set, RecognitionParams{});
     SceneFeatures scene;
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < 2; ++i) {
         scene.positions_m.push_back(pts[size_t(i)]);
         scene.points.push_back(set.keypoints[size_t(i)]);
         scene.descriptors.push_back(desc[size_t(i)]);
@@ -171,7 +171,7 @@ TEST(Recognizer, FewMatchesAreRejectedWithTheReason) {
     Recognition r = rec.recognize(scene);
     EXPECT_TRUE(r.detections.empty());
     ASSERT_EQ(r.rejected.size(), 1u);
-    EXPECT_NE(r.rejected[0].rejectedBecause.find("too few matches (3 < 5)"), std::string::npos)
+    EXPECT_NE(r.rejected[0].rejectedBecause.find("too few matches (2 < 3)"), std::string::npos)
         << r.rejected[0].rejectedBecause;
 }
 
