@@ -33,7 +33,7 @@ const std::vector<Command>& commands() {
         {"recognize", "--db DB (--image I | --left L --right R --calib C) --json OUT [--draw OUT.png]",
          "Find the learned objects: Lowe matching, then a RANSAC homography (image) or rigid 3D transform (stereo)",
          runRecognize},
-        {"compare", "--db A --db B --testset T --json OUT [--csv OUT] [--curve]",
+        {"compare", "--db A --db B --testset T --json OUT [--csv OUT] [--curve] [--matches CSV]",
          "Score two databases with the same recognizer on one labelled test set, side by side", runCompare},
         {"labels", "export --db T --out DIR | import --db T --dir DIR | add --db T --image I [--right R] [--name N] | agree --db T --truth T2 [--json OUT] | snapshots --db T --from DB --object NAME [--count 6] | manual --db T --from DB --out M",
          "Test images and their ground-truth labels as PNG masks + JSON; agreement of two labellings", runLabels},

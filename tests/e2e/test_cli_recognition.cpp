@@ -139,7 +139,9 @@ TEST(CliRecognition, Fig8SmallAndCompareAgree) {
     double first = j["auto"][0]["detected"], last = j["auto"][5]["detected"];
     EXPECT_GT(last, first) << "more snapshots should recognise more";
     EXPECT_GT(last, 0.15);
-    EXPECT_LT(j["auto"][5]["false"].get<double>(), 0.02);
+    EXPECT_LT(j["auto"][5]["false"].get<double>(), 0.01);
+    // The recognizer's answer takes in every ratio-test match no pose disputes, and adds to them.
+    EXPECT_GE(last, j["auto"][5]["ratio_only"]["detected"].get<double>() - 1e-9);
     EXPECT_GT(j["manual"]["detected"].get<double>(), 0.15);
     EXPECT_LE(j["auto"][5]["ci95"][0].get<double>(), last);
     EXPECT_GE(j["auto"][5]["ci95"][1].get<double>(), last);
@@ -147,7 +149,7 @@ TEST(CliRecognition, Fig8SmallAndCompareAgree) {
     auto cjson = dir / "compare.json";
     auto c = runHeft({"compare", "--db", (dir / "dbs/auto.heftdb").string(), "--db", (dir / "dbs/manual.heftdb").string(),
                       "--testset", (dir / "dbs/testset.heftdb").string(), "--json", cjson.string(), "--csv",
-                      (dir / "compare.csv").string(), "--mode", "improved"});
+                      (dir / "compare.csv").string(), "--mode", "improved", "--matches", (dir / "matches.csv").string()});
     ASSERT_EQ(c.exitCode, 0) << c.err;
     auto cj = readJson(cjson);
     ASSERT_EQ(cj["databases"].size(), 2u);
@@ -155,6 +157,16 @@ TEST(CliRecognition, Fig8SmallAndCompareAgree) {
     EXPECT_NEAR(cj["databases"][0]["false"].get<double>(), j["auto"][5]["false"].get<double>(), 1e-9);
     EXPECT_NEAR(cj["databases"][1]["detected"].get<double>(), j["manual"]["detected"].get<double>(), 1e-9);
     EXPECT_TRUE(fs::exists(dir / "compare.csv"));
+    {  // one row per scene feature of every test image, for each database
+        std::ifstream m(dir / "matches.csv");
+        std::string line;
+        std::getline(m, line);
+        EXPECT_EQ(line.rfind("database,image,feature,", 0), 0u) << line;
+        size_t rows = 0;
+        while (std::getline(m, line)) ++rows;
+        int features = cj["databases"][0]["object_features"].get<int>() + cj["databases"][0]["background_features"].get<int>();
+        EXPECT_EQ(rows, 2 * size_t(features));
+    }
     EXPECT_EQ(runHeft({"db", "check", (dir / "dbs/auto.heftdb").string()}).exitCode, 0);
 
     // The test set's labels as PNG masks + JSON, imported into a copy, agree with the original at

@@ -148,6 +148,11 @@ TEST(Recognizer, SizeCheckRefusesAMatchOfAnotherPhysicalSize) {
     Recognition r = Recognizer(set, RecognitionParams{}).recognize(scene);
     EXPECT_EQ(r.matchedObject[0], -1);
     EXPECT_EQ(r.matchedObject[1], 0);
+    RecognitionParams candidates;
+    candidates.size_check = "candidates";  // every database feature here is of the other size
+    Recognition c = Recognizer(set, candidates).recognize(scene);
+    EXPECT_EQ(c.matchedObject[0], -1);
+    EXPECT_EQ(c.matchedObject[1], 0);
     RecognitionParams off;
     off.size_check = "off";
     EXPECT_EQ(Recognizer(set, off).recognize(scene).matchedObject[0], 0);
