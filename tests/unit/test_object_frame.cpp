@@ -25,19 +25,27 @@ void addSnapshot(db::ObjectFeatureSet& set, const std::vector<Eigen::Vector3d>& 
     }
 }
 
-}  // namespace
-
-TEST(ObjectFrame, SnapshotsSharingTrajectoriesJoinOneFrame) {
-    std::mt19937 rng(3);
+// 30 points of a 8 cm object 0.6 m away.
+std::vector<Eigen::Vector3d> objectPoints(unsigned seed) {
+    std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-0.04, 0.04);
     std::vector<Eigen::Vector3d> points;
     for (int k = 0; k < 30; ++k) points.emplace_back(u(rng), u(rng), 0.6 + u(rng));
-    auto moved = [](double deg, double dx) {
-        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-        T.rotate(Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d(0.2, 1, 0.1).normalized()));
-        T.pretranslate(Eigen::Vector3d(dx, 0.01, 0));
-        return T;
-    };
+    return points;
+}
+
+// The object turned by deg about a tilted axis and moved dx to the right.
+Eigen::Isometry3d moved(double deg, double dx) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.rotate(Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d(0.2, 1, 0.1).normalized()));
+    T.pretranslate(Eigen::Vector3d(dx, 0.01, 0));
+    return T;
+}
+
+}  // namespace
+
+TEST(ObjectFrame, SnapshotsSharingTrajectoriesJoinOneFrame) {
+    std::vector<Eigen::Vector3d> points = objectPoints(3);
     db::ObjectFeatureSet set;
     set.objectNames = {"cube"};
     addSnapshot(set, points, 10, Eigen::Isometry3d::Identity(), 0, 19);  // the reference: most features
@@ -101,16 +109,7 @@ TEST(ObjectFrame, ImageFeaturesAndSingleSnapshotsAreLeftAlone) {
 // correspondences are half wrong (too few agree), and the next snapshot brings the points it
 // shares in the right places.
 TEST(ObjectFrame, ASnapshotThatFailedIsRetriedWhenTheModelGrows) {
-    std::mt19937 rng(9);
-    std::uniform_real_distribution<double> u(-0.04, 0.04);
-    std::vector<Eigen::Vector3d> points;
-    for (int k = 0; k < 30; ++k) points.emplace_back(u(rng), u(rng), 0.6 + u(rng));
-    auto moved = [](double deg, double dx) {
-        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-        T.rotate(Eigen::AngleAxisd(deg * M_PI / 180, Eigen::Vector3d(0.1, 1, 0.2).normalized()));
-        T.pretranslate(Eigen::Vector3d(dx, 0, 0.01));
-        return T;
-    };
+    std::vector<Eigen::Vector3d> points = objectPoints(9);
     db::ObjectFeatureSet set;
     set.objectNames = {"can"};
     addSnapshot(set, points, 10, Eigen::Isometry3d::Identity(), 0, 19);  // the reference

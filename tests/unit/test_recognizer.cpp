@@ -36,6 +36,13 @@ void addObject(db::ObjectFeatureSet& set, const std::string& name, int n, unsign
     }
 }
 
+// A scene feature at q (left camera frame, focal 500 px) with descriptor d.
+void addSceneFeature(SceneFeatures& scene, const Eigen::Vector3f& q, const cv::Mat& d) {
+    scene.positions_m.push_back(q);
+    scene.points.emplace_back(320 + 500 * q.x() / q.z(), 240 + 500 * q.y() / q.z());
+    scene.descriptors.push_back(d);
+}
+
 }  // namespace
 
 TEST(Recognizer, RigidCheckRecoversThePoseAmongOutliers) {
@@ -51,19 +58,14 @@ TEST(Recognizer, RigidCheckRecoversThePoseAmongOutliers) {
     T.linear() = Eigen::AngleAxisd(20 * M_PI / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
     T.translation() = Eigen::Vector3d(0.05, 0, 0.02);
     SceneFeatures scene;
-    for (int i = 0; i < 10; ++i) {
-        Eigen::Vector3f q = (T * pts[size_t(i)].cast<double>()).cast<float>();
-        scene.positions_m.push_back(q);
-        scene.points.emplace_back(320 + 500 * q.x() / q.z(), 240 + 500 * q.y() / q.z());
-        scene.descriptors.push_back(test::descriptorAt(desc[size_t(i)], 80, 77u + unsigned(i)));
-    }
+    for (int i = 0; i < 10; ++i)
+        addSceneFeature(scene, (T * pts[size_t(i)].cast<double>()).cast<float>(),
+                        test::descriptorAt(desc[size_t(i)], 80, 77u + unsigned(i)));
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(-0.3f, 0.3f);
     for (int i = 0; i < 40; ++i) {
         Eigen::Vector3f q(u(rng), u(rng), 1.0f + u(rng));
-        scene.positions_m.push_back(q);
-        scene.points.emplace_back(320 + 500 * q.x() / q.z(), 240 + 500 * q.y() / q.z());
-        scene.descriptors.push_back(test::randomDescriptor(9000u + unsigned(i)));
+        addSceneFeature(scene, q, test::randomDescriptor(9000u + unsigned(i)));
     }
     Recognition r = rec.recognize(scene);
     ASSERT_EQ(r.detections.size(), 1u);
@@ -99,15 +101,12 @@ TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
     T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
     T.translation() = Eigen::Vector3d(-0.04, 0.01, 0.05);
     SceneFeatures scene;
-    auto add = [&](const Eigen::Vector3f& q, const cv::Mat& d) {
-        scene.positions_m.push_back(q);
-        scene.points.emplace_back(320 + 500 * q.x() / q.z(), 240 + 500 * q.y() / q.z());
-        scene.descriptors.push_back(d);
-    };
     for (int i = 0; i < 20; ++i)  // the mug's points 0..19 where the pose puts them
-        add((T * pts[size_t(i)].cast<double>()).cast<float>(), test::descriptorAt(desc[size_t(i)], 80, 900u + unsigned(i)));
+        addSceneFeature(scene, (T * pts[size_t(i)].cast<double>()).cast<float>(),
+                        test::descriptorAt(desc[size_t(i)], 80, 900u + unsigned(i)));
     for (int i = 20; i < 26; ++i)  // look-alikes of the mug's points 20..25 elsewhere in the scene
-        add(Eigen::Vector3f(-0.3f + 0.05f * float(i - 20), 0.2f, 1.1f), test::descriptorAt(desc[size_t(i)], 80, 950u + unsigned(i)));
+        addSceneFeature(scene, Eigen::Vector3f(-0.3f + 0.05f * float(i - 20), 0.2f, 1.1f),
+                        test::descriptorAt(desc[size_t(i)], 80, 950u + unsigned(i)));
     scene.imageSize = {640, 480};
 
     Recognition r = Recognizer(set, RecognitionParams{}).recognize(scene);
@@ -137,12 +136,8 @@ TEST(Recognizer, SizeCheckRefusesAMatchOfAnotherPhysicalSize) {
     addObject(set, "cup", 10, 32);
     set.sizes_px.assign(set.positions_m.size(), 8.f);  // 8 px at 0.65-0.75 m, focal 500: 1.0-1.2 cm
     SceneFeatures scene;
-    for (int i = 0; i < 2; ++i) {
-        Eigen::Vector3f q = pts[size_t(i)] + Eigen::Vector3f(0, 0, 1.0f);  // a metre further away
-        scene.positions_m.push_back(q);
-        scene.points.emplace_back(320 + 500 * q.x() / q.z(), 240 + 500 * q.y() / q.z());
-        scene.descriptors.push_back(test::descriptorAt(desc[size_t(i)], 50, 70u + unsigned(i)));
-    }
+    for (int i = 0; i < 2; ++i)  // a metre further away
+        addSceneFeature(scene, pts[size_t(i)] + Eigen::Vector3f(0, 0, 1.0f), test::descriptorAt(desc[size_t(i)], 50, 70u + unsigned(i)));
     // Feature 0 is 8 px seen at ~1.7 m: 2.7 cm, more than twice the size. Feature 1 is 3 px: 1.0 cm, the same.
     scene.sizes_m = {8.f * scene.positions_m[0].z() / 500.f, 3.f * scene.positions_m[1].z() / 500.f};
     Recognition r = Recognizer(set, RecognitionParams{}).recognize(scene);
