@@ -36,6 +36,19 @@ void addObject(db::ObjectFeatureSet& set, const std::string& name, int n, unsign
     }
 }
 
+// A mug (with its points and descriptors) and a cup of n features each.
+struct MugAndCup {
+    db::ObjectFeatureSet set;
+    std::vector<Eigen::Vector3f> pts;
+    std::vector<cv::Mat> desc;
+};
+MugAndCup mugAndCup(int n, unsigned seed) {
+    MugAndCup m;
+    addObject(m.set, "mug", n, seed, &m.pts, &m.desc);
+    addObject(m.set, "cup", n, seed + 1);
+    return m;
+}
+
 // A scene feature at q (left camera frame, focal 500 px) with descriptor d.
 void addSceneFeature(SceneFeatures& scene, const Eigen::Vector3f& q, const cv::Mat& d) {
     scene.positions_m.push_back(q);
@@ -46,11 +59,7 @@ void addSceneFeature(SceneFeatures& scene, const Eigen::Vector3f& q, const cv::M
 }  // namespace
 
 TEST(Recognizer, RigidCheckRecoversThePoseAmongOutliers) {
-    db::ObjectFeatureSet set;
-    std::vector<Eigen::Vector3f> pts;
-    std::vector<cv::Mat> desc;
-    addObject(set, "mug", 30, 1, &pts, &desc);
-    addObject(set, "cup", 30, 2);
+    auto [set, pts, desc] = mugAndCup(30, 1);
     Recognizer rec(set, RecognitionParams{});
     // The mug moved: 20 degrees about y and 5 cm to the right; 10 of its points seen again, plus
     // 40 unrelated scene features.
@@ -84,11 +93,7 @@ TEST(Recognizer, RigidCheckRecoversThePoseAmongOutliers) {
 // and not top-down matched (the recognizer's answer keeps the ratio test's word for it: a second
 // mug may stand there).
 TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
-    db::ObjectFeatureSet set;
-    std::vector<Eigen::Vector3f> pts;
-    std::vector<cv::Mat> desc;
-    addObject(set, "mug", 30, 21, &pts, &desc);
-    addObject(set, "cup", 30, 22);
+    auto [set, pts, desc] = mugAndCup(30, 21);
     // The bowl has look-alikes of the mug's points 10..19 (printed with the same pattern).
     set.objectNames.push_back("bowl");
     for (int i = 10; i < 20; ++i) {
@@ -129,11 +134,7 @@ TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
 // A scene feature that looks like a mug feature but is twice its physical size (a poster of the
 // mug's print across the room, say) is no match; with the check off it is.
 TEST(Recognizer, SizeCheckRefusesAMatchOfAnotherPhysicalSize) {
-    db::ObjectFeatureSet set;
-    std::vector<Eigen::Vector3f> pts;
-    std::vector<cv::Mat> desc;
-    addObject(set, "mug", 10, 31, &pts, &desc);
-    addObject(set, "cup", 10, 32);
+    auto [set, pts, desc] = mugAndCup(10, 31);
     set.sizes_px.assign(set.positions_m.size(), 8.f);  // 8 px at 0.65-0.75 m, focal 500: 1.0-1.2 cm
     SceneFeatures scene;
     for (int i = 0; i < 2; ++i)  // a metre further away
@@ -156,11 +157,7 @@ TEST(Recognizer, SizeCheckRefusesAMatchOfAnotherPhysicalSize) {
 }
 
 TEST(Recognizer, FewMatchesAreRejectedWithTheReason) {
-    db::ObjectFeatureSet set;
-    std::vector<Eigen::Vector3f> pts;
-    std::vector<cv::Mat> desc;
-    addObject(set, "mug", 10, 3, &pts, &desc);
-    addObject(set, "cup", 10, 4);
+    auto [set, pts, desc] = mugAndCup(10, 3);
     Recognizer rec(set, RecognitionParams{});
     SceneFeatures scene;
     for (int i = 0; i < 2; ++i) {
