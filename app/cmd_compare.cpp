@@ -19,11 +19,9 @@ namespace {
 
 // Every scene feature of every test image, for each database: what the labels say it is, its
 // nearest database feature and the recognizer's answers (for finding where recognition fails).
-void writeMatchesCsv(const std::string& path, const std::vector<std::string>& names,
+void writeMatchesCsv(std::ofstream& out, const std::vector<std::string>& names,
                      const std::vector<std::unique_ptr<db::ObjectDatabase>>& dbs, const std::vector<TestFrame>& frames,
                      const RecognitionParams& params) {
-    std::ofstream out(path);
-    if (!out) throw Error("cannot write " + path);
     out << "database,image,feature,x_px,y_px,z_m,truth,on_arm,object_distance_px,nearest_object,nearest_view,"
            "nearest_distance,nearest_ratio,size_m,nearest_size_m,ratio_match,inlier_of,recognized\n";
     for (size_t d = 0; d < dbs.size(); ++d) {
@@ -60,18 +58,22 @@ int runCompare(int argc, char** argv) {
     // Open everything first: a bad file is reported before any work is done.
     std::vector<std::unique_ptr<db::ObjectDatabase>> open;
     for (const auto& p : dbs) open.push_back(std::make_unique<db::ObjectDatabase>(p, db::ObjectDatabase::Access::ReadOnly));
+    std::optional<std::ofstream> csv, matches;  // opened before the work: a bad path fails at once
+    if (args.has("csv")) {
+        csv.emplace(args.require("csv"));
+        if (!*csv) throw Error("cannot write " + args.require("csv"));
+        *csv << "database,object,features,matched_right,matched_wrong,detected_fraction,images,detected_in\n";
+    }
+    if (args.has("matches")) {
+        matches.emplace(args.require("matches"));
+        if (!*matches) throw Error("cannot write " + args.require("matches"));
+    }
     std::vector<TestFrame> frames = loadTestSet(testsetPath, settings.sift, settings.stereo, [](size_t done, size_t total) {
         progress("compare: test image " + std::to_string(done) + "/" + std::to_string(total));
     });
     progressDone();
 
     nlohmann::json results = nlohmann::json::array();
-    std::optional<std::ofstream> csv;
-    if (args.has("csv")) {
-        csv.emplace(args.require("csv"));
-        if (!*csv) throw Error("cannot write " + args.require("csv"));
-        *csv << "database,object,features,matched_right,matched_wrong,detected_fraction,images,detected_in\n";
-    }
     for (size_t i = 0; i < open.size(); ++i) {
         DatabaseScore d = scoreDatabase(*open[i], frames, settings.recog, args.has("curve"));
         d.path = dbs[i];
@@ -86,7 +88,7 @@ int runCompare(int argc, char** argv) {
                      << o.matchedWrong << ',' << (o.features ? double(o.matchedRight) / o.features : 0.0) << ','
                      << o.images << ',' << o.detectedIn << '\n';
     }
-    if (args.has("matches")) writeMatchesCsv(args.require("matches"), dbs, open, frames, settings.recog);
+    if (matches) writeMatchesCsv(*matches, dbs, open, frames, settings.recog);
     writeJson({{"testset", testsetPath}, {"test_images", frames.size()}, {"databases", results}}, jsonPath);
     return 0;
 }

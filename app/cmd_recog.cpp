@@ -6,7 +6,7 @@
 #include "core/calibration.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
-#include "core/recog/recognizer.h"
+#include "core/recog/stereo_scene.h"
 #include "core/sift_features.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -149,9 +149,7 @@ int runRecognize(int argc, char** argv) {
         cv::Mat l, r;
         calib.rectify(left, right, l, r);
         StereoFeatureSet set = StereoFeatureExtractor(settings.sift, settings.stereo, calib).process(l, r);
-        for (const auto& f : set.features)
-            scene.points.push_back(f.left.pt), scene.positions_m.push_back(f.position_m.cast<float>());
-        scene.descriptors = set.descriptors;
+        scene = stereoScene(set, calib.fx(), l.size());
         shown = l;
     }
     scene.imageSize = shown.size();

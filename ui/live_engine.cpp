@@ -5,7 +5,7 @@
 #include "hw/settings.h"
 #include "hw/sim/sim_rig.h"
 #include "core/db/object_database.h"
-#include "core/recog/recognizer.h"
+#include "core/recog/stereo_scene.h"
 #include "hw/recording.h"
 #include "hw/sim/sim_session.h"
 #include "hw/source_spec.h"
@@ -311,11 +311,7 @@ void LiveEngine::loop(QString recognitionDatabase) {
             if (database) {
                 // Rebuilt only when the database changed (a teaching session elsewhere).
                 const Recognizer& rec = recognizers.get(*database);
-                SceneFeatures scene;
-                for (const auto& f : set.features)
-                    scene.points.push_back(f.left.pt), scene.positions_m.push_back(f.position_m.cast<float>());
-                scene.descriptors = set.descriptors;
-                scene.imageSize = frame->left.size();
+                SceneFeatures scene = stereoScene(set, src.calibration().fx(), frame->left.size());
                 Recognition r = rec.recognize(scene);
                 for (const auto& d : r.detections) {
                     LiveDetection ld;

@@ -92,8 +92,8 @@ private:
     std::unique_ptr<cv::flann::Index> index_;
     cv::Mat indexed_;     // what index_ searches: the objects' descriptors, then the negatives
     int objectRows_ = 0;
-    std::map<int64_t, std::vector<int>> rowsOfView_;
-    std::vector<float> sizes_m_;  // per object row: physical size, 0 unknown  // learned view (after recog.object_frame) -> its rows
+    std::map<int64_t, std::vector<int>> rowsOfView_;  // learned view (after recog.object_frame) -> its rows
+    std::vector<float> sizes_m_;                      // per object row: physical size, 0 unknown
 };
 
 // A recognizer for a database, rebuilt only when the database's revision changes.

@@ -1,9 +1,8 @@
 #include "core/recog/test_set.h"
 
-#include "core/recog/feature_size.h"
-
 #include "core/calibration.h"
 #include "core/error.h"
+#include "core/recog/stereo_scene.h"
 #include "core/teach/descriptor.h"
 
 #include <opencv2/core.hpp>
@@ -33,11 +32,7 @@ TestFrame prepareTestFrame(const db::TestImage& image, const SiftParams& sift, c
         StereoCalibration calib = StereoCalibration::rectified(image.left.size(), j["fx"], j.value("fy", j["fx"].get<double>()),
                                                                j["cx"], j["cy"], j["baseline_m"]);
         StereoFeatureSet set = StereoFeatureExtractor(sift, stereo, calib).process(image.left, image.right);
-        for (const auto& s : set.features) {
-            f.scene.points.push_back(s.left.pt), f.scene.positions_m.push_back(s.position_m.cast<float>());
-            f.scene.sizes_m.push_back(physicalSize(s.left.size, float(s.position_m.z()), calib.fx()));
-        }
-        f.scene.descriptors = set.descriptors;
+        f.scene = stereoScene(set, calib.fx(), image.left.size());
     } else {
         ImageFeatures im = SiftExtractor(sift).extract(image.left);
         for (const auto& k : im.keypoints) f.scene.points.push_back(k.pt);

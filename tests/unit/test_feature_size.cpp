@@ -1,5 +1,6 @@
 // The physical size of a feature, with each snapshot's focal length read off its own features.
 #include "core/recog/feature_size.h"
+#include "core/recog/stereo_scene.h"
 
 #include <gtest/gtest.h>
 
@@ -38,4 +39,22 @@ TEST(FeatureSize, UnknownWhereThereIsNoDepthOrTooLittleSpread) {
     for (float v : physicalSizes(set)) EXPECT_EQ(v, 0.f);  // one feature each: no focal length
     set.sizes_px.clear();
     EXPECT_EQ(physicalSizes(set), std::vector<float>(3, 0.f));  // no sizes stored
+}
+
+// A stereo frame as recognition sees it: every feature with its physical size, so the size check
+// works the same in `heft recognize`, the test sets and the live view.
+TEST(FeatureSize, StereoSceneCarriesEachFeaturesPhysicalSize) {
+    StereoFeatureSet set;
+    for (int k = 0; k < 3; ++k) {
+        StereoFeature f;
+        f.left = cv::KeyPoint(100.f + 10.f * float(k), 50.f, 4.f + float(k));
+        f.position_m = Eigen::Vector3d(0, 0, 0.5 + 0.25 * k);
+        set.features.push_back(f);
+    }
+    set.descriptors = cv::Mat::zeros(3, 128, CV_32F);
+    SceneFeatures scene = stereoScene(set, 500, {640, 480});
+    ASSERT_EQ(scene.sizes_m.size(), 3u);
+    ASSERT_EQ(scene.positions_m.size(), 3u);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(scene.sizes_m[size_t(k)], (4 + k) * (0.5 + 0.25 * k) / 500, 1e-7);
+    EXPECT_EQ(scene.imageSize, cv::Size(640, 480));
 }

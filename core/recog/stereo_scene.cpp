@@ -1,0 +1,22 @@
+#include "core/recog/stereo_scene.h"
+
+#include "core/recog/feature_size.h"
+
+namespace heft {
+
+SceneFeatures stereoScene(const StereoFeatureSet& set, double focal_px, cv::Size imageSize) {
+    SceneFeatures scene;
+    scene.points.reserve(set.features.size());
+    scene.positions_m.reserve(set.features.size());
+    scene.sizes_m.reserve(set.features.size());
+    for (const auto& f : set.features) {
+        scene.points.push_back(f.left.pt);
+        scene.positions_m.push_back(f.position_m.cast<float>());
+        scene.sizes_m.push_back(physicalSize(f.left.size, float(f.position_m.z()), focal_px));
+    }
+    scene.descriptors = set.descriptors;
+    scene.imageSize = imageSize;
+    return scene;
+}
+
+}  // namespace heft
