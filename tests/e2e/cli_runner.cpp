@@ -1,10 +1,11 @@
 #include "cli_runner.h"
 
+#include "../support/scratch.h"
+
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 namespace heft::test {
@@ -61,10 +62,7 @@ nlohmann::json readJson(const std::filesystem::path& p) {
 }
 
 std::filesystem::path scratch(const std::string& name) {
-    static std::mt19937 rng(std::random_device{}());
-    auto dir = std::filesystem::temp_directory_path() / ("heft-e2e-" + name + "-" + std::to_string(rng()));
-    std::filesystem::create_directories(dir);
-    return dir;
+    return ScratchFolders::instance().make("heft-e2e-", name);
 }
 
 std::filesystem::path shared(const std::string& relative) { return std::filesystem::path(HEFT_SHARED_DATA) / relative; }

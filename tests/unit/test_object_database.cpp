@@ -5,6 +5,7 @@
 #include "core/db/schema.h"
 #include "core/error.h"
 #include "teach_fixtures.h"
+#include "test_support.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -20,8 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path scratchDb(const std::string& name) {
-    fs::path dir = fs::temp_directory_path() / ("heft-db-test-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
+    static const fs::path dir = heft::test::scratchDir("db");
     fs::path p = dir / (name + ".heftdb");
     for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
     return p;

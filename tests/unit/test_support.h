@@ -1,10 +1,11 @@
 #pragma once
 // Small helpers shared by the unit tests.
+#include "../support/scratch.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 
 namespace heft::test {
@@ -13,13 +14,9 @@ inline std::filesystem::path sharedData(const std::string& relative) {
     return std::filesystem::path(HEFT_SHARED_DATA) / relative;
 }
 
-// A fresh, empty folder under the system temp directory.
+// A fresh, empty folder under the system temp directory, removed when the test process ends.
 inline std::filesystem::path scratchDir(const std::string& name) {
-    auto dir = std::filesystem::temp_directory_path() /
-               ("heft-test-" + name + "-" + std::to_string(std::random_device{}()));
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    return dir;
+    return ScratchFolders::instance().make("heft-test-", name);
 }
 
 inline void writeText(const std::filesystem::path& p, const std::string& text) {
