@@ -1,10 +1,11 @@
-// stereo-match, stereo-eval, stereo-thresholds: Algorithm 1 on a pair, over a recording, and the
-// paper's threshold study.
+// stereo-match, stereo-eval, stereo-thresholds, track-thresholds: Algorithm 1 on a pair, over a
+// recording, and the paper's threshold studies (Figure 3 for stereo pairs, Figure 4 for tracking).
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
 #include "core/error.h"
 #include "core/eval/scorer.h"
+#include "core/eval/track_drift.h"
 #include "hw/recording.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -253,6 +254,93 @@ int runStereoThresholds(int argc, char** argv) {
               << " deg (threshold mean+3sd = " << ori.mean + 3 * ori.sd << "), 90% of descriptor distances below "
               << percentile(samples.correspondingDescriptor, 0.9) << "; random pairs " << rnd.mean << " +- " << rnd.sd
               << '\n';
+    return 0;
+}
+
+int runTrackThresholds(int argc, char** argv) {
+    Args args(argc, argv, 1, pipelineOptions({"recording", "json", "frames", "max-gap", "gap"}), {});
+    hw::Settings settings;
+    applySettings(settings, args);
+    std::string dir = args.require("recording"), jsonPath = args.require("json");
+    int maxFrames = args.getInt("frames", 0), maxGap = args.getInt("max-gap", 30), gap = args.getInt("gap", 3);
+    if (maxGap < 1) throw Error("--max-gap must be at least 1 frame");
+    if (gap < 1 || gap > maxGap) throw Error("--gap must be between 1 and --max-gap (" + std::to_string(maxGap) + ")");
+    hw::RecordingSource rec(dir);
+    if (!rec.hasGroundTruth()) throw Error(dir + ": the recording has no ground truth (gt/surfaces.csv)");
+    const hw::RecordingMeta& meta = rec.meta();
+    StereoFeatureExtractor extractor(settings.sift, settings.stereo, rec.calibration());
+    eval::TrackDrift drift(maxGap);
+    int frames = 0, withArm = 0;
+    while (auto frame = rec.next()) {
+        if (frame->arm) {
+            ++withArm;
+            Eigen::Vector3d gripper_c = meta.R_cw * frame->arm->position_m + meta.t_cw;
+            drift.addFrame(extractor.process(frame->left, frame->right), *rec.groundTruth(), *rec.surfaces(),
+                           rec.calibration(), gripper_c);
+        }
+        ++frames;
+        progress("track-thresholds: frame " + std::to_string(frames) + "/" + std::to_string(rec.frameCount()));
+        if (maxFrames > 0 && frames >= maxFrames) break;
+    }
+    progressDone();
+    if (withArm == 0) throw Error(dir + ": no frame reports the arm's position (frames.csv arm_x..); the study follows the held object");
+    if (drift.heldFeatures() == 0)
+        throw Error(dir + ": no stereo feature lies on a held object; record a session with an object (sim.object)");
+    // OpenCV gives one location several orientations: where a point's twin of the same orientation
+    // was not detected, the pair found is a sibling of another orientation, hundreds of units away.
+    // Those outliers swamp a plain mean + 3 sd, so the spread is the robust one (1.4826 x MAD).
+    auto robust = [](const std::vector<float>& v) {
+        double med = percentile(v, 0.5);
+        std::vector<float> dev;
+        for (float x : v) dev.push_back(std::abs(x - float(med)));
+        return std::pair{med, 1.4826 * percentile(dev, 0.5)};
+    };
+    nlohmann::json perGap = nlohmann::json::array();
+    for (int k = 1; k <= drift.maxGap(); ++k) {
+        const auto& dv = drift.descriptorDistances()[size_t(k - 1)];
+        const auto& ov = drift.orientationDifferences()[size_t(k - 1)];
+        Distribution d = describe(dv), o = describe(ov);
+        auto [dMed, dSd] = robust(dv);
+        auto [oMed, oSd] = robust(ov);
+        perGap.push_back({{"gap_frames", k}, {"pairs", d.n}, {"descriptor_mean", d.mean}, {"descriptor_sd", d.sd},
+                          {"descriptor_median", dMed}, {"descriptor_robust_sd", dSd},
+                          {"descriptor_p90", percentile(dv, 0.9)}, {"descriptor_p95", percentile(dv, 0.95)}, {"orientation_mean_deg", o.mean},
+                          {"orientation_sd_deg", o.sd}, {"orientation_median_deg", oMed},
+                          {"orientation_robust_sd_deg", oSd}, {"orientation_p90_deg", percentile(ov, 0.9)},
+                          {"orientation_p95_deg", percentile(ov, 0.95)}});
+    }
+    const auto& dAt = drift.descriptorDistances()[size_t(gap - 1)];
+    const auto& oAt = drift.orientationDifferences()[size_t(gap - 1)];
+    auto [dMed, dSd] = robust(dAt);
+    auto [oMed, oSd] = robust(oAt);
+    double dSuggest = dMed + 3 * dSd, oSuggest = oMed + 3 * oSd;
+    size_t pairs = dAt.size();
+    auto fractionWithin = [](const std::vector<float>& v, double t) {
+        return v.empty() ? 0.0 : double(std::count_if(v.begin(), v.end(), [t](float x) { return x <= t; })) / double(v.size());
+    };
+    const TrackerParams& tp = settings.tracker;
+    nlohmann::json doc;
+    doc["recording"] = dir;
+    doc["frames"] = frames;
+    doc["frame_rate_hz"] = rec.frameRate_hz();
+    doc["arm_speed_mps"] = meta.armSpeed_mps;
+    doc["held_features"] = drift.heldFeatures();
+    doc["figure4"] = std::move(perGap);
+    doc["gap_frames"] = gap;
+    doc["suggested"] = {{"descriptor_threshold", dSuggest}, {"orientation_threshold_deg", oSuggest},
+                        {"fraction_within_descriptor", fractionWithin(dAt, dSuggest)},
+                        {"fraction_within_orientation", fractionWithin(oAt, oSuggest)},
+                        {"rule", "median + 3 robust sd at the gap (the paper's mean + 3 sd 'after 3 frames')"}};
+    doc["current"] = {{"descriptor_threshold", tp.descriptor_threshold},
+                      {"orientation_threshold_deg", tp.orientation_threshold_deg},
+                      {"fraction_within_descriptor", fractionWithin(dAt, tp.descriptor_threshold)},
+                      {"fraction_within_orientation", fractionWithin(oAt, tp.orientation_threshold_deg)}};
+    doc["paper"] = {{"descriptor_mean", 100.0}, {"descriptor_sd", 50.0}, {"orientation_mean_deg", 1.3},
+                    {"orientation_sd_deg", 1.2}, {"descriptor_threshold", 250.0}, {"orientation_threshold_deg", 5.0}};
+    writeJson(doc, jsonPath);
+    std::cout << pairs << " pairs " << gap << " frames apart on the held object: descriptor " << dMed << " +- " << dSd
+              << " (threshold " << dSuggest << "), orientation " << oMed << " +- " << oSd << " deg (threshold " << oSuggest
+              << " deg; median +- robust sd); paper 100 +- 50 and 1.3 +- 1.2 deg: 250 and 5 deg\n";
     return 0;
 }
 

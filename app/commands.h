@@ -19,6 +19,7 @@ int runParams(int argc, char** argv);
 int runStereoMatch(int argc, char** argv);
 int runStereoEval(int argc, char** argv);
 int runStereoThresholds(int argc, char** argv);
+int runTrackThresholds(int argc, char** argv);
 int runSimRecord(int argc, char** argv);
 int runDemo(int argc, char** argv);
 int runTrainArm(int argc, char** argv);

@@ -6,6 +6,7 @@ add_library(heft_core STATIC
   sift_features.cpp
   stereo_matcher.cpp
   eval/scorer.cpp
+  eval/track_drift.cpp
   eval/feature_counts.cpp
   teach/trajectory_tracker.cpp
   teach/snapshot.cpp

@@ -10,6 +10,7 @@ class GroundTruthKey {
 private:
     GroundTruthKey() = default;
     friend class Scorer;
+    friend class TrackDrift;
 };
 
 }  // namespace heft::eval

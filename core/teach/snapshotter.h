@@ -5,9 +5,12 @@
 //
 // The unit of time: frames, with ArmSpeed in metres per frame. In seconds, "- 1" would be longer
 // than the whole 5-frame interval at any frame rate above 5 Hz, the threshold would be negative
-// and every static background feature would be snapshotted. In frames the rule asks a trajectory
-// to have moved as far as the arm moves in all but one frame of the interval, which leaves a
-// frame of slack for a feature first seen a frame late, at any frame rate.
+// and every static background feature would be snapshotted. In frames, the slack is how many of
+// the interval's frames of motion a trajectory may miss. The default is two: with one, a feature
+// first seen a frame late sits exactly at the threshold (half of them fall below it by stereo
+// noise), and where the square path turns within the interval the gripper's displacement over five
+// frames is 3.5 frames of motion, so a snapshot there lost most of the object. Static background
+// still moves by nothing (3 frames of motion are 6.7 cm at the teaching rate).
 #include "core/params.h"
 #include "core/teach/trajectory_tracker.h"
 
@@ -17,7 +20,7 @@ namespace heft {
 
 #define HEFT_SNAPSHOT_PARAMS(X)                                                                  \
     X(int, interval_frames, 5, "frames", "A snapshot every this many frames (paper: 5)")         \
-    X(double, slack_frames, 1.0, "frames", "The '- 1' of the rule: frames of motion not required") \
+    X(double, slack_frames, 2.0, "frames", "The '- 1' of the rule: frames of motion not required") \
     X(int, max_head_age_frames, 0, "frames", "Only trajectories seen this recently take part (0: this frame)") \
     X(int, image_quality, 85, "1", "JPEG quality of the left image kept with each snapshot, for review (0: keep none)")
 

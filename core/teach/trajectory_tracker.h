@@ -6,6 +6,13 @@
 // in this frame has DetectTime = CurTime and takes no second feature of the frame (as in the
 // paper's sequential insertion). A uniform 3D grid whose cell is the largest possible search
 // radius makes each insertion look at 27 cells, not at every trajectory.
+//
+// The thresholds: the paper set mean + 3 sd of its Figure 4 drift (100 +- 50, 1.3 +- 1.2 deg after
+// 3 frames: 250 and 5 deg). `heft track-thresholds` measures the same drift on the simulated rig
+// and finds the paper's figures (98 +- 56, 1.25 +- 1.5 deg), but the tails are heavier than a
+// Gaussian's: 5 deg keeps only 85% of true one-frame links, so a feature survives the four links
+// a snapshot needs a third of the time. The defaults keep 95% of them (one frame apart: 275 and
+// 9.1 deg), still far below unrelated features (540 +- 58) within the 3D gate.
 #include "core/params.h"
 #include "core/teach/trajectory.h"
 
@@ -20,8 +27,10 @@ namespace heft {
       "ArmSpeed of eq. 1 and of the snapshot rule: the fastest the held object moves (0: the arm's commanded speed)") \
     X(double, position_tolerance_m, 0.01, "m",                                                                  \
       "Added to eq. 1's radius: the stereo triangulation noise of a feature (paper: 0)")      \
-    X(double, orientation_threshold_deg, 5.0, "deg", "oriThreshold (paper: 1.3 + 3 x 1.2 after 3 frames)")     \
-    X(double, descriptor_threshold, 250.0, "SIFT units", "ftrVecThreshold (paper: 100 + 3 x 50 after 3 frames)") \
+    X(double, orientation_threshold_deg, 10.0, "deg",                                                          \
+      "oriThreshold: above 95% of one-frame drift on the held object (heft track-thresholds: 9.1; paper: 5)")   \
+    X(double, descriptor_threshold, 300.0, "SIFT units",                                                        \
+      "ftrVecThreshold: above 95% of one-frame drift on the held object (heft track-thresholds: 275; paper: 250)") \
     X(double, max_unseen_s, 1.0, "s", "A trajectory not extended for this long is retired (bounds memory)")    \
     X(int, path_window, 45, "frames", "3D positions kept per trajectory for the path comparison")
 

@@ -1,4 +1,4 @@
-// sim-record, stereo-eval, stereo-thresholds, demo and params, end to end.
+// sim-record, stereo-eval, stereo-thresholds, track-thresholds, demo and params, end to end.
 #include "cli_runner.h"
 
 #include <gtest/gtest.h>
@@ -65,6 +65,35 @@ TEST(CliSim, ThresholdStudySeparatesCorrespondingFromRandomPairs) {
     EXPECT_LT(j["descriptor"]["corresponding_mean"].get<double>(), 250);
     EXPECT_GT(j["descriptor"]["random_mean"].get<double>(), 450);  // paper: 534 +- 65
     EXPECT_EQ(j["figure3"]["corresponding"].size(), 29u);          // 0, 25, ..., 700
+}
+
+// Figure 4: the held object's features drift more the more frames lie between them, and on the
+// simulated rig as much as on the paper's camera (100 +- 50, 1.3 +- 1.2 deg after 3 frames).
+TEST(CliSim, TrackThresholdStudyMeasuresTheDriftOfTheHeldObject) {
+    auto dir = scratch("track-thresholds") / "rec";
+    auto rec = runHeft({"record", "--source", "sim", "--frames", "16", "--out", dir.string()});
+    ASSERT_EQ(rec.exitCode, 0) << rec.err;
+    auto out = dir.parent_path() / "t.json";
+    auto r = runHeft({"track-thresholds", "--recording", dir.string(), "--max-gap", "6", "--json", out.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto j = readJson(out);
+    ASSERT_EQ(j["figure4"].size(), 6u);
+    const auto& g1 = j["figure4"][0];
+    const auto& g3 = j["figure4"][2];
+    const auto& g6 = j["figure4"][5];
+    EXPECT_GT(g1["pairs"].get<int>(), 100);
+    EXPECT_LT(g1["descriptor_median"].get<double>(), g6["descriptor_median"].get<double>());
+    EXPECT_LT(g3["descriptor_median"].get<double>(), 200);
+    EXPECT_LT(g3["orientation_median_deg"].get<double>(), 4);
+    EXPECT_GT(j["suggested"]["descriptor_threshold"].get<double>(), g3["descriptor_median"].get<double>());
+    EXPECT_LT(j["suggested"]["descriptor_threshold"].get<double>(), 450);  // unrelated features: 540 +- 58
+    EXPECT_GT(j["current"]["fraction_within_descriptor"].get<double>(), 0.8);
+
+    auto bad = runHeft({"track-thresholds", "--recording", dir.string(), "--gap", "9", "--max-gap", "6", "--json",
+                        (dir.parent_path() / "u.json").string()});
+    EXPECT_NE(bad.exitCode, 0);
+    EXPECT_NE(bad.err.find("--gap"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(dir.parent_path() / "u.json"));
 }
 
 TEST(CliSim, DemoRunsTheMainJob) {
