@@ -17,12 +17,15 @@ TEST(Snapshotter, EveryFifthFrame) {
     EXPECT_TRUE(s.due(10));
 }
 
-TEST(Snapshotter, ThresholdIsArmSpeedPerFrameTimesFramesLessOne) {
-    // 0.1 m/s at 10 Hz: 1 cm per frame; 5 frames since the last snapshot: 4 cm.
+TEST(Snapshotter, ThresholdIsArmSpeedPerFrameTimesFramesLessTheSlack) {
+    // 0.1 m/s at 10 Hz: 1 cm per frame; 5 frames since the last snapshot, 2 of slack: 3 cm.
     Snapshotter s({}, 0.1, 0.1);
-    EXPECT_NEAR(s.threshold_m(5), 0.04, 1e-12);
-    EXPECT_NEAR(s.threshold_m(1), 0.0, 1e-12);
+    EXPECT_NEAR(s.threshold_m(5), 0.03, 1e-12);
+    EXPECT_NEAR(s.threshold_m(2), 0.0, 1e-12);
     EXPECT_NEAR(s.threshold_m(0), 0.0, 1e-12);  // never negative
+    SnapshotParams one;
+    one.slack_frames = 1;  // the rule's "- 1" read as one frame
+    EXPECT_NEAR(Snapshotter(one, 0.1, 0.1).threshold_m(5), 0.04, 1e-12);
 }
 
 TEST(Snapshotter, OnlyTrajectoriesThatMovedEnoughAndAreFresh) {
@@ -35,7 +38,7 @@ TEST(Snapshotter, OnlyTrajectoriesThatMovedEnoughAndAreFresh) {
     for (int f = 0; f <= 5; ++f) {
         std::vector<heft::test::FeatureSpec> specs = {
             {{0.009 * f, 0, 1}, 0, descriptorAt(moving, 20, unsigned(10 + f))},  // 4.5 cm by frame 5
-            {{0.5 + 0.007 * f, 0, 1}, 0, descriptorAt(slow, 20, unsigned(20 + f))}};  // 3.5 cm
+            {{0.5 + 0.005 * f, 0, 1}, 0, descriptorAt(slow, 20, unsigned(20 + f))}};  // 2.5 cm of the 3 needed
         if (f < 4) specs.push_back({{-0.5 + 0.009 * f, 0, 1}, 0, descriptorAt(stale, 20, unsigned(30 + f))});
         tracker.update(featureSet(specs), f, f * 0.1);
     }

@@ -14,6 +14,7 @@ namespace {
 TrackerParams paperParams() {
     TrackerParams p;
     p.position_tolerance_m = 0;  // eq. 1 alone, so the radius is exactly ArmSpeed x dt
+    p.orientation_threshold_deg = 5, p.descriptor_threshold = 250;  // the paper's gates
     return p;
 }
 
