@@ -319,6 +319,10 @@ int runTrackThresholds(int argc, char** argv) {
         return v.empty() ? 0.0 : double(std::count_if(v.begin(), v.end(), [t](float x) { return x <= t; })) / double(v.size());
     };
     const TrackerParams& tp = settings.tracker;
+    // A link must pass both gates; the samples of one gap are pairs, index by index.
+    size_t both = 0;
+    for (size_t i = 0; i < dAt.size(); ++i)
+        both += dAt[i] <= tp.descriptor_threshold && oAt[i] <= tp.orientation_threshold_deg;
     nlohmann::json doc;
     doc["recording"] = dir;
     doc["frames"] = frames;
@@ -334,7 +338,8 @@ int runTrackThresholds(int argc, char** argv) {
     doc["current"] = {{"descriptor_threshold", tp.descriptor_threshold},
                       {"orientation_threshold_deg", tp.orientation_threshold_deg},
                       {"fraction_within_descriptor", fractionWithin(dAt, tp.descriptor_threshold)},
-                      {"fraction_within_orientation", fractionWithin(oAt, tp.orientation_threshold_deg)}};
+                      {"fraction_within_orientation", fractionWithin(oAt, tp.orientation_threshold_deg)},
+                      {"fraction_within_both", pairs ? double(both) / double(pairs) : 0.0}};
     doc["paper"] = {{"descriptor_mean", 100.0}, {"descriptor_sd", 50.0}, {"orientation_mean_deg", 1.3},
                     {"orientation_sd_deg", 1.2}, {"descriptor_threshold", 250.0}, {"orientation_threshold_deg", 5.0}};
     writeJson(doc, jsonPath);

@@ -30,9 +30,9 @@ struct Snapshot;
     X(int, checks, 128, "count", "FLANN leaves searched per query (more: closer to exact)")             \
     X(int, neighbours, 24, "count", "Neighbours fetched per query to find the nearest of another point")  \
     X(double, same_point_distance, 250.0, "SIFT units",                                                   \
-      "Database features this close are copies of one point (the tracker's descriptor threshold)")     \
+      "Database features this close are copies of one point (the paper's tracking threshold, 100 + 3 x 50)")     \
     X(double, max_distance, 250.0, "SIFT units",                                                         \
-      "An arm match is also this close (the tracker's threshold: the same point seen again; 0: ratio only)") \
+      "An arm match is also this close (the paper's tracking threshold: the same point seen again; 0: ratio only)") \
     X(double, shape_radius_m, 0.03, "m",                                                                 \
       "A feature this close to where training saw the arm at the same pose is arm (0: descriptors only, as the paper)")
 

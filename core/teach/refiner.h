@@ -22,7 +22,7 @@ namespace heft {
     X(bool, enabled, false, "", "teach: refine every stored object against the others after teaching (Table 3)") \
     X(double, ratio, 0.8, "1", "Lowe's ratio for a feature common to two snapshots")                          \
     X(double, max_distance, 250.0, "SIFT units",                                                              \
-      "A common feature is also this close (the tracker's threshold; 0: the ratio alone, as the paper)")      \
+      "A common feature is also this close (the paper's tracking threshold; 0: the ratio alone, as the paper)")      \
     X(int, sampled_snapshots, 0, "count", "Snapshots of other objects compared with each snapshot (0: all)")  \
     X(int, min_objects, 1, "count", "Mark a feature only when it matches snapshots of this many other objects") \
     X(int, seed, 1, "", "Seed of the snapshot sampling")
