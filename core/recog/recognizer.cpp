@@ -51,6 +51,7 @@ double msSince(std::chrono::steady_clock::time_point t0) {
 
 // Below this many features an exact linear search is as fast as the KD-trees.
 constexpr int kLinearBelow = 4000;
+constexpr uint64_t kIndexSeed = 0x5eed2011u;  // any fixed value: the KD-trees of one database are always the same
 
 std::vector<double> reprojectionErrors(const cv::Mat& H, const std::vector<cv::Point2f>& src,
                                        const std::vector<cv::Point2f>& dst) {
@@ -79,10 +80,18 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
         cv::vconcat(set_.descriptors, set_.negatives, indexed_);
     else
         indexed_ = set_.descriptors;
-    if (indexed_.rows < kLinearBelow)
+    if (indexed_.rows < kLinearBelow) {
         index_ = std::make_unique<cv::flann::Index>(indexed_, cv::flann::LinearIndexParams());
-    else
+    } else {
+        // The randomised KD-trees draw from OpenCV's thread-wide RNG, whose state depends on all
+        // that ran before in the thread: the same database must give the same trees (and so the
+        // same approximate neighbours) in `heft experiment fig8` and in `heft compare` on its
+        // stored files. A fixed seed for the build, and the caller's RNG state given back.
+        cv::RNG caller = cv::theRNG();
+        cv::theRNG() = cv::RNG(kIndexSeed);
         index_ = std::make_unique<cv::flann::Index>(indexed_, cv::flann::KDTreeIndexParams(params_.kd_trees));
+        cv::theRNG() = caller;
+    }
 }
 
 Recognizer::~Recognizer() = default;

@@ -231,3 +231,22 @@ TEST(Recognizer, ArmFeaturesAreNegatives) {
     Recognition without = Recognizer(set, off).recognize(scene);
     EXPECT_EQ(without.matchedObject[0], 0);  // the mug, by Lowe's test against the cup alone
 }
+
+// The KD-trees are randomised: built from the same database, they must be the same whatever the
+// thread's OpenCV RNG went through before (fig8 in memory and compare on the stored files agree),
+// and the caller's RNG is left as it was.
+TEST(Recognizer, TheSameDatabaseGivesTheSameNeighboursInAnyProcessState) {
+    db::ObjectFeatureSet set;
+    for (int o = 0; o < 10; ++o) addObject(set, "object " + std::to_string(o), 500, unsigned(100 + o));
+    SceneFeatures scene;
+    for (int i = 0; i < 300; ++i) addSceneFeature(scene, {0, 0, 0.7f}, test::randomDescriptor(unsigned(90000 + i)));
+    cv::theRNG() = cv::RNG(1);
+    Recognition first = Recognizer(set, RecognitionParams{}).recognize(scene);
+    cv::theRNG() = cv::RNG(777);
+    cv::RNG expected = cv::theRNG();
+    Recognizer second(set, RecognitionParams{});
+    EXPECT_EQ(cv::theRNG().next(), expected.next()) << "the caller's RNG state was changed";
+    Recognition again = second.recognize(scene);
+    EXPECT_EQ(first.nearestRow, again.nearestRow);
+    EXPECT_EQ(first.nearestDistance, again.nearestDistance);
+}
