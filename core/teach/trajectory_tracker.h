@@ -10,9 +10,10 @@
 // The thresholds: the paper set mean + 3 sd of its Figure 4 drift (100 +- 50, 1.3 +- 1.2 deg after
 // 3 frames: 250 and 5 deg). `heft track-thresholds` measures the same drift on the simulated rig
 // and finds the paper's figures (98 +- 56, 1.25 +- 1.5 deg), but the tails are heavier than a
-// Gaussian's: 5 deg keeps only 85% of true one-frame links, so a feature survives the four links
-// a snapshot needs a third of the time. The defaults keep 95% of them (one frame apart: 275 and
-// 9.1 deg), still far below unrelated features (540 +- 58) within the 3D gate.
+// Gaussian's: the paper's gates pass 87% of true one-frame links, so a feature survives the four
+// links before a snapshot 57% of the time. The defaults pass 95% (81% over four links; the 95th
+// percentiles one frame apart are 275 and 9.1 deg), still far below unrelated features (540 +- 58),
+// and only within the 3D gate.
 #include "core/params.h"
 #include "core/teach/trajectory.h"
 
