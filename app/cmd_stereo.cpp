@@ -59,6 +59,20 @@ double percentile(std::vector<float> v, double q) {
     return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
 }
 
+// The share of samples at or below t.
+double fractionWithin(const std::vector<float>& v, double t) {
+    return v.empty() ? 0.0 : double(std::count_if(v.begin(), v.end(), [t](float x) { return x <= t; })) / double(v.size());
+}
+
+// Median and robust sd (1.4826 x the median absolute deviation): a Gaussian's mean and sd, untouched
+// by a minority of outliers.
+std::pair<double, double> robustSpread(const std::vector<float>& v) {
+    double med = percentile(v, 0.5);
+    std::vector<float> dev;
+    for (float x : v) dev.push_back(std::abs(x - float(med)));
+    return {med, 1.4826 * percentile(dev, 0.5)};
+}
+
 // Percentage of pairs with a value below each threshold: the curves of the paper's Figure 3.
 nlohmann::json cumulative(const std::vector<float>& v, double step, double max) {
     nlohmann::json rows = nlohmann::json::array();
@@ -232,9 +246,6 @@ int runStereoThresholds(int argc, char** argv) {
     doc["frames"] = frames;
     doc["corresponding_pairs"] = ori.n;
     doc["random_pairs"] = rnd.n;
-    auto fractionWithin = [](const std::vector<float>& v, float t) {
-        return v.empty() ? 0.0 : double(std::count_if(v.begin(), v.end(), [t](float x) { return x <= t; })) / double(v.size());
-    };
     doc["orientation"] = {{"mean_deg", ori.mean}, {"sd_deg", ori.sd},
                           {"median_deg", percentile(samples.correspondingOrientation, 0.5)},
                           {"p90_deg", percentile(samples.correspondingOrientation, 0.9)},
@@ -288,20 +299,14 @@ int runTrackThresholds(int argc, char** argv) {
         throw Error(dir + ": no stereo feature lies on a held object; record a session with an object (sim.object)");
     // OpenCV gives one location several orientations: where a point's twin of the same orientation
     // was not detected, the pair found is a sibling of another orientation, hundreds of units away.
-    // Those outliers swamp a plain mean + 3 sd, so the spread is the robust one (1.4826 x MAD).
-    auto robust = [](const std::vector<float>& v) {
-        double med = percentile(v, 0.5);
-        std::vector<float> dev;
-        for (float x : v) dev.push_back(std::abs(x - float(med)));
-        return std::pair{med, 1.4826 * percentile(dev, 0.5)};
-    };
+    // Those outliers swamp a plain mean + 3 sd, so the spread is the robust one.
     nlohmann::json perGap = nlohmann::json::array();
     for (int k = 1; k <= drift.maxGap(); ++k) {
         const auto& dv = drift.descriptorDistances()[size_t(k - 1)];
         const auto& ov = drift.orientationDifferences()[size_t(k - 1)];
         Distribution d = describe(dv), o = describe(ov);
-        auto [dMed, dSd] = robust(dv);
-        auto [oMed, oSd] = robust(ov);
+        auto [dMed, dSd] = robustSpread(dv);
+        auto [oMed, oSd] = robustSpread(ov);
         perGap.push_back({{"gap_frames", k}, {"pairs", d.n}, {"descriptor_mean", d.mean}, {"descriptor_sd", d.sd},
                           {"descriptor_median", dMed}, {"descriptor_robust_sd", dSd},
                           {"descriptor_p90", percentile(dv, 0.9)}, {"descriptor_p95", percentile(dv, 0.95)}, {"orientation_mean_deg", o.mean},
@@ -311,13 +316,10 @@ int runTrackThresholds(int argc, char** argv) {
     }
     const auto& dAt = drift.descriptorDistances()[size_t(gap - 1)];
     const auto& oAt = drift.orientationDifferences()[size_t(gap - 1)];
-    auto [dMed, dSd] = robust(dAt);
-    auto [oMed, oSd] = robust(oAt);
+    auto [dMed, dSd] = robustSpread(dAt);
+    auto [oMed, oSd] = robustSpread(oAt);
     double dSuggest = dMed + 3 * dSd, oSuggest = oMed + 3 * oSd;
     size_t pairs = dAt.size();
-    auto fractionWithin = [](const std::vector<float>& v, double t) {
-        return v.empty() ? 0.0 : double(std::count_if(v.begin(), v.end(), [t](float x) { return x <= t; })) / double(v.size());
-    };
     const TrackerParams& tp = settings.tracker;
     // A link must pass both gates; the samples of one gap are pairs, index by index.
     size_t both = 0;
