@@ -13,6 +13,8 @@ add_executable(heft
   cmd_experiment.cpp
   cmd_db.cpp
   cmd_recog.cpp
+  cmd_recognize_eval.cpp
+  recognition_output.cpp
   cmd_fig8.cpp
   cmd_arm.cpp
   cmd_compare.cpp

@@ -3,6 +3,7 @@
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
+#include "app/recognition_output.h"
 #include "core/calibration.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
@@ -12,55 +13,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <cstdio>
 
 namespace heft::app {
 
 namespace {
-
-cv::Mat readImage(const std::string& path, int flags = cv::IMREAD_COLOR) {
-    cv::Mat m = cv::imread(path, flags);
-    if (m.empty()) throw Error(path + ": cannot read the image (missing, or not an image format OpenCV reads)");
-    return m;
-}
-
-nlohmann::json matrixJson(const cv::Mat& m) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < m.rows; ++r) {
-        nlohmann::json row = nlohmann::json::array();
-        for (int c = 0; c < m.cols; ++c) row.push_back(m.at<double>(r, c));
-        rows.push_back(row);
-    }
-    return rows;
-}
-
-nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene) {
-    nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"view_matches", d.viewMatches},
-                        {"inliers", d.inliers}, {"top_down_matches", d.topDownMatches}, {"view", d.view}};
-    if (!d.rejectedBecause.empty()) j["reason"] = d.rejectedBecause;
-    if (d.pose) {
-        Eigen::Matrix3d R = d.pose->linear();
-        Eigen::Vector3d t = d.pose->translation();
-        j["pose"] = {{"rotation", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
-                     {"translation_m", {t.x(), t.y(), t.z()}},
-                     {"position_m", {d.position_m->x(), d.position_m->y(), d.position_m->z()}}};
-    }
-    if (!d.homography.empty()) {
-        j["homography"] = matrixJson(d.homography);
-        nlohmann::json corners = nlohmann::json::array();
-        for (auto p : d.corners) corners.push_back({p.x, p.y});
-        j["corners"] = corners;
-    }
-    // Each inlier as [view x, view y, scene x, scene y].
-    nlohmann::json inliers = nlohmann::json::array();
-    for (size_t k = 0; k < d.inlierFeatures.size(); ++k) {
-        cv::Point2f s = scene.points[size_t(d.inlierFeatures[k])], v = d.inlierViewPoints[k];
-        inliers.push_back({v.x, v.y, s.x, s.y});
-    }
-    j["inlier_matches"] = inliers;
-    return j;
-}
 
 void draw(const std::string& path, cv::Mat image, const SceneFeatures& scene, const Recognition& r) {
     for (size_t i = 0; i < scene.points.size(); ++i)
@@ -88,7 +48,7 @@ int runLearnImage(int argc, char** argv) {
     applySettings(settings, args);
     std::string path = args.require("db"), name = args.require("name"), imagePath = args.require("image");
     if (name.empty()) throw Error("--name needs a name");
-    cv::Mat image = readImage(imagePath);
+    cv::Mat image = readImage(imagePath, cv::IMREAD_COLOR);
     cv::Mat mask;
     if (args.has("mask")) {
         mask = readImage(args.require("mask"), cv::IMREAD_GRAYSCALE);
@@ -129,22 +89,79 @@ int runLearnImage(int argc, char** argv) {
     return 0;
 }
 
+namespace {
+
+nlohmann::json recognitionJson(const Recognition& r, const SceneFeatures& scene) {
+    nlohmann::json doc = {{"scene_features", scene.points.size()}, {"detections", nlohmann::json::array()},
+                          {"rejected", nlohmann::json::array()},
+                          {"timings_ms", {{"match", r.match_ms}, {"geometry", r.geometry_ms}}}};
+    for (const auto& d : r.detections) doc["detections"].push_back(detectionJson(d, scene));
+    for (const auto& d : r.rejected) doc["rejected"].push_back(detectionJson(d, scene));
+    return doc;
+}
+
+void printRecognition(const std::string& prefix, const Recognition& r, const SceneFeatures& scene, bool withRejected) {
+    for (const auto& d : r.detections)
+        std::printf("%sdetected '%s': %d matches, %d inliers\n", prefix.c_str(), d.object.c_str(), d.matches, d.inliers);
+    if (withRejected)
+        for (const auto& d : r.rejected)
+            std::printf("%srejected '%s': %d matches (%s)\n", prefix.c_str(), d.object.c_str(), d.matches, d.rejectedBecause.c_str());
+    if (r.detections.empty()) std::printf("%sno object detected among %zu scene features\n", prefix.c_str(), scene.points.size());
+}
+
+// Every image file of a folder, by name.
+std::vector<std::filesystem::path> imagesIn(const std::string& dir) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) throw Error(dir + ": not a folder of images");
+    std::vector<std::filesystem::path> out;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+        if (e.is_regular_file() && cv::haveImageReader(e.path().string())) out.push_back(e.path());
+    std::sort(out.begin(), out.end());
+    if (out.empty()) throw Error(dir + ": no image that OpenCV reads");
+    return out;
+}
+
+// recognize --images DIR: the database indexed once, every image of the folder recognised.
+int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDatabase& database) {
+    auto files = imagesIn(args.require("images"));
+    std::string drawDir = args.get("draw", "");
+    if (!drawDir.empty()) std::filesystem::create_directories(drawDir);
+    Recognizer recognizer(database.objectFeatures(), settings.recog);
+    nlohmann::json images = nlohmann::json::array();
+    for (const auto& f : files) {
+        cv::Mat shown = readImage(f.string(), cv::IMREAD_COLOR);
+        SceneFeatures scene = imageSceneOf(shown, settings.sift);
+        Recognition r = recognizer.recognize(scene);
+        nlohmann::json j = recognitionJson(r, scene);
+        j["image"] = f.string();
+        images.push_back(std::move(j));
+        if (!drawDir.empty()) draw((std::filesystem::path(drawDir) / (f.stem().string() + ".jpg")).string(), shown.clone(), scene, r);
+        printRecognition(f.filename().string() + ": ", r, scene, false);
+    }
+    writeJson({{"database", args.require("db")}, {"objects_in_database", recognizer.objectNames().size()},
+               {"database_features", recognizer.featureCount()}, {"images", images}},
+              args.require("json"));
+    return 0;
+}
+
+}  // namespace
+
 int runRecognize(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"db", "image", "left", "right", "calib", "json", "draw"}), {});
+    Args args(argc, argv, 1, pipelineOptions({"db", "image", "images", "left", "right", "calib", "json", "draw"}), {});
     hw::Settings settings;
     applySettings(settings, args);
+    const int sources = int(args.has("image")) + int(args.has("images")) + int(args.has("left") || args.has("right"));
+    if (sources != 1) throw Error("give one of --image I, --images DIR, or --left L --right R --calib C");
+    args.require("json");
     db::ObjectDatabase database(args.require("db"), db::ObjectDatabase::Access::ReadOnly);
+    if (args.has("images")) return recognizeFolder(args, settings, database);
     SceneFeatures scene;
     cv::Mat shown;
-    if (args.has("image") == (args.has("left") || args.has("right")))
-        throw Error("give either --image I or --left L --right R --calib C");
     if (args.has("image")) {
-        shown = readImage(args.require("image"));
-        ImageFeatures f = SiftExtractor(settings.sift).extract(shown);
-        for (const auto& k : f.keypoints) scene.points.push_back(k.pt);
-        scene.descriptors = f.descriptors;
+        shown = readImage(args.require("image"), cv::IMREAD_COLOR);
+        scene = imageSceneOf(shown, settings.sift);
     } else {
-        cv::Mat left = readImage(args.require("left")), right = readImage(args.require("right"));
+        cv::Mat left = readImage(args.require("left"), cv::IMREAD_COLOR), right = readImage(args.require("right"), cv::IMREAD_COLOR);
         StereoCalibration calib = StereoCalibration::load(args.require("calib"), left.size());
         cv::Mat l, r;
         calib.rectify(left, right, l, r);
@@ -155,19 +172,13 @@ int runRecognize(int argc, char** argv) {
     scene.imageSize = shown.size();
     Recognizer recognizer(database.objectFeatures(), settings.recog);
     Recognition r = recognizer.recognize(scene);
-    nlohmann::json doc = {{"database", args.require("db")}, {"objects_in_database", recognizer.objectNames().size()},
-                          {"database_features", recognizer.featureCount()}, {"scene_features", scene.points.size()},
-                          {"detections", nlohmann::json::array()}, {"rejected", nlohmann::json::array()},
-                          {"timings_ms", {{"match", r.match_ms}, {"geometry", r.geometry_ms}}}};
-    for (const auto& d : r.detections) doc["detections"].push_back(detectionJson(d, scene));
-    for (const auto& d : r.rejected) doc["rejected"].push_back(detectionJson(d, scene));
+    nlohmann::json doc = recognitionJson(r, scene);
+    doc["database"] = args.require("db");
+    doc["objects_in_database"] = recognizer.objectNames().size();
+    doc["database_features"] = recognizer.featureCount();
     writeJson(doc, args.require("json"));
     if (args.has("draw")) draw(args.require("draw"), shown.clone(), scene, r);
-    for (const auto& d : r.detections)
-        std::printf("detected '%s': %d matches, %d inliers\n", d.object.c_str(), d.matches, d.inliers);
-    for (const auto& d : r.rejected)
-        std::printf("rejected '%s': %d matches (%s)\n", d.object.c_str(), d.matches, d.rejectedBecause.c_str());
-    if (r.detections.empty()) std::printf("no object detected among %zu scene features\n", scene.points.size());
+    printRecognition("", r, scene, true);
     return 0;
 }
 

@@ -29,6 +29,7 @@ int runGui(int argc, char** argv);
 int runDb(int argc, char** argv);
 int runLearnImage(int argc, char** argv);
 int runRecognize(int argc, char** argv);
+int runRecognizeEval(int argc, char** argv);
 int runCompare(int argc, char** argv);
 int runPaths(int argc, char** argv);
 int runLabels(int argc, char** argv);

@@ -14,6 +14,8 @@ void applySettings(hw::Settings& s, const Args& args) {
     if (args.has("mode")) reg.set("stereo.mode", args.get("mode", ""));
     for (const auto& a : args.assignments()) reg.setAssignment(a);
     s.stereo.validate();
+    s.sift.validate();
+    s.recog.validate();
 }
 
 std::set<std::string> pipelineOptions(std::set<std::string> more) {

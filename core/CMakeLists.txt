@@ -7,6 +7,7 @@ add_library(heft_core STATIC
   stereo_matcher.cpp
   eval/scorer.cpp
   eval/track_drift.cpp
+  eval/image_recognition_eval.cpp
   eval/feature_counts.cpp
   teach/trajectory_tracker.cpp
   teach/snapshot.cpp
@@ -26,6 +27,7 @@ add_library(heft_core STATIC
   recog/stereo_scene.cpp
   recog/object_frame.cpp
   recog/rigid_ransac.cpp
+  recog/verification.cpp
   recog/recognizer.cpp
   recog/test_set.cpp
   recog/comparison.cpp

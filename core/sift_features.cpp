@@ -5,6 +5,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <opencv2/core/utility.hpp>
 
@@ -13,6 +14,14 @@ namespace heft {
 void SiftParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_SIFT_PARAMS(HEFT_PARAM_BIND)
+}
+
+void SiftParams::validate() const {
+    if (max_features < 0) throw Error("sift.max_features must be 0 (all) or positive, got " + std::to_string(max_features));
+    if (octave_layers < 1) throw Error("sift.octave_layers must be at least 1, got " + std::to_string(octave_layers));
+    if (!(sigma > 0)) throw Error("sift.sigma must be positive, got " + paramToString(sigma));
+    if (max_image_side != 0 && max_image_side < 64)
+        throw Error("sift.max_image_side must be 0 (never downscale) or at least 64 px, got " + std::to_string(max_image_side));
 }
 
 ImageFeatures SiftExtractor::extract(const cv::Mat& image) const {
@@ -26,8 +35,20 @@ ImageFeatures SiftExtractor::extract(const cv::Mat& image) const {
     auto sift = cv::SIFT::create(params_.max_features, params_.octave_layers, params_.contrast_threshold,
                                  params_.edge_threshold, params_.sigma);
     ImageFeatures out;
+    const int longSide = std::max(grey.cols, grey.rows);
+    if (params_.max_image_side > 0 && longSide > params_.max_image_side) {
+        out.pixelScale = double(longSide) / params_.max_image_side;
+        cv::Mat small;
+        cv::resize(grey, small, cv::Size(), 1 / out.pixelScale, 1 / out.pixelScale, cv::INTER_AREA);
+        grey = small;
+    }
     sift->detectAndCompute(grey, cv::noArray(), out.keypoints, out.descriptors);
     if (out.descriptors.empty()) out.descriptors.create(0, 128, CV_32F);
+    if (out.pixelScale != 1) {
+        // Pixel centres: working pixel (x) covers original pixels around (x + 0.5) * s - 0.5.
+        const float s = float(out.pixelScale);
+        for (auto& k : out.keypoints) k.pt = (k.pt + cv::Point2f(0.5f, 0.5f)) * s - cv::Point2f(0.5f, 0.5f), k.size *= s;
+    }
     return out;
 }
 

@@ -16,16 +16,22 @@ namespace heft {
     X(double, contrast_threshold, 0.04, "1", "SIFT contrast threshold (Lowe: 0.04 for 3 layers)")  \
     X(double, edge_threshold, 10.0, "1", "SIFT edge (principal curvature ratio) threshold (Lowe: 10)") \
     X(double, sigma, 1.6, "px", "SIFT base blur of the first octave (Lowe: 1.6)")                  \
-    X(bool, parallel_pair, true, "", "Extract the left and right images on two threads")
+    X(bool, parallel_pair, true, "", "Extract the left and right images on two threads")             \
+    X(int, max_image_side, 1600, "px",                                                              \
+      "Working resolution: an image whose longer side exceeds this is downscaled (area averaging) before SIFT and " \
+      "its keypoints mapped back to the original pixels. A 12-50 Mpx photo gives tens of thousands of features, "  \
+      "mostly fine texture that a photo from another distance does not repeat, for ten times the time (0: never)")
 
 struct SiftParams {
     HEFT_SIFT_PARAMS(HEFT_PARAM_FIELD)
     void bind(ParamSet& set, const std::string& prefix = "sift.");
+    void validate() const;
 };
 
 struct ImageFeatures {
-    std::vector<cv::KeyPoint> keypoints;
+    std::vector<cv::KeyPoint> keypoints;  // in the original image's pixels
     cv::Mat descriptors;  // CV_32F, one 128-value row per keypoint
+    double pixelScale = 1;  // original pixels per pixel of the working resolution SIFT ran at (>= 1)
 };
 
 class SiftExtractor {

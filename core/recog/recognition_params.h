@@ -30,8 +30,25 @@ namespace heft {
     X(int, min_inliers, 3, "count",                                                                         \
       "Inliers of the rigid 3D check an object needs to be detected (three fix a pose; each match has passed the size check)") \
     X(int, min_homography_inliers, 5, "count", "Inliers of the homography check (four fit any homography)")  \
-    X(double, ransac_px, 3.0, "px", "Homography check: reprojection error of an inlier")                       \
-    X(double, model_px, 1.0, "px", "Homography check: the model is fitted to the matches within this error") \
+    X(double, ransac_px, 3.0, "px", "Homography check: reprojection error of an inlier, at the scene's working resolution (sift.max_image_side)") \
+    X(double, model_px, 1.0, "px", "Homography check: the model is fitted to the matches within this error (working resolution)") \
+    X(bool, one_to_one, true, "",                                                                           \
+      "Geometric checks count each scene location and each model location once (SIFT repeats a keypoint per orientation)") \
+    X(double, max_log_nfa, 0.0, "log10",                                                                     \
+      "Homography check: accepted when the number of false alarms (verification.h: how many detections this good " \
+      "chance alone would give) is at most 10^this (0: one, ORSA's choice)")                                  \
+    X(double, scale_tolerance, 2.0, "factor",                                                               \
+      "Homography check: an inlier's SIFT scale ratio (scene / model) agrees with the homography's local scale within this") \
+    X(double, max_anisotropy, 4.0, "factor",                                                                 \
+      "Homography check: the view may be stretched this much more one way than the other (a flat object at 75 deg: 3.9)") \
+    X(double, max_perspective, 4.0, "factor",                                                                \
+      "Homography check: the largest over the smallest local scale at the view's corners")                   \
+    X(double, max_scale, 16.0, "factor", "Homography check: the view appears at 1/this .. this times its learned size") \
+    X(double, min_outline_px, 24.0, "px", "Homography check: the outline's square root of area at the scene's working resolution") \
+    X(double, min_inside, 0.4, "1", "Homography check: fraction of the outline's area inside the scene image") \
+    X(double, max_overlap, 0.5, "1",                                                                         \
+      "Two detections whose outlines share more than this fraction of the smaller claim one region: the weaker is rejected") \
+    X(int, max_instances, 8, "count", "Instances of one object searched for in one image (each with its own outline)") \
     X(double, ransac_m, 0.02, "m",                                                                          \
       "Rigid 3D check: distance of an inlier after the transform (3 sd of stereo depth at 0.7 m: 0.5 px of disparity is 4 mm)") \
     X(int, ransac_iterations, 2000, "count", "RANSAC iterations of the rigid 3D check")                       \

@@ -17,7 +17,9 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <random>
+#include <set>
 
 namespace heft {
 
@@ -41,6 +43,14 @@ void RecognitionParams::validate() const {
     if (!(top_down_distance > 0)) throw Error("recog.top_down_distance must be positive, got " + paramToString(top_down_distance));
     if (ransac_iterations < 1 || kd_trees < 1 || checks < 1 || neighbours < 2)
         throw Error("recog.ransac_iterations, kd_trees, checks must be positive and recog.neighbours at least 2");
+    if (!(scale_tolerance >= 1)) throw Error("recog.scale_tolerance is a factor of at least 1, got " + paramToString(scale_tolerance));
+    if (!(max_anisotropy >= 1) || !(max_perspective >= 1) || !(max_scale > 1))
+        throw Error("recog.max_anisotropy and recog.max_perspective must be at least 1 and recog.max_scale above 1");
+    if (!(min_outline_px >= 0)) throw Error("recog.min_outline_px must be 0 or more, got " + paramToString(min_outline_px));
+    if (!(min_inside >= 0 && min_inside <= 1)) throw Error("recog.min_inside is a fraction in [0, 1], got " + paramToString(min_inside));
+    if (!(max_overlap > 0 && max_overlap <= 1)) throw Error("recog.max_overlap is a fraction in (0, 1], got " + paramToString(max_overlap));
+    if (max_instances < 1) throw Error("recog.max_instances must be at least 1, got " + std::to_string(max_instances));
+    if (!std::isfinite(max_log_nfa)) throw Error("recog.max_log_nfa must be a number");
 }
 
 namespace {
@@ -150,51 +160,79 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest,
     }
 }
 
-// The learned view with the most matches; the matches to it as (scene, database) index pairs.
-static std::vector<std::pair<int, int>> viewMatches(const std::vector<std::pair<int, int>>& all,
-                                                    const std::vector<int64_t>& snapshotOf, int rank,
-                                                    int64_t* view) {
+// The learned view with the most matches (rank 0; rank 1 the next ...) and the matches to it.
+static std::vector<Correspondence> viewMatches(const std::vector<Correspondence>& all,
+                                               const std::vector<int64_t>& snapshotOf, int rank, int64_t* view) {
     std::map<int64_t, int> counts;
-    for (auto [s, f] : all) ++counts[snapshotOf[size_t(f)]];
+    for (const auto& c : all) ++counts[snapshotOf[size_t(c.row)]];
     std::vector<std::pair<int, int64_t>> order;
     for (auto [v, c] : counts) order.emplace_back(c, v);
     std::sort(order.begin(), order.end(), [](auto a, auto b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
-    std::vector<std::pair<int, int>> out;
+    std::vector<Correspondence> out;
     if (size_t(rank) >= order.size()) return out;
     *view = order[size_t(rank)].second;
-    for (auto [s, f] : all)
-        if (snapshotOf[size_t(f)] == *view) out.emplace_back(s, f);
+    for (const auto& c : all)
+        if (snapshotOf[size_t(c.row)] == *view) out.push_back(c);
     return out;
 }
 
-void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<int>& nearest, Detection& d) const {
-    std::vector<std::pair<int, int>> all;
-    for (size_t i = 0; i < nearest.size(); ++i)
-        if (nearest[i] >= 0 && set_.objectOf[size_t(nearest[i])] == d.objectIndex) all.emplace_back(int(i), nearest[i]);
-    auto pairs = viewMatches(all, set_.snapshotOf, 0, &d.view);
+// The ratio test's matches to one object, one per scene location and model location.
+std::vector<Correspondence> Recognizer::objectMatches(const SceneFeatures& scene, const std::vector<int>& nearest,
+                                                      const Recognition& r, int object, bool needDepth) const {
+    std::vector<Correspondence> all;
+    for (size_t i = 0; i < nearest.size(); ++i) {
+        const int row = nearest[i];
+        if (row < 0 || set_.objectOf[size_t(row)] != object) continue;
+        if (needDepth && !(std::isfinite(set_.positions_m[size_t(row)].z()) && std::isfinite(scene.positions_m[i].z())))
+            continue;
+        all.push_back({int(i), row, r.nearestDistance[i]});
+    }
+    return params_.one_to_one ? oneToOne(std::move(all), scene.points, set_.keypoints, set_.snapshotOf, needDepth) : all;
+}
+
+void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<Correspondence>& pairs, int tests,
+                            Detection& d) const {
     d.viewMatches = int(pairs.size());
-    if (d.viewMatches < std::max(4, params_.min_matches)) {
-        d.rejectedBecause = "too few matches in one view (" + std::to_string(d.viewMatches) + " < " +
-                            std::to_string(std::max(4, params_.min_matches)) + ")";
+    const int need = std::max(4, params_.min_matches);
+    if (d.viewMatches < need) {
+        d.rejectedBecause = "too few matches in one view (" + std::to_string(d.viewMatches) + " < " + std::to_string(need) + ")";
         return;
     }
+    const double px = scene.pixelScale;  // the thresholds are in the scene's working pixels
     std::vector<cv::Point2f> src, dst;
-    for (auto [s, f] : pairs) src.push_back(set_.keypoints[size_t(f)]), dst.push_back(scene.points[size_t(s)]);
+    for (const auto& c : pairs) src.push_back(set_.keypoints[size_t(c.row)]), dst.push_back(scene.points[size_t(c.scene)]);
     // The model is found at the tight threshold by locally optimised RANSAC (graph-cut LO, SPRT):
     // a scene is rarely exactly one plane (or the lens not exactly a pinhole), and a loose model
     // bends to fit the misfitting part too. Inliers are then those within ransac_px.
     cv::Mat mask;
-    cv::Mat H = cv::findHomography(src, dst, cv::USAC_ACCURATE, params_.model_px, mask, 10000, 0.9999);
+    cv::Mat H = cv::findHomography(src, dst, cv::USAC_ACCURATE, params_.model_px * px, mask, 10000, 0.9999);
     if (H.empty()) {
         d.rejectedBecause = "no homography fits the matches";
         return;
     }
+    // An inlier lies where the homography puts it and has the size it predicts: SIFT's scale is
+    // covariant, and a chance match's scale ratio is anything.
+    const bool sizes = scene.sizes_px.size() == scene.points.size();
+    const double maxLogScale = std::log(params_.scale_tolerance);
     std::vector<double> e = reprojectionErrors(H, src, dst);
-    for (size_t i = 0; i < e.size(); ++i)
-        if (e[i] < params_.ransac_px) d.inlierFeatures.push_back(pairs[i].first), d.inlierViewPoints.push_back(src[i]);
+    // Closest first, so that of two scene features on one model point the one that fits is its inlier.
+    std::vector<size_t> order(e.size());
+    std::iota(order.begin(), order.end(), size_t(0));
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return e[a] < e[b]; });
+    std::set<std::pair<long, long>> modelUsed;
+    for (size_t i : order) {
+        if (!(e[i] < params_.ransac_px * px)) continue;
+        const std::pair<long, long> at{std::lround(src[i].x * 4.f), std::lround(src[i].y * 4.f)};
+        if (params_.one_to_one && !modelUsed.insert(at).second) continue;
+        const size_t row = size_t(pairs[i].row);
+        const float model = row < set_.sizes_px.size() ? set_.sizes_px[row] : 0.f;
+        const float seen = sizes ? scene.sizes_px[size_t(pairs[i].scene)] : 0.f;
+        if (model > 0 && seen > 0 && std::abs(std::log(seen / model / localScale(H, src[i]))) > maxLogScale) continue;
+        d.inlierFeatures.push_back(pairs[i].scene), d.inlierViewPoints.push_back(src[i]);
+    }
     d.inliers = int(d.inlierFeatures.size());
     d.homography = H;
-    cv::Size sz = set_.imageSizeOf[size_t(pairs[0].second)];
+    cv::Size sz = set_.imageSizeOf[size_t(pairs[0].row)];
     std::vector<cv::Point2f> corners{{0, 0}, {float(sz.width), 0}, {float(sz.width), float(sz.height)}, {0, float(sz.height)}};
     cv::perspectiveTransform(corners, d.corners, H);
     if (d.inliers < params_.min_homography_inliers) {
@@ -202,16 +240,70 @@ void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<int>& 
                             std::to_string(params_.min_homography_inliers) + ")";
         return;
     }
-    if (cv::determinant(H(cv::Rect(0, 0, 2, 2))) <= 0 || !cv::isContourConvex(d.corners))
-        d.rejectedBecause = "the homography folds the view over (not a physical pose)";
+    HomographyLimits limits{params_.max_anisotropy, params_.max_perspective, params_.max_scale, params_.min_outline_px,
+                            params_.min_inside};
+    d.rejectedBecause = implausibleHomography(H, sz, scene.imageSize, px, limits);
+    if (!d.rejectedBecause.empty()) return;
+    const double area = outlineArea(clipToImage(d.corners, scene.imageSize));
+    d.logNfa = logNfaHomography(d.viewMatches, d.inliers, params_.ransac_px * px, area, tests);
+    if (d.logNfa > params_.max_log_nfa) {
+        char text[160];
+        std::snprintf(text, sizeof text, "the inliers could be chance: %d of %d matches, log10 NFA %.1f > %.1f",
+                      d.inliers, d.viewMatches, d.logNfa, params_.max_log_nfa);
+        d.rejectedBecause = text;
+    }
 }
 
-void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<int>& nearest, Detection& d) const {
-    std::vector<std::pair<int, int>> all;
-    for (size_t i = 0; i < nearest.size(); ++i)
-        if (nearest[i] >= 0 && set_.objectOf[size_t(nearest[i])] == d.objectIndex &&
-            std::isfinite(set_.positions_m[size_t(nearest[i])].z()) && std::isfinite(scene.positions_m[i].z()))
-            all.emplace_back(int(i), nearest[i]);
+void Recognizer::detectImageInstances(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
+                                      Detection candidate, int tests, std::vector<Detection>& accepted,
+                                      std::vector<Detection>& rejected) const {
+    std::vector<Correspondence> remaining = objectMatches(scene, nearest, r, candidate.objectIndex, false);
+    for (int instance = 0; instance < params_.max_instances; ++instance) {
+        Detection d = candidate;
+        auto pairs = viewMatches(remaining, set_.snapshotOf, 0, &d.view);
+        checkImage(scene, pairs, tests, d);
+        if (!d.rejectedBecause.empty()) {
+            if (instance == 0) rejected.push_back(std::move(d));
+            return;
+        }
+        // The next instance is sought among the matches this one does not explain.
+        std::set<int> used(d.inlierFeatures.begin(), d.inlierFeatures.end());
+        std::erase_if(remaining, [&](const Correspondence& c) {
+            return used.count(c.scene) || cv::pointPolygonTest(d.corners, scene.points[size_t(c.scene)], false) >= 0;
+        });
+        accepted.push_back(std::move(d));
+    }
+}
+
+// Two detections that claim one image region: the one with the stronger evidence keeps it.
+static void arbitrate(std::vector<Detection>& detections, std::vector<Detection>& rejected, double maxOverlap) {
+    std::stable_sort(detections.begin(), detections.end(), [](const Detection& a, const Detection& b) {
+        return a.logNfa != b.logNfa ? a.logNfa < b.logNfa : a.inliers > b.inliers;
+    });
+    std::vector<Detection> kept;
+    for (auto& d : detections) {
+        const Detection* winner = nullptr;
+        double overlap = 0;
+        for (const auto& k : kept)
+            if ((overlap = outlineOverlap(d.corners, k.corners)) > maxOverlap) {
+                winner = &k;
+                break;
+            }
+        if (!winner) {
+            kept.push_back(std::move(d));
+            continue;
+        }
+        char text[200];
+        std::snprintf(text, sizeof text, "claims the region of '%s' (%.0f%% of the smaller outline), whose evidence is "
+                      "stronger (log10 NFA %.1f, %d inliers against %.1f, %d)", winner->object.c_str(), 100 * overlap,
+                      winner->logNfa, winner->inliers, d.logNfa, d.inliers);
+        d.rejectedBecause = text;
+        rejected.push_back(std::move(d));
+    }
+    detections = std::move(kept);
+}
+
+void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Correspondence>& all, Detection& d) const {
     std::mt19937 rng(12345u);
     int bestInliers = -1;
     // The three views with most matches are tried; the one with most inliers wins.
@@ -227,8 +319,8 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<int>& 
         }
         Eigen::Matrix3Xd P(3, long(pairs.size())), Q(3, long(pairs.size()));
         for (size_t i = 0; i < pairs.size(); ++i) {
-            P.col(long(i)) = set_.positions_m[size_t(pairs[i].second)].cast<double>();
-            Q.col(long(i)) = scene.positions_m[size_t(pairs[i].first)].cast<double>();
+            P.col(long(i)) = set_.positions_m[size_t(pairs[i].row)].cast<double>();
+            Q.col(long(i)) = scene.positions_m[size_t(pairs[i].scene)].cast<double>();
         }
         RigidFit fit;
         if (!fitRigidRansac(P, Q, params_.ransac_m, params_.ransac_iterations, rng, fit)) continue;
@@ -241,8 +333,8 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<int>& 
         Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
         d.inlierViewPoints.clear();
         for (long i : in) {
-            d.inlierFeatures.push_back(pairs[size_t(i)].first), centroid += Q.col(i);
-            d.inlierViewPoints.push_back(set_.keypoints[size_t(pairs[size_t(i)].second)]);
+            d.inlierFeatures.push_back(pairs[size_t(i)].scene), centroid += Q.col(i);
+            d.inlierViewPoints.push_back(set_.keypoints[size_t(pairs[size_t(i)].row)]);
         }
         d.pose = fit.transform;
         d.position_m = centroid / std::max(1, n);
@@ -282,7 +374,7 @@ void Recognizer::matchTopDown(const SceneFeatures& scene, Detection& d, std::vec
         for (int r : rows) points.push_back(set_.keypoints[size_t(r)]);
         cv::perspectiveTransform(points, projected, d.homography);
     }
-    const float tol = float(stereo ? params_.ransac_m : params_.ransac_px), tol2 = tol * tol;
+    const float tol = float(stereo ? params_.ransac_m : params_.ransac_px * scene.pixelScale), tol2 = tol * tol;
     const float maxDescriptor2 = float(params_.top_down_distance * params_.top_down_distance);
     lo.array() -= tol, hi.array() += tol;
     for (int i = 0; i < scene.descriptors.rows; ++i) {
@@ -324,23 +416,26 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
         if (nearest[i] >= 0) r.matchedObject[i] = set_.objectOf[size_t(nearest[i])], ++votes[size_t(r.matchedObject[i])];
     r.match_ms = msSince(t0);
     auto t1 = std::chrono::steady_clock::now();
+    // Multiple testing: every object with enough matches is a hypothesis the scene is tried for.
+    int tests = 0;
+    for (int v : votes) tests += v >= params_.min_matches;
     for (size_t o = 0; o < votes.size(); ++o) {
         if (votes[o] == 0) continue;
         Detection d;
         d.object = set_.objectNames[o], d.objectIndex = int(o), d.matches = votes[o];
-        if (votes[o] < params_.min_matches)
+        if (votes[o] < params_.min_matches) {
             d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
-        else if (stereo)
-            checkRigid(scene, nearest, d);
-        else
-            checkImage(scene, nearest, d);
-        if (d.rejectedBecause.empty()) {
-            for (int i : d.inlierFeatures) r.confirmedObject[size_t(i)] = d.objectIndex;
-            r.detections.push_back(std::move(d));
-        } else {
             r.rejected.push_back(std::move(d));
+        } else if (stereo) {
+            checkRigid(scene, objectMatches(scene, nearest, r, int(o), true), d);
+            (d.rejectedBecause.empty() ? r.detections : r.rejected).push_back(std::move(d));
+        } else {
+            detectImageInstances(scene, nearest, r, std::move(d), tests, r.detections, r.rejected);
         }
     }
+    if (!stereo) arbitrate(r.detections, r.rejected, params_.max_overlap);
+    for (const auto& d : r.detections)
+        for (int i : d.inlierFeatures) r.confirmedObject[size_t(i)] = d.objectIndex;
     auto byInliers = [](const Detection& a, const Detection& b) { return a.inliers != b.inliers ? a.inliers > b.inliers : a.matches > b.matches; };
     std::sort(r.detections.begin(), r.detections.end(), byInliers);
     std::sort(r.rejected.begin(), r.rejected.end(), byInliers);

@@ -10,10 +10,12 @@
 // so the second nearest feature overall would usually be the same point again.
 #include "core/db/object_database.h"
 #include "core/recog/recognition_params.h"
+#include "core/recog/verification.h"
 
 #include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
@@ -29,8 +31,10 @@ struct SceneFeatures {
     std::vector<cv::Point2f> points;           // left image
     std::vector<Eigen::Vector3f> positions_m;  // left camera frame; empty for a single image
     std::vector<float> sizes_m;                // stereo: each feature's physical size (see feature_size.h); may be empty
+    std::vector<float> sizes_px;               // each keypoint's diameter in original pixels; may be empty
     cv::Mat descriptors;                       // CV_32F x 128
     cv::Size imageSize;
+    double pixelScale = 1;  // original pixels per pixel of the working resolution SIFT ran at
 };
 
 struct Detection {
@@ -38,7 +42,8 @@ struct Detection {
     int objectIndex = -1;
     int matches = 0;        // scene features matched to this object (all views)
     int viewMatches = 0;    // of them, to the view the check used
-    int inliers = 0;
+    int inliers = 0;        // one per scene location and model location (verification.h)
+    double logNfa = NAN;    // image: log10 of the number of false alarms of the inliers (verification.h)
     int64_t view = 0;       // the learned snapshot the geometry was fitted to (with recog.object_frame,
                             // its object's reference snapshot, whose frame the aligned ones share)
     std::string rejectedBecause;  // empty when detected
@@ -54,8 +59,8 @@ struct Detection {
 };
 
 struct Recognition {
-    std::vector<Detection> detections;  // best first
-    std::vector<Detection> rejected;
+    std::vector<Detection> detections;  // best first; an object shown twice is two detections
+    std::vector<Detection> rejected;    // each candidate object's first failed check, and detections lost to arbitration
     std::vector<int> matchedObject;     // per scene feature: object index of its Lowe match, -1 none
     std::vector<int> confirmedObject;   // per scene feature: object of a detection it is an inlier of, -1 none
     // Per scene feature: the recognizer's answer, -1 none. The inliers of accepted detections and
@@ -83,8 +88,15 @@ public:
 
 private:
     void matchAll(const SceneFeatures& scene, std::vector<int>& nearest, Recognition& r) const;
-    void checkImage(const SceneFeatures& scene, const std::vector<int>& matches, Detection& d) const;
-    void checkRigid(const SceneFeatures& scene, const std::vector<int>& matches, Detection& d) const;
+    // Image path: every instance of one object among its remaining matches, accepted ones first.
+    void detectImageInstances(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
+                              Detection candidate, int tests, std::vector<Detection>& accepted,
+                              std::vector<Detection>& rejected) const;
+    void checkImage(const SceneFeatures& scene, const std::vector<Correspondence>& matches, int tests,
+                    Detection& d) const;
+    void checkRigid(const SceneFeatures& scene, const std::vector<Correspondence>& matches, Detection& d) const;
+    std::vector<Correspondence> objectMatches(const SceneFeatures& scene, const std::vector<int>& nearest,
+                                              const Recognition& r, int object, bool needDepth) const;
     void matchTopDown(const SceneFeatures& scene, Detection& d, std::vector<int>& recognized) const;
 
     db::ObjectFeatureSet set_;

@@ -19,4 +19,15 @@ SceneFeatures stereoScene(const StereoFeatureSet& set, double focal_px, cv::Size
     return scene;
 }
 
+SceneFeatures imageScene(const ImageFeatures& features, cv::Size imageSize) {
+    SceneFeatures scene;
+    scene.points.reserve(features.keypoints.size());
+    scene.sizes_px.reserve(features.keypoints.size());
+    for (const auto& k : features.keypoints) scene.points.push_back(k.pt), scene.sizes_px.push_back(k.size);
+    scene.descriptors = features.descriptors;
+    scene.imageSize = imageSize;
+    scene.pixelScale = features.pixelScale;
+    return scene;
+}
+
 }  // namespace heft

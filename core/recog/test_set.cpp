@@ -34,9 +34,7 @@ TestFrame prepareTestFrame(const db::TestImage& image, const SiftParams& sift, c
         StereoFeatureSet set = StereoFeatureExtractor(sift, stereo, calib).process(image.left, image.right);
         f.scene = stereoScene(set, calib.fx(), image.left.size());
     } else {
-        ImageFeatures im = SiftExtractor(sift).extract(image.left);
-        for (const auto& k : im.keypoints) f.scene.points.push_back(k.pt);
-        f.scene.descriptors = im.descriptors;
+        f.scene = imageScene(SiftExtractor(sift).extract(image.left), image.left.size());
     }
     cv::Mat distance;  // to the nearest object pixel
     if (!image.labels.empty()) {

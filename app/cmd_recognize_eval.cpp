@@ -1,0 +1,161 @@
+// recognize-eval: recognition on a folder of photographs scored against outlines (precision and
+// recall over image x object instance), or on a labelled test set whose masks give the outlines.
+// The database is loaded and indexed once for all images.
+#include "app/commands.h"
+#include "app/common.h"
+#include "app/json_file.h"
+#include "app/recognition_output.h"
+#include "core/db/object_database.h"
+#include "core/error.h"
+#include "core/eval/image_recognition_eval.h"
+#include "core/recog/stereo_scene.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace heft::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+void drawScore(const std::string& path, cv::Mat image, const TruthImage& truth, const ImageScore& score) {
+    const int thick = std::max(2, std::max(image.cols, image.rows) / 400);
+    const double font = std::max(0.6, std::max(image.cols, image.rows) / 1200.0);
+    auto poly = [&](const std::vector<cv::Point2f>& outline, cv::Scalar colour, const std::string& label) {
+        if (outline.size() < 3) return;
+        std::vector<cv::Point> p(outline.begin(), outline.end());
+        cv::polylines(image, p, true, colour, thick, cv::LINE_AA);
+        cv::Point at = p[0] + cv::Point(thick * 2, int(30 * font));
+        cv::putText(image, label, at, cv::FONT_HERSHEY_SIMPLEX, font, {0, 0, 0}, thick * 3, cv::LINE_AA);
+        cv::putText(image, label, at, cv::FONT_HERSHEY_SIMPLEX, font, colour, thick, cv::LINE_AA);
+    };
+    for (int k : score.missed) poly(truth.instances[size_t(k)].outline, {160, 160, 160}, "missed " + truth.instances[size_t(k)].object);
+    for (const auto& d : score.detections)
+        poly(d.outline, d.correct ? cv::Scalar(0, 220, 0) : cv::Scalar(0, 0, 255),
+             d.object + " (" + std::to_string(d.inliers) + ")");
+    if (!cv::imwrite(path, image)) throw Error("cannot write " + path);
+}
+
+struct Case {
+    TruthImage truth;
+    cv::Mat image;  // test sets carry their pixels; photographs are read one at a time
+};
+
+}  // namespace
+
+int runRecognizeEval(int argc, char** argv) {
+    Args args(argc, argv, 1, pipelineOptions({"db", "images", "truth", "testset", "json", "draw", "iou"}), {});
+    hw::Settings settings;
+    applySettings(settings, args);
+    const std::string dbPath = args.require("db"), jsonPath = args.require("json");
+    const double minIoU = args.getDouble("iou", 0.5);
+    if (!(minIoU > 0 && minIoU <= 1)) throw Error("--iou must be in (0, 1], got " + args.get("iou", ""));
+    const bool fromTestSet = args.has("testset");
+    if (fromTestSet == (args.has("images") || args.has("truth")))
+        throw Error("give either --images DIR --truth TRUTH.json or --testset T");
+    std::string drawDir = args.get("draw", "");
+    if (!drawDir.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(drawDir, ec);
+        if (ec) throw Error(drawDir + ": cannot create the folder for --draw (" + ec.message() + ")");
+    }
+
+    auto t0 = Clock::now();
+    db::ObjectDatabase database(dbPath, db::ObjectDatabase::Access::ReadOnly);
+    db::ObjectFeatureSet features = database.objectFeatures();
+    const double load_ms = msSince(t0);
+    std::vector<Case> cases;
+    if (fromTestSet) {
+        db::ObjectDatabase testset(args.require("testset"), db::ObjectDatabase::Access::ReadOnly);
+        for (auto& im : testset.testImages(true)) {
+            if (im.labels.empty()) continue;
+            std::vector<std::pair<int, std::string>> objects;
+            for (const auto& [v, c] : im.classes)
+                if (c.kind == "object") objects.emplace_back(v, c.object);
+            Case c{truthFromLabels(im.name, im.labels, objects, features.objectNames), im.left};
+            c.truth.path = args.require("testset") + "#" + im.name;
+            cases.push_back(std::move(c));
+        }
+        if (cases.empty()) throw Error(args.require("testset") + ": no labelled test image");
+    } else {
+        for (auto& t : loadImageTruth(args.require("truth"), args.require("images"), features.objectNames))
+            cases.push_back({std::move(t), {}});
+    }
+    // Every image is readable before any work: a bad file fails at once, not after an hour.
+    for (const auto& c : cases)
+        if (c.image.empty() && !cv::haveImageReader(c.truth.path))
+            throw Error(c.truth.path + ": not an image format OpenCV reads");
+
+    auto t1 = Clock::now();
+    Recognizer recognizer(std::move(features), settings.recog);
+    const double index_ms = msSince(t1);
+
+    EvalTotals totals;
+    nlohmann::json perImage = nlohmann::json::array();
+    double siftSum = 0, matchSum = 0, geometrySum = 0;
+    for (size_t n = 0; n < cases.size(); ++n) {
+        const TruthImage& truth = cases[n].truth;
+        progress("recognize-eval: " + truth.name + " (" + std::to_string(n + 1) + "/" + std::to_string(cases.size()) + ")");
+        cv::Mat image = cases[n].image.empty() ? readImage(truth.path, cv::IMREAD_COLOR) : cases[n].image;
+        auto ts = Clock::now();
+        SceneFeatures scene = imageSceneOf(image, settings.sift);
+        const double sift_ms = msSince(ts);
+        Recognition r = recognizer.recognize(scene);
+        ImageScore score = scoreImage(truth, r.detections, minIoU);
+        addScore(totals, truth, score);
+        siftSum += sift_ms, matchSum += r.match_ms, geometrySum += r.geometry_ms;
+
+        nlohmann::json dets = nlohmann::json::array(), missed = nlohmann::json::array(), rejected = nlohmann::json::array();
+        for (size_t k = 0; k < score.detections.size(); ++k) {
+            const auto& d = score.detections[k];
+            nlohmann::json j = {{"object", d.object}, {"verdict", d.correct ? "correct" : "false"}, {"iou", d.iou},
+                                {"inliers", d.inliers}, {"log10_nfa", d.logNfa}, {"corners", outlineJson(d.outline)},
+                                {"matches", r.detections[k].matches}};
+            if (d.truth >= 0) j["truth_instance"] = d.truth;
+            dets.push_back(j);
+        }
+        for (int k : score.missed)
+            missed.push_back({{"object", truth.instances[size_t(k)].object}, {"truth_instance", k},
+                              {"corners", outlineJson(truth.instances[size_t(k)].outline)}});
+        for (const auto& d : r.rejected) {
+            if (d.matches < std::max(4, settings.recog.min_matches)) continue;  // a stray match or two: noise
+            nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"inliers", d.inliers}, {"reason", d.rejectedBecause}};
+            if (!d.corners.empty()) j["corners"] = outlineJson(d.corners);
+            rejected.push_back(j);
+        }
+        perImage.push_back({{"image", truth.name}, {"path", truth.path}, {"width", image.cols}, {"height", image.rows},
+                            {"scene_features", scene.points.size()}, {"known_instances", score.known},
+                            {"detections", dets}, {"missed", missed},
+                            {"unknown_with_detection", score.unknownCovered.size()}, {"rejected", rejected},
+                            {"timings_ms", {{"sift", sift_ms}, {"match", r.match_ms}, {"geometry", r.geometry_ms}}}});
+        if (!drawDir.empty()) drawScore((std::filesystem::path(drawDir) / (truth.name + ".jpg")).string(), image.clone(), truth, score);
+    }
+    progressDone();
+    const double images = double(std::max<size_t>(1, cases.size()));
+    nlohmann::json doc = {
+        {"database", dbPath}, {"objects_in_database", recognizer.objectNames().size()},
+        {"database_features", recognizer.featureCount()}, {"iou", minIoU}, {"images", totals.images},
+        {"known_instances", totals.knownInstances}, {"unknown_instances", totals.unknownInstances},
+        {"detections", totals.detections}, {"correct", totals.correct}, {"false", totals.falseDetections},
+        {"missed", totals.missed}, {"unknown_with_detection", totals.unknownCovered},
+        {"precision", totals.precision()}, {"recall", totals.recall()},
+        {"timings_ms", {{"load", load_ms}, {"index", index_ms},
+                        {"per_image", {{"sift", siftSum / images}, {"match", matchSum / images}, {"geometry", geometrySum / images}}}}},
+        {"per_image", perImage}};
+    writeJson(doc, jsonPath);
+    std::printf("%d images, %d known instances: %d detections, %d correct, %d false, %d missed\n", totals.images,
+                totals.knownInstances, totals.detections, totals.correct, totals.falseDetections, totals.missed);
+    std::printf("precision %.3f, recall %.3f; %d of %d objects not in the database got a detection\n", totals.precision(),
+                totals.recall(), totals.unknownCovered, totals.unknownInstances);
+    std::printf("load %.0f ms, index %.0f ms, per image: SIFT %.0f ms, matching %.0f ms, geometry %.0f ms\n", load_ms,
+                index_ms, siftSum / images, matchSum / images, geometrySum / images);
+    return 0;
+}
+
+}  // namespace heft::app

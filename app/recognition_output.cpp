@@ -1,0 +1,64 @@
+#include "app/recognition_output.h"
+
+#include "core/error.h"
+#include "core/recog/stereo_scene.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+
+namespace heft::app {
+
+cv::Mat readImage(const std::string& path, int flags) {
+    cv::Mat m = cv::imread(path, flags);
+    if (m.empty()) throw Error(path + ": cannot read the image (missing, or not an image format OpenCV reads)");
+    return m;
+}
+
+SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift) {
+    return imageScene(SiftExtractor(sift).extract(image), image.size());
+}
+
+static nlohmann::json matrixJson(const cv::Mat& m) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < m.rows; ++r) {
+        nlohmann::json row = nlohmann::json::array();
+        for (int c = 0; c < m.cols; ++c) row.push_back(m.at<double>(r, c));
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+nlohmann::json outlineJson(const std::vector<cv::Point2f>& outline) {
+    nlohmann::json corners = nlohmann::json::array();
+    for (auto p : outline) corners.push_back({p.x, p.y});
+    return corners;
+}
+
+nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene) {
+    nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"view_matches", d.viewMatches},
+                        {"inliers", d.inliers}, {"top_down_matches", d.topDownMatches}, {"view", d.view}};
+    if (std::isfinite(d.logNfa)) j["log10_nfa"] = d.logNfa;
+    if (!d.rejectedBecause.empty()) j["reason"] = d.rejectedBecause;
+    if (d.pose) {
+        Eigen::Matrix3d R = d.pose->linear();
+        Eigen::Vector3d t = d.pose->translation();
+        j["pose"] = {{"rotation", {{R(0, 0), R(0, 1), R(0, 2)}, {R(1, 0), R(1, 1), R(1, 2)}, {R(2, 0), R(2, 1), R(2, 2)}}},
+                     {"translation_m", {t.x(), t.y(), t.z()}},
+                     {"position_m", {d.position_m->x(), d.position_m->y(), d.position_m->z()}}};
+    }
+    if (!d.homography.empty()) {
+        j["homography"] = matrixJson(d.homography);
+        j["corners"] = outlineJson(d.corners);
+    }
+    // Each inlier as [view x, view y, scene x, scene y].
+    nlohmann::json inliers = nlohmann::json::array();
+    for (size_t k = 0; k < d.inlierFeatures.size(); ++k) {
+        cv::Point2f s = scene.points[size_t(d.inlierFeatures[k])], v = d.inlierViewPoints[k];
+        inliers.push_back({v.x, v.y, s.x, s.y});
+    }
+    j["inlier_matches"] = inliers;
+    return j;
+}
+
+}  // namespace heft::app

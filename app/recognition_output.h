@@ -1,0 +1,18 @@
+#pragma once
+// What `heft recognize` and `heft recognize-eval` share: reading an image, its scene features at
+// the working resolution, and a detection as JSON (homography, outline, inliers in original pixels).
+#include "core/recog/recognizer.h"
+#include "core/sift_features.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace heft::app {
+
+cv::Mat readImage(const std::string& path, int flags);  // throws heft::Error naming the file
+SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift);
+nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene);
+nlohmann::json outlineJson(const std::vector<cv::Point2f>& outline);
+
+}  // namespace heft::app

@@ -1,0 +1,158 @@
+#include "core/eval/image_recognition_eval.h"
+
+#include "core/error.h"
+#include "core/recog/verification.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace heft {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string findImage(const fs::path& dir, const std::string& name) {
+    for (const char* ext : {".jpg", ".jpeg", ".png", ".bmp", ".tif", ".tiff", ".webp", ".JPG", ".JPEG", ".PNG"}) {
+        fs::path p = dir / (name + ext);
+        std::error_code ec;
+        if (fs::is_regular_file(p, ec)) return p.string();
+    }
+    return {};
+}
+
+std::vector<cv::Point2f> readOutline(const nlohmann::json& j, const std::string& where) {
+    if (!j.is_array()) throw Error(where + ": the outline must be a list of [x, y] points");
+    std::vector<cv::Point2f> out;
+    for (const auto& p : j) {
+        if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+            throw Error(where + ": an outline point must be [x, y] with two numbers, got " + p.dump());
+        double x = p[0].get<double>(), y = p[1].get<double>();
+        if (!std::isfinite(x) || !std::isfinite(y)) throw Error(where + ": an outline point is not finite");
+        out.emplace_back(float(x), float(y));
+    }
+    if (out.size() < 4)
+        throw Error(where + ": an outline needs at least 4 points, got " + std::to_string(out.size()));
+    if (outlineIoU(out, out) <= 0) throw Error(where + ": the outline encloses no area");
+    return out;
+}
+
+}  // namespace
+
+std::vector<TruthImage> loadImageTruth(const std::string& truthPath, const std::string& imagesDir,
+                                       const std::vector<std::string>& databaseObjects) {
+    std::ifstream in(truthPath);
+    if (!in) throw Error(truthPath + ": cannot read the truth file");
+    nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
+    if (doc.is_discarded()) throw Error(truthPath + ": not valid JSON");
+    if (!doc.is_object() || !doc.contains("queries") || !doc["queries"].is_object())
+        throw Error(truthPath + ": expected an object with \"queries\": {image name: [instances]}");
+    std::error_code ec;
+    if (!fs::is_directory(imagesDir, ec)) throw Error(imagesDir + ": not a folder of images");
+    const std::set<std::string> known(databaseObjects.begin(), databaseObjects.end());
+    std::vector<TruthImage> images;
+    for (const auto& [name, list] : doc["queries"].items()) {
+        const std::string where = truthPath + ": image '" + name + "'";
+        TruthImage t;
+        t.name = name;
+        t.path = findImage(imagesDir, name);
+        if (t.path.empty()) throw Error(where + ": no image " + name + ".jpg (or .png, ...) in " + imagesDir);
+        if (!list.is_array()) throw Error(where + ": expected a list of instances");
+        for (size_t k = 0; k < list.size(); ++k) {
+            const auto& e = list[k];
+            const std::string at = where + ", instance " + std::to_string(k + 1);
+            if (!e.is_object()) throw Error(at + ": expected an object with \"model\" and \"corners\"");
+            const char* objectKey = e.contains("model") ? "model" : "object";
+            const char* outlineKey = e.contains("corners") ? "corners" : "outline";
+            if (!e.contains(objectKey)) throw Error(at + ": no \"model\" (an object name, or null for one not in the database)");
+            if (!e.contains(outlineKey)) throw Error(at + ": no \"corners\" (the outline)");
+            TruthInstance instance;
+            if (!e[objectKey].is_null()) {
+                if (!e[objectKey].is_string()) throw Error(at + ": \"model\" must be a name or null");
+                instance.object = e[objectKey].get<std::string>();
+                if (!known.count(instance.object))
+                    throw Error(at + ": object '" + instance.object +
+                                "' is not in the database (null marks an object that is not among the models)");
+            }
+            instance.outline = readOutline(e[outlineKey], at);
+            t.instances.push_back(std::move(instance));
+        }
+        images.push_back(std::move(t));
+    }
+    if (images.empty()) throw Error(truthPath + ": no images in \"queries\"");
+    return images;
+}
+
+TruthImage truthFromLabels(const std::string& name, const cv::Mat& labels,
+                           const std::vector<std::pair<int, std::string>>& objectClasses,
+                           const std::vector<std::string>& databaseObjects) {
+    const std::set<std::string> known(databaseObjects.begin(), databaseObjects.end());
+    TruthImage t;
+    t.name = name;
+    for (const auto& [value, object] : objectClasses) {
+        std::vector<cv::Point> pixels;
+        cv::findNonZero(labels == value, pixels);
+        if (pixels.size() < 3) continue;
+        std::vector<cv::Point> hull;
+        cv::convexHull(pixels, hull);
+        TruthInstance instance;
+        if (known.count(object)) instance.object = object;
+        for (auto p : hull) instance.outline.emplace_back(float(p.x), float(p.y));
+        if (instance.outline.size() >= 3) t.instances.push_back(std::move(instance));
+    }
+    return t;
+}
+
+ImageScore scoreImage(const TruthImage& truth, const std::vector<Detection>& detections, double minIoU) {
+    ImageScore s;
+    s.name = truth.name;
+    std::vector<bool> claimed(truth.instances.size(), false);
+    for (const auto& d : detections) {
+        ScoredDetection sd;
+        sd.object = d.object, sd.outline = d.corners, sd.inliers = d.inliers, sd.logNfa = d.logNfa;
+        for (size_t k = 0; k < truth.instances.size(); ++k) {
+            const auto& t = truth.instances[k];
+            double iou = d.corners.empty() ? 0.0 : outlineIoU(d.corners, t.outline);
+            if (!claimed[k] && t.object == d.object && iou >= minIoU && (sd.truth < 0 || iou > sd.iou)) sd.truth = int(k), sd.iou = iou;
+        }
+        if (sd.truth >= 0) {
+            claimed[size_t(sd.truth)] = true, sd.correct = true;
+        } else {
+            for (const auto& t : truth.instances)
+                if (!d.corners.empty()) sd.iou = std::max(sd.iou, outlineIoU(d.corners, t.outline));
+        }
+        s.detections.push_back(std::move(sd));
+    }
+    for (size_t k = 0; k < truth.instances.size(); ++k) {
+        const auto& t = truth.instances[k];
+        if (!t.object.empty()) {
+            ++s.known;
+            if (!claimed[k]) s.missed.push_back(int(k));
+            continue;
+        }
+        for (const auto& d : detections)
+            if (!d.corners.empty() && outlineOverlap(d.corners, t.outline) > 0.5) {
+                s.unknownCovered.push_back(int(k));
+                break;
+            }
+    }
+    return s;
+}
+
+void addScore(EvalTotals& totals, const TruthImage& truth, const ImageScore& score) {
+    ++totals.images;
+    totals.knownInstances += score.known;
+    totals.unknownInstances += int(truth.instances.size()) - score.known;
+    totals.detections += int(score.detections.size());
+    for (const auto& d : score.detections) (d.correct ? totals.correct : totals.falseDetections)++;
+    totals.missed += int(score.missed.size());
+    totals.unknownCovered += int(score.unknownCovered.size());
+}
+
+}  // namespace heft

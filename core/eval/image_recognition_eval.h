@@ -1,0 +1,77 @@
+#pragma once
+// Scoring recognition on photographs against outlines (`heft recognize-eval`): precision and
+// recall over (image, object instance). A detection is right when it names the object of a truth
+// instance and its outline overlaps that instance's by at least the IoU threshold (each instance
+// claimed once, by the strongest detection); every other detection is false; a known instance no
+// detection claims is missed.
+//
+// Truth file (JSON; the museum set's truth.json is one):
+//   {"queries": {"<image name without extension>": [
+//       {"model": "<object name>" | null, "corners": [[x, y], [x, y], [x, y], [x, y], ...]}, ...]}}
+// "model": null marks an object that is not in the database (nothing should be found there);
+// "object" and "outline" are accepted for "model" and "corners". Outlines are in the image's own
+// pixels, at least 4 points, and their convex hull is the region. An image with no entry, or with
+// [], shows nothing known.
+#include "core/recog/recognizer.h"
+
+#include <opencv2/core/types.hpp>
+
+#include <string>
+#include <vector>
+
+namespace heft {
+
+struct TruthInstance {
+    std::string object;  // empty: not among the database's objects
+    std::vector<cv::Point2f> outline;
+};
+
+struct TruthImage {
+    std::string name;  // the truth file's key
+    std::string path;  // the image file found for it
+    std::vector<TruthInstance> instances;
+};
+
+// Reads a truth file and finds each image in imagesDir (name + .jpg, .jpeg, .png, .bmp, .tif,
+// .tiff, .webp). Throws heft::Error naming the file, the image and what is wrong: unreadable
+// JSON, an image that is not there, an outline of fewer than 4 points or non-numbers, an object
+// the database does not hold.
+std::vector<TruthImage> loadImageTruth(const std::string& truthPath, const std::string& imagesDir,
+                                       const std::vector<std::string>& databaseObjects);
+
+// Truth from a labelled test set (the labelling mode): each object's mask gives its outline (the
+// convex hull of its pixels). Objects the database does not hold are "not among the models".
+TruthImage truthFromLabels(const std::string& name, const cv::Mat& labels,
+                           const std::vector<std::pair<int, std::string>>& objectClasses,
+                           const std::vector<std::string>& databaseObjects);
+
+struct ScoredDetection {
+    std::string object;
+    std::vector<cv::Point2f> outline;
+    int inliers = 0;
+    double logNfa = 0;
+    int truth = -1;   // the truth instance it claims, -1 none
+    double iou = 0;   // with that instance, or the best IoU with any instance
+    bool correct = false;
+};
+
+struct ImageScore {
+    std::string name;
+    std::vector<ScoredDetection> detections;
+    std::vector<int> missed;          // known truth instances no detection claims
+    std::vector<int> unknownCovered;  // unknown instances (not in the database) a detection lies on
+    int known = 0;
+};
+
+// detections: best first (as Recognition gives them).
+ImageScore scoreImage(const TruthImage& truth, const std::vector<Detection>& detections, double minIoU);
+
+struct EvalTotals {
+    int images = 0, knownInstances = 0, unknownInstances = 0;
+    int detections = 0, correct = 0, falseDetections = 0, missed = 0, unknownCovered = 0;
+    double precision() const { return detections ? double(correct) / detections : 1.0; }
+    double recall() const { return knownInstances ? double(correct) / knownInstances : 1.0; }
+};
+void addScore(EvalTotals& totals, const TruthImage& truth, const ImageScore& score);
+
+}  // namespace heft
