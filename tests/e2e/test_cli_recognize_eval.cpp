@@ -1,0 +1,123 @@
+// heft recognize-eval end to end on a subset of the real museum photographs
+// (../shared/data/recognition/museum; skipped without it), recognize --images, and bad truth files.
+#include "cli_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace heft::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kMuseum = "recognition/museum";
+
+// The subset: five photos (two with two paintings, one of a painting that is not among the
+// models) and the models they show plus three others, as distractors.
+const std::vector<std::string> kQueries{"00000", "00002", "00003", "00018", "00020"};
+const std::vector<std::string> kModels{"bbdd_00048", "bbdd_00251", "bbdd_00032", "bbdd_00252", "bbdd_00182",
+                                       "bbdd_00117", "bbdd_00272", "bbdd_00012", "bbdd_00076", "bbdd_00161"};
+
+std::string learnSubset(const fs::path& dir) {
+    auto db = (dir / "museum.heftdb").string();
+    for (const auto& m : kModels) {
+        auto r = runHeft({"learn-image", "--db", db, "--name", m, "--image",
+                          (shared(kMuseum) / "models" / (m + ".jpg")).string()});
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+    }
+    return db;
+}
+
+// The museum's truth.json restricted to the subset's photos.
+fs::path subsetTruth(const fs::path& dir) {
+    nlohmann::json all = readJson(shared(kMuseum) / "truth.json"), out = {{"queries", nlohmann::json::object()}};
+    for (const auto& q : kQueries) out["queries"][q] = all["queries"][q];
+    auto p = dir / "truth.json";
+    std::ofstream(p) << out.dump();
+    return p;
+}
+
+}  // namespace
+
+TEST(CliRecognizeEval, MuseumSubsetIsFoundWithoutFalseDetections) {
+    HEFT_SKIP_WITHOUT("recognition/museum/truth.json");
+    auto dir = scratch("museum-eval");
+    auto db = learnSubset(dir);
+    auto truth = subsetTruth(dir);
+    auto json = dir / "eval.json";
+    auto r = runHeft({"recognize-eval", "--db", db, "--images", (shared(kMuseum) / "queries").string(), "--truth",
+                      truth.string(), "--json", json.string(), "--draw", (dir / "draw").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto j = readJson(json);
+    EXPECT_EQ(j["images"], 5);
+    EXPECT_EQ(j["known_instances"], 7);
+    EXPECT_EQ(j["unknown_instances"], 1);
+    EXPECT_GE(j["recall"].get<double>(), 0.95) << j.dump(1);
+    EXPECT_GE(j["precision"].get<double>(), 0.97) << j.dump(1);
+    EXPECT_EQ(j["unknown_with_detection"], 0);
+    for (const auto& im : j["per_image"]) {
+        EXPECT_TRUE(fs::exists(dir / "draw" / (im["image"].get<std::string>() + ".jpg")));
+        for (const auto& d : im["detections"]) {
+            EXPECT_EQ(d["corners"].size(), 4u);
+            if (d["verdict"] == "correct") EXPECT_GE(d["iou"].get<double>(), 0.5);
+        }
+    }
+    EXPECT_TRUE(j["timings_ms"].contains("index"));
+    EXPECT_NE(r.out.find("precision"), std::string::npos);
+
+    // The same photos one by one through `recognize --images`: the same paintings.
+    auto batch = dir / "batch.json";
+    fs::create_directories(dir / "photos");
+    for (const auto& q : kQueries) fs::copy_file(shared(kMuseum) / "queries" / (q + ".jpg"), dir / "photos" / (q + ".jpg"));
+    auto b = runHeft({"recognize", "--db", db, "--images", (dir / "photos").string(), "--json", batch.string()});
+    ASSERT_EQ(b.exitCode, 0) << b.err;
+    auto bj = readJson(batch);
+    ASSERT_EQ(bj["images"].size(), kQueries.size());
+    size_t found = 0;
+    for (const auto& im : bj["images"]) found += im["detections"].size();
+    EXPECT_EQ(found, size_t(j["detections"].get<int>()));
+}
+
+TEST(CliRecognizeEval, BadTruthFilesAreRefused) {
+    HEFT_SKIP_WITHOUT("recognition/box.png");
+    auto dir = scratch("museum-eval-bad");
+    auto db = (dir / "objects.heftdb").string();
+    ASSERT_EQ(runHeft({"learn-image", "--db", db, "--name", "box", "--image", shared("recognition/box.png").string()}).exitCode, 0);
+    fs::create_directories(dir / "images");
+    fs::copy_file(shared("recognition/box_in_scene.png"), dir / "images" / "scene.png");
+    auto attempt = [&](const std::string& text) {
+        auto p = dir / "truth.json";
+        std::ofstream(p) << text;
+        return runHeft({"recognize-eval", "--db", db, "--images", (dir / "images").string(), "--truth", p.string(),
+                        "--json", (dir / "out.json").string()});
+    };
+    const std::string square = "[[0,0],[10,0],[10,10],[0,10]]";
+    struct Case {
+        std::string truth, message;
+    } cases[] = {
+        {"{\"queries\": {\"nothere\": [{\"model\": \"box\", \"corners\": " + square + "}]}}", "no image nothere.jpg"},
+        {"{\"queries\": {\"scene\": [{\"model\": \"box\", \"corners\": [[0,0],[10,0],[10,10]]}]}}", "at least 4 points, got 3"},
+        {"{\"queries\": {\"scene\": [{\"model\": \"vase\", \"corners\": " + square + "}]}}", "object 'vase' is not in the database"},
+        {"{\"queries\": {\"scene\": [{\"model\": \"box\", \"corners\": [[0,0],[10,\"a\"],[10,10],[0,10]]}]}}", "two numbers"},
+        {"{\"queries\": [1, 2]}", "expected an object with \"queries\""},
+        {"{\"queries\": {\"scene\": [{\"corners\": " + square + "}]}}", "no \"model\""},
+        {"not json", "not valid JSON"},
+    };
+    for (const auto& c : cases) {
+        auto r = attempt(c.truth);
+        EXPECT_EQ(r.exitCode, 2) << c.truth;
+        EXPECT_NE(r.err.find(c.message), std::string::npos) << c.truth << "\n" << r.err;
+        EXPECT_NE(r.err.find("truth.json"), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(dir / "out.json"));
+    }
+    // And a good one scores the box.
+    auto ok = attempt("{\"queries\": {\"scene\": [{\"model\": \"box\", \"corners\": [[119,161],[285,175],[268,299],[90,272]]}]}}");
+    ASSERT_EQ(ok.exitCode, 0) << ok.err;
+    auto j = readJson(dir / "out.json");
+    EXPECT_EQ(j["correct"], 1);
+    EXPECT_EQ(j["false"], 0);
+    auto both = runHeft({"recognize-eval", "--db", db, "--images", (dir / "images").string(), "--testset", db,
+                         "--json", (dir / "x.json").string()});
+    EXPECT_EQ(both.exitCode, 2);
+}
