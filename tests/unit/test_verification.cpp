@@ -270,3 +270,15 @@ TEST(ImageRecognitionEval, ScoresByObjectAndOutline) {
     // An outline shifted by 60% of its width is no longer the same instance at IoU 0.5.
     EXPECT_FALSE(scoreImage(truth, {det("mona", 60)}, 0.5).detections[0].correct);
 }
+
+TEST(ImageRecognitionEval, LabelMasksGiveOutlines) {
+    cv::Mat labels(100, 200, CV_8U, cv::Scalar(0));
+    labels(cv::Rect(10, 20, 50, 40)).setTo(2);   // an object of the database
+    labels(cv::Rect(120, 10, 30, 30)).setTo(3);  // one it does not hold
+    TruthImage t = truthFromLabels("img", labels, {{2, "mug"}, {3, "vase"}, {4, "absent"}}, {"mug"});
+    ASSERT_EQ(t.instances.size(), 2u);
+    EXPECT_EQ(t.instances[0].object, "mug");
+    EXPECT_EQ(t.instances[1].object, "");
+    std::vector<cv::Point2f> rect{{10, 20}, {59, 20}, {59, 59}, {10, 59}};
+    EXPECT_GT(outlineIoU(t.instances[0].outline, rect), 0.99);
+}
