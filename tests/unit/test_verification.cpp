@@ -38,6 +38,18 @@ void addImageObject(db::ObjectFeatureSet& set, const std::string& name, int n, u
     }
 }
 
+db::ObjectFeatureSet imageObject(const std::string& name, int n, unsigned seed) {
+    db::ObjectFeatureSet set;
+    addImageObject(set, name, n, seed);
+    return set;
+}
+
+SceneFeatures emptyScene() {
+    SceneFeatures scene;
+    scene.imageSize = kScene;
+    return scene;
+}
+
 // The object's first `count` features seen through H (sizes scaled as H does), descriptors near.
 void showObject(SceneFeatures& scene, const db::ObjectFeatureSet& set, int object, const cv::Mat& H, int count,
                 unsigned seed) {
@@ -125,11 +137,9 @@ TEST(Verification, OutlineOverlapAndIoU) {
 }
 
 TEST(Recognizer, ImageDetectionCountsEachLocationOnce) {
-    db::ObjectFeatureSet set;
-    addImageObject(set, "poster", 80, 3);
+    db::ObjectFeatureSet set = imageObject("poster", 80, 3);
     Recognizer rec(set, RecognitionParams{});
-    SceneFeatures scene;
-    scene.imageSize = kScene;
+    SceneFeatures scene = emptyScene();
     const cv::Mat H = homography(1.2, 0.1, 200, -0.1, 1.2, 150);
     showObject(scene, set, 0, H, 40, 11);
     // SIFT's repeats: each shown keypoint a second time at the same place, another orientation.
@@ -147,12 +157,10 @@ TEST(Recognizer, ImageDetectionCountsEachLocationOnce) {
 }
 
 TEST(Recognizer, ChanceInliersAreRejectedAndRealOnesKept) {
-    db::ObjectFeatureSet set;
-    addImageObject(set, "poster", 200, 4);
+    db::ObjectFeatureSet set = imageObject("poster", 200, 4);
     Recognizer rec(set, RecognitionParams{});
     // Real: 25 of the poster's features where H puts them, among 300 others.
-    SceneFeatures real;
-    real.imageSize = kScene;
+    SceneFeatures real = emptyScene();
     showObject(real, set, 0, homography(0.9, 0, 100, 0, 0.9, 100), 25, 21);
     addClutter(real, 300, 1);
     Recognition kept = rec.recognize(real);
@@ -160,8 +168,7 @@ TEST(Recognizer, ChanceInliersAreRejectedAndRealOnesKept) {
     EXPECT_LT(kept.detections[0].logNfa, -10);
     // Chance: 40 matches of the poster scattered at random, 8 of them happening to lie where a
     // small homography puts their model points (enough for the old rule of 5 inliers).
-    SceneFeatures chance;
-    chance.imageSize = kScene;
+    SceneFeatures chance = emptyScene();
     const cv::Mat small = homography(0.15, 0, 600, 0, 0.15, 500);
     showObject(chance, set, 0, small, 8, 31);
     std::mt19937 rng(9);
@@ -178,11 +185,9 @@ TEST(Recognizer, ChanceInliersAreRejectedAndRealOnesKept) {
 }
 
 TEST(Recognizer, InliersMustHaveTheScaleTheHomographyPredicts) {
-    db::ObjectFeatureSet set;
-    addImageObject(set, "poster", 60, 5);
+    db::ObjectFeatureSet set = imageObject("poster", 60, 5);
     Recognizer rec(set, RecognitionParams{});
-    SceneFeatures scene;
-    scene.imageSize = kScene;
+    SceneFeatures scene = emptyScene();
     showObject(scene, set, 0, homography(1, 0, 100, 0, 1, 100), 30, 41);
     for (size_t i = 0; i < 10; ++i) scene.sizes_px[i] *= 3;  // ten matches of the wrong size
     Recognition r = rec.recognize(scene);
@@ -191,11 +196,9 @@ TEST(Recognizer, InliersMustHaveTheScaleTheHomographyPredicts) {
 }
 
 TEST(Recognizer, EveryInstanceOfAnObjectIsItsOwnDetection) {
-    db::ObjectFeatureSet set;
-    addImageObject(set, "product", 120, 6);
+    db::ObjectFeatureSet set = imageObject("product", 120, 6);
     Recognizer rec(set, RecognitionParams{});
-    SceneFeatures scene;
-    scene.imageSize = kScene;
+    SceneFeatures scene = emptyScene();
     const cv::Mat left = homography(0.8, 0, 20, 0, 0.8, 100), right = homography(0.8, 0, 520, 0, 0.8, 120);
     showObject(scene, set, 0, left, 50, 51);
     showObject(scene, set, 0, right, 35, 61);
@@ -216,12 +219,10 @@ TEST(Recognizer, EveryInstanceOfAnObjectIsItsOwnDetection) {
 
 TEST(Recognizer, TwoObjectsClaimingOneRegionAreArbitratedByEvidence) {
     // Two posters that share part of their features' look (a reprint with another title).
-    db::ObjectFeatureSet set;
-    addImageObject(set, "original", 100, 7);
+    db::ObjectFeatureSet set = imageObject("original", 100, 7);
     addImageObject(set, "reprint", 100, 8);
     Recognizer rec(set, RecognitionParams{});
-    SceneFeatures scene;
-    scene.imageSize = kScene;
+    SceneFeatures scene = emptyScene();
     const cv::Mat H = homography(1, 0, 200, 0, 1, 200);
     showObject(scene, set, 0, H, 60, 71);
     // Where the original hangs, 12 features that look like the reprint's, placed where a slightly
@@ -234,8 +235,7 @@ TEST(Recognizer, TwoObjectsClaimingOneRegionAreArbitratedByEvidence) {
     for (const auto& d : r.rejected) arbitrated |= d.object == "reprint" && d.rejectedBecause.find("claims the region of 'original'") != std::string::npos;
     EXPECT_TRUE(arbitrated);
     // Apart, both are detected.
-    SceneFeatures apart;
-    apart.imageSize = kScene;
+    SceneFeatures apart = emptyScene();
     showObject(apart, set, 0, homography(0.8, 0, 10, 0, 0.8, 10), 60, 71);
     showObject(apart, set, 1, homography(0.8, 0, 520, 0, 0.8, 400), 30, 81);
     EXPECT_EQ(rec.recognize(apart).detections.size(), 2u);
