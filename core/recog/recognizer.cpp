@@ -234,6 +234,14 @@ void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<Corres
     d.homography = H;
     cv::Size sz = set_.imageSizeOf[size_t(pairs[0].row)];
     std::vector<cv::Point2f> corners{{0, 0}, {float(sz.width), 0}, {float(sz.width), float(sz.height)}, {0, float(sz.height)}};
+    // A learned image is the object; a stereo snapshot is the whole camera frame, of which the
+    // object is where its features are: their convex hull is its outline.
+    if (set_.positions_m[size_t(pairs[0].row)].allFinite()) {
+        std::vector<cv::Point2f> own;
+        for (int r : rowsOfView_.at(d.view))
+            if (set_.objectOf[size_t(r)] == d.objectIndex) own.push_back(set_.keypoints[size_t(r)]);
+        if (own.size() >= 3) cv::convexHull(own, corners);
+    }
     cv::perspectiveTransform(corners, d.corners, H);
     if (d.inliers < params_.min_homography_inliers) {
         d.rejectedBecause = "too few inliers (" + std::to_string(d.inliers) + " < " +
