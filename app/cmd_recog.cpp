@@ -125,7 +125,7 @@ std::vector<std::filesystem::path> imagesIn(const std::string& dir) {
 int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDatabase& database) {
     auto files = imagesIn(args.require("images"));
     std::string drawDir = args.get("draw", "");
-    if (!drawDir.empty()) std::filesystem::create_directories(drawDir);
+    makeDrawFolder(drawDir);
     Recognizer recognizer(database.objectFeatures(), settings.recog);
     nlohmann::json images = nlohmann::json::array();
     for (const auto& f : files) {

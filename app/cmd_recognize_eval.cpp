@@ -59,12 +59,8 @@ int runRecognizeEval(int argc, char** argv) {
     const bool fromTestSet = args.has("testset");
     if (fromTestSet == (args.has("images") || args.has("truth")))
         throw Error("give either --images DIR --truth TRUTH.json or --testset T");
-    std::string drawDir = args.get("draw", "");
-    if (!drawDir.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(drawDir, ec);
-        if (ec) throw Error(drawDir + ": cannot create the folder for --draw (" + ec.message() + ")");
-    }
+    const std::string drawDir = args.get("draw", "");
+    makeDrawFolder(drawDir);
 
     auto t0 = Clock::now();
     db::ObjectDatabase database(dbPath, db::ObjectDatabase::Access::ReadOnly);

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 namespace heft::app {
 
@@ -59,6 +60,13 @@ nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene) {
     }
     j["inlier_matches"] = inliers;
     return j;
+}
+
+void makeDrawFolder(const std::string& dir) {
+    if (dir.empty()) return;
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw Error(dir + ": cannot create the folder for --draw (" + ec.message() + ")");
 }
 
 }  // namespace heft::app

@@ -14,5 +14,7 @@ cv::Mat readImage(const std::string& path, int flags);  // throws heft::Error na
 SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift);
 nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene);
 nlohmann::json outlineJson(const std::vector<cv::Point2f>& outline);
+// Creates the folder --draw names (nothing when empty); throws heft::Error naming it.
+void makeDrawFolder(const std::string& dir);
 
 }  // namespace heft::app
