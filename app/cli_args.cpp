@@ -8,11 +8,14 @@
 
 namespace heft::app {
 
-Args::Args(int argc, char** argv, int first, std::set<std::string> valued, std::set<std::string> flags) {
+Args::Args(int argc, char** argv, int first, std::set<std::string> valued, std::set<std::string> flags,
+           size_t maxPositional) {
     valued.insert("set");
     for (int i = first; i < argc; ++i) {
         std::string a = argv[i];
         if (a.rfind("--", 0) != 0) {
+            if (positional_.size() >= maxPositional)
+                throw Error("unexpected argument '" + a + "' (options start with --)");
             positional_.push_back(a);
             continue;
         }
@@ -55,13 +58,15 @@ std::string Args::require(const std::string& name) const {
     return it->second;
 }
 
-int Args::getInt(const std::string& name, int fallback) const {
+int Args::getInt(const std::string& name, int fallback, int min, int max) const {
     auto it = values_.find(name);
     if (it == values_.end()) return fallback;
     int v = 0;
     const std::string& s = it->second;
     auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (ec != std::errc() || p != s.data() + s.size()) throw Error("--" + name + ": '" + s + "' is not an integer");
+    if (v < min || v > max)
+        throw Error("--" + name + ": " + s + " is out of range (" + std::to_string(min) + " to " + std::to_string(max) + ")");
     return v;
 }
 

@@ -11,13 +11,16 @@ namespace heft::app {
 
 class Args {
 public:
-    // `valued` lists options that take a value, `flags` those that do not.
-    Args(int argc, char** argv, int first, std::set<std::string> valued, std::set<std::string> flags);
+    // `valued` lists options that take a value, `flags` those that do not; at most `maxPositional`
+    // arguments without "--" (a stray one is an error that names it).
+    Args(int argc, char** argv, int first, std::set<std::string> valued, std::set<std::string> flags,
+         size_t maxPositional = 0);
     bool has(const std::string& name) const { return values_.count(name) || flags_.count(name); }
     std::string get(const std::string& name, const std::string& fallback) const;
     std::string require(const std::string& name) const;  // throws heft::Error when absent
     std::vector<std::string> getAll(const std::string& name) const;  // every value of a repeated option
-    int getInt(const std::string& name, int fallback) const;
+    // An integer in [min, max] (counts are never negative unless a command says so).
+    int getInt(const std::string& name, int fallback, int min = 0, int max = 1 << 30) const;
     double getDouble(const std::string& name, double fallback) const;  // throws on a non-number
     const std::vector<std::string>& assignments() const { return sets_; }
     const std::vector<std::string>& positional() const { return positional_; }

@@ -110,7 +110,7 @@ int runArmServer(int argc, char** argv) {
     hw::Settings settings;
     applySettings(settings, args);
     std::string bind = args.get("bind", "127.0.0.1");  // loopback unless asked otherwise
-    hw::JsonLinesArmServer server(bind, args.getInt("port", 7070), settings.driver);
+    hw::JsonLinesArmServer server(bind, args.getInt("port", 7070, 0, 65535), settings.driver);  // 0: any free port
     std::printf("heft arm-server: the simulated arm on %s:%d (%s); Ctrl-C ends it\n", bind.c_str(), server.port(),
                 hw::kArmProtocol);
     std::fflush(stdout);

@@ -113,7 +113,7 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
 
 int runExperiment(int argc, char** argv) {
     Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots", "features-csv", "scenes", "out", "occlusion"}),
-              {"native-rate"});
+              {"native-rate"}, 1);
     if (args.positional().size() != 1)
         throw Error("name one experiment: table1, table2, table3, fig8, rgbd or radial-shapes");
     std::string table = args.positional()[0];

@@ -249,7 +249,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
                           {"paper", {{"auto", 0.65}, {"manual", 0.56}, {"false", 0.0}}}};
     if (!outDir.empty()) {
         namespace fs = std::filesystem;
-        std::string params = settingsJson(settings).dump();
+        std::string params = jsonText(settingsJson(settings), -1);
         db::ObjectDatabase a((fs::path(outDir) / "auto.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
         int64_t armSession = a.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
         for (const auto& s : armRun.snapshots) a.addSnapshot(armSession, s);
@@ -271,7 +271,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
         }
         db::ObjectDatabase ts((fs::path(outDir) / "testset.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
         for (const auto& img : testImages) ts.addTestImage(img);
-        a.addExperiment("fig8", params, doc.dump());
+        a.addExperiment("fig8", params, jsonText(doc, -1));
         doc["databases"] = {{"auto", (fs::path(outDir) / "auto.heftdb").string()},
                             {"manual", (fs::path(outDir) / "manual.heftdb").string()},
                             {"testset", (fs::path(outDir) / "testset.heftdb").string()}};

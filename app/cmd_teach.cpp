@@ -2,6 +2,7 @@
 // in the object database (one transaction each: a killed session keeps what it committed).
 #include "app/commands.h"
 #include "app/common.h"
+#include "app/json_file.h"
 #include "app/teach_session.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
@@ -70,7 +71,7 @@ int runTrainArm(int argc, char** argv) {
     req.nativeRate = args.has("native-rate");
     req.progressLabel = "train-arm";
     int64_t session = database.beginSession(db::SessionKind::ArmTraining, "", sourceOf(settings, source),
-                                            settingsJson(settings).dump());
+                                            jsonText(settingsJson(settings), -1));
     req.onSnapshot = [&](const Snapshot& s) { database.addSnapshot(session, s); };
     SessionOutcome run = runSession(settings, req, source);
 
@@ -112,7 +113,7 @@ int runTeach(int argc, char** argv) {
     req.scoreWithTruth = true;  // the simulator knows; the summary says how well it went
     req.progressLabel = "teach " + name;
     int64_t session = database.beginSession(db::SessionKind::ObjectTeaching, name, sourceOf(settings, source),
-                                            settingsJson(settings).dump());
+                                            jsonText(settingsJson(settings), -1));
     req.onSnapshot = [&](const Snapshot& s) { database.addSnapshot(session, s); };
     SessionOutcome run = runSession(settings, req, source);
 

@@ -3,6 +3,7 @@ add_library(heft_hw STATIC
   arm.cpp
   arm_drivers/arm_state_history.cpp
   arm_drivers/driver_params.cpp
+  arm_drivers/jsonl_arm_protocol.cpp
   arm_drivers/jsonl_arm.cpp
   arm_drivers/jsonl_arm_server.cpp
   arm_drivers/network_arm.cpp

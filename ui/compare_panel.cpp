@@ -1,6 +1,8 @@
 #include "ui/compare_panel.h"
 
 #include "core/db/object_database.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
 #include "core/recog/comparison.h"
 #include "core/recog/recognizer.h"
 #include "hw/settings.h"
@@ -34,6 +36,7 @@
 #include <QValueAxis>
 
 #include <fstream>
+#include <sstream>
 
 namespace heft::ui {
 
@@ -306,15 +309,19 @@ bool ComparePanel::saveNumbers(const QString& jsonPath, const QString& csvPath) 
     nlohmann::json dbs = nlohmann::json::array();
     for (const auto& s : result_->scores) dbs.push_back(databaseScoreJson(s));
     nlohmann::json doc = {{"testset", result_->testset.toStdString()}, {"test_images", result_->frames.size()}, {"databases", dbs}};
-    std::ofstream js(jsonPath.toStdString());
-    js << doc.dump(2) << '\n';
-    std::ofstream csv(csvPath.toStdString());
+    std::ostringstream csv;
     csv << "database,object,features,matched_right,matched_wrong,detected_fraction,images,detected_in\n";
     for (const auto& s : result_->scores)
         for (const auto& o : s.score.perObject)
             csv << '"' << s.path << "\",\"" << o.object << "\"," << o.features << ',' << o.matchedRight << ',' << o.matchedWrong
                 << ',' << (o.features ? double(o.matchedRight) / o.features : 0.0) << ',' << o.images << ',' << o.detectedIn << '\n';
-    return bool(js) && bool(csv);
+    try {
+        writeFileAtomically(jsonPath.toStdString(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+        writeFileAtomically(csvPath.toStdString(), csv.str());
+    } catch (const Error&) {
+        return false;
+    }
+    return true;
 }
 
 }  // namespace heft::ui

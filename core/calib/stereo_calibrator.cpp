@@ -1,6 +1,7 @@
 #include "core/calib/stereo_calibrator.h"
 
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <map>
 
 namespace fs = std::filesystem;
@@ -144,13 +146,13 @@ void saveRosCameraInfo(const StereoCalibrationResult& r, int camera, const std::
         for (int i = 0; i < int(m.total()); ++i) s += (i ? ", " : "") + std::to_string(m.at<double>(i));
         return s + "]";
     };
-    std::ofstream out(path);
+    std::ostringstream out;
     out << "image_width: " << r.imageSize.width << "\nimage_height: " << r.imageSize.height << "\ncamera_name: " << name
         << "\ncamera_matrix:\n  rows: 3\n  cols: 3\n  data: " << row(c.K.reshape(1, 1))
         << "\ndistortion_model: plumb_bob\ndistortion_coefficients:\n  rows: 1\n  cols: 5\n  data: " << row(c.D.reshape(1, 1))
         << "\nrectification_matrix:\n  rows: 3\n  cols: 3\n  data: " << row(rect.reshape(1, 1))
         << "\nprojection_matrix:\n  rows: 3\n  cols: 4\n  data: " << row(proj.reshape(1, 1)) << "\n";
-    if (!out) throw Error("cannot write " + path);
+    writeFileAtomically(path, out.str());
 }
 
 }  // namespace heft

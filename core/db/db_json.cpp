@@ -2,6 +2,7 @@
 
 #include "core/db/schema.h"
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 #include "core/teach/descriptor.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -170,14 +171,8 @@ void writeJson(const DatabaseContents& c, const std::string& path) {
                                    {"orientation", v.orientation}, {"position_m", {v.x_m, v.y_m, v.z_m}},
                                    {"gray", rows(v.gray)}, {"cycolor", rows(v.color)}, {"image_jpeg_png", pngBase64(v.image)}});
     }
-    std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp);
-        if (!out) throw Error("cannot write " + tmp);
-        out << j.dump();
-        if (!out) throw Error("cannot write " + tmp + " (disk full?)");
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) throw Error("cannot replace " + path);
+    // Names and paths that are not UTF-8 (a recording from another system) become U+FFFD.
+    writeFileAtomically(path, j.dump(-1, ' ', false, json::error_handler_t::replace));
 }
 
 DatabaseContents readJson(const std::string& path) {

@@ -85,7 +85,7 @@ cv::Mat unpng(const void* data, size_t bytes, int flags) {
 std::string classesJson(const std::map<int, LabelClass>& classes) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [v, c] : classes) j[std::to_string(v)] = {{"kind", c.kind}, {"object", c.object}};
-    return j.dump();
+    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 std::map<int, LabelClass> classesFromJson(const std::string& text) {

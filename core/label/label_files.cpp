@@ -1,6 +1,7 @@
 #include "core/label/label_files.h"
 
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -46,9 +47,7 @@ int exportLabels(const std::vector<db::TestImage>& images, const std::string& di
         }
         nlohmann::json doc = {{"image", img.name}, {"mask", png.filename().string()}, {"width", img.labels.cols},
                               {"height", img.labels.rows}, {"labelled_by", img.labelledBy}, {"classes", classes}};
-        std::ofstream out(js);
-        out << doc.dump(2) << '\n';
-        if (!out) throw Error("cannot write " + js.string());
+        writeFileAtomically(js.string(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
         ++n;
     }
     return n;

@@ -1,6 +1,7 @@
 #include "core/rgbd/table_top.h"
 
 #include "core/error.h"
+#include "core/rgbd/pcd_header.h"
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PCLPointCloud2.h>
@@ -37,7 +38,7 @@ size_t Cloud::validPoints() const {
 }
 
 Cloud loadPcd(const std::string& path) {
-    if (!std::filesystem::exists(path)) throw Error(path + ": no such file");
+    checkPcdFile(path);  // PCL trusts the header: a bad one crashes, hangs or exhausts it
     pcl::PCLPointCloud2 blob;
     int rc = -1;
     try {

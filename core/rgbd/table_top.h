@@ -22,8 +22,9 @@ struct Cloud {
     size_t validPoints() const;
 };
 
-// PCL's reader (ASCII, binary, binary_compressed). Throws heft::Error naming the file when it
-// does not load (truncated, not PCD), has no x/y/z fields, or has no finite point.
+// PCL's reader (ASCII, binary, binary_compressed), behind Heft's header check (pcd_header.h).
+// Throws heft::Error naming the file when it does not load (truncated, not PCD, a header PCL would
+// misread), has no x/y/z fields, or has no finite point.
 Cloud loadPcd(const std::string& path);
 // Writes the cloud with a per-point `label` field (binary_compressed).
 void savePcdWithLabels(const Cloud& cloud, const std::vector<uint32_t>& labels, const std::string& path);

@@ -21,6 +21,10 @@ void DriverParams::validate() const {
         throw Error("driver.watchdog_s must be more than twice driver.heartbeat_s (both positive)");
     if (!(connect_timeout_s > 0)) throw Error("driver.connect_timeout_s must be positive");
     if (latency_s < 0) throw Error("driver.latency_s must not be negative");
+    if (!(arrival_tolerance_m > 0)) throw Error("driver.arrival_tolerance_m must be positive");
+    if (!(move_time_factor >= 1)) throw Error("driver.move_time_factor must be at least 1");
+    if (!(client_idle_s > watchdog_s)) throw Error("driver.client_idle_s must be more than driver.watchdog_s");
+    if (max_clients < 1 || max_clients > 64) throw Error("driver.max_clients must be 1 to 64");
     if (ur_heartbeat_register < 0 || ur_heartbeat_register > 47)
         throw Error("driver.ur_heartbeat_register must be an output integer register, 0-47");
 }

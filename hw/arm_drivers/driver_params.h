@@ -20,6 +20,10 @@ namespace heft::hw {
     X(double, watchdog_s, 0.5, "s", "No heartbeat (arm side) or no state (Heft side) for this long stops the arm") \
     X(double, connect_timeout_s, 2.0, "s", "Giving up on connecting after this long")                             \
     X(double, latency_s, 0.0, "s", "Latency of the arm's reported pose behind the camera's frames")               \
+    X(double, arrival_tolerance_m, 0.005, "m", "A move that ends farther than this from its last waypoint failed") \
+    X(double, move_time_factor, 2.0, "", "A move still running after this many times its planned time failed")    \
+    X(double, client_idle_s, 5.0, "s", "arm-server drops a client that has sent nothing for this long")           \
+    X(int, max_clients, 8, "", "arm-server: clients served at once (one controls, the others observe)")           \
     X(int, ur_heartbeat_register, 24, "", "UR: output integer register the heartbeat counts in (24-47 are free)")
 
 struct DriverParams {

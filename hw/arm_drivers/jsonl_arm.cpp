@@ -16,19 +16,22 @@ JsonLinesArm::JsonLinesArm(const std::string& host, int port, const DriverParams
     socket_ = net::TcpSocket::connect(host, port, params.connect_timeout_s);
     nlohmann::json hello = {{"cmd", "hello"}, {"protocol", kArmProtocol}, {"watchdog_s", params.watchdog_s}};
     if (!sendLine(hello.dump())) throw Error(where_ + ": the connection closed during the handshake");
+    // One deadline for the whole handshake: the arm may stream states first, but a peer that
+    // never answers hello (however much else it sends) is not an arm.
+    const double deadline = NetworkArm::now() + params.connect_timeout_s;
     std::string line;
-    // The arm may already stream states; the first answer with "ok" is the handshake's.
-    for (int i = 0; i < 100; ++i) {
-        auto r = socket_.readLine(line, params.connect_timeout_s, 64 * 1024);
+    for (;;) {
+        double left = deadline - NetworkArm::now();
+        auto r = left > 0 ? socket_.readLine(line, left, 64 * 1024) : net::TcpSocket::Read::Timeout;
+        if (r == net::TcpSocket::Read::Closed) throw Error(where_ + ": the connection closed during the handshake");
         if (r != net::TcpSocket::Read::Ok)
             throw Error(where_ + ": no answer to hello within " + std::to_string(params.connect_timeout_s) +
                         " s (not a " + kArmProtocol + " arm?)");
-        nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-        if (j.is_discarded() || !j.is_object())
-            throw Error(where_ + ": the arm answered garbage to hello: '" + line.substr(0, 80) + "'");
-        if (j.contains("ok")) {
-            if (!j["ok"].is_boolean() || !j["ok"].get<bool>())
-                throw Error(where_ + ": the arm refused the handshake: " + j.value("error", std::string("no reason")));
+        ArmReport a = parseArmReport(line);
+        if (a.kind == ArmReport::Kind::Bad) throw Error(where_ + ": the arm answered hello with " + a.error);
+        if (a.kind == ArmReport::Kind::Refused) throw Error(where_ + ": the arm refused the handshake: " + a.error);
+        if (a.kind == ArmReport::Kind::Accepted) {
+            role_ = a.role;
             break;
         }
     }
@@ -50,38 +53,19 @@ bool JsonLinesArm::pollState(double timeout_s) {
         if (r == net::TcpSocket::Read::Timeout) return true;
         if (r == net::TcpSocket::Read::Closed) return false;
         timeout_s = 0;  // drain what has arrived, then return
-        nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-        if (j.is_discarded() || !j.is_object()) {
+        ArmReport a = parseArmReport(line);
+        if (a.kind == ArmReport::Kind::State) {
+            onState(a.state);
+        } else if (a.kind == ArmReport::Kind::Refused) {
+            onRefused("the arm refused a command: " + a.error);
+        } else if (a.kind == ArmReport::Kind::Bad) {
+            // A state that is not finite, an orientation that is not a rotation, garbage: the
+            // arm cannot be trusted to be where it says.
             std::lock_guard lock(sendMutex_);
             sendStop();
-            onFault("the arm answered garbage: '" + line.substr(0, 80) + "'; stopped it and closed the connection");
+            onFault("the arm sent " + a.error + "; stopped it and closed the connection");
             socket_.close();
             return true;
-        }
-        if (j.contains("state")) {
-            const auto& s = j["state"];
-            try {
-                auto p = s.at("position_m").get<std::vector<double>>();
-                ArmState a;
-                if (p.size() != 3) throw std::invalid_argument("position");
-                a.position_m = {p[0], p[1], p[2]};
-                if (s.contains("orientation_wxyz")) {
-                    auto q = s["orientation_wxyz"].get<std::vector<double>>();
-                    if (q.size() != 4) throw std::invalid_argument("orientation");
-                    a.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
-                }
-                a.moving = s.value("moving", false);
-                if (!a.position_m.allFinite()) throw std::invalid_argument("not finite");
-                onState(a);
-            } catch (const std::exception&) {
-                std::lock_guard lock(sendMutex_);
-                sendStop();
-                onFault("the arm sent a malformed state: '" + line.substr(0, 80) + "'; stopped it");
-                socket_.close();
-                return true;
-            }
-        } else if (j.contains("ok") && j["ok"].is_boolean() && !j["ok"].get<bool>()) {
-            onRefused("the arm refused a command: " + j.value("error", std::string("no reason")));
         }
     }
 }

@@ -1,19 +1,31 @@
 #include "hw/arm_drivers/jsonl_arm_server.h"
 
 #include "core/error.h"
-#include "hw/arm_drivers/jsonl_arm.h"
+#include "hw/arm_drivers/jsonl_arm_protocol.h"
 #include "hw/sim/sim_arm.h"
 
-#include <nlohmann/json.hpp>
-
 #include <chrono>
+#include <list>
+#include <thread>
 
 namespace heft::hw {
 
 namespace {
+
 double seconds() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
+
+constexpr double kSendTimeout_s = 0.2;  // a client slower than this is dropped
+constexpr size_t kMaxLine = 64 * 1024;  // the protocol's limit
+
+struct Client {
+    int id = 0;
+    net::TcpSocket socket;
+    double lastHeard_s = 0, nextState_s = 0;
+    bool greeted = false;
+};
+
 }  // namespace
 
 JsonLinesArmServer::JsonLinesArmServer(const std::string& address, int port, DriverParams params, double stateRate_hz)
@@ -25,72 +37,99 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
     ArmLimits limits = params_.limits();
     sim::SimArm arm(limits, limits.workspace_m.center(), 0.0, 0.0, 1);
     const double t0 = seconds();
+    std::list<Client> clients;
+    const Client* controller = nullptr;
+    int nextId = 1;
+    auto who = [](const Client& c) { return "client " + std::to_string(c.id); };
+
     while (!stop) {
-        net::TcpSocket client = listener_.accept(0.2);
-        if (!client.isOpen()) continue;
-        log("client connected");
-        double lastHeard = seconds(), nextState = lastHeard;
-        bool greeted = false;
-        std::string line;
-        while (!stop && client.isOpen()) {
-            arm.advanceTo(seconds() - t0);
-            auto r = client.readLine(line, 0.005, 64 * 1024);
-            if (r == net::TcpSocket::Read::Closed) break;
-            if (r == net::TcpSocket::Read::Ok) {
-                lastHeard = seconds();
-                nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-                std::string cmd = j.is_object() ? j.value("cmd", std::string()) : std::string();
-                nlohmann::json reply = {{"ok", true}};
-                if (cmd == "hello") {
-                    if (j.value("protocol", std::string()) != kArmProtocol)
-                        reply = {{"ok", false}, {"error", std::string("this arm speaks ") + kArmProtocol}};
-                    else
-                        greeted = true, reply["arm"] = arm.name();
-                } else if (!greeted) {
-                    reply = {{"ok", false}, {"error", "say hello first"}};
-                } else if (cmd == "heartbeat") {
-                    continue;  // heard; no answer
-                } else if (cmd == "stop") {
-                    arm.stop();
-                    log("stop");
-                } else if (cmd == "move") {
-                    try {
-                        MotionCommand m;
-                        for (const auto& w : j.at("waypoints")) m.waypoints_m.emplace_back(w.at(0), w.at(1), w.at(2));
-                        m.speed_mps = j.at("speed_mps").get<double>();
-                        m.acceleration_mps2 = j.value("acceleration_mps2", params_.acceleration_mps2);
-                        // The arm checks too: a second line of defence behind the driver's.
-                        if (std::string why = checkMotion(m, limits); !why.empty()) throw Error(why);
-                        arm.execute(m);
-                        log("move through " + std::to_string(m.waypoints_m.size()) + " waypoints");
-                    } catch (const std::exception& e) {
-                        reply = {{"ok", false}, {"error", e.what()}};
-                    }
-                    if (j.contains("id")) reply["id"] = j["id"];
-                } else {
-                    reply = {{"ok", false}, {"error", "unknown command '" + cmd + "'"}};
-                }
-                if (!client.sendAll(reply.dump() + "\n", 0.2)) break;
-            }
-            double now = seconds();
-            if (greeted && now - lastHeard > params_.watchdog_s && arm.busy()) {
-                arm.stop();
-                log("watchdog: no heartbeat for " + std::to_string(now - lastHeard) + " s, arm stopped");
-            }
-            if (greeted && now >= nextState) {
-                ArmState s = arm.state();
-                const auto& q = s.orientation;
-                nlohmann::json state = {{"state",
-                                         {{"t", now - t0},
-                                          {"position_m", {s.position_m.x(), s.position_m.y(), s.position_m.z()}},
-                                          {"orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                                          {"moving", arm.busy()}}}};
-                if (!client.sendAll(state.dump() + "\n", 0.2)) break;
-                nextState = now + 1.0 / stateRate_hz_;
+        // New clients: wait on the listener only while nobody is being served.
+        if (clients.size() < size_t(params_.max_clients)) {
+            net::TcpSocket s = listener_.accept(clients.empty() ? 0.2 : 0.0);
+            if (s.isOpen()) {
+                clients.push_back({nextId++, std::move(s), seconds(), 0, false});
+                log(who(clients.back()) + " connected");
             }
         }
-        if (arm.busy()) arm.stop();
-        log("client left; arm stopped");
+        const double now = seconds();
+        arm.advanceTo(now - t0);
+        for (auto it = clients.begin(); it != clients.end();) {
+            Client& c = *it;
+            std::string line, why;
+            for (;;) {
+                auto r = c.socket.readLine(line, 0.0, kMaxLine);
+                if (r == net::TcpSocket::Read::Timeout) break;
+                if (r == net::TcpSocket::Read::Closed) {
+                    why = "left";
+                    break;
+                }
+                c.lastHeard_s = now;
+                ArmRequest q = parseArmRequest(line, params_.acceleration_mps2);
+                std::string answer;
+                using K = ArmRequest::Kind;
+                if (q.kind == K::Bad) {
+                    answer = armAnswer(false, q.error, q.idJson);
+                } else if (q.kind == K::Hello) {
+                    if (q.protocol != kArmProtocol) {
+                        answer = armAnswer(false, std::string("this arm speaks ") + kArmProtocol, q.idJson);
+                    } else {
+                        c.greeted = true;
+                        if (!controller) controller = &c;
+                        answer = armHelloAnswer(arm.name(), controller == &c ? "control" : "observe");
+                        log(who(c) + (controller == &c ? " controls the arm" : " observes"));
+                    }
+                } else if (!c.greeted) {
+                    answer = armAnswer(false, "say hello first", q.idJson);
+                } else if (q.kind == K::Heartbeat) {
+                    continue;  // heard; no answer
+                } else if (q.kind == K::Stop) {
+                    arm.stop();  // any client may stop the arm
+                    log("stop from " + who(c));
+                    answer = armAnswer(true, "", q.idJson);
+                } else if (controller && controller != &c) {
+                    answer = armAnswer(false, "busy: another client controls the arm; this one observes", q.idJson);
+                } else {
+                    controller = &c;  // control that was given up is free to take
+                    // The arm checks too: a second line of defence behind the driver's.
+                    if (std::string bad = checkMotion(q.motion, limits); !bad.empty()) {
+                        answer = armAnswer(false, bad, q.idJson);
+                    } else {
+                        arm.execute(q.motion);
+                        log("move through " + std::to_string(q.motion.waypoints_m.size()) + " waypoints");
+                        answer = armAnswer(true, "", q.idJson);
+                    }
+                }
+                if (!c.socket.sendAll(answer + "\n", kSendTimeout_s)) {
+                    why = "stopped reading";
+                    break;
+                }
+            }
+            if (why.empty() && now - c.lastHeard_s > params_.client_idle_s)
+                why = "silent for " + std::to_string(int(now - c.lastHeard_s)) + " s: dropped";
+            if (why.empty() && c.greeted && now >= c.nextState_s) {
+                if (!c.socket.sendAll(armStateReport(now - t0, arm.state(), arm.busy()) + "\n", kSendTimeout_s))
+                    why = "stopped reading";
+                c.nextState_s = now + 1.0 / stateRate_hz_;
+            }
+            if (why.empty() && controller == &c && now - c.lastHeard_s > params_.watchdog_s && arm.busy()) {
+                arm.stop();
+                log("watchdog: no heartbeat from " + who(c) + " for " + std::to_string(now - c.lastHeard_s) +
+                    " s, arm stopped");
+            }
+            if (why.empty()) {
+                ++it;
+                continue;
+            }
+            if (controller == &c) {
+                controller = nullptr;
+                if (arm.busy()) arm.stop();
+                log(who(c) + " " + why + "; arm stopped");
+            } else {
+                log(who(c) + " " + why);
+            }
+            it = clients.erase(it);
+        }
+        if (!clients.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
 }
 

@@ -2,7 +2,10 @@
 // The arm side of the JSON-lines protocol, serving the simulated arm: the reference
 // implementation of docs/arm-protocol.md (an adapter for a real arm starts from it) and the arm
 // `heft arm-server` offers for trying the driver, the GUI's arm panel and the CLI without hardware.
-// It stops the arm when the client's heartbeats stop for the watchdog time or the client leaves.
+// Several clients at once (driver.max_clients): the first to say hello controls the arm, the
+// others observe (states; any client may stop the arm; a move from an observer is refused as
+// busy). The arm stops when the controller's heartbeats stop for the watchdog time or it leaves;
+// a client silent for driver.client_idle_s is dropped; a malformed line gets {"ok":false}.
 #include "hw/arm_drivers/driver_params.h"
 #include "hw/net/tcp_socket.h"
 
@@ -17,7 +20,7 @@ public:
     // Listens on address:port (port 0: a free one). Heft's defaults listen on loopback only.
     JsonLinesArmServer(const std::string& address, int port, DriverParams params, double stateRate_hz = 50);
     int port() const { return listener_.port(); }
-    // Serves clients one after another until `stop` becomes true. `log` receives one line per event.
+    // Serves clients until `stop` becomes true. `log` receives one line per event.
     void run(const std::atomic<bool>& stop, const std::function<void(const std::string&)>& log);
 
 private:

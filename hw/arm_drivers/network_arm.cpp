@@ -5,9 +5,23 @@
 #include "hw/arm_drivers/ur_arm.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 namespace heft::hw {
+
+double plannedDuration(const MotionCommand& c, const Eigen::Vector3d& from) {
+    double t = 0;
+    Eigen::Vector3d at = from;
+    const double v = c.speed_mps, a = c.acceleration_mps2;
+    for (const auto& w : c.waypoints_m) {
+        double l = (w - at).norm();
+        // Trapezoid: accelerate, cruise, decelerate; a triangle when too short to reach the speed.
+        t += l >= v * v / a ? l / v + v / a : 2 * std::sqrt(l / a);
+        at = w;
+    }
+    return t;
+}
 
 double NetworkArm::now() {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -67,6 +81,16 @@ void NetworkArm::ioLoop() {
             }
             nextBeat = t + params_.heartbeat_s;
         }
+        if (busy_ && t > moveDeadline_s_) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "the move did not finish within %.1f s (driver.move_time_factor x its planned time): stopped it",
+                          moveDeadline_s_ - commandSent_s_);
+            {
+                std::lock_guard lock(sendMutex_);
+                sendStop();
+            }
+            onRefused(buf);
+        }
         if (!pollState(std::min(params_.heartbeat_s, 0.02))) {
             onFault("the connection to the arm dropped: motion stopped");
             continue;
@@ -95,14 +119,25 @@ void NetworkArm::onState(ArmState s) {
     history_.push(s);
     lastState_s_ = s.time_s;
     if (s.moving) motionSeen_ = true;
-    // A command is done when the arm has moved and stands again (or never started within the watchdog).
-    if (busy_ && !s.moving && (motionSeen_ || s.time_s - commandSent_s_ > 2 * params_.watchdog_s)) busy_ = false;
+    // A command is done when the arm has moved and stands again (or never started within the
+    // watchdog); it succeeded only if the arm stands at its last waypoint.
+    if (busy_ && !s.moving && (motionSeen_ || s.time_s - commandSent_s_ > 2 * params_.watchdog_s)) {
+        busy_ = false;
+        double off = (s.position_m - target_m_).norm();
+        if (off > params_.arrival_tolerance_m) {
+            char buf[200];
+            std::snprintf(buf, sizeof buf,
+                          "the move ended %.1f mm from its last waypoint (driver.arrival_tolerance_m %.1f mm)%s",
+                          off * 1e3, params_.arrival_tolerance_m * 1e3, motionSeen_ ? "" : ": the arm never moved");
+            fault_ = buf;
+        }
+    }
 }
 
 void NetworkArm::onFault(const std::string& why) {
     {
         std::lock_guard lock(stateMutex_);
-        if (fault_.empty()) fault_ = why;
+        if (fault_.empty() || connected_) fault_ = why;  // the first reason for a disconnect wins over a refusal
     }
     busy_ = false;
     connected_ = false;
@@ -142,6 +177,12 @@ void NetworkArm::execute(const MotionCommand& command) {
     }
     motionSeen_ = false;
     commandSent_s_ = now();
+    {
+        std::lock_guard lock(stateMutex_);
+        target_m_ = command.waypoints_m.back();
+        Eigen::Vector3d from = history_.latest() ? history_.latest()->position_m : command.waypoints_m.front();
+        moveDeadline_s_ = commandSent_s_ + params_.move_time_factor * plannedDuration(command, from) + 2 * params_.watchdog_s;
+    }
     busy_ = true;
     bool ok;
     {

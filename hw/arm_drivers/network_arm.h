@@ -59,8 +59,13 @@ private:
     double lastState_s_ = 0;
     std::atomic<bool> connected_{true}, busy_{false}, running_{false}, motionSeen_{false};
     std::atomic<double> commandSent_s_{0};
+    Eigen::Vector3d target_m_ = Eigen::Vector3d::Zero();  // the running move's last waypoint
+    std::atomic<double> moveDeadline_s_{0};
     std::thread io_;
 };
+
+// Seconds a move takes at its speed and acceleration from `from` (trapezoidal segments).
+double plannedDuration(const MotionCommand& command, const Eigen::Vector3d& from);
 
 // "jsonl:HOST:PORT" or "ur:HOST[:SECONDARY_PORT:REALTIME_PORT]". Throws heft::Error naming the spec.
 std::unique_ptr<Arm> connectArm(const std::string& spec, const DriverParams& params);

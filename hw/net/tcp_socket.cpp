@@ -120,6 +120,7 @@ TcpSocket::Read TcpSocket::fill(double timeout_s) {
 
 TcpSocket::Read TcpSocket::readLine(std::string& line, double timeout_s, size_t maxLength) {
     auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    bool looked = false;  // a zero timeout still takes what has already arrived
     for (;;) {
         auto nl = buffer_.find('\n');
         if (nl != std::string::npos) {
@@ -133,7 +134,8 @@ TcpSocket::Read TcpSocket::readLine(std::string& line, double timeout_s, size_t 
             return Read::Closed;
         }
         double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
-        if (left <= 0 && fd_ >= 0) return Read::Timeout;
+        if (left <= 0 && fd_ >= 0 && looked) return Read::Timeout;
+        looked = true;
         Read r = fill(std::max(0.0, left));
         if (r != Read::Ok) return r;
     }

@@ -58,6 +58,12 @@ TEST(CliExtract, BadCloudsAreClearErrors) {
                             "POINTS 1\nDATA ascii\n1 2\n"), "no 'x' field"},
         {write("nan.pcd", header + "nan nan nan\nnan nan nan\nnan nan nan\n"), "NaN"},
         {(dir / "missing.pcd").string(), "no such file"},
+        {dir.string(), "not a regular file"},  // PCL's reader looped forever on a folder
+        {"/dev/null", "not a regular file"},
+        {write("empty.pcd", ""), "empty"},
+        {write("comment.pcd", "# .PCD v0.7"), "no DATA line"},
+        {write("xu.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE U F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+         "'x' must be one 4-byte float"},
     };
     for (const auto& c : cases) {
         auto r = runHeft({"extract", "--cloud", c.file, "--json", (dir / "out.json").string()});

@@ -158,7 +158,7 @@ TEST(JsonLinesArm, ServerStopsTheArmWhenHeartbeatsStop) {
     // A client that leaves mid-motion: the arm stops too.
     net::TcpSocket s2;
     s.close();
-    ASSERT_TRUE(waitUntil([&] { return served.logged("client left; arm stopped"); }, 3.0));
+    ASSERT_TRUE(waitUntil([&] { return served.logged("left; arm stopped"); }, 3.0));
 }
 
 TEST(JsonLinesArm, ADroppedConnectionStopsTheMotion) {
