@@ -86,7 +86,11 @@ int importDb(int argc, char** argv) {
     std::string path = onlyPositional(args, "import");
     db::DatabaseContents c = db::readJson(args.require("json"));  // read and checked before the database is touched
     ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
-    database.import(c);
+    try {
+        database.import(c);
+    } catch (const Error& e) {
+        throw Error(args.require("json") + " into " + e.what());
+    }
     std::printf("imported %zu objects, %zu sessions, %zu test images into %s\n", c.objects.size(), c.sessions.size(),
                 c.testImages.size(), path.c_str());
     return 0;

@@ -23,6 +23,7 @@ add_library(heft_core STATIC
   db/object_database.cpp
   db/rgbd_views.cpp
   db/db_json.cpp
+  db/database_check.cpp
   recog/feature_size.cpp
   recog/stereo_scene.cpp
   recog/object_frame.cpp

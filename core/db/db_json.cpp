@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -87,6 +88,15 @@ json featureJson(const SnapshotFeature& f, const float* d) {
             {"trajectory_votes", f.trajectoryVotes}, {"descriptor", desc}};
 }
 
+// j[key], a list of exactly n entries: an export edited by hand or cut short is refused, not read past.
+const json& listOf(const json& j, const char* key, size_t n) {
+    const json& a = j.at(key);
+    if (!a.is_array() || a.size() != n)
+        throw Error(std::string("\"") + key + "\" must be a list of " + std::to_string(n) + " values, not " +
+                    a.dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 40));
+    return a;
+}
+
 FeatureLabel labelFromName(const std::string& n) {
     for (auto l : {FeatureLabel::Arm, FeatureLabel::Object, FeatureLabel::Background})
         if (n == featureLabelName(l)) return l;
@@ -98,12 +108,13 @@ SnapshotFeature featureFromJson(const json& j, float* d) {
     f.label = labelFromName(j.at("label").get<std::string>());
     f.trajectoryId = j.value("trajectory", int64_t(0));
     auto& p = f.feature;
-    p.left = cv::KeyPoint(j.at("left")[0].get<float>(), j.at("left")[1].get<float>(), j.at("size").get<float>(),
-                          j.at("angle").get<float>(), j.at("response").get<float>(), j.at("octave").get<int>());
+    const json& l = listOf(j, "left", 2);
+    p.left = cv::KeyPoint(l[0].get<float>(), l[1].get<float>(), j.at("size").get<float>(), j.at("angle").get<float>(),
+                          j.at("response").get<float>(), j.at("octave").get<int>());
     p.right = p.left;
-    const json& r = j.at("right");
+    const json& r = listOf(j, "right", 2);
     if (!r[0].is_null()) p.xRight = r[0].get<float>(), p.right.pt = {p.xRight, r[1].get<float>()};
-    const json& x = j.at("position_m");
+    const json& x = listOf(j, "position_m", 3);
     auto c = [&](int k) { return x[size_t(k)].is_null() ? double(NAN) : x[size_t(k)].get<double>(); };
     p.position_m = Eigen::Vector3d(c(0), c(1), c(2));
     f.inWorkspace = j.value("in_workspace", true), f.armMatch = j.value("arm_match", false);
@@ -181,9 +192,12 @@ DatabaseContents readJson(const std::string& path) {
     json j = json::parse(in, nullptr, false);
     if (j.is_discarded() || !j.is_object() || !j.contains("heft_database"))
         throw Error(path + " is not a Heft database export (JSON with \"heft_database\")");
+    if (!j["heft_database"].is_number_integer())
+        throw Error(path + ": \"heft_database\" must be the export format's number");
     if (j["heft_database"].get<int>() > kJsonFormat)
         throw Error(path + " was exported by a newer Heft (format " + j["heft_database"].dump() + ")");
     DatabaseContents c;
+    std::string where;  // the entry being read, for the message
     try {
         const json& d = j.at("descriptor");
         if (d.value("type", "") != "sift" || d.value("length", 0) != kSiftDescriptorSize)
@@ -195,6 +209,7 @@ DatabaseContents readJson(const std::string& path) {
         for (const auto& js : j.at("sessions")) {
             SessionRecord s;
             s.id = js.at("id").get<int64_t>();
+            where = "session " + std::to_string(s.id) + ": ";
             s.kind = sessionKindFromName(js.at("kind").get<std::string>());
             s.object = js.value("object", ""), s.source = js.value("source", "");
             s.parameters = js.value("parameters", "{}"), s.started = js.at("started").get<std::string>();
@@ -203,9 +218,13 @@ DatabaseContents readJson(const std::string& path) {
             for (const auto& jn : js.at("snapshots")) {
                 Snapshot snap;
                 snap.number = jn.at("number").get<int>(), snap.frame = jn.at("frame").get<int64_t>();
+                where = "session " + std::to_string(s.id) + " snapshot " + std::to_string(snap.number) + ": ";
+                if (!jn.at("time_s").is_number()) throw Error("\"time_s\" must be a number of seconds");
                 snap.time_s = jn.at("time_s").get<double>();
-                snap.imageSize = cv::Size(jn.at("image_size")[0].get<int>(), jn.at("image_size")[1].get<int>());
+                const json& size = listOf(jn, "image_size", 2);
+                snap.imageSize = cv::Size(size[0].get<int>(), size[1].get<int>());
                 const json& fs = jn.at("features");
+                if (!fs.is_array()) throw Error("\"features\" must be a list");
                 snap.descriptors.create(int(fs.size()), kSiftDescriptorSize, CV_32F);
                 for (size_t i = 0; i < fs.size(); ++i)
                     snap.features.push_back(featureFromJson(fs[i], snap.descriptors.ptr<float>(int(i))));
@@ -217,12 +236,19 @@ DatabaseContents readJson(const std::string& path) {
         for (const auto& jt : j.value("test_images", json::array())) {
             TestImage t;
             t.name = jt.at("name").get<std::string>(), t.source = jt.value("source", "");
+            where = "test image '" + t.name + "': ";
             t.calibration = jt.value("calibration", "");
             t.left = fromPngBase64(jt.at("left_png").get<std::string>(), cv::IMREAD_COLOR);
             t.right = fromPngBase64(jt.value("right_png", ""), cv::IMREAD_COLOR);
             t.labels = fromPngBase64(jt.value("labels_png", ""), cv::IMREAD_GRAYSCALE);
-            for (auto it = jt.at("classes").begin(); it != jt.at("classes").end(); ++it)
-                t.classes[std::stoi(it.key())] = {it->value("kind", ""), it->value("object", "")};
+            for (auto it = jt.at("classes").begin(); it != jt.at("classes").end(); ++it) {
+                int value = -1;
+                const std::string& k = it.key();
+                auto [end, ec] = std::from_chars(k.data(), k.data() + k.size(), value);
+                if (ec != std::errc() || end != k.data() + k.size() || value < 0 || value > 255)
+                    throw Error("class '" + k + "' is not a label value 0-255");
+                t.classes[value] = {it->value("kind", ""), it->value("object", "")};
+            }
             t.labelledBy = jt.value("labelled_by", "");
             c.testImages.push_back(std::move(t));
         }
@@ -230,9 +256,11 @@ DatabaseContents readJson(const std::string& path) {
             RgbdViewRecord v;
             v.object = jv.at("object").get<std::string>(), v.created = jv.value("created", "");
             v.source = jv.value("source", ""), v.orientation = jv.value("orientation", "radial");
-            auto p = jv.at("position_m").get<std::vector<double>>();
-            if (p.size() == 3) v.x_m = p[0], v.y_m = p[1], v.z_m = p[2];
+            where = "RGB-D view of '" + v.object + "': ";
+            const json& p = listOf(jv, "position_m", 3);
+            v.x_m = p[0].get<double>(), v.y_m = p[1].get<double>(), v.z_m = p[2].get<double>();
             auto mat = [](const json& rows, int cols, const std::string& what) {
+                if (!rows.is_array() || rows.empty()) throw Error("the " + what + " descriptors must be a non-empty list");
                 cv::Mat m(int(rows.size()), cols, CV_32F);
                 for (int r = 0; r < m.rows; ++r) {
                     auto row = rows[size_t(r)].get<std::vector<float>>();
@@ -243,16 +271,19 @@ DatabaseContents readJson(const std::string& path) {
             };
             v.gray = mat(jv.at("gray"), 128, "Gray-SIFT");
             v.color = mat(jv.at("cycolor"), 32, "CyColor");
+            if (v.color.rows != v.gray.rows) throw Error("it has " + std::to_string(v.gray.rows) + " Gray-SIFT but " +
+                                                         std::to_string(v.color.rows) + " CyColor descriptors");
             v.image = fromPngBase64(jv.value("image_jpeg_png", ""), cv::IMREAD_COLOR);
             c.rgbdViews.push_back(std::move(v));
         }
+        where.clear();
         for (const auto& je : j.value("experiments", json::array()))
             c.experiments.push_back({0, je.at("name").get<std::string>(), je.value("created", ""),
                                      je.value("parameters", "{}"), je.at("result").get<std::string>()});
     } catch (const json::exception& e) {
-        throw Error(path + ": malformed Heft export (" + e.what() + ")");
+        throw Error(path + ": " + where + "malformed Heft export (" + e.what() + ")");
     } catch (const Error& e) {
-        throw Error(path + ": " + e.what());
+        throw Error(path + ": " + where + e.what());
     }
     return c;
 }

@@ -1,4 +1,5 @@
 #include "core/db/object_database.h"
+#include "core/db/database_check.h"
 
 #include "core/db/object_database_statements.h"
 #include "core/db/schema.h"
@@ -537,10 +538,11 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
         size_t bytes = 0;
         const void* blob = s.blob(10, &bytes);
         int n = int(s.integer(11));
-        if (n != kSiftDescriptorSize) {
+        if (n != kSiftDescriptorSize || (bytes != size_t(n) && bytes != size_t(n) * 4)) {
             s.reset();
-            throw Error(path_ + ": a feature has a descriptor of " + std::to_string(n) + " values; Heft uses " +
-                        std::to_string(kSiftDescriptorSize));
+            throw Error(path_ + ": a feature has a descriptor of " + std::to_string(n) + " values in " +
+                        std::to_string(bytes) + " bytes; Heft uses " + std::to_string(kSiftDescriptorSize) +
+                        " (run heft db check)");
         }
         size_t at = values.size();
         values.resize(at + size_t(n));
@@ -702,36 +704,7 @@ std::vector<std::string> ObjectDatabase::check() const {
         Statement q(db_, "PRAGMA foreign_key_check");
         while (q.step()) problems.push_back("foreign key: a row of " + q.text(0) + " refers to a missing " + q.text(2));
     }
-    auto rows = [&](const char* sql, const std::string& what) {
-        Statement q(db_, sql);
-        while (q.step()) problems.push_back(what + " " + q.text(0));
-    };
-    rows("SELECT id FROM sessions WHERE ended IS NOT NULL AND ended < started", "session ends before it starts:");
-    rows("SELECT session_id FROM snapshots GROUP BY session_id HAVING max(number) + 1 <> count(*) OR min(number) <> 0",
-         "snapshot numbers are not 0..n-1 in session");
-    rows("SELECT snapshot_id FROM features GROUP BY snapshot_id HAVING max(ordinal) + 1 <> count(*) OR min(ordinal) <> 0",
-         "feature ordinals are not 0..n-1 in snapshot");
-    rows("SELECT DISTINCT descriptor_len FROM features WHERE descriptor_len <> 128", "descriptor length is not 128:");
-    rows("SELECT f.id FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON s.session_id = "
-         "se.id WHERE se.kind IN ('arm_training', 'object_teaching') AND (f.z IS NULL OR f.z <= 0)",
-         "stereo feature without a 3D position in front of the camera:");
-    rows("SELECT f.id FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON s.session_id = "
-         "se.id WHERE se.kind = 'arm_training' AND f.label = 1",
-         "arm-training feature labelled object:");
-    rows("SELECT value FROM meta WHERE key = 'arm_session' AND CAST(value AS INTEGER) NOT IN (SELECT id FROM sessions "
-         "WHERE kind = 'arm_training' AND ended IS NOT NULL)",
-         "the arm database names a session that is not a complete arm training:");
-    rows("SELECT 'missing' WHERE NOT EXISTS (SELECT 1 FROM meta WHERE key = 'revision')", "meta revision is");
-    // Label masks must decode to the image's size.
-    Statement labels(db_, "SELECT t.name, t.width, t.height, l.mask_png FROM test_labels l JOIN test_images t ON "
-                          "l.image_id = t.id");
-    while (labels.step()) {
-        size_t bytes = 0;
-        const void* b = labels.blob(3, &bytes);
-        cv::Mat m = unpng(b, bytes, cv::IMREAD_UNCHANGED);
-        if (m.empty() || m.type() != CV_8U || m.cols != labels.integer(1) || m.rows != labels.integer(2))
-            problems.push_back("label mask of test image '" + labels.text(0) + "' is not an 8-bit mask of its size");
-    }
+    for (auto& p : rowProblems(db_)) problems.push_back(std::move(p));
     return problems;
 }
 
@@ -783,6 +756,14 @@ void ObjectDatabase::import(const DatabaseContents& c) {
     for (const auto& e : c.experiments)
         st_->insertExperiment.bind(1, e.name).bind(2, e.created).bind(3, e.parameters).bind(4, e.result).run();
     for (const auto& v : c.rgbdViews) insertRgbdView(v);
+    // The rows `db check` would reject are refused here, before anything is committed.
+    if (auto problems = rowProblems(db_); !problems.empty()) {
+        std::string list;
+        for (size_t k = 0; k < problems.size() && k < 5; ++k) list += "\n  " + problems[k];
+        if (problems.size() > 5) list += "\n  ... (" + std::to_string(problems.size() - 5) + " more)";
+        throw Error(path_ + ": nothing was imported: the result would break " + std::to_string(problems.size()) +
+                    " of Heft's invariants:" + list);
+    }
     t.commit();
 }
 

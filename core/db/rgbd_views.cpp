@@ -53,10 +53,16 @@ std::vector<RgbdViewRecord> ObjectDatabase::rgbdViews(bool withImages) const {
         RgbdViewRecord v;
         v.id = q.integer(0), v.object = q.text(1), v.created = q.text(2), v.source = q.text(3), v.orientation = q.text(4);
         int n = int(q.integer(5));
-        size_t bytes = 0;
-        const void* g = q.blob(6, &bytes);
+        size_t grayBytes = 0, colorBytes = 0, bytes = 0;
+        const void* g = q.blob(6, &grayBytes);
+        const void* c = q.blob(7, &colorBytes);
+        if (n <= 0 || grayBytes != size_t(n) * 128 * 4 || colorBytes != size_t(n) * 32 * 4) {
+            q.reset();
+            throw Error(path_ + ": RGB-D view " + std::to_string(v.id) + " claims " + std::to_string(n) +
+                        " keypoints but its descriptor blobs hold " + std::to_string(grayBytes) + " and " +
+                        std::to_string(colorBytes) + " bytes (run heft db check)");
+        }
         v.gray = cv::Mat(n, 128, CV_32F, const_cast<void*>(g)).clone();
-        const void* c = q.blob(7, &bytes);
         v.color = cv::Mat(n, 32, CV_32F, const_cast<void*>(c)).clone();
         v.x_m = q.real(8), v.y_m = q.real(9), v.z_m = q.real(10);
         if (withImages) {

@@ -1,0 +1,101 @@
+#include "core/db/database_check.h"
+
+#include "core/db/statement.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+namespace heft::db {
+
+namespace {
+
+cv::Mat decode(const Statement& q, int col, int flags) {
+    size_t bytes = 0;
+    const void* b = q.blob(col, &bytes);
+    if (!b || bytes == 0) return {};
+    return cv::imdecode(cv::Mat(1, int(bytes), CV_8U, const_cast<void*>(b)), flags);
+}
+
+}  // namespace
+
+std::vector<std::string> rowProblems(sqlite3* db) {
+    std::vector<std::string> problems;
+    auto rows = [&](const char* sql, const std::string& what) {
+        Statement q(db, sql);
+        while (q.step()) problems.push_back(what + " " + q.text(0));
+    };
+    // Sessions
+    rows("SELECT id FROM sessions WHERE kind NOT IN ('arm_training', 'object_teaching', 'image', 'manual', 'test')",
+         "session of an unknown kind:");
+    rows("SELECT id FROM sessions WHERE ended IS NOT NULL AND ended < started", "session ends before it starts:");
+    rows("SELECT id FROM sessions WHERE json_valid(parameters) = 0", "session parameters are not JSON: session");
+    rows("SELECT id FROM sessions WHERE frames < 0 OR frame_rate_hz < 0 OR frame_rate_hz > 1000",
+         "session with a negative frame count or a frame rate outside 0-1000 Hz:");
+    // Snapshots and their features
+    rows("SELECT session_id FROM snapshots GROUP BY session_id HAVING max(number) + 1 <> count(*) OR min(number) <> 0",
+         "snapshot numbers are not 0..n-1 in session");
+    rows("SELECT id FROM snapshots WHERE abs(time_s) > 1e300 OR frame < 0 OR image_width < 0 OR image_height < 0",
+         "snapshot with an infinite time, a negative frame or a negative image size:");
+    rows("SELECT snapshot_id FROM features GROUP BY snapshot_id HAVING max(ordinal) + 1 <> count(*) OR min(ordinal) <> 0",
+         "feature ordinals are not 0..n-1 in snapshot");
+    rows("SELECT DISTINCT descriptor_len FROM features WHERE descriptor_len <> 128", "descriptor length is not 128:");
+    rows("SELECT id FROM features WHERE length(descriptor) NOT IN (descriptor_len, 4 * descriptor_len)",
+         "feature whose descriptor blob does not hold its descriptor_len values:");
+    rows("SELECT id FROM features WHERE label NOT IN (0, 1, 2)", "feature with an unknown label:");
+    rows("SELECT f.id FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON s.session_id = "
+         "se.id WHERE se.kind IN ('arm_training', 'object_teaching') AND (f.z IS NULL OR f.z <= 0)",
+         "stereo feature without a 3D position in front of the camera:");
+    rows("SELECT f.id FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON s.session_id = "
+         "se.id WHERE se.kind = 'arm_training' AND f.label = 1",
+         "arm-training feature labelled object:");
+    rows("SELECT value FROM meta WHERE key = 'arm_session' AND CAST(value AS INTEGER) NOT IN (SELECT id FROM sessions "
+         "WHERE kind = 'arm_training' AND ended IS NOT NULL)",
+         "the arm database names a session that is not a complete arm training:");
+    rows("SELECT 'missing' WHERE NOT EXISTS (SELECT 1 FROM meta WHERE key = 'revision')", "meta revision is");
+    {
+        Statement q(db, "SELECT snapshot_id, jpeg FROM snapshot_images");
+        while (q.step())
+            if (decode(q, 1, cv::IMREAD_UNCHANGED).empty())
+                problems.push_back("snapshot image does not decode: snapshot " + q.text(0));
+    }
+    // RGB-D views: the descriptor blobs hold `keypoints` rows each.
+    rows("SELECT id FROM rgbd_views WHERE keypoints <= 0 OR length(gray) <> keypoints * 128 * 4 OR "
+         "length(color) <> keypoints * 32 * 4",
+         "RGB-D view whose descriptor blobs disagree with its keypoint count: view");
+    rows("SELECT id FROM rgbd_views WHERE orientation NOT IN ('radial', 'local')", "RGB-D view of an unknown orientation:");
+    {
+        Statement q(db, "SELECT id, jpeg FROM rgbd_views WHERE jpeg IS NOT NULL AND length(jpeg) > 0");
+        while (q.step())
+            if (decode(q, 1, cv::IMREAD_COLOR).empty()) problems.push_back("RGB-D view image does not decode: view " + q.text(0));
+    }
+    // Test images: both images decode, of the recorded size; label masks of that size; classes JSON.
+    {
+        Statement q(db, "SELECT name, width, height, left_png, right_png FROM test_images");
+        while (q.step()) {
+            cv::Size size(int(q.integer(1)), int(q.integer(2)));
+            cv::Mat left = decode(q, 3, cv::IMREAD_UNCHANGED);
+            if (left.empty() || left.size() != size)
+                problems.push_back("test image '" + q.text(0) + "': the left image does not decode to its size");
+            if (!q.isNull(4)) {
+                cv::Mat right = decode(q, 4, cv::IMREAD_UNCHANGED);
+                if (right.empty() || right.size() != size)
+                    problems.push_back("test image '" + q.text(0) + "': the right image does not decode to its size");
+            }
+        }
+    }
+    Statement labels(db, "SELECT t.name, t.width, t.height, l.mask_png, json_valid(l.classes) FROM test_labels l JOIN "
+                         "test_images t ON l.image_id = t.id");
+    while (labels.step()) {
+        cv::Mat m = decode(labels, 3, cv::IMREAD_UNCHANGED);
+        if (m.empty() || m.type() != CV_8U || m.cols != labels.integer(1) || m.rows != labels.integer(2))
+            problems.push_back("label mask of test image '" + labels.text(0) + "' is not an 8-bit mask of its size");
+        if (labels.integer(4) == 0) problems.push_back("label classes of test image '" + labels.text(0) + "' are not JSON");
+    }
+    rows("SELECT t.name FROM test_labels l JOIN test_images t ON l.image_id = t.id, json_each(l.classes) c WHERE "
+         "json_valid(l.classes) AND json_extract(c.value, '$.kind') NOT IN ('background', 'arm', 'object')",
+         "label class of an unknown kind in test image");
+    rows("SELECT id FROM experiments WHERE json_valid(parameters) = 0 OR json_valid(result) = 0",
+         "experiment whose parameters or result are not JSON: experiment");
+    return problems;
+}
+
+}  // namespace heft::db

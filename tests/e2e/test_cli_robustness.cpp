@@ -1,0 +1,170 @@
+// What a file, a corrupted database or a stray argument can do to Heft (issue 19): each case a
+// clear message naming the file or option, exit 2 (or a non-zero check), and nothing stored changed.
+#include "cli_runner.h"
+
+#include <gtest/gtest.h>
+
+#include <sqlite3.h>
+
+#include <fstream>
+
+using namespace heft::test;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+::testing::AssertionResult refused(const CliResult& r, const std::string& fragment) {
+    if (r.exitCode != 2) return ::testing::AssertionFailure() << "exit code " << r.exitCode << ", stderr: " << r.err;
+    if (r.err.find(fragment) == std::string::npos)
+        return ::testing::AssertionFailure() << "stderr does not name '" << fragment << "': " << r.err;
+    return ::testing::AssertionSuccess();
+}
+
+void sql(const fs::path& db, const std::string& statements) {
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+    char* err = nullptr;
+    int rc = sqlite3_exec(h, statements.c_str(), nullptr, nullptr, &err);
+    std::string why = err ? err : "";
+    sqlite3_free(err);
+    sqlite3_close(h);
+    ASSERT_EQ(rc, SQLITE_OK) << why;
+}
+
+std::string bytesOf(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// A database with one image object, and its export.
+fs::path imageDatabase(const fs::path& dir) {
+    auto db = dir / "objects.heftdb";
+    auto r = runHeft({"learn-image", "--db", db.string(), "--name", "board", "--image", shared("textures/board.jpg").string()});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    return db;
+}
+
+}  // namespace
+
+TEST(CliRobustness, StrayArgumentsNegativeCountsAndBadPortsAreRefused) {
+    EXPECT_TRUE(refused(runHeft({"params", "extra"}), "unexpected argument 'extra'"));
+    EXPECT_TRUE(refused(runHeft({"sim-record", "--frames", "-1", "--out", "/tmp/never"}), "--frames"));
+    EXPECT_TRUE(refused(runHeft({"arm-server", "--port", "70000"}), "--port"));
+    EXPECT_TRUE(refused(runHeft({"arm-server", "--port", "-1"}), "--port"));
+}
+
+TEST(CliRobustness, OutputsThatCannotBeWrittenAreErrors) {
+    auto dir = scratch("robust-out");
+    EXPECT_TRUE(refused(runHeft({"params", "--json", "/dev/full"}), "/dev/full"));
+    EXPECT_TRUE(refused(runHeft({"params", "--json", dir.string()}), "not a regular file"));
+    // A symlink is written through: the link stays, its target gets the document.
+    std::ofstream(dir / "target.json") << "old";
+    fs::create_symlink(dir / "target.json", dir / "link.json");
+    ASSERT_EQ(runHeft({"params", "--json", (dir / "link.json").string()}).exitCode, 0);
+    EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
+    EXPECT_NO_THROW(readJson(dir / "target.json"));
+}
+
+TEST(CliRobustness, AFullDiskDuringExportKeepsTheOldFileAndLeavesNoTemporary) {
+    HEFT_SKIP_WITHOUT("textures/board.jpg");
+    auto dir = scratch("robust-full");
+    auto db = imageDatabase(dir);
+    auto out = dir / "out" / "export.json";
+    fs::create_directories(out.parent_path());
+    std::ofstream(out) << "the previous export";
+    // A file-size limit fails write() as a full disk does (SIGXFSZ ignored, inherited through exec).
+    // 2 MiB: above the database (SQLite's reads and its shared memory), below the export.
+    std::string cmd = "trap '' XFSZ; ulimit -f 4096; exec " + std::string(HEFT_EXECUTABLE) + " db export " + db.string() +
+                      " --json " + out.string() + " 2>" + (dir / "err.txt").string();
+    int rc = std::system(("sh -c \"" + cmd + "\"").c_str());
+    EXPECT_EQ(WEXITSTATUS(rc), 2);
+    EXPECT_NE(bytesOf(dir / "err.txt").find(out.string()), std::string::npos) << bytesOf(dir / "err.txt");
+    EXPECT_EQ(bytesOf(out), "the previous export");
+    size_t files = 0;
+    for ([[maybe_unused]] auto& e : fs::directory_iterator(out.parent_path())) ++files;
+    EXPECT_EQ(files, 1u) << "a temporary was left behind";
+}
+
+TEST(CliRobustness, ImportRefusesMalformedAndInvalidRowsWithoutWriting) {
+    HEFT_SKIP_WITHOUT("textures/board.jpg");
+    auto dir = scratch("robust-import");
+    auto db = imageDatabase(dir);
+    auto exported = dir / "e.json";
+    ASSERT_EQ(runHeft({"db", "export", db.string(), "--json", exported.string()}).exitCode, 0);
+    const json good = readJson(exported);
+    auto target = dir / "target.heftdb";
+    ASSERT_EQ(runHeft({"db", "import", target.string(), "--json", exported.string()}).exitCode, 0);
+    const std::string before = bytesOf(target);
+    struct Case {
+        const char* what;
+        std::function<void(json&)> edit;
+        const char* expect;
+    } cases[] = {
+        {"image_size []", [](json& j) { j["sessions"][0]["snapshots"][0]["image_size"] = json::array(); }, "image_size"},
+        {"left []", [](json& j) { j["sessions"][0]["snapshots"][0]["features"][0]["left"] = json::array(); }, "\"left\""},
+        {"right []", [](json& j) { j["sessions"][0]["snapshots"][0]["features"][0]["right"] = json::array(); }, "\"right\""},
+        {"position_m []", [](json& j) { j["sessions"][0]["snapshots"][0]["features"][0]["position_m"] = json::array(); },
+         "position_m"},
+        {"ended before started", [](json& j) { j["sessions"][0]["ended"] = "1999-01-01T00:00:00Z"; }, "ends before it starts"},
+        {"negative snapshot number", [](json& j) { j["sessions"][0]["snapshots"][0]["number"] = -3; }, "snapshot numbers"},
+        {"image features as stereo", [](json& j) { j["sessions"][0]["kind"] = "object_teaching"; }, "3D position"},
+        {"unknown kind", [](json& j) { j["sessions"][0]["kind"] = "spaceship"; }, "spaceship"},
+        {"format as text", [](json& j) { j["heft_database"] = "one"; }, "heft_database"},
+    };
+    for (const auto& c : cases) {
+        json j = good;
+        c.edit(j);
+        auto bad = dir / "bad.json";
+        std::ofstream(bad) << j.dump();
+        auto r = runHeft({"db", "import", target.string(), "--json", bad.string()});
+        EXPECT_TRUE(refused(r, c.expect)) << c.what;
+        EXPECT_NE(r.err.find("bad.json"), std::string::npos) << c.what << ": " << r.err;
+        EXPECT_EQ(bytesOf(target), before) << c.what << ": the database changed";
+    }
+}
+
+TEST(CliRobustness, DbCheckSeesCorruptBlobsAndReadersRefuseThem) {
+    HEFT_SKIP_WITHOUT("textures/board.jpg");
+    auto dir = scratch("robust-check");
+    auto db = imageDatabase(dir);
+    ASSERT_EQ(runHeft({"db", "check", db.string()}).exitCode, 0);
+    auto corrupt = [&](const std::string& name, const std::string& update) {
+        auto copy = dir / name;
+        fs::copy_file(db, copy);
+        sql(copy, "PRAGMA ignore_check_constraints = ON; " + update);
+        return copy;
+    };
+    auto shortDescriptor = corrupt("short.heftdb", "UPDATE features SET descriptor = x'0102' WHERE id = (SELECT min(id) FROM features);");
+    auto badParams = corrupt("params.heftdb", "UPDATE sessions SET parameters = '{not json';");
+    auto badImage = corrupt("image.heftdb", "INSERT INTO snapshot_images(snapshot_id, jpeg) VALUES((SELECT min(id) FROM "
+                                            "snapshots), x'00112233');");
+    for (const auto& [file, expect] : std::vector<std::pair<fs::path, std::string>>{
+             {shortDescriptor, "descriptor blob"}, {badParams, "not JSON"}, {badImage, "does not decode"}}) {
+        auto r = runHeft({"db", "check", file.string()});
+        EXPECT_NE(r.exitCode, 0) << file;
+        EXPECT_NE(r.err.find(expect), std::string::npos) << file << ": " << r.err;
+    }
+    auto r = runHeft({"db", "export", shortDescriptor.string(), "--json", (dir / "x.json").string()});
+    EXPECT_TRUE(refused(r, "short.heftdb"));
+    EXPECT_FALSE(fs::exists(dir / "x.json"));
+    r = runHeft({"recognize", "--db", shortDescriptor.string(), "--image", shared("textures/board.jpg").string(), "--json",
+                 (dir / "r.json").string()});
+    EXPECT_TRUE(refused(r, "short.heftdb"));
+    r = runHeft({"db", "merge", (dir / "merged.heftdb").string(), shortDescriptor.string()});
+    EXPECT_TRUE(refused(r, "short.heftdb"));
+}
+
+TEST(CliRobustness, RgbdViewsWhoseBlobsDisagreeWithTheirCountAreRefused) {
+    auto dir = scratch("robust-rgbd");
+    auto db = dir / "r.heftdb";
+    ASSERT_EQ(runHeft({"rgbd-teach", "--db", db.string(), "--name", "thing", "--sim-object", "0", "--set",
+                       "rgbd_sim.objects=2"}).exitCode, 0);
+    sql(db, "PRAGMA ignore_check_constraints = ON; UPDATE rgbd_views SET keypoints = keypoints + 7;");
+    auto r = runHeft({"db", "check", db.string()});
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_NE(r.err.find("keypoint count"), std::string::npos) << r.err;
+    EXPECT_TRUE(refused(runHeft({"db", "export", db.string(), "--json", (dir / "x.json").string()}), "r.heftdb"));
+    EXPECT_TRUE(refused(runHeft({"rgbd-recognize", "--db", db.string(), "--sim-scene", "0", "--set", "rgbd_sim.objects=2"}),
+                        "r.heftdb"));
+}
