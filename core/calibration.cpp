@@ -1,12 +1,14 @@
 #include "core/calibration.h"
 
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <filesystem>
+#include <mutex>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -186,17 +188,34 @@ StereoCalibration StereoCalibration::rectified(cv::Size size, double fx, double 
     return c;
 }
 
+struct StereoCalibration::RemapMaps {
+    std::once_flag built;
+    cv::Mat leftX, leftY, rightX, rightY;
+};
+
 StereoCalibration StereoCalibration::fromRaw(cv::Size size, const cv::Mat& M1in, const cv::Mat& D1in,
                                              const cv::Mat& M2in, const cv::Mat& D2in, const cv::Mat& Rin,
                                              const cv::Mat& Tin, const std::string& origin) {
-    cv::Mat M1 = asDouble(M1in), M2 = asDouble(M2in), D1 = asDouble(D1in), D2 = asDouble(D2in);
-    cv::Mat R = asDouble(Rin), T = asDouble(Tin).reshape(1, 3);
+    // Shapes first: OpenCV asserts (with no file name) on matrices of the wrong size.
+    if (M1in.total() != 9 || M2in.total() != 9 || Rin.total() != 9 || Tin.total() != 3)
+        throw Error(origin + ": M1, M2 and R must be 3x3 and T must have 3 values");
+    for (const cv::Mat* d : {&D1in, &D2in})
+        if (size_t n = d->total(); n != 0 && n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
+            throw Error(origin + ": distortion has " + std::to_string(n) + " coefficients (OpenCV takes 4, 5, 8, 12 or 14)");
+    cv::Mat M1 = asDouble(M1in).reshape(1, 3), M2 = asDouble(M2in).reshape(1, 3);
+    cv::Mat D1 = D1in.empty() ? cv::Mat::zeros(1, 5, CV_64F) : asDouble(D1in).reshape(1, 1);
+    cv::Mat D2 = D2in.empty() ? cv::Mat::zeros(1, 5, CV_64F) : asDouble(D2in).reshape(1, 1);
+    cv::Mat R = asDouble(Rin).reshape(1, 3), T = asDouble(Tin).reshape(1, 3);
     for (const cv::Mat* m : {&M1, &M2, &D1, &D2, &R, &T})
         if (!cv::checkRange(*m)) throw Error(origin + ": calibration contains NaN or infinite values");
     if (M1.at<double>(0, 0) <= 0 || M1.at<double>(1, 1) <= 0 || M2.at<double>(0, 0) <= 0 || M2.at<double>(1, 1) <= 0)
         throw Error(origin + ": focal lengths must be positive");
-    if (std::abs(cv::determinant(R) - 1.0) > 1e-3)
-        throw Error(origin + ": R is not a rotation matrix (det " + std::to_string(cv::determinant(R)) + ")");
+    if (size.width < 16 || size.height < 16 || size.width > kMaxImageSide_px || size.height > kMaxImageSide_px)
+        throw Error(origin + ": image size " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                    " is not a camera's (each side 16 to " + std::to_string(kMaxImageSide_px) + " px)");
+    if (std::abs(cv::determinant(R) - 1.0) > 1e-3 || cv::norm(R.t() * R, cv::Mat::eye(3, 3, CV_64F), cv::NORM_INF) > 1e-3)
+        throw Error(origin + ": R is not a rotation matrix (det " + std::to_string(cv::determinant(R)) +
+                    ", R^T R must be the identity)");
     double baselineNorm = cv::norm(T);
     if (baselineNorm < 1e-6) throw Error(origin + ": baseline is zero, the pair cannot be rectified");
     if (std::abs(T.at<double>(0)) < std::abs(T.at<double>(1)))
@@ -227,8 +246,8 @@ StereoCalibration StereoCalibration::fromRaw(cv::Size size, const cv::Mat& M1in,
     c.cxLeft_ = P1.at<double>(0, 2), c.cxRight_ = P2.at<double>(0, 2), c.cy_ = P1.at<double>(1, 2);
     c.baseline_ = -P2.at<double>(0, 3) / P2.at<double>(0, 0);
     if (!(c.baseline_ > 0)) throw Error(origin + ": rectification gave a non-positive baseline");
-    cv::initUndistortRectifyMap(M1, D1, R1, P1, size, CV_32FC1, c.mapLeftX_, c.mapLeftY_);
-    cv::initUndistortRectifyMap(M2, D2, R2, P2, size, CV_32FC1, c.mapRightX_, c.mapRightY_);
+    c.R1_ = R1, c.R2_ = R2, c.P1_ = P1, c.P2_ = P2;
+    c.maps_ = std::make_shared<RemapMaps>();
     return c;
 }
 
@@ -252,10 +271,10 @@ StereoCalibration StereoCalibration::rectifiedGeometry() const {
 }
 
 void StereoCalibration::save(const std::string& path) const {
-    cv::FileStorage f(path, cv::FileStorage::WRITE);
-    if (!f.isOpened()) throw Error("cannot write calibration file " + path);
+    cv::FileStorage f(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
     f << "image_width" << size_.width << "image_height" << size_.height;
     f << "M1" << M1_ << "D1" << D1_ << "M2" << M2_ << "D2" << D2_ << "R" << R_ << "T" << T_;
+    writeFileAtomically(path, f.releaseAndGetString());
 }
 
 double StereoCalibration::depthAtDisparity(double d) const {
@@ -276,8 +295,16 @@ void StereoCalibration::rectify(const cv::Mat& left, const cv::Mat& right, cv::M
         rightOut = right;
         return;
     }
-    cv::remap(left, leftOut, mapLeftX_, mapLeftY_, cv::INTER_LINEAR);
-    cv::remap(right, rightOut, mapRightX_, mapRightY_, cv::INTER_LINEAR);
+    if (left.size() != size_ || right.size() != size_)
+        throw Error(origin_ + ": the calibration is for " + std::to_string(size_.width) + "x" + std::to_string(size_.height) +
+                    " images, these are " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " and " +
+                    std::to_string(right.cols) + "x" + std::to_string(right.rows));
+    std::call_once(maps_->built, [&] {
+        cv::initUndistortRectifyMap(M1_, D1_, R1_, P1_, size_, CV_32FC1, maps_->leftX, maps_->leftY);
+        cv::initUndistortRectifyMap(M2_, D2_, R2_, P2_, size_, CV_32FC1, maps_->rightX, maps_->rightY);
+    });
+    cv::remap(left, leftOut, maps_->leftX, maps_->leftY, cv::INTER_LINEAR);
+    cv::remap(right, rightOut, maps_->rightX, maps_->rightY, cv::INTER_LINEAR);
 }
 
 }  // namespace heft

@@ -5,12 +5,14 @@
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
 
+#include <memory>
 #include <string>
 
 namespace heft {
 
 class StereoCalibration {
 public:
+    static constexpr int kMaxImageSide_px = 16384;  // larger than any camera Heft will meet (a 50 Mpx one is 8688 wide)
     StereoCalibration() = default;
     // An ideal rectified pair (what the simulator renders).
     static StereoCalibration rectified(cv::Size size, double fx, double fy, double cx, double cy, double baseline_m);
@@ -36,7 +38,7 @@ public:
     double cxRight() const { return cxRight_; }
     double cy() const { return cy_; }
     double baseline_m() const { return baseline_; }
-    bool needsRemap() const { return !mapLeftX_.empty(); }
+    bool needsRemap() const { return bool(maps_); }
     const std::string& origin() const { return origin_; }
 
     // Disparity as the matcher measures it (xl - xr) for a point at depth Z, and back.
@@ -46,14 +48,19 @@ public:
     // 3D point in the left camera frame (metres; x right, y down, z forward). NaN when d_eff <= 0.
     Eigen::Vector3d triangulate(double xl, double yl, double xr) const;
 
-    // Remaps raw images into the rectified geometry (no-op for an already rectified pair).
+    // Remaps raw images into the rectified geometry (no-op for an already rectified pair). The
+    // maps are built at the first call, once the images are known to be the calibration's size
+    // (a calibration declaring a huge image allocates nothing until such images arrive). Throws
+    // heft::Error naming the calibration when the images differ from its size.
     void rectify(const cv::Mat& left, const cv::Mat& right, cv::Mat& leftOut, cv::Mat& rightOut) const;
 
 private:
     cv::Size size_;
     double fx_ = 0, fy_ = 0, cxLeft_ = 0, cxRight_ = 0, cy_ = 0, baseline_ = 0;
     cv::Mat M1_, D1_, M2_, D2_, R_, T_;  // the raw model, kept for save()
-    cv::Mat mapLeftX_, mapLeftY_, mapRightX_, mapRightY_;
+    struct RemapMaps;                   // built once, on first use, shared by copies
+    std::shared_ptr<RemapMaps> maps_;   // null for an already rectified pair
+    cv::Mat R1_, R2_, P1_, P2_;         // the rectification the maps are built from
     std::string origin_;
 };
 
