@@ -31,6 +31,7 @@ public:
     GroundTruth(cv::Mat labels, cv::Mat depth) : labels_(std::move(labels)), depth_(std::move(depth)) {}
 
     bool empty() const { return labels_.empty(); }
+    cv::Size size() const { return labels_.size(); }  // of both maps (load() refuses maps of two sizes)
     const cv::Mat& labels(const eval::GroundTruthKey&) const { return labels_; }
     const cv::Mat& depth(const eval::GroundTruthKey&) const { return depth_; }
 
