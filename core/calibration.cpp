@@ -254,11 +254,21 @@ StereoCalibration StereoCalibration::fromRaw(cv::Size size, const cv::Mat& M1in,
 StereoCalibration StereoCalibration::load(const std::string& path, cv::Size sizeHint) {
     if (!fs::exists(path)) throw Error(path + ": calibration file not found");
     fs::path p(path);
-    if (fs::is_directory(p) || p.filename() == "sensor.yaml") return loadEuroc(path);
-    std::ifstream in(path);
-    std::string head((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (head.rfind("cam0=", 0) == 0 || head.find("\ncam0=") != std::string::npos) return loadMiddlebury(path);
-    return loadOpenCv(path, sizeHint);
+    // OpenCV's readers assert (cv::Exception, std::length_error) on malformed YAML: the message
+    // names the file, not a line of OpenCV's source.
+    try {
+        if (fs::is_directory(p) || p.filename() == "sensor.yaml") return loadEuroc(path);
+        std::ifstream in(path);
+        std::string head((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        if (head.rfind("cam0=", 0) == 0 || head.find("\ncam0=") != std::string::npos) return loadMiddlebury(path);
+        return loadOpenCv(path, sizeHint);
+    } catch (const Error&) {
+        throw;
+    } catch (const cv::Exception& e) {
+        throw Error(path + ": not a readable calibration (" + e.err + ")");
+    } catch (const std::exception& e) {
+        throw Error(path + ": not a readable calibration (" + e.what() + ")");
+    }
 }
 
 StereoCalibration StereoCalibration::rectifiedGeometry() const {

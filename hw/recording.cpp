@@ -110,7 +110,7 @@ cv::Mat metaMatrix(const cv::FileNode& n, const std::string& where) {
     } else {
         try {
             n >> m;
-        } catch (const cv::Exception&) {
+        } catch (const std::exception&) {  // cv::Exception, or std::length_error for a bad "dt"
             throw Error(where + " is not a matrix");
         }
     }
@@ -119,14 +119,7 @@ cv::Mat metaMatrix(const cv::FileNode& n, const std::string& where) {
     return m;
 }
 
-void readMeta(const std::string& path, RecordingMeta& meta) {
-    cv::FileStorage m;
-    try {
-        m.open(path, cv::FileStorage::READ);
-    } catch (const cv::Exception& e) {
-        throw Error(path + ": not readable YAML (" + std::string(e.err) + ")");
-    }
-    if (!m.isOpened()) throw Error(path + ": cannot be read");
+void readMetaValues(const cv::FileStorage& m, const std::string& path, RecordingMeta& meta) {
     if (!m["description"].empty()) {
         if (!m["description"].isString()) throw Error(path + ": description is not text");
         m["description"] >> meta.description;
@@ -162,6 +155,26 @@ void readMeta(const std::string& path, RecordingMeta& meta) {
         cv::cv2eigen(hi.reshape(1, 3), b);
         if (!(a.array() < b.array()).all()) throw Error(path + ": workspace_min_m must be below workspace_max_m");
         meta.workspace = Eigen::AlignedBox3d(a, b);
+    }
+}
+
+void readMeta(const std::string& path, RecordingMeta& meta) {
+    cv::FileStorage m;
+    try {
+        m.open(path, cv::FileStorage::READ);
+    } catch (const cv::Exception& e) {
+        throw Error(path + ": not readable YAML (" + std::string(e.err) + ")");
+    } catch (const std::exception& e) {
+        throw Error(path + ": not readable YAML (" + std::string(e.what()) + ")");
+    }
+    if (!m.isOpened()) throw Error(path + ": cannot be read");
+    if (!m.root().isMap()) throw Error(path + ": not a map of name: value lines");
+    try {
+        readMetaValues(m, path, meta);
+    } catch (const Error&) {
+        throw;
+    } catch (const std::exception& e) {  // OpenCV asserts on nodes of the wrong kind
+        throw Error(path + ": a value has the wrong form (" + std::string(e.what()).substr(0, 120) + ")");
     }
 }
 

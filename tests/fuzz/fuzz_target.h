@@ -14,6 +14,9 @@
 #include <string>
 #include <string_view>
 
+#include <unistd.h>
+
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
 
 namespace heft::fuzz {
@@ -55,5 +58,3 @@ void expectCleanRefusal(F&& parse, const std::string& mustName) {
 }
 
 }  // namespace heft::fuzz
-
-#include <unistd.h>
