@@ -8,6 +8,7 @@
 #include "app/json_file.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
+#include "core/io/yaml_file.h"
 #include "core/rgbd/rgbd_database.h"
 
 #include <opencv2/core.hpp>
@@ -32,13 +33,7 @@ struct Capture {
 // The high-resolution camera and its pose relative to the depth sensor (OpenCV YAML):
 // camera_matrix (3x3), image_width, image_height, R and T (X_camera = R X_depth + T), depth_focal.
 void loadRgbdCalibration(const std::string& path, RgbdFrame& f) {
-    cv::FileStorage fs;
-    try {
-        fs.open(path, cv::FileStorage::READ);
-    } catch (const cv::Exception& e) {
-        throw Error(path + ": not a readable calibration (" + e.msg + ")");
-    }
-    if (!fs.isOpened()) throw Error(path + ": calibration file not found");
+    cv::FileStorage fs = openYamlFile(path, "RGB-D calibration");
     cv::Mat K, R, T;
     fs["camera_matrix"] >> K;
     fs["R"] >> R;

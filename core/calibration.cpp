@@ -1,6 +1,7 @@
 #include "core/calibration.h"
 
 #include "core/error.h"
+#include "core/io/yaml_file.h"
 #include "core/io/atomic_file.h"
 
 #include <opencv2/calib3d.hpp>
@@ -101,13 +102,7 @@ StereoCalibration loadEuroc(const std::string& path) {
     fs::path cam1 = cam0.parent_path().parent_path() / "cam1" / "sensor.yaml";
     struct Cam { cv::Mat K, D, T_BS; cv::Size size; };
     auto read = [](const fs::path& file) {
-        cv::FileStorage f;
-        try {
-            f.open(file.string(), cv::FileStorage::READ);
-        } catch (const cv::Exception& e) {
-            throw Error(file.string() + ": not a readable EuRoC sensor.yaml (" + e.msg + ")");
-        }
-        if (!f.isOpened()) throw Error(file.string() + ": cannot open EuRoC sensor.yaml");
+        cv::FileStorage f = openYamlFile(file.string(), "EuRoC sensor.yaml");
         Cam c;
         std::vector<double> in, dist;
         std::vector<int> res;
@@ -133,14 +128,7 @@ StereoCalibration loadEuroc(const std::string& path) {
 
 StereoCalibration loadOpenCv(const std::string& path, cv::Size sizeHint) {
     auto open = [](const std::string& file) {
-        cv::FileStorage f;
-        try {
-            f.open(file, cv::FileStorage::READ);
-        } catch (const cv::Exception& e) {
-            throw Error(file + ": malformed calibration file (" + e.msg + ")");
-        }
-        if (!f.isOpened()) throw Error(file + ": cannot open calibration file");
-        return f;
+        return openYamlFile(file, "calibration file");
     };
     cv::FileStorage f = open(path);
     cv::Mat M1 = readMat(f, "M1"), D1 = readMat(f, "D1"), M2 = readMat(f, "M2"), D2 = readMat(f, "D2");

@@ -1,6 +1,7 @@
 #include "hw/recording.h"
 
 #include "core/error.h"
+#include "core/io/yaml_file.h"
 
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/core.hpp>
@@ -159,15 +160,7 @@ void readMetaValues(const cv::FileStorage& m, const std::string& path, Recording
 }
 
 void readMeta(const std::string& path, RecordingMeta& meta) {
-    cv::FileStorage m;
-    try {
-        m.open(path, cv::FileStorage::READ);
-    } catch (const cv::Exception& e) {
-        throw Error(path + ": not readable YAML (" + std::string(e.err) + ")");
-    } catch (const std::exception& e) {
-        throw Error(path + ": not readable YAML (" + std::string(e.what()) + ")");
-    }
-    if (!m.isOpened()) throw Error(path + ": cannot be read");
+    cv::FileStorage m = openYamlFile(path, "meta.yml");
     if (!m.root().isMap()) throw Error(path + ": not a map of name: value lines");
     try {
         readMetaValues(m, path, meta);

@@ -1,6 +1,7 @@
 #include "core/calib/stereo_calibrator.h"
 
 #include "core/error.h"
+#include "core/io/yaml_file.h"
 #include "core/io/atomic_file.h"
 
 #include <opencv2/calib3d.hpp>
@@ -31,12 +32,7 @@ std::vector<std::pair<std::string, std::string>> stereoImagePairs(const std::str
         if (pairs.empty()) throw Error(listOrFolder + ": no leftNN/rightNN image pairs in the folder");
         return pairs;
     }
-    cv::FileStorage fs;
-    try {
-        fs.open(listOrFolder, cv::FileStorage::READ);
-    } catch (const cv::Exception&) {
-    }
-    if (!fs.isOpened()) throw Error(listOrFolder + ": not an OpenCV image list or a folder");
+    cv::FileStorage fs = openYamlFile(listOrFolder, "OpenCV image list");
     cv::FileNode list = fs.getFirstTopLevelNode();
     if (list.type() != cv::FileNode::SEQ) throw Error(listOrFolder + ": its first node is not a list of images");
     std::vector<std::string> files;

@@ -1,6 +1,7 @@
 #include "hw/sim/scene.h"
 
 #include "core/error.h"
+#include "core/io/yaml_file.h"
 
 #include <opencv2/core.hpp>
 
@@ -53,13 +54,7 @@ private:
 
 SceneDescription SceneDescription::load(const std::string& path) {
     if (!std::filesystem::exists(path)) throw Error(path + ": scene file not found");
-    cv::FileStorage fs;
-    try {
-        fs.open(path, cv::FileStorage::READ);
-    } catch (const cv::Exception& e) {
-        throw Error(path + ": malformed scene file (" + e.msg + ")");
-    }
-    if (!fs.isOpened()) throw Error(path + ": cannot read scene file");
+    cv::FileStorage fs = openYamlFile(path, "scene file");
     Reader r(path);
     SceneDescription s;
     s.path = path;
