@@ -23,6 +23,7 @@ void checkYamlStructure(std::string_view text, const std::string& path) {
     std::vector<size_t> indents;  // of the open block mappings and sequences
     bool opensBlock = false;      // the previous line ends in "key:" (or a tag, or "-"): a deeper block may follow
     int flow = 0;                 // open [ and {
+    bool seenContent = false;
     size_t lineNo = 0;
     for (size_t start = 0; start < text.size();) {
         size_t end = text.find('\n', start);
@@ -37,10 +38,20 @@ void checkYamlStructure(std::string_view text, const std::string& path) {
         std::string_view content = line.substr(indent);
         if (content.empty() || content[0] == '#') continue;
         if (flow == 0) {
-            if (indent == 0 && (content[0] == '%' || content.substr(0, 3) == "---" || content.substr(0, 3) == "...")) {
+            // OpenCV's parser loops forever on lines like "---L:0", "----" or "--" (fuzzer finds).
+            if (content[0] == '%') {
+                if (indent != 0 || seenContent) throw Error(where + "a % directive must come first");
+                continue;
+            }
+            if (content.substr(0, 3) == "---" || content.substr(0, 3) == "...") {
+                if (indent != 0 || content.size() != 3)
+                    throw Error(where + "a document marker is '---' or '...' alone on its line");
                 indents.clear(), opensBlock = false;
                 continue;
             }
+            if (content[0] == '-' && content.size() > 1 && content[1] != ' ')
+                throw Error(where + "a sequence entry is '- value' (a dash and a space)");
+            seenContent = true;
             if (indents.empty()) {
                 if (indent != 0) throw Error(where + "the first entry is indented");
                 indents.push_back(0);
