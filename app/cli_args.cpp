@@ -3,6 +3,7 @@
 #include "core/error.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <charconv>
 
@@ -81,6 +82,21 @@ double Args::getDouble(const std::string& name, double fallback) const {
     } catch (const std::exception&) {
     }
     throw Error("--" + name + ": '" + s + "' is not a number");
+}
+
+double Args::getDouble(const std::string& name, double fallback, double min, double max, const std::string& unit) const {
+    double v = getDouble(name, fallback);
+    if (!(v >= min && v <= max)) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "--%s: %s is out of range (%g to %g %s)", name.c_str(), get(name, "").c_str(), min,
+                      max, unit.c_str());
+        throw Error(buf);
+    }
+    return v;
+}
+
+void Args::refuseTogether(const std::string& a, const std::string& b) const {
+    if (has(a) && has(b)) throw Error("--" + a + " and --" + b + " cannot be given together");
 }
 
 }  // namespace heft::app

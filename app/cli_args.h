@@ -22,6 +22,10 @@ public:
     // An integer in [min, max] (counts are never negative unless a command says so).
     int getInt(const std::string& name, int fallback, int min = 0, int max = 1 << 30) const;
     double getDouble(const std::string& name, double fallback) const;  // throws on a non-number
+    // A finite number in [min, max]; `unit` names it in the message ("px", "m").
+    double getDouble(const std::string& name, double fallback, double min, double max, const std::string& unit) const;
+    // Throws heft::Error when both options were given.
+    void refuseTogether(const std::string& a, const std::string& b) const;
     const std::vector<std::string>& assignments() const { return sets_; }
     const std::vector<std::string>& positional() const { return positional_; }
 

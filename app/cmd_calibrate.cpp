@@ -12,18 +12,14 @@
 namespace heft::app {
 
 int runCalibrate(int argc, char** argv) {
-    Args args(argc, argv, 1, {"images", "board", "square", "out", "json", "ros"}, {});
+    Args args(argc, argv, 1, {"images", "board", "square", "out", "json", "ros", "max-rms"}, {});
     ChessboardSpec board;
     std::string b = args.get("board", "9x6");
     if (std::sscanf(b.c_str(), "%dx%d", &board.innerCorners.width, &board.innerCorners.height) != 2 ||
         board.innerCorners.width < 2 || board.innerCorners.height < 2)
         throw Error("--board: '" + b + "' is not COLSxROWS of inner corners, e.g. 9x6");
-    try {
-        board.square_m = std::stod(args.get("square", "0.025"));
-    } catch (const std::exception&) {
-        throw Error("--square: '" + args.get("square", "") + "' is not a length in metres");
-    }
-    if (!(board.square_m > 0)) throw Error("--square must be a positive length in metres");
+    board.square_m = args.getDouble("square", 0.025, 1e-4, 10, "m");
+    board.maxRms_px = args.getDouble("max-rms", board.maxRms_px, 0.01, 100, "px");
     std::string out = args.require("out");
     auto pairs = stereoImagePairs(args.require("images"));
     StereoCalibrationResult r = calibrateStereo(pairs, board);

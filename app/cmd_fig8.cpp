@@ -146,13 +146,8 @@ int runFig8(const Args& args, hw::Settings& settings) {
     int scenes = args.getInt("scenes", kScenesPerObject);
     if (scenes < 1) throw Error("--scenes must be at least 1");
     bool nativeRate = args.has("native-rate");
-    double occlusion = 0;
-    try {
-        occlusion = std::stod(args.get("occlusion", "0.3"));
-    } catch (const std::exception&) {
-        throw Error("--occlusion: '" + args.get("occlusion", "") + "' is not a number");
-    }
-    if (!(occlusion >= 0 && occlusion < 1)) throw Error("--occlusion is the fraction of the target hidden, in [0, 1)");
+    // The fraction of the target hidden: 0 to 0.99 (all of it hidden leaves nothing to find).
+    double occlusion = args.getDouble("occlusion", 0.3, 0, 0.99, "of the target");
     std::string jsonPath = args.require("json");
     std::string outDir = args.get("out", "");
     if (!outDir.empty()) {

@@ -44,6 +44,7 @@ void draw(const std::string& path, cv::Mat image, const SceneFeatures& scene, co
 
 int runLearnImage(int argc, char** argv) {
     Args args(argc, argv, 1, pipelineOptions({"db", "name", "image", "mask"}), {"replace", "add"});
+    args.refuseTogether("replace", "add");
     hw::Settings settings;
     applySettings(settings, args);
     std::string path = args.require("db"), name = args.require("name"), imagePath = args.require("image");

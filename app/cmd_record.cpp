@@ -25,8 +25,7 @@ namespace {
 hw::SourceOptions sourceOptions(const Args& args) {
     hw::SourceOptions o;
     o.calib = args.get("calib", "");
-    o.frameRate_hz = args.getDouble("fps", 15.0);
-    if (!(o.frameRate_hz > 0)) throw Error("--fps must be positive");
+    o.frameRate_hz = args.getDouble("fps", 15.0, 0.1, 1000, "Hz");
     if (args.has("camera-size")) {
         std::string s = args.require("camera-size");
         auto x = s.find('x');

@@ -127,7 +127,7 @@ int runStereoMatch(int argc, char** argv) {
         if (disp.empty() || disp.type() != CV_32FC1)
             throw Error(gtPath + ": not a single-channel float disparity image (PFM)");
         if (disp.size() != left.size()) throw Error(gtPath + ": size differs from " + leftPath);
-        double tol = std::stod(args.get("tolerance", "2"));
+        double tol = args.getDouble("tolerance", 2, 0.01, 1000, "px");
         auto score = eval::Scorer::scoreStereo(set, disp, calib, tol);
         doc["evaluation"] = scoreJson(score);
         doc["evaluation"]["tolerance_px"] = tol;
@@ -147,7 +147,7 @@ int runStereoEval(int argc, char** argv) {
     applySettings(settings, args);
     std::string dir = args.require("recording"), jsonPath = args.require("json");
     int maxFrames = args.getInt("frames", 0);
-    double tol = std::stod(args.get("tolerance", "2"));
+    double tol = args.getDouble("tolerance", 2, 0.01, 1000, "px");
     std::ofstream incorrectCsv;
     if (args.has("incorrect-csv")) {
         incorrectCsv.open(args.get("incorrect-csv", ""));

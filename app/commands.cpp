@@ -45,7 +45,7 @@ const std::vector<Command>& commands() {
          "Test images and their ground-truth labels as PNG masks + JSON; agreement of two labellings", runLabels},
         {"db", "info|check|export|import|merge|migrate|rename|delete DB [...]",
          "The object database: summary, integrity check, JSON export/import, merging databases", runDb},
-        {"calibrate", "--images LIST|FOLDER [--board 9x6] [--square 0.025] --out calib.yml [--json OUT] [--ros DIR]",
+        {"calibrate", "--images LIST|FOLDER [--board 9x6] [--square 0.025] [--max-rms 2] --out calib.yml [--json OUT] [--ros DIR]",
          "Stereo calibration from chessboard pairs: corners, intrinsics, extrinsics, rectification", runCalibrate},
         {"extract", "--cloud FILE.pcd [--method euclidean|lccp] --json OUT [--labels-out FILE.pcd]",
          "Table-top objects from a point cloud: voxel grid, RANSAC plane, Euclidean clustering (or LCCP)", runExtract},

@@ -8,6 +8,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <mutex>
 #include <fstream>
@@ -64,13 +66,17 @@ StereoCalibration loadMiddlebury(const std::string& path) {
     };
     auto number = [&](const char* key) {
         if (!kv.count(key)) throw Error(path + ": Middlebury calibration lacks '" + key + "'");
+        size_t used = 0;
+        double v = 0;
         try {
-            size_t used = 0;
-            double v = std::stod(kv[key], &used);
-            return v;
+            v = std::stod(kv[key], &used);
         } catch (const std::exception&) {
-            throw Error(path + ": '" + key + "' is not a number: " + kv[key]);
+            used = 0;
         }
+        while (used < kv[key].size() && std::isspace(static_cast<unsigned char>(kv[key][used]))) ++used;
+        if (used == 0 || used != kv[key].size() || !std::isfinite(v))
+            throw Error(path + ": '" + key + "' is not a finite number: " + kv[key]);
+        return v;
     };
     auto c0 = matrix("cam0"), c1 = matrix("cam1");
     double baseline_mm = number("baseline");

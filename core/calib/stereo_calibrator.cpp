@@ -102,6 +102,17 @@ StereoCalibrationResult calibrateStereoViews(const std::vector<ChessboardView>& 
                         "x" + std::to_string(board.innerCorners.height) + " board");
         leftCorners.push_back(v.left), rightCorners.push_back(v.right), objectPoints.push_back(model);
     }
+    // The same view twice adds no constraint and makes the fit look better determined than it is.
+    for (size_t a = 0; a < views.size(); ++a)
+        for (size_t b = a + 1; b < views.size(); ++b) {
+            double most = 0;
+            for (size_t k = 0; k < model.size(); ++k)
+                most = std::max({most, double(cv::norm(views[a].left[k] - views[b].left[k])),
+                                 double(cv::norm(views[a].right[k] - views[b].right[k]))});
+            if (most < 0.5)
+                throw Error(views[b].name + " shows the board exactly as " + views[a].name +
+                            " does (the same pair twice?): each view must move the board");
+        }
     r.pairsFound = r.pairsUsed = int(views.size());
     // Each camera first (square pixels, as OpenCV's calibration sample with -a 1), then the pair
     // with those intrinsics fixed: the extrinsics are fitted to well-determined cameras.
@@ -116,6 +127,11 @@ StereoCalibrationResult calibrateStereoViews(const std::vector<ChessboardView>& 
     r.rms = cv::stereoCalibrate(objectPoints, leftCorners, rightCorners, r.left.K, r.left.D, r.right.K, r.right.D,
                                 r.imageSize, r.R, r.T, r.E, r.F, perView, cv::CALIB_FIX_INTRINSIC,
                                 cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-6));
+    if (!(r.rms <= board.maxRms_px))
+        throw Error("the stereo calibration's reprojection error is " + std::to_string(r.rms) + " px, above " +
+                    std::to_string(board.maxRms_px) + " px: not written (are left and right of one rig, and in order?)");
+    if (r.T.at<double>(0) > 0)
+        throw Error("the second camera of each pair is left of the first (T.x > 0): left and right are swapped");
     for (int i = 0; i < perView.rows; ++i)
         r.perViewError_px.push_back(std::sqrt((perView.at<double>(i, 0) * perView.at<double>(i, 0) +
                                                perView.at<double>(i, 1) * perView.at<double>(i, 1)) / 2));
@@ -125,12 +141,12 @@ StereoCalibrationResult calibrateStereoViews(const std::vector<ChessboardView>& 
 }
 
 void saveStereoCalibration(const StereoCalibrationResult& r, const std::string& path) {
-    cv::FileStorage f(path, cv::FileStorage::WRITE);
-    if (!f.isOpened()) throw Error("cannot write calibration file " + path);
+    cv::FileStorage f(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
     f << "image_width" << r.imageSize.width << "image_height" << r.imageSize.height;
     f << "M1" << r.left.K << "D1" << r.left.D << "M2" << r.right.K << "D2" << r.right.D;
     f << "R" << r.R << "T" << r.T << "R1" << r.R1 << "R2" << r.R2 << "P1" << r.P1 << "P2" << r.P2 << "Q" << r.Q;
     f << "rms" << r.rms << "pairs_used" << r.pairsUsed;
+    writeFileAtomically(path, f.releaseAndGetString());
 }
 
 void saveRosCameraInfo(const StereoCalibrationResult& r, int camera, const std::string& name, const std::string& path) {

@@ -14,6 +14,9 @@ namespace heft {
 struct ChessboardSpec {
     cv::Size innerCorners{9, 6};  // inner corners per row and column
     double square_m = 0.025;
+    // A stereo reprojection error above this is refused, not written: the images are not of one
+    // rig, left and right are mixed up, or corners were misdetected (a good rig gives < 0.5 px).
+    double maxRms_px = 2.0;
 };
 
 // Left/right image paths from an OpenCV image list (XML/YAML "imagelist": left, right, left, ...;

@@ -168,3 +168,54 @@ TEST(CliRobustness, RgbdViewsWhoseBlobsDisagreeWithTheirCountAreRefused) {
     EXPECT_TRUE(refused(runHeft({"rgbd-recognize", "--db", db.string(), "--sim-scene", "0", "--set", "rgbd_sim.objects=2"}),
                         "r.heftdb"));
 }
+
+TEST(CliRobustness, CalibrationsThatCannotBeRightAreNotWritten) {
+    auto data = shared("stereo/opencv-chessboard");
+    if (!fs::exists(data / "left01.jpg")) GTEST_SKIP() << "../shared/data/stereo/opencv-chessboard is absent";
+    auto dir = scratch("robust-calib");
+    // The same pair four times.
+    fs::create_directories(dir / "same");
+    for (int k = 1; k <= 4; ++k) {
+        fs::copy_file(data / "left01.jpg", dir / "same" / ("left0" + std::to_string(k) + ".jpg"));
+        fs::copy_file(data / "right01.jpg", dir / "same" / ("right0" + std::to_string(k) + ".jpg"));
+    }
+    auto out = dir / "calib.yml";
+    EXPECT_TRUE(refused(runHeft({"calibrate", "--images", (dir / "same").string(), "--out", out.string()}), "the same pair twice"));
+    EXPECT_FALSE(fs::exists(out));
+    // Left and right swapped.
+    fs::create_directories(dir / "swapped");
+    for (const char* n : {"01", "02", "03", "04", "05", "06"}) {
+        fs::copy_file(data / ("left" + std::string(n) + ".jpg"), dir / "swapped" / ("right" + std::string(n) + ".jpg"));
+        fs::copy_file(data / ("right" + std::string(n) + ".jpg"), dir / "swapped" / ("left" + std::string(n) + ".jpg"));
+    }
+    auto r = runHeft({"calibrate", "--images", (dir / "swapped").string(), "--out", out.string()});
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_TRUE(r.err.find("swapped") != std::string::npos || r.err.find("reprojection error") != std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_TRUE(refused(runHeft({"calibrate", "--images", data.string(), "--square", "-1", "--out", out.string()}), "--square"));
+}
+
+TEST(CliRobustness, ConflictingFlagsAndOutOfRangeNumbersAreRefused) {
+    HEFT_SKIP_WITHOUT("textures/board.jpg");
+    auto dir = scratch("robust-flags");
+    EXPECT_TRUE(refused(runHeft({"learn-image", "--db", (dir / "d.heftdb").string(), "--name", "x", "--image",
+                                 shared("textures/board.jpg").string(), "--replace", "--add"}),
+                        "cannot be given together"));
+    EXPECT_FALSE(fs::exists(dir / "d.heftdb"));
+    EXPECT_TRUE(refused(runHeft({"sim-record", "--fps", "1e9", "--frames", "1", "--out", (dir / "r").string()}), "--fps"));
+}
+
+TEST(CliRobustness, PathsThatAreNotUtf8AreStoredAndExported) {
+    HEFT_SKIP_WITHOUT("textures/board.jpg");
+    auto dir = scratch("robust-utf8");
+    auto odd = dir / std::string("caf\xe9");  // Latin-1, not UTF-8
+    fs::create_directories(odd);
+    fs::copy_file(shared("textures/board.jpg"), odd / "board.jpg");
+    auto db = dir / "d.heftdb";
+    ASSERT_EQ(runHeft({"learn-image", "--db", db.string(), "--name", "board", "--image", (odd / "board.jpg").string()}).exitCode, 0);
+    auto r = runHeft({"db", "export", db.string(), "--json", (dir / "e.json").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto j = readJson(dir / "e.json");
+    EXPECT_NE(j["sessions"][0]["source"].get<std::string>().find("caf"), std::string::npos);
+    EXPECT_EQ(runHeft({"db", "import", (dir / "copy.heftdb").string(), "--json", (dir / "e.json").string()}).exitCode, 0);
+}
