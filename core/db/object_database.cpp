@@ -157,7 +157,14 @@ void ObjectDatabase::open(Access access, int busyTimeout_ms) {
     if (exists && fs::is_directory(path_, ec)) throw Error(path_ + " is a folder, not a Heft database");
     if (!exists && access == Access::ReadOnly) throw Error(path_ + ": no such database");
     int flags = access == Access::ReadOnly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-    if (sqlite3_open_v2(path_.c_str(), &db_, flags, nullptr) != SQLITE_OK) throwSqlite(db_, "opening the file");
+    if (!exists && !fs::is_directory(fs::absolute(path_, ec).parent_path(), ec))
+        throw Error(path_ + ": cannot create the database: its folder does not exist");
+    if (sqlite3_open_v2(path_.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
+        std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+        sqlite3_close(db_);
+        db_ = nullptr;
+        throw Error(path_ + ": cannot open the database (" + why + ")");
+    }
     sqlite3_extended_result_codes(db_, 1);
     sqlite3_busy_timeout(db_, busyTimeout_ms);
 
@@ -294,6 +301,12 @@ int64_t ObjectDatabase::insertSnapshot(int64_t sessionId, const Snapshot& snap) 
     if (snap.descriptors.rows != int(snap.features.size()) ||
         (snap.descriptors.rows > 0 && (snap.descriptors.type() != CV_32F || snap.descriptors.cols != kSiftDescriptorSize)))
         throw Error("snapshot " + std::to_string(snap.number) + ": descriptors do not match its features");
+    if (!std::isfinite(snap.time_s) || snap.number < 0 || snap.frame < 0)
+        throw Error("snapshot " + std::to_string(snap.number) + ": its time (" + std::to_string(snap.time_s) +
+                    " s), number or frame is not valid (finite, non-negative)");
+    for (const auto& sf : snap.features)
+        if (!std::isfinite(sf.feature.left.pt.x) || !std::isfinite(sf.feature.left.pt.y) || !std::isfinite(sf.feature.left.size))
+            throw Error("snapshot " + std::to_string(snap.number) + ": a feature's image position or size is not finite");
     st_->insertSnapshot.bind(1, sessionId).bind(2, int64_t(snap.number)).bind(3, snap.frame).bind(4, snap.time_s)
         .bind(5, int64_t(snap.imageSize.width)).bind(6, int64_t(snap.imageSize.height)).run();
     int64_t snapshotId = sqlite3_last_insert_rowid(db_);
@@ -323,6 +336,13 @@ int64_t ObjectDatabase::insertSnapshot(int64_t sessionId, const Snapshot& snap) 
 
 int64_t ObjectDatabase::addSnapshot(int64_t sessionId, const Snapshot& snap) {
     Transaction t(*this);
+    auto& q = st_->sessionById;
+    q.bind(1, sessionId);
+    bool exists = q.step();
+    q.reset();
+    if (!exists)
+        throw Error(path_ + ": session " + std::to_string(sessionId) +
+                    " is gone: another teaching of the same object finished first and replaced it; teach again");
     int64_t id = insertSnapshot(sessionId, snap);
     t.commit();
     return id;

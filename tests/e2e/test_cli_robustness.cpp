@@ -203,6 +203,9 @@ TEST(CliRobustness, ConflictingFlagsAndOutOfRangeNumbersAreRefused) {
                         "cannot be given together"));
     EXPECT_FALSE(fs::exists(dir / "d.heftdb"));
     EXPECT_TRUE(refused(runHeft({"sim-record", "--fps", "1e9", "--frames", "1", "--out", (dir / "r").string()}), "--fps"));
+    EXPECT_TRUE(refused(runHeft({"learn-image", "--db", "/no/such/folder/d.heftdb", "--name", "x", "--image",
+                                 shared("textures/board.jpg").string()}),
+                        "/no/such/folder/d.heftdb: cannot create the database"));
 }
 
 TEST(CliRobustness, PathsThatAreNotUtf8AreStoredAndExported) {

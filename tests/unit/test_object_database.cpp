@@ -421,3 +421,29 @@ TEST(ObjectDatabase, AppliesTheOperatorsReviewInOneTransaction) {
     EXPECT_EQ(unchanged.snapshots[1].features[2].label, after.snapshots[1].features[2].label);
     EXPECT_FALSE(unchanged.snapshots[1].features[2].operatorSet);
 }
+
+TEST(ObjectDatabase, ConcurrentReplacementAndInvalidSnapshotsAreClearErrors) {
+    auto dir = test::scratchDir("db-concurrent");
+    ObjectDatabase db((dir / "o.heftdb").string(), ObjectDatabase::Access::ReadWrite);
+    // Two teachings of one object: the first to finish (replacing the others) removes the second.
+    int64_t first = db.beginSession(SessionKind::ObjectTeaching, "mug", "a", "{}");
+    int64_t second = db.beginSession(SessionKind::ObjectTeaching, "mug", "b", "{}");
+    db.addSnapshot(first, makeSnapshot(0, 4, 1));
+    db.endSession(first, 10, 15, true);
+    try {
+        db.addSnapshot(second, makeSnapshot(0, 4, 2));
+        FAIL() << "a snapshot of a replaced session was stored";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("another teaching of the same object"), std::string::npos) << e.what();
+    }
+    int64_t third = db.beginSession(SessionKind::ObjectTeaching, "cup", "c", "{}");
+    Snapshot nan = makeSnapshot(0, 4, 3);
+    nan.time_s = std::nan("");
+    try {
+        db.addSnapshot(third, nan);
+        FAIL() << "a NaN time was stored";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("time"), std::string::npos) << e.what();
+        EXPECT_EQ(std::string(e.what()).find("NOT NULL"), std::string::npos) << e.what();
+    }
+}
