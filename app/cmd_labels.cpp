@@ -1,6 +1,7 @@
 // heft labels: test images and their ground-truth labels as files (PNG masks + JSON), and the
 // agreement of two labellings at the images' SIFT features.
 #include "app/commands.h"
+#include "core/io/image_file.h"
 #include "app/common.h"
 #include "app/json_file.h"
 #include "core/db/object_database.h"
@@ -46,10 +47,10 @@ int importCommand(const Args& args) {
 int addCommand(const Args& args) {
     std::string path = args.require("db"), imagePath = args.require("image");
     db::TestImage img;
-    img.left = cv::imread(imagePath, cv::IMREAD_COLOR);
+    img.left = readImageFile(imagePath, cv::IMREAD_COLOR);
     if (img.left.empty()) throw Error(imagePath + ": missing or not an image");
     if (args.has("right")) {
-        img.right = cv::imread(args.require("right"), cv::IMREAD_COLOR);
+        img.right = readImageFile(args.require("right"), cv::IMREAD_COLOR);
         if (img.right.size() != img.left.size()) throw Error(args.require("right") + ": missing, or not the left image's size");
     }
     img.name = args.get("name", std::filesystem::path(imagePath).stem().string());

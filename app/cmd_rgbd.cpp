@@ -3,6 +3,7 @@
 // operator names one and it joins the object database; recognition names every object of a scene
 // and gives its 3D position.
 #include "app/commands.h"
+#include "core/io/image_file.h"
 #include "app/common.h"
 #include "app/experiment_rgbd.h"
 #include "app/json_file.h"
@@ -15,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -65,7 +67,7 @@ void loadRgbdCalibration(const std::string& path, RgbdFrame& f) {
 
 // A TUM RGB-D pair: colour PNG and 16-bit depth PNG (5000 per metre) of one registered camera.
 void loadTum(const std::string& rgbPath, const std::string& depthPath, const std::string& intrinsics, RgbdFrame& f) {
-    cv::Mat rgb = cv::imread(rgbPath, cv::IMREAD_COLOR), depth = cv::imread(depthPath, cv::IMREAD_UNCHANGED);
+    cv::Mat rgb = readImageFile(rgbPath, cv::IMREAD_COLOR), depth = readImageFile(depthPath, cv::IMREAD_UNCHANGED);
     if (rgb.empty()) throw Error(rgbPath + ": missing or not an image");
     if (depth.empty()) throw Error(depthPath + ": missing or not an image");
     if (depth.type() != CV_16UC1) throw Error(depthPath + ": a TUM depth image is 16-bit grey (5000 per metre)");
@@ -73,6 +75,8 @@ void loadTum(const std::string& rgbPath, const std::string& depthPath, const std
     double fx = 525, fy = 525, cx = 319.5, cy = 239.5;  // TUM's default intrinsics
     if (!intrinsics.empty() && std::sscanf(intrinsics.c_str(), "%lf,%lf,%lf,%lf", &fx, &fy, &cx, &cy) != 4)
         throw Error("--intrinsics: '" + intrinsics + "' is not fx,fy,cx,cy");
+    if (!(fx > 0 && fy > 0 && std::isfinite(fx) && std::isfinite(fy) && std::isfinite(cx) && std::isfinite(cy)))
+        throw Error("--intrinsics: the focal lengths must be positive and every value finite");
     Cloud& c = f.cloud;
     c.width = depth.cols, c.height = depth.rows;
     const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -126,7 +130,7 @@ Capture captureFrom(const Args& args, hw::Settings& settings) {
         throw Error("give a capture: --sim-object K | --sim-scene S | --cloud FILE.pcd --image IMG --rgbd-calib FILE | "
                     "--tum-rgb RGB.png --tum-depth DEPTH.png");
     c.frame.cloud = loadPcd(args.require("cloud"));
-    c.frame.image = cv::imread(args.require("image"), cv::IMREAD_COLOR);
+    c.frame.image = readImageFile(args.require("image"), cv::IMREAD_COLOR);
     if (c.frame.image.empty()) throw Error(args.require("image") + ": missing or not an image");
     loadRgbdCalibration(args.require("rgbd-calib"), c.frame);
     if (c.frame.image.size() != c.frame.camera.size)

@@ -1,6 +1,7 @@
 // stereo-match, stereo-eval, stereo-thresholds, track-thresholds: Algorithm 1 on a pair, over a
 // recording, and the paper's threshold studies (Figure 3 for stereo pairs, Figure 4 for tracking).
 #include "app/commands.h"
+#include "core/io/image_file.h"
 #include "app/common.h"
 #include "app/json_file.h"
 #include "core/error.h"
@@ -23,7 +24,7 @@ namespace heft::app {
 namespace {
 
 cv::Mat readImage(const std::string& path, const char* which) {
-    cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+    cv::Mat img = readImageFile(path, cv::IMREAD_COLOR);
     if (img.empty()) throw Error(path + ": cannot read the " + std::string(which) + " image (missing or not an image)");
     return img;
 }
@@ -123,7 +124,7 @@ int runStereoMatch(int argc, char** argv) {
                          {"sift_pair", set.sift_ms}, {"match", set.match_ms}, {"total", total}};
     if (args.has("gt-disparity")) {
         std::string gtPath = args.get("gt-disparity", "");
-        cv::Mat disp = cv::imread(gtPath, cv::IMREAD_UNCHANGED);
+        cv::Mat disp = readImageFile(gtPath, cv::IMREAD_UNCHANGED);
         if (disp.empty() || disp.type() != CV_32FC1)
             throw Error(gtPath + ": not a single-channel float disparity image (PFM)");
         if (disp.size() != left.size()) throw Error(gtPath + ": size differs from " + leftPath);

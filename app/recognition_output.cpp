@@ -1,4 +1,5 @@
 #include "app/recognition_output.h"
+#include "core/io/image_file.h"
 
 #include "core/error.h"
 #include "core/recog/stereo_scene.h"
@@ -11,7 +12,7 @@
 namespace heft::app {
 
 cv::Mat readImage(const std::string& path, int flags) {
-    cv::Mat m = cv::imread(path, flags);
+    cv::Mat m = readImageFile(path, flags);
     if (m.empty()) throw Error(path + ": cannot read the image (missing, or not an image format OpenCV reads)");
     return m;
 }

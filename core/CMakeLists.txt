@@ -44,6 +44,7 @@ add_library(heft_core STATIC
   rgbd/pcd_header.cpp
   io/atomic_file.cpp
   io/yaml_file.cpp
+  io/image_file.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d

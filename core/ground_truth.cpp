@@ -1,4 +1,5 @@
 #include "core/ground_truth.h"
+#include "core/io/image_file.h"
 
 #include "core/error.h"
 
@@ -37,10 +38,10 @@ void GroundTruth::save(const std::string& labelsPath, const std::string& depthPa
 }
 
 GroundTruth GroundTruth::load(const std::string& labelsPath, const std::string& depthPath) {
-    cv::Mat labels = cv::imread(labelsPath, cv::IMREAD_UNCHANGED);
+    cv::Mat labels = readImageFile(labelsPath, cv::IMREAD_UNCHANGED);
     if (labels.empty() || labels.type() != CV_16UC1)
         throw Error(labelsPath + ": missing or not a 16-bit single-channel label image");
-    cv::Mat depth16 = cv::imread(depthPath, cv::IMREAD_UNCHANGED);
+    cv::Mat depth16 = readImageFile(depthPath, cv::IMREAD_UNCHANGED);
     if (depth16.empty() || depth16.type() != CV_16UC1)
         throw Error(depthPath + ": missing or not a 16-bit single-channel depth image");
     if (depth16.size() != labels.size())

@@ -1,4 +1,5 @@
 #include "hw/recording.h"
+#include "core/io/image_file.h"
 
 #include "core/error.h"
 #include "core/io/yaml_file.h"
@@ -243,7 +244,7 @@ std::optional<StereoFrame> RecordingSource::next() {
     f.time_s = r.time;
     f.arm = r.arm;
     std::string lp = (d / "left" / name).string(), rp = (d / "right" / name).string();
-    cv::Mat left = cv::imread(lp, cv::IMREAD_UNCHANGED), right = cv::imread(rp, cv::IMREAD_UNCHANGED);
+    cv::Mat left = readImageFile(lp, cv::IMREAD_UNCHANGED), right = readImageFile(rp, cv::IMREAD_UNCHANGED);
     if (left.empty()) throw Error(lp + ": frame " + std::to_string(r.index) + " is missing or unreadable");
     if (right.empty()) throw Error(rp + ": frame " + std::to_string(r.index) + " is missing or unreadable");
     if (left.size() != right.size()) throw Error(rp + ": size differs from the left image of the same frame");

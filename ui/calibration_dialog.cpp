@@ -1,4 +1,5 @@
 #include "ui/calibration_dialog.h"
+#include "core/io/image_file.h"
 
 #include "ui/image_convert.h"
 
@@ -153,7 +154,7 @@ bool CalibrationDialog::addPairsFrom(const QString& listOrFolder) {
         int added = 0, total = 0;
         for (const auto& [lp, rp] : stereoImagePairs(listOrFolder.toStdString())) {
             ++total;
-            cv::Mat l = cv::imread(lp), r = cv::imread(rp);
+            cv::Mat l = readImageFile(lp, cv::IMREAD_COLOR), r = readImageFile(rp, cv::IMREAD_COLOR);
             if (l.empty() || r.empty()) {
                 message_ = tr("%1: missing or not an image").arg(QString::fromStdString(l.empty() ? lp : rp));
                 refresh();

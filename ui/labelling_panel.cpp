@@ -1,4 +1,5 @@
 #include "ui/labelling_panel.h"
+#include "core/io/image_file.h"
 
 #include "core/db/object_database.h"
 #include "core/error.h"
@@ -225,7 +226,7 @@ bool LabellingPanel::addImages(const QStringList& files) {
         db::ObjectDatabase database(path_.toStdString(), db::ObjectDatabase::Access::ReadWrite);
         for (const auto& f : files) {
             db::TestImage t;
-            t.left = cv::imread(f.toStdString(), cv::IMREAD_COLOR);
+            t.left = readImageFile(f.toStdString(), cv::IMREAD_COLOR);
             if (t.left.empty()) {
                 failed += (failed.isEmpty() ? "" : ", ") + f;
                 continue;

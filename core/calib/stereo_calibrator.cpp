@@ -1,4 +1,5 @@
 #include "core/calib/stereo_calibrator.h"
+#include "core/io/image_file.h"
 
 #include "core/error.h"
 #include "core/io/yaml_file.h"
@@ -57,7 +58,7 @@ StereoCalibrationResult calibrateStereo(const std::vector<std::pair<std::string,
     std::vector<ChessboardView> views;
     std::vector<std::string> rejected;
     for (const auto& [lp, rp] : pairs) {
-        cv::Mat images[2] = {cv::imread(lp, cv::IMREAD_GRAYSCALE), cv::imread(rp, cv::IMREAD_GRAYSCALE)};
+        cv::Mat images[2] = {readImageFile(lp, cv::IMREAD_GRAYSCALE), readImageFile(rp, cv::IMREAD_GRAYSCALE)};
         for (int k = 0; k < 2; ++k)
             if (images[k].empty()) throw Error((k ? rp : lp) + ": missing or not an image");
         if (size.empty()) size = images[0].size();

@@ -1,4 +1,5 @@
 #include "core/label/label_files.h"
+#include "core/io/image_file.h"
 
 #include "core/error.h"
 #include "core/io/atomic_file.h"
@@ -68,7 +69,7 @@ std::vector<LabelFile> readLabelFiles(const std::string& dir) {
             f.image = doc.at("image").get<std::string>();
             f.labelledBy = doc.value("labelled_by", "");
             fs::path png = js.parent_path() / doc.value("mask", js.stem().string() + ".png");
-            f.mask = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
+            f.mask = readImageFile(png.string(), cv::IMREAD_UNCHANGED);
             if (f.mask.empty()) throw Error("its mask " + png.string() + " is missing or not an image");
             if (f.mask.type() != CV_8U) throw Error("its mask " + png.string() + " is not one 8-bit channel");
             int w = doc.at("width"), h = doc.at("height");

@@ -1,4 +1,5 @@
 #include "hw/sim/texture_set.h"
+#include "core/io/image_file.h"
 
 #include "core/error.h"
 
@@ -36,7 +37,7 @@ TextureSet TextureSet::fromFolder(const std::string& dir) {
     TextureSet set;
     set.origin_ = dir;
     for (const auto& f : files) {
-        cv::Mat img = cv::imread(f.string(), cv::IMREAD_COLOR);
+        cv::Mat img = readImageFile(f.string(), cv::IMREAD_COLOR);
         if (img.empty() || std::min(img.cols, img.rows) < 32) continue;  // unreadable or too small
         set.add(f.filename().string(), img);
     }

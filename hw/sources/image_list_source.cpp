@@ -1,4 +1,5 @@
 #include "hw/sources/image_list_source.h"
+#include "core/io/image_file.h"
 
 #include "core/error.h"
 
@@ -30,8 +31,8 @@ std::optional<StereoFrame> ImageListSource::next() {
     f.time_s = p.time_s;
     cv::Mat left, right;
     try {
-        left = cv::imread(p.left, cv::IMREAD_UNCHANGED);
-        right = cv::imread(p.right, cv::IMREAD_UNCHANGED);
+        left = readImageFile(p.left, cv::IMREAD_UNCHANGED);
+        right = readImageFile(p.right, cv::IMREAD_UNCHANGED);
     } catch (const cv::Exception& e) {
         throw Error(p.left + ": cannot be decoded (" + e.msg + ")");
     }
@@ -141,7 +142,7 @@ std::unique_ptr<ImageListSource> openImageFolder(const std::string& dirIn, const
     std::string calibFile = calibPath.empty() ? (dir / "calib.yml").string() : calibPath;
     if (!fs::exists(calibFile))
         throw Error(dirIn + ": no calibration (put calib.yml in the folder or pass --calib FILE)");
-    cv::Mat first = cv::imread(left.front(), cv::IMREAD_UNCHANGED);
+    cv::Mat first = readImageFile(left.front(), cv::IMREAD_UNCHANGED);
     StereoCalibration calib = StereoCalibration::load(calibFile, first.size());
     std::vector<ImagePair> pairs;
     for (size_t i = 0; i < left.size(); ++i) pairs.push_back({double(i) / frameRate_hz, left[i], right[i]});

@@ -44,3 +44,4 @@ heft_fuzz(calibration LIBS heft_core SHARED stereo/middlebury-motorcycle/calib.t
 heft_fuzz(recording LIBS heft_hw heft_core)
 heft_fuzz(labels LIBS heft_core)
 heft_fuzz(image_truth LIBS heft_core SHARED recognition/museum/truth.json)
+heft_fuzz(depth_image LIBS heft_core)
