@@ -142,6 +142,21 @@ PcdHeader checkPcdHeader(std::string_view bytes, uint64_t fileSize, const std::s
             throw Error(file + ": not a PCD file (header line '" + std::string(line.substr(0, 40)) + "')");
         }
     }
+    // PCL's reader goes on parsing lines after DATA while they start like a header keyword (or are
+    // empty or comments): such lines would redefine the fields under the data. Refuse them.
+    for (size_t k = h.dataOffset; k < bytes.size() && k < h.dataOffset + 4096;) {
+        size_t end = bytes.find('\n', k);
+        if (end == std::string_view::npos) end = bytes.size();
+        auto w = words(bytes.substr(k, end - k));
+        k = end + 1;
+        if (w.empty() || w[0][0] == '#') continue;
+        bool keyword = false;
+        for (const char* kw : {"VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT",
+                               "POINTS", "DATA"})
+            keyword = keyword || w[0].substr(0, std::strlen(kw)) == kw;
+        if (keyword) throw Error(file + ": header lines follow the DATA line (PCL would read them as the header)");
+        break;
+    }
     if (h.fields.empty()) throw Error(file + ": the header has no FIELDS line");
     if (h.fields.size() > 256) throw Error(file + ": FIELDS names more than 256 fields");
     if (!haveWidth || !havePoints) throw Error(file + ": the header needs WIDTH and POINTS lines");

@@ -69,6 +69,7 @@ TEST(PcdHeader, RefusesWhatCrashedOrFooledPcl) {
         {kHeader + "DATA binary_compressed\n\x01\x02", "missing"},
         {kHeader + "DATA lzma\n", "not ascii, binary or binary_compressed"},
         {"FIELDS x y z\nFIELDS x y z\n", "appears twice"},
+        {kHeader + "DATA binary\n\nVERSION 0.7\nFIELDS " + std::string(40, '\0'), "header lines follow the DATA line"},
     };
     for (const auto& c : cases) {
         std::string why = refusal(c.bytes);
