@@ -29,6 +29,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 c.rectify(l, r, lo, ro);
             }
         },
-        "");
+        path);
     return 0;
 }

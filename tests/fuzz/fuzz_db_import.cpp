@@ -7,6 +7,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     static heft::db::ObjectDatabase database((heft::fuzz::scratch() / "target.heftdb").string(),
                                              heft::db::ObjectDatabase::Access::ReadWrite);
     const std::string path = heft::fuzz::writeInput("export.json", {reinterpret_cast<const char*>(data), size});
-    heft::fuzz::expectCleanRefusal([&] { database.import(heft::db::readJson(path)); }, "");
+    heft::fuzz::expectCleanRefusal([&] { database.import(heft::db::readJson(path)); }, heft::fuzz::scratch().string());
     return 0;
 }

@@ -13,6 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         return d.string();
     }();
     const std::string path = heft::fuzz::writeInput("truth.json", {reinterpret_cast<const char*>(data), size});
-    heft::fuzz::expectCleanRefusal([&] { heft::loadImageTruth(path, images, {"bbdd_00001", "bbdd_00002"}); }, "");
+    heft::fuzz::expectCleanRefusal([&] { heft::loadImageTruth(path, images, {"bbdd_00001", "bbdd_00002"}); }, path);
     return 0;
 }

@@ -15,6 +15,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         return d.string();
     }();
     heft::fuzz::writeInput("labels/scene.json", {reinterpret_cast<const char*>(data), size});
-    heft::fuzz::expectCleanRefusal([&] { heft::readLabelFiles(dir); }, "");
+    heft::fuzz::expectCleanRefusal([&] { heft::readLabelFiles(dir); }, dir);
     return 0;
 }

@@ -38,6 +38,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             for (int k = 0; k < 4 && source.next(); ++k) {
             }
         },
-        "");
+        dir);
     return 0;
 }
