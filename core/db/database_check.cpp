@@ -51,22 +51,20 @@ std::vector<std::string> rowProblems(sqlite3* db) {
          "WHERE kind = 'arm_training' AND ended IS NOT NULL)",
          "the arm database names a session that is not a complete arm training:");
     rows("SELECT 'missing' WHERE NOT EXISTS (SELECT 1 FROM meta WHERE key = 'revision')", "meta revision is");
-    {
-        Statement q(db, "SELECT snapshot_id, jpeg FROM snapshot_images");
+    // Rows (id, image blob) whose image does not decode.
+    auto undecodable = [&](const char* sql, const std::string& what) {
+        Statement q(db, sql);
         while (q.step())
-            if (decode(q, 1, cv::IMREAD_UNCHANGED).empty())
-                problems.push_back("snapshot image does not decode: snapshot " + q.text(0));
-    }
+            if (decode(q, 1, cv::IMREAD_UNCHANGED).empty()) problems.push_back(what + " " + q.text(0));
+    };
+    undecodable("SELECT snapshot_id, jpeg FROM snapshot_images", "snapshot image does not decode: snapshot");
     // RGB-D views: the descriptor blobs hold `keypoints` rows each.
     rows("SELECT id FROM rgbd_views WHERE keypoints <= 0 OR length(gray) <> keypoints * 128 * 4 OR "
          "length(color) <> keypoints * 32 * 4",
          "RGB-D view whose descriptor blobs disagree with its keypoint count: view");
     rows("SELECT id FROM rgbd_views WHERE orientation NOT IN ('radial', 'local')", "RGB-D view of an unknown orientation:");
-    {
-        Statement q(db, "SELECT id, jpeg FROM rgbd_views WHERE jpeg IS NOT NULL AND length(jpeg) > 0");
-        while (q.step())
-            if (decode(q, 1, cv::IMREAD_COLOR).empty()) problems.push_back("RGB-D view image does not decode: view " + q.text(0));
-    }
+    undecodable("SELECT id, jpeg FROM rgbd_views WHERE jpeg IS NOT NULL AND length(jpeg) > 0",
+                "RGB-D view image does not decode: view");
     // Test images: both images decode, of the recorded size; label masks of that size; classes JSON.
     {
         Statement q(db, "SELECT name, width, height, left_png, right_png FROM test_images");

@@ -7,6 +7,7 @@
 #include "hw/arm_drivers/jsonl_arm_server.h"
 #include "hw/arm_drivers/ur_arm.h"
 #include "hw/net/tcp_socket.h"
+#include "arm_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -23,22 +24,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-DriverParams fastParams() {
-    DriverParams p;
-    p.heartbeat_s = 0.02;
-    p.watchdog_s = 0.2;
-    p.connect_timeout_s = 1.0;
-    return p;
-}
+DriverParams fastParams() { return test::fastDriverParams(); }
 
-bool waitUntil(const std::function<bool()>& f, double seconds) {
-    auto end = Clock::now() + std::chrono::duration<double>(seconds);
-    while (Clock::now() < end) {
-        if (f()) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return f();
-}
+using test::waitUntil;
 
 // The reference server (the simulated arm) on a free loopback port, in a thread.
 struct ServedArm {

@@ -7,6 +7,7 @@
 #include "hw/arm_drivers/jsonl_arm_protocol.h"
 #include "hw/arm_drivers/jsonl_arm_server.h"
 #include "hw/net/tcp_socket.h"
+#include "arm_test_support.h"
 
 #include <gtest/gtest.h>
 
@@ -22,14 +23,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-DriverParams fastParams() {
-    DriverParams p;
-    p.heartbeat_s = 0.02;
-    p.watchdog_s = 0.2;
-    p.connect_timeout_s = 1.0;
-    p.client_idle_s = 0.5;
-    return p;
-}
+DriverParams fastParams() { return test::fastDriverParams(); }
 
 struct Server {
     explicit Server(DriverParams p = fastParams()) : server("127.0.0.1", 0, p) {
