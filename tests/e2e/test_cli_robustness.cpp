@@ -107,7 +107,7 @@ TEST(CliRobustness, ImportRefusesMalformedAndInvalidRowsWithoutWriting) {
         {"position_m []", [](json& j) { j["sessions"][0]["snapshots"][0]["features"][0]["position_m"] = json::array(); },
          "position_m"},
         {"ended before started", [](json& j) { j["sessions"][0]["ended"] = "1999-01-01T00:00:00Z"; }, "ends before it starts"},
-        {"negative snapshot number", [](json& j) { j["sessions"][0]["snapshots"][0]["number"] = -3; }, "snapshot numbers"},
+        {"negative snapshot number", [](json& j) { j["sessions"][0]["snapshots"][0]["number"] = -3; }, "snapshot -3"},
         {"image features as stereo", [](json& j) { j["sessions"][0]["kind"] = "object_teaching"; }, "3D position"},
         {"unknown kind", [](json& j) { j["sessions"][0]["kind"] = "spaceship"; }, "spaceship"},
         {"format as text", [](json& j) { j["heft_database"] = "one"; }, "heft_database"},

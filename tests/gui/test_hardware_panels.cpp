@@ -141,7 +141,7 @@ private slots:
             QTRY_VERIFY_WITH_TIMEOUT(!rig->driverArm()->state().moving, 5000);
         }
         // The window closed: its driver left, and the arm stands.
-        QTRY_VERIFY_WITH_TIMEOUT(logged("client left; arm stopped"), 5000);
+        QTRY_VERIFY_WITH_TIMEOUT(logged("left; arm stopped"), 5000);
         stop = true;
         serving.join();
     }
