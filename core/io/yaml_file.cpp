@@ -2,6 +2,8 @@
 
 #include "core/error.h"
 
+#include <charconv>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <vector>
@@ -11,6 +13,7 @@ namespace heft {
 namespace {
 
 constexpr uintmax_t kMaxYamlBytes = 16u << 20;
+constexpr uint64_t kMaxMatrixValues = 1u << 16;  // calibrations and poses hold a few dozen
 
 std::string_view trimRight(std::string_view s) {
     while (!s.empty() && (s.back() == ' ' || s.back() == '\r')) s.remove_suffix(1);
@@ -24,6 +27,7 @@ void checkYamlStructure(std::string_view text, const std::string& path) {
     bool opensBlock = false;      // the previous line ends in "key:" (or a tag, or "-"): a deeper block may follow
     int flow = 0;                 // open [ and {
     bool seenContent = false;
+    uint64_t matrixRows = 0, matrixCols = 0;  // of the opencv-matrix being read
     size_t lineNo = 0;
     for (size_t start = 0; start < text.size();) {
         size_t end = text.find('\n', start);
@@ -88,6 +92,19 @@ void checkYamlStructure(std::string_view text, const std::string& path) {
             }
         }
         if (quote) throw Error(where + "a quoted text is not closed on its line");
+        // OpenCV allocates a matrix's rows x cols before it reads the data: bound it first.
+        if (content.find("!!opencv-matrix") != std::string_view::npos) matrixRows = matrixCols = 0;
+        for (auto [key, slot] : {std::pair{std::string_view("rows:"), &matrixRows}, {std::string_view("cols:"), &matrixCols}})
+            if (content.substr(0, key.size()) == key) {
+                std::string_view v = trimRight(content.substr(key.size()));
+                while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
+                uint64_t n = 0;
+                auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+                *slot = ec == std::errc() && p == v.data() + v.size() ? n : 0;
+                if (ec == std::errc::result_out_of_range || matrixRows * matrixCols > kMaxMatrixValues)
+                    throw Error(where + "a matrix of more than " + std::to_string(kMaxMatrixValues) +
+                                " values is larger than any Heft reads");
+            }
         std::string_view value = trimRight(content.substr(0, cut));
         opensBlock = flow == 0 && !value.empty() &&
                      (value.back() == ':' || value == "-" || value.rfind("- ", 0) == 0 ||

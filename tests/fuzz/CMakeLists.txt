@@ -33,8 +33,11 @@ function(heft_fuzz name)
     list(APPEND corpora ${HEFT_SHARED_DATA}/${s})  # skipped by the driver when absent
   endforeach()
   add_test(NAME fuzz.${name} COMMAND fuzz_${name} -max_total_time=${HEFT_FUZZ_SECONDS} -seed=1 -timeout=30 ${corpora})
+  # A failed allocation returns null under ASan (OpenCV then throws, which the harness reports as
+  # a bare library error) instead of ending the run: the finding is the harness's to name.
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 300
-                       FAIL_REGULAR_EXPRESSION "==fuzz== input written|ERROR: AddressSanitizer|runtime error:")
+                       ENVIRONMENT "ASAN_OPTIONS=allocator_may_return_null=1:max_allocation_size_mb=4096"
+                       FAIL_REGULAR_EXPRESSION "==fuzz== input written|ERROR: AddressSanitizer|ERROR: LeakSanitizer|runtime error:")
 endfunction()
 
 heft_fuzz(pcd LIBS heft_rgbd heft_core SHARED pointclouds/milk.pcd)

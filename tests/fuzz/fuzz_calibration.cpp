@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
             auto c = heft::StereoCalibration::load(path, cv::Size(64, 48));
             cv::Size s = c.imageSize();
             if (s.area() <= 0) std::abort();
-            if (s.area() <= 4'000'000) {  // a 4 Mpx pair at most: the maps of larger ones take seconds
+            if (s.area() <= 1'000'000) {  // 1 Mpx at most: the maps of larger ones take seconds (under ASan)
                 cv::Mat l(s, CV_8UC3, cv::Scalar(7, 8, 9)), r = l.clone(), lo, ro;
                 c.rectify(l, r, lo, ro);
             }
