@@ -5,6 +5,7 @@
 #include "app/json_file.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 #include "core/recog/comparison.h"
 #include "core/recog/recognizer.h"
 
@@ -19,7 +20,7 @@ namespace {
 
 // Every scene feature of every test image, for each database: what the labels say it is, its
 // nearest database feature and the recognizer's answers (for finding where recognition fails).
-void writeMatchesCsv(std::ofstream& out, const std::vector<std::string>& names,
+void writeMatchesCsv(std::ostream& out, const std::vector<std::string>& names,
                      const std::vector<std::unique_ptr<db::ObjectDatabase>>& dbs, const std::vector<TestFrame>& frames,
                      const RecognitionParams& params) {
     out << "database,image,feature,x_px,y_px,z_m,truth,on_arm,object_distance_px,nearest_object,nearest_view,"
@@ -58,16 +59,12 @@ int runCompare(int argc, char** argv) {
     // Open everything first: a bad file is reported before any work is done.
     std::vector<std::unique_ptr<db::ObjectDatabase>> open;
     for (const auto& p : dbs) open.push_back(std::make_unique<db::ObjectDatabase>(p, db::ObjectDatabase::Access::ReadOnly));
-    std::optional<std::ofstream> csv, matches;  // opened before the work: a bad path fails at once
+    std::optional<AtomicTextFile> csv, matches;  // paths checked before the work, written whole after it
     if (args.has("csv")) {
         csv.emplace(args.require("csv"));
-        if (!*csv) throw Error("cannot write " + args.require("csv"));
-        *csv << "database,object,features,matched_right,matched_wrong,detected_fraction,images,detected_in\n";
+        csv->stream() << "database,object,features,matched_right,matched_wrong,detected_fraction,images,detected_in\n";
     }
-    if (args.has("matches")) {
-        matches.emplace(args.require("matches"));
-        if (!*matches) throw Error("cannot write " + args.require("matches"));
-    }
+    if (args.has("matches")) matches.emplace(args.require("matches"));
     std::vector<TestFrame> frames = loadTestSet(testsetPath, settings.sift, settings.stereo, [](size_t done, size_t total) {
         progress("compare: test image " + std::to_string(done) + "/" + std::to_string(total));
     });
@@ -84,11 +81,13 @@ int runCompare(int argc, char** argv) {
                     d.objects, d.features);
         if (csv)
             for (const auto& o : s.perObject)
-                *csv << '"' << dbs[i] << "\",\"" << o.object << "\"," << o.features << ',' << o.matchedRight << ','
+                csv->stream() << '"' << dbs[i] << "\",\"" << o.object << "\"," << o.features << ',' << o.matchedRight << ','
                      << o.matchedWrong << ',' << (o.features ? double(o.matchedRight) / o.features : 0.0) << ','
                      << o.images << ',' << o.detectedIn << '\n';
     }
-    if (matches) writeMatchesCsv(*matches, dbs, open, frames, settings.recog);
+    if (matches) writeMatchesCsv(matches->stream(), dbs, open, frames, settings.recog);
+    if (csv) csv->commit();
+    if (matches) matches->commit();
     writeJson({{"testset", testsetPath}, {"test_images", frames.size()}, {"databases", results}}, jsonPath);
     return 0;
 }

@@ -8,6 +8,7 @@
 #include "app/json_file.h"
 #include "app/teach_session.h"
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 #include "core/teach/refiner.h"
 #include "hw/sim/sim_rig.h"
 
@@ -52,7 +53,7 @@ Row score(const std::string& config, const std::vector<TaughtObject>& objects,
 }
 
 // One row per snapshot feature: where it is, what it was labelled and why, and what it truly is.
-void writeFeatureRows(std::ofstream& out, const std::string& object, const SessionOutcome& run) {
+void writeFeatureRows(std::ostream& out, const std::string& object, const SessionOutcome& run) {
     for (size_t si = 0; si < run.snapshots.size(); ++si)
         for (size_t k = 0; k < run.snapshots[si].features.size(); ++k) {
             const SnapshotFeature& f = run.snapshots[si].features[k];
@@ -131,11 +132,10 @@ int runExperiment(int argc, char** argv) {
     int snapshots = args.getInt("snapshots", 0);
     if (snapshots < 0) throw Error("--snapshots must not be negative (0: the whole square)");
     std::string jsonPath = args.require("json");
-    std::optional<std::ofstream> csv;
+    std::optional<AtomicTextFile> csv;  // written whole at the end; the path is checked now
     if (args.has("features-csv")) {
         csv.emplace(args.require("features-csv"));
-        if (!*csv) throw Error("cannot write " + args.require("features-csv"));
-        *csv << "object,snapshot,x_px,y_px,depth_m,size_px,trajectory,label,truth,surface,arm_ratio,arm_match,"
+        csv->stream() << "object,snapshot,x_px,y_px,depth_m,size_px,trajectory,label,truth,surface,arm_ratio,arm_match,"
                 "arm_shape,in_workspace,path_distance_m,path_frames,path_kept,trajectory_arm_votes,trajectory_votes\n";
     }
     installInterruptHandler();
@@ -170,7 +170,7 @@ int runExperiment(int argc, char** argv) {
         sessions.push_back({{"object", name}, {"frames", run.frames}, {"snapshots", run.snapshots.size()},
                             {"seconds", run.seconds}, {"ms_per_frame", run.meanTimings.total_ms}});
         seconds += run.seconds;
-        if (csv) writeFeatureRows(*csv, name, run);
+        if (csv) writeFeatureRows(csv->stream(), name, run);
         objects.push_back({name, std::move(run.snapshots)});
         truth.push_back(std::move(run.truth));
     }
@@ -223,6 +223,7 @@ int runExperiment(int argc, char** argv) {
                           {"paper", jpaper},
                           {"sessions", sessions},
                           {"seconds", seconds}};
+    if (csv) csv->commit();
     writeJson(doc, jsonPath);
     std::printf("\n%d sessions in %.0f s -> %s\n", n + 1, seconds, jsonPath.c_str());
     return 0;

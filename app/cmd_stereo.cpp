@@ -5,6 +5,7 @@
 #include "app/common.h"
 #include "app/json_file.h"
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 #include "core/eval/scorer.h"
 #include "core/eval/track_drift.h"
 #include "hw/recording.h"
@@ -149,11 +150,10 @@ int runStereoEval(int argc, char** argv) {
     std::string dir = args.require("recording"), jsonPath = args.require("json");
     int maxFrames = args.getInt("frames", 0);
     double tol = args.getDouble("tolerance", 2, 0.01, 1000, "px");
-    std::ofstream incorrectCsv;
+    std::optional<AtomicTextFile> incorrectCsv;  // written whole at the end; the path is checked now
     if (args.has("incorrect-csv")) {
-        incorrectCsv.open(args.get("incorrect-csv", ""));
-        if (!incorrectCsv) throw Error(args.get("incorrect-csv", "") + ": cannot be written");
-        incorrectCsv << "frame,xl,yl,xr,disparity,surface_class,surface\n";
+        incorrectCsv.emplace(args.get("incorrect-csv", ""));
+        incorrectCsv->stream() << "frame,xl,yl,xr,disparity,surface_class,surface\n";
     }
     hw::RecordingSource rec(dir);
     if (!rec.hasGroundTruth()) throw Error(dir + ": the recording has no ground truth (gt/surfaces.csv)");
@@ -182,9 +182,9 @@ int runStereoEval(int argc, char** argv) {
                 ++edgeScored;
                 edgeIncorrect += verdicts[k];
             }
-            if (verdicts[k] == 1 && incorrectCsv.is_open()) {
+            if (verdicts[k] == 1 && incorrectCsv) {
                 const auto& f = set.features[k];
-                incorrectCsv << frame->index << ',' << f.left.pt.x << ',' << f.left.pt.y << ',' << f.xRight << ','
+                incorrectCsv->stream() << frame->index << ',' << f.left.pt.x << ',' << f.left.pt.y << ',' << f.xRight << ','
                              << f.disparity() << ',' << cls << ',' << id << '\n';
             }
         }
@@ -214,6 +214,7 @@ int runStereoEval(int argc, char** argv) {
     for (const auto& [cls, c] : byClass)
         doc["by_surface_class"][cls] = {{"scored", c.first}, {"incorrect", c.second},
                                         {"incorrect_rate", c.first ? double(c.second) / double(c.first) : 0.0}};
+    if (incorrectCsv) incorrectCsv->commit();
     writeJson(doc, jsonPath);
     std::cout << frames << " frames, " << doc["features_per_frame"].get<double>() << " features per frame, incorrect rate "
               << 100.0 * total.incorrectRate() << "%, mean depth error of correct features "

@@ -740,6 +740,15 @@ DatabaseContents ObjectDatabase::contents() const {
 }
 
 void ObjectDatabase::import(const DatabaseContents& c) {
+    try {
+        importRows(c);
+    } catch (const Error& e) {
+        if (std::string_view(e.what()).rfind(path_, 0) == 0) throw;
+        throw Error(path_ + ": nothing was imported: " + e.what());
+    }
+}
+
+void ObjectDatabase::importRows(const DatabaseContents& c) {
     Transaction t(*this);
     for (const auto& o : c.objects) ensureObject(o.name, o.notes, o.created);
     int64_t armSession = 0;

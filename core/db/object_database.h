@@ -150,6 +150,7 @@ private:
     void exec(const char* sql);
     void bumpRevision();
     int64_t insertSnapshot(int64_t sessionId, const Snapshot& snapshot);
+    void importRows(const DatabaseContents& contents);  // import()'s transaction
     int64_t insertTestImage(const TestImage& image, const std::string& name);
     void insertRgbdView(const RgbdViewRecord& view);
     int64_t ensureObject(const std::string& name, const std::string& notes, const std::string& created);

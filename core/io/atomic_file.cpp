@@ -35,6 +35,15 @@ fs::path destination(const std::string& path) {
 
 }  // namespace
 
+void checkWritable(const std::string& path) {
+    if (path.empty()) throw Error("an output path is empty");
+    fs::path folder = destination(path).parent_path();
+    if (folder.empty()) folder = ".";
+    std::error_code ec;
+    if (!fs::is_directory(folder, ec)) throw Error(path + ": cannot be written: its folder does not exist");
+    if (::access(folder.c_str(), W_OK) != 0) throw Error(path + ": cannot be written: its folder is not writable");
+}
+
 void writeFileAtomically(const std::string& path, std::string_view bytes) {
     if (path.empty()) throw Error("an output path is empty");
     const fs::path target = destination(path);

@@ -1,6 +1,7 @@
 #include "core/rgbd/table_top.h"
 
 #include "core/error.h"
+#include "core/io/atomic_file.h"
 #include "core/rgbd/pcd_header.h"
 
 #include <pcl/ModelCoefficients.h>
@@ -28,6 +29,8 @@
 #include <filesystem>
 #include <map>
 #include <set>
+
+#include <unistd.h>
 
 namespace heft {
 
@@ -78,7 +81,21 @@ void savePcdWithLabels(const Cloud& cloud, const std::vector<uint32_t>& labels, 
         if (!cloud.rgb.empty()) p.r = cloud.rgb[i][0], p.g = cloud.rgb[i][1], p.b = cloud.rgb[i][2];
         p.label = labels.at(i);
     }
-    if (pcl::io::savePCDFileBinaryCompressed(path, out) < 0) throw Error("cannot write " + path);
+    // PCL writes in place: write beside the target, then rename, so a failed write leaves the old file.
+    checkWritable(path);
+    std::filesystem::path target(path), tmp = target;
+    tmp += ".tmp-" + std::to_string(::getpid());
+    if (pcl::io::savePCDFileBinaryCompressed(tmp.string(), out) < 0) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        throw Error(path + ": writing the labelled cloud failed (disk full?); nothing was changed");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, target, ec);
+    if (ec) {
+        std::filesystem::remove(tmp, ec);
+        throw Error(path + ": cannot replace it (" + ec.message() + ")");
+    }
 }
 
 namespace {
