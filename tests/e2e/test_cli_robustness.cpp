@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
 #include <sqlite3.h>
 
 #include <fstream>
@@ -221,4 +222,23 @@ TEST(CliRobustness, PathsThatAreNotUtf8AreStoredAndExported) {
     auto j = readJson(dir / "e.json");
     EXPECT_NE(j["sessions"][0]["source"].get<std::string>().find("caf"), std::string::npos);
     EXPECT_EQ(runHeft({"db", "import", (dir / "copy.heftdb").string(), "--json", (dir / "e.json").string()}).exitCode, 0);
+}
+
+TEST(CliRobustness, ACalibrationOfAHugeImageIsRefusedBeforeAnyMapIsBuilt) {
+    auto dir = scratch("robust-huge-calib");
+    auto calib = dir / "huge.yml";
+    std::ofstream(calib) << "%YAML:1.0\n---\nimage_width: 20000\nimage_height: 20000\n"
+                            "M1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 9000., 0., 10000., 0., 9000., 10000., 0., 0., 1. ]\n"
+                            "D1: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.1, 0., 0., 0., 0. ]\n"
+                            "M2: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 9000., 0., 10000., 0., 9000., 10000., 0., 0., 1. ]\n"
+                            "D2: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.1, 0., 0., 0., 0. ]\n"
+                            "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]\n"
+                            "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.1, 0., 0. ]\n";
+    cv::Mat image(48, 64, CV_8UC3, cv::Scalar(80, 90, 100));
+    cv::imwrite((dir / "l.png").string(), image);
+    cv::imwrite((dir / "r.png").string(), image);
+    auto r = runHeft({"stereo-match", "--calib", calib.string(), "--left", (dir / "l.png").string(), "--right",
+                      (dir / "r.png").string(), "--json", (dir / "o.json").string()});
+    EXPECT_TRUE(refused(r, "huge.yml")) << r.err;
+    EXPECT_NE(r.err.find("20000x20000"), std::string::npos) << r.err;
 }
