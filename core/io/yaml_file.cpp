@@ -36,6 +36,9 @@ void checkYamlStructure(std::string_view text, const std::string& path) {
         start = end + 1;
         ++lineNo;
         const std::string where = path + ":" + std::to_string(lineNo) + ": ";
+        for (char c : line)
+            if (static_cast<unsigned char>(c) < 0x20 && c != '\t')
+                throw Error(where + "holds a control character (a stray carriage return?)");
         size_t indent = 0;
         while (indent < line.size() && line[indent] == ' ') ++indent;
         if (indent < line.size() && line[indent] == '\t') throw Error(where + "indented with a tab (YAML indents with spaces)");

@@ -29,6 +29,7 @@ TEST(YamlFile, MalformedStructureIsRefusedByLine) {
         {"%YAML:1.0\na: 1]\n", "closes nothing"},
         {"%YAML:1.0\na: \"open\n", "not closed on its line"},
         {"%YAML:1.0\na:\n\tb: 1\n", "tab"},
+        {"%YAML:1.\n\r a:[. ,\n   -]\n0\n", "control character"},  // hung OpenCV 4.6 too
         {"%YAML:1.0\nM: !!opencv-matrix\n   rows: 100000\n   cols: 100000\n   dt: d\n   data: [ 1. ]\n", "larger than any"},
     };
     for (const auto& c : cases) {
