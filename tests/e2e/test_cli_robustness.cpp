@@ -242,3 +242,28 @@ TEST(CliRobustness, ACalibrationOfAHugeImageIsRefusedBeforeAnyMapIsBuilt) {
     EXPECT_TRUE(refused(r, "huge.yml")) << r.err;
     EXPECT_NE(r.err.find("20000x20000"), std::string::npos) << r.err;
 }
+
+TEST(CliRobustness, ToleranceAndRotationAreChecked) {
+    auto dir = scratch("robust-values");
+    auto rec = dir / "rec";
+    ASSERT_EQ(runHeft({"sim-record", "--frames", "1", "--out", rec.string()}).exitCode, 0);
+    for (const char* tol : {"-5", "nan", "2abc"})
+        EXPECT_TRUE(refused(runHeft({"stereo-eval", "--recording", rec.string(), "--tolerance", tol, "--json",
+                                     (dir / "e.json").string()}),
+                            "--tolerance"))
+            << tol;
+    // A calibration whose R is not a rotation (scaled by 2).
+    auto calib = dir / "scaled.yml";
+    std::ofstream(calib) << "%YAML:1.0\n---\nimage_width: 64\nimage_height: 48\n"
+                            "M1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 60., 0., 32., 0., 60., 24., 0., 0., 1. ]\n"
+                            "D1: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.1, 0., 0., 0., 0. ]\n"
+                            "M2: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 60., 0., 32., 0., 60., 24., 0., 0., 1. ]\n"
+                            "D2: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.1, 0., 0., 0., 0. ]\n"
+                            "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 2., 0., 0., 0., 2., 0., 0., 0., 0.25 ]\n"
+                            "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.1, 0., 0. ]\n";
+    cv::Mat image(48, 64, CV_8UC3, cv::Scalar(80, 90, 100));
+    cv::imwrite((dir / "l.png").string(), image);
+    auto r = runHeft({"stereo-match", "--calib", calib.string(), "--left", (dir / "l.png").string(), "--right",
+                      (dir / "l.png").string(), "--json", (dir / "o.json").string()});
+    EXPECT_TRUE(refused(r, "R is not a rotation")) << r.err;
+}
