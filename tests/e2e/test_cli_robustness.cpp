@@ -46,6 +46,19 @@ fs::path imageDatabase(const fs::path& dir) {
     return db;
 }
 
+// An OpenCV stereo calibration of a raw pair: image size, focal length f at the centre, R as given.
+std::string rawCalibration(int width, int height, double f, const std::string& R) {
+    auto matrix = [](const char* name, int rows, int cols, const std::string& data) {
+        return std::string(name) + ": !!opencv-matrix\n   rows: " + std::to_string(rows) + "\n   cols: " + std::to_string(cols) +
+               "\n   dt: d\n   data: [ " + data + " ]\n";
+    };
+    std::string K = std::to_string(f) + ", 0., " + std::to_string(width / 2) + ", 0., " + std::to_string(f) + ", " +
+                    std::to_string(height / 2) + ", 0., 0., 1.";
+    return "%YAML:1.0\n---\nimage_width: " + std::to_string(width) + "\nimage_height: " + std::to_string(height) + "\n" +
+           matrix("M1", 3, 3, K) + matrix("D1", 1, 5, "-0.1, 0., 0., 0., 0.") + matrix("M2", 3, 3, K) +
+           matrix("D2", 1, 5, "-0.1, 0., 0., 0., 0.") + matrix("R", 3, 3, R) + matrix("T", 3, 1, "-0.1, 0., 0.");
+}
+
 }  // namespace
 
 TEST(CliRobustness, StrayArgumentsNegativeCountsAndBadPortsAreRefused) {
@@ -227,13 +240,7 @@ TEST(CliRobustness, PathsThatAreNotUtf8AreStoredAndExported) {
 TEST(CliRobustness, ACalibrationOfAHugeImageIsRefusedBeforeAnyMapIsBuilt) {
     auto dir = scratch("robust-huge-calib");
     auto calib = dir / "huge.yml";
-    std::ofstream(calib) << "%YAML:1.0\n---\nimage_width: 20000\nimage_height: 20000\n"
-                            "M1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 9000., 0., 10000., 0., 9000., 10000., 0., 0., 1. ]\n"
-                            "D1: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.1, 0., 0., 0., 0. ]\n"
-                            "M2: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 9000., 0., 10000., 0., 9000., 10000., 0., 0., 1. ]\n"
-                            "D2: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.1, 0., 0., 0., 0. ]\n"
-                            "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]\n"
-                            "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.1, 0., 0. ]\n";
+    std::ofstream(calib) << rawCalibration(20000, 20000, 9000, "1., 0., 0., 0., 1., 0., 0., 0., 1.");
     cv::Mat image(48, 64, CV_8UC3, cv::Scalar(80, 90, 100));
     cv::imwrite((dir / "l.png").string(), image);
     cv::imwrite((dir / "r.png").string(), image);
@@ -254,13 +261,7 @@ TEST(CliRobustness, ToleranceAndRotationAreChecked) {
             << tol;
     // A calibration whose R is not a rotation (scaled by 2).
     auto calib = dir / "scaled.yml";
-    std::ofstream(calib) << "%YAML:1.0\n---\nimage_width: 64\nimage_height: 48\n"
-                            "M1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 60., 0., 32., 0., 60., 24., 0., 0., 1. ]\n"
-                            "D1: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.1, 0., 0., 0., 0. ]\n"
-                            "M2: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 60., 0., 32., 0., 60., 24., 0., 0., 1. ]\n"
-                            "D2: !!opencv-matrix\n   rows: 1\n   cols: 5\n   dt: d\n   data: [ -0.1, 0., 0., 0., 0. ]\n"
-                            "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 2., 0., 0., 0., 2., 0., 0., 0., 0.25 ]\n"
-                            "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -0.1, 0., 0. ]\n";
+    std::ofstream(calib) << rawCalibration(64, 48, 60, "2., 0., 0., 0., 2., 0., 0., 0., 0.25");
     cv::Mat image(48, 64, CV_8UC3, cv::Scalar(80, 90, 100));
     cv::imwrite((dir / "l.png").string(), image);
     auto r = runHeft({"stereo-match", "--calib", calib.string(), "--left", (dir / "l.png").string(), "--right",
