@@ -1,6 +1,8 @@
 #pragma once
 // Writes a JSON document to a file (or "-" for standard output) with core/io/atomic_file.h: the
 // old file stays whole on any write error, which throws heft::Error naming the path.
+#include "core/io/json_text.h"
+
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -8,7 +10,6 @@
 namespace heft::app {
 
 void writeJson(const nlohmann::json& doc, const std::string& path);
-// The document as text (indent -1: one line); bytes that are not UTF-8 become U+FFFD.
-std::string jsonText(const nlohmann::json& doc, int indent);
+using heft::jsonText;  // core/io/json_text.h
 
 }  // namespace heft::app

@@ -1,4 +1,5 @@
 #include "ui/compare_panel.h"
+#include "core/io/json_text.h"
 
 #include "core/db/object_database.h"
 #include "core/error.h"
@@ -316,7 +317,7 @@ bool ComparePanel::saveNumbers(const QString& jsonPath, const QString& csvPath) 
             csv << '"' << s.path << "\",\"" << o.object << "\"," << o.features << ',' << o.matchedRight << ',' << o.matchedWrong
                 << ',' << (o.features ? double(o.matchedRight) / o.features : 0.0) << ',' << o.images << ',' << o.detectedIn << '\n';
     try {
-        writeFileAtomically(jsonPath.toStdString(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+        writeFileAtomically(jsonPath.toStdString(), jsonText(doc, 2) + "\n");
         writeFileAtomically(csvPath.toStdString(), csv.str());
     } catch (const Error&) {
         return false;

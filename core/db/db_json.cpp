@@ -1,4 +1,5 @@
 #include "core/db/db_json.h"
+#include "core/io/json_text.h"
 
 #include "core/db/schema.h"
 #include "core/error.h"
@@ -93,7 +94,7 @@ const json& listOf(const json& j, const char* key, size_t n) {
     const json& a = j.at(key);
     if (!a.is_array() || a.size() != n)
         throw Error(std::string("\"") + key + "\" must be a list of " + std::to_string(n) + " values, not " +
-                    a.dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 40));
+                    jsonText(a).substr(0, 40));
     return a;
 }
 
@@ -183,7 +184,7 @@ void writeJson(const DatabaseContents& c, const std::string& path) {
                                    {"gray", rows(v.gray)}, {"cycolor", rows(v.color)}, {"image_jpeg_png", pngBase64(v.image)}});
     }
     // Names and paths that are not UTF-8 (a recording from another system) become U+FFFD.
-    writeFileAtomically(path, j.dump(-1, ' ', false, json::error_handler_t::replace));
+    writeFileAtomically(path, jsonText(j));
 }
 
 DatabaseContents readJson(const std::string& path) {

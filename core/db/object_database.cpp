@@ -1,4 +1,5 @@
 #include "core/db/object_database.h"
+#include "core/io/json_text.h"
 #include "core/db/database_check.h"
 
 #include "core/db/object_database_statements.h"
@@ -86,7 +87,7 @@ cv::Mat unpng(const void* data, size_t bytes, int flags) {
 std::string classesJson(const std::map<int, LabelClass>& classes) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [v, c] : classes) j[std::to_string(v)] = {{"kind", c.kind}, {"object", c.object}};
-    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    return jsonText(j);
 }
 
 std::map<int, LabelClass> classesFromJson(const std::string& text) {

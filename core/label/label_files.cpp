@@ -1,4 +1,5 @@
 #include "core/label/label_files.h"
+#include "core/io/json_text.h"
 #include "core/io/image_file.h"
 
 #include "core/error.h"
@@ -48,7 +49,7 @@ int exportLabels(const std::vector<db::TestImage>& images, const std::string& di
         }
         nlohmann::json doc = {{"image", img.name}, {"mask", png.filename().string()}, {"width", img.labels.cols},
                               {"height", img.labels.rows}, {"labelled_by", img.labelledBy}, {"classes", classes}};
-        writeFileAtomically(js.string(), doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+        writeFileAtomically(js.string(), jsonText(doc, 2) + "\n");
         ++n;
     }
     return n;
