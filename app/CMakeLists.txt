@@ -25,7 +25,7 @@ add_executable(heft
   cmd_calibrate.cpp
   cmd_extract.cpp
   experiment_rgbd.cpp
-  teach_session.cpp
+  cli_session.cpp
 )
 target_link_libraries(heft PRIVATE heft_ui heft_hw heft_rgbd heft_core nlohmann_json::nlohmann_json Qt6::Core VTK::CommonCore)
 add_dependencies(heft heft_git_revision)

@@ -3,7 +3,7 @@
 #include "app/arm_motion.h"
 #include "app/commands.h"
 #include "app/common.h"
-#include "app/teach_session.h"
+#include "app/cli_session.h"
 #include "core/error.h"
 #include "hw/arm_drivers/jsonl_arm.h"
 #include "hw/arm_drivers/jsonl_arm_server.h"

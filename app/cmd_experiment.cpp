@@ -6,7 +6,7 @@
 #include "app/experiment_fig8.h"
 #include "app/experiment_rgbd.h"
 #include "app/json_file.h"
-#include "app/teach_session.h"
+#include "app/cli_session.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/teach/refiner.h"
@@ -53,7 +53,7 @@ Row score(const std::string& config, const std::vector<TaughtObject>& objects,
 }
 
 // One row per snapshot feature: where it is, what it was labelled and why, and what it truly is.
-void writeFeatureRows(std::ostream& out, const std::string& object, const SessionOutcome& run) {
+void writeFeatureRows(std::ostream& out, const std::string& object, const hw::SessionOutcome& run) {
     for (size_t si = 0; si < run.snapshots.size(); ++si)
         for (size_t k = 0; k < run.snapshots[si].features.size(); ++k) {
             const SnapshotFeature& f = run.snapshots[si].features[k];
@@ -141,9 +141,12 @@ int runExperiment(int argc, char** argv) {
     installInterruptHandler();
 
     auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
-    SessionRequest armReq = armTrainingRequest(settings.sim, snapshots, args.has("native-rate"), textures,
-                                               table + " arm training");
-    SessionOutcome armRun = runSimSession(settings, armReq);
+    hw::TeachingRequest armReq;
+    armReq.kind = SessionKind::ArmTraining;
+    armReq.maxSnapshots = snapshots, armReq.nativeRate = args.has("native-rate"), armReq.textures = textures;
+    armReq.progressLabel = table + " arm training";
+    hw::TeachingSession armSession(settings, armReq);
+    hw::SessionOutcome armRun = runCliSession(armSession);
     ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
     auto arm = std::make_shared<const ArmDatabase>(armFeatures, settings.arm);
 
@@ -152,21 +155,22 @@ int runExperiment(int argc, char** argv) {
     nlohmann::json sessions = nlohmann::json::array();
     double seconds = armRun.seconds;
     for (int i = 0; i < n; ++i) {
-        SessionRequest req;
+        hw::TeachingRequest req;
         req.kind = SessionKind::ObjectTeaching;
         req.sim = settings.sim;
-        req.sim.object = i % 2 == 0 ? "cube" : "can";
-        req.sim.object_index = i;
-        req.sim.distractor = table == "table2";
-        req.sim.marker = table == "table3";
+        req.sim->object = i % 2 == 0 ? "cube" : "can";
+        req.sim->object_index = i;
+        req.sim->distractor = table == "table2";
+        req.sim->marker = table == "table3";
         req.arm = arm;
         req.maxSnapshots = snapshots;
         req.nativeRate = args.has("native-rate");
         req.scoreWithTruth = true;
         req.textures = textures;
         req.progressLabel = table + " object " + std::to_string(i + 1) + "/" + std::to_string(n);
-        SessionOutcome run = runSimSession(settings, req);
-        std::string name = req.sim.object + " " + std::to_string(i);
+        hw::TeachingSession session(settings, req);
+        hw::SessionOutcome run = runCliSession(session);
+        std::string name = req.sim->object + " " + std::to_string(i);
         sessions.push_back({{"object", name}, {"frames", run.frames}, {"snapshots", run.snapshots.size()},
                             {"seconds", run.seconds}, {"ms_per_frame", run.meanTimings.total_ms}});
         seconds += run.seconds;

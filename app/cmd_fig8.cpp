@@ -7,7 +7,7 @@
 
 #include "app/common.h"
 #include "app/json_file.h"
-#include "app/teach_session.h"
+#include "app/cli_session.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/eval/scorer.h"
@@ -28,7 +28,7 @@ constexpr int kScenesPerObject = 9;
 struct Taught {
     std::string name, shape;
     int index = 0;
-    SessionOutcome run;
+    hw::SessionOutcome run;
 };
 
 hw::sim::SimParams objectParams(const hw::Settings& settings, const Taught& t) {
@@ -60,7 +60,7 @@ std::unique_ptr<hw::sim::SimRig> rigFor(const hw::Settings& settings, const Taug
                                         std::shared_ptr<const hw::sim::TextureSet> textures, int seed) {
     hw::sim::SimParams p = objectParams(settings, t);
     p.seed = seed;
-    if (!nativeRate) p.frame_rate_hz = frameRateForSnapshots(p, kSnapshotsPerPath, settings.snapshot.interval_frames);
+    if (!nativeRate) p.frame_rate_hz = hw::sim::frameRateForSnapshots(p, hw::sim::kSnapshotsPerPath, settings.snapshot.interval_frames);
     auto rig = hw::sim::makeSimRig(p, textures);
     rig->arm().execute(rig->defaultMotion());
     return rig;
@@ -141,7 +141,7 @@ db::TestImage testScene(hw::Settings& settings, const std::vector<Taught>& objec
 int runFig8(const Args& args, hw::Settings& settings) {
     int n = args.getInt("objects", 10);
     if (n < 1) throw Error("--objects must be at least 1");
-    int snapshots = args.getInt("snapshots", kSnapshotsPerPath);
+    int snapshots = args.getInt("snapshots", hw::sim::kSnapshotsPerPath);
     if (snapshots < 1) throw Error("--snapshots must be at least 1");
     int scenes = args.getInt("scenes", kScenesPerObject);
     if (scenes < 1) throw Error("--scenes must be at least 1");
@@ -159,8 +159,12 @@ int runFig8(const Args& args, hw::Settings& settings) {
     installInterruptHandler();
     auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
 
-    SessionRequest armReq = armTrainingRequest(settings.sim, snapshots, nativeRate, textures, "fig8 arm training");
-    SessionOutcome armRun = runSimSession(settings, armReq);
+    hw::TeachingRequest armReq;
+    armReq.kind = SessionKind::ArmTraining;
+    armReq.maxSnapshots = snapshots, armReq.nativeRate = nativeRate, armReq.textures = textures;
+    armReq.progressLabel = "fig8 arm training";
+    hw::TeachingSession armSession(settings, armReq);
+    hw::SessionOutcome armRun = runCliSession(armSession);
     ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
     auto arm = std::make_shared<const ArmDatabase>(armFeatures, settings.arm);
 
@@ -168,12 +172,13 @@ int runFig8(const Args& args, hw::Settings& settings) {
     for (int i = 0; i < n; ++i) {
         Taught t;
         t.shape = i % 2 == 0 ? "cube" : "can", t.index = i, t.name = t.shape + " " + std::to_string(i);
-        SessionRequest req;
+        hw::TeachingRequest req;
         req.kind = SessionKind::ObjectTeaching;
         req.sim = objectParams(settings, t);
         req.arm = arm, req.maxSnapshots = snapshots, req.nativeRate = nativeRate, req.textures = textures;
         req.progressLabel = "fig8 teach " + std::to_string(i + 1) + "/" + std::to_string(n);
-        t.run = runSimSession(settings, req);
+        hw::TeachingSession session(settings, req);
+        t.run = runCliSession(session);
         objects.push_back(std::move(t));
     }
     std::vector<TaughtObject> autoDb;
@@ -244,7 +249,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
                           {"paper", {{"auto", 0.65}, {"manual", 0.56}, {"false", 0.0}}}};
     if (!outDir.empty()) {
         namespace fs = std::filesystem;
-        std::string params = jsonText(settingsJson(settings), -1);
+        std::string params = settings.json();
         db::ObjectDatabase a((fs::path(outDir) / "auto.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
         int64_t armSession = a.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
         for (const auto& s : armRun.snapshots) a.addSnapshot(armSession, s);

@@ -82,7 +82,7 @@ int runLearnImage(int argc, char** argv) {
                                               " SIFT features in the object's region; nothing was stored");
     view.descriptors.create(int(kept.size()), features.descriptors.cols, CV_32F);
     for (size_t i = 0; i < kept.size(); ++i) features.descriptors.row(kept[i]).copyTo(view.descriptors.row(int(i)));
-    int64_t session = database.beginSession(db::SessionKind::Image, name, imagePath, jsonText(settingsJson(settings), -1));
+    int64_t session = database.beginSession(db::SessionKind::Image, name, imagePath, settings.json());
     database.addSnapshot(session, view);
     database.endSession(session, 1, 0, !args.has("add"));
     std::printf("learned '%s' from %s: %zu features -> %s\n", name.c_str(), imagePath.c_str(), view.features.size(),

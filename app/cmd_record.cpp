@@ -3,7 +3,7 @@
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
-#include "app/teach_session.h"
+#include "app/cli_session.h"
 #include "core/error.h"
 #include "core/teach/trajectory_tracker.h"
 #include "hw/arm_drivers/network_arm.h"
@@ -63,15 +63,7 @@ int runRecord(int argc, char** argv) {
     }
     hw::OpenedSource opened = hw::openSource(spec, settings, sourceOptions(args));
     hw::StereoSource& src = *opened.source;
-    hw::RecordingMeta meta;
-    meta.description = src.description();
-    meta.frameRate_hz = src.frameRate_hz();
-    if (opened.rig) {
-        meta.R_cw = opened.rig->leftCamera().R_cw;
-        meta.t_cw = opened.rig->leftCamera().t_cw;
-        meta.armSpeed_mps = opened.rig->defaultMotion().speed_mps;
-        meta.workspace = opened.rig->arm().limits().workspace_m;
-    }
+    hw::RecordingMeta meta = hw::sim::recordingMetaFor(src, opened.rig);
     // A real arm beside the source: its pose at each frame's capture time, and optionally the
     // square it runs while the cameras record (the teaching motion, replayed by `heft teach`).
     std::unique_ptr<hw::Arm> arm;

@@ -5,7 +5,7 @@
 #include "core/error.h"
 #include "core/eval/scorer.h"
 #include "hw/recording.h"
-#include "hw/sim/sim_rig.h"
+#include "hw/sim/sim_session.h"
 
 #include <chrono>
 #include <cstdio>
@@ -31,12 +31,7 @@ int runSimRecord(int argc, char** argv) {
     if (frames <= 0) throw Error("--frames must be a positive number of frames");
     std::string out = args.require("out");
     auto rig = startRig(settings);
-    hw::RecordingMeta meta;
-    meta.description = rig->description();
-    meta.frameRate_hz = rig->frameRate_hz();
-    meta.R_cw = rig->leftCamera().R_cw;
-    meta.t_cw = rig->leftCamera().t_cw;
-    hw::RecordingWriter writer(out, rig->calibration(), meta, rig->surfaces());
+    hw::RecordingWriter writer(out, rig->calibration(), hw::sim::recordingMetaFor(*rig, rig.get()), rig->surfaces());
     auto t0 = std::chrono::steady_clock::now();
     for (int i = 0; i < frames; ++i) {
         auto frame = rig->next();

@@ -2,25 +2,60 @@
 
 #include <unistd.h>
 
+#include "core/error.h"
+
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 namespace heft::app {
 
 void applySettings(hw::Settings& s, const Args& args) {
     auto& reg = s.registry();
-    if (args.has("seed")) reg.set("sim.seed", args.get("seed", ""));
-    if (args.has("textures")) reg.set("sim.textures", args.get("textures", ""));
-    if (args.has("scene")) reg.set("sim.scene", args.get("scene", ""));
-    if (args.has("mode")) reg.set("stereo.mode", args.get("mode", ""));
-    for (const auto& a : args.assignments()) reg.setAssignment(a);
-    s.stereo.validate();
-    s.sift.validate();
-    s.recog.validate();
+    // A stored session's parameters first (--params FILE), then the shorthands, then every --set:
+    // each later one wins; the rules between parameters are checked once all are in.
+    if (args.has("params")) {
+        std::string path = args.get("params", "");
+        reg.setFromJson(readParamsFile(path), path);
+    }
+    std::vector<std::string> assignments;
+    if (args.has("seed")) assignments.push_back("sim.seed=" + args.get("seed", ""));
+    if (args.has("textures")) assignments.push_back("sim.textures=" + args.get("textures", ""));
+    if (args.has("scene")) assignments.push_back("sim.scene=" + args.get("scene", ""));
+    if (args.has("mode")) assignments.push_back("stereo.mode=" + args.get("mode", ""));
+    for (const auto& a : args.assignments()) assignments.push_back(a);
+    reg.setAssignments(assignments);
+    s.validate();  // every group, before any work
 }
 
 std::set<std::string> pipelineOptions(std::set<std::string> more) {
-    more.insert({"seed", "textures", "scene", "mode"});
+    more.insert({"seed", "textures", "scene", "mode", "params"});
     return more;
+}
+
+std::string readParamsFile(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw Error(path + ": cannot read the parameters file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    // `heft params --json` writes a list of {name, value, ...}; a session stores {name: value}.
+    nlohmann::json doc = nlohmann::json::parse(text.str(), nullptr, false);
+    if (doc.is_discarded()) throw Error(path + ": not JSON (expected `heft params --json` output or {\"name\": \"value\"})");
+    if (doc.is_array()) {
+        nlohmann::json values = nlohmann::json::object();
+        for (const auto& p : doc) {
+            if (!p.is_object() || !p.contains("name") || !p["name"].is_string() || !p.contains("value"))
+                throw Error(path + ": each entry of the list needs a name and a value");
+            values[p["name"].get<std::string>()] = p["value"];
+        }
+        return values.dump();
+    }
+    if (doc.is_object() && doc.contains("parameters")) {
+        const auto& p = doc["parameters"];
+        if (p.is_string()) return p.get<std::string>();  // an exported session stores them as text
+        if (p.is_object()) return p.dump();
+    }
+    return text.str();
 }
 
 nlohmann::json featureJson(const StereoFeature& f) {
@@ -47,10 +82,5 @@ void progressDone() {
     if (isatty(STDERR_FILENO)) std::cerr << '\n';
 }
 
-nlohmann::json settingsJson(hw::Settings& settings) {
-    nlohmann::json j = nlohmann::json::object();
-    for (const auto& p : settings.registry().list()) j[p.name] = settings.registry().get(p.name);
-    return j;
-}
 
 }  // namespace heft::app

@@ -10,13 +10,15 @@
 
 namespace heft::app {
 
-// Applies the shorthand options (--seed, --textures, --scene, --mode) and then every --set.
+// Applies --params FILE, the shorthand options (--seed, --textures, --scene, --mode) and every
+// --set, then validates every parameter: a value a stage would refuse is refused before any work.
 void applySettings(hw::Settings& settings, const Args& args);
+// The {name: value} object of a parameters file: `heft params --json` output, a session's stored
+// parameters, or an exported session ({"parameters": {...}}).
+std::string readParamsFile(const std::string& path);
 // The options every command that builds a pipeline understands.
 std::set<std::string> pipelineOptions(std::set<std::string> more);
 nlohmann::json featureJson(const StereoFeature& f);
-// Every parameter's value, as a session records what it ran with.
-nlohmann::json settingsJson(hw::Settings& settings);
 // Prints a one-line progress report to stderr, overwriting the previous one on a terminal.
 void progress(const std::string& line);
 void progressDone();

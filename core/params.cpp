@@ -2,16 +2,80 @@
 
 #include "core/error.h"
 
+#include <nlohmann/json.hpp>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 
 namespace heft {
 
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::vector<std::string> splitBars(const char* text) {
+    std::vector<std::string> out;
+    std::string s(text);
+    for (size_t start = 0;;) {
+        size_t bar = s.find('|', start);
+        out.push_back(s.substr(start, bar - start));
+        if (bar == std::string::npos) break;
+        start = bar + 1;
+    }
+    return out;
+}
+}  // namespace
+
+bool ParamLimits::allows(double v) const {
+    if (zeroAllowed && v == 0) return true;
+    if (minExclusive ? !(v > min) : !(v >= min)) return false;
+    if (maxExclusive ? !(v < max) : !(v <= max)) return false;
+    return true;
+}
+
+bool ParamLimits::allows(const std::string& v) const {
+    if (choices.empty()) return true;
+    for (const auto& c : choices)
+        if (c == v) return true;
+    return false;
+}
+
+std::string ParamLimits::describe() const {
+    if (!choices.empty()) {
+        std::string s = "one of ";
+        for (size_t i = 0; i < choices.size(); ++i) s += (i ? ", " : "") + choices[i];
+        return s;
+    }
+    if (!bounded()) return "";
+    std::string s = zeroAllowed ? "0 or " : "";
+    if (max == kInf) return s + (minExclusive ? "above " : "at least ") + paramToString(min);
+    if (min == -kInf) return s + (maxExclusive ? "below " : "at most ") + paramToString(max);
+    return s + "in " + (minExclusive ? "(" : "[") + paramToString(min) + ", " + paramToString(max) +
+           (maxExclusive ? ")" : "]");
+}
+
+ParamLimits noLimit() { return {}; }
+ParamLimits atLeast(double min) { return {min, kInf, false, false, false, {}}; }
+ParamLimits above(double min) { return {min, kInf, true, false, false, {}}; }
+ParamLimits inRange(double min, double max) { return {min, max, false, false, false, {}}; }
+ParamLimits aboveUpTo(double min, double max) { return {min, max, true, false, false, {}}; }
+ParamLimits zeroOrAtLeast(double min) { return {min, kInf, false, false, true, {}}; }
+ParamLimits oneOf(const char* choices) { return {-kInf, kInf, false, false, false, splitBars(choices)}; }
+
+void checkParam(const std::string& name, double value, const ParamLimits& limits) {
+    if (!limits.allows(value)) throw Error(name + " must be " + limits.describe() + ", got " + paramToString(value));
+}
+void checkParam(const std::string& name, int value, const ParamLimits& limits) { checkParam(name, double(value), limits); }
+void checkParam(const std::string&, bool, const ParamLimits&) {}
+void checkParam(const std::string& name, const std::string& value, const ParamLimits& limits) {
+    if (!limits.allows(value)) throw Error(name + " must be " + limits.describe() + ", got '" + value + "'");
+}
+
 std::string paramToString(double v) {
+    // The shortest text that reads back as the same double: a stored session replays exactly.
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    return ec == std::errc() ? std::string(buf, end) : std::to_string(v);
 }
 std::string paramToString(int v) { return std::to_string(v); }
 std::string paramToString(bool v) { return v ? "true" : "false"; }
@@ -47,21 +111,106 @@ void paramParse(std::string_view text, const std::string& name, bool& out) {
 
 void paramParse(std::string_view text, const std::string&, std::string& out) { out = std::string(text); }
 
-const ParamSet::Entry& ParamSet::find(std::string_view name) const {
-    for (size_t i = 0; i < infos_.size(); ++i)
-        if (infos_[i].name == name) return entries_[i];
-    throw Error("unknown parameter '" + std::string(name) + "' (`heft params` lists them all)");
+void ParamSet::addGroupRule(std::string prefix, std::function<void()> validate) {
+    rules_.emplace_back(std::move(prefix), std::move(validate));
 }
 
-void ParamSet::set(std::string_view name, std::string_view value) { find(name).set(value); }
+void ParamSet::addRename(std::string from, std::string to) { renames_.emplace_back(std::move(from), std::move(to)); }
 
-void ParamSet::setAssignment(std::string_view assignment) {
+std::string ParamSet::currentName(std::string_view name) const {
+    for (const auto& [from, to] : renames_)
+        if (from == name) return to;
+    return std::string(name);
+}
+
+size_t ParamSet::indexOf(std::string_view asked) const {
+    std::string name = currentName(asked);
+    for (size_t i = 0; i < infos_.size(); ++i)
+        if (infos_[i].name == name) return i;
+    throw Error("unknown parameter '" + std::string(asked) + "' (`heft params` lists them all)");
+}
+
+bool ParamSet::has(std::string_view name) const {
+    std::string n = currentName(name);
+    for (const auto& i : infos_)
+        if (i.name == n) return true;
+    return false;
+}
+
+const ParamInfo& ParamSet::info(std::string_view name) const { return infos_[indexOf(name)]; }
+
+namespace {
+std::pair<std::string, std::string> splitAssignment(std::string_view assignment) {
     auto eq = assignment.find('=');
     if (eq == std::string_view::npos || eq == 0)
         throw Error("--set expects name=value, got '" + std::string(assignment) + "'");
-    set(assignment.substr(0, eq), assignment.substr(eq + 1));
+    return {std::string(assignment.substr(0, eq)), std::string(assignment.substr(eq + 1))};
+}
+}  // namespace
+
+void ParamSet::setBatch(const std::vector<std::pair<std::string, std::string>>& values, const std::string& what) {
+    std::vector<std::string> before;
+    before.reserve(entries_.size());
+    for (const auto& e : entries_) before.push_back(e.get());
+    try {
+        std::vector<const std::string*> touched;
+        for (const auto& [name, value] : values) {
+            size_t i = indexOf(name);
+            entries_[i].set(value);
+            touched.push_back(&infos_[i].name);
+        }
+        for (const auto& [prefix, rule] : rules_)
+            for (const std::string* name : touched)
+                if (name->compare(0, prefix.size(), prefix) == 0) {
+                    rule();
+                    break;
+                }
+    } catch (const Error& e) {
+        // Put every value back as it was (each was valid text of its own type before).
+        for (size_t i = 0; i < entries_.size(); ++i) {
+            try {
+                entries_[i].set(before[i]);
+            } catch (const Error&) {
+            }
+        }
+        throw Error(what.empty() ? std::string(e.what()) : what + ": " + e.what());
+    }
 }
 
-std::string ParamSet::get(std::string_view name) const { return find(name).get(); }
+void ParamSet::set(std::string_view name, std::string_view value) {
+    setBatch({{std::string(name), std::string(value)}}, "");
+}
+
+void ParamSet::setAssignment(std::string_view assignment) {
+    setBatch({splitAssignment(assignment)}, "");
+}
+
+void ParamSet::setAssignments(const std::vector<std::string>& assignments) {
+    std::vector<std::pair<std::string, std::string>> values;
+    for (const auto& a : assignments) values.push_back(splitAssignment(a));
+    setBatch(values, "");
+}
+
+std::string ParamSet::get(std::string_view name) const { return entries_[indexOf(name)].get(); }
+
+void ParamSet::validateAll() const {
+    for (const auto& e : entries_) e.check();
+    for (const auto& [prefix, rule] : rules_) rule();
+}
+
+std::string ParamSet::valuesJson() const {
+    nlohmann::json j = nlohmann::json::object();
+    for (size_t i = 0; i < infos_.size(); ++i) j[infos_[i].name] = entries_[i].get();
+    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+void ParamSet::setFromJson(std::string_view text, const std::string& what) {
+    nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) throw Error(what + ": the parameters are not a JSON object of name: value");
+    std::vector<std::pair<std::string, std::string>> values;
+    for (const auto& [name, value] : j.items())
+        values.emplace_back(name, value.is_string() ? value.get<std::string>() : value.dump());
+    setBatch(values, what);
+}
 
 }  // namespace heft

@@ -14,14 +14,12 @@ namespace heft {
 void SiftParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_SIFT_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void SiftParams::validate() const {
-    if (max_features < 0) throw Error("sift.max_features must be 0 (all) or positive, got " + std::to_string(max_features));
-    if (octave_layers < 1) throw Error("sift.octave_layers must be at least 1, got " + std::to_string(octave_layers));
-    if (!(sigma > 0)) throw Error("sift.sigma must be positive, got " + paramToString(sigma));
-    if (max_image_side != 0 && max_image_side < 64)
-        throw Error("sift.max_image_side must be 0 (never downscale) or at least 64 px, got " + std::to_string(max_image_side));
+    const std::string prefix = "sift.";
+    HEFT_SIFT_PARAMS(HEFT_PARAM_CHECK)
 }
 
 ImageFeatures SiftExtractor::extract(const cv::Mat& image) const {

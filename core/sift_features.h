@@ -11,13 +11,13 @@
 namespace heft {
 
 #define HEFT_SIFT_PARAMS(X)                                                                         \
-    X(int, max_features, 0, "count", "Keep the strongest N SIFT features per image (0: keep all)") \
-    X(int, octave_layers, 3, "count", "SIFT scale layers per octave (Lowe: 3)")                    \
-    X(double, contrast_threshold, 0.04, "1", "SIFT contrast threshold (Lowe: 0.04 for 3 layers)")  \
-    X(double, edge_threshold, 10.0, "1", "SIFT edge (principal curvature ratio) threshold (Lowe: 10)") \
-    X(double, sigma, 1.6, "px", "SIFT base blur of the first octave (Lowe: 1.6)")                  \
-    X(bool, parallel_pair, true, "", "Extract the left and right images on two threads")             \
-    X(int, max_image_side, 1600, "px",                                                              \
+    X(int, max_features, 0, atLeast(0), "count", "Keep the strongest N SIFT features per image (0: keep all)") \
+    X(int, octave_layers, 3, atLeast(1), "count", "SIFT scale layers per octave (Lowe: 3)")                    \
+    X(double, contrast_threshold, 0.04, atLeast(0), "1", "SIFT contrast threshold (Lowe: 0.04 for 3 layers)")  \
+    X(double, edge_threshold, 10.0, above(0), "1", "SIFT edge (principal curvature ratio) threshold (Lowe: 10)") \
+    X(double, sigma, 1.6, above(0), "px", "SIFT base blur of the first octave (Lowe: 1.6)")                  \
+    X(bool, parallel_pair, true, noLimit(), "", "Extract the left and right images on two threads")             \
+    X(int, max_image_side, 1600, zeroOrAtLeast(64), "px",                                                              \
       "Working resolution: an image whose longer side exceeds this is downscaled (area averaging) before SIFT and " \
       "its keypoints mapped back to the original pixels. A 12-50 Mpx photo gives tens of thousands of features, "  \
       "mostly fine texture that a photo from another distance does not repeat, for ten times the time (0: never)")

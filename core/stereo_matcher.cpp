@@ -16,15 +16,16 @@ namespace heft {
 void StereoParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_STEREO_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void StereoParams::validate() const {
-    if (mode != "paper" && mode != "improved")
-        throw Error("stereo.mode must be 'paper' or 'improved', got '" + mode + "'");
+    const std::string prefix = "stereo.";
+    HEFT_STEREO_PARAMS(HEFT_PARAM_CHECK)
     if (max_disparity_px <= min_disparity_px)
         throw Error("stereo.max_disparity_px must exceed stereo.min_disparity_px");
-    if (row_tolerance_px < 0) throw Error("stereo.row_tolerance_px must not be negative");
-    if (uniqueness_ratio <= 0 || uniqueness_ratio > 1) throw Error("stereo.uniqueness_ratio must be in (0, 1]");
+    if (max_depth_m > 0 && max_depth_m <= min_depth_m)
+        throw Error("stereo.max_depth_m must exceed stereo.min_depth_m (or be 0: none)");
 }
 
 double orientationDifference(double a, double b) {

@@ -17,6 +17,8 @@ void Settings::bindAll() {
     sim.bind(registry_);
     driver.bind(registry_);
     rgbdSim.bind(registry_);
+    // Old names still read from stored sessions, settings files and scripts.
+    registry_.addRename("recog.refine_px", "recog.model_px");  // the homography's fitting error
 }
 
 }  // namespace heft::hw

@@ -40,6 +40,11 @@ struct Settings {
     Settings(const Settings&) = delete;  // the registry holds pointers into this object
     Settings& operator=(const Settings&) = delete;
     ParamSet& registry() { return registry_; }
+    const ParamSet& registry() const { return registry_; }
+    // Every value against its limits and every group's rules (throws heft::Error naming one).
+    void validate() const { registry_.validateAll(); }
+    // Every value as a JSON object (what a session stores as its parameters).
+    std::string json() const { return registry_.valuesJson(); }
 private:
     void bindAll();
     ParamSet registry_;

@@ -7,6 +7,7 @@ add_library(heft_ui STATIC
   main_window.cpp
   stereo_view.cpp
   point_cloud_view.cpp
+  param_delegate.cpp
   settings_panel.cpp
   rig_panel.cpp
   rgbd_panel.cpp

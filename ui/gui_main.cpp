@@ -23,12 +23,15 @@ int runGuiApplication(int argc, char** argv) {
     // `heft gui --set name=value ...`: the same parameters as the headless commands.
     QString script, screenshots;
     try {
+        std::vector<std::string> assignments;
         for (int i = 1; i < argc; ++i) {
-            if (!std::strcmp(argv[i], "--set") && i + 1 < argc) settings.registry().setAssignment(argv[++i]);
+            if (!std::strcmp(argv[i], "--set") && i + 1 < argc) assignments.push_back(argv[++i]);
             else if (!std::strcmp(argv[i], "--script") && i + 1 < argc) script = argv[++i];
             else if (!std::strcmp(argv[i], "--screenshot") && i + 1 < argc) screenshots = argv[++i];
             else if (std::strcmp(argv[i], "gui") != 0) throw heft::Error(std::string("unknown option ") + argv[i]);
         }
+        settings.registry().setAssignments(assignments);  // all or nothing, rules checked after all
+        settings.validate();
     } catch (const heft::Error& e) {
         std::cerr << "heft gui: error: " << e.what() << '\n';
         return 2;

@@ -7,6 +7,7 @@
 #include "core/db/object_database.h"
 #include "core/recog/stereo_scene.h"
 #include "hw/recording.h"
+#include "hw/session/teaching_session.h"
 #include "hw/sim/sim_session.h"
 #include "hw/source_spec.h"
 #include "hw/sources/uvc_stereo_source.h"
@@ -83,7 +84,8 @@ void LiveEngine::publish(std::shared_ptr<LiveFrame> out) {
     if (wasEmpty) emit frameAvailable();
 }
 
-void LiveEngine::describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps) {
+// Reads only what does not change during a session (the rig runs on another thread) and the frame.
+void LiveEngine::describeRig(LiveFrame& out, const hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps) {
     out.source = QString::fromStdString(rig.description());
     const auto& c = rig.calibration();
     out.resolution = QSize(c.imageSize().width, c.imageSize().height);
@@ -116,7 +118,7 @@ void LiveEngine::describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoF
         out.gripper_m = q(frame.arm->position_m);
         Eigen::Vector3d rpy = frame.arm->orientation.toRotationMatrix().eulerAngles(0, 1, 2) * (180.0 / M_PI);
         out.gripperRpy_deg = q(rpy);
-        out.armMoving = rig.arm().busy();
+        out.armMoving = frame.arm->moving;
         Eigen::Vector3d p = toCamera(frame.arm->position_m);
         out.gripperCamera_m = q(p);
         out.gripperImage = project(p);
@@ -124,90 +126,69 @@ void LiveEngine::describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoF
 }
 
 void LiveEngine::sessionLoop(SessionPlan plan) {
+    // The session is hw/session/teaching_session.h, the one `heft teach` runs: this only maps its
+    // frames to the live view.
+    QString title = plan.armTraining ? tr("arm training") : tr("teaching %1").arg(plan.object);
     try {
+        hw::TeachingRequest req;
+        req.kind = plan.armTraining ? SessionKind::ArmTraining : SessionKind::ObjectTeaching;
+        req.object = plan.object.toStdString();
+        req.maxSnapshots = plan.maxSnapshots;
+        req.progressLabel = title.toStdString();
+        if (!plan.armTraining && plan.object.isEmpty()) throw Error("name the object to teach");
+        hw::TeachingSession session(settings_, req);
         db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);
-        std::shared_ptr<const ArmDatabase> arm;
-        hw::sim::SimParams sim = settings_.sim;
-        if (plan.armTraining) {
-            sim.object = "none", sim.distractor = false;
-        } else {
-            auto features = database.armFeatures();
-            if (!features) throw Error(plan.database.toStdString() + " holds no arm feature database: train the arm first");
-            if (plan.object.isEmpty()) throw Error("name the object to teach");
-            if (database.taught(plan.object.toStdString()))
-                throw Error("the database already holds an object named '" + plan.object.toStdString() + "'");
-            arm = std::make_shared<const ArmDatabase>(*features, settings_.arm);
-        }
-        sim.frame_rate_hz = hw::sim::frameRateForSnapshots(sim, hw::sim::kSnapshotsPerPath, settings_.snapshot.interval_frames);
-        auto rig = hw::sim::makeSimRig(sim);
-        hw::MotionCommand motion = rig->defaultMotion();
-        rig->arm().execute(motion);
-        SessionKind kind = plan.armTraining ? SessionKind::ArmTraining : SessionKind::ObjectTeaching;
-        TeachingEngine engine(settings_.teach(), hw::sim::sessionSetupFor(*rig, motion, kind, arm));
-        int64_t session = database.beginSession(plan.armTraining ? db::SessionKind::ArmTraining : db::SessionKind::ObjectTeaching,
-                                                plan.armTraining ? std::string() : plan.object.toStdString(),
-                                                rig->description(), "{}");
-        QString title = plan.armTraining ? tr("arm training") : tr("teaching %1").arg(plan.object);
-        int planned = plan.maxSnapshots > 0 ? plan.maxSnapshots : hw::sim::kSnapshotsPerPath;
         struct Verdict {
             int label;
             QString why;
         };
         std::map<int64_t, Verdict> labelOf;
-        int snapshots = 0, object = 0, armCount = 0, rejected = 0;
-        int64_t frames = 0;
-        bool first = true;
-        while (running_ && (first || rig->arm().busy()) && snapshots < planned) {
-            if (waitWhilePaused()) continue;
-            first = false;
-            auto frame = rig->next();
-            if (!frame) break;
-            ++frames;
-            auto r = engine.process(*frame);
+        int object = 0, armCount = 0, rejected = 0;
+        hw::SessionHooks hooks;
+        hooks.stopRequested = [this] { return !running_; };
+        hooks.paused = [this] { return paused_.load(); };
+        hooks.onFrame = [&](const hw::SessionFrame& f) {
+            const FrameResult& r = f.result;
             auto out = std::make_shared<LiveFrame>();
-            out->index = frame->index, out->time_s = frame->time_s, out->session = title;
-            out->left = toQImage(frame->left), out->right = toQImage(frame->right);
-            out->leftSift = int(r->leftFeatures), out->rightSift = int(r->rightFeatures);
-            out->siftMs = r->timings.sift_ms, out->matchMs = r->timings.match_ms;
-            out->trackMs = r->timings.track_ms, out->snapshotMs = r->timings.snapshot_ms;
-            out->totalMs = r->timings.total_ms;
-            if (r->snapshot) {
-                database.addSnapshot(session, *r->snapshot);
-                ++snapshots;
-                for (const auto& f : r->snapshot->features) {
-                    labelOf[f.trajectoryId] = {int(f.label), QString::fromStdString(labelReason(f))};
-                    const auto& p = f.feature.position_m;
-                    out->snapshot.push_back({QPointF(f.feature.left.pt.x, f.feature.left.pt.y),
-                                             QVector3D(float(p.x()), float(p.y()), float(p.z())), int(f.label)});
-                    if (f.label == FeatureLabel::Object) ++object;
-                    else if (f.label == FeatureLabel::Arm) ++armCount;
+            out->index = f.frame.index, out->time_s = f.frame.time_s, out->session = title;
+            out->left = toQImage(f.frame.left), out->right = toQImage(f.frame.right);
+            out->leftSift = int(r.leftFeatures), out->rightSift = int(r.rightFeatures);
+            out->stereoFeatures = int(r.stereoFeatures);
+            out->siftMs = r.timings.sift_ms, out->matchMs = r.timings.match_ms;
+            out->trackMs = r.timings.track_ms, out->snapshotMs = r.timings.snapshot_ms;
+            out->totalMs = r.timings.total_ms;
+            if (r.snapshot) {
+                for (const auto& sf : r.snapshot->features) {
+                    labelOf[sf.trajectoryId] = {int(sf.label), QString::fromStdString(labelReason(sf))};
+                    const auto& p = sf.feature.position_m;
+                    out->snapshot.push_back({QPointF(sf.feature.left.pt.x, sf.feature.left.pt.y),
+                                             QVector3D(float(p.x()), float(p.y()), float(p.z())), int(sf.label)});
+                    if (sf.label == FeatureLabel::Object) ++object;
+                    else if (sf.label == FeatureLabel::Arm) ++armCount;
                     else ++rejected;
                 }
             }
-            for (const auto& t : r->tracks) {
+            for (const auto& tv : r.tracks) {
                 LiveTrack lt;
-                lt.id = t.id, lt.head = QPointF(t.pt.x, t.pt.y), lt.length = t.length;
-                lt.head_m = QVector3D(t.head_m.x(), t.head_m.y(), t.head_m.z());
-                for (const auto& q : t.trail) lt.trail.push_back(QPointF(q.x, q.y));
-                for (const auto& q : t.trail_m) lt.trail_m.push_back(QVector3D(q.x(), q.y(), q.z()));
-                auto it = labelOf.find(t.id);
+                lt.id = tv.id, lt.head = QPointF(tv.pt.x, tv.pt.y), lt.length = tv.length;
+                lt.head_m = QVector3D(tv.head_m.x(), tv.head_m.y(), tv.head_m.z());
+                for (const auto& q : tv.trail) lt.trail.push_back(QPointF(q.x, q.y));
+                for (const auto& q : tv.trail_m) lt.trail_m.push_back(QVector3D(q.x(), q.y(), q.z()));
+                auto it = labelOf.find(tv.id);
                 if (it != labelOf.end()) lt.label = it->second.label, lt.why = it->second.why;
                 out->tracks.push_back(std::move(lt));
             }
-            out->snapshots = snapshots, out->plannedSnapshots = planned;
+            out->snapshots = int(f.snapshots), out->plannedSnapshots = f.plannedSnapshots;
             out->objectFeatures = object, out->armFeatures = armCount, out->rejectedFeatures = rejected;
-            describeRig(*out, *rig, *frame, motion.speed_mps);
+            if (f.rig) describeRig(*out, *f.rig, f.frame, f.commandedSpeed_mps);
             publish(std::move(out));
-        }
-        if (!running_) {
-            rig->arm().stop();
-            emit sessionFinished(tr("%1 stopped after %2 snapshots (stored, marked incomplete)").arg(title).arg(snapshots));
-        } else {
-            database.endSession(session, frames, rig->frameRate_hz(), true);
-            if (!plan.armTraining) emit objectStored(plan.object);
-            emit sessionFinished(tr("%1: %2 snapshots, %3 object, %4 arm, %5 rejected features stored in %6")
-                                     .arg(title).arg(snapshots).arg(object).arg(armCount).arg(rejected).arg(plan.database));
-        }
+        };
+        hw::SessionOutcome run = session.runInto(database, hooks);
+        if (!plan.armTraining) emit objectStored(plan.object);
+        emit sessionFinished(tr("%1: %2 snapshots, %3 object, %4 arm, %5 rejected features stored in %6")
+                                 .arg(title).arg(run.snapshots.size()).arg(object).arg(armCount).arg(rejected).arg(plan.database));
+    } catch (const hw::SessionStopped& e) {
+        emit sessionFinished(tr("%1 %2").arg(title, QString::fromStdString(e.what())));
     } catch (const std::exception& e) {
         emit failed(QString::fromStdString(e.what()));
     }
@@ -276,16 +257,8 @@ void LiveEngine::loop(QString recognitionDatabase) {
                 writerDir = wantDir;
                 if (!wantDir.isEmpty()) {
                     try {
-                        hw::RecordingMeta meta;
-                        meta.description = src.description();
-                        meta.frameRate_hz = src.frameRate_hz();
-                        if (rig) {
-                            meta.R_cw = rig->leftCamera().R_cw, meta.t_cw = rig->leftCamera().t_cw;
-                            meta.armSpeed_mps = rig->defaultMotion().speed_mps;
-                            meta.workspace = rig->arm().limits().workspace_m;
-                        }
-                        writer = std::make_unique<hw::RecordingWriter>(wantDir.toStdString(), src.calibration(), meta,
-                                                                       src.surfaces());
+                        writer = std::make_unique<hw::RecordingWriter>(
+                            wantDir.toStdString(), src.calibration(), hw::sim::recordingMetaFor(src, rig), src.surfaces());
                     } catch (const std::exception& e) {
                         emit failed(tr("recording not started: %1").arg(QString::fromStdString(e.what())));
                         std::lock_guard lock(mutex_);
@@ -333,6 +306,7 @@ void LiveEngine::loop(QString recognitionDatabase) {
             out->right = toQImage(frame->right);
             out->leftSift = int(set.leftCount);
             out->rightSift = int(set.rightCount);
+            out->stereoFeatures = int(set.features.size());
             out->siftMs = set.sift_ms;
             out->matchMs = set.match_ms;
             out->totalMs = set.sift_ms + set.match_ms;

@@ -64,7 +64,7 @@ private:
     void sessionLoop(SessionPlan plan);
     void publish(std::shared_ptr<LiveFrame> out);
     bool waitWhilePaused();  // true (after a short sleep) while paused
-    static void describeRig(LiveFrame& out, hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps);
+    static void describeRig(LiveFrame& out, const hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps);
     static void describeSource(LiveFrame& out, const hw::StereoSource& source, const StereoFrame& frame);
     const hw::Settings& settings_;
     std::thread thread_;

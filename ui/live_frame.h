@@ -55,6 +55,7 @@ struct LiveFrame {
     QImage left, right;
     QVector<LiveFeature> features;
     int leftSift = 0, rightSift = 0;
+    int stereoFeatures = 0;  // Algorithm 1's matches this frame (teaching draws tracks, not `features`)
     double siftMs = 0, matchMs = 0, trackMs = 0, snapshotMs = 0, totalMs = 0;  // per stage, this frame
     QPointF gripperImage;  // the reported gripper position projected into the left image
     QVector3D gripperCamera_m;        // the same, left camera frame

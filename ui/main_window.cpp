@@ -661,7 +661,7 @@ void MainWindow::onFrameAvailable() {
                         .arg(f->time_s, 0, 'f', 2)
                         .arg(f->leftSift)
                         .arg(f->rightSift)
-                        .arg(f->features.size())
+                        .arg(f->stereoFeatures)
                         .arg(stages)
                         .arg(rig_->measuredFps(), 0, 'f', 1)
                         .arg(view_->lastPaintMs(), 0, 'f', 1) +

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "hw/settings.h"
+#include "ui/param_delegate.h"
 
 #include <QHeaderView>
 #include <QSettings>
@@ -20,10 +21,13 @@ void SettingsPanel::restoreSaved(hw::Settings& settings) {
     QSettings saved;
     saved.beginGroup("parameters");
     for (const QString& key : saved.childKeys()) {
+        QString value = saved.value(key).toString();
         try {
-            settings.registry().set(key.toStdString(), saved.value(key).toString().toStdString());
+            settings.registry().set(key.toStdString(), value.toStdString());
+            QString current = QString::fromStdString(settings.registry().currentName(key.toStdString()));
+            if (current != key) saved.remove(key), saved.setValue(current, value);  // renamed: kept under its new name
         } catch (const Error&) {
-            saved.remove(key);  // a parameter renamed or a value no longer valid: forget it
+            saved.remove(key);  // a parameter removed or a value no longer valid: forget it
         }
     }
 }
@@ -36,6 +40,7 @@ SettingsPanel::SettingsPanel(hw::Settings& settings, QWidget* parent) : QWidget(
     tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
     // Only the value is editable (double-click it).
     tree_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    tree_->setItemDelegateForColumn(kValueColumn, new ParamDelegate(settings_.registry(), tree_));
     connect(tree_, &QTreeWidget::itemDoubleClicked, this, [this](QTreeWidgetItem* item, int column) {
         if (column == kValueColumn && item->parent()) tree_->editItem(item, kValueColumn);
     });
@@ -53,7 +58,9 @@ SettingsPanel::SettingsPanel(hw::Settings& settings, QWidget* parent) : QWidget(
                                              QString::fromStdString(settings_.registry().get(p.name)),
                                              QString::fromStdString(p.unit), QString::fromStdString(p.description)});
         item->setData(0, Qt::UserRole, QString::fromStdString(p.name));
-        item->setToolTip(kValueColumn, tr("default: %1").arg(QString::fromStdString(p.defaultValue)));
+        QString tip = tr("default: %1").arg(QString::fromStdString(p.defaultValue));
+        if (std::string allowed = p.limits.describe(); !allowed.empty()) tip += tr("; allowed: %1").arg(QString::fromStdString(allowed));
+        item->setToolTip(kValueColumn, tip);
         item->setFlags(item->flags() | Qt::ItemIsEditable);
     }
     filling_ = false;

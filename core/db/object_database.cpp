@@ -225,10 +225,9 @@ int ObjectDatabase::schemaVersion() const {
 }
 
 int64_t ObjectDatabase::revision() const {
-    auto& s = st_->getMeta;
+    auto s = st_->getMeta.use();
     s.bind(1, "revision");
     int64_t r = s.step() ? std::stoll(s.text(0)) : 0;
-    s.reset();
     return r;
 }
 
@@ -236,26 +235,23 @@ void ObjectDatabase::bumpRevision() { st_->bumpRevision.run(); }
 
 std::vector<ObjectRecord> ObjectDatabase::objects() const {
     std::vector<ObjectRecord> out;
-    auto& s = st_->objects;
+    auto s = st_->objects.use();
     while (s.step()) out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3)});
-    s.reset();
     return out;
 }
 
 std::optional<ObjectRecord> ObjectDatabase::object(const std::string& name) const {
-    auto& s = st_->objectByName;
+    auto s = st_->objectByName.use();
     s.bind(1, name);
     std::optional<ObjectRecord> out;
     if (s.step()) out = ObjectRecord{s.integer(0), s.text(1), s.text(2), s.text(3)};
-    s.reset();
     return out;
 }
 
 bool ObjectDatabase::taught(const std::string& name) const {
-    auto& s = st_->taught;
+    auto s = st_->taught.use();
     s.bind(1, name);
     bool t = s.step() && s.integer(0) > 0;
-    s.reset();
     return t;
 }
 
@@ -287,7 +283,7 @@ int64_t ObjectDatabase::beginSession(SessionKind kind, const std::string& object
         throw Error(kind == SessionKind::ArmTraining ? "an arm-training session has no object"
                                                      : "a teaching session needs an object name");
     Transaction t(*this);
-    auto& s = st_->insertSession;
+    auto s = st_->insertSession.use();
     s.bind(1, sessionKindName(kind));
     if (objectName.empty()) s.bindNull(2);
     else s.bind(2, ensureObject(objectName, "", nowIso8601()));
@@ -313,7 +309,7 @@ int64_t ObjectDatabase::insertSnapshot(int64_t sessionId, const Snapshot& snap) 
     int64_t snapshotId = sqlite3_last_insert_rowid(db_);
     if (!snap.imageJpeg.empty())
         st_->insertImage.bind(1, snapshotId).bindBlob(2, snap.imageJpeg.data(), snap.imageJpeg.size()).run();
-    auto& f = st_->insertFeature;
+    auto f = st_->insertFeature.use();
     for (size_t i = 0; i < snap.features.size(); ++i) {
         const SnapshotFeature& sf = snap.features[i];
         const StereoFeature& p = sf.feature;
@@ -337,7 +333,7 @@ int64_t ObjectDatabase::insertSnapshot(int64_t sessionId, const Snapshot& snap) 
 
 int64_t ObjectDatabase::addSnapshot(int64_t sessionId, const Snapshot& snap) {
     Transaction t(*this);
-    auto& q = st_->sessionById;
+    auto q = st_->sessionById.use();
     q.bind(1, sessionId);
     bool exists = q.step();
     q.reset();
@@ -350,10 +346,9 @@ int64_t ObjectDatabase::addSnapshot(int64_t sessionId, const Snapshot& snap) {
 }
 
 void ObjectDatabase::endSession(int64_t sessionId, int64_t frames, double frameRate_hz, bool replaceOthers) {
-    auto& q = st_->sessionById;
+    auto q = st_->sessionById.use();
     q.bind(1, sessionId);
     if (!q.step()) {
-        q.reset();
         throw Error(path_ + ": no session " + std::to_string(sessionId));
     }
     std::string kind = q.text(0);
@@ -370,7 +365,7 @@ void ObjectDatabase::endSession(int64_t sessionId, int64_t frames, double frameR
 std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
     std::vector<Snapshot> out;
     // Two statements interleave (snapshots, then each one's features): read the snapshots first.
-    auto& s = st_->snapshotsOf;
+    auto s = st_->snapshotsOf.use();
     s.bind(1, sessionId);
     while (s.step()) {
         Snapshot snap;
@@ -384,7 +379,7 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
         out.push_back(std::move(snap));
     }
     s.reset();
-    auto& f = st_->featuresOf;
+    auto f = st_->featuresOf.use();
     for (auto& snap : out) {
         f.bind(1, snap.id);
         std::vector<std::vector<float>> rows;
@@ -407,7 +402,6 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
             const void* blob = f.blob(20, &bytes);
             int n = int(f.integer(21));
             if (n != kSiftDescriptorSize || (bytes != size_t(n) && bytes != size_t(n) * 4)) {
-                f.reset();
                 throw Error(path_ + ": snapshot " + std::to_string(snap.id) + " has a descriptor of " +
                             std::to_string(n) + " values; Heft uses " + std::to_string(kSiftDescriptorSize) +
                             "-value SIFT descriptors");
@@ -427,7 +421,7 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
 
 std::vector<SessionRecord> ObjectDatabase::sessions(bool withSnapshots) const {
     std::vector<SessionRecord> out;
-    auto& s = st_->sessions;
+    auto s = st_->sessions.use();
     while (s.step()) {
         SessionRecord r;
         r.id = s.integer(0), r.kind = sessionKindFromName(s.text(1)), r.object = s.text(2), r.source = s.text(3);
@@ -442,7 +436,7 @@ std::vector<SessionRecord> ObjectDatabase::sessions(bool withSnapshots) const {
 }
 
 std::optional<ArmFeatures> ObjectDatabase::armFeatures() const {
-    auto& m = st_->getMeta;
+    auto m = st_->getMeta.use();
     m.bind(1, "arm_session");
     int64_t id = m.step() ? std::stoll(m.text(0)) : 0;
     m.reset();
@@ -469,7 +463,7 @@ std::vector<TaughtObject> ObjectDatabase::taughtObjects() const {
 
 void ObjectDatabase::updateLabels(const std::vector<TaughtObject>& objects) {
     Transaction t(*this);
-    auto& u = st_->updateLabel;
+    auto u = st_->updateLabel.use();
     for (const auto& o : objects)
         for (const auto& s : o.snapshots) {
             if (s.id == 0) throw Error("updateLabels: snapshot " + std::to_string(s.number) + " is not stored");
@@ -487,7 +481,7 @@ std::optional<TaughtObject> ObjectDatabase::taughtObject(const std::string& name
 }
 
 cv::Mat ObjectDatabase::snapshotImage(int64_t snapshotId, int imreadFlags) const {
-    auto& q = st_->snapshotImage;
+    auto q = st_->snapshotImage.use();
     q.bind(1, snapshotId);
     cv::Mat image;
     if (q.step()) {
@@ -495,7 +489,6 @@ cv::Mat ObjectDatabase::snapshotImage(int64_t snapshotId, int imreadFlags) const
         const void* b = q.blob(0, &bytes);
         image = unpng(b, bytes, imreadFlags);  // imdecode reads JPEG as well
     }
-    q.reset();
     return image;
 }
 
@@ -511,10 +504,9 @@ std::map<std::string, int64_t> ObjectDatabase::thumbnailSnapshots() const {
 void ObjectDatabase::applyReview(const std::vector<SnapshotReview>& edits) {
     Transaction t(*this);
     for (const auto& e : edits) {
-        auto& q = st_->snapshotSession;
+        auto q = st_->snapshotSession.use();
         q.bind(1, e.snapshotId);
         if (!q.step()) {
-            q.reset();
             throw Error(path_ + ": no snapshot " + std::to_string(e.snapshotId) + " (nothing was changed)");
         }
         int64_t session = q.integer(0), number = q.integer(1);
@@ -543,7 +535,7 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
     ObjectFeatureSet out;
     std::map<int64_t, int> objectIndex;
     std::vector<float> values;
-    auto& s = st_->objectFeatures;
+    auto s = st_->objectFeatures.use();
     while (s.step()) {
         int64_t oid = s.integer(0);
         auto [it, added] = objectIndex.emplace(oid, int(out.objectNames.size()));
@@ -560,7 +552,6 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
         const void* blob = s.blob(10, &bytes);
         int n = int(s.integer(11));
         if (n != kSiftDescriptorSize || (bytes != size_t(n) && bytes != size_t(n) * 4)) {
-            s.reset();
             throw Error(path_ + ": a feature has a descriptor of " + std::to_string(n) + " values in " +
                         std::to_string(bytes) + " bytes; Heft uses " + std::to_string(kSiftDescriptorSize) +
                         " (run heft db check)");
@@ -584,7 +575,7 @@ int64_t ObjectDatabase::addTestImage(const TestImage& image) {
         throw Error("test image '" + image.name + "': the label mask is " + std::to_string(image.labels.cols) + "x" +
                     std::to_string(image.labels.rows) + ", the image " + std::to_string(image.left.cols) + "x" +
                     std::to_string(image.left.rows));
-    auto& q = st_->testImageByName;
+    auto q = st_->testImageByName.use();
     q.bind(1, image.name);
     bool exists = q.step();
     q.reset();
@@ -597,7 +588,7 @@ int64_t ObjectDatabase::addTestImage(const TestImage& image) {
 
 int64_t ObjectDatabase::insertTestImage(const TestImage& image, const std::string& name) {
     std::vector<uint8_t> l = png(image.left), r = image.right.empty() ? std::vector<uint8_t>() : png(image.right);
-    auto& s = st_->insertTestImage;
+    auto s = st_->insertTestImage.use();
     s.bind(1, name).bind(2, image.source).bindBlob(3, l.data(), l.size());
     if (r.empty()) s.bindNull(4);
     else s.bindBlob(4, r.data(), r.size());
@@ -639,7 +630,7 @@ void ObjectDatabase::setLabels(const std::vector<LabelWrite>& writes) {
 
 std::vector<TestImage> ObjectDatabase::testImages(bool withPixels) const {
     std::vector<TestImage> out;
-    auto& s = withPixels ? st_->testImages : st_->testImageNames;
+    auto s = (withPixels ? st_->testImages : st_->testImageNames).use();
     while (s.step()) {
         TestImage t;
         t.id = s.integer(0), t.name = s.text(1), t.source = s.text(2), t.calibration = s.text(5);
@@ -652,7 +643,6 @@ std::vector<TestImage> ObjectDatabase::testImages(bool withPixels) const {
             b = s.blob(6, &bytes);
             t.labels = unpng(b, bytes, cv::IMREAD_GRAYSCALE);
             if (t.left.empty()) {
-                s.reset();
                 throw Error(path_ + ": test image '" + t.name + "' cannot be decoded");
             }
         }
@@ -660,7 +650,6 @@ std::vector<TestImage> ObjectDatabase::testImages(bool withPixels) const {
         t.labelledBy = s.text(8);
         out.push_back(std::move(t));
     }
-    s.reset();
     return out;
 }
 
@@ -675,9 +664,8 @@ int64_t ObjectDatabase::addExperiment(const std::string& name, const std::string
 
 std::vector<ExperimentRecord> ObjectDatabase::experiments() const {
     std::vector<ExperimentRecord> out;
-    auto& s = st_->experiments;
+    auto s = st_->experiments.use();
     while (s.step()) out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3), s.text(4)});
-    s.reset();
     return out;
 }
 
@@ -757,7 +745,7 @@ void ObjectDatabase::importRows(const DatabaseContents& c) {
         if ((s.kind == SessionKind::ArmTraining) != s.object.empty() && s.kind != SessionKind::Test)
             throw Error("session " + std::to_string(s.id) + " (" + sessionKindName(s.kind) +
                         ") and its object do not go together; nothing was imported");
-        auto& q = st_->insertSession;
+        auto q = st_->insertSession.use();
         q.bind(1, sessionKindName(s.kind));
         if (s.object.empty()) q.bindNull(2);
         else q.bind(2, ensureObject(s.object, "", nowIso8601()));
@@ -774,7 +762,7 @@ void ObjectDatabase::importRows(const DatabaseContents& c) {
     for (const auto& img : c.testImages) {
         std::string name = img.name;
         for (int k = 2;; ++k) {
-            auto& q = st_->testImageByName;
+            auto q = st_->testImageByName.use();
             q.bind(1, name);
             bool taken = q.step();
             q.reset();

@@ -25,7 +25,7 @@ void checkRgbdView(const RgbdViewRecord& v) {
 void ObjectDatabase::insertRgbdView(const RgbdViewRecord& v) {
     checkRgbdView(v);
     cv::Mat g = v.gray.isContinuous() ? v.gray : v.gray.clone(), c = v.color.isContinuous() ? v.color : v.color.clone();
-    auto& q = st_->insertRgbdView;
+    auto q = st_->insertRgbdView.use();
     q.bind(1, ensureObject(v.object, "", nowIso8601())).bind(2, v.created.empty() ? nowIso8601() : v.created);
     q.bind(3, v.source).bind(4, v.orientation).bind(5, int64_t(g.rows));
     q.bindBlob(6, g.data, g.total() * g.elemSize()).bindBlob(7, c.data, c.total() * c.elemSize());
@@ -48,7 +48,7 @@ int64_t ObjectDatabase::addRgbdView(const RgbdViewRecord& v) {
 
 std::vector<RgbdViewRecord> ObjectDatabase::rgbdViews(bool withImages) const {
     std::vector<RgbdViewRecord> out;
-    auto& q = st_->rgbdViews;
+    auto q = st_->rgbdViews.use();
     while (q.step()) {
         RgbdViewRecord v;
         v.id = q.integer(0), v.object = q.text(1), v.created = q.text(2), v.source = q.text(3), v.orientation = q.text(4);
@@ -57,7 +57,6 @@ std::vector<RgbdViewRecord> ObjectDatabase::rgbdViews(bool withImages) const {
         const void* g = q.blob(6, &grayBytes);
         const void* c = q.blob(7, &colorBytes);
         if (n <= 0 || grayBytes != size_t(n) * 128 * 4 || colorBytes != size_t(n) * 32 * 4) {
-            q.reset();
             throw Error(path_ + ": RGB-D view " + std::to_string(v.id) + " claims " + std::to_string(n) +
                         " keypoints but its descriptor blobs hold " + std::to_string(grayBytes) + " and " +
                         std::to_string(colorBytes) + " bytes (run heft db check)");
@@ -71,7 +70,6 @@ std::vector<RgbdViewRecord> ObjectDatabase::rgbdViews(bool withImages) const {
         }
         out.push_back(std::move(v));
     }
-    q.reset();
     return out;
 }
 

@@ -1,6 +1,7 @@
 #include "core/db/statement.h"
 
 #include "core/db/sqlite_error.h"
+#include "core/error.h"
 
 #include <sqlite3.h>
 
@@ -24,25 +25,37 @@ Statement& Statement::operator=(Statement&& o) noexcept {
     return *this;
 }
 
+void Statement::check(int rc, int index) {
+    if (rc == SQLITE_OK) return;
+    std::string sql = sqlite3_sql(stmt_) ? sqlite3_sql(stmt_) : "";
+    throwSqlite(db_, "binding parameter " + std::to_string(index) + " of \"" + sql.substr(0, 60) + "\"", rc);
+}
+
 Statement& Statement::bind(int i, int64_t v) {
-    sqlite3_bind_int64(stmt_, i, v);
+    check(sqlite3_bind_int64(stmt_, i, v), i);
     return *this;
 }
 Statement& Statement::bind(int i, double v) {
-    sqlite3_bind_double(stmt_, i, v);
+    check(sqlite3_bind_double(stmt_, i, v), i);
     return *this;
 }
 Statement& Statement::bind(int i, const std::string& v) {
-    sqlite3_bind_text(stmt_, i, v.data(), int(v.size()), SQLITE_TRANSIENT);
+    check(sqlite3_bind_text64(stmt_, i, v.data(), sqlite3_uint64(v.size()), SQLITE_TRANSIENT, SQLITE_UTF8), i);
     return *this;
 }
 Statement& Statement::bindBlob(int i, const void* data, size_t bytes) {
-    sqlite3_bind_blob64(stmt_, i, data, sqlite3_uint64(bytes), SQLITE_TRANSIENT);
+    check(sqlite3_bind_blob64(stmt_, i, data, sqlite3_uint64(bytes), SQLITE_TRANSIENT), i);
     return *this;
 }
 Statement& Statement::bindNull(int i) {
-    sqlite3_bind_null(stmt_, i);
+    check(sqlite3_bind_null(stmt_, i), i);
     return *this;
+}
+
+int Statement::column(std::string_view name) const {
+    for (int c = 0, n = sqlite3_column_count(stmt_); c < n; ++c)
+        if (const char* s = sqlite3_column_name(stmt_, c); s && name == s) return c;
+    throw Error("no column '" + std::string(name) + "' in \"" + std::string(sqlite3_sql(stmt_) ? sqlite3_sql(stmt_) : "") + "\"");
 }
 
 bool Statement::step() {

@@ -1,5 +1,8 @@
 #pragma once
-// A prepared SQLite statement (RAII). Internal to the object database, which owns every one.
+// A prepared SQLite statement (RAII), and a Query that uses it once. Internal to the object
+// database, which owns every statement. Binds are checked (an out-of-range index or a failed
+// allocation throws); a Query resets its statement however its scope is left, so a read that
+// throws half-way never leaves a statement mid-step holding a read transaction open.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -41,10 +44,52 @@ public:
     std::string text(int col) const;
     bool isNull(int col) const;
     const void* blob(int col, size_t* bytes) const;
+    // The index of a result column by its name (AS alias or column name); throws when absent.
+    int column(std::string_view name) const;
+
+    class Query use();
 
 private:
+    void check(int rc, int index);
     sqlite3* db_ = nullptr;
     sqlite3_stmt* stmt_ = nullptr;
 };
+
+class Query {
+public:
+    explicit Query(Statement& s) : s_(&s) {}
+    ~Query() { s_->reset(); }
+    Query(const Query&) = delete;
+    Query& operator=(const Query&) = delete;
+
+    template <class T>
+    Query& bind(int i, const T& v) {
+        s_->bind(i, v);
+        return *this;
+    }
+    Query& bindBlob(int i, const void* data, size_t bytes) {
+        s_->bindBlob(i, data, bytes);
+        return *this;
+    }
+    Query& bindNull(int i) {
+        s_->bindNull(i);
+        return *this;
+    }
+    bool step() { return s_->step(); }
+    void run() { s_->run(); }
+    void reset() { s_->reset(); }  // early, before the scope ends (to bind it again)
+
+    int64_t integer(int col) const { return s_->integer(col); }
+    double real(int col) const { return s_->real(col); }
+    std::string text(int col) const { return s_->text(col); }
+    bool isNull(int col) const { return s_->isNull(col); }
+    const void* blob(int col, size_t* bytes) const { return s_->blob(col, bytes); }
+    int column(std::string_view name) const { return s_->column(name); }
+
+private:
+    Statement* s_;
+};
+
+inline Query Statement::use() { return Query(*this); }
 
 }  // namespace heft::db

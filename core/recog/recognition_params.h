@@ -7,54 +7,54 @@
 namespace heft {
 
 #define HEFT_RECOG_PARAMS(X)                                                                                   \
-    X(double, ratio, 0.8, "1", "Lowe's ratio: nearest / nearest-of-another-object distance below this matches") \
-    X(double, max_distance, 0.0, "SIFT units",                                                            \
+    X(double, ratio, 0.8, aboveUpTo(0, 1), "1", "Lowe's ratio: nearest / nearest-of-another-object distance below this matches") \
+    X(double, max_distance, 0.0, atLeast(0), "SIFT units",                                                            \
       "A match is also this close (the tracker's threshold: the same point seen again; 0: the ratio alone, as the paper)") \
-    X(std::string, second_nearest, "object", "",                                                             \
+    X(std::string, second_nearest, "object", oneOf("object|point"), "",                                                             \
       "Lowe's second nearest: of another object (object) or of another physical point (point, stricter)")   \
-    X(std::string, size_check, "match", "",                                                            \
+    X(std::string, size_check, "match", oneOf("candidates|match|off"), "",                                                            \
       "Stereo: a database feature whose physical size (feature_size.h) differs from the scene feature's by more than " \
       "recog.size_tolerance is no candidate (candidates), or the match is refused (match), or sizes are ignored (off)") \
-    X(double, size_tolerance, 1.3, "factor", "Physical sizes of a scene feature and its match agree within this factor") \
-    X(bool, arm_negatives, true, "",                                                                        \
+    X(double, size_tolerance, 1.3, above(1), "factor", "Physical sizes of a scene feature and its match agree within this factor") \
+    X(bool, arm_negatives, true, noLimit(), "",                                                                        \
       "The arm database's features compete as neighbours: a scene feature nearest the arm is no object's") \
-    X(bool, object_frame, true, "",                                                                         \
+    X(bool, object_frame, true, noLimit(), "",                                                                         \
       "Rigid check: an object's snapshots in one frame (aligned by the trajectories they share), not one at a time") \
-    X(bool, top_down, true, "",                                                                             \
+    X(bool, top_down, true, noLimit(), "",                                                                             \
       "Lowe's top-down matching: with a pose accepted, scene features that lie where one of the object's points " \
       "falls (recog.ransac_m, or recog.ransac_px for an image) and look like it (recog.top_down_distance) are the object's too") \
-    X(double, top_down_distance, 400.0, "SIFT units",                                                        \
+    X(double, top_down_distance, 400.0, above(0), "SIFT units",                                                        \
       "Top-down matching: descriptor distance to the point the pose puts there (the gate stereo.improved_descriptor_threshold " \
       "uses where geometry guards the match)")                                                              \
-    X(int, min_matches, 3, "count", "Matches an object needs before its geometry is checked (Lowe: three)")    \
-    X(int, min_inliers, 3, "count",                                                                         \
+    X(int, min_matches, 3, atLeast(3), "count", "Matches an object needs before its geometry is checked (Lowe: three)")    \
+    X(int, min_inliers, 3, atLeast(3), "count",                                                                         \
       "Inliers of the rigid 3D check an object needs to be detected (three fix a pose; each match has passed the size check)") \
-    X(int, min_homography_inliers, 5, "count", "Inliers of the homography check (four fit any homography)")  \
-    X(double, ransac_px, 3.0, "px", "Homography check: reprojection error of an inlier, at the scene's working resolution (sift.max_image_side)") \
-    X(double, model_px, 1.0, "px", "Homography check: the model is fitted to the matches within this error (working resolution)") \
-    X(bool, one_to_one, true, "",                                                                           \
+    X(int, min_homography_inliers, 5, atLeast(5), "count", "Inliers of the homography check (four fit any homography)")  \
+    X(double, ransac_px, 3.0, above(0), "px", "Homography check: reprojection error of an inlier, at the scene's working resolution (sift.max_image_side)") \
+    X(double, model_px, 1.0, above(0), "px", "Homography check: the model is fitted to the matches within this error (working resolution)") \
+    X(bool, one_to_one, true, noLimit(), "",                                                                           \
       "Geometric checks count each scene location and each model location once (SIFT repeats a keypoint per orientation)") \
-    X(double, max_log_nfa, 0.0, "log10",                                                                     \
+    X(double, max_log_nfa, 0.0, noLimit(), "log10",                                                                     \
       "Homography check: accepted when the number of false alarms (verification.h: how many detections this good " \
       "chance alone would give) is at most 10^this (0: one, ORSA's choice)")                                  \
-    X(double, scale_tolerance, 2.0, "factor",                                                               \
+    X(double, scale_tolerance, 2.0, atLeast(1), "factor",                                                               \
       "Homography check: an inlier's SIFT scale ratio (scene / model) agrees with the homography's local scale within this") \
-    X(double, max_anisotropy, 4.0, "factor",                                                                 \
+    X(double, max_anisotropy, 4.0, atLeast(1), "factor",                                                                 \
       "Homography check: the view may be stretched this much more one way than the other (a flat object at 75 deg: 3.9)") \
-    X(double, max_perspective, 4.0, "factor",                                                                \
+    X(double, max_perspective, 4.0, atLeast(1), "factor",                                                                \
       "Homography check: the largest over the smallest local scale at the view's corners")                   \
-    X(double, max_scale, 16.0, "factor", "Homography check: the view appears at 1/this .. this times its learned size") \
-    X(double, min_outline_px, 24.0, "px", "Homography check: the outline's square root of area at the scene's working resolution") \
-    X(double, min_inside, 0.4, "1", "Homography check: fraction of the outline's area inside the scene image") \
-    X(double, max_overlap, 0.5, "1",                                                                         \
+    X(double, max_scale, 16.0, above(1), "factor", "Homography check: the view appears at 1/this .. this times its learned size") \
+    X(double, min_outline_px, 24.0, atLeast(0), "px", "Homography check: the outline's square root of area at the scene's working resolution") \
+    X(double, min_inside, 0.4, inRange(0, 1), "1", "Homography check: fraction of the outline's area inside the scene image") \
+    X(double, max_overlap, 0.5, aboveUpTo(0, 1), "1",                                                                         \
       "Two detections whose outlines share more than this fraction of the smaller claim one region: the weaker is rejected") \
-    X(int, max_instances, 8, "count", "Instances of one object searched for in one image (each with its own outline)") \
-    X(double, ransac_m, 0.02, "m",                                                                          \
+    X(int, max_instances, 8, atLeast(1), "count", "Instances of one object searched for in one image (each with its own outline)") \
+    X(double, ransac_m, 0.02, above(0), "m",                                                                          \
       "Rigid 3D check: distance of an inlier after the transform (3 sd of stereo depth at 0.7 m: 0.5 px of disparity is 4 mm)") \
-    X(int, ransac_iterations, 2000, "count", "RANSAC iterations of the rigid 3D check")                       \
-    X(int, kd_trees, 4, "count", "FLANN randomised KD-trees over the database")                              \
-    X(int, checks, 256, "count", "FLANN leaves searched per query")                                         \
-    X(int, neighbours, 32, "count", "Neighbours fetched to find the nearest of another object")
+    X(int, ransac_iterations, 2000, atLeast(1), "count", "RANSAC iterations of the rigid 3D check")                       \
+    X(int, kd_trees, 4, atLeast(1), "count", "FLANN randomised KD-trees over the database")                              \
+    X(int, checks, 256, atLeast(1), "count", "FLANN leaves searched per query")                                         \
+    X(int, neighbours, 32, atLeast(2), "count", "Neighbours fetched to find the nearest of another object")
 
 struct RecognitionParams {
     HEFT_RECOG_PARAMS(HEFT_PARAM_FIELD)

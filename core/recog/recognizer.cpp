@@ -26,31 +26,12 @@ namespace heft {
 void RecognitionParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_RECOG_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void RecognitionParams::validate() const {
-    if (ratio <= 0 || ratio > 1) throw Error("recog.ratio must be in (0, 1], got " + paramToString(ratio));
-    if (size_check != "candidates" && size_check != "match" && size_check != "off")
-        throw Error("recog.size_check must be candidates, match or off, got '" + size_check + "'");
-    if (!(size_tolerance > 1)) throw Error("recog.size_tolerance is a factor above 1, got " + paramToString(size_tolerance));
-    if (second_nearest != "object" && second_nearest != "point")
-        throw Error("recog.second_nearest must be object or point, got '" + second_nearest + "'");
-    if (min_matches < 3 || min_inliers < 3) throw Error("recog.min_matches and recog.min_inliers must be at least 3");
-    if (min_homography_inliers < 5)
-        throw Error("recog.min_homography_inliers must be at least 5 (four fit any homography), got " +
-                    std::to_string(min_homography_inliers));
-    if (ransac_px <= 0 || ransac_m <= 0 || model_px <= 0) throw Error("recog.ransac_px, model_px and ransac_m must be positive");
-    if (!(top_down_distance > 0)) throw Error("recog.top_down_distance must be positive, got " + paramToString(top_down_distance));
-    if (ransac_iterations < 1 || kd_trees < 1 || checks < 1 || neighbours < 2)
-        throw Error("recog.ransac_iterations, kd_trees, checks must be positive and recog.neighbours at least 2");
-    if (!(scale_tolerance >= 1)) throw Error("recog.scale_tolerance is a factor of at least 1, got " + paramToString(scale_tolerance));
-    if (!(max_anisotropy >= 1) || !(max_perspective >= 1) || !(max_scale > 1))
-        throw Error("recog.max_anisotropy and recog.max_perspective must be at least 1 and recog.max_scale above 1");
-    if (!(min_outline_px >= 0)) throw Error("recog.min_outline_px must be 0 or more, got " + paramToString(min_outline_px));
-    if (!(min_inside >= 0 && min_inside <= 1)) throw Error("recog.min_inside is a fraction in [0, 1], got " + paramToString(min_inside));
-    if (!(max_overlap > 0 && max_overlap <= 1)) throw Error("recog.max_overlap is a fraction in (0, 1], got " + paramToString(max_overlap));
-    if (max_instances < 1) throw Error("recog.max_instances must be at least 1, got " + std::to_string(max_instances));
-    if (!std::isfinite(max_log_nfa)) throw Error("recog.max_log_nfa must be a number");
+    const std::string prefix = "recog.";
+    HEFT_RECOG_PARAMS(HEFT_PARAM_CHECK)
 }
 
 namespace {

@@ -16,16 +16,12 @@ namespace heft {
 void RgbdFeatureParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_RGBD_FEATURE_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void RgbdFeatureParams::validate() const {
-    if (orientation != "radial" && orientation != "local")
-        throw Error("rgbd.orientation must be radial or local, got '" + orientation + "'");
-    if (vocabulary_gray < 2 || vocabulary_color < 2) throw Error("rgbd.vocabulary_* must be at least 2 words");
-    if (!(fused_weight_gray >= 0 && fused_weight_gray <= 1)) throw Error("rgbd.fused_weight_gray must be 0..1");
-    if (max_keypoints < 10) throw Error("rgbd.max_keypoints must be at least 10");
-    if (mask_erode_px < 0) throw Error("rgbd.mask_erode_px must not be negative");
-    if (!(cycolor_radius > 0)) throw Error("rgbd.cycolor_radius must be positive");
+    const std::string prefix = "rgbd.";
+    HEFT_RGBD_FEATURE_PARAMS(HEFT_PARAM_CHECK)
 }
 
 namespace {

@@ -15,13 +15,12 @@ namespace heft {
 void ArmParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_ARM_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void ArmParams::validate() const {
-    if (!(ratio > 0 && ratio <= 1)) throw Error("arm.ratio must be in (0, 1]");
-    if (kd_trees < 1 || checks < 1) throw Error("arm.kd_trees and arm.checks must be positive");
-    if (shape_radius_m < 0) throw Error("arm.shape_radius_m must not be negative");
-    if (max_distance < 0) throw Error("arm.max_distance must not be negative");
+    const std::string prefix = "arm.";
+    HEFT_ARM_PARAMS(HEFT_PARAM_CHECK)
 }
 
 ArmDatabase::ArmDatabase(cv::Mat descriptors, std::vector<int64_t> groups, ArmParams params)

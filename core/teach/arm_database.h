@@ -25,15 +25,15 @@ namespace heft {
 struct Snapshot;
 
 #define HEFT_ARM_PARAMS(X)                                                                                  \
-    X(double, ratio, 0.8, "1", "Lowe's ratio: nearest / second-nearest arm-database distance below this is arm") \
-    X(int, kd_trees, 4, "count", "FLANN randomised KD-trees of the arm database")                         \
-    X(int, checks, 128, "count", "FLANN leaves searched per query (more: closer to exact)")             \
-    X(int, neighbours, 24, "count", "Neighbours fetched per query to find the nearest of another point")  \
-    X(double, same_point_distance, 250.0, "SIFT units",                                                   \
+    X(double, ratio, 0.8, aboveUpTo(0, 1), "1", "Lowe's ratio: nearest / second-nearest arm-database distance below this is arm") \
+    X(int, kd_trees, 4, atLeast(1), "count", "FLANN randomised KD-trees of the arm database")                         \
+    X(int, checks, 128, atLeast(1), "count", "FLANN leaves searched per query (more: closer to exact)")             \
+    X(int, neighbours, 24, atLeast(1), "count", "Neighbours fetched per query to find the nearest of another point")  \
+    X(double, same_point_distance, 250.0, atLeast(0), "SIFT units",                                                   \
       "Database features this close are copies of one point (the paper's tracking threshold, 100 + 3 x 50)")     \
-    X(double, max_distance, 250.0, "SIFT units",                                                         \
+    X(double, max_distance, 250.0, atLeast(0), "SIFT units",                                                         \
       "An arm match is also this close (the paper's tracking threshold: the same point seen again; 0: ratio only)") \
-    X(double, shape_radius_m, 0.03, "m",                                                                 \
+    X(double, shape_radius_m, 0.03, atLeast(0), "m",                                                                 \
       "A feature this close to where training saw the arm at the same pose is arm (0: descriptors only, as the paper)")
 
 // What training stored: each arm feature's descriptor, its training trajectory, and where it was

@@ -10,17 +10,14 @@ namespace heft {
 void MotionParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_MOTION_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void MotionParams::validate() const {
-    if (reference != "arm-features" && reference != "kinematics")
-        throw Error("motion.reference must be arm-features or kinematics, got '" + reference + "'");
-    if (path_threshold_m < 0 || kinematics_threshold_m < 0) throw Error("motion thresholds must not be negative");
-    if (min_common_frames < 2) throw Error("motion.min_common_frames must be at least 2");
-    if (min_arm_support < 0) throw Error("motion.min_arm_support must not be negative");
-    if (workspace_margin_m < 0) throw Error("motion.workspace_margin_m must not be negative");
-    if (kinematics_max_lag_s < 0 || kinematics_lag_step_s <= 0)
-        throw Error("motion.kinematics_max_lag_s must not be negative and the step must be positive");
+    const std::string prefix = "motion.";
+    HEFT_MOTION_PARAMS(HEFT_PARAM_CHECK)
+    if (full_common_frames < min_common_frames)
+        throw Error("motion.full_common_frames must be at least motion.min_common_frames");
 }
 
 namespace {

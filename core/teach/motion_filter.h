@@ -18,20 +18,20 @@
 namespace heft {
 
 #define HEFT_MOTION_PARAMS(X)                                                                                       \
-    X(bool, enabled, true, "", "Compare trajectory paths with the arm's and drop those that differ (paper Table 2)") \
-    X(std::string, reference, "arm-features", "",                                                                  \
+    X(bool, enabled, true, noLimit(), "", "Compare trajectory paths with the arm's and drop those that differ (paper Table 2)") \
+    X(std::string, reference, "arm-features", oneOf("arm-features|kinematics"), "",                                                                  \
       "arm-features: the arm's trajectories (paper); kinematics: the gripper path the arm reports")                \
-    X(double, path_threshold_m, 0.0096, "m", "Max eq. 3 distance to an arm path (paper: 0.21 + 3 x 0.25 cm)")      \
-    X(int, min_common_frames, 3, "frames", "Paths are compared over at least this many matching frames")           \
-    X(int, full_common_frames, 6, "frames",                                                                        \
+    X(double, path_threshold_m, 0.0096, atLeast(0), "m", "Max eq. 3 distance to an arm path (paper: 0.21 + 3 x 0.25 cm)")      \
+    X(int, min_common_frames, 3, atLeast(2), "frames", "Paths are compared over at least this many matching frames")           \
+    X(int, full_common_frames, 6, atLeast(2), "frames",                                                                        \
       "A trajectory this long must share this many frames with its reference (a short overlap hides a turn)")    \
-    X(int, min_arm_support, 2, "count",                                                                            \
+    X(int, min_arm_support, 2, atLeast(0), "count",                                                                            \
       "An arm trajectory is a reference only when this many other arm trajectories move like it")                \
-    X(bool, workspace_filter, true, "", "Drop features outside the workspace volume")                              \
-    X(double, workspace_margin_m, 0.15, "m", "Workspace volume: the gripper's workspace grown by this on every side") \
-    X(double, kinematics_max_lag_s, 0.3, "s", "kinematics: latency of the reported gripper pose searched up to this") \
-    X(double, kinematics_lag_step_s, 0.01, "s", "kinematics: step of the latency search")                          \
-    X(double, kinematics_threshold_m, 0.015, "m", "kinematics: max eq. 3 distance to the gripper path")
+    X(bool, workspace_filter, true, noLimit(), "", "Drop features outside the workspace volume")                              \
+    X(double, workspace_margin_m, 0.15, atLeast(0), "m", "Workspace volume: the gripper's workspace grown by this on every side") \
+    X(double, kinematics_max_lag_s, 0.3, atLeast(0), "s", "kinematics: latency of the reported gripper pose searched up to this") \
+    X(double, kinematics_lag_step_s, 0.01, above(0), "s", "kinematics: step of the latency search")                          \
+    X(double, kinematics_threshold_m, 0.015, atLeast(0), "m", "kinematics: max eq. 3 distance to the gripper path")
 
 struct MotionParams {
     HEFT_MOTION_PARAMS(HEFT_PARAM_FIELD)

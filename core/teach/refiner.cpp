@@ -15,13 +15,12 @@ namespace heft {
 void RefineParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_REFINE_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void RefineParams::validate() const {
-    if (!(ratio > 0 && ratio <= 1)) throw Error("refine.ratio must be in (0, 1]");
-    if (sampled_snapshots < 0) throw Error("refine.sampled_snapshots must not be negative");
-    if (min_objects < 1) throw Error("refine.min_objects must be at least 1");
-    if (max_distance < 0) throw Error("refine.max_distance must not be negative");
+    const std::string prefix = "refine.";
+    HEFT_REFINE_PARAMS(HEFT_PARAM_CHECK)
 }
 
 namespace {

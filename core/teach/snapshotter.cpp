@@ -9,14 +9,12 @@ namespace heft {
 void SnapshotParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_SNAPSHOT_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void SnapshotParams::validate() const {
-    if (interval_frames < 1) throw Error("snapshot.interval_frames must be at least 1");
-    if (slack_frames < 0) throw Error("snapshot.slack_frames must not be negative");
-    if (max_head_age_frames < 0) throw Error("snapshot.max_head_age_frames must not be negative");
-    if (image_quality < 0 || image_quality > 100)
-        throw Error("snapshot.image_quality must be 0 (keep no image) to 100, not " + std::to_string(image_quality));
+    const std::string prefix = "snapshot.";
+    HEFT_SNAPSHOT_PARAMS(HEFT_PARAM_CHECK)
 }
 
 Snapshotter::Snapshotter(SnapshotParams params, double armSpeed_mps, double frameInterval_s)

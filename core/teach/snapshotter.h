@@ -19,10 +19,10 @@
 namespace heft {
 
 #define HEFT_SNAPSHOT_PARAMS(X)                                                                  \
-    X(int, interval_frames, 5, "frames", "A snapshot every this many frames (paper: 5)")         \
-    X(double, slack_frames, 2.0, "frames", "The '- 1' of the rule: frames of motion not required") \
-    X(int, max_head_age_frames, 0, "frames", "Only trajectories seen this recently take part (0: this frame)") \
-    X(int, image_quality, 85, "1", "JPEG quality of the left image kept with each snapshot, for review (0: keep none)")
+    X(int, interval_frames, 5, atLeast(1), "frames", "A snapshot every this many frames (paper: 5)")         \
+    X(double, slack_frames, 2.0, atLeast(0), "frames", "The '- 1' of the rule: frames of motion not required") \
+    X(int, max_head_age_frames, 0, atLeast(0), "frames", "Only trajectories seen this recently take part (0: this frame)") \
+    X(int, image_quality, 85, inRange(0, 100), "1", "JPEG quality of the left image kept with each snapshot, for review (0: keep none)")
 
 struct SnapshotParams {
     HEFT_SNAPSHOT_PARAMS(HEFT_PARAM_FIELD)

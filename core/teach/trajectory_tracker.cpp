@@ -11,15 +11,12 @@ namespace heft {
 void TrackerParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_TRACKER_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void TrackerParams::validate() const {
-    if (arm_speed_mps < 0) throw Error("tracker.arm_speed_mps must not be negative");
-    if (position_tolerance_m < 0) throw Error("tracker.position_tolerance_m must not be negative");
-    if (max_unseen_s <= 0) throw Error("tracker.max_unseen_s must be positive");
-    if (path_window < 2) throw Error("tracker.path_window must be at least 2 frames");
-    if (orientation_threshold_deg < 0 || descriptor_threshold < 0)
-        throw Error("tracker thresholds must not be negative");
+    const std::string prefix = "tracker.";
+    HEFT_TRACKER_PARAMS(HEFT_PARAM_CHECK)
 }
 
 // Eq. 1 alone (position_tolerance_m = 0) asks a feature of the held object to land within exactly

@@ -32,15 +32,12 @@ double kinectDepth(double z, double focal, std::mt19937& rng) {
 void RgbdSimParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_RGBD_SIM_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
 }
 
 void RgbdSimParams::validate() const {
-    if (objects < 2 || objects > 60) throw Error("rgbd_sim.objects must be 2..60");
-    if (depth_width < 32 || depth_height < 32 || camera_width < 32 || camera_height < 32)
-        throw Error("rgbd_sim: resolutions must be at least 32 px");
-    if (!(depth_focal_px > 0) || !(camera_focal_px > 0)) throw Error("rgbd_sim: focal lengths must be positive");
-    if (!(height_m > 0.2) || !(distance_m >= 0)) throw Error("rgbd_sim: the sensor must be above the table (height_m > 0.2)");
-    if (dropout < 0 || dropout > 0.5) throw Error("rgbd_sim.dropout must be 0..0.5");
+    const std::string prefix = "rgbd_sim.";
+    HEFT_RGBD_SIM_PARAMS(HEFT_PARAM_CHECK)
 }
 
 RgbdSimulator::RgbdSimulator(RgbdSimParams params, unsigned seed) : params_(std::move(params)) {

@@ -7,33 +7,34 @@
 namespace heft::hw::sim {
 
 #define HEFT_SIM_PARAMS(X)                                                                                        \
-    X(int, width, 640, "px", "Image width of each camera (Bumblebee2: 640)")                                     \
-    X(int, height, 480, "px", "Image height of each camera (Bumblebee2: 480)")                                   \
-    X(double, focal_px, 500.0, "px", "Focal length of both rectified cameras")                                   \
-    X(double, baseline_m, 0.12, "m", "Stereo baseline (Bumblebee2: 0.12 m)")                                     \
-    X(double, frame_rate_hz, 15.0, "Hz", "Frames per second")                                                    \
-    X(int, seed, 1, "", "Seed of sensor noise and illumination (the scene's textures have their own seed)")      \
-    X(std::string, scene, "", "", "Scene description file (empty: the installed scenes/default.yml)")            \
-    X(std::string, textures, "", "", "Folder of photographs for textures (empty: the built-in procedural set)")   \
-    X(std::string, object, "cube", "", "Held object: cube (7 cm, an image per side), can (6.6 x 12 cm), none")   \
-    X(int, object_index, 0, "", "Which object of the set: chooses its images")                                  \
-    X(double, arm_speed_mps, 0.1, "m/s", "Gripper speed along the path")                                         \
-    X(double, path_side_m, 0.0, "m", "Side of the square path (0: the scene file's)")                             \
-    X(bool, distractor, false, "", "An object of the same size circles in the middle of the workspace (Table 2)") \
-    X(double, distractor_speed_mps, 0.1, "m/s", "Speed of the distractor along its circle")                      \
-    X(bool, marker, false, "", "A small textured marker on the gripper (Table 3)")                               \
-    X(double, noise_sigma, 2.0, "grey levels", "Gaussian sensor noise per pixel and channel")                    \
-    X(double, illumination_variation, 0.06, "1", "Amplitude of the slow illumination change, fraction of gain")  \
-    X(double, illumination_period_s, 9.0, "s", "Period of the slow illumination change")                         \
-    X(double, illumination_flicker, 0.01, "1", "Frame-to-frame random gain change, standard deviation")          \
-    X(double, blur_sigma, 0.6, "px", "Optical blur before the noise")                                            \
-    X(double, gripper_lag_s, 0.0, "s", "Latency of the gripper pose the arm reports")                            \
-    X(double, gripper_noise_m, 0.0, "m", "Standard deviation of the noise on the reported gripper position")      \
-    X(int, fail_after_frames, 0, "frames", "Fault injection: the camera stops delivering after this many frames (0: never)")
+    X(int, width, 640, inRange(64, 16384), "px", "Image width of each camera (Bumblebee2: 640)")                                     \
+    X(int, height, 480, inRange(48, 16384), "px", "Image height of each camera (Bumblebee2: 480)")                                   \
+    X(double, focal_px, 500.0, above(0), "px", "Focal length of both rectified cameras")                                   \
+    X(double, baseline_m, 0.12, above(0), "m", "Stereo baseline (Bumblebee2: 0.12 m)")                                     \
+    X(double, frame_rate_hz, 15.0, aboveUpTo(0, 1000), "Hz", "Frames per second")                                                    \
+    X(int, seed, 1, noLimit(), "", "Seed of sensor noise and illumination (the scene's textures have their own seed)")      \
+    X(std::string, scene, "", noLimit(), "", "Scene description file (empty: the installed scenes/default.yml)")            \
+    X(std::string, textures, "", noLimit(), "", "Folder of photographs for textures (empty: the built-in procedural set)")   \
+    X(std::string, object, "cube", oneOf("cube|can|none"), "", "Held object: cube (7 cm, an image per side), can (6.6 x 12 cm), none")   \
+    X(int, object_index, 0, atLeast(0), "", "Which object of the set: chooses its images")                                  \
+    X(double, arm_speed_mps, 0.1, above(0), "m/s", "Gripper speed along the path")                                         \
+    X(double, path_side_m, 0.0, atLeast(0), "m", "Side of the square path (0: the scene file's)")                             \
+    X(bool, distractor, false, noLimit(), "", "An object of the same size circles in the middle of the workspace (Table 2)") \
+    X(double, distractor_speed_mps, 0.1, atLeast(0), "m/s", "Speed of the distractor along its circle")                      \
+    X(bool, marker, false, noLimit(), "", "A small textured marker on the gripper (Table 3)")                               \
+    X(double, noise_sigma, 2.0, atLeast(0), "grey levels", "Gaussian sensor noise per pixel and channel")                    \
+    X(double, illumination_variation, 0.06, inRange(0, 1), "1", "Amplitude of the slow illumination change, fraction of gain")  \
+    X(double, illumination_period_s, 9.0, above(0), "s", "Period of the slow illumination change")                         \
+    X(double, illumination_flicker, 0.01, atLeast(0), "1", "Frame-to-frame random gain change, standard deviation")          \
+    X(double, blur_sigma, 0.6, atLeast(0), "px", "Optical blur before the noise")                                            \
+    X(double, gripper_lag_s, 0.0, atLeast(0), "s", "Latency of the gripper pose the arm reports")                            \
+    X(double, gripper_noise_m, 0.0, atLeast(0), "m", "Standard deviation of the noise on the reported gripper position")      \
+    X(int, fail_after_frames, 0, atLeast(0), "frames", "Fault injection: the camera stops delivering after this many frames (0: never)")
 
 struct SimParams {
     HEFT_SIM_PARAMS(HEFT_PARAM_FIELD)
     void bind(ParamSet& set, const std::string& prefix = "sim.");
+    void validate() const;  // throws heft::Error
 };
 
 }  // namespace heft::hw::sim

@@ -14,6 +14,12 @@ namespace heft::hw::sim {
 void SimParams::bind(ParamSet& set, const std::string& prefix) {
     auto& params = *this;
     HEFT_SIM_PARAMS(HEFT_PARAM_BIND)
+    set.addGroupRule(prefix, [this] { validate(); });
+}
+
+void SimParams::validate() const {
+    const std::string prefix = "sim.";
+    HEFT_SIM_PARAMS(HEFT_PARAM_CHECK)
 }
 
 namespace {
@@ -105,12 +111,7 @@ Eigen::Matrix3d yawAxes(double yaw_deg) {
 
 SimRig::SimRig(SceneDescription scene, SimParams params, std::shared_ptr<const TextureSet> textures)
     : scene_(std::move(scene)), params_(std::move(params)), textures_(std::move(textures)), renderer_(*textures_) {
-    if (params_.object != "cube" && params_.object != "can" && params_.object != "none")
-        throw Error("sim.object must be cube, can or none, got '" + params_.object + "'");
-    if (params_.width < 64 || params_.height < 48) throw Error("sim.width/sim.height are too small");
-    if (params_.focal_px <= 0 || params_.baseline_m <= 0 || params_.frame_rate_hz <= 0)
-        throw Error("sim.focal_px, sim.baseline_m and sim.frame_rate_hz must be positive");
-    if (params_.object_index < 0) throw Error("sim.object_index must not be negative");
+    params_.validate();
     cv::Size size(params_.width, params_.height);
     double cx = (size.width - 1) / 2.0, cy = (size.height - 1) / 2.0;
     left_ = PinholeCamera::lookAt(scene_.cameraPosition, scene_.cameraLookAt, params_.focal_px, params_.focal_px, cx,

@@ -36,6 +36,7 @@ public:
     const std::vector<Surface>* surfaces() const override { return &surfaces_; }
 
     SimArm& arm() { return *arm_; }
+    const SimArm& arm() const { return *arm_; }
     const SceneDescription& scene() const { return scene_; }
     const SimParams& params() const { return params_; }
     // The paper's square path at the configured speed (what `heft demo` and sim-record run).

@@ -20,4 +20,16 @@ SessionSetup sessionSetupFor(SimRig& rig, const MotionCommand& motion, SessionKi
     return setup;
 }
 
+RecordingMeta recordingMetaFor(const StereoSource& source, const SimRig* rig) {
+    RecordingMeta meta;
+    meta.description = source.description();
+    meta.frameRate_hz = source.frameRate_hz();
+    if (rig) {
+        meta.R_cw = rig->leftCamera().R_cw, meta.t_cw = rig->leftCamera().t_cw;
+        meta.armSpeed_mps = rig->defaultMotion().speed_mps;
+        meta.workspace = rig->arm().limits().workspace_m;
+    }
+    return meta;
+}
+
 }  // namespace heft::hw::sim

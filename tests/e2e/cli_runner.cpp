@@ -56,6 +56,27 @@ CliResult runHeftInterrupted(const std::vector<std::string>& args, double second
     return runShell(dir, cmd);
 }
 
+CliResult runHeftKilledAfter(const std::vector<std::string>& args, const std::string& text, int count,
+                             const std::string& signal) {
+    auto dir = scratch("cli");
+    std::string err = quote((dir / "err").string());
+    // Polls stderr: the kill follows the count-th line holding `text` by at most a poll interval,
+    // however loaded the machine (a delay in seconds would land at a different moment under load).
+    std::string cmd = "sh -c " + quote("(exec " + heftCommand(args, dir) + ") & p=$!; " +
+                                       "while kill -0 $p 2>/dev/null && [ \"$(grep -c -F " + quote(text) + " " + err +
+                                       " 2>/dev/null)\" -lt " + std::to_string(count) + " ]; do sleep 0.01; done; " +
+                                       "kill -" + signal + " $p 2>/dev/null; wait $p");
+    return runShell(dir, cmd);
+}
+
+CliResult runInXvfb(const std::string& screen, const std::vector<std::string>& args,
+                    const std::filesystem::path& configHome) {
+    auto dir = scratch("cli");
+    std::string cmd = "XDG_CONFIG_HOME=" + quote(configHome.string()) + " " + quote(HEFT_WITH_XVFB) + " " + quote(screen) +
+                      " " + heftCommand(args, dir);
+    return runShell(dir, cmd);
+}
+
 nlohmann::json readJson(const std::filesystem::path& p) {
     std::ifstream in(p);
     return nlohmann::json::parse(in);

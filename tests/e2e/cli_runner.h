@@ -17,6 +17,13 @@ struct CliResult {
 CliResult runHeft(const std::vector<std::string>& args);
 // Starts heft, sends it a signal (INT, KILL, ...) after `seconds`, and waits for it to end.
 CliResult runHeftInterrupted(const std::vector<std::string>& args, double seconds, const std::string& signal = "INT");
+// Starts heft and sends it a signal once its stderr holds `count` lines containing `text` (a
+// progress line), or when it ends by itself first.
+CliResult runHeftKilledAfter(const std::vector<std::string>& args, const std::string& text, int count,
+                             const std::string& signal = "KILL");
+// Runs `heft ARGS` in a fresh Xvfb screen ("1280x800") with its settings under configHome.
+CliResult runInXvfb(const std::string& screen, const std::vector<std::string>& args,
+                    const std::filesystem::path& configHome);
 nlohmann::json readJson(const std::filesystem::path& p);
 std::filesystem::path scratch(const std::string& name);
 std::filesystem::path shared(const std::string& relative);

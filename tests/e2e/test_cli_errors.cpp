@@ -43,7 +43,7 @@ TEST(CliErrors, LeftAndRightOfDifferentSizes) {
     HEFT_SKIP_WITHOUT("stereo/middlebury-motorcycle/im1.png");
     EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", (rec / "calib.yml").string(), "--left",
                            (rec / "left/000000.png").string(), "--right",
-                           shared("stereo/middlebury-motorcycle/im1.png").string(), "--json", "/tmp/x.json"}),
+                           shared("stereo/middlebury-motorcycle/im1.png").string(), "--json", (scratch("unused") / "x.json").string()}),
                   "differs"));
 }
 
@@ -52,7 +52,7 @@ TEST(CliErrors, MalformedOrUnrectifiableCalibration) {
     auto bad = rec.parent_path() / "bad.yml";
     std::ofstream(bad) << "%YAML:1.0\nM1: [1, 2\n";
     std::string l = (rec / "left/000000.png").string(), r = (rec / "right/000000.png").string();
-    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", bad.string(), "--left", l, "--right", r, "--json", "/tmp/x.json"}),
+    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", bad.string(), "--left", l, "--right", r, "--json", (scratch("unused") / "x.json").string()}),
                   bad.string()));
     auto vertical = rec.parent_path() / "vertical.yml";
     std::ofstream(vertical) << "%YAML:1.0\nimage_width: 640\nimage_height: 480\n"
@@ -61,9 +61,9 @@ TEST(CliErrors, MalformedOrUnrectifiableCalibration) {
                                "R: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n"
                                "T: !!opencv-matrix\n  rows: 3\n  cols: 1\n  dt: d\n  data: [0, -0.12, 0]\n";
     EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", vertical.string(), "--left", l, "--right", r, "--json",
-                           "/tmp/x.json"}),
+                           (scratch("unused") / "x.json").string()}),
                   "vertical"));
-    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", "/no/calib.yml", "--left", l, "--right", r, "--json", "/tmp/x.json"}),
+    EXPECT_TRUE(refused(runHeft({"stereo-match", "--calib", "/no/calib.yml", "--left", l, "--right", r, "--json", (scratch("unused") / "x.json").string()}),
                   "/no/calib.yml"));
 }
 
@@ -72,7 +72,7 @@ TEST(CliErrors, RecordingWithMissingFrames) {
     fs::remove(rec / "left/000001.png");
     EXPECT_TRUE(refused(runHeft({"stereo-eval", "--recording", rec.string(), "--json", (rec.parent_path() / "e.json").string()}),
                   "left/000001.png"));
-    EXPECT_TRUE(refused(runHeft({"stereo-eval", "--recording", "/no/recording", "--json", "/tmp/x.json"}), "/no/recording"));
+    EXPECT_TRUE(refused(runHeft({"stereo-eval", "--recording", "/no/recording", "--json", (scratch("unused") / "x.json").string()}), "/no/recording"));
 }
 
 TEST(CliErrors, BadOptionsAndParameters) {

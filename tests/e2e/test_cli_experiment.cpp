@@ -65,9 +65,9 @@ TEST(CliExperiment, Table3RefinementRemovesTheMarker) {
 }
 
 TEST(CliExperiment, BadArgumentsAreRefused) {
-    auto r = runHeft({"experiment", "table3", "--objects", "1", "--json", "/tmp/x.json"});
+    auto r = runHeft({"experiment", "table3", "--objects", "1", "--json", (scratch("unused") / "x.json").string()});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("at least 2"), std::string::npos);
-    auto none = runHeft({"experiment", "--json", "/tmp/x.json"});
+    auto none = runHeft({"experiment", "--json", (scratch("unused") / "x.json").string()});
     EXPECT_EQ(none.exitCode, 2);
 }

@@ -60,7 +60,9 @@ TEST(CliRecognizeEval, MuseumSubsetIsFoundWithoutFalseDetections) {
         EXPECT_TRUE(fs::exists(dir / "draw" / (im["image"].get<std::string>() + ".jpg")));
         for (const auto& d : im["detections"]) {
             EXPECT_EQ(d["corners"].size(), 4u);
-            if (d["verdict"] == "correct") EXPECT_GE(d["iou"].get<double>(), 0.5);
+            if (d["verdict"] == "correct") {
+                EXPECT_GE(d["iou"].get<double>(), 0.5);
+            }
         }
     }
     EXPECT_TRUE(j["timings_ms"].contains("index"));

@@ -63,7 +63,7 @@ std::string rawCalibration(int width, int height, double f, const std::string& R
 
 TEST(CliRobustness, StrayArgumentsNegativeCountsAndBadPortsAreRefused) {
     EXPECT_TRUE(refused(runHeft({"params", "extra"}), "unexpected argument 'extra'"));
-    EXPECT_TRUE(refused(runHeft({"sim-record", "--frames", "-1", "--out", "/tmp/never"}), "--frames"));
+    EXPECT_TRUE(refused(runHeft({"sim-record", "--frames", "-1", "--out", (scratch("unused") / "never").string()}), "--frames"));
     EXPECT_TRUE(refused(runHeft({"arm-server", "--port", "70000"}), "--port"));
     EXPECT_TRUE(refused(runHeft({"arm-server", "--port", "-1"}), "--port"));
 }

@@ -166,19 +166,19 @@ TEST(CliTeach, ASessionCancelledHalfWayKeepsTheDatabaseValid) {
 TEST(CliTeach, KilledAtRandomMomentsNeverCorruptsTheDatabase) {
     auto db = copyOf(trainedArm(), "teach-kill");
     std::mt19937 rng(20111207u);
-    // From before the first frame to well into the session (a loaded machine needs seconds for the
-    // first snapshot).
-    std::uniform_real_distribution<double> delay(0.3, 8.0);
+    // After a random number of processed frames (a progress line each), from the first frame to
+    // the last of 8 snapshots at 5 frames each: the moment depends on the session, not on the load.
+    std::uniform_int_distribution<int> framesBeforeKill(1, 41);
     std::map<std::string, int64_t> committed;
     int64_t total = 0;
     for (int run = 0; run < 20; ++run) {
         std::string name = "obj" + std::to_string(run);
-        double after = delay(rng);
-        auto r = runHeftInterrupted({"teach", "--source", "sim", "--object", name, "--db", db.string(), "--snapshots",
+        int after = framesBeforeKill(rng);
+        auto r = runHeftKilledAfter({"teach", "--source", "sim", "--object", name, "--db", db.string(), "--snapshots",
                                      "8", "--set", "sim.object_index=" + std::to_string(run % 10)},
-                                    after, "KILL");
+                                    ": frame ", after, "KILL");
         auto check = runHeft({"db", "check", db.string()});
-        ASSERT_EQ(check.exitCode, 0) << "after a kill at " << after << " s: " << check.out << check.err;
+        ASSERT_EQ(check.exitCode, 0) << "after a kill at frame " << after << ": " << check.out << check.err;
         auto info = dbInfo(db);
         for (const auto& [object, snapshots] : committed)
             EXPECT_EQ(objectSnapshots(info, object), snapshots) << object << " lost snapshots at run " << run;
@@ -191,10 +191,10 @@ TEST(CliTeach, KilledAtRandomMomentsNeverCorruptsTheDatabase) {
 }
 
 TEST(CliTeach, UnknownSourceOrExperimentIsAClearError) {
-    auto r = runHeft({"train-arm", "--source", "firewire", "--db", "/tmp/x.heftdb"});
+    auto r = runHeft({"train-arm", "--source", "firewire", "--db", (scratch("unused") / "x.heftdb").string()});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("firewire"), std::string::npos);
-    auto e = runHeft({"experiment", "table9", "--json", "/tmp/x.json"});
+    auto e = runHeft({"experiment", "table9", "--json", (scratch("unused") / "x.json").string()});
     EXPECT_EQ(e.exitCode, 2);
     EXPECT_NE(e.err.find("table9"), std::string::npos);
 }

@@ -50,3 +50,86 @@ TEST(Params, BadValuesAreRefusedWithTheirName) {
     EXPECT_THROW(s.registry().setAssignment("novalue"), Error);
     EXPECT_DOUBLE_EQ(s.stereo.descriptor_threshold, 300.0);  // unchanged by the failures
 }
+
+TEST(Params, ValuesOutsideTheirLimitsOrChoicesAreRefusedAndTheOldValueKept) {
+    heft::hw::Settings s;
+    auto refused = [&](const std::string& name, const std::string& value, const std::string& says) {
+        std::string before = s.registry().get(name);
+        try {
+            s.registry().set(name, value);
+            ADD_FAILURE() << name << "=" << value << " accepted";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+        }
+        EXPECT_EQ(s.registry().get(name), before) << name;
+    };
+    refused("recog.size_check", "bogus", "one of candidates, match, off");
+    refused("sim.object", "banana", "one of cube, can, none");
+    refused("sim.width", "-5", "in [64, 16384]");
+    refused("refine.ratio", "5", "in (0, 1]");
+    refused("recog.ratio", "0", "in (0, 1]");
+    refused("snapshot.interval_frames", "0", "at least 1");
+    refused("sift.max_image_side", "10", "0 or at least 64");
+    s.registry().set("sift.max_image_side", "0");  // 0: off, allowed outside the range
+    EXPECT_EQ(s.sift.max_image_side, 0);
+    // A rule between two parameters of a group: the change that breaks it is refused and undone.
+    refused("stereo.min_disparity_px", "300", "stereo.max_disparity_px must exceed");
+    refused("driver.acceleration_mps2", "0.9", "driver.acceleration_mps2 must be at most");
+}
+
+TEST(Params, AssignmentsTogetherAreCheckedAfterAllOfThemAndAppliedAllOrNothing) {
+    heft::hw::Settings s;
+    // In this order the first alone would break max > min; together they are valid.
+    s.registry().setAssignments({"stereo.min_disparity_px=300", "stereo.max_disparity_px=400"});
+    EXPECT_DOUBLE_EQ(s.stereo.min_disparity_px, 300);
+    EXPECT_DOUBLE_EQ(s.stereo.max_disparity_px, 400);
+    EXPECT_THROW(s.registry().setAssignments({"sim.width=320", "recog.size_check=bogus"}), Error);
+    EXPECT_EQ(s.sim.width, 640);  // nothing of a refused batch is kept
+}
+
+TEST(Params, ValidateAllSeesValuesChangedBehindTheRegistrysBack) {
+    heft::hw::Settings s;
+    EXPECT_NO_THROW(s.validate());
+    s.recog.size_check = "bogus";
+    EXPECT_THROW(s.validate(), Error);
+    s.recog.size_check = "match";
+    s.driver.workspace_min_x_m = 1.0;  // above its maximum
+    EXPECT_THROW(s.validate(), Error);
+}
+
+TEST(Params, EveryDefaultLiesInsideItsOwnLimits) {
+    heft::hw::Settings s;
+    for (const auto& p : s.registry().list()) {
+        if (p.type == "real" || p.type == "integer") EXPECT_TRUE(p.limits.allows(std::stod(p.defaultValue))) << p.name;
+        if (p.type == "text") EXPECT_TRUE(p.limits.allows(p.defaultValue)) << p.name;
+    }
+}
+
+TEST(Params, ValuesRoundTripThroughJsonExactly) {
+    heft::hw::Settings a, b;
+    a.registry().setAssignments({"motion.path_threshold_m=0.0096000000000000001", "sim.seed=7", "stereo.mode=improved",
+                                 "tracker.position_tolerance_m=0.123456789012345"});
+    b.registry().setFromJson(a.json(), "a's parameters");
+    EXPECT_EQ(b.json(), a.json());
+    EXPECT_DOUBLE_EQ(b.tracker.position_tolerance_m, 0.123456789012345);
+    EXPECT_EQ(b.stereo.mode, "improved");
+    // A bad file changes nothing and names itself and the parameter.
+    try {
+        b.registry().setFromJson(R"({"sim.seed": "3", "recog.size_check": "bogus"})", "old.json");
+        FAIL();
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("old.json"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("recog.size_check"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(b.sim.seed, 7);
+    EXPECT_THROW(b.registry().setFromJson("[1, 2]", "x.json"), Error);
+}
+
+TEST(Params, RenamedParametersAreFoundUnderTheirOldNames) {
+    heft::hw::Settings s;
+    s.registry().addRename("stereo.descriptor_gate", "stereo.descriptor_threshold");
+    s.registry().set("stereo.descriptor_gate", "280");
+    EXPECT_DOUBLE_EQ(s.stereo.descriptor_threshold, 280);
+    EXPECT_EQ(s.registry().currentName("stereo.descriptor_gate"), "stereo.descriptor_threshold");
+}

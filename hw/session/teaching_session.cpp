@@ -1,0 +1,270 @@
+#include "hw/session/teaching_session.h"
+
+#include "core/db/object_database.h"
+#include "core/eval/scorer.h"
+#include "core/teach/engine_runner.h"
+#include "hw/recording.h"
+#include "hw/sim/sim_rig.h"
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <thread>
+
+namespace heft::hw {
+
+namespace {
+constexpr const char* kRecordingPrefix = "recording:";
+// Frames queued between the source and the engine: enough to hide the source's jitter, few
+// enough that a stop takes effect within a few frames.
+constexpr size_t kQueuedFrames = 4;
+
+db::SessionKind databaseKind(SessionKind k) {
+    return k == SessionKind::ArmTraining ? db::SessionKind::ArmTraining : db::SessionKind::ObjectTeaching;
+}
+
+// The engine's view of a recording: calibration, frame rate, commanded speed, workspace, camera pose.
+SessionSetup recordingSetup(const RecordingSource& rec, SessionKind kind, std::shared_ptr<const ArmDatabase> arm) {
+    const RecordingMeta& m = rec.meta();
+    SessionSetup setup;
+    setup.kind = kind;
+    setup.calibration = rec.calibration();
+    setup.frameRate_hz = m.frameRate_hz;
+    setup.commandedSpeed_mps = m.armSpeed_mps;
+    setup.workspace = m.workspace;
+    setup.worldFromCamera = worldFromCamera(m.R_cw, m.t_cw);
+    setup.armDatabase = std::move(arm);
+    return setup;
+}
+}  // namespace
+
+std::string simSourceDescription(const sim::SimParams& sim) {
+    return "sim (seed " + std::to_string(sim.seed) + ", object " + sim.object + " #" + std::to_string(sim.object_index) +
+           (sim.textures.empty() ? std::string() : ", textures " + sim.textures) + ")";
+}
+
+TeachingSession::TeachingSession(const Settings& settings, TeachingRequest request)
+    : settings_(settings), request_(std::move(request)) {
+    settings_.validate();
+    if (request_.maxSnapshots < 0) throw Error("the number of snapshots must not be negative (0: the whole motion)");
+    const std::string& source = request_.source;
+    if (source == "sim") {
+        sim_ = request_.sim.value_or(settings_.sim);
+        if (request_.kind == SessionKind::ArmTraining)
+            sim_.object = "none", sim_.distractor = false, sim_.marker = false;
+        else if (sim_.object == "none")
+            throw Error("sim.object is none: the gripper must hold an object to teach it");
+        if (!request_.nativeRate)
+            sim_.frame_rate_hz = sim::frameRateForSnapshots(sim_, sim::kSnapshotsPerPath, settings_.snapshot.interval_frames);
+        sim_.validate();
+        rig_ = sim::makeSimRig(sim_, request_.textures);
+        sourceDescription_ = simSourceDescription(sim_);
+    } else if (source.rfind(kRecordingPrefix, 0) == 0) {
+        std::string dir = source.substr(std::char_traits<char>::length(kRecordingPrefix));
+        if (dir.empty()) throw Error("--source recording: needs a folder (recording:DIR)");
+        recording_ = std::make_unique<RecordingSource>(dir);  // a bad folder fails before the database is touched
+        sourceDescription_ = source;
+    } else {
+        throw Error("source " + source +
+                    ": a teaching session needs the arm's states with its frames: 'sim' or 'recording:DIR' "
+                    "(a live arm and camera record first with `heft record`)");
+    }
+    if (request_.kind == SessionKind::ObjectTeaching && request_.object.empty() && request_.progressLabel.empty())
+        request_.progressLabel = "teach";
+}
+
+TeachingSession::~TeachingSession() = default;
+
+int TeachingSession::plannedSnapshots() const {
+    return request_.maxSnapshots > 0 ? request_.maxSnapshots : sim::kSnapshotsPerPath;
+}
+
+SessionOutcome TeachingSession::run(const SessionHooks& hooks) { return runFeed(hooks, {}); }
+
+void TeachingSession::checkDatabase(db::ObjectDatabase& database) const {
+    if (request_.kind != SessionKind::ObjectTeaching) return;
+    if (request_.object.empty()) throw Error("name the object to teach");
+    if (database.taught(request_.object) && !request_.replace)
+        throw Error(database.path() + " already holds an object named '" + request_.object + "' (--replace re-teaches it)");
+}
+
+SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const SessionHooks& hooks) {
+    checkDatabase(database);
+    if (request_.kind == SessionKind::ObjectTeaching) {
+        std::optional<ArmFeatures> features = database.armFeatures();
+        if (!features)
+            throw Error(database.path() + " holds no arm feature database: train the arm first (`heft train-arm --db " +
+                        database.path() + "`)");
+        request_.arm = std::make_shared<const ArmDatabase>(*features, settings_.arm);
+    }
+    int64_t session = database.beginSession(databaseKind(request_.kind),
+                                            request_.kind == SessionKind::ObjectTeaching ? request_.object : std::string(),
+                                            sourceDescription_, settings_.json());
+    SessionOutcome out = runFeed(hooks, [&](const Snapshot& s) { database.addSnapshot(session, s); });
+    out.sessionId = session;
+    if (request_.kind == SessionKind::ArmTraining) {
+        ArmFeatures arm = armFeaturesFrom(out.snapshots, out.source);
+        if (arm.descriptors.empty())
+            throw Error("the training session found no moving arm features; the arm database is unchanged");
+        out.armFeatures = arm.descriptors.rows;
+        database.endSession(session, out.frames, out.frameRate_hz, false);
+    } else {
+        // The new session replaces the object's earlier ones (replace, or sessions interrupted).
+        database.endSession(session, out.frames, out.frameRate_hz, true);
+        out.objectsInDatabase = database.objects().size();
+        if (settings_.refine.enabled && out.objectsInDatabase > 1) {
+            // Cross-object refinement over everything the database holds, this object included.
+            std::vector<TaughtObject> all = database.taughtObjects();
+            out.refinement = refineAcrossObjects(all, settings_.refine);
+            database.updateLabels(all);
+        }
+    }
+    return out;
+}
+
+SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store) {
+    if (!rig_ && !recording_) throw Error("a teaching session runs once");
+    StereoSource& src = rig_ ? static_cast<StereoSource&>(*rig_) : *recording_;
+    MotionCommand motion;
+    SessionSetup setup;
+    if (rig_) {
+        motion = rig_->defaultMotion();
+        rig_->arm().execute(motion);
+        setup = sim::sessionSetupFor(*rig_, motion, request_.kind, request_.arm);
+    } else {
+        setup = recordingSetup(*recording_, request_.kind, request_.arm);
+    }
+    const bool scoreWithTruth = request_.scoreWithTruth && (rig_ || recording_->hasGroundTruth());
+    TeachingEngine engine(settings_.teach(), setup);
+    const int planned = plannedSnapshots();
+    const int maxSnapshots = request_.maxSnapshots;
+
+    SessionOutcome out;
+    out.source = src.description();
+    out.armSpeed_mps = engine.armSpeed_mps();
+    out.frameRate_hz = setup.frameRate_hz;
+    std::mutex mutex;
+    std::map<int64_t, GroundTruth> truthOf;  // frames queued but not yet processed
+    std::map<int64_t, StereoFrame> frameOf;  // the same, for an observer (images are shared, not copied)
+    std::vector<Surface> surfaces = src.surfaces() ? *src.surfaces() : std::vector<Surface>{};
+    out.surfaces = surfaces;
+    StageTimings sum;
+    int64_t processed = 0;
+    std::atomic<size_t> snapshotsTaken{0};
+    std::string sinkError;  // guarded by mutex
+    auto listener = [&](std::shared_ptr<const FrameResult> r) {
+        std::unique_lock lock(mutex);
+        ++processed;
+        sum.sift_ms += r->timings.sift_ms, sum.match_ms += r->timings.match_ms, sum.track_ms += r->timings.track_ms;
+        sum.snapshot_ms += r->timings.snapshot_ms, sum.total_ms += r->timings.total_ms;
+        if (r->snapshot && (maxSnapshots == 0 || snapshotsTaken < size_t(maxSnapshots))) {
+            ++snapshotsTaken;
+            out.snapshots.push_back(*r->snapshot);
+            if (store && sinkError.empty()) {
+                try {
+                    store(*r->snapshot);
+                } catch (const std::exception& e) {
+                    sinkError = e.what();
+                }
+            }
+            if (scoreWithTruth) {
+                std::vector<cv::Point2f> pts;
+                for (const auto& f : r->snapshot->features) pts.push_back(f.feature.left.pt);
+                const GroundTruth& gt = truthOf.at(r->frame);
+                out.truth.push_back(eval::Scorer::classesAt(gt, surfaces, pts));
+                std::vector<uint16_t> ids;
+                for (auto p : pts) ids.push_back(eval::Scorer::surfaceAt(gt, p));
+                out.truthSurface.push_back(std::move(ids));
+            }
+        }
+        truthOf.erase(truthOf.begin(), truthOf.upper_bound(r->frame));
+        std::optional<StereoFrame> frame;
+        if (hooks.onFrame) {
+            auto it = frameOf.find(r->frame);
+            if (it != frameOf.end()) frame = std::move(it->second);
+            frameOf.erase(frameOf.begin(), frameOf.upper_bound(r->frame));
+        }
+        size_t taken = out.snapshots.size();
+        if (hooks.progress) {
+            std::string line = request_.progressLabel + ": frame " + std::to_string(r->sessionFrame + 1) + ", " +
+                               std::to_string(r->stereoFeatures) + " stereo features, " +
+                               std::to_string(r->liveTrajectories) + " trajectories, " + std::to_string(taken) + " snapshots";
+            if (r->snapshot)
+                line += " (last: " + std::to_string(r->snapshot->count(FeatureLabel::Object)) + " object, " +
+                        std::to_string(r->snapshot->count(FeatureLabel::Arm)) + " arm)";
+            hooks.progress(line);
+        }
+        lock.unlock();
+        if (hooks.onFrame && frame)
+            hooks.onFrame(SessionFrame{*frame, *r, taken, planned, rig_.get(), motion.speed_mps});
+    };
+
+    auto stopMessage = [&] {
+        return "stopped after " + std::to_string(out.frames) + " frames and " + std::to_string(snapshotsTaken.load()) +
+               " snapshots" + (store ? " (those stored stay stored; the session is marked incomplete)" : "");
+    };
+    auto t0 = std::chrono::steady_clock::now();
+    {
+        EngineRunner runner(engine, kQueuedFrames, listener);
+        try {
+            bool first = true;
+            auto enough = [&] { return maxSnapshots > 0 && snapshotsTaken >= size_t(maxSnapshots); };
+            int64_t framesNeeded = maxSnapshots > 0 ? int64_t(maxSnapshots) * settings_.snapshot.interval_frames + 1 : 0;
+            while ((first || !rig_ || rig_->arm().busy()) && !enough() && (framesNeeded == 0 || out.frames < framesNeeded)) {
+                first = false;
+                {
+                    std::lock_guard lock(mutex);
+                    if (!sinkError.empty()) throw Error("storing a snapshot failed: " + sinkError);
+                }
+                if (hooks.stopRequested && hooks.stopRequested()) throw SessionStopped(stopMessage());
+                if (hooks.paused && hooks.paused()) {
+                    runner.pause();  // the queued frames wait too: nothing moves after the frame in progress
+                    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+                    continue;
+                }
+                if (runner.paused()) runner.resume();
+                auto frame = src.next();
+                if (!frame) {
+                    if (rig_) throw Error("the source ended before the arm finished its motion");
+                    break;  // a recording ends where it ends
+                }
+                {
+                    std::lock_guard lock(mutex);
+                    if (scoreWithTruth) truthOf.emplace(frame->index, *src.groundTruth());
+                    if (hooks.onFrame) frameOf.emplace(frame->index, *frame);
+                }
+                if (!runner.push(std::move(*frame))) break;  // the engine failed: wait() says why
+                ++out.frames;
+            }
+        } catch (const SessionStopped&) {
+            runner.cancel();
+            runner.wait();
+            if (rig_) rig_->arm().stop();
+            throw SessionStopped(stopMessage());
+        } catch (const Error& e) {
+            runner.cancel();
+            runner.wait();
+            if (rig_) rig_->arm().stop();
+            throw Error(std::string(e.what()) + "; " + std::to_string(out.snapshots.size()) + " snapshots were taken" +
+                        (store ? " (those stored stay stored; the session is marked incomplete)"
+                               : " and discarded, nothing was stored"));
+        }
+        runner.finish();
+        runner.wait();
+        if (!sinkError.empty()) throw Error("storing a snapshot failed: " + sinkError);
+    }
+    rig_.reset(), recording_.reset();  // one run per session
+    if (maxSnapshots > 0 && out.snapshots.size() > size_t(maxSnapshots)) {
+        out.snapshots.resize(size_t(maxSnapshots));
+        if (!out.truth.empty()) out.truth.resize(size_t(maxSnapshots)), out.truthSurface.resize(size_t(maxSnapshots));
+    }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (processed > 0) {
+        double n = double(processed);
+        out.meanTimings = {sum.sift_ms / n, sum.match_ms / n, sum.track_ms / n, sum.snapshot_ms / n, sum.total_ms / n};
+    }
+    return out;
+}
+
+}  // namespace heft::hw

@@ -1,0 +1,122 @@
+#pragma once
+// One teaching session — arm training or object teaching — for every front end: `heft train-arm`,
+// `heft teach`, `heft experiment` and the window all run this type. It owns the rules a session
+// follows wherever it is started from:
+// - arm training shows the arm alone: no held object, no distractor, no marker on the simulated
+//   rig (in Table 3 the marker is what the arm database has never seen);
+// - everything is validated (parameters, source, database preconditions) before anything is
+//   written; a database session begins with the parameters it really runs with;
+// - snapshots are stored as they are taken (one transaction each: a killed session keeps what it
+//   committed), the session ends complete only when the motion finished, and refinement across
+//   objects runs when refine.enabled.
+// The source runs on the caller's thread, the engine on its own (core/teach/engine_runner.h).
+#include "core/error.h"
+#include "core/eval/feature_counts.h"
+#include "core/teach/refiner.h"
+#include "core/teach/teaching_engine.h"
+#include "hw/settings.h"
+#include "hw/sim/sim_session.h"
+#include "hw/sim/texture_set.h"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace heft::db { class ObjectDatabase; }
+
+namespace heft::hw {
+
+class RecordingSource;
+
+struct TeachingRequest {
+    SessionKind kind = SessionKind::ObjectTeaching;
+    std::string object;          // object teaching into a database: the object's name
+    std::string source = "sim";  // "sim" (the simulated rig) or "recording:DIR" (a recorded session)
+    std::optional<sim::SimParams> sim;  // the rig, when not the settings' (experiments vary the object)
+    int maxSnapshots = 0;        // stop after this many snapshots (0: at the end of the motion)
+    bool nativeRate = false;     // keep sim.frame_rate_hz instead of the paper's 18 snapshots per square
+    bool scoreWithTruth = false; // label each snapshot feature with the source's ground truth (evaluation)
+    bool replace = false;        // runInto: re-teach an object the database already holds
+    std::shared_ptr<const ArmDatabase> arm;  // run(): object sessions (runInto reads the database's)
+    std::shared_ptr<const sim::TextureSet> textures;  // loaded once for many sessions (optional)
+    std::string progressLabel;   // the start of each progress line
+};
+
+// One processed frame, as an observer sees it (on the engine's thread).
+struct SessionFrame {
+    const StereoFrame& frame;         // its images and arm state
+    const FrameResult& result;        // features, trajectories, the snapshot when one was taken
+    size_t snapshots = 0;             // taken so far
+    int plannedSnapshots = 0;
+    const sim::SimRig* rig = nullptr; // the simulated rig, when that is the source
+    double commandedSpeed_mps = 0;
+};
+
+struct SessionHooks {
+    std::function<void(const SessionFrame&)> onFrame;  // engine thread; must not block for long
+    std::function<void(const std::string&)> progress;  // one line per frame
+    std::function<bool()> stopRequested;  // polled between frames: the session stops (SessionStopped)
+    std::function<bool()> paused;         // while true no frames are taken (the simulated arm holds too)
+};
+
+// A session stopped on request; what was stored stays stored, marked incomplete.
+struct SessionStopped : Error {
+    using Error::Error;
+};
+
+struct SessionOutcome {
+    std::vector<Snapshot> snapshots;
+    std::vector<std::vector<SurfaceClass>> truth;      // per snapshot, per feature (when scored)
+    std::vector<std::vector<uint16_t>> truthSurface;   // the surface ids behind `truth`
+    std::vector<Surface> surfaces;
+    int64_t frames = 0;
+    double seconds = 0;
+    double armSpeed_mps = 0, frameRate_hz = 0;
+    StageTimings meanTimings;
+    std::string source;
+    // runInto only:
+    int64_t sessionId = 0;
+    int armFeatures = 0;                       // arm training: features of the new arm database
+    std::optional<RefineReport> refinement;    // object teaching with refine.enabled
+    size_t objectsInDatabase = 0;
+};
+
+class TeachingSession {
+public:
+    // Checks the settings, the request and the source (a recording's folder opens, the rig's
+    // scene loads); throws heft::Error naming what is wrong, before anything is written.
+    TeachingSession(const Settings& settings, TeachingRequest request);
+    ~TeachingSession();
+    TeachingSession(const TeachingSession&) = delete;
+    TeachingSession& operator=(const TeachingSession&) = delete;
+
+    // Runs to the end of the motion (or maxSnapshots) and returns the snapshots (experiments).
+    // Throws SessionStopped when stopped, heft::Error when the source or the engine fails.
+    SessionOutcome run(const SessionHooks& hooks = {});
+    // The same, stored into `database` as it runs (see the header comment). An object session
+    // needs the database's arm feature database; a taught object needs request.replace.
+    SessionOutcome runInto(db::ObjectDatabase& database, const SessionHooks& hooks = {});
+
+    const TeachingRequest& request() const { return request_; }
+    // The source as the session records it ("sim (seed 1, object cube #0)", a recording's folder).
+    const std::string& sourceDescription() const { return sourceDescription_; }
+    int plannedSnapshots() const;
+
+private:
+    SessionOutcome runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store);
+    void checkDatabase(db::ObjectDatabase& database) const;
+
+    const Settings& settings_;
+    TeachingRequest request_;
+    sim::SimParams sim_;  // the rig's parameters for this session (arm training: the arm alone)
+    std::unique_ptr<sim::SimRig> rig_;
+    std::unique_ptr<RecordingSource> recording_;
+    std::string sourceDescription_;
+};
+
+// The source description of a session on the simulated rig with these parameters.
+std::string simSourceDescription(const sim::SimParams& sim);
+
+}  // namespace heft::hw
