@@ -21,7 +21,23 @@ if(HEFT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+option(HEFT_TSAN "Build with ThreadSanitizer (the tsan preset)" OFF)
+if(HEFT_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# CI turns warnings into errors, so a new one cannot land unnoticed.
+option(HEFT_WERROR "Treat compiler warnings as errors" OFF)
+if(HEFT_WERROR)
+  add_compile_options(-Werror)
+  # GCC 12's flow-based warnings report false positives inside libstdc++ and Eigen at -O3
+  # (GCC bugs 105329, 105651, 107138): they stay warnings, not errors.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-error=restrict -Wno-error=maybe-uninitialized -Wno-error=array-bounds
+                        -Wno-error=stringop-overflow -Wno-error=stringop-overread)
+  endif()
+endif()
 
 # Explicit OpenCV components: a bare find_package(OpenCV) fails together with VTK (opencv_viz).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d flann imgcodecs videoio)

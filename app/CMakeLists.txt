@@ -26,6 +26,7 @@ add_executable(heft
   cmd_extract.cpp
   experiment_rgbd.cpp
   cli_session.cpp
+  command_args.cpp
 )
 target_link_libraries(heft PRIVATE heft_ui heft_hw heft_rgbd heft_core nlohmann_json::nlohmann_json Qt6::Core VTK::CommonCore)
 add_dependencies(heft heft_git_revision)

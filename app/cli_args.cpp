@@ -11,7 +11,6 @@ namespace heft::app {
 
 Args::Args(int argc, char** argv, int first, std::set<std::string> valued, std::set<std::string> flags,
            size_t maxPositional) {
-    valued.insert("set");
     for (int i = first; i < argc; ++i) {
         std::string a = argv[i];
         if (a.rfind("--", 0) != 0) {

@@ -1,6 +1,7 @@
 // arm and arm-server: drive a real (or served simulated) arm through its driver from the command
 // line, with the driver's limits and watchdog, and Ctrl-C as an emergency stop.
 #include "app/arm_motion.h"
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/cli_session.h"
@@ -68,7 +69,7 @@ void printState(const ArmState& s) {
 }  // namespace
 
 int runArm(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"arm", "square", "centre", "waypoints", "speed", "timeout"}), {"state"});
+    Args args = argsFor("arm", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::unique_ptr<hw::Arm> arm = hw::connectArm(args.require("arm"), settings.driver);
@@ -106,7 +107,7 @@ int runArm(int argc, char** argv) {
 }
 
 int runArmServer(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"port", "bind"}), {});
+    Args args = argsFor("arm-server", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::string bind = args.get("bind", "127.0.0.1");  // loopback unless asked otherwise

@@ -1,4 +1,5 @@
 // heft calibrate: stereo calibration from chessboard pairs (an OpenCV image list or a folder).
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -12,7 +13,7 @@
 namespace heft::app {
 
 int runCalibrate(int argc, char** argv) {
-    Args args(argc, argv, 1, {"images", "board", "square", "out", "json", "ros", "max-rms"}, {});
+    Args args = argsFor("calibrate", argc, argv);
     ChessboardSpec board;
     std::string b = args.get("board", "9x6");
     if (std::sscanf(b.c_str(), "%dx%d", &board.innerCorners.width, &board.innerCorners.height) != 2 ||

@@ -1,5 +1,6 @@
 // heft compare: two (or more) object databases scored with the same recognizer on one labelled
 // test set, side by side (the numbers the GUI's comparison view draws).
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -49,7 +50,7 @@ void writeMatchesCsv(std::ostream& out, const std::vector<std::string>& names,
 }  // namespace
 
 int runCompare(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"db", "testset", "json", "csv", "matches"}), {"curve"});
+    Args args = argsFor("compare", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::vector<std::string> dbs = args.getAll("db");

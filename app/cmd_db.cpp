@@ -1,4 +1,5 @@
 // heft db info|check|export|import|merge|migrate|rename|delete: inspect and maintain object databases.
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -34,7 +35,7 @@ nlohmann::json infoJson(const db::DatabaseInfo& i, const std::string& path) {
 }
 
 int info(int argc, char** argv) {
-    Args args(argc, argv, 2, {"json"}, {}, 1);
+    Args args = argsFor("db", argc, argv, 2, 1);
     std::string path = onlyPositional(args, "info");
     ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
     db::DatabaseInfo i = database.info();
@@ -56,7 +57,7 @@ int info(int argc, char** argv) {
 }
 
 int check(int argc, char** argv) {
-    Args args(argc, argv, 2, {"json"}, {}, 1);
+    Args args = argsFor("db", argc, argv, 2, 1);
     std::string path = onlyPositional(args, "check");
     ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
     std::vector<std::string> problems = database.check();
@@ -73,7 +74,7 @@ int check(int argc, char** argv) {
 }
 
 int exportDb(int argc, char** argv) {
-    Args args(argc, argv, 2, {"json"}, {}, 1);
+    Args args = argsFor("db", argc, argv, 2, 1);
     std::string path = onlyPositional(args, "export");
     ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
     db::writeJson(database.contents(), args.require("json"));
@@ -82,7 +83,7 @@ int exportDb(int argc, char** argv) {
 }
 
 int importDb(int argc, char** argv) {
-    Args args(argc, argv, 2, {"json"}, {}, 1);
+    Args args = argsFor("db", argc, argv, 2, 1);
     std::string path = onlyPositional(args, "import");
     db::DatabaseContents c = db::readJson(args.require("json"));  // read and checked before the database is touched
     ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
@@ -97,7 +98,7 @@ int importDb(int argc, char** argv) {
 }
 
 int merge(int argc, char** argv) {
-    Args args(argc, argv, 2, {}, {}, SIZE_MAX);
+    Args args = argsFor("db", argc, argv, 2, SIZE_MAX);
     if (args.positional().size() < 2) throw Error("heft db merge DB SOURCE...: name the target and at least one source");
     std::string path = args.positional()[0];
     db::DatabaseContents all;
@@ -127,7 +128,7 @@ int merge(int argc, char** argv) {
 }
 
 int migrate(int argc, char** argv) {
-    Args args(argc, argv, 2, {}, {}, 1);
+    Args args = argsFor("db", argc, argv, 2, 1);
     std::string path = onlyPositional(args, "migrate");
     if (!std::filesystem::exists(path)) throw Error(path + ": no such database");
     ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
@@ -136,14 +137,14 @@ int migrate(int argc, char** argv) {
 }
 
 int rename(int argc, char** argv) {
-    Args args(argc, argv, 2, {"object", "to"}, {}, 1);
+    Args args = argsFor("db", argc, argv, 2, 1);
     ObjectDatabase database(onlyPositional(args, "rename"), ObjectDatabase::Access::ReadWrite);
     database.renameObject(args.require("object"), args.require("to"));
     return 0;
 }
 
 int remove(int argc, char** argv) {
-    Args args(argc, argv, 2, {"object"}, {}, 1);
+    Args args = argsFor("db", argc, argv, 2, 1);
     ObjectDatabase database(onlyPositional(args, "delete"), ObjectDatabase::Access::ReadWrite);
     database.deleteObject(args.require("object"));
     return 0;

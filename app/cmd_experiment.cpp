@@ -1,6 +1,7 @@
 // heft experiment table1|table2|table3: the evaluation of paper 1 (Tables 1-3) end to end on the
 // simulated rig: train the arm database, teach N objects along the square path, score every
 // snapshot feature against the simulator's ground truth, and print the table beside the paper's.
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/experiment_fig8.h"
@@ -113,8 +114,7 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
 }  // namespace
 
 int runExperiment(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"objects", "json", "snapshots", "features-csv", "scenes", "out", "occlusion"}),
-              {"native-rate"}, 1);
+    Args args = argsFor("experiment", argc, argv, 1, 1);
     if (args.positional().size() != 1)
         throw Error("name one experiment: table1, table2, table3, fig8, rgbd or radial-shapes");
     std::string table = args.positional()[0];

@@ -1,5 +1,6 @@
 // heft extract / extract-eval: table-top objects cut out of a point cloud (paper 2, III-A), and the
 // segmentation scored against the file's per-point ground truth (mOSD convention).
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -14,7 +15,7 @@ namespace {
 
 Extraction extractFrom(const Args& args, hw::Settings& settings, Cloud& cloud) {
     applySettings(settings, args);
-    if (args.has("method")) settings.extract.method = args.require("method");
+    if (args.has("method")) settings.registry().set("extract.method", args.require("method"));  // checked like --set
     cloud = loadPcd(args.require("cloud"));
     return extractTableTop(cloud, settings.extract);
 }
@@ -30,7 +31,7 @@ nlohmann::json extractionJson(const Extraction& e, const Cloud& cloud, const std
 }  // namespace
 
 int runExtract(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"cloud", "method", "json", "labels-out"}), {});
+    Args args = argsFor("extract", argc, argv);
     hw::Settings settings;
     Cloud cloud;
     Extraction e = extractFrom(args, settings, cloud);
@@ -42,7 +43,7 @@ int runExtract(int argc, char** argv) {
 }
 
 int runExtractEval(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"cloud", "method", "json"}), {});
+    Args args = argsFor("extract-eval", argc, argv);
     hw::Settings settings;
     Cloud cloud;
     Extraction e = extractFrom(args, settings, cloud);

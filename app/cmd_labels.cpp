@@ -1,5 +1,6 @@
 // heft labels: test images and their ground-truth labels as files (PNG masks + JSON), and the
 // agreement of two labellings at the images' SIFT features.
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "core/io/image_file.h"
 #include "app/common.h"
@@ -112,7 +113,7 @@ int manualCommand(const Args& args) {
 int runLabels(int argc, char** argv) {
     if (argc < 2) throw Error("heft labels needs export, import, add, agree, snapshots or manual");
     std::string sub = argv[1];
-    Args args(argc, argv, 2, pipelineOptions({"db", "out", "dir", "image", "right", "name", "truth", "json", "from", "object", "count"}), {});
+    Args args = argsFor("labels", argc, argv, 2);
     if (sub == "export") return exportCommand(args);
     if (sub == "import") return importCommand(args);
     if (sub == "add") return addCommand(args);

@@ -1,4 +1,5 @@
 // params: every parameter with its value, default, unit, limits and description (text or JSON).
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -25,7 +26,7 @@ nlohmann::json limitsJson(const ParamLimits& l) {
 }  // namespace
 
 int runParams(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"json"}), {});
+    Args args = argsFor("params", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     const auto& list = settings.registry().list();

@@ -1,4 +1,5 @@
 // `heft paths`: where this Heft finds its resources and keeps the user's files.
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -11,7 +12,7 @@
 namespace heft::app {
 
 int runPaths(int argc, char** argv) {
-    Args args(argc, argv, 1, {"json"}, {});
+    Args args = argsFor("paths", argc, argv);
     ui::setApplicationIdentity();
     std::string scene;
     try {

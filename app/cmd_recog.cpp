@@ -1,5 +1,6 @@
 // learn-image and recognize: teach an object from one image, and find learned objects in an
 // image or a stereo pair.
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -43,7 +44,7 @@ void draw(const std::string& path, cv::Mat image, const SceneFeatures& scene, co
 }  // namespace
 
 int runLearnImage(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"db", "name", "image", "mask"}), {"replace", "add"});
+    Args args = argsFor("learn-image", argc, argv);
     args.refuseTogether("replace", "add");
     hw::Settings settings;
     applySettings(settings, args);
@@ -148,7 +149,7 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
 }  // namespace
 
 int runRecognize(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"db", "image", "images", "left", "right", "calib", "json", "draw"}), {});
+    Args args = argsFor("recognize", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     const int sources = int(args.has("image")) + int(args.has("images")) + int(args.has("left") || args.has("right"));

@@ -1,6 +1,7 @@
 // recognize-eval: recognition on a folder of photographs scored against outlines (precision and
 // recall over image x object instance), or on a labelled test set whose masks give the outlines.
 // The database is loaded and indexed once for all images.
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -50,7 +51,7 @@ struct Case {
 }  // namespace
 
 int runRecognizeEval(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"db", "images", "truth", "testset", "json", "draw", "iou"}), {});
+    Args args = argsFor("recognize-eval", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     const std::string dbPath = args.require("db"), jsonPath = args.require("json");

@@ -1,5 +1,6 @@
 // record and track-eval: any source into a recording folder, and the tracker over any source.
 #include "app/arm_motion.h"
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -44,9 +45,7 @@ hw::SourceOptions sourceOptions(const Args& args) {
 }  // namespace
 
 int runRecord(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"source", "out", "frames", "calib", "fps", "camera-size", "camera-fps", "arm", "square",
-                                              "centre", "speed"}),
-              {"arm-training", "native-rate"});
+    Args args = argsFor("record", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::string spec = args.get("source", "sim"), out = args.require("out");
@@ -122,7 +121,7 @@ int runRecord(int argc, char** argv) {
 }
 
 int runTrackEval(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"source", "json", "frames", "calib", "fps", "camera-size", "camera-fps", "speed"}), {});
+    Args args = argsFor("track-eval", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::string spec = args.require("source"), jsonPath = args.require("json");

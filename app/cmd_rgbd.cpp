@@ -2,6 +2,7 @@
 // a PCD cloud with a camera image, or a TUM RGB-D pair) is cut into table-top objects; the
 // operator names one and it joins the object database; recognition names every object of a scene
 // and gives its 3D position.
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "core/io/image_file.h"
 #include "app/common.h"
@@ -94,11 +95,6 @@ void loadTum(const std::string& rgbPath, const std::string& depthPath, const std
     f.depthFocal_px = fx;
 }
 
-std::set<std::string> captureOptions(std::set<std::string> more) {
-    more.insert({"sim-object", "sim-scene", "count", "cloud", "image", "rgbd-calib", "tum-rgb", "tum-depth", "intrinsics"});
-    return pipelineOptions(std::move(more));
-}
-
 Capture captureFrom(const Args& args, hw::Settings& settings) {
     Capture c;
     unsigned seed = unsigned(settings.sim.seed);
@@ -142,7 +138,7 @@ Capture captureFrom(const Args& args, hw::Settings& settings) {
 }  // namespace
 
 int runRgbdTeach(int argc, char** argv) {
-    Args args(argc, argv, 1, captureOptions({"db", "name", "cluster", "json"}), {});
+    Args args = argsFor("rgbd-teach", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::string path = args.require("db"), name = args.require("name");
@@ -182,7 +178,7 @@ int runRgbdTeach(int argc, char** argv) {
 }
 
 int runRgbdRecognize(int argc, char** argv) {
-    Args args(argc, argv, 1, captureOptions({"db", "json", "feature"}), {});
+    Args args = argsFor("rgbd-recognize", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::string feature = args.get("feature", "fused");

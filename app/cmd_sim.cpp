@@ -1,4 +1,5 @@
 // sim-record and demo: sessions on the simulated rig.
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -24,7 +25,7 @@ std::unique_ptr<hw::sim::SimRig> startRig(const hw::Settings& settings) {
 }  // namespace
 
 int runSimRecord(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"frames", "out"}), {});
+    Args args = argsFor("sim-record", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     int frames = args.getInt("frames", 0);
@@ -46,7 +47,7 @@ int runSimRecord(int argc, char** argv) {
 }
 
 int runDemo(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"frames", "json"}), {});
+    Args args = argsFor("demo", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     int frames = args.getInt("frames", 30);

@@ -1,5 +1,6 @@
 // stereo-match, stereo-eval, stereo-thresholds, track-thresholds: Algorithm 1 on a pair, over a
 // recording, and the paper's threshold studies (Figure 3 for stereo pairs, Figure 4 for tracking).
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "core/io/image_file.h"
 #include "app/common.h"
@@ -7,6 +8,7 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/eval/scorer.h"
+#include "core/eval/statistics.h"
 #include "core/eval/track_drift.h"
 #include "hw/recording.h"
 
@@ -39,58 +41,24 @@ nlohmann::json scoreJson(const eval::StereoScore& s) {
             {"mean_depth_error_m", s.meanDepthError_m()}};
 }
 
-struct Distribution {
-    double mean = 0, sd = 0;
-    size_t n = 0;
-};
-
-Distribution describe(const std::vector<float>& v) {
-    Distribution d;
-    d.n = v.size();
-    if (v.empty()) return d;
-    d.mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-    double ss = 0;
-    for (float x : v) ss += (x - d.mean) * (x - d.mean);
-    d.sd = std::sqrt(ss / double(v.size()));
-    return d;
-}
-
-double percentile(std::vector<float> v, double q) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    return v[std::min(v.size() - 1, size_t(q * double(v.size() - 1) + 0.5))];
-}
-
-// The share of samples at or below t.
-double fractionWithin(const std::vector<float>& v, double t) {
-    return v.empty() ? 0.0 : double(std::count_if(v.begin(), v.end(), [t](float x) { return x <= t; })) / double(v.size());
-}
-
-// Median and robust sd (1.4826 x the median absolute deviation): a Gaussian's mean and sd, untouched
-// by a minority of outliers.
-std::pair<double, double> robustSpread(const std::vector<float>& v) {
-    double med = percentile(v, 0.5);
-    std::vector<float> dev;
-    for (float x : v) dev.push_back(std::abs(x - float(med)));
-    return {med, 1.4826 * percentile(dev, 0.5)};
-}
-
 // Percentage of pairs with a value below each threshold: the curves of the paper's Figure 3.
 nlohmann::json cumulative(const std::vector<float>& v, double step, double max) {
     nlohmann::json rows = nlohmann::json::array();
-    std::vector<float> s(v);
-    std::sort(s.begin(), s.end());
-    for (double x = 0; x <= max + 1e-9; x += step) {
-        double frac = s.empty() ? 0 : double(std::upper_bound(s.begin(), s.end(), float(x)) - s.begin()) / double(s.size());
-        rows.push_back({{"threshold", x}, {"percent", 100.0 * frac}});
-    }
+    for (auto [threshold, percent] : eval::cumulativePercent(v, step, max))
+        rows.push_back({{"threshold", threshold}, {"percent", percent}});
     return rows;
 }
+
+using eval::describe;
+using eval::Distribution;
+using eval::fractionWithin;
+using eval::percentile;
+using eval::robustSpread;
 
 }  // namespace
 
 int runStereoMatch(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"calib", "left", "right", "json", "gt-disparity", "tolerance"}), {});
+    Args args = argsFor("stereo-match", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::string leftPath = args.require("left"), rightPath = args.require("right");
@@ -144,7 +112,7 @@ int runStereoMatch(int argc, char** argv) {
 }
 
 int runStereoEval(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"recording", "json", "frames", "tolerance", "incorrect-csv"}), {});
+    Args args = argsFor("stereo-eval", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::string dir = args.require("recording"), jsonPath = args.require("json");
@@ -223,7 +191,7 @@ int runStereoEval(int argc, char** argv) {
 }
 
 int runStereoThresholds(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"recording", "json", "frames"}), {});
+    Args args = argsFor("stereo-thresholds", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::string dir = args.require("recording"), jsonPath = args.require("json");
@@ -271,7 +239,7 @@ int runStereoThresholds(int argc, char** argv) {
 }
 
 int runTrackThresholds(int argc, char** argv) {
-    Args args(argc, argv, 1, pipelineOptions({"recording", "json", "frames", "max-gap", "gap"}), {});
+    Args args = argsFor("track-thresholds", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     std::string dir = args.require("recording"), jsonPath = args.require("json");

@@ -2,6 +2,7 @@
 // in the object database (one transaction each: a killed session keeps what it committed). The session itself is
 // hw/session/teaching_session.h, the same one the window runs.
 #include "app/cli_session.h"
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "core/db/object_database.h"
@@ -13,11 +14,6 @@ namespace heft::app {
 
 namespace {
 
-std::set<std::string> teachOptions(std::set<std::string> more) {
-    more.insert({"source", "db", "snapshots", "busy-timeout-ms"});
-    return pipelineOptions(std::move(more));
-}
-
 void printCounts(const char* what, const eval::FeatureCounts& c) {
     std::printf("  %s: true arm %.0f, true object %.0f, false arm %.0f, false object %.0f "
                 "(object precision %.3f, arm precision %.3f)\n",
@@ -27,7 +23,7 @@ void printCounts(const char* what, const eval::FeatureCounts& c) {
 }  // namespace
 
 int runTrainArm(int argc, char** argv) {
-    Args args(argc, argv, 1, teachOptions({}), {"native-rate"});
+    Args args = argsFor("train-arm", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     hw::TeachingRequest req;
@@ -50,7 +46,7 @@ int runTrainArm(int argc, char** argv) {
 }
 
 int runTeach(int argc, char** argv) {
-    Args args(argc, argv, 1, teachOptions({"object"}), {"replace", "native-rate"});
+    Args args = argsFor("teach", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
     hw::TeachingRequest req;

@@ -8,9 +8,10 @@ namespace heft::app {
 
 struct Command {
     const char* name;
-    const char* usage;
+    const char* usage;    // the one declaration of the command's options (app/command_args.h)
     const char* summary;
     int (*run)(int argc, char** argv);  // argv[0] is the command name
+    bool pipeline = true;  // takes the pipeline options (--set, --params, --seed, ...)
 };
 
 const std::vector<Command>& commands();

@@ -28,11 +28,6 @@ void applySettings(hw::Settings& s, const Args& args) {
     s.validate();  // every group, before any work
 }
 
-std::set<std::string> pipelineOptions(std::set<std::string> more) {
-    more.insert({"seed", "textures", "scene", "mode", "params"});
-    return more;
-}
-
 std::string readParamsFile(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path + ": cannot read the parameters file");
@@ -81,6 +76,5 @@ void progress(const std::string& line) {
 void progressDone() {
     if (isatty(STDERR_FILENO)) std::cerr << '\n';
 }
-
 
 }  // namespace heft::app

@@ -16,8 +16,6 @@ void applySettings(hw::Settings& settings, const Args& args);
 // The {name: value} object of a parameters file: `heft params --json` output, a session's stored
 // parameters, or an exported session ({"parameters": {...}}).
 std::string readParamsFile(const std::string& path);
-// The options every command that builds a pipeline understands.
-std::set<std::string> pipelineOptions(std::set<std::string> more);
 nlohmann::json featureJson(const StereoFeature& f);
 // Prints a one-line progress report to stderr, overwriting the previous one on a terminal.
 void progress(const std::string& line);

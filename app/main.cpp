@@ -1,5 +1,6 @@
 // heft: one executable, a table of named commands. `heft` or `heft gui` opens the window;
 // `heft <command>` runs headless and needs no display.
+#include "app/command_args.h"
 #include "app/commands.h"
 #include "app/version.h"
 #include "core/error.h"
@@ -19,7 +20,8 @@ void usage(std::ostream& out) {
         out << "  " << name << std::string(name.size() < 18 ? 18 - name.size() : 1, ' ') << c.summary << '\n'
             << "      heft " << name << ' ' << c.usage << '\n';
     }
-    out << "\n  --set name=value works with every command that runs a pipeline; `heft params` lists the names.\n"
+    out << "\n  Commands that run a pipeline (all but gui, db, calibrate and paths) also take\n      "
+        << heft::app::pipelineUsage() << "\n  `heft params` lists the parameters, with their units and allowed values.\n"
         << "  heft <command> --help shows a command's options. heft --version shows the build.\n";
 }
 
@@ -41,6 +43,9 @@ int main(int argc, char** argv) {
         for (int i = 2; i < argc; ++i)
             if (!std::strcmp(argv[i], "--help")) {
                 std::cout << "usage: heft " << c.name << ' ' << c.usage << "\n\n" << c.summary << '\n';
+                if (c.pipeline)
+                    std::cout << "\npipeline options: " << heft::app::pipelineUsage()
+                              << "\n  (`heft params` lists every parameter, its unit and allowed values)\n";
                 return 0;
             }
         try {

@@ -1,6 +1,7 @@
 # heft_core: the engine and the algorithms. No Qt here (OpenCV, Eigen, SQLite, PCL only).
 add_library(heft_core STATIC
   params.cpp
+  session_kind.cpp
   ground_truth.cpp
   calibration.cpp
   sift_features.cpp
@@ -9,6 +10,7 @@ add_library(heft_core STATIC
   eval/track_drift.cpp
   eval/image_recognition_eval.cpp
   eval/feature_counts.cpp
+  eval/statistics.cpp
   teach/trajectory_tracker.cpp
   teach/snapshot.cpp
   teach/snapshotter.cpp

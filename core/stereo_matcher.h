@@ -53,7 +53,7 @@ struct StereoFeature {
     float xRight = 0;                 // right x used for triangulation (sub-pixel refined when on)
     float descriptorDistance = 0;     // SIFT units
     float orientationDifference = 0;  // degrees, in [0, 180]
-    Eigen::Vector3d position_m;       // left camera frame: x right, y down, z forward
+    Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // left camera frame: x right, y down, z forward
     int leftIndex = -1;
     int rightIndex = -1;
     double disparity() const { return left.pt.x - xRight; }

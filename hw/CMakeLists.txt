@@ -17,6 +17,7 @@ add_library(heft_hw STATIC
   sources/image_list_source.cpp
   sources/uvc_stereo_source.cpp
   sources/v4l2_camera.cpp
+  sim/fig8_scenes.cpp
   sim/renderer.cpp
   sim/scene.cpp
   sim/sim_arm.cpp

@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./packaging/install-deps.sh
 cmake --preset release
-cmake --build --preset release
+cmake --build --preset release --parallel "${HEFT_JOBS:-2}"
 heft=./build/release/app/heft
 textures=()
 if [ -d ../shared/data/textures ]; then textures=(--textures ../shared/data/textures); fi

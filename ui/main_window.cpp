@@ -61,6 +61,23 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     setCentralWidget(view_);
     engine_ = new LiveEngine(settings, this);
     cloud_ = new PointCloudView(this);
+    // In this order: a later part connects to what an earlier one made.
+    buildDocks();
+    connectRigPanel();
+    buildSessionToolBar();
+    buildViewMenu();
+    buildToolsMenu();
+    buildExperimentsMenu();
+    connectEngine();
+    refreshDatabase();
+    QSettings saved;
+    restoreGeometry(saved.value("window/geometry").toByteArray());
+    restoreState(saved.value("window/state").toByteArray());
+}
+
+// The docks around the stereo view: 3D view, review, teaching, camera and arm, settings, log,
+// labelling, comparison, RGB-D.
+void MainWindow::buildDocks() {
     cloud_->setMinimumSize(360, 300);
     auto* cloudPanel = new QWidget(this);
     auto* cloudLayout = new QVBoxLayout(cloudPanel);
@@ -79,9 +96,9 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
         refreshDatabase();
     });
     addDock(tr("Teaching"), "dockTeaching", makeTeachingPanel(), Qt::LeftDockWidgetArea);
-    rig_ = new RigPanel(settings, this);
+    rig_ = new RigPanel(settings_, this);
     auto* rigDock = addDock(tr("Camera and arm"), "dockRig", rig_, Qt::LeftDockWidgetArea);
-    settingsPanel_ = new SettingsPanel(settings, this);
+    settingsPanel_ = new SettingsPanel(settings_, this);
     auto* settingsDock = addDock(tr("Settings"), "dockSettings", settingsPanel_, Qt::RightDockWidgetArea);
     log_ = new QPlainTextEdit(this);
     log_->setReadOnly(true);
@@ -94,9 +111,9 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     // Labelling and comparison: modes of the window, as docks (Tools menu).
     labelling_ = new LabellingPanel(this);
     labellingDock_ = addDock(tr("Labelling"), "dockLabelling", labelling_, Qt::RightDockWidgetArea);
-    compare_ = new ComparePanel(settings, this);
+    compare_ = new ComparePanel(settings_, this);
     compareDock_ = addDock(tr("Compare databases"), "dockCompare", compare_, Qt::RightDockWidgetArea);
-    rgbd_ = new RgbdPanel(settings, this);
+    rgbd_ = new RgbdPanel(settings_, this);
     auto* rgbdDock = addDock(tr("RGB-D teaching"), "dockRgbd", rgbd_, Qt::RightDockWidgetArea);
     tabifyDockWidget(reviewDock_, labellingDock_);
     tabifyDockWidget(labellingDock_, compareDock_);
@@ -110,6 +127,9 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
         lastMessage_ = m;
         log(ok ? tr("comparison: %1").arg(m) : tr("comparison refused: %1").arg(m));
     });
+}
+
+void MainWindow::connectRigPanel() {
     connect(rig_, &RigPanel::startRequested, this, &MainWindow::start);
     connect(rig_, &RigPanel::stopRequested, this, &MainWindow::stop);
     connect(rig_, &RigPanel::sourceChanged, this, [this](const QString& spec, const QString& calib) {
@@ -129,7 +149,12 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
         log(m), stats_->setText(m);
     });
     connect(settingsPanel_, &SettingsPanel::refused, this, [this](const QString& m) { log(m), stats_->setText(m); });
+}
+
+// Start, Stop, Pause, Recognize, correspondences, and the emergency stop.
+void MainWindow::buildSessionToolBar() {
     auto* bar = addToolBar(tr("Session"));
+    bar->setObjectName("sessionToolBar");  // saveState() keys the layout by it
     startAction_ = bar->addAction(tr("Start"), this, &MainWindow::start);
     stopAction_ = bar->addAction(tr("Stop"), this, &MainWindow::stop);
     pause_ = bar->addAction(tr("Pause"));
@@ -144,6 +169,17 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     matches->setCheckable(true);
     matches->setChecked(false);
     connect(matches, &QAction::toggled, view_, &StereoView::setShowMatches);
+    stopAction_->setEnabled(false);
+    // Always visible, always enabled: stops the engine and the arm whatever is running.
+    auto* estop = new QPushButton(tr("EMERGENCY STOP"), this);
+    estop->setObjectName("emergencyStop");
+    estop->setStyleSheet("QPushButton { background: #c62828; color: white; font-weight: bold; padding: 4px 12px; }");
+    connect(estop, &QPushButton::clicked, this, &MainWindow::emergencyStop);
+    bar->addWidget(estop);
+}
+
+// Overlays and layouts of the stereo view, the 3D view.
+void MainWindow::buildViewMenu() {
     // Overlays of the stereo view, in the View menu.
     QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
     const std::pair<const char*, StereoView::Overlay> overlays[] = {
@@ -171,6 +207,9 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     viewMenu->addAction(tr("Fit images (reset zoom)"), QKeySequence(Qt::Key_0), view_, &StereoView::resetZoom);
     viewMenu->addSeparator();
     viewMenu->addAction(tr("Reset 3D view"), cloud_, &PointCloudView::resetView);
+}
+
+void MainWindow::buildToolsMenu() {
     QMenu* toolsMenu = menuBar()->addMenu(tr("&Tools"));
     toolsMenu->addAction(tr("Label test images"), QKeySequence(tr("Ctrl+L")), this, &MainWindow::showLabelling);
     toolsMenu->addAction(tr("Compare databases"), QKeySequence(tr("Ctrl+K")), this, &MainWindow::showComparison);
@@ -184,6 +223,10 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
         labelling_->addFrame(toBgrMat(f.left), toBgrMat(f.right), calib,
                              QString("live frame %1").arg(f.index).toStdString());
     });
+}
+
+// The paper's evaluation, run from the window on the simulated rig (in a child process).
+void MainWindow::buildExperimentsMenu() {
     // The paper's evaluation, run from the window on the simulated rig.
     heftExecutable_ = QCoreApplication::applicationFilePath();
     experiments_ = new ExperimentRunner(this);
@@ -217,13 +260,10 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
         setBusy(false);
         emit sessionEnded(ok);
     });
-    stopAction_->setEnabled(false);
-    // Always visible, always enabled: stops the engine and the arm whatever is running.
-    auto* estop = new QPushButton(tr("EMERGENCY STOP"), this);
-    estop->setObjectName("emergencyStop");
-    estop->setStyleSheet("QPushButton { background: #c62828; color: white; font-weight: bold; padding: 4px 12px; }");
-    connect(estop, &QPushButton::clicked, this, &MainWindow::emergencyStop);
-    bar->addWidget(estop);
+}
+
+// The engine's signals, and the status bar that shows them.
+void MainWindow::connectEngine() {
     connect(engine_, &LiveEngine::sessionFinished, this, [this](const QString& msg) {
         lastMessage_ = msg;
         log(msg);
@@ -253,10 +293,6 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
         emit sessionEnded(false);
         if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS")) QMessageBox::critical(this, tr("Heft"), msg);
     }, Qt::QueuedConnection);
-    refreshDatabase();
-    QSettings saved;
-    restoreGeometry(saved.value("window/geometry").toByteArray());
-    restoreState(saved.value("window/state").toByteArray());
 }
 
 MainWindow::~MainWindow() { engine_->stop(); }

@@ -105,6 +105,13 @@ private:
     void log(const QString& line);
     QDockWidget* addDock(const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area);
     QWidget* makeTeachingPanel();
+    void buildDocks();
+    void connectRigPanel();
+    void buildSessionToolBar();
+    void buildViewMenu();
+    void buildToolsMenu();
+    void buildExperimentsMenu();
+    void connectEngine();
     void startSession(bool armTraining);
     void setBusy(bool busy);
     // Runs an edit of the selected object in the database; its message goes to the log.

@@ -101,24 +101,6 @@ std::map<int, LabelClass> classesFromJson(const std::string& text) {
 
 }  // namespace
 
-const char* sessionKindName(SessionKind k) {
-    switch (k) {
-    case SessionKind::ArmTraining: return "arm_training";
-    case SessionKind::ObjectTeaching: return "object_teaching";
-    case SessionKind::Image: return "image";
-    case SessionKind::Manual: return "manual";
-    case SessionKind::Test: return "test";
-    }
-    return "?";
-}
-
-SessionKind sessionKindFromName(const std::string& n) {
-    for (auto k : {SessionKind::ArmTraining, SessionKind::ObjectTeaching, SessionKind::Image, SessionKind::Manual,
-                   SessionKind::Test})
-        if (n == sessionKindName(k)) return k;
-    throw Error("unknown session kind '" + n + "'");
-}
-
 std::string nowIso8601() {
     std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
     std::tm tm{};
@@ -367,13 +349,17 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
     // Two statements interleave (snapshots, then each one's features): read the snapshots first.
     auto s = st_->snapshotsOf.use();
     s.bind(1, sessionId);
+    // Columns by name (the SELECT is in object_database_statements.h).
+    const int cId = s.column("id"), cNumber = s.column("number"), cFrame = s.column("frame"), cTime = s.column("time_s");
+    const int cWidth = s.column("image_width"), cHeight = s.column("image_height"), cJpeg = s.column("jpeg");
     while (s.step()) {
         Snapshot snap;
-        snap.id = s.integer(0), snap.number = int(s.integer(1)), snap.frame = s.integer(2), snap.time_s = s.real(3);
-        snap.imageSize = cv::Size(int(s.integer(4)), int(s.integer(5)));
-        if (!s.isNull(6)) {
+        snap.id = s.integer(cId), snap.number = int(s.integer(cNumber)), snap.frame = s.integer(cFrame);
+        snap.time_s = s.real(cTime);
+        snap.imageSize = cv::Size(int(s.integer(cWidth)), int(s.integer(cHeight)));
+        if (!s.isNull(cJpeg)) {
             size_t bytes = 0;
-            const auto* b = static_cast<const unsigned char*>(s.blob(6, &bytes));
+            const auto* b = static_cast<const unsigned char*>(s.blob(cJpeg, &bytes));
             snap.imageJpeg.assign(b, b + bytes);
         }
         out.push_back(std::move(snap));
@@ -422,11 +408,14 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
 std::vector<SessionRecord> ObjectDatabase::sessions(bool withSnapshots) const {
     std::vector<SessionRecord> out;
     auto s = st_->sessions.use();
+    const int cId = s.column("id"), cKind = s.column("kind"), cObject = s.column("object"), cSource = s.column("source");
+    const int cParameters = s.column("parameters"), cStarted = s.column("started"), cEnded = s.column("ended");
+    const int cFrames = s.column("frames"), cRate = s.column("frame_rate_hz");
     while (s.step()) {
         SessionRecord r;
-        r.id = s.integer(0), r.kind = sessionKindFromName(s.text(1)), r.object = s.text(2), r.source = s.text(3);
-        r.parameters = s.text(4), r.started = s.text(5), r.ended = s.text(6), r.frames = s.integer(7);
-        r.frameRate_hz = s.real(8);
+        r.id = s.integer(cId), r.kind = sessionKindFromName(s.text(cKind)), r.object = s.text(cObject);
+        r.source = s.text(cSource), r.parameters = s.text(cParameters), r.started = s.text(cStarted);
+        r.ended = s.text(cEnded), r.frames = s.integer(cFrames), r.frameRate_hz = s.real(cRate);
         out.push_back(std::move(r));
     }
     s.reset();

@@ -10,6 +10,11 @@
 // Opening refuses, without changing the file: a file that is not SQLite, an SQLite file that is
 // not a Heft database, a Heft database newer than this program. A database locked by another
 // writer is waited for (busy timeout), then refused with a message saying so.
+//
+// Threads: one ObjectDatabase belongs to one thread at a time (its prepared statements are shared
+// state); several threads or processes each open their own on the same file, and SQLite's WAL
+// and busy timeout serialise their writes. The teaching session writes from the engine thread
+// while the window reads through another ObjectDatabase of its own.
 #include "core/db/records.h"
 #include "core/teach/arm_database.h"
 #include "core/teach/refiner.h"

@@ -25,9 +25,9 @@ struct ObjectDatabase::Statements {
           endSession(db, "UPDATE sessions SET ended = ?, frames = ?, frame_rate_hz = ? WHERE id = ?"),
           sessionById(db, "SELECT kind, object_id FROM sessions WHERE id = ?"),
           deleteOtherSessions(db, "DELETE FROM sessions WHERE object_id = ? AND id <> ?"),
-          sessions(db, "SELECT s.id, s.kind, coalesce(o.name, ''), s.source, s.parameters, s.started, "
-                       "coalesce(s.ended, ''), s.frames, s.frame_rate_hz FROM sessions s LEFT JOIN objects o ON "
-                       "s.object_id = o.id ORDER BY s.id"),
+          sessions(db, "SELECT s.id, s.kind, coalesce(o.name, '') AS object, s.source, s.parameters, s.started, "
+                       "coalesce(s.ended, '') AS ended, s.frames, s.frame_rate_hz FROM sessions s LEFT JOIN objects o "
+                       "ON s.object_id = o.id ORDER BY s.id"),
           insertSnapshot(db, "INSERT INTO snapshots(session_id, number, frame, time_s, image_width, image_height) "
                              "VALUES(?, ?, ?, ?, ?, ?)"),
           insertFeature(db, "INSERT INTO features(snapshot_id, ordinal, label, trajectory, left_x, left_y, right_x, "
@@ -35,7 +35,7 @@ struct ObjectDatabase::Statements {
                             "path_frames, trajectory_arm_votes, trajectory_votes, descriptor, descriptor_len) "
                             "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"),
           insertImage(db, "INSERT INTO snapshot_images(snapshot_id, jpeg) VALUES(?, ?)"),
-          snapshotsOf(db, "SELECT s.id, s.number, s.frame, s.time_s, s.image_width, s.image_height, i.jpeg FROM "
+          snapshotsOf(db, "SELECT s.id, s.number, s.frame, s.time_s, s.image_width, s.image_height, i.jpeg AS jpeg FROM "
                           "snapshots s LEFT JOIN snapshot_images i ON i.snapshot_id = s.id WHERE s.session_id = ? "
                           "ORDER BY s.number"),
           snapshotImage(db, "SELECT jpeg FROM snapshot_images WHERE snapshot_id = ?"),

@@ -1,5 +1,6 @@
 #pragma once
 // What the object database stores, as plain values: the unit of export, import and merge.
+#include "core/session_kind.h"
 #include "core/teach/snapshot.h"
 
 #include <opencv2/core/mat.hpp>
@@ -11,9 +12,9 @@
 
 namespace heft::db {
 
-enum class SessionKind { ArmTraining, ObjectTeaching, Image, Manual, Test };
-const char* sessionKindName(SessionKind k);
-SessionKind sessionKindFromName(const std::string& name);  // throws heft::Error
+using heft::SessionKind;  // core/session_kind.h: one kind for the engine and the database
+using heft::sessionKindFromName;
+using heft::sessionKindName;
 
 struct SessionRecord {
     int64_t id = 0;

@@ -50,8 +50,11 @@ void writeFileAtomically(const std::string& path, std::string_view bytes) {
     fs::path folder = target.parent_path();
     if (folder.empty()) folder = ".";
     std::random_device rd;
-    const fs::path tmp = folder / ("." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                                   std::to_string(rd()));
+    // Appended piece by piece: GCC 12 warns falsely (-Wrestrict, bug 105329) on "." + string.
+    std::string name = ".";
+    name += target.filename().string();
+    name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(rd());
+    const fs::path tmp = folder / name;
     int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0) throw Error(path + ": cannot write here (" + reason() + ")");
     auto fail = [&](const std::string& what) {

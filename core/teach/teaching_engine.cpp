@@ -23,7 +23,6 @@ double resolveArmSpeed(const TeachParams& p, const SessionSetup& s) {
 
 }  // namespace
 
-const char* sessionKindName(SessionKind k) { return k == SessionKind::ArmTraining ? "arm training" : "object teaching"; }
 
 TeachingEngine::TeachingEngine(const TeachParams& params, SessionSetup setup)
     : params_(params),
@@ -35,6 +34,8 @@ TeachingEngine::TeachingEngine(const TeachParams& params, SessionSetup setup)
       motion_(params_.motion, setup_.workspace, setup_.worldFromCamera) {
     params_.stereo.validate();
     if (!(setup_.frameRate_hz > 0)) throw Error("the session needs a positive frame rate");
+    if (setup_.kind != SessionKind::ArmTraining && setup_.kind != SessionKind::ObjectTeaching)
+        throw Error(std::string("the teaching engine runs arm training and object teaching, not ") + sessionKindName(setup_.kind));
     if (setup_.kind == SessionKind::ObjectTeaching && !setup_.armDatabase)
         throw Error("object teaching needs an arm feature database: run `heft train-arm` first");
 }

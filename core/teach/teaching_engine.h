@@ -17,14 +17,14 @@
 #include <Eigen/Geometry>
 
 #include <deque>
+#include "core/session_kind.h"
+
 #include <memory>
 #include <optional>
 #include <vector>
 
 namespace heft {
 
-enum class SessionKind { ArmTraining, ObjectTeaching };
-const char* sessionKindName(SessionKind k);
 
 struct TeachParams {
     SiftParams sift;

@@ -20,10 +20,6 @@ constexpr const char* kRecordingPrefix = "recording:";
 // enough that a stop takes effect within a few frames.
 constexpr size_t kQueuedFrames = 4;
 
-db::SessionKind databaseKind(SessionKind k) {
-    return k == SessionKind::ArmTraining ? db::SessionKind::ArmTraining : db::SessionKind::ObjectTeaching;
-}
-
 // The engine's view of a recording: calibration, frame rate, commanded speed, workspace, camera pose.
 SessionSetup recordingSetup(const RecordingSource& rec, SessionKind kind, std::shared_ptr<const ArmDatabase> arm) {
     const RecordingMeta& m = rec.meta();
@@ -47,6 +43,8 @@ std::string simSourceDescription(const sim::SimParams& sim) {
 TeachingSession::TeachingSession(const Settings& settings, TeachingRequest request)
     : settings_(settings), request_(std::move(request)) {
     settings_.validate();
+    if (request_.kind != SessionKind::ArmTraining && request_.kind != SessionKind::ObjectTeaching)
+        throw Error(std::string("a teaching session is arm training or object teaching, not ") + sessionKindName(request_.kind));
     if (request_.maxSnapshots < 0) throw Error("the number of snapshots must not be negative (0: the whole motion)");
     const std::string& source = request_.source;
     if (source == "sim") {
@@ -90,6 +88,7 @@ void TeachingSession::checkDatabase(db::ObjectDatabase& database) const {
 }
 
 SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const SessionHooks& hooks) {
+    if (!rig_ && !recording_) throw Error("a teaching session runs once");  // before a session row is written
     checkDatabase(database);
     if (request_.kind == SessionKind::ObjectTeaching) {
         std::optional<ArmFeatures> features = database.armFeatures();
@@ -98,7 +97,7 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
                         database.path() + "`)");
         request_.arm = std::make_shared<const ArmDatabase>(*features, settings_.arm);
     }
-    int64_t session = database.beginSession(databaseKind(request_.kind),
+    int64_t session = database.beginSession(request_.kind,
                                             request_.kind == SessionKind::ObjectTeaching ? request_.object : std::string(),
                                             sourceDescription_, settings_.json());
     SessionOutcome out = runFeed(hooks, [&](const Snapshot& s) { database.addSnapshot(session, s); });

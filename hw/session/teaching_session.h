@@ -103,6 +103,8 @@ public:
     // The source as the session records it ("sim (seed 1, object cube #0)", a recording's folder).
     const std::string& sourceDescription() const { return sourceDescription_; }
     int plannedSnapshots() const;
+    // The simulated rig's parameters this session runs with (arm training: the arm alone).
+    const sim::SimParams& simParams() const { return sim_; }
 
 private:
     SessionOutcome runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store);

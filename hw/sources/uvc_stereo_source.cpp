@@ -31,7 +31,10 @@ UvcStereoSource::UvcStereoSource(std::vector<std::unique_ptr<CameraDevice>> devi
 
 std::string UvcStereoSource::description() const {
     std::string s = "uvc ";
-    for (size_t i = 0; i < devices_.size(); ++i) s += (i ? "," : "") + devices_[i]->name();
+    for (size_t i = 0; i < devices_.size(); ++i) {
+        if (i) s += ',';
+        s += devices_[i]->name();
+    }
     return s + (sideBySide() ? " (side by side)" : "");
 }
 

@@ -38,7 +38,10 @@ CliResult runShell(const std::filesystem::path& dir, const std::string& cmd) {
 
 std::string heftCommand(const std::vector<std::string>& args, const std::filesystem::path& dir) {
     std::string cmd = quote(HEFT_EXECUTABLE);
-    for (const auto& a : args) cmd += " " + quote(a);
+    for (const auto& a : args) {
+        cmd += ' ';  // not " " + quote(a): GCC 12 warns falsely on that (-Wrestrict, bug 105329)
+        cmd += quote(a);
+    }
     return cmd + " > " + quote((dir / "out").string()) + " 2> " + quote((dir / "err").string()) + " < /dev/null";
 }
 

@@ -92,3 +92,70 @@ TEST(CliErrors, RecordingRefusesToOverwrite) {
     EXPECT_TRUE(refused(runHeft({"sim-record", "--frames", "1", "--out", rec.string()}), "already holds a recording"));
     EXPECT_EQ(fs::file_size(rec / "frames.csv"), before);  // nothing already stored is lost
 }
+
+// Options are declared once, in the command table's usage line: every option `heft CMD --help`
+// shows is accepted by CMD, an option it does not show is refused, and --set only where a
+// pipeline runs.
+TEST(CliOptions, EveryOptionInTheHelpIsAcceptedAndNoOther) {
+    auto help = runHeft({"help"});
+    ASSERT_EQ(help.exitCode, 0);
+    std::istringstream lines(help.out);
+    int commands = 0, options = 0;
+    for (std::string line; std::getline(lines, line);) {
+        auto at = line.find("      heft ");
+        if (at != 0) continue;
+        std::istringstream words(line.substr(11));
+        std::string name;
+        words >> name;
+        if (name == "gui") continue;  // opens a window
+        ++commands;
+        auto own = runHeft({name, "--help"});
+        EXPECT_EQ(own.exitCode, 0) << name;
+        EXPECT_NE(own.out.find("usage: heft " + name), std::string::npos) << own.out;
+        std::set<std::string> seen;
+        for (std::string w; words >> w;) {
+            auto dash = w.find("--");
+            if (dash == std::string::npos) continue;
+            std::string opt = w.substr(dash + 2);
+            opt = opt.substr(0, opt.find_first_of("])|\""));
+            if (opt.empty() || !seen.insert(opt).second) continue;
+            ++options;
+            // Valued or not, a declared option is never "unknown": the run stops at the next one.
+            auto r = runHeft({name, "--" + opt + "=1", "--zz-not-an-option"});
+            EXPECT_EQ(r.exitCode, 2) << name << " --" << opt << ": " << r.err;
+            EXPECT_EQ(r.err.find("unknown option --" + opt), std::string::npos) << name << ": " << r.err;
+        }
+        auto bogus = runHeft({name, "--zz-not-an-option"});
+        EXPECT_NE(bogus.err.find("unknown option --zz-not-an-option"), std::string::npos) << name << ": " << bogus.err;
+    }
+    EXPECT_GE(commands, 25);
+    EXPECT_GE(options, 100);
+    // --set belongs to the commands that run a pipeline.
+    auto db = runHeft({"db", "info", "x.heftdb", "--set", "sim.seed=2"});
+    EXPECT_NE(db.err.find("unknown option --set"), std::string::npos) << db.err;
+    auto teach = runHeft({"teach", "--help"});
+    EXPECT_NE(teach.out.find("--set name=value"), std::string::npos) << teach.out;
+}
+
+// A value a stage would refuse is refused by every pipeline command before any work, exit 2.
+TEST(CliOptions, EveryPipelineCommandRefusesABadParameterBeforeWork) {
+    for (const char* cmd : {"demo", "sim-record", "train-arm", "teach", "experiment", "params", "stereo-eval",
+                            "recognize", "learn-image", "compare", "record", "rgbd-teach", "extract", "arm-server"}) {
+        auto r = runHeft({cmd, "--set", "recog.size_check=bogus"});
+        EXPECT_EQ(r.exitCode, 2) << cmd;
+        EXPECT_NE(r.err.find("recog.size_check must be one of candidates, match, off"), std::string::npos)
+            << cmd << ": " << r.err;
+        auto range = runHeft({cmd, "--set", "sim.width=-5"});
+        EXPECT_NE(range.err.find("sim.width must be in [64, 16384], got -5"), std::string::npos) << cmd << ": " << range.err;
+    }
+    // Parameters replayed from a file: a stored session's, or `heft params --json`'s.
+    auto dir = scratch("params");
+    auto list = dir / "p.json";
+    ASSERT_EQ(runHeft({"params", "--set", "stereo.mode=improved", "--json", list.string()}).exitCode, 0);
+    auto replay = runHeft({"params", "--params", list.string()});
+    EXPECT_NE(replay.out.find("stereo.mode = improved"), std::string::npos) << replay.out << replay.err;
+    std::ofstream(dir / "bad.json") << R"({"recog.size_check": "bogus"})";
+    auto bad = runHeft({"params", "--params", (dir / "bad.json").string()});
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
+}

@@ -101,8 +101,12 @@ TEST(Params, ValidateAllSeesValuesChangedBehindTheRegistrysBack) {
 TEST(Params, EveryDefaultLiesInsideItsOwnLimits) {
     heft::hw::Settings s;
     for (const auto& p : s.registry().list()) {
-        if (p.type == "real" || p.type == "integer") EXPECT_TRUE(p.limits.allows(std::stod(p.defaultValue))) << p.name;
-        if (p.type == "text") EXPECT_TRUE(p.limits.allows(p.defaultValue)) << p.name;
+        if (p.type == "real" || p.type == "integer") {
+            EXPECT_TRUE(p.limits.allows(std::stod(p.defaultValue))) << p.name;
+        }
+        if (p.type == "text") {
+            EXPECT_TRUE(p.limits.allows(p.defaultValue)) << p.name;
+        }
     }
 }
 

@@ -128,8 +128,11 @@ TEST(Tracker, TheGridFindsWhatAFullSearchFinds) {
             if (d <= 250 && d < bestD) bestD = d, best = i;
         }
         // Trajectory ids are 1 + the index of the first frame's feature.
-        if (best >= 0) EXPECT_EQ(t.lastAssignment()[k], best + 1) << k;
-        else EXPECT_GT(t.lastAssignment()[k], 400) << k;
+        if (best >= 0) {
+            EXPECT_EQ(t.lastAssignment()[k], best + 1) << k;
+        } else {
+            EXPECT_GT(t.lastAssignment()[k], 400) << k;
+        }
     }
 }
 
