@@ -112,6 +112,20 @@ TEST(CliOptions, EveryOptionInTheHelpIsAcceptedAndNoOther) {
         auto own = runHeft({name, "--help"});
         EXPECT_EQ(own.exitCode, 0) << name;
         EXPECT_NE(own.out.find("usage: heft " + name), std::string::npos) << own.out;
+        // A command with sub-commands or a named experiment (db, labels, experiment) takes the first.
+        std::vector<std::string> verb;
+        std::string rest;
+        std::getline(words, rest);
+        if (auto first = rest.find_first_not_of(' '); first != std::string::npos && rest[first] != '-' &&
+                                                       rest[first] != '[' && rest[first] != '(')
+            verb.push_back(rest.substr(first, rest.find_first_of(" |", first) - first));
+        words.clear();
+        words.str(rest);
+        auto with = [&](std::vector<std::string> a) {
+            a.insert(a.begin(), verb.begin(), verb.end());
+            a.insert(a.begin(), name);
+            return a;
+        };
         std::set<std::string> seen;
         for (std::string w; words >> w;) {
             auto dash = w.find("--");
@@ -121,11 +135,11 @@ TEST(CliOptions, EveryOptionInTheHelpIsAcceptedAndNoOther) {
             if (opt.empty() || !seen.insert(opt).second) continue;
             ++options;
             // Valued or not, a declared option is never "unknown": the run stops at the next one.
-            auto r = runHeft({name, "--" + opt + "=1", "--zz-not-an-option"});
+            auto r = runHeft(with({"--" + opt + "=1", "--zz-not-an-option"}));
             EXPECT_EQ(r.exitCode, 2) << name << " --" << opt << ": " << r.err;
             EXPECT_EQ(r.err.find("unknown option --" + opt), std::string::npos) << name << ": " << r.err;
         }
-        auto bogus = runHeft({name, "--zz-not-an-option"});
+        auto bogus = runHeft(with({"--zz-not-an-option"}));
         EXPECT_NE(bogus.err.find("unknown option --zz-not-an-option"), std::string::npos) << name << ": " << bogus.err;
     }
     EXPECT_GE(commands, 25);
@@ -141,11 +155,17 @@ TEST(CliOptions, EveryOptionInTheHelpIsAcceptedAndNoOther) {
 TEST(CliOptions, EveryPipelineCommandRefusesABadParameterBeforeWork) {
     for (const char* cmd : {"demo", "sim-record", "train-arm", "teach", "experiment", "params", "stereo-eval",
                             "recognize", "learn-image", "compare", "record", "rgbd-teach", "extract", "arm-server"}) {
-        auto r = runHeft({cmd, "--set", "recog.size_check=bogus"});
+        std::vector<std::string> head{cmd};
+        if (std::string(cmd) == "experiment") head.push_back("table1");
+        auto with = [&](std::vector<std::string> a) {
+            a.insert(a.begin(), head.begin(), head.end());
+            return a;
+        };
+        auto r = runHeft(with({"--set", "recog.size_check=bogus"}));
         EXPECT_EQ(r.exitCode, 2) << cmd;
         EXPECT_NE(r.err.find("recog.size_check must be one of candidates, match, off"), std::string::npos)
             << cmd << ": " << r.err;
-        auto range = runHeft({cmd, "--set", "sim.width=-5"});
+        auto range = runHeft(with({"--set", "sim.width=-5"}));
         EXPECT_NE(range.err.find("sim.width must be in [64, 16384], got -5"), std::string::npos) << cmd << ": " << range.err;
     }
     // Parameters replayed from a file: a stored session's, or `heft params --json`'s.
