@@ -146,6 +146,7 @@ int runExperiment(int argc, char** argv) {
     armReq.maxSnapshots = snapshots, armReq.nativeRate = args.has("native-rate"), armReq.textures = textures;
     armReq.progressLabel = table + " arm training";
     hw::TeachingSession armSession(settings, armReq);
+    progressStep(0, n + 1);  // sessions: the arm's, then one per object
     hw::SessionOutcome armRun = runCliSession(armSession);
     ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
     auto arm = std::make_shared<const ArmDatabase>(armFeatures, settings.arm);
@@ -169,6 +170,7 @@ int runExperiment(int argc, char** argv) {
         req.textures = textures;
         req.progressLabel = table + " object " + std::to_string(i + 1) + "/" + std::to_string(n);
         hw::TeachingSession session(settings, req);
+        progressStep(i + 1, n + 1);
         hw::SessionOutcome run = runCliSession(session);
         std::string name = req.sim->object + " " + std::to_string(i);
         sessions.push_back({{"object", name}, {"frames", run.frames}, {"snapshots", run.snapshots.size()},

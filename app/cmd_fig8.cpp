@@ -57,6 +57,8 @@ int runFig8(const Args& args, hw::Settings& settings) {
     armReq.maxSnapshots = snapshots, armReq.nativeRate = nativeRate, armReq.textures = textures;
     armReq.progressLabel = "fig8 arm training";
     hw::TeachingSession armSession(settings, armReq);
+    const int steps = 1 + n + n + n * scenes;  // arm, objects taught, manual snapshots, test scenes
+    progressStep(0, steps);
     hw::SessionOutcome armRun = runCliSession(armSession);
     ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
     auto arm = std::make_shared<const ArmDatabase>(armFeatures, settings.arm);
@@ -71,6 +73,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
         req.arm = arm, req.maxSnapshots = snapshots, req.nativeRate = nativeRate, req.textures = textures;
         req.progressLabel = "fig8 teach " + std::to_string(i + 1) + "/" + std::to_string(n);
         hw::TeachingSession session(settings, req);
+        progressStep(1 + i, steps);
         t.run = runCliSession(session);
         objects.push_back(std::move(t));
     }
@@ -88,6 +91,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
             size_t at = size_t(k) * have / kManualSnapshots;
             if (!m.snapshots.empty() && m.snapshots.back().number == objects[o].run.snapshots[at].number) continue;
             m.snapshots.push_back(hw::sim::fig8ManualSnapshot(settings, *rig, objects[o].run.snapshots[at]));
+            progressStep(1 + n + int(o) + 1, steps);
             progress("fig8 manual segmentation: object " + std::to_string(o + 1) + ", snapshot " + std::to_string(k + 1));
         }
         manualDb.push_back(std::move(m));
@@ -101,6 +105,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
             if (interrupted()) throw Error("interrupted: fig8 was cancelled");
             testImages.push_back(hw::sim::fig8TestScene(settings, fig8Objects, o, k, occlusion, nativeRate, textures));
             frames.push_back(prepareTestFrame(testImages.back(), settings.sift, settings.stereo));
+            progressStep(1 + 2 * n + int(frames.size()), steps);
             progress("fig8 test scenes: " + std::to_string(frames.size()) + "/" + std::to_string(objects.size() * size_t(scenes)));
         }
     progressDone();

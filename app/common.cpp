@@ -3,7 +3,9 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/io/json_text.h"
 
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -67,14 +69,32 @@ nlohmann::json featureJson(const StereoFeature& f) {
             {"orientation_difference", f.orientationDifference}};
 }
 
+namespace {
+int gStep = 0, gSteps = 0;
+bool jsonLines() {
+    static const bool on = [] {
+        const char* v = std::getenv("HEFT_PROGRESS");
+        return v && std::string(v) == "jsonl";
+    }();
+    return on;
+}
+}  // namespace
+
+void progressStep(int step, int steps) { gStep = step, gSteps = steps; }
+
 void progress(const std::string& line) {
+    if (jsonLines()) {
+        nlohmann::json j = {{"progress", line}, {"step", gStep}, {"steps", gSteps}};
+        std::cerr << jsonText(j, -1) << '\n';
+        return;
+    }
     static bool tty = isatty(STDERR_FILENO);
     if (tty) std::cerr << '\r' << line << "\x1b[K" << std::flush;
     else std::cerr << line << '\n';
 }
 
 void progressDone() {
-    if (isatty(STDERR_FILENO)) std::cerr << '\n';
+    if (!jsonLines() && isatty(STDERR_FILENO)) std::cerr << '\n';
 }
 
 }  // namespace heft::app

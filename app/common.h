@@ -17,8 +17,12 @@ void applySettings(hw::Settings& settings, const Args& args);
 // parameters, or an exported session ({"parameters": {...}}).
 std::string readParamsFile(const std::string& path);
 nlohmann::json featureJson(const StereoFeature& f);
-// Prints a one-line progress report to stderr, overwriting the previous one on a terminal.
+// Prints a one-line progress report to stderr, overwriting the previous one on a terminal. With
+// HEFT_PROGRESS=jsonl each report is one JSON line {"progress": LINE, "step": K, "steps": N}
+// instead (what the window's experiment runner reads), K of N set by progressStep.
 void progress(const std::string& line);
+// Where a long command stands, in its own units (sessions, test images): carried by the JSON lines.
+void progressStep(int step, int steps);
 void progressDone();
 
 }  // namespace heft::app

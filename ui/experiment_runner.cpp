@@ -4,7 +4,7 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QRegularExpression>
+#include <QProcessEnvironment>
 
 namespace heft::ui {
 
@@ -36,6 +36,9 @@ void ExperimentRunner::start(const QString& program, const QString& name, const 
                              const QString& jsonOut) {
     if (running()) return;
     name_ = name, jsonOut_ = jsonOut, partial_.clear(), lastLine_.clear(), cancelled_ = false;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("HEFT_PROGRESS", "jsonl");  // structured progress, not text to parse
+    process_.setProcessEnvironment(env);
     process_.start(program, QStringList{"experiment", name} + args + QStringList{"--json", jsonOut});
 }
 
@@ -47,19 +50,20 @@ void ExperimentRunner::cancel() {
 
 void ExperimentRunner::readProgress() {
     partial_ += QString::fromUtf8(process_.readAllStandardError());
-    static const QRegularExpression count(R"((\d+)/(\d+))");
     qsizetype end;
     while ((end = partial_.indexOf('\n')) >= 0) {
         QString line = partial_.left(end).trimmed();
         partial_.remove(0, end + 1);
         if (line.isEmpty()) continue;
-        lastLine_ = line;
-        int value = 0, maximum = 0;
-        for (auto it = count.globalMatch(line); it.hasNext();) {
-            auto m = it.next();
-            value = m.captured(1).toInt(), maximum = m.captured(2).toInt();
+        // Progress arrives as JSON lines (HEFT_PROGRESS=jsonl); anything else is a message (an error).
+        QJsonObject j = line.startsWith('{') ? QJsonDocument::fromJson(line.toUtf8()).object() : QJsonObject();
+        if (j.contains("progress")) {
+            lastLine_ = j.value("progress").toString();
+            emit progress(j.value("step").toInt(), j.value("steps").toInt(), lastLine_);
+        } else {
+            lastLine_ = line;
+            emit progress(0, 0, line);
         }
-        emit progress(value, maximum, line);
     }
 }
 

@@ -248,7 +248,7 @@ void MainWindow::buildExperimentsMenu() {
         });
     connect(experiments_, &ExperimentRunner::progress, this, [this](int value, int maximum, const QString& line) {
         if (maximum > 0) progress_->setRange(0, maximum), progress_->setValue(value);
-        progress_->setFormat(tr("%v / %m"));
+        progress_->setFormat(tr("step %v of %m"));
         counts_->setText(line);
     });
     connect(experiments_, &ExperimentRunner::finished, this, [this](bool ok, const QString& message) {

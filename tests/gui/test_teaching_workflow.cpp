@@ -22,6 +22,7 @@
 #include <QListWidget>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTemporaryDir>
@@ -182,6 +183,35 @@ private slots:
         QCOMPARE(refused.count(), 1);
         QCOMPARE(ratio->text(1), QString("0.7"));  // reverted
         QCOMPARE(settings.arm.ratio, 0.7);
+        // Outside a range or the choices: refused with the registry's message, the previous valid
+        // value kept, nothing written to the settings file.
+        auto item = [&](const QString& name) -> QTreeWidgetItem* {
+            for (int g = 0; g < tree->topLevelItemCount(); ++g)
+                for (int i = 0; i < tree->topLevelItem(g)->childCount(); ++i)
+                    if (tree->topLevelItem(g)->child(i)->data(0, Qt::UserRole).toString() == name)
+                        return tree->topLevelItem(g)->child(i);
+            return nullptr;
+        };
+        const std::pair<const char*, const char*> bad[] = {{"sim.object", "banana"},
+                                                           {"sim.width", "-5"},
+                                                           {"arm.ratio", "5"},
+                                                           {"recog.size_check", "bogus"},
+                                                           {"stereo.min_disparity_px", "300"}};  // above the maximum
+        for (const auto& [name, value] : bad) {
+            QTreeWidgetItem* it = item(name);
+            QVERIFY2(it, name);
+            QString before = it->text(1);
+            QVariant stored = QSettings().value(QString("parameters/") + name);
+            int count = refused.count();
+            it->setText(1, value);
+            QCOMPARE(refused.count(), count + 1);
+            QVERIFY2(refused.last().at(0).toString().contains(name), qPrintable(refused.last().at(0).toString()));
+            QCOMPARE(it->text(1), before);
+            QCOMPARE(QString::fromStdString(settings.registry().get(name)), before);
+            QCOMPARE(QSettings().value(QString("parameters/") + name), stored);
+        }
+        QCOMPARE(settings.sim.object, std::string("cube"));
+        QCOMPARE(settings.sim.width, 640);
     }
 
     void emergencyStopStopsASession() {
