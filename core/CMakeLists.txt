@@ -26,6 +26,7 @@ add_library(heft_core STATIC
   db/rgbd_views.cpp
   db/db_json.cpp
   db/database_check.cpp
+  db/refine_stored.cpp
   recog/feature_size.cpp
   recog/stereo_scene.cpp
   recog/object_frame.cpp
@@ -34,6 +35,7 @@ add_library(heft_core STATIC
   recog/recognizer.cpp
   recog/test_set.cpp
   recog/comparison.cpp
+  label/grab_cut.cpp
   label/label_files.cpp
   label/manual_database.cpp
   calib/stereo_calibrator.cpp

@@ -1,4 +1,6 @@
 #include "ui/labelling_panel.h"
+
+#include "core/label/grab_cut.h"
 #include "core/io/image_file.h"
 
 #include "core/db/object_database.h"
@@ -438,20 +440,14 @@ void LabellingPanel::grabCut() {
     if (k < 0) return;
     int value = classBox_->currentData().toInt();
     cv::Mat mask = canvas_->mask();
-    cv::Mat strokes = mask == value;
-    cv::Rect box = cv::boundingRect(strokes);
-    if (box.area() == 0) return say(tr("grab-cut needs a stroke of the class first (brush or polygon)"));
-    // Seeds: the strokes are certain foreground, a margin around them probable foreground, the rest
-    // certain background.
-    int mx = box.width / 3 + 10, my = box.height / 3 + 10;
-    box = cv::Rect(box.x - mx, box.y - my, box.width + 2 * mx, box.height + 2 * my) & cv::Rect(0, 0, mask.cols, mask.rows);
-    cv::Mat gc(mask.size(), CV_8U, cv::Scalar(cv::GC_BGD));
-    gc(box).setTo(cv::GC_PR_FGD);
-    gc.setTo(cv::GC_FGD, strokes);
-    cv::Mat bgModel, fgModel;
-    cv::grabCut(images_[size_t(k)].image.left, gc, box, bgModel, fgModel, 3, cv::GC_INIT_WITH_MASK);
-    cv::Mat result = mask.clone();
-    result.setTo(value, (gc == cv::GC_FGD) | (gc == cv::GC_PR_FGD));
+    if (cv::countNonZero(mask == value) == 0)
+        return say(tr("grab-cut needs a stroke of the class first (brush or polygon)"));
+    cv::Mat result;
+    try {
+        result = growStrokes(images_[size_t(k)].image.left, mask, value);  // core/label/grab_cut.h
+    } catch (const std::exception& e) {
+        return say(QString::fromStdString(e.what()));
+    }
     cv::Mat before = mask.clone();
     canvas_->setMask(result);
     undo_->push(new MaskEdit(canvas_, before, result.clone()));

@@ -1,6 +1,7 @@
 #include "ui/main_window.h"
 
 #include "core/db/object_database.h"
+#include "core/db/refine_stored.h"
 #include "core/error.h"
 #include "core/teach/refiner.h"
 #include "hw/settings.h"
@@ -574,13 +575,10 @@ void MainWindow::refineObjects() {
         bool ok = true;
         try {
             db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadWrite);
-            std::vector<TaughtObject> objects = database.taughtObjects();
-            if (objects.size() < 2) throw Error("refinement compares objects: teach at least two first");
-            RefineReport report = refineAcrossObjects(objects, params);
-            if (*cancel) throw Error("refinement cancelled: the database is unchanged");
-            database.updateLabels(objects);
+            auto refined = db::refineStoredObjects(database, params, [&] { return cancel->load(); });
+            if (!refined) throw Error("refinement compares objects: teach at least two first");
             message = MainWindow::tr("refinement across %1 objects: %2 snapshot pairs compared, %3 object features marked arm")
-                          .arg(objects.size()).arg(report.compared).arg(report.marked);
+                          .arg(refined->objects).arg(refined->report.compared).arg(refined->report.marked);
         } catch (const std::exception& e) {
             message = QString::fromStdString(e.what()), ok = false;
         }

@@ -1,14 +1,15 @@
 #include "hw/session/teaching_session.h"
 
 #include "core/db/object_database.h"
+#include "core/db/refine_stored.h"
 #include "core/eval/scorer.h"
 #include "core/teach/engine_runner.h"
 #include "hw/recording.h"
 #include "hw/sim/sim_rig.h"
 
-#include <atomic>
 #include <chrono>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <thread>
 
@@ -112,15 +113,106 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
         // The new session replaces the object's earlier ones (replace, or sessions interrupted).
         database.endSession(session, out.frames, out.frameRate_hz, true);
         out.objectsInDatabase = database.objects().size();
-        if (settings_.refine.enabled && out.objectsInDatabase > 1) {
+        if (settings_.refine.enabled) {
             // Cross-object refinement over everything the database holds, this object included.
-            std::vector<TaughtObject> all = database.taughtObjects();
-            out.refinement = refineAcrossObjects(all, settings_.refine);
-            database.updateLabels(all);
+            if (auto refined = db::refineStoredObjects(database, settings_.refine)) out.refinement = refined->report;
         }
     }
     return out;
 }
+
+namespace {
+
+std::string progressLine(const std::string& label, const FrameResult& r, size_t snapshots) {
+    std::string line = label + ": frame " + std::to_string(r.sessionFrame + 1) + ", " + std::to_string(r.stereoFeatures) +
+                       " stereo features, " + std::to_string(r.liveTrajectories) + " trajectories, " +
+                       std::to_string(snapshots) + " snapshots";
+    if (r.snapshot)
+        line += " (last: " + std::to_string(r.snapshot->count(FeatureLabel::Object)) + " object, " +
+                std::to_string(r.snapshot->count(FeatureLabel::Arm)) + " arm)";
+    return line;
+}
+
+// What the engine's results become, between the source's thread (frames queued) and the engine's
+// (results): the outcome's snapshots, their ground-truth labels, the store, the observer's frames.
+class FeedRecorder {
+public:
+    FeedRecorder(SessionOutcome& out, int maxSnapshots, bool scoreWithTruth, bool keepFrames,
+                 const std::function<void(const Snapshot&)>& store)
+        : out_(out), maxSnapshots_(maxSnapshots), score_(scoreWithTruth), keepFrames_(keepFrames), store_(store) {}
+
+    // Source thread, before the frame is pushed.
+    void queued(const StereoFrame& frame, const GroundTruth* truth) {
+        std::lock_guard lock(mutex_);
+        if (score_ && truth) truthOf_.emplace(frame.index, *truth);
+        if (keepFrames_) frameOf_.emplace(frame.index, frame);  // images are shared, not copied
+    }
+
+    // Engine thread: one result. Returns the frame it belongs to (when kept) and the snapshots so far.
+    std::pair<std::optional<StereoFrame>, size_t> record(const FrameResult& r) {
+        std::lock_guard lock(mutex_);
+        ++processed_;
+        sum_.sift_ms += r.timings.sift_ms, sum_.match_ms += r.timings.match_ms, sum_.track_ms += r.timings.track_ms;
+        sum_.snapshot_ms += r.timings.snapshot_ms, sum_.total_ms += r.timings.total_ms;
+        if (r.snapshot && (maxSnapshots_ == 0 || taken_ < size_t(maxSnapshots_))) {
+            ++taken_;
+            out_.snapshots.push_back(*r.snapshot);
+            if (store_ && sinkError_.empty()) {
+                try {
+                    store_(*r.snapshot);
+                } catch (const std::exception& e) {
+                    sinkError_ = e.what();
+                }
+            }
+            if (score_) label(*r.snapshot, truthOf_.at(r.frame));
+        }
+        truthOf_.erase(truthOf_.begin(), truthOf_.upper_bound(r.frame));
+        std::optional<StereoFrame> frame;
+        if (auto it = frameOf_.find(r.frame); it != frameOf_.end()) frame = std::move(it->second);
+        frameOf_.erase(frameOf_.begin(), frameOf_.upper_bound(r.frame));
+        return {std::move(frame), taken_};
+    }
+
+    size_t taken() const {
+        std::lock_guard lock(mutex_);
+        return taken_;
+    }
+    std::string sinkError() const {
+        std::lock_guard lock(mutex_);
+        return sinkError_;
+    }
+    StageTimings meanTimings() const {
+        std::lock_guard lock(mutex_);
+        if (processed_ == 0) return {};
+        double n = double(processed_);
+        return {sum_.sift_ms / n, sum_.match_ms / n, sum_.track_ms / n, sum_.snapshot_ms / n, sum_.total_ms / n};
+    }
+
+private:
+    // Evaluation only: each snapshot feature's true surface at its left keypoint.
+    void label(const Snapshot& s, const GroundTruth& gt) {
+        std::vector<cv::Point2f> pts;
+        for (const auto& f : s.features) pts.push_back(f.feature.left.pt);
+        out_.truth.push_back(eval::Scorer::classesAt(gt, out_.surfaces, pts));
+        std::vector<uint16_t> ids;
+        for (auto p : pts) ids.push_back(eval::Scorer::surfaceAt(gt, p));
+        out_.truthSurface.push_back(std::move(ids));
+    }
+
+    SessionOutcome& out_;
+    const int maxSnapshots_;
+    const bool score_, keepFrames_;
+    const std::function<void(const Snapshot&)>& store_;
+    mutable std::mutex mutex_;
+    std::map<int64_t, GroundTruth> truthOf_;  // frames queued but not yet processed
+    std::map<int64_t, StereoFrame> frameOf_;
+    StageTimings sum_;
+    int64_t processed_ = 0;
+    size_t taken_ = 0;
+    std::string sinkError_;
+};
+
+}  // namespace
 
 SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store) {
     if (!rig_ && !recording_) throw Error("a teaching session runs once");
@@ -134,88 +226,36 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     } else {
         setup = recordingSetup(*recording_, request_.kind, request_.arm);
     }
-    const bool scoreWithTruth = request_.scoreWithTruth && (rig_ || recording_->hasGroundTruth());
     TeachingEngine engine(settings_.teach(), setup);
-    const int planned = plannedSnapshots();
-    const int maxSnapshots = request_.maxSnapshots;
+    const int planned = plannedSnapshots(), maxSnapshots = request_.maxSnapshots;
 
     SessionOutcome out;
     out.source = src.description();
     out.armSpeed_mps = engine.armSpeed_mps();
     out.frameRate_hz = setup.frameRate_hz;
-    std::mutex mutex;
-    std::map<int64_t, GroundTruth> truthOf;  // frames queued but not yet processed
-    std::map<int64_t, StereoFrame> frameOf;  // the same, for an observer (images are shared, not copied)
-    std::vector<Surface> surfaces = src.surfaces() ? *src.surfaces() : std::vector<Surface>{};
-    out.surfaces = surfaces;
-    StageTimings sum;
-    int64_t processed = 0;
-    std::atomic<size_t> snapshotsTaken{0};
-    std::string sinkError;  // guarded by mutex
+    if (src.surfaces()) out.surfaces = *src.surfaces();
+    const bool scoreWithTruth = request_.scoreWithTruth && (rig_ || recording_->hasGroundTruth());
+    FeedRecorder recorder(out, maxSnapshots, scoreWithTruth, bool(hooks.onFrame), store);
     auto listener = [&](std::shared_ptr<const FrameResult> r) {
-        std::unique_lock lock(mutex);
-        ++processed;
-        sum.sift_ms += r->timings.sift_ms, sum.match_ms += r->timings.match_ms, sum.track_ms += r->timings.track_ms;
-        sum.snapshot_ms += r->timings.snapshot_ms, sum.total_ms += r->timings.total_ms;
-        if (r->snapshot && (maxSnapshots == 0 || snapshotsTaken < size_t(maxSnapshots))) {
-            ++snapshotsTaken;
-            out.snapshots.push_back(*r->snapshot);
-            if (store && sinkError.empty()) {
-                try {
-                    store(*r->snapshot);
-                } catch (const std::exception& e) {
-                    sinkError = e.what();
-                }
-            }
-            if (scoreWithTruth) {
-                std::vector<cv::Point2f> pts;
-                for (const auto& f : r->snapshot->features) pts.push_back(f.feature.left.pt);
-                const GroundTruth& gt = truthOf.at(r->frame);
-                out.truth.push_back(eval::Scorer::classesAt(gt, surfaces, pts));
-                std::vector<uint16_t> ids;
-                for (auto p : pts) ids.push_back(eval::Scorer::surfaceAt(gt, p));
-                out.truthSurface.push_back(std::move(ids));
-            }
-        }
-        truthOf.erase(truthOf.begin(), truthOf.upper_bound(r->frame));
-        std::optional<StereoFrame> frame;
-        if (hooks.onFrame) {
-            auto it = frameOf.find(r->frame);
-            if (it != frameOf.end()) frame = std::move(it->second);
-            frameOf.erase(frameOf.begin(), frameOf.upper_bound(r->frame));
-        }
-        size_t taken = out.snapshots.size();
-        if (hooks.progress) {
-            std::string line = request_.progressLabel + ": frame " + std::to_string(r->sessionFrame + 1) + ", " +
-                               std::to_string(r->stereoFeatures) + " stereo features, " +
-                               std::to_string(r->liveTrajectories) + " trajectories, " + std::to_string(taken) + " snapshots";
-            if (r->snapshot)
-                line += " (last: " + std::to_string(r->snapshot->count(FeatureLabel::Object)) + " object, " +
-                        std::to_string(r->snapshot->count(FeatureLabel::Arm)) + " arm)";
-            hooks.progress(line);
-        }
-        lock.unlock();
-        if (hooks.onFrame && frame)
-            hooks.onFrame(SessionFrame{*frame, *r, taken, planned, rig_.get(), motion.speed_mps});
+        auto [frame, taken] = recorder.record(*r);
+        if (hooks.progress) hooks.progress(progressLine(request_.progressLabel, *r, taken));
+        if (hooks.onFrame && frame) hooks.onFrame(SessionFrame{*frame, *r, taken, planned, rig_.get(), motion.speed_mps});
     };
-
+    const char* kept = store ? " (those stored stay stored; the session is marked incomplete)" : "";
     auto stopMessage = [&] {
-        return "stopped after " + std::to_string(out.frames) + " frames and " + std::to_string(snapshotsTaken.load()) +
-               " snapshots" + (store ? " (those stored stay stored; the session is marked incomplete)" : "");
+        return "stopped after " + std::to_string(out.frames) + " frames and " + std::to_string(recorder.taken()) +
+               " snapshots" + kept;
     };
     auto t0 = std::chrono::steady_clock::now();
     {
         EngineRunner runner(engine, kQueuedFrames, listener);
         try {
             bool first = true;
-            auto enough = [&] { return maxSnapshots > 0 && snapshotsTaken >= size_t(maxSnapshots); };
+            auto enough = [&] { return maxSnapshots > 0 && recorder.taken() >= size_t(maxSnapshots); };
             int64_t framesNeeded = maxSnapshots > 0 ? int64_t(maxSnapshots) * settings_.snapshot.interval_frames + 1 : 0;
             while ((first || !rig_ || rig_->arm().busy()) && !enough() && (framesNeeded == 0 || out.frames < framesNeeded)) {
                 first = false;
-                {
-                    std::lock_guard lock(mutex);
-                    if (!sinkError.empty()) throw Error("storing a snapshot failed: " + sinkError);
-                }
+                if (std::string e = recorder.sinkError(); !e.empty()) throw Error("storing a snapshot failed: " + e);
                 if (hooks.stopRequested && hooks.stopRequested()) throw SessionStopped(stopMessage());
                 if (hooks.paused && hooks.paused()) {
                     runner.pause();  // the queued frames wait too: nothing moves after the frame in progress
@@ -228,11 +268,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
                     if (rig_) throw Error("the source ended before the arm finished its motion");
                     break;  // a recording ends where it ends
                 }
-                {
-                    std::lock_guard lock(mutex);
-                    if (scoreWithTruth) truthOf.emplace(frame->index, *src.groundTruth());
-                    if (hooks.onFrame) frameOf.emplace(frame->index, *frame);
-                }
+                recorder.queued(*frame, src.groundTruth());
                 if (!runner.push(std::move(*frame))) break;  // the engine failed: wait() says why
                 ++out.frames;
             }
@@ -245,13 +281,12 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
             runner.cancel();
             runner.wait();
             if (rig_) rig_->arm().stop();
-            throw Error(std::string(e.what()) + "; " + std::to_string(out.snapshots.size()) + " snapshots were taken" +
-                        (store ? " (those stored stay stored; the session is marked incomplete)"
-                               : " and discarded, nothing was stored"));
+            throw Error(std::string(e.what()) + "; " + std::to_string(recorder.taken()) + " snapshots were taken" +
+                        (store ? kept : " and discarded, nothing was stored"));
         }
         runner.finish();
         runner.wait();
-        if (!sinkError.empty()) throw Error("storing a snapshot failed: " + sinkError);
+        if (std::string e = recorder.sinkError(); !e.empty()) throw Error("storing a snapshot failed: " + e);
     }
     rig_.reset(), recording_.reset();  // one run per session
     if (maxSnapshots > 0 && out.snapshots.size() > size_t(maxSnapshots)) {
@@ -259,10 +294,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         if (!out.truth.empty()) out.truth.resize(size_t(maxSnapshots)), out.truthSurface.resize(size_t(maxSnapshots));
     }
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (processed > 0) {
-        double n = double(processed);
-        out.meanTimings = {sum.sift_ms / n, sum.match_ms / n, sum.track_ms / n, sum.snapshot_ms / n, sum.total_ms / n};
-    }
+    out.meanTimings = recorder.meanTimings();
     return out;
 }
 
