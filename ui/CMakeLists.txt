@@ -11,6 +11,7 @@ add_library(heft_ui STATIC
   settings_panel.cpp
   rig_panel.cpp
   rgbd_panel.cpp
+  background.cpp
   calibration_dialog.cpp
   gui_script.cpp
   user_paths.cpp

@@ -1,4 +1,6 @@
 #include "ui/compare_panel.h"
+
+#include "ui/background.h"
 #include "core/io/json_text.h"
 
 #include "core/db/object_database.h"
@@ -125,10 +127,9 @@ void ComparePanel::compare() {
     SiftParams sift = settings_.sift;
     StereoParams stereo = settings_.stereo;
     RecognitionParams recog = settings_.recog;
-    QPointer<ComparePanel> self(this);
-    QThread* worker = QThread::create([self, a, b, t, sift, stereo, recog] {
-        auto r = std::make_shared<ComparisonResult>();
-        QString error;
+    auto r = std::make_shared<ComparisonResult>();
+    auto error = std::make_shared<QString>();
+    runInBackground(this, [r, error, a, b, t, sift, stereo, recog] {
         try {
             // Open everything first: a bad file is reported before any work is done.
             db::ObjectDatabase da(a, db::ObjectDatabase::Access::ReadOnly), dbb(b, db::ObjectDatabase::Access::ReadOnly);
@@ -142,24 +143,20 @@ void ComparePanel::compare() {
                 r->recognizers[i] = std::make_unique<Recognizer>(dbs[i]->objectFeatures(), recog);
             }
         } catch (const std::exception& e) {
-            error = QString::fromStdString(e.what());
+            *error = QString::fromStdString(e.what());
         }
-        QMetaObject::invokeMethod(qApp, [self, r, error] {
-            if (!self) return;
-            self->running_ = false;
-            self->run_->setEnabled(true);
-            if (!error.isEmpty()) {
-                self->summary_->setText(tr("Not compared: %1").arg(error));
-                emit self->finished(false, error);
-                return;
-            }
-            self->result_ = r;
-            self->present();
-            emit self->finished(true, self->summary_->text());
-        }, Qt::QueuedConnection);
+    }, [this, r, error] {
+        running_ = false;
+        run_->setEnabled(true);
+        if (!error->isEmpty()) {
+            summary_->setText(tr("Not compared: %1").arg(*error));
+            emit finished(false, *error);
+            return;
+        }
+        result_ = r;
+        present();
+        emit finished(true, summary_->text());
     });
-    connect(worker, &QThread::finished, worker, &QObject::deleteLater);
-    worker->start();
 }
 
 void ComparePanel::present() {

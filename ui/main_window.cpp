@@ -1,5 +1,7 @@
 #include "ui/main_window.h"
 
+#include "ui/background.h"
+
 #include "core/db/object_database.h"
 #include "core/db/refine_stored.h"
 #include "core/error.h"
@@ -569,33 +571,28 @@ void MainWindow::refineObjects() {
     log(tr("refinement started (Stop cancels it: nothing is written)"));
     auto cancel = std::make_shared<std::atomic<bool>>(false);
     refineCancel_ = cancel;
-    QPointer<MainWindow> self(this);  // the window may close while the worker runs
-    QThread* worker = QThread::create([self, path, params, cancel] {
-        QString message;
-        bool ok = true;
+    auto message = std::make_shared<QString>();
+    auto ok = std::make_shared<bool>(true);
+    runInBackground(this, [path, params, cancel, message, ok] {
         try {
             db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadWrite);
             auto refined = db::refineStoredObjects(database, params, [&] { return cancel->load(); });
             if (!refined) throw Error("refinement compares objects: teach at least two first");
-            message = MainWindow::tr("refinement across %1 objects: %2 snapshot pairs compared, %3 object features marked arm")
-                          .arg(refined->objects).arg(refined->report.compared).arg(refined->report.marked);
+            *message = MainWindow::tr("refinement across %1 objects: %2 snapshot pairs compared, %3 object features marked arm")
+                           .arg(refined->objects).arg(refined->report.compared).arg(refined->report.marked);
         } catch (const std::exception& e) {
-            message = QString::fromStdString(e.what()), ok = false;
+            *message = QString::fromStdString(e.what()), *ok = false;
         }
-        QMetaObject::invokeMethod(qApp, [self, message, ok] {
-            if (!self) return;
-            self->lastMessage_ = message;
-            self->log(message), self->stats_->setText(message);
-            self->refineCancel_.reset();
-            self->progress_->setRange(0, 1), self->progress_->setValue(ok ? 1 : 0);
-            self->progress_->setFormat(ok ? MainWindow::tr("refined") : MainWindow::tr("not refined"));
-            self->setBusy(false);
-            self->refreshDatabase();
-            emit self->sessionEnded(ok);
-        }, Qt::QueuedConnection);
+    }, [this, message, ok] {
+        lastMessage_ = *message;
+        log(*message), stats_->setText(*message);
+        refineCancel_.reset();
+        progress_->setRange(0, 1), progress_->setValue(*ok ? 1 : 0);
+        progress_->setFormat(*ok ? tr("refined") : tr("not refined"));
+        setBusy(false);
+        refreshDatabase();
+        emit sessionEnded(*ok);
     });
-    connect(worker, &QThread::finished, worker, &QObject::deleteLater);
-    worker->start();
 }
 
 bool MainWindow::editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit) {

@@ -1,5 +1,7 @@
 #include "ui/rgbd_panel.h"
 
+#include "ui/background.h"
+
 #include "core/db/object_database.h"
 #include "core/rgbd/rgbd_database.h"
 #include "hw/rgbd/rgbd_sim.h"
@@ -75,9 +77,7 @@ RgbdPanel::RgbdPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent),
     connect(recognize_, &QPushButton::clicked, this, [this] { recognize(database_); });
 }
 
-RgbdPanel::~RgbdPanel() {
-    if (worker_.joinable()) worker_.join();
-}
+RgbdPanel::~RgbdPanel() = default;  // a capture still running finishes on its own thread, its result dropped
 
 void RgbdPanel::say(const QString& m) {
     message_ = m;
@@ -86,36 +86,34 @@ void RgbdPanel::say(const QString& m) {
 
 void RgbdPanel::startCapture(std::function<RgbdFrame(std::string&)> make) {
     if (busy_) return;
-    if (worker_.joinable()) worker_.join();
     busy_ = true;
     captureObject_->setEnabled(false), captureScene_->setEnabled(false);
     say(tr("capturing and extracting ..."));
     ExtractParams extract = settings_.extract;
     RgbdFeatureParams features = settings_.rgbd;
-    worker_ = std::thread([this, make, extract, features] {
-        auto frame = std::make_shared<RgbdFrame>();
-        auto seg = std::make_shared<RgbdSegmentation>();
-        QString error;
-        std::string source;
+    auto frame = std::make_shared<RgbdFrame>();
+    auto seg = std::make_shared<RgbdSegmentation>();
+    auto error = std::make_shared<QString>();
+    auto source = std::make_shared<std::string>();
+    runInBackground(this, [make, extract, features, frame, seg, error, source] {
         try {
-            *frame = make(source);
+            *frame = make(*source);
             *seg = segmentObjects(*frame, extract, features);
         } catch (const std::exception& e) {
-            error = QString::fromStdString(e.what());
+            *error = QString::fromStdString(e.what());
         }
-        QMetaObject::invokeMethod(this, [this, frame, seg, error, source] {
-            captureObject_->setEnabled(true), captureScene_->setEnabled(true);
-            if (!error.isEmpty()) {
-                say(tr("capture failed: %1").arg(error));
-            } else {
-                frame_ = frame, segmentation_ = seg;
-                showSegmentation();
-                say(tr("%1: %2 clusters on the table (extraction %3 ms, features %4 ms)")
-                        .arg(QString::fromStdString(source)).arg(seg->segments.size())
-                        .arg(seg->extract_ms, 0, 'f', 0).arg(seg->features_ms, 0, 'f', 0));
-            }
-            busy_ = false;
-        }, Qt::QueuedConnection);
+    }, [this, frame, seg, error, source] {
+        captureObject_->setEnabled(true), captureScene_->setEnabled(true);
+        if (!error->isEmpty()) {
+            say(tr("capture failed: %1").arg(*error));
+        } else {
+            frame_ = frame, segmentation_ = seg;
+            showSegmentation();
+            say(tr("%1: %2 clusters on the table (extraction %3 ms, features %4 ms)")
+                    .arg(QString::fromStdString(*source)).arg(seg->segments.size())
+                    .arg(seg->extract_ms, 0, 'f', 0).arg(seg->features_ms, 0, 'f', 0));
+        }
+        busy_ = false;
     });
 }
 

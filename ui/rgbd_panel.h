@@ -10,7 +10,6 @@
 
 #include <atomic>
 #include <memory>
-#include <thread>
 
 class QLabel;
 class QPushButton;
@@ -60,7 +59,6 @@ private:
     std::shared_ptr<RgbdSegmentation> segmentation_;
     std::vector<int> rowSegment_;  // table row -> segment index
     std::atomic<bool> busy_{false};
-    std::thread worker_;
 };
 
 }  // namespace heft::ui
