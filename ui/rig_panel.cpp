@@ -1,5 +1,7 @@
 #include "ui/rig_panel.h"
 
+#include "ui/background.h"
+
 #include "core/calibration.h"
 #include "hw/arm_drivers/network_arm.h"
 #include "hw/settings.h"
@@ -194,7 +196,6 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
 }
 
 RigPanel::~RigPanel() {
-    if (connecting_.joinable()) connecting_.join();
     if (driverArm_) driverArm_->stop();
 }
 
@@ -240,32 +241,32 @@ CalibrationDialog* RigPanel::openCalibrationDialog() {
 }
 
 void RigPanel::connectArm(const QString& spec) {
-    if (connecting_.joinable()) return;  // one attempt at a time
+    if (connecting_) return;  // one attempt at a time
     driverState_->setText(tr("connecting to %1 ...").arg(spec));
     connectArm_->setEnabled(false);
     hw::DriverParams params = settings_.driver;
     // Connecting may take up to driver.connect_timeout_s: never on the GUI thread.
-    connecting_ = std::thread([this, spec, params] {
-        std::shared_ptr<hw::Arm> arm;
-        QString error;
+    connecting_ = true;
+    auto arm = std::make_shared<std::shared_ptr<hw::Arm>>();
+    auto error = std::make_shared<QString>();
+    runInBackground(this, [spec, params, arm, error] {
         try {
-            arm = hw::connectArm(spec.toStdString(), params);
+            *arm = hw::connectArm(spec.toStdString(), params);
         } catch (const std::exception& e) {
-            error = QString::fromStdString(e.what());
+            *error = QString::fromStdString(e.what());
         }
-        QMetaObject::invokeMethod(this, [this, arm, error, spec]() mutable {
-            if (connecting_.joinable()) connecting_.join();
-            connectArm_->setEnabled(true);
-            if (!arm) {
-                driverState_->setText(tr("not connected: %1").arg(error));
-                emit armMessage(tr("arm %1: %2").arg(spec, error));
-                return;
-            }
-            driverArm_ = std::move(arm);
-            connectArm_->setText(tr("Disconnect"));
-            emit armMessage(tr("connected to %1").arg(QString::fromStdString(driverArm_->name())));
-            updateDriverState();
-        }, Qt::QueuedConnection);
+    }, [this, arm, error, spec] {
+        connecting_ = false;
+        connectArm_->setEnabled(true);
+        if (!*arm) {
+            driverState_->setText(tr("not connected: %1").arg(*error));
+            emit armMessage(tr("arm %1: %2").arg(spec, *error));
+            return;
+        }
+        driverArm_ = std::move(*arm);
+        connectArm_->setText(tr("Disconnect"));
+        emit armMessage(tr("connected to %1").arg(QString::fromStdString(driverArm_->name())));
+        updateDriverState();
     });
 }
 

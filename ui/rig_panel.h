@@ -10,7 +10,6 @@
 #include <QWidget>
 
 #include <memory>
-#include <thread>
 
 class QComboBox;
 class QLabel;
@@ -79,7 +78,7 @@ private:
     QLineEdit* driverSpec_;
     QTimer* armTimer_;
     std::shared_ptr<hw::Arm> driverArm_;
-    std::thread connecting_;
+    bool connecting_ = false;  // an arm connection under way (off the GUI thread)
     bool recording_ = false;
     QImage lastLeft_, lastRight_;
     void updateDriverState();
