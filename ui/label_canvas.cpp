@@ -57,24 +57,12 @@ void LabelCanvas::refreshOverlay() {
     update();
 }
 
-// The fitted image, zoomed about the widget's centre, then panned.
-static ImageFit zoomed(QSize widget, QSize image, double zoom, QPointF pan) {
-    ImageFit f = ImageFit::of(widget, image);
-    QPointF centre(widget.width() / 2.0, widget.height() / 2.0);
-    f.origin = centre + (f.origin - centre) * zoom + pan;
-    f.scale *= zoom;
-    return f;
-}
-
-double LabelCanvas::scale() const { return zoomed(size(), image_.size(), zoom_, pan_).scale; }
-QPointF LabelCanvas::fromImage(QPointF image) const { return zoomed(size(), image_.size(), zoom_, pan_).fromImage(image); }
-QPointF LabelCanvas::toImage(QPointF widget) const { return zoomed(size(), image_.size(), zoom_, pan_).toImage(widget); }
+double LabelCanvas::scale() const { return zoom_.fit(size(), image_.size()).scale; }
+QPointF LabelCanvas::fromImage(QPointF image) const { return zoom_.fit(size(), image_.size()).fromImage(image); }
+QPointF LabelCanvas::toImage(QPointF widget) const { return zoom_.fit(size(), image_.size()).toImage(widget); }
 
 void LabelCanvas::setZoom(double zoom, QPointF about) {
-    QPointF image = toImage(about);
-    zoom_ = std::clamp(zoom, 1.0, 16.0);
-    pan_ = {};
-    pan_ = zoom_ == 1 ? QPointF() : about - fromImage(image);  // the pixel under `about` stays there
+    zoom_.zoomAbout(zoom, about, size(), image_.size());
     update();
 }
 
@@ -91,7 +79,8 @@ bool LabelCanvas::event(QEvent* e) {
 }
 
 void LabelCanvas::wheelEvent(QWheelEvent* e) {
-    setZoom(zoom_ * std::pow(1.25, e->angleDelta().y() / 120.0), e->position());
+    zoom_.wheel(e->angleDelta().y(), e->position(), size(), image_.size());
+    update();
     e->accept();
 }
 
@@ -144,7 +133,7 @@ void LabelCanvas::mousePressEvent(QMouseEvent* e) {
 
 void LabelCanvas::mouseMoveEvent(QMouseEvent* e) {
     if (panFrom_) {
-        pan_ += e->position() - *panFrom_;
+        zoom_.pan += e->position() - *panFrom_;
         panFrom_ = e->position();
         update();
         return;

@@ -4,6 +4,8 @@
 // or Enter closes it and fills it with the current class), brush (drag), feature (a click sets the
 // feature under it to the current class, or back to background when it has it already). The wheel
 // zooms about the cursor, a right-button drag pans, 0 fits the image again.
+#include "ui/image_fit.h"
+
 #include <QImage>
 #include <QWidget>
 
@@ -33,7 +35,7 @@ public:
     QPointF fromImage(QPointF image) const;
     const std::vector<cv::Point2f>& features() const { return features_; }
     void setZoom(double zoom, QPointF about);
-    double zoom() const { return zoom_; }
+    double zoom() const { return zoom_.zoom; }
     QSize sizeHint() const override { return {800, 600}; }
 
 signals:
@@ -60,8 +62,7 @@ private:
     Tool tool_ = Tool::Polygon;
     int class_ = 2, brush_ = 8;
     bool painting_ = false;
-    double zoom_ = 1;
-    QPointF pan_;                       // widget pixels, on top of the fitted, zoomed image
+    ZoomPan zoom_;  // on top of the fitted image
     std::optional<QPointF> panFrom_;
 };
 

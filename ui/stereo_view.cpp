@@ -68,32 +68,22 @@ void StereoView::setLayout(Layout l) {
     resetZoom();
 }
 
-double StereoView::scale() const {
-    if (!frame_ || frame_->left.isNull()) return 1;
-    double w = frame_->left.width() * (layout_ == Layout::SideBySide ? 2 : 1), h = frame_->left.height();
-    return std::min(width() / w, height() / h) * zoom_;
+QSize StereoView::contentSize() const {
+    if (!frame_ || frame_->left.isNull()) return {};
+    return QSize(frame_->left.width() * (layout_ == Layout::SideBySide ? 2 : 1), frame_->left.height());
 }
 
-QPointF StereoView::origin() const {
-    if (!frame_ || frame_->left.isNull()) return {};
-    double s = scale();
-    double w = frame_->left.width() * (layout_ == Layout::SideBySide ? 2 : 1), h = frame_->left.height();
-    return QPointF((width() - w * s) / 2, (height() - h * s) / 2) + pan_;
-}
+double StereoView::scale() const { return frame_ && !frame_->left.isNull() ? zoom_.fit(size(), contentSize()).scale : 1; }
+
+QPointF StereoView::origin() const { return frame_ && !frame_->left.isNull() ? zoom_.fit(size(), contentSize()).origin : QPointF(); }
 
 void StereoView::setZoom(double zoom, QPointF about) {
-    zoom = std::clamp(zoom, 1.0, 16.0);
-    double s0 = scale();
-    QPointF image = (about - origin()) / s0;
-    zoom_ = zoom;
-    pan_ = {};
-    QPointF wanted = about - image * scale();
-    pan_ = zoom_ == 1 ? QPointF() : wanted - origin();
+    zoom_.zoomAbout(zoom, about, size(), contentSize());
     update();
 }
 
 void StereoView::resetZoom() {
-    zoom_ = 1, pan_ = {};
+    zoom_.reset();
     update();
 }
 
@@ -122,18 +112,18 @@ QString StereoView::describeAt(QPointF widget) const {
 }
 
 void StereoView::wheelEvent(QWheelEvent* e) {
-    double steps = e->angleDelta().y() / 120.0;
-    setZoom(zoom_ * std::pow(1.25, steps), e->position());
+    zoom_.wheel(e->angleDelta().y(), e->position(), size(), contentSize());
+    update();
     e->accept();
 }
 
 void StereoView::mousePressEvent(QMouseEvent* e) {
-    if (e->button() == Qt::LeftButton && zoom_ > 1) dragFrom_ = e->position();
+    if (e->button() == Qt::LeftButton && zoom_.zoom > 1) dragFrom_ = e->position();
 }
 
 void StereoView::mouseMoveEvent(QMouseEvent* e) {
     if (dragFrom_) {
-        pan_ += e->position() - *dragFrom_;
+        zoom_.pan += e->position() - *dragFrom_;
         dragFrom_ = e->position();
         update();
         return;

@@ -5,6 +5,8 @@
 // fits the images again; hovering a trajectory or feature shows what is known about it.
 #include "ui/live_frame.h"
 
+#include "ui/image_fit.h"
+
 #include <QWidget>
 
 #include <optional>
@@ -27,7 +29,7 @@ public:
     Layout imageLayout() const { return layout_; }
     // Zoom factor over the fitted view (1: both images fit) and the pan in widget pixels.
     void setZoom(double zoom, QPointF about);
-    double zoom() const { return zoom_; }
+    double zoom() const { return zoom_.zoom; }
     void resetZoom();
     // Widget position -> left-image pixel (nullopt outside the left image), and back.
     std::optional<QPointF> toLeftImage(QPointF widget) const;
@@ -54,8 +56,8 @@ private:
     bool showMatches_ = false;  // dense: the operator turns them on
     int overlays_ = Features | Trails | Snapshots | Gripper | Detections | Workspace;
     Layout layout_ = Layout::SideBySide;
-    double zoom_ = 1;
-    QPointF pan_;
+    QSize contentSize() const;  // the images shown, side by side or one
+    ZoomPan zoom_;
     std::optional<QPointF> dragFrom_;
     double paintMs_ = 0;
 };
