@@ -9,6 +9,7 @@
 #include "app/json_file.h"
 #include "app/cli_session.h"
 #include "core/error.h"
+#include "core/eval/paper_tables.h"
 #include "core/io/atomic_file.h"
 #include "core/teach/refiner.h"
 #include "hw/sim/sim_rig.h"
@@ -22,35 +23,13 @@ namespace heft::app {
 
 namespace {
 
-struct Row {
-    std::string config;
-    eval::FeatureCounts total;  // summed over objects
-    std::vector<eval::FeatureCounts> perObject;
-};
-
-struct PaperRow {
-    const char* config;
-    double ta, to, fa, fo;
-};
-
-// Sushkov & Sammut (2011), Tables 1-3: per-object averages over 10 objects, 18 snapshots each.
-std::vector<PaperRow> paperRows(const std::string& table) {
-    if (table == "table1") return {{"baseline", 328, 378, 8, 40}};
-    if (table == "table2") return {{"filtering disabled", 289, 312, 3, 366}, {"filtering enabled", 289, 282, 6, 38}};
-    return {{"refinement disabled", 253, 446, 1, 380}, {"refinement enabled", 581, 494, 6, 72}};
-}
+using eval::PaperRow;
+using eval::paperRows;
+using Row = eval::TableRow;
 
 Row score(const std::string& config, const std::vector<TaughtObject>& objects,
           const std::vector<std::vector<std::vector<SurfaceClass>>>& truth, const eval::Labeller& label) {
-    Row row{config, {}, {}};
-    for (size_t o = 0; o < objects.size(); ++o) {
-        eval::FeatureCounts c;
-        for (size_t s = 0; s < objects[o].snapshots.size(); ++s)
-            c.add(eval::countFeatures(objects[o].snapshots[s], truth[o][s], label));
-        row.perObject.push_back(c);
-        row.total.add(c);
-    }
-    return row;
+    return eval::scoreTableRow(config, objects, truth, label);
 }
 
 // One row per snapshot feature: where it is, what it was labelled and why, and what it truly is.

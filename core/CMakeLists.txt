@@ -11,6 +11,7 @@ add_library(heft_core STATIC
   eval/image_recognition_eval.cpp
   eval/feature_counts.cpp
   eval/statistics.cpp
+  eval/paper_tables.cpp
   teach/trajectory_tracker.cpp
   teach/snapshot.cpp
   teach/snapshotter.cpp
