@@ -202,9 +202,13 @@ bool LiveEngine::waitWhilePaused() {
 }
 
 void LiveEngine::stop() {
+    requestStop();
+    if (thread_.joinable()) thread_.join();
+}
+
+void LiveEngine::requestStop() {
     running_ = false;
     paused_ = false;
-    if (thread_.joinable()) thread_.join();
 }
 
 LiveFramePtr LiveEngine::take() {

@@ -41,8 +41,12 @@ public:
     // Preview: stereo features, and recognition against `database` when it is not empty.
     void start(const QString& recognitionDatabase = QString());
     void startSession(const SessionPlan& plan);
-    // Stops the engine and the arm now (the session stays stored as far as it got, incomplete).
+    // Stops the engine and the arm now (the session stays stored as far as it got, incomplete);
+    // waits for the engine's thread.
     void stop();
+    // The same without waiting (the emergency stop): the session stops between two frames, the
+    // simulated arm with it; running() is false at once, the thread is joined by the next start.
+    void requestStop();
     bool running() const { return running_; }
     // Holds the session where it is: no frames are taken, so the simulated arm (which moves with
     // the simulation clock) holds too. stop() still works while paused.

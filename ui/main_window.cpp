@@ -29,6 +29,7 @@
 #include <QDateTime>
 #include <QPlainTextEdit>
 #include <QSettings>
+#include <QShortcut>
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -177,6 +178,9 @@ void MainWindow::buildSessionToolBar() {
     auto* estop = new QPushButton(tr("EMERGENCY STOP"), this);
     estop->setObjectName("emergencyStop");
     estop->setStyleSheet("QPushButton { background: #c62828; color: white; font-weight: bold; padding: 4px 12px; }");
+    estop->setToolTip(tr("Stop the arm and the engine at once, whatever is running (Esc)"));
+    auto* escape = new QShortcut(QKeySequence(Qt::Key_Escape), this, this, &MainWindow::emergencyStop);
+    escape->setContext(Qt::WindowShortcut);  // the main window: dialogs keep Esc for closing
     connect(estop, &QPushButton::clicked, this, &MainWindow::emergencyStop);
     bar->addWidget(estop);
 }
@@ -517,9 +521,11 @@ void MainWindow::teachObject() {
     startSession(false);
 }
 
+QString MainWindow::statusText() const { return stats_->text(); }
+
 void MainWindow::emergencyStop() {
     rig_->emergencyStop();  // a real arm first: it is the one that can hurt
-    engine_->stop();  // joins the engine thread: the arm is stopped by the session before it ends
+    engine_->requestStop();  // never waits: the session stops the simulated arm between two frames
     if (refineCancel_) *refineCancel_ = true;
     experiments_->cancel();
     setBusy(false);

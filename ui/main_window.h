@@ -66,6 +66,7 @@ public:
     QSpinBox* snapshotsSpin() const { return snapshots_; }
     QListWidget* objectList() const { return objects_; }
     const QString& lastSessionMessage() const { return lastMessage_; }
+    QString statusText() const;
     // "name=value" into the parameter registry; false (and lastSessionMessage) when refused.
     bool setParameter(const QString& assignment);
 

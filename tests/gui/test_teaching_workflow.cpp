@@ -22,6 +22,7 @@
 #include <QListWidget>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QElapsedTimer>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QSpinBox>
@@ -234,8 +235,14 @@ private slots:
         window.pauseAction()->trigger();
         QVERIFY(!window.engine()->paused());
         QTRY_VERIFY_WITH_TIMEOUT(window.engine()->framesProcessed() > held + 1, 30000);
+        QElapsedTimer clock;
+        clock.start();
         QTest::mouseClick(estop, Qt::LeftButton);
+        qint64 reacted_ms = clock.elapsed();
         QVERIFY(!window.engine()->running());
+        QVERIFY2(reacted_ms < 100, qPrintable(QString("the emergency stop took %1 ms").arg(reacted_ms)));
+        QVERIFY(window.statusText().contains("Emergency stop"));
+        QTRY_VERIFY_WITH_TIMEOUT(window.lastSessionMessage().contains("stopped"), 10000);  // the engine stopped too
         db::ObjectDatabase stored(dir.filePath("objects.heftdb").toStdString(), db::ObjectDatabase::Access::ReadOnly);
         QVERIFY(stored.check().empty());
         QVERIFY(!stored.armFeatures());  // the interrupted training is not the arm database
