@@ -366,27 +366,34 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
     }
     s.reset();
     auto f = st_->featuresOf.use();
+    const int cLabel = f.column("label"), cTrajectory = f.column("trajectory"), cLx = f.column("left_x");
+    const int cLy = f.column("left_y"), cRx = f.column("right_x"), cRy = f.column("right_y"), cSize = f.column("size");
+    const int cAngle = f.column("angle"), cOctave = f.column("octave"), cResponse = f.column("response");
+    const int cX = f.column("x"), cY = f.column("y"), cZ = f.column("z"), cFlags = f.column("flags");
+    const int cArmRatio = f.column("arm_ratio"), cPathDistance = f.column("path_distance_m");
+    const int cPathFrames = f.column("path_frames"), cArmVotes = f.column("trajectory_arm_votes");
+    const int cVotes = f.column("trajectory_votes"), cDescriptor = f.column("descriptor"), cLength = f.column("descriptor_len");
     for (auto& snap : out) {
         f.bind(1, snap.id);
         std::vector<std::vector<float>> rows;
         while (f.step()) {
             SnapshotFeature sf;
-            sf.label = FeatureLabel(f.integer(1));
-            sf.trajectoryId = f.integer(2);
+            sf.label = FeatureLabel(f.integer(cLabel));
+            sf.trajectoryId = f.integer(cTrajectory);
             StereoFeature& p = sf.feature;
-            p.left = cv::KeyPoint(float(f.real(3)), float(f.real(4)), float(f.real(7)), float(f.real(8)),
-                                  float(f.real(10)), int(f.integer(9)));
+            p.left = cv::KeyPoint(float(f.real(cLx)), float(f.real(cLy)), float(f.real(cSize)), float(f.real(cAngle)),
+                                  float(f.real(cResponse)), int(f.integer(cOctave)));
             p.right = p.left;
-            if (!f.isNull(5)) p.xRight = float(f.real(5)), p.right.pt = {p.xRight, float(f.real(6))};
+            if (!f.isNull(cRx)) p.xRight = float(f.real(cRx)), p.right.pt = {p.xRight, float(f.real(cRy))};
             auto orNan = [&](int c) { return f.isNull(c) ? double(NAN) : f.real(c); };
-            p.position_m = Eigen::Vector3d(orNan(11), orNan(12), orNan(13));
-            setFlags(sf, int(f.integer(14)));
-            sf.armRatio = float(orNan(15)), sf.pathDistance_m = float(orNan(16));
-            sf.pathFrames = int16_t(f.integer(17)), sf.trajectoryArmVotes = int16_t(f.integer(18));
-            sf.trajectoryVotes = int16_t(f.integer(19));
+            p.position_m = Eigen::Vector3d(orNan(cX), orNan(cY), orNan(cZ));
+            setFlags(sf, int(f.integer(cFlags)));
+            sf.armRatio = float(orNan(cArmRatio)), sf.pathDistance_m = float(orNan(cPathDistance));
+            sf.pathFrames = int16_t(f.integer(cPathFrames)), sf.trajectoryArmVotes = int16_t(f.integer(cArmVotes));
+            sf.trajectoryVotes = int16_t(f.integer(cVotes));
             size_t bytes = 0;
-            const void* blob = f.blob(20, &bytes);
-            int n = int(f.integer(21));
+            const void* blob = f.blob(cDescriptor, &bytes);
+            int n = int(f.integer(cLength));
             if (n != kSiftDescriptorSize || (bytes != size_t(n) && bytes != size_t(n) * 4)) {
                 throw Error(path_ + ": snapshot " + std::to_string(snap.id) + " has a descriptor of " +
                             std::to_string(n) + " values; Heft uses " + std::to_string(kSiftDescriptorSize) +
@@ -525,21 +532,27 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
     std::map<int64_t, int> objectIndex;
     std::vector<float> values;
     auto s = st_->objectFeatures.use();
+    // Columns by name, looked up once (the SELECT is in object_database_statements.h).
+    const int cObjectId = s.column("object_id"), cObject = s.column("object"), cSnapshot = s.column("snapshot_id");
+    const int cSession = s.column("session_id"), cTrajectory = s.column("trajectory"), cWidth = s.column("image_width");
+    const int cHeight = s.column("image_height"), cX = s.column("left_x"), cY = s.column("left_y"), cSize = s.column("size");
+    const int cPx = s.column("x"), cPy = s.column("y"), cPz = s.column("z");
+    const int cDescriptor = s.column("descriptor"), cLength = s.column("descriptor_len");
     while (s.step()) {
-        int64_t oid = s.integer(0);
+        int64_t oid = s.integer(cObjectId);
         auto [it, added] = objectIndex.emplace(oid, int(out.objectNames.size()));
-        if (added) out.objectNames.push_back(s.text(1));
+        if (added) out.objectNames.push_back(s.text(cObject));
         out.objectOf.push_back(it->second);
-        out.snapshotOf.push_back(s.integer(2));
-        out.pointOf.push_back(s.integer(12) << 32 ^ s.integer(13));
-        out.imageSizeOf.emplace_back(int(s.integer(3)), int(s.integer(4)));
-        out.keypoints.emplace_back(float(s.real(5)), float(s.real(6)));
-        out.sizes_px.push_back(s.isNull(14) ? 0.f : float(s.real(14)));
+        out.snapshotOf.push_back(s.integer(cSnapshot));
+        out.pointOf.push_back(s.integer(cSession) << 32 ^ s.integer(cTrajectory));
+        out.imageSizeOf.emplace_back(int(s.integer(cWidth)), int(s.integer(cHeight)));
+        out.keypoints.emplace_back(float(s.real(cX)), float(s.real(cY)));
+        out.sizes_px.push_back(s.isNull(cSize) ? 0.f : float(s.real(cSize)));
         auto orNan = [&](int c) { return s.isNull(c) ? NAN : float(s.real(c)); };
-        out.positions_m.emplace_back(orNan(7), orNan(8), orNan(9));
+        out.positions_m.emplace_back(orNan(cPx), orNan(cPy), orNan(cPz));
         size_t bytes = 0;
-        const void* blob = s.blob(10, &bytes);
-        int n = int(s.integer(11));
+        const void* blob = s.blob(cDescriptor, &bytes);
+        int n = int(s.integer(cLength));
         if (n != kSiftDescriptorSize || (bytes != size_t(n) && bytes != size_t(n) * 4)) {
             throw Error(path_ + ": a feature has a descriptor of " + std::to_string(n) + " values in " +
                         std::to_string(bytes) + " bytes; Heft uses " + std::to_string(kSiftDescriptorSize) +

@@ -49,8 +49,9 @@ struct ObjectDatabase::Statements {
                          "trajectory_votes, descriptor, descriptor_len FROM features WHERE snapshot_id = ? ORDER BY "
                          "ordinal"),
           updateLabel(db, "UPDATE features SET label = ?, flags = ? WHERE snapshot_id = ? AND ordinal = ?"),
-          objectFeatures(db, "SELECT o.id, o.name, s.id, s.image_width, s.image_height, f.left_x, f.left_y, f.x, f.y, "
-                             "f.z, f.descriptor, f.descriptor_len, se.id, f.trajectory, f.size FROM features f JOIN snapshots s ON f.snapshot_id = "
+          objectFeatures(db, "SELECT o.id AS object_id, o.name AS object, s.id AS snapshot_id, s.image_width, "
+                             "s.image_height, f.left_x, f.left_y, f.x, f.y, f.z, f.descriptor, f.descriptor_len, "
+                             "se.id AS session_id, f.trajectory, f.size FROM features f JOIN snapshots s ON f.snapshot_id = "
                              "s.id JOIN sessions se ON s.session_id = se.id JOIN objects o ON se.object_id = o.id "
                              "WHERE f.label = 1 AND se.ended IS NOT NULL AND se.kind IN ('object_teaching', 'image', "
                              "'manual') ORDER BY o.id, s.id, f.ordinal"),
