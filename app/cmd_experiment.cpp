@@ -27,11 +27,6 @@ using eval::PaperRow;
 using eval::paperRows;
 using Row = eval::TableRow;
 
-Row score(const std::string& config, const std::vector<TaughtObject>& objects,
-          const std::vector<std::vector<std::vector<SurfaceClass>>>& truth, const eval::Labeller& label) {
-    return eval::scoreTableRow(config, objects, truth, label);
-}
-
 // One row per snapshot feature: where it is, what it was labelled and why, and what it truly is.
 void writeFeatureRows(std::ostream& out, const std::string& object, const hw::SessionOutcome& run) {
     for (size_t si = 0; si < run.snapshots.size(); ++si)
@@ -60,6 +55,33 @@ nlohmann::json countsJson(const eval::FeatureCounts& c) {
                                  {"marker", c.false_object_on_marker},
                                  {"distractor", c.false_object_on_distractor},
                                  {"background", c.false_object_on_background}}}};
+}
+
+// Per-object averages, totals and each object's counts of every row.
+nlohmann::json rowsJson(const std::vector<Row>& rows, const std::vector<TaughtObject>& objects, int n) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& r : rows) {
+        nlohmann::json j = countsJson(r.total.scaled(1.0 / n));
+        j["config"] = r.config;
+        j["totals"] = countsJson(r.total);
+        nlohmann::json per = nlohmann::json::array();
+        for (size_t o = 0; o < r.perObject.size(); ++o) {
+            nlohmann::json po = countsJson(r.perObject[o]);
+            po["object"] = objects[o].name;
+            per.push_back(po);
+        }
+        j["per_object"] = per;
+        out.push_back(j);
+    }
+    return out;
+}
+
+nlohmann::json paperJson(const std::string& table) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& p : paperRows(table))
+        out.push_back({{"config", p.config}, {"true_arm", p.ta}, {"true_object", p.to}, {"false_arm", p.fa},
+                       {"false_object", p.fo}});
+    return out;
 }
 
 void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
@@ -160,41 +182,15 @@ int runExperiment(int argc, char** argv) {
         truth.push_back(std::move(run.truth));
     }
 
-    auto asLabelled = [](const SnapshotFeature& f) { return f.label; };
-    std::vector<Row> rows;
-    if (table == "table1") {
-        rows.push_back(score("baseline", objects, truth, asLabelled));
-    } else if (table == "table2") {
-        rows.push_back(score("filtering disabled", objects, truth, [](const SnapshotFeature& f) { return labelWith(f, false); }));
-        rows.push_back(score("filtering enabled", objects, truth, [](const SnapshotFeature& f) { return labelWith(f, true); }));
-    } else {
-        rows.push_back(score("refinement disabled", objects, truth, asLabelled));
-        RefineParams refine = settings.refine;
-        refine.enabled = true;
-        RefineReport report = refineAcrossObjects(objects, refine);
+    RefineParams refine = settings.refine;
+    refine.enabled = true;  // table3's second row
+    eval::PaperTable scored = eval::scorePaperTable(table, objects, truth, refine);
+    if (scored.refinement)
         std::fprintf(stderr, "refinement: %zu snapshot pairs compared, %zu object features marked arm\n",
-                     report.compared, report.marked);
-        rows.push_back(score("refinement enabled", objects, truth, asLabelled));
-    }
+                     scored.refinement->compared, scored.refinement->marked);
+    const std::vector<Row>& rows = scored.rows;
     printTable(table, rows, n);
 
-    nlohmann::json jrows = nlohmann::json::array(), jpaper = nlohmann::json::array();
-    for (const auto& r : rows) {
-        nlohmann::json j = countsJson(r.total.scaled(1.0 / n));
-        j["config"] = r.config;
-        j["totals"] = countsJson(r.total);
-        nlohmann::json per = nlohmann::json::array();
-        for (size_t o = 0; o < r.perObject.size(); ++o) {
-            nlohmann::json po = countsJson(r.perObject[o]);
-            po["object"] = objects[o].name;
-            per.push_back(po);
-        }
-        j["per_object"] = per;
-        jrows.push_back(j);
-    }
-    for (const auto& p : paperRows(table))
-        jpaper.push_back({{"config", p.config}, {"true_arm", p.ta}, {"true_object", p.to}, {"false_arm", p.fa},
-                          {"false_object", p.fo}});
     nlohmann::json doc = {{"experiment", table},
                           {"objects", n},
                           {"snapshots_per_object", objects.empty() ? 0 : objects[0].snapshots.size()},
@@ -204,8 +200,8 @@ int runExperiment(int argc, char** argv) {
                           {"frame_rate_hz", armRun.frameRate_hz},
                           {"arm_speed_mps", armRun.armSpeed_mps},
                           {"arm_database_features", armFeatures.descriptors.rows},
-                          {"rows", jrows},
-                          {"paper", jpaper},
+                          {"rows", rowsJson(rows, objects, n)},
+                          {"paper", paperJson(table)},
                           {"sessions", sessions},
                           {"seconds", seconds}};
     if (csv) csv->commit();

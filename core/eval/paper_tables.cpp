@@ -20,4 +20,21 @@ TableRow scoreTableRow(const std::string& config, const std::vector<TaughtObject
     return row;
 }
 
+PaperTable scorePaperTable(const std::string& table, std::vector<TaughtObject>& objects,
+                           const std::vector<std::vector<std::vector<SurfaceClass>>>& truth, const RefineParams& refine) {
+    auto asLabelled = [](const SnapshotFeature& f) { return f.label; };
+    PaperTable out;
+    if (table == "table1") {
+        out.rows.push_back(scoreTableRow("baseline", objects, truth, asLabelled));
+    } else if (table == "table2") {
+        out.rows.push_back(scoreTableRow("filtering disabled", objects, truth, [](const SnapshotFeature& f) { return labelWith(f, false); }));
+        out.rows.push_back(scoreTableRow("filtering enabled", objects, truth, [](const SnapshotFeature& f) { return labelWith(f, true); }));
+    } else {
+        out.rows.push_back(scoreTableRow("refinement disabled", objects, truth, asLabelled));
+        out.refinement = refineAcrossObjects(objects, refine);
+        out.rows.push_back(scoreTableRow("refinement enabled", objects, truth, asLabelled));
+    }
+    return out;
+}
+
 }  // namespace heft::eval

@@ -4,6 +4,7 @@
 #include "core/eval/feature_counts.h"
 #include "core/teach/refiner.h"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,5 +26,14 @@ std::vector<PaperRow> paperRows(const std::string& table);  // table1, table2 or
 // truth[o][s][f]: the true surface class of feature f of snapshot s of object o.
 TableRow scoreTableRow(const std::string& config, const std::vector<TaughtObject>& objects,
                        const std::vector<std::vector<std::vector<SurfaceClass>>>& truth, const Labeller& label);
+
+struct PaperTable {
+    std::vector<TableRow> rows;             // the paper's configurations, in its order
+    std::optional<RefineReport> refinement; // table3: what the refinement did
+};
+// The rows of table1 (baseline), table2 (motion filter off, on: the same sessions relabelled) or
+// table3 (refinement off, then on: `objects` are refined in place with `refine`).
+PaperTable scorePaperTable(const std::string& table, std::vector<TaughtObject>& objects,
+                           const std::vector<std::vector<std::vector<SurfaceClass>>>& truth, const RefineParams& refine);
 
 }  // namespace heft::eval

@@ -179,3 +179,13 @@ TEST(CliOptions, EveryPipelineCommandRefusesABadParameterBeforeWork) {
     EXPECT_EQ(bad.exitCode, 2);
     EXPECT_NE(bad.err.find("bad.json"), std::string::npos) << bad.err;
 }
+
+// docs/commands.md is generated from the command table: it must say what the binary says.
+TEST(CliOptions, TheCommandReferenceIsTheCommandTable) {
+    auto r = runHeft({"help", "--markdown"});
+    ASSERT_EQ(r.exitCode, 0);
+    std::ifstream in(std::string(HEFT_SOURCE_DIR) + "/docs/commands.md");
+    std::stringstream doc;
+    doc << in.rdbuf();
+    EXPECT_EQ(doc.str(), r.out) << "docs/commands.md is out of date: run `heft help --markdown > docs/commands.md`";
+}
