@@ -29,6 +29,40 @@ struct Taught : hw::sim::Fig8Object {
     hw::SessionOutcome run;
 };
 
+// --out DIR: the three databases of the run, as `heft compare` and the window read them.
+void writeFig8Databases(const std::string& outDir, const hw::Settings& settings, const hw::SessionOutcome& armRun,
+                        const std::vector<Taught>& objects, const std::vector<TaughtObject>& autoDb,
+                        const std::vector<TaughtObject>& manualDb, const std::vector<db::TestImage>& testImages,
+                        nlohmann::json& doc) {
+    namespace fs = std::filesystem;
+    std::string params = settings.json();
+    db::ObjectDatabase a((fs::path(outDir) / "auto.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
+    int64_t armSession = a.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
+    for (const auto& s : armRun.snapshots) a.addSnapshot(armSession, s);
+    a.endSession(armSession, armRun.frames, armRun.frameRate_hz, false);
+    for (size_t o = 0; o < autoDb.size(); ++o) {
+        int64_t id = a.beginSession(db::SessionKind::ObjectTeaching, autoDb[o].name, objects[o].run.source, params);
+        for (const auto& s : autoDb[o].snapshots) a.addSnapshot(id, s);
+        a.endSession(id, objects[o].run.frames, objects[o].run.frameRate_hz, true);
+    }
+    db::ObjectDatabase m((fs::path(outDir) / "manual.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
+    // The same arm database: both databases are recognised with the arm as a negative.
+    int64_t manualArm = m.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
+    for (const auto& s : armRun.snapshots) m.addSnapshot(manualArm, s);
+    m.endSession(manualArm, armRun.frames, armRun.frameRate_hz, false);
+    for (const auto& t : manualDb) {
+        int64_t id = m.beginSession(db::SessionKind::Manual, t.name, "ground-truth segmentation of teaching frames", params);
+        for (const auto& s : t.snapshots) m.addSnapshot(id, s);
+        m.endSession(id, 0, 0, true);
+    }
+    db::ObjectDatabase ts((fs::path(outDir) / "testset.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
+    for (const auto& img : testImages) ts.addTestImage(img);
+    a.addExperiment("fig8", params, jsonText(doc, -1));
+    doc["databases"] = {{"auto", (fs::path(outDir) / "auto.heftdb").string()},
+                        {"manual", (fs::path(outDir) / "manual.heftdb").string()},
+                        {"testset", (fs::path(outDir) / "testset.heftdb").string()}};
+}
+
 }  // namespace
 
 int runFig8(const Args& args, hw::Settings& settings) {
@@ -146,35 +180,7 @@ int runFig8(const Args& args, hw::Settings& settings) {
                           {"manual_segmentation", "the simulator's ground-truth mask of the held object (the "
                                                   "labelling tool is the operator's way on real images)"},
                           {"paper", {{"auto", 0.65}, {"manual", 0.56}, {"false", 0.0}}}};
-    if (!outDir.empty()) {
-        namespace fs = std::filesystem;
-        std::string params = settings.json();
-        db::ObjectDatabase a((fs::path(outDir) / "auto.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
-        int64_t armSession = a.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
-        for (const auto& s : armRun.snapshots) a.addSnapshot(armSession, s);
-        a.endSession(armSession, armRun.frames, armRun.frameRate_hz, false);
-        for (size_t o = 0; o < autoDb.size(); ++o) {
-            int64_t id = a.beginSession(db::SessionKind::ObjectTeaching, autoDb[o].name, objects[o].run.source, params);
-            for (const auto& s : autoDb[o].snapshots) a.addSnapshot(id, s);
-            a.endSession(id, objects[o].run.frames, objects[o].run.frameRate_hz, true);
-        }
-        db::ObjectDatabase m((fs::path(outDir) / "manual.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
-        // The same arm database: both databases are recognised with the arm as a negative.
-        int64_t manualArm = m.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
-        for (const auto& s : armRun.snapshots) m.addSnapshot(manualArm, s);
-        m.endSession(manualArm, armRun.frames, armRun.frameRate_hz, false);
-        for (const auto& t : manualDb) {
-            int64_t id = m.beginSession(db::SessionKind::Manual, t.name, "ground-truth segmentation of teaching frames", params);
-            for (const auto& s : t.snapshots) m.addSnapshot(id, s);
-            m.endSession(id, 0, 0, true);
-        }
-        db::ObjectDatabase ts((fs::path(outDir) / "testset.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
-        for (const auto& img : testImages) ts.addTestImage(img);
-        a.addExperiment("fig8", params, jsonText(doc, -1));
-        doc["databases"] = {{"auto", (fs::path(outDir) / "auto.heftdb").string()},
-                            {"manual", (fs::path(outDir) / "manual.heftdb").string()},
-                            {"testset", (fs::path(outDir) / "testset.heftdb").string()}};
-    }
+    if (!outDir.empty()) writeFig8Databases(outDir, settings, armRun, objects, autoDb, manualDb, testImages, doc);
     writeJson(doc, jsonPath);
     std::printf("fig8: %d objects, %zu test images -> %s\n", n, frames.size(), jsonPath.c_str());
     return 0;
