@@ -382,7 +382,10 @@ QWidget* MainWindow::makeTeachingPanel() {
     auto* panel = new QWidget(this);
     auto* layout = new QVBoxLayout(panel);
     auto* form = new QFormLayout;
-    database_ = new QLineEdit(QDir(userDatabasesDir()).filePath("objects.heftdb"), panel);
+    // The database of the last run: an operator must not train into a new empty one unawares.
+    database_ = new QLineEdit(QSettings().value("window/database", QDir(userDatabasesDir()).filePath("objects.heftdb")).toString(),
+                              panel);
+    connect(database_, &QLineEdit::textChanged, this, [](const QString& path) { QSettings().setValue("window/database", path); });
     auto* browse = new QPushButton(tr("..."), panel);
     connect(browse, &QPushButton::clicked, this, [this] {
         QString f = QFileDialog::getSaveFileName(this, tr("Object database"), database_->text(),
