@@ -413,10 +413,10 @@ QWidget* MainWindow::makeTeachingPanel() {
     teachRow->addWidget(object_);
     teachRow->addWidget(teachButton_);
     layout->addLayout(teachRow);
-    auto* refine = new QPushButton(tr("3. Refine across the taught objects"), panel);
-    refine->setObjectName("refine");
-    connect(refine, &QPushButton::clicked, this, &MainWindow::refineObjects);
-    layout->addWidget(refine);
+    refineButton_ = new QPushButton(tr("3. Refine across the taught objects"), panel);
+    refineButton_->setObjectName("refine");
+    connect(refineButton_, &QPushButton::clicked, this, &MainWindow::refineObjects);
+    layout->addWidget(refineButton_);
     progress_ = new QProgressBar(panel);
     progress_->setFormat(tr("%v / %m snapshots"));
     progress_->setValue(0);
@@ -461,8 +461,10 @@ QWidget* MainWindow::makeTeachingPanel() {
 
 void MainWindow::setBusy(bool busy) {
     if (!busy && settingsPanel_) settingsPanel_->setEnabled(true);
+    busy_ = busy;
     trainButton_->setEnabled(!busy);
-    teachButton_->setEnabled(!busy);
+    teachButton_->setEnabled(!busy && hasArmDatabase_);  // teaching needs the arm's features first
+    refineButton_->setEnabled(!busy);
     startAction_->setEnabled(!busy);
     stopAction_->setEnabled(busy);
     pause_->setEnabled(busy);
@@ -539,6 +541,8 @@ void MainWindow::emergencyStop() {
 void MainWindow::refreshDatabase() {
     objects_->clear();
     QString path = database_->text();
+    hasArmDatabase_ = false;
+    teachButton_->setEnabled(false);
     if (!QFileInfo::exists(path)) {
         objects_->addItem(tr("(no database yet: train the arm to create it)"));
         return;
@@ -546,7 +550,10 @@ void MainWindow::refreshDatabase() {
     try {
         db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadOnly);
         db::DatabaseInfo info = database.info();
-        objects_->addItem(tr("arm database: %1 features").arg(info.armFeatures));
+        objects_->addItem(info.armFeatures > 0 ? tr("arm database: %1 features").arg(info.armFeatures)
+                                               : tr("no arm database yet: train the arm first"));
+        hasArmDatabase_ = info.armFeatures > 0;
+        teachButton_->setEnabled(hasArmDatabase_ && !busy_);
         auto thumbnails = database.thumbnailSnapshots();
         QStringList names;
         for (const auto& o : info.perObject) names << QString::fromStdString(o.name);
@@ -557,6 +564,12 @@ void MainWindow::refreshDatabase() {
                                                  .arg(QString::fromStdString(o.name)).arg(o.snapshots).arg(o.objectFeatures),
                                              objects_);
             item->setData(Qt::UserRole, QString::fromStdString(o.name));
+            if (!database.taught(o.name)) {
+                // A session stopped early: stored, but not an object recognition uses.
+                item->setText(item->text() + tr(" (incomplete: teach it again)"));
+                item->setForeground(QColor(150, 150, 150));
+                item->setToolTip(tr("Its teaching session was stopped before the motion ended"));
+            }
             if (auto it = thumbnails.find(o.name); it != thumbnails.end()) {
                 // An eighth-size decode: a thumbnail costs a fraction of a full image.
                 cv::Mat small = database.snapshotImage(it->second, cv::IMREAD_REDUCED_COLOR_8);

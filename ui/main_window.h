@@ -144,7 +144,8 @@ private:
     QAction* recognize_ = nullptr;
     QLineEdit *database_ = nullptr, *object_ = nullptr;
     QSpinBox* snapshots_ = nullptr;
-    QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr;
+    QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr;
+    bool busy_ = false, hasArmDatabase_ = false;
     QProgressBar* progress_ = nullptr;
     QLabel* counts_ = nullptr;
     QListWidget* objects_ = nullptr;
