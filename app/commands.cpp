@@ -4,7 +4,7 @@ namespace heft::app {
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> table = {
-        {"gui", "[--script FILE] [--screenshot DIR]", "Open the Heft window (the default with no command)", runGui, false},
+        {"gui", "[--set name=value ...] [--script FILE] [--screenshot DIR]", "Open the Heft window (the default with no command)", runGui, false},
         {"demo", "[--frames N] [--json OUT]",
          "The main job on the simulated rig: a short session with stereo features per frame and a summary", runDemo},
         {"stereo-match", "--calib FILE --left L --right R [--gt-disparity PFM [--tolerance PX]] --json OUT",
