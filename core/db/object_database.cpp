@@ -633,23 +633,26 @@ void ObjectDatabase::setLabels(const std::vector<LabelWrite>& writes) {
 std::vector<TestImage> ObjectDatabase::testImages(bool withPixels) const {
     std::vector<TestImage> out;
     auto s = (withPixels ? st_->testImages : st_->testImageNames).use();
+    const int cId = s.column("id"), cName = s.column("name"), cSource = s.column("source");
+    const int cCalibration = s.column("calibration"), cLeft = s.column("left_png"), cRight = s.column("right_png");
+    const int cMask = s.column("mask_png"), cClasses = s.column("classes"), cLabelledBy = s.column("labelled_by");
     while (s.step()) {
         TestImage t;
-        t.id = s.integer(0), t.name = s.text(1), t.source = s.text(2), t.calibration = s.text(5);
+        t.id = s.integer(cId), t.name = s.text(cName), t.source = s.text(cSource), t.calibration = s.text(cCalibration);
         size_t bytes = 0;
         if (withPixels) {
-            const void* b = s.blob(3, &bytes);
+            const void* b = s.blob(cLeft, &bytes);
             t.left = unpng(b, bytes, cv::IMREAD_COLOR);
-            b = s.blob(4, &bytes);
+            b = s.blob(cRight, &bytes);
             t.right = unpng(b, bytes, cv::IMREAD_COLOR);
-            b = s.blob(6, &bytes);
+            b = s.blob(cMask, &bytes);
             t.labels = unpng(b, bytes, cv::IMREAD_GRAYSCALE);
             if (t.left.empty()) {
                 throw Error(path_ + ": test image '" + t.name + "' cannot be decoded");
             }
         }
-        t.classes = classesFromJson(s.text(7));
-        t.labelledBy = s.text(8);
+        t.classes = classesFromJson(s.text(cClasses));
+        t.labelledBy = s.text(cLabelledBy);
         out.push_back(std::move(t));
     }
     return out;

@@ -61,9 +61,10 @@ struct ObjectDatabase::Statements {
                         "?, ?) ON CONFLICT(image_id) DO UPDATE SET mask_png = excluded.mask_png, classes = "
                         "excluded.classes, labelled_by = excluded.labelled_by, updated = excluded.updated"),
           testImages(db, "SELECT t.id, t.name, t.source, t.left_png, t.right_png, t.calibration, l.mask_png, "
-                         "coalesce(l.classes, '{}'), coalesce(l.labelled_by, '') FROM test_images t LEFT JOIN "
-                         "test_labels l ON l.image_id = t.id ORDER BY t.id"),
-          testImageNames(db, "SELECT id, name, source, '', '', calibration, NULL, '{}', '' FROM test_images ORDER BY id"),
+                         "coalesce(l.classes, '{}') AS classes, coalesce(l.labelled_by, '') AS labelled_by FROM "
+                         "test_images t LEFT JOIN test_labels l ON l.image_id = t.id ORDER BY t.id"),
+          testImageNames(db, "SELECT id, name, source, '' AS left_png, '' AS right_png, calibration, NULL AS mask_png, "
+                             "'{}' AS classes, '' AS labelled_by FROM test_images ORDER BY id"),
           testImageByName(db, "SELECT id FROM test_images WHERE name = ?"),
           insertExperiment(db, "INSERT INTO experiments(name, created, parameters, result) VALUES(?, ?, ?, ?)"),
           experiments(db, "SELECT id, name, created, parameters, result FROM experiments ORDER BY id"),
