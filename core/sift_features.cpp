@@ -1,5 +1,7 @@
 #include "core/sift_features.h"
 
+#include "core/tsan_annotations.h"
+
 #include "core/error.h"
 
 #include <opencv2/features2d.hpp>
@@ -67,7 +69,9 @@ void SiftExtractor::extractPair(const cv::Mat& left, const cv::Mat& right, Image
     // whose shared arena would make two outside threads queue for its slots (measured 2x slower
     // than left-then-right). As two tasks, the images and SIFT's own inner loops share the cores.
     std::exception_ptr errors[2];
+    HEFT_TSAN_RELEASE(errors);
     cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
+        HEFT_TSAN_ACQUIRE(errors);
         for (int i = r.start; i < r.end; ++i) {
             try {
                 if (i == 0) timed(left, outLeft, leftMs);
@@ -76,7 +80,9 @@ void SiftExtractor::extractPair(const cv::Mat& left, const cv::Mat& right, Image
                 errors[i] = std::current_exception();
             }
         }
+        HEFT_TSAN_RELEASE(errors);
     }, 2);
+    HEFT_TSAN_ACQUIRE(errors);  // the join: what the tasks wrote is the caller's now
     for (auto& e : errors)
         if (e) std::rethrow_exception(e);
 }
