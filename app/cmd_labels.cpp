@@ -63,9 +63,7 @@ int addCommand(const Args& args) {
 }
 
 // Per image (by name) of --db, the fraction of its SIFT features whose class agrees with --truth's.
-int agreeCommand(const Args& args) {
-    hw::Settings settings;
-    applySettings(settings, args);
+int agreeCommand(const Args& args, const hw::Settings& settings) {
     db::ObjectDatabase labelled(args.require("db"), db::ObjectDatabase::Access::ReadOnly);
     db::ObjectDatabase truth(args.require("truth"), db::ObjectDatabase::Access::ReadOnly);
     std::map<std::string, db::TestImage> truthOf;
@@ -114,10 +112,12 @@ int runLabels(int argc, char** argv) {
     if (argc < 2) throw Error("heft labels needs export, import, add, agree, snapshots or manual");
     std::string sub = argv[1];
     Args args = argsFor("labels", argc, argv, 2);
+    hw::Settings settings;
+    applySettings(settings, args);  // --set and --params are checked for every sub-command, before any work
     if (sub == "export") return exportCommand(args);
     if (sub == "import") return importCommand(args);
     if (sub == "add") return addCommand(args);
-    if (sub == "agree") return agreeCommand(args);
+    if (sub == "agree") return agreeCommand(args, settings);
     if (sub == "snapshots") return snapshotsCommand(args);
     if (sub == "manual") return manualCommand(args);
     throw Error("unknown labels command '" + sub + "' (export, import, add, agree, snapshots, manual)");

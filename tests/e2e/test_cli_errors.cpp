@@ -153,10 +153,13 @@ TEST(CliOptions, EveryOptionInTheHelpIsAcceptedAndNoOther) {
 
 // A value a stage would refuse is refused by every pipeline command before any work, exit 2.
 TEST(CliOptions, EveryPipelineCommandRefusesABadParameterBeforeWork) {
-    for (const char* cmd : {"demo", "sim-record", "train-arm", "teach", "experiment", "params", "stereo-eval",
-                            "recognize", "learn-image", "compare", "record", "rgbd-teach", "extract", "arm-server"}) {
+    for (const char* cmd : {"demo", "sim-record", "stereo-match", "stereo-eval", "stereo-thresholds", "track-thresholds",
+                            "record", "track-eval", "train-arm", "teach", "experiment", "learn-image", "recognize",
+                            "recognize-eval", "compare", "labels", "extract", "extract-eval", "arm", "arm-server",
+                            "rgbd-teach", "rgbd-recognize", "params"}) {
         std::vector<std::string> head{cmd};
         if (std::string(cmd) == "experiment") head.push_back("table1");
+        if (std::string(cmd) == "labels") head.push_back("export");
         auto with = [&](std::vector<std::string> a) {
             a.insert(a.begin(), head.begin(), head.end());
             return a;
