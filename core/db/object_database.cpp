@@ -218,7 +218,8 @@ void ObjectDatabase::bumpRevision() { st_->bumpRevision.run(); }
 std::vector<ObjectRecord> ObjectDatabase::objects() const {
     std::vector<ObjectRecord> out;
     auto s = st_->objects.use();
-    while (s.step()) out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3)});
+    const int cId = s.column("id"), cName = s.column("name"), cNotes = s.column("notes"), cCreated = s.column("created");
+    while (s.step()) out.push_back({s.integer(cId), s.text(cName), s.text(cNotes), s.text(cCreated)});
     return out;
 }
 
@@ -226,7 +227,8 @@ std::optional<ObjectRecord> ObjectDatabase::object(const std::string& name) cons
     auto s = st_->objectByName.use();
     s.bind(1, name);
     std::optional<ObjectRecord> out;
-    if (s.step()) out = ObjectRecord{s.integer(0), s.text(1), s.text(2), s.text(3)};
+    if (s.step()) out = ObjectRecord{s.integer(s.column("id")), s.text(s.column("name")), s.text(s.column("notes")),
+                                     s.text(s.column("created"))};
     return out;
 }
 
@@ -670,7 +672,9 @@ int64_t ObjectDatabase::addExperiment(const std::string& name, const std::string
 std::vector<ExperimentRecord> ObjectDatabase::experiments() const {
     std::vector<ExperimentRecord> out;
     auto s = st_->experiments.use();
-    while (s.step()) out.push_back({s.integer(0), s.text(1), s.text(2), s.text(3), s.text(4)});
+    const int cId = s.column("id"), cName = s.column("name"), cCreated = s.column("created");
+    const int cParameters = s.column("parameters"), cResult = s.column("result");
+    while (s.step()) out.push_back({s.integer(cId), s.text(cName), s.text(cCreated), s.text(cParameters), s.text(cResult)});
     return out;
 }
 

@@ -70,7 +70,7 @@ struct ObjectDatabase::Statements {
           experiments(db, "SELECT id, name, created, parameters, result FROM experiments ORDER BY id"),
           insertRgbdView(db, "INSERT INTO rgbd_views(object_id, created, source, orientation, keypoints, gray, color, "
                              "x_m, y_m, z_m, jpeg) VALUES(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
-          rgbdViews(db, "SELECT v.id, o.name, v.created, v.source, v.orientation, v.keypoints, v.gray, v.color, v.x_m, "
+          rgbdViews(db, "SELECT v.id, o.name AS object, v.created, v.source, v.orientation, v.keypoints, v.gray, v.color, v.x_m, "
                         "v.y_m, v.z_m, v.jpeg FROM rgbd_views v JOIN objects o ON o.id = v.object_id ORDER BY v.id") {}
 
     Statement begin, commit, rollback, getMeta, setMeta, bumpRevision;

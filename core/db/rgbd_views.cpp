@@ -49,13 +49,18 @@ int64_t ObjectDatabase::addRgbdView(const RgbdViewRecord& v) {
 std::vector<RgbdViewRecord> ObjectDatabase::rgbdViews(bool withImages) const {
     std::vector<RgbdViewRecord> out;
     auto q = st_->rgbdViews.use();
+    const int cId = q.column("id"), cObject = q.column("object"), cCreated = q.column("created");
+    const int cSource = q.column("source"), cOrientation = q.column("orientation"), cKeypoints = q.column("keypoints");
+    const int cGray = q.column("gray"), cColor = q.column("color"), cX = q.column("x_m"), cY = q.column("y_m");
+    const int cZ = q.column("z_m"), cJpeg = q.column("jpeg");
     while (q.step()) {
         RgbdViewRecord v;
-        v.id = q.integer(0), v.object = q.text(1), v.created = q.text(2), v.source = q.text(3), v.orientation = q.text(4);
-        int n = int(q.integer(5));
+        v.id = q.integer(cId), v.object = q.text(cObject), v.created = q.text(cCreated), v.source = q.text(cSource);
+        v.orientation = q.text(cOrientation);
+        int n = int(q.integer(cKeypoints));
         size_t grayBytes = 0, colorBytes = 0, bytes = 0;
-        const void* g = q.blob(6, &grayBytes);
-        const void* c = q.blob(7, &colorBytes);
+        const void* g = q.blob(cGray, &grayBytes);
+        const void* c = q.blob(cColor, &colorBytes);
         if (n <= 0 || grayBytes != size_t(n) * 128 * 4 || colorBytes != size_t(n) * 32 * 4) {
             throw Error(path_ + ": RGB-D view " + std::to_string(v.id) + " claims " + std::to_string(n) +
                         " keypoints but its descriptor blobs hold " + std::to_string(grayBytes) + " and " +
@@ -63,9 +68,9 @@ std::vector<RgbdViewRecord> ObjectDatabase::rgbdViews(bool withImages) const {
         }
         v.gray = cv::Mat(n, 128, CV_32F, const_cast<void*>(g)).clone();
         v.color = cv::Mat(n, 32, CV_32F, const_cast<void*>(c)).clone();
-        v.x_m = q.real(8), v.y_m = q.real(9), v.z_m = q.real(10);
+        v.x_m = q.real(cX), v.y_m = q.real(cY), v.z_m = q.real(cZ);
         if (withImages) {
-            const void* j = q.blob(11, &bytes);
+            const void* j = q.blob(cJpeg, &bytes);
             if (j && bytes > 0) v.image = cv::imdecode(cv::Mat(1, bytes, CV_8U, const_cast<void*>(j)), cv::IMREAD_COLOR);
         }
         out.push_back(std::move(v));
