@@ -149,30 +149,22 @@ std::pair<std::string, std::string> splitAssignment(std::string_view assignment)
 }  // namespace
 
 void ParamSet::setBatch(const std::vector<std::pair<std::string, std::string>>& values, const std::string& what) {
-    std::vector<std::string> before;
-    before.reserve(entries_.size());
-    for (const auto& e : entries_) before.push_back(e.get());
+    std::vector<std::pair<size_t, std::string>> before;  // what each touched entry held
     try {
-        std::vector<const std::string*> touched;
         for (const auto& [name, value] : values) {
             size_t i = indexOf(name);
+            before.emplace_back(i, entries_[i].get());
             entries_[i].set(value);
-            touched.push_back(&infos_[i].name);
         }
         for (const auto& [prefix, rule] : rules_)
-            for (const std::string* name : touched)
-                if (name->compare(0, prefix.size(), prefix) == 0) {
+            for (const auto& b : before)
+                if (infos_[b.first].name.compare(0, prefix.size(), prefix) == 0) {
                     rule();
                     break;
                 }
     } catch (const Error& e) {
-        // Put every value back as it was (each was valid text of its own type before).
-        for (size_t i = 0; i < entries_.size(); ++i) {
-            try {
-                entries_[i].set(before[i]);
-            } catch (const Error&) {
-            }
-        }
+        // Put the touched values back, last change first, so a name given twice ends as it began.
+        for (auto it = before.rbegin(); it != before.rend(); ++it) entries_[it->first].restore(it->second);
         throw Error(what.empty() ? std::string(e.what()) : what + ": " + e.what());
     }
 }

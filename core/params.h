@@ -97,6 +97,7 @@ public:
 private:
     struct Entry {
         std::function<void(std::string_view)> set;  // parses, checks the limits, assigns
+        std::function<void(std::string_view)> restore;  // puts back a value get() gave (no checks)
         std::function<std::string()> get;
         std::function<void()> check;  // the current value against the limits
     };
@@ -132,6 +133,7 @@ void ParamSet::add(std::string name, T* field, T defaultValue, ParamLimits limit
                             checkParam(name, parsed, limits);
                             *field = parsed;
                         },
+                        [field, name](std::string_view v) { paramParse(v, name, *field); },
                         [field] { return paramToString(*field); },
                         [field, name, limits] { checkParam(name, *field, limits); }});
 }

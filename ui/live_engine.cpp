@@ -135,7 +135,6 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
         req.object = plan.object.toStdString();
         req.maxSnapshots = plan.maxSnapshots;
         req.progressLabel = title.toStdString();
-        if (!plan.armTraining && plan.object.isEmpty()) throw Error("name the object to teach");
         hw::TeachingSession session(settings_, req);
         db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);
         struct Verdict {

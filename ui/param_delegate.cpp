@@ -41,7 +41,6 @@ QWidget* ParamDelegate::createEditor(QWidget* parent, const QStyleOptionViewItem
     }
     if (p.type == "real") {
         auto* spin = new QDoubleSpinBox(parent);
-        spin->setDecimals(6);
         double lo = finiteOr(l.min, -1e9), hi = finiteOr(l.max, 1e9);
         if (l.zeroAllowed) lo = std::min(lo, 0.0);
         spin->setRange(lo, hi);  // open bounds: the registry refuses the bound itself with its message
@@ -58,7 +57,11 @@ void ParamDelegate::setEditorData(QWidget* editor, const QModelIndex& index) con
         spin->setValue(text.toInt());
     } else if (auto* dspin = qobject_cast<QDoubleSpinBox*>(editor)) {
         double v = text.toDouble();
-        dspin->setSingleStep(v != 0 ? std::pow(10.0, std::floor(std::log10(std::abs(v)))) / 10 : 0.1);
+        // About four significant digits (0.0096 shows as 0.0096000), and an untouched value is
+        // never rounded by opening its editor (setModelData below).
+        int magnitude = v != 0 ? int(std::floor(std::log10(std::abs(v)))) : 0;
+        dspin->setDecimals(std::clamp(4 - magnitude, 2, 12));
+        dspin->setSingleStep(v != 0 ? std::pow(10.0, magnitude) / 10 : 0.1);
         dspin->setValue(v);
     } else {
         QStyledItemDelegate::setEditorData(editor, index);
@@ -68,7 +71,11 @@ void ParamDelegate::setEditorData(QWidget* editor, const QModelIndex& index) con
 void ParamDelegate::setModelData(QWidget* editor, QAbstractItemModel* model, const QModelIndex& index) const {
     if (auto* box = qobject_cast<QComboBox*>(editor)) model->setData(index, box->currentText());
     else if (auto* spin = qobject_cast<QSpinBox*>(editor)) model->setData(index, QString::number(spin->value()));
-    else if (auto* dspin = qobject_cast<QDoubleSpinBox*>(editor)) model->setData(index, QString::number(dspin->value(), 'g', 12));
+    else if (auto* dspin = qobject_cast<QDoubleSpinBox*>(editor)) {
+        double before = index.data(Qt::EditRole).toString().toDouble();
+        if (std::abs(dspin->value() - before) < 0.5 * std::pow(10.0, -dspin->decimals())) return;  // not edited
+        model->setData(index, QString::number(dspin->value(), 'g', 12));
+    }
     else QStyledItemDelegate::setModelData(editor, model, index);
 }
 

@@ -69,8 +69,6 @@ TeachingSession::TeachingSession(const Settings& settings, TeachingRequest reque
                     ": a teaching session needs the arm's states with its frames: 'sim' or 'recording:DIR' "
                     "(a live arm and camera record first with `heft record`)");
     }
-    if (request_.kind == SessionKind::ObjectTeaching && request_.object.empty() && request_.progressLabel.empty())
-        request_.progressLabel = "teach";
 }
 
 TeachingSession::~TeachingSession() = default;
@@ -124,7 +122,7 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
 namespace {
 
 std::string progressLine(const std::string& label, const FrameResult& r, size_t snapshots) {
-    std::string line = label + ": frame " + std::to_string(r.sessionFrame + 1) + ", " + std::to_string(r.stereoFeatures) +
+    std::string line = (label.empty() ? std::string() : label + ": ") + "frame " + std::to_string(r.sessionFrame + 1) + ", " + std::to_string(r.stereoFeatures) +
                        " stereo features, " + std::to_string(r.liveTrajectories) + " trajectories, " +
                        std::to_string(snapshots) + " snapshots";
     if (r.snapshot)

@@ -456,8 +456,7 @@ std::shared_ptr<const TextureSet> loadTextures(const SimParams& params, const Sc
 
 SceneDescription loadScene(const SimParams& params) {
     SceneDescription s = SceneDescription::load(params.scene.empty() ? resourcePath("scenes/default.yml") : params.scene);
-    if (params.path_side_m < 0)
-        throw Error("sim.path_side_m must be positive (or 0 for the scene's), not " + std::to_string(params.path_side_m));
+    params.validate();  // the registry's limits, also for parameters set in code
     if (params.path_side_m > 0) s.pathSide = params.path_side_m;
     return s;
 }

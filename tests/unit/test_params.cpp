@@ -86,6 +86,8 @@ TEST(Params, AssignmentsTogetherAreCheckedAfterAllOfThemAndAppliedAllOrNothing) 
     EXPECT_DOUBLE_EQ(s.stereo.max_disparity_px, 400);
     EXPECT_THROW(s.registry().setAssignments({"sim.width=320", "recog.size_check=bogus"}), Error);
     EXPECT_EQ(s.sim.width, 640);  // nothing of a refused batch is kept
+    EXPECT_THROW(s.registry().setAssignments({"sim.width=320", "sim.width=400", "sim.object=banana"}), Error);
+    EXPECT_EQ(s.sim.width, 640);  // a name given twice ends as it began
 }
 
 TEST(Params, ValidateAllSeesValuesChangedBehindTheRegistrysBack) {
