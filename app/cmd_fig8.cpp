@@ -10,13 +10,11 @@
 #include "app/cli_session.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
-#include "core/eval/scorer.h"
 #include "core/recog/test_set.h"
 #include "hw/sim/fig8_scenes.h"
 
 #include <cstdio>
 #include <filesystem>
-#include <random>
 
 namespace heft::app {
 

@@ -6,6 +6,7 @@
 #include "core/io/json_text.h"
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -31,6 +32,8 @@ void applySettings(hw::Settings& s, const Args& args) {
 }
 
 std::string readParamsFile(const std::string& path) {
+    if (!std::filesystem::is_regular_file(path))
+        throw Error(path + (std::filesystem::exists(path) ? ": not a file" : ": no such parameters file"));
     std::ifstream in(path, std::ios::binary);
     if (!in) throw Error(path + ": cannot read the parameters file");
     std::ostringstream text;
