@@ -75,6 +75,11 @@ int runCompare(int argc, char** argv) {
     for (size_t i = 0; i < open.size(); ++i) {
         DatabaseScore d = scoreDatabase(*open[i], frames, settings.recog, args.has("curve"));
         d.path = dbs[i];
+        d.trainingImages = testImagesTaughtFrom(*open[i], testsetPath);
+        if (!d.trainingImages.empty())
+            std::fprintf(stderr, "heft compare: warning: %zu test image(s) of %s are snapshots %s was taught from (first: %s): "
+                                 "its score is optimistic\n",
+                         d.trainingImages.size(), testsetPath.c_str(), dbs[i].c_str(), d.trainingImages.front().c_str());
         results.push_back(databaseScoreJson(d));
         const TestSetScore& s = d.score;
         std::printf("%s: detected %.3f [%.3f, %.3f], false %.4f, %d false detections (%zu objects, %zu features)\n",

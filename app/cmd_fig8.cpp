@@ -37,21 +37,21 @@ void writeFig8Databases(const std::string& outDir, const hw::Settings& settings,
     db::ObjectDatabase a((fs::path(outDir) / "auto.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
     int64_t armSession = a.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
     for (const auto& s : armRun.snapshots) a.addSnapshot(armSession, s);
-    a.endSession(armSession, armRun.frames, armRun.frameRate_hz, false);
+    a.endSession(armSession, armRun.frames, armRun.frameRate_hz, db::ObjectDatabase::OtherSessions::Keep);
     for (size_t o = 0; o < autoDb.size(); ++o) {
         int64_t id = a.beginSession(db::SessionKind::ObjectTeaching, autoDb[o].name, objects[o].run.source, params);
         for (const auto& s : autoDb[o].snapshots) a.addSnapshot(id, s);
-        a.endSession(id, objects[o].run.frames, objects[o].run.frameRate_hz, true);
+        a.endSession(id, objects[o].run.frames, objects[o].run.frameRate_hz, db::ObjectDatabase::OtherSessions::Replace);
     }
     db::ObjectDatabase m((fs::path(outDir) / "manual.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
     // The same arm database: both databases are recognised with the arm as a negative.
     int64_t manualArm = m.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
     for (const auto& s : armRun.snapshots) m.addSnapshot(manualArm, s);
-    m.endSession(manualArm, armRun.frames, armRun.frameRate_hz, false);
+    m.endSession(manualArm, armRun.frames, armRun.frameRate_hz, db::ObjectDatabase::OtherSessions::Keep);
     for (const auto& t : manualDb) {
         int64_t id = m.beginSession(db::SessionKind::Manual, t.name, "ground-truth segmentation of teaching frames", params);
         for (const auto& s : t.snapshots) m.addSnapshot(id, s);
-        m.endSession(id, 0, 0, true);
+        m.endSession(id, 0, 0, db::ObjectDatabase::OtherSessions::Replace);
     }
     db::ObjectDatabase ts((fs::path(outDir) / "testset.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
     for (const auto& img : testImages) ts.addTestImage(img);

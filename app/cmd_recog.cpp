@@ -85,7 +85,7 @@ int runLearnImage(int argc, char** argv) {
     for (size_t i = 0; i < kept.size(); ++i) features.descriptors.row(kept[i]).copyTo(view.descriptors.row(int(i)));
     int64_t session = database.beginSession(db::SessionKind::Image, name, imagePath, settings.json());
     database.addSnapshot(session, view);
-    database.endSession(session, 1, 0, !args.has("add"));
+    database.endSession(session, 1, 0, args.has("add") ? db::ObjectDatabase::OtherSessions::Keep : db::ObjectDatabase::OtherSessions::Replace);
     std::printf("learned '%s' from %s: %zu features -> %s\n", name.c_str(), imagePath.c_str(), view.features.size(),
                 path.c_str());
     return 0;

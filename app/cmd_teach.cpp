@@ -57,6 +57,7 @@ int runTeach(int argc, char** argv) {
     req.maxSnapshots = args.getInt("snapshots", 0);
     req.nativeRate = args.has("native-rate");
     req.replace = args.has("replace");
+    req.resume = args.has("resume");
     req.scoreWithTruth = true;  // the simulator knows; the summary says how well it went
     req.progressLabel = "teach " + req.object;
     hw::TeachingSession session(settings, req);

@@ -21,6 +21,7 @@ add_library(heft_ui STATIC
   labelling_panel.cpp
   compare_panel.cpp
   experiment_runner.cpp
+  object_thumbnail.cpp
   live_frame.h
   live_engine.h
   main_window.h
@@ -29,3 +30,5 @@ add_library(heft_ui STATIC
 target_link_libraries(heft_ui PUBLIC heft_hw heft_rgbd Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg
                       PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS heft_ui MODULES ${VTK_LIBRARIES})
+# The operator guide, shown by Help > Operator guide: built in, so it matches the executable.
+qt_add_resources(heft_ui "operator_guide" PREFIX "/docs" BASE ${CMAKE_SOURCE_DIR}/docs FILES ${CMAKE_SOURCE_DIR}/docs/gui.md)

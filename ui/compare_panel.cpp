@@ -9,6 +9,7 @@
 #include "core/recog/comparison.h"
 #include "core/recog/recognizer.h"
 #include "hw/settings.h"
+#include "ui/counted.h"
 #include "ui/image_convert.h"
 
 #include <QApplication>
@@ -22,6 +23,7 @@
 #include <QComboBox>
 #include <QDir>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -58,9 +60,25 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     a_->setPlaceholderText(tr("e.g. the autonomous database (auto.heftdb)"));
     b_->setPlaceholderText(tr("e.g. the manual database (manual.heftdb)"));
     testset_->setPlaceholderText(tr("a labelled test set (testset.heftdb)"));
-    form->addRow(tr("Database A"), a_);
-    form->addRow(tr("Database B"), b_);
-    form->addRow(tr("Test set"), testset_);
+    // Each path with a browse button: databases to read, not to create.
+    auto pathRow = [this](QLineEdit* edit, const QString& title) {
+        auto* row = new QHBoxLayout;
+        auto* browse = new QPushButton(tr("..."), this);
+        browse->setToolTip(tr("Choose the file"));
+        browse->setMaximumWidth(40);
+        connect(browse, &QPushButton::clicked, this, [this, edit, title] {
+            QString f = QFileDialog::getOpenFileName(this, title, edit->text(), tr("Heft databases (*.heftdb);;All files (*)"));
+            if (!f.isEmpty()) edit->setText(f);
+        });
+        row->addWidget(edit, 1);
+        row->addWidget(browse);
+        return row;
+    };
+    form->addRow(tr("Database A"), pathRow(a_, tr("Database A")));
+    form->addRow(tr("Database B"), pathRow(b_, tr("Database B")));
+    form->addRow(tr("Test set"), pathRow(testset_, tr("Labelled test set")));
+    form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+    form->setRowWrapPolicy(QFormLayout::WrapLongRows);
     layout->addLayout(form);
     auto* row = new QHBoxLayout;
     run_ = new QPushButton(tr("Compare"), this);
@@ -74,26 +92,52 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     summary_ = new QLabel(tr("Pick two databases and a labelled test set"), this);
     summary_->setWordWrap(true);
     layout->addWidget(summary_);
+    warning_ = new QLabel(this);
+    warning_->setObjectName("trainingImagesWarning");
+    warning_->setWordWrap(true);
+    warning_->setStyleSheet("color: #b35c00; font-weight: bold");
+    warning_->hide();
+    layout->addWidget(warning_);
     tabs_ = new QTabWidget(this);
     bars_ = new QChartView(this), curve_ = new QChartView(this);
     bars_->setRenderHint(QPainter::Antialiasing), curve_->setRenderHint(QPainter::Antialiasing);
     tabs_->addTab(bars_, tr("Per object"));
     tabs_->addTab(curve_, tr("Figure 8"));
+    // Each table or image under a caption that says whose it is.
+    auto captioned = [](QWidget* w, QLabel*& caption, const QString& text) {
+        auto* box = new QVBoxLayout;
+        caption = new QLabel(text, w->parentWidget());
+        caption->setWordWrap(true);
+        caption->setStyleSheet("font-weight: bold");
+        box->addWidget(caption);
+        box->addWidget(w, 1);
+        return box;
+    };
     auto* confusion = new QWidget(this);
     auto* cl = new QHBoxLayout(confusion);
     confusionA_ = new QTableWidget(confusion), confusionB_ = new QTableWidget(confusion);
-    cl->addWidget(confusionA_), cl->addWidget(confusionB_);
-    tabs_->addTab(confusion, tr("Confusion"));
+    cl->addLayout(captioned(confusionA_, captions_[0], tr("A")), 1), cl->addLayout(captioned(confusionB_, captions_[1], tr("B")), 1);
+    auto* confusionNote = new QLabel(tr("Rows: the object shown; columns: the object detected (test images)"), confusion);
+    confusionNote->setWordWrap(true);
+    auto* confusionPage = new QWidget(this);
+    auto* cp = new QVBoxLayout(confusionPage);
+    cp->setContentsMargins(0, 0, 0, 0);
+    cp->addWidget(confusion, 1);
+    cp->addWidget(confusionNote);
+    tabs_->addTab(confusionPage, tr("Confusion"));
     auto* matches = new QWidget(this);
     auto* ml = new QVBoxLayout(matches);
     image_ = new QComboBox(matches);
     ml->addWidget(image_);
     auto* pair = new QHBoxLayout;
     matchesA_ = new QLabel(matches), matchesB_ = new QLabel(matches);
-    for (auto* l : {matchesA_, matchesB_}) l->setAlignment(Qt::AlignCenter), l->setMinimumSize(320, 240), pair->addWidget(l);
+    for (auto* l : {matchesA_, matchesB_}) l->setAlignment(Qt::AlignCenter), l->setMinimumSize(160, 120);
+    pair->addLayout(captioned(matchesA_, captions_[2], tr("A")), 1), pair->addLayout(captioned(matchesB_, captions_[3], tr("B")), 1);
     ml->addLayout(pair, 1);
-    ml->addWidget(new QLabel(tr("green: matched to the right object; red: to another object; orange: a background or "
-                                "arm feature matched (false); grey: an object feature not matched"), matches));
+    auto* legend = new QLabel(tr("green: matched to the right object; red: to another object; orange: a background or "
+                                 "arm feature matched (false); grey: an object feature not matched"), matches);
+    legend->setWordWrap(true);
+    ml->addWidget(legend);
     tabs_->addTab(matches, tr("Matches"));
     layout->addWidget(tabs_, 1);
     connect(run_, &QPushButton::clicked, this, &ComparePanel::compare);
@@ -112,6 +156,11 @@ ComparePanel::~ComparePanel() = default;
 
 void ComparePanel::setInputs(const QString& a, const QString& b, const QString& testset) {
     a_->setText(a), b_->setText(b), testset_->setText(testset);
+}
+
+void ComparePanel::suggestInputs(const QString& database, const QString& testset) {
+    if (a_->text().isEmpty()) a_->setText(database);
+    if (testset_->text().isEmpty()) testset_->setText(testset);
 }
 
 const DatabaseScore* ComparePanel::score(int which) const {
@@ -140,6 +189,7 @@ void ComparePanel::compare() {
             const db::ObjectDatabase* dbs[2] = {&da, &dbb};
             for (int i = 0; i < 2; ++i) {
                 r->scores[i] = scoreDatabase(*dbs[i], r->frames, recog, i == 0);
+                r->scores[i].trainingImages = testImagesTaughtFrom(*dbs[i], t);
                 r->recognizers[i] = std::make_unique<Recognizer>(dbs[i]->objectFeatures(), recog);
             }
         } catch (const std::exception& e) {
@@ -169,6 +219,19 @@ void ComparePanel::present() {
                           .arg(QString::fromStdString(B.path)).arg(B.score.detected.mean, 0, 'f', 3)
                           .arg(B.score.detected.lo, 0, 'f', 3).arg(B.score.detected.hi, 0, 'f', 3)
                           .arg(B.score.falseRate, 0, 'f', 4).arg(result_->frames.size()));
+    // A database scored on its own training images scores too well: say so where the numbers are.
+    QStringList warnings;
+    for (int i = 0; i < 2; ++i) {
+        const auto& s = result_->scores[i];
+        const QString which = i == 0 ? tr("A") : tr("B");
+        if (!s.trainingImages.empty())
+            warnings << tr("Warning: %1 of the test set are snapshots %2 was taught from (first: %3): its score is optimistic")
+                            .arg(counted(qsizetype(s.trainingImages.size()), tr("image"), tr("images")), which,
+                                 QString::fromStdString(s.trainingImages.front()));
+        for (int k : {i, i + 2}) captions_[k]->setText(tr("%1: %2").arg(which, QFileInfo(QString::fromStdString(s.path)).fileName()));
+    }
+    warning_->setText(warnings.join('\n'));
+    warning_->setVisible(!warnings.isEmpty());
     // Per object: detected fraction of each database.
     auto* chart = new QChart;
     barSeries_ = new QBarSeries;

@@ -32,6 +32,10 @@ public:
     explicit ComparePanel(const hw::Settings& settings, QWidget* parent = nullptr);
     ~ComparePanel() override;
     void setInputs(const QString& a, const QString& b, const QString& testset);
+    // Fills what the operator left empty: A with the window's database, the test set with the
+    // labelling panel's.
+    void suggestInputs(const QString& database, const QString& testset);
+    QLabel* trainingImagesWarning() const { return warning_; }
     // Scores both on a worker thread with the window's feature and recognition parameters (copied
     // at the start); finished() reports.
     void compare();
@@ -56,6 +60,8 @@ private:
     QLineEdit *a_, *b_, *testset_;
     QPushButton* run_;
     QLabel* summary_;
+    QLabel* warning_;
+    QLabel* captions_[4] = {};  // A and B over the confusion tables, then over the matches
     QTabWidget* tabs_;
     QChartView *bars_, *curve_;
     QLineSeries *curveA_ = nullptr, *lineB_ = nullptr;

@@ -10,13 +10,14 @@
 
 #include <QApplication>
 #include <QMessageBox>
+#include <QScreen>
 
 #include <cstring>
 #include <iostream>
 
 namespace heft::ui {
 
-int runGuiApplication(int argc, char** argv) {
+int runGuiApplication(int argc, char** argv, const std::string& aboutText) {
     hw::Settings settings;
     setApplicationIdentity();
     SettingsPanel::restoreSaved(settings);  // what the operator set last time; --set wins
@@ -40,7 +41,9 @@ int runGuiApplication(int argc, char** argv) {
     PointCloudView::setDefaultSurfaceFormat();  // before the QApplication (VTK needs OpenGL 3.2 core)
     QApplication app(qargc, argv);
     MainWindow window(settings);
-    window.resize(1300, 560);
+    window.setAboutText(QString::fromStdString(aboutText));
+    // A first start (or a script's screenshots) fills the screen; later starts restore the operator's layout.
+    if (!window.restoredLayout() || !script.isEmpty()) window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());
     window.show();
     if (script.isEmpty()) return app.exec();
     qputenv("HEFT_NO_DIALOGS", "1");  // unattended: messages go to the log and stderr

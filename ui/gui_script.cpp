@@ -119,13 +119,14 @@ void GuiScript::next() {
         window_.objectList()->setCurrentItem(items.front());
         if (!window_.reviewSelected()) return fail(window_.lastSessionMessage());
     } else if (cmd == "view") {
-        // view both|left|right [ZOOM]: the stereo view's layout and zoom (about its centre).
+        // view auto|both|left|right [ZOOM]: the stereo view's layout and zoom (about its centre).
         auto* view = window_.stereoView();
         QString which = arg.section(' ', 0, 0);
         if (which == "left") view->setLayout(StereoView::Layout::LeftOnly);
         else if (which == "right") view->setLayout(StereoView::Layout::RightOnly);
         else if (which == "both") view->setLayout(StereoView::Layout::SideBySide);
-        else return fail("view takes both, left or right, not '" + which + "'");
+        else if (which == "auto") view->setLayout(StereoView::Layout::Auto);
+        else return fail("view takes auto, both, left or right, not '" + which + "'");
         if (QString z = arg.section(' ', 1, 1); !z.isEmpty()) view->setZoom(z.toDouble(), QPointF(view->width() / 2.0, view->height() / 2.0));
     } else if (cmd == "experiment") {
         // experiment NAME OBJECTS [more arguments]: runs it as the Experiments menu does, waits.

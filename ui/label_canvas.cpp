@@ -23,7 +23,7 @@ QColor classColour(int value) {
 }
 
 LabelCanvas::LabelCanvas(QWidget* parent) : QWidget(parent) {
-    setMinimumSize(480, 360);
+    setMinimumSize(240, 180);  // the image is fitted to whatever size the dock gives
     setFocusPolicy(Qt::StrongFocus);
     setMouseTracking(true);
 }

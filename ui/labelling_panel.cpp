@@ -8,6 +8,7 @@
 #include "core/label/label_files.h"
 #include "core/label/manual_database.h"
 #include "core/sift_features.h"
+#include "ui/counted.h"
 #include "ui/image_convert.h"
 
 #include <QAction>
@@ -70,9 +71,14 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
     auto* add = new QPushButton(tr("Add images..."), this);
     auto* exp = new QPushButton(tr("Export..."), this);
     auto* imp = new QPushButton(tr("Import..."), this);
+    // Two rows, so the panel fits a narrow dock: the test set, then what to do with it.
     fileRow->addWidget(pathEdit_, 1);
-    for (auto* b : {open, add, exp, imp}) fileRow->addWidget(b);
+    fileRow->addWidget(open);
     layout->addLayout(fileRow);
+    auto* fileActions = new QHBoxLayout;
+    for (auto* b : {add, exp, imp}) fileActions->addWidget(b);
+    fileActions->addStretch(1);
+    layout->addLayout(fileActions);
     connect(open, &QPushButton::clicked, this, [this] { openTestSet(pathEdit_->text()); });
     connect(pathEdit_, &QLineEdit::returnPressed, this, [this] { openTestSet(pathEdit_->text()); });
     connect(add, &QPushButton::clicked, this, [this] {
@@ -173,7 +179,8 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
 
     auto* body = new QHBoxLayout;
     list_ = new QListWidget(this);
-    list_->setFixedWidth(200);
+    list_->setMinimumWidth(110);
+    list_->setMaximumWidth(200);
     body->addWidget(list_);
     canvas_ = new LabelCanvas(this);
     body->addWidget(canvas_, 1);
@@ -217,7 +224,7 @@ bool LabellingPanel::openTestSet(const QString& path) {
     list_->setCurrentRow(-1);
     refreshList();
     if (!images_.empty()) selectImage(0);
-    say(tr("%1: %2 test images").arg(path).arg(images_.size()));
+    say(tr("%1: %2").arg(path, counted(qsizetype(images_.size()), tr("test image"), tr("test images"))));
     return true;
 }
 
@@ -270,7 +277,8 @@ bool LabellingPanel::addSnapshotsOf(const QString& source, const QString& object
         auto images = snapshotImagesFor(src, object.toStdString(), count);
         db::ObjectDatabase database(path_.toStdString(), db::ObjectDatabase::Access::ReadWrite);
         for (const auto& t : images) database.addTestImage(t);
-        say(tr("%1 snapshots of '%2' added: segment the object in each, then Build manual database").arg(images.size()).arg(object));
+        say(tr("%1 of '%2' added: segment the object in each, then Build manual database")
+                .arg(counted(qsizetype(images.size()), tr("snapshot"), tr("snapshots")), object));
     } catch (const std::exception& e) {
         say(QString::fromStdString(e.what()));
         return false;

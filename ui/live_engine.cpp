@@ -128,12 +128,13 @@ void LiveEngine::describeRig(LiveFrame& out, const hw::sim::SimRig& rig, const S
 void LiveEngine::sessionLoop(SessionPlan plan) {
     // The session is hw/session/teaching_session.h, the one `heft teach` runs: this only maps its
     // frames to the live view.
-    QString title = plan.armTraining ? tr("arm training") : tr("teaching %1").arg(plan.object);
+    QString title = plan.armTraining ? tr("arm training") : (plan.resume ? tr("resuming %1") : tr("teaching %1")).arg(plan.object);
     try {
         hw::TeachingRequest req;
         req.kind = plan.armTraining ? SessionKind::ArmTraining : SessionKind::ObjectTeaching;
         req.object = plan.object.toStdString();
         req.maxSnapshots = plan.maxSnapshots;
+        req.resume = plan.resume;
         req.progressLabel = title.toStdString();
         hw::TeachingSession session(settings_, req);
         db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);

@@ -22,6 +22,7 @@ struct SessionPlan {
     QString object;      // for object teaching
     QString database;    // path of the object database
     int maxSnapshots = 0;  // 0: the whole square (18)
+    bool resume = false;   // add snapshots to an object the database holds (an incomplete one)
 };
 
 class LiveEngine : public QObject {

@@ -8,11 +8,13 @@
 #include "core/teach/refiner.h"
 #include "hw/settings.h"
 #include "ui/compare_panel.h"
+#include "ui/counted.h"
 #include "ui/experiment_runner.h"
 #include "ui/labelling_panel.h"
 #include "ui/image_convert.h"
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
+#include "ui/object_thumbnail.h"
 #include "ui/point_cloud_view.h"
 #include "ui/rgbd_panel.h"
 #include "ui/rig_panel.h"
@@ -27,7 +29,13 @@
 #include <QElapsedTimer>
 #include <QCloseEvent>
 #include <QDateTime>
+#include <QDialog>
+#include <QFile>
+#include <QScreen>
+#include <QTextBrowser>
 #include <QPlainTextEdit>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QShortcut>
 #include <QDir>
@@ -59,6 +67,10 @@
 
 namespace heft::ui {
 
+namespace {
+constexpr int kIncompleteRole = Qt::UserRole + 1;  // on an object list item: its session was interrupted
+}
+
 MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(parent), settings_(settings) {
     setWindowTitle(tr("Heft"));
     view_ = new StereoView(this);
@@ -69,24 +81,45 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     buildDocks();
     connectRigPanel();
     buildSessionToolBar();
+    buildFileMenu();
     buildViewMenu();
     buildToolsMenu();
     buildExperimentsMenu();
+    buildHelpMenu();
     connectEngine();
     refreshDatabase();
     QSettings saved;
-    restoreGeometry(saved.value("window/geometry").toByteArray());
-    restoreState(saved.value("window/state").toByteArray());
+    restoredLayout_ = restoreGeometry(saved.value("window/geometry").toByteArray());
+    if (!restoreState(saved.value("window/state").toByteArray())) showFirstDocks();
+}
+
+// The operator's first screen: teaching on the left, the 3D view on the right (the RGB-D dock of
+// the second paper, labelling and comparison are a tab or a menu away).
+void MainWindow::showFirstDocks() {
+    for (const char* name : {"dockTeaching", "dock3d"})
+        if (auto* dock = findChild<QDockWidget*>(name)) dock->show(), dock->raise();
 }
 
 // The docks around the stereo view: 3D view, review, teaching, camera and arm, settings, log,
 // labelling, comparison, RGB-D.
 void MainWindow::buildDocks() {
-    cloud_->setMinimumSize(360, 300);
+    cloud_->setMinimumSize(240, 200);
     auto* cloudPanel = new QWidget(this);
     auto* cloudLayout = new QVBoxLayout(cloudPanel);
     cloudLayout->setContentsMargins(0, 0, 0, 0);
     cloudLayout->addWidget(cloud_, 1);
+    auto* legend = new QLabel(cloudPanel);
+    legend->setObjectName("legend3d");
+    legend->setWordWrap(true);
+    legend->setTextFormat(Qt::RichText);
+    auto swatch = [](int label, const QString& what) {
+        return QString("<span style='color:%1'>&#9632;</span> %2").arg(labelColour(label).name(), what);
+    };
+    legend->setText(tr("Preview: stereo features by depth (red near, blue far). Teaching: trajectory heads by label, "
+                       "%1, %2, %3, %4; white: the snapshot's features; yellow: the gripper's path. Blue box: the "
+                       "workspace; grey: the cameras; axes at the left camera, 10 cm: x red, y green, z blue (forward).")
+                        .arg(swatch(1, tr("object")), swatch(0, tr("arm")), swatch(2, tr("rejected")), swatch(-1, tr("not in a snapshot yet"))));
+    cloudLayout->addWidget(legend);
     pickInfo_ = new QLabel(tr("Click a point to see its feature; drag to rotate, wheel to zoom"), cloudPanel);
     pickInfo_->setWordWrap(true);
     cloudLayout->addWidget(pickInfo_);
@@ -124,9 +157,9 @@ void MainWindow::buildDocks() {
     tabifyDockWidget(compareDock_, rgbdDock);
     rgbd_->setDatabase(database_->text());
     connect(database_, &QLineEdit::textChanged, rgbd_, &RgbdPanel::setDatabase);
-    connect(rgbd_, &RgbdPanel::messageChanged, this, [this](const QString& m) { log(m), stats_->setText(m); });
+    connect(rgbd_, &RgbdPanel::messageChanged, this, [this](const QString& m) { log(m), showStatus(m); });
     connect(rgbd_, &RgbdPanel::objectsLearned, this, [this] { refreshDatabase(); });
-    connect(labelling_, &LabellingPanel::messageChanged, this, [this](const QString& m) { log(m), stats_->setText(m); });
+    connect(labelling_, &LabellingPanel::messageChanged, this, [this](const QString& m) { log(m), showStatus(m); });
     connect(compare_, &ComparePanel::finished, this, [this](bool ok, const QString& m) {
         lastMessage_ = m;
         log(ok ? tr("comparison: %1").arg(m) : tr("comparison refused: %1").arg(m));
@@ -150,9 +183,9 @@ void MainWindow::connectRigPanel() {
     connect(rig_, &RigPanel::pauseRequested, this, &MainWindow::setPaused);
     connect(rig_, &RigPanel::calibrationChanged, this, [this](const QString& m) {
         lastMessage_ = m;
-        log(m), stats_->setText(m);
+        log(m), showStatus(m);
     });
-    connect(settingsPanel_, &SettingsPanel::refused, this, [this](const QString& m) { log(m), stats_->setText(m); });
+    connect(settingsPanel_, &SettingsPanel::refused, this, [this](const QString& m) { log(m), showStatus(m); });
 }
 
 // Start, Stop, Pause, Recognize, correspondences, and the emergency stop.
@@ -178,11 +211,85 @@ void MainWindow::buildSessionToolBar() {
     auto* estop = new QPushButton(tr("EMERGENCY STOP"), this);
     estop->setObjectName("emergencyStop");
     estop->setStyleSheet("QPushButton { background: #c62828; color: white; font-weight: bold; padding: 4px 12px; }");
-    estop->setToolTip(tr("Stop the arm and the engine at once, whatever is running (Esc)"));
+    estop->setToolTip(tr("Stop the arm and the engine at once, whatever is running (Esc; the space bar while a session runs)"));
     auto* escape = new QShortcut(QKeySequence(Qt::Key_Escape), this, this, &MainWindow::emergencyStop);
     escape->setContext(Qt::WindowShortcut);  // the main window: dialogs keep Esc for closing
+    // The space bar too, but only while a session runs (a text field that has the focus keeps it).
+    spaceStop_ = new QShortcut(QKeySequence(Qt::Key_Space), this, this, &MainWindow::emergencyStop);
+    spaceStop_->setContext(Qt::WindowShortcut);
+    spaceStop_->setEnabled(false);
     connect(estop, &QPushButton::clicked, this, &MainWindow::emergencyStop);
     bar->addWidget(estop);
+}
+
+// Databases: new, open, the recent ones; quit.
+void MainWindow::buildFileMenu() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    auto* newDb = file->addAction(tr("&New database..."), QKeySequence::New, this, [this] {
+        QString f = QFileDialog::getSaveFileName(this, tr("New object database"), QDir(userDatabasesDir()).filePath("objects.heftdb"),
+                                                 tr("Heft databases (*.heftdb)"));
+        if (!f.isEmpty()) openDatabase(f);
+    });
+    newDb->setToolTip(tr("Choose where the next arm training creates a database"));
+    file->addAction(tr("&Open database..."), QKeySequence::Open, this, [this] {
+        QString f = QFileDialog::getOpenFileName(this, tr("Open object database"), QFileInfo(database_->text()).absolutePath(),
+                                                 tr("Heft databases (*.heftdb);;All files (*)"));
+        if (!f.isEmpty()) openDatabase(f);
+    });
+    recentMenu_ = file->addMenu(tr("Recent databases"));
+    connect(recentMenu_, &QMenu::aboutToShow, this, &MainWindow::fillRecentMenu);
+    fillRecentMenu();
+    file->addSeparator();
+    file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+}
+
+void MainWindow::fillRecentMenu() {
+    recentMenu_->clear();
+    const QStringList recent = QSettings().value("window/recentDatabases").toStringList();
+    for (const QString& path : recent)
+        recentMenu_->addAction(path, this, [this, path] { openDatabase(path); })->setEnabled(QFileInfo::exists(path));
+    recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::openDatabase(const QString& path) {
+    database_->setText(path);  // remembered as the window's database (textChanged)
+    QStringList recent = QSettings().value("window/recentDatabases").toStringList();
+    recent.removeAll(path);
+    recent.prepend(path);
+    constexpr int kRecentDatabases = 8;
+    while (recent.size() > kRecentDatabases) recent.removeLast();
+    QSettings().setValue("window/recentDatabases", recent);
+    refreshDatabase();
+    log(QFileInfo::exists(path) ? tr("database %1").arg(path) : tr("new database %1: train the arm to create it").arg(path));
+}
+
+// The operator guide (docs/gui.md, built into the executable) and the versions.
+void MainWindow::buildHelpMenu() {
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("Operator &guide"), QKeySequence::HelpContents, this, &MainWindow::showOperatorGuide);
+    help->addAction(tr("&About Heft"), this, [this] {
+        QMessageBox box(QMessageBox::Information, tr("About Heft"), tr("Heft: a robot learns to recognise objects by manipulating them."),
+                        QMessageBox::Ok, this);
+        box.setInformativeText(aboutText_.isEmpty() ? tr("Qt %1").arg(qVersion()) : aboutText_);
+        if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS")) box.exec();
+    });
+}
+
+void MainWindow::showOperatorGuide() {
+    QFile guide(":/docs/gui.md");
+    auto* dialog = new QDialog(this);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    dialog->setObjectName("operatorGuide");
+    dialog->setWindowTitle(tr("Heft operator guide"));
+    auto* layout = new QVBoxLayout(dialog);
+    auto* text = new QTextBrowser(dialog);
+    text->setOpenExternalLinks(true);
+    if (guide.open(QIODevice::ReadOnly)) text->setMarkdown(QString::fromUtf8(guide.readAll()));
+    else text->setPlainText(tr("The operator guide is not built into this executable (docs/gui.md)"));
+    layout->addWidget(text);
+    QRect screen = this->screen() ? this->screen()->availableGeometry() : QRect(0, 0, 1280, 800);
+    dialog->resize(std::min(900, screen.width() - 40), std::min(800, screen.height() - 60));
+    dialog->show();
 }
 
 // Overlays and layouts of the stereo view, the 3D view.
@@ -201,13 +308,14 @@ void MainWindow::buildViewMenu() {
     }
     viewMenu->addSeparator();
     auto* layouts = new QActionGroup(this);
-    const std::pair<const char*, StereoView::Layout> shown[] = {{QT_TR_NOOP("Both images"), StereoView::Layout::SideBySide},
+    const std::pair<const char*, StereoView::Layout> shown[] = {{QT_TR_NOOP("Both images when the view is wide"), StereoView::Layout::Auto},
+                                                                {QT_TR_NOOP("Both images"), StereoView::Layout::SideBySide},
                                                                 {QT_TR_NOOP("Left image only"), StereoView::Layout::LeftOnly},
                                                                 {QT_TR_NOOP("Right image only"), StereoView::Layout::RightOnly}};
     for (const auto& [label, l] : shown) {
         QAction* a = viewMenu->addAction(tr(label));
         a->setCheckable(true);
-        a->setChecked(l == StereoView::Layout::SideBySide);
+        a->setChecked(l == StereoView::Layout::Auto);
         layouts->addAction(a);
         connect(a, &QAction::triggered, view_, [this, l = l] { view_->setLayout(l); });
     }
@@ -247,7 +355,8 @@ void MainWindow::buildExperimentsMenu() {
             bool ok = true;
             int objects = 3;
             if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS"))
-                objects = QInputDialog::getInt(this, tr("Experiment %1").arg(name), tr("Objects (the paper: 10)"), 3, 2, 10, 1, &ok);
+                objects = QInputDialog::getInt(this, tr("Experiment %1").arg(name),
+                                               tr("Objects to teach, 2 to 10 (the paper: 10; more take longer):"), 3, 2, 10, 1, &ok);
             if (!ok) return;
             QString out = QDir(userDataDir()).filePath(
                 QString("experiments/%1-%2.json").arg(name, QDateTime::currentDateTime().toString("yyyyMMdd-hhmmss")));
@@ -260,7 +369,7 @@ void MainWindow::buildExperimentsMenu() {
     });
     connect(experiments_, &ExperimentRunner::finished, this, [this](bool ok, const QString& message) {
         lastMessage_ = message;
-        log(message), stats_->setText(message.section('\n', 0, 0));
+        log(message), showStatus(message.section('\n', 0, 0));
         counts_->setText(message);
         progress_->setRange(0, 1), progress_->setValue(ok ? 1 : 0);
         progress_->setFormat(ok ? tr("done") : tr("not done"));
@@ -274,12 +383,15 @@ void MainWindow::connectEngine() {
     connect(engine_, &LiveEngine::sessionFinished, this, [this](const QString& msg) {
         lastMessage_ = msg;
         log(msg);
-        stats_->setText(msg);
+        showStatus(msg);
         setBusy(false);
         refreshDatabase();
         emit sessionEnded(true);
     }, Qt::QueuedConnection);
     stats_ = new QLabel(tr("Simulated rig ready"), this);
+    // Long per-frame statistics must not widen the window: the label is cut at the window's edge
+    // (the whole text in its tooltip).
+    stats_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
     statusBar()->addWidget(stats_, 1);
     connect(engine_, &LiveEngine::frameAvailable, this, &MainWindow::onFrameAvailable, Qt::QueuedConnection);
     connect(engine_, &LiveEngine::objectStored, this, [this](const QString& object) {
@@ -295,7 +407,7 @@ void MainWindow::connectEngine() {
         stop();
         lastMessage_ = msg;
         log(tr("error: %1").arg(msg));
-        stats_->setText(msg);
+        showStatus(msg);
         setBusy(false);
         emit sessionEnded(false);
         if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS")) QMessageBox::critical(this, tr("Heft"), msg);
@@ -307,7 +419,20 @@ MainWindow::~MainWindow() { engine_->stop(); }
 QDockWidget* MainWindow::addDock(const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area) {
     auto* dock = new QDockWidget(title, this);
     dock->setObjectName(name);
-    dock->setWidget(w);
+    if (qobject_cast<QAbstractScrollArea*>(w)) {
+        dock->setWidget(w);  // scrolls itself (the log)
+    } else {
+        // A panel taller or wider than the dock scrolls, rather than pushing the window off a small screen.
+        auto* scroll = new QScrollArea(dock);
+        scroll->setWidgetResizable(true);
+        scroll->setFrameShape(QFrame::NoFrame);
+        scroll->setWidget(w);
+        // As wide as the panel needs, up to a share of a small screen: only what is wider scrolls sideways.
+        constexpr int kMaxDockMinimum_px = 420;
+        scroll->setMinimumWidth(std::min(w->minimumSizeHint().width() + scroll->verticalScrollBar()->sizeHint().width(),
+                                         kMaxDockMinimum_px));
+        dock->setWidget(scroll);
+    }
     addDockWidget(area, dock);
     return dock;
 }
@@ -362,9 +487,15 @@ void MainWindow::stop() {
     {
         QSignalBlocker block(pause_);
         pause_->setChecked(false);
+        showPaused(false);
     }
     pause_->setEnabled(false);
     rig_->setRunning(false, false);
+}
+
+void MainWindow::showPaused(bool paused) {
+    pause_->setText(paused ? tr("Continue") : tr("Pause"));
+    pause_->setToolTip(paused ? tr("The session and the arm hold: press to go on") : tr("Hold the session and the arm; press again to go on"));
 }
 
 void MainWindow::setPaused(bool paused) {
@@ -374,6 +505,7 @@ void MainWindow::setPaused(bool paused) {
         QSignalBlocker block(pause_);
         pause_->setChecked(paused);
     }
+    showPaused(paused);
     rig_->setRunning(engine_->running(), paused);
     log(paused ? tr("paused: the session and the arm hold") : tr("resumed"));
 }
@@ -390,7 +522,7 @@ QWidget* MainWindow::makeTeachingPanel() {
     connect(browse, &QPushButton::clicked, this, [this] {
         QString f = QFileDialog::getSaveFileName(this, tr("Object database"), database_->text(),
                                                  tr("Heft databases (*.heftdb)"), nullptr, QFileDialog::DontConfirmOverwrite);
-        if (!f.isEmpty()) database_->setText(f), refreshDatabase();
+        if (!f.isEmpty()) openDatabase(f);
     });
     auto* row = new QHBoxLayout;
     row->addWidget(database_);
@@ -418,8 +550,9 @@ QWidget* MainWindow::makeTeachingPanel() {
     connect(refineButton_, &QPushButton::clicked, this, &MainWindow::refineObjects);
     layout->addWidget(refineButton_);
     progress_ = new QProgressBar(panel);
-    progress_->setFormat(tr("%v / %m snapshots"));
+    progress_->setRange(0, 1);
     progress_->setValue(0);
+    progress_->setFormat(tr("no session yet"));
     layout->addWidget(progress_);
     counts_ = new QLabel(panel);
     counts_->setWordWrap(true);
@@ -447,11 +580,18 @@ QWidget* MainWindow::makeTeachingPanel() {
                                       .arg(item->data(Qt::UserRole).toString())) == QMessageBox::Yes)
             deleteSelected();
     });
+    resumeButton_ = new QPushButton(tr("Resume"), panel);
+    resumeButton_->setObjectName("resumeObject");
+    resumeButton_->setToolTip(tr("Teach more snapshots into the selected incomplete object (its stored snapshots are kept)"));
+    resumeButton_->setEnabled(false);
+    connect(resumeButton_, &QPushButton::clicked, this, &MainWindow::resumeSelected);
+    connect(objects_, &QListWidget::currentItemChanged, this, [this] { updateObjectActions(); });
     auto* review = new QPushButton(tr("Review..."), panel);
     review->setObjectName("reviewObject");
     review->setToolTip(tr("Each snapshot's features over its image: override labels, drop snapshots"));
     connect(review, &QPushButton::clicked, this, &MainWindow::reviewSelected);
     connect(objects_, &QListWidget::itemDoubleClicked, this, &MainWindow::reviewSelected);
+    actions->addWidget(resumeButton_);
     actions->addWidget(review);
     actions->addWidget(rename);
     actions->addWidget(remove);
@@ -462,9 +602,11 @@ QWidget* MainWindow::makeTeachingPanel() {
 void MainWindow::setBusy(bool busy) {
     if (!busy && settingsPanel_) settingsPanel_->setEnabled(true);
     busy_ = busy;
+    spaceStop_->setEnabled(busy);
     trainButton_->setEnabled(!busy);
     teachButton_->setEnabled(!busy && hasArmDatabase_);  // teaching needs the arm's features first
     refineButton_->setEnabled(!busy);
+    updateObjectActions();
     startAction_->setEnabled(!busy);
     stopAction_->setEnabled(busy);
     pause_->setEnabled(busy);
@@ -472,12 +614,13 @@ void MainWindow::setBusy(bool busy) {
     if (!busy) {
         QSignalBlocker block(pause_);
         pause_->setChecked(false);
+        showPaused(false);
     }
 }
 
-void MainWindow::startSession(bool armTraining) {
+void MainWindow::startSession(bool armTraining, bool resume) {
     if (engine_->running()) engine_->stop();
-    if (!armTraining) {
+    if (!armTraining && !resume) {
         // Refuse what would fail or overwrite before anything starts.
         QString name = object_->text().trimmed();
         try {
@@ -485,22 +628,25 @@ void MainWindow::startSession(bool armTraining) {
                 db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadOnly);
                 if (database.taught(name.toStdString())) {
                     lastMessage_ = tr("The database already holds an object named '%1': choose another name").arg(name);
-                    log(lastMessage_), stats_->setText(lastMessage_);
+                    log(lastMessage_), showStatus(lastMessage_);
                     emit sessionEnded(false);
                     return;
                 }
             }
         } catch (const std::exception& e) {
             lastMessage_ = QString::fromStdString(e.what());
-            log(lastMessage_), stats_->setText(lastMessage_);
+            log(lastMessage_), showStatus(lastMessage_);
             emit sessionEnded(false);
             return;
         }
     }
     settingsPanel_->setEnabled(false);  // the engine reads the parameters while it runs
-    log(armTraining ? tr("arm training started") : tr("teaching '%1' started").arg(object_->text().trimmed()));
+    log(armTraining ? tr("arm training started")
+                    : (resume ? tr("resuming '%1': more snapshots into the same object") : tr("teaching '%1' started"))
+                          .arg(object_->text().trimmed()));
     SessionPlan plan;
     plan.armTraining = armTraining;
+    plan.resume = resume;
     plan.object = object_->text().trimmed();
     plan.database = database_->text();
     plan.maxSnapshots = snapshots_->value();
@@ -514,10 +660,19 @@ void MainWindow::startSession(bool armTraining) {
 
 void MainWindow::trainArm() { startSession(true); }
 
+bool MainWindow::resumeSelected() {
+    auto* item = objects_->currentItem();
+    QString name = item ? item->data(Qt::UserRole).toString() : QString();
+    if (name.isEmpty() || busy_ || !hasArmDatabase_) return false;
+    object_->setText(name);
+    startSession(false, true);
+    return true;
+}
+
 void MainWindow::teachObject() {
     if (object_->text().trimmed().isEmpty()) {
         lastMessage_ = tr("Name the object in the gripper first");
-        stats_->setText(lastMessage_);
+        showStatus(lastMessage_);
         log(lastMessage_);
         emit sessionEnded(false);
         object_->setFocus();
@@ -528,13 +683,20 @@ void MainWindow::teachObject() {
 
 QString MainWindow::statusText() const { return stats_->text(); }
 
+void MainWindow::showStatus(const QString& text) {
+    // One line: an exception's text with newlines would make the status bar taller.
+    QString line = text.simplified();
+    stats_->setText(line);
+    stats_->setToolTip(line);
+}
+
 void MainWindow::emergencyStop() {
     rig_->emergencyStop();  // a real arm first: it is the one that can hurt
     engine_->requestStop();  // never waits: the session stops the simulated arm between two frames
     if (refineCancel_) *refineCancel_ = true;
     experiments_->cancel();
     setBusy(false);
-    stats_->setText(tr("Emergency stop: engine and arm stopped"));
+    showStatus(tr("Emergency stop: engine and arm stopped"));
     log(tr("EMERGENCY STOP: engine and arm stopped"));
 }
 
@@ -554,26 +716,31 @@ void MainWindow::refreshDatabase() {
                                                : tr("no arm database yet: train the arm first"));
         hasArmDatabase_ = info.armFeatures > 0;
         teachButton_->setEnabled(hasArmDatabase_ && !busy_);
-        auto thumbnails = database.thumbnailSnapshots();
+        auto thumbnails = database.thumbnails();
         QStringList names;
         for (const auto& o : info.perObject) names << QString::fromStdString(o.name);
         labelling_->setKnownObjects(names);
         labelling_->setTeachingDatabase(path);
         for (const auto& o : info.perObject) {
-            auto* item = new QListWidgetItem(tr("%1: %2 snapshots, %3 object features")
-                                                 .arg(QString::fromStdString(o.name)).arg(o.snapshots).arg(o.objectFeatures),
+            auto* item = new QListWidgetItem(tr("%1: %2, %3")
+                                                 .arg(QString::fromStdString(o.name), counted(o.snapshots, tr("snapshot"), tr("snapshots")),
+                                                      counted(o.objectFeatures, tr("object feature"), tr("object features"))),
                                              objects_);
             item->setData(Qt::UserRole, QString::fromStdString(o.name));
             if (!database.taught(o.name)) {
                 // A session stopped early: stored, but not an object recognition uses.
-                item->setText(item->text() + tr(" (incomplete: teach it again)"));
+                item->setText(item->text() + tr(" (incomplete: Resume or Delete)"));
                 item->setForeground(QColor(150, 150, 150));
-                item->setToolTip(tr("Its teaching session was stopped before the motion ended"));
+                item->setToolTip(tr("Its teaching session was stopped before the motion ended: Resume teaches more "
+                                    "snapshots into it, Delete removes it"));
+                item->setData(kIncompleteRole, true);
             }
             if (auto it = thumbnails.find(o.name); it != thumbnails.end()) {
-                // An eighth-size decode: a thumbnail costs a fraction of a full image.
-                cv::Mat small = database.snapshotImage(it->second, cv::IMREAD_REDUCED_COLOR_8);
-                if (!small.empty()) item->setIcon(QIcon(QPixmap::fromImage(toQImage(small))));
+                // A quarter-size decode (a fraction of a full image's cost), cut to the object.
+                constexpr int kScale = 4;
+                cv::Mat small = database.snapshotImage(it->second.snapshotId, cv::IMREAD_REDUCED_COLOR_4);
+                if (!small.empty())
+                    item->setIcon(QIcon(QPixmap::fromImage(objectThumbnail(toQImage(small), it->second.objectBox_px, kScale))));
             }
         }
     } catch (const std::exception& e) {
@@ -607,7 +774,7 @@ void MainWindow::refineObjects() {
         }
     }, [this, message, ok] {
         lastMessage_ = *message;
-        log(*message), stats_->setText(*message);
+        log(*message), showStatus(*message);
         refineCancel_.reset();
         progress_->setRange(0, 1), progress_->setValue(*ok ? 1 : 0);
         progress_->setFormat(*ok ? tr("refined") : tr("not refined"));
@@ -615,6 +782,11 @@ void MainWindow::refineObjects() {
         refreshDatabase();
         emit sessionEnded(*ok);
     });
+}
+
+void MainWindow::updateObjectActions() {
+    auto* item = objects_->currentItem();
+    resumeButton_->setEnabled(item && item->data(kIncompleteRole).toBool() && hasArmDatabase_ && !busy_);
 }
 
 bool MainWindow::editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit) {
@@ -626,7 +798,7 @@ bool MainWindow::editSelected(const std::function<QString(db::ObjectDatabase&, c
         log(edit(database, name.toStdString()));
     } catch (const std::exception& e) {
         lastMessage_ = QString::fromStdString(e.what());
-        log(lastMessage_), stats_->setText(lastMessage_);
+        log(lastMessage_), showStatus(lastMessage_);
         return false;
     }
     refreshDatabase();
@@ -650,7 +822,7 @@ bool MainWindow::deleteSelected() {
 void MainWindow::runExperiment(const QString& name, int objects, const QString& jsonOut, const QStringList& extraArgs) {
     if (engine_->running() || experiments_->running()) {
         lastMessage_ = tr("Stop what is running before starting an experiment");
-        log(lastMessage_), stats_->setText(lastMessage_);
+        log(lastMessage_), showStatus(lastMessage_);
         emit sessionEnded(false);
         return;
     }
@@ -669,8 +841,17 @@ void MainWindow::runExperiment(const QString& name, int objects, const QString& 
     experiments_->start(heftExecutable_, name, args, jsonOut);
 }
 
-void MainWindow::showLabelling() { labellingDock_->show(), labellingDock_->raise(); }
-void MainWindow::showComparison() { compareDock_->show(), compareDock_->raise(); }
+// Labelling and comparison want room: their dock takes half the window when shown from the menu.
+void MainWindow::showLabelling() {
+    labellingDock_->show(), labellingDock_->raise();
+    resizeDocks({labellingDock_}, {width() / 2}, Qt::Horizontal);
+}
+
+void MainWindow::showComparison() {
+    compare_->suggestInputs(database_->text(), labelling_->testSetPath());
+    compareDock_->show(), compareDock_->raise();
+    resizeDocks({compareDock_}, {width() / 2}, Qt::Horizontal);
+}
 
 bool MainWindow::reviewSelected() {
     auto* item = objects_->currentItem();
@@ -678,7 +859,7 @@ bool MainWindow::reviewSelected() {
     if (name.isEmpty()) return false;
     if (!review_->load(database_->text(), name)) {
         lastMessage_ = review_->message();
-        log(lastMessage_), stats_->setText(lastMessage_);
+        log(lastMessage_), showStatus(lastMessage_);
         return false;
     }
     reviewDock_->show(), reviewDock_->raise();
@@ -701,7 +882,7 @@ void MainWindow::onFrameAvailable() {
     }
     updateScene3D(*f);
     if (!f->recognitionNote.isEmpty()) {
-        stats_->setText(tr("recognition off: %1").arg(f->recognitionNote));
+        showStatus(tr("recognition off: %1").arg(f->recognitionNote));
         return;
     }
     // Per-stage timings of the engine for this frame, the rate the GUI receives, what drawing costs.
@@ -709,7 +890,7 @@ void MainWindow::onFrameAvailable() {
     if (!f->session.isEmpty())
         stages += tr(", tracking %1 ms, snapshot %2 ms, total %3 ms")
                       .arg(f->trackMs, 0, 'f', 1).arg(f->snapshotMs, 0, 'f', 1).arg(f->totalMs, 0, 'f', 0);
-    stats_->setText(tr("frame %1  t=%2 s   SIFT %3 / %4   stereo features %5   %6   %7 fps, view drawn in %8 ms")
+    showStatus(tr("frame %1  t=%2 s   SIFT %3 / %4   stereo features %5   %6   %7 fps, view drawn in %8 ms")
                         .arg(f->index)
                         .arg(f->time_s, 0, 'f', 2)
                         .arg(f->leftSift)

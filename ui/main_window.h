@@ -16,6 +16,8 @@ class QDockWidget;
 class QLabel;
 class QLineEdit;
 class QListWidget;
+class QMenu;
+class QShortcut;
 class QPlainTextEdit;
 class QProgressBar;
 class QPushButton;
@@ -77,11 +79,19 @@ public slots:
     void teachObject();
     void emergencyStop();
     void refreshDatabase();
+    // Makes `path` the window's database (the next sessions' and the list's), first among the recent ones.
+    void openDatabase(const QString& path);
+    void showOperatorGuide();
+    // What Help > About shows under the name: `heft --version`'s report.
+    void setAboutText(const QString& text) { aboutText_ = text; }
+    bool restoredLayout() const { return restoredLayout_; }  // the last run's geometry was restored
     // The selected object of the database list, renamed or deleted (after the operator confirms).
     bool renameSelected(const QString& to);
     bool deleteSelected();
     // Opens the selected object's snapshots in the review panel.
     bool reviewSelected();
+    // Teaches more snapshots into the selected incomplete object (heft teach --resume).
+    bool resumeSelected();
     void setPaused(bool paused);
     // One of the paper's experiments (table1, table2, table3, fig8) with `objects` objects, run
     // by the heft executable in a child process; the result JSON goes to jsonOut. sessionEnded
@@ -104,16 +114,23 @@ protected:
 private:
     void onFrameAvailable();
     void log(const QString& line);
+    void showStatus(const QString& text);
     QDockWidget* addDock(const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area);
     QWidget* makeTeachingPanel();
     void buildDocks();
+    void showFirstDocks();
     void connectRigPanel();
     void buildSessionToolBar();
+    void buildFileMenu();
+    void fillRecentMenu();
+    void buildHelpMenu();
     void buildViewMenu();
     void buildToolsMenu();
     void buildExperimentsMenu();
     void connectEngine();
-    void startSession(bool armTraining);
+    void startSession(bool armTraining, bool resume = false);
+    void updateObjectActions();
+    void showPaused(bool paused);
     void setBusy(bool busy);
     // Runs an edit of the selected object in the database; its message goes to the log.
     bool editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit);
@@ -144,12 +161,14 @@ private:
     QAction* recognize_ = nullptr;
     QLineEdit *database_ = nullptr, *object_ = nullptr;
     QSpinBox* snapshots_ = nullptr;
-    QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr;
-    bool busy_ = false, hasArmDatabase_ = false;
+    QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr, *resumeButton_ = nullptr;
+    bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false;
     QProgressBar* progress_ = nullptr;
     QLabel* counts_ = nullptr;
     QListWidget* objects_ = nullptr;
-    QString lastMessage_;
+    QString lastMessage_, aboutText_;
+    QMenu* recentMenu_ = nullptr;
+    QShortcut* spaceStop_ = nullptr;
 };
 
 }  // namespace heft::ui

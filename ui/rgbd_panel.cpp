@@ -1,5 +1,7 @@
 #include "ui/rgbd_panel.h"
 
+#include "ui/counted.h"
+
 #include "ui/background.h"
 
 #include "core/db/object_database.h"
@@ -52,7 +54,7 @@ RgbdPanel::RgbdPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent),
     layout->addLayout(form);
     view_ = new QLabel(this);
     view_->setObjectName("rgbdView");
-    view_->setMinimumSize(400, 300);
+    view_->setMinimumSize(240, 180);
     view_->setAlignment(Qt::AlignCenter);
     view_->setText(tr("Capture the table top: its objects are cut out of the depth cloud and shown over the camera image"));
     view_->setWordWrap(true);
@@ -213,7 +215,7 @@ int RgbdPanel::learnNamed(const QString& database) {
                                           settings_.rgbd.orientation));
             ++learned;
         }
-        say(learned ? tr("learned %1 objects into %2").arg(learned).arg(database)
+        say(learned ? tr("learned %1 into %2").arg(counted(learned, tr("object"), tr("objects"))).arg(database)
                     : tr("name the clusters to learn in the last column first"));
         if (learned) emit objectsLearned(learned);
         return learned;

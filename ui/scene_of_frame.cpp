@@ -41,6 +41,11 @@ Scene3D sceneOf(const LiveFrame& f, const std::vector<QVector3D>& gripperPath) {
             }
         }
     }
+    // The left camera's axes, 10 cm each: x red (right), y green (down), z blue (forward).
+    constexpr float kAxis_m = 0.1f;
+    scene.lines.push_back({{QVector3D(0, 0, 0), QVector3D(kAxis_m, 0, 0)}, QColor(230, 60, 60)});
+    scene.lines.push_back({{QVector3D(0, 0, 0), QVector3D(0, kAxis_m, 0)}, QColor(60, 200, 80)});
+    scene.lines.push_back({{QVector3D(0, 0, 0), QVector3D(0, 0, kAxis_m)}, QColor(70, 120, 255)});
     for (const auto& d : f.detections) {
         // A detection as a box at its position in the 3D view.
         QVector3D h(0.04f, 0.04f, 0.04f);

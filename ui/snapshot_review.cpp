@@ -1,5 +1,7 @@
 #include "ui/snapshot_review.h"
 
+#include "ui/counted.h"
+
 #include "core/db/object_database.h"
 #include "ui/image_convert.h"
 #include "ui/image_fit.h"
@@ -38,7 +40,8 @@ SnapshotReview::SnapshotReview(QWidget* parent) : QWidget(parent) {
     list_->setIconSize(QSize(120, 90));
     list_->setFlow(QListView::TopToBottom);
     list_->setWrapping(false);
-    list_->setFixedWidth(160);
+    list_->setMinimumWidth(90);
+    list_->setMaximumWidth(160);
     layout->addWidget(list_);
     auto* right = new QVBoxLayout;
     canvas_ = new SnapshotCanvas(this);
@@ -101,7 +104,7 @@ bool SnapshotReview::load(const QString& database, const QString& object) {
         list_->addItem(new QListWidgetItem(QString(), list_));
         refreshThumbnail(int(i));
     }
-    message_ = tr("reviewing '%1': %2 snapshots").arg(object).arg(snapshots_.size());
+    message_ = tr("reviewing '%1': %2").arg(object, counted(qsizetype(snapshots_.size()), tr("snapshot"), tr("snapshots")));
     if (!snapshots_.empty()) list_->setCurrentRow(0);
     refreshCurrent();
     return true;
@@ -175,8 +178,9 @@ bool SnapshotReview::save() {
         summary_->setText(message_);
         return false;
     }
-    QString done = tr("review of '%1' saved: %2 labels set by hand, %3 snapshots dropped")
-                       .arg(object_).arg(relabelled).arg(dropped_.size());
+    QString done = tr("review of '%1' saved: %2 set by hand, %3 dropped")
+                       .arg(object_, counted(relabelled, tr("label"), tr("labels")),
+                            counted(qsizetype(dropped_.size()), tr("snapshot"), tr("snapshots")));
     load(database_, object_);
     message_ = done;
     summary_->setText(done);

@@ -15,6 +15,8 @@ namespace heft::ui {
 
 namespace {
 
+const QColor kDetectionColour(255, 60, 200);
+
 const char* labelText(int label) {
     switch (label) {
         case 0: return "arm";
@@ -43,7 +45,7 @@ QString xyz(const QVector3D& p) {
 }  // namespace
 
 StereoView::StereoView(QWidget* parent) : QWidget(parent) {
-    setMinimumSize(640, 240);
+    setMinimumSize(320, 180);  // the images are fitted to what the window leaves
     setAutoFillBackground(false);
     setMouseTracking(true);  // hover descriptions
 }
@@ -68,9 +70,17 @@ void StereoView::setLayout(Layout l) {
     resetZoom();
 }
 
+StereoView::Layout StereoView::shownLayout() const {
+    if (layout_ != Layout::Auto) return layout_;
+    if (!frame_ || frame_->left.isNull()) return Layout::SideBySide;
+    const QSize one = frame_->left.size();
+    const double single = ImageFit::of(size(), one).scale, pair = ImageFit::of(size(), QSize(2 * one.width(), one.height())).scale;
+    return pair >= kPairShare * single ? Layout::SideBySide : Layout::LeftOnly;
+}
+
 QSize StereoView::contentSize() const {
     if (!frame_ || frame_->left.isNull()) return {};
-    return QSize(frame_->left.width() * (layout_ == Layout::SideBySide ? 2 : 1), frame_->left.height());
+    return QSize(frame_->left.width() * (shownLayout() == Layout::SideBySide ? 2 : 1), frame_->left.height());
 }
 
 double StereoView::scale() const { return frame_ && !frame_->left.isNull() ? zoom_.fit(size(), contentSize()).scale : 1; }
@@ -88,7 +98,7 @@ void StereoView::resetZoom() {
 }
 
 std::optional<QPointF> StereoView::toLeftImage(QPointF widget) const {
-    if (!frame_ || frame_->left.isNull() || layout_ == Layout::RightOnly) return std::nullopt;
+    if (!frame_ || frame_->left.isNull() || shownLayout() == Layout::RightOnly) return std::nullopt;
     QPointF p = (widget - origin()) / scale();
     if (p.x() < 0 || p.y() < 0 || p.x() >= frame_->left.width() || p.y() >= frame_->left.height()) return std::nullopt;
     return p;
@@ -153,8 +163,9 @@ void StereoView::paintEvent(QPaintEvent*) {
         return;
     }
     const double w = frame_->left.width();
-    const bool leftShown = layout_ != Layout::RightOnly, rightShown = layout_ != Layout::LeftOnly;
-    const double rightAt = layout_ == Layout::SideBySide ? w : 0;  // x of the right image's origin
+    const Layout shown = shownLayout();
+    const bool leftShown = shown != Layout::RightOnly, rightShown = shown != Layout::LeftOnly;
+    const double rightAt = shown == Layout::SideBySide ? w : 0;  // x of the right image's origin
     const double s = scale();
     p.translate(origin());
     p.scale(s, s);
@@ -177,10 +188,16 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.drawLines(frame_->workspaceEdges);
         p.restore();
     }
-    if (showMatches_ && overlay(Features) && layout_ == Layout::SideBySide && !frame_->features.isEmpty()) {
+    matchesDrawn_ = 0;
+    if (showMatches_ && overlay(Features) && shown == Layout::SideBySide && !frame_->features.isEmpty()) {
         QVector<QLineF> lines;
-        lines.reserve(frame_->features.size());
-        for (const auto& f : frame_->features) lines.push_back(QLineF(f.left, f.right + QPointF(w, 0)));
+        const qsizetype n = frame_->features.size();
+        const double step = std::max(1.0, double(n) / kMaxCorrespondences);  // evenly over the list
+        for (double k = 0; k < double(n) && lines.size() < kMaxCorrespondences; k += step) {
+            const auto& f = frame_->features[qsizetype(k)];
+            lines.push_back(QLineF(f.left, f.right + QPointF(w, 0)));
+        }
+        matchesDrawn_ = int(lines.size());
         // Opaque and dim: blending a translucent pen costs 15x as much on the raster engine.
         p.setPen(cosmetic(QColor(40, 110, 60), 1));
         p.drawLines(lines);
@@ -215,27 +232,80 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.drawRects(marks);
     }
     p.setRenderHint(QPainter::Antialiasing);
-    // Recognised objects: their inliers and their names at the inliers' centre.
+    // Recognised objects: their inliers (the names are drawn over everything, below).
     for (const auto& d : frame_->detections) {
         if (!overlay(Detections) || !leftShown) break;
-        QPen in(QColor(255, 60, 200));
+        QPen in(kDetectionColour);
         in.setWidthF(2 / s);
         p.setPen(in);
-        QPointF centre;
-        for (const auto& q : d.inliers_px) p.drawEllipse(q, 4, 4), centre += q;
-        if (!d.inliers_px.isEmpty()) centre /= d.inliers_px.size();
-        QFont font = p.font();
-        font.setPointSizeF(12 / s);
-        font.setBold(true);
-        p.setFont(font);
-        p.drawText(centre + QPointF(8, -8), tr("%1 (%2 inliers) at %3, turned %4° from its view")
-                                                .arg(d.object).arg(d.inliers).arg(xyz(d.position_m))
-                                                .arg(d.rotation_deg, 0, 'f', 0));
+        for (const auto& q : d.inliers_px) p.drawEllipse(q, 4, 4);
     }
-    if (!overlay(Gripper) || !leftShown) return;
-    p.setPen(cosmetic(QColor(255, 200, 40), 2));
-    p.drawLine(frame_->gripperImage - QPointF(8, 0), frame_->gripperImage + QPointF(8, 0));
-    p.drawLine(frame_->gripperImage - QPointF(0, 8), frame_->gripperImage + QPointF(0, 8));
+    if (overlay(Gripper) && leftShown) {
+        p.setPen(cosmetic(QColor(255, 200, 40), 2));
+        p.drawLine(frame_->gripperImage - QPointF(8, 0), frame_->gripperImage + QPointF(8, 0));
+        p.drawLine(frame_->gripperImage - QPointF(0, 8), frame_->gripperImage + QPointF(0, 8));
+    }
+    // Text in widget pixels: readable at any zoom, kept inside the view.
+    p.resetTransform();
+    if (overlay(Detections) && leftShown) paintDetectionLabels(p);
+    paintLegend(p, int(frame_->features.size()));
+}
+
+// Each detection's name and pose on a dark box near its inliers' centre, inside the view.
+void StereoView::paintDetectionLabels(QPainter& p) const {
+    QFont font = p.font();
+    font.setPointSizeF(10);
+    p.setFont(font);
+    const QFontMetrics metrics(font);
+    for (const auto& d : frame_->detections) {
+        QPointF centre;
+        for (const auto& q : d.inliers_px) centre += q;
+        if (!d.inliers_px.isEmpty()) centre /= d.inliers_px.size();
+        const QString text = tr("%1: %2 inliers\n%3, turned %4°").arg(d.object).arg(d.inliers).arg(xyz(d.position_m))
+                                 .arg(d.rotation_deg, 0, 'f', 0);
+        QRect box = metrics.boundingRect(QRect(0, 0, 1000, 200), Qt::AlignLeft, text).adjusted(-5, -3, 5, 3);
+        box.moveTopLeft((fromLeftImage(centre) + QPointF(10, -box.height() - 6)).toPoint());
+        // Inside the widget: shifted back from whichever edge it crosses.
+        box.moveLeft(std::clamp(box.left(), 2, std::max(2, width() - box.width() - 2)));
+        box.moveTop(std::clamp(box.top(), 2, std::max(2, height() - box.height() - 2)));
+        p.setPen(kDetectionColour);
+        p.setBrush(QColor(0, 0, 0, 190));
+        p.drawRoundedRect(box, 3, 3);
+        p.setPen(Qt::white);
+        p.drawText(box.adjusted(5, 3, -5, -3), Qt::AlignLeft, text);
+    }
+}
+
+// What the colours mean, in the bottom-left corner: the labels of trails and snapshot features
+// while teaching, the stereo features and detections otherwise.
+void StereoView::paintLegend(QPainter& p, int correspondences) const {
+    QVector<std::pair<QColor, QString>> entries;
+    if (!frame_->tracks.isEmpty() && overlay(Trails)) {
+        for (int label : {1, 0, 2, -1}) entries.push_back({labelColour(label), tr(labelText(label))});
+    } else if (overlay(Features) && !frame_->features.isEmpty()) {
+        entries.push_back({QColor(60, 220, 90), tr("stereo feature")});
+    }
+    if (matchesDrawn_ > 0) entries.push_back({QColor(40, 110, 60), tr("%1 of %2 correspondences").arg(matchesDrawn_).arg(correspondences)});
+    if (overlay(Detections) && !frame_->detections.isEmpty()) entries.push_back({kDetectionColour, tr("detection inlier")});
+    if (overlay(Gripper) && !frame_->tracks.isEmpty()) entries.push_back({QColor(255, 200, 40), tr("gripper")});
+    if (entries.isEmpty()) return;
+    QFont font = p.font();
+    font.setPointSizeF(9);
+    p.setFont(font);
+    const QFontMetrics metrics(font);
+    const int line = metrics.height() + 2, swatch = metrics.height() - 4;
+    int textWidth = 0;
+    for (const auto& e : entries) textWidth = std::max(textWidth, metrics.horizontalAdvance(e.second));
+    QRect box(6, height() - 6 - int(entries.size()) * line - 8, textWidth + swatch + 20, int(entries.size()) * line + 8);
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(0, 0, 0, 170));
+    p.drawRoundedRect(box, 3, 3);
+    for (qsizetype k = 0; k < entries.size(); ++k) {
+        const int y = box.top() + 4 + int(k) * line;
+        p.fillRect(QRect(box.left() + 6, y + 3, swatch, swatch), entries[k].first);
+        p.setPen(Qt::white);
+        p.drawText(QPoint(box.left() + 12 + swatch, y + metrics.ascent() + 1), entries[k].second);
+    }
 }
 
 }  // namespace heft::ui

@@ -9,6 +9,8 @@
 
 #include <QWidget>
 
+class QPainter;
+
 #include <optional>
 
 namespace heft::ui {
@@ -24,9 +26,16 @@ public:
     enum Overlay { Features = 1, Trails = 2, Snapshots = 4, Gripper = 8, Detections = 16, Workspace = 32 };
     void setOverlay(Overlay o, bool on);
     bool overlay(Overlay o) const { return overlays_ & o; }
-    enum class Layout { SideBySide, LeftOnly, RightOnly };
+    // Auto: both images when the pane is wide enough for them to get at least kPairShare of the
+    // size the left image alone would get, the left image alone otherwise.
+    enum class Layout { Auto, SideBySide, LeftOnly, RightOnly };
+    static constexpr double kPairShare = 0.75;
     void setLayout(Layout l);
     Layout imageLayout() const { return layout_; }
+    Layout shownLayout() const;  // what Auto resolves to at the current size
+    // At most this many stereo correspondences are drawn (evenly chosen): more hide the image.
+    static constexpr int kMaxCorrespondences = 150;
+    int correspondencesDrawn() const { return matchesDrawn_; }
     // Zoom factor over the fitted view (1: both images fit) and the pan in widget pixels.
     void setZoom(double zoom, QPointF about);
     double zoom() const { return zoom_.zoom; }
@@ -55,7 +64,10 @@ private:
     LiveFramePtr frame_;
     bool showMatches_ = false;  // dense: the operator turns them on
     int overlays_ = Features | Trails | Snapshots | Gripper | Detections | Workspace;
-    Layout layout_ = Layout::SideBySide;
+    Layout layout_ = Layout::Auto;
+    int matchesDrawn_ = 0;
+    void paintLegend(QPainter& p, int correspondences) const;
+    void paintDetectionLabels(QPainter& p) const;
     QSize contentSize() const;  // the images shown, side by side or one
     ZoomPan zoom_;
     std::optional<QPointF> dragFrom_;

@@ -329,7 +329,7 @@ int64_t ObjectDatabase::addSnapshot(int64_t sessionId, const Snapshot& snap) {
     return id;
 }
 
-void ObjectDatabase::endSession(int64_t sessionId, int64_t frames, double frameRate_hz, bool replaceOthers) {
+void ObjectDatabase::endSession(int64_t sessionId, int64_t frames, double frameRate_hz, OtherSessions others) {
     auto q = st_->sessionById.use();
     q.bind(1, sessionId);
     if (!q.step()) {
@@ -341,7 +341,10 @@ void ObjectDatabase::endSession(int64_t sessionId, int64_t frames, double frameR
     q.reset();
     Transaction t(*this);
     st_->endSession.bind(1, nowIso8601()).bind(2, frames).bind(3, frameRate_hz).bind(4, sessionId).run();
-    if (replaceOthers && objectId) st_->deleteOtherSessions.bind(1, *objectId).bind(2, sessionId).run();
+    if (others == OtherSessions::Replace && objectId) st_->deleteOtherSessions.bind(1, *objectId).bind(2, sessionId).run();
+    if (others == OtherSessions::Join && objectId)
+        Statement(db_, "UPDATE sessions SET ended = ? WHERE object_id = ? AND ended IS NULL AND id <> ?")
+            .bind(1, nowIso8601()).bind(2, *objectId).bind(3, sessionId).run();
     if (kind == "arm_training") st_->setMeta.bind(1, "arm_session").bind(2, std::to_string(sessionId)).run();
     t.commit();
 }
@@ -490,12 +493,23 @@ cv::Mat ObjectDatabase::snapshotImage(int64_t snapshotId, int imreadFlags) const
     return image;
 }
 
-std::map<std::string, int64_t> ObjectDatabase::thumbnailSnapshots() const {
-    std::map<std::string, int64_t> out;
-    Statement q(db_, "SELECT o.name, s.id FROM snapshots s JOIN snapshot_images i ON i.snapshot_id = s.id JOIN "
-                     "sessions se ON s.session_id = se.id JOIN objects o ON se.object_id = o.id WHERE se.ended IS "
-                     "NOT NULL ORDER BY o.id, se.id DESC, s.number");
-    while (q.step()) out.emplace(q.text(0), q.integer(1));  // the first row per object wins
+std::map<std::string, ObjectDatabase::Thumbnail> ObjectDatabase::thumbnails() const {
+    std::map<std::string, Thumbnail> out;
+    Statement q(db_, "SELECT o.name, s.id, min(f.left_x), min(f.left_y), max(f.left_x), max(f.left_y), count(f.id) AS n "
+                     "FROM snapshots s JOIN snapshot_images i ON i.snapshot_id = s.id "
+                     "JOIN sessions se ON s.session_id = se.id JOIN objects o ON se.object_id = o.id "
+                     "LEFT JOIN features f ON f.snapshot_id = s.id AND f.label = ? "
+                     "GROUP BY s.id ORDER BY o.id, se.ended IS NULL, se.id DESC, n DESC, s.number");
+    q.bind(1, int(FeatureLabel::Object));
+    while (q.step()) {
+        if (out.count(q.text(0))) continue;  // the first row per object wins
+        Thumbnail t{q.integer(1), {}};
+        if (q.integer(6) > 0) {
+            float x0 = float(q.real(2)), y0 = float(q.real(3));
+            t.objectBox_px = cv::Rect2f(x0, y0, float(q.real(4)) - x0, float(q.real(5)) - y0);
+        }
+        out.emplace(q.text(0), t);
+    }
     return out;
 }
 

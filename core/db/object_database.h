@@ -100,10 +100,13 @@ public:
     int64_t beginSession(SessionKind kind, const std::string& object, const std::string& source,
                          const std::string& parametersJson);
     int64_t addSnapshot(int64_t sessionId, const Snapshot& snapshot);
-    // Marks the session complete; with replaceOthers, the object's other sessions (or, for arm
-    // training, nothing) are deleted in the same transaction. An arm-training session becomes the
-    // active arm feature database.
-    void endSession(int64_t sessionId, int64_t frames, double frameRate_hz, bool replaceOthers);
+    // What ending a session does to the object's other sessions, in the same transaction: keep
+    // them as they are, delete them (the new session replaces them), or join them (incomplete ones
+    // are marked complete: a resumed object keeps the snapshots of its interrupted sessions).
+    enum class OtherSessions { Keep, Replace, Join };
+    // Marks the session complete and treats the object's other sessions as `others` says (arm
+    // training has none). An arm-training session becomes the active arm feature database.
+    void endSession(int64_t sessionId, int64_t frames, double frameRate_hz, OtherSessions others);
     std::vector<SessionRecord> sessions(bool withSnapshots) const;
 
     // The active arm feature database (its Arm-labelled features), if any.
@@ -117,8 +120,14 @@ public:
     // A snapshot's left image (empty when none was kept); imreadFlags as cv::imdecode's, e.g.
     // cv::IMREAD_REDUCED_COLOR_4 for a quarter-size thumbnail decoded at a quarter of the cost.
     cv::Mat snapshotImage(int64_t snapshotId, int imreadFlags) const;
-    // Per taught object, the first snapshot that kept an image (for thumbnails).
-    std::map<std::string, int64_t> thumbnailSnapshots() const;
+    // Per object, the snapshot to show it by: of its newest complete session (an incomplete one
+    // when it has none), the one with an image and the most object features, and the box those
+    // features cover in it (empty when none).
+    struct Thumbnail {
+        int64_t snapshotId = 0;
+        cv::Rect2f objectBox_px;
+    };
+    std::map<std::string, Thumbnail> thumbnails() const;
     // The operator's review of snapshots, in one transaction: labels set by hand (kept over every
     // stage's verdict, refinement included) and snapshots dropped (the others renumbered).
     void applyReview(const std::vector<SnapshotReview>& edits);

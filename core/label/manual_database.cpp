@@ -76,7 +76,7 @@ int buildManualDatabase(const db::ObjectDatabase& source, const std::vector<db::
             out.addSnapshot(session, snaps[k]);
             ++written;
         }
-        out.endSession(session, 0, 0, true);
+        out.endSession(session, 0, 0, db::ObjectDatabase::OtherSessions::Replace);
     }
     return written;
 }

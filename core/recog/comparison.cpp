@@ -4,6 +4,9 @@
 #include "core/error.h"
 #include "core/recog/recognizer.h"
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 
 namespace heft {
@@ -62,11 +65,39 @@ nlohmann::json scoreJson(const TestSetScore& s) {
             {"recognition_ms_per_image", s.meanRecognition_ms}};
 }
 
+std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::string& testsetPath) {
+    constexpr double kSameImage_grey = 3.0;  // mean absolute difference (0-255) of two decodes of one image
+    std::vector<cv::Mat> taught;
+    std::vector<cv::Size> taughtSize;
+    for (const auto& session : database.sessions(true))
+        for (const auto& snap : session.snapshots)
+            if (!snap.imageJpeg.empty())
+                taught.push_back(cv::imdecode(snap.imageJpeg, cv::IMREAD_REDUCED_GRAYSCALE_8)), taughtSize.push_back(snap.imageSize);
+    std::vector<std::string> out;
+    if (taught.empty()) return out;
+    for (const auto& image : db::ObjectDatabase(testsetPath, db::ObjectDatabase::Access::ReadOnly).testImages(true)) {
+        if (image.left.empty()) continue;
+        cv::Mat grey, small;
+        if (image.left.channels() == 3) cv::cvtColor(image.left, grey, cv::COLOR_BGR2GRAY);
+        else grey = image.left;
+        for (size_t k = 0; k < taught.size(); ++k) {
+            if (taught[k].empty() || taughtSize[k] != image.left.size()) continue;
+            if (small.size() != taught[k].size()) cv::resize(grey, small, taught[k].size(), 0, 0, cv::INTER_AREA);
+            if (cv::norm(small, taught[k], cv::NORM_L1) / double(small.total()) < kSameImage_grey) {
+                out.push_back(image.name);
+                break;
+            }
+        }
+    }
+    return out;
+}
+
 nlohmann::json databaseScoreJson(const DatabaseScore& s) {
     nlohmann::json j = scoreJson(s.score);
     j["path"] = s.path;
     j["objects"] = s.objects;
     j["database_features"] = s.features;
+    j["training_images_in_test_set"] = s.trainingImages;
     if (!s.bySnapshots.empty()) {
         nlohmann::json curve = nlohmann::json::array();
         for (size_t k = 0; k < s.bySnapshots.size(); ++k) {

@@ -24,14 +24,21 @@ struct DatabaseScore {
     size_t objects = 0, features = 0;
     TestSetScore score;                  // everything the database holds
     std::vector<TestSetScore> bySnapshots;  // [k - 1]: each object's first k snapshots (Figure 8's curve)
+    std::vector<std::string> trainingImages;  // test images that are one of the database's own snapshots
 };
+
+// The test images of the test set whose left image is one of the database's own snapshot images
+// (compared at an eighth of their size): a database scored on what it was taught from scores too
+// well, so both front ends warn of it.
+std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::string& testsetPath);
 
 // Scores the database; with curve, also after each number of snapshots up to its largest.
 DatabaseScore scoreDatabase(const db::ObjectDatabase& database, const std::vector<TestFrame>& frames,
                             const RecognitionParams& params, bool curve);
 
 nlohmann::json scoreJson(const TestSetScore& score);
-// {"path", "objects", "database_features", ...scoreJson, "by_snapshots": [{"snapshots", "detected", "ci95", "false"}]}
+// {"path", "objects", "database_features", ...scoreJson, "by_snapshots": [{"snapshots", "detected", "ci95", "false"}],
+//  "training_images_in_test_set": [names]}
 nlohmann::json databaseScoreJson(const DatabaseScore& s);
 
 }  // namespace heft

@@ -82,6 +82,12 @@ SessionOutcome TeachingSession::run(const SessionHooks& hooks) { return runFeed(
 void TeachingSession::checkDatabase(db::ObjectDatabase& database) const {
     if (request_.kind != SessionKind::ObjectTeaching) return;
     if (request_.object.empty()) throw Error("name the object to teach");
+    if (request_.resume && request_.replace) throw Error("resume adds to an object and replace re-teaches it: choose one");
+    if (request_.resume) {
+        if (!database.object(request_.object))
+            throw Error(database.path() + " holds no object named '" + request_.object + "' to resume");
+        return;
+    }
     if (database.taught(request_.object) && !request_.replace)
         throw Error(database.path() + " already holds an object named '" + request_.object + "' (--replace re-teaches it)");
 }
@@ -106,10 +112,12 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
         if (arm.descriptors.empty())
             throw Error("the training session found no moving arm features; the arm database is unchanged");
         out.armFeatures = arm.descriptors.rows;
-        database.endSession(session, out.frames, out.frameRate_hz, false);
+        database.endSession(session, out.frames, out.frameRate_hz, db::ObjectDatabase::OtherSessions::Keep);
     } else {
-        // The new session replaces the object's earlier ones (replace, or sessions interrupted).
-        database.endSession(session, out.frames, out.frameRate_hz, true);
+        // The new session replaces the object's earlier ones (replace, or sessions interrupted),
+        // unless it resumes them.
+        database.endSession(session, out.frames, out.frameRate_hz,
+                            request_.resume ? db::ObjectDatabase::OtherSessions::Join : db::ObjectDatabase::OtherSessions::Replace);
         out.objectsInDatabase = database.objects().size();
         if (settings_.refine.enabled) {
             // Cross-object refinement over everything the database holds, this object included.

@@ -39,6 +39,8 @@ struct TeachingRequest {
     bool nativeRate = false;     // keep sim.frame_rate_hz instead of the paper's 18 snapshots per square
     bool scoreWithTruth = false; // label each snapshot feature with the source's ground truth (evaluation)
     bool replace = false;        // runInto: re-teach an object the database already holds
+    bool resume = false;         // runInto: add snapshots to an object the database holds (its
+                                 // interrupted sessions join this one instead of being replaced)
     std::shared_ptr<const ArmDatabase> arm;  // run(): object sessions (runInto reads the database's)
     std::shared_ptr<const sim::TextureSet> textures;  // loaded once for many sessions (optional)
     std::string progressLabel;   // the start of each progress line

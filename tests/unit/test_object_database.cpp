@@ -62,7 +62,7 @@ Snapshot makeSnapshot(int number, int n, unsigned seed, bool armTraining = false
 void fillTaught(ObjectDatabase& db, const std::string& object, int snapshots, int features) {
     int64_t s = db.beginSession(SessionKind::ObjectTeaching, object, "test", "{}");
     for (int k = 0; k < snapshots; ++k) db.addSnapshot(s, makeSnapshot(k, features, unsigned(k + 7)));
-    db.endSession(s, 10 * snapshots, 4.5, true);
+    db.endSession(s, 10 * snapshots, 4.5, ObjectDatabase::OtherSessions::Replace);
 }
 
 void expectSameSnapshot(const Snapshot& a, const Snapshot& b) {
@@ -115,7 +115,7 @@ TEST(ObjectDatabase, SnapshotsRoundTripExactly) {
         ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
         int64_t s = db.beginSession(SessionKind::ObjectTeaching, "mug", "test", R"({"a": 1})");
         db.addSnapshot(s, original);
-        db.endSession(s, 10, 4.5, true);
+        db.endSession(s, 10, 4.5, ObjectDatabase::OtherSessions::Replace);
     }
     ObjectDatabase db(p, ObjectDatabase::Access::ReadOnly);
     auto objects = db.taughtObjects();
@@ -139,7 +139,7 @@ TEST(ObjectDatabase, NonIntegralDescriptorsAreStoredAsFloats) {
         ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
         int64_t id = db.beginSession(SessionKind::ObjectTeaching, "o", "test", "{}");
         db.addSnapshot(id, s);
-        db.endSession(id, 1, 1, true);
+        db.endSession(id, 1, 1, ObjectDatabase::OtherSessions::Replace);
     }
     ObjectDatabase db(p, ObjectDatabase::Access::ReadOnly);
     EXPECT_FLOAT_EQ(db.taughtObjects()[0].snapshots[0].descriptors.at<float>(1, 5), 12.25f);
@@ -170,7 +170,7 @@ TEST(ObjectDatabase, ArmDatabaseIsTheLastCompleteTraining) {
     int64_t s = db.beginSession(SessionKind::ArmTraining, "", "rig", "{}");
     db.addSnapshot(s, makeSnapshot(0, 9, 2, true));
     EXPECT_FALSE(db.armFeatures());  // not until the session ends
-    db.endSession(s, 5, 4.5, false);
+    db.endSession(s, 5, 4.5, ObjectDatabase::OtherSessions::Keep);
     auto arm = db.armFeatures();
     ASSERT_TRUE(arm);
     EXPECT_EQ(arm->descriptors.rows, 3);  // labels cycle arm/object/background: features 0, 3, 6
@@ -322,7 +322,7 @@ TEST(ObjectDatabase, JsonExportImportAndMergeKeepEverything) {
         ObjectDatabase db(a, ObjectDatabase::Access::ReadWrite);
         int64_t s = db.beginSession(SessionKind::ArmTraining, "", "rig", "{}");
         db.addSnapshot(s, makeSnapshot(0, 6, 9, true));
-        db.endSession(s, 5, 4.5, false);
+        db.endSession(s, 5, 4.5, ObjectDatabase::OtherSessions::Keep);
         fillTaught(db, "mug", 2, 5);
         db.addExperiment("fig8", "{}", R"({"x": 1})");
         writeJson(db.contents(), json);
@@ -374,7 +374,7 @@ TEST(ObjectDatabase, KeepsSnapshotImages) {
     cv::imencode(".jpg", image, a.imageJpeg);
     int64_t withImage = db.addSnapshot(s, a);
     int64_t without = db.addSnapshot(s, b);
-    db.endSession(s, 10, 4.5, true);
+    db.endSession(s, 10, 4.5, ObjectDatabase::OtherSessions::Replace);
     cv::Mat full = db.snapshotImage(withImage, cv::IMREAD_COLOR);
     ASSERT_EQ(full.size(), cv::Size(640, 480));
     EXPECT_LT(cv::norm(full, image, cv::NORM_INF), 8.0);  // JPEG, nearly exact on a flat image
@@ -429,7 +429,7 @@ TEST(ObjectDatabase, ConcurrentReplacementAndInvalidSnapshotsAreClearErrors) {
     int64_t first = db.beginSession(SessionKind::ObjectTeaching, "mug", "a", "{}");
     int64_t second = db.beginSession(SessionKind::ObjectTeaching, "mug", "b", "{}");
     db.addSnapshot(first, makeSnapshot(0, 4, 1));
-    db.endSession(first, 10, 15, true);
+    db.endSession(first, 10, 15, ObjectDatabase::OtherSessions::Replace);
     try {
         db.addSnapshot(second, makeSnapshot(0, 4, 2));
         FAIL() << "a snapshot of a replaced session was stored";

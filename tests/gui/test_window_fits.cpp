@@ -1,0 +1,153 @@
+// The window fits the screen it runs on (ctest runs it at 1280x800 and at 1920x1080): its minimum
+// size, and, with each dock shown in turn, every button of that dock fully on the screen (scrolled
+// into view where the dock scrolls), before and during a session. Also the live view's use of
+// its space: the correspondences thinned, the left image alone in a narrow pane.
+#include "hw/settings.h"
+#include "ui/main_window.h"
+#include "ui/point_cloud_view.h"
+#include "ui/stereo_view.h"
+
+#include <QApplication>
+#include <QDockWidget>
+#include <QPushButton>
+#include <QScreen>
+#include <QScrollArea>
+#include <QTemporaryDir>
+#include <QToolBar>
+#include <QtTest/QtTest>
+
+using namespace heft;
+
+namespace {
+
+// Null when `w` is wholly visible: inside every ancestor up to the window, and the window inside
+// the screen; otherwise what cuts it off.
+QString cutOff(QWidget* w, const QRect& screen) {
+    QRect r(QPoint(0, 0), w->size());
+    for (QWidget* a = w; a->parentWidget(); a = a->parentWidget()) {
+        r.translate(a->pos());  // into the parent's coordinates
+        if (!a->parentWidget()->rect().contains(r))
+            return QString("cut off by %1 '%2'").arg(a->parentWidget()->metaObject()->className(), a->parentWidget()->objectName());
+    }
+    QRect global(w->mapToGlobal(QPoint(0, 0)), w->size());
+    if (!screen.contains(global))
+        return QString("off the %1x%2 screen at (%3, %4)").arg(screen.width()).arg(screen.height()).arg(global.x()).arg(global.y());
+    return {};
+}
+
+QString describe(QAbstractButton* b) { return QString("'%1' (%2)").arg(b->text(), b->objectName()); }
+
+}  // namespace
+
+class WindowFitsTest : public QObject {
+    Q_OBJECT
+    QRect screen_;
+
+    void checkMinimumSize(ui::MainWindow& window, const char* when) {
+        QSize min = window.minimumSizeHint().expandedTo(window.minimumSize());
+        QVERIFY2(min.width() <= screen_.width() && min.height() <= screen_.height(),
+                 qPrintable(QString("%1: the window needs at least %2x%3 on a %4x%5 screen")
+                                .arg(when).arg(min.width()).arg(min.height()).arg(screen_.width()).arg(screen_.height())));
+        QVERIFY2(window.frameGeometry().width() <= screen_.width() && window.frameGeometry().height() <= screen_.height(),
+                 qPrintable(QString("%1: the window is %2x%3").arg(when).arg(window.width()).arg(window.height())));
+    }
+
+    // Every visible push button of the dock, scrolled into view, lies wholly on the screen.
+    void checkDock(ui::MainWindow& window, QDockWidget* dock) {
+        dock->show();
+        dock->raise();
+        QApplication::processEvents();
+        QTest::qWait(50);
+        auto buttons = dock->widget()->findChildren<QPushButton*>();
+        int checked = 0;
+        for (QPushButton* b : buttons) {
+            if (!b->isVisible()) continue;  // on a tab page not shown
+            if (auto* scroll = qobject_cast<QScrollArea*>(dock->widget())) {
+                scroll->ensureWidgetVisible(b, 0, 0);
+                QApplication::processEvents();
+            }
+            QString why = cutOff(b, screen_);
+            QVERIFY2(why.isEmpty(), qPrintable(QString("dock '%1', button %2: %3").arg(dock->windowTitle(), describe(b), why)));
+            ++checked;
+        }
+        qInfo("%s: %d buttons on screen", qPrintable(dock->windowTitle()), checked);
+        (void)window;
+    }
+
+    void checkEveryDock(ui::MainWindow& window) {
+        const char* docks[] = {"dockTeaching", "dockRig", "dock3d", "dockSettings", "dockReview",
+                               "dockLabelling", "dockCompare", "dockRgbd", "dockLog"};
+        for (const char* name : docks) {
+            auto* dock = window.findChild<QDockWidget*>(name);
+            QVERIFY2(dock, name);
+            checkDock(window, dock);
+            if (QTest::currentTestFailed()) return;
+        }
+        // Labelling and comparison from the Tools menu take half the window: still on screen.
+        window.showLabelling();
+        checkDock(window, window.findChild<QDockWidget*>("dockLabelling"));
+        window.showComparison();
+        checkDock(window, window.findChild<QDockWidget*>("dockCompare"));
+        auto* estop = window.findChild<QPushButton*>("emergencyStop");
+        QVERIFY(estop && estop->isVisible());
+        QString why = cutOff(estop, screen_);
+        QVERIFY2(why.isEmpty(), qPrintable("EMERGENCY STOP: " + why));
+    }
+
+private slots:
+    void initTestCase() { screen_ = QGuiApplication::primaryScreen()->geometry(); }
+
+    void fitsBeforeAndDuringASession() {
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        window.setGeometry(screen_);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        checkMinimumSize(window, "at start");
+        checkEveryDock(window);
+        if (QTest::currentTestFailed()) return;
+
+        window.start();  // the preview: per-frame statistics in the status bar must not widen the window
+        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        QTest::qWait(1500);
+        checkMinimumSize(window, "during the preview");
+        checkEveryDock(window);
+        window.stop();
+    }
+
+    void stereoViewUsesItsSpace() {
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        window.setGeometry(screen_);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        window.start();
+        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        ui::StereoView* view = window.stereoView();
+        // A narrow pane shows the left image alone, a wide one both.
+        view->resize(640, 700);
+        QCOMPARE(view->shownLayout(), ui::StereoView::Layout::LeftOnly);
+        view->resize(1280, 480);
+        QCOMPARE(view->shownLayout(), ui::StereoView::Layout::SideBySide);
+        // Correspondences: a readable number of lines, not every stereo feature.
+        view->setShowMatches(true);
+        QTRY_VERIFY_WITH_TIMEOUT(view->frame()->features.size() > ui::StereoView::kMaxCorrespondences, 20000);
+        view->grab();
+        QVERIFY(view->correspondencesDrawn() > 0);
+        QVERIFY(view->correspondencesDrawn() <= ui::StereoView::kMaxCorrespondences);
+        window.stop();
+    }
+};
+
+int main(int argc, char** argv) {
+    // The operator's saved layout must not decide what this test sees.
+    QTemporaryDir home;
+    qputenv("XDG_CONFIG_HOME", home.filePath("config").toUtf8());
+    qputenv("XDG_DATA_HOME", home.filePath("data").toUtf8());
+    qputenv("HEFT_NO_DIALOGS", "1");
+    heft::ui::PointCloudView::setDefaultSurfaceFormat();
+    QApplication app(argc, argv);
+    WindowFitsTest t;
+    return QTest::qExec(&t, argc, argv);
+}
+#include "test_window_fits.moc"
