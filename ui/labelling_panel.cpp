@@ -103,7 +103,8 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
     manualRow->addStretch(1);
     layout->addLayout(manualRow);
     connect(snaps, &QPushButton::clicked, this, [this] {
-        QString object = QInputDialog::getItem(this, tr("Segment snapshots by hand"), tr("Object:"), known_, 0, false);
+        QString object = QInputDialog::getItem(this, tr("Snapshots to segment"),
+                                               tr("Segment six snapshots of this object by hand:"), known_, 0, false);
         if (!object.isEmpty()) addSnapshotsOf(teachingDatabase_, object);
     });
     connect(build, &QPushButton::clicked, this, [this] {
@@ -435,7 +436,7 @@ bool LabellingPanel::importLabels(const QString& dir) {
         int row = currentImage();
         openTestSet(path_);
         selectImage(row);
-        say(tr("%1 label masks imported").arg(writes.size()));
+        say(tr("%1 imported").arg(counted(qsizetype(writes.size()), tr("label mask"), tr("label masks"))));
         return true;
     } catch (const std::exception& e) {
         say(QString::fromStdString(e.what()));

@@ -98,6 +98,18 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
 void MainWindow::showFirstDocks() {
     for (const char* name : {"dockTeaching", "dock3d"})
         if (auto* dock = findChild<QDockWidget*>(name)) dock->show(), dock->raise();
+    sizeDocksOnShow_ = true;  // once the window has its size (showEvent)
+}
+
+void MainWindow::showEvent(QShowEvent* e) {
+    QMainWindow::showEvent(e);
+    if (!sizeDocksOnShow_) return;
+    sizeDocksOnShow_ = false;
+    // Without a saved layout: the side docks take a fair share, the live view the rest.
+    constexpr double kLeftShare = 0.24, kRightShare = 0.30;
+    auto* left = findChild<QDockWidget*>("dockTeaching");
+    auto* right = findChild<QDockWidget*>("dock3d");
+    resizeDocks({left, right}, {int(kLeftShare * width()), int(kRightShare * width())}, Qt::Horizontal);
 }
 
 // The docks around the stereo view: 3D view, review, teaching, camera and arm, settings, log,
@@ -126,7 +138,7 @@ void MainWindow::buildDocks() {
     addDock(tr("3D view"), "dock3d", cloudPanel, Qt::RightDockWidgetArea);
     connect(cloud_, &PointCloudView::picked, this, [this](int index) { pickInfo_->setText(describePoint(index)); });
     review_ = new SnapshotReview(this);
-    reviewDock_ = addDock(tr("Snapshot review"), "dockReview", review_, Qt::RightDockWidgetArea);
+    reviewDock_ = addDock(tr("Review"), "dockReview", review_, Qt::RightDockWidgetArea);
     connect(review_, &SnapshotReview::saved, this, [this](const QString& m) {
         lastMessage_ = m;
         log(m);
@@ -149,9 +161,9 @@ void MainWindow::buildDocks() {
     labelling_ = new LabellingPanel(this);
     labellingDock_ = addDock(tr("Labelling"), "dockLabelling", labelling_, Qt::RightDockWidgetArea);
     compare_ = new ComparePanel(settings_, this);
-    compareDock_ = addDock(tr("Compare databases"), "dockCompare", compare_, Qt::RightDockWidgetArea);
+    compareDock_ = addDock(tr("Compare"), "dockCompare", compare_, Qt::RightDockWidgetArea);
     rgbd_ = new RgbdPanel(settings_, this);
-    auto* rgbdDock = addDock(tr("RGB-D teaching"), "dockRgbd", rgbd_, Qt::RightDockWidgetArea);
+    auto* rgbdDock = addDock(tr("RGB-D"), "dockRgbd", rgbd_, Qt::RightDockWidgetArea);
     tabifyDockWidget(reviewDock_, labellingDock_);
     tabifyDockWidget(labellingDock_, compareDock_);
     tabifyDockWidget(compareDock_, rgbdDock);
@@ -736,11 +748,12 @@ void MainWindow::refreshDatabase() {
                 item->setData(kIncompleteRole, true);
             }
             if (auto it = thumbnails.find(o.name); it != thumbnails.end()) {
-                // A quarter-size decode (a fraction of a full image's cost), cut to the object.
-                constexpr int kScale = 4;
-                cv::Mat small = database.snapshotImage(it->second.snapshotId, cv::IMREAD_REDUCED_COLOR_4);
+                // A half-size decode (a quarter of a full image's cost), cut to the object, filling the icon.
+                constexpr int kScale = 2;
+                cv::Mat small = database.snapshotImage(it->second.snapshotId, cv::IMREAD_REDUCED_COLOR_2);
                 if (!small.empty())
-                    item->setIcon(QIcon(QPixmap::fromImage(objectThumbnail(toQImage(small), it->second.objectBox_px, kScale))));
+                    item->setIcon(QIcon(QPixmap::fromImage(objectThumbnail(toQImage(small), it->second.objectBox_px, kScale)
+                                                               .scaled(objects_->iconSize(), Qt::KeepAspectRatio, Qt::SmoothTransformation))));
             }
         }
     } catch (const std::exception& e) {

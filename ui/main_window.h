@@ -110,6 +110,7 @@ signals:
 
 protected:
     void closeEvent(QCloseEvent* e) override;
+    void showEvent(QShowEvent* e) override;
 
 private:
     void onFrameAvailable();
@@ -162,7 +163,7 @@ private:
     QLineEdit *database_ = nullptr, *object_ = nullptr;
     QSpinBox* snapshots_ = nullptr;
     QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr, *resumeButton_ = nullptr;
-    bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false;
+    bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false, sizeDocksOnShow_ = false;
     QProgressBar* progress_ = nullptr;
     QLabel* counts_ = nullptr;
     QListWidget* objects_ = nullptr;

@@ -57,11 +57,15 @@ SnapshotReview::SnapshotReview(QWidget* parent) : QWidget(parent) {
     discard_ = new QPushButton(tr("Discard changes"), this);
     drop_->setShortcut(Qt::Key_Delete);
     save_->setShortcut(QKeySequence::Save);
+    // Two rows, so that Save stays on screen in a narrow dock.
     buttons->addWidget(drop_);
     buttons->addStretch(1);
-    buttons->addWidget(discard_);
-    buttons->addWidget(save_);
     right->addLayout(buttons);
+    auto* commit = new QHBoxLayout;
+    commit->addStretch(1);
+    commit->addWidget(discard_);
+    commit->addWidget(save_);
+    right->addLayout(commit);
     layout->addLayout(right, 1);
     connect(list_, &QListWidget::currentRowChanged, this, [this] { refreshCurrent(); });
     connect(canvas_, &SnapshotCanvas::clicked, this, [this](QPointF at) { cycleLabelAt(at); });
@@ -249,7 +253,7 @@ void SnapshotReview::refreshCurrent() {
 }
 
 SnapshotCanvas::SnapshotCanvas(QWidget* parent) : QWidget(parent) {
-    setMinimumSize(320, 240);
+    setMinimumSize(240, 180);  // the snapshot is fitted to the dock
     setMouseTracking(true);
 }
 

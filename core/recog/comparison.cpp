@@ -72,7 +72,7 @@ std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database
     for (const auto& session : database.sessions(true))
         for (const auto& snap : session.snapshots)
             if (!snap.imageJpeg.empty())
-                taught.push_back(cv::imdecode(snap.imageJpeg, cv::IMREAD_REDUCED_GRAYSCALE_8)), taughtSize.push_back(snap.imageSize);
+                taught.push_back(cv::imdecode(snap.imageJpeg, cv::IMREAD_REDUCED_GRAYSCALE_2)), taughtSize.push_back(snap.imageSize);
     std::vector<std::string> out;
     if (taught.empty()) return out;
     for (const auto& image : db::ObjectDatabase(testsetPath, db::ObjectDatabase::Access::ReadOnly).testImages(true)) {

@@ -28,7 +28,7 @@ struct DatabaseScore {
 };
 
 // The test images of the test set whose left image is one of the database's own snapshot images
-// (compared at an eighth of their size): a database scored on what it was taught from scores too
+// (compared at half their size): a database scored on what it was taught from scores too
 // well, so both front ends warn of it.
 std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::string& testsetPath);
 

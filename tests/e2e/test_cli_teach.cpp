@@ -150,6 +150,30 @@ TEST(CliTeach, ASourceThatStopsKeepsTheCommittedSnapshots) {
     EXPECT_EQ(objectSnapshots(info, "mug"), 2);
 }
 
+// --resume: an interrupted object gets more snapshots, its stopped session's kept (they join);
+// resuming what the database does not hold, or resuming and replacing at once, is refused.
+TEST(CliTeach, ResumeAddsToAnInterruptedObject) {
+    auto db = copyOf(trainedArm(), "teach-resume");
+    auto stopped = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "4", "--set",
+                            "sim.fail_after_frames=16"});
+    ASSERT_EQ(stopped.exitCode, 2) << stopped.err;
+    const int64_t kept = objectSnapshots(dbInfo(db), "mug");
+    ASSERT_GE(kept, 1);
+    auto none = runHeft({"teach", "--source", "sim", "--object", "cup", "--db", db.string(), "--snapshots", "2", "--resume"});
+    EXPECT_EQ(none.exitCode, 2);
+    EXPECT_NE(none.err.find("holds no object named 'cup' to resume"), std::string::npos) << none.err;
+    auto both = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--resume", "--replace"});
+    EXPECT_EQ(both.exitCode, 2);
+    EXPECT_NE(both.err.find("choose one"), std::string::npos) << both.err;
+    auto resumed = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "2", "--resume"});
+    ASSERT_EQ(resumed.exitCode, 0) << resumed.err;
+    auto info = dbInfo(db);
+    EXPECT_EQ(info["incomplete_sessions"], 0);
+    EXPECT_EQ(info["sessions"], 3);  // the arm's, the stopped one and the resumed one
+    EXPECT_EQ(objectSnapshots(info, "mug"), kept + 2);
+    expectCheckPasses(db);
+}
+
 TEST(CliTeach, ASessionCancelledHalfWayKeepsTheDatabaseValid) {
     auto db = copyOf(trainedArm(), "teach-cancel");
     auto r = runHeftInterrupted({"teach", "--source", "sim", "--object", "mug", "--db", db.string()}, 3.0);

@@ -137,7 +137,7 @@ private slots:
         QTest::mouseClick(review->findChild<QPushButton*>("dropSnapshot"), Qt::LeftButton);
         QCOMPARE(review->pendingChanges(), 2);
         QTest::mouseClick(review->findChild<QPushButton*>("saveReview"), Qt::LeftButton);
-        QVERIFY2(review->message().contains("1 labels set by hand, 1 snapshots dropped"), qPrintable(review->message()));
+        QVERIFY2(review->message().contains("1 label set by hand, 1 snapshot dropped"), qPrintable(review->message()));
         {
             db::ObjectDatabase reviewed(db.toStdString(), db::ObjectDatabase::Access::ReadOnly);
             auto mug = *reviewed.taughtObject("mug");
@@ -164,6 +164,42 @@ private slots:
         db::ObjectDatabase after(db.toStdString(), db::ObjectDatabase::Access::ReadOnly);
         QVERIFY(after.objects().empty());
         QVERIFY(after.armFeatures());  // the arm database stays
+
+        // An object whose session is stopped early is marked incomplete; Resume teaches more
+        // snapshots into it, and its stopped session's snapshots join the object.
+        window.objectEdit()->setText("bowl");
+        window.teachObject();
+        QTRY_VERIFY_WITH_TIMEOUT(window.progressBar()->value() >= 1, 120000);
+        window.emergencyStop();
+        QVERIFY(ended.wait(30000));
+        ended.clear();
+        auto bowlItems = window.objectList()->findItems("bowl:", Qt::MatchStartsWith);
+        QCOMPARE(bowlItems.size(), 1);
+        QVERIFY2(bowlItems.front()->text().contains("incomplete"), qPrintable(bowlItems.front()->text()));
+        int stoppedWith = 0;
+        for (const auto& session : db::ObjectDatabase(db.toStdString(), db::ObjectDatabase::Access::ReadOnly).sessions(true))
+            if (session.object == "bowl") stoppedWith += int(session.snapshots.size());
+        QVERIFY(stoppedWith >= 1);
+        auto* resume = window.findChild<QPushButton*>("resumeObject");
+        QVERIFY(resume);
+        window.objectList()->setCurrentRow(0);  // the arm database: nothing to resume
+        QVERIFY(!resume->isEnabled());
+        window.objectList()->setCurrentItem(bowlItems.front());
+        QVERIFY(resume->isEnabled());
+        QTest::mouseClick(resume, Qt::LeftButton);
+        QVERIFY(ended.wait(180000));
+        QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
+        {
+            db::ObjectDatabase resumed(db.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+            QVERIFY(resumed.taught("bowl"));
+            auto bowl = resumed.taughtObject("bowl");
+            QVERIFY(bowl);
+            QCOMPARE(int(bowl->snapshots.size()), stoppedWith + 3);
+            QVERIFY(resumed.check().empty());
+        }
+        QVERIFY(!window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->text().contains("incomplete"));
+        QVERIFY(window.logView()->toPlainText().contains("resuming 'bowl'"));
+        QVERIFY(!window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->icon().isNull());  // its thumbnail
     }
 
     void settingsPanelRefusesBadValues() {

@@ -363,6 +363,51 @@ TEST(ObjectDatabase, RenameAndDelete) {
 }
 
 // A snapshot's image is stored with it (in the same transaction) and read back, full or reduced.
+// Resuming an object: its interrupted session joins the new one (its snapshots count), a complete
+// one is kept, nothing is deleted.
+TEST(ObjectDatabase, ResumedSessionsJoinTheInterruptedOnes) {
+    auto p = scratchDb("resume");
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+    int64_t first = db.beginSession(SessionKind::ObjectTeaching, "mug", "test", "{}");
+    db.addSnapshot(first, makeSnapshot(0, 4, 1));  // stopped here
+    ASSERT_FALSE(db.taught("mug"));
+    int64_t second = db.beginSession(SessionKind::ObjectTeaching, "mug", "test", "{}");
+    for (int k = 0; k < 2; ++k) db.addSnapshot(second, makeSnapshot(k, 5, unsigned(k + 3)));
+    db.endSession(second, 20, 15, ObjectDatabase::OtherSessions::Join);
+    EXPECT_TRUE(db.taught("mug"));
+    EXPECT_EQ(db.info().sessions, 2);
+    EXPECT_EQ(db.info().incompleteSessions, 0);
+    ASSERT_EQ(db.taughtObjects().size(), 1u);
+    EXPECT_EQ(db.taughtObjects()[0].snapshots.size(), 3u);
+    // Resuming a taught object adds to it; Keep leaves the others as they are.
+    int64_t third = db.beginSession(SessionKind::ObjectTeaching, "mug", "test", "{}");
+    db.addSnapshot(third, makeSnapshot(0, 5, 9));
+    db.endSession(third, 5, 15, ObjectDatabase::OtherSessions::Join);
+    EXPECT_EQ(db.taughtObjects()[0].snapshots.size(), 4u);
+    EXPECT_TRUE(db.check().empty());
+}
+
+// The thumbnail: the snapshot with an image and the most object features, with their box; an
+// object with only an interrupted session has one too.
+TEST(ObjectDatabase, ThumbnailIsTheSnapshotWithTheMostObjectFeatures) {
+    auto p = scratchDb("thumbnails");
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+    int64_t s = db.beginSession(SessionKind::ObjectTeaching, "cup", "test", "{}");
+    db.addSnapshot(s, makeSnapshot(0, 6, 1));              // object features at i = 1, 4
+    int64_t most = db.addSnapshot(s, makeSnapshot(1, 9, 2));  // i = 1, 4, 7: x 11..17, y 21..27
+    db.endSession(s, 10, 15, ObjectDatabase::OtherSessions::Replace);
+    int64_t stopped = db.beginSession(SessionKind::ObjectTeaching, "plate", "test", "{}");
+    int64_t only = db.addSnapshot(stopped, makeSnapshot(0, 3, 4));
+    auto thumbs = db.thumbnails();
+    ASSERT_EQ(thumbs.size(), 2u);
+    EXPECT_EQ(thumbs.at("cup").snapshotId, most);
+    EXPECT_FLOAT_EQ(thumbs.at("cup").objectBox_px.x, 11.f);
+    EXPECT_FLOAT_EQ(thumbs.at("cup").objectBox_px.y, 21.f);
+    EXPECT_FLOAT_EQ(thumbs.at("cup").objectBox_px.width, 6.f);
+    EXPECT_FLOAT_EQ(thumbs.at("cup").objectBox_px.height, 6.f);
+    EXPECT_EQ(thumbs.at("plate").snapshotId, only);
+}
+
 TEST(ObjectDatabase, KeepsSnapshotImages) {
     fs::path p = scratchDb("images");
     ObjectDatabase db(p.string(), ObjectDatabase::Access::ReadWrite);
