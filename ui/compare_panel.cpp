@@ -101,6 +101,7 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     tabs_ = new QTabWidget(this);
     bars_ = new QChartView(this), curve_ = new QChartView(this);
     bars_->setRenderHint(QPainter::Antialiasing), curve_->setRenderHint(QPainter::Antialiasing);
+    for (auto* chart : {bars_, curve_}) chart->setMinimumSize(240, 200);  // the charts take what the dock gives
     tabs_->addTab(bars_, tr("Per object"));
     tabs_->addTab(curve_, tr("Figure 8"));
     // Each table or image under a caption that says whose it is.
@@ -131,7 +132,10 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     ml->addWidget(image_);
     auto* pair = new QHBoxLayout;
     matchesA_ = new QLabel(matches), matchesB_ = new QLabel(matches);
-    for (auto* l : {matchesA_, matchesB_}) l->setAlignment(Qt::AlignCenter), l->setMinimumSize(160, 120);
+    for (auto* l : {matchesA_, matchesB_}) {
+        l->setAlignment(Qt::AlignCenter), l->setMinimumSize(160, 120);
+        l->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Ignored);  // the drawn pixmap must not set the panel's minimum
+    }
     pair->addLayout(captioned(matchesA_, captions_[2], tr("A")), 1), pair->addLayout(captioned(matchesB_, captions_[3], tr("B")), 1);
     ml->addLayout(pair, 1);
     auto* legend = new QLabel(tr("green: matched to the right object; red: to another object; orange: a background or "
@@ -139,6 +143,10 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     legend->setWordWrap(true);
     ml->addWidget(legend);
     tabs_->addTab(matches, tr("Matches"));
+    // The charts take the height that is left, whatever their size hint: in a scrolling dock a
+    // hint would make the panel taller than the dock.
+    tabs_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Ignored);
+    tabs_->setMinimumHeight(260);
     layout->addWidget(tabs_, 1);
     connect(run_, &QPushButton::clicked, this, &ComparePanel::compare);
     connect(image_, &QComboBox::currentIndexChanged, this, &ComparePanel::showMatches);

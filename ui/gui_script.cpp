@@ -5,6 +5,7 @@
 #include "ui/point_cloud_view.h"
 #include "ui/compare_panel.h"
 #include "ui/labelling_panel.h"
+#include "ui/rgbd_panel.h"
 #include "ui/snapshot_review.h"
 #include "ui/stereo_view.h"
 
@@ -60,6 +61,7 @@ void GuiScript::screenshot(const QString& name) {
         window_.snapshotReview()->grab().save(QDir(dir_).filePath(name + "-review.png"));
     if (window_.labellingPanel()->isVisible()) window_.labellingPanel()->grab().save(QDir(dir_).filePath(name + "-labelling.png"));
     if (window_.comparePanel()->isVisible()) window_.comparePanel()->grab().save(QDir(dir_).filePath(name + "-compare.png"));
+    if (window_.rgbdPanel()->isVisible()) window_.rgbdPanel()->grab().save(QDir(dir_).filePath(name + "-rgbd.png"));
 }
 
 void GuiScript::next() {
@@ -152,6 +154,34 @@ void GuiScript::next() {
             QTimer::singleShot(0, this, &GuiScript::next);
         }, Qt::SingleShotConnection);
         panel->compare();
+        return;
+    } else if (cmd == "rgbd-learn" || cmd == "rgbd-scene") {
+        // rgbd-learn K NAME: the RGB-D dock captures simulated object K alone and learns it as NAME
+        // into the window's database; rgbd-scene SCENE OBJECTS: captures a cluttered scene and
+        // names its clusters with the database's RGB-D objects.
+        QStringList w = arg.split(' ', Qt::SkipEmptyParts);
+        if (w.size() < 2) return fail(cmd + (cmd == "rgbd-learn" ? " takes K NAME" : " takes SCENE OBJECTS"));
+        auto* panel = window_.rgbdPanel();
+        window_.showRgbd();
+        const bool learn = cmd == "rgbd-learn";
+        const QString name = w.mid(1).join(' ');
+        if (learn) panel->captureSimulatedObject(w[0].toInt());
+        else panel->captureSimulatedScene(w[0].toInt(), w[1].toInt());
+        auto* timer = new QTimer(this);
+        connect(timer, &QTimer::timeout, this, [this, timer, panel, learn, name] {
+            if (panel->busy()) return;
+            timer->deleteLater();
+            const QString database = window_.databaseEdit()->text();
+            if (panel->clusterCount() < 1) return fail(panel->message());
+            if (learn) {
+                panel->setClusterName(0, name);
+                if (panel->learnNamed(database) < 1) return fail(panel->message());
+            } else if (!panel->recognize(database)) {
+                return fail(panel->message());
+            }
+            next();
+        });
+        timer->start(100);
         return;
     } else if (cmd == "set") {
         if (!window_.setParameter(arg)) return fail(window_.lastSessionMessage());

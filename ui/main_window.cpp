@@ -64,6 +64,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <map>
 
 namespace heft::ui {
 
@@ -733,13 +734,27 @@ void MainWindow::refreshDatabase() {
         for (const auto& o : info.perObject) names << QString::fromStdString(o.name);
         labelling_->setKnownObjects(names);
         labelling_->setTeachingDatabase(path);
+        // Objects learned from RGB-D views (paper 2) have no teaching session: their views instead.
+        std::map<std::string, std::pair<int, cv::Mat>> rgbd;  // views, the first view's masked image
+        if (info.rgbdViews > 0)
+            for (auto& v : database.rgbdViews(true)) {
+                auto& [views, image] = rgbd[v.object];
+                if (views++ == 0) image = v.image;
+            }
         for (const auto& o : info.perObject) {
-            auto* item = new QListWidgetItem(tr("%1: %2, %3")
-                                                 .arg(QString::fromStdString(o.name), counted(o.snapshots, tr("snapshot"), tr("snapshots")),
-                                                      counted(o.objectFeatures, tr("object feature"), tr("object features"))),
-                                             objects_);
+            auto* item = new QListWidgetItem(objects_);
             item->setData(Qt::UserRole, QString::fromStdString(o.name));
-            if (!database.taught(o.name)) {
+            if (o.sessions == 0 && rgbd.count(o.name)) {
+                const auto& [views, image] = rgbd.at(o.name);
+                item->setText(tr("%1: %2 (RGB-D)").arg(QString::fromStdString(o.name), counted(views, tr("view"), tr("views"))));
+                if (!image.empty())
+                    item->setIcon(QIcon(QPixmap::fromImage(toQImage(image)).scaled(objects_->iconSize(), Qt::KeepAspectRatio,
+                                                                                    Qt::SmoothTransformation)));
+                continue;
+            }
+            item->setText(tr("%1: %2, %3").arg(QString::fromStdString(o.name), counted(o.snapshots, tr("snapshot"), tr("snapshots")),
+                                               counted(o.objectFeatures, tr("object feature"), tr("object features"))));
+            if (o.sessions > 0 && !database.taught(o.name)) {
                 // A session stopped early: stored, but not an object recognition uses.
                 item->setText(item->text() + tr(" (incomplete: Resume or Delete)"));
                 item->setForeground(QColor(150, 150, 150));
@@ -858,6 +873,11 @@ void MainWindow::runExperiment(const QString& name, int objects, const QString& 
 void MainWindow::showLabelling() {
     labellingDock_->show(), labellingDock_->raise();
     resizeDocks({labellingDock_}, {width() / 2}, Qt::Horizontal);
+}
+
+void MainWindow::showRgbd() {
+    auto* dock = findChild<QDockWidget*>("dockRgbd");
+    dock->show(), dock->raise();
 }
 
 void MainWindow::showComparison() {

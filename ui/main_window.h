@@ -59,6 +59,7 @@ public:
     // Shows and raises the labelling or comparison mode.
     void showLabelling();
     void showComparison();
+    void showRgbd();
     QLabel* pickLabel() const { return pickInfo_; }
     QLabel* statusLabel() const { return stats_; }
 

@@ -55,6 +55,7 @@ RgbdPanel::RgbdPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent),
     view_ = new QLabel(this);
     view_->setObjectName("rgbdView");
     view_->setMinimumSize(240, 180);
+    view_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Ignored);  // the drawn pixmap must not set the panel's minimum
     view_->setAlignment(Qt::AlignCenter);
     view_->setText(tr("Capture the table top: its objects are cut out of the depth cloud and shown over the camera image"));
     view_->setWordWrap(true);

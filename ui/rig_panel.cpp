@@ -32,7 +32,9 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     source_ = new QLabel(tr("simulated stereo rig (not started)"), camera);
     source_->setWordWrap(true);
     resolution_ = new QLabel(QString("%1 x %2").arg(settings_.sim.width).arg(settings_.sim.height), camera);
+    resolution_->setWordWrap(true);
     rate_ = new QLabel("-", camera);
+    rate_->setWordWrap(true);  // live values must not widen the dock
     calibration_ = new QLabel(tr("the simulated rig's own: focal %1 px, baseline %2 m, rectified")
                                   .arg(settings_.sim.focal_px, 0, 'f', 1).arg(settings_.sim.baseline_m, 0, 'f', 3), camera);
     calibration_->setWordWrap(true);
@@ -119,7 +121,9 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     auto* arm = new QGroupBox(tr("Arm"), this);
     auto* af = new QFormLayout(arm);
     armState_ = new QLabel(tr("simulated arm: connected, idle"), arm);
+    armState_->setWordWrap(true);
     gripper_ = new QLabel("-", arm);
+    gripper_->setWordWrap(true);
     motion_ = new QLabel(tr("square path in the plane facing the cameras"), arm);
     motion_->setWordWrap(true);
     limits_ = new QLabel("-", arm);
@@ -386,7 +390,7 @@ void RigPanel::showFrame(const LiveFrame& f) {
     armState_->setText(pause_->isChecked() ? tr("simulated arm: paused (holding)")
                        : f.armMoving       ? tr("simulated arm: moving")
                                            : tr("simulated arm: idle"));
-    gripper_->setText(tr("x %1  y %2  z %3 m; roll %4  pitch %5  yaw %6 deg")
+    gripper_->setText(tr("x %1  y %2  z %3 m;\nroll %4  pitch %5  yaw %6 deg")
                           .arg(f.gripper_m.x(), 0, 'f', 3)
                           .arg(f.gripper_m.y(), 0, 'f', 3)
                           .arg(f.gripper_m.z(), 0, 'f', 3)

@@ -66,7 +66,11 @@ nlohmann::json scoreJson(const TestSetScore& s) {
 }
 
 std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::string& testsetPath) {
-    constexpr double kSameImage_grey = 3.0;  // mean absolute difference (0-255) of two decodes of one image
+    // Two decodes of one picture (JPEG in the database, PNG in the test set) differ by a few grey
+    // levels; two frames of one scene with the object elsewhere differ a lot, but only in a few
+    // percent of the pixels: so the share of pixels that differ clearly, not the mean difference.
+    constexpr int kDiffers_grey = 24;
+    constexpr double kSameImage_share = 0.002;
     std::vector<cv::Mat> taught;
     std::vector<cv::Size> taughtSize;
     for (const auto& session : database.sessions(true))
@@ -76,14 +80,16 @@ std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database
     std::vector<std::string> out;
     if (taught.empty()) return out;
     for (const auto& image : db::ObjectDatabase(testsetPath, db::ObjectDatabase::Access::ReadOnly).testImages(true)) {
-        if (image.left.empty()) continue;
+        if (image.left.empty() || image.labels.empty()) continue;  // only the images that are scored
         cv::Mat grey, small;
         if (image.left.channels() == 3) cv::cvtColor(image.left, grey, cv::COLOR_BGR2GRAY);
         else grey = image.left;
         for (size_t k = 0; k < taught.size(); ++k) {
             if (taught[k].empty() || taughtSize[k] != image.left.size()) continue;
             if (small.size() != taught[k].size()) cv::resize(grey, small, taught[k].size(), 0, 0, cv::INTER_AREA);
-            if (cv::norm(small, taught[k], cv::NORM_L1) / double(small.total()) < kSameImage_grey) {
+            cv::Mat diff;
+            cv::absdiff(small, taught[k], diff);
+            if (cv::countNonZero(diff > kDiffers_grey) < kSameImage_share * double(diff.total())) {
                 out.push_back(image.name);
                 break;
             }

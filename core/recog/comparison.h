@@ -28,8 +28,8 @@ struct DatabaseScore {
 };
 
 // The test images of the test set whose left image is one of the database's own snapshot images
-// (compared at half their size): a database scored on what it was taught from scores too
-// well, so both front ends warn of it.
+// (compared at half their size: under 0.2% of the pixels differ by more than 24 grey levels): a
+// database scored on what it was taught from scores too well, so both front ends warn of it.
 std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::string& testsetPath);
 
 // Scores the database; with curve, also after each number of snapshots up to its largest.

@@ -28,11 +28,13 @@ recognize on
 preview 1
 review can 1
 view left 2
+rgbd-learn 0 tea box
+rgbd-scene 3 2
 screenshot s
 quit
 SCRIPT
 "$with_xvfb" 1920x1080 "$heft" gui --script "$dir/run.script" --screenshot "$dir/shots"
-for view in window stereo 3d review; do
+for view in window stereo 3d review rgbd; do
   test -s "$dir/shots/s-$view.png" || { echo "missing screenshot s-$view.png"; exit 1; }
 done
 "$heft" db check "$dir/objects.heftdb"

@@ -27,6 +27,9 @@
 #include <QTemporaryDir>
 #include <QUndoStack>
 #include <QWheelEvent>
+#include <QDockWidget>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QtTest/QtTest>
 
 #include <opencv2/imgcodecs.hpp>
@@ -237,6 +240,16 @@ private slots:
             QCOMPARE(panel->curveSeries()->at(k).y(), fig8["auto"].toArray()[k].toObject()["detected"].toDouble());
         QCOMPARE(panel->barSeries()->count(), 2);
         QVERIFY(panel->summary()->text().contains(QString::number(autoFinal, 'f', 3)));
+        // The results fit the dock: the drawn matches do not set the panel's minimum size, and a
+        // fig8 test set is not the autonomous database's own snapshots.
+        QTest::qWait(100);
+        QVERIFY2(panel->minimumSizeHint().height() < 600,
+                 qPrintable(QString("the compare panel needs %1 px").arg(panel->minimumSizeHint().height())));
+        QVERIFY(!panel->trainingImagesWarning()->isVisible());
+        auto* scroll = qobject_cast<QScrollArea*>(window.findChild<QDockWidget*>("dockCompare")->widget());
+        QVERIFY(scroll);
+        QVERIFY2(!scroll->verticalScrollBar()->isVisible(),
+                 qPrintable(QString("the compare panel is %1 px high in a %2 px dock").arg(panel->height()).arg(scroll->viewport()->height())));
         QVERIFY(panel->savePlots(dir_.filePath("plots")));
         for (const char* name : {"per-object.png", "per-object.svg", "figure8.png", "figure8.svg"})
             QVERIFY2(QFileInfo(dir_.filePath("plots/") + name).size() > 0, name);

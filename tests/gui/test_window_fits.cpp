@@ -12,6 +12,7 @@
 #include <QPushButton>
 #include <QScreen>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QTemporaryDir>
 #include <QToolBar>
 #include <QtTest/QtTest>
@@ -71,6 +72,12 @@ class WindowFitsTest : public QObject {
             ++checked;
         }
         qInfo("%s: %d buttons on screen", qPrintable(dock->windowTitle()), checked);
+        // On a full-HD screen nothing needs scrolling.
+        if (auto* scroll = qobject_cast<QScrollArea*>(dock->widget()); scroll && screen_.height() >= 1000)
+            QVERIFY2(!scroll->verticalScrollBar()->isVisible() && !scroll->horizontalScrollBar()->isVisible(),
+                     qPrintable(QString("dock '%1' scrolls: its panel is %2x%3 in a %4x%5 view").arg(dock->windowTitle())
+                                    .arg(scroll->widget()->width()).arg(scroll->widget()->height())
+                                    .arg(scroll->viewport()->width()).arg(scroll->viewport()->height())));
         (void)window;
     }
 
