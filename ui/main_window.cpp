@@ -396,7 +396,7 @@ void MainWindow::connectEngine() {
     connect(engine_, &LiveEngine::sessionFinished, this, [this](const QString& msg) {
         lastMessage_ = msg;
         log(msg);
-        showStatus(msg);
+        showStatus(emergencyStopped_ ? tr("Emergency stop: %1").arg(msg) : msg);
         setBusy(false);
         refreshDatabase();
         emit sessionEnded(true);
@@ -484,6 +484,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
 }
 
 void MainWindow::start() {
+    emergencyStopped_ = false;
     engine_->start(recognize_->isChecked() ? database_->text() : QString());
     startAction_->setEnabled(false);
     stopAction_->setEnabled(true);
@@ -653,6 +654,7 @@ void MainWindow::startSession(bool armTraining, bool resume) {
             return;
         }
     }
+    emergencyStopped_ = false;
     settingsPanel_->setEnabled(false);  // the engine reads the parameters while it runs
     log(armTraining ? tr("arm training started")
                     : (resume ? tr("resuming '%1': more snapshots into the same object") : tr("teaching '%1' started"))
@@ -710,6 +712,7 @@ void MainWindow::emergencyStop() {
     experiments_->cancel();
     setBusy(false);
     showStatus(tr("Emergency stop: engine and arm stopped"));
+    emergencyStopped_ = true;  // frames the engine had in hand no longer write the status bar
     log(tr("EMERGENCY STOP: engine and arm stopped"));
 }
 
@@ -914,6 +917,7 @@ void MainWindow::onFrameAvailable() {
         if (gripperPath_.size() < 5000) gripperPath_.push_back(f->gripperCamera_m);
     }
     updateScene3D(*f);
+    if (emergencyStopped_) return;
     if (!f->recognitionNote.isEmpty()) {
         showStatus(tr("recognition off: %1").arg(f->recognitionNote));
         return;

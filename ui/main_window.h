@@ -164,7 +164,7 @@ private:
     QLineEdit *database_ = nullptr, *object_ = nullptr;
     QSpinBox* snapshots_ = nullptr;
     QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr, *resumeButton_ = nullptr;
-    bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false, sizeDocksOnShow_ = false;
+    bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false, sizeDocksOnShow_ = false, emergencyStopped_ = false;
     QProgressBar* progress_ = nullptr;
     QLabel* counts_ = nullptr;
     QListWidget* objects_ = nullptr;

@@ -5,6 +5,16 @@
 #include "ui/point_cloud_view.h"
 #include "ui/stereo_view.h"
 
+#include <QAction>
+#include <QDialog>
+#include <QLineEdit>
+#include <QMenuBar>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QSettings>
+#include <QShortcut>
+#include <QTemporaryDir>
+#include <QTextBrowser>
 #include <QtTest/QtTest>
 
 class MainWindowTest : public QObject {
@@ -27,9 +37,63 @@ private slots:
         window.stop();
         QVERIFY(!window.engine()->running());
     }
+
+    // File: a database opened is the window's and first among the recent ones; Help: the operator
+    // guide is built in; the toolbar's Pause says Continue while paused; the space bar stops a
+    // running session (and does nothing when none runs).
+    void menusGuideAndShortcuts() {
+        QTemporaryDir dir;
+        heft::hw::Settings settings;
+        heft::ui::MainWindow window(settings);
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QStringList menus;
+        for (QAction* a : window.menuBar()->actions()) menus << a->text().remove('&');
+        QCOMPARE(menus.first(), QString("File"));
+        QCOMPARE(menus.last(), QString("Help"));
+        const QString db = dir.filePath("lab.heftdb");
+        window.openDatabase(db);
+        QCOMPARE(window.databaseEdit()->text(), db);
+        QCOMPARE(QSettings().value("window/recentDatabases").toStringList().value(0), db);
+        QCOMPARE(QSettings().value("window/database").toString(), db);
+
+        window.showOperatorGuide();
+        auto* guide = window.findChild<QDialog*>("operatorGuide");
+        QVERIFY(guide);
+        auto* text = guide->findChild<QTextBrowser*>();
+        QVERIFY(text && text->toPlainText().contains("Train the arm"));
+        guide->close();
+
+        window.start();
+        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        window.setPaused(true);
+        QCOMPARE(window.pauseAction()->text(), QString("Continue"));
+        window.setPaused(false);
+        QCOMPARE(window.pauseAction()->text(), QString("Pause"));
+        window.stop();
+        // The space bar's shortcut: live only while a session runs. (Xvfb has no window manager to
+        // make the window active, which key shortcuts need: the shortcut is fired as a key would.)
+        QShortcut* space = nullptr;
+        for (auto* sc : window.findChildren<QShortcut*>())
+            if (sc->key() == QKeySequence(Qt::Key_Space)) space = sc;
+        QVERIFY(space);
+        QVERIFY(!space->isEnabled());
+        window.trainArm();
+        QTRY_VERIFY_WITH_TIMEOUT(window.engine()->running(), 30000);
+        QVERIFY(space->isEnabled());
+        emit space->activated();
+        QTRY_VERIFY_WITH_TIMEOUT(!window.engine()->running(), 10000);
+        QVERIFY(window.logView()->toPlainText().contains("EMERGENCY STOP"));
+        QTest::qWait(300);  // a frame the engine had in hand must not hide what happened
+        QVERIFY2(window.statusText().contains("Emergency stop"), qPrintable(window.statusText()));
+    }
 };
 
 int main(int argc, char** argv) {
+    QTemporaryDir home;  // the operator's own settings and databases stay untouched
+    qputenv("XDG_CONFIG_HOME", home.filePath("config").toUtf8());
+    qputenv("XDG_DATA_HOME", home.filePath("data").toUtf8());
+    qputenv("HEFT_NO_DIALOGS", "1");
     heft::ui::PointCloudView::setDefaultSurfaceFormat();
     QApplication app(argc, argv);
     MainWindowTest t;
