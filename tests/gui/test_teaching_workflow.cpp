@@ -170,8 +170,20 @@ private slots:
         window.objectEdit()->setText("bowl");
         window.teachObject();
         QTRY_VERIFY_WITH_TIMEOUT(window.progressBar()->value() >= 1, 120000);
-        window.emergencyStop();
+        {
+            // The emergency stop while an object is taught: the window's state changes within
+            // 100 ms of the click (on the GUI thread), then the engine stops the session and the arm.
+            auto* estop = window.findChild<QPushButton*>("emergencyStop");
+            QElapsedTimer clock;
+            clock.start();
+            QTest::mouseClick(estop, Qt::LeftButton);
+            const qint64 reacted_ms = clock.elapsed();
+            QVERIFY2(reacted_ms < 100, qPrintable(QString("the emergency stop took %1 ms").arg(reacted_ms)));
+            QVERIFY(window.statusText().contains("Emergency stop"));
+            QVERIFY(window.findChild<QPushButton*>("resumeObject"));
+        }
         QVERIFY(ended.wait(30000));
+        QVERIFY(!window.engine()->running());
         ended.clear();
         auto bowlItems = window.objectList()->findItems("bowl:", Qt::MatchStartsWith);
         QCOMPARE(bowlItems.size(), 1);
