@@ -3,6 +3,7 @@
 #include "ui/background.h"
 
 #include "core/calibration.h"
+#include "hw/arm_drivers/jsonl_arm.h"
 #include "hw/arm_drivers/network_arm.h"
 #include "hw/settings.h"
 #include "ui/calibration_dialog.h"
@@ -152,7 +153,7 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     pause_->setCheckable(true);
     pause_->setToolTip(tr("Hold the session and the arm where they are; press again to go on"));
     connect(pause_, &QPushButton::toggled, this, [this](bool on) {
-        pause_->setText(on ? tr("Resume") : tr("Pause"));
+        pause_->setText(on ? tr("Continue") : tr("Pause"));
         emit pauseRequested(on);
     });
     af->addRow(tr("State"), armState_);
@@ -311,12 +312,19 @@ void RigPanel::emergencyStop() {
 void RigPanel::updateDriverState() {
     runArm_->setEnabled(driverArm_ != nullptr);
     if (!driverArm_) return;
+    // A heft-arm/1 server gives control to its first client; the others observe (their moves are
+    // refused as busy): say which this is, and offer no motion to an observer.
+    const auto* jsonl = dynamic_cast<const hw::JsonLinesArm*>(driverArm_.get());
+    const bool observing = jsonl && jsonl->role() == "observe";
+    runArm_->setEnabled(!observing);
+    runArm_->setToolTip(observing ? tr("Another client controls this arm: this window observes it (Stop still works)") : QString());
     ArmState s = driverArm_->state();
     QString state = !driverArm_->connected() ? tr("disconnected: %1").arg(QString::fromStdString(driverArm_->fault()))
                     : driverArm_->busy()     ? tr("moving")
                                              : tr("standing");
     if (driverArm_->connected() && !driverArm_->fault().empty())
         state += " (" + QString::fromStdString(driverArm_->fault()) + ")";
+    if (observing) state += tr(", observing (another client controls it)");
     driverState_->setText(tr("%1: %2; gripper x %3 y %4 z %5 m")
                               .arg(QString::fromStdString(driverArm_->name()), state)
                               .arg(s.position_m.x(), 0, 'f', 3).arg(s.position_m.y(), 0, 'f', 3)

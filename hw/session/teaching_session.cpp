@@ -170,7 +170,15 @@ public:
                     sinkError_ = e.what();
                 }
             }
-            if (score_) label(*r.snapshot, truthOf_.at(r.frame));
+            if (score_) {
+                // A source that gave ground truth for some frames and not for this one: say so,
+                // rather than a bare "map::at".
+                auto truth = truthOf_.find(r.frame);
+                if (truth == truthOf_.end())
+                    throw Error("frame " + std::to_string(r.frame) + " has no ground truth to score its snapshot with "
+                                "(the source gave truth for earlier frames)");
+                label(*r.snapshot, truth->second);
+            }
         }
         truthOf_.erase(truthOf_.begin(), truthOf_.upper_bound(r.frame));
         std::optional<StereoFrame> frame;

@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sqlite3.h>
 
 #include <fstream>
+#include <functional>
 
 using namespace heft::test;
 namespace fs = std::filesystem;
@@ -125,6 +127,58 @@ TEST(CliRobustness, ImportRefusesMalformedAndInvalidRowsWithoutWriting) {
         {"image features as stereo", [](json& j) { j["sessions"][0]["kind"] = "object_teaching"; }, "3D position"},
         {"unknown kind", [](json& j) { j["sessions"][0]["kind"] = "spaceship"; }, "spaceship"},
         {"format as text", [](json& j) { j["heft_database"] = "one"; }, "heft_database"},
+    };
+    for (const auto& c : cases) {
+        json j = good;
+        c.edit(j);
+        auto bad = dir / "bad.json";
+        std::ofstream(bad) << j.dump();
+        auto r = runHeft({"db", "import", target.string(), "--json", bad.string()});
+        EXPECT_TRUE(refused(r, c.expect)) << c.what;
+        EXPECT_NE(r.err.find("bad.json"), std::string::npos) << c.what << ": " << r.err;
+        EXPECT_EQ(bytesOf(target), before) << c.what << ": the database changed";
+    }
+}
+
+// Test images in an export that db check would reject: a label mask of another size, a right
+// image of another size than the left, a label class of an unknown kind. Import refuses each,
+// naming the file, and the database is unchanged.
+TEST(CliRobustness, ImportRefusesTestImageRowsThatDbCheckWouldReject) {
+    auto dir = scratch("robust-import-images");
+    cv::Mat big(48, 64, CV_8UC3), small(24, 32, CV_8UC3);
+    cv::randu(big, 0, 255), cv::randu(small, 0, 255);
+    cv::imwrite((dir / "a.png").string(), big), cv::imwrite((dir / "b.png").string(), small);
+    auto testset = dir / "testset.heftdb";
+    for (const char* name : {"a", "b"})
+        ASSERT_EQ(runHeft({"labels", "add", "--db", testset.string(), "--image", (dir / (std::string(name) + ".png")).string()}).exitCode, 0);
+    fs::create_directories(dir / "labels");
+    cv::Mat mask(48, 64, CV_8U, cv::Scalar(0));
+    mask(cv::Rect(10, 10, 20, 20)).setTo(2);
+    cv::imwrite((dir / "labels" / "a.png").string(), mask);
+    std::ofstream(dir / "labels" / "a.json") << R"({"image": "a", "mask": "a.png", "width": 64, "height": 48, "labelled_by": "test",
+        "classes": {"0": {"kind": "background"}, "2": {"kind": "object", "object": "mug"}}})";
+    auto labelled = runHeft({"labels", "import", "--db", testset.string(), "--dir", (dir / "labels").string()});
+    ASSERT_EQ(labelled.exitCode, 0) << labelled.err;
+    auto exported = dir / "e.json";
+    ASSERT_EQ(runHeft({"db", "export", testset.string(), "--json", exported.string()}).exitCode, 0);
+    const json good = readJson(exported);
+    ASSERT_EQ(good["test_images"].size(), 2u);
+    auto target = dir / "target.heftdb";
+    ASSERT_EQ(runHeft({"db", "import", target.string(), "--json", exported.string()}).exitCode, 0);
+    const std::string before = bytesOf(target);
+    auto entry = [](json& j, const std::string& name) -> json& {
+        for (auto& t : j["test_images"])
+            if (t["name"] == name) return t;
+        throw std::runtime_error("no test image " + name);
+    };
+    struct Case {
+        const char* what;
+        std::function<void(json&)> edit;
+        const char* expect;
+    } cases[] = {
+        {"label mask of another size", [&](json& j) { entry(j, "a")["labels_png"] = entry(j, "b")["left_png"]; }, "label mask"},
+        {"right image of another size", [&](json& j) { entry(j, "a")["right_png"] = entry(j, "b")["left_png"]; }, "right image"},
+        {"class kind spaceship", [&](json& j) { entry(j, "a")["classes"]["2"]["kind"] = "spaceship"; }, "unknown kind"},
     };
     for (const auto& c : cases) {
         json j = good;

@@ -4,6 +4,7 @@
 #include "core/calibration.h"
 #include "core/db/object_database.h"
 #include "hw/arm.h"
+#include "hw/arm_drivers/jsonl_arm.h"
 #include "hw/arm_drivers/jsonl_arm_server.h"
 #include "hw/recording.h"
 #include "hw/settings.h"
@@ -142,6 +143,31 @@ private slots:
         }
         // The window closed: its driver left, and the arm stands.
         QTRY_VERIFY_WITH_TIMEOUT(logged("left; arm stopped"), 5000);
+        stop = true;
+        serving.join();
+    }
+
+    // A window that connects while another client controls the arm observes it: the panel says
+    // so and offers no motion.
+    void observesAnArmAnotherClientControls() {
+        heft::hw::Settings settings;
+        settings.driver.heartbeat_s = 0.02, settings.driver.watchdog_s = 0.3;
+        heft::hw::JsonLinesArmServer server("127.0.0.1", 0, settings.driver);
+        std::atomic<bool> stop{false};
+        std::thread serving([&] { server.run(stop, [](const std::string&) {}); });
+        {
+            heft::hw::JsonLinesArm controller("127.0.0.1", server.port(), settings.driver);
+            QCOMPARE(QString::fromStdString(controller.role()), QString("control"));
+            heft::ui::MainWindow window(settings);
+            window.show();
+            auto* rig = window.findChild<heft::ui::RigPanel*>();
+            rig->findChild<QLineEdit*>("armDriver")->setText(QString("jsonl:127.0.0.1:%1").arg(server.port()));
+            QTest::mouseClick(rig->findChild<QPushButton*>("connectArm"), Qt::LeftButton);
+            QTRY_VERIFY_WITH_TIMEOUT(rig->driverArm() != nullptr, 10000);
+            auto* state = rig->findChild<QLabel*>("driverState");
+            QTRY_VERIFY_WITH_TIMEOUT(state->text().contains("observing"), 5000);
+            QVERIFY(!rig->findChild<QPushButton*>("runArmSquare")->isEnabled());
+        }
         stop = true;
         serving.join();
     }

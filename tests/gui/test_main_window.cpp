@@ -4,6 +4,7 @@
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
 #include "ui/stereo_view.h"
+#include "isolated_home.h"
 
 #include <QAction>
 #include <QDialog>
@@ -90,10 +91,7 @@ private slots:
 };
 
 int main(int argc, char** argv) {
-    QTemporaryDir home;  // the operator's own settings and databases stay untouched
-    qputenv("XDG_CONFIG_HOME", home.filePath("config").toUtf8());
-    qputenv("XDG_DATA_HOME", home.filePath("data").toUtf8());
-    qputenv("HEFT_NO_DIALOGS", "1");
+    heft::test::IsolatedHome home;
     heft::ui::PointCloudView::setDefaultSurfaceFormat();
     QApplication app(argc, argv);
     MainWindowTest t;

@@ -6,6 +6,7 @@
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
 #include "ui/stereo_view.h"
+#include "isolated_home.h"
 
 #include <QApplication>
 #include <QDockWidget>
@@ -101,15 +102,19 @@ class WindowFitsTest : public QObject {
         QVERIFY2(why.isEmpty(), qPrintable("EMERGENCY STOP: " + why));
     }
 
+    bool showOnWholeScreen(ui::MainWindow& window) {
+        window.setGeometry(screen_);
+        window.show();
+        return QTest::qWaitForWindowExposed(&window);
+    }
+
 private slots:
     void initTestCase() { screen_ = QGuiApplication::primaryScreen()->geometry(); }
 
     void fitsBeforeAndDuringASession() {
         hw::Settings settings;
         ui::MainWindow window(settings);
-        window.setGeometry(screen_);
-        window.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(showOnWholeScreen(window));
         checkMinimumSize(window, "at start");
         checkEveryDock(window);
         if (QTest::currentTestFailed()) return;
@@ -125,9 +130,7 @@ private slots:
     void stereoViewUsesItsSpace() {
         hw::Settings settings;
         ui::MainWindow window(settings);
-        window.setGeometry(screen_);
-        window.show();
-        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QVERIFY(showOnWholeScreen(window));
         window.start();
         QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
         ui::StereoView* view = window.stereoView();
@@ -147,11 +150,7 @@ private slots:
 };
 
 int main(int argc, char** argv) {
-    // The operator's saved layout must not decide what this test sees.
-    QTemporaryDir home;
-    qputenv("XDG_CONFIG_HOME", home.filePath("config").toUtf8());
-    qputenv("XDG_DATA_HOME", home.filePath("data").toUtf8());
-    qputenv("HEFT_NO_DIALOGS", "1");
+    heft::test::IsolatedHome home;
     heft::ui::PointCloudView::setDefaultSurfaceFormat();
     QApplication app(argc, argv);
     WindowFitsTest t;
