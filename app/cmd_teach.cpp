@@ -30,16 +30,17 @@ int runTrainArm(int argc, char** argv) {
     req.kind = SessionKind::ArmTraining;
     req.source = args.get("source", "sim");
     req.maxSnapshots = args.getInt("snapshots", 0);
-    req.nativeRate = args.has("native-rate");
+    req.nativeRate = req.realTime = args.has("native-rate");
     req.progressLabel = "train-arm";
     hw::TeachingSession session(settings, req);  // the source is checked before the database is touched
     std::string path = args.require("db");
     db::ObjectDatabase database(path, db::ObjectDatabase::Access::ReadWrite, args.getInt("busy-timeout-ms", 5000));
     installInterruptHandler();
     hw::SessionOutcome run = runCliSession(session, database);
-    std::printf("arm training: %lld frames at %.2f Hz, ArmSpeed %.3f m/s, %zu snapshots, %d arm features -> %s\n"
+    std::printf("arm training: %lld frames at %.2f Hz (%lld processed, %lld dropped), ArmSpeed %.3f m/s, %zu snapshots, %d arm features -> %s\n"
                 "  %.1f s (%.0f ms per frame: SIFT %.0f, matching %.1f, tracking %.1f)\n",
-                static_cast<long long>(run.frames), run.frameRate_hz, run.armSpeed_mps, run.snapshots.size(),
+                static_cast<long long>(run.frames), run.frameRate_hz, static_cast<long long>(run.frames - run.droppedFrames),
+                static_cast<long long>(run.droppedFrames), run.armSpeed_mps, run.snapshots.size(),
                 run.armFeatures, path.c_str(), run.seconds, run.meanTimings.total_ms, run.meanTimings.sift_ms,
                 run.meanTimings.match_ms, run.meanTimings.track_ms);
     return 0;
@@ -55,7 +56,7 @@ int runTeach(int argc, char** argv) {
     req.object = args.require("object");
     if (req.object.empty()) throw Error("--object needs a name");
     req.maxSnapshots = args.getInt("snapshots", 0);
-    req.nativeRate = args.has("native-rate");
+    req.nativeRate = req.realTime = args.has("native-rate");
     req.replace = args.has("replace");
     req.resume = args.has("resume");
     req.scoreWithTruth = true;  // the simulator knows; the summary says how well it went
@@ -74,9 +75,10 @@ int runTeach(int argc, char** argv) {
     if (run.refinement)
         std::printf("refinement across %zu objects: %zu snapshot pairs compared, %zu object features marked arm\n",
                     run.objectsInDatabase, run.refinement->compared, run.refinement->marked);
-    std::printf("taught '%s': %lld frames at %.2f Hz, %zu snapshots, %zu object features -> %s (%zu objects)\n"
+    std::printf("taught '%s': %lld frames at %.2f Hz (%lld processed, %lld dropped), %zu snapshots, %zu object features -> %s (%zu objects)\n"
                 "  %.1f s (%.0f ms per frame: SIFT %.0f, matching %.1f, tracking %.1f, snapshots %.1f)\n",
-                req.object.c_str(), static_cast<long long>(run.frames), run.frameRate_hz, run.snapshots.size(),
+                req.object.c_str(), static_cast<long long>(run.frames), run.frameRate_hz,
+                static_cast<long long>(run.frames - run.droppedFrames), static_cast<long long>(run.droppedFrames), run.snapshots.size(),
                 objectFeatures, path.c_str(), run.objectsInDatabase, run.seconds, run.meanTimings.total_ms,
                 run.meanTimings.sift_ms, run.meanTimings.match_ms, run.meanTimings.track_ms, run.meanTimings.snapshot_ms);
     if (run.truth.size() == run.snapshots.size() && !run.snapshots.empty())

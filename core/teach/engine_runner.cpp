@@ -21,6 +21,20 @@ bool EngineRunner::push(StereoFrame frame) {
     return true;
 }
 
+bool EngineRunner::pushDroppingOldest(StereoFrame frame) {
+    std::lock_guard lock(mutex_);
+    if (cancelled_ || error_ || finished_) return false;
+    if (queue_.size() >= capacity_) queue_.pop_front(), ++dropped_;
+    queue_.push_back(std::move(frame));
+    changed_.notify_all();
+    return true;
+}
+
+int64_t EngineRunner::dropped() const {
+    std::lock_guard lock(mutex_);
+    return dropped_;
+}
+
 void EngineRunner::finish() {
     std::lock_guard lock(mutex_);
     finished_ = true;

@@ -23,6 +23,10 @@ public:
 
     // Queues a frame, waiting while the queue is full. False once cancelled or failed.
     bool push(StereoFrame frame);
+    // A live source cannot wait: queues the frame at once, dropping the oldest queued (unprocessed)
+    // frame when the queue is full. False once cancelled or failed.
+    bool pushDroppingOldest(StereoFrame frame);
+    int64_t dropped() const;  // frames pushDroppingOldest dropped
     // No more frames: the engine finishes the queue and stops.
     void finish();
     void pause();
@@ -46,7 +50,7 @@ private:
     std::condition_variable changed_;
     std::deque<StereoFrame> queue_;
     bool finished_ = false, paused_ = false, cancelled_ = false;
-    int64_t processed_ = 0;
+    int64_t processed_ = 0, dropped_ = 0;
     std::exception_ptr error_;
     std::thread thread_;
 };

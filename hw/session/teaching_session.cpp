@@ -20,6 +20,9 @@ constexpr const char* kRecordingPrefix = "recording:";
 // Frames queued between the source and the engine: enough to hide the source's jitter, few
 // enough that a stop takes effect within a few frames.
 constexpr size_t kQueuedFrames = 4;
+// A live (real-time) source: the frame in progress and at most this many waiting. More would only
+// add latency: what the engine cannot take in time is dropped, oldest first.
+constexpr size_t kLiveQueuedFrames = 2;
 
 // The engine's view of a recording: calibration, frame rate, commanded speed, workspace, camera pose.
 SessionSetup recordingSetup(const RecordingSource& rec, SessionKind kind, std::shared_ptr<const ArmDatabase> arm) {
@@ -261,12 +264,18 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
                " snapshots" + kept;
     };
     auto t0 = std::chrono::steady_clock::now();
+    // At its native rate the simulated rig is a camera: each frame is delivered when its time
+    // comes, whether or not the engine is ready (then the oldest waiting frame is dropped).
+    const bool live = request_.realTime && rig_;
+    std::optional<double> firstFrame_s;
     {
-        EngineRunner runner(engine, kQueuedFrames, listener);
+        EngineRunner runner(engine, live ? kLiveQueuedFrames : kQueuedFrames, listener);
         try {
             bool first = true;
             auto enough = [&] { return maxSnapshots > 0 && recorder.taken() >= size_t(maxSnapshots); };
-            int64_t framesNeeded = maxSnapshots > 0 ? int64_t(maxSnapshots) * settings_.snapshot.interval_frames + 1 : 0;
+            // Enough frames for the snapshots asked for (a live source's dropped frames do not count:
+            // there the snapshots taken decide).
+            int64_t framesNeeded = maxSnapshots > 0 && !live ? int64_t(maxSnapshots) * settings_.snapshot.interval_frames + 1 : 0;
             while ((first || !rig_ || rig_->arm().busy()) && !enough() && (framesNeeded == 0 || out.frames < framesNeeded)) {
                 first = false;
                 if (std::string e = recorder.sinkError(); !e.empty()) throw Error("storing a snapshot failed: " + e);
@@ -283,7 +292,14 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
                     break;  // a recording ends where it ends
                 }
                 recorder.queued(*frame, src.groundTruth());
-                if (!runner.push(std::move(*frame))) break;  // the engine failed: wait() says why
+                if (live) {
+                    if (!firstFrame_s) firstFrame_s = frame->time_s;
+                    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                           std::chrono::duration<double>(frame->time_s - *firstFrame_s)));
+                    if (!runner.pushDroppingOldest(std::move(*frame))) break;
+                } else if (!runner.push(std::move(*frame))) {
+                    break;  // the engine failed: wait() says why
+                }
                 ++out.frames;
             }
         } catch (const SessionStopped&) {
@@ -300,6 +316,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         }
         runner.finish();
         runner.wait();
+        out.droppedFrames = runner.dropped();
         if (std::string e = recorder.sinkError(); !e.empty()) throw Error("storing a snapshot failed: " + e);
     }
     rig_.reset(), recording_.reset();  // one run per session

@@ -37,6 +37,10 @@ struct TeachingRequest {
     std::optional<sim::SimParams> sim;  // the rig, when not the settings' (experiments vary the object)
     int maxSnapshots = 0;        // stop after this many snapshots (0: at the end of the motion)
     bool nativeRate = false;     // keep sim.frame_rate_hz instead of the paper's 18 snapshots per square
+    bool realTime = false;       // the rig delivers each frame when its time comes, as a camera does:
+                                 // frames the engine cannot take in time are dropped, oldest first,
+                                 // and counted (teach and train-arm at --native-rate; experiments
+                                 // stay frame-exact and machine-independent)
     bool scoreWithTruth = false; // label each snapshot feature with the source's ground truth (evaluation)
     bool replace = false;        // runInto: re-teach an object the database already holds
     bool resume = false;         // runInto: add snapshots to an object the database holds (its
@@ -73,7 +77,8 @@ struct SessionOutcome {
     std::vector<std::vector<SurfaceClass>> truth;      // per snapshot, per feature (when scored)
     std::vector<std::vector<uint16_t>> truthSurface;   // the surface ids behind `truth`
     std::vector<Surface> surfaces;
-    int64_t frames = 0;
+    int64_t frames = 0;         // delivered by the source
+    int64_t droppedFrames = 0;  // of those, dropped unprocessed (a live source the engine fell behind)
     double seconds = 0;
     double armSpeed_mps = 0, frameRate_hz = 0;
     StageTimings meanTimings;

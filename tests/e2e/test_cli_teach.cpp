@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <random>
+#include <regex>
 
 using namespace heft::test;
 namespace fs = std::filesystem;
@@ -172,6 +173,23 @@ TEST(CliTeach, ResumeAddsToAnInterruptedObject) {
     EXPECT_EQ(info["sessions"], 3);  // the arm's, the stopped one and the resumed one
     EXPECT_EQ(objectSnapshots(info, "mug"), kept + 2);
     expectCheckPasses(db);
+}
+
+// At its native rate the rig delivers in real time, like a camera: a source faster than the
+// pipeline (60 Hz here) has frames dropped, oldest first, and counted; the snapshots are still taken.
+TEST(CliTeach, ALiveSourceFasterThanThePipelineDropsAndCountsFrames) {
+    auto db = copyOf(trainedArm(), "teach-live");
+    auto r = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "2", "--native-rate",
+                      "--set", "sim.frame_rate_hz=60"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"((\d+) frames at 60.00 Hz \((\d+) processed, (\d+) dropped\), 2 snapshots)")))
+        << r.out;
+    const long delivered = std::stol(m[1]), processed = std::stol(m[2]), dropped = std::stol(m[3]);
+    EXPECT_GT(dropped, 0);
+    EXPECT_EQ(processed + dropped, delivered);
+    EXPECT_GE(processed, 2 * 5);  // a snapshot every fifth processed frame
+    EXPECT_EQ(objectSnapshots(dbInfo(db), "mug"), 2);
 }
 
 TEST(CliTeach, ASessionCancelledHalfWayKeepsTheDatabaseValid) {

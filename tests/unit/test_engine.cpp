@@ -6,7 +6,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 using namespace heft;
 
@@ -98,4 +100,23 @@ TEST(Engine, AnEngineErrorReachesTheCaller) {
     runner.push(bad);
     runner.finish();
     EXPECT_THROW(runner.wait(), Error);
+}
+
+// A live source never waits: with the engine held, frames beyond the queue's capacity drop the
+// oldest unprocessed ones, counted; the newest are processed, in order.
+TEST(Engine, ALiveSourceDropsTheOldestUnprocessedFrame) {
+    TeachingEngine engine({}, setup());
+    std::vector<int64_t> frames;
+    std::mutex m;
+    EngineRunner runner(engine, 2, [&](std::shared_ptr<const FrameResult> r) {
+        std::lock_guard lock(m);
+        frames.push_back(r->frame);
+    });
+    runner.pause();
+    for (int i = 0; i < 10; ++i) ASSERT_TRUE(runner.pushDroppingOldest(frame(i)));
+    EXPECT_EQ(runner.dropped(), 8);
+    runner.resume();
+    runner.finish();
+    runner.wait();
+    EXPECT_EQ(frames, (std::vector<int64_t>{8, 9}));
 }
