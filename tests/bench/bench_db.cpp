@@ -148,4 +148,4 @@ static void BM_Recognize(benchmark::State& state) {
     for (auto _ : state) benchmark::DoNotOptimize(recognizer.recognize(scene));
     state.counters["database_features"] = double(features);
 }
-BENCHMARK(BM_Recognize)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Recognize)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
