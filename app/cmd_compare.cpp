@@ -70,12 +70,13 @@ int runCompare(int argc, char** argv) {
         progress("compare: test image " + std::to_string(done) + "/" + std::to_string(total));
     });
     progressDone();
+    const std::vector<db::TestImage> testImages = db::ObjectDatabase(testsetPath, db::ObjectDatabase::Access::ReadOnly).testImages(true);
 
     nlohmann::json results = nlohmann::json::array();
     for (size_t i = 0; i < open.size(); ++i) {
         DatabaseScore d = scoreDatabase(*open[i], frames, settings.recog, args.has("curve"));
         d.path = dbs[i];
-        d.trainingImages = testImagesTaughtFrom(*open[i], testsetPath);
+        d.trainingImages = testImagesTaughtFrom(*open[i], testImages);
         if (!d.trainingImages.empty())
             std::fprintf(stderr, "heft compare: warning: %zu test image(s) of %s are snapshots %s was taught from (first: %s): "
                                  "its score is optimistic\n",

@@ -197,7 +197,7 @@ void ComparePanel::compare() {
             const db::ObjectDatabase* dbs[2] = {&da, &dbb};
             for (int i = 0; i < 2; ++i) {
                 r->scores[i] = scoreDatabase(*dbs[i], r->frames, recog, i == 0);
-                r->scores[i].trainingImages = testImagesTaughtFrom(*dbs[i], t);
+                r->scores[i].trainingImages = testImagesTaughtFrom(*dbs[i], r->images);
                 r->recognizers[i] = std::make_unique<Recognizer>(dbs[i]->objectFeatures(), recog);
             }
         } catch (const std::exception& e) {

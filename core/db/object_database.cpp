@@ -493,6 +493,14 @@ cv::Mat ObjectDatabase::snapshotImage(int64_t snapshotId, int imreadFlags) const
     return image;
 }
 
+std::vector<std::pair<int64_t, cv::Size>> ObjectDatabase::snapshotsWithImages() const {
+    std::vector<std::pair<int64_t, cv::Size>> out;
+    Statement q(db_, "SELECT s.id, s.image_width, s.image_height FROM snapshots s JOIN snapshot_images i ON i.snapshot_id = s.id "
+                     "ORDER BY s.id");
+    while (q.step()) out.push_back({q.integer(0), cv::Size(int(q.integer(1)), int(q.integer(2)))});
+    return out;
+}
+
 std::map<std::string, ObjectDatabase::Thumbnail> ObjectDatabase::thumbnails() const {
     std::map<std::string, Thumbnail> out;
     Statement q(db_, "SELECT o.name, s.id, min(f.left_x), min(f.left_y), max(f.left_x), max(f.left_y), count(f.id) AS n "

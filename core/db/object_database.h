@@ -128,6 +128,8 @@ public:
         cv::Rect2f objectBox_px;
     };
     std::map<std::string, Thumbnail> thumbnails() const;
+    // Every snapshot that kept an image, with the size it was taken at (no features are read).
+    std::vector<std::pair<int64_t, cv::Size>> snapshotsWithImages() const;
     // The operator's review of snapshots, in one transaction: labels set by hand (kept over every
     // stage's verdict, refinement included) and snapshots dropped (the others renumbered).
     void applyReview(const std::vector<SnapshotReview>& edits);

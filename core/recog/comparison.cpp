@@ -65,7 +65,7 @@ nlohmann::json scoreJson(const TestSetScore& s) {
             {"recognition_ms_per_image", s.meanRecognition_ms}};
 }
 
-std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::string& testsetPath) {
+std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::vector<db::TestImage>& images) {
     // Two decodes of one picture (JPEG in the database, PNG in the test set) differ by a few grey
     // levels; two frames of one scene with the object elsewhere differ a lot, but only in a few
     // percent of the pixels: so the share of pixels that differ clearly, not the mean difference.
@@ -73,13 +73,12 @@ std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database
     constexpr double kSameImage_share = 0.002;
     std::vector<cv::Mat> taught;
     std::vector<cv::Size> taughtSize;
-    for (const auto& session : database.sessions(true))
-        for (const auto& snap : session.snapshots)
-            if (!snap.imageJpeg.empty())
-                taught.push_back(cv::imdecode(snap.imageJpeg, cv::IMREAD_REDUCED_GRAYSCALE_2)), taughtSize.push_back(snap.imageSize);
+    // Only the images: reading the sessions would load every feature and descriptor too.
+    for (const auto& [id, size] : database.snapshotsWithImages())
+        taught.push_back(database.snapshotImage(id, cv::IMREAD_REDUCED_GRAYSCALE_2)), taughtSize.push_back(size);
     std::vector<std::string> out;
     if (taught.empty()) return out;
-    for (const auto& image : db::ObjectDatabase(testsetPath, db::ObjectDatabase::Access::ReadOnly).testImages(true)) {
+    for (const auto& image : images) {
         if (image.left.empty() || image.labels.empty()) continue;  // only the images that are scored
         cv::Mat grey, small;
         if (image.left.channels() == 3) cv::cvtColor(image.left, grey, cv::COLOR_BGR2GRAY);

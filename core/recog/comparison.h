@@ -1,6 +1,7 @@
 #pragma once
 // Object databases scored on one labelled test set with the same recognizer: what `heft compare`
 // writes and the window's comparison view draws, so that both show the same numbers.
+#include "core/db/records.h"
 #include "core/recog/recognition_params.h"
 #include "core/recog/test_set.h"
 
@@ -30,7 +31,8 @@ struct DatabaseScore {
 // The test images of the test set whose left image is one of the database's own snapshot images
 // (compared at half their size: under 0.2% of the pixels differ by more than 24 grey levels): a
 // database scored on what it was taught from scores too well, so both front ends warn of it.
-std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::string& testsetPath);
+// `images`: the test set's (testImages(true)); the unlabelled ones are not scored, so not checked.
+std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::vector<db::TestImage>& images);
 
 // Scores the database; with curve, also after each number of snapshots up to its largest.
 DatabaseScore scoreDatabase(const db::ObjectDatabase& database, const std::vector<TestFrame>& frames,

@@ -59,5 +59,6 @@ TEST(Comparison, FindsTestImagesTheDatabaseWasTaughtFrom) {
         testset.addTestImage(t);
     }
     db::ObjectDatabase taught(taughtPath, db::ObjectDatabase::Access::ReadOnly);
-    EXPECT_EQ(testImagesTaughtFrom(taught, testsetPath), std::vector<std::string>{"snapshot of mug"});
+    auto images = db::ObjectDatabase(testsetPath, db::ObjectDatabase::Access::ReadOnly).testImages(true);
+    EXPECT_EQ(testImagesTaughtFrom(taught, images), std::vector<std::string>{"snapshot of mug"});
 }

@@ -1,0 +1,193 @@
+// The window's menus: File (databases), View (overlays and layouts), Tools (labelling,
+// comparison), Experiments (the paper's evaluation in a child process) and Help.
+#include "ui/main_window.h"
+
+#include "hw/settings.h"
+#include "ui/experiment_runner.h"
+#include "ui/image_convert.h"
+#include "ui/labelling_panel.h"
+#include "ui/live_frame.h"
+#include "ui/point_cloud_view.h"
+#include "ui/stereo_view.h"
+#include "ui/user_paths.h"
+
+#include <QActionGroup>
+#include <QApplication>
+#include <QDateTime>
+#include <QDialog>
+#include <QDir>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QScreen>
+#include <QSettings>
+#include <QTextBrowser>
+#include <QVBoxLayout>
+
+#include <algorithm>
+
+namespace heft::ui {
+
+// Databases: new, open, the recent ones; quit.
+void MainWindow::buildFileMenu() {
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    auto* newDb = file->addAction(tr("&New database..."), QKeySequence::New, this, [this] {
+        QString f = QFileDialog::getSaveFileName(this, tr("New object database"), QDir(userDatabasesDir()).filePath("objects.heftdb"),
+                                                 tr("Heft databases (*.heftdb)"));
+        if (!f.isEmpty()) openDatabase(f);
+    });
+    newDb->setToolTip(tr("Choose where the next arm training creates a database"));
+    file->addAction(tr("&Open database..."), QKeySequence::Open, this, [this] {
+        QString f = QFileDialog::getOpenFileName(this, tr("Open object database"), QFileInfo(database_->text()).absolutePath(),
+                                                 tr("Heft databases (*.heftdb);;All files (*)"));
+        if (!f.isEmpty()) openDatabase(f);
+    });
+    recentMenu_ = file->addMenu(tr("Recent databases"));
+    connect(recentMenu_, &QMenu::aboutToShow, this, &MainWindow::fillRecentMenu);
+    fillRecentMenu();
+    file->addSeparator();
+    file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+}
+
+void MainWindow::fillRecentMenu() {
+    recentMenu_->clear();
+    const QStringList recent = QSettings().value("window/recentDatabases").toStringList();
+    for (const QString& path : recent)
+        recentMenu_->addAction(path, this, [this, path] { openDatabase(path); })->setEnabled(QFileInfo::exists(path));
+    recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::openDatabase(const QString& path) {
+    database_->setText(path);  // remembered as the window's database (textChanged)
+    QStringList recent = QSettings().value("window/recentDatabases").toStringList();
+    recent.removeAll(path);
+    recent.prepend(path);
+    constexpr int kRecentDatabases = 8;
+    while (recent.size() > kRecentDatabases) recent.removeLast();
+    QSettings().setValue("window/recentDatabases", recent);
+    refreshDatabase();
+    log(QFileInfo::exists(path) ? tr("database %1").arg(path) : tr("new database %1: train the arm to create it").arg(path));
+}
+
+// The operator guide (docs/gui.md, built into the executable) and the versions.
+void MainWindow::buildHelpMenu() {
+    QMenu* help = menuBar()->addMenu(tr("&Help"));
+    help->addAction(tr("Operator &guide"), QKeySequence::HelpContents, this, &MainWindow::showOperatorGuide);
+    help->addAction(tr("&About Heft"), this, [this] {
+        QMessageBox box(QMessageBox::Information, tr("About Heft"), tr("Heft: a robot learns to recognise objects by manipulating them."),
+                        QMessageBox::Ok, this);
+        box.setInformativeText(aboutText_.isEmpty() ? tr("Qt %1").arg(qVersion()) : aboutText_);
+        if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS")) box.exec();
+    });
+}
+
+void MainWindow::showOperatorGuide() {
+    QFile guide(":/docs/gui.md");
+    auto* dialog = new QDialog(this);
+    dialog->setAttribute(Qt::WA_DeleteOnClose);
+    dialog->setObjectName("operatorGuide");
+    dialog->setWindowTitle(tr("Heft operator guide"));
+    auto* layout = new QVBoxLayout(dialog);
+    auto* text = new QTextBrowser(dialog);
+    text->setOpenExternalLinks(true);
+    if (guide.open(QIODevice::ReadOnly)) text->setMarkdown(QString::fromUtf8(guide.readAll()));
+    else text->setPlainText(tr("The operator guide is not built into this executable (docs/gui.md)"));
+    layout->addWidget(text);
+    QRect screen = this->screen() ? this->screen()->availableGeometry() : QRect(0, 0, 1280, 800);
+    dialog->resize(std::min(900, screen.width() - 40), std::min(800, screen.height() - 60));
+    dialog->show();
+}
+
+// Overlays and layouts of the stereo view, the 3D view.
+void MainWindow::buildViewMenu() {
+    // Overlays of the stereo view, in the View menu.
+    QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
+    const std::pair<const char*, StereoView::Overlay> overlays[] = {
+        {QT_TR_NOOP("Stereo features"), StereoView::Features}, {QT_TR_NOOP("Trajectory trails"), StereoView::Trails},
+        {QT_TR_NOOP("Snapshot markers"), StereoView::Snapshots}, {QT_TR_NOOP("Gripper position"), StereoView::Gripper},
+        {QT_TR_NOOP("Detections"), StereoView::Detections}, {QT_TR_NOOP("Workspace region"), StereoView::Workspace}};
+    for (const auto& [label, overlay] : overlays) {
+        QAction* a = viewMenu->addAction(tr(label));
+        a->setCheckable(true);
+        a->setChecked(true);
+        connect(a, &QAction::toggled, view_, [this, o = overlay](bool on) { view_->setOverlay(o, on); });
+    }
+    viewMenu->addSeparator();
+    auto* layouts = new QActionGroup(this);
+    const std::pair<const char*, StereoView::Layout> shown[] = {{QT_TR_NOOP("Both images when the view is wide"), StereoView::Layout::Auto},
+                                                                {QT_TR_NOOP("Both images"), StereoView::Layout::SideBySide},
+                                                                {QT_TR_NOOP("Left image only"), StereoView::Layout::LeftOnly},
+                                                                {QT_TR_NOOP("Right image only"), StereoView::Layout::RightOnly}};
+    for (const auto& [label, l] : shown) {
+        QAction* a = viewMenu->addAction(tr(label));
+        a->setCheckable(true);
+        a->setChecked(l == StereoView::Layout::Auto);
+        layouts->addAction(a);
+        connect(a, &QAction::triggered, view_, [this, l = l] { view_->setLayout(l); });
+    }
+    viewMenu->addAction(tr("Fit images (reset zoom)"), QKeySequence(Qt::Key_0), view_, &StereoView::resetZoom);
+    viewMenu->addSeparator();
+    viewMenu->addAction(tr("Reset 3D view"), cloud_, &PointCloudView::resetView);
+}
+
+void MainWindow::buildToolsMenu() {
+    QMenu* toolsMenu = menuBar()->addMenu(tr("&Tools"));
+    toolsMenu->addAction(tr("Label test images"), QKeySequence(tr("Ctrl+L")), this, &MainWindow::showLabelling);
+    toolsMenu->addAction(tr("Compare databases"), QKeySequence(tr("Ctrl+K")), this, &MainWindow::showComparison);
+    toolsMenu->addAction(tr("Grab the live frame as a test image"), this, [this] {
+        if (!lastFrame_ || lastFrame_->left.isNull()) return log(tr("no live frame yet: press Start"));
+        const LiveFrame& f = *lastFrame_;
+        std::string calib = QString("{\"fx\": %1, \"fy\": %1, \"cx\": %2, \"cy\": %3, \"baseline_m\": %4}")
+                                .arg(f.focal_px).arg((f.resolution.width() - 1) / 2.0).arg((f.resolution.height() - 1) / 2.0)
+                                .arg(f.baseline_m).toStdString();
+        showLabelling();
+        labelling_->addFrame(toBgrMat(f.left), toBgrMat(f.right), calib,
+                             QString("live frame %1").arg(f.index).toStdString());
+    });
+}
+
+// The paper's evaluation, run from the window on the simulated rig (in a child process).
+void MainWindow::buildExperimentsMenu() {
+    // The paper's evaluation, run from the window on the simulated rig.
+    heftExecutable_ = QCoreApplication::applicationFilePath();
+    experiments_ = new ExperimentRunner(this);
+    QMenu* expMenu = menuBar()->addMenu(tr("&Experiments"));
+    const std::pair<const char*, const char*> runs[] = {{"table1", QT_TR_NOOP("Table 1: arm and object features...")},
+                                                        {"table2", QT_TR_NOOP("Table 2: a moving distractor...")},
+                                                        {"table3", QT_TR_NOOP("Table 3: refinement across objects...")},
+                                                        {"fig8", QT_TR_NOOP("Figure 8: autonomous vs manual database...")}};
+    for (const auto& [name, label] : runs)
+        expMenu->addAction(tr(label), this, [this, name = QString(name)] {
+            bool ok = true;
+            int objects = 3;
+            if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS"))
+                objects = QInputDialog::getInt(this, tr("Experiment %1").arg(name),
+                                               tr("Objects to teach, 2 to 10 (the paper: 10; more take longer):"), 3, 2, 10, 1, &ok);
+            if (!ok) return;
+            QString out = QDir(userDataDir()).filePath(
+                QString("experiments/%1-%2.json").arg(name, QDateTime::currentDateTime().toString("yyyyMMdd-hhmmss")));
+            runExperiment(name, objects, out);
+        });
+    connect(experiments_, &ExperimentRunner::progress, this, [this](int value, int maximum, const QString& line) {
+        if (maximum > 0) progress_->setRange(0, maximum), progress_->setValue(value);
+        progress_->setFormat(tr("step %v of %m"));
+        counts_->setText(line);
+    });
+    connect(experiments_, &ExperimentRunner::finished, this, [this](bool ok, const QString& message) {
+        lastMessage_ = message;
+        log(message), showStatus(message.section('\n', 0, 0));
+        counts_->setText(message);
+        progress_->setRange(0, 1), progress_->setValue(ok ? 1 : 0);
+        progress_->setFormat(ok ? tr("done") : tr("not done"));
+        setBusy(false);
+        emit sessionEnded(ok);
+    });
+}
+
+}  // namespace heft::ui
