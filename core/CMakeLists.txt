@@ -18,6 +18,7 @@ add_library(heft_core STATIC
   teach/arm_database.cpp
   teach/motion_filter.cpp
   teach/refiner.cpp
+  teach/feature_region.cpp
   teach/teaching_engine.cpp
   teach/engine_runner.cpp
   db/statement.cpp

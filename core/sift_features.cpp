@@ -24,8 +24,21 @@ void SiftParams::validate() const {
     HEFT_SIFT_PARAMS(HEFT_PARAM_CHECK)
 }
 
-ImageFeatures SiftExtractor::extract(const cv::Mat& image) const {
-    if (image.empty()) throw Error("SIFT: empty image");
+namespace {
+// Smaller than this on a side, SIFT's octaves (the first one doubled) have nothing to search.
+constexpr int kMinRegionSide_px = 16;
+}  // namespace
+
+ImageFeatures SiftExtractor::extract(const cv::Mat& whole, const cv::Rect* region) const {
+    if (whole.empty()) throw Error("SIFT: empty image");
+    cv::Rect area(0, 0, whole.cols, whole.rows);
+    if (region) area &= *region;
+    if (area.width < kMinRegionSide_px || area.height < kMinRegionSide_px) {
+        ImageFeatures none;
+        none.descriptors.create(0, 128, CV_32F);
+        return none;
+    }
+    const cv::Mat image = whole(area);
     cv::Mat grey;
     if (image.channels() == 3) cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
     else if (image.channels() == 4) cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
@@ -49,20 +62,25 @@ ImageFeatures SiftExtractor::extract(const cv::Mat& image) const {
         const float s = float(out.pixelScale);
         for (auto& k : out.keypoints) k.pt = (k.pt + cv::Point2f(0.5f, 0.5f)) * s - cv::Point2f(0.5f, 0.5f), k.size *= s;
     }
+    if (area.x != 0 || area.y != 0) {
+        const cv::Point2f offset(float(area.x), float(area.y));
+        for (auto& k : out.keypoints) k.pt += offset;
+    }
     return out;
 }
 
 void SiftExtractor::extractPair(const cv::Mat& left, const cv::Mat& right, ImageFeatures& outLeft,
-                                ImageFeatures& outRight, double* leftMs, double* rightMs) const {
+                                ImageFeatures& outRight, double* leftMs, double* rightMs, const cv::Rect* leftRegion,
+                                const cv::Rect* rightRegion) const {
     using Clock = std::chrono::steady_clock;
-    auto timed = [this](const cv::Mat& img, ImageFeatures& out, double* ms) {
+    auto timed = [this](const cv::Mat& img, const cv::Rect* region, ImageFeatures& out, double* ms) {
         auto t0 = Clock::now();
-        out = extract(img);
+        out = extract(img, region);
         if (ms) *ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     };
     if (!params_.parallel_pair) {
-        timed(left, outLeft, leftMs);
-        timed(right, outRight, rightMs);
+        timed(left, leftRegion, outLeft, leftMs);
+        timed(right, rightRegion, outRight, rightMs);
         return;
     }
     // Through OpenCV's parallel framework, not two std::threads: Debian's OpenCV runs on TBB,
@@ -74,8 +92,8 @@ void SiftExtractor::extractPair(const cv::Mat& left, const cv::Mat& right, Image
         HEFT_TSAN_ACQUIRE(errors);
         for (int i = r.start; i < r.end; ++i) {
             try {
-                if (i == 0) timed(left, outLeft, leftMs);
-                else timed(right, outRight, rightMs);
+                if (i == 0) timed(left, leftRegion, outLeft, leftMs);
+                else timed(right, rightRegion, outRight, rightMs);
             } catch (...) {
                 errors[i] = std::current_exception();
             }

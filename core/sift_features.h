@@ -37,11 +37,14 @@ struct ImageFeatures {
 class SiftExtractor {
 public:
     explicit SiftExtractor(SiftParams params = {}) : params_(params) {}
-    // Accepts grey or BGR images; throws heft::Error on an empty image.
-    ImageFeatures extract(const cv::Mat& image) const;
+    // Accepts grey or BGR images; throws heft::Error on an empty image. With a region, only that
+    // part of the image is searched (no copy: a view), keypoints still in the whole image's pixels;
+    // a region too small to hold a SIFT octave gives no features.
+    ImageFeatures extract(const cv::Mat& image, const cv::Rect* region = nullptr) const;
     // Both images of a pair; on two threads when params.parallel_pair. Times in milliseconds.
     void extractPair(const cv::Mat& left, const cv::Mat& right, ImageFeatures& outLeft, ImageFeatures& outRight,
-                     double* leftMs = nullptr, double* rightMs = nullptr) const;
+                     double* leftMs = nullptr, double* rightMs = nullptr, const cv::Rect* leftRegion = nullptr,
+                     const cv::Rect* rightRegion = nullptr) const;
     const SiftParams& params() const { return params_; }
 
 private:

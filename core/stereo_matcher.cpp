@@ -272,7 +272,8 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
 StereoFeatureExtractor::StereoFeatureExtractor(SiftParams sift, StereoParams stereo, StereoCalibration calibration)
     : sift_(sift), matcher_(std::move(stereo), std::move(calibration)) {}
 
-StereoFeatureSet StereoFeatureExtractor::process(const cv::Mat& left, const cv::Mat& right) const {
+StereoFeatureSet StereoFeatureExtractor::process(const cv::Mat& left, const cv::Mat& right,
+                                                 const StereoRegions* regions) const {
     if (left.empty() || right.empty()) throw Error("stereo frame: empty image");
     if (left.size() != right.size())
         throw Error("stereo frame: left " + std::to_string(left.cols) + "x" + std::to_string(left.rows) +
@@ -280,7 +281,8 @@ StereoFeatureSet StereoFeatureExtractor::process(const cv::Mat& left, const cv::
     auto t0 = std::chrono::steady_clock::now();
     ImageFeatures fl, fr;
     double lm = 0, rm = 0;
-    sift_.extractPair(left, right, fl, fr, &lm, &rm);
+    sift_.extractPair(left, right, fl, fr, &lm, &rm, regions ? &regions->left : nullptr,
+                      regions ? &regions->right : nullptr);
     double siftMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     StereoFeatureSet out = matcher_.match(fl, fr, left, right);
     out.siftLeft_ms = lm;

@@ -66,6 +66,12 @@ struct StereoFeatureSet {
     double siftLeft_ms = 0, siftRight_ms = 0, sift_ms = 0, match_ms = 0;
 };
 
+// The part of each image of a rectified pair that SIFT looks at (full-image pixel coordinates).
+// A rectangle of zero area means nothing there can matter: no features.
+struct StereoRegions {
+    cv::Rect left, right;
+};
+
 // Smallest difference between two angles in degrees, in [0, 180].
 double orientationDifference(double a_deg, double b_deg);
 
@@ -87,7 +93,8 @@ private:
 class StereoFeatureExtractor {
 public:
     StereoFeatureExtractor(SiftParams sift, StereoParams stereo, StereoCalibration calibration);
-    StereoFeatureSet process(const cv::Mat& left, const cv::Mat& right) const;
+    // With regions, SIFT searches only those parts of the images (matching still sees whole rows).
+    StereoFeatureSet process(const cv::Mat& left, const cv::Mat& right, const StereoRegions* regions = nullptr) const;
     const StereoMatcher& matcher() const { return matcher_; }
     const SiftExtractor& sift() const { return sift_; }
 

@@ -10,6 +10,7 @@ void Settings::bindAll() {
     snapshot.bind(registry_);
     arm.bind(registry_);
     motion.bind(registry_);
+    region.bind(registry_);
     refine.bind(registry_);
     recog.bind(registry_);
     extract.bind(registry_);

@@ -26,6 +26,7 @@ struct Settings {
     SnapshotParams snapshot;
     ArmParams arm;
     MotionParams motion;
+    RegionParams region;
     RefineParams refine;
     RecognitionParams recog;
     ExtractParams extract;
@@ -34,7 +35,7 @@ struct Settings {
     DriverParams driver;
     sim::RgbdSimParams rgbdSim;
 
-    TeachParams teach() const { return {sift, stereo, tracker, snapshot, motion}; }
+    TeachParams teach() const { return {sift, stereo, tracker, snapshot, motion, region}; }
 
     Settings() { bindAll(); }
     Settings(const Settings&) = delete;  // the registry holds pointers into this object

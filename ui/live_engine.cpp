@@ -179,6 +179,11 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
                 out->tracks.push_back(std::move(lt));
             }
             out->snapshots = int(f.snapshots), out->plannedSnapshots = f.plannedSnapshots;
+            out->processedFrames = f.processedFrames, out->droppedFrames = f.droppedFrames;
+            if (r.regions) {
+                auto rect = [](const cv::Rect& q) { return QRect(q.x, q.y, q.width, q.height); };
+                out->siftRegionLeft = rect(r.regions->left), out->siftRegionRight = rect(r.regions->right);
+            }
             out->objectFeatures = object, out->armFeatures = armCount, out->rejectedFeatures = rejected;
             if (f.rig) describeRig(*out, *f.rig, f.frame, f.commandedSpeed_mps);
             publish(std::move(out));

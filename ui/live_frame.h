@@ -4,6 +4,7 @@
 #include <QMetaType>
 #include <QLineF>
 #include <QPointF>
+#include <QRect>
 #include <QSize>
 #include <QString>
 #include <QVector>
@@ -60,6 +61,7 @@ struct LiveFrame {
     QPointF gripperImage;  // the reported gripper position projected into the left image
     QVector3D gripperCamera_m;        // the same, left camera frame
     QVector<QLineF> workspaceEdges;   // the workspace box's 12 edges in the left image
+    QRect siftRegionLeft, siftRegionRight;  // teaching: where SIFT looked (null: the whole image)
     QVector<QVector3D> workspaceCorners_m;  // its 8 corners, left camera frame (bit k of i: max along axis k)
     // The rig, for the camera and arm panels.
     QString source;
@@ -77,6 +79,7 @@ struct LiveFrame {
     QVector<LiveTrack> tracks;
     QVector<LiveSnapshotFeature> snapshot;   // the features of a snapshot taken in this frame
     int snapshots = 0, plannedSnapshots = 0;
+    qint64 processedFrames = 0, droppedFrames = 0;  // so far; dropped: delivered, never processed
     int objectFeatures = 0, armFeatures = 0, rejectedFeatures = 0;  // totals so far
     QVector<LiveDetection> detections;
     QString recognitionNote;  // why recognition is not running, when it is not

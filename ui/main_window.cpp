@@ -762,8 +762,9 @@ void MainWindow::onFrameAvailable() {
     // Per-stage timings of the engine for this frame, the rate the GUI receives, what drawing costs.
     QString stages = tr("SIFT %1 ms, matching %2 ms").arg(f->siftMs, 0, 'f', 0).arg(f->matchMs, 0, 'f', 1);
     if (!f->session.isEmpty())
-        stages += tr(", tracking %1 ms, snapshot %2 ms, total %3 ms")
-                      .arg(f->trackMs, 0, 'f', 1).arg(f->snapshotMs, 0, 'f', 1).arg(f->totalMs, 0, 'f', 0);
+        stages += tr(", tracking %1 ms, snapshot %2 ms, total %3 ms; %4 processed, %5 dropped")
+                      .arg(f->trackMs, 0, 'f', 1).arg(f->snapshotMs, 0, 'f', 1).arg(f->totalMs, 0, 'f', 0)
+                      .arg(counted(f->processedFrames, tr("frame"), tr("frames"))).arg(f->droppedFrames);
     showStatus(tr("frame %1  t=%2 s   SIFT %3 / %4   stereo features %5   %6   %7 fps, view drawn in %8 ms")
                         .arg(f->index)
                         .arg(f->time_s, 0, 'f', 2)

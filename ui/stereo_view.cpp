@@ -16,6 +16,7 @@ namespace heft::ui {
 namespace {
 
 const QColor kDetectionColour(255, 60, 200);
+const QColor kSiftRegionColour(200, 200, 200);  // the part of the image SIFT searched
 
 const char* labelText(int label) {
     switch (label) {
@@ -188,6 +189,15 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.drawLines(frame_->workspaceEdges);
         p.restore();
     }
+    // Where SIFT looked this frame (teaching detects around the gripper only, region.mode).
+    if (overlay(Workspace) && !frame_->siftRegionLeft.isNull()) {
+        QPen pen = cosmetic(kSiftRegionColour, 1);
+        pen.setStyle(Qt::DotLine);
+        p.setPen(pen);
+        p.setBrush(Qt::NoBrush);
+        if (leftShown) p.drawRect(frame_->siftRegionLeft);
+        if (rightShown) p.drawRect(frame_->siftRegionRight.translated(int(rightAt), 0));
+    }
     matchesDrawn_ = 0;
     if (showMatches_ && overlay(Features) && shown == Layout::SideBySide && !frame_->features.isEmpty()) {
         QVector<QLineF> lines;
@@ -288,6 +298,7 @@ void StereoView::paintLegend(QPainter& p, int correspondences) const {
     if (matchesDrawn_ > 0) entries.push_back({QColor(40, 110, 60), tr("%1 of %2 correspondences").arg(matchesDrawn_).arg(correspondences)});
     if (overlay(Detections) && !frame_->detections.isEmpty()) entries.push_back({kDetectionColour, tr("detection inlier")});
     if (overlay(Gripper) && !frame_->tracks.isEmpty()) entries.push_back({QColor(255, 200, 40), tr("gripper")});
+    if (overlay(Workspace) && !frame_->siftRegionLeft.isNull()) entries.push_back({kSiftRegionColour, tr("SIFT region")});
     if (entries.isEmpty()) return;
     QFont font = p.font();
     font.setPointSizeF(9);

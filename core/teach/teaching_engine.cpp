@@ -33,6 +33,7 @@ TeachingEngine::TeachingEngine(const TeachParams& params, SessionSetup setup)
       snapshotter_(params_.snapshot, armSpeed_, 1.0 / setup_.frameRate_hz),
       motion_(params_.motion, setup_.workspace, setup_.worldFromCamera) {
     params_.stereo.validate();
+    params_.region.validate();
     if (!(setup_.frameRate_hz > 0)) throw Error("the session needs a positive frame rate");
     if (setup_.kind != SessionKind::ArmTraining && setup_.kind != SessionKind::ObjectTeaching)
         throw Error(std::string("the teaching engine runs arm training and object teaching, not ") + sessionKindName(setup_.kind));
@@ -49,6 +50,11 @@ void TeachingEngine::rememberGripper(const StereoFrame& frame) {
     while (!gripper_.empty() && gripper_.back().time_s - gripper_.front().time_s > keep_s) gripper_.pop_front();
 }
 
+std::optional<StereoRegions> TeachingEngine::regionsFor(const StereoFrame& frame) const {
+    if (!params_.region.gripper() || !frame.arm || !setup_.worldFromCamera) return std::nullopt;
+    return gripperRegions(params_.region, setup_.calibration, *setup_.worldFromCamera, frame.arm->position_m, armSpeed_);
+}
+
 std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& frame) {
     auto t0 = std::chrono::steady_clock::now();
     auto r = std::make_shared<FrameResult>();
@@ -58,7 +64,8 @@ std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& fr
     if (sessionFrame_ == 0) snapshotter_.begin(frame.index);
     rememberGripper(frame);
 
-    StereoFeatureSet set = stereo_.process(frame.left, frame.right);
+    r->regions = regionsFor(frame);
+    StereoFeatureSet set = stereo_.process(frame.left, frame.right, r->regions ? &*r->regions : nullptr);
     r->leftFeatures = set.leftCount, r->rightFeatures = set.rightCount, r->stereoFeatures = set.features.size();
     r->timings.sift_ms = set.sift_ms, r->timings.match_ms = set.match_ms;
 

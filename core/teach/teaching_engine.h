@@ -9,6 +9,7 @@
 #include "core/sift_features.h"
 #include "core/stereo_matcher.h"
 #include "core/teach/arm_database.h"
+#include "core/teach/feature_region.h"
 #include "core/teach/motion_filter.h"
 #include "core/teach/snapshot.h"
 #include "core/teach/snapshotter.h"
@@ -32,6 +33,7 @@ struct TeachParams {
     TrackerParams tracker;
     SnapshotParams snapshot;
     MotionParams motion;
+    RegionParams region;
 };
 
 struct SessionSetup {
@@ -67,6 +69,7 @@ struct FrameResult {
     size_t liveTrajectories = 0;
     std::vector<TrackView> tracks;
     std::shared_ptr<const Snapshot> snapshot;  // set on the frames that took one
+    std::optional<StereoRegions> regions;      // where SIFT looked; nothing: the whole images
     StageTimings timings;
 };
 
@@ -87,6 +90,7 @@ private:
     void label(Snapshot& s);
     std::vector<TrackView> trackViews() const;
     void rememberGripper(const StereoFrame& frame);
+    std::optional<StereoRegions> regionsFor(const StereoFrame& frame) const;
 
     TeachParams params_;
     SessionSetup setup_;

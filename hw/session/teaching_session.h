@@ -58,6 +58,8 @@ struct SessionFrame {
     int plannedSnapshots = 0;
     const sim::SimRig* rig = nullptr; // the simulated rig, when that is the source
     double commandedSpeed_mps = 0;
+    int64_t processedFrames = 0;      // so far, this one included
+    int64_t droppedFrames = 0;        // so far: delivered by the source, never processed (live sources)
 };
 
 struct SessionHooks {

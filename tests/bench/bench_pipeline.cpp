@@ -1,15 +1,20 @@
 // The teaching pipeline against the camera's rate (issue 21): the first 90 frames of the simulated
 // teaching motion at the rig's own 15 Hz, rendered once, then
-//   BM_BareSiftOnSessionFrames  OpenCV SIFT on both images of each frame, left and right as two
-//                               parallel tasks: the floor any pipeline on the same pixels stands on
-//   BM_TeachPipeline/0|1        arm training through the TeachingEngine (paper / improved stereo
-//                               mode), as fast as it goes
-//   BM_TeachLive/0|1            the same frames delivered at 15 Hz in real time, as a camera would:
+//   BM_BareSiftOnSessionFrames/0|1  OpenCV SIFT on both images of each frame, left and right as two
+//                               parallel tasks, on the whole images (0) or on the regions the
+//                               engine detects in (1, region.mode=gripper): the floor any pipeline
+//                               on the same pixels stands on
+//   BM_TeachPipeline/M/R        arm training through the TeachingEngine, stereo mode M (0 paper,
+//                               1 improved), region R (0 the whole image as the paper, 1 around the
+//                               gripper, the default), as fast as it goes
+//   BM_TeachLive/M/R            the same frames delivered at 15 Hz in real time, as a camera would:
 //                               what the engine cannot take in time is dropped (oldest first)
 // Counters: fps (frames per second of wall time; for TeachLive, frames processed), dropped, and
-// each stage's mean milliseconds. The figure is the ratio of TeachPipeline's fps to BareSift's.
+// each stage's mean milliseconds. The figure is the ratio of TeachPipeline's fps to BareSift's on
+// the same pixels (R to R).
 //   heft_bench --benchmark_filter='BareSift|TeachPipeline|TeachLive'
 #include "core/sift_features.h"
+#include "core/teach/feature_region.h"
 #include "core/teach/engine_runner.h"
 #include "hw/settings.h"
 #include "hw/sim/sim_rig.h"
@@ -18,6 +23,8 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -46,11 +53,14 @@ const SessionFrames& session() {
     return s;
 }
 
-TeachParams teachParams(bool improved) {
+TeachParams teachParams(const benchmark::State& state) {
     hw::Settings settings;
-    settings.stereo.mode = improved ? "improved" : "paper";
+    settings.stereo.mode = state.range(0) != 0 ? "improved" : "paper";
+    settings.region.mode = state.range(1) != 0 ? "gripper" : "image";
     return settings.teach();
 }
+
+std::string label(const TeachParams& p) { return p.stereo.mode + ", " + (p.region.gripper() ? "gripper region" : "whole image"); }
 
 void reportStages(benchmark::State& state, const StageTimings& sum, int64_t frames) {
     if (frames == 0) return;
@@ -85,26 +95,42 @@ void BM_BareSiftOnSessionFrames(benchmark::State& state) {
     SiftParams params = hw::Settings().sift;
     params.parallel_pair = true;
     SiftExtractor sift(params);
+    // The regions the engine would detect in: from each frame's reported gripper position.
+    const bool regions = state.range(0) != 0;
+    const RegionParams region = hw::Settings().region;
+    std::vector<std::optional<StereoRegions>> regionOf;
+    double pixels = 0;
+    for (const auto& f : s.frames) {
+        regionOf.push_back(regions && f.arm ? gripperRegions(region, s.setup.calibration, *s.setup.worldFromCamera,
+                                                             f.arm->position_m, s.setup.commandedSpeed_mps)
+                                            : std::nullopt);
+        pixels += regionOf.back() ? double(regionOf.back()->left.area() + regionOf.back()->right.area())
+                                  : 2.0 * f.left.cols * f.left.rows;
+    }
     double seconds = 0;
     int64_t frames = 0;
     for (auto _ : state) {
         auto t0 = std::chrono::steady_clock::now();
         onWorkerThread([&] {
-            for (const auto& f : s.frames) {
+            for (size_t k = 0; k < s.frames.size(); ++k) {
+                const auto& f = s.frames[k];
+                const auto& rg = regionOf[k];
                 ImageFeatures l, r;
-                sift.extractPair(f.left, f.right, l, r);
+                sift.extractPair(f.left, f.right, l, r, nullptr, nullptr, rg ? &rg->left : nullptr, rg ? &rg->right : nullptr);
                 benchmark::DoNotOptimize(l.keypoints.data());
             }
         });
         seconds += secondsSince(t0), frames += int64_t(s.frames.size());
     }
     state.counters["fps"] = double(frames) / seconds;
+    state.counters["pixels_per_frame"] = pixels / double(s.frames.size());
+    state.SetLabel(regions ? "gripper regions" : "whole images");
 }
-BENCHMARK(BM_BareSiftOnSessionFrames)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_BareSiftOnSessionFrames)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 void BM_TeachPipeline(benchmark::State& state) {
     const auto& s = session();
-    const TeachParams params = teachParams(state.range(0) != 0);
+    const TeachParams params = teachParams(state);
     double seconds = 0;
     int64_t frames = 0;
     StageTimings sum;
@@ -118,13 +144,13 @@ void BM_TeachPipeline(benchmark::State& state) {
     }
     state.counters["fps"] = double(frames) / seconds;
     reportStages(state, sum, frames);
-    state.SetLabel(params.stereo.mode);
+    state.SetLabel(label(params));
 }
-BENCHMARK(BM_TeachPipeline)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_TeachPipeline)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 void BM_TeachLive(benchmark::State& state) {
     const auto& s = session();
-    const TeachParams params = teachParams(state.range(0) != 0);
+    const TeachParams params = teachParams(state);
     const double rate_hz = s.setup.frameRate_hz;
     int64_t processed = 0, dropped = 0;
     double seconds = 0;
@@ -146,8 +172,8 @@ void BM_TeachLive(benchmark::State& state) {
     state.counters["dropped"] = double(dropped);
     state.counters["source_hz"] = rate_hz;
     reportStages(state, sum, processed);
-    state.SetLabel(params.stereo.mode);
+    state.SetLabel(label(params));
 }
-BENCHMARK(BM_TeachLive)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_TeachLive)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
