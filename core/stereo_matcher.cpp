@@ -135,6 +135,26 @@ float blockMatchDisparity(const cv::Mat& L, const cv::Mat& R, cv::Point2f p, int
         const uchar* row = R.ptr<uchar>(cy - halfWin + y);
         for (int x = x0; x <= x1; ++x) colSum[size_t(x - x0)] += row[x], colSq[size_t(x - x0)] += float(row[x]) * row[x];
     }
+    // The cross term for every disparity at once: for each patch pixel, one pass over the
+    // disparities, which the compiler vectorises. Each disparity's sum still adds the patch's
+    // products in row order, so the scores are the same as one disparity at a time.
+    // Indexed from the largest disparity (k = d1 - d), so both arrays run forwards.
+    const int nd = d1 - d0 + 1;
+    thread_local std::vector<float> crossOf, rowOf;
+    crossOf.assign(size_t(nd), 0.f);
+    rowOf.resize(size_t(nd + w - 1));
+    float* __restrict cross = crossOf.data();
+    float* __restrict rightRow = rowOf.data();  // the right row from column x0 = cx - halfWin - d1
+    for (int y = 0; y < w; ++y) {
+        const uchar* row = R.ptr<uchar>(cy - halfWin + y) + x0;
+        for (int j = 0; j < nd + w - 1; ++j) rightRow[j] = float(row[j]);
+        const float* l = &lz[size_t(y * w)];
+        for (int x = 0; x < w; ++x) {
+            const float lx = l[x];
+            const float* at = rightRow + x;
+            for (int k = 0; k < nd; ++k) cross[k] += lx * at[k];
+        }
+    }
     float best = -2.f;
     int bestD = d0;
     for (int d = d0; d <= d1; ++d) {
@@ -143,13 +163,7 @@ float blockMatchDisparity(const cv::Mat& L, const cv::Mat& R, cv::Point2f p, int
         for (int k = 0; k < w; ++k) sum += colSum[size_t(left + k)], sq += colSq[size_t(left + k)];
         float varR = sq - sum * sum / float(n);
         if (varR <= 1e-6f || varL <= 1e-6f) continue;
-        float cross = 0;
-        for (int y = 0; y < w; ++y) {
-            const uchar* row = R.ptr<uchar>(cy - halfWin + y) + cx - d - halfWin;
-            const float* l = &lz[size_t(y * w)];
-            for (int x = 0; x < w; ++x) cross += l[x] * row[x];
-        }
-        float ncc = cross / std::sqrt(varL * varR);
+        float ncc = cross[d1 - d] / std::sqrt(varL * varR);
         if (ncc > best) best = ncc, bestD = d;
     }
     return best > -2.f ? float(bestD) : std::numeric_limits<float>::quiet_NaN();

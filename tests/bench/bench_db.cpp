@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
 
 #include <filesystem>
 #include <random>
@@ -145,7 +146,21 @@ static void BM_Recognize(benchmark::State& state) {
     }
     size_t features = size_t(set.descriptors.rows);
     Recognizer recognizer(std::move(set), RecognitionParams{});
-    for (auto _ : state) benchmark::DoNotOptimize(recognizer.recognize(scene));
+    // Arg 1: OpenCV's worker threads as the product has them (0: all cores) or one (1), which
+    // shows what searching blocks of the scene's features on the cores brings.
+    const int previous = cv::getNumThreads();
+    if (state.range(1) > 0) cv::setNumThreads(int(state.range(1)));
+    double matchMs = 0, geometryMs = 0;
+    int64_t runs = 0;
+    for (auto _ : state) {
+        Recognition r = recognizer.recognize(scene);
+        matchMs += r.match_ms, geometryMs += r.geometry_ms, ++runs;
+        benchmark::DoNotOptimize(r);
+    }
     state.counters["database_features"] = double(features);
+    state.counters["match_ms"] = matchMs / double(std::max<int64_t>(runs, 1));        // the neighbour search
+    state.counters["geometry_ms"] = geometryMs / double(std::max<int64_t>(runs, 1));  // rigid checks, top-down
+    cv::setNumThreads(previous);
+    state.SetLabel(state.range(1) > 0 ? "OpenCV threads 1" : "OpenCV threads default");
 }
-BENCHMARK(BM_Recognize)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Recognize)->ArgsProduct({{10, 100, 1000, 10000}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
