@@ -135,6 +135,7 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
         req.object = plan.object.toStdString();
         req.maxSnapshots = plan.maxSnapshots;
         req.resume = plan.resume;
+        req.nativeRate = req.realTime = plan.cameraRate;
         req.progressLabel = title.toStdString();
         hw::TeachingSession session(settings_, req);
         db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);

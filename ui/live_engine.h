@@ -23,6 +23,7 @@ struct SessionPlan {
     QString database;    // path of the object database
     int maxSnapshots = 0;  // 0: the whole square (18)
     bool resume = false;   // add snapshots to an object the database holds (an incomplete one)
+    bool cameraRate = false;  // the rig at its own frame rate in real time, dropping what the engine cannot take
 };
 
 class LiveEngine : public QObject {

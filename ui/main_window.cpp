@@ -33,6 +33,7 @@
 #include <QScrollBar>
 #include <QSettings>
 #include <QShortcut>
+#include <QCheckBox>
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -383,6 +384,16 @@ QWidget* MainWindow::makeTeachingPanel() {
     snapshots_->setRange(0, 100);
     snapshots_->setSpecialValueText(tr("whole square (18)"));
     form->addRow(tr("Snapshots"), snapshots_);
+    // The simulated rig as a camera: frames at its own rate, in real time, those the engine cannot
+    // take in time dropped (and counted in the status bar); off, every frame of the paper's
+    // 18-snapshot square is processed however long it takes.
+    cameraRate_ = new QCheckBox(tr("Camera rate (real time, drops frames)"), panel);
+    cameraRate_->setObjectName("cameraRate");
+    cameraRate_->setToolTip(tr("Deliver the simulated rig's frames at sim.frame_rate_hz as they come, as a camera "
+                               "does: frames the engine cannot take in time are dropped, oldest first, and counted"));
+    cameraRate_->setChecked(QSettings().value("window/cameraRate", false).toBool());
+    connect(cameraRate_, &QCheckBox::toggled, this, [](bool on) { QSettings().setValue("window/cameraRate", on); });
+    form->addRow(QString(), cameraRate_);
     layout->addLayout(form);
     trainButton_ = new QPushButton(tr("1. Train the arm (empty gripper)"), panel);
     connect(trainButton_, &QPushButton::clicked, this, &MainWindow::trainArm);
@@ -502,6 +513,7 @@ void MainWindow::startSession(bool armTraining, bool resume) {
     plan.object = object_->text().trimmed();
     plan.database = database_->text();
     plan.maxSnapshots = snapshots_->value();
+    plan.cameraRate = cameraRate_->isChecked();
     gripperPath_.clear();
     QDir().mkpath(QFileInfo(plan.database).absolutePath());
     progress_->setRange(0, plan.maxSnapshots > 0 ? plan.maxSnapshots : 18);
@@ -748,6 +760,7 @@ void MainWindow::onFrameAvailable() {
     rig_->showFrame(*f);
     if (!f->session.isEmpty()) {
         progress_->setFormat(tr("%v / %m snapshots"));
+        if (f->plannedSnapshots > 0) progress_->setMaximum(f->plannedSnapshots);  // more at the camera's rate
         progress_->setValue(std::min(f->snapshots, progress_->maximum()));
         counts_->setText(tr("%1: %2 object, %3 arm, %4 rejected features so far")
                              .arg(f->session).arg(f->objectFeatures).arg(f->armFeatures).arg(f->rejectedFeatures));

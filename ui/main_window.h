@@ -12,6 +12,7 @@
 #include <string>
 
 class QAction;
+class QCheckBox;
 class QDockWidget;
 class QLabel;
 class QLineEdit;
@@ -163,6 +164,7 @@ private:
     QAction* recognize_ = nullptr;
     QLineEdit *database_ = nullptr, *object_ = nullptr;
     QSpinBox* snapshots_ = nullptr;
+    QCheckBox* cameraRate_ = nullptr;
     QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr, *resumeButton_ = nullptr;
     bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false, sizeDocksOnShow_ = false, emergencyStopped_ = false;
     QProgressBar* progress_ = nullptr;

@@ -8,6 +8,7 @@
 #include "hw/sim/sim_rig.h"
 
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <map>
 #include <optional>
@@ -78,7 +79,14 @@ TeachingSession::TeachingSession(const Settings& settings, TeachingRequest reque
 TeachingSession::~TeachingSession() = default;
 
 int TeachingSession::plannedSnapshots() const {
-    return request_.maxSnapshots > 0 ? request_.maxSnapshots : sim::kSnapshotsPerPath;
+    if (request_.maxSnapshots > 0) return request_.maxSnapshots;
+    if (request_.nativeRate && request_.source == "sim") {
+        // At the rig's own rate the square gives more snapshots than the paper's 18: the inverse
+        // of frameRateForSnapshots (live frames that are dropped may make it fewer).
+        double unit = sim::frameRateForSnapshots(sim_, 1, settings_.snapshot.interval_frames);
+        if (unit > 0) return std::max(1, int(std::lround(sim_.frame_rate_hz / unit)));
+    }
+    return sim::kSnapshotsPerPath;
 }
 
 SessionOutcome TeachingSession::run(const SessionHooks& hooks) { return runFeed(hooks, {}); }
