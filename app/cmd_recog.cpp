@@ -128,7 +128,8 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
     auto files = imagesIn(args.require("images"));
     std::string drawDir = args.get("draw", "");
     makeDrawFolder(drawDir);
-    Recognizer recognizer(database.objectFeatures(), settings.recog);
+    const IndexFile indexFile = indexFileBeside(args.require("db"), database.revision());
+    Recognizer recognizer(database.objectFeatures(), settings.recog, &indexFile);
     nlohmann::json images = nlohmann::json::array();
     for (const auto& f : files) {
         cv::Mat shown = readImage(f.string(), cv::IMREAD_COLOR);
@@ -141,6 +142,7 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
         printRecognition(f.filename().string() + ": ", r, scene, false);
     }
     writeJson({{"database", args.require("db")}, {"objects_in_database", recognizer.objectNames().size()},
+               {"index_source", recognizer.indexSource()},
                {"database_features", recognizer.featureCount()}, {"images", images}},
               args.require("json"));
     return 0;
@@ -172,11 +174,13 @@ int runRecognize(int argc, char** argv) {
         shown = l;
     }
     scene.imageSize = shown.size();
-    Recognizer recognizer(database.objectFeatures(), settings.recog);
+    const IndexFile indexFile = indexFileBeside(args.require("db"), database.revision());
+    Recognizer recognizer(database.objectFeatures(), settings.recog, &indexFile);
     Recognition r = recognizer.recognize(scene);
     nlohmann::json doc = recognitionJson(r, scene);
     doc["database"] = args.require("db");
     doc["objects_in_database"] = recognizer.objectNames().size();
+    doc["index_source"] = recognizer.indexSource();
     doc["database_features"] = recognizer.featureCount();
     writeJson(doc, args.require("json"));
     if (args.has("draw")) draw(args.require("draw"), shown.clone(), scene, r);

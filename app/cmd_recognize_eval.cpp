@@ -65,6 +65,7 @@ int runRecognizeEval(int argc, char** argv) {
 
     auto t0 = Clock::now();
     db::ObjectDatabase database(dbPath, db::ObjectDatabase::Access::ReadOnly);
+    const IndexFile indexFile = indexFileBeside(dbPath, database.revision());  // read before the features
     db::ObjectFeatureSet features = database.objectFeatures();
     const double load_ms = msSince(t0);
     std::vector<Case> cases;
@@ -90,7 +91,7 @@ int runRecognizeEval(int argc, char** argv) {
             throw Error(c.truth.path + ": not an image format OpenCV reads");
 
     auto t1 = Clock::now();
-    Recognizer recognizer(std::move(features), settings.recog);
+    Recognizer recognizer(std::move(features), settings.recog, &indexFile);
     const double index_ms = msSince(t1);
 
     EvalTotals totals;
@@ -137,7 +138,8 @@ int runRecognizeEval(int argc, char** argv) {
     const double images = double(std::max<size_t>(1, cases.size()));
     nlohmann::json doc = {
         {"database", dbPath}, {"objects_in_database", recognizer.objectNames().size()},
-        {"database_features", recognizer.featureCount()}, {"iou", minIoU}, {"images", totals.images},
+        {"database_features", recognizer.featureCount()}, {"index_source", recognizer.indexSource()}, {"iou", minIoU},
+        {"images", totals.images},
         {"known_instances", totals.knownInstances}, {"unknown_instances", totals.unknownInstances},
         {"detections", totals.detections}, {"correct", totals.correct}, {"false", totals.falseDetections},
         {"missed", totals.missed}, {"unknown_with_detection", totals.unknownCovered},
@@ -150,8 +152,8 @@ int runRecognizeEval(int argc, char** argv) {
                 totals.knownInstances, totals.detections, totals.correct, totals.falseDetections, totals.missed);
     std::printf("precision %.3f, recall %.3f; %d of %d objects not in the database got a detection\n", totals.precision(),
                 totals.recall(), totals.unknownCovered, totals.unknownInstances);
-    std::printf("load %.0f ms, index %.0f ms, per image: SIFT %.0f ms, matching %.0f ms, geometry %.0f ms\n", load_ms,
-                index_ms, siftSum / images, matchSum / images, geometrySum / images);
+    std::printf("load %.0f ms, index %.0f ms (%s), per image: SIFT %.0f ms, matching %.0f ms, geometry %.0f ms\n", load_ms,
+                index_ms, recognizer.indexSource().c_str(), siftSum / images, matchSum / images, geometrySum / images);
     return 0;
 }
 

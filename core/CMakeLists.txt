@@ -35,6 +35,7 @@ add_library(heft_core STATIC
   recog/rigid_ransac.cpp
   recog/verification.cpp
   recog/recognizer.cpp
+  recog/index_file.cpp
   recog/test_set.cpp
   recog/comparison.cpp
   label/grab_cut.cpp

@@ -54,7 +54,10 @@ namespace heft {
     X(int, ransac_iterations, 2000, atLeast(1), "count", "RANSAC iterations of the rigid 3D check")                       \
     X(int, kd_trees, 4, atLeast(1), "count", "FLANN randomised KD-trees over the database")                              \
     X(int, checks, 256, atLeast(1), "count", "FLANN leaves searched per query")                                         \
-    X(int, neighbours, 32, atLeast(2), "count", "Neighbours fetched to find the nearest of another object")
+    X(int, neighbours, 32, atLeast(2), "count", "Neighbours fetched to find the nearest of another object") \
+    X(bool, keep_index, true, noLimit(), "",                                                                           \
+      "Keep the KD-trees beside the database (DB.flann, DB.flann.json) and reuse them until the database or the " \
+      "index parameters change: building them is most of a large database's start-up")
 
 struct RecognitionParams {
     HEFT_RECOG_PARAMS(HEFT_PARAM_FIELD)

@@ -62,7 +62,7 @@ std::vector<double> reprojectionErrors(const cv::Mat& H, const std::vector<cv::P
 
 }  // namespace
 
-Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
+Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, const IndexFile* indexFile)
     : set_(std::move(features)), params_(params) {
     params_.validate();
     if (set_.descriptors.rows > 0 && set_.descriptors.cols != kSiftDescriptorSize)
@@ -80,6 +80,18 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
         indexed_ = set_.descriptors;
     if (indexed_.rows < kLinearBelow) {
         index_ = std::make_unique<cv::flann::Index>(indexed_, cv::flann::LinearIndexParams());
+        indexSource_ = "linear";
+        return;
+    }
+    if (!indexed_.isContinuous()) indexed_ = indexed_.clone();
+    const bool keep = indexFile && params_.keep_index;
+    IndexKey key;
+    if (keep) {
+        key = {indexFile->revision, indexed_.rows, indexed_.cols, checksumOf(indexed_), params_.kd_trees, kIndexSeed};
+        index_ = loadIndexFile(*indexFile, key, indexed_);
+    }
+    if (index_) {
+        indexSource_ = "loaded";
     } else {
         // The randomised KD-trees draw from OpenCV's thread-wide RNG, whose state depends on all
         // that ran before in the thread: the same database must give the same trees (and so the
@@ -89,6 +101,8 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params)
         cv::theRNG() = cv::RNG(kIndexSeed);
         index_ = std::make_unique<cv::flann::Index>(indexed_, cv::flann::KDTreeIndexParams(params_.kd_trees));
         cv::theRNG() = caller;
+        indexSource_ = "built";
+        if (keep) saveIndexFile(*index_, *indexFile, key);
     }
 }
 
@@ -474,7 +488,8 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
 const Recognizer& RecognizerCache::get(const db::ObjectDatabase& database) {
     int64_t revision = database.revision();
     if (!recognizer_ || path_ != database.path() || revision != revision_) {
-        recognizer_ = std::make_unique<Recognizer>(database.objectFeatures(), params_);
+        const IndexFile file = indexFileBeside(database.path(), revision);
+        recognizer_ = std::make_unique<Recognizer>(database.objectFeatures(), params_, &file);
         path_ = database.path(), revision_ = revision;
         ++builds_;
     }

@@ -9,6 +9,7 @@
 // 2004, 7.1): the database holds each object point many times (once per snapshot that saw it),
 // so the second nearest feature overall would usually be the same point again.
 #include "core/db/object_database.h"
+#include "core/recog/index_file.h"
 #include "core/recog/recognition_params.h"
 #include "core/recog/verification.h"
 
@@ -78,13 +79,18 @@ struct Recognition {
 class Recognizer {
 public:
     // Builds the FLANN index over every object feature once. Throws heft::Error on bad params.
-    Recognizer(db::ObjectFeatureSet features, RecognitionParams params);
+    // With an index file (index_file.h) and recog.keep_index, an index stored there for these
+    // features is loaded instead, and one built is stored there for the next run.
+    Recognizer(db::ObjectFeatureSet features, RecognitionParams params, const IndexFile* indexFile = nullptr);
     ~Recognizer();
     Recognition recognize(const SceneFeatures& scene) const;
     const std::vector<std::string>& objectNames() const { return set_.objectNames; }
     size_t featureCount() const { return size_t(set_.descriptors.rows); }
     const db::ObjectFeatureSet& features() const { return set_; }  // as indexed (after recog.object_frame)
     const std::vector<float>& physicalSizes_m() const { return sizes_m_; }  // per row of features(), 0: unknown
+    // How the index came to be: "built", "loaded" (from the index file), "linear" (small database:
+    // an exact search, nothing to keep) or "none" (fewer than two features).
+    const std::string& indexSource() const { return indexSource_; }
 
 private:
     void matchAll(const SceneFeatures& scene, std::vector<int>& nearest, Recognition& r) const;
@@ -106,6 +112,7 @@ private:
     int objectRows_ = 0;
     std::map<int64_t, std::vector<int>> rowsOfView_;  // learned view (after recog.object_frame) -> its rows
     std::vector<float> sizes_m_;                      // per object row: physical size, 0 unknown
+    std::string indexSource_ = "none";
 };
 
 // A recognizer for a database, rebuilt only when the database's revision changes.

@@ -1,0 +1,44 @@
+#pragma once
+// The recognizer's FLANN index kept beside its database (issue 17): building the KD-trees over a
+// large database costs seconds to minutes, searching it milliseconds, so a user who recognises
+// photo after photo builds it once. Two files: DB.flann (FLANN's own format) and DB.flann.json
+// (what it was built over: the database's revision, the indexed rows' checksum, the index's
+// parameters, and the checksum of DB.flann). An index is used only when every one of those agrees,
+// so an edited database, other parameters, or a truncated or altered file mean a rebuild, never a
+// wrong answer or a crash inside FLANN. Writes go to temporaries renamed into place.
+#include <opencv2/core/mat.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace cv::flann { class Index; }
+
+namespace heft {
+
+struct IndexFile {
+    std::string path;       // DB.flann
+    int64_t revision = -1;  // the database's revision when its features were read
+};
+
+// Beside the database at `databasePath` (`databasePath`.flann).
+IndexFile indexFileBeside(const std::string& databasePath, int64_t revision);
+
+// What an index was built over.
+struct IndexKey {
+    int64_t revision = -1;
+    int rows = 0, cols = 0;
+    uint64_t dataChecksum = 0;  // of the indexed descriptors
+    int trees = 0;
+    uint64_t seed = 0;
+};
+
+uint64_t checksumOf(const cv::Mat& continuousData);
+
+// The stored index when it was built over `key` and is intact; null otherwise (absent, stale,
+// altered): the caller builds it. Never throws for a bad file.
+std::unique_ptr<cv::flann::Index> loadIndexFile(const IndexFile& file, const IndexKey& key, const cv::Mat& data);
+// Best effort: false (and nothing left behind) when the folder cannot be written.
+bool saveIndexFile(cv::flann::Index& index, const IndexFile& file, const IndexKey& key);
+
+}  // namespace heft

@@ -1,0 +1,131 @@
+// The recognizer's index kept beside the database (issue 17): built once, loaded while the
+// database and the parameters are the same, rebuilt (never trusted) when anything differs.
+#include "core/recog/index_file.h"
+#include "core/recog/recognizer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unistd.h>
+
+using namespace heft;
+namespace fs = std::filesystem;
+
+namespace {
+
+// 6000 image-learned features of 3 objects (above the exact-search size, so KD-trees are built).
+db::ObjectFeatureSet features(unsigned seed = 1) {
+    db::ObjectFeatureSet set;
+    set.objectNames = {"a", "b", "c"};
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(0, 1);
+    const int n = 6000;
+    set.descriptors.create(n, 128, CV_32F);
+    for (int i = 0; i < n; ++i) {
+        float* d = set.descriptors.ptr<float>(i);
+        float norm = 0;
+        for (int k = 0; k < 128; ++k) {
+            d[k] = u(rng);
+            norm += d[k] * d[k];
+        }
+        for (int k = 0; k < 128; ++k) d[k] *= 512 / std::sqrt(norm);
+        set.objectOf.push_back(i % 3), set.snapshotOf.push_back(i % 3), set.pointOf.push_back(i);
+        set.keypoints.emplace_back(u(rng) * 640, u(rng) * 480);
+        set.sizes_px.push_back(4);
+        set.positions_m.push_back(Eigen::Vector3f::Constant(NAN));
+        set.imageSizeOf.emplace_back(640, 480);
+    }
+    return set;
+}
+
+// Some database rows, slightly changed, as a scene: the neighbours say whether two indexes agree.
+SceneFeatures sceneFrom(const db::ObjectFeatureSet& set) {
+    SceneFeatures scene;
+    scene.descriptors.create(300, 128, CV_32F);
+    std::mt19937 rng(9);
+    std::normal_distribution<float> noise(0, 3);
+    for (int i = 0; i < 300; ++i) {
+        set.descriptors.row(i * 17).copyTo(scene.descriptors.row(i));
+        for (int k = 0; k < 128; ++k) scene.descriptors.at<float>(i, k) += noise(rng);
+        scene.points.push_back(set.keypoints[size_t(i * 17)]);
+    }
+    scene.imageSize = {640, 480};
+    return scene;
+}
+
+struct IndexFileTest : ::testing::Test {
+    fs::path dir = fs::temp_directory_path() / ("heft_index_" + std::to_string(::getpid()) + "_" +
+                                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    void SetUp() override { fs::create_directories(dir); }
+    void TearDown() override { fs::remove_all(dir); }
+    IndexFile file(int64_t revision = 7) const { return indexFileBeside((dir / "objects.heftdb").string(), revision); }
+};
+
+}  // namespace
+
+TEST_F(IndexFileTest, BuiltOnceThenLoadedWithTheSameNeighbours) {
+    const IndexFile f = file();
+    Recognizer first(features(), RecognitionParams{}, &f);
+    EXPECT_EQ(first.indexSource(), "built");
+    EXPECT_TRUE(fs::exists(f.path));
+    EXPECT_TRUE(fs::exists(f.path + ".json"));
+    Recognizer second(features(), RecognitionParams{}, &f);
+    EXPECT_EQ(second.indexSource(), "loaded");
+    const SceneFeatures scene = sceneFrom(features());
+    Recognition a = first.recognize(scene), b = second.recognize(scene);
+    EXPECT_EQ(a.nearestRow, b.nearestRow);
+    EXPECT_EQ(a.matchedObject, b.matchedObject);
+    for (size_t i = 0; i < a.nearestRow.size(); ++i) EXPECT_EQ(a.nearestRow[i], int(i * 17)) << i;
+}
+
+TEST_F(IndexFileTest, AnotherRevisionOrOtherFeaturesOrOtherTreesAreRebuilt) {
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, nullptr).indexSource(), "built");  // no file: nothing kept
+    EXPECT_FALSE(fs::exists(file().path));
+    const IndexFile at7 = file(7), at8 = file(8);
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &at7).indexSource(), "built");
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &at8).indexSource(), "built") << "the database changed";
+    EXPECT_EQ(Recognizer(features(2), RecognitionParams{}, &at8).indexSource(), "built") << "other rows, same revision";
+    RecognitionParams trees;
+    trees.kd_trees = 2;
+    EXPECT_EQ(Recognizer(features(2), trees, &at8).indexSource(), "built") << "other index parameters";
+    EXPECT_EQ(Recognizer(features(2), trees, &at8).indexSource(), "loaded");
+}
+
+TEST_F(IndexFileTest, AnAlteredOrTruncatedIndexIsRebuiltNotTrusted) {
+    const IndexFile f = file();
+    Recognizer(features(), RecognitionParams{}, &f);
+    {
+        std::fstream io(f.path, std::ios::in | std::ios::out | std::ios::binary);
+        io.seekp(std::streamoff(fs::file_size(f.path) / 2));
+        io.put('\x5a');
+    }
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &f).indexSource(), "built");
+    fs::resize_file(f.path, fs::file_size(f.path) / 3);
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &f).indexSource(), "built");
+    std::ofstream(f.path + ".json") << "{ not json";
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &f).indexSource(), "built");
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &f).indexSource(), "loaded") << "the rebuilt one was stored";
+}
+
+TEST_F(IndexFileTest, KeepIndexOffOrAnUnwritableFolderStoresNothing) {
+    RecognitionParams off;
+    off.keep_index = false;
+    const IndexFile f = file();
+    EXPECT_EQ(Recognizer(features(), off, &f).indexSource(), "built");
+    EXPECT_FALSE(fs::exists(f.path));
+    const IndexFile nowhere = indexFileBeside((dir / "missing" / "objects.heftdb").string(), 1);
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &nowhere).indexSource(), "built");
+    EXPECT_FALSE(fs::exists(dir / "missing"));
+}
+
+TEST_F(IndexFileTest, ASmallDatabaseIsSearchedExactlyWithNothingToKeep) {
+    db::ObjectFeatureSet small = features();
+    small.descriptors = small.descriptors.rowRange(0, 100).clone();
+    small.objectOf.resize(100), small.snapshotOf.resize(100), small.pointOf.resize(100), small.keypoints.resize(100), small.sizes_px.resize(100);
+    small.positions_m.resize(100), small.imageSizeOf.resize(100);
+    const IndexFile f = file();
+    EXPECT_EQ(Recognizer(std::move(small), RecognitionParams{}, &f).indexSource(), "linear");
+    EXPECT_FALSE(fs::exists(f.path));
+}
