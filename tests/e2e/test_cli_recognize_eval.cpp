@@ -67,6 +67,9 @@ TEST(CliRecognizeEval, MuseumSubsetIsFoundWithoutFalseDetections) {
     }
     EXPECT_TRUE(j["timings_ms"].contains("index"));
     EXPECT_NE(r.out.find("precision"), std::string::npos);
+    // The first run built the KD-trees and kept them beside the database.
+    EXPECT_EQ(j["index_source"], "built");
+    EXPECT_TRUE(fs::exists(db + ".flann"));
 
     // The same photos one by one through `recognize --images`: the same paintings.
     auto batch = dir / "batch.json";
@@ -79,6 +82,21 @@ TEST(CliRecognizeEval, MuseumSubsetIsFoundWithoutFalseDetections) {
     size_t found = 0;
     for (const auto& im : bj["images"]) found += im["detections"].size();
     EXPECT_EQ(found, size_t(j["detections"].get<int>()));
+    EXPECT_EQ(bj["index_source"], "loaded") << "the database is unchanged: its index is reused";
+
+    // The same evaluation again loads the index and finds the same; a changed database rebuilds it.
+    auto again = dir / "again.json";
+    ASSERT_EQ(runHeft({"recognize-eval", "--db", db, "--images", (shared(kMuseum) / "queries").string(), "--truth",
+                       truth.string(), "--json", again.string()}).exitCode, 0);
+    auto aj = readJson(again);
+    EXPECT_EQ(aj["index_source"], "loaded");
+    EXPECT_EQ(aj["correct"], j["correct"]);
+    EXPECT_EQ(aj["false"], j["false"]);
+    ASSERT_EQ(runHeft({"learn-image", "--db", db, "--name", "extra", "--image",
+                       (shared(kMuseum) / "models" / "bbdd_00000.jpg").string()}).exitCode, 0);
+    ASSERT_EQ(runHeft({"recognize-eval", "--db", db, "--images", (shared(kMuseum) / "queries").string(), "--truth",
+                       truth.string(), "--json", again.string()}).exitCode, 0);
+    EXPECT_EQ(readJson(again)["index_source"], "built");
 }
 
 TEST(CliRecognizeEval, BadTruthFilesAreRefused) {
