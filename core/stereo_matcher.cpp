@@ -126,28 +126,26 @@ float blockMatchDisparity(const cv::Mat& L, const cv::Mat& R, cv::Point2f p, int
     meanL /= float(n);
     float varL = 0;
     for (auto& v : lz) v -= meanL, varL += v * v;
-    // Column sums of the right image over the patch rows, for the sliding mean and variance.
-    const int x0 = cx - d1 - halfWin, x1 = cx - d0 + halfWin;  // right columns touched
-    thread_local std::vector<float> colSum, colSq;
-    colSum.assign(size_t(x1 - x0 + 1), 0.f);
-    colSq.assign(size_t(x1 - x0 + 1), 0.f);
-    for (int y = 0; y < w; ++y) {
-        const uchar* row = R.ptr<uchar>(cy - halfWin + y);
-        for (int x = x0; x <= x1; ++x) colSum[size_t(x - x0)] += row[x], colSq[size_t(x - x0)] += float(row[x]) * row[x];
-    }
-    // The cross term for every disparity at once: for each patch pixel, one pass over the
-    // disparities, which the compiler vectorises. Each disparity's sum still adds the patch's
-    // products in row order, so the scores are the same as one disparity at a time.
-    // Indexed from the largest disparity (k = d1 - d), so both arrays run forwards.
-    const int nd = d1 - d0 + 1;
-    thread_local std::vector<float> crossOf, rowOf;
-    crossOf.assign(size_t(nd), 0.f);
-    rowOf.resize(size_t(nd + w - 1));
-    float* __restrict cross = crossOf.data();
-    float* __restrict rightRow = rowOf.data();  // the right row from column x0 = cx - halfWin - d1
+    // Every disparity at once, in loops the compiler vectorises: for each patch pixel one pass
+    // over the disparities. Each disparity's sums still add the same terms in the same order as
+    // one disparity at a time would (rows, then columns), so the scores are the same to the bit.
+    // Indexed from the largest disparity (k = d1 - d), so every array runs forwards: the right
+    // patch of disparity d1 - k starts k columns right of x0.
+    const int x0 = cx - d1 - halfWin;  // the first right column touched
+    const int nd = d1 - d0 + 1, span = nd + w - 1;
+    thread_local std::vector<float> buffers;
+    buffers.assign(size_t(4 * nd + 3 * span), 0.f);
+    float* __restrict cross = buffers.data();
+    float* __restrict sumOf = cross + nd;
+    float* __restrict sqOf = sumOf + nd;
+    float* __restrict nccOf = sqOf + nd;
+    float* __restrict colSum = nccOf + nd;  // per right column over the patch rows
+    float* __restrict colSq = colSum + span;
+    float* __restrict rightRow = colSq + span;
     for (int y = 0; y < w; ++y) {
         const uchar* row = R.ptr<uchar>(cy - halfWin + y) + x0;
-        for (int j = 0; j < nd + w - 1; ++j) rightRow[j] = float(row[j]);
+        for (int j = 0; j < span; ++j) rightRow[j] = float(row[j]);
+        for (int j = 0; j < span; ++j) colSum[j] += rightRow[j], colSq[j] += rightRow[j] * rightRow[j];
         const float* l = &lz[size_t(y * w)];
         for (int x = 0; x < w; ++x) {
             const float lx = l[x];
@@ -155,17 +153,21 @@ float blockMatchDisparity(const cv::Mat& L, const cv::Mat& R, cv::Point2f p, int
             for (int k = 0; k < nd; ++k) cross[k] += lx * at[k];
         }
     }
+    for (int j = 0; j < w; ++j)
+        for (int k = 0; k < nd; ++k) sumOf[k] += colSum[k + j], sqOf[k] += colSq[k + j];
+    const float nf = float(n);
+    for (int k = 0; k < nd; ++k) {
+        const float varR = sqOf[k] - sumOf[k] * sumOf[k] / nf;
+        sqOf[k] = varR;  // kept for the validity test below
+        nccOf[k] = cross[k] / std::sqrt(varL * std::max(varR, 0.f));
+    }
     float best = -2.f;
     int bestD = d0;
-    for (int d = d0; d <= d1; ++d) {
-        int left = cx - d - halfWin - x0;  // first column of the right patch, in colSum
-        float sum = 0, sq = 0;
-        for (int k = 0; k < w; ++k) sum += colSum[size_t(left + k)], sq += colSq[size_t(left + k)];
-        float varR = sq - sum * sum / float(n);
-        if (varR <= 1e-6f || varL <= 1e-6f) continue;
-        float ncc = cross[d1 - d] / std::sqrt(varL * varR);
-        if (ncc > best) best = ncc, bestD = d;
-    }
+    if (varL > 1e-6f)
+        for (int k = nd - 1; k >= 0; --k) {  // ascending disparity: the first of equal scores wins
+            if (sqOf[k] <= 1e-6f) continue;
+            if (nccOf[k] > best) best = nccOf[k], bestD = d1 - k;
+        }
     return best > -2.f ? float(bestD) : std::numeric_limits<float>::quiet_NaN();
 }
 
