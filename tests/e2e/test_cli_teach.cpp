@@ -179,8 +179,10 @@ TEST(CliTeach, ResumeAddsToAnInterruptedObject) {
 // pipeline (60 Hz here) has frames dropped, oldest first, and counted; the snapshots are still taken.
 TEST(CliTeach, ALiveSourceFasterThanThePipelineDropsAndCountsFrames) {
     auto db = copyOf(trainedArm(), "teach-live");
+    // Whole images (the paper's detection): no pipeline on two cores takes SIFT of two whole
+    // 640x480 images 60 times a second, so frames must be dropped.
     auto r = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "2", "--native-rate",
-                      "--set", "sim.frame_rate_hz=60"});
+                      "--set", "sim.frame_rate_hz=60", "--set", "region.mode=image"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(r.out, m, std::regex(R"((\d+) frames at 60.00 Hz \((\d+) processed, (\d+) dropped\), 2 snapshots)")))
