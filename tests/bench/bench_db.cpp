@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <random>
+#include <thread>
 
 using namespace heft;
 namespace fs = std::filesystem;
@@ -153,7 +154,11 @@ static void BM_Recognize(benchmark::State& state) {
     double matchMs = 0, geometryMs = 0;
     int64_t runs = 0;
     for (auto _ : state) {
-        Recognition r = recognizer.recognize(scene);
+        // On a thread of its own, as the window's engine runs it: on the benchmark's main thread
+        // OpenCV's parallel_for_ was seen to run its tasks one after the other.
+        Recognition r;
+        std::thread worker([&] { r = recognizer.recognize(scene); });
+        worker.join();
         matchMs += r.match_ms, geometryMs += r.geometry_ms, ++runs;
         benchmark::DoNotOptimize(r);
     }
