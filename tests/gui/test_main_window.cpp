@@ -12,6 +12,7 @@
 #include <QMenuBar>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QCheckBox>
 #include <QSettings>
 #include <QShortcut>
 #include <QTemporaryDir>
@@ -57,6 +58,16 @@ private slots:
         QCOMPARE(window.databaseEdit()->text(), db);
         QCOMPARE(QSettings().value("window/recentDatabases").toStringList().value(0), db);
         QCOMPARE(QSettings().value("window/database").toString(), db);
+
+        // The Teaching panel's camera-rate option (the rig in real time, frames dropped and
+        // counted) is remembered like the database.
+        auto* cameraRate = window.findChild<QCheckBox*>("cameraRate");
+        QVERIFY(cameraRate);
+        const bool was = cameraRate->isChecked();
+        cameraRate->setChecked(!was);
+        QCOMPARE(QSettings().value("window/cameraRate").toBool(), !was);
+        cameraRate->setChecked(was);
+        QCOMPARE(QSettings().value("window/cameraRate").toBool(), was);
 
         window.showOperatorGuide();
         auto* guide = window.findChild<QDialog*>("operatorGuide");
