@@ -5,6 +5,7 @@ add_library(heft_core STATIC
   ground_truth.cpp
   calibration.cpp
   sift_features.cpp
+  parallel_tasks.cpp
   stereo_matcher.cpp
   eval/scorer.cpp
   eval/track_drift.cpp

@@ -1,6 +1,6 @@
 #include "core/sift_features.h"
 
-#include "core/tsan_annotations.h"
+#include "core/parallel_tasks.h"
 
 #include "core/error.h"
 
@@ -83,26 +83,11 @@ void SiftExtractor::extractPair(const cv::Mat& left, const cv::Mat& right, Image
         timed(right, rightRegion, outRight, rightMs);
         return;
     }
-    // Through OpenCV's parallel framework, not two std::threads: Debian's OpenCV runs on TBB,
-    // whose shared arena would make two outside threads queue for its slots (measured 2x slower
-    // than left-then-right). As two tasks, the images and SIFT's own inner loops share the cores.
-    std::exception_ptr errors[2];
-    HEFT_TSAN_RELEASE(errors);
-    cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& r) {
-        HEFT_TSAN_ACQUIRE(errors);
-        for (int i = r.start; i < r.end; ++i) {
-            try {
-                if (i == 0) timed(left, leftRegion, outLeft, leftMs);
-                else timed(right, rightRegion, outRight, rightMs);
-            } catch (...) {
-                errors[i] = std::current_exception();
-            }
-        }
-        HEFT_TSAN_RELEASE(errors);
-    }, 2);
-    HEFT_TSAN_ACQUIRE(errors);  // the join: what the tasks wrote is the caller's now
-    for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
+    // Two tasks (core/parallel_tasks.h): the images and SIFT's own inner loops share the cores.
+    runTasks(2, [&](int i) {
+        if (i == 0) timed(left, leftRegion, outLeft, leftMs);
+        else timed(right, rightRegion, outRight, rightMs);
+    });
 }
 
 }  // namespace heft

@@ -5,7 +5,7 @@
 #include "core/recog/object_frame.h"
 #include "core/recog/rigid_ransac.h"
 #include "core/teach/descriptor.h"
-#include "core/tsan_annotations.h"
+#include "core/parallel_tasks.h"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/hal/hal.hpp>
@@ -18,7 +18,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <map>
 #include <numeric>
 #include <random>
@@ -41,7 +40,6 @@ namespace {
 
 // Fewer queries than this per block are not worth a task of their own.
 constexpr int kQueriesPerBlock = 64;
-constexpr int kMaxSearchBlocks = 16;
 
 double msSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -119,27 +117,12 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest,
     cv::Mat idx(n, k, CV_32S), dist(n, k, CV_32F);
     // Queries are independent and the index is only read: blocks of them on the cores, each
     // writing its own rows (the same neighbours as one call, in a fraction of the time).
-    const cv::Mat& queries = scene.descriptors;
     const int blocks = std::clamp(n / kQueriesPerBlock, 1, std::max(1, cv::getNumThreads()));
-    std::exception_ptr errors[kMaxSearchBlocks];
-    HEFT_TSAN_RELEASE(errors);
-    cv::parallel_for_(cv::Range(0, std::min(blocks, kMaxSearchBlocks)), [&](const cv::Range& range) {
-        HEFT_TSAN_ACQUIRE(errors);
-        const int parts = std::min(blocks, kMaxSearchBlocks);
-        for (int b = range.start; b < range.end; ++b) {
-            try {
-                const int r0 = n * b / parts, r1 = n * (b + 1) / parts;
-                cv::Mat idxPart = idx.rowRange(r0, r1), distPart = dist.rowRange(r0, r1);
-                index_->knnSearch(queries.rowRange(r0, r1), idxPart, distPart, k, cv::flann::SearchParams(params_.checks));
-            } catch (...) {
-                errors[b] = std::current_exception();
-            }
-        }
-        HEFT_TSAN_RELEASE(errors);
+    runTasks(blocks, [&](int b) {
+        const int r0 = n * b / blocks, r1 = n * (b + 1) / blocks;
+        cv::Mat idxPart = idx.rowRange(r0, r1), distPart = dist.rowRange(r0, r1);
+        index_->knnSearch(scene.descriptors.rowRange(r0, r1), idxPart, distPart, k, cv::flann::SearchParams(params_.checks));
     });
-    HEFT_TSAN_ACQUIRE(errors);
-    for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
     // Lowe's second nearest: of another object (his 7.1), or of another physical point (strict);
     // with one object only the latter exists.
     bool byPoint = params_.second_nearest == "point" || set_.objectNames.size() < 2;

@@ -9,7 +9,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <map>
 #include <optional>
 #include <mutex>
@@ -164,22 +163,18 @@ public:
         std::lock_guard lock(mutex_);
         if (score_ && truth) truthOf_.emplace(frame.index, *truth);
         if (keepFrames_) frameOf_.emplace(frame.index, frame);  // images are shared, not copied
-        waiting_.push_back(frame.index);
     }
 
     struct Recorded {
         std::optional<StereoFrame> frame;  // when kept
         size_t snapshots = 0;              // taken so far
-        int64_t processed = 0, dropped = 0;  // frames so far; dropped: queued, never processed
+        int64_t processed = 0;             // frames so far, this one included
     };
 
     // Engine thread: one result, with the frame it belongs to and the counts so far.
     Recorded record(const FrameResult& r) {
         std::lock_guard lock(mutex_);
         ++processed_;
-        // Results come in frame order: a queued frame older than this one was dropped unprocessed.
-        while (!waiting_.empty() && waiting_.front() < r.frame) waiting_.pop_front(), ++dropped_;
-        if (!waiting_.empty() && waiting_.front() == r.frame) waiting_.pop_front();
         sum_.sift_ms += r.timings.sift_ms, sum_.match_ms += r.timings.match_ms, sum_.track_ms += r.timings.track_ms;
         sum_.snapshot_ms += r.timings.snapshot_ms, sum_.total_ms += r.timings.total_ms;
         if (r.snapshot && (maxSnapshots_ == 0 || taken_ < size_t(maxSnapshots_))) {
@@ -206,7 +201,7 @@ public:
         std::optional<StereoFrame> frame;
         if (auto it = frameOf_.find(r.frame); it != frameOf_.end()) frame = std::move(it->second);
         frameOf_.erase(frameOf_.begin(), frameOf_.upper_bound(r.frame));
-        return {std::move(frame), taken_, processed_, dropped_};
+        return {std::move(frame), taken_, processed_};
     }
 
     size_t taken() const {
@@ -243,8 +238,7 @@ private:
     std::map<int64_t, GroundTruth> truthOf_;  // frames queued but not yet processed
     std::map<int64_t, StereoFrame> frameOf_;
     StageTimings sum_;
-    std::deque<int64_t> waiting_;  // indices of the frames queued and not yet processed
-    int64_t processed_ = 0, dropped_ = 0;
+    int64_t processed_ = 0;
     size_t taken_ = 0;
     std::string sinkError_;
 };
@@ -273,12 +267,13 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     if (src.surfaces()) out.surfaces = *src.surfaces();
     const bool scoreWithTruth = request_.scoreWithTruth && (rig_ || recording_->hasGroundTruth());
     FeedRecorder recorder(out, maxSnapshots, scoreWithTruth, bool(hooks.onFrame), store);
+    const EngineRunner* running = nullptr;  // set before the first frame is pushed: its drop count
     auto listener = [&](std::shared_ptr<const FrameResult> r) {
         auto rec = recorder.record(*r);
         if (hooks.progress) hooks.progress(progressLine(request_.progressLabel, *r, rec.snapshots));
         if (hooks.onFrame && rec.frame)
             hooks.onFrame(SessionFrame{*rec.frame, *r, rec.snapshots, planned, rig_.get(), motion.speed_mps,
-                                       rec.processed, rec.dropped});
+                                       rec.processed, running ? running->dropped() : 0});
     };
     const char* kept = store ? " (those stored stay stored; the session is marked incomplete)" : "";
     auto stopMessage = [&] {
@@ -292,6 +287,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     std::optional<double> firstFrame_s;
     {
         EngineRunner runner(engine, live ? kLiveQueuedFrames : kQueuedFrames, listener);
+        running = &runner;
         try {
             bool first = true;
             auto enough = [&] { return maxSnapshots > 0 && recorder.taken() >= size_t(maxSnapshots); };
