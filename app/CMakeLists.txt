@@ -16,6 +16,7 @@ add_executable(heft
   cmd_recognize_eval.cpp
   recognition_output.cpp
   cmd_fig8.cpp
+  cmd_aspects.cpp
   cmd_arm.cpp
   cmd_compare.cpp
   cmd_record.cpp

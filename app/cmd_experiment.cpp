@@ -4,6 +4,7 @@
 #include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
+#include "app/experiment_aspects.h"
 #include "app/experiment_fig8.h"
 #include "app/experiment_rgbd.h"
 #include "app/json_file.h"
@@ -117,14 +118,15 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
 int runExperiment(int argc, char** argv) {
     Args args = argsFor("experiment", argc, argv, 1, 1);
     if (args.positional().size() != 1)
-        throw Error("name one experiment: table1, table2, table3, fig8, rgbd or radial-shapes");
+        throw Error("name one experiment: table1, table2, table3, fig8, aspects, rgbd or radial-shapes");
     std::string table = args.positional()[0];
-    if (table != "table1" && table != "table2" && table != "table3" && table != "fig8" && table != "rgbd" &&
-        table != "radial-shapes")
-        throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8, rgbd, radial-shapes)");
+    if (table != "table1" && table != "table2" && table != "table3" && table != "fig8" && table != "aspects" &&
+        table != "rgbd" && table != "radial-shapes")
+        throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8, aspects, rgbd, radial-shapes)");
     hw::Settings settings;
     applySettings(settings, args);
     if (table == "fig8") return runFig8(args, settings);
+    if (table == "aspects") return runAspects(args, settings);
     if (table == "rgbd") return runRgbdExperiment(args, settings);
     if (table == "radial-shapes") return runRadialShapes(args, settings);
     int n = args.getInt("objects", 10);

@@ -26,6 +26,7 @@ void applySettings(hw::Settings& s, const Args& args) {
     if (args.has("textures")) assignments.push_back("sim.textures=" + args.get("textures", ""));
     if (args.has("scene")) assignments.push_back("sim.scene=" + args.get("scene", ""));
     if (args.has("mode")) assignments.push_back("stereo.mode=" + args.get("mode", ""));
+    if (args.has("motion")) assignments.push_back("sim.motion=" + args.get("motion", ""));
     for (const auto& a : args.assignments()) assignments.push_back(a);
     reg.setAssignments(assignments);
     s.validate();  // every group, before any work

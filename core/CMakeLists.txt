@@ -33,6 +33,7 @@ add_library(heft_core STATIC
   recog/feature_size.cpp
   recog/stereo_scene.cpp
   recog/object_frame.cpp
+  recog/object_model.cpp
   recog/rigid_ransac.cpp
   recog/verification.cpp
   recog/recognizer.cpp

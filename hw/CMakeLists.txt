@@ -1,6 +1,7 @@
 # heft_hw: where frames and arm states come from. Knows nothing of the GUI.
 add_library(heft_hw STATIC
   arm.cpp
+  motions.cpp
   arm_drivers/arm_state_history.cpp
   arm_drivers/driver_params.cpp
   arm_drivers/jsonl_arm_protocol.cpp

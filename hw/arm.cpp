@@ -1,5 +1,7 @@
 #include "hw/arm.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace heft::hw {
@@ -30,6 +32,39 @@ std::string checkMotion(const MotionCommand& c, const ArmLimits& limits) {
         if (!p.allFinite() || !limits.workspace_m.contains(p)) {
             std::snprintf(buf, sizeof buf, "waypoint %zu (%.3f, %.3f, %.3f) m lies outside the workspace", i, p.x(),
                           p.y(), p.z());
+            return buf;
+        }
+    }
+    return checkTurns(c, limits);
+}
+
+std::string checkTurns(const MotionCommand& c, const ArmLimits& limits) {
+    char buf[256];
+    if (c.orientations.empty()) return {};
+    if (c.orientations.size() != c.waypoints_m.size()) {
+        std::snprintf(buf, sizeof buf, "the motion has %zu orientations for %zu waypoints", c.orientations.size(),
+                      c.waypoints_m.size());
+        return buf;
+    }
+    constexpr double kDeg = 180.0 / M_PI;
+    for (size_t i = 0; i < c.orientations.size(); ++i) {
+        const Eigen::Quaterniond& q = c.orientations[i];
+        if (!q.coeffs().allFinite() || std::abs(q.norm() - 1.0) > 1e-6) {
+            std::snprintf(buf, sizeof buf, "orientation %zu is not a unit quaternion", i);
+            return buf;
+        }
+        double tilt = std::acos(std::clamp((q * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0)) * kDeg;
+        if (tilt > limits.maxTilt_deg + 1e-9) {
+            std::snprintf(buf, sizeof buf, "orientation %zu tilts the gripper %.1f deg from the vertical, beyond the arm's limit of %.1f deg",
+                          i, tilt, limits.maxTilt_deg);
+            return buf;
+        }
+        if (i == 0) continue;
+        double turn = c.orientations[i - 1].angularDistance(q) * kDeg;
+        double seconds = (c.waypoints_m[i] - c.waypoints_m[i - 1]).norm() / c.speed_mps;
+        if (turn > 1e-9 && (seconds <= 0 || turn / seconds > limits.maxTurnRate_degps + 1e-9)) {
+            std::snprintf(buf, sizeof buf, "segment %zu turns the gripper %.1f deg in %.2f s, faster than the arm's limit of %.1f deg/s",
+                          i, turn, seconds, limits.maxTurnRate_degps);
             return buf;
         }
     }

@@ -15,16 +15,26 @@ struct ArmLimits {
     Eigen::AlignedBox3d workspace_m;  // gripper positions allowed, world frame
     double maxSpeed_mps = 0.25;
     double maxAcceleration_mps2 = 1.0;
+    // Wrist limits of a motion that turns the gripper: how far its z axis may tilt from the
+    // vertical (the held object must not fall out) and how fast it may turn.
+    double maxTilt_deg = 75.0;
+    double maxTurnRate_degps = 45.0;
 };
 
 struct MotionCommand {
     std::vector<Eigen::Vector3d> waypoints_m;  // world frame; the gripper moves through them in order
     double speed_mps = 0.1;
     double acceleration_mps2 = 0.25;  // at the start and end of each segment
+    // The gripper's orientation at each waypoint (world frame), turned smoothly along each segment;
+    // empty: the orientation is held as it is (translation only, the paper's motions).
+    std::vector<Eigen::Quaterniond> orientations;
 };
 
 // Empty when the command is within the limits, otherwise a message naming the offending value.
 std::string checkMotion(const MotionCommand& command, const ArmLimits& limits);
+// The orientation part of checkMotion: one unit orientation per waypoint, none tilted beyond
+// limits.maxTilt_deg, no segment turning faster than limits.maxTurnRate_degps at the speed.
+std::string checkTurns(const MotionCommand& command, const ArmLimits& limits);
 
 // The square of the paper: side `side_m` in the vertical x-z plane through `centre`, starting at
 // the lower-left corner and returning to it.

@@ -34,6 +34,7 @@
 #include <QSettings>
 #include <QShortcut>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -394,6 +395,17 @@ QWidget* MainWindow::makeTeachingPanel() {
     cameraRate_->setChecked(QSettings().value("window/cameraRate", false).toBool());
     connect(cameraRate_, &QCheckBox::toggled, this, [](bool on) { QSettings().setValue("window/cameraRate", on); });
     form->addRow(QString(), cameraRate_);
+    // The simulated arm's motion: the paper's square learns one face; the turning motions turn the
+    // wrist so that every side faces the camera (one all-aspect model per object).
+    motion_ = new QComboBox(panel);
+    motion_->setObjectName("teachingMotion");
+    motion_->addItem(tr("Square (one face, the paper's)"), "square");
+    motion_->addItem(tr("Turn (the square, the wrist through a full turn)"), "turn");
+    motion_->addItem(tr("All aspects (turn, then tilt: top and bottom)"), "all-aspect");
+    motion_->setCurrentIndex(std::max(0, motion_->findData(QSettings().value("window/motion", "square").toString())));
+    connect(motion_, &QComboBox::currentIndexChanged, this,
+            [this] { QSettings().setValue("window/motion", motion_->currentData().toString()); });
+    form->addRow(tr("Motion"), motion_);
     layout->addLayout(form);
     trainButton_ = new QPushButton(tr("1. Train the arm (empty gripper)"), panel);
     connect(trainButton_, &QPushButton::clicked, this, &MainWindow::trainArm);
@@ -514,6 +526,7 @@ void MainWindow::startSession(bool armTraining, bool resume) {
     plan.database = database_->text();
     plan.maxSnapshots = snapshots_->value();
     plan.cameraRate = cameraRate_->isChecked();
+    plan.motion = motion_->currentData().toString();
     gripperPath_.clear();
     QDir().mkpath(QFileInfo(plan.database).absolutePath());
     progress_->setRange(0, plan.maxSnapshots > 0 ? plan.maxSnapshots : 18);

@@ -13,6 +13,7 @@
 
 class QAction;
 class QCheckBox;
+class QComboBox;
 class QDockWidget;
 class QLabel;
 class QLineEdit;
@@ -165,6 +166,7 @@ private:
     QLineEdit *database_ = nullptr, *object_ = nullptr;
     QSpinBox* snapshots_ = nullptr;
     QCheckBox* cameraRate_ = nullptr;
+    QComboBox* motion_ = nullptr;
     QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr, *resumeButton_ = nullptr;
     bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false, sizeDocksOnShow_ = false, emergencyStopped_ = false;
     QProgressBar* progress_ = nullptr;

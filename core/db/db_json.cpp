@@ -155,6 +155,11 @@ void writeJson(const DatabaseContents& c, const std::string& path) {
             for (size_t i = 0; i < snap.features.size(); ++i)
                 jn["features"].push_back(featureJson(snap.features[i], snap.descriptors.ptr<float>(int(i))));
             if (!snap.imageJpeg.empty()) jn["image_jpeg_base64"] = base64(snap.imageJpeg);
+            if (snap.cameraFromGripper) {
+                const Eigen::Vector3d t = snap.cameraFromGripper->translation();
+                const Eigen::Quaterniond q(snap.cameraFromGripper->linear());
+                jn["gripper_pose"] = {{"position_m", {t.x(), t.y(), t.z()}}, {"orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+            }
             js["snapshots"].push_back(std::move(jn));
         }
         j["sessions"].push_back(std::move(js));
@@ -186,6 +191,25 @@ void writeJson(const DatabaseContents& c, const std::string& path) {
     // Names and paths that are not UTF-8 (a recording from another system) become U+FFFD.
     writeFileAtomically(path, jsonText(j));
 }
+
+namespace {
+
+// A snapshot's "gripper_pose": {"position_m": [x, y, z], "orientation_wxyz": [w, x, y, z]}.
+Eigen::Isometry3d gripperPoseFromJson(const json& j) {
+    const json& p = listOf(j, "position_m", 3);
+    const json& q = listOf(j, "orientation_wxyz", 4);
+    for (const json* v : {&p, &q})
+        for (const auto& x : *v)
+            if (!x.is_number() || !std::isfinite(x.get<double>())) throw Error("\"gripper_pose\" must hold finite numbers");
+    Eigen::Quaterniond o(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(), q[3].get<double>());
+    if (std::abs(o.norm() - 1) > 1e-3) throw Error("\"gripper_pose\": orientation_wxyz is not a unit quaternion");
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = o.normalized().toRotationMatrix();
+    T.translation() = Eigen::Vector3d(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    return T;
+}
+
+}  // namespace
 
 DatabaseContents readJson(const std::string& path) {
     std::ifstream in(path);
@@ -230,6 +254,7 @@ DatabaseContents readJson(const std::string& path) {
                 for (size_t i = 0; i < fs.size(); ++i)
                     snap.features.push_back(featureFromJson(fs[i], snap.descriptors.ptr<float>(int(i))));
                 if (jn.contains("image_jpeg_base64")) snap.imageJpeg = unbase64(jn.at("image_jpeg_base64").get<std::string>());
+                if (jn.contains("gripper_pose")) snap.cameraFromGripper = gripperPoseFromJson(jn.at("gripper_pose"));
                 s.snapshots.push_back(std::move(snap));
             }
             c.sessions.push_back(std::move(s));

@@ -26,6 +26,16 @@ namespace heft::db {
 
 namespace {
 
+// A snapshot pose's seven columns from `first` on: x, y, z (m), then the unit quaternion w, x, y, z.
+template <class Row>
+Eigen::Isometry3d poseFrom(const Row& s, int first) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    Eigen::Quaterniond q(s.real(first + 3), s.real(first + 4), s.real(first + 5), s.real(first + 6));
+    T.linear() = q.normalized().toRotationMatrix();
+    T.translation() = Eigen::Vector3d(s.real(first), s.real(first + 1), s.real(first + 2));
+    return T;
+}
+
 enum FeatureFlag : int {
     kInWorkspace = 1,
     kArmMatch = 2,
@@ -293,6 +303,14 @@ int64_t ObjectDatabase::insertSnapshot(int64_t sessionId, const Snapshot& snap) 
     int64_t snapshotId = sqlite3_last_insert_rowid(db_);
     if (!snap.imageJpeg.empty())
         st_->insertImage.bind(1, snapshotId).bindBlob(2, snap.imageJpeg.data(), snap.imageJpeg.size()).run();
+    if (snap.cameraFromGripper) {
+        const Eigen::Vector3d t = snap.cameraFromGripper->translation();
+        const Eigen::Quaterniond q(snap.cameraFromGripper->linear());
+        if (!t.allFinite() || !q.coeffs().allFinite())
+            throw Error("snapshot " + std::to_string(snap.number) + ": its gripper pose is not finite");
+        st_->insertPose.bind(1, snapshotId).bind(2, t.x()).bind(3, t.y()).bind(4, t.z()).bind(5, q.w()).bind(6, q.x())
+            .bind(7, q.y()).bind(8, q.z()).run();
+    }
     auto f = st_->insertFeature.use();
     for (size_t i = 0; i < snap.features.size(); ++i) {
         const SnapshotFeature& sf = snap.features[i];
@@ -357,8 +375,10 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
     // Columns by name (the SELECT is in object_database_statements.h).
     const int cId = s.column("id"), cNumber = s.column("number"), cFrame = s.column("frame"), cTime = s.column("time_s");
     const int cWidth = s.column("image_width"), cHeight = s.column("image_height"), cJpeg = s.column("jpeg");
+    const int cPose = s.column("x_m");
     while (s.step()) {
         Snapshot snap;
+        if (!s.isNull(cPose)) snap.cameraFromGripper = poseFrom(s, cPose);
         snap.id = s.integer(cId), snap.number = int(s.integer(cNumber)), snap.frame = s.integer(cFrame);
         snap.time_s = s.real(cTime);
         snap.imageSize = cv::Size(int(s.integer(cWidth)), int(s.integer(cHeight)));
@@ -590,6 +610,9 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
     out.descriptors = cv::Mat(int(out.objectOf.size()), kSiftDescriptorSize, CV_32F);
     if (!values.empty()) std::memcpy(out.descriptors.data, values.data(), values.size() * sizeof(float));
     if (auto arm = armFeatures()) out.negatives = arm->descriptors;
+    auto p = st_->objectPoses.use();
+    while (p.step()) out.cameraFromGripperOf.emplace(p.integer(0), poseFrom(p, 1));
+    p.reset();
     return out;
 }
 

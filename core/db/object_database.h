@@ -72,6 +72,9 @@ struct ObjectFeatureSet {
     std::vector<Eigen::Vector3f> positions_m;  // left camera frame; NaN for image-learned features
     std::vector<cv::Size> imageSizeOf;     // per row: the snapshot's image size
     cv::Mat negatives;  // CV_32F x 128: features known to be no object's (the arm database), may be empty
+    // Snapshot id -> the gripper pose the arm reported then (left camera frame), where known: the
+    // recognizer places those snapshots in their object's own frame (recog.object_frame).
+    std::map<int64_t, Eigen::Isometry3d> cameraFromGripperOf;
 };
 
 class ObjectDatabase {

@@ -35,9 +35,14 @@ struct ObjectDatabase::Statements {
                             "path_frames, trajectory_arm_votes, trajectory_votes, descriptor, descriptor_len) "
                             "VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)"),
           insertImage(db, "INSERT INTO snapshot_images(snapshot_id, jpeg) VALUES(?, ?)"),
-          snapshotsOf(db, "SELECT s.id, s.number, s.frame, s.time_s, s.image_width, s.image_height, i.jpeg AS jpeg FROM "
-                          "snapshots s LEFT JOIN snapshot_images i ON i.snapshot_id = s.id WHERE s.session_id = ? "
-                          "ORDER BY s.number"),
+          insertPose(db, "INSERT INTO snapshot_poses(snapshot_id, x_m, y_m, z_m, qw, qx, qy, qz) VALUES(?,?,?,?,?,?,?,?)"),
+          snapshotsOf(db, "SELECT s.id, s.number, s.frame, s.time_s, s.image_width, s.image_height, i.jpeg AS jpeg, "
+                          "p.x_m, p.y_m, p.z_m, p.qw, p.qx, p.qy, p.qz FROM snapshots s LEFT JOIN snapshot_images i "
+                          "ON i.snapshot_id = s.id LEFT JOIN snapshot_poses p ON p.snapshot_id = s.id WHERE "
+                          "s.session_id = ? ORDER BY s.number"),
+          objectPoses(db, "SELECT p.snapshot_id, p.x_m, p.y_m, p.z_m, p.qw, p.qx, p.qy, p.qz FROM snapshot_poses p "
+                          "JOIN snapshots s ON p.snapshot_id = s.id JOIN sessions se ON s.session_id = se.id WHERE "
+                          "se.ended IS NOT NULL AND se.kind IN ('object_teaching', 'image', 'manual')"),
           snapshotImage(db, "SELECT jpeg FROM snapshot_images WHERE snapshot_id = ?"),
           snapshotSession(db, "SELECT session_id, number FROM snapshots WHERE id = ?"),
           deleteSnapshot(db, "DELETE FROM snapshots WHERE id = ?"),
@@ -76,7 +81,7 @@ struct ObjectDatabase::Statements {
     Statement begin, commit, rollback, getMeta, setMeta, bumpRevision;
     Statement objects, objectByName, insertObject, renameObject, deleteObject, taught;
     Statement insertSession, endSession, sessionById, deleteOtherSessions, sessions;
-    Statement insertSnapshot, insertFeature, insertImage, snapshotsOf, snapshotImage, snapshotSession;
+    Statement insertSnapshot, insertFeature, insertImage, insertPose, snapshotsOf, objectPoses, snapshotImage, snapshotSession;
     Statement deleteSnapshot, negateLater, shiftDown, featuresOf, updateLabel, objectFeatures;
     Statement insertTestImage, setLabels, testImages, testImageNames, testImageByName;
     Statement insertExperiment, experiments;

@@ -106,8 +106,21 @@ CREATE TABLE rgbd_views(
 CREATE INDEX rgbd_views_object ON rgbd_views(object_id);
 )sql";
 
+// Version 5: the gripper pose the arm reported at each snapshot, in the left camera frame
+// (X_camera = R(q) X_gripper + t): it places the snapshot's features in the held object's own
+// frame, so that the snapshots of a turning motion make one all-aspect model (issue 22).
+// Snapshots of earlier versions, and of sources without an arm pose, have none.
+constexpr std::string_view kV5 = R"sql(
+CREATE TABLE snapshot_poses(
+  snapshot_id INTEGER PRIMARY KEY REFERENCES snapshots(id) ON DELETE CASCADE,
+  x_m REAL NOT NULL, y_m REAL NOT NULL, z_m REAL NOT NULL,
+  qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL,
+  CHECK(abs(x_m) < 1e6 AND abs(y_m) < 1e6 AND abs(z_m) < 1e6),
+  CHECK(abs(qw * qw + qx * qx + qy * qy + qz * qz - 1) < 1e-3));
+)sql";
+
 const std::vector<std::string_view>& migrations() {
-    static const std::vector<std::string_view> all{kV1, kV2, kV3, kV4};
+    static const std::vector<std::string_view> all{kV1, kV2, kV3, kV4, kV5};
     return all;
 }
 

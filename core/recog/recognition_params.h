@@ -19,7 +19,7 @@ namespace heft {
     X(bool, arm_negatives, true, noLimit(), "",                                                                        \
       "The arm database's features compete as neighbours: a scene feature nearest the arm is no object's") \
     X(bool, object_frame, true, noLimit(), "",                                                                         \
-      "Rigid check: an object's snapshots in one frame (aligned by the trajectories they share), not one at a time") \
+      "Rigid check: an object's snapshots in one frame (the held object's, by the gripper pose each snapshot recorded, refined by the points they share; else aligned by the points they share), not one at a time") \
     X(bool, top_down, true, noLimit(), "",                                                                             \
       "Lowe's top-down matching: with a pose accepted, scene features that lie where one of the object's points " \
       "falls (recog.ransac_m, or recog.ransac_px for an image) and look like it (recog.top_down_distance) are the object's too") \

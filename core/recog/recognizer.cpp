@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/recog/feature_size.h"
 #include "core/recog/object_frame.h"
+#include "core/recog/object_model.h"
 #include "core/recog/rigid_ransac.h"
 #include "core/teach/descriptor.h"
 #include "core/parallel_tasks.h"
@@ -68,7 +69,14 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, 
                     " values; Heft uses " + std::to_string(kSiftDescriptorSize));
     sizes_m_ = physicalSizes(set_);
     if (set_.descriptors.rows < 2) return;
-    if (params_.object_frame) alignSnapshotsPerObject(set_, {params_.ransac_m / 2, 4, params_.ratio, params_.max_distance});
+    if (params_.object_frame) {
+        // Snapshots with the gripper's pose go into the held object's frame (one all-aspect model);
+        // the others are aligned to it, or to each other, by the points they share.
+        ObjectModelParams model;
+        model.tolerance_m = params_.ransac_m / 2, model.ratio = params_.ratio, model.max_distance = params_.max_distance;
+        placeInObjectFrame(set_, model);
+        alignSnapshotsPerObject(set_, {params_.ransac_m / 2, 4, params_.ratio, params_.max_distance});
+    }
     // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's).
     objectRows_ = set_.descriptors.rows;
     for (int r = 0; r < objectRows_; ++r) rowsOfView_[set_.snapshotOf[size_t(r)]].push_back(r);

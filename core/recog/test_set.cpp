@@ -159,6 +159,7 @@ db::ObjectFeatureSet featureSetOf(const std::vector<TaughtObject>& objects, int 
         for (size_t s = 0; s < n; ++s) {
             const Snapshot& snap = objects[o].snapshots[s];
             int64_t view = snap.id ? snap.id : int64_t(o) * 100000 + snap.number + 1;
+            if (snap.cameraFromGripper) set.cameraFromGripperOf.emplace(view, *snap.cameraFromGripper);
             for (size_t i = 0; i < snap.features.size(); ++i) {
                 const SnapshotFeature& f = snap.features[i];
                 if (f.label != FeatureLabel::Object) continue;

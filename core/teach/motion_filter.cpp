@@ -31,48 +31,83 @@ double meanNormalisedDistance(const std::vector<std::pair<Eigen::Vector3d, Eigen
     return sum / double(common.size());
 }
 
+// The same for a turning body: the offsets p - q compared with the last one turned by the
+// rotation R_k R_m^T of each frame (rotations[k], one per common frame).
+double meanRigidDistance(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& common,
+                         const std::vector<Eigen::Quaterniond>& rotations) {
+    const Eigen::Vector3d dm = common.back().first - common.back().second;
+    const Eigen::Quaterniond Rm = rotations.back().conjugate();
+    double sum = 0;
+    for (size_t k = 0; k < common.size(); ++k)
+        sum += ((common[k].first - common[k].second) - (rotations[k] * Rm) * dm).norm();
+    return sum / double(common.size());
+}
+
+struct GripperPose {
+    Eigen::Vector3d position;
+    Eigen::Quaterniond orientation;
+};
+
+// The reported gripper pose at time t, interpolated; nothing outside the samples.
+std::optional<GripperPose> gripperAt(const std::deque<GripperSample>& g, double t) {
+    if (g.empty() || t < g.front().time_s || t > g.back().time_s) return std::nullopt;
+    auto it = std::lower_bound(g.begin(), g.end(), t, [](const GripperSample& s, double v) { return s.time_s < v; });
+    if (it == g.begin()) return GripperPose{it->position_m, it->orientation};
+    auto prev = it - 1;
+    double span = it->time_s - prev->time_s;
+    double w = span > 0 ? (t - prev->time_s) / span : 0.0;
+    return GripperPose{prev->position_m + w * (it->position_m - prev->position_m), prev->orientation.slerp(w, it->orientation)};
+}
+
+// Whether the gripper turned while these samples were reported (the paper's motions never do).
+bool turned(const std::deque<GripperSample>& g) {
+    constexpr double kNoTurn_rad = 1e-6;
+    for (const auto& s : g)
+        if (s.orientation.angularDistance(g.front().orientation) > kNoTurn_rad) return true;
+    return false;
+}
+
 }  // namespace
 
 std::optional<double> normalisedPathDistance(const std::deque<PathPoint>& a, const std::deque<PathPoint>& b,
-                                             int minCommon) {
+                                             int minCommon, const std::deque<GripperSample>* turns) {
     // Both paths are in frame order: walk them together, collecting the common frames.
     thread_local std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> common;
-    common.clear();
+    thread_local std::vector<double> times;
+    common.clear(), times.clear();
     size_t i = 0, j = 0;
     while (i < a.size() && j < b.size()) {
         if (a[i].frame < b[j].frame) ++i;
         else if (b[j].frame < a[i].frame) ++j;
-        else common.emplace_back(a[i++].position_m.cast<double>(), b[j++].position_m.cast<double>());
+        else times.push_back(a[i].time_s), common.emplace_back(a[i++].position_m.cast<double>(), b[j++].position_m.cast<double>());
     }
     if (int(common.size()) < minCommon) return std::nullopt;
-    return meanNormalisedDistance(common);
+    if (!turns || !turned(*turns)) return meanNormalisedDistance(common);
+    thread_local std::vector<Eigen::Quaterniond> rotations;
+    rotations.clear();
+    for (double t : times) {
+        // Outside the reported span the nearest report stands in.
+        double at = std::clamp(t, turns->front().time_s, turns->back().time_s);
+        rotations.push_back(gripperAt(*turns, at)->orientation);
+    }
+    return meanRigidDistance(common, rotations);
 }
-
-namespace {
-
-// The reported gripper position at time t, linearly interpolated; nothing outside the samples.
-std::optional<Eigen::Vector3d> gripperAt(const std::deque<GripperSample>& g, double t) {
-    if (g.empty() || t < g.front().time_s || t > g.back().time_s) return std::nullopt;
-    auto it = std::lower_bound(g.begin(), g.end(), t, [](const GripperSample& s, double v) { return s.time_s < v; });
-    if (it == g.begin()) return it->position_m;
-    auto prev = it - 1;
-    double span = it->time_s - prev->time_s;
-    double w = span > 0 ? (t - prev->time_s) / span : 0.0;
-    return prev->position_m + w * (it->position_m - prev->position_m);
-}
-
-}  // namespace
 
 std::optional<double> kinematicPathDistance(const std::deque<PathPoint>& path, const std::deque<GripperSample>& gripper,
                                             int minCommon, double maxLag, double step) {
     std::optional<double> best;
+    const bool turning = turned(gripper);
     std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> common;
+    std::vector<Eigen::Quaterniond> rotations;
     for (double lag = 0; lag <= maxLag + 1e-9; lag += step) {
-        common.clear();
+        common.clear(), rotations.clear();
         for (const auto& p : path)
-            if (auto g = gripperAt(gripper, p.time_s + lag)) common.emplace_back(p.position_m.cast<double>(), *g);
+            if (auto g = gripperAt(gripper, p.time_s + lag)) {
+                common.emplace_back(p.position_m.cast<double>(), g->position);
+                rotations.push_back(g->orientation);
+            }
         if (int(common.size()) < minCommon) continue;
-        double d = meanNormalisedDistance(common);
+        double d = turning ? meanRigidDistance(common, rotations) : meanNormalisedDistance(common);
         if (!best || d < *best) best = d;
     }
     return best;
@@ -119,7 +154,7 @@ std::optional<double> MotionFilter::distanceToArm(const Trajectory& t, const std
     std::optional<double> best;
     for (const Trajectory* a : arm) {
         if (a->id == t.id) continue;
-        auto d = normalisedPathDistance(t.path, a->path, need);
+        auto d = normalisedPathDistance(t.path, a->path, need, &gripper);
         if (d && (!best || *d < *best)) best = d;
     }
     return best;

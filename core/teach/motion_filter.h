@@ -40,20 +40,27 @@ struct MotionParams {
     bool kinematics() const { return reference == "kinematics"; }
 };
 
-// Eq. 2-3: mean distance between two paths normalised to their last common frame, over their
-// common frames. Nothing when they share fewer than minCommon frames.
-std::optional<double> normalisedPathDistance(const std::deque<PathPoint>& a, const std::deque<PathPoint>& b,
-                                             int minCommon);
-
-// The gripper positions the arm reported, in the left camera frame, with their times.
+// The gripper poses the arm reported, in the left camera frame, with their times.
 struct GripperSample {
     double time_s;
     Eigen::Vector3d position_m;
+    Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
 };
+
+// Eq. 2-3: mean distance between two paths normalised to their last common frame, over their
+// common frames. Nothing when they share fewer than minCommon frames.
+// When the gripper turns (issue 22), two points of one rigid body no longer move by the same
+// displacement: with `turns` (the reported gripper poses), the offset of a from b at each common
+// frame k is compared with the offset at the last common frame m turned by the gripper's rotation
+// since, |(a_k - b_k) - R_k R_m^T (a_m - b_m)|; without a turn this is eq. 2 exactly, so a point
+// fixed on the turning gripper stays within the threshold and one that only translates does not.
+std::optional<double> normalisedPathDistance(const std::deque<PathPoint>& a, const std::deque<PathPoint>& b,
+                                             int minCommon, const std::deque<GripperSample>* turns = nullptr);
 
 // Eq. 3 against the reported gripper path, shifted by the latency (searched in [0, maxLag]) that
 // fits best: the reported pose at time t + lag is where the gripper was at t. Nothing when fewer
-// than minCommon trajectory points fall inside the reported span.
+// than minCommon trajectory points fall inside the reported span. The gripper's reported
+// rotation is taken into account as in normalisedPathDistance.
 std::optional<double> kinematicPathDistance(const std::deque<PathPoint>& path, const std::deque<GripperSample>& gripper,
                                             int minCommon, double maxLag_s, double lagStep_s);
 

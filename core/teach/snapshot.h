@@ -4,10 +4,12 @@
 // be read off (and evaluated with that stage on or off) without running the session again.
 #include "core/stereo_matcher.h"
 
+#include <Eigen/Geometry>
 #include <opencv2/core/mat.hpp>
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +47,10 @@ struct Snapshot {
     int64_t frame = 0;
     double time_s = 0;
     cv::Size imageSize;  // of the left image the features were found in
+    // The gripper's pose the arm reported at the snapshot's frame, in the left camera frame
+    // (X_camera = T X_gripper): places the snapshot's features in the held object's own frame
+    // (issue 22). Nothing when the arm reported no pose or the camera's pose is unknown.
+    std::optional<Eigen::Isometry3d> cameraFromGripper;
     std::vector<SnapshotFeature> features;
     cv::Mat descriptors;  // row i: descriptor of features[i], CV_32F x 128
     std::vector<unsigned char> imageJpeg;  // the left image at the snapshot (empty: not kept)

@@ -43,8 +43,14 @@ TeachingEngine::TeachingEngine(const TeachParams& params, SessionSetup setup)
 
 void TeachingEngine::rememberGripper(const StereoFrame& frame) {
     if (!frame.arm || !setup_.worldFromCamera) return;
-    Eigen::Vector3d p = setup_.worldFromCamera->inverse() * frame.arm->position_m;
-    gripper_.push_back({frame.arm->time_s, p});
+    const Eigen::Isometry3d cameraFromWorld = setup_.worldFromCamera->inverse();
+    Eigen::Vector3d p = cameraFromWorld * frame.arm->position_m;
+    Eigen::Quaterniond q(cameraFromWorld.linear() * frame.arm->orientation.toRotationMatrix());
+    gripper_.push_back({frame.arm->time_s, p, q.normalized()});
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = q.normalized().toRotationMatrix();
+    pose.translation() = p;
+    lastGripper_ = pose;
     // Keep what a path window plus the largest latency can reach.
     double keep_s = (params_.tracker.path_window + 2) / setup_.frameRate_hz + params_.motion.kinematics_max_lag_s;
     while (!gripper_.empty() && gripper_.back().time_s - gripper_.front().time_s > keep_s) gripper_.pop_front();
@@ -62,6 +68,7 @@ std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& fr
     r->time_s = frame.time_s;
     r->sessionFrame = sessionFrame_;
     if (sessionFrame_ == 0) snapshotter_.begin(frame.index);
+    lastGripper_.reset();
     rememberGripper(frame);
 
     r->regions = regionsFor(frame);
@@ -96,6 +103,7 @@ std::shared_ptr<Snapshot> TeachingEngine::takeSnapshot(int64_t frame, double tim
     s->frame = frame;
     s->time_s = time_s;
     s->imageSize = setup_.calibration.imageSize();
+    s->cameraFromGripper = lastGripper_;
     std::vector<int64_t> ids = snapshotter_.take(tracker_, frame);
     s->descriptors.create(int(ids.size()), kSiftDescriptorSize, CV_32F);
     for (size_t i = 0; i < ids.size(); ++i) {

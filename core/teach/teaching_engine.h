@@ -100,6 +100,7 @@ private:
     Snapshotter snapshotter_;
     MotionFilter motion_;
     std::deque<GripperSample> gripper_;  // camera frame
+    std::optional<Eigen::Isometry3d> lastGripper_;  // this frame's reported gripper pose, camera frame
     std::vector<std::shared_ptr<const Snapshot>> snapshots_;
     int64_t sessionFrame_ = 0;
 };

@@ -4,6 +4,10 @@
 #include "core/recog/test_set.h"
 #include "hw/sim/sim_session.h"
 
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace heft::hw::sim {
@@ -108,6 +112,51 @@ db::TestImage fig8TestScene(const hw::Settings& settings, const std::vector<Fig8
     db::TestImage img;
     img.name = objects[target].name + " scene " + std::to_string(k + 1);
     img.source = rig->description() + " at t = " + std::to_string(t) + " s";
+    img.left = frame.left, img.right = frame.right;
+    const auto& c = rig->calibration();
+    img.calibration = rectifiedCalibrationJson(c.fx(), c.fy(), c.cxLeft(), c.cy(), c.baseline_m());
+    img.labels = labelMask(*rig->groundTruth(), *rig->surfaces(), objectOf);
+    img.classes = labelClasses(objects);
+    img.labelledBy = "simulator ground truth";
+    return img;
+}
+
+db::TestImage aspectTestScene(const hw::Settings& settings, const std::vector<Fig8Object>& objects, size_t target,
+                              double yaw_deg, double pitch_deg, std::shared_ptr<const TextureSet> textures,
+                              Eigen::Isometry3d& cameraFromObject) {
+    const unsigned view = unsigned(std::lround(yaw_deg + 360)) * 1000u + unsigned(std::lround(pitch_deg + 90));
+    std::mt19937 rng(unsigned(settings.sim.seed) * 7919u + unsigned(target) * 131u + view);
+    SimParams p = fig8ObjectParams(settings, objects[target]);
+    p.motion = "square";
+    p.seed = int(settings.sim.seed * 1000 + int(target) * 7 + int(view % 997) + 29);
+    auto rig = makeSimRig(p, textures);
+    const double deg = M_PI / 180.0;
+    Eigen::Quaterniond turn(Eigen::AngleAxisd(pitch_deg * deg, Eigen::Vector3d::UnitX()) *
+                            Eigen::AngleAxisd(yaw_deg * deg, Eigen::Vector3d::UnitZ()));
+    const Eigen::Vector3d g = loadScene(p).pathCentre;
+    rig->arm().place(g, turn);
+    // Two unknown boxes beside it, one to each side, never in front of it.
+    std::uniform_real_distribution<double> u(0, 1);
+    std::vector<ClutterObject> clutter;
+    for (double s : {-1.0, 1.0})
+        clutter.push_back({-1, g + Eigen::Vector3d(s * (0.13 + 0.05 * u(rng)), 0.02 + 0.08 * u(rng), -0.05 + 0.1 * u(rng)),
+                           -40 + 80 * u(rng)});
+    rig->addClutter(clutter);
+    std::map<uint16_t, int> objectOf;
+    for (const auto& s : *rig->surfaces())
+        if (s.cls == SurfaceClass::HeldObject) objectOf[s.id] = int(target);
+    StereoFrame frame = rig->frameAt(0.0);
+    const auto& cam = rig->leftCamera();
+    Eigen::Isometry3d worldFromObject = Eigen::Isometry3d::Identity();
+    worldFromObject.linear() = rig->arm().trueOrientation().toRotationMatrix();
+    worldFromObject.translation() = rig->arm().truePosition();
+    cameraFromObject = heft::worldFromCamera(cam.R_cw, cam.t_cw).inverse() * worldFromObject;
+    db::TestImage img;
+    char name[96];
+    std::snprintf(name, sizeof name, "%s yaw %.0f pitch %.0f", objects[target].name.c_str(), yaw_deg, pitch_deg);
+    img.name = name;
+    img.source = rig->description() + ", the wrist at yaw " + std::to_string(yaw_deg) + " deg, pitch " +
+                 std::to_string(pitch_deg) + " deg";
     img.left = frame.left, img.right = frame.right;
     const auto& c = rig->calibration();
     img.calibration = rectifiedCalibrationJson(c.fx(), c.fy(), c.cxLeft(), c.cy(), c.baseline_m());

@@ -33,4 +33,13 @@ Snapshot fig8ManualSnapshot(const hw::Settings& settings, SimRig& rig, const Sna
 db::TestImage fig8TestScene(const hw::Settings& settings, const std::vector<Fig8Object>& objects, size_t target, int k,
                             double occlusion, bool nativeRate, std::shared_ptr<const TextureSet> textures);
 
+// The views of `heft experiment aspects` (issue 22): objects[target] held by the arm at the
+// path's centre, the wrist turned to `yaw_deg` about the vertical, then tilted by `pitch_deg`
+// about the camera's horizontal axis (> 0 shows the top), two unknown boxes beside it; labelled as
+// fig8's scenes. `cameraFromObject` gets the held object's true pose in the left camera frame
+// (its frame: the gripper's, as the all-aspect model's).
+db::TestImage aspectTestScene(const hw::Settings& settings, const std::vector<Fig8Object>& objects, size_t target,
+                              double yaw_deg, double pitch_deg, std::shared_ptr<const TextureSet> textures,
+                              Eigen::Isometry3d& cameraFromObject);
+
 }  // namespace heft::hw::sim

@@ -231,6 +231,15 @@ void addBox(std::vector<Facet>& out, const Eigen::Vector3d& c, const Eigen::Matr
     }
 }
 
+void turnFacets(std::vector<Facet>& facets, size_t from, const Eigen::Matrix3d& R, const Eigen::Vector3d& pivot) {
+    for (size_t i = from; i < facets.size(); ++i) {
+        Facet& f = facets[i];
+        f.origin = pivot + R * (f.origin - pivot);
+        f.u = R * f.u;
+        f.v = R * f.v;
+    }
+}
+
 void addCylinder(std::vector<Facet>& out, const Eigen::Vector3d& base, double r, double h, int segments,
                  TextureSlot side, TextureSlot cap, uint16_t sideSurface, uint16_t capSurface) {
     const double kTwoPi = 2 * M_PI;

@@ -81,6 +81,8 @@ void addSubdividedQuad(std::vector<Facet>& out, const Facet& quad, int nu, int n
 void addBox(std::vector<Facet>& out, const Eigen::Vector3d& centre, const Eigen::Matrix3d& axes,
             const Eigen::Vector3d& halfExtents, const std::vector<TextureSlot>& faceTextures,
             const std::vector<uint16_t>& faceSurfaces);
+// Turns facets [from, end) by R about `pivot` (a rigid part of the scene that moves as one).
+void turnFacets(std::vector<Facet>& facets, size_t from, const Eigen::Matrix3d& R, const Eigen::Vector3d& pivot);
 // A vertical-axis cylinder as `segments` strips wrapping one texture, plus two caps.
 void addCylinder(std::vector<Facet>& out, const Eigen::Vector3d& baseCentre, double radius, double height,
                  int segments, TextureSlot side, TextureSlot cap, uint16_t sideSurface, uint16_t capSurface);

@@ -18,6 +18,10 @@ namespace heft::hw::sim {
     X(std::string, object, "cube", oneOf("cube|can|none"), "", "Held object: cube (7 cm, an image per side), can (6.6 x 12 cm), none")   \
     X(int, object_index, 0, atLeast(0), "", "Which object of the set: chooses its images")                                  \
     X(double, arm_speed_mps, 0.1, above(0), "m/s", "Gripper speed along the path")                                         \
+    X(std::string, motion, "square", oneOf("square|turn|all-aspect"), "",                                                    \
+      "Teaching motion: square (the paper's, one aspect), turn (the square turning the wrist through a full turn), all-aspect (the turn, then a square tilting towards and away from the camera)") \
+    X(double, turn_step_deg, 45.0, inRange(1, 90), "deg", "turn, all-aspect: the wrist's turn per path segment (divides 90)")    \
+    X(double, tilt_deg, 70.0, inRange(0, 75), "deg", "all-aspect: tilt towards and away from the camera (the arm's limit: 75)")  \
     X(double, path_side_m, 0.0, atLeast(0), "m", "Side of the square path (0: the scene file's)")                             \
     X(bool, distractor, false, noLimit(), "", "An object of the same size circles in the middle of the workspace (Table 2)") \
     X(double, distractor_speed_mps, 0.1, atLeast(0), "m/s", "Speed of the distractor along its circle")                      \

@@ -1,6 +1,7 @@
 #include "hw/sim/sim_rig.h"
 
 #include "core/error.h"
+#include "hw/motions.h"
 #include "hw/resources.h"
 
 #include <Eigen/Geometry>
@@ -135,7 +136,8 @@ std::string SimRig::description() const {
 }
 
 MotionCommand SimRig::defaultMotion() const {
-    return squarePath(scene_.pathCentre, scene_.pathSide, params_.arm_speed_mps);
+    return teachingMotion(params_.motion, scene_.pathCentre, scene_.pathSide, params_.arm_speed_mps,
+                          {params_.turn_step_deg, params_.tilt_deg});
 }
 
 unsigned SimRig::sessionSeed() const {
@@ -295,6 +297,9 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
     // the fingers: the arm takes the same pose whatever it holds (as a real arm following a
     // path would), and a can hangs lower, its top where a cube's would be.
     const Eigen::Vector3d ref = arm_->truePosition();
+    // The gripper, the marker and the held object are built upright about `ref` and then turned
+    // with the wrist (the arm's chain ends at the turned palm).
+    const size_t heldFrom = out.size();
     bool can = params_.object == "can";
     double hx = can ? scene_.canRadius : scene_.cubeSize / 2;
     double hz = can ? scene_.canHeight / 2 : scene_.cubeSize / 2;
@@ -318,12 +323,20 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
         out.push_back(makeQuad(c, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), scene_.markerSize.x(),
                                scene_.markerSize.y(), markerTex_, markerSurf_));
     }
+    if (!objectTex_.empty()) addHeldObject(out, g, can, hz);
+    const Eigen::Matrix3d R = arm_->trueOrientation().toRotationMatrix();
+    const bool turned = !R.isIdentity(0.0);
+    if (turned) turnFacets(out, heldFrom, R, ref);
     // The arm: base pillar, then a two-link chain solved in the vertical plane through the
     // shoulder and the wrist (elbow up), then the wrist down to the palm.
     Eigen::Vector3d base = scene_.armBase;
     Eigen::Vector3d shoulder = base + Eigen::Vector3d(0, 0, scene_.shoulderHeight);
     Eigen::Vector3d palmTop = palm + Eigen::Vector3d(0, 0, P.z() / 2);
     Eigen::Vector3d wrist = palmTop + Eigen::Vector3d(0, 0, scene_.wristLength);
+    if (turned) {
+        palmTop = ref + R * (palmTop - ref);
+        wrist = palmTop + R * Eigen::Vector3d(0, 0, scene_.wristLength);
+    }
     Eigen::Vector3d sw = wrist - shoulder;
     double d = std::clamp(sw.norm(), 1e-6, scene_.upperLength + scene_.foreLength - 1e-6);
     Eigen::Vector3d dir = sw.normalized();
@@ -338,20 +351,25 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
     addLink(out, elbow, wrist, scene_.linkWidth * 0.85, 2);
     addLink(out, wrist, palmTop, scene_.linkWidth * 0.6, 3);
 
-    auto addObject = [&](const Eigen::Vector3d& c, const std::vector<TextureSlot>& tex, const std::vector<uint16_t>& surf) {
-        if (can) {
-            addCylinder(out, c - Eigen::Vector3d(0, 0, hz), scene_.canRadius, scene_.canHeight, 32, tex[0], tex[1],
-                        surf[0], surf[std::min<size_t>(1, surf.size() - 1)]);
-        } else {
-            addBox(out, c, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(scene_.cubeSize / 2), tex, surf);
-        }
-    };
-    if (!objectTex_.empty()) addObject(g, objectTex_, objectSurf_);
     if (params_.distractor) {
         double w = params_.distractor_speed_mps / scene_.distractorRadius;
         Eigen::Vector3d c = scene_.distractorCentre +
                             scene_.distractorRadius * Eigen::Vector3d(std::cos(w * t), 0, std::sin(w * t));
-        addObject(c, distractorTex_, {distractorSurf_});
+        addObjectShape(out, c, can, hz, distractorTex_, {distractorSurf_});
+    }
+}
+
+void SimRig::addHeldObject(std::vector<Facet>& out, const Eigen::Vector3d& centre, bool can, double hz) const {
+    addObjectShape(out, centre, can, hz, objectTex_, objectSurf_);
+}
+
+void SimRig::addObjectShape(std::vector<Facet>& out, const Eigen::Vector3d& c, bool can, double hz,
+                            const std::vector<TextureSlot>& tex, const std::vector<uint16_t>& surf) const {
+    if (can) {
+        addCylinder(out, c - Eigen::Vector3d(0, 0, hz), scene_.canRadius, scene_.canHeight, 32, tex[0], tex[1], surf[0],
+                    surf[std::min<size_t>(1, surf.size() - 1)]);
+    } else {
+        addBox(out, c, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(scene_.cubeSize / 2), tex, surf);
     }
 }
 
@@ -414,7 +432,9 @@ std::vector<std::vector<uint16_t>> SimRig::addClutter(const std::vector<ClutterO
             surf.push_back(addSurface(SurfaceClass::Distractor,
                                       "clutter cube " + std::to_string(c.objectIndex) + " face " + faceNames[f]));
         }
-        addBox(static_, c.centre_m, yawAxes(c.yaw_deg), Eigen::Vector3d::Constant(scene_.cubeSize / 2), tex, surf);
+        Eigen::Matrix3d axes = yawAxes(c.yaw_deg);
+        if (c.pitch_deg != 0) axes = Eigen::AngleAxisd(c.pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitX()) * axes;
+        addBox(static_, c.centre_m, axes, Eigen::Vector3d::Constant(scene_.cubeSize / 2), tex, surf);
         ids.push_back(std::move(surf));
     }
     return ids;

@@ -21,6 +21,7 @@ struct ClutterObject {
                                 // with images of the background's (never those of the set's objects)
     Eigen::Vector3d centre_m;   // world frame
     double yaw_deg = 0;         // about the vertical
+    double pitch_deg = 0;       // then about the world x axis (across the camera's view): > 0 shows the top
 };
 
 class SimRig : public StereoSource {
@@ -56,6 +57,9 @@ private:
     unsigned sessionSeed() const;
     void buildStatic();
     void buildDynamic(double t, std::vector<Facet>& out) const;
+    void addHeldObject(std::vector<Facet>& out, const Eigen::Vector3d& centre, bool can, double halfHeight) const;
+    void addObjectShape(std::vector<Facet>& out, const Eigen::Vector3d& centre, bool can, double halfHeight,
+                        const std::vector<TextureSlot>& tex, const std::vector<uint16_t>& surf) const;
     void addLink(std::vector<Facet>& out, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,
                  int linkIndex) const;
     cv::Mat finish(const cv::Mat& colour, std::mt19937& rng) const;

@@ -3,6 +3,7 @@
 // recordings are refused with the file named.
 #include "cli_runner.h"
 #include "core/db/object_database.h"
+#include "core/recog/object_model.h"
 
 #include <gtest/gtest.h>
 
@@ -90,6 +91,49 @@ TEST(CliRecord, SimulatedSessionReplaysExactly) {
     EXPECT_GT(object, 20u);
     expectSameSnapshots(liveSnaps, objectSnapshots(replay1, "cube"));
     expectSameSnapshots(objectSnapshots(replay1, "cube"), objectSnapshots(replay2, "cube"));
+}
+
+// Issue 22: a session whose wrist turns (the all-aspect motion's first square) replays to the same
+// snapshots, the same gripper poses and so the same object model.
+TEST(CliRecord, AnAllAspectSessionReplaysToTheSameModel) {
+    fs::path dir = scratch("record-all-aspect");
+    fs::path armRec = dir / "arm", cubeRec = dir / "cube";
+    const std::vector<std::string> motion{"--motion", "all-aspect"};
+    auto with = [&](std::vector<std::string> a) {
+        a.insert(a.end(), motion.begin(), motion.end());
+        return a;
+    };
+    auto r = runHeft({"record", "--source", "sim", "--arm-training", "--out", armRec.string(), "--frames", kFrames,
+                      "--set", "sim.motion=all-aspect"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = runHeft({"record", "--source", "sim", "--out", cubeRec.string(), "--frames", kFrames, "--set", "sim.motion=all-aspect"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    fs::path live = dir / "live.heftdb", replay = dir / "replay.heftdb";
+    ASSERT_EQ(runHeft(with({"train-arm", "--source", "sim", "--db", live.string(), "--snapshots", kSnapshots})).exitCode, 0);
+    ASSERT_EQ(runHeft({"train-arm", "--source", "recording:" + armRec.string(), "--db", replay.string(), "--snapshots", kSnapshots}).exitCode, 0);
+    r = runHeft(with({"teach", "--source", "sim", "--object", "cube", "--db", live.string(), "--snapshots", kSnapshots}));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = runHeft({"teach", "--source", "recording:" + cubeRec.string(), "--object", "cube", "--db", replay.string(),
+                 "--snapshots", kSnapshots});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto a = objectSnapshots(live, "cube"), b = objectSnapshots(replay, "cube");
+    ASSERT_EQ(a.size(), 4u);
+    expectSameSnapshots(a, b);
+    // The wrist turned between the first and the last snapshot, and both runs recorded it.
+    ASSERT_TRUE(a.front().cameraFromGripper && a.back().cameraFromGripper);
+    double turned = Eigen::AngleAxisd(a.front().cameraFromGripper->linear().transpose() * a.back().cameraFromGripper->linear()).angle();
+    EXPECT_GT(turned * 180 / M_PI, 20.0);
+    for (size_t s = 0; s < a.size(); ++s) {
+        ASSERT_TRUE(b[s].cameraFromGripper) << s;
+        EXPECT_LT((a[s].cameraFromGripper->matrix() - b[s].cameraFromGripper->matrix()).norm(), 1e-9) << s;
+    }
+    // The same model: every object feature at the same place in the object's frame.
+    ObjectDatabase da(live.string(), ObjectDatabase::Access::ReadOnly), db(replay.string(), ObjectDatabase::Access::ReadOnly);
+    auto ma = da.objectFeatures(), mb = db.objectFeatures();
+    heft::placeInObjectFrame(ma), heft::placeInObjectFrame(mb);
+    ASSERT_EQ(ma.positions_m.size(), mb.positions_m.size());
+    ASSERT_GT(ma.positions_m.size(), 20u);
+    for (size_t i = 0; i < ma.positions_m.size(); ++i) EXPECT_LT((ma.positions_m[i] - mb.positions_m[i]).norm(), 1e-6f) << i;
 }
 
 TEST(CliRecord, BrokenRecordingsAreRefused) {

@@ -131,3 +131,64 @@ TEST(MotionFilter, ALongTrajectoryIsComparedOverMoreThanItsLastFrames) {
     MotionFilter last3(lenient, std::nullopt, std::nullopt);
     EXPECT_NEAR(*last3.distanceToArm(t, {&arm}, {}), 0.0, 1e-6);
 }
+
+namespace {
+
+// A gripper at 1 m in front of the camera, moving along x at 2 cm per frame while it turns by
+// `turn_deg` per frame about the camera's y axis (its vertical in the image).
+struct TurningGripper {
+    double turn_deg = 4;
+    Eigen::Vector3d position(int f) const { return {0.02 * f, 0, 1}; }
+    Eigen::Quaterniond orientation(int f) const {
+        return Eigen::Quaterniond(Eigen::AngleAxisd(turn_deg * f * M_PI / 180, Eigen::Vector3d::UnitY()));
+    }
+    // A point fixed on it, `offset` from the gripper's origin in its own frame.
+    Eigen::Vector3f fixedPoint(int f, const Eigen::Vector3d& offset) const {
+        return (position(f) + orientation(f) * offset).cast<float>();
+    }
+    std::deque<GripperSample> samples(int frames) const {
+        std::deque<GripperSample> g;
+        for (int f = 0; f < frames; ++f) g.push_back({f / 10.0, position(f), orientation(f)});
+        return g;
+    }
+};
+
+}  // namespace
+
+TEST(MotionFilter, APointFixedOnATurningGripperIsKeptAndOneThatOnlyTranslatesIsNot) {
+    TurningGripper g;
+    const int frames = 8;
+    std::deque<GripperSample> reported = g.samples(frames);
+    std::deque<PathPoint> arm, onObject, translating;
+    const Eigen::Vector3d armOffset(0, -0.06, 0), objectOffset(0.05, 0.03, -0.04);
+    for (int f = 0; f < frames; ++f) {
+        arm.push_back({f, f / 10.0, g.fixedPoint(f, armOffset)});
+        onObject.push_back({f, f / 10.0, g.fixedPoint(f, objectOffset)});
+        // The same path as the object point's last position, moved only by the gripper's translation.
+        Eigen::Vector3d last = g.position(frames - 1) + g.orientation(frames - 1) * objectOffset;
+        translating.push_back({f, f / 10.0, (last + g.position(f) - g.position(frames - 1)).cast<float>()});
+    }
+    MotionFilter filter({}, std::nullopt, std::nullopt);
+    Trajectory a = trajectory(1, arm), t = trajectory(2, onObject), u = trajectory(3, translating);
+    // Against the arm's trajectories, with the gripper's reported rotation taken into account.
+    auto kept = filter.distanceToArm(t, {&a}, reported);
+    auto dropped = filter.distanceToArm(u, {&a}, reported);
+    ASSERT_TRUE(kept && dropped);
+    EXPECT_NEAR(*kept, 0.0, 1e-5);
+    EXPECT_LE(*kept, filter.threshold_m());
+    EXPECT_GT(*dropped, filter.threshold_m());
+    // Eq. 2 without the rotation would drop the point fixed on the gripper too.
+    EXPECT_GT(*normalisedPathDistance(onObject, arm, 3), filter.threshold_m());
+    // Against the reported gripper pose itself (motion.reference=kinematics).
+    EXPECT_NEAR(*kinematicPathDistance(onObject, reported, 3, 0.0, 0.01), 0.0, 1e-5);
+    EXPECT_GT(*kinematicPathDistance(translating, reported, 3, 0.0, 0.01), filter.threshold_m());
+}
+
+TEST(MotionFilter, WithoutATurnTheRigidComparisonIsEqTwo) {
+    TurningGripper still;
+    still.turn_deg = 0;
+    auto a = line(0, 10, {0, 0, 1}, {0.01f, 0, 0});
+    auto b = line(0, 10, {0.3f, 0.2f, 1.1f}, {0.012f, 0.001f, 0});
+    std::deque<GripperSample> reported = still.samples(10);
+    EXPECT_EQ(*normalisedPathDistance(a, b, 3, &reported), *normalisedPathDistance(a, b, 3));
+}

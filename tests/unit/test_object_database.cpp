@@ -275,7 +275,50 @@ TEST(ObjectDatabase, MigratesForwardFromEveryEarlierVersion) {
         ASSERT_EQ(objects.size(), 1u);
         EXPECT_EQ(objects[0].snapshots[0].features.size(), 1u);
         EXPECT_NO_THROW(db.addExperiment("after-migration", "{}", "{}"));
+        // An old snapshot has no gripper pose; one taught after the migration keeps its pose.
+        EXPECT_FALSE(objects[0].snapshots[0].cameraFromGripper) << "from version " << v;
+        EXPECT_TRUE(db.objectFeatures().cameraFromGripperOf.empty());
     }
+}
+
+TEST(ObjectDatabase, GripperPosesRoundTripThroughTheFileAndTheJsonExport) {
+    auto p = scratchDb("poses");
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear() = Eigen::AngleAxisd(1.2, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+    pose.translation() = Eigen::Vector3d(0.05, -0.1, 0.72);
+    auto samePose = [&](const Eigen::Isometry3d& T) { return (T.matrix() - pose.matrix()).norm() < 1e-12; };
+    {
+        ObjectDatabase db(p, ObjectDatabase::Access::ReadWrite);
+        int64_t s = db.beginSession(SessionKind::ObjectTeaching, "turned", "test", "{}");
+        Snapshot posed = makeSnapshot(0, 6, 11);
+        posed.cameraFromGripper = pose;
+        db.addSnapshot(s, posed);
+        db.addSnapshot(s, makeSnapshot(1, 6, 12));  // no pose (a source without an arm)
+        db.endSession(s, 10, 15, ObjectDatabase::OtherSessions::Replace);
+    }
+    ObjectDatabase db(p, ObjectDatabase::Access::ReadOnly);
+    auto objects = db.taughtObjects();
+    ASSERT_EQ(objects.size(), 1u);
+    ASSERT_TRUE(objects[0].snapshots[0].cameraFromGripper);
+    EXPECT_TRUE(samePose(*objects[0].snapshots[0].cameraFromGripper));
+    EXPECT_FALSE(objects[0].snapshots[1].cameraFromGripper);
+    ObjectFeatureSet set = db.objectFeatures();
+    ASSERT_EQ(set.cameraFromGripperOf.size(), 1u);
+    EXPECT_TRUE(samePose(set.cameraFromGripperOf.begin()->second));
+    // Exported and imported into a fresh database: the pose comes along.
+    auto json = scratchDb("poses-export").string() + ".json";
+    writeJson(db.contents(), json);
+    auto q = scratchDb("poses-import");
+    {
+        ObjectDatabase fresh(q, ObjectDatabase::Access::ReadWrite);
+        fresh.import(readJson(json));
+    }
+    ObjectDatabase imported(q, ObjectDatabase::Access::ReadOnly);
+    auto back = imported.taughtObjects();
+    ASSERT_EQ(back.size(), 1u);
+    ASSERT_TRUE(back[0].snapshots[0].cameraFromGripper);
+    EXPECT_TRUE((back[0].snapshots[0].cameraFromGripper->matrix() - pose.matrix()).norm() < 1e-9);
+    EXPECT_FALSE(back[0].snapshots[1].cameraFromGripper);
 }
 
 TEST(ObjectDatabase, CheckFindsBrokenInvariants) {

@@ -1,0 +1,184 @@
+// heft experiment aspects (issue 22): how much of each object Heft recognises from every side.
+// Every object (cubes: six faces, each its own image) is taught twice, with the paper's square and
+// with the all-aspect motion, each with an arm database trained on the same motion; then each is
+// recognised in cluttered views with the wrist turned to every yaw and tilted to every pitch,
+// scored by the simulator's labels (the detected fraction of the object's features, false
+// matches) and the pose against the simulator's truth.
+#include "app/experiment_aspects.h"
+
+#include "app/cli_session.h"
+#include "app/common.h"
+#include "app/json_file.h"
+#include "core/error.h"
+#include "core/recog/comparison.h"
+#include "core/recog/test_set.h"
+#include "hw/sim/fig8_scenes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace heft::app {
+
+namespace {
+
+std::vector<double> anglesFrom(const std::string& text, const char* option) {
+    std::vector<double> out;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        try {
+            size_t used = 0;
+            double v = std::stod(item, &used);
+            if (used != item.size() || !std::isfinite(v) || std::abs(v) > 360) throw std::invalid_argument(item);
+            out.push_back(v);
+        } catch (const std::exception&) {
+            throw Error(std::string("--") + option + ": '" + item + "' is not an angle in degrees (-360..360)");
+        }
+    }
+    if (out.empty()) throw Error(std::string("--") + option + " needs at least one angle");
+    return out;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    size_t n = v.size();
+    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+struct View {
+    size_t object;
+    double yaw, pitch;
+    TestFrame frame;
+    Eigen::Isometry3d cameraFromObject;
+};
+
+}  // namespace
+
+int runAspects(const Args& args, hw::Settings& settings) {
+    int n = args.getInt("objects", 3);
+    if (n < 1) throw Error("--objects must be at least 1");
+    double yawStep = args.getDouble("yaw-step", 30, 1, 360, "deg");
+    std::vector<double> pitches = anglesFrom(args.get("pitches", "-60,-30,0,30,60"), "pitches");
+    for (double p : pitches)
+        if (std::abs(p) > 75) throw Error("--pitches: " + std::to_string(p) + " deg is beyond the arm's tilt limit of 75 deg");
+    std::vector<std::string> motions;
+    {
+        std::stringstream in(args.get("motions", "square,all-aspect"));
+        for (std::string m; std::getline(in, m, ',');) {
+            if (m != "square" && m != "turn" && m != "all-aspect")
+                throw Error("--motions: unknown motion '" + m + "' (square, turn, all-aspect)");
+            motions.push_back(m);
+        }
+    }
+    std::string jsonPath = args.require("json");
+    installInterruptHandler();
+    auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
+    std::vector<hw::sim::Fig8Object> objects;
+    for (int i = 0; i < n; ++i) objects.push_back({"cube " + std::to_string(i), "cube", i});
+
+    std::vector<double> yaws;
+    for (double y = 0; y < 360 - 1e-9; y += yawStep) yaws.push_back(y);
+    const int steps = int(motions.size()) * (1 + n) + n * int(yaws.size() * pitches.size());
+    int step = 0;
+
+    // The views first: the same scenes score every motion's database.
+    std::vector<View> views;
+    for (size_t o = 0; o < objects.size(); ++o)
+        for (double pitch : pitches)
+            for (double yaw : yaws) {
+                if (interrupted()) throw Error("interrupted: aspects was cancelled");
+                View v{o, yaw, pitch, {}, Eigen::Isometry3d::Identity()};
+                db::TestImage img = hw::sim::aspectTestScene(settings, objects, o, yaw, pitch, textures, v.cameraFromObject);
+                v.frame = prepareTestFrame(img, settings.sift, settings.stereo);
+                views.push_back(std::move(v));
+                progressStep(++step, steps);
+                progress("aspects views: " + std::to_string(views.size()) + "/" +
+                         std::to_string(objects.size() * yaws.size() * pitches.size()));
+            }
+
+    nlohmann::json rows = nlohmann::json::array(), summary = nlohmann::json::array();
+    const std::string givenMotion = settings.sim.motion;
+    for (const std::string& motion : motions) {
+        hw::Settings& s = settings;
+        s.sim.motion = motion;  // the arm training and every object of this motion
+        hw::TeachingRequest armReq;
+        armReq.kind = SessionKind::ArmTraining;
+        armReq.textures = textures;
+        armReq.progressLabel = "aspects " + motion + " arm training";
+        hw::TeachingSession armSession(s, armReq);
+        progressStep(++step, steps);
+        hw::SessionOutcome armRun = runCliSession(armSession);
+        ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
+        auto arm = std::make_shared<const ArmDatabase>(armFeatures, s.arm);
+        std::vector<TaughtObject> taught;
+        for (size_t o = 0; o < objects.size(); ++o) {
+            hw::TeachingRequest req;
+            req.kind = SessionKind::ObjectTeaching;
+            req.sim = hw::sim::fig8ObjectParams(s, objects[o]);
+            req.arm = arm, req.textures = textures;
+            req.progressLabel = "aspects " + motion + " teach " + std::to_string(o + 1) + "/" + std::to_string(n);
+            hw::TeachingSession session(s, req);
+            progressStep(++step, steps);
+            taught.push_back({objects[o].name, runCliSession(session).snapshots});
+        }
+        if (s.refine.enabled && taught.size() > 1) refineAcrossObjects(taught, s.refine);
+        Recognizer recognizer(featureSetOf(taught, 0, armFeatures.descriptors), s.recog);
+        std::map<size_t, std::vector<double>> errorsMm, errorsDeg;
+        std::map<size_t, double> worstYaw;  // per object: the least detected fraction over the yaws at pitch 0
+        for (const View& v : views) {
+            TestSetScore score = scoreTestSet(recognizer, {v.frame});
+            Recognition r = recognizer.recognize(v.frame.scene);
+            nlohmann::json row = {{"motion", motion}, {"object", objects[v.object].name}, {"yaw_deg", v.yaw},
+                                  {"pitch_deg", v.pitch}, {"detected", score.detected.mean}, {"false", score.falseRate},
+                                  {"object_features", score.objectFeatures}, {"false_matches", score.falseMatches},
+                                  {"pose_error_mm", nullptr}, {"pose_error_deg", nullptr}};
+            for (const Detection& d : r.detections) {
+                if (d.object != objects[v.object].name || !d.pose) continue;
+                // The model's frame is the gripper's: the detection's pose is the object's.
+                Eigen::Isometry3d error = v.cameraFromObject.inverse() * *d.pose;
+                double mm = error.translation().norm() * 1000, deg = Eigen::AngleAxisd(error.linear()).angle() * 180 / M_PI;
+                row["pose_error_mm"] = mm, row["pose_error_deg"] = deg, row["inliers"] = d.inliers;
+                errorsMm[v.object].push_back(mm), errorsDeg[v.object].push_back(deg);
+                break;
+            }
+            if (v.pitch == 0) {
+                auto [it, added] = worstYaw.emplace(v.object, score.detected.mean);
+                if (!added) it->second = std::min(it->second, score.detected.mean);
+            }
+            rows.push_back(row);
+        }
+        TestSetScore all;
+        std::vector<TestFrame> frames;
+        for (const View& v : views) frames.push_back(v.frame);
+        all = scoreTestSet(recognizer, frames);
+        for (size_t o = 0; o < objects.size(); ++o) {
+            nlohmann::json line = {{"motion", motion}, {"object", objects[o].name},
+                                   {"snapshots", taught[o].snapshots.size()},
+                                   {"min_detected_over_yaw_at_pitch_0", worstYaw.count(o) ? nlohmann::json(worstYaw[o]) : nlohmann::json(nullptr)},
+                                   {"median_pose_error_mm", errorsMm[o].empty() ? nlohmann::json(nullptr) : nlohmann::json(median(errorsMm[o]))},
+                                   {"median_pose_error_deg", errorsDeg[o].empty() ? nlohmann::json(nullptr) : nlohmann::json(median(errorsDeg[o]))},
+                                   {"posed_views", errorsMm[o].size()}};
+            summary.push_back(line);
+            std::printf("  %-10s %-8s %3zu snapshots: least detected over yaw (pitch 0) %.3f, median pose error %.1f mm %.1f deg (%zu views with a pose)\n",
+                        motion.c_str(), objects[o].name.c_str(), taught[o].snapshots.size(),
+                        worstYaw.count(o) ? worstYaw[o] : NAN, median(errorsMm[o]), median(errorsDeg[o]), errorsMm[o].size());
+        }
+        std::printf("  %-10s all views: detected %.3f, false %.4f\n", motion.c_str(), all.detected.mean, all.falseRate);
+        summary.push_back({{"motion", motion}, {"object", "all"}, {"detected", all.detected.mean}, {"false", all.falseRate}});
+    }
+    progressDone();
+    settings.sim.motion = givenMotion;
+    nlohmann::json doc = {{"experiment", "aspects"}, {"objects", n}, {"yaw_step_deg", yawStep}, {"pitches_deg", pitches},
+                          {"seed", settings.sim.seed}, {"stereo_mode", settings.stereo.mode},
+                          {"textures", settings.sim.textures.empty() ? "procedural" : settings.sim.textures},
+                          {"rows", rows}, {"summary", summary},
+                          {"criteria", {{"min_detected_every_yaw", 0.6}, {"max_false", 0.01}, {"median_pose_error_mm", 10}, {"median_pose_error_deg", 5}}}};
+    writeJson(doc, jsonPath);
+    std::printf("aspects: %d objects x %zu views, motions %zu -> %s\n", n, yaws.size() * pitches.size(), motions.size(), jsonPath.c_str());
+    return 0;
+}
+
+}  // namespace heft::app

@@ -1,0 +1,146 @@
+#include "core/recog/object_model.h"
+
+#include "core/recog/rigid_ransac.h"
+
+#include <opencv2/core.hpp>
+
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+
+namespace heft {
+
+namespace {
+
+struct ModelPoint {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int sightings = 0;
+    Eigen::Vector3d mean() const { return sum / double(sightings); }
+};
+
+// One object's growing model: its points (by point id) and the descriptors of the rows in it.
+class Model {
+public:
+    Model(db::ObjectFeatureSet& set, const ObjectModelParams& params) : set_(set), params_(params) {}
+
+    // Each row's model point by descriptor: the nearest row of the model and the nearest of another
+    // point, Lowe's ratio between them; -1 where none passes.
+    std::vector<int64_t> descriptorMatches(const std::vector<size_t>& rows) const {
+        std::vector<int64_t> out(rows.size(), -1);
+        if (rows_.empty() || set_.descriptors.rows != int(set_.positions_m.size())) return out;
+        cv::Mat query(int(rows.size()), set_.descriptors.cols, CV_32F);
+        for (size_t k = 0; k < rows.size(); ++k) set_.descriptors.row(int(rows[k])).copyTo(query.row(int(k)));
+        cv::Mat dist;
+        cv::batchDistance(query, descriptors_, dist, CV_32F, cv::noArray(), cv::NORM_L2);
+        const double maxDistance = params_.max_distance > 0 ? params_.max_distance : 1e30;
+        for (size_t k = 0; k < rows.size(); ++k) {
+            const float* d = dist.ptr<float>(int(k));
+            double best = 1e30, second = 1e30;
+            int64_t point = -1;
+            for (size_t j = 0; j < rows_.size(); ++j) {
+                int64_t p = set_.pointOf[rows_[j]];
+                if (d[j] < best) {
+                    if (p != point) second = best;
+                    best = d[j], point = p;
+                } else if (d[j] < second && p != point) {
+                    second = d[j];
+                }
+            }
+            if (point >= 0 && best <= maxDistance && best < params_.ratio * second) out[k] = point;
+        }
+        return out;
+    }
+
+    bool has(int64_t point) const { return points_.count(point) > 0; }
+    Eigen::Vector3d position(int64_t point) const { return points_.at(point).mean(); }
+
+    void add(size_t row, int64_t point, const Eigen::Vector3d& position) {
+        auto& m = points_[point];
+        m.sum += position, ++m.sightings;
+        rows_.push_back(row);
+        descriptors_.push_back(set_.descriptors.row(int(row)));
+    }
+
+private:
+    db::ObjectFeatureSet& set_;
+    const ObjectModelParams& params_;
+    std::map<int64_t, ModelPoint> points_;
+    std::vector<size_t> rows_;
+    cv::Mat descriptors_;
+};
+
+double rotationDeg(const Eigen::Isometry3d& T) {
+    return Eigen::AngleAxisd(T.linear()).angle() * 180.0 / M_PI;
+}
+
+}  // namespace
+
+ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params) {
+    ObjectModelReport report;
+    const size_t rows = set.positions_m.size();
+    if (set.cameraFromGripperOf.empty() || rows != set.objectOf.size() || rows != set.snapshotOf.size() ||
+        rows != set.pointOf.size())
+        return report;
+    // object -> snapshot (in id order: the order they were taken) -> its rows with a 3D position
+    std::map<int, std::map<int64_t, std::vector<size_t>>> byObject;
+    for (size_t r = 0; r < rows; ++r)
+        if (set.positions_m[r].allFinite() && set.cameraFromGripperOf.count(set.snapshotOf[r]))
+            byObject[set.objectOf[r]][set.snapshotOf[r]].push_back(r);
+    constexpr int kIterations = 300;
+    std::mt19937 rng(2011u);
+    // Ids for the points a trajectory's features split into (it jumped to another point).
+    int64_t freshPoint = int64_t(1) << 62;
+    for (auto& [object, snapshots] : byObject) {
+        const int64_t view = snapshots.begin()->first;
+        Model model(set, params);
+        for (const auto& [snapshot, r] : snapshots) {
+            Eigen::Isometry3d T = set.cameraFromGripperOf.at(snapshot).inverse();
+            std::vector<Eigen::Vector3d> q(r.size());
+            for (size_t k = 0; k < r.size(); ++k) q[k] = T * set.positions_m[r[k]].cast<double>();
+            // Correspondences with the model: shared trajectories first, then descriptors.
+            std::vector<int64_t> byDescriptor = model.descriptorMatches(r);
+            std::vector<std::pair<size_t, int64_t>> pairs;  // (index into r, model point)
+            for (size_t k = 0; k < r.size(); ++k) {
+                if (model.has(set.pointOf[r[k]])) pairs.emplace_back(k, set.pointOf[r[k]]);
+                else if (byDescriptor[k] >= 0) pairs.emplace_back(k, byDescriptor[k]);
+            }
+            if (int(pairs.size()) >= params.min_shared) {
+                Eigen::Matrix3Xd p(3, long(pairs.size())), m(3, long(pairs.size()));
+                for (size_t k = 0; k < pairs.size(); ++k) {
+                    p.col(long(k)) = q[pairs[k].first];
+                    m.col(long(k)) = model.position(pairs[k].second);
+                }
+                RigidFit fit;
+                if (fitRigidRansac(p, m, params.tolerance_m, kIterations, rng, fit) &&
+                    int(fit.inliers.size()) >= params.min_shared && fit.transform.translation().norm() <= params.max_correction_m &&
+                    rotationDeg(fit.transform) <= params.max_correction_deg) {
+                    T = fit.transform * T;
+                    for (size_t k = 0; k < r.size(); ++k) q[k] = T * set.positions_m[r[k]].cast<double>();
+                    ++report.refined;
+                }
+            }
+            ++report.placed;
+            for (size_t k = 0; k < r.size(); ++k) {
+                const size_t row = r[k];
+                int64_t point = set.pointOf[row];
+                const double tooFar = 3 * params.tolerance_m;
+                if (model.has(point)) {
+                    // The same trajectory: one point, unless it now lies elsewhere (the tracker
+                    // followed a look-alike).
+                    if ((model.position(point) - q[k]).norm() > tooFar) point = freshPoint++;
+                } else if (byDescriptor[k] >= 0 && (model.position(byDescriptor[k]) - q[k]).norm() <= params.tolerance_m) {
+                    point = byDescriptor[k];  // seen again after the trajectory was lost (a turn)
+                    ++report.merged;
+                }
+                set.pointOf[row] = point;
+                set.positions_m[row] = q[k].cast<float>();
+                set.snapshotOf[row] = view;
+                model.add(row, point, q[k]);
+            }
+        }
+    }
+    return report;
+}
+
+}  // namespace heft

@@ -1,0 +1,37 @@
+#pragma once
+// The all-aspect object model (issue 22): one 3D model per object in the held object's own frame.
+// While teaching, the arm holds the object rigidly, so the gripper's reported pose at a snapshot
+// (Snapshot::cameraFromGripper) carries that snapshot's features into the gripper's frame,
+// whatever the wrist turned in between: faces seen minutes apart, sharing no trajectory, land in
+// one model. The reported pose is not exact (latency, noise, the object slipping in the grasp),
+// so each snapshot is then refined by a robust rigid fit (RANSAC) to the model its predecessors
+// built, where they share enough points, within a bounded correction. Features of one physical
+// point (the same trajectory, or a descriptor match at the same model position) share a point
+// id; features that look alike but lie apart stay two points.
+#include "core/db/object_database.h"
+
+namespace heft {
+
+// The recognizer fills the first four from recog.*, so each has one definition.
+struct ObjectModelParams {
+    double tolerance_m = 0.01;        // a point agrees with the model this closely (recog.ransac_m / 2)
+    int min_shared = 4;               // points a snapshot must share with the model to be refined
+    double ratio = 0.8;               // descriptor match: Lowe's ratio against another point (recog.ratio)
+    double max_distance = 0.0;        // descriptor match: SIFT units, 0 for none (recog.max_distance)
+    double max_correction_m = 0.02;   // the refinement moves a snapshot at most this far ...
+    double max_correction_deg = 10.0; // ... and turns it at most this much (grasp slip, pose error)
+};
+
+struct ObjectModelReport {
+    int placed = 0;   // snapshots placed in their object's frame by the gripper pose
+    int refined = 0;  // of them, corrected by the rigid fit
+    int merged = 0;   // features joined to a model point by descriptor and position
+};
+
+// Rewrites `set` in place: every 3D feature of a snapshot with a known gripper pose
+// (set.cameraFromGripperOf) gets its position in the gripper frame, its object's placed snapshots
+// become one view (snapshotOf = the object's first placed snapshot), and pointOf joins the
+// features of one physical point. Rows of other snapshots (no pose, image-learned) are untouched.
+ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params = {});
+
+}  // namespace heft

@@ -1,0 +1,131 @@
+// The all-aspect object model (core/recog/object_model.h): snapshots placed in the held object's
+// frame by the gripper pose, refined by a rigid fit, points merged by position and descriptor.
+#include "core/recog/object_model.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace heft;
+
+namespace {
+
+Eigen::Isometry3d pose(const Eigen::Vector3d& t, double angle_deg, const Eigen::Vector3d& axis) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(angle_deg * M_PI / 180, axis.normalized()).toRotationMatrix();
+    T.translation() = t;
+    return T;
+}
+
+cv::Mat randomDescriptor(std::mt19937& rng) {
+    cv::Mat d(1, 128, CV_32F);
+    std::uniform_real_distribution<float> u(0, 60);
+    for (int i = 0; i < 128; ++i) d.at<float>(i) = u(rng);
+    return d;
+}
+
+// Adds the object points `model` (gripper frame) seen from a gripper at `cameraFromGripper`.
+void addSnapshot(db::ObjectFeatureSet& set, int64_t snapshot, const Eigen::Isometry3d& cameraFromGripper,
+                 const std::vector<Eigen::Vector3d>& model, const std::vector<cv::Mat>& descriptors,
+                 const std::vector<int64_t>& trajectories) {
+    set.cameraFromGripperOf[snapshot] = cameraFromGripper;
+    for (size_t i = 0; i < model.size(); ++i) {
+        set.objectOf.push_back(0);
+        set.snapshotOf.push_back(snapshot);
+        set.pointOf.push_back(trajectories[i]);
+        set.keypoints.emplace_back(0.f, 0.f);
+        set.sizes_px.push_back(4.f);
+        set.positions_m.push_back((cameraFromGripper * model[i]).cast<float>());
+        set.imageSizeOf.emplace_back(640, 480);
+        set.descriptors.push_back(descriptors[i]);
+    }
+}
+
+struct Cube {
+    std::vector<Eigen::Vector3d> points;
+    std::vector<cv::Mat> descriptors;
+    explicit Cube(int n, unsigned seed = 3) {
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> u(-0.035, 0.035);
+        for (int i = 0; i < n; ++i) {
+            points.emplace_back(u(rng), u(rng), u(rng));
+            descriptors.push_back(randomDescriptor(rng));
+        }
+    }
+};
+
+}  // namespace
+
+TEST(ObjectModel, TheGripperPoseRecoversAKnownRotationBetweenSnapshots) {
+    // The same twelve points seen twice, the wrist turned by 90 degrees in between: no trajectory
+    // spans the turn (new ids), only the pose relates the two snapshots.
+    Cube cube(12);
+    db::ObjectFeatureSet set;
+    set.objectNames = {"cube"};
+    std::vector<int64_t> first, second;
+    for (int i = 0; i < 12; ++i) first.push_back(100 + i), second.push_back(200 + i);
+    Eigen::Isometry3d a = pose({0.1, 0.0, 0.7}, 0, Eigen::Vector3d::UnitY());
+    Eigen::Isometry3d b = pose({-0.1, 0.05, 0.75}, 90, Eigen::Vector3d::UnitY());
+    addSnapshot(set, 1, a, cube.points, cube.descriptors, first);
+    addSnapshot(set, 2, b, cube.points, cube.descriptors, second);
+    ObjectModelReport r = placeInObjectFrame(set);
+    EXPECT_EQ(r.placed, 2);
+    for (size_t i = 0; i < 24; ++i) {
+        EXPECT_LT((set.positions_m[i].cast<double>() - cube.points[i % 12]).norm(), 1e-6) << i;
+        EXPECT_EQ(set.snapshotOf[i], 1);  // one view
+    }
+    // Seen again by descriptor at the same place: one physical point each.
+    EXPECT_EQ(r.merged, 12);
+    for (size_t i = 0; i < 12; ++i) EXPECT_EQ(set.pointOf[i], set.pointOf[12 + i]);
+}
+
+TEST(ObjectModel, ARigidFitCorrectsASlippedGrasp) {
+    // The second snapshot's reported pose is 8 mm and 3 degrees off (the object slipped): the
+    // points it shares with the first (by trajectory) pull it back.
+    Cube cube(15);
+    db::ObjectFeatureSet set;
+    set.objectNames = {"cube"};
+    std::vector<int64_t> ids;
+    for (int i = 0; i < 15; ++i) ids.push_back(10 + i);
+    Eigen::Isometry3d a = pose({0.0, 0.0, 0.7}, 10, Eigen::Vector3d(1, 1, 0));
+    Eigen::Isometry3d truth = pose({0.05, 0.02, 0.72}, 25, Eigen::Vector3d(0, 1, 0.2));
+    Eigen::Isometry3d slip = pose({0.008, 0, 0}, 3, Eigen::Vector3d::UnitZ());
+    addSnapshot(set, 1, a, cube.points, cube.descriptors, ids);
+    addSnapshot(set, 2, truth, cube.points, cube.descriptors, ids);
+    set.cameraFromGripperOf[2] = truth * slip;  // what the arm reported
+    ObjectModelReport r = placeInObjectFrame(set);
+    EXPECT_EQ(r.refined, 1);
+    for (size_t i = 15; i < 30; ++i) EXPECT_LT((set.positions_m[i].cast<double>() - cube.points[i - 15]).norm(), 1e-4) << i;
+}
+
+TEST(ObjectModel, PointsThatLookAlikeButLieApartStayTwoPoints) {
+    // Two faces printed with the same pattern: the second snapshot's features match the first's by
+    // descriptor, but lie 7 cm away in the object's frame.
+    Cube cube(10);
+    std::vector<Eigen::Vector3d> otherFace;
+    for (const auto& p : cube.points) otherFace.push_back(p + Eigen::Vector3d(0, 0, 0.07));
+    db::ObjectFeatureSet set;
+    set.objectNames = {"cube"};
+    std::vector<int64_t> first, second;
+    for (int i = 0; i < 10; ++i) first.push_back(100 + i), second.push_back(200 + i);
+    addSnapshot(set, 1, pose({0, 0, 0.7}, 0, Eigen::Vector3d::UnitX()), cube.points, cube.descriptors, first);
+    addSnapshot(set, 2, pose({0, 0, 0.7}, 60, Eigen::Vector3d::UnitX()), otherFace, cube.descriptors, second);
+    ObjectModelReport r = placeInObjectFrame(set);
+    EXPECT_EQ(r.merged, 0);
+    EXPECT_EQ(r.refined, 0);  // the look-alikes disagree with the pose by far more than a slip
+    for (size_t i = 0; i < 10; ++i) {
+        EXPECT_NE(set.pointOf[i], set.pointOf[10 + i]);
+        EXPECT_LT((set.positions_m[10 + i].cast<double>() - otherFace[i]).norm(), 1e-6);
+    }
+}
+
+TEST(ObjectModel, SnapshotsWithoutAPoseAreLeftAlone) {
+    Cube cube(6);
+    db::ObjectFeatureSet set;
+    set.objectNames = {"cube"};
+    addSnapshot(set, 1, pose({0, 0, 0.7}, 30, Eigen::Vector3d::UnitY()), cube.points, cube.descriptors, {1, 2, 3, 4, 5, 6});
+    set.cameraFromGripperOf.clear();
+    const auto before = set.positions_m;
+    EXPECT_EQ(placeInObjectFrame(set).placed, 0);
+    for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(set.positions_m[i], before[i]);
+}
