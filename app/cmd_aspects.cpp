@@ -9,6 +9,7 @@
 #include "app/cli_session.h"
 #include "app/common.h"
 #include "app/json_file.h"
+#include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/recog/comparison.h"
 #include "core/recog/test_set.h"
@@ -17,6 +18,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <sstream>
 
 namespace heft::app {
@@ -73,7 +76,21 @@ int runAspects(const Args& args, hw::Settings& settings) {
             motions.push_back(m);
         }
     }
+    // Teaching runs at the camera's own rate (sim.frame_rate_hz, 15 Hz), not at the 4.5 Hz that
+    // gives the paper's 18 snapshots per square: a turning face changes 3.3 times less between
+    // frames, so its trajectories live long enough to be snapshotted (detected over all views:
+    // 0.72 against 0.38 at 4.5 Hz, one object). Both motions are taught at the same rate.
+    const bool nativeRate = true;
     std::string jsonPath = args.require("json");
+    // --out DIR: the labelled views as a test set (`heft compare --testset`, the window's comparison).
+    std::string outDir = args.get("out", "");
+    std::optional<db::ObjectDatabase> testSet;
+    if (!outDir.empty()) {
+        std::filesystem::create_directories(outDir);
+        auto path = std::filesystem::path(outDir) / "aspects-testset.heftdb";
+        if (std::filesystem::exists(path)) throw Error(path.string() + " exists: aspects writes a fresh test set");
+        testSet.emplace(path.string(), db::ObjectDatabase::Access::ReadWrite);
+    }
     installInterruptHandler();
     auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
     std::vector<hw::sim::Fig8Object> objects;
@@ -93,6 +110,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
                 View v{o, yaw, pitch, {}, Eigen::Isometry3d::Identity()};
                 db::TestImage img = hw::sim::aspectTestScene(settings, objects, o, yaw, pitch, textures, v.cameraFromObject);
                 v.frame = prepareTestFrame(img, settings.sift, settings.stereo);
+                if (testSet) testSet->addTestImage(img);
                 views.push_back(std::move(v));
                 progressStep(++step, steps);
                 progress("aspects views: " + std::to_string(views.size()) + "/" +
@@ -107,6 +125,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
         hw::TeachingRequest armReq;
         armReq.kind = SessionKind::ArmTraining;
         armReq.textures = textures;
+        armReq.nativeRate = nativeRate;
         armReq.progressLabel = "aspects " + motion + " arm training";
         hw::TeachingSession armSession(s, armReq);
         progressStep(++step, steps);
@@ -118,7 +137,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
             hw::TeachingRequest req;
             req.kind = SessionKind::ObjectTeaching;
             req.sim = hw::sim::fig8ObjectParams(s, objects[o]);
-            req.arm = arm, req.textures = textures;
+            req.arm = arm, req.textures = textures, req.nativeRate = nativeRate;
             req.progressLabel = "aspects " + motion + " teach " + std::to_string(o + 1) + "/" + std::to_string(n);
             hw::TeachingSession session(s, req);
             progressStep(++step, steps);
@@ -172,7 +191,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
     progressDone();
     settings.sim.motion = givenMotion;
     nlohmann::json doc = {{"experiment", "aspects"}, {"objects", n}, {"yaw_step_deg", yawStep}, {"pitches_deg", pitches},
-                          {"seed", settings.sim.seed}, {"stereo_mode", settings.stereo.mode},
+                          {"seed", settings.sim.seed}, {"stereo_mode", settings.stereo.mode}, {"native_rate", nativeRate},
                           {"textures", settings.sim.textures.empty() ? "procedural" : settings.sim.textures},
                           {"rows", rows}, {"summary", summary},
                           {"criteria", {{"min_detected_every_yaw", 0.6}, {"max_false", 0.01}, {"median_pose_error_mm", 10}, {"median_pose_error_deg", 5}}}};

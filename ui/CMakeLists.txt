@@ -21,6 +21,8 @@ add_library(heft_ui STATIC
   label_canvas.cpp
   labelling_panel.cpp
   compare_panel.cpp
+  aspects_plot.cpp
+  object_model_scene.cpp
   experiment_runner.cpp
   object_thumbnail.cpp
   live_frame.h

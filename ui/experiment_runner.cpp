@@ -72,6 +72,15 @@ QString ExperimentRunner::summarise(const QString& jsonFile) {
     if (!f.open(QIODevice::ReadOnly)) return tr("(no result file)");
     QJsonObject doc = QJsonDocument::fromJson(f.readAll()).object();
     QStringList lines;
+    if (doc.value("experiment").toString() == "aspects") {
+        for (const auto& r : doc.value("summary").toArray()) {
+            QJsonObject s = r.toObject();
+            if (s.value("object").toString() == "all")
+                lines << tr("  %1: detected %2 over every view, false %3").arg(s.value("motion").toString())
+                             .arg(s.value("detected").toDouble(), 0, 'f', 3).arg(s.value("false").toDouble(), 0, 'f', 4);
+        }
+        return lines.join('\n');
+    }
     for (const auto& r : doc.value("rows").toArray()) {
         QJsonObject row = r.toObject();
         lines << tr("  %1: true arm %2, true object %3, false arm %4, false object %5 (object precision %6)")

@@ -18,6 +18,8 @@ public:
     void start(const QString& program, const QString& name, const QStringList& args, const QString& jsonOut);
     void cancel();
     bool running() const { return process_.state() != QProcess::NotRunning; }
+    const QString& lastName() const { return name_; }      // of the experiment started last
+    const QString& lastResult() const { return jsonOut_; }  // its JSON result
     // One line per row of a table's result, or Figure 8's final figures.
     static QString summarise(const QString& jsonFile);
 

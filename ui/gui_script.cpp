@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
+#include "ui/aspects_plot.h"
 #include "ui/compare_panel.h"
 #include "ui/labelling_panel.h"
 #include "ui/rgbd_panel.h"
@@ -62,6 +63,8 @@ void GuiScript::screenshot(const QString& name) {
     if (window_.labellingPanel()->isVisible()) window_.labellingPanel()->grab().save(QDir(dir_).filePath(name + "-labelling.png"));
     if (window_.comparePanel()->isVisible()) window_.comparePanel()->grab().save(QDir(dir_).filePath(name + "-compare.png"));
     if (window_.rgbdPanel()->isVisible()) window_.rgbdPanel()->grab().save(QDir(dir_).filePath(name + "-rgbd.png"));
+    if (window_.aspectsPlot() && window_.aspectsPlot()->isVisible())
+        window_.aspectsPlot()->grab().save(QDir(dir_).filePath(name + "-aspects.png"));
 }
 
 void GuiScript::next() {
@@ -142,6 +145,9 @@ void GuiScript::next() {
         // labelling TESTSET: opens the test set in the labelling mode.
         window_.showLabelling();
         if (!window_.labellingPanel()->openTestSet(arg)) return fail(window_.labellingPanel()->message());
+    } else if (cmd == "aspects-plot") {
+        // aspects-plot FILE: the plot of an aspects result (heft experiment aspects --json FILE).
+        if (!window_.showAspectsPlot(arg)) return fail(arg + " is not an aspects result");
     } else if (cmd == "compare") {
         // compare A B TESTSET: the comparison mode on two databases and a test set; waits for it.
         QStringList w = arg.split(' ', Qt::SkipEmptyParts);

@@ -3,7 +3,7 @@
 // through the same slots the widgets call, and saves screenshots of each main view.
 //   database PATH | snapshots N | train-arm | teach NAME | refine | recognize on|off | preview SECONDS
 //   expect-recognized NAME SECONDS | review NAME | view both|left|right [ZOOM]
-//   experiment NAME OBJECTS [ARGS] | labelling TESTSET | compare A B TESTSET
+//   experiment NAME OBJECTS [ARGS] | aspects-plot RESULT.json | labelling TESTSET | compare A B TESTSET
 //   set NAME=VALUE | screenshot NAME | quit
 // Lines starting with '#' are comments. A failing session or command ends the run with exit 2.
 #include <QObject>

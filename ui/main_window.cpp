@@ -1,4 +1,5 @@
 #include "ui/main_window.h"
+#include "ui/object_model_scene.h"
 
 #include "ui/background.h"
 
@@ -465,8 +466,14 @@ QWidget* MainWindow::makeTeachingPanel() {
     review->setToolTip(tr("Each snapshot's features over its image: override labels, drop snapshots"));
     connect(review, &QPushButton::clicked, this, &MainWindow::reviewSelected);
     connect(objects_, &QListWidget::itemDoubleClicked, this, &MainWindow::reviewSelected);
+    // The object's all-aspect model in the 3D view, in its own frame (issue 22).
+    auto* model = new QPushButton(tr("3D model"), panel);
+    model->setObjectName("showObjectModel");
+    model->setToolTip(tr("The object's features in its own frame (the gripper's), coloured by snapshot"));
+    connect(model, &QPushButton::clicked, this, &MainWindow::showSelectedModel);
     actions->addWidget(resumeButton_);
     actions->addWidget(review);
+    actions->addWidget(model);
     actions->addWidget(rename);
     actions->addWidget(remove);
     layout->addLayout(actions);
@@ -749,6 +756,23 @@ void MainWindow::showComparison() {
     compare_->suggestInputs(database_->text(), labelling_->testSetPath());
     compareDock_->show(), compareDock_->raise();
     resizeDocks({compareDock_}, {width() / 2}, Qt::Horizontal);
+}
+
+bool MainWindow::showSelectedModel() {
+    auto* item = objects_->currentItem();
+    QString name = item ? item->data(Qt::UserRole).toString() : QString();
+    if (name.isEmpty()) return false;
+    try {
+        QString summary;
+        cloud_->setScene(objectModelScene(database_->text(), name, summary));
+        cloud_->resetView();
+        log(summary), showStatus(summary);
+        return true;
+    } catch (const std::exception& e) {
+        lastMessage_ = QString::fromStdString(e.what());
+        log(lastMessage_), showStatus(lastMessage_);
+        return false;
+    }
 }
 
 bool MainWindow::reviewSelected() {

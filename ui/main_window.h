@@ -38,6 +38,7 @@ class SettingsPanel;
 class SnapshotReview;
 class ExperimentRunner;
 class LabellingPanel;
+class AspectsPlot;
 class ComparePanel;
 struct LiveFrame;
 
@@ -58,6 +59,10 @@ public:
     SnapshotReview* snapshotReview() const { return review_; }
     LabellingPanel* labellingPanel() const { return labelling_; }
     ComparePanel* comparePanel() const { return compare_; }
+    // The plot of an aspects result (null until one was shown).
+    AspectsPlot* aspectsPlot() const { return aspectsPlot_; }
+    // Shows `heft experiment aspects`' JSON result as a plot; false when it is not one.
+    bool showAspectsPlot(const QString& jsonFile);
     // Shows and raises the labelling or comparison mode.
     void showLabelling();
     void showComparison();
@@ -91,6 +96,8 @@ public slots:
     // The selected object of the database list, renamed or deleted (after the operator confirms).
     bool renameSelected(const QString& to);
     bool deleteSelected();
+    // Shows the selected object's all-aspect model in the 3D view (its own frame).
+    bool showSelectedModel();
     // Opens the selected object's snapshots in the review panel.
     bool reviewSelected();
     // Teaches more snapshots into the selected incomplete object (heft teach --resume).
@@ -167,6 +174,7 @@ private:
     QSpinBox* snapshots_ = nullptr;
     QCheckBox* cameraRate_ = nullptr;
     QComboBox* motion_ = nullptr;
+    AspectsPlot* aspectsPlot_ = nullptr;
     QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr, *resumeButton_ = nullptr;
     bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false, sizeDocksOnShow_ = false, emergencyStopped_ = false;
     QProgressBar* progress_ = nullptr;

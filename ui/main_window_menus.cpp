@@ -3,6 +3,7 @@
 #include "ui/main_window.h"
 
 #include "hw/settings.h"
+#include "ui/aspects_plot.h"
 #include "ui/experiment_runner.h"
 #include "ui/image_convert.h"
 #include "ui/labelling_panel.h"
@@ -174,6 +175,25 @@ void MainWindow::buildExperimentsMenu() {
                 QString("experiments/%1-%2.json").arg(name, QDateTime::currentDateTime().toString("yyyyMMdd-hhmmss")));
             runExperiment(name, objects, out);
         });
+    // Issue 22: every object taught with the square and with the all-aspect motion, recognised
+    // from every side; the result is plotted.
+    expMenu->addSeparator();
+    expMenu->addAction(tr("Aspects: recognition from every side..."), this, [this] {
+        bool ok = true;
+        int objects = 2;
+        if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS"))
+            objects = QInputDialog::getInt(this, tr("Experiment aspects"),
+                                           tr("Cubes to teach with both motions, 1 to 10 (each takes a few minutes):"), 2, 1, 10, 1, &ok);
+        if (!ok) return;
+        QString out = QDir(userDataDir()).filePath(
+            QString("experiments/aspects-%1.json").arg(QDateTime::currentDateTime().toString("yyyyMMdd-hhmmss")));
+        runExperiment("aspects", objects, out);
+    });
+    expMenu->addAction(tr("Aspects plot of a result..."), this, [this] {
+        QString f = QFileDialog::getOpenFileName(this, tr("Aspects result"), QDir(userDataDir()).filePath("experiments"),
+                                                 tr("Experiment results (*.json)"));
+        if (!f.isEmpty() && !showAspectsPlot(f)) showStatus(tr("%1 is not an aspects result").arg(f));
+    });
     connect(experiments_, &ExperimentRunner::progress, this, [this](int value, int maximum, const QString& line) {
         if (maximum > 0) progress_->setRange(0, maximum), progress_->setValue(value);
         progress_->setFormat(tr("step %v of %m"));
@@ -185,9 +205,22 @@ void MainWindow::buildExperimentsMenu() {
         counts_->setText(message);
         progress_->setRange(0, 1), progress_->setValue(ok ? 1 : 0);
         progress_->setFormat(ok ? tr("done") : tr("not done"));
+        if (ok && experiments_->lastName() == "aspects") showAspectsPlot(experiments_->lastResult());
         setBusy(false);
         emit sessionEnded(ok);
     });
+}
+
+bool MainWindow::showAspectsPlot(const QString& jsonFile) {
+    if (!aspectsPlot_) {
+        aspectsPlot_ = new AspectsPlot(this);
+        aspectsPlot_->setWindowFlag(Qt::Window);
+        aspectsPlot_->setWindowTitle(tr("Heft: recognition from every side"));
+        aspectsPlot_->resize(900, 600);
+    }
+    bool ok = aspectsPlot_->load(jsonFile);
+    aspectsPlot_->show(), aspectsPlot_->raise();
+    return ok;
 }
 
 }  // namespace heft::ui

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 using namespace heft::test;
 
 namespace {
@@ -70,4 +72,44 @@ TEST(CliExperiment, BadArgumentsAreRefused) {
     EXPECT_NE(r.err.find("at least 2"), std::string::npos);
     auto none = runHeft({"experiment", "--json", (scratch("unused") / "x.json").string()});
     EXPECT_EQ(none.exitCode, 2);
+}
+
+// Issue 22, small: one cube taught with the square and with the all-aspect motion (the arm at its
+// top speed, so that the sessions are short), seen from the front and from the back.
+TEST(CliExperiment, AspectsTheAllAspectModelIsRecognisedFromBehind) {
+    HEFT_SKIP_WITHOUT("textures");
+    auto out = scratch("exp-aspects") / "out.json";
+    auto r = runHeft({"experiment", "aspects", "--objects", "1", "--yaw-step", "180", "--pitches", "0", "--mode", "improved",
+                      "--textures", shared("textures").string(), "--set", "sim.arm_speed_mps=0.25", "--json", out.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto j = readJson(out);
+    ASSERT_EQ(j["rows"].size(), 4u);  // 2 motions x 2 yaws
+    std::map<std::pair<std::string, double>, nlohmann::json> at;
+    for (const auto& row : j["rows"]) at[{row["motion"].get<std::string>(), row["yaw_deg"].get<double>()}] = row;
+    const auto& squareBack = at[{"square", 180.0}];
+    const auto& allFront = at[{"all-aspect", 0.0}];
+    const auto& allBack = at[{"all-aspect", 180.0}];
+    EXPECT_GT(allFront["detected"].get<double>(), 0.4) << allFront;
+    EXPECT_GT(allBack["detected"].get<double>(), squareBack["detected"].get<double>() + 0.3) << allBack << squareBack;
+    for (const auto& row : j["rows"]) EXPECT_LE(row["false"].get<double>(), 0.01) << row;
+    // The front view's pose against the simulator's truth (the model's frame is the gripper's).
+    ASSERT_FALSE(allFront["pose_error_mm"].is_null()) << allFront;
+    EXPECT_LT(allFront["pose_error_mm"].get<double>(), 20.0);
+    EXPECT_LT(allFront["pose_error_deg"].get<double>(), 15.0);
+}
+
+TEST(CliExperiment, AspectsRefusesBadAngles) {
+    auto out = (scratch("unused") / "a.json").string();
+    auto r = runHeft({"experiment", "aspects", "--pitches", "0,80", "--json", out});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("tilt limit"), std::string::npos) << r.err;
+    r = runHeft({"experiment", "aspects", "--pitches", "zero", "--json", out});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("'zero' is not an angle"), std::string::npos) << r.err;
+    r = runHeft({"experiment", "aspects", "--motions", "square,spin", "--json", out});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("unknown motion 'spin'"), std::string::npos) << r.err;
+    r = runHeft({"teach", "--object", "x", "--db", (scratch("unused") / "m.heftdb").string(), "--motion", "spin"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("sim.motion"), std::string::npos) << r.err;
 }

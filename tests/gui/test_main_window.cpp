@@ -1,6 +1,7 @@
 // The window runs the engine on its own thread and shows its frames, in 2D and 3D (under Xvfb).
 #include "hw/settings.h"
 #include "ui/live_engine.h"
+#include "ui/aspects_plot.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
 #include "ui/stereo_view.h"
@@ -13,6 +14,8 @@
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QCheckBox>
+#include <QFile>
+#include <QComboBox>
 #include <QSettings>
 #include <QShortcut>
 #include <QTemporaryDir>
@@ -68,6 +71,39 @@ private slots:
         QCOMPARE(QSettings().value("window/cameraRate").toBool(), !was);
         cameraRate->setChecked(was);
         QCOMPARE(QSettings().value("window/cameraRate").toBool(), was);
+
+        // The teaching motion (sim.motion for the window's sessions) is offered and remembered.
+        auto* motion = window.findChild<QComboBox*>("teachingMotion");
+        QVERIFY(motion);
+        QCOMPARE(motion->count(), 3);
+        motion->setCurrentIndex(motion->findData("all-aspect"));
+        QCOMPARE(QSettings().value("window/motion").toString(), QString("all-aspect"));
+        motion->setCurrentIndex(motion->findData("square"));
+        QCOMPARE(QSettings().value("window/motion").toString(), QString("square"));
+
+        // An aspects result is plotted: a series per motion and pitch set, and the 60% line.
+        {
+            QTemporaryDir dir;
+            QString result = dir.filePath("aspects.json");
+            QFile f(result);
+            QVERIFY(f.open(QIODevice::WriteOnly));
+            f.write(R"({"experiment": "aspects", "objects": 1, "rows": [
+                {"motion": "square", "object": "cube 0", "yaw_deg": 0, "pitch_deg": 0, "detected": 0.9},
+                {"motion": "square", "object": "cube 0", "yaw_deg": 90, "pitch_deg": 0, "detected": 0.0},
+                {"motion": "all-aspect", "object": "cube 0", "yaw_deg": 0, "pitch_deg": 0, "detected": 0.8},
+                {"motion": "all-aspect", "object": "cube 0", "yaw_deg": 90, "pitch_deg": 0, "detected": 0.7}],
+                "summary": [{"motion": "all-aspect", "object": "all", "detected": 0.75, "false": 0.001}]})");
+            f.close();
+            QVERIFY(window.showAspectsPlot(result));
+            QVERIFY(window.aspectsPlot() && window.aspectsPlot()->isVisible());
+            QCOMPARE(window.aspectsPlot()->seriesCount(), 5);  // two motions x (pitch 0, every pitch), the goal
+            QFile other(dir.filePath("table1.json"));
+            QVERIFY(other.open(QIODevice::WriteOnly));
+            other.write(R"({"rows": []})");
+            other.close();
+            QVERIFY(!window.showAspectsPlot(other.fileName()));
+            window.aspectsPlot()->close();
+        }
 
         window.showOperatorGuide();
         auto* guide = window.findChild<QDialog*>("operatorGuide");

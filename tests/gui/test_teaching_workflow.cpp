@@ -148,6 +148,13 @@ private slots:
         }
         QVERIFY(window.objectList()->item(1)->text().startsWith("mug: 2 snapshots"));
 
+        // The object's all-aspect model in the 3D view: every snapshot placed by the gripper pose.
+        window.objectList()->setCurrentRow(1);
+        QVERIFY2(window.showSelectedModel(), qPrintable(window.lastSessionMessage()));
+        QVERIFY(window.cloudView()->pointCount() > 10);
+        QVERIFY2(window.logView()->toPlainText().contains("snapshots placed in the object's frame by the gripper pose"),
+                 qPrintable(window.logView()->toPlainText()));
+
         // Refinement needs two objects: refused with a message, the database unchanged.
         window.refineObjects();
         QVERIFY(ended.wait(30000));

@@ -1,0 +1,56 @@
+#include "ui/object_model_scene.h"
+
+#include "core/db/object_database.h"
+#include "core/error.h"
+#include "core/recog/object_model.h"
+#include "core/recog/recognition_params.h"
+
+#include <QObject>
+
+#include <map>
+#include <set>
+
+namespace heft::ui {
+
+Scene3D objectModelScene(const QString& databasePath, const QString& object, QString& summary) {
+    db::ObjectDatabase database(databasePath.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+    db::ObjectFeatureSet set = database.objectFeatures();
+    const std::string name = object.toStdString();
+    int index = -1;
+    for (size_t i = 0; i < set.objectNames.size(); ++i)
+        if (set.objectNames[i] == name) index = int(i);
+    if (index < 0) throw Error(databasePath.toStdString() + " holds no taught object '" + name + "'");
+    // The snapshots in the order taken, before placement merges them into one view.
+    std::map<int64_t, int> order;
+    for (size_t r = 0; r < set.objectOf.size(); ++r)
+        if (set.objectOf[r] == index) order.emplace(set.snapshotOf[r], 0);
+    int k = 0;
+    for (auto& [id, n] : order) n = k++;
+    std::vector<int> snapshotOfRow(set.objectOf.size(), -1);
+    for (size_t r = 0; r < set.objectOf.size(); ++r)
+        if (set.objectOf[r] == index) snapshotOfRow[r] = order[set.snapshotOf[r]];
+    RecognitionParams recog;
+    ObjectModelParams params;
+    params.tolerance_m = recog.ransac_m / 2, params.ratio = recog.ratio, params.max_distance = recog.max_distance;
+    ObjectModelReport report = placeInObjectFrame(set, params);
+    Scene3D scene;
+    std::set<int64_t> points;
+    const int snapshots = std::max(1, int(order.size()));
+    for (size_t r = 0; r < set.objectOf.size(); ++r) {
+        if (set.objectOf[r] != index || !set.positions_m[r].allFinite()) continue;
+        const auto& p = set.positions_m[r];
+        QColor c = QColor::fromHsvF(0.8 * snapshotOfRow[r] / double(snapshots), 0.85, 0.95);
+        scene.points.push_back({QVector3D(p.x(), p.y(), p.z()), c});
+        points.insert(set.pointOf[r]);
+    }
+    // The gripper's origin, as a small box: where the model's frame is.
+    scene.boxes.push_back({QVector3D(-0.005f, -0.005f, -0.005f), QVector3D(0.005f, 0.005f, 0.005f), QColor(240, 240, 240)});
+    summary = QObject::tr("'%1': %2 features of %3 physical points from %4 snapshots; %5 snapshots placed in the object's "
+                          "frame by the gripper pose (%6 refined by the rigid fit, %7 features joined by descriptor)%8")
+                  .arg(object).arg(scene.points.size()).arg(points.size()).arg(order.size()).arg(report.placed)
+                  .arg(report.refined).arg(report.merged)
+                  .arg(report.placed == 0 ? QObject::tr(": without gripper poses the points stay in each snapshot's camera frame") : QString());
+    return scene;
+}
+
+}  // namespace heft::ui

@@ -1,0 +1,15 @@
+#pragma once
+// An object's all-aspect model (core/recog/object_model.h) for the 3D view: its features in the
+// held object's own frame (origin at the gripper, metres), coloured by the snapshot they came
+// from (hue from the first snapshot to the last: a turning motion's faces in turn).
+#include "ui/point_cloud_view.h"
+
+#include <QString>
+
+namespace heft::ui {
+
+// Throws heft::Error when the database cannot be read or holds no such object; `summary` says
+// how many points and snapshots the model has and how many were placed by the gripper pose.
+Scene3D objectModelScene(const QString& databasePath, const QString& object, QString& summary);
+
+}  // namespace heft::ui
