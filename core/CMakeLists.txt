@@ -34,6 +34,7 @@ add_library(heft_core STATIC
   recog/stereo_scene.cpp
   recog/object_frame.cpp
   recog/object_model.cpp
+  recog/pose_refine.cpp
   recog/rigid_ransac.cpp
   recog/verification.cpp
   recog/recognizer.cpp

@@ -52,6 +52,8 @@ namespace heft {
     X(double, ransac_m, 0.02, above(0), "m",                                                                          \
       "Rigid 3D check: distance of an inlier after the transform (3 sd of stereo depth at 0.7 m: 0.5 px of disparity is 4 mm)") \
     X(int, ransac_iterations, 2000, atLeast(1), "count", "RANSAC iterations of the rigid 3D check")                       \
+    X(double, pose_depth_noise, 6.0, atLeast(1), "factor",                                                              \
+      "Stereo pose: a point's noise along its viewing ray over that across it, for the pose's refit (depth / baseline: 0.7 m / 0.12 m; 1: plain least squares)") \
     X(int, kd_trees, 4, atLeast(1), "count", "FLANN randomised KD-trees over the database")                              \
     X(int, checks, 256, atLeast(1), "count", "FLANN leaves searched per query")                                         \
     X(int, neighbours, 32, atLeast(2), "count", "Neighbours fetched to find the nearest of another object") \

@@ -4,6 +4,7 @@
 #include "core/recog/feature_size.h"
 #include "core/recog/object_frame.h"
 #include "core/recog/object_model.h"
+#include "core/recog/pose_refine.h"
 #include "core/recog/rigid_ransac.h"
 #include "core/teach/descriptor.h"
 #include "core/parallel_tasks.h"
@@ -38,6 +39,19 @@ void RecognitionParams::validate() const {
 }
 
 namespace {
+
+// The pose of an accepted rigid check, refitted to the inliers within half the check's tolerance
+// (when three or more are): RANSAC's inliers reach recog.ransac_m (2 cm), a quarter of a small
+// object, and the farthest of them, often a near miss of another point, tilt the pose.
+// Then refined for stereo's noise along the rays (pose_refine.h).
+Eigen::Isometry3d polishedPose(const Eigen::Matrix3Xd& P, const Eigen::Matrix3Xd& Q, const RigidFit& fit, double tolerance_m,
+                               double depthNoise) {
+    std::vector<long> close;
+    for (long i : fit.inliers)
+        if ((fit.transform * P.col(i) - Q.col(i)).norm() <= tolerance_m) close.push_back(i);
+    if (close.size() < 3) close = fit.inliers;
+    return refinePoseAlongRays(P, Q, close, fit.transform, depthNoise);
+}
 
 // Fewer queries than this per block are not worth a task of their own.
 constexpr int kQueriesPerBlock = 64;
@@ -359,7 +373,7 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Corres
             d.inlierFeatures.push_back(pairs[size_t(i)].scene), centroid += Q.col(i);
             d.inlierViewPoints.push_back(set_.keypoints[size_t(pairs[size_t(i)].row)]);
         }
-        d.pose = fit.transform;
+        d.pose = polishedPose(P, Q, fit, params_.ransac_m / 2, params_.pose_depth_noise);
         d.position_m = centroid / std::max(1, n);
         d.rejectedBecause.clear();
     }
