@@ -136,8 +136,6 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
         req.maxSnapshots = plan.maxSnapshots;
         req.resume = plan.resume;
         req.nativeRate = req.realTime = plan.cameraRate;
-        req.sim = settings_.sim;
-        req.sim->motion = plan.motion.toStdString();
         req.progressLabel = title.toStdString();
         hw::TeachingSession session(settings_, req);
         db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);

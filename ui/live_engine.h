@@ -24,7 +24,6 @@ struct SessionPlan {
     int maxSnapshots = 0;  // 0: the whole square (18)
     bool resume = false;   // add snapshots to an object the database holds (an incomplete one)
     bool cameraRate = false;  // the rig at its own frame rate in real time, dropping what the engine cannot take
-    QString motion = "square";  // the simulated arm's teaching motion (sim.motion): square, turn, all-aspect
 };
 
 class LiveEngine : public QObject {

@@ -533,7 +533,8 @@ void MainWindow::startSession(bool armTraining, bool resume) {
     plan.database = database_->text();
     plan.maxSnapshots = snapshots_->value();
     plan.cameraRate = cameraRate_->isChecked();
-    plan.motion = motion_->currentData().toString();
+    // The motion is a parameter like any other (stored with the session, shown in Settings).
+    settings_.registry().set("sim.motion", motion_->currentData().toString().toStdString());
     gripperPath_.clear();
     QDir().mkpath(QFileInfo(plan.database).absolutePath());
     progress_->setRange(0, plan.maxSnapshots > 0 ? plan.maxSnapshots : 18);

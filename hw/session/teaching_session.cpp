@@ -7,6 +7,8 @@
 #include "hw/recording.h"
 #include "hw/sim/sim_rig.h"
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -90,6 +92,22 @@ int TeachingSession::plannedSnapshots() const {
 
 SessionOutcome TeachingSession::run(const SessionHooks& hooks) { return runFeed(hooks, {}); }
 
+namespace {
+
+// The simulated motion the database's arm training ran (its stored sim.motion; "square" before
+// there was a choice).
+std::string armTrainingMotion(const db::ObjectDatabase& database) {
+    const int64_t id = database.info().armSession;
+    for (const auto& s : database.sessions(false)) {
+        if (s.id != id) continue;
+        nlohmann::json p = nlohmann::json::parse(s.parameters, nullptr, false);
+        if (p.is_object() && p.contains("sim.motion") && p["sim.motion"].is_string()) return p["sim.motion"].get<std::string>();
+    }
+    return "square";
+}
+
+}  // namespace
+
 void TeachingSession::checkDatabase(db::ObjectDatabase& database) const {
     if (request_.kind != SessionKind::ObjectTeaching) return;
     if (request_.object.empty()) throw Error("name the object to teach");
@@ -111,7 +129,19 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
         if (!features)
             throw Error(database.path() + " holds no arm feature database: train the arm first (`heft train-arm --db " +
                         database.path() + "`)");
-        request_.arm = std::make_shared<const ArmDatabase>(*features, settings_.arm);
+        ArmParams arm = settings_.arm;
+        // The arm's shape check compares each snapshot with the training snapshot of the same
+        // number, which shows the arm at the same pose only when both ran the same motion.
+        if (rig_ && arm.shape_radius_m > 0) {
+            std::string trained = armTrainingMotion(database);
+            if (trained != sim_.motion) {
+                arm.shape_radius_m = 0;
+                if (hooks.progress)
+                    hooks.progress("the arm was trained with the " + trained + " motion and this session runs " + sim_.motion +
+                                   ": the arm's shape check (arm.shape_radius_m) is off for it; train the arm with the same motion to use it");
+            }
+        }
+        request_.arm = std::make_shared<const ArmDatabase>(*features, arm);
     }
     int64_t session = database.beginSession(request_.kind,
                                             request_.kind == SessionKind::ObjectTeaching ? request_.object : std::string(),

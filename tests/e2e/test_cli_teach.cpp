@@ -285,3 +285,16 @@ TEST(CliDb, InfoCheckExportImportMerge) {
     EXPECT_EQ(bad.exitCode, 2);
     EXPECT_NE(bad.err.find("no such database"), std::string::npos) << bad.err;
 }
+
+// Issue 22: an object taught with another motion than the arm's training: the arm's shape check,
+// which compares snapshots of the same number, is switched off for it and the operator is told.
+TEST(CliTeach, AnotherMotionThanTheArmsTrainingSwitchesTheShapeCheckOff) {
+    auto db = scratch("teach-motion") / "objects.heftdb";
+    ASSERT_EQ(runHeft({"train-arm", "--db", db.string(), "--snapshots", "2"}).exitCode, 0);
+    auto r = runHeft({"teach", "--object", "cube", "--db", db.string(), "--snapshots", "2", "--motion", "turn"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE((r.out + r.err).find("trained with the square motion and this session runs turn"), std::string::npos) << r.err;
+    r = runHeft({"teach", "--object", "cube 2", "--db", db.string(), "--snapshots", "2"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ((r.out + r.err).find("shape check"), std::string::npos) << r.err;
+}
