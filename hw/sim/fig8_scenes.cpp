@@ -32,6 +32,24 @@ std::map<int, db::LabelClass> labelClasses(const std::vector<Fig8Object>& object
     return c;
 }
 
+// The rendered frame as a labelled test image: objects[target] is what the rig holds.
+db::TestImage labelledTestImage(SimRig& rig, const StereoFrame& frame, const std::vector<Fig8Object>& objects,
+                                size_t target, std::string name, std::string source) {
+    std::map<uint16_t, int> objectOf;
+    for (const auto& s : *rig.surfaces())
+        if (s.cls == SurfaceClass::HeldObject) objectOf[s.id] = int(target);
+    db::TestImage img;
+    img.name = std::move(name);
+    img.source = std::move(source);
+    img.left = frame.left, img.right = frame.right;
+    const auto& c = rig.calibration();
+    img.calibration = rectifiedCalibrationJson(c.fx(), c.fy(), c.cxLeft(), c.cy(), c.baseline_m());
+    img.labels = labelMask(*rig.groundTruth(), *rig.surfaces(), objectOf);
+    img.classes = labelClasses(objects);
+    img.labelledBy = "simulator ground truth";
+    return img;
+}
+
 }  // namespace
 
 SimParams fig8ObjectParams(const hw::Settings& settings, const Fig8Object& t) {
@@ -105,20 +123,9 @@ db::TestImage fig8TestScene(const hw::Settings& settings, const std::vector<Fig8
         clutter.push_back({-1, at, -40 + 80 * u(rng)});
     }
     rig->addClutter(clutter);  // background to the labels
-    std::map<uint16_t, int> objectOf;
-    for (const auto& s : *rig->surfaces())
-        if (s.cls == SurfaceClass::HeldObject) objectOf[s.id] = int(target);
     StereoFrame frame = rig->frameAt(t);
-    db::TestImage img;
-    img.name = objects[target].name + " scene " + std::to_string(k + 1);
-    img.source = rig->description() + " at t = " + std::to_string(t) + " s";
-    img.left = frame.left, img.right = frame.right;
-    const auto& c = rig->calibration();
-    img.calibration = rectifiedCalibrationJson(c.fx(), c.fy(), c.cxLeft(), c.cy(), c.baseline_m());
-    img.labels = labelMask(*rig->groundTruth(), *rig->surfaces(), objectOf);
-    img.classes = labelClasses(objects);
-    img.labelledBy = "simulator ground truth";
-    return img;
+    return labelledTestImage(*rig, frame, objects, target, objects[target].name + " scene " + std::to_string(k + 1),
+                             rig->description() + " at t = " + std::to_string(t) + " s");
 }
 
 db::TestImage aspectTestScene(const hw::Settings& settings, const std::vector<Fig8Object>& objects, size_t target,
@@ -142,28 +149,17 @@ db::TestImage aspectTestScene(const hw::Settings& settings, const std::vector<Fi
         clutter.push_back({-1, g + Eigen::Vector3d(s * (0.13 + 0.05 * u(rng)), 0.02 + 0.08 * u(rng), -0.05 + 0.1 * u(rng)),
                            -40 + 80 * u(rng)});
     rig->addClutter(clutter);
-    std::map<uint16_t, int> objectOf;
-    for (const auto& s : *rig->surfaces())
-        if (s.cls == SurfaceClass::HeldObject) objectOf[s.id] = int(target);
     StereoFrame frame = rig->frameAt(0.0);
     const auto& cam = rig->leftCamera();
     Eigen::Isometry3d worldFromObject = Eigen::Isometry3d::Identity();
     worldFromObject.linear() = rig->arm().trueOrientation().toRotationMatrix();
     worldFromObject.translation() = rig->arm().truePosition();
     cameraFromObject = heft::worldFromCamera(cam.R_cw, cam.t_cw).inverse() * worldFromObject;
-    db::TestImage img;
     char name[96];
     std::snprintf(name, sizeof name, "%s yaw %.0f pitch %.0f", objects[target].name.c_str(), yaw_deg, pitch_deg);
-    img.name = name;
-    img.source = rig->description() + ", the wrist at yaw " + std::to_string(yaw_deg) + " deg, pitch " +
-                 std::to_string(pitch_deg) + " deg";
-    img.left = frame.left, img.right = frame.right;
-    const auto& c = rig->calibration();
-    img.calibration = rectifiedCalibrationJson(c.fx(), c.fy(), c.cxLeft(), c.cy(), c.baseline_m());
-    img.labels = labelMask(*rig->groundTruth(), *rig->surfaces(), objectOf);
-    img.classes = labelClasses(objects);
-    img.labelledBy = "simulator ground truth";
-    return img;
+    return labelledTestImage(*rig, frame, objects, target, name,
+                             rig->description() + ", the wrist at yaw " + std::to_string(yaw_deg) + " deg, pitch " +
+                                 std::to_string(pitch_deg) + " deg");
 }
 
 }  // namespace heft::hw::sim
