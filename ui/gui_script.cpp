@@ -123,6 +123,12 @@ void GuiScript::next() {
         if (items.isEmpty()) return fail("the database list has no object '" + arg + "'");
         window_.objectList()->setCurrentItem(items.front());
         if (!window_.reviewSelected()) return fail(window_.lastSessionMessage());
+    } else if (cmd == "model") {
+        // Shows NAME's all-aspect model in the 3D view, as the browser's 3D model button does.
+        auto items = window_.objectList()->findItems(arg + ":", Qt::MatchStartsWith);
+        if (items.isEmpty()) return fail("the database list has no object '" + arg + "'");
+        window_.objectList()->setCurrentItem(items.front());
+        if (!window_.showSelectedModel()) return fail(window_.lastSessionMessage());
     } else if (cmd == "view") {
         // view auto|both|left|right [ZOOM]: the stereo view's layout and zoom (about its centre).
         auto* view = window_.stereoView();

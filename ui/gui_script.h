@@ -2,7 +2,7 @@
 // `heft gui --script FILE --screenshot DIR`: drives the window unattended, one command per line,
 // through the same slots the widgets call, and saves screenshots of each main view.
 //   database PATH | snapshots N | train-arm | teach NAME | refine | recognize on|off | preview SECONDS
-//   expect-recognized NAME SECONDS | review NAME | view both|left|right [ZOOM]
+//   expect-recognized NAME SECONDS | review NAME | model NAME | view both|left|right [ZOOM]
 //   experiment NAME OBJECTS [ARGS] | aspects-plot RESULT.json | labelling TESTSET | compare A B TESTSET
 //   set NAME=VALUE | screenshot NAME | quit
 // Lines starting with '#' are comments. A failing session or command ends the run with exit 2.

@@ -294,6 +294,9 @@ bool MainWindow::setParameter(const QString& assignment) {
     try {
         settings_.registry().setAssignment(assignment.toStdString());
         log(tr("set %1").arg(assignment));
+        // The Teaching panel's motion choice shows the parameter it sets.
+        if (int i = motion_->findData(QString::fromStdString(settings_.registry().get("sim.motion"))); i >= 0)
+            motion_->setCurrentIndex(i);
         return true;
     } catch (const std::exception& e) {
         lastMessage_ = QString::fromStdString(e.what());
