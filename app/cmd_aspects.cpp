@@ -78,8 +78,8 @@ int runAspects(const Args& args, hw::Settings& settings) {
     }
     // Teaching runs at the camera's own rate (sim.frame_rate_hz, 15 Hz), not at the 4.5 Hz that
     // gives the paper's 18 snapshots per square: a turning face changes 3.3 times less between
-    // frames, so its trajectories live long enough to be snapshotted (detected over all views:
-    // 0.72 against 0.38 at 4.5 Hz, one object). Both motions are taught at the same rate.
+    // frames, so its trajectories live long enough to be snapshotted (one cube's level views:
+    // 0.72 detected against 0.36 at 4.5 Hz). Both motions are taught at the same rate.
     const bool nativeRate = true;
     std::string jsonPath = args.require("json");
     // --out DIR: the labelled views as a test set (`heft compare --testset`, the window's comparison).
@@ -150,8 +150,12 @@ int runAspects(const Args& args, hw::Settings& settings) {
         for (const View& v : views) {
             TestSetScore score = scoreTestSet(recognizer, {v.frame});
             Recognition r = recognizer.recognize(v.frame.scene);
+            // A view that shows none of the object's features (a bare face turned to the camera)
+            // has no fraction to score: null, and left out of the least over yaw.
+            const bool scored = score.objectFeatures > 0;
             nlohmann::json row = {{"motion", motion}, {"object", objects[v.object].name}, {"yaw_deg", v.yaw},
-                                  {"pitch_deg", v.pitch}, {"detected", score.detected.mean}, {"false", score.falseRate},
+                                  {"pitch_deg", v.pitch}, {"detected", scored ? nlohmann::json(score.detected.mean) : nlohmann::json(nullptr)},
+                                  {"false", score.falseRate},
                                   {"object_features", score.objectFeatures}, {"false_matches", score.falseMatches},
                                   {"pose_error_mm", nullptr}, {"pose_error_deg", nullptr}};
             for (const Detection& d : r.detections) {
@@ -163,7 +167,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
                 errorsMm[v.object].push_back(mm), errorsDeg[v.object].push_back(deg);
                 break;
             }
-            if (v.pitch == 0) {
+            if (v.pitch == 0 && scored) {
                 auto [it, added] = worstYaw.emplace(v.object, score.detected.mean);
                 if (!added) it->second = std::min(it->second, score.detected.mean);
             }

@@ -49,6 +49,7 @@ bool AspectsPlot::load(const QString& jsonFile) {
         QJsonObject row = r.toObject();
         QString motion = row.value("motion").toString();
         if (!motions.contains(motion)) motions << motion;
+        if (row.value("detected").isNull()) continue;  // the view showed none of the object's features
         double yaw = row.value("yaw_deg").toDouble(), detected = row.value("detected").toDouble();
         auto add = [&](QMap<double, Mean>& m) { m[yaw].sum += detected, ++m[yaw].n; };
         add(overAll[motion]);
