@@ -4,6 +4,7 @@
 #include "core/db/refine_stored.h"
 #include "core/eval/scorer.h"
 #include "core/teach/engine_runner.h"
+#include "hw/motions.h"
 #include "hw/recording.h"
 #include "hw/sim/sim_rig.h"
 
@@ -81,13 +82,17 @@ TeachingSession::~TeachingSession() = default;
 
 int TeachingSession::plannedSnapshots() const {
     if (request_.maxSnapshots > 0) return request_.maxSnapshots;
+    // The frame rate is set by the square (18 snapshots along it); a longer motion (all-aspect:
+    // two squares) gives proportionally more.
+    double squares = 1.0;
+    if (rig_) squares = pathLength(rig_->defaultMotion()) / (4.0 * rig_->scene().pathSide);
     if (request_.nativeRate && request_.source == "sim") {
         // At the rig's own rate the square gives more snapshots than the paper's 18: the inverse
         // of frameRateForSnapshots (live frames that are dropped may make it fewer).
         double unit = sim::frameRateForSnapshots(sim_, 1, settings_.snapshot.interval_frames);
-        if (unit > 0) return std::max(1, int(std::lround(sim_.frame_rate_hz / unit)));
+        if (unit > 0) return std::max(1, int(std::lround(squares * sim_.frame_rate_hz / unit)));
     }
-    return sim::kSnapshotsPerPath;
+    return std::max(1, int(std::lround(squares * sim::kSnapshotsPerPath)));
 }
 
 SessionOutcome TeachingSession::run(const SessionHooks& hooks) { return runFeed(hooks, {}); }
