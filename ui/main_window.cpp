@@ -388,7 +388,6 @@ QWidget* MainWindow::makeTeachingPanel() {
     snapshots_ = new QSpinBox(panel);
     snapshots_->setRange(0, 100);
     snapshots_->setSpecialValueText(tr("whole square (18)"));
-    form->addRow(tr("Snapshots"), snapshots_);
     // The simulated rig as a camera: frames at its own rate, in real time, those the engine cannot
     // take in time dropped (and counted in the status bar); off, every frame of the paper's
     // 18-snapshot square is processed however long it takes.
@@ -403,13 +402,22 @@ QWidget* MainWindow::makeTeachingPanel() {
     // wrist so that every side faces the camera (one all-aspect model per object).
     motion_ = new QComboBox(panel);
     motion_->setObjectName("teachingMotion");
-    motion_->addItem(tr("Square (one face, the paper's)"), "square");
-    motion_->addItem(tr("Turn (the square, the wrist through a full turn)"), "turn");
-    motion_->addItem(tr("All aspects (turn, then tilt: top and bottom)"), "all-aspect");
+    motion_->addItem(tr("Square"), "square");
+    motion_->addItem(tr("Turn"), "turn");
+    motion_->addItem(tr("All aspects"), "all-aspect");
+    motion_->setItemData(0, tr("The paper's square: one face of the object"), Qt::ToolTipRole);
+    motion_->setItemData(1, tr("The square, the wrist turning through a full turn: every side"), Qt::ToolTipRole);
+    motion_->setItemData(2, tr("The turn, then a square tilting the top and the bottom towards the camera"), Qt::ToolTipRole);
+    motion_->setToolTip(tr("The simulated arm's teaching motion (sim.motion); train the arm with the same one"));
     motion_->setCurrentIndex(std::max(0, motion_->findData(QSettings().value("window/motion", "square").toString())));
     connect(motion_, &QComboBox::currentIndexChanged, this,
             [this] { QSettings().setValue("window/motion", motion_->currentData().toString()); });
-    form->addRow(tr("Motion"), motion_);
+    // One row for both, so that the panel still fits a 1280x800 screen.
+    auto* sessionRow = new QHBoxLayout;
+    sessionRow->addWidget(snapshots_, 1);
+    sessionRow->addWidget(new QLabel(tr("Motion"), panel));
+    sessionRow->addWidget(motion_, 1);
+    form->addRow(tr("Snapshots"), sessionRow);
     layout->addLayout(form);
     trainButton_ = new QPushButton(tr("1. Train the arm (empty gripper)"), panel);
     connect(trainButton_, &QPushButton::clicked, this, &MainWindow::trainArm);
@@ -476,10 +484,14 @@ QWidget* MainWindow::makeTeachingPanel() {
     connect(model, &QPushButton::clicked, this, &MainWindow::showSelectedModel);
     actions->addWidget(resumeButton_);
     actions->addWidget(review);
-    actions->addWidget(model);
     actions->addWidget(rename);
     actions->addWidget(remove);
     layout->addLayout(actions);
+    // A row of its own: one more button beside the four would widen the panel past a 1280x800 dock.
+    auto* views = new QHBoxLayout;
+    views->addWidget(model);
+    views->addStretch(1);
+    layout->addLayout(views);
     return panel;
 }
 
