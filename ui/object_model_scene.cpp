@@ -36,9 +36,17 @@ Scene3D objectModelScene(const QString& databasePath, const QString& object, QSt
     Scene3D scene;
     std::set<int64_t> points;
     const int snapshots = std::max(1, int(order.size()));
+    // A feature this far from the gripper is no part of what it holds (a mislabelled one): shown,
+    // it would shrink the model to a speck when the view fits everything. Counted in the summary.
+    constexpr float kBeyondHeld_m = 0.25f;
+    int farAway = 0;
     for (size_t r = 0; r < set.objectOf.size(); ++r) {
         if (set.objectOf[r] != index || !set.positions_m[r].allFinite()) continue;
         const auto& p = set.positions_m[r];
+        if (report.placed > 0 && p.norm() > kBeyondHeld_m) {
+            ++farAway;
+            continue;
+        }
         QColor c = QColor::fromHsvF(0.8 * snapshotOfRow[r] / double(snapshots), 0.85, 0.95);
         scene.points.push_back({QVector3D(p.x(), p.y(), p.z()), c});
         points.insert(set.pointOf[r]);
@@ -46,9 +54,10 @@ Scene3D objectModelScene(const QString& databasePath, const QString& object, QSt
     // The gripper's origin, as a small box: where the model's frame is.
     scene.boxes.push_back({QVector3D(-0.005f, -0.005f, -0.005f), QVector3D(0.005f, 0.005f, 0.005f), QColor(240, 240, 240)});
     summary = QObject::tr("'%1': %2 features of %3 physical points from %4 snapshots; %5 snapshots placed in the object's "
-                          "frame by the gripper pose (%6 refined by the rigid fit, %7 features joined by descriptor)%8")
+                          "frame by the gripper pose (%6 refined by the rigid fit, %7 features joined by descriptor; "
+                          "%8 features more than 25 cm from the gripper not shown)%9")
                   .arg(object).arg(scene.points.size()).arg(points.size()).arg(order.size()).arg(report.placed)
-                  .arg(report.refined).arg(report.merged)
+                  .arg(report.refined).arg(report.merged).arg(farAway)
                   .arg(report.placed == 0 ? QObject::tr(": without gripper poses the points stay in each snapshot's camera frame") : QString());
     return scene;
 }
