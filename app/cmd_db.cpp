@@ -28,7 +28,7 @@ nlohmann::json infoJson(const db::DatabaseInfo& i, const std::string& path) {
         objects.push_back({{"name", o.name}, {"sessions", o.sessions}, {"snapshots", o.snapshots},
                            {"object_features", o.objectFeatures}});
     return {{"path", path}, {"schema_version", i.schemaVersion}, {"objects", i.objects}, {"sessions", i.sessions},
-            {"incomplete_sessions", i.incompleteSessions}, {"snapshots", i.snapshots}, {"features", i.features},
+            {"incomplete_sessions", i.incompleteSessions}, {"snapshots", i.snapshots}, {"posed_snapshots", i.posedSnapshots}, {"features", i.features},
             {"object_features", i.objectFeatures}, {"arm_features", i.armFeatures}, {"arm_session", i.armSession},
             {"test_images", i.testImages}, {"labelled_images", i.labelledImages}, {"experiments", i.experiments},
             {"rgbd_views", i.rgbdViews}, {"file_bytes", i.fileBytes}, {"per_object", objects}};
@@ -45,6 +45,8 @@ int info(int argc, char** argv) {
     std::printf("  %lld objects, %lld sessions (%lld incomplete), %lld snapshots, %lld features (%lld object)\n",
                 (long long)i.objects, (long long)i.sessions, (long long)i.incompleteSessions, (long long)i.snapshots,
                 (long long)i.features, (long long)i.objectFeatures);
+    std::printf("  %lld of the snapshots with the gripper pose (placed in their object's frame by it)\n",
+                (long long)i.posedSnapshots);
     std::printf("  arm database: %s\n", i.armSession ? (std::to_string(i.armFeatures) + " arm features (session " +
                                                         std::to_string(i.armSession) + ")").c_str()
                                                       : "none (run heft train-arm)");

@@ -734,6 +734,7 @@ DatabaseInfo ObjectDatabase::info() const {
     i.sessions = count("SELECT count(*) FROM sessions");
     i.incompleteSessions = count("SELECT count(*) FROM sessions WHERE ended IS NULL");
     i.snapshots = count("SELECT count(*) FROM snapshots");
+    i.posedSnapshots = count("SELECT count(*) FROM snapshot_poses");
     i.features = count("SELECT count(*) FROM features");
     i.objectFeatures = count("SELECT count(*) FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions "
                              "se ON s.session_id = se.id WHERE f.label = 1 AND se.object_id IS NOT NULL");

@@ -49,6 +49,7 @@ struct SnapshotReview {
 struct DatabaseInfo {
     int schemaVersion = 0;
     int64_t objects = 0, sessions = 0, incompleteSessions = 0, snapshots = 0, features = 0;
+    int64_t posedSnapshots = 0;  // of the snapshots, those with the gripper pose (an object model's frame)
     int64_t objectFeatures = 0, armFeatures = 0, testImages = 0, labelledImages = 0, experiments = 0;
     int64_t rgbdViews = 0;
     int64_t fileBytes = 0;

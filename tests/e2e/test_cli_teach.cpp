@@ -84,6 +84,9 @@ TEST(CliTeach, TrainThenTeachStoresLabelledSnapshots) {
     info = dbInfo(db);
     EXPECT_EQ(objectSnapshots(info, "mug"), 3);
     EXPECT_EQ(info["sessions"], 2);  // arm training + the new teaching session
+    // The simulated arm reports its pose with every frame: every snapshot keeps it (issue 22).
+    EXPECT_EQ(info["posed_snapshots"], info["snapshots"]);
+    EXPECT_GT(info["posed_snapshots"].get<int>(), 3);
 }
 
 TEST(CliTeach, RefinementAcrossTheStoredObjects) {
