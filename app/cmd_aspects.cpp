@@ -54,8 +54,7 @@ double median(std::vector<double> v) {
 struct View {
     size_t object;
     double yaw, pitch;
-    TestFrame frame;
-    Eigen::Isometry3d cameraFromObject;
+    Eigen::Isometry3d cameraFromObject;  // the simulator's truth
 };
 
 }  // namespace
@@ -103,13 +102,14 @@ int runAspects(const Args& args, hw::Settings& settings) {
 
     // The views first: the same scenes score every motion's database.
     std::vector<View> views;
+    std::vector<TestFrame> frames;  // one per view
     for (size_t o = 0; o < objects.size(); ++o)
         for (double pitch : pitches)
             for (double yaw : yaws) {
                 if (interrupted()) throw Error("interrupted: aspects was cancelled");
-                View v{o, yaw, pitch, {}, Eigen::Isometry3d::Identity()};
+                View v{o, yaw, pitch, Eigen::Isometry3d::Identity()};
                 db::TestImage img = hw::sim::aspectTestScene(settings, objects, o, yaw, pitch, textures, v.cameraFromObject);
-                v.frame = prepareTestFrame(img, settings.sift, settings.stereo);
+                frames.push_back(prepareTestFrame(img, settings.sift, settings.stereo));
                 if (testSet) testSet->addTestImage(img);
                 views.push_back(std::move(v));
                 progressStep(++step, steps);
@@ -147,18 +147,22 @@ int runAspects(const Args& args, hw::Settings& settings) {
         Recognizer recognizer(featureSetOf(taught, 0, armFeatures.descriptors), s.recog);
         std::map<size_t, std::vector<double>> errorsMm, errorsDeg;
         std::map<size_t, double> worstYaw;  // per object: the least detected fraction over the yaws at pitch 0
-        for (const View& v : views) {
-            TestSetScore score = scoreTestSet(recognizer, {v.frame});
-            Recognition r = recognizer.recognize(v.frame.scene);
+        // Each view recognised once: the set's figures and each view's, with its detections.
+        std::vector<FrameScore> perView;
+        TestSetScore all = scoreTestSet(recognizer, frames, &perView);
+        for (size_t k = 0; k < views.size(); ++k) {
+            const View& v = views[k];
+            const FrameScore& score = perView[k];
             // A view that shows none of the object's features (a bare face turned to the camera)
             // has no fraction to score: null, and left out of the least over yaw.
             const bool scored = score.objectFeatures > 0;
+            const double detected = scored ? double(score.recognisedRight) / score.objectFeatures : 0.0;
             nlohmann::json row = {{"motion", motion}, {"object", objects[v.object].name}, {"yaw_deg", v.yaw},
-                                  {"pitch_deg", v.pitch}, {"detected", scored ? nlohmann::json(score.detected.mean) : nlohmann::json(nullptr)},
-                                  {"false", score.falseRate},
+                                  {"pitch_deg", v.pitch}, {"detected", scored ? nlohmann::json(detected) : nlohmann::json(nullptr)},
+                                  {"false", score.backgroundFeatures ? double(score.falseMatches) / score.backgroundFeatures : 0.0},
                                   {"object_features", score.objectFeatures}, {"false_matches", score.falseMatches},
                                   {"pose_error_mm", nullptr}, {"pose_error_deg", nullptr}};
-            for (const Detection& d : r.detections) {
+            for (const Detection& d : score.recognition.detections) {
                 if (d.object != objects[v.object].name || !d.pose) continue;
                 // The model's frame is the gripper's: the detection's pose is the object's.
                 Eigen::Isometry3d error = v.cameraFromObject.inverse() * *d.pose;
@@ -168,15 +172,11 @@ int runAspects(const Args& args, hw::Settings& settings) {
                 break;
             }
             if (v.pitch == 0 && scored) {
-                auto [it, added] = worstYaw.emplace(v.object, score.detected.mean);
-                if (!added) it->second = std::min(it->second, score.detected.mean);
+                auto [it, added] = worstYaw.emplace(v.object, detected);
+                if (!added) it->second = std::min(it->second, detected);
             }
             rows.push_back(row);
         }
-        TestSetScore all;
-        std::vector<TestFrame> frames;
-        for (const View& v : views) frames.push_back(v.frame);
-        all = scoreTestSet(recognizer, frames);
         for (size_t o = 0; o < objects.size(); ++o) {
             nlohmann::json line = {{"motion", motion}, {"object", objects[o].name},
                                    {"snapshots", taught[o].snapshots.size()},

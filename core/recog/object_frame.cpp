@@ -1,5 +1,6 @@
 #include "core/recog/object_frame.h"
 
+#include "core/recog/nearest_points.h"
 #include "core/recog/rigid_ransac.h"
 
 #include <opencv2/core.hpp>
@@ -43,8 +44,7 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
         for (size_t i : snapshots[ref]) modelRows.push_back(i);
         // Each unaligned row's nearest and second nearest model rows by descriptor, of different
         // points, kept up to date as the model grows (each pair of rows compared once).
-        struct Nearest { double best = 1e30, second = 1e30; int64_t point = -1; };
-        std::map<size_t, Nearest> nearest;
+        std::map<size_t, NearestOfAnotherPoint> nearest;
         std::map<int64_t, size_t> scanned;  // snapshot -> model rows it has been compared with
         const bool haveDescriptors = set.descriptors.rows == int(rows);
         // A snapshot's correspondences with the model, as (its row, model point): the trajectories it
@@ -58,18 +58,13 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
                     continue;
                 }
                 if (!haveDescriptors) continue;
-                Nearest& n = nearest[i];
+                NearestOfAnotherPoint& n = nearest[i];
                 for (size_t k = from; k < modelRows.size(); ++k) {
                     size_t j = modelRows[k];
                     double d = cv::norm(set.descriptors.row(int(i)), set.descriptors.row(int(j)), cv::NORM_L2);
-                    if (d < n.best) {
-                        if (set.pointOf[j] != n.point) n.second = n.best;
-                        n.best = d, n.point = set.pointOf[j];
-                    } else if (d < n.second && set.pointOf[j] != n.point) {
-                        n.second = d;
-                    }
+                    n.offer(d, set.pointOf[j]);
                 }
-                if (n.point >= 0 && model.count(n.point) && n.best <= maxDistance && n.best < params.ratio * n.second)
+                if (n.passes(params.ratio, maxDistance) && model.count(n.point))
                     out.emplace_back(i, n.point);
             }
             from = modelRows.size();

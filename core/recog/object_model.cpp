@@ -1,5 +1,6 @@
 #include "core/recog/object_model.h"
 
+#include "core/recog/nearest_points.h"
 #include "core/recog/rigid_ransac.h"
 
 #include <opencv2/core.hpp>
@@ -36,18 +37,9 @@ public:
         const double maxDistance = params_.max_distance > 0 ? params_.max_distance : 1e30;
         for (size_t k = 0; k < rows.size(); ++k) {
             const float* d = dist.ptr<float>(int(k));
-            double best = 1e30, second = 1e30;
-            int64_t point = -1;
-            for (size_t j = 0; j < rows_.size(); ++j) {
-                int64_t p = set_.pointOf[rows_[j]];
-                if (d[j] < best) {
-                    if (p != point) second = best;
-                    best = d[j], point = p;
-                } else if (d[j] < second && p != point) {
-                    second = d[j];
-                }
-            }
-            if (point >= 0 && best <= maxDistance && best < params_.ratio * second) out[k] = point;
+            NearestOfAnotherPoint n;
+            for (size_t j = 0; j < rows_.size(); ++j) n.offer(d[j], set_.pointOf[rows_[j]]);
+            if (n.passes(params_.ratio, maxDistance)) out[k] = n.point;
         }
         return out;
     }

@@ -75,7 +75,8 @@ MeanCi meanCi(const std::vector<double>& v) {
     return m;
 }
 
-TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFrame>& frames) {
+TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFrame>& frames,
+                          std::vector<FrameScore>* perFrame) {
     TestSetScore out;
     const auto& names = recognizer.objectNames();
     std::map<std::string, ObjectScore> per;
@@ -89,6 +90,7 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
     out.confusion.assign(out.confusionNames.size(), std::vector<int>(out.confusionNames.size(), 0));
     std::vector<double> detected, confirmed, ratioOnly, falses;
     double totalMs = 0;
+    if (perFrame) perFrame->clear();
     for (const auto& f : frames) {
         Recognition r = recognizer.recognize(f.scene);
         totalMs += r.match_ms + r.geometry_ms;
@@ -128,6 +130,7 @@ TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFr
         }
         for (const auto& d : found)
             if (!present.count(d)) ++out.falseDetections;
+        if (perFrame) perFrame->push_back({objectFeatures, right, background, falseMatches, std::move(r)});
         out.objectFeatures += objectFeatures, out.backgroundFeatures += background, out.falseMatches += falseMatches;
         if (objectFeatures > 0) {
             detected.push_back(double(right) / objectFeatures);

@@ -63,7 +63,15 @@ struct TestSetScore {
     double meanRecognition_ms = 0;
 };
 
-TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFrame>& frames);
+// One frame's counts behind the set's figures, with the recognizer's answer (its detections and
+// poses), for callers that report per image without recognising it again.
+struct FrameScore {
+    int objectFeatures = 0, recognisedRight = 0, backgroundFeatures = 0, falseMatches = 0;
+    Recognition recognition;
+};
+
+TestSetScore scoreTestSet(const Recognizer& recognizer, const std::vector<TestFrame>& frames,
+                          std::vector<FrameScore>* perFrame = nullptr);
 
 // The object features of these taught objects, their first maxSnapshots snapshots each (0: all),
 // as recognition needs them (in-memory databases of experiments).

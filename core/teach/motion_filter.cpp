@@ -128,12 +128,15 @@ bool MotionFilter::inWorkspace(const Eigen::Vector3d& p) const {
     return workspace_->contains(*worldFromCamera_ * p);
 }
 
-std::vector<const Trajectory*> MotionFilter::consistentArm(const std::vector<const Trajectory*>& arm) const {
+std::vector<const Trajectory*> MotionFilter::consistentArm(const std::vector<const Trajectory*>& arm,
+                                                           const std::deque<GripperSample>& gripper) const {
     if (params_.min_arm_support <= 0) return arm;
+    // Two points of the turning gripper move alike only once its rotation is taken into account.
+    const std::deque<GripperSample>* turns = turned(gripper) ? &gripper : nullptr;
     std::vector<int> support(arm.size(), 0);
     for (size_t i = 0; i < arm.size(); ++i)
         for (size_t j = i + 1; j < arm.size(); ++j) {
-            auto d = normalisedPathDistance(arm[i]->path, arm[j]->path, params_.min_common_frames);
+            auto d = normalisedPathDistance(arm[i]->path, arm[j]->path, params_.min_common_frames, turns);
             if (d && *d <= params_.path_threshold_m) ++support[i], ++support[j];
         }
     std::vector<const Trajectory*> out;
@@ -152,9 +155,10 @@ std::optional<double> MotionFilter::distanceToArm(const Trajectory& t, const std
     int need = std::clamp(int(t.path.size()), params_.min_common_frames,
                           std::max(params_.min_common_frames, params_.full_common_frames));
     std::optional<double> best;
+    const std::deque<GripperSample>* turns = turned(gripper) ? &gripper : nullptr;  // once, not per reference
     for (const Trajectory* a : arm) {
         if (a->id == t.id) continue;
-        auto d = normalisedPathDistance(t.path, a->path, need, &gripper);
+        auto d = normalisedPathDistance(t.path, a->path, need, turns);
         if (d && (!best || *d < *best)) best = d;
     }
     return best;

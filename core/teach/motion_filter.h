@@ -77,7 +77,9 @@ public:
                                         const std::deque<GripperSample>& gripper) const;
     // The arm trajectories that are fit to be references: those that this many others move like.
     // One chance arm-database match on a moving background object must not make it "the arm".
-    std::vector<const Trajectory*> consistentArm(const std::vector<const Trajectory*>& armTrajectories) const;
+    // With `gripper` (the reported poses), a turning gripper's trajectories are compared as one rigid body.
+    std::vector<const Trajectory*> consistentArm(const std::vector<const Trajectory*>& armTrajectories,
+                                                 const std::deque<GripperSample>& gripper = {}) const;
     double threshold_m() const { return params_.kinematics() ? params_.kinematics_threshold_m : params_.path_threshold_m; }
     const MotionParams& params() const { return params_; }
     const std::optional<Eigen::Isometry3d>& worldFromCamera() const { return worldFromCamera_; }

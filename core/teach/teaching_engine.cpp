@@ -45,10 +45,10 @@ void TeachingEngine::rememberGripper(const StereoFrame& frame) {
     if (!frame.arm || !setup_.worldFromCamera) return;
     const Eigen::Isometry3d cameraFromWorld = setup_.worldFromCamera->inverse();
     Eigen::Vector3d p = cameraFromWorld * frame.arm->position_m;
-    Eigen::Quaterniond q(cameraFromWorld.linear() * frame.arm->orientation.toRotationMatrix());
-    gripper_.push_back({frame.arm->time_s, p, q.normalized()});
+    const Eigen::Quaterniond q = Eigen::Quaterniond(cameraFromWorld.linear() * frame.arm->orientation.toRotationMatrix()).normalized();
+    gripper_.push_back({frame.arm->time_s, p, q});
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    pose.linear() = q.normalized().toRotationMatrix();
+    pose.linear() = q.toRotationMatrix();
     pose.translation() = p;
     lastGripper_ = pose;
     // Keep what a path window plus the largest latency can reach.
@@ -147,7 +147,7 @@ void TeachingEngine::label(Snapshot& s) {
     tracker_.forEach([&](const Trajectory& t) {
         if (t.isArm() && t.headFrame >= recent) arm.push_back(&t);
     });
-    if (!params_.motion.kinematics()) arm = motion_.consistentArm(arm);
+    if (!params_.motion.kinematics()) arm = motion_.consistentArm(arm, gripper_);
     bool haveReference = params_.motion.kinematics() ? !gripper_.empty() : !arm.empty();
     for (auto& f : s.features) {
         if (f.inWorkspace && !f.armMatch && !f.armShape) {
