@@ -409,9 +409,15 @@ QWidget* MainWindow::makeTeachingPanel() {
     motion_->setItemData(1, tr("The square, the wrist turning through a full turn: every side"), Qt::ToolTipRole);
     motion_->setItemData(2, tr("The turn, then a square tilting the top and the bottom towards the camera"), Qt::ToolTipRole);
     motion_->setToolTip(tr("The simulated arm's teaching motion (sim.motion); train the arm with the same one"));
-    motion_->setCurrentIndex(std::max(0, motion_->findData(QSettings().value("window/motion", "square").toString())));
-    connect(motion_, &QComboBox::currentIndexChanged, this,
-            [this] { QSettings().setValue("window/motion", motion_->currentData().toString()); });
+    // It shows sim.motion: a value given on the command line (--set) wins over the remembered one.
+    QString motion = QString::fromStdString(settings_.registry().get("sim.motion"));
+    if (motion == "square") motion = QSettings().value("window/motion", "square").toString();
+    motion_->setCurrentIndex(std::max(0, motion_->findData(motion)));
+    settings_.registry().set("sim.motion", motion_->currentData().toString().toStdString());
+    connect(motion_, &QComboBox::currentIndexChanged, this, [this] {
+        QSettings().setValue("window/motion", motion_->currentData().toString());
+        settings_.registry().set("sim.motion", motion_->currentData().toString().toStdString());
+    });
     // One row for both, so that the panel still fits a 1280x800 screen.
     auto* sessionRow = new QHBoxLayout;
     sessionRow->addWidget(snapshots_, 1);
@@ -500,6 +506,7 @@ void MainWindow::setBusy(bool busy) {
     busy_ = busy;
     spaceStop_->setEnabled(busy);
     trainButton_->setEnabled(!busy);
+    motion_->setEnabled(!busy);  // sim.motion: a running session's rig was built with it
     teachButton_->setEnabled(!busy && hasArmDatabase_);  // teaching needs the arm's features first
     refineButton_->setEnabled(!busy);
     updateObjectActions();
@@ -548,8 +555,6 @@ void MainWindow::startSession(bool armTraining, bool resume) {
     plan.database = database_->text();
     plan.maxSnapshots = snapshots_->value();
     plan.cameraRate = cameraRate_->isChecked();
-    // The motion is a parameter like any other (stored with the session, shown in Settings).
-    settings_.registry().set("sim.motion", motion_->currentData().toString().toStdString());
     gripperPath_.clear();
     QDir().mkpath(QFileInfo(plan.database).absolutePath());
     progress_->setRange(0, plan.maxSnapshots > 0 ? plan.maxSnapshots : 18);
