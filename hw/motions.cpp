@@ -5,12 +5,19 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstdio>
 
 namespace heft::hw {
 
 namespace {
 
 constexpr double kRad = M_PI / 180.0;
+
+std::string formatted(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
 
 // The square's corners, split into `perSide` equal segments each: waypoints 0..4 * perSide.
 std::vector<Eigen::Vector3d> subdividedSquare(const MotionCommand& square, int perSide) {
@@ -34,7 +41,7 @@ MotionCommand teachingMotion(const std::string& kind, const Eigen::Vector3d& cen
     double perSideReal = 90.0 / turn.turnStep_deg;
     int perSide = int(std::lround(perSideReal));
     if (!(turn.turnStep_deg > 0) || perSide < 1 || std::abs(perSideReal - perSide) > 1e-9)
-        throw Error("the wrist's turn step must divide 90 degrees (it is " + std::to_string(turn.turnStep_deg) + ")");
+        throw Error("sim.turn_step_deg: the wrist's turn step must divide 90 degrees (" + formatted(turn.turnStep_deg) + " does not)");
     MotionCommand m = square;
     m.waypoints_m = subdividedSquare(square, perSide);
     // The wrist turns about the gripper's own vertical axis: yaw step by step, a full turn in all.
