@@ -72,3 +72,7 @@ endforeach()
 target_link_libraries(heft_rgbd PUBLIC heft_core PRIVATE ${HEFT_PCL_LIBRARIES})
 target_include_directories(heft_rgbd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(heft_rgbd PRIVATE ${PCL_DEFINITIONS})
+
+# The stereo matcher's correlation loops take square roots that can never be of a negative
+# number there; without errno for sqrt the compiler vectorises them (results are unchanged).
+set_source_files_properties(stereo_matcher.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

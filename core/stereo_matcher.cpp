@@ -1,8 +1,10 @@
 #include "core/stereo_matcher.h"
 
 #include "core/error.h"
+#include "core/parallel_tasks.h"
 
 #include <opencv2/core/hal/hal.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -34,6 +36,9 @@ double orientationDifference(double a, double b) {
 }
 
 namespace {
+
+// Fewer left features than this per task are matched on one core: a task's start costs more.
+constexpr int kMinFeaturesPerTask = 32;
 
 // Keypoints bucketed by integer row and sorted by x inside each row: the epipolar search visits
 // only the rows of the band and the x range of the disparity window, never all pairs.
@@ -74,47 +79,16 @@ float descriptorDistance(const cv::Mat& a, int i, const cv::Mat& b, int j) {
     return std::sqrt(cv::hal::normL2Sqr_(a.ptr<float>(i), b.ptr<float>(j), a.cols));
 }
 
-// Normalised cross-correlation of a small left patch with right patches shifted along the row.
-// A parabola through the best score and its neighbours gives the sub-pixel right x; the peak score
-// says whether the two patches show the same surface (it drops where the keypoint straddles a
-// depth discontinuity, whose two sides shift by different disparities).
-struct PatchMatch {
-    float xRight = 0;
-    float score = -1;  // peak NCC; -1 when the patch leaves the image or the peak is on the border
-};
-
-PatchMatch refineByCorrelation(const cv::Mat& L, const cv::Mat& R, cv::Point2f pl, float xr, int halfWin, int search) {
-    PatchMatch out{xr, -1.f};
-    int cyl = int(std::lround(pl.y)), cxl = int(std::lround(pl.x));
-    // The right patch is centred where the left keypoint's rounding puts it.
-    int cxr = int(std::lround(xr - (pl.x - float(cxl))));
-    cv::Rect lRect(cxl - halfWin, cyl - halfWin, 2 * halfWin + 1, 2 * halfWin + 1);
-    cv::Rect rRect(cxr - halfWin - search, cyl - halfWin, 2 * halfWin + 1 + 2 * search, 2 * halfWin + 1);
-    cv::Rect bounds(0, 0, L.cols, L.rows);
-    if ((lRect & bounds) != lRect || (rRect & bounds) != rRect) return out;
-    cv::Mat scores;
-    cv::matchTemplate(R(rRect), L(lRect), scores, cv::TM_CCOEFF_NORMED);
-    const float* s = scores.ptr<float>(0);
-    int best = int(std::max_element(s, s + scores.cols) - s);
-    if (best == 0 || best == scores.cols - 1) return out;
-    float a = s[best - 1], b = s[best], c = s[best + 1];
-    float denom = a - 2 * b + c;
-    float offset = denom < 0 ? 0.5f * (a - c) / denom : 0.f;
-    out.xRight = float(cxr - search + best) + offset + (pl.x - float(cxl));
-    out.score = b;
-    return out;
-}
-
-// Block matching at one pixel over the whole disparity window: the disparity whose right patch
-// correlates best (NCC) with the left patch. NaN when the window leaves the image. Written out
-// rather than through cv::matchTemplate, whose set-up cost per call dominated at thousands of
-// small calls per frame: the right patch's sums slide with the disparity, the cross term is the
-// only full patch product.
-float blockMatchDisparity(const cv::Mat& L, const cv::Mat& R, cv::Point2f p, int halfWin, float minD, float maxD) {
-    int cy = int(std::lround(p.y)), cx = int(std::lround(p.x));
-    int d0 = std::max(0, int(std::ceil(minD))), d1 = std::min(int(std::floor(maxD)), cx - halfWin);
-    cv::Rect patch(cx - halfWin, cy - halfWin, 2 * halfWin + 1, 2 * halfWin + 1);
-    if (d1 <= d0 || (patch & cv::Rect(0, 0, L.cols, L.rows)) != patch) return std::numeric_limits<float>::quiet_NaN();
+// NCC of the left patch centred at (cx, cy) with `count` right patches on the same rows, the k-th
+// starting at column x0 + k: written out rather than through cv::matchTemplate, whose set-up cost
+// per call dominated at thousands of small calls per frame (7 us for 7 scores). The right
+// patches' sums slide along the row; the cross term is the only full patch product. Scores of a
+// flat patch (either side) are NaN. The caller keeps every patch inside both images.
+// Built twice, for AVX2 and for the baseline, the better chosen when the program loads: the
+// loops run 8 floats wide instead of 4. No FMA in either (a fused multiply-add would round
+// differently): the scores are the same to the bit on every machine.
+__attribute__((target_clones("avx2", "default")))
+void nccAlongRow(const cv::Mat& L, const cv::Mat& R, int cx, int cy, int halfWin, int x0, int count, float* ncc) {
     const int w = 2 * halfWin + 1, n = w * w;
     thread_local std::vector<float> lz;
     lz.resize(size_t(n));
@@ -126,48 +100,111 @@ float blockMatchDisparity(const cv::Mat& L, const cv::Mat& R, cv::Point2f p, int
     meanL /= float(n);
     float varL = 0;
     for (auto& v : lz) v -= meanL, varL += v * v;
-    // Every disparity at once, in loops the compiler vectorises: for each patch pixel one pass
-    // over the disparities. Each disparity's sums still add the same terms in the same order as
-    // one disparity at a time would (rows, then columns), so the scores are the same to the bit.
-    // Indexed from the largest disparity (k = d1 - d), so every array runs forwards: the right
-    // patch of disparity d1 - k starts k columns right of x0.
-    const int x0 = cx - d1 - halfWin;  // the first right column touched
-    const int nd = d1 - d0 + 1, span = nd + w - 1;
+    // Every shift at once, in loops the compiler vectorises: for each patch pixel one pass over
+    // the shifts. Each shift's sums still add the same terms in the same order as one shift at a
+    // time would (rows, then columns).
+    const int span = count + w - 1;
     thread_local std::vector<float> buffers;
-    buffers.assign(size_t(4 * nd + 3 * span), 0.f);
+    buffers.assign(size_t(3 * count + 3 * span), 0.f);
     float* __restrict cross = buffers.data();
-    float* __restrict sumOf = cross + nd;
-    float* __restrict sqOf = sumOf + nd;
-    float* __restrict nccOf = sqOf + nd;
-    float* __restrict colSum = nccOf + nd;  // per right column over the patch rows
+    float* __restrict sumOf = cross + count;
+    float* __restrict sqOf = sumOf + count;
+    float* __restrict colSum = sqOf + count;  // per right column over the patch rows
     float* __restrict colSq = colSum + span;
     float* __restrict rightRow = colSq + span;
     for (int y = 0; y < w; ++y) {
         const uchar* row = R.ptr<uchar>(cy - halfWin + y) + x0;
         for (int j = 0; j < span; ++j) rightRow[j] = float(row[j]);
         for (int j = 0; j < span; ++j) colSum[j] += rightRow[j], colSq[j] += rightRow[j] * rightRow[j];
+        // Four patch columns per pass over the shifts, the sum kept in a register between them
+        // (a quarter of the loads and stores of cross), added in the same order as one by one.
         const float* l = &lz[size_t(y * w)];
-        for (int x = 0; x < w; ++x) {
+        int x = 0;
+        for (; x + 4 <= w; x += 4) {
+            const float l0 = l[x], l1 = l[x + 1], l2 = l[x + 2], l3 = l[x + 3];
+            const float* at = rightRow + x;
+            for (int k = 0; k < count; ++k) {
+                float c = cross[k];
+                c += l0 * at[k];
+                c += l1 * at[k + 1];
+                c += l2 * at[k + 2];
+                c += l3 * at[k + 3];
+                cross[k] = c;
+            }
+        }
+        for (; x < w; ++x) {
             const float lx = l[x];
             const float* at = rightRow + x;
-            for (int k = 0; k < nd; ++k) cross[k] += lx * at[k];
+            for (int k = 0; k < count; ++k) cross[k] += lx * at[k];
         }
     }
     for (int j = 0; j < w; ++j)
-        for (int k = 0; k < nd; ++k) sumOf[k] += colSum[k + j], sqOf[k] += colSq[k + j];
-    const float nf = float(n);
-    for (int k = 0; k < nd; ++k) {
+        for (int k = 0; k < count; ++k) sumOf[k] += colSum[k + j], sqOf[k] += colSq[k + j];
+    const float nf = float(n), nan = std::numeric_limits<float>::quiet_NaN();
+    // The scores in one branch-free pass that vectorises (the file is built without errno for
+    // sqrt), the flat patches marked in a second.
+    for (int k = 0; k < count; ++k) {
         const float varR = sqOf[k] - sumOf[k] * sumOf[k] / nf;
-        sqOf[k] = varR;  // kept for the validity test below
-        nccOf[k] = cross[k] / std::sqrt(varL * std::max(varR, 0.f));
+        sqOf[k] = varR;
+        ncc[k] = cross[k] / std::sqrt(varL * std::max(varR, 0.f));
     }
+    if (!(varL > 1e-6f)) return std::fill(ncc, ncc + count, nan);
+    for (int k = 0; k < count; ++k)
+        if (!(sqOf[k] > 1e-6f)) ncc[k] = nan;
+}
+
+// A small left patch correlated with right patches shifted along the row around xr: a parabola
+// through the best score and its neighbours gives the sub-pixel right x; the peak score says
+// whether the two patches show the same surface (it drops where the keypoint straddles a depth
+// discontinuity, whose two sides shift by different disparities).
+struct PatchMatch {
+    float xRight = 0;
+    float score = -1;  // peak NCC; -1 when the patch leaves the image, is flat or peaks on the border
+};
+
+PatchMatch refineByCorrelation(const cv::Mat& L, const cv::Mat& R, cv::Point2f pl, float xr, int halfWin, int search) {
+    PatchMatch out{xr, -1.f};
+    int cyl = int(std::lround(pl.y)), cxl = int(std::lround(pl.x));
+    // The right patch is centred where the left keypoint's rounding puts it.
+    int cxr = int(std::lround(xr - (pl.x - float(cxl))));
+    cv::Rect lRect(cxl - halfWin, cyl - halfWin, 2 * halfWin + 1, 2 * halfWin + 1);
+    cv::Rect rRect(cxr - halfWin - search, cyl - halfWin, 2 * halfWin + 1 + 2 * search, 2 * halfWin + 1);
+    cv::Rect bounds(0, 0, L.cols, L.rows);
+    if ((lRect & bounds) != lRect || (rRect & bounds) != rRect) return out;
+    constexpr int kMaxShifts = 65;
+    const int count = std::min(2 * search + 1, kMaxShifts);
+    float s[kMaxShifts];
+    nccAlongRow(L, R, cxl, cyl, halfWin, rRect.x, count, s);
+    int best = -1;
+    for (int k = 0; k < count; ++k)
+        if (std::isfinite(s[k]) && (best < 0 || s[k] > s[best])) best = k;  // the first of equal scores
+    if (best <= 0 || best == count - 1 || !std::isfinite(s[best - 1]) || !std::isfinite(s[best + 1])) return out;
+    float a = s[best - 1], b = s[best], c = s[best + 1];
+    float denom = a - 2 * b + c;
+    float offset = denom < 0 ? 0.5f * (a - c) / denom : 0.f;
+    out.xRight = float(cxr - search + best) + offset + (pl.x - float(cxl));
+    out.score = b;
+    return out;
+}
+
+// Block matching at one pixel over the whole disparity window: the disparity whose right patch
+// correlates best (NCC) with the left patch. NaN when the window leaves the image or every
+// patch is flat.
+float blockMatchDisparity(const cv::Mat& L, const cv::Mat& R, cv::Point2f p, int halfWin, float minD, float maxD) {
+    int cy = int(std::lround(p.y)), cx = int(std::lround(p.x));
+    int d0 = std::max(0, int(std::ceil(minD))), d1 = std::min(int(std::floor(maxD)), cx - halfWin);
+    cv::Rect patch(cx - halfWin, cy - halfWin, 2 * halfWin + 1, 2 * halfWin + 1);
+    if (d1 <= d0 || (patch & cv::Rect(0, 0, L.cols, L.rows)) != patch) return std::numeric_limits<float>::quiet_NaN();
+    // Indexed from the largest disparity (k = d1 - d), so the right patches run left to right:
+    // the patch of disparity d1 - k starts k columns right of the first.
+    const int nd = d1 - d0 + 1;
+    thread_local std::vector<float> ncc;
+    ncc.resize(size_t(nd));
+    nccAlongRow(L, R, cx, cy, halfWin, cx - d1 - halfWin, nd, ncc.data());
     float best = -2.f;
     int bestD = d0;
-    if (varL > 1e-6f)
-        for (int k = nd - 1; k >= 0; --k) {  // ascending disparity: the first of equal scores wins
-            if (sqOf[k] <= 1e-6f) continue;
-            if (nccOf[k] > best) best = nccOf[k], bestD = d1 - k;
-        }
+    for (int k = nd - 1; k >= 0; --k)  // ascending disparity: the first of equal scores wins
+        if (std::isfinite(ncc[size_t(k)]) && ncc[size_t(k)] > best) best = ncc[size_t(k)], bestD = d1 - k;
     return best > -2.f ? float(bestD) : std::numeric_limits<float>::quiet_NaN();
 }
 
@@ -202,13 +239,28 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
     if (improved && params_.left_right_check) leftRows.emplace(L.keypoints, rows);
 
     cv::Mat greyL, greyR;
-    if (improved && params_.subpixel && !leftImage.empty() && !rightImage.empty()) {
-        if (leftImage.channels() == 3) cv::cvtColor(leftImage, greyL, cv::COLOR_BGR2GRAY); else greyL = leftImage;
-        if (rightImage.channels() == 3) cv::cvtColor(rightImage, greyR, cv::COLOR_BGR2GRAY); else greyR = rightImage;
+    if (improved && params_.subpixel && !leftImage.empty() && !rightImage.empty() && !L.keypoints.empty()) {
+        // Only the rows the patches can reach are converted (every read is within the patch's
+        // half size plus the edge probe of a keypoint's row): with a feature region, a band.
+        float top = L.keypoints[0].pt.y, bottom = top;
+        for (const auto& kp : L.keypoints) top = std::min(top, kp.pt.y), bottom = std::max(bottom, kp.pt.y);
+        const int reach = params_.patch_half_size_px + int(std::ceil(params_.edge_probe_px)) + 2;
+        const int r0 = std::clamp(int(std::floor(top)) - reach, 0, leftImage.rows);
+        const int r1 = std::clamp(int(std::ceil(bottom)) + reach + 1, r0, leftImage.rows);
+        auto grey = [&](const cv::Mat& image) {
+            if (image.channels() != 3) return image;
+            cv::Mat out(image.size(), CV_8U);
+            cv::Mat band = out.rowRange(r0, r1);
+            cv::cvtColor(image.rowRange(r0, r1), band, cv::COLOR_BGR2GRAY);
+            return out;
+        };
+        greyL = grey(leftImage);
+        greyR = grey(rightImage);
     }
 
-    std::vector<int> kept;
-    for (int i = 0; i < int(L.keypoints.size()); ++i) {
+    // One left feature's search, refinement and checks: reads only, so the features can be
+    // matched on all cores (the block matching of improved mode is most of the stage's time).
+    auto matchOne = [&](int i) -> std::optional<StereoFeature> {
         const cv::KeyPoint& kl = L.keypoints[i];
         Nearest n;
         rightRows.forEach(kl.pt.y, tol, kl.pt.x - maxD, kl.pt.x - minD, [&](int j) {
@@ -229,13 +281,13 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
                 n.secondDist = d;
             }
         });
-        if (n.best < 0) continue;
+        if (n.best < 0) return std::nullopt;
         const cv::KeyPoint& kr = R.keypoints[n.best];
         double oriDiff = orientationDifference(kl.angle, kr.angle);
-        if (oriDiff > oriGate) continue;
-        if (n.bestDist > descGate) continue;
+        if (oriDiff > oriGate) return std::nullopt;
+        if (n.bestDist > descGate) return std::nullopt;
         if (improved) {
-            if (n.bestDist >= params_.uniqueness_ratio * n.secondDist) continue;
+            if (n.bestDist >= params_.uniqueness_ratio * n.secondDist) return std::nullopt;
             if (leftRows) {
                 int back = -1;
                 float backDist = std::numeric_limits<float>::infinity();
@@ -243,7 +295,7 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
                     float d = descriptorDistance(R.descriptors, n.best, L.descriptors, k);
                     if (d < backDist) backDist = d, back = k;
                 });
-                if (back != i && !(back >= 0 && cv::norm(L.keypoints[back].pt - kl.pt) < 1.0)) continue;
+                if (back != i && !(back >= 0 && cv::norm(L.keypoints[back].pt - kl.pt) < 1.0)) return std::nullopt;
             }
         }
         StereoFeature f;
@@ -252,7 +304,7 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
         f.xRight = kr.pt.x;
         if (!greyL.empty()) {
             PatchMatch pm = refineByCorrelation(greyL, greyR, kl.pt, kr.pt.x, params_.patch_half_size_px, 3);
-            if (pm.score < params_.min_patch_correlation) continue;
+            if (pm.score < params_.min_patch_correlation) return std::nullopt;
             f.xRight = pm.xRight;
             if (params_.disparity_agreement_px > 0) {
                 // Block matching at the keypoint and around it must agree with the SIFT disparity:
@@ -266,8 +318,7 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
                     float bm = blockMatchDisparity(greyL, greyR, kl.pt + probes[k], hw, minD, maxD);
                     if (std::isfinite(bm) && std::abs(bm - d) > tolD) disagree += k == 0 ? 99 : 1;
                 }
-                bool agree = disagree <= params_.edge_probe_outliers;
-                if (!agree) continue;
+                if (disagree > params_.edge_probe_outliers) return std::nullopt;
             }
         }
         f.descriptorDistance = n.bestDist;
@@ -275,10 +326,24 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
         f.leftIndex = i;
         f.rightIndex = n.best;
         f.position_m = calib_.triangulate(kl.pt.x, kl.pt.y, f.xRight);
-        if (!std::isfinite(f.position_m.z())) continue;
-        out.features.push_back(f);
-        kept.push_back(i);
-    }
+        if (!std::isfinite(f.position_m.z())) return std::nullopt;
+        return f;
+    };
+    const int count = int(L.keypoints.size());
+    std::vector<std::optional<StereoFeature>> matched(static_cast<size_t>(count));
+    // Only the correlation checks are worth the cores; the plain search is a fraction of a ms.
+    const int tasks = !greyL.empty() && count >= kMinFeaturesPerTask * 2
+                          ? std::clamp(std::min(cv::getNumThreads(), count / kMinFeaturesPerTask), 1, 16)
+                          : 1;
+    runTasks(tasks, [&](int t) {
+        for (int i = t; i < count; i += tasks) matched[size_t(i)] = matchOne(i);  // interleaved: even loads
+    });
+    std::vector<int> kept;
+    for (int i = 0; i < count; ++i)
+        if (matched[size_t(i)]) {
+            out.features.push_back(*matched[size_t(i)]);
+            kept.push_back(i);
+        }
     out.descriptors.create(int(kept.size()), L.descriptors.cols > 0 ? L.descriptors.cols : 128, CV_32F);
     for (size_t k = 0; k < kept.size(); ++k) L.descriptors.row(kept[k]).copyTo(out.descriptors.row(int(k)));
     out.match_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

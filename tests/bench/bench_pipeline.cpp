@@ -107,7 +107,7 @@ void BM_BareSiftOnSessionFrames(benchmark::State& state) {
         pixels += regionOf.back() ? double(regionOf.back()->left.area() + regionOf.back()->right.area())
                                   : 2.0 * f.left.cols * f.left.rows;
     }
-    double seconds = 0;
+    double seconds = 0, leftMs = 0, rightMs = 0;
     int64_t frames = 0;
     for (auto _ : state) {
         auto t0 = std::chrono::steady_clock::now();
@@ -116,13 +116,18 @@ void BM_BareSiftOnSessionFrames(benchmark::State& state) {
                 const auto& f = s.frames[k];
                 const auto& rg = regionOf[k];
                 ImageFeatures l, r;
-                sift.extractPair(f.left, f.right, l, r, nullptr, nullptr, rg ? &rg->left : nullptr, rg ? &rg->right : nullptr);
+                double lm = 0, rm = 0;
+                sift.extractPair(f.left, f.right, l, r, &lm, &rm, rg ? &rg->left : nullptr, rg ? &rg->right : nullptr);
+                leftMs += lm, rightMs += rm;
                 benchmark::DoNotOptimize(l.keypoints.data());
             }
         });
         seconds += secondsSince(t0), frames += int64_t(s.frames.size());
     }
     state.counters["fps"] = double(frames) / seconds;
+    // Each image's SIFT time: the pair takes as long as the slower one, the other core waits.
+    state.counters["sift_left_ms"] = leftMs / double(frames);
+    state.counters["sift_right_ms"] = rightMs / double(frames);
     state.counters["pixels_per_frame"] = pixels / double(s.frames.size());
     state.SetLabel(regions ? "gripper regions" : "whole images");
 }
@@ -131,18 +136,23 @@ BENCHMARK(BM_BareSiftOnSessionFrames)->Arg(0)->Arg(1)->Unit(benchmark::kMillisec
 void BM_TeachPipeline(benchmark::State& state) {
     const auto& s = session();
     const TeachParams params = teachParams(state);
-    double seconds = 0;
+    double seconds = 0, pixels = 0;
     int64_t frames = 0;
     StageTimings sum;
     for (auto _ : state) {
         TeachingEngine engine(params, s.setup);
         auto t0 = std::chrono::steady_clock::now();
         onWorkerThread([&] {
-            for (const auto& f : s.frames) add(sum, engine.process(f)->timings);
+            for (const auto& f : s.frames) {
+                auto r = engine.process(f);
+                add(sum, r->timings);
+                pixels += r->regions ? double(r->regions->left.area() + r->regions->right.area()) : 2.0 * f.left.cols * f.left.rows;
+            }
         });
         seconds += secondsSince(t0), frames += int64_t(s.frames.size());
     }
     state.counters["fps"] = double(frames) / seconds;
+    state.counters["pixels_per_frame"] = pixels / double(frames);  // the same as BareSift's: the same regions
     reportStages(state, sum, frames);
     state.SetLabel(label(params));
 }

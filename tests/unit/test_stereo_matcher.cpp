@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <random>
 
@@ -177,4 +179,73 @@ TEST(StereoMatcher, ManyFeaturesUseRowBucketsNotAllPairs) {
     size_t right = 0;
     for (const auto& f : out.features) right += std::abs(f.disparity() - 30) < 1e-3;
     EXPECT_GE(right, 1490u);  // the cost is measured by heft_bench (BM_MatchRowBuckets)
+}
+
+namespace {
+
+// A textured pair whose right image is the left shifted by a known fractional disparity, and
+// keypoints on a grid whose right twins sit at the rounded disparity (SIFT's whole-pixel guess).
+struct ShiftedPair {
+    cv::Mat left, right;
+    ImageFeatures l, r;
+    static constexpr float kDisparity = 20.4f;
+    ShiftedPair() {
+        cv::Mat noise(480, 640, CV_8U);
+        cv::randu(noise, 0, 256);
+        cv::GaussianBlur(noise, left, {0, 0}, 1.5);
+        cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, -kDisparity, 0, 1, 0);
+        cv::warpAffine(left, right, shift, left.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+        Builder b;
+        for (int y = 40; y < 440; y += 40)
+            for (int x = 300; x < 600; x += 30) {
+                cv::Mat d = b.base();
+                add(l, float(x), float(y), 30, d);
+                add(r, float(x) - 20, float(y), 30, b.near(d, 50));
+            }
+    }
+};
+
+// The sub-pixel refinement as the matcher defines it, through OpenCV's own normalised correlation.
+float refinedByOpenCv(const cv::Mat& L, const cv::Mat& R, cv::Point2f pl, float xr, int halfWin, int search) {
+    int cy = int(std::lround(pl.y)), cx = int(std::lround(pl.x)), cxr = int(std::lround(xr - (pl.x - float(cx))));
+    cv::Mat scores;
+    cv::matchTemplate(R(cv::Rect(cxr - halfWin - search, cy - halfWin, 2 * halfWin + 1 + 2 * search, 2 * halfWin + 1)),
+                      L(cv::Rect(cx - halfWin, cy - halfWin, 2 * halfWin + 1, 2 * halfWin + 1)), scores, cv::TM_CCOEFF_NORMED);
+    const float* s = scores.ptr<float>(0);
+    int best = int(std::max_element(s, s + scores.cols) - s);
+    float a = s[best - 1], c = s[best + 1], denom = a - 2 * s[best] + c;
+    return float(cxr - search + best) + (denom < 0 ? 0.5f * (a - c) / denom : 0.f) + (pl.x - float(cx));
+}
+
+}  // namespace
+
+TEST(StereoMatcher, ImprovedModeRefinesTheDisparityAsOpenCvsCorrelationWould) {
+    ShiftedPair pair;
+    StereoParams p;
+    p.mode = "improved";
+    auto out = StereoMatcher(p, calib()).match(pair.l, pair.r, pair.left, pair.right);
+    ASSERT_GE(out.features.size(), pair.l.keypoints.size() * 9 / 10);  // a clean shift: nearly all kept
+    for (const auto& f : out.features) {
+        EXPECT_NEAR(f.disparity(), ShiftedPair::kDisparity, 0.15);
+        EXPECT_NEAR(f.xRight, refinedByOpenCv(pair.left, pair.right, f.left.pt, f.right.pt.x, p.patch_half_size_px, 3), 1e-3);
+    }
+}
+
+TEST(StereoMatcher, MatchingOnSeveralCoresGivesTheSameFeaturesAsOnOne) {
+    ShiftedPair pair;
+    StereoParams p;
+    p.mode = "improved";
+    const StereoMatcher matcher(p, calib());
+    const int threads = cv::getNumThreads();
+    cv::setNumThreads(1);
+    auto one = matcher.match(pair.l, pair.r, pair.left, pair.right);
+    cv::setNumThreads(std::max(threads, 2));
+    auto several = matcher.match(pair.l, pair.r, pair.left, pair.right);
+    cv::setNumThreads(threads);
+    ASSERT_EQ(one.features.size(), several.features.size());
+    for (size_t i = 0; i < one.features.size(); ++i) {
+        EXPECT_EQ(one.features[i].leftIndex, several.features[i].leftIndex);
+        EXPECT_EQ(one.features[i].xRight, several.features[i].xRight);
+    }
+    EXPECT_EQ(cv::norm(one.descriptors, several.descriptors, cv::NORM_INF), 0.0);
 }
