@@ -247,15 +247,18 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
         const int reach = params_.patch_half_size_px + int(std::ceil(params_.edge_probe_px)) + 2;
         const int r0 = std::clamp(int(std::floor(top)) - reach, 0, leftImage.rows);
         const int r1 = std::clamp(int(std::ceil(bottom)) + reach + 1, r0, leftImage.rows);
-        auto grey = [&](const cv::Mat& image) {
+        // Into buffers kept by the thread from frame to frame: a fresh 300 kB image per frame
+        // is mapped and unmapped by malloc, and each unmapping interrupts the other core's SIFT.
+        thread_local cv::Mat bufferL, bufferR;
+        auto grey = [&](const cv::Mat& image, cv::Mat& buffer) {
             if (image.channels() != 3) return image;
-            cv::Mat out(image.size(), CV_8U);
-            cv::Mat band = out.rowRange(r0, r1);
+            buffer.create(image.size(), CV_8U);
+            cv::Mat band = buffer.rowRange(r0, r1);
             cv::cvtColor(image.rowRange(r0, r1), band, cv::COLOR_BGR2GRAY);
-            return out;
+            return buffer;
         };
-        greyL = grey(leftImage);
-        greyR = grey(rightImage);
+        greyL = grey(leftImage, bufferL);
+        greyR = grey(rightImage, bufferR);
     }
 
     // One left feature's search, refinement and checks: reads only, so the features can be
