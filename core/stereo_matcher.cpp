@@ -13,6 +13,13 @@
 #include <limits>
 #include <optional>
 
+// Function clones need x86-64 and the ifunc loader of GCC or clang; elsewhere one build.
+#if defined(__x86_64__) && defined(__GNUC__) && defined(__linux__)
+#define HEFT_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define HEFT_AVX2_CLONES
+#endif
+
 namespace heft {
 
 void StereoParams::bind(ParamSet& set, const std::string& prefix) {
@@ -87,7 +94,7 @@ float descriptorDistance(const cv::Mat& a, int i, const cv::Mat& b, int j) {
 // Built twice, for AVX2 and for the baseline, the better chosen when the program loads: the
 // loops run 8 floats wide instead of 4. No FMA in either (a fused multiply-add would round
 // differently): the scores are the same to the bit on every machine.
-__attribute__((target_clones("avx2", "default")))
+HEFT_AVX2_CLONES
 void nccAlongRow(const cv::Mat& L, const cv::Mat& R, int cx, int cy, int halfWin, int x0, int count, float* ncc) {
     const int w = 2 * halfWin + 1, n = w * w;
     thread_local std::vector<float> lz;

@@ -7,6 +7,8 @@
 //   BM_TeachPipeline/M/R        arm training through the TeachingEngine, stereo mode M (0 paper,
 //                               1 improved), region R (0 the whole image as the paper, 1 around the
 //                               gripper, the default), as fast as it goes
+//   BM_TeachPipelineOverBareSift/M/R  both on every frame, one right after the other: the ratio
+//                               of throughputs measured on the same machine state (counter ratio)
 //   BM_TeachLive/M/R            the same frames delivered at 15 Hz in real time, as a camera would:
 //                               what the engine cannot take in time is dropped (oldest first)
 // Counters: fps (frames per second of wall time; for TeachLive, frames processed), dropped, and
@@ -157,6 +159,52 @@ void BM_TeachPipeline(benchmark::State& state) {
     state.SetLabel(label(params));
 }
 BENCHMARK(BM_TeachPipeline)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// The ratio itself, robust to a VM whose speed drifts within a run: every frame goes through bare
+// SIFT (on the regions the engine uses) and through the engine, one right after the other (which
+// first alternates from frame to frame), so both see the same machine.
+void BM_TeachPipelineOverBareSift(benchmark::State& state) {
+    const auto& s = session();
+    const TeachParams params = teachParams(state);
+    SiftParams siftParams = params.sift;
+    siftParams.parallel_pair = true;
+    SiftExtractor sift(siftParams);
+    double bare_s = 0, pipeline_s = 0;
+    int64_t frames = 0;
+    for (auto _ : state) {
+        TeachingEngine engine(params, s.setup);
+        onWorkerThread([&] {
+            for (size_t k = 0; k < s.frames.size(); ++k) {
+                const auto& f = s.frames[k];
+                auto bare = [&] {
+                    const auto regions = params.region.gripper() && f.arm
+                                             ? gripperRegions(params.region, s.setup.calibration, *s.setup.worldFromCamera,
+                                                              f.arm->position_m, s.setup.commandedSpeed_mps)
+                                             : std::nullopt;
+                    auto t0 = std::chrono::steady_clock::now();
+                    ImageFeatures l, r;
+                    sift.extractPair(f.left, f.right, l, r, nullptr, nullptr, regions ? &regions->left : nullptr,
+                                     regions ? &regions->right : nullptr);
+                    benchmark::DoNotOptimize(l.keypoints.data());
+                    bare_s += secondsSince(t0);
+                };
+                auto pipeline = [&] {
+                    auto t0 = std::chrono::steady_clock::now();
+                    benchmark::DoNotOptimize(engine.process(f).get());
+                    pipeline_s += secondsSince(t0);
+                };
+                if (k % 2 == 0) bare(), pipeline();
+                else pipeline(), bare();
+            }
+        });
+        frames += int64_t(s.frames.size());
+    }
+    state.counters["bare_sift_fps"] = double(frames) / bare_s;
+    state.counters["pipeline_fps"] = double(frames) / pipeline_s;
+    state.counters["ratio"] = bare_s / pipeline_s;  // the pipeline's throughput over bare SIFT's
+    state.SetLabel(label(params));
+}
+BENCHMARK(BM_TeachPipelineOverBareSift)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 void BM_TeachLive(benchmark::State& state) {
     const auto& s = session();
