@@ -103,9 +103,23 @@ ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectMode
                     p.col(long(k)) = q[pairs[k].first];
                     m.col(long(k)) = model.position(pairs[k].second);
                 }
+                // The arm's pose stands unless the fit explains the shared points clearly better:
+                // fitted to noisy points within the tolerance, a rigid fit turns a snapshot by
+                // degrees (8 degrees move a point 6 cm from the centre by 8 mm) for a residual a
+                // little smaller, and a chain of such corrections bends the model where the
+                // arm's pose was right. A slip moves every shared point alike: the fit removes it.
                 RigidFit fit;
+                auto rms = [&](const Eigen::Isometry3d& X, const std::vector<long>& cols) {
+                    double sum = 0;
+                    for (long k : cols) sum += (X * p.col(k) - m.col(k)).squaredNorm();
+                    return std::sqrt(sum / double(std::max<size_t>(cols.size(), 1)));
+                };
+                int asReported = 0;
+                for (long k = 0; k < p.cols(); ++k) asReported += (p.col(k) - m.col(k)).norm() <= params.tolerance_m;
                 if (fitRigidRansac(p, m, params.tolerance_m, kIterations, rng, fit) &&
-                    int(fit.inliers.size()) >= params.min_shared && fit.transform.translation().norm() <= params.max_correction_m &&
+                    int(fit.inliers.size()) >= std::max(params.min_shared, asReported) &&
+                    rms(fit.transform, fit.inliers) <= (1 - params.min_residual_gain) * rms(Eigen::Isometry3d::Identity(), fit.inliers) &&
+                    fit.transform.translation().norm() <= params.max_correction_m &&
                     rotationDeg(fit.transform) <= params.max_correction_deg) {
                     T = fit.transform * T;
                     for (size_t k = 0; k < r.size(); ++k) q[k] = T * set.positions_m[r[k]].cast<double>();

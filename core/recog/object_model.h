@@ -20,6 +20,8 @@ struct ObjectModelParams {
     double max_distance = 0.0;        // descriptor match: SIFT units, 0 for none (recog.max_distance)
     double max_correction_m = 0.02;   // the refinement moves a snapshot at most this far ...
     double max_correction_deg = 10.0; // ... and turns it at most this much (grasp slip, pose error)
+    double min_residual_gain = 0.3;   // ... and only when it shrinks its inliers' RMS distance to the
+                                      // model by this fraction of what the reported pose leaves
 };
 
 struct ObjectModelReport {

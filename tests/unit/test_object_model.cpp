@@ -129,3 +129,29 @@ TEST(ObjectModel, SnapshotsWithoutAPoseAreLeftAlone) {
     EXPECT_EQ(placeInObjectFrame(set).placed, 0);
     for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(set.positions_m[i], before[i]);
 }
+
+TEST(ObjectModel, AnExactPoseIsNotBentByNoisyPoints) {
+    // The arm's pose is right; the points are measured with stereo noise (up to 6 mm, as depth
+    // noise at 0.7 m is) and three of the shared ones are wrong matches. A fit within the 1 cm
+    // tolerance could still turn the snapshot by degrees: it must not replace the pose.
+    Cube cube(20);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> n(-0.006, 0.006);
+    db::ObjectFeatureSet set;
+    set.objectNames = {"cube"};
+    std::vector<int64_t> ids;
+    for (int i = 0; i < 20; ++i) ids.push_back(10 + i);
+    Eigen::Isometry3d a = pose({0.0, 0.0, 0.7}, 10, Eigen::Vector3d(1, 1, 0));
+    Eigen::Isometry3d b = pose({0.05, 0.02, 0.72}, 25, Eigen::Vector3d(0, 1, 0.2));
+    std::vector<Eigen::Vector3d> noisyA, noisyB;
+    for (size_t i = 0; i < cube.points.size(); ++i) {
+        noisyA.push_back(cube.points[i] + Eigen::Vector3d(n(rng), n(rng), n(rng)));
+        noisyB.push_back(cube.points[i] + Eigen::Vector3d(n(rng), n(rng), n(rng)));
+    }
+    for (int i = 0; i < 3; ++i) noisyB[size_t(i)] += Eigen::Vector3d(0.03, -0.02, 0.01);
+    addSnapshot(set, 1, a, noisyA, cube.descriptors, ids);
+    addSnapshot(set, 2, b, noisyB, cube.descriptors, ids);
+    ObjectModelReport r = placeInObjectFrame(set);
+    EXPECT_EQ(r.refined, 0);
+    for (size_t i = 20; i < 40; ++i) EXPECT_LT((set.positions_m[i].cast<double>() - noisyB[i - 20]).norm(), 1e-5) << i;
+}
