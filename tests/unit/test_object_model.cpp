@@ -54,6 +54,18 @@ struct Cube {
     }
 };
 
+// One object seen from two gripper poses, its points tracked across both (trajectory ids 10...).
+struct TwoViews {
+    db::ObjectFeatureSet set;
+    std::vector<int64_t> ids;
+    Eigen::Isometry3d first = pose({0.0, 0.0, 0.7}, 10, Eigen::Vector3d(1, 1, 0));
+    Eigen::Isometry3d second = pose({0.05, 0.02, 0.72}, 25, Eigen::Vector3d(0, 1, 0.2));
+    explicit TwoViews(int points) {
+        set.objectNames = {"cube"};
+        for (int i = 0; i < points; ++i) ids.push_back(10 + i);
+    }
+};
+
 }  // namespace
 
 TEST(ObjectModel, TheGripperPoseRecoversAKnownRotationBetweenSnapshots) {
@@ -83,12 +95,8 @@ TEST(ObjectModel, ARigidFitCorrectsASlippedGrasp) {
     // The second snapshot's reported pose is 8 mm and 3 degrees off (the object slipped): the
     // points it shares with the first (by trajectory) pull it back.
     Cube cube(15);
-    db::ObjectFeatureSet set;
-    set.objectNames = {"cube"};
-    std::vector<int64_t> ids;
-    for (int i = 0; i < 15; ++i) ids.push_back(10 + i);
-    Eigen::Isometry3d a = pose({0.0, 0.0, 0.7}, 10, Eigen::Vector3d(1, 1, 0));
-    Eigen::Isometry3d truth = pose({0.05, 0.02, 0.72}, 25, Eigen::Vector3d(0, 1, 0.2));
+    TwoViews two(15);
+    auto& [set, ids, a, truth] = two;
     Eigen::Isometry3d slip = pose({0.008, 0, 0}, 3, Eigen::Vector3d::UnitZ());
     addSnapshot(set, 1, a, cube.points, cube.descriptors, ids);
     addSnapshot(set, 2, truth, cube.points, cube.descriptors, ids);
@@ -137,12 +145,8 @@ TEST(ObjectModel, AnExactPoseIsNotBentByNoisyPoints) {
     Cube cube(20);
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> n(-0.006, 0.006);
-    db::ObjectFeatureSet set;
-    set.objectNames = {"cube"};
-    std::vector<int64_t> ids;
-    for (int i = 0; i < 20; ++i) ids.push_back(10 + i);
-    Eigen::Isometry3d a = pose({0.0, 0.0, 0.7}, 10, Eigen::Vector3d(1, 1, 0));
-    Eigen::Isometry3d b = pose({0.05, 0.02, 0.72}, 25, Eigen::Vector3d(0, 1, 0.2));
+    TwoViews two(20);
+    auto& [set, ids, a, b] = two;
     std::vector<Eigen::Vector3d> noisyA, noisyB;
     for (size_t i = 0; i < cube.points.size(); ++i) {
         noisyA.push_back(cube.points[i] + Eigen::Vector3d(n(rng), n(rng), n(rng)));
