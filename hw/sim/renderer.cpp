@@ -50,7 +50,8 @@ Eigen::Vector3d facetCentroid(const Facet& f) {
 }  // namespace
 
 void Renderer::render(const std::vector<Facet>& facets, const PinholeCamera& camera, const Lighting& light,
-                      const cv::Vec3f& background, bool withLabels, RenderOutput& out) const {
+                      const cv::Vec3f& background, bool withLabels, RenderOutput& out,
+                      std::vector<FacetRaster>* fixed) const {
     out.colour.create(camera.size, CV_32FC3);
     out.colour.setTo(cv::Scalar(background[0], background[1], background[2]) * light.gain);
     out.depth.create(camera.size, CV_32FC1);
@@ -69,17 +70,25 @@ void Renderer::render(const std::vector<Facet>& facets, const PinholeCamera& cam
         if (facets[a].backdrop != facets[b].backdrop) return facets[a].backdrop;
         return dist[a] > dist[b];
     });
-    for (size_t i : order) drawFacet(facets[i], camera, light, withLabels, out);
+    for (size_t i : order) {
+        if (fixed && i < fixed->size()) {
+            FacetRaster& raster = (*fixed)[i];
+            if (!raster.ready) raster = rasterise(facets[i], camera);
+            blend(facets[i], raster, camera, light, withLabels, out);
+        } else {
+            blend(facets[i], rasterise(facets[i], camera), camera, light, withLabels, out);
+        }
+    }
 }
 
-void Renderer::drawFacet(const Facet& f, const PinholeCamera& cam, const Lighting& light, bool withLabels,
-                         RenderOutput& out) const {
+FacetRaster Renderer::rasterise(const Facet& f, const PinholeCamera& cam) const {
+    FacetRaster out;
+    out.ready = true;
     const Eigen::Matrix3d& R = cam.R_cw;
     Eigen::Vector3d o = R * f.origin + cam.t_cw, u = R * f.u, v = R * f.v;
-    Eigen::Vector3d nWorld = f.v.cross(f.u).normalized();
-    Eigen::Vector3d n = R * nWorld;
+    Eigen::Vector3d n = R * f.v.cross(f.u).normalized();
     double planeD = n.dot(o);  // n . X = planeD on the facet; < 0 when the front faces the camera
-    if (planeD >= -1e-9) return;
+    if (planeD >= -1e-9) return out;
 
     std::vector<Eigen::Vector3d> poly;
     poly.reserve(f.polygon.size());
@@ -107,7 +116,7 @@ void Renderer::drawFacet(const Facet& f, const PinholeCamera& cam, const Lightin
         poly.push_back(o + g.x() * u + g.y() * v);
     }
     poly = clipNear(poly);
-    if (poly.size() < 3) return;
+    if (poly.size() < 3) return out;
     std::vector<cv::Point2d> img;
     double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
     for (const auto& p : poly) {
@@ -119,7 +128,7 @@ void Renderer::drawFacet(const Facet& f, const PinholeCamera& cam, const Lightin
     box.width = int(std::ceil(x1)) + 2 - box.x;
     box.height = int(std::ceil(y1)) + 2 - box.y;
     box &= cv::Rect(0, 0, cam.size.width, cam.size.height);
-    if (box.empty()) return;
+    if (box.empty()) return out;
 
     // Mip level from the most minified direction (about one texel per pixel along it), so that
     // slanted surfaces do not alias into patterns that differ between the two views.
@@ -142,18 +151,34 @@ void Renderer::drawFacet(const Facet& f, const PinholeCamera& cam, const Lightin
     cv::Mat Hcv(3, 3, CV_64F);
     for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) Hcv.at<double>(r, c) = H(r, c);
-    cv::Mat patch;
+    cv::Mat& patch = out.patch;
     cv::warpPerspective(texture, patch, Hcv, box.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
 
     // Sub-pixel coverage (4 fractional bits) with anti-aliased edges.
-    cv::Mat mask = cv::Mat::zeros(box.size(), CV_8UC1);
+    cv::Mat& mask = out.mask;
+    mask = cv::Mat::zeros(box.size(), CV_8UC1);
     std::vector<cv::Point> fixedPts;
     for (const auto& q : img)
         fixedPts.emplace_back(int(std::lround((q.x - box.x) * 16)), int(std::lround((q.y - box.y) * 16)));
     const cv::Point* pts = fixedPts.data();
     int npts = int(fixedPts.size());
     cv::fillPoly(mask, &pts, &npts, 1, cv::Scalar(255), cv::LINE_AA, 4);
+    out.box = box;
+    out.visible = true;
+    return out;
+}
 
+void Renderer::blend(const Facet& f, const FacetRaster& raster, const PinholeCamera& cam, const Lighting& light,
+                     bool withLabels, RenderOutput& out) const {
+    if (!raster.visible) return;
+    const Eigen::Matrix3d& R = cam.R_cw;
+    const Eigen::Vector3d o = R * f.origin + cam.t_cw;
+    const Eigen::Vector3d nWorld = f.v.cross(f.u).normalized();
+    const Eigen::Vector3d n = R * nWorld;
+    const double planeD = n.dot(o);
+    const cv::Rect& box = raster.box;
+    const cv::Mat& patch = raster.patch;
+    const cv::Mat& mask = raster.mask;
     double shade = f.albedo * (light.ambient + light.diffuse * std::max(0.0, nWorld.dot(light.direction))) * light.gain;
     // 1/Z is affine in the pixel coordinates on a plane.
     double ia = n.x() / cam.fx / planeD, ib = n.y() / cam.fy / planeD;

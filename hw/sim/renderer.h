@@ -57,16 +57,32 @@ struct RenderOutput {
     cv::Mat labels;  // CV_16UC1 surface ids (only when requested)
 };
 
+// What drawing one facet into one camera's image needs that changes only when the facet or the
+// camera moves: its pixel box, its texture warped into the box and its sub-pixel coverage. The
+// light is applied when the facet is blended, so a raster serves every frame.
+struct FacetRaster {
+    bool ready = false;    // computed
+    bool visible = false;  // faces the camera and covers a pixel
+    cv::Rect box;
+    cv::Mat patch;  // CV_8UC3 texels warped into box
+    cv::Mat mask;   // CV_8UC1 coverage, anti-aliased
+};
+
 class Renderer {
 public:
     explicit Renderer(const TextureSet& textures) : textures_(textures) {}
     // Draws the facets back to front with a depth test; `withLabels` also fills out.labels.
+    // `fixed`, when given, keeps the rasters of facets [0, fixed->size()), which the caller
+    // promises do not move between calls with this camera (the scene's static part): the same
+    // image as without it, without warping their textures again.
     void render(const std::vector<Facet>& facets, const PinholeCamera& camera, const Lighting& light,
-                const cv::Vec3f& backgroundColour, bool withLabels, RenderOutput& out) const;
+                const cv::Vec3f& backgroundColour, bool withLabels, RenderOutput& out,
+                std::vector<FacetRaster>* fixed = nullptr) const;
 
 private:
-    void drawFacet(const Facet& f, const PinholeCamera& cam, const Lighting& light, bool withLabels,
-                   RenderOutput& out) const;
+    FacetRaster rasterise(const Facet& f, const PinholeCamera& cam) const;
+    void blend(const Facet& f, const FacetRaster& raster, const PinholeCamera& cam, const Lighting& light,
+               bool withLabels, RenderOutput& out) const;
     const TextureSet& textures_;
 };
 

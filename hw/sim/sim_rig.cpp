@@ -403,10 +403,11 @@ void SimRig::renderAt(double t, cv::Mat& left, cv::Mat& right, GroundTruth* trut
     cv::Vec3f bg(float(scene_.backgroundColour.x()), float(scene_.backgroundColour.y()),
                  float(scene_.backgroundColour.z()));
     RenderOutput l, r;
-    renderer_.render(facets, left_, light, bg, truth != nullptr, l);
+    if (leftRasters_.size() != static_.size()) leftRasters_.assign(static_.size(), {}), rightRasters_.assign(static_.size(), {});
+    renderer_.render(facets, left_, light, bg, truth != nullptr, l, &leftRasters_);
     Lighting rightLight = light;
     rightLight.gain *= 0.985;  // the two cameras' exposures never agree exactly
-    renderer_.render(facets, right_, rightLight, bg, false, r);
+    renderer_.render(facets, right_, rightLight, bg, false, r, &rightRasters_);
     left = finish(l.colour, rng);
     right = finish(r.colour, rng);
     if (truth) {

@@ -74,6 +74,9 @@ private:
     std::unique_ptr<SimArm> arm_;
     std::vector<Surface> surfaces_;
     std::vector<Facet> static_;
+    // The static facets' rasters in each camera, kept from frame to frame (the cameras and the
+    // static scene do not move); emptied when the static scene grows (addClutter).
+    std::vector<FacetRaster> leftRasters_, rightRasters_;
     // Texture slots and surface ids of the moving parts, fixed at construction.
     std::vector<std::vector<TextureSlot>> linkTex_;
     std::vector<TextureSlot> palmTex_, fingerTex_, objectTex_, distractorTex_;

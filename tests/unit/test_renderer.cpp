@@ -1,6 +1,7 @@
 #include "hw/sim/renderer.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 using namespace heft::hw::sim;
 
@@ -90,4 +91,28 @@ TEST(Renderer, CylinderIsClosedAndRound) {
     r.render(facets, cam, Lighting{}, {0, 0, 0}, true, out);
     EXPECT_EQ(out.labels.at<uint16_t>(240, 320), 3);
     EXPECT_NEAR(out.depth.at<float>(240, 320), 0.95f, 2e-3);  // the front of the side at r = 5 cm
+}
+
+TEST(Renderer, KeptRastersOfTheStaticFacetsGiveTheSameImageFrameAfterFrame) {
+    // Two static quads (a backdrop and one in front) and a moving one between them, under two
+    // lightings: the rasters kept from the first frame draw the second exactly as fresh ones do.
+    Flat f;
+    Renderer r(f.set);
+    auto cam = camera({0, -2, 0.5}, {0, 0, 0.5});
+    std::vector<Facet> fixedPart{makeQuad({0, 0.5, 0.5}, {0, -1, 0}, {0, 0, 1}, 3.0, 2.0, f.slot(), 1),
+                                 makeQuad({0.2, -0.6, 0.5}, {0, -1, 0}, {0, 0, 1}, 0.3, 0.3, f.slot(), 2)};
+    fixedPart[0].backdrop = true;
+    std::vector<FacetRaster> kept(fixedPart.size());
+    for (int frame = 0; frame < 2; ++frame) {
+        std::vector<Facet> facets = fixedPart;
+        facets.push_back(makeQuad({0.1 * frame, -0.2, 0.45}, {0.2, -1, 0}, {0, 0, 1}, 0.4, 0.3, f.slot(), 3));
+        Lighting light;
+        light.gain = frame == 0 ? 1.0 : 0.87;
+        RenderOutput fresh, reused;
+        r.render(facets, cam, light, {10, 20, 30}, true, fresh);
+        r.render(facets, cam, light, {10, 20, 30}, true, reused, &kept);
+        EXPECT_EQ(cv::norm(fresh.colour, reused.colour, cv::NORM_INF), 0.0) << frame;
+        EXPECT_EQ(cv::norm(fresh.labels, reused.labels, cv::NORM_INF), 0.0) << frame;
+        EXPECT_TRUE(kept[0].ready && kept[1].ready);
+    }
 }
