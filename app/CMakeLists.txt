@@ -31,6 +31,19 @@ add_executable(heft
 )
 target_link_libraries(heft PRIVATE heft_ui heft_hw heft_rgbd heft_core nlohmann_json::nlohmann_json Qt6::Core VTK::CommonCore)
 add_dependencies(heft heft_git_revision)
+# The executable's allocator is jemalloc (Debian's libjemalloc2): OpenCV's SIFT allocates and frees
+# its image-sized scale space on every call, and glibc's malloc gave those pages back and faulted
+# them in again each frame (in a `heft teach` run 300 munmap and 280 madvise calls, 18% of the CPU
+# in the kernel; SIFT in the feature region 50 ms a frame, 40 ms with jemalloc). Not with the
+# sanitizers, which bring their own allocator.
+if(NOT HEFT_SANITIZE AND NOT HEFT_TSAN)
+  find_library(HEFT_JEMALLOC_LIBRARY jemalloc)
+  if(HEFT_JEMALLOC_LIBRARY)
+    target_link_libraries(heft PRIVATE ${HEFT_JEMALLOC_LIBRARY})
+  else()
+    message(WARNING "jemalloc not found (Debian: libjemalloc-dev): heft uses the C library's malloc")
+  endif()
+endif()
 target_include_directories(heft PRIVATE ${HEFT_GENERATED_DIR})
 target_compile_definitions(heft PRIVATE HEFT_VERSION="${PROJECT_VERSION}")
 if(PCL_FOUND)
