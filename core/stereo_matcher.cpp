@@ -169,7 +169,10 @@ struct PatchMatch {
     float score = -1;  // peak NCC; -1 when the patch leaves the image, is flat or peaks on the border
 };
 
-PatchMatch refineByCorrelation(const cv::Mat& L, const cv::Mat& R, cv::Point2f pl, float xr, int halfWin, int search) {
+constexpr int kRefineSearch_px = 3;  // right patches tried either side of SIFT's right x
+
+PatchMatch refineByCorrelation(const cv::Mat& L, const cv::Mat& R, cv::Point2f pl, float xr, int halfWin) {
+    constexpr int search = kRefineSearch_px, count = 2 * search + 1;
     PatchMatch out{xr, -1.f};
     int cyl = int(std::lround(pl.y)), cxl = int(std::lround(pl.x));
     // The right patch is centred where the left keypoint's rounding puts it.
@@ -178,9 +181,7 @@ PatchMatch refineByCorrelation(const cv::Mat& L, const cv::Mat& R, cv::Point2f p
     cv::Rect rRect(cxr - halfWin - search, cyl - halfWin, 2 * halfWin + 1 + 2 * search, 2 * halfWin + 1);
     cv::Rect bounds(0, 0, L.cols, L.rows);
     if ((lRect & bounds) != lRect || (rRect & bounds) != rRect) return out;
-    constexpr int kMaxShifts = 65;
-    const int count = std::min(2 * search + 1, kMaxShifts);
-    float s[kMaxShifts];
+    float s[count];
     nccAlongRow(L, R, cxl, cyl, halfWin, rRect.x, count, s);
     int best = -1;
     for (int k = 0; k < count; ++k)
@@ -313,7 +314,7 @@ StereoFeatureSet StereoMatcher::match(const ImageFeatures& L, const ImageFeature
         f.right = kr;
         f.xRight = kr.pt.x;
         if (!greyL.empty()) {
-            PatchMatch pm = refineByCorrelation(greyL, greyR, kl.pt, kr.pt.x, params_.patch_half_size_px, 3);
+            PatchMatch pm = refineByCorrelation(greyL, greyR, kl.pt, kr.pt.x, params_.patch_half_size_px);
             if (pm.score < params_.min_patch_correlation) return std::nullopt;
             f.xRight = pm.xRight;
             if (params_.disparity_agreement_px > 0) {

@@ -92,20 +92,36 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void BM_BareSiftOnSessionFrames(benchmark::State& state) {
-    const auto& s = session();
+// The regions the engine detects in for frame f (from its reported gripper position), or none
+// (whole images) when `gripper` is false or the frame has no arm pose.
+std::optional<StereoRegions> regionsOf(const SessionFrames& s, const StereoFrame& f, bool gripper) {
+    if (!gripper || !f.arm) return std::nullopt;
+    return gripperRegions(hw::Settings().region, s.setup.calibration, *s.setup.worldFromCamera, f.arm->position_m,
+                          s.setup.commandedSpeed_mps);
+}
+
+// Bare OpenCV SIFT on both images of a frame as two parallel tasks: the floor.
+void bareSiftPair(const SiftExtractor& sift, const StereoFrame& f, const std::optional<StereoRegions>& rg,
+                  double* leftMs = nullptr, double* rightMs = nullptr) {
+    ImageFeatures l, r;
+    sift.extractPair(f.left, f.right, l, r, leftMs, rightMs, rg ? &rg->left : nullptr, rg ? &rg->right : nullptr);
+    benchmark::DoNotOptimize(l.keypoints.data());
+}
+
+SiftExtractor bareSift() {
     SiftParams params = hw::Settings().sift;
     params.parallel_pair = true;
-    SiftExtractor sift(params);
-    // The regions the engine would detect in: from each frame's reported gripper position.
+    return SiftExtractor(params);
+}
+
+void BM_BareSiftOnSessionFrames(benchmark::State& state) {
+    const auto& s = session();
+    const SiftExtractor sift = bareSift();
     const bool regions = state.range(0) != 0;
-    const RegionParams region = hw::Settings().region;
     std::vector<std::optional<StereoRegions>> regionOf;
     double pixels = 0;
     for (const auto& f : s.frames) {
-        regionOf.push_back(regions && f.arm ? gripperRegions(region, s.setup.calibration, *s.setup.worldFromCamera,
-                                                             f.arm->position_m, s.setup.commandedSpeed_mps)
-                                            : std::nullopt);
+        regionOf.push_back(regionsOf(s, f, regions));
         pixels += regionOf.back() ? double(regionOf.back()->left.area() + regionOf.back()->right.area())
                                   : 2.0 * f.left.cols * f.left.rows;
     }
@@ -115,13 +131,9 @@ void BM_BareSiftOnSessionFrames(benchmark::State& state) {
         auto t0 = std::chrono::steady_clock::now();
         onWorkerThread([&] {
             for (size_t k = 0; k < s.frames.size(); ++k) {
-                const auto& f = s.frames[k];
-                const auto& rg = regionOf[k];
-                ImageFeatures l, r;
                 double lm = 0, rm = 0;
-                sift.extractPair(f.left, f.right, l, r, &lm, &rm, rg ? &rg->left : nullptr, rg ? &rg->right : nullptr);
+                bareSiftPair(sift, s.frames[k], regionOf[k], &lm, &rm);
                 leftMs += lm, rightMs += rm;
-                benchmark::DoNotOptimize(l.keypoints.data());
             }
         });
         seconds += secondsSince(t0), frames += int64_t(s.frames.size());
@@ -166,9 +178,7 @@ BENCHMARK(BM_TeachPipeline)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMil
 void BM_TeachPipelineOverBareSift(benchmark::State& state) {
     const auto& s = session();
     const TeachParams params = teachParams(state);
-    SiftParams siftParams = params.sift;
-    siftParams.parallel_pair = true;
-    SiftExtractor sift(siftParams);
+    const SiftExtractor sift = bareSift();
     double bare_s = 0, pipeline_s = 0;
     int64_t frames = 0;
     for (auto _ : state) {
@@ -177,15 +187,9 @@ void BM_TeachPipelineOverBareSift(benchmark::State& state) {
             for (size_t k = 0; k < s.frames.size(); ++k) {
                 const auto& f = s.frames[k];
                 auto bare = [&] {
-                    const auto regions = params.region.gripper() && f.arm
-                                             ? gripperRegions(params.region, s.setup.calibration, *s.setup.worldFromCamera,
-                                                              f.arm->position_m, s.setup.commandedSpeed_mps)
-                                             : std::nullopt;
+                    const auto regions = regionsOf(s, f, params.region.gripper());
                     auto t0 = std::chrono::steady_clock::now();
-                    ImageFeatures l, r;
-                    sift.extractPair(f.left, f.right, l, r, nullptr, nullptr, regions ? &regions->left : nullptr,
-                                     regions ? &regions->right : nullptr);
-                    benchmark::DoNotOptimize(l.keypoints.data());
+                    bareSiftPair(sift, f, regions);
                     bare_s += secondsSince(t0);
                 };
                 auto pipeline = [&] {
