@@ -75,6 +75,17 @@ int runAspects(const Args& args, hw::Settings& settings) {
             motions.push_back(m);
         }
     }
+    // The motions that turn the object are taught once per grasp (the object set down and gripped
+    // again, turned about the vertical by this much): the faces the fingers hold in one grasp are
+    // seen whole in the next. The square is the paper's: one grasp.
+    std::vector<double> grasps = anglesFrom(args.get("grasps", "0,90"), "grasps");
+    for (double g : grasps)
+        if (std::abs(std::remainder(g, 90.0)) > 1e-9)
+            throw Error("--grasps: " + std::to_string(g) + " deg would hold a cube by its edges (multiples of 90)");
+    // Test views: the object alone in clutter (free), or held by the gripper, the wrist turned (the
+    // fingers then hide the middle of the faces they hold).
+    const std::string viewsKind = args.get("views", "free");
+    if (viewsKind != "free" && viewsKind != "held") throw Error("--views: '" + viewsKind + "' is neither free nor held");
     // Teaching runs at the camera's own rate (sim.frame_rate_hz, 15 Hz), not at the 4.5 Hz that
     // gives the paper's 18 snapshots per square: a turning face changes 3.3 times less between
     // frames, so its trajectories live long enough to be snapshotted (one cube's level views:
@@ -97,7 +108,9 @@ int runAspects(const Args& args, hw::Settings& settings) {
 
     std::vector<double> yaws;
     for (double y = 0; y < 360 - 1e-9; y += yawStep) yaws.push_back(y);
-    const int steps = int(motions.size()) * (1 + n) + n * int(yaws.size() * pitches.size());
+    auto graspsOf = [&](const std::string& motion) { return motion == "square" ? std::vector<double>{0.0} : grasps; };
+    int steps = n * int(yaws.size() * pitches.size());
+    for (const auto& m : motions) steps += 1 + n * int(graspsOf(m).size());
     int step = 0;
 
     // The views first: the same scenes score every motion's database.
@@ -108,7 +121,8 @@ int runAspects(const Args& args, hw::Settings& settings) {
             for (double yaw : yaws) {
                 if (interrupted()) throw Error("interrupted: aspects was cancelled");
                 View v{o, yaw, pitch, Eigen::Isometry3d::Identity()};
-                db::TestImage img = hw::sim::aspectTestScene(settings, objects, o, yaw, pitch, textures, v.cameraFromObject);
+                db::TestImage img = hw::sim::aspectTestScene(settings, objects, o, yaw, pitch, viewsKind == "held", textures,
+                                                                  v.cameraFromObject);
                 frames.push_back(prepareTestFrame(img, settings.sift, settings.stereo));
                 if (testSet) testSet->addTestImage(img);
                 views.push_back(std::move(v));
@@ -134,14 +148,22 @@ int runAspects(const Args& args, hw::Settings& settings) {
         auto arm = std::make_shared<const ArmDatabase>(armFeatures, s.arm);
         std::vector<TaughtObject> taught;
         for (size_t o = 0; o < objects.size(); ++o) {
-            hw::TeachingRequest req;
-            req.kind = SessionKind::ObjectTeaching;
-            req.sim = hw::sim::fig8ObjectParams(s, objects[o]);
-            req.arm = arm, req.textures = textures, req.nativeRate = nativeRate;
-            req.progressLabel = "aspects " + motion + " teach " + std::to_string(o + 1) + "/" + std::to_string(n);
-            hw::TeachingSession session(s, req);
-            progressStep(++step, steps);
-            taught.push_back({objects[o].name, runCliSession(session).snapshots});
+            TaughtObject t{objects[o].name, {}};
+            for (double grasp : graspsOf(motion)) {
+                hw::TeachingRequest req;
+                req.kind = SessionKind::ObjectTeaching;
+                req.sim = hw::sim::fig8ObjectParams(s, objects[o]);
+                req.sim->grasp_yaw_deg = grasp;
+                req.arm = arm, req.textures = textures, req.nativeRate = nativeRate;
+                req.progressLabel = "aspects " + motion + " teach " + std::to_string(o + 1) + "/" + std::to_string(n) +
+                                    (graspsOf(motion).size() > 1 ? ", grasp at " + std::to_string(int(grasp)) + " deg" : "");
+                hw::TeachingSession session(s, req);
+                progressStep(++step, steps);
+                std::vector<Snapshot> snapshots = runCliSession(session).snapshots;
+                if (!t.snapshots.empty()) t.graspStarts.push_back(t.snapshots.size());
+                t.snapshots.insert(t.snapshots.end(), snapshots.begin(), snapshots.end());
+            }
+            taught.push_back(std::move(t));
         }
         if (s.refine.enabled && taught.size() > 1) refineAcrossObjects(taught, s.refine);
         Recognizer recognizer(featureSetOf(taught, 0, armFeatures.descriptors), s.recog);
@@ -179,7 +201,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
         }
         for (size_t o = 0; o < objects.size(); ++o) {
             nlohmann::json line = {{"motion", motion}, {"object", objects[o].name},
-                                   {"snapshots", taught[o].snapshots.size()},
+                                   {"snapshots", taught[o].snapshots.size()}, {"grasps", taught[o].graspStarts.size() + 1},
                                    {"min_detected_over_yaw_at_pitch_0", worstYaw.count(o) ? nlohmann::json(worstYaw[o]) : nlohmann::json(nullptr)},
                                    {"median_pose_error_mm", errorsMm[o].empty() ? nlohmann::json(nullptr) : nlohmann::json(median(errorsMm[o]))},
                                    {"median_pose_error_deg", errorsDeg[o].empty() ? nlohmann::json(nullptr) : nlohmann::json(median(errorsDeg[o]))},
@@ -195,7 +217,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
     progressDone();
     settings.sim.motion = givenMotion;
     nlohmann::json doc = {{"experiment", "aspects"}, {"objects", n}, {"yaw_step_deg", yawStep}, {"pitches_deg", pitches},
-                          {"seed", settings.sim.seed}, {"stereo_mode", settings.stereo.mode}, {"native_rate", nativeRate},
+                          {"grasps_deg", grasps}, {"views", viewsKind}, {"seed", settings.sim.seed}, {"stereo_mode", settings.stereo.mode}, {"native_rate", nativeRate},
                           {"textures", settings.sim.textures.empty() ? "procedural" : settings.sim.textures},
                           {"rows", rows}, {"summary", summary},
                           {"criteria", {{"min_detected_every_yaw", 0.6}, {"max_false", 0.01}, {"median_pose_error_mm", 10}, {"median_pose_error_deg", 5}}}};

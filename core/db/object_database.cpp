@@ -475,8 +475,9 @@ std::vector<TaughtObject> ObjectDatabase::taughtObjects() const {
     for (const auto& s : sessions(false)) {
         if (!s.complete() || s.object.empty() || s.kind == SessionKind::Test) continue;
         auto snaps = snapshotsOf(s.id);
-        auto& dst = out[index.at(s.object)].snapshots;
-        for (auto& sn : snaps) dst.push_back(std::move(sn));
+        TaughtObject& o = out[index.at(s.object)];
+        if (!o.snapshots.empty() && !snaps.empty()) o.graspStarts.push_back(o.snapshots.size());  // one grasp a session
+        for (auto& sn : snaps) o.snapshots.push_back(std::move(sn));
     }
     std::erase_if(out, [](const TaughtObject& o) { return o.snapshots.empty(); });
     return out;
@@ -588,6 +589,8 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
         if (added) out.objectNames.push_back(s.text(cObject));
         out.objectOf.push_back(it->second);
         out.snapshotOf.push_back(s.integer(cSnapshot));
+        if (out.snapshotOf.size() == 1 || out.snapshotOf.back() != out.snapshotOf[out.snapshotOf.size() - 2])
+            out.graspOf.emplace(out.snapshotOf.back(), s.integer(cSession));
         out.pointOf.push_back(s.integer(cSession) << 32 ^ s.integer(cTrajectory));
         out.imageSizeOf.emplace_back(int(s.integer(cWidth)), int(s.integer(cHeight)));
         out.keypoints.emplace_back(float(s.real(cX)), float(s.real(cY)));

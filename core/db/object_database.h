@@ -76,6 +76,9 @@ struct ObjectFeatureSet {
     // Snapshot id -> the gripper pose the arm reported then (left camera frame), where known: the
     // recognizer places those snapshots in their object's own frame (recog.object_frame).
     std::map<int64_t, Eigen::Isometry3d> cameraFromGripperOf;
+    // Snapshot id -> its grasp: the teaching session it was taken in (the arm grips the object
+    // once per session, so the gripper's frame is the object's only within one). Absent: one grasp.
+    std::map<int64_t, int64_t> graspOf;
 };
 
 class ObjectDatabase {

@@ -45,6 +45,7 @@ public:
     }
 
     bool has(int64_t point) const { return points_.count(point) > 0; }
+    const std::vector<size_t>& rows() const { return rows_; }
     Eigen::Vector3d position(int64_t point) const { return points_.at(point).mean(); }
 
     void add(size_t row, int64_t point, const Eigen::Vector3d& position) {
@@ -66,6 +67,116 @@ double rotationDeg(const Eigen::Isometry3d& T) {
     return Eigen::AngleAxisd(T.linear()).angle() * 180.0 / M_PI;
 }
 
+constexpr int kIterations = 300;
+using SnapshotRows = std::map<int64_t, std::vector<size_t>>;  // snapshot (in id order: as taken) -> rows
+
+// One grasp's snapshots placed in its gripper's frame by the arm's poses, each refined by a rigid
+// fit to the model its predecessors built (see the header). Rewrites their rows (position, point,
+// snapshotOf = view) and adds them to `model`.
+void placeGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, const SnapshotRows& snapshots, int64_t view,
+                Model& model, ObjectModelReport& report, std::mt19937& rng, int64_t& freshPoint) {
+    for (const auto& [snapshot, r] : snapshots) {
+        Eigen::Isometry3d T = set.cameraFromGripperOf.at(snapshot).inverse();
+        std::vector<Eigen::Vector3d> q(r.size());
+        for (size_t k = 0; k < r.size(); ++k) q[k] = T * set.positions_m[r[k]].cast<double>();
+        // Correspondences with the model: shared trajectories first, then descriptors.
+        std::vector<int64_t> byDescriptor = model.descriptorMatches(r);
+        std::vector<std::pair<size_t, int64_t>> pairs;  // (index into r, model point)
+        for (size_t k = 0; k < r.size(); ++k) {
+            if (model.has(set.pointOf[r[k]])) pairs.emplace_back(k, set.pointOf[r[k]]);
+            else if (byDescriptor[k] >= 0) pairs.emplace_back(k, byDescriptor[k]);
+        }
+        if (int(pairs.size()) >= params.min_shared) {
+            Eigen::Matrix3Xd p(3, long(pairs.size())), m(3, long(pairs.size()));
+            for (size_t k = 0; k < pairs.size(); ++k) {
+                p.col(long(k)) = q[pairs[k].first];
+                m.col(long(k)) = model.position(pairs[k].second);
+            }
+            // The arm's pose stands unless the fit explains the shared points clearly better:
+            // fitted to noisy points within the tolerance, a rigid fit turns a snapshot by
+            // degrees (8 degrees move a point 6 cm from the centre by 8 mm) for a residual a
+            // little smaller, and a chain of such corrections bends the model where the
+            // arm's pose was right. A slip moves every shared point alike: the fit removes it.
+            RigidFit fit;
+            auto rms = [&](const Eigen::Isometry3d& X, const std::vector<long>& cols) {
+                double sum = 0;
+                for (long k : cols) sum += (X * p.col(k) - m.col(k)).squaredNorm();
+                return std::sqrt(sum / double(std::max<size_t>(cols.size(), 1)));
+            };
+            int asReported = 0;
+            for (long k = 0; k < p.cols(); ++k) asReported += (p.col(k) - m.col(k)).norm() <= params.tolerance_m;
+            if (fitRigidRansac(p, m, params.tolerance_m, kIterations, rng, fit) &&
+                int(fit.inliers.size()) >= std::max(params.min_shared, asReported) &&
+                rms(fit.transform, fit.inliers) <= (1 - params.min_residual_gain) * rms(Eigen::Isometry3d::Identity(), fit.inliers) &&
+                fit.transform.translation().norm() <= params.max_correction_m &&
+                rotationDeg(fit.transform) <= params.max_correction_deg) {
+                T = fit.transform * T;
+                for (size_t k = 0; k < r.size(); ++k) q[k] = T * set.positions_m[r[k]].cast<double>();
+                ++report.refined;
+            }
+        }
+        ++report.placed;
+        for (size_t k = 0; k < r.size(); ++k) {
+            const size_t row = r[k];
+            int64_t point = set.pointOf[row];
+            const double tooFar = 3 * params.tolerance_m;
+            if (model.has(point)) {
+                // The same trajectory: one point, unless it now lies elsewhere (the tracker
+                // followed a look-alike).
+                if ((model.position(point) - q[k]).norm() > tooFar) point = freshPoint++;
+            } else if (byDescriptor[k] >= 0 && (model.position(byDescriptor[k]) - q[k]).norm() <= params.tolerance_m) {
+                point = byDescriptor[k];  // seen again after the trajectory was lost (a turn)
+                ++report.merged;
+            }
+            set.pointOf[row] = point;
+            set.positions_m[row] = q[k].cast<float>();
+            set.snapshotOf[row] = view;
+            model.add(row, point, q[k]);
+        }
+    }
+}
+
+// A later grasp's model brought into the object's: the gripper held the object differently, so
+// the two frames differ by an unknown rigid motion (a regrasp can turn the object any way). Its
+// points are matched to the object's by descriptor (Lowe's ratio), and a rigid fit (RANSAC, no
+// bound on the motion) with at least params.min_grasp_shared agreeing points carries every row
+// over; a point of the grasp that agrees with the fit becomes the object's point, the others join
+// as new points. Returns false, changing nothing, when no fit has that support.
+bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, const Model& grasp, int64_t view,
+                   Model& object, ObjectModelReport& report, std::mt19937& rng) {
+    const std::vector<size_t>& rows = grasp.rows();
+    std::vector<int64_t> match = object.descriptorMatches(rows);
+    std::map<int64_t, int64_t> pairOf;  // the grasp's point -> the object's, one pair per point
+    for (size_t k = 0; k < rows.size(); ++k)
+        if (match[k] >= 0) pairOf.emplace(set.pointOf[rows[k]], match[k]);
+    if (int(pairOf.size()) < params.min_grasp_shared) return false;
+    Eigen::Matrix3Xd p(3, long(pairOf.size())), m(3, long(pairOf.size()));
+    std::vector<std::pair<int64_t, int64_t>> pairs(pairOf.begin(), pairOf.end());
+    for (size_t k = 0; k < pairs.size(); ++k) {
+        p.col(long(k)) = grasp.position(pairs[k].first);
+        m.col(long(k)) = object.position(pairs[k].second);
+    }
+    // Many look-alike matches between faces of one object: more hypotheses than a snapshot needs.
+    RigidFit fit;
+    if (!fitRigidRansac(p, m, params.tolerance_m, 4 * kIterations, rng, fit) ||
+        int(fit.inliers.size()) < params.min_grasp_shared)
+        return false;
+    std::map<int64_t, int64_t> joins;  // agreeing pairs only
+    for (long k : fit.inliers) joins.emplace(pairs[size_t(k)].first, pairs[size_t(k)].second);
+    for (size_t row : rows) {
+        Eigen::Vector3d q = fit.transform * set.positions_m[row].cast<double>();
+        auto j = joins.find(set.pointOf[row]);
+        if (j != joins.end()) {
+            set.pointOf[row] = j->second;
+            ++report.merged;
+        }
+        set.positions_m[row] = q.cast<float>();
+        set.snapshotOf[row] = view;
+        object.add(row, set.pointOf[row], q);
+    }
+    return true;
+}
+
 }  // namespace
 
 ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params) {
@@ -74,76 +185,32 @@ ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectMode
     if (set.cameraFromGripperOf.empty() || rows != set.objectOf.size() || rows != set.snapshotOf.size() ||
         rows != set.pointOf.size())
         return report;
-    // object -> snapshot (in id order: the order they were taken) -> its rows with a 3D position
-    std::map<int, std::map<int64_t, std::vector<size_t>>> byObject;
-    for (size_t r = 0; r < rows; ++r)
-        if (set.positions_m[r].allFinite() && set.cameraFromGripperOf.count(set.snapshotOf[r]))
-            byObject[set.objectOf[r]][set.snapshotOf[r]].push_back(r);
-    constexpr int kIterations = 300;
+    // object -> grasp (in the order taught) -> snapshot -> its rows with a 3D position
+    std::map<int, std::map<int64_t, SnapshotRows>> byObject;
+    for (size_t r = 0; r < rows; ++r) {
+        const int64_t snapshot = set.snapshotOf[r];
+        if (!set.positions_m[r].allFinite() || !set.cameraFromGripperOf.count(snapshot)) continue;
+        auto g = set.graspOf.find(snapshot);
+        byObject[set.objectOf[r]][g == set.graspOf.end() ? 0 : g->second][snapshot].push_back(r);
+    }
     std::mt19937 rng(2011u);
     // Ids for the points a trajectory's features split into (it jumped to another point).
     int64_t freshPoint = int64_t(1) << 62;
-    for (auto& [object, snapshots] : byObject) {
-        const int64_t view = snapshots.begin()->first;
+    for (auto& [object, grasps] : byObject) {
+        // The first grasp's frame is the object's; each later grasp is placed in its own gripper
+        // frame, then registered to the model of those before it.
+        const int64_t view = grasps.begin()->second.begin()->first;
         Model model(set, params);
-        for (const auto& [snapshot, r] : snapshots) {
-            Eigen::Isometry3d T = set.cameraFromGripperOf.at(snapshot).inverse();
-            std::vector<Eigen::Vector3d> q(r.size());
-            for (size_t k = 0; k < r.size(); ++k) q[k] = T * set.positions_m[r[k]].cast<double>();
-            // Correspondences with the model: shared trajectories first, then descriptors.
-            std::vector<int64_t> byDescriptor = model.descriptorMatches(r);
-            std::vector<std::pair<size_t, int64_t>> pairs;  // (index into r, model point)
-            for (size_t k = 0; k < r.size(); ++k) {
-                if (model.has(set.pointOf[r[k]])) pairs.emplace_back(k, set.pointOf[r[k]]);
-                else if (byDescriptor[k] >= 0) pairs.emplace_back(k, byDescriptor[k]);
+        for (const auto& [grasp, snapshots] : grasps) {
+            if (grasp == grasps.begin()->first) {
+                placeGrasp(set, params, snapshots, view, model, report, rng, freshPoint);
+                continue;
             }
-            if (int(pairs.size()) >= params.min_shared) {
-                Eigen::Matrix3Xd p(3, long(pairs.size())), m(3, long(pairs.size()));
-                for (size_t k = 0; k < pairs.size(); ++k) {
-                    p.col(long(k)) = q[pairs[k].first];
-                    m.col(long(k)) = model.position(pairs[k].second);
-                }
-                // The arm's pose stands unless the fit explains the shared points clearly better:
-                // fitted to noisy points within the tolerance, a rigid fit turns a snapshot by
-                // degrees (8 degrees move a point 6 cm from the centre by 8 mm) for a residual a
-                // little smaller, and a chain of such corrections bends the model where the
-                // arm's pose was right. A slip moves every shared point alike: the fit removes it.
-                RigidFit fit;
-                auto rms = [&](const Eigen::Isometry3d& X, const std::vector<long>& cols) {
-                    double sum = 0;
-                    for (long k : cols) sum += (X * p.col(k) - m.col(k)).squaredNorm();
-                    return std::sqrt(sum / double(std::max<size_t>(cols.size(), 1)));
-                };
-                int asReported = 0;
-                for (long k = 0; k < p.cols(); ++k) asReported += (p.col(k) - m.col(k)).norm() <= params.tolerance_m;
-                if (fitRigidRansac(p, m, params.tolerance_m, kIterations, rng, fit) &&
-                    int(fit.inliers.size()) >= std::max(params.min_shared, asReported) &&
-                    rms(fit.transform, fit.inliers) <= (1 - params.min_residual_gain) * rms(Eigen::Isometry3d::Identity(), fit.inliers) &&
-                    fit.transform.translation().norm() <= params.max_correction_m &&
-                    rotationDeg(fit.transform) <= params.max_correction_deg) {
-                    T = fit.transform * T;
-                    for (size_t k = 0; k < r.size(); ++k) q[k] = T * set.positions_m[r[k]].cast<double>();
-                    ++report.refined;
-                }
-            }
-            ++report.placed;
-            for (size_t k = 0; k < r.size(); ++k) {
-                const size_t row = r[k];
-                int64_t point = set.pointOf[row];
-                const double tooFar = 3 * params.tolerance_m;
-                if (model.has(point)) {
-                    // The same trajectory: one point, unless it now lies elsewhere (the tracker
-                    // followed a look-alike).
-                    if ((model.position(point) - q[k]).norm() > tooFar) point = freshPoint++;
-                } else if (byDescriptor[k] >= 0 && (model.position(byDescriptor[k]) - q[k]).norm() <= params.tolerance_m) {
-                    point = byDescriptor[k];  // seen again after the trajectory was lost (a turn)
-                    ++report.merged;
-                }
-                set.pointOf[row] = point;
-                set.positions_m[row] = q[k].cast<float>();
-                set.snapshotOf[row] = view;
-                model.add(row, point, q[k]);
-            }
+            const int64_t own = snapshots.begin()->first;
+            Model graspModel(set, params);
+            placeGrasp(set, params, snapshots, own, graspModel, report, rng, freshPoint);
+            if (registerGrasp(set, params, graspModel, view, model, report, rng)) ++report.grasps_registered;
+            else ++report.grasps_apart;  // its own view: the recognizer aligns views by shared points
         }
     }
     return report;

@@ -7,7 +7,10 @@
 // so each snapshot is then refined by a robust rigid fit (RANSAC) to the model its predecessors
 // built, where they share enough points, within a bounded correction. Features of one physical
 // point (the same trajectory, or a descriptor match at the same model position) share a point
-// id; features that look alike but lie apart stay two points.
+// id; features that look alike but lie apart stay two points. The gripper's frame is the object's
+// only while it holds it one way: each grasp (set.graspOf, a teaching session) is modelled in its
+// own gripper frame and then registered to the object's model by the points they share, with no
+// bound on the motion between them (a regrasp may turn the object any way).
 #include "core/db/object_database.h"
 
 namespace heft {
@@ -22,12 +25,16 @@ struct ObjectModelParams {
     double max_correction_deg = 10.0; // ... and turns it at most this much (grasp slip, pose error)
     double min_residual_gain = 0.3;   // ... and only when it shrinks its inliers' RMS distance to the
                                       // model by this fraction of what the reported pose leaves
+    int min_grasp_shared = 8;         // points a later grasp's model must share with the object's,
+                                      // agreeing with one rigid motion, to be registered to it
 };
 
 struct ObjectModelReport {
     int placed = 0;   // snapshots placed in their object's frame by the gripper pose
     int refined = 0;  // of them, corrected by the rigid fit
     int merged = 0;   // features joined to a model point by descriptor and position
+    int grasps_registered = 0;  // later grasps (teaching sessions) brought into the object's frame
+    int grasps_apart = 0;       // later grasps no rigid fit could register: each its own view
 };
 
 // Rewrites `set` in place: every 3D feature of a snapshot with a known gripper pose

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -159,16 +160,21 @@ db::ObjectFeatureSet featureSetOf(const std::vector<TaughtObject>& objects, int 
         set.objectNames.push_back(objects[o].name);
         size_t n = objects[o].snapshots.size();
         if (maxSnapshots > 0) n = std::min(n, size_t(maxSnapshots));
+        const auto& starts = objects[o].graspStarts;
         for (size_t s = 0; s < n; ++s) {
             const Snapshot& snap = objects[o].snapshots[s];
-            int64_t view = snap.id ? snap.id : int64_t(o) * 100000 + snap.number + 1;
+            // Snapshot numbers start again with each grasp's session: the index keeps views apart.
+            int64_t view = snap.id ? snap.id : int64_t(o) * 100000 + int64_t(s) + 1;
+            const int64_t grasp = std::upper_bound(starts.begin(), starts.end(), s) - starts.begin();
             if (snap.cameraFromGripper) set.cameraFromGripperOf.emplace(view, *snap.cameraFromGripper);
+            if (!starts.empty()) set.graspOf.emplace(view, grasp);
             for (size_t i = 0; i < snap.features.size(); ++i) {
                 const SnapshotFeature& f = snap.features[i];
                 if (f.label != FeatureLabel::Object) continue;
                 set.objectOf.push_back(int(o));
                 set.snapshotOf.push_back(view);
-                set.pointOf.push_back(int64_t(o) << 32 ^ f.trajectoryId);
+                // Each grasp's session numbers its trajectories afresh.
+                set.pointOf.push_back(int64_t(o) << 32 ^ grasp << 48 ^ f.trajectoryId);
                 set.keypoints.push_back(f.feature.left.pt);
                 set.sizes_px.push_back(f.feature.left.size);
                 set.positions_m.push_back(f.feature.position_m.cast<float>());

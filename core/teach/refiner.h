@@ -36,6 +36,9 @@ struct RefineParams {
 struct TaughtObject {
     std::string name;
     std::vector<Snapshot> snapshots;
+    // Indices of the snapshots that begin another grasp (the object set down and gripped again:
+    // a new teaching session); the snapshots before the first are the first grasp's.
+    std::vector<size_t> graspStarts = {};
 };
 
 struct RefineReport {

@@ -129,14 +129,16 @@ db::TestImage fig8TestScene(const hw::Settings& settings, const std::vector<Fig8
 }
 
 db::TestImage aspectTestScene(const hw::Settings& settings, const std::vector<Fig8Object>& objects, size_t target,
-                              double yaw_deg, double pitch_deg, std::shared_ptr<const TextureSet> textures,
+                              double yaw_deg, double pitch_deg, bool held, std::shared_ptr<const TextureSet> textures,
                               Eigen::Isometry3d& cameraFromObject) {
     const unsigned view = unsigned(std::lround(yaw_deg + 360)) * 1000u + unsigned(std::lround(pitch_deg + 90));
     std::mt19937 rng(unsigned(settings.sim.seed) * 7919u + unsigned(target) * 131u + view);
     SimParams p = fig8ObjectParams(settings, objects[target]);
     p.motion = "square";
+    p.grasp_yaw_deg = 0;  // the object's frame is the gripper's at this grasp
     p.seed = int(settings.sim.seed * 1000 + int(target) * 7 + int(view % 997) + 29);
     auto rig = makeSimRig(p, textures);
+    if (!held) rig->hideArm();
     const double deg = M_PI / 180.0;
     Eigen::Quaterniond turn(Eigen::AngleAxisd(pitch_deg * deg, Eigen::Vector3d::UnitX()) *
                             Eigen::AngleAxisd(yaw_deg * deg, Eigen::Vector3d::UnitZ()));
@@ -158,8 +160,8 @@ db::TestImage aspectTestScene(const hw::Settings& settings, const std::vector<Fi
     char name[96];
     std::snprintf(name, sizeof name, "%s yaw %.0f pitch %.0f", objects[target].name.c_str(), yaw_deg, pitch_deg);
     return labelledTestImage(*rig, frame, objects, target, name,
-                             rig->description() + ", the wrist at yaw " + std::to_string(yaw_deg) + " deg, pitch " +
-                                 std::to_string(pitch_deg) + " deg");
+                             rig->description() + (held ? ", held, the wrist at yaw " : ", alone, turned to yaw ") +
+                                 std::to_string(yaw_deg) + " deg, pitch " + std::to_string(pitch_deg) + " deg");
 }
 
 }  // namespace heft::hw::sim

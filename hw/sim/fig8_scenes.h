@@ -33,13 +33,14 @@ Snapshot fig8ManualSnapshot(const hw::Settings& settings, SimRig& rig, const Sna
 db::TestImage fig8TestScene(const hw::Settings& settings, const std::vector<Fig8Object>& objects, size_t target, int k,
                             double occlusion, bool nativeRate, std::shared_ptr<const TextureSet> textures);
 
-// The views of `heft experiment aspects` (issue 22): objects[target] held by the arm at the
-// path's centre, the wrist turned to `yaw_deg` about the vertical, then tilted by `pitch_deg`
-// about the camera's horizontal axis (> 0 shows the top), two unknown boxes beside it; labelled as
-// fig8's scenes. `cameraFromObject` gets the held object's true pose in the left camera frame
-// (its frame: the gripper's, as the all-aspect model's).
+// The views of `heft experiment aspects` (issue 22): objects[target] at the path's centre, turned
+// to `yaw_deg` about the vertical, then tilted by `pitch_deg` about the camera's horizontal axis
+// (> 0 shows the top), two unknown boxes beside it; labelled as fig8's scenes. `held`: in the
+// gripper, the wrist turned (the fingers hide the faces they hold); otherwise the object alone,
+// as one lying in clutter. `cameraFromObject` gets the object's true pose in the left camera frame
+// (its frame: the gripper's when held at sim.grasp_yaw_deg 0, as the all-aspect model's).
 db::TestImage aspectTestScene(const hw::Settings& settings, const std::vector<Fig8Object>& objects, size_t target,
-                              double yaw_deg, double pitch_deg, std::shared_ptr<const TextureSet> textures,
+                              double yaw_deg, double pitch_deg, bool held, std::shared_ptr<const TextureSet> textures,
                               Eigen::Isometry3d& cameraFromObject);
 
 }  // namespace heft::hw::sim

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace heft::hw::sim {
@@ -18,9 +19,16 @@ void SimParams::bind(ParamSet& set, const std::string& prefix) {
     set.addGroupRule(prefix, [this] { validate(); });
 }
 
+Eigen::Matrix3d graspRotation(const SimParams& p) {
+    return Eigen::AngleAxisd(p.grasp_yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+
 void SimParams::validate() const {
     const std::string prefix = "sim.";
     HEFT_SIM_PARAMS(HEFT_PARAM_CHECK)
+    if (object == "cube" && std::abs(std::remainder(grasp_yaw_deg, 90.0)) > 1e-9)
+        throw Error("sim.grasp_yaw_deg: " + std::to_string(grasp_yaw_deg) +
+                    " deg would hold the cube by its edges: the fingers hold two faces (0, 90, 180 or -90)");
 }
 
 namespace {
@@ -307,28 +315,47 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
     const auto& P = scene_.palm;
     // Held by the finger tips: the object's top is scene.gripper.object_gap below the palm.
     Eigen::Vector3d palm = ref + Eigen::Vector3d(0, 0, scene_.cubeSize / 2 + scene_.objectGap + P.z() / 2);
-    addBox(out, palm, Eigen::Matrix3d::Identity(), P / 2, palmTex_, {palmSurf_});
-    double fingerX = hx + scene_.fingerThickness / 2 + 0.001;
-    double palmBottom = palm.z() - P.z() / 2;
-    for (double s : {-1.0, 1.0}) {
-        Eigen::Vector3d c(g.x() + s * fingerX, g.y(), palmBottom - scene_.fingerLength / 2);
-        addBox(out, c, Eigen::Matrix3d::Identity(),
-               Eigen::Vector3d(scene_.fingerThickness, scene_.fingerDepth, scene_.fingerLength) / 2, fingerTex_,
-               {fingerSurf_});
+    if (armShown_) {
+        addBox(out, palm, Eigen::Matrix3d::Identity(), P / 2, palmTex_, {palmSurf_});
+        double fingerX = hx + scene_.fingerThickness / 2 + 0.001;
+        double palmBottom = palm.z() - P.z() / 2;
+        for (double s : {-1.0, 1.0}) {
+            Eigen::Vector3d c(g.x() + s * fingerX, g.y(), palmBottom - scene_.fingerLength / 2);
+            addBox(out, c, Eigen::Matrix3d::Identity(),
+                   Eigen::Vector3d(scene_.fingerThickness, scene_.fingerDepth, scene_.fingerLength) / 2, fingerTex_,
+                   {fingerSurf_});
+        }
     }
-    if (params_.marker) {
+    if (params_.marker && armShown_) {
         // A card taped to the palm's camera side, its lower edge at the palm's: taller than the
         // palm, it stands up in front of the wrist.
         Eigen::Vector3d c = palm + Eigen::Vector3d(0, -P.y() / 2 - 0.001, -P.z() / 2 + scene_.markerSize.y() / 2);
         out.push_back(makeQuad(c, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), scene_.markerSize.x(),
                                scene_.markerSize.y(), markerTex_, markerSurf_));
     }
-    if (!objectTex_.empty()) addHeldObject(out, g, can, hz);
+    if (!objectTex_.empty()) {
+        const size_t objectFrom = out.size();
+        addHeldObject(out, g, can, hz);
+        if (params_.grasp_yaw_deg != 0)
+            turnFacets(out, objectFrom, graspRotation(params_), g);
+    }
     const Eigen::Matrix3d R = arm_->trueOrientation().toRotationMatrix();
     const bool turned = !R.isIdentity(0.0);
     if (turned) turnFacets(out, heldFrom, R, ref);
-    // The arm: base pillar, then a two-link chain solved in the vertical plane through the
-    // shoulder and the wrist (elbow up), then the wrist down to the palm.
+    if (armShown_) addArm(out, palm, ref, R, turned);
+    if (params_.distractor) {
+        double w = params_.distractor_speed_mps / scene_.distractorRadius;
+        Eigen::Vector3d c = scene_.distractorCentre +
+                            scene_.distractorRadius * Eigen::Vector3d(std::cos(w * t), 0, std::sin(w * t));
+        addObjectShape(out, c, can, hz, distractorTex_, {distractorSurf_});
+    }
+}
+
+// The arm: base pillar, then a two-link chain solved in the vertical plane through the shoulder
+// and the wrist (elbow up), then the wrist down to the palm.
+void SimRig::addArm(std::vector<Facet>& out, const Eigen::Vector3d& palm, const Eigen::Vector3d& ref,
+                    const Eigen::Matrix3d& R, bool turned) const {
+    const auto& P = scene_.palm;
     Eigen::Vector3d base = scene_.armBase;
     Eigen::Vector3d shoulder = base + Eigen::Vector3d(0, 0, scene_.shoulderHeight);
     Eigen::Vector3d palmTop = palm + Eigen::Vector3d(0, 0, P.z() / 2);
@@ -350,13 +377,6 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
     addLink(out, shoulder, elbow, scene_.linkWidth, 1);
     addLink(out, elbow, wrist, scene_.linkWidth * 0.85, 2);
     addLink(out, wrist, palmTop, scene_.linkWidth * 0.6, 3);
-
-    if (params_.distractor) {
-        double w = params_.distractor_speed_mps / scene_.distractorRadius;
-        Eigen::Vector3d c = scene_.distractorCentre +
-                            scene_.distractorRadius * Eigen::Vector3d(std::cos(w * t), 0, std::sin(w * t));
-        addObjectShape(out, c, can, hz, distractorTex_, {distractorSurf_});
-    }
 }
 
 void SimRig::addHeldObject(std::vector<Facet>& out, const Eigen::Vector3d& centre, bool can, double hz) const {

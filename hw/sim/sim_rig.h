@@ -16,6 +16,9 @@
 namespace heft::hw::sim {
 
 // Another object of the set standing still in the scene (test scenes: clutter that occludes).
+// The held object's turn in the grasp (sim.grasp_yaw_deg): the object's frame in the gripper's.
+Eigen::Matrix3d graspRotation(const SimParams& params);
+
 struct ClutterObject {
     int objectIndex = -1;       // which object's images (as sim.object_index); -1: an unknown object
                                 // with images of the background's (never those of the set's objects)
@@ -47,6 +50,9 @@ public:
     // Places cubes of other objects in the scene; their surfaces are Distractor-class, named
     // "clutter cube k face f" (k = -1: unknown). Returns the surface ids of each object's faces.
     std::vector<std::vector<uint16_t>> addClutter(const std::vector<ClutterObject>& objects);
+    // Test views of an object lying in clutter: the held object alone where the gripper holds it,
+    // the arm, gripper and marker not drawn.
+    void hideArm() { armShown_ = false; }
     // The arm advanced to time t (of the running motion) and that frame rendered, with truth.
     StereoFrame frameAt(double t);
     // Renders the scene as it is at time t without advancing (for benchmarks).
@@ -60,6 +66,8 @@ private:
     void addHeldObject(std::vector<Facet>& out, const Eigen::Vector3d& centre, bool can, double halfHeight) const;
     void addObjectShape(std::vector<Facet>& out, const Eigen::Vector3d& centre, bool can, double halfHeight,
                         const std::vector<TextureSlot>& tex, const std::vector<uint16_t>& surf) const;
+    void addArm(std::vector<Facet>& out, const Eigen::Vector3d& palm, const Eigen::Vector3d& ref, const Eigen::Matrix3d& R,
+                bool turned) const;
     void addLink(std::vector<Facet>& out, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double width,
                  int linkIndex) const;
     cv::Mat finish(const cv::Mat& colour, std::mt19937& rng) const;
@@ -67,6 +75,7 @@ private:
 
     SceneDescription scene_;
     SimParams params_;
+    bool armShown_ = true;
     std::shared_ptr<const TextureSet> textures_;
     Renderer renderer_;
     StereoCalibration calib_;

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
+#include <set>
+#include <tuple>
 
 using namespace heft;
 
@@ -158,4 +161,71 @@ TEST(ObjectModel, AnExactPoseIsNotBentByNoisyPoints) {
     ObjectModelReport r = placeInObjectFrame(set);
     EXPECT_EQ(r.refined, 0);
     for (size_t i = 20; i < 40; ++i) EXPECT_LT((set.positions_m[i].cast<double>() - noisyB[i - 20]).norm(), 1e-5) << i;
+}
+
+namespace {
+
+// A cube taught in two grasps: the first grasp sees points [0, 20), the second (the object turned
+// by `regrasp` in the gripper) points [firstOfSecond, firstOfSecond + 20) under trajectory ids of
+// its own session; two snapshots a grasp, the wrist elsewhere in each.
+struct TwoGrasps {
+    Cube cube{40, 5};
+    db::ObjectFeatureSet set;
+    Eigen::Isometry3d regrasp;  // the object's frame in the second grasp's gripper frame
+    explicit TwoGrasps(const Eigen::Isometry3d& turn, int firstOfSecond = 10) : regrasp(turn) {
+        set.objectNames = {"cube"};
+        auto part = [&](int from, int to, const Eigen::Isometry3d& inGripper, int64_t ids) {
+            std::vector<Eigen::Vector3d> p;
+            std::vector<cv::Mat> d;
+            std::vector<int64_t> t;
+            for (int i = from; i < to; ++i)
+                p.push_back(inGripper * cube.points[size_t(i)]), d.push_back(cube.descriptors[size_t(i)]), t.push_back(ids + i);
+            return std::tuple{p, d, t};
+        };
+        auto [p1, d1, t1] = part(0, 20, Eigen::Isometry3d::Identity(), 1000);
+        addSnapshot(set, 1, pose({0.0, 0.0, 0.7}, 0, Eigen::Vector3d::UnitY()), p1, d1, t1);
+        addSnapshot(set, 2, pose({0.1, 0.0, 0.7}, 40, Eigen::Vector3d::UnitZ()), p1, d1, t1);
+        auto [p2, d2, t2] = part(firstOfSecond, firstOfSecond + 20, regrasp, 2000);
+        addSnapshot(set, 3, pose({-0.1, 0.05, 0.7}, 30, Eigen::Vector3d::UnitX()), p2, d2, t2);
+        addSnapshot(set, 4, pose({0.0, 0.05, 0.75}, 70, Eigen::Vector3d::UnitY()), p2, d2, t2);
+        set.graspOf = {{1, 7}, {2, 7}, {3, 8}, {4, 8}};  // two teaching sessions
+    }
+};
+
+}  // namespace
+
+TEST(ObjectModel, ASecondGraspIsRegisteredToTheFirstWhateverTheTurnBetweenThem) {
+    // Regripped upside down and a quarter turn round: the gripper frames differ by 180 and 90
+    // degrees and a shift, far beyond any correction a snapshot may get.
+    Eigen::Isometry3d turn = pose({0.01, -0.02, 0.0}, 90, Eigen::Vector3d::UnitZ()) * pose({0, 0, 0}, 180, Eigen::Vector3d::UnitX());
+    TwoGrasps g(turn);
+    ObjectModelReport report = placeInObjectFrame(g.set);
+    EXPECT_EQ(report.grasps_registered, 1);
+    EXPECT_EQ(report.grasps_apart, 0);
+    std::map<int64_t, std::set<int64_t>> pointsOfTruth;  // the cube's point -> the model's point ids
+    for (size_t r = 0; r < g.set.positions_m.size(); ++r) {
+        EXPECT_EQ(g.set.snapshotOf[r], 1) << "row " << r << ": one view of the object";
+        // Rows 0-39 are the first grasp's (points 0-19 twice), 40-79 the second's (points 10-29).
+        const int i = r < 40 ? int(r % 20) : 10 + int((r - 40) % 20);
+        EXPECT_LT((g.set.positions_m[r].cast<double>() - g.cube.points[size_t(i)]).norm(), 1e-6) << "row " << r;
+        pointsOfTruth[i].insert(g.set.pointOf[r]);
+    }
+    // The ten points both grasps saw are one point each, not two.
+    for (const auto& [i, ids] : pointsOfTruth) EXPECT_EQ(ids.size(), 1u) << "point " << i;
+}
+
+TEST(ObjectModel, AGraspThatSharesNothingWithTheModelStaysItsOwnView) {
+    // The second grasp saw points [20, 40), none of which the first saw: no fit can register it,
+    // and none is forced on it. It stays a view of its own, in its own gripper's frame.
+    Eigen::Isometry3d turn = pose({0, 0, 0}, 90, Eigen::Vector3d::UnitZ());
+    TwoGrasps g(turn, 20);
+    ObjectModelReport report = placeInObjectFrame(g.set);
+    EXPECT_EQ(report.grasps_registered, 0);
+    EXPECT_EQ(report.grasps_apart, 1);
+    for (size_t r = 40; r < 80; ++r) {
+        EXPECT_EQ(g.set.snapshotOf[r], 3) << "row " << r;
+        const size_t i = 20 + (r - 40) % 20;
+        EXPECT_LT((g.set.positions_m[r].cast<double>() - turn * g.cube.points[i]).norm(), 1e-6) << "row " << r;
+    }
+    for (size_t r = 0; r < 40; ++r) EXPECT_EQ(g.set.snapshotOf[r], 1);
 }

@@ -128,3 +128,55 @@ TEST(SimRig, ObjectsHaveDistinctImages) {
     cv::absdiff(f0->left, f1->left, diff);
     EXPECT_GT(cv::countNonZero(diff.reshape(1) > 40), 100);
 }
+
+namespace {
+// The surface the left camera sees at the gripper's reference point (the held cube's centre).
+const Surface& surfaceAtTheGripper(SimRig& r) {
+    const auto& cam = r.leftCamera();
+    Eigen::Vector3d g = cam.R_cw * r.arm().truePosition() + cam.t_cw;
+    cv::Point2f px(float(cam.fx * g.x() / g.z() + cam.cx), float(cam.fy * g.y() / g.z() + cam.cy));
+    uint16_t id = eval::Scorer::surfaceAt(*r.groundTruth(), px);
+    EXPECT_GT(id, 0);
+    return (*r.surfaces())[id - 1];
+}
+
+std::set<SurfaceClass> classesSeen(SimRig& r) {
+    std::set<SurfaceClass> seen;
+    for (int y = 0; y < 480; y += 2)
+        for (int x = 0; x < 640; x += 2)
+            if (uint16_t l = eval::Scorer::surfaceAt(*r.groundTruth(), cv::Point2f(float(x), float(y))))
+                seen.insert((*r.surfaces())[l - 1].cls);
+    return seen;
+}
+}  // namespace
+
+TEST(SimRig, AnotherGraspTurnsTheCubeInTheFingers) {
+    auto held = rig();
+    held->next();
+    const Surface& front = surfaceAtTheGripper(*held);
+    SimParams p;
+    p.grasp_yaw_deg = 90;
+    auto turned = rig(p);
+    turned->next();
+    const Surface& other = surfaceAtTheGripper(*turned);
+    EXPECT_EQ(front.cls, SurfaceClass::HeldObject);
+    EXPECT_EQ(other.cls, SurfaceClass::HeldObject);
+    EXPECT_NE(front.name, other.name) << "a quarter turn in the grasp shows the camera another face";
+    SimParams edge;
+    edge.grasp_yaw_deg = 45;
+    EXPECT_THROW(edge.validate(), Error) << "fingers on a cube's edges";
+    SimParams can;
+    can.object = "can", can.grasp_yaw_deg = 45;
+    EXPECT_NO_THROW(can.validate()) << "a can may be held any way round";
+}
+
+TEST(SimRig, AnObjectAloneIsDrawnWithoutTheArm) {
+    auto r = rig();
+    r->hideArm();
+    r->next();
+    EXPECT_EQ(surfaceAtTheGripper(*r).cls, SurfaceClass::HeldObject);
+    std::set<SurfaceClass> seen = classesSeen(*r);
+    EXPECT_FALSE(seen.count(SurfaceClass::Arm));
+    EXPECT_FALSE(seen.count(SurfaceClass::Gripper));
+    EXPECT_TRUE(seen.count(SurfaceClass::Table));
+}
