@@ -57,6 +57,39 @@ struct View {
     Eigen::Isometry3d cameraFromObject;  // the simulator's truth
 };
 
+struct GraspRun {
+    std::string source;
+    int64_t frames = 0;
+    double frameRate_hz = 0;
+};
+
+std::string motionDatabase(const std::string& outDir, const std::string& motion) {
+    return (std::filesystem::path(outDir) / ("aspects-" + motion + ".heftdb")).string();
+}
+
+// --out DIR: a motion's taught objects as a database (`heft compare`, the window): its arm
+// training, then one teaching session per object and grasp (each session one grasp, as `heft
+// teach --resume` adds them), the snapshots as refined.
+void writeMotionDatabase(const std::string& path, const hw::Settings& settings, const hw::SessionOutcome& armRun,
+                         const std::vector<TaughtObject>& taught, const std::vector<std::vector<GraspRun>>& runs) {
+    db::ObjectDatabase d(path, db::ObjectDatabase::Access::ReadWrite);
+    const std::string params = settings.json();
+    int64_t armSession = d.beginSession(SessionKind::ArmTraining, "", armRun.source, params);
+    for (const auto& snap : armRun.snapshots) d.addSnapshot(armSession, snap);
+    d.endSession(armSession, armRun.frames, armRun.frameRate_hz, db::ObjectDatabase::OtherSessions::Keep);
+    for (size_t o = 0; o < taught.size(); ++o) {
+        const TaughtObject& t = taught[o];
+        for (size_t g = 0; g < runs[o].size(); ++g) {
+            const size_t from = g == 0 ? 0 : t.graspStarts[g - 1];
+            const size_t to = g < t.graspStarts.size() ? t.graspStarts[g] : t.snapshots.size();
+            int64_t id = d.beginSession(SessionKind::ObjectTeaching, t.name, runs[o][g].source, params);
+            for (size_t k = from; k < to; ++k) d.addSnapshot(id, t.snapshots[k]);
+            d.endSession(id, runs[o][g].frames, runs[o][g].frameRate_hz,
+                         g == 0 ? db::ObjectDatabase::OtherSessions::Replace : db::ObjectDatabase::OtherSessions::Keep);
+        }
+    }
+}
+
 }  // namespace
 
 int runAspects(const Args& args, hw::Settings& settings) {
@@ -92,13 +125,17 @@ int runAspects(const Args& args, hw::Settings& settings) {
     // 0.72 detected against 0.36 at 4.5 Hz). Both motions are taught at the same rate.
     const bool nativeRate = true;
     std::string jsonPath = args.require("json");
-    // --out DIR: the labelled views as a test set (`heft compare --testset`, the window's comparison).
+    // --out DIR: the labelled views as a test set (`heft compare --testset`, the window's comparison)
+    // and each motion's taught objects as a database.
     std::string outDir = args.get("out", "");
     std::optional<db::ObjectDatabase> testSet;
     if (!outDir.empty()) {
         std::filesystem::create_directories(outDir);
         auto path = std::filesystem::path(outDir) / "aspects-testset.heftdb";
         if (std::filesystem::exists(path)) throw Error(path.string() + " exists: aspects writes a fresh test set");
+        for (const auto& m : motions)
+            if (std::filesystem::exists(motionDatabase(outDir, m)))
+                throw Error(motionDatabase(outDir, m) + " exists: aspects writes fresh databases");
         testSet.emplace(path.string(), db::ObjectDatabase::Access::ReadWrite);
     }
     installInterruptHandler();
@@ -147,6 +184,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
         ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
         auto arm = std::make_shared<const ArmDatabase>(armFeatures, s.arm);
         std::vector<TaughtObject> taught;
+        std::vector<std::vector<GraspRun>> runs(objects.size());
         for (size_t o = 0; o < objects.size(); ++o) {
             TaughtObject t{objects[o].name, {}};
             for (double grasp : graspsOf(motion)) {
@@ -159,13 +197,15 @@ int runAspects(const Args& args, hw::Settings& settings) {
                                     (graspsOf(motion).size() > 1 ? ", grasp at " + std::to_string(int(grasp)) + " deg" : "");
                 hw::TeachingSession session(s, req);
                 progressStep(++step, steps);
-                std::vector<Snapshot> snapshots = runCliSession(session).snapshots;
+                hw::SessionOutcome run = runCliSession(session);
+                runs[o].push_back({run.source, run.frames, run.frameRate_hz});
                 if (!t.snapshots.empty()) t.graspStarts.push_back(t.snapshots.size());
-                t.snapshots.insert(t.snapshots.end(), snapshots.begin(), snapshots.end());
+                t.snapshots.insert(t.snapshots.end(), run.snapshots.begin(), run.snapshots.end());
             }
             taught.push_back(std::move(t));
         }
         if (s.refine.enabled && taught.size() > 1) refineAcrossObjects(taught, s.refine);
+        if (!outDir.empty()) writeMotionDatabase(motionDatabase(outDir, motion), s, armRun, taught, runs);
         Recognizer recognizer(featureSetOf(taught, 0, armFeatures.descriptors), s.recog);
         std::map<size_t, std::vector<double>> errorsMm, errorsDeg;
         std::map<size_t, double> worstYaw;  // per object: the least detected fraction over the yaws at pitch 0
@@ -221,6 +261,10 @@ int runAspects(const Args& args, hw::Settings& settings) {
                           {"textures", settings.sim.textures.empty() ? "procedural" : settings.sim.textures},
                           {"rows", rows}, {"summary", summary},
                           {"criteria", {{"min_detected_every_yaw", 0.6}, {"max_false", 0.01}, {"median_pose_error_mm", 10}, {"median_pose_error_deg", 5}}}};
+    if (!outDir.empty()) {
+        doc["testset"] = (std::filesystem::path(outDir) / "aspects-testset.heftdb").string();
+        for (const auto& m : motions) doc["databases"][m] = motionDatabase(outDir, m);
+    }
     writeJson(doc, jsonPath);
     std::printf("aspects: %d objects x %zu views, motions %zu -> %s\n", n, yaws.size() * pitches.size(), motions.size(), jsonPath.c_str());
     return 0;

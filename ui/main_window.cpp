@@ -570,6 +570,8 @@ bool MainWindow::resumeSelected() {
     QString name = item ? item->data(Qt::UserRole).toString() : QString();
     if (name.isEmpty() || busy_ || !hasArmDatabase_) return false;
     object_->setText(name);
+    if (!item->data(kIncompleteRole).toBool())
+        log(tr("'%1' is taught: this session is another grasp of it, registered to its model by the points both see").arg(name));
     startSession(false, true);
     return true;
 }
@@ -707,7 +709,16 @@ void MainWindow::refineObjects() {
 
 void MainWindow::updateObjectActions() {
     auto* item = objects_->currentItem();
-    resumeButton_->setEnabled(item && item->data(kIncompleteRole).toBool() && hasArmDatabase_ && !busy_);
+    const bool object = item && !item->data(Qt::UserRole).toString().isEmpty();
+    const bool incomplete = object && item->data(kIncompleteRole).toBool();
+    // A taught object can be taught again in another grasp: the faces the fingers hid are seen
+    // whole, and the recognizer registers the new session's model to the object's.
+    resumeButton_->setText(object && !incomplete ? tr("Add a grasp") : tr("Resume"));
+    resumeButton_->setToolTip(object && !incomplete
+                                  ? tr("Teach the selected object again, gripped another way (simulated rig: sim.grasp_yaw_deg); "
+                                       "its stored sessions are kept and the new one joins its all-aspect model")
+                                  : tr("Teach more snapshots into the selected incomplete object (its stored snapshots are kept)"));
+    resumeButton_->setEnabled(object && hasArmDatabase_ && !busy_);
 }
 
 bool MainWindow::editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit) {
