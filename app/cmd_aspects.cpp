@@ -114,7 +114,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
     std::vector<double> grasps = anglesFrom(args.get("grasps", "0,90"), "grasps");
     for (double g : grasps)
         if (std::abs(std::remainder(g, 90.0)) > 1e-9)
-            throw Error("--grasps: " + std::to_string(g) + " deg would hold a cube by its edges (multiples of 90)");
+            throw Error("--grasps: " + std::to_string(int(std::lround(g))) + " deg would hold a cube by its edges (multiples of 90)");
     // Test views: the object alone in clutter (free), or held by the gripper, the wrist turned (the
     // fingers then hide the middle of the faces they hold).
     const std::string viewsKind = args.get("views", "free");

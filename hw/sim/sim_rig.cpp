@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 namespace heft::hw::sim {
@@ -26,9 +27,12 @@ Eigen::Matrix3d graspRotation(const SimParams& p) {
 void SimParams::validate() const {
     const std::string prefix = "sim.";
     HEFT_SIM_PARAMS(HEFT_PARAM_CHECK)
-    if (object == "cube" && std::abs(std::remainder(grasp_yaw_deg, 90.0)) > 1e-9)
-        throw Error("sim.grasp_yaw_deg: " + std::to_string(grasp_yaw_deg) +
+    if (object == "cube" && std::abs(std::remainder(grasp_yaw_deg, 90.0)) > 1e-9) {
+        char value[32];
+        std::snprintf(value, sizeof value, "%g", grasp_yaw_deg);
+        throw Error(std::string("sim.grasp_yaw_deg: ") + value +
                     " deg would hold the cube by its edges: the fingers hold two faces (0, 90, 180 or -90)");
+    }
 }
 
 namespace {

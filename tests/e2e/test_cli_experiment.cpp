@@ -74,15 +74,30 @@ TEST(CliExperiment, BadArgumentsAreRefused) {
     EXPECT_EQ(none.exitCode, 2);
 }
 
-// Issue 22, small: one cube taught with the square and with the all-aspect motion (the arm at its
-// top speed, so that the sessions are short), seen from the front and from the back.
+// Issue 22, small: one cube taught with the square and with the all-aspect motion in two grasps
+// (the arm at its top speed, so that the sessions are short), seen from the front and from the back.
 TEST(CliExperiment, AspectsTheAllAspectModelIsRecognisedFromBehind) {
     HEFT_SKIP_WITHOUT("textures");
-    auto out = scratch("exp-aspects") / "out.json";
+    auto dir = scratch("exp-aspects");
+    auto out = dir / "out.json";
     auto r = runHeft({"experiment", "aspects", "--objects", "1", "--yaw-step", "180", "--pitches", "0", "--mode", "improved",
-                      "--textures", shared("textures").string(), "--set", "sim.arm_speed_mps=0.25", "--json", out.string()});
+                      "--textures", shared("textures").string(), "--set", "sim.arm_speed_mps=0.25", "--json", out.string(),
+                      "--out", (dir / "dbs").string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     auto j = readJson(out);
+    EXPECT_EQ(j["views"], "free");
+    for (const auto& line : j["summary"])
+        if (line["object"] == "cube 0") {
+            EXPECT_EQ(line["grasps"].get<int>(), line["motion"] == "square" ? 1 : 2) << line;
+        }
+    // The all-aspect database holds the cube's two grasps as two sessions.
+    auto info = dir / "info.json";
+    r = runHeft({"db", "info", (dir / "dbs" / "aspects-all-aspect.heftdb").string(), "--json", info.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    for (const auto& o : readJson(info)["objects"])
+        if (o["name"] == "cube 0") {
+            EXPECT_EQ(o["sessions"].get<int>(), 2) << o;
+        }
     ASSERT_EQ(j["rows"].size(), 4u);  // 2 motions x 2 yaws
     std::map<std::pair<std::string, double>, nlohmann::json> at;
     for (const auto& row : j["rows"]) at[{row["motion"].get<std::string>(), row["yaw_deg"].get<double>()}] = row;
@@ -109,6 +124,15 @@ TEST(CliExperiment, AspectsRefusesBadAngles) {
     r = runHeft({"experiment", "aspects", "--motions", "square,spin", "--json", out});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("unknown motion 'spin'"), std::string::npos) << r.err;
+    r = runHeft({"experiment", "aspects", "--grasps", "0,45", "--json", out});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("by its edges"), std::string::npos) << r.err;
+    r = runHeft({"experiment", "aspects", "--views", "sideways", "--json", out});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("'sideways'"), std::string::npos) << r.err;
+    r = runHeft({"teach", "--object", "x", "--db", (scratch("unused") / "g.heftdb").string(), "--set", "sim.grasp_yaw_deg=30"});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("sim.grasp_yaw_deg"), std::string::npos) << r.err;
     r = runHeft({"teach", "--object", "x", "--db", (scratch("unused") / "m.heftdb").string(), "--motion", "spin"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("sim.motion"), std::string::npos) << r.err;
