@@ -84,7 +84,7 @@ bool AspectsPlot::load(const QString& jsonFile) {
     chart->addSeries(goal);
     chart->createDefaultAxes();
     for (auto* axis : chart->axes(Qt::Horizontal)) {
-        static_cast<QValueAxis*>(axis)->setRange(0, maxYaw), axis->setTitleText(tr("wrist yaw (deg; 0: the face taught by the square)"));
+        static_cast<QValueAxis*>(axis)->setRange(0, maxYaw), axis->setTitleText(tr("object yaw (deg; 0: the face taught by the square)"));
         static_cast<QValueAxis*>(axis)->setTickCount(int(maxYaw / 30) + 1);
     }
     for (auto* axis : chart->axes(Qt::Vertical))

@@ -223,6 +223,10 @@ private slots:
         }
         QVERIFY(!window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->text().contains("incomplete"));
         QVERIFY(window.logView()->toPlainText().contains("resuming 'bowl'"));
+        // Taught now: the same button teaches it again in another grasp.
+        window.objectList()->setCurrentItem(window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front());
+        QCOMPARE(resume->text(), QString("Add a grasp"));
+        QVERIFY(resume->isEnabled());
         QVERIFY(!window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->icon().isNull());  // its thumbnail
     }
 
