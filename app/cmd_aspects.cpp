@@ -209,6 +209,10 @@ int runAspects(const Args& args, hw::Settings& settings) {
         Recognizer recognizer(featureSetOf(taught, 0, armFeatures.descriptors), s.recog);
         std::map<size_t, std::vector<double>> errorsMm, errorsDeg;
         std::map<size_t, double> worstYaw;  // per object: the least detected fraction over the yaws at pitch 0
+        // ... over the level views that show at least the matches any detection needs
+        // (recog.min_matches): below that no model can be recognised, whatever it learned.
+        std::map<size_t, double> worstConfirmable;
+        std::map<size_t, int> unconfirmable;
         // Each view recognised once: the set's figures and each view's, with its detections.
         std::vector<FrameScore> perView;
         TestSetScore all = scoreTestSet(recognizer, frames, &perView);
@@ -236,6 +240,12 @@ int runAspects(const Args& args, hw::Settings& settings) {
             if (v.pitch == 0 && scored) {
                 auto [it, added] = worstYaw.emplace(v.object, detected);
                 if (!added) it->second = std::min(it->second, detected);
+                if (score.objectFeatures >= s.recog.min_matches) {
+                    auto [c, first] = worstConfirmable.emplace(v.object, detected);
+                    if (!first) c->second = std::min(c->second, detected);
+                } else {
+                    ++unconfirmable[v.object];
+                }
             }
             rows.push_back(row);
         }
@@ -243,13 +253,17 @@ int runAspects(const Args& args, hw::Settings& settings) {
             nlohmann::json line = {{"motion", motion}, {"object", objects[o].name},
                                    {"snapshots", taught[o].snapshots.size()}, {"grasps", taught[o].graspStarts.size() + 1},
                                    {"min_detected_over_yaw_at_pitch_0", worstYaw.count(o) ? nlohmann::json(worstYaw[o]) : nlohmann::json(nullptr)},
+                                   {"min_detected_over_yaw_at_pitch_0_confirmable",
+                                    worstConfirmable.count(o) ? nlohmann::json(worstConfirmable[o]) : nlohmann::json(nullptr)},
+                                   {"level_views_too_few_features", unconfirmable[o]},
                                    {"median_pose_error_mm", errorsMm[o].empty() ? nlohmann::json(nullptr) : nlohmann::json(median(errorsMm[o]))},
                                    {"median_pose_error_deg", errorsDeg[o].empty() ? nlohmann::json(nullptr) : nlohmann::json(median(errorsDeg[o]))},
                                    {"posed_views", errorsMm[o].size()}};
             summary.push_back(line);
-            std::printf("  %-10s %-8s %3zu snapshots: least detected over yaw (pitch 0) %.3f, median pose error %.1f mm %.1f deg (%zu views with a pose)\n",
+            std::printf("  %-10s %-8s %3zu snapshots: least detected over yaw (pitch 0) %.3f (%.3f over the views with %d features or more), median pose error %.1f mm %.1f deg (%zu views with a pose)\n",
                         motion.c_str(), objects[o].name.c_str(), taught[o].snapshots.size(),
-                        worstYaw.count(o) ? worstYaw[o] : NAN, median(errorsMm[o]), median(errorsDeg[o]), errorsMm[o].size());
+                        worstYaw.count(o) ? worstYaw[o] : NAN, worstConfirmable.count(o) ? worstConfirmable[o] : NAN,
+                        s.recog.min_matches, median(errorsMm[o]), median(errorsDeg[o]), errorsMm[o].size());
         }
         std::printf("  %-10s all views: detected %.3f, false %.4f\n", motion.c_str(), all.detected.mean, all.falseRate);
         summary.push_back({{"motion", motion}, {"object", "all"}, {"detected", all.detected.mean}, {"false", all.falseRate}});
