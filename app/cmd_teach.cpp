@@ -7,8 +7,10 @@
 #include "app/common.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
+#include "core/recog/object_model.h"
 
 #include <cstdio>
+#include <map>
 
 namespace heft::app {
 
@@ -83,6 +85,20 @@ int runTeach(int argc, char** argv) {
                 run.meanTimings.sift_ms, run.meanTimings.match_ms, run.meanTimings.track_ms, run.meanTimings.snapshot_ms);
     if (run.truth.size() == run.snapshots.size() && !run.snapshots.empty())
         printCounts("against the simulator's ground truth", counts);
+    if (req.resume) {
+        // Each session is one grasp: say whether this one joined the object's model.
+        db::ObjectFeatureSet set = database.objectFeatures();
+        std::map<int, ObjectModelReport> perObject;
+        placeInObjectFrame(set, ObjectModelParams::from(settings.recog), &perObject);
+        for (size_t i = 0; i < set.objectNames.size(); ++i) {
+            if (set.objectNames[i] != req.object) continue;
+            const ObjectModelReport& r = perObject[int(i)];
+            if (r.grasps_registered + r.grasps_apart > 0)
+                std::printf("  its model: %d later grasp(s) registered to the first by the points they share, %d apart"
+                            " (each of those recognised as a view of its own)\n",
+                            r.grasps_registered, r.grasps_apart);
+        }
+    }
     return 0;
 }
 

@@ -29,10 +29,9 @@ Scene3D objectModelScene(const QString& databasePath, const QString& object, QSt
     std::vector<int> snapshotOfRow(set.objectOf.size(), -1);
     for (size_t r = 0; r < set.objectOf.size(); ++r)
         if (set.objectOf[r] == index) snapshotOfRow[r] = order[set.snapshotOf[r]];
-    RecognitionParams recog;
-    ObjectModelParams params;
-    params.tolerance_m = recog.ransac_m / 2, params.ratio = recog.ratio, params.max_distance = recog.max_distance;
-    ObjectModelReport report = placeInObjectFrame(set, params);
+    std::map<int, ObjectModelReport> perObject;
+    placeInObjectFrame(set, ObjectModelParams::from(RecognitionParams{}), &perObject);
+    const ObjectModelReport report = perObject[index];  // this object's alone
     Scene3D scene;
     std::set<int64_t> points;
     const int snapshots = std::max(1, int(order.size()));
@@ -55,10 +54,14 @@ Scene3D objectModelScene(const QString& databasePath, const QString& object, QSt
     scene.boxes.push_back({QVector3D(-0.005f, -0.005f, -0.005f), QVector3D(0.005f, 0.005f, 0.005f), QColor(240, 240, 240)});
     summary = QObject::tr("'%1': %2 features of %3 physical points from %4 snapshots; %5 snapshots placed in the object's "
                           "frame by the gripper pose (%6 refined by the rigid fit, %7 features joined by descriptor; "
-                          "%8 features more than 25 cm from the gripper not shown)%9")
+                          "%8 features more than 25 cm from the gripper not shown)%9%10")
                   .arg(object).arg(scene.points.size()).arg(points.size()).arg(order.size()).arg(report.placed)
                   .arg(report.refined).arg(report.merged).arg(farAway)
-                  .arg(report.placed == 0 ? QObject::tr(": without gripper poses the points stay in each snapshot's camera frame") : QString());
+                  .arg(report.placed == 0 ? QObject::tr(": without gripper poses the points stay in each snapshot's camera frame") : QString())
+                  .arg(report.grasps_registered + report.grasps_apart > 0
+                           ? QObject::tr("; later grasps: %1 registered to the first by the points they share, %2 apart")
+                                 .arg(report.grasps_registered).arg(report.grasps_apart)
+                           : QString());
     return scene;
 }
 

@@ -179,7 +179,14 @@ bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, c
 
 }  // namespace
 
-ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params) {
+ObjectModelParams ObjectModelParams::from(const RecognitionParams& recog) {
+    ObjectModelParams p;
+    p.tolerance_m = recog.ransac_m / 2, p.ratio = recog.ratio, p.max_distance = recog.max_distance;
+    return p;
+}
+
+ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params,
+                                     std::map<int, ObjectModelReport>* perObject) {
     ObjectModelReport report;
     const size_t rows = set.positions_m.size();
     if (set.cameraFromGripperOf.empty() || rows != set.objectOf.size() || rows != set.snapshotOf.size() ||
@@ -200,6 +207,7 @@ ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectMode
         // The first grasp's frame is the object's; each later grasp is placed in its own gripper
         // frame, then registered to the model of those before it.
         const int64_t view = grasps.begin()->second.begin()->first;
+        const ObjectModelReport before = report;
         Model model(set, params);
         for (const auto& [grasp, snapshots] : grasps) {
             if (grasp == grasps.begin()->first) {
@@ -212,6 +220,10 @@ ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectMode
             if (registerGrasp(set, params, graspModel, view, model, report, rng)) ++report.grasps_registered;
             else ++report.grasps_apart;  // its own view: the recognizer aligns views by shared points
         }
+        if (perObject)
+            (*perObject)[object] = {report.placed - before.placed, report.refined - before.refined,
+                                    report.merged - before.merged, report.grasps_registered - before.grasps_registered,
+                                    report.grasps_apart - before.grasps_apart};
     }
     return report;
 }

@@ -12,6 +12,9 @@
 // own gripper frame and then registered to the object's model by the points they share, with no
 // bound on the motion between them (a regrasp may turn the object any way).
 #include "core/db/object_database.h"
+#include "core/recog/recognition_params.h"
+
+#include <map>
 
 namespace heft {
 
@@ -27,6 +30,9 @@ struct ObjectModelParams {
                                       // model by this fraction of what the reported pose leaves
     int min_grasp_shared = 8;         // points a later grasp's model must share with the object's,
                                       // agreeing with one rigid motion, to be registered to it
+
+    // The model the recognizer builds with these recognition parameters (the one place they map).
+    static ObjectModelParams from(const RecognitionParams& recog);
 };
 
 struct ObjectModelReport {
@@ -41,6 +47,8 @@ struct ObjectModelReport {
 // (set.cameraFromGripperOf) gets its position in the gripper frame, its object's placed snapshots
 // become one view (snapshotOf = the object's first placed snapshot), and pointOf joins the
 // features of one physical point. Rows of other snapshots (no pose, image-learned) are untouched.
-ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params = {});
+// perObject, when given, gets each object's share of the report (by object index).
+ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params = {},
+                                     std::map<int, ObjectModelReport>* perObject = nullptr);
 
 }  // namespace heft

@@ -86,9 +86,7 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, 
     if (params_.object_frame) {
         // Snapshots with the gripper's pose go into the held object's frame (one all-aspect model);
         // the others are aligned to it, or to each other, by the points they share.
-        ObjectModelParams model;
-        model.tolerance_m = params_.ransac_m / 2, model.ratio = params_.ratio, model.max_distance = params_.max_distance;
-        placeInObjectFrame(set_, model);
+        placeInObjectFrame(set_, ObjectModelParams::from(params_));
         alignSnapshotsPerObject(set_, {params_.ransac_m / 2, 4, params_.ratio, params_.max_distance});
     }
     // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's).
