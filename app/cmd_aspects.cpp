@@ -57,6 +57,15 @@ struct View {
     Eigen::Isometry3d cameraFromObject;  // the simulator's truth
 };
 
+struct Grasp {
+    double yaw = 0, pitch = 0;  // sim.grasp_yaw_deg, sim.grasp_pitch_deg
+    std::string text() const {
+        char t[48];
+        std::snprintf(t, sizeof t, pitch != 0 ? "yaw %g deg, pitch %g deg" : "at %g deg", yaw, pitch);
+        return t;
+    }
+};
+
 struct GraspRun {
     std::string source;
     int64_t frames = 0;
@@ -109,12 +118,23 @@ int runAspects(const Args& args, hw::Settings& settings) {
         }
     }
     // The motions that turn the object are taught once per grasp (the object set down and gripped
-    // again, turned about the vertical by this much): the faces the fingers hold in one grasp are
-    // seen whole in the next. The square is the paper's: one grasp.
-    std::vector<double> grasps = anglesFrom(args.get("grasps", "0,90"), "grasps");
-    for (double g : grasps)
-        if (std::abs(std::remainder(g, 90.0)) > 1e-9)
-            throw Error("--grasps: " + std::to_string(int(std::lround(g))) + " deg would hold a cube by its edges (multiples of 90)");
+    // again, turned about the vertical by YAW, first tipped on its side by PITCH: "YAW" or
+    // "YAW/PITCH"): the faces the fingers hold in one grasp are seen whole in the next. The square
+    // is the paper's: one grasp.
+    std::vector<Grasp> grasps;
+    {
+        std::stringstream in(args.get("grasps", "0,90"));
+        for (std::string item; std::getline(in, item, ',');) {
+            const size_t slash = item.find('/');
+            Grasp g{anglesFrom(item.substr(0, slash), "grasps").at(0),
+                    slash == std::string::npos ? 0.0 : anglesFrom(item.substr(slash + 1), "grasps").at(0)};
+            for (double a : {g.yaw, g.pitch})
+                if (std::abs(std::remainder(a, 90.0)) > 1e-9)
+                    throw Error("--grasps: '" + item + "' would hold a cube by its edges (multiples of 90)");
+            grasps.push_back(g);
+        }
+        if (grasps.empty()) throw Error("--grasps needs at least one grasp");
+    }
     // Test views: the object alone in clutter (free), or held by the gripper, the wrist turned (the
     // fingers then hide the middle of the faces they hold).
     const std::string viewsKind = args.get("views", "free");
@@ -145,7 +165,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
 
     std::vector<double> yaws;
     for (double y = 0; y < 360 - 1e-9; y += yawStep) yaws.push_back(y);
-    auto graspsOf = [&](const std::string& motion) { return motion == "square" ? std::vector<double>{0.0} : grasps; };
+    auto graspsOf = [&](const std::string& motion) { return motion == "square" ? std::vector<Grasp>{{0.0, 0.0}} : grasps; };
     int steps = n * int(yaws.size() * pitches.size());
     for (const auto& m : motions) steps += 1 + n * int(graspsOf(m).size());
     int step = 0;
@@ -187,14 +207,14 @@ int runAspects(const Args& args, hw::Settings& settings) {
         std::vector<std::vector<GraspRun>> runs(objects.size());
         for (size_t o = 0; o < objects.size(); ++o) {
             TaughtObject t{objects[o].name, {}};
-            for (double grasp : graspsOf(motion)) {
+            for (const Grasp& grasp : graspsOf(motion)) {
                 hw::TeachingRequest req;
                 req.kind = SessionKind::ObjectTeaching;
                 req.sim = hw::sim::fig8ObjectParams(s, objects[o]);
-                req.sim->grasp_yaw_deg = grasp;
+                req.sim->grasp_yaw_deg = grasp.yaw, req.sim->grasp_pitch_deg = grasp.pitch;
                 req.arm = arm, req.textures = textures, req.nativeRate = nativeRate;
                 req.progressLabel = "aspects " + motion + " teach " + std::to_string(o + 1) + "/" + std::to_string(n) +
-                                    (graspsOf(motion).size() > 1 ? ", grasp at " + std::to_string(int(grasp)) + " deg" : "");
+                                    (graspsOf(motion).size() > 1 ? ", grasp " + grasp.text() : "");
                 hw::TeachingSession session(s, req);
                 progressStep(++step, steps);
                 hw::SessionOutcome run = runCliSession(session);
@@ -270,8 +290,10 @@ int runAspects(const Args& args, hw::Settings& settings) {
     }
     progressDone();
     settings.sim.motion = givenMotion;
+    nlohmann::json graspsJson = nlohmann::json::array();
+    for (const Grasp& g : grasps) graspsJson.push_back({{"yaw_deg", g.yaw}, {"pitch_deg", g.pitch}});
     nlohmann::json doc = {{"experiment", "aspects"}, {"objects", n}, {"yaw_step_deg", yawStep}, {"pitches_deg", pitches},
-                          {"grasps_deg", grasps}, {"views", viewsKind}, {"seed", settings.sim.seed}, {"stereo_mode", settings.stereo.mode}, {"native_rate", nativeRate},
+                          {"grasps", graspsJson}, {"views", viewsKind}, {"seed", settings.sim.seed}, {"stereo_mode", settings.stereo.mode}, {"native_rate", nativeRate},
                           {"textures", settings.sim.textures.empty() ? "procedural" : settings.sim.textures},
                           {"rows", rows}, {"summary", summary},
                           {"criteria", {{"min_detected_every_yaw", 0.6}, {"max_false", 0.01}, {"median_pose_error_mm", 10}, {"median_pose_error_deg", 5}}}};

@@ -135,7 +135,7 @@ db::TestImage aspectTestScene(const hw::Settings& settings, const std::vector<Fi
     std::mt19937 rng(unsigned(settings.sim.seed) * 7919u + unsigned(target) * 131u + view);
     SimParams p = fig8ObjectParams(settings, objects[target]);
     p.motion = "square";
-    p.grasp_yaw_deg = 0;  // the object's frame is the gripper's at this grasp
+    p.grasp_yaw_deg = p.grasp_pitch_deg = 0;  // the object's frame is the gripper's at this grasp
     p.seed = int(settings.sim.seed * 1000 + int(target) * 7 + int(view % 997) + 29);
     auto rig = makeSimRig(p, textures);
     if (!held) rig->hideArm();

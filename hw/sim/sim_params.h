@@ -24,6 +24,8 @@ namespace heft::hw::sim {
     X(double, tilt_deg, 70.0, inRange(0, 75), "deg", "all-aspect: tilt towards and away from the camera (the arm's limit: 75)")  \
     X(double, grasp_yaw_deg, 0.0, inRange(-180, 180), "deg",                                                                   \
       "How the fingers hold the object: turned about the gripper's vertical axis by this much (0: they hold a cube's +-x faces; 90: its +-y faces). A cube is held by two faces: a multiple of 90") \
+    X(double, grasp_pitch_deg, 0.0, inRange(-180, 180), "deg",                                                                 \
+      "... and first tipped about the fingers' axis (x) by this much (90: a cube on its side, its top facing the camera's way; a multiple of 90 for a cube, 0 for a can)") \
     X(double, path_side_m, 0.0, atLeast(0), "m", "Side of the square path (0: the scene file's)")                             \
     X(bool, distractor, false, noLimit(), "", "An object of the same size circles in the middle of the workspace (Table 2)") \
     X(double, distractor_speed_mps, 0.1, atLeast(0), "m/s", "Speed of the distractor along its circle")                      \

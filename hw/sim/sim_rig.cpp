@@ -21,18 +21,23 @@ void SimParams::bind(ParamSet& set, const std::string& prefix) {
 }
 
 Eigen::Matrix3d graspRotation(const SimParams& p) {
-    return Eigen::AngleAxisd(p.grasp_yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return (Eigen::AngleAxisd(p.grasp_yaw_deg * M_PI / 180, Eigen::Vector3d::UnitZ()) *
+            Eigen::AngleAxisd(p.grasp_pitch_deg * M_PI / 180, Eigen::Vector3d::UnitX()))
+        .toRotationMatrix();
 }
 
 void SimParams::validate() const {
     const std::string prefix = "sim.";
     HEFT_SIM_PARAMS(HEFT_PARAM_CHECK)
-    if (object == "cube" && std::abs(std::remainder(grasp_yaw_deg, 90.0)) > 1e-9) {
+    for (auto [name, deg] : {std::pair{"sim.grasp_yaw_deg", grasp_yaw_deg}, std::pair{"sim.grasp_pitch_deg", grasp_pitch_deg}}) {
+        if (object != "cube" || std::abs(std::remainder(deg, 90.0)) <= 1e-9) continue;
         char value[32];
-        std::snprintf(value, sizeof value, "%g", grasp_yaw_deg);
-        throw Error(std::string("sim.grasp_yaw_deg: ") + value +
+        std::snprintf(value, sizeof value, "%g", deg);
+        throw Error(std::string(name) + ": " + value +
                     " deg would hold the cube by its edges: the fingers hold two faces (0, 90, 180 or -90)");
     }
+    if (object == "can" && grasp_pitch_deg != 0)
+        throw Error("sim.grasp_pitch_deg: a can is held upright (0), the fingers across its side");
 }
 
 namespace {
@@ -340,7 +345,7 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
     if (!objectTex_.empty()) {
         const size_t objectFrom = out.size();
         addHeldObject(out, g, can, hz);
-        if (params_.grasp_yaw_deg != 0)
+        if (params_.grasp_yaw_deg != 0 || params_.grasp_pitch_deg != 0)
             turnFacets(out, objectFrom, graspRotation(params_), g);
     }
     const Eigen::Matrix3d R = arm_->trueOrientation().toRotationMatrix();

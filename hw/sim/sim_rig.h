@@ -16,7 +16,8 @@
 namespace heft::hw::sim {
 
 // Another object of the set standing still in the scene (test scenes: clutter that occludes).
-// The held object's turn in the grasp (sim.grasp_yaw_deg): the object's frame in the gripper's.
+// The held object's turn in the grasp (sim.grasp_pitch_deg about x, then sim.grasp_yaw_deg about
+// z): the object's frame in the gripper's.
 Eigen::Matrix3d graspRotation(const SimParams& params);
 
 struct ClutterObject {

@@ -162,12 +162,25 @@ TEST(SimRig, AnotherGraspTurnsTheCubeInTheFingers) {
     EXPECT_EQ(front.cls, SurfaceClass::HeldObject);
     EXPECT_EQ(other.cls, SurfaceClass::HeldObject);
     EXPECT_NE(front.name, other.name) << "a quarter turn in the grasp shows the camera another face";
+    SimParams onItsSide;
+    onItsSide.grasp_pitch_deg = 90;
+    auto tipped = rig(onItsSide);
+    tipped->next();
+    const Surface& side = surfaceAtTheGripper(*tipped);
+    EXPECT_EQ(side.cls, SurfaceClass::HeldObject);
+    EXPECT_NE(side.name, front.name) << "tipped on its side in the grasp: the top or bottom faces the camera";
+    EXPECT_NE(side.name, other.name);
     SimParams edge;
     edge.grasp_yaw_deg = 45;
     EXPECT_THROW(edge.validate(), Error) << "fingers on a cube's edges";
     SimParams can;
     can.object = "can", can.grasp_yaw_deg = 45;
     EXPECT_NO_THROW(can.validate()) << "a can may be held any way round";
+    can.grasp_pitch_deg = 90;
+    EXPECT_THROW(can.validate(), Error) << "a can is held upright";
+    SimParams tippedEdge;
+    tippedEdge.grasp_pitch_deg = 30;
+    EXPECT_THROW(tippedEdge.validate(), Error);
 }
 
 TEST(SimRig, AnObjectAloneIsDrawnWithoutTheArm) {
