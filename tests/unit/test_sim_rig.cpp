@@ -150,26 +150,22 @@ std::set<SurfaceClass> classesSeen(SimRig& r) {
 }
 }  // namespace
 
-TEST(SimRig, AnotherGraspTurnsTheCubeInTheFingers) {
-    auto held = rig();
-    held->next();
-    const Surface& front = surfaceAtTheGripper(*held);
+// The face of the held cube the camera sees at the gripper, the cube held in the grasp given.
+std::string faceInFront(double graspYaw_deg, double graspPitch_deg) {
     SimParams p;
-    p.grasp_yaw_deg = 90;
-    auto turned = rig(p);
-    turned->next();
-    const Surface& other = surfaceAtTheGripper(*turned);
-    EXPECT_EQ(front.cls, SurfaceClass::HeldObject);
-    EXPECT_EQ(other.cls, SurfaceClass::HeldObject);
-    EXPECT_NE(front.name, other.name) << "a quarter turn in the grasp shows the camera another face";
-    SimParams onItsSide;
-    onItsSide.grasp_pitch_deg = 90;
-    auto tipped = rig(onItsSide);
-    tipped->next();
-    const Surface& side = surfaceAtTheGripper(*tipped);
-    EXPECT_EQ(side.cls, SurfaceClass::HeldObject);
-    EXPECT_NE(side.name, front.name) << "tipped on its side in the grasp: the top or bottom faces the camera";
-    EXPECT_NE(side.name, other.name);
+    p.grasp_yaw_deg = graspYaw_deg, p.grasp_pitch_deg = graspPitch_deg;
+    auto r = rig(p);
+    r->next();
+    const Surface& s = surfaceAtTheGripper(*r);
+    EXPECT_EQ(s.cls, SurfaceClass::HeldObject) << s.name;
+    return s.name;
+}
+
+TEST(SimRig, AnotherGraspTurnsTheCubeInTheFingers) {
+    const std::string front = faceInFront(0, 0), turned = faceInFront(90, 0), tipped = faceInFront(0, 90);
+    EXPECT_NE(front, turned) << "a quarter turn in the grasp shows the camera another face";
+    EXPECT_NE(tipped, front) << "tipped on its side in the grasp: the top or bottom faces the camera";
+    EXPECT_NE(tipped, turned);
     SimParams edge;
     edge.grasp_yaw_deg = 45;
     EXPECT_THROW(edge.validate(), Error) << "fingers on a cube's edges";
