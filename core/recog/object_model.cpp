@@ -161,6 +161,21 @@ bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, c
     if (!fitRigidRansac(p, m, params.tolerance_m, 4 * kIterations, rng, fit) ||
         int(fit.inliers.size()) < params.min_grasp_shared)
         return false;
+    // Turned a few degrees wrong, a 7 cm object's points still lie within the tolerance of their
+    // partners (10 degrees move a point 3.5 cm from the centre by 6 mm), and every later detection
+    // that uses this grasp's points inherits the error: the agreeing pairs are fitted again with
+    // half the tolerance, kept where enough of them agree.
+    {
+        Eigen::Matrix3Xd pi(3, long(fit.inliers.size())), mi(3, long(fit.inliers.size()));
+        for (size_t k = 0; k < fit.inliers.size(); ++k) pi.col(long(k)) = p.col(fit.inliers[k]), mi.col(long(k)) = m.col(fit.inliers[k]);
+        RigidFit tight;
+        if (fitRigidRansac(pi, mi, params.tolerance_m / 2, kIterations, rng, tight) &&
+            int(tight.inliers.size()) >= params.min_grasp_shared) {
+            std::vector<long> inliers;
+            for (long k : tight.inliers) inliers.push_back(fit.inliers[size_t(k)]);
+            fit.transform = tight.transform, fit.inliers = std::move(inliers);
+        }
+    }
     std::map<int64_t, int64_t> joins;  // agreeing pairs only
     for (long k : fit.inliers) joins.emplace(pairs[size_t(k)].first, pairs[size_t(k)].second);
     for (size_t row : rows) {
