@@ -128,9 +128,14 @@ int runAspects(const Args& args, hw::Settings& settings) {
             const size_t slash = item.find('/');
             Grasp g{anglesFrom(item.substr(0, slash), "grasps").at(0),
                     slash == std::string::npos ? 0.0 : anglesFrom(item.substr(slash + 1), "grasps").at(0)};
-            for (double a : {g.yaw, g.pitch})
-                if (std::abs(std::remainder(a, 90.0)) > 1e-9)
-                    throw Error("--grasps: '" + item + "' would hold a cube by its edges (multiples of 90)");
+            // The rig's own rule for a grasp, checked before anything is rendered or taught.
+            hw::sim::SimParams cube = settings.sim;
+            cube.object = "cube", cube.grasp_yaw_deg = g.yaw, cube.grasp_pitch_deg = g.pitch;
+            try {
+                cube.validate();
+            } catch (const Error& e) {
+                throw Error("--grasps '" + item + "': " + e.what());
+            }
             grasps.push_back(g);
         }
         if (grasps.empty()) throw Error("--grasps needs at least one grasp");

@@ -94,9 +94,9 @@ int runTeach(int argc, char** argv) {
             if (set.objectNames[i] != req.object) continue;
             const ObjectModelReport& r = perObject[int(i)];
             if (r.grasps_registered + r.grasps_apart > 0)
-                std::printf("  its model: %d later grasp(s) registered to the first by the points they share, %d apart"
-                            " (each of those recognised as a view of its own)\n",
-                            r.grasps_registered, r.grasps_apart);
+                std::printf("  its model: %d later grasp(s) registered to the first by the points they share, %d apart%s\n",
+                            r.grasps_registered, r.grasps_apart,
+                            r.grasps_apart ? " (each of those recognised as a view of its own)" : "");
         }
     }
     return 0;

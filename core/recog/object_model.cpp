@@ -222,23 +222,21 @@ ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectMode
         // The first grasp's frame is the object's; each later grasp is placed in its own gripper
         // frame, then registered to the model of those before it.
         const int64_t view = grasps.begin()->second.begin()->first;
-        const ObjectModelReport before = report;
+        ObjectModelReport mine;  // this object's share
         Model model(set, params);
         for (const auto& [grasp, snapshots] : grasps) {
             if (grasp == grasps.begin()->first) {
-                placeGrasp(set, params, snapshots, view, model, report, rng, freshPoint);
+                placeGrasp(set, params, snapshots, view, model, mine, rng, freshPoint);
                 continue;
             }
             const int64_t own = snapshots.begin()->first;
             Model graspModel(set, params);
-            placeGrasp(set, params, snapshots, own, graspModel, report, rng, freshPoint);
-            if (registerGrasp(set, params, graspModel, view, model, report, rng)) ++report.grasps_registered;
-            else ++report.grasps_apart;  // its own view: the recognizer aligns views by shared points
+            placeGrasp(set, params, snapshots, own, graspModel, mine, rng, freshPoint);
+            if (registerGrasp(set, params, graspModel, view, model, mine, rng)) ++mine.grasps_registered;
+            else ++mine.grasps_apart;  // its own view: the recognizer aligns views by shared points
         }
-        if (perObject)
-            (*perObject)[object] = {report.placed - before.placed, report.refined - before.refined,
-                                    report.merged - before.merged, report.grasps_registered - before.grasps_registered,
-                                    report.grasps_apart - before.grasps_apart};
+        report += mine;
+        if (perObject) (*perObject)[object] = mine;
     }
     return report;
 }

@@ -41,6 +41,12 @@ struct ObjectModelReport {
     int merged = 0;   // features joined to a model point by descriptor and position
     int grasps_registered = 0;  // later grasps (teaching sessions) brought into the object's frame
     int grasps_apart = 0;       // later grasps no rigid fit could register: each its own view
+
+    ObjectModelReport& operator+=(const ObjectModelReport& o) {
+        placed += o.placed, refined += o.refined, merged += o.merged;
+        grasps_registered += o.grasps_registered, grasps_apart += o.grasps_apart;
+        return *this;
+    }
 };
 
 // Rewrites `set` in place: every 3D feature of a snapshot with a known gripper pose
