@@ -119,11 +119,14 @@ int runAspects(const Args& args, hw::Settings& settings) {
     }
     // The motions that turn the object are taught once per grasp (the object set down and gripped
     // again, turned about the vertical by YAW, first tipped on its side by PITCH: "YAW" or
-    // "YAW/PITCH"): the faces the fingers hold in one grasp are seen whole in the next. The square
-    // is the paper's: one grasp.
+    // "YAW/PITCH"): the faces the fingers hold in one grasp are seen whole in the next. Four
+    // quarter turns by default: whatever the grasp, the wrist yaws that bring a held face to the
+    // camera show it in narrow strips beside a finger, and a face turned 30-60 degrees from the
+    // camera is learned well only in the grasps that show it at another wrist yaw (level views 0.83
+    // with 0 and 90, 0.94 with all four). The square is the paper's: one grasp.
     std::vector<Grasp> grasps;
     {
-        std::stringstream in(args.get("grasps", "0,90"));
+        std::stringstream in(args.get("grasps", "0,90,180,-90"));
         for (std::string item; std::getline(in, item, ',');) {
             const size_t slash = item.find('/');
             Grasp g{anglesFrom(item.substr(0, slash), "grasps").at(0),

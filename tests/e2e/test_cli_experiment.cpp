@@ -81,7 +81,7 @@ TEST(CliExperiment, AspectsTheAllAspectModelIsRecognisedFromBehind) {
     auto dir = scratch("exp-aspects");
     auto out = dir / "out.json";
     auto r = runHeft({"experiment", "aspects", "--objects", "1", "--yaw-step", "180", "--pitches", "0", "--mode", "improved",
-                      "--textures", shared("textures").string(), "--set", "sim.arm_speed_mps=0.25", "--json", out.string(),
+                      "--textures", shared("textures").string(), "--grasps", "0,90", "--set", "sim.arm_speed_mps=0.25", "--json", out.string(),
                       "--out", (dir / "dbs").string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     auto j = readJson(out);
