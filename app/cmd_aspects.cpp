@@ -152,6 +152,12 @@ int runAspects(const Args& args, hw::Settings& settings) {
     // frames, so its trajectories live long enough to be snapshotted (one cube's level views:
     // 0.72 detected against 0.36 at 4.5 Hz). Both motions are taught at the same rate.
     const bool nativeRate = true;
+    // The turning motions take a snapshot every 3 frames, not the paper's 5 (which the square
+    // keeps, and Tables 1-3 and Figure 8 with it): a face that turns away changes faster than one
+    // that translates, and its short trajectories reach a snapshot only if one comes soon (four
+    // grasps, level views: 0.94 at 5 frames, 0.96 at 3, false 0.51% -> 0.25%).
+    const int turnInterval = args.getInt("turn-interval-frames", 3, 1, 1000);
+    const int givenInterval = settings.snapshot.interval_frames;
     std::string jsonPath = args.require("json");
     // --out DIR: the labelled views as a test set (`heft compare --testset`, the window's comparison)
     // and each motion's taught objects as a database.
@@ -201,6 +207,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
     for (const std::string& motion : motions) {
         hw::Settings& s = settings;
         s.sim.motion = motion;  // the arm training and every object of this motion
+        s.snapshot.interval_frames = motion == "square" ? givenInterval : turnInterval;
         hw::TeachingRequest armReq;
         armReq.kind = SessionKind::ArmTraining;
         armReq.textures = textures;
@@ -297,11 +304,11 @@ int runAspects(const Args& args, hw::Settings& settings) {
         summary.push_back({{"motion", motion}, {"object", "all"}, {"detected", all.detected.mean}, {"false", all.falseRate}});
     }
     progressDone();
-    settings.sim.motion = givenMotion;
+    settings.sim.motion = givenMotion, settings.snapshot.interval_frames = givenInterval;
     nlohmann::json graspsJson = nlohmann::json::array();
     for (const Grasp& g : grasps) graspsJson.push_back({{"yaw_deg", g.yaw}, {"pitch_deg", g.pitch}});
     nlohmann::json doc = {{"experiment", "aspects"}, {"objects", n}, {"yaw_step_deg", yawStep}, {"pitches_deg", pitches},
-                          {"grasps", graspsJson}, {"views", viewsKind}, {"seed", settings.sim.seed}, {"stereo_mode", settings.stereo.mode}, {"native_rate", nativeRate},
+                          {"grasps", graspsJson}, {"views", viewsKind}, {"seed", settings.sim.seed}, {"stereo_mode", settings.stereo.mode}, {"native_rate", nativeRate}, {"turn_interval_frames", turnInterval},
                           {"textures", settings.sim.textures.empty() ? "procedural" : settings.sim.textures},
                           {"rows", rows}, {"summary", summary},
                           {"criteria", {{"min_detected_every_yaw", 0.6}, {"max_false", 0.01}, {"median_pose_error_mm", 10}, {"median_pose_error_deg", 5}}}};

@@ -86,6 +86,7 @@ TEST(CliExperiment, AspectsTheAllAspectModelIsRecognisedFromBehind) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     auto j = readJson(out);
     EXPECT_EQ(j["views"], "free");
+    EXPECT_EQ(j["turn_interval_frames"], 3);  // the turning motions' snapshot interval; the square keeps the paper's 5
     for (const auto& line : j["summary"])
         if (line["object"] == "cube 0") {
             EXPECT_EQ(line["grasps"].get<int>(), line["motion"] == "square" ? 1 : 2) << line;
@@ -127,6 +128,9 @@ TEST(CliExperiment, AspectsRefusesBadAngles) {
     r = runHeft({"experiment", "aspects", "--grasps", "0,45", "--json", out});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("by its edges"), std::string::npos) << r.err;
+    r = runHeft({"experiment", "aspects", "--turn-interval-frames", "0", "--json", out});
+    EXPECT_EQ(r.exitCode, 2);
+    EXPECT_NE(r.err.find("--turn-interval-frames: 0 is out of range"), std::string::npos) << r.err;
     r = runHeft({"experiment", "aspects", "--views", "sideways", "--json", out});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("'sideways'"), std::string::npos) << r.err;
