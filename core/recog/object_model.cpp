@@ -142,6 +142,12 @@ void placeGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, cons
 // bound on the motion) with at least params.min_grasp_shared agreeing points carries every row
 // over; a point of the grasp that agrees with the fit becomes the object's point, the others join
 // as new points. Returns false, changing nothing, when no fit has that support.
+// A motion of the object in the gripper's frame too small to be a regrasp: under 10 degrees and
+// two tolerances.
+bool stillInGripper(const Eigen::Isometry3d& motion, double tolerance_m) {
+    return Eigen::AngleAxisd(motion.linear()).angle() < 10 * M_PI / 180 && motion.translation().norm() < 2 * tolerance_m;
+}
+
 bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, const Model& grasp, int64_t view,
                    Model& object, ObjectModelReport& report, std::mt19937& rng) {
     const std::vector<size_t>& rows = grasp.rows();
@@ -161,6 +167,25 @@ bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, c
     if (!fitRigidRansac(p, m, params.tolerance_m, 4 * kIterations, rng, fit) ||
         int(fit.inliers.size()) < params.min_grasp_shared)
         return false;
+    // Points that stay where they were in the gripper's frame across a regrasp are the gripper's
+    // own (finger features the arm separation let through), since a regrasp moves the object in
+    // the fingers: when the best fit is (nearly) no motion, the pairs it explains are set aside
+    // and a motion is sought among the rest. No motion is kept only where none explains enough.
+    if (stillInGripper(fit.transform, params.tolerance_m)) {
+        std::vector<long> moved;
+        for (long k = 0; k < p.cols(); ++k)
+            if ((p.col(k) - m.col(k)).norm() >= params.tolerance_m) moved.push_back(k);
+        RigidFit turned;
+        if (int(moved.size()) >= params.min_grasp_shared) {
+            Eigen::Matrix3Xd pm(3, long(moved.size())), mm(3, long(moved.size()));
+            for (size_t k = 0; k < moved.size(); ++k) pm.col(long(k)) = p.col(moved[k]), mm.col(long(k)) = m.col(moved[k]);
+            if (fitRigidRansac(pm, mm, params.tolerance_m, 4 * kIterations, rng, turned) &&
+                int(turned.inliers.size()) >= params.min_grasp_shared && !stillInGripper(turned.transform, params.tolerance_m)) {
+                for (long& k : turned.inliers) k = moved[size_t(k)];
+                fit = std::move(turned);
+            }
+        }
+    }
     // Turned a few degrees wrong, a 7 cm object's points still lie within the tolerance of their
     // partners (10 degrees move a point 3.5 cm from the centre by 6 mm), and every later detection
     // that uses this grasp's points inherits the error: the agreeing pairs are fitted again with

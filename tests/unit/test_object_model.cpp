@@ -167,12 +167,15 @@ namespace {
 
 // A cube taught in two grasps: the first grasp sees points [0, 20), the second (the object turned
 // by `regrasp` in the gripper) points [firstOfSecond, firstOfSecond + 20) under trajectory ids of
-// its own session; two snapshots a grasp, the wrist elsewhere in each.
+// its own session; two snapshots a grasp, the wrist elsewhere in each. Each snapshot's rows: the
+// 20 object points, then `fingerPoints` points of the fingers (fixed in the gripper's frame, the
+// same in both grasps) that the arm separation let through as the object's.
 struct TwoGrasps {
     Cube cube{40, 5};
+    Cube fingers{14, 9};
     db::ObjectFeatureSet set;
     Eigen::Isometry3d regrasp;  // the object's frame in the second grasp's gripper frame
-    explicit TwoGrasps(const Eigen::Isometry3d& turn, int firstOfSecond = 10) : regrasp(turn) {
+    explicit TwoGrasps(const Eigen::Isometry3d& turn, int firstOfSecond = 10, int fingerPoints = 0) : regrasp(turn) {
         set.objectNames = {"cube"};
         auto part = [&](int from, int to, const Eigen::Isometry3d& inGripper, int64_t ids) {
             std::vector<Eigen::Vector3d> p;
@@ -180,6 +183,9 @@ struct TwoGrasps {
             std::vector<int64_t> t;
             for (int i = from; i < to; ++i)
                 p.push_back(inGripper * cube.points[size_t(i)]), d.push_back(cube.descriptors[size_t(i)]), t.push_back(ids + i);
+            for (int i = 0; i < fingerPoints; ++i)  // beside the cube's +-x faces, where the fingers are
+                p.push_back(fingers.points[size_t(i)] + Eigen::Vector3d(i % 2 ? 0.05 : -0.05, 0, 0)),
+                    d.push_back(fingers.descriptors[size_t(i)]), t.push_back(ids + 500 + i);
             return std::tuple{p, d, t};
         };
         auto [p1, d1, t1] = part(0, 20, Eigen::Isometry3d::Identity(), 1000);
@@ -212,6 +218,24 @@ TEST(ObjectModel, ASecondGraspIsRegisteredToTheFirstWhateverTheTurnBetweenThem) 
     }
     // The ten points both grasps saw are one point each, not two.
     for (const auto& [i, ids] : pointsOfTruth) EXPECT_EQ(ids.size(), 1u) << "point " << i;
+}
+
+TEST(ObjectModel, FeaturesTheGripperCarriesIntoEveryGraspDoNotRegisterTheGrasps) {
+    // Fourteen finger features were learned as the object's in both grasps. They sit at the same
+    // place in both gripper frames, so no motion at all explains 14 pairs and the real quarter
+    // turn only the 10 object points both grasps saw; but a regrasp moves the object in the
+    // fingers, and the turn is what registers the second grasp.
+    Eigen::Isometry3d turn = pose({0.01, -0.02, 0.0}, 90, Eigen::Vector3d::UnitZ());
+    TwoGrasps g(turn, 10, 14);
+    ObjectModelReport report = placeInObjectFrame(g.set);
+    EXPECT_EQ(report.grasps_registered, 1);
+    const size_t block = 20 + 14;  // rows per snapshot
+    ASSERT_EQ(g.set.positions_m.size(), 4 * block);
+    for (size_t r = 2 * block; r < 4 * block; ++r) {
+        const size_t k = r % block;
+        if (k >= 20) continue;  // the fingers' rows: wherever the turn puts them
+        EXPECT_LT((g.set.positions_m[r].cast<double>() - g.cube.points[10 + k]).norm(), 1e-6) << "row " << r;
+    }
 }
 
 TEST(ObjectModel, AGraspThatSharesNothingWithTheModelStaysItsOwnView) {
