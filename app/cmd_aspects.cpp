@@ -155,7 +155,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
     // The turning motions take a snapshot every 3 frames, not the paper's 5 (which the square
     // keeps, and Tables 1-3 and Figure 8 with it): a face that turns away changes faster than one
     // that translates, and its short trajectories reach a snapshot only if one comes soon (four
-    // grasps, level views: 0.94 at 5 frames, 0.96 at 3, false 0.51% -> 0.25%).
+    // grasps, all 180 views: level views 0.94 at 5 frames, 0.96 at 3, false 0.51% -> 0.32%).
     const int turnInterval = args.getInt("turn-interval-frames", 3, 1, 1000);
     const int givenInterval = settings.snapshot.interval_frames;
     std::string jsonPath = args.require("json");

@@ -136,18 +136,18 @@ void placeGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, cons
     }
 }
 
-// A later grasp's model brought into the object's: the gripper held the object differently, so
-// the two frames differ by an unknown rigid motion (a regrasp can turn the object any way). Its
-// points are matched to the object's by descriptor (Lowe's ratio), and a rigid fit (RANSAC, no
-// bound on the motion) with at least params.min_grasp_shared agreeing points carries every row
-// over; a point of the grasp that agrees with the fit becomes the object's point, the others join
-// as new points. Returns false, changing nothing, when no fit has that support.
 // A motion of the object in the gripper's frame too small to be a regrasp: under 10 degrees and
 // two tolerances.
 bool stillInGripper(const Eigen::Isometry3d& motion, double tolerance_m) {
     return Eigen::AngleAxisd(motion.linear()).angle() < 10 * M_PI / 180 && motion.translation().norm() < 2 * tolerance_m;
 }
 
+// A later grasp's model brought into the object's: the gripper held the object differently, so
+// the two frames differ by an unknown rigid motion (a regrasp can turn the object any way). Its
+// points are matched to the object's by descriptor (Lowe's ratio), and a rigid fit (RANSAC, no
+// bound on the motion) with at least params.min_grasp_shared agreeing points carries every row
+// over; a point of the grasp that agrees with the fit becomes the object's point, the others join
+// as new points. Returns false, changing nothing, when no fit has that support.
 bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, const Model& grasp, int64_t view,
                    Model& object, ObjectModelReport& report, std::mt19937& rng) {
     const std::vector<size_t>& rows = grasp.rows();
