@@ -152,12 +152,11 @@ int runAspects(const Args& args, hw::Settings& settings) {
     // frames, so its trajectories live long enough to be snapshotted (one cube's level views:
     // 0.72 detected against 0.36 at 4.5 Hz). Both motions are taught at the same rate.
     const bool nativeRate = true;
-    // The turning motions take a snapshot every 3 frames, not the paper's 5 (which the square
-    // keeps, and Tables 1-3 and Figure 8 with it): a face that turns away changes faster than one
-    // that translates, and its short trajectories reach a snapshot only if one comes soon (four
-    // grasps, all 180 views: level views 0.94 at 5 frames, 0.96 at 3, false 0.51% -> 0.32%).
-    const int turnInterval = args.getInt("turn-interval-frames", 3, 1, 1000);
-    const int givenInterval = settings.snapshot.interval_frames;
+    // The turning motions take a snapshot every snapshot.turn_interval_frames (3), not the
+    // paper's 5, by the product's own snapshot rule: the square never turns and keeps the 5 (and
+    // Tables 1-3 and Figure 8 with it). --turn-interval-frames is the same parameter.
+    const int turnInterval = args.getInt("turn-interval-frames", settings.snapshot.turn_interval_frames, 1, 1000);
+    settings.snapshot.turn_interval_frames = turnInterval;
     std::string jsonPath = args.require("json");
     // --out DIR: the labelled views as a test set (`heft compare --testset`, the window's comparison)
     // and each motion's taught objects as a database.
@@ -207,7 +206,6 @@ int runAspects(const Args& args, hw::Settings& settings) {
     for (const std::string& motion : motions) {
         hw::Settings& s = settings;
         s.sim.motion = motion;  // the arm training and every object of this motion
-        s.snapshot.interval_frames = motion == "square" ? givenInterval : turnInterval;
         hw::TeachingRequest armReq;
         armReq.kind = SessionKind::ArmTraining;
         armReq.textures = textures;
@@ -304,7 +302,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
         summary.push_back({{"motion", motion}, {"object", "all"}, {"detected", all.detected.mean}, {"false", all.falseRate}});
     }
     progressDone();
-    settings.sim.motion = givenMotion, settings.snapshot.interval_frames = givenInterval;
+    settings.sim.motion = givenMotion;
     nlohmann::json graspsJson = nlohmann::json::array();
     for (const Grasp& g : grasps) graspsJson.push_back({{"yaw_deg", g.yaw}, {"pitch_deg", g.pitch}});
     nlohmann::json doc = {{"experiment", "aspects"}, {"objects", n}, {"yaw_step_deg", yawStep}, {"pitches_deg", pitches},

@@ -23,8 +23,12 @@ Snapshotter::Snapshotter(SnapshotParams params, double armSpeed_mps, double fram
     if (!(frameInterval_s > 0)) throw Error("the snapshotter needs a positive frame interval");
 }
 
-bool Snapshotter::due(int64_t framesSinceStart) const {
-    return framesSinceStart > 0 && framesSinceStart % params_.interval_frames == 0;
+bool Snapshotter::due(int64_t framesSinceStart, double turnedSinceLastSnapshot_deg) {
+    const int interval = turnedSinceLastSnapshot_deg >= params_.turn_min_deg ? params_.turn_interval_frames
+                                                                             : params_.interval_frames;
+    if (framesSinceStart <= 0 || framesSinceStart - lastDueFrame_ < interval) return false;
+    lastDueFrame_ = framesSinceStart;
+    return true;
 }
 
 double Snapshotter::threshold_m(double framesSinceLast) const {

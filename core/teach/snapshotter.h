@@ -20,6 +20,11 @@ namespace heft {
 
 #define HEFT_SNAPSHOT_PARAMS(X)                                                                  \
     X(int, interval_frames, 5, atLeast(1), "frames", "A snapshot every this many frames (paper: 5)")         \
+    X(int, turn_interval_frames, 3, atLeast(1), "frames",                                                   \
+      "While the gripper turns the object (snapshot.turn_min_deg since the last snapshot) a snapshot every this many " \
+      "frames instead: a turning face's trajectories end before the paper's 5 frames (docs/results.md, aspects)") \
+    X(double, turn_min_deg, 1.0, above(0), "deg",                                                           \
+      "The gripper turned at least this much since the last snapshot: the object is turning (a square never turns)") \
     X(double, slack_frames, 2.0, atLeast(0), "frames", "The '- 1' of the rule: frames of motion not required") \
     X(int, max_head_age_frames, 0, atLeast(0), "frames", "Only trajectories seen this recently take part (0: this frame)") \
     X(int, image_quality, 85, inRange(0, 100), "1", "JPEG quality of the left image kept with each snapshot, for review (0: keep none)")
@@ -34,10 +39,13 @@ class Snapshotter {
 public:
     // frameInterval_s: time between frames (1 / frame rate) to turn ArmSpeed into metres per frame.
     Snapshotter(SnapshotParams params, double armSpeed_mps, double frameInterval_s);
-    // True when `frame` (counted from the session's first frame, 0-based) is a snapshot frame.
-    bool due(int64_t framesSinceStart) const;
+    // Called once per frame (counted from the session's first frame, 0-based): true when it is a
+    // snapshot frame, interval_frames after the last one, or turn_interval_frames after it when the
+    // gripper turned at least turn_min_deg since then. A motion that never turns snapshots every
+    // interval_frames from the start, as the paper does.
+    bool due(int64_t framesSinceStart, double turnedSinceLastSnapshot_deg = 0);
     // The session's first frame: the first snapshot measures motion since then.
-    void begin(int64_t firstFrame) { firstFrame_ = firstFrame, lastSnapshotFrame_ = -1; }
+    void begin(int64_t firstFrame) { firstFrame_ = firstFrame, lastSnapshotFrame_ = -1, lastDueFrame_ = 0; }
     // The minimum displacement for a snapshot taken `framesSinceLast` frames after the previous one.
     double threshold_m(double framesSinceLast) const;
     // The ids of the trajectories that take part in the snapshot at `frame`; then marks every live
@@ -50,6 +58,7 @@ private:
     double armSpeedPerFrame_m_;
     int64_t lastSnapshotFrame_ = -1;
     int64_t firstFrame_ = -1;
+    int64_t lastDueFrame_ = 0;  // counted like due()'s frames
 };
 
 }  // namespace heft

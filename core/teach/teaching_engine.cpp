@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
+#include <cmath>
 
 namespace heft {
 
@@ -82,7 +83,13 @@ std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& fr
     r->tracks = trackViews();
     r->timings.track_ms = msSince(t1);
 
-    if (snapshotter_.due(sessionFrame_)) {
+    double turned_deg = 0;
+    if (frame.arm) {
+        if (!snapshotOrientation_) snapshotOrientation_ = frame.arm->orientation;
+        turned_deg = snapshotOrientation_->angularDistance(frame.arm->orientation) * 180.0 / M_PI;
+    }
+    if (snapshotter_.due(sessionFrame_, turned_deg)) {
+        if (frame.arm) snapshotOrientation_ = frame.arm->orientation;
         auto t2 = std::chrono::steady_clock::now();
         auto s = takeSnapshot(frame.index, frame.time_s);
         // The image the operator reviews the snapshot on (a few ms per snapshot, not per frame).

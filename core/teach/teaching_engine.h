@@ -101,6 +101,9 @@ private:
     MotionFilter motion_;
     std::deque<GripperSample> gripper_;  // camera frame
     std::optional<Eigen::Isometry3d> lastGripper_;  // this frame's reported gripper pose, camera frame
+    // The arm's reported orientation at the last snapshot (or the session's start): how far the
+    // held object has turned since, for the snapshot rule.
+    std::optional<Eigen::Quaterniond> snapshotOrientation_;
     std::vector<std::shared_ptr<const Snapshot>> snapshots_;
     int64_t sessionFrame_ = 0;
 };

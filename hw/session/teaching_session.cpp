@@ -89,10 +89,18 @@ int TeachingSession::plannedSnapshots() const {
     if (request_.nativeRate && request_.source == "sim") {
         // At the rig's own rate the square gives more snapshots than the paper's 18: the inverse
         // of frameRateForSnapshots (live frames that are dropped may make it fewer).
-        double unit = sim::frameRateForSnapshots(sim_, 1, settings_.snapshot.interval_frames);
+        double unit = sim::frameRateForSnapshots(sim_, 1, plannedInterval());
         if (unit > 0) return std::max(1, int(std::lround(squares * sim_.frame_rate_hz / unit)));
     }
-    return std::max(1, int(std::lround(squares * sim::kSnapshotsPerPath)));
+    // The frame rate gives 18 snapshots per square at interval_frames; a turning motion snapshots
+    // more often (the snapshot rule's turn_interval_frames).
+    const double faster = double(settings_.snapshot.interval_frames) / plannedInterval();
+    return std::max(1, int(std::lround(squares * sim::kSnapshotsPerPath * faster)));
+}
+
+int TeachingSession::plannedInterval() const {
+    // The turning motions turn the gripper all along (hw/motions.cpp), the square never.
+    return rig_ && sim_.motion != "square" ? settings_.snapshot.turn_interval_frames : settings_.snapshot.interval_frames;
 }
 
 SessionOutcome TeachingSession::run(const SessionHooks& hooks) { return runFeed(hooks, {}); }
@@ -328,7 +336,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
             auto enough = [&] { return maxSnapshots > 0 && recorder.taken() >= size_t(maxSnapshots); };
             // Enough frames for the snapshots asked for (a live source's dropped frames do not count:
             // there the snapshots taken decide).
-            int64_t framesNeeded = maxSnapshots > 0 && !live ? int64_t(maxSnapshots) * settings_.snapshot.interval_frames + 1 : 0;
+            int64_t framesNeeded = maxSnapshots > 0 && !live ? int64_t(maxSnapshots) * std::max(settings_.snapshot.interval_frames, settings_.snapshot.turn_interval_frames) + 1 : 0;
             while ((first || !rig_ || rig_->arm().busy()) && !enough() && (framesNeeded == 0 || out.frames < framesNeeded)) {
                 first = false;
                 if (std::string e = recorder.sinkError(); !e.empty()) throw Error("storing a snapshot failed: " + e);

@@ -118,6 +118,7 @@ public:
 private:
     SessionOutcome runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store);
     void checkDatabase(db::ObjectDatabase& database) const;
+    int plannedInterval() const;  // frames between snapshots along the simulated motion
 
     const Settings& settings_;
     TeachingRequest request_;

@@ -119,6 +119,10 @@ TEST(CliRecord, AnAllAspectSessionReplaysToTheSameModel) {
     auto a = objectSnapshots(live, "cube"), b = objectSnapshots(replay, "cube");
     ASSERT_EQ(a.size(), 4u);
     expectSameSnapshots(a, b);
+    // The wrist turns all along: a snapshot every snapshot.turn_interval_frames (3), not every 5,
+    // in the replay too (the recorded arm states carry the turn).
+    for (size_t s = 1; s < a.size(); ++s) EXPECT_EQ(a[s].frame - a[s - 1].frame, 3) << s;
+    for (size_t s = 1; s < b.size(); ++s) EXPECT_EQ(b[s].frame - b[s - 1].frame, 3) << s;
     // The wrist turned between the first and the last snapshot, and both runs recorded it.
     ASSERT_TRUE(a.front().cameraFromGripper && a.back().cameraFromGripper);
     double turned = Eigen::AngleAxisd(a.front().cameraFromGripper->linear().transpose() * a.back().cameraFromGripper->linear()).angle();

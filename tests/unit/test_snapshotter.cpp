@@ -55,3 +55,29 @@ TEST(Snapshotter, BadParametersAreRefused) {
     EXPECT_THROW(Snapshotter(p, 0.1, 0.1), Error);
     EXPECT_THROW(Snapshotter({}, 0.1, 0.0), Error);
 }
+
+TEST(Snapshotter, WhileTheGripperTurnsEveryTurnInterval) {
+    SnapshotParams p;  // interval 5, turn interval 3, turning: 1 degree since the last snapshot
+    Snapshotter s(p, 0.1, 0.1);
+    std::vector<int64_t> taken;
+    // Frames 0-11 turn 1.2 degrees a frame, then the wrist holds still.
+    double sinceLast_deg = 0;
+    for (int64_t f = 0; f <= 30; ++f) {
+        if (f > 0 && f <= 11) sinceLast_deg += 1.2;
+        if (s.due(f, sinceLast_deg)) taken.push_back(f), sinceLast_deg = 0;
+    }
+    EXPECT_EQ(taken, (std::vector<int64_t>{3, 6, 9, 12, 17, 22, 27}));
+}
+
+TEST(Snapshotter, ATurnBelowTheThresholdKeepsThePapersInterval) {
+    SnapshotParams p;
+    p.turn_min_deg = 2.0;
+    Snapshotter s(p, 0.1, 0.1);
+    std::vector<int64_t> taken;
+    for (int64_t f = 0; f <= 15; ++f)
+        if (s.due(f, 1.5)) taken.push_back(f);  // 1.5 degrees since each snapshot: not a turn
+    EXPECT_EQ(taken, (std::vector<int64_t>{5, 10, 15}));
+    SnapshotParams bad;
+    bad.turn_interval_frames = 0;
+    EXPECT_THROW(Snapshotter(bad, 0.1, 0.1), Error);
+}
