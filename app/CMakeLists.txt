@@ -17,6 +17,7 @@ add_executable(heft
   recognition_output.cpp
   cmd_fig8.cpp
   cmd_aspects.cpp
+  grasps.cpp
   cmd_arm.cpp
   cmd_compare.cpp
   cmd_record.cpp

@@ -7,6 +7,7 @@
 #include "app/experiment_aspects.h"
 
 #include "app/cli_session.h"
+#include "app/grasps.h"
 #include "app/common.h"
 #include "app/json_file.h"
 #include "core/db/object_database.h"
@@ -26,23 +27,6 @@ namespace heft::app {
 
 namespace {
 
-std::vector<double> anglesFrom(const std::string& text, const char* option) {
-    std::vector<double> out;
-    std::stringstream in(text);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-        try {
-            size_t used = 0;
-            double v = std::stod(item, &used);
-            if (used != item.size() || !std::isfinite(v) || std::abs(v) > 360) throw std::invalid_argument(item);
-            out.push_back(v);
-        } catch (const std::exception&) {
-            throw Error(std::string("--") + option + ": '" + item + "' is not an angle in degrees (-360..360)");
-        }
-    }
-    if (out.empty()) throw Error(std::string("--") + option + " needs at least one angle");
-    return out;
-}
 
 double median(std::vector<double> v) {
     if (v.empty()) return NAN;
@@ -57,14 +41,6 @@ struct View {
     Eigen::Isometry3d cameraFromObject;  // the simulator's truth
 };
 
-struct Grasp {
-    double yaw = 0, pitch = 0;  // sim.grasp_yaw_deg, sim.grasp_pitch_deg
-    std::string text() const {
-        char t[48];
-        std::snprintf(t, sizeof t, pitch != 0 ? "yaw %g deg, pitch %g deg" : "at %g deg", yaw, pitch);
-        return t;
-    }
-};
 
 struct GraspRun {
     std::string source;
@@ -124,25 +100,9 @@ int runAspects(const Args& args, hw::Settings& settings) {
     // camera show it in narrow strips beside a finger, and a face turned 30-60 degrees from the
     // camera is learned well only in the grasps that show it at another wrist yaw (level views 0.83
     // with 0 and 90, 0.94 with all four). The square is the paper's: one grasp.
-    std::vector<Grasp> grasps;
-    {
-        std::stringstream in(args.get("grasps", "0,90,180,-90"));
-        for (std::string item; std::getline(in, item, ',');) {
-            const size_t slash = item.find('/');
-            Grasp g{anglesFrom(item.substr(0, slash), "grasps").at(0),
-                    slash == std::string::npos ? 0.0 : anglesFrom(item.substr(slash + 1), "grasps").at(0)};
-            // The rig's own rule for a grasp, checked before anything is rendered or taught.
-            hw::sim::SimParams cube = settings.sim;
-            cube.object = "cube", cube.grasp_yaw_deg = g.yaw, cube.grasp_pitch_deg = g.pitch;
-            try {
-                cube.validate();
-            } catch (const Error& e) {
-                throw Error("--grasps '" + item + "': " + e.what());
-            }
-            grasps.push_back(g);
-        }
-        if (grasps.empty()) throw Error("--grasps needs at least one grasp");
-    }
+    hw::sim::SimParams cube = settings.sim;  // the rig's own rule for a grasp, checked before anything is rendered
+    cube.object = "cube";
+    const std::vector<Grasp> grasps = graspsFrom(args.get("grasps", "0,90,180,-90"), cube);
     // Test views: the object alone in clutter (free), or held by the gripper, the wrist turned (the
     // fingers then hide the middle of the faces they hold).
     const std::string viewsKind = args.get("views", "free");

@@ -5,6 +5,7 @@
 #include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
+#include "app/grasps.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/recog/object_model.h"
@@ -48,25 +49,14 @@ int runTrainArm(int argc, char** argv) {
     return 0;
 }
 
-int runTeach(int argc, char** argv) {
-    Args args = argsFor("teach", argc, argv);
-    hw::Settings settings;
-    applySettings(settings, args);
-    hw::TeachingRequest req;
-    req.kind = SessionKind::ObjectTeaching;
-    req.source = args.get("source", "sim");
-    req.object = args.require("object");
-    if (req.object.empty()) throw Error("--object needs a name");
-    req.maxSnapshots = args.getInt("snapshots", 0);
-    req.nativeRate = req.realTime = args.has("native-rate");
-    req.replace = args.has("replace");
-    req.resume = args.has("resume");
-    req.scoreWithTruth = true;  // the simulator knows; the summary says how well it went
-    req.progressLabel = "teach " + req.object;
+namespace {
+
+// One teaching session: its summary printed; after a resumed one (a later grasp), whether the
+// object's model took it in.
+void teachOnce(const hw::Settings& settings, const hw::TeachingRequest& req, const Args& args) {
     hw::TeachingSession session(settings, req);
     std::string path = args.require("db");
     db::ObjectDatabase database(path, db::ObjectDatabase::Access::ReadWrite, args.getInt("busy-timeout-ms", 5000));
-    installInterruptHandler();
     hw::SessionOutcome run = runCliSession(session, database);
 
     eval::FeatureCounts counts;
@@ -98,6 +88,43 @@ int runTeach(int argc, char** argv) {
                             r.grasps_registered, r.grasps_apart,
                             r.grasps_apart ? " (each of those recognised as a view of its own)" : "");
         }
+    }
+}
+
+}  // namespace
+
+int runTeach(int argc, char** argv) {
+    Args args = argsFor("teach", argc, argv);
+    hw::Settings settings;
+    applySettings(settings, args);
+    hw::TeachingRequest req;
+    req.kind = SessionKind::ObjectTeaching;
+    req.source = args.get("source", "sim");
+    req.object = args.require("object");
+    if (req.object.empty()) throw Error("--object needs a name");
+    req.maxSnapshots = args.getInt("snapshots", 0);
+    req.nativeRate = req.realTime = args.has("native-rate");
+    req.replace = args.has("replace");
+    req.resume = args.has("resume");
+    req.scoreWithTruth = true;  // the simulator knows; the summary says how well it went
+    req.progressLabel = "teach " + req.object;
+    installInterruptHandler();
+    if (!args.has("grasps")) {
+        teachOnce(settings, req, args);
+        return 0;
+    }
+    // --grasps: the simulated rig sets the object down and grips it again for each grasp, one
+    // session each, the later ones resumed into the first (as `--resume --set sim.grasp_yaw_deg=`
+    // one by one). Every grasp is checked before the first moves.
+    if (req.source != "sim") throw Error("--grasps: only the simulated rig regrasps by itself (--source sim); a real arm's operator regrasps and teaches with --resume");
+    const std::vector<Grasp> grasps = graspsFrom(args.require("grasps"), settings.sim);
+    for (size_t g = 0; g < grasps.size(); ++g) {
+        settings.sim.grasp_yaw_deg = grasps[g].yaw, settings.sim.grasp_pitch_deg = grasps[g].pitch;
+        hw::TeachingRequest r = req;
+        if (g > 0) r.replace = false, r.resume = true;
+        r.progressLabel = req.progressLabel + " grasp " + grasps[g].text();
+        std::printf("grasp %zu of %zu, %s:\n", g + 1, grasps.size(), grasps[g].text().c_str());
+        teachOnce(settings, r, args);
     }
     return 0;
 }

@@ -27,7 +27,7 @@ const std::vector<Command>& commands() {
          runTrackEval},
         {"train-arm", "--db DB [--source sim|recording:DIR] [--snapshots N] [--native-rate] [--motion square|turn|all-aspect] [--busy-timeout-ms MS]",
          "Arm training: the motion with an empty gripper; stores the arm feature database", runTrainArm},
-        {"teach", "--object NAME --db DB [--source sim|recording:DIR] [--snapshots N] [--native-rate] [--motion square|turn|all-aspect] [--replace | --resume] [--busy-timeout-ms MS]",
+        {"teach", "--object NAME --db DB [--source sim|recording:DIR] [--snapshots N] [--native-rate] [--motion square|turn|all-aspect] [--grasps LIST] [--replace | --resume] [--busy-timeout-ms MS]",
          "Teach one object: snapshots, arm separation, motion filter; stores its labelled features", runTeach},
         {"experiment", "table1|table2|table3|fig8|aspects|rgbd|radial-shapes [--objects N] [--snapshots N] [--native-rate] [--features-csv OUT] [--scenes N] [--occlusion F] [--out DIR] [--yaw-step DEG] [--pitches LIST] [--motions LIST] [--grasps LIST] [--turn-interval-frames N] [--views free|held] --json OUT",
          "The paper's Tables 1-3 and Figure 8 end to end on the simulated rig, scored against ground truth; aspects: all-aspect teaching recognised from every side", runExperiment},

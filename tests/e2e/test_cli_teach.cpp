@@ -301,3 +301,26 @@ TEST(CliTeach, AnotherMotionThanTheArmsTrainingSwitchesTheShapeCheckOff) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_EQ((r.out + r.err).find("shape check"), std::string::npos) << r.err;
 }
+
+// Every grasp in one command on the simulated rig: one session each, the later ones resumed into
+// the first; a grasp the rig cannot hold is refused before anything moves or is stored.
+TEST(CliTeach, GraspsTeachOneSessionPerGrasp) {
+    auto db = copyOf(trainedArm(), "teach-grasps");
+    auto bad = runHeft({"teach", "--source", "sim", "--object", "cube", "--db", db.string(), "--snapshots", "2",
+                        "--grasps", "0,45"});
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("--grasps '45'"), std::string::npos) << bad.err;
+    EXPECT_EQ(objectSnapshots(dbInfo(db), "cube"), 0);
+    auto notSim = runHeft({"teach", "--source", "recording:/nonexistent", "--object", "cube", "--db", db.string(),
+                           "--grasps", "0,90"});
+    EXPECT_EQ(notSim.exitCode, 2);
+    EXPECT_NE(notSim.err.find("--grasps: only the simulated rig"), std::string::npos) << notSim.err;
+    auto r = runHeft({"teach", "--source", "sim", "--object", "cube", "--db", db.string(), "--snapshots", "3",
+                      "--grasps", "0,90"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("grasp 2 of 2, at 90 deg"), std::string::npos) << r.out;
+    auto info = dbInfo(db);
+    EXPECT_EQ(info["sessions"], 3);  // the arm's and one per grasp
+    EXPECT_EQ(objectSnapshots(info, "cube"), 6);
+    expectCheckPasses(db);
+}
