@@ -23,17 +23,23 @@ void printCounts(const char* what, const eval::FeatureCounts& c) {
                 what, c.true_arm, c.true_object, c.false_arm, c.false_object, c.objectPrecision(), c.armPrecision());
 }
 
+// The options train-arm and teach share: --source, --snapshots, --native-rate.
+hw::TeachingRequest requestFrom(const Args& args, SessionKind kind) {
+    hw::TeachingRequest req;
+    req.kind = kind;
+    req.source = args.get("source", "sim");
+    req.maxSnapshots = args.getInt("snapshots", 0);
+    req.nativeRate = req.realTime = args.has("native-rate");
+    return req;
+}
+
 }  // namespace
 
 int runTrainArm(int argc, char** argv) {
     Args args = argsFor("train-arm", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
-    hw::TeachingRequest req;
-    req.kind = SessionKind::ArmTraining;
-    req.source = args.get("source", "sim");
-    req.maxSnapshots = args.getInt("snapshots", 0);
-    req.nativeRate = req.realTime = args.has("native-rate");
+    hw::TeachingRequest req = requestFrom(args, SessionKind::ArmTraining);
     req.progressLabel = "train-arm";
     hw::TeachingSession session(settings, req);  // the source is checked before the database is touched
     std::string path = args.require("db");
@@ -97,13 +103,9 @@ int runTeach(int argc, char** argv) {
     Args args = argsFor("teach", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
-    hw::TeachingRequest req;
-    req.kind = SessionKind::ObjectTeaching;
-    req.source = args.get("source", "sim");
+    hw::TeachingRequest req = requestFrom(args, SessionKind::ObjectTeaching);
     req.object = args.require("object");
     if (req.object.empty()) throw Error("--object needs a name");
-    req.maxSnapshots = args.getInt("snapshots", 0);
-    req.nativeRate = req.realTime = args.has("native-rate");
     req.replace = args.has("replace");
     req.resume = args.has("resume");
     req.scoreWithTruth = true;  // the simulator knows; the summary says how well it went
