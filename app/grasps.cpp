@@ -37,6 +37,7 @@ std::vector<Grasp> graspsFrom(const std::string& list, const hw::sim::SimParams&
     std::vector<Grasp> grasps;
     std::stringstream in(list);
     for (std::string item; std::getline(in, item, ',');) {
+        if (item.empty()) throw Error("--grasps '" + list + "': an empty grasp between two commas");
         const size_t slash = item.find('/');
         Grasp g{anglesFrom(item.substr(0, slash), "grasps").at(0),
                 slash == std::string::npos ? 0.0 : anglesFrom(item.substr(slash + 1), "grasps").at(0)};

@@ -311,6 +311,9 @@ TEST(CliTeach, GraspsTeachOneSessionPerGrasp) {
     EXPECT_EQ(bad.exitCode, 2);
     EXPECT_NE(bad.err.find("--grasps '45'"), std::string::npos) << bad.err;
     EXPECT_EQ(objectSnapshots(dbInfo(db), "cube"), 0);
+    auto empty = runHeft({"teach", "--source", "sim", "--object", "cube", "--db", db.string(), "--grasps", "0,,90"});
+    EXPECT_EQ(empty.exitCode, 2);
+    EXPECT_NE(empty.err.find("an empty grasp"), std::string::npos) << empty.err;
     auto notSim = runHeft({"teach", "--source", "recording:/nonexistent", "--object", "cube", "--db", db.string(),
                            "--grasps", "0,90"});
     EXPECT_EQ(notSim.exitCode, 2);
