@@ -29,6 +29,12 @@ namespace heft {
     X(int, min_matches, 3, atLeast(3), "count", "Matches an object needs before its geometry is checked (Lowe: three)")    \
     X(int, min_inliers, 3, atLeast(3), "count",                                                                         \
       "Inliers of the rigid 3D check an object needs to be detected (three fix a pose; each match has passed the size check)") \
+    X(double, fit_ratio, 0.9, aboveUpTo(0, 1), "1",                                                                  \
+      "Rigid check: where an object's matches that pass recog.ratio are too few for a detection alone, matches with " \
+      "Lowe's ratio below this join its fit; they count as the object's only as inliers (at or below recog.ratio: never)") \
+    X(int, min_ratio_inliers, 2, atLeast(2), "count",                                                                    \
+      "Rigid check with the looser matches of recog.fit_ratio: inliers that pass recog.ratio itself the detection still needs " \
+      "(two fix all but the turn about the line through them; the looser ones fix that turn)")                      \
     X(int, min_homography_inliers, 5, atLeast(5), "count", "Inliers of the homography check (four fit any homography)")  \
     X(double, ransac_px, 3.0, above(0), "px", "Homography check: reprojection error of an inlier, at the scene's working resolution (sift.max_image_side)") \
     X(double, model_px, 1.0, above(0), "px", "Homography check: the model is fitted to the matches within this error (working resolution)") \

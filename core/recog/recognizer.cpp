@@ -126,9 +126,11 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, 
 
 Recognizer::~Recognizer() = default;
 
-void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest, Recognition& r) const {
+void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest, std::vector<int>& loose,
+                          Recognition& r) const {
     int n = scene.descriptors.rows;
     nearest.assign(size_t(n), -1);
+    loose.assign(size_t(n), -1);
     r.nearestRow.assign(size_t(n), -1);
     r.nearestDistance.assign(size_t(n), INFINITY);
     r.nearestRatio.assign(size_t(n), 1.f);
@@ -180,10 +182,11 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest,
         double best = std::sqrt(double(d2[at]));
         double ratio = second > 0 ? best / std::sqrt(double(second)) : 1.0;
         r.nearestRow[size_t(i)] = first, r.nearestDistance[size_t(i)] = float(best), r.nearestRatio[size_t(i)] = float(ratio);
-        if (ratio >= params_.ratio) continue;
+        if (ratio >= std::max(params_.ratio, params_.fit_ratio)) continue;
         if (params_.max_distance > 0 && best > params_.max_distance) continue;
         if (sizeDisagrees(i, first)) continue;
-        nearest[size_t(i)] = first;
+        loose[size_t(i)] = first;
+        if (ratio < params_.ratio) nearest[size_t(i)] = first;
     }
 }
 
@@ -382,6 +385,27 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Corres
         d.rejectedBecause = "no rigid transform fits the matches";
 }
 
+// A rigid check the ratio test's matches cannot pass alone (two of a small face's, say) may take
+// the matches that come near it (recog.fit_ratio): their nearest is the object, a little less
+// sure. Its inliers must still hold recog.min_ratio_inliers of the sure ones, so that chance
+// cannot make a detection from looser matches alone; what the strict check decided stands
+// wherever it made a detection.
+void Recognizer::checkRigidWithLooserMatches(const SceneFeatures& scene, const std::vector<Correspondence>& all,
+                                             const std::vector<int>& nearest, Detection& d) const {
+    Detection trial = d;
+    trial.rejectedBecause.clear();
+    checkRigid(scene, all, trial);
+    if (!trial.rejectedBecause.empty()) return;
+    int sure = 0;
+    for (int i : trial.inlierFeatures) sure += nearest[size_t(i)] >= 0;
+    if (sure < params_.min_ratio_inliers) {
+        d.rejectedBecause += "; with the looser matches " + std::to_string(sure) + " of " + std::to_string(trial.inliers) +
+                             " inliers pass recog.ratio (" + std::to_string(params_.min_ratio_inliers) + " needed)";
+        return;
+    }
+    d = std::move(trial);
+}
+
 // Lowe (2004, 7.4): an accepted pose predicts where each of the view's points lies in the scene;
 // a scene feature there that looks like the point is the object's, even where the ratio test
 // refused it (a similar feature elsewhere in the database) or its nearest neighbour was in
@@ -442,8 +466,8 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
         throw Error("recognition: 3D positions and points differ in number");
     Recognition r;
     auto t0 = std::chrono::steady_clock::now();
-    std::vector<int> nearest;
-    matchAll(scene, nearest, r);
+    std::vector<int> nearest, loose;
+    matchAll(scene, nearest, loose, r);
     r.matchedObject.assign(nearest.size(), -1);
     r.confirmedObject.assign(nearest.size(), -1);
     std::vector<int> votes(set_.objectNames.size(), 0);
@@ -454,16 +478,20 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
     // Multiple testing: every object with enough matches is a hypothesis the scene is tried for.
     int tests = 0;
     for (int v : votes) tests += v >= params_.min_matches;
+    const bool looser = stereo && params_.fit_ratio > params_.ratio;
     for (size_t o = 0; o < votes.size(); ++o) {
         if (votes[o] == 0) continue;
         Detection d;
         d.object = set_.objectNames[o], d.objectIndex = int(o), d.matches = votes[o];
-        if (votes[o] < params_.min_matches) {
+        if (stereo) {
+            if (votes[o] >= params_.min_matches) checkRigid(scene, objectMatches(scene, nearest, r, int(o), true), d);
+            else d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
+            if (!d.rejectedBecause.empty() && looser && votes[o] >= params_.min_ratio_inliers)
+                checkRigidWithLooserMatches(scene, objectMatches(scene, loose, r, int(o), true), nearest, d);
+            (d.rejectedBecause.empty() ? r.detections : r.rejected).push_back(std::move(d));
+        } else if (votes[o] < params_.min_matches) {
             d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
             r.rejected.push_back(std::move(d));
-        } else if (stereo) {
-            checkRigid(scene, objectMatches(scene, nearest, r, int(o), true), d);
-            (d.rejectedBecause.empty() ? r.detections : r.rejected).push_back(std::move(d));
         } else {
             detectImageInstances(scene, nearest, r, std::move(d), tests, r.detections, r.rejected);
         }

@@ -93,7 +93,9 @@ public:
     const std::string& indexSource() const { return indexSource_; }
 
 private:
-    void matchAll(const SceneFeatures& scene, std::vector<int>& nearest, Recognition& r) const;
+    // nearest: each scene feature's match by Lowe's ratio (recog.ratio), -1 none; loose: the same
+    // up to recog.fit_ratio (for the rigid check's second try).
+    void matchAll(const SceneFeatures& scene, std::vector<int>& nearest, std::vector<int>& loose, Recognition& r) const;
     // Image path: every instance of one object among its remaining matches, accepted ones first.
     void detectImageInstances(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
                               Detection candidate, int tests, std::vector<Detection>& accepted,
@@ -101,6 +103,8 @@ private:
     void checkImage(const SceneFeatures& scene, const std::vector<Correspondence>& matches, int tests,
                     Detection& d) const;
     void checkRigid(const SceneFeatures& scene, const std::vector<Correspondence>& matches, Detection& d) const;
+    void checkRigidWithLooserMatches(const SceneFeatures& scene, const std::vector<Correspondence>& matches,
+                                     const std::vector<int>& nearest, Detection& d) const;
     std::vector<Correspondence> objectMatches(const SceneFeatures& scene, const std::vector<int>& nearest,
                                               const Recognition& r, int object, bool needDepth) const;
     void matchTopDown(const SceneFeatures& scene, Detection& d, std::vector<int>& recognized) const;

@@ -172,6 +172,62 @@ TEST(Recognizer, FewMatchesAreRejectedWithTheReason) {
         << r.rejected[0].rejectedBecause;
 }
 
+// A face that shows two sure matches (a small face, half of it on the outline) is completed by
+// one whose nearest is the object, less sure of it (Lowe ratio 0.85: the cup has a look-alike):
+// the rigid check takes it (recog.fit_ratio) and the pose is the mug's. Without the looser
+// matches, or with one sure match and two looser ones, there is no detection.
+TEST(Recognizer, TwoSureMatchesAndALooserOneMakeADetection) {
+    auto [set, pts, desc] = mugAndCup(10, 41);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(0.03, -0.02, 0.04);
+    auto sceneWith = [&](int sure) {
+        SceneFeatures scene;
+        std::vector<cv::Mat> seen;
+        for (int i = 0; i < 3; ++i) {
+            seen.push_back(test::descriptorAt(desc[size_t(i)], 50, 60u + unsigned(i)));
+            addSceneFeature(scene, (T * pts[size_t(i)].cast<double>()).cast<float>(), seen.back());
+        }
+        std::mt19937 rng(7);
+        std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+        for (int i = 0; i < 30; ++i)
+            addSceneFeature(scene, Eigen::Vector3f(u(rng), u(rng), 1.0f + u(rng)), test::randomDescriptor(7000u + unsigned(i)));
+        scene.imageSize = {640, 480};
+        db::ObjectFeatureSet s = set;
+        for (int i = sure; i < 3; ++i) {  // the cup's look-alike of each mug point that is less sure
+            s.objectOf.push_back(1), s.snapshotOf.push_back(2), s.pointOf.push_back(int64_t(1) << 32 | (100 + i));
+            s.positions_m.emplace_back(0.2f, 0.1f * float(i), 0.8f), s.keypoints.emplace_back(50.f, 50.f);
+            s.imageSizeOf.emplace_back(640, 480);
+            s.descriptors.push_back(test::descriptorAt(seen[size_t(i)], 59, 80u + unsigned(i)));  // 50 / 59: 0.85
+        }
+        return std::make_pair(scene, s);
+    };
+    auto [scene, withLookAlike] = sceneWith(2);
+    Recognition r = Recognizer(withLookAlike, RecognitionParams{}).recognize(scene);
+    ASSERT_GT(r.nearestRatio[2], 0.8f);
+    ASSERT_LT(r.nearestRatio[2], 0.9f);
+    EXPECT_EQ(r.matchedObject[2], -1) << "the ratio test alone refuses it";
+    ASSERT_EQ(r.detections.size(), 1u) << (r.rejected.empty() ? "" : r.rejected[0].rejectedBecause);
+    EXPECT_EQ(r.detections[0].object, "mug");
+    EXPECT_EQ(r.detections[0].inliers, 3);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(r.recognizedObject[size_t(i)], 0) << "mug point " << i;
+    ASSERT_TRUE(r.detections[0].pose);
+    EXPECT_LT((r.detections[0].pose->translation() - T.translation()).norm(), 1e-3);
+    for (int i = 3; i < scene.descriptors.rows; ++i) EXPECT_EQ(r.recognizedObject[size_t(i)], -1) << "clutter " << i;
+
+    RecognitionParams strict;
+    strict.fit_ratio = strict.ratio;
+    Recognition off = Recognizer(withLookAlike, strict).recognize(scene);
+    EXPECT_TRUE(off.detections.empty());
+    EXPECT_EQ(off.recognizedObject[2], -1);
+
+    auto [scene1, oneSure] = sceneWith(1);
+    Recognition one = Recognizer(oneSure, RecognitionParams{}).recognize(scene1);
+    EXPECT_TRUE(one.detections.empty()) << "one sure match and two looser ones";
+    EXPECT_EQ(one.recognizedObject[1], -1);
+    EXPECT_EQ(one.recognizedObject[2], -1);
+}
+
 // Lowe's test against the nearest of another object: a feature as close to two objects is
 // ambiguous; one that is close to one object only matches it.
 TEST(Recognizer, RatioAgainstTheNearestOfAnotherObject) {
