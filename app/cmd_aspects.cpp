@@ -102,7 +102,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
     // with 0 and 90, 0.94 with all four). The square is the paper's: one grasp.
     hw::sim::SimParams cube = settings.sim;  // the rig's own rule for a grasp, checked before anything is rendered
     cube.object = "cube";
-    const std::vector<Grasp> grasps = graspsFrom(args.get("grasps", "0,90,180,-90"), cube);
+    const std::vector<Grasp> grasps = graspsFrom(args.get("grasps", allSidesGraspList()), cube);
     // Test views: the object alone in clutter (free), or held by the gripper, the wrist turned (the
     // fingers then hide the middle of the faces they hold).
     const std::string viewsKind = args.get("views", "free");

@@ -9,6 +9,17 @@
 
 namespace heft::app {
 
+std::string allSidesGraspList() {
+    std::string out;
+    for (double yaw : hw::sim::kAllSidesGraspYaws_deg) {
+        char t[16];
+        std::snprintf(t, sizeof t, "%g", yaw);
+        if (!out.empty()) out += ',';
+        out += t;
+    }
+    return out;
+}
+
 std::string Grasp::text() const {
     char t[48];
     std::snprintf(t, sizeof t, pitch != 0 ? "yaw %g deg, pitch %g deg" : "at %g deg", yaw, pitch);

@@ -9,6 +9,9 @@
 
 namespace heft::app {
 
+// hw::sim::kAllSidesGraspYaws_deg as a --grasps list: "0,90,180,-90".
+std::string allSidesGraspList();
+
 struct Grasp {
     double yaw = 0, pitch = 0;  // sim.grasp_yaw_deg, sim.grasp_pitch_deg
     std::string text() const;   // "at 90 deg", "yaw 0 deg, pitch 90 deg"

@@ -23,6 +23,7 @@ add_library(heft_hw STATIC
   sim/scene.cpp
   sim/sim_arm.cpp
   sim/sim_rig.cpp
+  session/next_grasp.cpp
   session/teaching_session.cpp
   sim/sim_session.cpp
   sim/texture_set.cpp

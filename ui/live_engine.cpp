@@ -137,6 +137,11 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
         req.resume = plan.resume;
         req.nativeRate = req.realTime = plan.cameraRate;
         req.progressLabel = title.toStdString();
+        if (plan.graspYaw_deg) {
+            req.sim = settings_.sim;
+            req.sim->grasp_yaw_deg = *plan.graspYaw_deg;
+            req.sim->validate();
+        }
         hw::TeachingSession session(settings_, req);
         db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);
         struct Verdict {

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace heft { struct StereoFrame; }
@@ -24,6 +25,7 @@ struct SessionPlan {
     int maxSnapshots = 0;  // 0: the whole square (18)
     bool resume = false;   // add snapshots to an object the database holds (an incomplete one)
     bool cameraRate = false;  // the rig at its own frame rate in real time, dropping what the engine cannot take
+    std::optional<double> graspYaw_deg;  // another grasp of a taught object: how the simulated rig holds it (sim.grasp_yaw_deg)
 };
 
 class LiveEngine : public QObject {

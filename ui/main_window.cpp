@@ -7,6 +7,7 @@
 #include "core/db/refine_stored.h"
 #include "core/error.h"
 #include "core/teach/refiner.h"
+#include "hw/session/next_grasp.h"
 #include "hw/settings.h"
 #include "ui/compare_panel.h"
 #include "ui/counted.h"
@@ -521,7 +522,7 @@ void MainWindow::setBusy(bool busy) {
     }
 }
 
-void MainWindow::startSession(bool armTraining, bool resume) {
+void MainWindow::startSession(bool armTraining, bool resume, std::optional<double> graspYaw_deg) {
     if (engine_->running()) engine_->stop();
     if (!armTraining && !resume) {
         // Refuse what would fail or overwrite before anything starts.
@@ -555,6 +556,7 @@ void MainWindow::startSession(bool armTraining, bool resume) {
     plan.database = database_->text();
     plan.maxSnapshots = snapshots_->value();
     plan.cameraRate = cameraRate_->isChecked();
+    plan.graspYaw_deg = graspYaw_deg;
     gripperPath_.clear();
     QDir().mkpath(QFileInfo(plan.database).absolutePath());
     progress_->setRange(0, plan.maxSnapshots > 0 ? plan.maxSnapshots : 18);
@@ -570,9 +572,33 @@ bool MainWindow::resumeSelected() {
     QString name = item ? item->data(Qt::UserRole).toString() : QString();
     if (name.isEmpty() || busy_ || !hasArmDatabase_) return false;
     object_->setText(name);
-    if (!item->data(kIncompleteRole).toBool())
-        log(tr("'%1' is taught: this session is another grasp of it, registered to its model by the points both see").arg(name));
-    startSession(false, true);
+    if (item->data(kIncompleteRole).toBool()) {
+        startSession(false, true);
+        return true;
+    }
+    // Another grasp: the simulated rig sets the object down and grips it the next way that shows
+    // its sides whole, unless the operator chose the grasp (sim.grasp_yaw_deg or _pitch_deg).
+    std::optional<double> yaw;
+    const bool chosen = settings_.sim.grasp_yaw_deg != 0 || settings_.sim.grasp_pitch_deg != 0;
+    if (!chosen) {
+        try {
+            yaw = hw::nextAllSidesGrasp_deg(db::ObjectDatabase(database_->text().toStdString(), db::ObjectDatabase::Access::ReadOnly),
+                                            name.toStdString());
+        } catch (const std::exception& e) {
+            lastMessage_ = QString::fromStdString(e.what());
+            log(lastMessage_), showStatus(lastMessage_);
+            return false;
+        }
+    }
+    if (yaw)
+        log(tr("'%1' is taught: this session grips it turned by %2 deg, the first quarter turn none of its sessions "
+               "was taught in (sim.grasp_yaw_deg chooses another), and registers it to its model by the points both see")
+                .arg(name).arg(*yaw));
+    else
+        log(tr("'%1' is taught: this session is another grasp of it, as sim.grasp_yaw_deg and sim.grasp_pitch_deg hold it%2, "
+               "registered to its model by the points both see")
+                .arg(name, chosen ? QString() : tr(" (every quarter turn is taught)")));
+    startSession(false, true, yaw);
     return true;
 }
 
@@ -715,8 +741,9 @@ void MainWindow::updateObjectActions() {
     // whole, and the recognizer registers the new session's model to the object's.
     resumeButton_->setText(object && !incomplete ? tr("Add a grasp") : tr("Resume"));
     resumeButton_->setToolTip(object && !incomplete
-                                  ? tr("Teach the selected object again, gripped another way (simulated rig: sim.grasp_yaw_deg); "
-                                       "its stored sessions are kept and the new one joins its all-aspect model")
+                                  ? tr("Teach the selected object again, gripped another way (simulated rig: the next "
+                                       "quarter turn, or as sim.grasp_yaw_deg holds it when set); its stored sessions are kept "
+                                       "and the new one joins its all-aspect model")
                                   : tr("Teach more snapshots into the selected incomplete object (its stored snapshots are kept)"));
     resumeButton_->setEnabled(object && hasArmDatabase_ && !busy_);
 }

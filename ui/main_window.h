@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 class QAction;
@@ -139,7 +140,8 @@ private:
     void buildToolsMenu();
     void buildExperimentsMenu();
     void connectEngine();
-    void startSession(bool armTraining, bool resume = false);
+    // graspYaw_deg: another grasp of a taught object (SessionPlan::graspYaw_deg).
+    void startSession(bool armTraining, bool resume = false, std::optional<double> graspYaw_deg = std::nullopt);
     void updateObjectActions();
     void showPaused(bool paused);
     void setBusy(bool busy);

@@ -80,6 +80,16 @@ TeachingSession::TeachingSession(const Settings& settings, TeachingRequest reque
 
 TeachingSession::~TeachingSession() = default;
 
+// The settings, with the rig the request names in place of theirs (an experiment's object, the
+// window's next grasp), so that `--params` from the stored session runs the same rig.
+std::string TeachingSession::storedParameters() const {
+    if (!request_.sim) return settings_.json();
+    Settings stored;
+    stored.registry().setFromJson(settings_.json(), "the session's settings");
+    stored.sim = *request_.sim;
+    return stored.json();
+}
+
 int TeachingSession::plannedSnapshots() const {
     if (request_.maxSnapshots > 0) return request_.maxSnapshots;
     // The frame rate is set by the square (18 snapshots along it); a longer motion (all-aspect:
@@ -158,7 +168,7 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
     }
     int64_t session = database.beginSession(request_.kind,
                                             request_.kind == SessionKind::ObjectTeaching ? request_.object : std::string(),
-                                            sourceDescription_, settings_.json());
+                                            sourceDescription_, storedParameters());
     SessionOutcome out = runFeed(hooks, [&](const Snapshot& s) { database.addSnapshot(session, s); });
     out.sessionId = session;
     if (request_.kind == SessionKind::ArmTraining) {

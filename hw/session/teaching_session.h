@@ -119,6 +119,7 @@ private:
     SessionOutcome runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store);
     void checkDatabase(db::ObjectDatabase& database) const;
     int plannedInterval() const;  // frames between snapshots along the simulated motion
+    std::string storedParameters() const;  // what the database records the session ran with
 
     const Settings& settings_;
     TeachingRequest request_;

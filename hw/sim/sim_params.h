@@ -45,4 +45,10 @@ struct SimParams {
     void validate() const;  // throws heft::Error
 };
 
+// The grasps, in turn, that show every side of a held cube whole (sim.grasp_yaw_deg): the fingers
+// hide the middle of the two faces they hold, and a face turned away is learned well only in a
+// grasp that shows it at another wrist yaw. `heft experiment aspects` teaches them all by default
+// and the window's "Add a grasp" takes the next one.
+inline constexpr double kAllSidesGraspYaws_deg[] = {0, 90, 180, -90};
+
 }  // namespace heft::hw::sim

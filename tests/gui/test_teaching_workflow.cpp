@@ -2,6 +2,7 @@
 // and teach an object, see it in the database list; the emergency stop stops a running session
 // and leaves a valid database.
 #include "core/db/object_database.h"
+#include "hw/session/next_grasp.h"
 #include "hw/settings.h"
 #include "ui/live_engine.h"
 #include "ui/main_window.h"
@@ -228,6 +229,23 @@ private slots:
         QCOMPARE(resume->text(), QString("Add a grasp"));
         QVERIFY(resume->isEnabled());
         QVERIFY(!window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->icon().isNull());  // its thumbnail
+        // Its sessions so far held it at 0 degrees: the rig grips it a quarter turn round next,
+        // and the session records the grasp it ran with.
+        QTest::mouseClick(resume, Qt::LeftButton);
+        QVERIFY(ended.wait(180000));
+        QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
+        QVERIFY2(window.logView()->toPlainText().contains("this session grips it turned by 90 deg"),
+                 qPrintable(window.logView()->toPlainText()));
+        {
+            db::ObjectDatabase grasped(db.toStdString(), db::ObjectDatabase::Access::ReadOnly);
+            auto sessions = grasped.sessions(false);
+            QVERIFY(sessions.back().object == "bowl" && sessions.back().complete());
+            QVERIFY2(sessions.back().parameters.find("\"sim.grasp_yaw_deg\":\"90\"") != std::string::npos,
+                     sessions.back().parameters.c_str());
+            QCOMPARE(hw::nextAllSidesGrasp_deg(grasped, "bowl").value_or(-1), 180.0);
+            QVERIFY(grasped.check().empty());
+        }
+        QCOMPARE(settings.sim.grasp_yaw_deg, 0.0);  // the window's settings are untouched
     }
 
     void settingsPanelRefusesBadValues() {

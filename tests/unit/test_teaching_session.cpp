@@ -2,6 +2,7 @@
 // wherever it is started from.
 #include "core/db/object_database.h"
 #include "core/error.h"
+#include "hw/session/next_grasp.h"
 #include "hw/session/teaching_session.h"
 
 #include "../support/scratch.h"
@@ -77,6 +78,43 @@ TEST(TeachingSession, StoresItsRealParametersAndEndsComplete) {
     EXPECT_EQ(sessions[0].snapshots.size(), 2u);
     EXPECT_TRUE(database.armFeatures().has_value());
     EXPECT_THROW(session.run(), Error);  // one run per session
+}
+
+// A session on a rig the request names (the window's next grasp, an experiment's object) records
+// that rig, so that --params from it runs the same one; and the next grasp is read from them.
+TEST(TeachingSession, StoresTheRigItRanAndTheNextGraspIsTheFirstNotTaught) {
+    hw::Settings settings;
+    auto path = scratchDb("grasps");
+    db::ObjectDatabase database(path.string(), db::ObjectDatabase::Access::ReadWrite);
+    hw::TeachingSession arm(settings, armTraining(1));
+    arm.runInto(database);
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "cube"), 0.0);
+    bool first = true;
+    auto teach = [&](double yaw, double pitch) {
+        hw::TeachingRequest r;
+        r.object = "cube", r.maxSnapshots = 1, r.resume = !first;
+        first = false;
+        r.sim = settings.sim;
+        r.sim->grasp_yaw_deg = yaw, r.sim->grasp_pitch_deg = pitch;
+        hw::TeachingSession session(settings, r);
+        session.runInto(database);
+    };
+    teach(0, 0);
+    auto sessions = database.sessions(false);
+    ASSERT_EQ(sessions.size(), 2u);
+    EXPECT_EQ(sessions[1].parameters, settings.json()) << "the rig the settings hold: the same record";
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "cube"), 90.0);
+    teach(90, 0);
+    sessions = database.sessions(false);
+    EXPECT_NE(sessions.back().parameters.find("\"sim.grasp_yaw_deg\":\"90\""), std::string::npos) << sessions.back().parameters;
+    EXPECT_EQ(settings.sim.grasp_yaw_deg, 0.0) << "the settings themselves are untouched";
+    teach(180, 90);  // tipped on its side: not one of the level grasps
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "cube"), 180.0);
+    teach(-180, 0);  // the same grasp as 180
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "cube"), -90.0);
+    teach(-90, 0);
+    EXPECT_FALSE(hw::nextAllSidesGrasp_deg(database, "cube")) << "every side's grasp is taught";
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "another"), 0.0);
 }
 
 TEST(TeachingSession, AStopKeepsWhatWasStoredAndMarksTheSessionIncomplete) {

@@ -1,0 +1,16 @@
+#pragma once
+// The window's "Add a grasp" on the simulated rig: which way the fingers hold a taught object
+// next, so that its sessions together show every side whole (sim::kAllSidesGraspYaws_deg).
+#include "core/db/object_database.h"
+
+#include <optional>
+#include <string>
+
+namespace heft::hw {
+
+// The first of kAllSidesGraspYaws_deg (held level) that none of the object's stored sessions was
+// taught in, by each session's recorded sim.grasp_yaw_deg and sim.grasp_pitch_deg (a session
+// that records neither was taught at 0); none when every one was.
+std::optional<double> nextAllSidesGrasp_deg(const db::ObjectDatabase& database, const std::string& object);
+
+}  // namespace heft::hw
