@@ -35,6 +35,9 @@ namespace heft {
     X(int, min_ratio_inliers, 2, atLeast(2), "count",                                                                    \
       "Rigid check with the looser matches of recog.fit_ratio: inliers that pass recog.ratio itself the detection still needs " \
       "(two fix all but the turn about the line through them; the looser ones fix that turn)")                      \
+    X(int, min_looser_support, 5, atLeast(3), "count",                                                                  \
+      "Rigid check with the looser matches of recog.fit_ratio: scene features that agree with its pose (inliers and " \
+      "top-down matches, recog.top_down_distance) the detection needs, more than a sure one's recog.min_inliers")   \
     X(int, min_homography_inliers, 5, atLeast(5), "count", "Inliers of the homography check (four fit any homography)")  \
     X(double, ransac_px, 3.0, above(0), "px", "Homography check: reprojection error of an inlier, at the scene's working resolution (sift.max_image_side)") \
     X(double, model_px, 1.0, above(0), "px", "Homography check: the model is fitted to the matches within this error (working resolution)") \

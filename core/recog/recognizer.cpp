@@ -403,6 +403,18 @@ void Recognizer::checkRigidWithLooserMatches(const SceneFeatures& scene, const s
                              " inliers pass recog.ratio (" + std::to_string(params_.min_ratio_inliers) + " needed)";
         return;
     }
+    // Lowe (2004, 7.3) weighs every feature that agrees with the pose: the looser pose must be
+    // borne out by the object's other points, where it puts them (top-down matching).
+    std::vector<int> claimed(nearest.size(), -1);
+    for (int i : trial.inlierFeatures) claimed[size_t(i)] = trial.objectIndex;
+    matchTopDown(scene, trial, claimed);
+    const int support = trial.inliers + trial.topDownMatches;
+    trial.topDownMatches = 0;  // counted again when the detections claim their features
+    if (support < params_.min_looser_support) {
+        d.rejectedBecause += "; with the looser matches " + std::to_string(support) + " features agree with the pose (" +
+                             std::to_string(params_.min_looser_support) + " needed)";
+        return;
+    }
     d = std::move(trial);
 }
 

@@ -174,18 +174,20 @@ TEST(Recognizer, FewMatchesAreRejectedWithTheReason) {
 
 // A face that shows two sure matches (a small face, half of it on the outline) is completed by
 // one whose nearest is the object, less sure of it (Lowe ratio 0.85: the cup has a look-alike):
-// the rigid check takes it (recog.fit_ratio) and the pose is the mug's. Without the looser
-// matches, or with one sure match and two looser ones, there is no detection.
+// the rigid check takes it (recog.fit_ratio), two more of the mug's points where its pose puts
+// them bear it out (top-down; the ratio test refuses them), and the pose is the mug's. Without
+// the looser matches, with one sure match and two looser ones, or with nothing to bear the pose
+// out, there is no detection.
 TEST(Recognizer, TwoSureMatchesAndALooserOneMakeADetection) {
     auto [set, pts, desc] = mugAndCup(10, 41);
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitX()).toRotationMatrix();
     T.translation() = Eigen::Vector3d(0.03, -0.02, 0.04);
-    auto sceneWith = [&](int sure) {
+    auto sceneWith = [&](int sure, int shown = 5) {
         SceneFeatures scene;
         std::vector<cv::Mat> seen;
-        for (int i = 0; i < 3; ++i) {
-            seen.push_back(test::descriptorAt(desc[size_t(i)], 50, 60u + unsigned(i)));
+        for (int i = 0; i < shown; ++i) {
+            seen.push_back(test::descriptorAt(desc[size_t(i)], i < 3 ? 50 : 250, 60u + unsigned(i)));
             addSceneFeature(scene, (T * pts[size_t(i)].cast<double>()).cast<float>(), seen.back());
         }
         std::mt19937 rng(7);
@@ -200,6 +202,12 @@ TEST(Recognizer, TwoSureMatchesAndALooserOneMakeADetection) {
             s.imageSizeOf.emplace_back(640, 480);
             s.descriptors.push_back(test::descriptorAt(seen[size_t(i)], 59, 80u + unsigned(i)));  // 50 / 59: 0.85
         }
+        for (int i = 3; i < shown; ++i) {  // points 3 and 4: as like a cup point as the mug's (ratio 1)
+            s.objectOf.push_back(1), s.snapshotOf.push_back(2), s.pointOf.push_back(int64_t(1) << 32 | (100 + i));
+            s.positions_m.emplace_back(0.2f, 0.1f * float(i), 0.8f), s.keypoints.emplace_back(50.f, 50.f);
+            s.imageSizeOf.emplace_back(640, 480);
+            s.descriptors.push_back(test::descriptorAt(seen[size_t(i)], 250, 90u + unsigned(i)));
+        }
         return std::make_pair(scene, s);
     };
     auto [scene, withLookAlike] = sceneWith(2);
@@ -210,10 +218,12 @@ TEST(Recognizer, TwoSureMatchesAndALooserOneMakeADetection) {
     ASSERT_EQ(r.detections.size(), 1u) << (r.rejected.empty() ? "" : r.rejected[0].rejectedBecause);
     EXPECT_EQ(r.detections[0].object, "mug");
     EXPECT_EQ(r.detections[0].inliers, 3);
-    for (int i = 0; i < 3; ++i) EXPECT_EQ(r.recognizedObject[size_t(i)], 0) << "mug point " << i;
+    EXPECT_EQ(r.detections[0].topDownMatches, 2);
+    for (int i = 0; i < 5; ++i) EXPECT_EQ(r.recognizedObject[size_t(i)], 0) << "mug point " << i;
+    for (int i = 3; i < 5; ++i) EXPECT_EQ(r.matchedObject[size_t(i)], -1) << "the ratio test refuses mug point " << i;
     ASSERT_TRUE(r.detections[0].pose);
     EXPECT_LT((r.detections[0].pose->translation() - T.translation()).norm(), 1e-3);
-    for (int i = 3; i < scene.descriptors.rows; ++i) EXPECT_EQ(r.recognizedObject[size_t(i)], -1) << "clutter " << i;
+    for (int i = 5; i < scene.descriptors.rows; ++i) EXPECT_EQ(r.recognizedObject[size_t(i)], -1) << "clutter " << i;
 
     RecognitionParams strict;
     strict.fit_ratio = strict.ratio;
@@ -226,6 +236,13 @@ TEST(Recognizer, TwoSureMatchesAndALooserOneMakeADetection) {
     EXPECT_TRUE(one.detections.empty()) << "one sure match and two looser ones";
     EXPECT_EQ(one.recognizedObject[1], -1);
     EXPECT_EQ(one.recognizedObject[2], -1);
+
+    auto [scene3, alone] = sceneWith(2, 3);
+    Recognition bare = Recognizer(alone, RecognitionParams{}).recognize(scene3);
+    EXPECT_TRUE(bare.detections.empty()) << "three features agree with the pose, five needed";
+    ASSERT_FALSE(bare.rejected.empty());
+    EXPECT_NE(bare.rejected[0].rejectedBecause.find("3 features agree with the pose (5 needed)"), std::string::npos)
+        << bare.rejected[0].rejectedBecause;
 }
 
 // Lowe's test against the nearest of another object: a feature as close to two objects is
