@@ -32,6 +32,9 @@ namespace heft {
     X(double, fit_ratio, 0.9, aboveUpTo(0, 1), "1",                                                                  \
       "Rigid check: where an object's matches that pass recog.ratio are too few for a detection alone, matches with " \
       "Lowe's ratio below this join its fit; they count as the object's only as inliers (at or below recog.ratio: never)") \
+    X(double, fit_distance, 300.0, above(0), "SIFT units",                                                             \
+      "Rigid check with the looser matches of recog.fit_ratio: a looser match is also this close to its nearest, " \
+      "the same point seen again by the tracker's measure (tracker.descriptor_threshold)")                          \
     X(int, min_ratio_inliers, 2, atLeast(2), "count",                                                                    \
       "Rigid check with the looser matches of recog.fit_ratio: inliers that pass recog.ratio itself the detection still needs " \
       "(two fix all but the turn about the line through them; the looser ones fix that turn)")                      \

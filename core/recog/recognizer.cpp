@@ -185,8 +185,8 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest,
         if (ratio >= std::max(params_.ratio, params_.fit_ratio)) continue;
         if (params_.max_distance > 0 && best > params_.max_distance) continue;
         if (sizeDisagrees(i, first)) continue;
-        loose[size_t(i)] = first;
-        if (ratio < params_.ratio) nearest[size_t(i)] = first;
+        if (ratio < params_.ratio) nearest[size_t(i)] = first, loose[size_t(i)] = first;
+        else if (best <= params_.fit_distance) loose[size_t(i)] = first;
     }
 }
 
@@ -386,10 +386,10 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Corres
 }
 
 // A rigid check the ratio test's matches cannot pass alone (two of a small face's, say) may take
-// the matches that come near it (recog.fit_ratio): their nearest is the object, a little less
-// sure. Its inliers must still hold recog.min_ratio_inliers of the sure ones, so that chance
-// cannot make a detection from looser matches alone; what the strict check decided stands
-// wherever it made a detection.
+// the matches that come near it (recog.fit_ratio, and as close as the same point seen again,
+// recog.fit_distance): their nearest is the object, a little less sure. Its inliers must still
+// hold recog.min_ratio_inliers of the sure ones, so that chance cannot make a detection from
+// looser matches alone; what the strict check decided stands wherever it made a detection.
 void Recognizer::checkRigidWithLooserMatches(const SceneFeatures& scene, const std::vector<Correspondence>& all,
                                              const std::vector<int>& nearest, Detection& d) const {
     Detection trial = d;

@@ -174,7 +174,7 @@ TEST(Recognizer, FewMatchesAreRejectedWithTheReason) {
 
 // A face that shows two sure matches (a small face, half of it on the outline) is completed by
 // one whose nearest is the object, less sure of it (Lowe ratio 0.85: the cup has a look-alike):
-// the rigid check takes it (recog.fit_ratio), two more of the mug's points where its pose puts
+// the rigid check takes it (recog.fit_ratio, recog.fit_distance), two more of the mug's points where its pose puts
 // them bear it out (top-down; the ratio test refuses them), and the pose is the mug's. Without
 // the looser matches, with one sure match and two looser ones, or with nothing to bear the pose
 // out, there is no detection.
@@ -230,6 +230,9 @@ TEST(Recognizer, TwoSureMatchesAndALooserOneMakeADetection) {
     Recognition off = Recognizer(withLookAlike, strict).recognize(scene);
     EXPECT_TRUE(off.detections.empty());
     EXPECT_EQ(off.recognizedObject[2], -1);
+    RecognitionParams near;
+    near.fit_distance = 40;  // the looser match is 50 SIFT units away: not the same point seen again
+    EXPECT_TRUE(Recognizer(withLookAlike, near).recognize(scene).detections.empty());
 
     auto [scene1, oneSure] = sceneWith(1);
     Recognition one = Recognizer(oneSure, RecognitionParams{}).recognize(scene1);
