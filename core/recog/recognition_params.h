@@ -36,8 +36,11 @@ namespace heft {
       "Rigid check with the looser matches of recog.fit_ratio: a looser match is also this close to its nearest, " \
       "the same point seen again by the tracker's measure (tracker.descriptor_threshold)")                          \
     X(int, min_ratio_inliers, 2, atLeast(2), "count",                                                                    \
-      "Rigid check with the looser matches of recog.fit_ratio: inliers that pass recog.ratio itself the detection still needs " \
+      "Rigid check with the looser matches of recog.fit_ratio: inliers that pass recog.fit_anchor_ratio the detection still needs " \
       "(two fix all but the turn about the line through them; the looser ones fix that turn)")                      \
+    X(double, fit_anchor_ratio, 0.7, aboveUpTo(0, 1), "1",                                                              \
+      "Rigid check with the looser matches of recog.fit_ratio: Lowe's ratio of the sure inliers it rests on, stricter than " \
+      "recog.ratio as the looser ones are less sure (Lowe 2004, fig. 11: far fewer false matches below 0.7)")     \
     X(int, min_looser_support, 5, atLeast(3), "count",                                                                  \
       "Rigid check with the looser matches of recog.fit_ratio: scene features that agree with its pose (inliers and " \
       "top-down matches, recog.top_down_distance) the detection needs, more than a sure one's recog.min_inliers")   \

@@ -389,18 +389,21 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Corres
 // the matches that come near it (recog.fit_ratio, and as close as the same point seen again,
 // recog.fit_distance): their nearest is the object, a little less sure. Its inliers must still
 // hold recog.min_ratio_inliers of the sure ones, so that chance cannot make a detection from
-// looser matches alone; what the strict check decided stands wherever it made a detection.
+// looser matches alone (and those surer than the ratio test asks, recog.fit_anchor_ratio); what
+// the strict check decided stands wherever it made a detection.
 void Recognizer::checkRigidWithLooserMatches(const SceneFeatures& scene, const std::vector<Correspondence>& all,
-                                             const std::vector<int>& nearest, Detection& d) const {
+                                             const std::vector<int>& nearest, const std::vector<float>& ratios,
+                                             Detection& d) const {
     Detection trial = d;
     trial.rejectedBecause.clear();
     checkRigid(scene, all, trial);
     if (!trial.rejectedBecause.empty()) return;
     int sure = 0;
-    for (int i : trial.inlierFeatures) sure += nearest[size_t(i)] >= 0;
+    for (int i : trial.inlierFeatures)
+        sure += nearest[size_t(i)] >= 0 && ratios[size_t(i)] < params_.fit_anchor_ratio;
     if (sure < params_.min_ratio_inliers) {
         d.rejectedBecause += "; with the looser matches " + std::to_string(sure) + " of " + std::to_string(trial.inliers) +
-                             " inliers pass recog.ratio (" + std::to_string(params_.min_ratio_inliers) + " needed)";
+                             " inliers pass recog.fit_anchor_ratio (" + std::to_string(params_.min_ratio_inliers) + " needed)";
         return;
     }
     // Lowe (2004, 7.3) weighs every feature that agrees with the pose: the looser pose must be
@@ -499,7 +502,7 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
             if (votes[o] >= params_.min_matches) checkRigid(scene, objectMatches(scene, nearest, r, int(o), true), d);
             else d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
             if (!d.rejectedBecause.empty() && looser && votes[o] >= params_.min_ratio_inliers)
-                checkRigidWithLooserMatches(scene, objectMatches(scene, loose, r, int(o), true), nearest, d);
+                checkRigidWithLooserMatches(scene, objectMatches(scene, loose, r, int(o), true), nearest, r.nearestRatio, d);
             (d.rejectedBecause.empty() ? r.detections : r.rejected).push_back(std::move(d));
         } else if (votes[o] < params_.min_matches) {
             d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";

@@ -104,7 +104,7 @@ private:
                     Detection& d) const;
     void checkRigid(const SceneFeatures& scene, const std::vector<Correspondence>& matches, Detection& d) const;
     void checkRigidWithLooserMatches(const SceneFeatures& scene, const std::vector<Correspondence>& matches,
-                                     const std::vector<int>& nearest, Detection& d) const;
+                                     const std::vector<int>& nearest, const std::vector<float>& ratios, Detection& d) const;
     std::vector<Correspondence> objectMatches(const SceneFeatures& scene, const std::vector<int>& nearest,
                                               const Recognition& r, int object, bool needDepth) const;
     void matchTopDown(const SceneFeatures& scene, Detection& d, std::vector<int>& recognized) const;
