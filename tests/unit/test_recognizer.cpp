@@ -233,6 +233,10 @@ TEST(Recognizer, TwoSureMatchesAndALooserOneMakeADetection) {
     RecognitionParams near;
     near.fit_distance = 40;  // the looser match is 50 SIFT units away: not the same point seen again
     EXPECT_TRUE(Recognizer(withLookAlike, near).recognize(scene).detections.empty());
+    RecognitionParams surer;
+    surer.fit_anchor_ratio = 0.1;  // the two sure matches' ratios are about 0.15
+    ASSERT_LT(r.nearestRatio[0], 0.3f);
+    EXPECT_TRUE(Recognizer(withLookAlike, surer).recognize(scene).detections.empty());
 
     auto [scene1, oneSure] = sceneWith(1);
     Recognition one = Recognizer(oneSure, RecognitionParams{}).recognize(scene1);
