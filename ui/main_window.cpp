@@ -572,32 +572,21 @@ bool MainWindow::resumeSelected() {
     QString name = item ? item->data(Qt::UserRole).toString() : QString();
     if (name.isEmpty() || busy_ || !hasArmDatabase_) return false;
     object_->setText(name);
-    if (item->data(kIncompleteRole).toBool()) {
-        startSession(false, true);
-        return true;
-    }
-    // Another grasp: the simulated rig sets the object down and grips it the next way that shows
-    // its sides whole, unless the operator chose the grasp (sim.grasp_yaw_deg or _pitch_deg).
-    std::optional<double> yaw;
-    const bool chosen = settings_.sim.grasp_yaw_deg != 0 || settings_.sim.grasp_pitch_deg != 0;
-    if (!chosen) {
+    std::optional<double> yaw;  // another grasp of a taught object: the rig's next (hw/session/next_grasp.h)
+    if (!item->data(kIncompleteRole).toBool()) {
         try {
-            yaw = hw::nextAllSidesGrasp_deg(db::ObjectDatabase(database_->text().toStdString(), db::ObjectDatabase::Access::ReadOnly),
-                                            name.toStdString());
+            db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadOnly);
+            yaw = hw::nextAllSidesGrasp_deg(settings_.sim, database, name.toStdString());
         } catch (const std::exception& e) {
             lastMessage_ = QString::fromStdString(e.what());
             log(lastMessage_), showStatus(lastMessage_);
             return false;
         }
+        log((yaw ? tr("'%1' is taught: this session grips it turned by %2 deg, the first quarter turn none of its sessions "
+                      "was taught in").arg(name).arg(*yaw)
+                 : tr("'%1' is taught: this session grips it as sim.grasp_yaw_deg and sim.grasp_pitch_deg hold it").arg(name)) +
+            tr(", and registers it to its model by the points both see"));
     }
-    if (yaw)
-        log(tr("'%1' is taught: this session grips it turned by %2 deg, the first quarter turn none of its sessions "
-               "was taught in (sim.grasp_yaw_deg chooses another), and registers it to its model by the points both see")
-                .arg(name).arg(*yaw));
-    else
-        log(tr("'%1' is taught: this session is another grasp of it, as sim.grasp_yaw_deg and sim.grasp_pitch_deg hold it%2, "
-               "registered to its model by the points both see")
-                .arg(name, chosen ? QString() : tr(" (every quarter turn is taught)")));
     startSession(false, true, yaw);
     return true;
 }

@@ -1,7 +1,5 @@
 #include "hw/session/next_grasp.h"
 
-#include "hw/sim/sim_params.h"
-
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -24,7 +22,9 @@ double angleIn(const nlohmann::json& params, const char* name) {
 
 }  // namespace
 
-std::optional<double> nextAllSidesGrasp_deg(const db::ObjectDatabase& database, const std::string& object) {
+std::optional<double> nextAllSidesGrasp_deg(const sim::SimParams& sim, const db::ObjectDatabase& database,
+                                            const std::string& object) {
+    if (sim.grasp_yaw_deg != 0 || sim.grasp_pitch_deg != 0) return std::nullopt;
     std::vector<double> taught;  // yaws of the sessions held level
     for (const auto& s : database.sessions(false)) {
         if (s.kind != SessionKind::ObjectTeaching || s.object != object) continue;

@@ -88,7 +88,7 @@ TEST(TeachingSession, StoresTheRigItRanAndTheNextGraspIsTheFirstNotTaught) {
     db::ObjectDatabase database(path.string(), db::ObjectDatabase::Access::ReadWrite);
     hw::TeachingSession arm(settings, armTraining(1));
     arm.runInto(database);
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "cube"), 0.0);
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube"), 0.0);
     bool first = true;
     auto teach = [&](double yaw, double pitch) {
         hw::TeachingRequest r;
@@ -103,18 +103,21 @@ TEST(TeachingSession, StoresTheRigItRanAndTheNextGraspIsTheFirstNotTaught) {
     auto sessions = database.sessions(false);
     ASSERT_EQ(sessions.size(), 2u);
     EXPECT_EQ(sessions[1].parameters, settings.json()) << "the rig the settings hold: the same record";
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "cube"), 90.0);
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube"), 90.0);
     teach(90, 0);
     sessions = database.sessions(false);
     EXPECT_NE(sessions.back().parameters.find("\"sim.grasp_yaw_deg\":\"90\""), std::string::npos) << sessions.back().parameters;
     EXPECT_EQ(settings.sim.grasp_yaw_deg, 0.0) << "the settings themselves are untouched";
     teach(180, 90);  // tipped on its side: not one of the level grasps
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "cube"), 180.0);
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube"), 180.0);
     teach(-180, 0);  // the same grasp as 180
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "cube"), -90.0);
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube"), -90.0);
     teach(-90, 0);
-    EXPECT_FALSE(hw::nextAllSidesGrasp_deg(database, "cube")) << "every side's grasp is taught";
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(database, "another"), 0.0);
+    EXPECT_FALSE(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube")) << "every side's grasp is taught";
+    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "another"), 0.0);
+    hw::sim::SimParams chosen = settings.sim;
+    chosen.grasp_pitch_deg = 90;  // the operator's grasp stands
+    EXPECT_FALSE(hw::nextAllSidesGrasp_deg(chosen, database, "another"));
 }
 
 TEST(TeachingSession, AStopKeepsWhatWasStoredAndMarksTheSessionIncomplete) {
