@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <sstream>
 
 namespace heft::app {
@@ -96,10 +97,12 @@ int runAspects(const Args& args, hw::Settings& settings) {
     // The motions that turn the object are taught once per grasp (the object set down and gripped
     // again, turned about the vertical by YAW, first tipped on its side by PITCH: "YAW" or
     // "YAW/PITCH"): the faces the fingers hold in one grasp are seen whole in the next. Four
-    // quarter turns by default: whatever the grasp, the wrist yaws that bring a held face to the
-    // camera show it in narrow strips beside a finger, and a face turned 30-60 degrees from the
-    // camera is learned well only in the grasps that show it at another wrist yaw (level views 0.83
-    // with 0 and 90, 0.94 with all four). The square is the paper's: one grasp.
+    // quarter turns and the cube tipped on its side by default (hw::sim::kAllSidesGrasps): whatever
+    // the grasp, the wrist yaws that bring a held face to the camera show it in narrow strips beside
+    // a finger, and a face turned 30-60 degrees from the camera is learned well only in the grasps
+    // that show it at another wrist yaw (level views 0.83 with 0 and 90, 0.94 with all four); the
+    // palm hides the top, which the tipped grasp shows as a side face (pitch +60 views 0.10-0.65 in
+    // the mean of the cubes without it, 0.80-1.00 with it). The square is the paper's: one grasp.
     hw::sim::SimParams cube = settings.sim;  // the rig's own rule for a grasp, checked before anything is rendered
     cube.object = "cube";
     const std::vector<Grasp> grasps = graspsFrom(args.get("grasps", allSidesGraspList()), cube);
@@ -221,6 +224,21 @@ int runAspects(const Args& args, hw::Settings& settings) {
                                   {"false", score.backgroundFeatures ? double(score.falseMatches) / score.backgroundFeatures : 0.0},
                                   {"object_features", score.objectFeatures}, {"false_matches", score.falseMatches},
                                   {"pose_error_mm", nullptr}, {"pose_error_deg", nullptr}};
+            {  // Where the false matches come from: a detection's inliers, beside a detection of the
+               // object they name (top-down matches, or on the object as its pose places it), or
+               // the ratio test's alone for an object no detection placed in the view.
+                const Recognition& rec = score.recognition;
+                std::set<int> detectedObjects;
+                for (const Detection& d : rec.detections) detectedObjects.insert(d.objectIndex);
+                int inliers = 0, beside = 0, alone = 0;
+                for (size_t i = 0; i < frames[k].truthObject.size(); ++i) {
+                    if (!frames[k].truthObject[i].empty() || rec.recognizedObject[i] < 0) continue;
+                    if (rec.confirmedObject[i] >= 0) ++inliers;
+                    else if (detectedObjects.count(rec.recognizedObject[i])) ++beside;
+                    else ++alone;
+                }
+                row["false_inliers"] = inliers, row["false_beside_detection"] = beside, row["false_without_detection"] = alone;
+            }
             for (const Detection& d : score.recognition.detections) {
                 if (d.object != objects[v.object].name || !d.pose) continue;
                 // The model's frame is the gripper's: the detection's pose is the object's.

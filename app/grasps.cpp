@@ -11,9 +11,10 @@ namespace heft::app {
 
 std::string allSidesGraspList() {
     std::string out;
-    for (double yaw : hw::sim::kAllSidesGraspYaws_deg) {
-        char t[16];
-        std::snprintf(t, sizeof t, "%g", yaw);
+    for (const auto& g : hw::sim::kAllSidesGrasps) {
+        char t[32];
+        if (g.pitch_deg != 0) std::snprintf(t, sizeof t, "%g/%g", g.yaw_deg, g.pitch_deg);
+        else std::snprintf(t, sizeof t, "%g", g.yaw_deg);
         if (!out.empty()) out += ',';
         out += t;
     }

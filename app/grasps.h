@@ -9,7 +9,7 @@
 
 namespace heft::app {
 
-// hw::sim::kAllSidesGraspYaws_deg as a --grasps list: "0,90,180,-90".
+// hw::sim::kAllSidesGrasps as a --grasps list: "0,90,180,-90,0/90".
 std::string allSidesGraspList();
 
 struct Grasp {

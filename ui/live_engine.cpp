@@ -137,9 +137,9 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
         req.resume = plan.resume;
         req.nativeRate = req.realTime = plan.cameraRate;
         req.progressLabel = title.toStdString();
-        if (plan.graspYaw_deg) {
+        if (plan.grasp) {
             req.sim = settings_.sim;
-            req.sim->grasp_yaw_deg = *plan.graspYaw_deg;
+            req.sim->grasp_yaw_deg = plan.grasp->yaw_deg, req.sim->grasp_pitch_deg = plan.grasp->pitch_deg;
             req.sim->validate();
         }
         hw::TeachingSession session(settings_, req);

@@ -1,6 +1,7 @@
 #pragma once
 // Runs the simulated rig and Algorithm 1 on a thread of its own and publishes each frame's
 // result. It never queues: while the GUI has not taken the last frame, newer ones replace it.
+#include "hw/sim/sim_params.h"
 #include "ui/live_frame.h"
 
 #include <QObject>
@@ -25,7 +26,7 @@ struct SessionPlan {
     int maxSnapshots = 0;  // 0: the whole square (18)
     bool resume = false;   // add snapshots to an object the database holds (an incomplete one)
     bool cameraRate = false;  // the rig at its own frame rate in real time, dropping what the engine cannot take
-    std::optional<double> graspYaw_deg;  // another grasp of a taught object: how the simulated rig holds it (sim.grasp_yaw_deg)
+    std::optional<hw::sim::GraspAngles> grasp;  // another grasp of a taught object: how the simulated rig holds it (sim.grasp_yaw_deg, sim.grasp_pitch_deg)
 };
 
 class LiveEngine : public QObject {

@@ -522,7 +522,7 @@ void MainWindow::setBusy(bool busy) {
     }
 }
 
-void MainWindow::startSession(bool armTraining, bool resume, std::optional<double> graspYaw_deg) {
+void MainWindow::startSession(bool armTraining, bool resume, std::optional<hw::sim::GraspAngles> grasp) {
     if (engine_->running()) engine_->stop();
     if (!armTraining && !resume) {
         // Refuse what would fail or overwrite before anything starts.
@@ -556,7 +556,7 @@ void MainWindow::startSession(bool armTraining, bool resume, std::optional<doubl
     plan.database = database_->text();
     plan.maxSnapshots = snapshots_->value();
     plan.cameraRate = cameraRate_->isChecked();
-    plan.graspYaw_deg = graspYaw_deg;
+    plan.grasp = grasp;
     gripperPath_.clear();
     QDir().mkpath(QFileInfo(plan.database).absolutePath());
     progress_->setRange(0, plan.maxSnapshots > 0 ? plan.maxSnapshots : 18);
@@ -572,22 +572,25 @@ bool MainWindow::resumeSelected() {
     QString name = item ? item->data(Qt::UserRole).toString() : QString();
     if (name.isEmpty() || busy_ || !hasArmDatabase_) return false;
     object_->setText(name);
-    std::optional<double> yaw;  // another grasp of a taught object: the rig's next (hw/session/next_grasp.h)
+    std::optional<hw::sim::GraspAngles> grasp;  // another grasp of a taught object: the rig's next (hw/session/next_grasp.h)
     if (!item->data(kIncompleteRole).toBool()) {
         try {
             db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadOnly);
-            yaw = hw::nextAllSidesGrasp_deg(settings_.sim, database, name.toStdString());
+            grasp = hw::nextAllSidesGrasp(settings_.sim, database, name.toStdString());
         } catch (const std::exception& e) {
             lastMessage_ = QString::fromStdString(e.what());
             log(lastMessage_), showStatus(lastMessage_);
             return false;
         }
-        log((yaw ? tr("'%1' is taught: this session grips it turned by %2 deg, the first quarter turn none of its sessions "
-                      "was taught in").arg(name).arg(*yaw)
-                 : tr("'%1' is taught: this session grips it as sim.grasp_yaw_deg and sim.grasp_pitch_deg hold it").arg(name)) +
+        const QString how = !grasp ? QString()
+                            : grasp->pitch_deg != 0 ? tr("tipped on its side by %1 deg").arg(grasp->pitch_deg)
+                                                    : tr("turned by %1 deg").arg(grasp->yaw_deg);
+        log((grasp ? tr("'%1' is taught: this session grips it %2, the first grasp none of its sessions was taught in")
+                         .arg(name, how)
+                   : tr("'%1' is taught: this session grips it as sim.grasp_yaw_deg and sim.grasp_pitch_deg hold it").arg(name)) +
             tr(", and registers it to its model by the points both see"));
     }
-    startSession(false, true, yaw);
+    startSession(false, true, grasp);
     return true;
 }
 

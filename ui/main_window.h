@@ -1,5 +1,7 @@
 #pragma once
 // The Heft window: for now the live stereo view of the simulated rig with its statistics.
+#include "hw/sim/sim_params.h"
+
 #include <QMainWindow>
 #include <QStringList>
 #include <QVector3D>
@@ -140,8 +142,8 @@ private:
     void buildToolsMenu();
     void buildExperimentsMenu();
     void connectEngine();
-    // graspYaw_deg: another grasp of a taught object (SessionPlan::graspYaw_deg).
-    void startSession(bool armTraining, bool resume = false, std::optional<double> graspYaw_deg = std::nullopt);
+    // grasp: another grasp of a taught object (SessionPlan::grasp).
+    void startSession(bool armTraining, bool resume = false, std::optional<hw::sim::GraspAngles> grasp = std::nullopt);
     void updateObjectActions();
     void showPaused(bool paused);
     void setBusy(bool busy);

@@ -26,6 +26,9 @@ namespace heft {
     X(double, top_down_distance, 400.0, above(0), "SIFT units",                                                        \
       "Top-down matching: descriptor distance to the point the pose puts there (the gate stereo.improved_descriptor_threshold " \
       "uses where geometry guards the match)")                                                              \
+    X(bool, pose_veto, true, noLimit(), "",                                                                            \
+      "A ratio-test match to a detected object that its pose contradicts (neither where the pose puts the matched point " \
+      "nor on the object as placed: within recog.ransac_m of one of its points, or inside an image's outline) is not the object's") \
     X(int, min_matches, 3, atLeast(3), "count", "Matches an object needs before its geometry is checked (Lowe: three)")    \
     X(int, min_inliers, 3, atLeast(3), "count",                                                                         \
       "Inliers of the rigid 3D check an object needs to be detected (three fix a pose; each match has passed the size check)") \
@@ -44,6 +47,9 @@ namespace heft {
     X(int, min_looser_support, 5, atLeast(3), "count",                                                                  \
       "Rigid check with the looser matches of recog.fit_ratio: scene features that agree with its pose (inliers and " \
       "top-down matches, recog.top_down_distance) the detection needs, more than a sure one's recog.min_inliers")   \
+    X(int, min_instance_inliers, 5, atLeast(3), "count",                                                                \
+      "Rigid 3D check: inliers a further instance of a detected object needs (recog.max_instances); its matches are what " \
+      "the first pose left, the clutter's among them, and three of six such fit a rigid transform by chance")       \
     X(int, min_homography_inliers, 5, atLeast(5), "count", "Inliers of the homography check (four fit any homography)")  \
     X(double, ransac_px, 3.0, above(0), "px", "Homography check: reprojection error of an inlier, at the scene's working resolution (sift.max_image_side)") \
     X(double, model_px, 1.0, above(0), "px", "Homography check: the model is fitted to the matches within this error (working resolution)") \
@@ -63,7 +69,7 @@ namespace heft {
     X(double, min_inside, 0.4, inRange(0, 1), "1", "Homography check: fraction of the outline's area inside the scene image") \
     X(double, max_overlap, 0.5, aboveUpTo(0, 1), "1",                                                                         \
       "Two detections whose outlines share more than this fraction of the smaller claim one region: the weaker is rejected") \
-    X(int, max_instances, 8, atLeast(1), "count", "Instances of one object searched for in one image (each with its own outline)") \
+    X(int, max_instances, 8, atLeast(1), "count", "Instances of one object searched for in one image or stereo frame (each with its own outline or pose)") \
     X(double, ransac_m, 0.02, above(0), "m",                                                                          \
       "Rigid 3D check: distance of an inlier after the transform (3 sd of stereo depth at 0.7 m: 0.5 px of disparity is 4 mm)") \
     X(int, ransac_iterations, 2000, atLeast(1), "count", "RANSAC iterations of the rigid 3D check")                       \

@@ -503,7 +503,12 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
             else d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
             if (!d.rejectedBecause.empty() && looser && votes[o] >= params_.min_ratio_inliers)
                 checkRigidWithLooserMatches(scene, objectMatches(scene, loose, r, int(o), true), nearest, r.nearestRatio, d);
-            (d.rejectedBecause.empty() ? r.detections : r.rejected).push_back(std::move(d));
+            if (!d.rejectedBecause.empty()) {
+                r.rejected.push_back(std::move(d));
+                continue;
+            }
+            r.detections.push_back(std::move(d));
+            findFurtherRigidInstances(scene, objectMatches(scene, nearest, r, int(o), true), r.detections);
         } else if (votes[o] < params_.min_matches) {
             d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
             r.rejected.push_back(std::move(d));
@@ -525,10 +530,100 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
         if (params_.top_down) matchTopDown(scene, d, r.recognizedObject);
     }
     // Where no pose speaks, Lowe's ratio test (with the size check) is the answer.
+    std::vector<uint8_t> vetoed(nearest.size(), 0);
+    if (params_.pose_veto) vetoContradictedMatches(scene, nearest, r, vetoed);
     for (size_t i = 0; i < nearest.size(); ++i)
-        if (r.recognizedObject[i] < 0) r.recognizedObject[i] = r.matchedObject[i];
+        if (r.recognizedObject[i] < 0 && !vetoed[i]) r.recognizedObject[i] = r.matchedObject[i];
     r.geometry_ms = msSince(t1);
     return r;
+}
+
+// An accepted stereo pose's object as it stands in the scene: its view's points where the pose
+// puts them, and their bounds widened by the tolerance (a quick first test).
+struct Recognizer::PlacedObject {
+    std::vector<Eigen::Vector3f> points;
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = Eigen::Vector3f::Constant(-INFINITY);
+    float tolerance2 = 0;
+    bool covers(const Eigen::Vector3f& q) const {
+        if (!q.allFinite() || (q.array() < lo.array()).any() || (q.array() > hi.array()).any()) return false;
+        for (const auto& x : points)
+            if ((x - q).squaredNorm() <= tolerance2) return true;
+        return false;
+    }
+};
+
+Recognizer::PlacedObject Recognizer::placedObject(const Detection& d) const {
+    PlacedObject p;
+    const float tol = float(params_.ransac_m);
+    p.tolerance2 = tol * tol;
+    auto it = rowsOfView_.find(d.view);
+    if (!d.pose || it == rowsOfView_.end()) return p;
+    const Eigen::Isometry3f T = d.pose->cast<float>();
+    for (int row : it->second)
+        if (set_.objectOf[size_t(row)] == d.objectIndex && set_.positions_m[size_t(row)].allFinite())
+            p.points.push_back(T * set_.positions_m[size_t(row)]);
+    for (const auto& q : p.points) p.lo = p.lo.cwiseMin(q), p.hi = p.hi.cwiseMax(q);
+    p.lo.array() -= tol, p.hi.array() += tol;
+    return p;
+}
+
+// Every instance (issue 17): the same object standing twice in a stereo frame. The matches the
+// first pose neither takes as inliers nor places on the object are tried again, as the image path
+// does with the matches outside an instance's outline; each further instance passes the same check.
+void Recognizer::findFurtherRigidInstances(const SceneFeatures& scene, std::vector<Correspondence> remaining,
+                                           std::vector<Detection>& detections) const {
+    const Detection first = detections.back();
+    std::vector<PlacedObject> placed{placedObject(first)};
+    std::set<int> used(first.inlierFeatures.begin(), first.inlierFeatures.end());
+    for (int instance = 1; instance < params_.max_instances; ++instance) {
+        std::erase_if(remaining, [&](const Correspondence& c) {
+            if (used.count(c.scene)) return true;
+            for (const auto& p : placed)
+                if (p.covers(scene.positions_m[size_t(c.scene)])) return true;
+            return false;
+        });
+        if (int(remaining.size()) < params_.min_matches) return;
+        Detection d;
+        d.object = first.object, d.objectIndex = first.objectIndex, d.matches = int(remaining.size());
+        checkRigid(scene, remaining, d);
+        if (!d.rejectedBecause.empty() || d.inliers < params_.min_instance_inliers) return;
+        used.insert(d.inlierFeatures.begin(), d.inlierFeatures.end());
+        placed.push_back(placedObject(d));
+        detections.push_back(std::move(d));
+    }
+}
+
+// Lowe (2004, 7.4) the other way round: an accepted pose also says where the object is not. A
+// ratio-test match to a detected object that lies neither where the pose puts the matched point
+// nor on the object as the pose places it is the clutter's (in the aspects experiment, most false
+// matches beside a detected cube). Only a detection of the matched point's own view speaks (the
+// pose places that view's points); a match every such detection contradicts is left unanswered,
+// as the ratio test would leave it. Features a detection claimed (inliers, top-down) are not asked again.
+void Recognizer::vetoContradictedMatches(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
+                                         std::vector<uint8_t>& vetoed) const {
+    std::vector<PlacedObject> placed;
+    for (const Detection& d : r.detections) placed.push_back(placedObject(d));
+    const float tol2 = float(params_.ransac_m * params_.ransac_m);
+    for (size_t i = 0; i < nearest.size(); ++i) {
+        const int row = nearest[i];
+        if (row < 0 || r.recognizedObject[i] >= 0) continue;
+        bool spoken = false, agrees = false;
+        for (size_t k = 0; k < placed.size() && !agrees; ++k) {
+            const Detection& d = r.detections[k];
+            if (d.objectIndex != set_.objectOf[size_t(row)] || d.view != set_.snapshotOf[size_t(row)]) continue;
+            if (d.pose) {
+                const Eigen::Vector3f& q = scene.positions_m[i];
+                if (!q.allFinite() || !set_.positions_m[size_t(row)].allFinite()) continue;
+                spoken = true;
+                agrees = ((d.pose->cast<float>() * set_.positions_m[size_t(row)]) - q).squaredNorm() <= tol2 ||
+                         placed[k].covers(q);
+            } else if (d.corners.size() >= 3) {
+                spoken = true;
+                agrees = cv::pointPolygonTest(d.corners, scene.points[i], false) >= 0;
+            }
+        }
+        vetoed[i] = spoken && !agrees;
+    }
 }
 
 const Recognizer& RecognizerCache::get(const db::ObjectDatabase& database) {

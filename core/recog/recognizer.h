@@ -108,6 +108,13 @@ private:
     std::vector<Correspondence> objectMatches(const SceneFeatures& scene, const std::vector<int>& nearest,
                                               const Recognition& r, int object, bool needDepth) const;
     void matchTopDown(const SceneFeatures& scene, Detection& d, std::vector<int>& recognized) const;
+    struct PlacedObject;
+    PlacedObject placedObject(const Detection& d) const;
+    void findFurtherRigidInstances(const SceneFeatures& scene, std::vector<Correspondence> remaining,
+                                   std::vector<Detection>& detections) const;
+    // recog.pose_veto: the ratio test's answers that an accepted detection of the same object contradicts, undone.
+    void vetoContradictedMatches(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
+                                 std::vector<uint8_t>& vetoed) const;
 
     db::ObjectFeatureSet set_;
     RecognitionParams params_;

@@ -22,20 +22,22 @@ double angleIn(const nlohmann::json& params, const char* name) {
 
 }  // namespace
 
-std::optional<double> nextAllSidesGrasp_deg(const sim::SimParams& sim, const db::ObjectDatabase& database,
-                                            const std::string& object) {
+std::optional<sim::GraspAngles> nextAllSidesGrasp(const sim::SimParams& sim, const db::ObjectDatabase& database,
+                                                  const std::string& object) {
     if (sim.grasp_yaw_deg != 0 || sim.grasp_pitch_deg != 0) return std::nullopt;
-    std::vector<double> taught;  // yaws of the sessions held level
+    std::vector<sim::GraspAngles> taught;
     for (const auto& s : database.sessions(false)) {
         if (s.kind != SessionKind::ObjectTeaching || s.object != object) continue;
         auto params = nlohmann::json::parse(s.parameters, nullptr, false);
         if (!params.is_object()) params = nlohmann::json::object();
-        if (angleIn(params, "sim.grasp_pitch_deg") == 0) taught.push_back(angleIn(params, "sim.grasp_yaw_deg"));
+        taught.push_back({angleIn(params, "sim.grasp_yaw_deg"), angleIn(params, "sim.grasp_pitch_deg")});
     }
-    for (double yaw : sim::kAllSidesGraspYaws_deg) {
+    auto same = [](double a, double b) { return std::abs(std::remainder(a - b, 360.0)) < 1e-6; };
+    for (const auto& g : sim::kAllSidesGrasps) {
+        if (g.pitch_deg != 0 && sim.object != "cube") continue;
         bool seen = false;
-        for (double t : taught) seen = seen || std::abs(std::remainder(t - yaw, 360.0)) < 1e-6;
-        if (!seen) return yaw;
+        for (const auto& t : taught) seen = seen || (same(t.yaw_deg, g.yaw_deg) && same(t.pitch_deg, g.pitch_deg));
+        if (!seen) return g;
     }
     return std::nullopt;
 }

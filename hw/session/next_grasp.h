@@ -1,6 +1,6 @@
 #pragma once
 // The window's "Add a grasp" on the simulated rig: which way the fingers hold a taught object
-// next, so that its sessions together show every side whole (sim::kAllSidesGraspYaws_deg).
+// next, so that its sessions together show every side whole (sim::kAllSidesGrasps).
 #include "core/db/object_database.h"
 #include "hw/sim/sim_params.h"
 
@@ -9,11 +9,12 @@
 
 namespace heft::hw {
 
-// The first of kAllSidesGraspYaws_deg (held level) that none of the object's stored sessions was
-// taught in, by each session's recorded sim.grasp_yaw_deg and sim.grasp_pitch_deg (a session
-// that records neither was taught at 0); none when every one was, or when `sim` holds a grasp the
-// operator chose (either angle set), which then stands.
-std::optional<double> nextAllSidesGrasp_deg(const sim::SimParams& sim, const db::ObjectDatabase& database,
-                                            const std::string& object);
+// The first of kAllSidesGrasps that none of the object's stored sessions was taught in, by each
+// session's recorded sim.grasp_yaw_deg and sim.grasp_pitch_deg (a session that records neither
+// was taught at 0, 0); the tipped ones only for a cube (sim.object: a can is held upright). None
+// when every one was, or when `sim` holds a grasp the operator chose (either angle set), which
+// then stands.
+std::optional<sim::GraspAngles> nextAllSidesGrasp(const sim::SimParams& sim, const db::ObjectDatabase& database,
+                                                  const std::string& object);
 
 }  // namespace heft::hw

@@ -45,10 +45,15 @@ struct SimParams {
     void validate() const;  // throws heft::Error
 };
 
-// The grasps, in turn, that show every side of a held cube whole (sim.grasp_yaw_deg): the fingers
-// hide the middle of the two faces they hold, and a face turned away is learned well only in a
-// grasp that shows it at another wrist yaw. `heft experiment aspects` teaches them all by default
-// and the window's "Add a grasp" takes the next one.
-inline constexpr double kAllSidesGraspYaws_deg[] = {0, 90, 180, -90};
+// The grasps, in turn, that show every side of a held cube whole (sim.grasp_yaw_deg,
+// sim.grasp_pitch_deg): the fingers hide the middle of the two faces they hold, and a face turned
+// away is learned well only in a grasp that shows it at another wrist yaw; the palm hides the top,
+// which the last grasp, the cube tipped on its side, shows as a side face (and the bottom with it).
+// `heft experiment aspects` teaches them all by default and the window's "Add a grasp" takes the
+// next one. A can is held upright only (sim.grasp_pitch_deg 0).
+struct GraspAngles {
+    double yaw_deg = 0, pitch_deg = 0;
+};
+inline constexpr GraspAngles kAllSidesGrasps[] = {{0, 0}, {90, 0}, {180, 0}, {-90, 0}, {0, 90}};
 
 }  // namespace heft::hw::sim

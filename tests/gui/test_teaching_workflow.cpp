@@ -242,7 +242,8 @@ private slots:
             QVERIFY(sessions.back().object == "bowl" && sessions.back().complete());
             QVERIFY2(sessions.back().parameters.find("\"sim.grasp_yaw_deg\":\"90\"") != std::string::npos,
                      sessions.back().parameters.c_str());
-            QCOMPARE(hw::nextAllSidesGrasp_deg(settings.sim, grasped, "bowl").value_or(-1), 180.0);
+            auto next = hw::nextAllSidesGrasp(settings.sim, grasped, "bowl");
+            QVERIFY(next && next->yaw_deg == 180.0 && next->pitch_deg == 0.0);
             QVERIFY(grasped.check().empty());
         }
         QCOMPARE(settings.sim.grasp_yaw_deg, 0.0);  // the window's settings are untouched

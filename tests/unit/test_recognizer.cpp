@@ -90,8 +90,8 @@ TEST(Recognizer, RigidCheckRecoversThePoseAmongOutliers) {
 // Lowe's top-down matching: once the pose is accepted, a feature where the pose puts one of the
 // mug's points and looking like it is the mug's, though the ratio test refused it (a look-alike
 // in another object); a feature the ratio test gives the mug where no mug point lies is no inlier
-// and not top-down matched (the recognizer's answer keeps the ratio test's word for it: a second
-// mug may stand there).
+// and not top-down matched, and the pose contradicts it (recog.pose_veto): not the mug's either,
+// unless the veto is off.
 TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
     auto [set, pts, desc] = mugAndCup(30, 21);
     // The bowl has look-alikes of the mug's points 10..19 (printed with the same pattern).
@@ -123,12 +123,57 @@ TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
     for (int i = 20; i < 26; ++i) {
         EXPECT_EQ(r.matchedObject[size_t(i)], 0) << "the ratio test gives look-alike " << i << " to the mug";
         EXPECT_EQ(r.confirmedObject[size_t(i)], -1) << "no mug point lies where look-alike " << i << " is";
-        EXPECT_EQ(r.recognizedObject[size_t(i)], 0) << "look-alike " << i;
+        EXPECT_EQ(r.recognizedObject[size_t(i)], -1) << "the mug's pose contradicts look-alike " << i;
     }
     RecognitionParams off;
     off.top_down = false;
     Recognition plain = Recognizer(set, off).recognize(scene);
     for (int i = 10; i < 20; ++i) EXPECT_EQ(plain.recognizedObject[size_t(i)], -1) << "point " << i;
+    RecognitionParams noVeto;
+    noVeto.pose_veto = false;
+    Recognition kept = Recognizer(set, noVeto).recognize(scene);
+    for (int i = 20; i < 26; ++i) EXPECT_EQ(kept.recognizedObject[size_t(i)], 0) << "without the veto, look-alike " << i;
+}
+
+// Two mugs in one stereo frame: the second one's matches are outliers of the first pose, and
+// another rigid check makes them a detection of their own (recog.max_instances), with its pose;
+// the veto leaves them to it. A match to the mug on neither (a lone look-alike) is nobody's.
+TEST(Recognizer, EveryRigidInstanceIsItsOwnDetectionAndTheRestIsVetoed) {
+    auto [set, pts, desc] = mugAndCup(30, 41);
+    Eigen::Isometry3d A = Eigen::Isometry3d::Identity(), B = Eigen::Isometry3d::Identity();
+    A.translation() = Eigen::Vector3d(-0.15, 0, 0.05);
+    B.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    B.translation() = Eigen::Vector3d(0.15, 0.02, 0.1);
+    SceneFeatures scene;
+    for (int i = 0; i < 12; ++i)  // the first mug: 12 points
+        addSceneFeature(scene, (A * pts[size_t(i)].cast<double>()).cast<float>(),
+                        test::descriptorAt(desc[size_t(i)], 80, 300u + unsigned(i)));
+    for (int i = 12; i < 20; ++i)  // the second: 8 others
+        addSceneFeature(scene, (B * pts[size_t(i)].cast<double>()).cast<float>(),
+                        test::descriptorAt(desc[size_t(i)], 80, 300u + unsigned(i)));
+    addSceneFeature(scene, Eigen::Vector3f(0.f, -0.25f, 1.2f), test::descriptorAt(desc[25], 80, 399u));  // a lone look-alike
+    scene.imageSize = {640, 480};
+
+    Recognition r = Recognizer(set, RecognitionParams{}).recognize(scene);
+    ASSERT_EQ(r.detections.size(), 2u);
+    for (const Detection& d : r.detections) {
+        EXPECT_EQ(d.object, "mug");
+        ASSERT_TRUE(d.pose);
+    }
+    EXPECT_EQ(r.detections[0].inliers, 12);
+    EXPECT_EQ(r.detections[1].inliers, 8);
+    EXPECT_LT((r.detections[0].pose->translation() - A.translation()).norm(), 1e-3);
+    EXPECT_LT((r.detections[1].pose->translation() - B.translation()).norm(), 1e-3);
+    for (int i = 0; i < 20; ++i) EXPECT_EQ(r.recognizedObject[size_t(i)], 0) << "mug point " << i;
+    EXPECT_EQ(r.matchedObject[20], 0) << "the ratio test gives the look-alike to the mug";
+    EXPECT_EQ(r.recognizedObject[20], -1) << "neither pose has a mug point there";
+
+    RecognitionParams one;
+    one.max_instances = 1;
+    Recognition single = Recognizer(set, one).recognize(scene);
+    ASSERT_EQ(single.detections.size(), 1u);
+    EXPECT_EQ(single.detections[0].inliers, 12);
+    for (int i = 12; i < 20; ++i) EXPECT_EQ(single.recognizedObject[size_t(i)], -1) << "one instance: the pose contradicts " << i;
 }
 
 // A scene feature that looks like a mug feature but is twice its physical size (a poster of the

@@ -88,7 +88,11 @@ TEST(TeachingSession, StoresTheRigItRanAndTheNextGraspIsTheFirstNotTaught) {
     db::ObjectDatabase database(path.string(), db::ObjectDatabase::Access::ReadWrite);
     hw::TeachingSession arm(settings, armTraining(1));
     arm.runInto(database);
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube"), 0.0);
+    auto next = [&](const hw::sim::SimParams& sim, const std::string& object) {
+        auto g = hw::nextAllSidesGrasp(sim, database, object);
+        return g ? std::to_string(int(g->yaw_deg)) + "/" + std::to_string(int(g->pitch_deg)) : std::string("none");
+    };
+    EXPECT_EQ(next(settings.sim, "cube"), "0/0");
     bool first = true;
     auto teach = [&](double yaw, double pitch) {
         hw::TeachingRequest r;
@@ -103,21 +107,26 @@ TEST(TeachingSession, StoresTheRigItRanAndTheNextGraspIsTheFirstNotTaught) {
     auto sessions = database.sessions(false);
     ASSERT_EQ(sessions.size(), 2u);
     EXPECT_EQ(sessions[1].parameters, settings.json()) << "the rig the settings hold: the same record";
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube"), 90.0);
+    EXPECT_EQ(next(settings.sim, "cube"), "90/0");
     teach(90, 0);
     sessions = database.sessions(false);
     EXPECT_NE(sessions.back().parameters.find("\"sim.grasp_yaw_deg\":\"90\""), std::string::npos) << sessions.back().parameters;
     EXPECT_EQ(settings.sim.grasp_yaw_deg, 0.0) << "the settings themselves are untouched";
-    teach(180, 90);  // tipped on its side: not one of the level grasps
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube"), 180.0);
+    teach(180, 90);  // tipped on its side the other way: not one of the grasps
+    EXPECT_EQ(next(settings.sim, "cube"), "180/0");
     teach(-180, 0);  // the same grasp as 180
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube"), -90.0);
+    EXPECT_EQ(next(settings.sim, "cube"), "-90/0");
     teach(-90, 0);
-    EXPECT_FALSE(hw::nextAllSidesGrasp_deg(settings.sim, database, "cube")) << "every side's grasp is taught";
-    EXPECT_EQ(hw::nextAllSidesGrasp_deg(settings.sim, database, "another"), 0.0);
+    EXPECT_EQ(next(settings.sim, "cube"), "0/90") << "the level grasps are taught: the cube tipped on its side shows its top";
+    hw::sim::SimParams can = settings.sim;
+    can.object = "can";
+    EXPECT_EQ(next(can, "cube"), "none") << "a can is held upright only";
+    teach(0, 90);
+    EXPECT_EQ(next(settings.sim, "cube"), "none") << "every side's grasp is taught";
+    EXPECT_EQ(next(settings.sim, "another"), "0/0");
     hw::sim::SimParams chosen = settings.sim;
     chosen.grasp_pitch_deg = 90;  // the operator's grasp stands
-    EXPECT_FALSE(hw::nextAllSidesGrasp_deg(chosen, database, "another"));
+    EXPECT_EQ(next(chosen, "another"), "none");
 }
 
 TEST(TeachingSession, AStopKeepsWhatWasStoredAndMarksTheSessionIncomplete) {
