@@ -27,8 +27,8 @@ namespace heft {
       "Top-down matching: descriptor distance to the point the pose puts there (the gate stereo.improved_descriptor_threshold " \
       "uses where geometry guards the match)")                                                              \
     X(bool, pose_veto, true, noLimit(), "",                                                                            \
-      "A ratio-test match to a detected object that its pose contradicts (neither where the pose puts the matched point " \
-      "nor on the object as placed: within recog.ransac_m of one of its points, or inside an image's outline) is not the object's") \
+      "A ratio-test match to a detected object that its pose contradicts (outside the object as placed: the box of its " \
+      "learned points widened by recog.ransac_m, or an image's outline) is not the object's") \
     X(int, min_matches, 3, atLeast(3), "count", "Matches an object needs before its geometry is checked (Lowe: three)")    \
     X(int, min_inliers, 3, atLeast(3), "count",                                                                         \
       "Inliers of the rigid 3D check an object needs to be detected (three fix a pose; each match has passed the size check)") \

@@ -538,32 +538,29 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
     return r;
 }
 
-// An accepted stereo pose's object as it stands in the scene: its view's points where the pose
-// puts them, and their bounds widened by the tolerance (a quick first test).
+// An accepted stereo pose's object as it stands in the scene: the box its view's points fill, in
+// the view's own frame and widened by the tolerance, and the pose that places it. A scene point
+// in that box lies on the object as placed, whether or not a learned point is near it (a few
+// snapshots learn a face sparsely).
 struct Recognizer::PlacedObject {
-    std::vector<Eigen::Vector3f> points;
+    Eigen::Isometry3f objectFromScene = Eigen::Isometry3f::Identity();
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = Eigen::Vector3f::Constant(-INFINITY);
-    float tolerance2 = 0;
     bool covers(const Eigen::Vector3f& q) const {
-        if (!q.allFinite() || (q.array() < lo.array()).any() || (q.array() > hi.array()).any()) return false;
-        for (const auto& x : points)
-            if ((x - q).squaredNorm() <= tolerance2) return true;
-        return false;
+        if (!q.allFinite()) return false;
+        const Eigen::Vector3f p = objectFromScene * q;
+        return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
     }
 };
 
 Recognizer::PlacedObject Recognizer::placedObject(const Detection& d) const {
     PlacedObject p;
-    const float tol = float(params_.ransac_m);
-    p.tolerance2 = tol * tol;
     auto it = rowsOfView_.find(d.view);
     if (!d.pose || it == rowsOfView_.end()) return p;
-    const Eigen::Isometry3f T = d.pose->cast<float>();
+    p.objectFromScene = d.pose->cast<float>().inverse();
     for (int row : it->second)
         if (set_.objectOf[size_t(row)] == d.objectIndex && set_.positions_m[size_t(row)].allFinite())
-            p.points.push_back(T * set_.positions_m[size_t(row)]);
-    for (const auto& q : p.points) p.lo = p.lo.cwiseMin(q), p.hi = p.hi.cwiseMax(q);
-    p.lo.array() -= tol, p.hi.array() += tol;
+            p.lo = p.lo.cwiseMin(set_.positions_m[size_t(row)]), p.hi = p.hi.cwiseMax(set_.positions_m[size_t(row)]);
+    p.lo.array() -= float(params_.ransac_m), p.hi.array() += float(params_.ransac_m);
     return p;
 }
 
@@ -594,16 +591,15 @@ void Recognizer::findFurtherRigidInstances(const SceneFeatures& scene, std::vect
 }
 
 // Lowe (2004, 7.4) the other way round: an accepted pose also says where the object is not. A
-// ratio-test match to a detected object that lies neither where the pose puts the matched point
-// nor on the object as the pose places it is the clutter's (in the aspects experiment, most false
-// matches beside a detected cube). Only a detection of the matched point's own view speaks (the
-// pose places that view's points); a match every such detection contradicts is left unanswered,
-// as the ratio test would leave it. Features a detection claimed (inliers, top-down) are not asked again.
+// ratio-test match to a detected object that lies outside the object as its pose places it (the
+// box of its learned points) is the clutter's: in the aspects experiment, most false matches
+// beside a detected cube. Only a detection of the matched point's own view speaks (the pose
+// places that view's points); a match every such detection contradicts is left unanswered, as the
+// ratio test would leave it. Features a detection claimed (inliers, top-down) are not asked again.
 void Recognizer::vetoContradictedMatches(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
                                          std::vector<uint8_t>& vetoed) const {
     std::vector<PlacedObject> placed;
     for (const Detection& d : r.detections) placed.push_back(placedObject(d));
-    const float tol2 = float(params_.ransac_m * params_.ransac_m);
     for (size_t i = 0; i < nearest.size(); ++i) {
         const int row = nearest[i];
         if (row < 0 || r.recognizedObject[i] >= 0) continue;
@@ -615,8 +611,7 @@ void Recognizer::vetoContradictedMatches(const SceneFeatures& scene, const std::
                 const Eigen::Vector3f& q = scene.positions_m[i];
                 if (!q.allFinite() || !set_.positions_m[size_t(row)].allFinite()) continue;
                 spoken = true;
-                agrees = ((d.pose->cast<float>() * set_.positions_m[size_t(row)]) - q).squaredNorm() <= tol2 ||
-                         placed[k].covers(q);
+                agrees = placed[k].covers(q);
             } else if (d.corners.size() >= 3) {
                 spoken = true;
                 agrees = cv::pointPolygonTest(d.corners, scene.points[i], false) >= 0;
