@@ -205,6 +205,9 @@ int runAspects(const Args& args, hw::Settings& settings) {
         Recognizer recognizer(featureSetOf(taught, 0, armFeatures.descriptors), s.recog);
         std::map<size_t, std::vector<double>> errorsMm, errorsDeg;
         std::map<size_t, double> worstYaw;  // per object: the least detected fraction over the yaws at pitch 0
+        // Per object and yaw, every pitch together: the object's features shown and recognised.
+        std::map<std::pair<size_t, double>, std::pair<int, int>> atYaw;
+        double worstFalse = 0;  // the highest false fraction of one view
         // ... over the level views that show at least the matches any detection needs
         // (recog.min_matches): below that no model can be recognised, whatever it learned.
         std::map<size_t, double> worstConfirmable;
@@ -248,6 +251,11 @@ int runAspects(const Args& args, hw::Settings& settings) {
                 errorsMm[v.object].push_back(mm), errorsDeg[v.object].push_back(deg);
                 break;
             }
+            if (scored) {
+                auto& [shown, recognised] = atYaw[{v.object, v.yaw}];
+                shown += score.objectFeatures, recognised += score.recognisedRight;
+            }
+            worstFalse = std::max(worstFalse, row["false"].get<double>());
             if (v.pitch == 0 && scored) {
                 auto [it, added] = worstYaw.emplace(v.object, detected);
                 if (!added) it->second = std::min(it->second, detected);
@@ -261,7 +269,11 @@ int runAspects(const Args& args, hw::Settings& settings) {
             rows.push_back(row);
         }
         for (size_t o = 0; o < objects.size(); ++o) {
+            std::optional<double> worstPooled;  // the least over yaws of the fraction over all pitches
+            for (const auto& [key, counts] : atYaw)
+                if (key.first == o) worstPooled = std::min(worstPooled.value_or(1.0), double(counts.second) / counts.first);
             nlohmann::json line = {{"motion", motion}, {"object", objects[o].name},
+                                   {"min_detected_over_yaw", worstPooled ? nlohmann::json(*worstPooled) : nlohmann::json(nullptr)},
                                    {"snapshots", taught[o].snapshots.size()}, {"grasps", taught[o].graspStarts.size() + 1},
                                    {"min_detected_over_yaw_at_pitch_0", worstYaw.count(o) ? nlohmann::json(worstYaw[o]) : nlohmann::json(nullptr)},
                                    {"min_detected_over_yaw_at_pitch_0_confirmable",
@@ -271,13 +283,15 @@ int runAspects(const Args& args, hw::Settings& settings) {
                                    {"median_pose_error_deg", errorsDeg[o].empty() ? nlohmann::json(nullptr) : nlohmann::json(median(errorsDeg[o]))},
                                    {"posed_views", errorsMm[o].size()}};
             summary.push_back(line);
-            std::printf("  %-10s %-8s %3zu snapshots: least detected over yaw (pitch 0) %.3f (%.3f over the views with %d features or more), median pose error %.1f mm %.1f deg (%zu views with a pose)\n",
-                        motion.c_str(), objects[o].name.c_str(), taught[o].snapshots.size(),
+            std::printf("  %-10s %-8s %3zu snapshots: least detected over yaw %.3f (every pitch together), at pitch 0 %.3f (%.3f over the views with %d features or more), median pose error %.1f mm %.1f deg (%zu views with a pose)\n",
+                        motion.c_str(), objects[o].name.c_str(), taught[o].snapshots.size(), worstPooled.value_or(NAN),
                         worstYaw.count(o) ? worstYaw[o] : NAN, worstConfirmable.count(o) ? worstConfirmable[o] : NAN,
                         s.recog.min_matches, median(errorsMm[o]), median(errorsDeg[o]), errorsMm[o].size());
         }
-        std::printf("  %-10s all views: detected %.3f, false %.4f\n", motion.c_str(), all.detected.mean, all.falseRate);
-        summary.push_back({{"motion", motion}, {"object", "all"}, {"detected", all.detected.mean}, {"false", all.falseRate}});
+        std::printf("  %-10s all views: detected %.3f, false %.4f (%.4f in the view with most)\n", motion.c_str(), all.detected.mean,
+                    all.falseRate, worstFalse);
+        summary.push_back({{"motion", motion}, {"object", "all"}, {"detected", all.detected.mean}, {"false", all.falseRate},
+                           {"max_false_per_view", worstFalse}});
     }
     progressDone();
     settings.sim.motion = givenMotion;

@@ -734,7 +734,8 @@ void MainWindow::updateObjectActions() {
     resumeButton_->setText(object && !incomplete ? tr("Add a grasp") : tr("Resume"));
     resumeButton_->setToolTip(object && !incomplete
                                   ? tr("Teach the selected object again, gripped another way (simulated rig: the next "
-                                       "quarter turn, or as sim.grasp_yaw_deg holds it when set); its stored sessions are kept "
+                                       "quarter turn, then tipped on its side, or as sim.grasp_yaw_deg and sim.grasp_pitch_deg hold it when set); "
+                                       "its stored sessions are kept "
                                        "and the new one joins its all-aspect model")
                                   : tr("Teach more snapshots into the selected incomplete object (its stored snapshots are kept)"));
     resumeButton_->setEnabled(object && hasArmDatabase_ && !busy_);

@@ -107,7 +107,20 @@ TEST(CliExperiment, AspectsTheAllAspectModelIsRecognisedFromBehind) {
     const auto& allBack = at[{"all-aspect", 180.0}];
     EXPECT_GT(allFront["detected"].get<double>(), 0.4) << allFront;
     EXPECT_GT(allBack["detected"].get<double>(), squareBack["detected"].get<double>() + 0.3) << allBack << squareBack;
-    for (const auto& row : j["rows"]) EXPECT_LE(row["false"].get<double>(), 0.01) << row;
+    for (const auto& row : j["rows"]) {
+        EXPECT_LE(row["false"].get<double>(), 0.01) << row;
+        EXPECT_EQ(row["false_inliers"].get<int>() + row["false_beside_detection"].get<int>() +
+                      row["false_without_detection"].get<int>(),
+                  row["false_matches"].get<int>())
+            << row;
+    }
+    for (const auto& line : j["summary"])
+        if (line["object"] == "cube 0") {
+            // Every pitch of a yaw together (here one pitch): the least over yaws is the level views' least.
+            EXPECT_NEAR(line["min_detected_over_yaw"].get<double>(), line["min_detected_over_yaw_at_pitch_0"].get<double>(), 1e-9) << line;
+        } else {
+            EXPECT_LE(line["max_false_per_view"].get<double>(), 0.01) << line;
+        }
     // The front view's pose against the simulator's truth (the model's frame is the gripper's).
     ASSERT_FALSE(allFront["pose_error_mm"].is_null()) << allFront;
     EXPECT_LT(allFront["pose_error_mm"].get<double>(), 20.0);
