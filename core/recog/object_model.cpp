@@ -266,31 +266,4 @@ ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectMode
     return report;
 }
 
-int dropFeaturesBeyondReach(db::ObjectFeatureSet& set, double reach_m) {
-    const size_t rows = set.positions_m.size();
-    if (set.cameraFromGripperOf.empty() || rows != set.snapshotOf.size() || rows != size_t(set.descriptors.rows)) return 0;
-    std::vector<uint8_t> keep(rows, 1);
-    int dropped = 0;
-    for (size_t r = 0; r < rows; ++r) {
-        auto pose = set.cameraFromGripperOf.find(set.snapshotOf[r]);
-        if (pose == set.cameraFromGripperOf.end() || !set.positions_m[r].allFinite()) continue;
-        if ((pose->second.inverse() * set.positions_m[r].cast<double>()).norm() > reach_m) keep[r] = 0, ++dropped;
-    }
-    if (dropped == 0) return 0;
-    auto filter = [&](auto& v) {
-        if (v.size() != rows) return;
-        size_t out = 0;
-        for (size_t r = 0; r < rows; ++r)
-            if (keep[r]) v[out++] = v[r];
-        v.resize(out);
-    };
-    filter(set.objectOf), filter(set.snapshotOf), filter(set.pointOf), filter(set.keypoints), filter(set.sizes_px);
-    filter(set.positions_m), filter(set.imageSizeOf);
-    cv::Mat descriptors;
-    for (size_t r = 0; r < rows; ++r)
-        if (keep[r]) descriptors.push_back(set.descriptors.row(int(r)));
-    set.descriptors = descriptors;
-    return dropped;
-}
-
 }  // namespace heft

@@ -57,10 +57,4 @@ struct ObjectModelReport {
 ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params = {},
                                      std::map<int, ObjectModelReport>* perObject = nullptr);
 
-// Removes the 3D features of snapshots with a known gripper pose that lie farther than reach_m
-// from the gripper: the held object is between the fingers, so such a feature is the scene's (a
-// background point the motion filter let through). Returns how many rows were removed; rows
-// without a pose or a position are kept.
-int dropFeaturesBeyondReach(db::ObjectFeatureSet& set, double reach_m);
-
 }  // namespace heft

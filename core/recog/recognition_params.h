@@ -18,9 +18,6 @@ namespace heft {
     X(double, size_tolerance, 1.3, above(1), "factor", "Physical sizes of a scene feature and its match agree within this factor") \
     X(bool, arm_negatives, true, noLimit(), "",                                                                        \
       "The arm database's features compete as neighbours: a scene feature nearest the arm is no object's") \
-    X(double, max_reach_m, 0.3, atLeast(0), "m",                                                                       \
-      "A learned 3D feature farther than this from the gripper that held it (by the snapshot's gripper pose) is the " \
-      "scene's, not the held object's, and is left out of the model (the largest object the fingers take; 0: keep all)") \
     X(bool, object_frame, true, noLimit(), "",                                                                         \
       "Rigid check: an object's snapshots in one frame (the held object's, by the gripper pose each snapshot recorded, refined by the points they share; else aligned by the points they share), not one at a time") \
     X(bool, top_down, true, noLimit(), "",                                                                             \

@@ -78,7 +78,6 @@ std::vector<double> reprojectionErrors(const cv::Mat& H, const std::vector<cv::P
 Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, const IndexFile* indexFile)
     : set_(std::move(features)), params_(params) {
     params_.validate();
-    if (params_.max_reach_m > 0) dropFeaturesBeyondReach(set_, params_.max_reach_m);
     if (set_.descriptors.rows > 0 && set_.descriptors.cols != kSiftDescriptorSize)
         throw Error("the object database's descriptors have " + std::to_string(set_.descriptors.cols) +
                     " values; Heft uses " + std::to_string(kSiftDescriptorSize));

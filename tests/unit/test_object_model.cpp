@@ -4,8 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/core.hpp>
-
 #include <map>
 #include <random>
 #include <set>
@@ -254,31 +252,4 @@ TEST(ObjectModel, AGraspThatSharesNothingWithTheModelStaysItsOwnView) {
         EXPECT_LT((g.set.positions_m[r].cast<double>() - turn * g.cube.points[i]).norm(), 1e-6) << "row " << r;
     }
     for (size_t r = 0; r < 40; ++r) EXPECT_EQ(g.set.snapshotOf[r], 1);
-}
-
-// A background point the motion filter let through lies far from the gripper that held the
-// object: it is left out; the cube's points, and a snapshot without a pose, are kept.
-TEST(ObjectModel, FeaturesBeyondTheGrippersReachAreLeftOut) {
-    Cube cube(6);
-    db::ObjectFeatureSet set;
-    set.objectNames = {"cube"};
-    std::vector<Eigen::Vector3d> points = cube.points;
-    std::vector<cv::Mat> descriptors = cube.descriptors;
-    std::mt19937 rng(8);
-    points.emplace_back(-0.5, 0.3, 0.9);  // a wall 1 m behind the gripper, in its frame
-    descriptors.push_back(randomDescriptor(rng));
-    addSnapshot(set, 1, pose({0, 0, 0.7}, 30, Eigen::Vector3d::UnitY()), points, descriptors, {1, 2, 3, 4, 5, 6, 7});
-    // A second snapshot with no pose: its far point says nothing about reach.
-    addSnapshot(set, 2, Eigen::Isometry3d::Identity(), {Eigen::Vector3d(0, 0, 2.0)}, {randomDescriptor(rng)}, {8});
-    set.cameraFromGripperOf.erase(2);
-    const cv::Mat wall = set.descriptors.row(6).clone();
-    EXPECT_EQ(dropFeaturesBeyondReach(set, 0.3), 1);
-    ASSERT_EQ(set.descriptors.rows, 7);
-    ASSERT_EQ(set.positions_m.size(), 7u);
-    ASSERT_EQ(set.pointOf.size(), 7u);
-    for (int r = 0; r < set.descriptors.rows; ++r) EXPECT_GT(cv::norm(set.descriptors.row(r), wall, cv::NORM_L2), 0) << "row " << r;
-    EXPECT_EQ(set.pointOf.back(), 8) << "the posed snapshot's far point only";
-    EXPECT_EQ(set.snapshotOf.back(), 2);
-    EXPECT_EQ(dropFeaturesBeyondReach(set, 0.3), 0);
-    EXPECT_EQ(dropFeaturesBeyondReach(set, 0.01), 6) << "a reach shorter than the cube leaves none of it";
 }
