@@ -26,9 +26,10 @@ namespace heft {
     X(double, top_down_distance, 400.0, above(0), "SIFT units",                                                        \
       "Top-down matching: descriptor distance to the point the pose puts there (the gate stereo.improved_descriptor_threshold " \
       "uses where geometry guards the match)")                                                              \
-    X(bool, pose_veto, true, noLimit(), "",                                                                            \
+    X(bool, pose_veto, false, noLimit(), "",                                                                           \
       "A ratio-test match to a detected object that its pose contradicts (outside the object as placed: the box of its " \
-      "learned points widened by recog.ransac_m, or an image's outline) is not the object's") \
+      "learned points widened by recog.ransac_m, or an image's outline) is not the object's (off: a model from few " \
+      "snapshots fills less than its object, and Figure 8 loses right matches at 4 and 6 snapshots)") \
     X(int, min_matches, 3, atLeast(3), "count", "Matches an object needs before its geometry is checked (Lowe: three)")    \
     X(int, min_inliers, 3, atLeast(3), "count",                                                                         \
       "Inliers of the rigid 3D check an object needs to be detected (three fix a pose; each match has passed the size check)") \

@@ -114,7 +114,9 @@ TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
                         test::descriptorAt(desc[size_t(i)], 80, 950u + unsigned(i)));
     scene.imageSize = {640, 480};
 
-    Recognition r = Recognizer(set, RecognitionParams{}).recognize(scene);
+    RecognitionParams veto;
+    veto.pose_veto = true;
+    Recognition r = Recognizer(set, veto).recognize(scene);
     ASSERT_FALSE(r.detections.empty());
     EXPECT_EQ(r.detections[0].object, "mug");
     EXPECT_EQ(r.detections[0].topDownMatches, 10);
@@ -125,7 +127,7 @@ TEST(Recognizer, TopDownMatchingFollowsThePoseNotTheRatio) {
         EXPECT_EQ(r.confirmedObject[size_t(i)], -1) << "no mug point lies where look-alike " << i << " is";
         EXPECT_EQ(r.recognizedObject[size_t(i)], -1) << "the mug's pose contradicts look-alike " << i;
     }
-    RecognitionParams off;
+    RecognitionParams off = veto;
     off.top_down = false;
     Recognition plain = Recognizer(set, off).recognize(scene);
     for (int i = 10; i < 20; ++i) EXPECT_EQ(plain.recognizedObject[size_t(i)], -1) << "point " << i;
@@ -154,7 +156,9 @@ TEST(Recognizer, EveryRigidInstanceIsItsOwnDetectionAndTheRestIsVetoed) {
     addSceneFeature(scene, Eigen::Vector3f(0.f, -0.25f, 1.2f), test::descriptorAt(desc[25], 80, 399u));  // a lone look-alike
     scene.imageSize = {640, 480};
 
-    Recognition r = Recognizer(set, RecognitionParams{}).recognize(scene);
+    RecognitionParams veto;
+    veto.pose_veto = true;
+    Recognition r = Recognizer(set, veto).recognize(scene);
     ASSERT_EQ(r.detections.size(), 2u);
     for (const Detection& d : r.detections) {
         EXPECT_EQ(d.object, "mug");
@@ -168,7 +172,7 @@ TEST(Recognizer, EveryRigidInstanceIsItsOwnDetectionAndTheRestIsVetoed) {
     EXPECT_EQ(r.matchedObject[20], 0) << "the ratio test gives the look-alike to the mug";
     EXPECT_EQ(r.recognizedObject[20], -1) << "neither pose has a mug point there";
 
-    RecognitionParams one;
+    RecognitionParams one = veto;
     one.max_instances = 1;
     Recognition single = Recognizer(set, one).recognize(scene);
     ASSERT_EQ(single.detections.size(), 1u);
