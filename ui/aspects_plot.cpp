@@ -102,8 +102,11 @@ bool AspectsPlot::load(const QString& jsonFile) {
                          .arg(s.value("detected").toDouble(), 0, 'f', 3)
                          .arg(100 * s.value("false").toDouble(), 0, 'f', 2);
         else
-            lines << tr("  %1 %2: least over yaw at pitch 0 %3; median pose error %4 mm, %5 deg")
+            // min_detected_over_yaw (every pitch of a yaw together) is absent from results written before it.
+            lines << tr("  %1 %2: least over yaw %3 (every pitch), %4 at pitch 0; median pose error %5 mm, %6 deg")
                          .arg(s.value("motion").toString(), s.value("object").toString())
+                         .arg(s.contains("min_detected_over_yaw") ? QString::number(s.value("min_detected_over_yaw").toDouble(), 'f', 2)
+                                                                  : tr("n/a"))
                          .arg(s.value("min_detected_over_yaw_at_pitch_0").toDouble(), 0, 'f', 2)
                          .arg(s.value("median_pose_error_mm").toDouble(), 0, 'f', 1)
                          .arg(s.value("median_pose_error_deg").toDouble(), 0, 'f', 1);
