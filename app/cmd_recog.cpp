@@ -41,6 +41,18 @@ void draw(const std::string& path, cv::Mat image, const SceneFeatures& scene, co
     if (!cv::imwrite(path, image)) throw Error("cannot write " + path);
 }
 
+// The learned image as kept in the database: at most 512 px on its longer side (the layout check
+// reads 16 x 16 cells of it; the object browser shows it), JPEG at quality 90.
+std::vector<unsigned char> pictureJpeg(const cv::Mat& image) {
+    constexpr double kPictureSide_px = 512;
+    const double s = std::min(1.0, kPictureSide_px / std::max(image.cols, image.rows));
+    cv::Mat small;
+    cv::resize(image, small, cv::Size(), s, s, cv::INTER_AREA);
+    std::vector<unsigned char> jpeg;
+    cv::imencode(".jpg", small, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
+    return jpeg;
+}
+
 }  // namespace
 
 int runLearnImage(int argc, char** argv) {
@@ -81,6 +93,7 @@ int runLearnImage(int argc, char** argv) {
     }
     if (view.features.size() < 4) throw Error(imagePath + ": only " + std::to_string(view.features.size()) +
                                               " SIFT features in the object's region; nothing was stored");
+    if (mask.empty()) view.imageJpeg = pictureJpeg(image);  // the whole image is the object: its layout (core/recog/layout.h)
     view.descriptors.create(int(kept.size()), features.descriptors.cols, CV_32F);
     for (size_t i = 0; i < kept.size(); ++i) features.descriptors.row(kept[i]).copyTo(view.descriptors.row(int(i)));
     int64_t session = database.beginSession(db::SessionKind::Image, name, imagePath, settings.json());
@@ -104,7 +117,11 @@ nlohmann::json recognitionJson(const Recognition& r, const SceneFeatures& scene)
 
 void printRecognition(const std::string& prefix, const Recognition& r, const SceneFeatures& scene, bool withRejected) {
     for (const auto& d : r.detections)
-        std::printf("%sdetected '%s': %d matches, %d inliers\n", prefix.c_str(), d.object.c_str(), d.matches, d.inliers);
+        if (d.evidence == "layout")
+            std::printf("%sdetected '%s' by its layout: distance %.3f, log10 NFA %.1f\n", prefix.c_str(), d.object.c_str(),
+                        d.layoutDistance, d.logNfa);
+        else
+            std::printf("%sdetected '%s': %d matches, %d inliers\n", prefix.c_str(), d.object.c_str(), d.matches, d.inliers);
     if (withRejected)
         for (const auto& d : r.rejected)
             std::printf("%srejected '%s': %d matches (%s)\n", prefix.c_str(), d.object.c_str(), d.matches, d.rejectedBecause.c_str());
@@ -133,7 +150,7 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
     nlohmann::json images = nlohmann::json::array();
     for (const auto& f : files) {
         cv::Mat shown = readImage(f.string(), cv::IMREAD_COLOR);
-        SceneFeatures scene = imageSceneOf(shown, settings.sift);
+        SceneFeatures scene = imageSceneOf(shown, settings.sift, settings.recog);
         Recognition r = recognizer.recognize(scene);
         nlohmann::json j = recognitionJson(r, scene);
         j["image"] = f.string();
@@ -163,7 +180,7 @@ int runRecognize(int argc, char** argv) {
     cv::Mat shown;
     if (args.has("image")) {
         shown = readImage(args.require("image"), cv::IMREAD_COLOR);
-        scene = imageSceneOf(shown, settings.sift);
+        scene = imageSceneOf(shown, settings.sift, settings.recog);
     } else {
         cv::Mat left = readImage(args.require("left"), cv::IMREAD_COLOR), right = readImage(args.require("right"), cv::IMREAD_COLOR);
         StereoCalibration calib = StereoCalibration::load(args.require("calib"), left.size());

@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -102,7 +103,7 @@ int runRecognizeEval(int argc, char** argv) {
         progress("recognize-eval: " + truth.name + " (" + std::to_string(n + 1) + "/" + std::to_string(cases.size()) + ")");
         cv::Mat image = cases[n].image.empty() ? readImage(truth.path, cv::IMREAD_COLOR) : cases[n].image;
         auto ts = Clock::now();
-        SceneFeatures scene = imageSceneOf(image, settings.sift);
+        SceneFeatures scene = imageSceneOf(image, settings.sift, settings.recog);
         const double sift_ms = msSince(ts);
         Recognition r = recognizer.recognize(scene);
         ImageScore score = scoreImage(truth, r.detections, minIoU);
@@ -114,7 +115,8 @@ int runRecognizeEval(int argc, char** argv) {
             const auto& d = score.detections[k];
             nlohmann::json j = {{"object", d.object}, {"verdict", d.correct ? "correct" : "false"}, {"iou", d.iou},
                                 {"inliers", d.inliers}, {"log10_nfa", d.logNfa}, {"corners", outlineJson(d.outline)},
-                                {"matches", r.detections[k].matches}};
+                                {"matches", r.detections[k].matches}, {"evidence", r.detections[k].evidence}};
+            if (std::isfinite(r.detections[k].layoutDistance)) j["layout_distance"] = r.detections[k].layoutDistance;
             if (d.truth >= 0) j["truth_instance"] = d.truth;
             dets.push_back(j);
         }
@@ -122,8 +124,11 @@ int runRecognizeEval(int argc, char** argv) {
             missed.push_back({{"object", truth.instances[size_t(k)].object}, {"truth_instance", k},
                               {"corners", outlineJson(truth.instances[size_t(k)].outline)}});
         for (const auto& d : r.rejected) {
-            if (d.matches < std::max(4, settings.recog.min_matches)) continue;  // a stray match or two: noise
-            nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"inliers", d.inliers}, {"reason", d.rejectedBecause}};
+            // A stray match or two is noise; a layout region's nearest picture is each region's answer.
+            if (d.evidence != "layout" && d.matches < std::max(4, settings.recog.min_matches)) continue;
+            nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"inliers", d.inliers},
+                                {"evidence", d.evidence}, {"reason", d.rejectedBecause}};
+            if (std::isfinite(d.logNfa)) j["log10_nfa"] = d.logNfa;
             if (!d.corners.empty()) j["corners"] = outlineJson(d.corners);
             rejected.push_back(j);
         }

@@ -17,8 +17,10 @@ cv::Mat readImage(const std::string& path, int flags) {
     return m;
 }
 
-SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift) {
-    return imageScene(SiftExtractor(sift).extract(image), image.size());
+SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const RecognitionParams& recog) {
+    SceneFeatures scene = imageScene(SiftExtractor(sift).extract(image), image.size());
+    if (recog.layout) scene.regions = layoutRegions(image, {recog.layout_min_area, recog.layout_max_corner_deg});
+    return scene;
 }
 
 static nlohmann::json matrixJson(const cv::Mat& m) {
@@ -49,10 +51,10 @@ nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene) {
                      {"translation_m", {t.x(), t.y(), t.z()}},
                      {"position_m", {d.position_m->x(), d.position_m->y(), d.position_m->z()}}};
     }
-    if (!d.homography.empty()) {
-        j["homography"] = matrixJson(d.homography);
-        j["corners"] = outlineJson(d.corners);
-    }
+    j["evidence"] = d.evidence;
+    if (std::isfinite(d.layoutDistance)) j["layout_distance"] = d.layoutDistance;
+    if (!d.homography.empty()) j["homography"] = matrixJson(d.homography);
+    if (!d.corners.empty()) j["corners"] = outlineJson(d.corners);
     // Each inlier as [view x, view y, scene x, scene y].
     nlohmann::json inliers = nlohmann::json::array();
     for (size_t k = 0; k < d.inlierFeatures.size(); ++k) {

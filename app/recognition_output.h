@@ -11,7 +11,8 @@
 namespace heft::app {
 
 cv::Mat readImage(const std::string& path, int flags);  // throws heft::Error naming the file
-SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift);
+// With recog.layout, also the photo's candidate regions for the layout check (core/recog/layout.h).
+SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const RecognitionParams& recog);
 nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene);
 nlohmann::json outlineJson(const std::vector<cv::Point2f>& outline);
 // Creates the folder --draw names (nothing when empty); throws heft::Error naming it.

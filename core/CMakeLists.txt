@@ -37,6 +37,8 @@ add_library(heft_core STATIC
   recog/pose_refine.cpp
   recog/rigid_ransac.cpp
   recog/verification.cpp
+  recog/rigid_chance.cpp
+  recog/layout.cpp
   recog/recognizer.cpp
   recog/index_file.cpp
   recog/test_set.cpp

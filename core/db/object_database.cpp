@@ -616,6 +616,15 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
     auto p = st_->objectPoses.use();
     while (p.step()) out.cameraFromGripperOf.emplace(p.integer(0), poseFrom(p, 1));
     p.reset();
+    const std::set<int64_t> views(out.snapshotOf.begin(), out.snapshotOf.end());
+    auto pictures = st_->imageViewPictures.use();
+    while (pictures.step()) {
+        if (!views.count(pictures.integer(0))) continue;
+        size_t bytes = 0;
+        const auto* b = static_cast<const unsigned char*>(pictures.blob(1, &bytes));
+        out.pictureOf[pictures.integer(0)].assign(b, b + bytes);
+    }
+    pictures.reset();
     return out;
 }
 

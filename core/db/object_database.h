@@ -79,6 +79,9 @@ struct ObjectFeatureSet {
     // Snapshot id -> its grasp: the teaching session it was taken in (the arm grips the object
     // once per session, so the gripper's frame is the object's only within one). Absent: one grasp.
     std::map<int64_t, int64_t> graspOf;
+    // Snapshot id -> the learned image of an image-learned view (JPEG as stored), for the
+    // recognizer's layout check (core/recog/layout.h); views learned with a mask have none.
+    std::map<int64_t, std::vector<unsigned char>> pictureOf;
 };
 
 class ObjectDatabase {

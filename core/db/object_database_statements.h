@@ -43,6 +43,8 @@ struct ObjectDatabase::Statements {
           objectPoses(db, "SELECT p.snapshot_id, p.x_m, p.y_m, p.z_m, p.qw, p.qx, p.qy, p.qz FROM snapshot_poses p "
                           "JOIN snapshots s ON p.snapshot_id = s.id JOIN sessions se ON s.session_id = se.id WHERE "
                           "se.ended IS NOT NULL AND se.kind IN ('object_teaching', 'image', 'manual')"),
+          imageViewPictures(db, "SELECT i.snapshot_id, i.jpeg FROM snapshot_images i JOIN snapshots s ON i.snapshot_id = s.id "
+                                "JOIN sessions se ON s.session_id = se.id WHERE se.ended IS NOT NULL AND se.kind = 'image'"),
           snapshotImage(db, "SELECT jpeg FROM snapshot_images WHERE snapshot_id = ?"),
           snapshotSession(db, "SELECT session_id, number FROM snapshots WHERE id = ?"),
           deleteSnapshot(db, "DELETE FROM snapshots WHERE id = ?"),
@@ -81,7 +83,8 @@ struct ObjectDatabase::Statements {
     Statement begin, commit, rollback, getMeta, setMeta, bumpRevision;
     Statement objects, objectByName, insertObject, renameObject, deleteObject, taught;
     Statement insertSession, endSession, sessionById, deleteOtherSessions, sessions;
-    Statement insertSnapshot, insertFeature, insertImage, insertPose, snapshotsOf, objectPoses, snapshotImage, snapshotSession;
+    Statement insertSnapshot, insertFeature, insertImage, insertPose, snapshotsOf, objectPoses, imageViewPictures, snapshotImage;
+    Statement snapshotSession;
     Statement deleteSnapshot, negateLater, shiftDown, featuresOf, updateLabel, objectFeatures;
     Statement insertTestImage, setLabels, testImages, testImageNames, testImageByName;
     Statement insertExperiment, experiments;

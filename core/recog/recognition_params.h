@@ -57,8 +57,8 @@ namespace heft {
     X(bool, one_to_one, true, noLimit(), "",                                                                           \
       "Geometric checks count each scene location and each model location once (SIFT repeats a keypoint per orientation)") \
     X(double, max_log_nfa, 0.0, noLimit(), "log10",                                                                     \
-      "Homography check: accepted when the number of false alarms (verification.h: how many detections this good " \
-      "chance alone would give) is at most 10^this (0: one, ORSA's choice)")                                  \
+      "Every geometric check (homography: verification.h; rigid 3D: rigid_chance.h; layout: layout.h) is accepted when " \
+      "its number of false alarms (how many detections this good chance alone would give) is at most 10^this (0: one, ORSA's choice)")                                  \
     X(double, scale_tolerance, 2.0, atLeast(1), "factor",                                                               \
       "Homography check: an inlier's SIFT scale ratio (scene / model) agrees with the homography's local scale within this") \
     X(double, max_anisotropy, 4.0, atLeast(1), "factor",                                                                 \
@@ -70,6 +70,15 @@ namespace heft {
     X(double, min_inside, 0.4, inRange(0, 1), "1", "Homography check: fraction of the outline's area inside the scene image") \
     X(double, max_overlap, 0.5, aboveUpTo(0, 1), "1",                                                                         \
       "Two detections whose outlines share more than this fraction of the smaller claim one region: the weaker is rejected") \
+    X(bool, layout, true, noLimit(), "",                                                                              \
+      "Image path: a region of the photo no feature detection explains (a convex quadrilateral: a frame, a panel) is " \
+      "compared with the learned images' global layouts (layout.h: a plain canvas has too few distinctive SIFT features); " \
+      "accepted by the number of false alarms that unrelated learned images give (recog.max_log_nfa)") \
+    X(double, layout_min_area, 0.02, aboveUpTo(0, 1), "1", "Layout regions: the smallest quadrilateral, as a fraction of the image's area") \
+    X(double, layout_max_corner_deg, 25.0, inRange(0, 45), "deg",                                                   \
+      "Layout regions: a corner's deviation from a right angle (a rectangle seen within about 40 deg of frontal)") \
+    X(double, layout_aspect_tolerance, 1.25, atLeast(1), "factor",                                                   \
+      "Layout regions: the region's width over height and the learned image's agree within this factor")      \
     X(int, max_instances, 8, atLeast(1), "count", "Instances of one object searched for in one image or stereo frame (each with its own outline or pose)") \
     X(double, ransac_m, 0.02, above(0), "m",                                                                          \
       "Rigid 3D check: distance of an inlier after the transform (3 sd of stereo depth at 0.7 m: 0.5 px of disparity is 4 mm)") \

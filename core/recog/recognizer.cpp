@@ -5,6 +5,7 @@
 #include "core/recog/object_frame.h"
 #include "core/recog/object_model.h"
 #include "core/recog/pose_refine.h"
+#include "core/recog/rigid_chance.h"
 #include "core/recog/rigid_ransac.h"
 #include "core/teach/descriptor.h"
 #include "core/parallel_tasks.h"
@@ -13,6 +14,7 @@
 #include <opencv2/core/hal/hal.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/flann.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <Eigen/Geometry>
@@ -81,6 +83,7 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, 
     if (set_.descriptors.rows > 0 && set_.descriptors.cols != kSiftDescriptorSize)
         throw Error("the object database's descriptors have " + std::to_string(set_.descriptors.cols) +
                     " values; Heft uses " + std::to_string(kSiftDescriptorSize));
+    if (params_.layout) learnLayouts();
     sizes_m_ = physicalSizes(set_);
     if (set_.descriptors.rows < 2) return;
     if (params_.object_frame) {
@@ -341,7 +344,87 @@ static void arbitrate(std::vector<Detection>& detections, std::vector<Detection>
     detections = std::move(kept);
 }
 
-void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Correspondence>& all, Detection& d) const {
+// Every image-learned view's layout, and what unrelated pictures give: the distances between the
+// layouts of different objects (a fixed sample of pairs beyond 1,000 views keeps this quick).
+void Recognizer::learnLayouts() {
+    std::map<int64_t, int> objectOfView;
+    for (size_t r = 0; r < set_.snapshotOf.size(); ++r) objectOfView.emplace(set_.snapshotOf[r], set_.objectOf[r]);
+    for (const auto& [view, jpeg] : set_.pictureOf) {
+        auto it = objectOfView.find(view);
+        if (it == objectOfView.end()) continue;
+        const cv::Mat picture = cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE);
+        if (picture.empty()) continue;  // heft db check names it
+        cv::Mat layout = layoutOf(picture);
+        if (layout.empty()) continue;
+        layouts_.push_back(layout);
+        layoutObject_.push_back(it->second), layoutView_.push_back(view);
+        layoutAspect_.push_back(double(picture.cols) / picture.rows);
+    }
+    set_.pictureOf.clear();  // the layouts are all that is needed of them
+    constexpr int kAllPairsUpTo = 1000;
+    constexpr size_t kSampledPairs = size_t(kAllPairsUpTo) * (kAllPairsUpTo - 1) / 2;
+    const int n = layouts_.rows;
+    auto add = [&](int i, int j) {
+        if (layoutObject_[size_t(i)] != layoutObject_[size_t(j)])
+            unrelatedDistances_.push_back(float(layoutDistance(layouts_.row(i), layouts_.row(j))));
+    };
+    if (n <= kAllPairsUpTo) {
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n; ++j) add(i, j);
+    } else {
+        std::mt19937 rng(2014u);
+        std::uniform_int_distribution<int> pick(0, n - 1);
+        for (size_t k = 0; k < kSampledPairs; ++k) add(pick(rng), pick(rng));
+    }
+    std::sort(unrelatedDistances_.begin(), unrelatedDistances_.end());
+}
+
+// A region of the photo that no feature detection explains may still be a learned picture whose
+// features are too few or too alike (layout.h): the learned image whose layout is closest (of the
+// right width over height) is its answer when unrelated pictures are rarely that close.
+void Recognizer::detectByLayout(const SceneFeatures& scene, Recognition& r) const {
+    if (scene.regions.empty() || layouts_.rows < 2 || unrelatedDistances_.empty()) return;
+    const int tests = layouts_.rows * int(scene.regions.size());
+    const double maxLogAspect = std::log(params_.layout_aspect_tolerance);
+    std::vector<Detection> found;
+    for (const LayoutRegion& region : scene.regions) {
+        if (std::any_of(r.detections.begin(), r.detections.end(), [&](const Detection& d) {
+                return d.corners.size() >= 3 && outlineOverlap(d.corners, region.outline) > params_.max_overlap;
+            }))
+            continue;
+        int best = -1;
+        double bestDistance = INFINITY;
+        for (int i = 0; i < layouts_.rows; ++i) {
+            if (std::abs(std::log(region.aspect / layoutAspect_[size_t(i)])) > maxLogAspect) continue;
+            const double d = layoutDistance(region.layout, layouts_.row(i));
+            if (d < bestDistance) bestDistance = d, best = i;
+        }
+        if (best < 0) continue;
+        const size_t closer = size_t(std::upper_bound(unrelatedDistances_.begin(), unrelatedDistances_.end(), float(bestDistance)) -
+                                     unrelatedDistances_.begin());
+        Detection d;
+        d.objectIndex = layoutObject_[size_t(best)], d.object = set_.objectNames[size_t(d.objectIndex)];
+        d.view = layoutView_[size_t(best)];
+        d.evidence = "layout";
+        d.corners = region.outline;
+        d.layoutDistance = bestDistance;
+        d.logNfa = std::log10(double(tests) * double(std::max<size_t>(closer, 1)) / double(unrelatedDistances_.size()));
+        if (d.logNfa > params_.max_log_nfa) {
+            char text[200];
+            std::snprintf(text, sizeof text, "layout: unrelated pictures come as close (distance %.3f; %zu of %zu pairs), "
+                          "log10 NFA %.1f > %.1f", bestDistance, closer, unrelatedDistances_.size(), d.logNfa, params_.max_log_nfa);
+            d.rejectedBecause = text;
+            r.rejected.push_back(std::move(d));
+            continue;
+        }
+        found.push_back(std::move(d));
+    }
+    arbitrate(found, r.rejected, params_.max_overlap);  // a frame's outer and inner outlines: one painting
+    for (auto& d : found) r.detections.push_back(std::move(d));
+}
+
+void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Correspondence>& all, const RigidChance& chance,
+                            int tests, Detection& d) const {
     std::mt19937 rng(12345u);
     int bestInliers = -1;
     // The three views with most matches are tried; the one with most inliers wins.
@@ -376,13 +459,20 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Corres
         }
         d.pose = polishedPose(P, Q, fit, params_.ransac_m / 2, params_.pose_depth_noise);
         d.position_m = centroid / std::max(1, n);
+        d.logNfa = logNfaOfFit(P, Q, fit, chance, tests);
         d.rejectedBecause.clear();
     }
-    if (bestInliers >= 0 && d.inliers < params_.min_inliers)
+    if (bestInliers >= 0 && d.inliers < params_.min_inliers) {
         d.rejectedBecause = "too few inliers of a rigid transform (" + std::to_string(d.inliers) + " < " +
                             std::to_string(params_.min_inliers) + ")";
-    else if (bestInliers < 0 && d.rejectedBecause.empty())
+    } else if (bestInliers < 0 && d.rejectedBecause.empty()) {
         d.rejectedBecause = "no rigid transform fits the matches";
+    } else if (bestInliers >= 0 && d.logNfa > params_.max_log_nfa) {
+        char text[160];
+        std::snprintf(text, sizeof text, "the inliers could be chance: %d of %d matches, log10 NFA %.1f > %.1f",
+                      d.inliers, d.viewMatches, d.logNfa, params_.max_log_nfa);
+        d.rejectedBecause = text;
+    }
 }
 
 // A rigid check the ratio test's matches cannot pass alone (two of a small face's, say) may take
@@ -393,10 +483,10 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Corres
 // the strict check decided stands wherever it made a detection.
 void Recognizer::checkRigidWithLooserMatches(const SceneFeatures& scene, const std::vector<Correspondence>& all,
                                              const std::vector<int>& nearest, const std::vector<float>& ratios,
-                                             Detection& d) const {
+                                             const RigidChance& chance, int tests, Detection& d) const {
     Detection trial = d;
     trial.rejectedBecause.clear();
-    checkRigid(scene, all, trial);
+    checkRigid(scene, all, chance, tests, trial);
     if (!trial.rejectedBecause.empty()) return;
     int sure = 0;
     for (int i : trial.inlierFeatures)
@@ -494,21 +584,26 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
     int tests = 0;
     for (int v : votes) tests += v >= params_.min_matches;
     const bool looser = stereo && params_.fit_ratio > params_.ratio;
+    // The scene's chances for the rigid check's false alarms, once per frame and only when needed.
+    std::optional<RigidChance> chance;
+    if (stereo && std::any_of(votes.begin(), votes.end(), [&](int v) { return v >= std::min(params_.min_matches, params_.min_ratio_inliers); }))
+        chance.emplace(scene.positions_m, params_.ransac_m);
     for (size_t o = 0; o < votes.size(); ++o) {
         if (votes[o] == 0) continue;
         Detection d;
         d.object = set_.objectNames[o], d.objectIndex = int(o), d.matches = votes[o];
         if (stereo) {
-            if (votes[o] >= params_.min_matches) checkRigid(scene, objectMatches(scene, nearest, r, int(o), true), d);
+            if (votes[o] >= params_.min_matches) checkRigid(scene, objectMatches(scene, nearest, r, int(o), true), *chance, tests, d);
             else d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
             if (!d.rejectedBecause.empty() && looser && votes[o] >= params_.min_ratio_inliers)
-                checkRigidWithLooserMatches(scene, objectMatches(scene, loose, r, int(o), true), nearest, r.nearestRatio, d);
+                checkRigidWithLooserMatches(scene, objectMatches(scene, loose, r, int(o), true), nearest, r.nearestRatio,
+                                            *chance, tests, d);
             if (!d.rejectedBecause.empty()) {
                 r.rejected.push_back(std::move(d));
                 continue;
             }
             r.detections.push_back(std::move(d));
-            findFurtherRigidInstances(scene, objectMatches(scene, nearest, r, int(o), true), r.detections);
+            findFurtherRigidInstances(scene, objectMatches(scene, nearest, r, int(o), true), *chance, tests, r.detections);
         } else if (votes[o] < params_.min_matches) {
             d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
             r.rejected.push_back(std::move(d));
@@ -517,6 +612,7 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
         }
     }
     if (!stereo) arbitrate(r.detections, r.rejected, params_.max_overlap);
+    if (!stereo && params_.layout) detectByLayout(scene, r);
     for (const auto& d : r.detections)
         for (int i : d.inlierFeatures) r.confirmedObject[size_t(i)] = d.objectIndex;
     auto byInliers = [](const Detection& a, const Detection& b) { return a.inliers != b.inliers ? a.inliers > b.inliers : a.matches > b.matches; };
@@ -568,7 +664,7 @@ Recognizer::PlacedObject Recognizer::placedObject(const Detection& d) const {
 // first pose neither takes as inliers nor places on the object are tried again, as the image path
 // does with the matches outside an instance's outline; each further instance passes the same check.
 void Recognizer::findFurtherRigidInstances(const SceneFeatures& scene, std::vector<Correspondence> remaining,
-                                           std::vector<Detection>& detections) const {
+                                           const RigidChance& chance, int tests, std::vector<Detection>& detections) const {
     const Detection first = detections.back();
     std::vector<PlacedObject> placed{placedObject(first)};
     std::set<int> used(first.inlierFeatures.begin(), first.inlierFeatures.end());
@@ -582,7 +678,7 @@ void Recognizer::findFurtherRigidInstances(const SceneFeatures& scene, std::vect
         if (int(remaining.size()) < params_.min_matches) return;
         Detection d;
         d.object = first.object, d.objectIndex = first.objectIndex, d.matches = int(remaining.size());
-        checkRigid(scene, remaining, d);
+        checkRigid(scene, remaining, chance, tests, d);
         if (!d.rejectedBecause.empty() || d.inliers < params_.min_instance_inliers) return;
         used.insert(d.inlierFeatures.begin(), d.inlierFeatures.end());
         placed.push_back(placedObject(d));

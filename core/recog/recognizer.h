@@ -10,6 +10,7 @@
 // so the second nearest feature overall would usually be the same point again.
 #include "core/db/object_database.h"
 #include "core/recog/index_file.h"
+#include "core/recog/layout.h"
 #include "core/recog/recognition_params.h"
 #include "core/recog/verification.h"
 
@@ -27,6 +28,8 @@ namespace cv::flann { class Index; }
 
 namespace heft {
 
+class RigidChance;
+
 // What recognition looks at: features of one test frame.
 struct SceneFeatures {
     std::vector<cv::Point2f> points;           // left image
@@ -36,6 +39,7 @@ struct SceneFeatures {
     cv::Mat descriptors;                       // CV_32F x 128
     cv::Size imageSize;
     double pixelScale = 1;  // original pixels per pixel of the working resolution SIFT ran at
+    std::vector<LayoutRegion> regions;  // a photo's candidate regions for the layout check (layout.h); may be empty
 };
 
 struct Detection {
@@ -44,10 +48,14 @@ struct Detection {
     int matches = 0;        // scene features matched to this object (all views)
     int viewMatches = 0;    // of them, to the view the check used
     int inliers = 0;        // one per scene location and model location (verification.h)
-    double logNfa = NAN;    // image: log10 of the number of false alarms of the inliers (verification.h)
+    double logNfa = NAN;    // log10 of the number of false alarms of the inliers (image: verification.h, stereo: rigid_chance.h)
     int64_t view = 0;       // the learned snapshot the geometry was fitted to (with recog.object_frame,
                             // its object's reference snapshot, whose frame the aligned ones share)
     std::string rejectedBecause;  // empty when detected
+    // What the detection rests on: "features" (matched features and their geometry) or "layout"
+    // (image path: a region's global layout, layout.h; no inliers, the outline is the region's).
+    std::string evidence = "features";
+    double layoutDistance = NAN;  // layout: the region's distance to the learned image's layout
     // Stereo: transform from the view's camera frame to the scene's; position = the centroid of
     // the inlier scene points (where a grasp would go).
     std::optional<Eigen::Isometry3d> pose;
@@ -102,17 +110,23 @@ private:
                               std::vector<Detection>& rejected) const;
     void checkImage(const SceneFeatures& scene, const std::vector<Correspondence>& matches, int tests,
                     Detection& d) const;
-    void checkRigid(const SceneFeatures& scene, const std::vector<Correspondence>& matches, Detection& d) const;
+    // chance: the scene's (rigid_chance.h); tests: the hypotheses tried, for the number of false alarms.
+    void checkRigid(const SceneFeatures& scene, const std::vector<Correspondence>& matches, const RigidChance& chance,
+                    int tests, Detection& d) const;
     void checkRigidWithLooserMatches(const SceneFeatures& scene, const std::vector<Correspondence>& matches,
-                                     const std::vector<int>& nearest, const std::vector<float>& ratios, Detection& d) const;
+                                     const std::vector<int>& nearest, const std::vector<float>& ratios,
+                                     const RigidChance& chance, int tests, Detection& d) const;
     std::vector<Correspondence> objectMatches(const SceneFeatures& scene, const std::vector<int>& nearest,
                                               const Recognition& r, int object, bool needDepth) const;
     void matchTopDown(const SceneFeatures& scene, Detection& d, std::vector<int>& recognized) const;
     struct PlacedObject;
     PlacedObject placedObject(const Detection& d) const;
     void findFurtherRigidInstances(const SceneFeatures& scene, std::vector<Correspondence> remaining,
-                                   std::vector<Detection>& detections) const;
+                                   const RigidChance& chance, int tests, std::vector<Detection>& detections) const;
     // recog.pose_veto: the ratio test's answers that an accepted detection of the same object contradicts, undone.
+    // recog.layout: the scene's regions that no detection explains, each compared with the learned images' layouts.
+    void detectByLayout(const SceneFeatures& scene, Recognition& r) const;
+    void learnLayouts();
     void vetoContradictedMatches(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
                                  std::vector<uint8_t>& vetoed) const;
 
@@ -124,6 +138,13 @@ private:
     std::map<int64_t, std::vector<int>> rowsOfView_;  // learned view (after recog.object_frame) -> its rows
     std::vector<float> sizes_m_;                      // per object row: physical size, 0 unknown
     std::string indexSource_ = "none";
+    // The image-learned views' layouts (rows), their objects, views and width over height, and the
+    // distances between the layouts of different objects (sorted): what unrelated pictures give.
+    cv::Mat layouts_;
+    std::vector<int> layoutObject_;
+    std::vector<int64_t> layoutView_;
+    std::vector<double> layoutAspect_;
+    std::vector<float> unrelatedDistances_;
 };
 
 // A recognizer for a database, rebuilt only when the database's revision changes.

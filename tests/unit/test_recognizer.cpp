@@ -379,3 +379,42 @@ TEST(Recognizer, TheSameDatabaseGivesTheSameNeighboursInAnyProcessState) {
     EXPECT_EQ(first.nearestRow, again.nearestRow);
     EXPECT_EQ(first.nearestDistance, again.nearestDistance);
 }
+
+// The stereo path's acceptance (rigid_chance.h): three mug points where the pose puts them among
+// twenty matches, the rest scattered in the clutter the mug stands in (300 features in a 30 cm
+// box, where small triangles are common), could be chance and are refused with the number of
+// false alarms; the same three as all the mug's matches can hardly be chance and are kept.
+TEST(Recognizer, ARigidFitChanceCouldGiveIsRefused) {
+    auto [set, pts, desc] = mugAndCup(30, 51);
+    Eigen::Isometry3d A = Eigen::Isometry3d::Identity();
+    A.translation() = Eigen::Vector3d(0.05, 0.02, 0.1);
+    std::mt19937 rng(52);
+    std::uniform_real_distribution<float> u(-0.15f, 0.15f);
+    auto inClutter = [&] { return Eigen::Vector3f(0.05f + u(rng), 0.02f + u(rng), 0.8f + u(rng)); };
+    SceneFeatures clutter;
+    for (int i = 0; i < 300; ++i) addSceneFeature(clutter, inClutter(), test::randomDescriptor(9000u + unsigned(i)));
+    clutter.imageSize = {640, 480};
+    SceneFeatures scene = clutter, few = clutter;
+    for (int i = 0; i < 20; ++i) {
+        const Eigen::Vector3f right = (A * pts[size_t(i)].cast<double>()).cast<float>();
+        const Eigen::Vector3f wrong = inClutter();
+        addSceneFeature(scene, i < 3 ? right : wrong, test::descriptorAt(desc[size_t(i)], 80, 500u + unsigned(i)));
+        if (i < 3) addSceneFeature(few, right, test::descriptorAt(desc[size_t(i)], 80, 500u + unsigned(i)));
+    }
+    RecognitionParams params;
+    params.fit_ratio = params.ratio;  // the strict check alone
+    Recognition r = Recognizer(set, params).recognize(scene);
+    EXPECT_TRUE(r.detections.empty());
+    ASSERT_FALSE(r.rejected.empty());
+    EXPECT_EQ(r.rejected[0].object, "mug");
+    EXPECT_GE(r.rejected[0].inliers, 3);  // a wrong one may land by chance too
+    EXPECT_GT(r.rejected[0].logNfa, 0);
+    EXPECT_NE(r.rejected[0].rejectedBecause.find("could be chance: " + std::to_string(r.rejected[0].inliers) + " of 20 matches"),
+              std::string::npos)
+        << r.rejected[0].rejectedBecause;
+
+    Recognition kept = Recognizer(set, params).recognize(few);
+    ASSERT_EQ(kept.detections.size(), 1u);
+    EXPECT_EQ(kept.detections[0].inliers, 3);
+    EXPECT_LT(kept.detections[0].logNfa, 0);
+}
