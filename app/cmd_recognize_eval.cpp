@@ -97,18 +97,19 @@ int runRecognizeEval(int argc, char** argv) {
 
     EvalTotals totals;
     nlohmann::json perImage = nlohmann::json::array();
-    double siftSum = 0, matchSum = 0, geometrySum = 0;
+    double siftSum = 0, regionsSum = 0, matchSum = 0, geometrySum = 0;
     for (size_t n = 0; n < cases.size(); ++n) {
         const TruthImage& truth = cases[n].truth;
         progress("recognize-eval: " + truth.name + " (" + std::to_string(n + 1) + "/" + std::to_string(cases.size()) + ")");
         cv::Mat image = cases[n].image.empty() ? readImage(truth.path, cv::IMREAD_COLOR) : cases[n].image;
         auto ts = Clock::now();
-        SceneFeatures scene = imageSceneOf(image, settings.sift, settings.recog);
-        const double sift_ms = msSince(ts);
+        double regions_ms = 0;
+        SceneFeatures scene = imageSceneOf(image, settings.sift, settings.recog, &regions_ms);
+        const double sift_ms = msSince(ts) - regions_ms;
         Recognition r = recognizer.recognize(scene);
         ImageScore score = scoreImage(truth, r.detections, minIoU);
         addScore(totals, truth, score);
-        siftSum += sift_ms, matchSum += r.match_ms, geometrySum += r.geometry_ms;
+        siftSum += sift_ms, regionsSum += regions_ms, matchSum += r.match_ms, geometrySum += r.geometry_ms;
 
         nlohmann::json dets = nlohmann::json::array(), missed = nlohmann::json::array(), rejected = nlohmann::json::array();
         for (size_t k = 0; k < score.detections.size(); ++k) {
@@ -136,7 +137,7 @@ int runRecognizeEval(int argc, char** argv) {
                             {"scene_features", scene.points.size()}, {"known_instances", score.known},
                             {"detections", dets}, {"missed", missed},
                             {"unknown_with_detection", score.unknownCovered.size()}, {"rejected", rejected},
-                            {"timings_ms", {{"sift", sift_ms}, {"match", r.match_ms}, {"geometry", r.geometry_ms}}}});
+                            {"timings_ms", {{"sift", sift_ms}, {"layout_regions", regions_ms}, {"match", r.match_ms}, {"geometry", r.geometry_ms}}}});
         if (!drawDir.empty()) drawScore((std::filesystem::path(drawDir) / (truth.name + ".jpg")).string(), image.clone(), truth, score);
     }
     progressDone();
@@ -150,15 +151,16 @@ int runRecognizeEval(int argc, char** argv) {
         {"missed", totals.missed}, {"unknown_with_detection", totals.unknownCovered},
         {"precision", totals.precision()}, {"recall", totals.recall()},
         {"timings_ms", {{"load", load_ms}, {"index", index_ms},
-                        {"per_image", {{"sift", siftSum / images}, {"match", matchSum / images}, {"geometry", geometrySum / images}}}}},
+                        {"per_image", {{"sift", siftSum / images}, {"layout_regions", regionsSum / images}, {"match", matchSum / images}, {"geometry", geometrySum / images}}}}},
         {"per_image", perImage}};
     writeJson(doc, jsonPath);
     std::printf("%d images, %d known instances: %d detections, %d correct, %d false, %d missed\n", totals.images,
                 totals.knownInstances, totals.detections, totals.correct, totals.falseDetections, totals.missed);
     std::printf("precision %.3f, recall %.3f; %d of %d objects not in the database got a detection\n", totals.precision(),
                 totals.recall(), totals.unknownCovered, totals.unknownInstances);
-    std::printf("load %.0f ms, index %.0f ms (%s), per image: SIFT %.0f ms, matching %.0f ms, geometry %.0f ms\n", load_ms,
-                index_ms, recognizer.indexSource().c_str(), siftSum / images, matchSum / images, geometrySum / images);
+    std::printf("load %.0f ms, index %.0f ms (%s), per image: SIFT %.0f ms, layout regions %.0f ms, matching %.0f ms, "
+                "geometry %.0f ms\n", load_ms, index_ms, recognizer.indexSource().c_str(), siftSum / images,
+                regionsSum / images, matchSum / images, geometrySum / images);
     return 0;
 }
 

@@ -11,8 +11,10 @@
 namespace heft::app {
 
 cv::Mat readImage(const std::string& path, int flags);  // throws heft::Error naming the file
-// With recog.layout, also the photo's candidate regions for the layout check (core/recog/layout.h).
-SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const RecognitionParams& recog);
+// With recog.layout, also the photo's candidate regions for the layout check (core/recog/layout.h),
+// the time finding them took in regions_ms.
+SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const RecognitionParams& recog,
+                           double* regions_ms = nullptr);
 nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene);
 nlohmann::json outlineJson(const std::vector<cv::Point2f>& outline);
 // Creates the folder --draw names (nothing when empty); throws heft::Error naming it.

@@ -93,12 +93,20 @@ std::vector<std::vector<cv::Point2f>> quadProposals(const cv::Mat& image, const 
 
 std::vector<LayoutRegion> layoutRegions(const cv::Mat& image, const QuadParams& params) {
     std::vector<LayoutRegion> out;
-    for (auto& q : quadProposals(image, params)) {
-        const float w = float(cv::norm(q[1] - q[0]) + cv::norm(q[2] - q[3])) / 2;
-        const float h = float(cv::norm(q[3] - q[0]) + cv::norm(q[2] - q[1])) / 2;
+    auto quads = quadProposals(image, params);
+    if (quads.empty()) return out;
+    // 16 x 16 cells need no more than the working size: each region is rectified from it.
+    const double s = std::min(1.0, kWorkingSide_px / std::max(image.cols, image.rows));
+    cv::Mat small;
+    cv::resize(image, small, cv::Size(), s, s, cv::INTER_AREA);
+    for (auto& q : quads) {
+        std::vector<cv::Point2f> at;
+        for (const auto& p : q) at.push_back(p * float(s));
+        const float w = float(cv::norm(at[1] - at[0]) + cv::norm(at[2] - at[3])) / 2;
+        const float h = float(cv::norm(at[3] - at[0]) + cv::norm(at[2] - at[1])) / 2;
         const std::vector<cv::Point2f> target{{0, 0}, {w, 0}, {w, h}, {0, h}};
         cv::Mat rectified;
-        cv::warpPerspective(image, rectified, cv::getPerspectiveTransform(q, target), cv::Size(int(w), int(h)));
+        cv::warpPerspective(small, rectified, cv::getPerspectiveTransform(at, target), cv::Size(int(w), int(h)));
         LayoutRegion r{std::move(q), layoutOf(rectified), double(w) / double(h)};
         if (!r.layout.empty()) out.push_back(std::move(r));
     }

@@ -419,7 +419,9 @@ void Recognizer::detectByLayout(const SceneFeatures& scene, Recognition& r) cons
         }
         found.push_back(std::move(d));
     }
-    arbitrate(found, r.rejected, params_.max_overlap);  // a frame's outer and inner outlines: one painting
+    // A frame's outer and inner outlines are one painting: at equal evidence the closer layout keeps it.
+    std::stable_sort(found.begin(), found.end(), [](const Detection& a, const Detection& b) { return a.layoutDistance < b.layoutDistance; });
+    arbitrate(found, r.rejected, params_.max_overlap);
     for (auto& d : found) r.detections.push_back(std::move(d));
 }
 

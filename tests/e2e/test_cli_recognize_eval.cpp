@@ -141,3 +141,53 @@ TEST(CliRecognizeEval, BadTruthFilesAreRefused) {
                          "--json", (dir / "x.json").string()});
     EXPECT_EQ(both.exitCode, 2);
 }
+
+// The layout check on real photographs: the plain blue canvas of photo 00016 (bbdd_00011) has
+// too few distinctive SIFT features to be found by them, and is found by its layout among twenty
+// references (enough pairs of unrelated paintings to know what chance gives); the painting beside
+// it by its features; the unknown painting of photo 00000 by neither. Without the check: missed.
+TEST(CliRecognizeEval, APlainCanvasIsFoundByItsLayout) {
+    HEFT_SKIP_WITHOUT("recognition/museum/truth.json");
+    auto dir = scratch("museum-layout");
+    auto db = (dir / "museum.heftdb").string();
+    std::vector<std::string> models = kModels;
+    for (const char* m : {"bbdd_00011", "bbdd_00280", "bbdd_00000", "bbdd_00013", "bbdd_00047", "bbdd_00053",
+                          "bbdd_00062", "bbdd_00081", "bbdd_00094", "bbdd_00127"})
+        models.push_back(m);
+    for (const auto& m : models)
+        ASSERT_EQ(runHeft({"learn-image", "--db", db, "--name", m, "--image", (shared(kMuseum) / "models" / (m + ".jpg")).string()})
+                      .exitCode, 0);
+    nlohmann::json all = readJson(shared(kMuseum) / "truth.json"), subset = {{"queries", nlohmann::json::object()}};
+    fs::create_directories(dir / "photos");
+    for (const char* q : {"00000", "00016"}) {
+        subset["queries"][q] = all["queries"][q];
+        fs::copy_file(shared(kMuseum) / "queries" / (std::string(q) + ".jpg"), dir / "photos" / (std::string(q) + ".jpg"));
+    }
+    std::ofstream(dir / "truth.json") << subset.dump();
+    auto eval = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args{"recognize-eval", "--db", db, "--images", (dir / "photos").string(), "--truth",
+                                      (dir / "truth.json").string(), "--json", (dir / "eval.json").string()};
+        args.insert(args.end(), extra.begin(), extra.end());
+        auto r = runHeft(args);
+        EXPECT_EQ(r.exitCode, 0) << r.err;
+        return readJson(dir / "eval.json");
+    };
+    auto j = eval({});
+    EXPECT_EQ(j["correct"], 2) << j.dump(1);
+    EXPECT_EQ(j["false"], 0);
+    EXPECT_EQ(j["unknown_with_detection"], 0);
+    bool byLayout = false;
+    for (const auto& im : j["per_image"])
+        for (const auto& d : im["detections"])
+            if (d["object"] == "bbdd_00011") {
+                EXPECT_EQ(d["evidence"], "layout");
+                EXPECT_EQ(d["verdict"], "correct");
+                EXPECT_LT(d["log10_nfa"].get<double>(), 0);
+                byLayout = true;
+            }
+    EXPECT_TRUE(byLayout);
+    EXPECT_TRUE(j["timings_ms"]["per_image"].contains("layout_regions"));
+    auto off = eval({"--set", "recog.layout=false"});
+    EXPECT_EQ(off["correct"], 1);
+    EXPECT_EQ(off["missed"], 1);
+}
