@@ -205,7 +205,7 @@ TEST(CliRobustness, DbCheckSeesCorruptBlobsAndReadersRefuseThem) {
     };
     auto shortDescriptor = corrupt("short.heftdb", "UPDATE features SET descriptor = x'0102' WHERE id = (SELECT min(id) FROM features);");
     auto badParams = corrupt("params.heftdb", "UPDATE sessions SET parameters = '{not json';");
-    auto badImage = corrupt("image.heftdb", "INSERT INTO snapshot_images(snapshot_id, jpeg) VALUES((SELECT min(id) FROM "
+    auto badImage = corrupt("image.heftdb", "INSERT OR REPLACE INTO snapshot_images(snapshot_id, jpeg) VALUES((SELECT min(id) FROM "
                                             "snapshots), x'00112233');");
     for (const auto& [file, expect] : std::vector<std::pair<fs::path, std::string>>{
              {shortDescriptor, "descriptor blob"}, {badParams, "not JSON"}, {badImage, "does not decode"}}) {
@@ -221,6 +221,10 @@ TEST(CliRobustness, DbCheckSeesCorruptBlobsAndReadersRefuseThem) {
     EXPECT_TRUE(refused(r, "short.heftdb"));
     r = runHeft({"db", "merge", (dir / "merged.heftdb").string(), shortDescriptor.string()});
     EXPECT_TRUE(refused(r, "short.heftdb"));
+    // A learned image that does not decode only leaves that view out of the layout check.
+    r = runHeft({"recognize", "--db", badImage.string(), "--image", shared("textures/board.jpg").string(), "--json",
+                 (dir / "r.json").string()});
+    EXPECT_EQ(r.exitCode, 0) << r.err;
 }
 
 TEST(CliRobustness, RgbdViewsWhoseBlobsDisagreeWithTheirCountAreRefused) {
