@@ -5,6 +5,7 @@ add_library(heft_ui STATIC
   image_convert.cpp
   live_engine.cpp
   main_window.cpp
+  main_window_objects.cpp
   main_window_menus.cpp
   stereo_view.cpp
   point_cloud_view.cpp

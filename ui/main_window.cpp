@@ -1,5 +1,4 @@
 #include "ui/main_window.h"
-#include "ui/object_model_scene.h"
 
 #include "ui/background.h"
 
@@ -13,10 +12,8 @@
 #include "ui/counted.h"
 #include "ui/experiment_runner.h"
 #include "ui/labelling_panel.h"
-#include "ui/image_convert.h"
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
-#include "ui/object_thumbnail.h"
 #include "ui/point_cloud_view.h"
 #include "ui/rgbd_panel.h"
 #include "ui/rig_panel.h"
@@ -58,16 +55,10 @@
 #include <QStatusBar>
 #include <QToolBar>
 
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
-#include <map>
 
 namespace heft::ui {
-
-namespace {
-constexpr int kIncompleteRole = Qt::UserRole + 1;  // on an object list item: its session was interrupted
-}
 
 MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(parent), settings_(settings) {
     setWindowTitle(tr("Heft"));
@@ -626,69 +617,6 @@ void MainWindow::emergencyStop() {
     log(tr("EMERGENCY STOP: engine and arm stopped"));
 }
 
-void MainWindow::refreshDatabase() {
-    objects_->clear();
-    QString path = database_->text();
-    hasArmDatabase_ = false;
-    teachButton_->setEnabled(false);
-    if (!QFileInfo::exists(path)) {
-        objects_->addItem(tr("(no database yet: train the arm to create it)"));
-        return;
-    }
-    try {
-        db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadOnly);
-        db::DatabaseInfo info = database.info();
-        objects_->addItem(info.armFeatures > 0 ? tr("arm database: %1 features").arg(info.armFeatures)
-                                               : tr("no arm database yet: train the arm first"));
-        hasArmDatabase_ = info.armFeatures > 0;
-        teachButton_->setEnabled(hasArmDatabase_ && !busy_);
-        auto thumbnails = database.thumbnails();
-        QStringList names;
-        for (const auto& o : info.perObject) names << QString::fromStdString(o.name);
-        labelling_->setKnownObjects(names);
-        labelling_->setTeachingDatabase(path);
-        // Objects learned from RGB-D views (paper 2) have no teaching session: their views instead.
-        std::map<std::string, std::pair<int, cv::Mat>> rgbd;  // views, the first view's masked image
-        if (info.rgbdViews > 0)
-            for (auto& v : database.rgbdViews(true)) {
-                auto& [views, image] = rgbd[v.object];
-                if (views++ == 0) image = v.image;
-            }
-        for (const auto& o : info.perObject) {
-            auto* item = new QListWidgetItem(objects_);
-            item->setData(Qt::UserRole, QString::fromStdString(o.name));
-            if (o.sessions == 0 && rgbd.count(o.name)) {
-                const auto& [views, image] = rgbd.at(o.name);
-                item->setText(tr("%1: %2 (RGB-D)").arg(QString::fromStdString(o.name), counted(views, tr("view"), tr("views"))));
-                if (!image.empty())
-                    item->setIcon(QIcon(QPixmap::fromImage(toQImage(image)).scaled(objects_->iconSize(), Qt::KeepAspectRatio,
-                                                                                    Qt::SmoothTransformation)));
-                continue;
-            }
-            item->setText(tr("%1: %2, %3").arg(QString::fromStdString(o.name), counted(o.snapshots, tr("snapshot"), tr("snapshots")),
-                                               counted(o.objectFeatures, tr("object feature"), tr("object features"))));
-            if (o.sessions > 0 && !database.taught(o.name)) {
-                // A session stopped early: stored, but not an object recognition uses.
-                item->setText(item->text() + tr(" (incomplete: Resume or Delete)"));
-                item->setForeground(QColor(150, 150, 150));
-                item->setToolTip(tr("Its teaching session was stopped before the motion ended: Resume teaches more "
-                                    "snapshots into it, Delete removes it"));
-                item->setData(kIncompleteRole, true);
-            }
-            if (auto it = thumbnails.find(o.name); it != thumbnails.end()) {
-                // A half-size decode (a quarter of a full image's cost), cut to the object, filling the icon.
-                constexpr int kScale = 2;
-                cv::Mat small = database.snapshotImage(it->second.snapshotId, cv::IMREAD_REDUCED_COLOR_2);
-                if (!small.empty())
-                    item->setIcon(QIcon(QPixmap::fromImage(objectThumbnail(toQImage(small), it->second.objectBox_px, kScale)
-                                                               .scaled(objects_->iconSize(), Qt::KeepAspectRatio, Qt::SmoothTransformation))));
-            }
-        }
-    } catch (const std::exception& e) {
-        objects_->addItem(QString::fromStdString(e.what()));
-    }
-}
-
 void MainWindow::refineObjects() {
     if (engine_->running()) return;
     QString path = database_->text();
@@ -722,52 +650,6 @@ void MainWindow::refineObjects() {
         setBusy(false);
         refreshDatabase();
         emit sessionEnded(*ok);
-    });
-}
-
-void MainWindow::updateObjectActions() {
-    auto* item = objects_->currentItem();
-    const bool object = item && !item->data(Qt::UserRole).toString().isEmpty();
-    const bool incomplete = object && item->data(kIncompleteRole).toBool();
-    // A taught object can be taught again in another grasp: the faces the fingers hid are seen
-    // whole, and the recognizer registers the new session's model to the object's.
-    resumeButton_->setText(object && !incomplete ? tr("Add a grasp") : tr("Resume"));
-    resumeButton_->setToolTip(object && !incomplete
-                                  ? tr("Teach the selected object again, gripped another way (simulated rig: the next "
-                                       "quarter turn, then tipped on its side, or as sim.grasp_yaw_deg and sim.grasp_pitch_deg hold it when set); "
-                                       "its stored sessions are kept "
-                                       "and the new one joins its all-aspect model")
-                                  : tr("Teach more snapshots into the selected incomplete object (its stored snapshots are kept)"));
-    resumeButton_->setEnabled(object && hasArmDatabase_ && !busy_);
-}
-
-bool MainWindow::editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit) {
-    auto* item = objects_->currentItem();
-    QString name = item ? item->data(Qt::UserRole).toString() : QString();
-    if (name.isEmpty() || engine_->running()) return false;
-    try {
-        db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadWrite);
-        log(edit(database, name.toStdString()));
-    } catch (const std::exception& e) {
-        lastMessage_ = QString::fromStdString(e.what());
-        log(lastMessage_), showStatus(lastMessage_);
-        return false;
-    }
-    refreshDatabase();
-    return true;
-}
-
-bool MainWindow::renameSelected(const QString& to) {
-    return editSelected([&](db::ObjectDatabase& database, const std::string& from) {
-        database.renameObject(from, to.trimmed().toStdString());
-        return tr("renamed '%1' to '%2'").arg(QString::fromStdString(from), to.trimmed());
-    });
-}
-
-bool MainWindow::deleteSelected() {
-    return editSelected([](db::ObjectDatabase& database, const std::string& name) {
-        database.deleteObject(name);
-        return tr("deleted '%1'").arg(QString::fromStdString(name));
     });
 }
 
@@ -808,37 +690,6 @@ void MainWindow::showComparison() {
     compare_->suggestInputs(database_->text(), labelling_->testSetPath());
     compareDock_->show(), compareDock_->raise();
     resizeDocks({compareDock_}, {width() / 2}, Qt::Horizontal);
-}
-
-bool MainWindow::showSelectedModel() {
-    auto* item = objects_->currentItem();
-    QString name = item ? item->data(Qt::UserRole).toString() : QString();
-    if (name.isEmpty()) return false;
-    try {
-        QString summary;
-        cloud_->setScene(objectModelScene(database_->text(), name, summary));
-        cloud_->resetView();
-        log(summary), showStatus(summary);
-        return true;
-    } catch (const std::exception& e) {
-        lastMessage_ = QString::fromStdString(e.what());
-        log(lastMessage_), showStatus(lastMessage_);
-        return false;
-    }
-}
-
-bool MainWindow::reviewSelected() {
-    auto* item = objects_->currentItem();
-    QString name = item ? item->data(Qt::UserRole).toString() : QString();
-    if (name.isEmpty()) return false;
-    if (!review_->load(database_->text(), name)) {
-        lastMessage_ = review_->message();
-        log(lastMessage_), showStatus(lastMessage_);
-        return false;
-    }
-    reviewDock_->show(), reviewDock_->raise();
-    log(review_->message());
-    return true;
 }
 
 void MainWindow::onFrameAvailable() {

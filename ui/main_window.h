@@ -126,6 +126,7 @@ protected:
     void showEvent(QShowEvent* e) override;
 
 private:
+    static constexpr int kIncompleteRole = Qt::UserRole + 1;  // on an object list item: its session was interrupted
     void onFrameAvailable();
     void log(const QString& line);
     void showStatus(const QString& text);

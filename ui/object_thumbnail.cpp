@@ -4,7 +4,7 @@
 
 namespace heft::ui {
 
-QImage objectThumbnail(const QImage& image, const cv::Rect2f& objectBox_px, int scale) {
+QImage objectThumbnail(const QImage& image, const cv::Rect2f& objectBox_px, double scale) {
     if (image.isNull() || objectBox_px.area() <= 0 || scale <= 0) return image;
     constexpr double kMargin = 0.15;  // of the box's larger side, so the object's edge shows
     const double side = std::max(objectBox_px.width, objectBox_px.height) / scale;

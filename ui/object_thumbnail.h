@@ -11,6 +11,6 @@ namespace heft::ui {
 
 // The crop of `image` (decoded at 1/scale of the snapshot's size) around objectBox_px (full-size
 // pixels); the whole image when the box is empty.
-QImage objectThumbnail(const QImage& image, const cv::Rect2f& objectBox_px, int scale);
+QImage objectThumbnail(const QImage& image, const cv::Rect2f& objectBox_px, double scale);
 
 }  // namespace heft::ui

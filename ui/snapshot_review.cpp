@@ -258,7 +258,8 @@ SnapshotCanvas::SnapshotCanvas(QWidget* parent) : QWidget(parent) {
 }
 
 void SnapshotCanvas::show(const QImage& image, QSize imageSize, std::vector<Mark> marks, bool dropped) {
-    image_ = image, imageSize_ = image.isNull() ? imageSize : image.size();
+    // Marks are in the snapshot's pixels; a kept image may be smaller (learn-image keeps 512 px).
+    image_ = image, imageSize_ = imageSize.isEmpty() ? image.size() : imageSize;
     marks_ = std::move(marks), dropped_ = dropped;
     update();
 }
@@ -287,7 +288,7 @@ void SnapshotCanvas::paintEvent(QPaintEvent*) {
     }
     p.translate(fromImage({0, 0}));
     p.scale(scale(), scale());
-    if (!image_.isNull()) p.drawImage(QPointF(0, 0), image_);
+    if (!image_.isNull()) p.drawImage(QRectF(QPointF(0, 0), QSizeF(imageSize_)), image_);
     else p.fillRect(QRectF(QPointF(0, 0), QSizeF(imageSize_)), QColor(60, 60, 60));
     p.setRenderHint(QPainter::Antialiasing);
     for (const auto& m : marks_) {

@@ -524,7 +524,8 @@ std::vector<std::pair<int64_t, cv::Size>> ObjectDatabase::snapshotsWithImages() 
 
 std::map<std::string, ObjectDatabase::Thumbnail> ObjectDatabase::thumbnails() const {
     std::map<std::string, Thumbnail> out;
-    Statement q(db_, "SELECT o.name, s.id, min(f.left_x), min(f.left_y), max(f.left_x), max(f.left_y), count(f.id) AS n "
+    Statement q(db_, "SELECT o.name, s.id, min(f.left_x), min(f.left_y), max(f.left_x), max(f.left_y), count(f.id) AS n, "
+                     "s.image_width, s.image_height "
                      "FROM snapshots s JOIN snapshot_images i ON i.snapshot_id = s.id "
                      "JOIN sessions se ON s.session_id = se.id JOIN objects o ON se.object_id = o.id "
                      "LEFT JOIN features f ON f.snapshot_id = s.id AND f.label = ? "
@@ -532,7 +533,7 @@ std::map<std::string, ObjectDatabase::Thumbnail> ObjectDatabase::thumbnails() co
     q.bind(1, int(FeatureLabel::Object));
     while (q.step()) {
         if (out.count(q.text(0))) continue;  // the first row per object wins
-        Thumbnail t{q.integer(1), {}};
+        Thumbnail t{q.integer(1), {}, cv::Size(int(q.integer(7)), int(q.integer(8)))};
         if (q.integer(6) > 0) {
             float x0 = float(q.real(2)), y0 = float(q.real(3));
             t.objectBox_px = cv::Rect2f(x0, y0, float(q.real(4)) - x0, float(q.real(5)) - y0);

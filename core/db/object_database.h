@@ -135,7 +135,8 @@ public:
     // features cover in it (empty when none).
     struct Thumbnail {
         int64_t snapshotId = 0;
-        cv::Rect2f objectBox_px;
+        cv::Rect2f objectBox_px;  // in the snapshot's pixels
+        cv::Size imageSize;       // the snapshot's (its kept image may be smaller: learn-image keeps 512 px)
     };
     std::map<std::string, Thumbnail> thumbnails() const;
     // Every snapshot that kept an image, with the size it was taken at (no features are read).
