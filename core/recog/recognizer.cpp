@@ -352,7 +352,8 @@ void Recognizer::learnLayouts() {
     for (const auto& [view, jpeg] : set_.pictureOf) {
         auto it = objectOfView.find(view);
         if (it == objectOfView.end()) continue;
-        const cv::Mat picture = cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE);
+        // A quarter-size decode (JPEG's own DCT scaling, a fraction of the cost): 16 x 16 cells need no more.
+        const cv::Mat picture = cv::imdecode(jpeg, cv::IMREAD_REDUCED_GRAYSCALE_4);
         if (picture.empty()) continue;  // heft db check names it
         cv::Mat layout = layoutOf(picture);
         if (layout.empty()) continue;
