@@ -1,9 +1,11 @@
 // Recognition of one real photograph against databases of image-learned objects, beside SIFT
 // extraction of the same photo (the floor: no recogniser can be faster than its features):
 //   heft_bench --benchmark_filter=RecognizePhoto   10, 100 and 1,000 objects of 1,000 features
+//   heft_bench --benchmark_filter=LayoutRegions    the layout check's regions of the same photo
 // The counter sift_ratio is the time per photo over SIFT's on it. The database's descriptors are
 // real SIFT descriptors (of the museum's models, or graf1 without them), each object's drawn from
 // them with noise, so that the KD-trees see the distribution they meet in use.
+#include "core/recog/layout.h"
 #include "core/recog/recognizer.h"
 #include "core/recog/stereo_scene.h"
 #include "core/sift_features.h"
@@ -27,6 +29,7 @@ constexpr int kFeaturesPerObject = 1000;
 fs::path sharedData(const std::string& rel) { return fs::path(HEFT_SHARED_DATA) / rel; }
 
 struct PhotoCase {
+    cv::Mat image;
     SceneFeatures scene;
     double sift_ms = 0;
     cv::Mat pool;  // real descriptors the objects are drawn from
@@ -42,6 +45,7 @@ const PhotoCase* photoCase() {
     cv::Mat image = cv::imread(photo.string()), other = cv::imread(source.string());
     if (image.empty() || other.empty()) return nullptr;
     c = std::make_unique<PhotoCase>();
+    c->image = image;
     SiftExtractor sift{SiftParams{}};
     auto t0 = std::chrono::steady_clock::now();
     ImageFeatures f = sift.extract(image);
@@ -98,3 +102,26 @@ static void BM_RecognizePhoto(benchmark::State& state) {
     state.counters["sift_ratio"] = total_ms / double(std::max<int64_t>(1, state.iterations())) / c->sift_ms;
 }
 BENCHMARK(BM_RecognizePhoto)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The layout check's share of a photo (recog.layout): its quadrilateral regions found, rectified
+// and reduced to layouts, over SIFT's time on the same photo.
+static void BM_LayoutRegions(benchmark::State& state) {
+    const PhotoCase* c = photoCase();
+    if (!c) {
+        state.SkipWithError("no photographs in ../shared/data/recognition");
+        return;
+    }
+    double total_ms = 0;
+    size_t regions = 0;
+    for (auto _ : state) {
+        auto t0 = std::chrono::steady_clock::now();
+        auto found = layoutRegions(c->image, QuadParams{});
+        total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        regions = found.size();
+        benchmark::DoNotOptimize(found);
+    }
+    state.counters["regions"] = double(regions);
+    state.counters["sift_ms"] = c->sift_ms;
+    state.counters["sift_ratio"] = total_ms / double(std::max<int64_t>(1, state.iterations())) / c->sift_ms;
+}
+BENCHMARK(BM_LayoutRegions)->Unit(benchmark::kMillisecond);
