@@ -150,7 +150,7 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
     nlohmann::json images = nlohmann::json::array();
     for (const auto& f : files) {
         cv::Mat shown = readImage(f.string(), cv::IMREAD_COLOR);
-        SceneFeatures scene = imageSceneOf(shown, settings.sift, settings.recog);
+        SceneFeatures scene = imageSceneOf(shown, settings.sift, recognizer.layoutQuads());
         Recognition r = recognizer.recognize(scene);
         nlohmann::json j = recognitionJson(r, scene);
         j["image"] = f.string();
@@ -180,7 +180,6 @@ int runRecognize(int argc, char** argv) {
     cv::Mat shown;
     if (args.has("image")) {
         shown = readImage(args.require("image"), cv::IMREAD_COLOR);
-        scene = imageSceneOf(shown, settings.sift, settings.recog);
     } else {
         cv::Mat left = readImage(args.require("left"), cv::IMREAD_COLOR), right = readImage(args.require("right"), cv::IMREAD_COLOR);
         StereoCalibration calib = StereoCalibration::load(args.require("calib"), left.size());
@@ -190,9 +189,11 @@ int runRecognize(int argc, char** argv) {
         scene = stereoScene(set, calib.fx(), l.size());
         shown = l;
     }
-    scene.imageSize = shown.size();
     const IndexFile indexFile = indexFileBeside(args.require("db"), database.revision());
     Recognizer recognizer(database.objectFeatures(), settings.recog, &indexFile);
+    // An image's regions for the layout check only where the database can use them.
+    if (args.has("image")) scene = imageSceneOf(shown, settings.sift, recognizer.layoutQuads());
+    scene.imageSize = shown.size();
     Recognition r = recognizer.recognize(scene);
     nlohmann::json doc = recognitionJson(r, scene);
     doc["database"] = args.require("db");

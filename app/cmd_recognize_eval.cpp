@@ -104,7 +104,7 @@ int runRecognizeEval(int argc, char** argv) {
         cv::Mat image = cases[n].image.empty() ? readImage(truth.path, cv::IMREAD_COLOR) : cases[n].image;
         auto ts = Clock::now();
         double regions_ms = 0;
-        SceneFeatures scene = imageSceneOf(image, settings.sift, settings.recog, &regions_ms);
+        SceneFeatures scene = imageSceneOf(image, settings.sift, recognizer.layoutQuads(), &regions_ms);
         const double sift_ms = msSince(ts) - regions_ms;
         Recognition r = recognizer.recognize(scene);
         ImageScore score = scoreImage(truth, r.detections, minIoU);

@@ -18,10 +18,11 @@ cv::Mat readImage(const std::string& path, int flags) {
     return m;
 }
 
-SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const RecognitionParams& recog, double* regions_ms) {
+SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const std::optional<QuadParams>& regions,
+                           double* regions_ms) {
     SceneFeatures scene = imageScene(SiftExtractor(sift).extract(image), image.size());
     const auto t0 = std::chrono::steady_clock::now();
-    if (recog.layout) scene.regions = layoutRegions(image, {recog.layout_min_area, recog.layout_max_corner_deg});
+    if (regions) scene.regions = layoutRegions(image, *regions);
     if (regions_ms) *regions_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return scene;
 }

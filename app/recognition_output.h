@@ -6,14 +6,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 
 namespace heft::app {
 
 cv::Mat readImage(const std::string& path, int flags);  // throws heft::Error naming the file
-// With recog.layout, also the photo's candidate regions for the layout check (core/recog/layout.h),
-// the time finding them took in regions_ms.
-SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const RecognitionParams& recog,
+// With region parameters (Recognizer::layoutQuads), also the photo's candidate regions for the
+// layout check (core/recog/layout.h), the time finding them took in regions_ms.
+SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const std::optional<QuadParams>& regions,
                            double* regions_ms = nullptr);
 nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene);
 nlohmann::json outlineJson(const std::vector<cv::Point2f>& outline);

@@ -37,6 +37,7 @@ add_library(heft_core STATIC
   recog/pose_refine.cpp
   recog/rigid_ransac.cpp
   recog/verification.cpp
+  recog/pair_distances.cpp
   recog/rigid_chance.cpp
   recog/layout.cpp
   recog/recognizer.cpp

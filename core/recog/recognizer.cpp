@@ -4,6 +4,7 @@
 #include "core/recog/feature_size.h"
 #include "core/recog/object_frame.h"
 #include "core/recog/object_model.h"
+#include "core/recog/pair_distances.h"
 #include "core/recog/pose_refine.h"
 #include "core/recog/rigid_chance.h"
 #include "core/recog/rigid_ransac.h"
@@ -362,29 +363,26 @@ void Recognizer::learnLayouts() {
         layoutAspect_.push_back(double(picture.cols) / picture.rows);
     }
     set_.pictureOf.clear();  // the layouts are all that is needed of them
-    constexpr int kAllPairsUpTo = 1000;
-    constexpr size_t kSampledPairs = size_t(kAllPairsUpTo) * (kAllPairsUpTo - 1) / 2;
-    const int n = layouts_.rows;
-    auto add = [&](int i, int j) {
-        if (layoutObject_[size_t(i)] != layoutObject_[size_t(j)])
-            unrelatedDistances_.push_back(float(layoutDistance(layouts_.row(i), layouts_.row(j))));
-    };
-    if (n <= kAllPairsUpTo) {
-        for (int i = 0; i < n; ++i)
-            for (int j = i + 1; j < n; ++j) add(i, j);
-    } else {
-        std::mt19937 rng(2014u);
-        std::uniform_int_distribution<int> pick(0, n - 1);
-        for (size_t k = 0; k < kSampledPairs; ++k) add(pick(rng), pick(rng));
-    }
-    std::sort(unrelatedDistances_.begin(), unrelatedDistances_.end());
+    constexpr size_t kAllPairsUpTo = 1000;
+    unrelatedDistances_ = sortedPairDistances(
+        size_t(layouts_.rows),
+        [&](size_t i, size_t j) -> std::optional<float> {
+            if (layoutObject_[i] == layoutObject_[j]) return std::nullopt;  // two views of one object are related
+            return float(layoutDistance(layouts_.row(int(i)), layouts_.row(int(j))));
+        },
+        kAllPairsUpTo, 2014u);
+}
+
+std::optional<QuadParams> Recognizer::layoutQuads() const {
+    if (!params_.layout || unrelatedDistances_.empty()) return std::nullopt;
+    return QuadParams{params_.layout_min_area, params_.layout_max_corner_deg};
 }
 
 // A region of the photo that no feature detection explains may still be a learned picture whose
 // features are too few or too alike (layout.h): the learned image whose layout is closest (of the
 // right width over height) is its answer when unrelated pictures are rarely that close.
 void Recognizer::detectByLayout(const SceneFeatures& scene, Recognition& r) const {
-    if (scene.regions.empty() || layouts_.rows < 2 || unrelatedDistances_.empty()) return;
+    if (scene.regions.empty() || unrelatedDistances_.empty()) return;
     const int tests = layouts_.rows * int(scene.regions.size());
     const double maxLogAspect = std::log(params_.layout_aspect_tolerance);
     std::vector<Detection> found;

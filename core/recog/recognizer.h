@@ -99,6 +99,9 @@ public:
     // How the index came to be: "built", "loaded" (from the index file), "linear" (small database:
     // an exact search, nothing to keep) or "none" (fewer than two features).
     const std::string& indexSource() const { return indexSource_; }
+    // The region finder's parameters when the layout check can accept anything here (recog.layout
+    // and pairs of learned images to know chance by); none: a photo's regions would not be used.
+    std::optional<QuadParams> layoutQuads() const;
 
 private:
     // nearest: each scene feature's match by Lowe's ratio (recog.ratio), -1 none; loose: the same

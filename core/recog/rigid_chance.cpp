@@ -1,8 +1,9 @@
 #include "core/recog/rigid_chance.h"
 
+#include "core/recog/pair_distances.h"
+
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 namespace heft {
 
@@ -11,33 +12,15 @@ namespace {
 // distribution, not each pair, is what the chances need (20,000 pairs estimate a 1% chance to 7%),
 // and sorting them must stay well under a stereo frame's recognition time.
 constexpr size_t kAllPairsUpTo = 200;
-constexpr size_t kSampledPairs = kAllPairsUpTo * (kAllPairsUpTo - 1) / 2;
 constexpr size_t kTrianglePoints = 60;
-
-double log10Binomial(int n, int k) {
-    return (std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0)) / std::log(10.0);
-}
 }  // namespace
 
 RigidChance::RigidChance(const std::vector<Eigen::Vector3f>& scene, double radius_m) : radius_m_(radius_m) {
     for (const auto& p : scene)
         if (p.allFinite()) points_.push_back(p);
-    const size_t n = points_.size();
-    if (n < 2) return;
-    if (n <= kAllPairsUpTo) {
-        pairDistances_m_.reserve(n * (n - 1) / 2);
-        for (size_t i = 0; i < n; ++i)
-            for (size_t j = i + 1; j < n; ++j) pairDistances_m_.push_back((points_[i] - points_[j]).norm());
-    } else {
-        std::mt19937 rng(2011u);  // fixed: the same scene gives the same chances
-        std::uniform_int_distribution<size_t> pick(0, n - 1);
-        pairDistances_m_.reserve(kSampledPairs);
-        while (pairDistances_m_.size() < kSampledPairs) {
-            size_t i = pick(rng), j = pick(rng);
-            if (i != j) pairDistances_m_.push_back((points_[i] - points_[j]).norm());
-        }
-    }
-    std::sort(pairDistances_m_.begin(), pairDistances_m_.end());
+    pairDistances_m_ = sortedPairDistances(
+        points_.size(), [&](size_t i, size_t j) { return std::optional<float>((points_[i] - points_[j]).norm()); },
+        kAllPairsUpTo, 2011u);  // fixed: the same scene gives the same chances
 }
 
 double RigidChance::landing(const Eigen::Vector3f& place) const {

@@ -1,5 +1,7 @@
 #include "core/recog/verification.h"
 
+#include "core/recog/pair_distances.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -31,10 +33,6 @@ std::vector<cv::Point2f> hull(const std::vector<cv::Point2f>& points) {
     std::vector<cv::Point2f> h;
     if (points.size() >= 3) cv::convexHull(points, h);
     return h;
-}
-
-double log10Binomial(int n, int k) {
-    return (std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0)) / std::log(10.0);
 }
 
 std::string fixed(double v, int digits) {
