@@ -10,6 +10,8 @@
 #include <cstdio>
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace heft::app {
 
@@ -99,33 +101,35 @@ int importDb(int argc, char** argv) {
     return 0;
 }
 
+// Sources are checked first (`db check`'s invariants) and read each as one consistent state; the
+// target gets what they hold and it does not, in one transaction (ObjectDatabase::merge): merging
+// the same source again changes nothing, and a session still being written is left for later.
 int merge(int argc, char** argv) {
     Args args = argsFor("db", argc, argv, 2, SIZE_MAX);
     if (args.positional().size() < 2) throw Error("heft db merge DB SOURCE...: name the target and at least one source");
     std::string path = args.positional()[0];
-    db::DatabaseContents all;
-    int64_t offset = 0;  // session ids renumbered so that those of different sources never collide
+    std::vector<db::MergeSource> sources;
     for (size_t k = 1; k < args.positional().size(); ++k) {
         const std::string& src = args.positional()[k];
         std::error_code ec;
         if (std::filesystem::exists(path) && std::filesystem::equivalent(src, path, ec))
             throw Error(src + " is the target database itself");
         ObjectDatabase source(src, ObjectDatabase::Access::ReadOnly);
-        db::DatabaseContents c = source.contents();
-        int64_t most = 0;
-        for (auto& s : c.sessions) most = std::max(most, s.id), s.id += offset;
-        if (all.armSession == 0 && c.armSession != 0) all.armSession = c.armSession + offset;  // the first source's
-        offset += most;
-        for (auto& o : c.objects) all.objects.push_back(std::move(o));
-        for (auto& s : c.sessions) all.sessions.push_back(std::move(s));
-        for (auto& t : c.testImages) all.testImages.push_back(std::move(t));
-        for (auto& e : c.experiments) all.experiments.push_back(std::move(e));
-        for (auto& v : c.rgbdViews) all.rgbdViews.push_back(std::move(v));
+        if (std::vector<std::string> problems = source.check(); !problems.empty()) {
+            std::string list;
+            for (size_t i = 0; i < problems.size() && i < 5; ++i) list += "\n  " + problems[i];
+            throw Error(src + ": " + std::to_string(problems.size()) + " broken rows (`heft db check " + src +
+                        "` lists them); nothing was merged into " + path + ":" + list);
+        }
+        sources.push_back({src, source.contents()});
     }
     ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
-    database.import(all);
-    std::printf("merged %zu sources into %s: %zu objects now\n", args.positional().size() - 1, path.c_str(),
-                database.objects().size());
+    db::MergeReport r = database.merge(sources);
+    for (const auto& note : r.notes) std::printf("%s\n", note.c_str());
+    std::printf("merged %zu sources into %s: %lld sessions (%lld snapshots), %lld test images, "
+                "%lld experiment results, %lld RGB-D views copied; %lld already there; %zu objects now\n",
+                sources.size(), path.c_str(), (long long)r.sessions, (long long)r.snapshots, (long long)r.testImages,
+                (long long)r.experiments, (long long)r.rgbdViews, (long long)r.alreadyHere, database.objects().size());
     return 0;
 }
 

@@ -128,13 +128,23 @@ void printRecognition(const std::string& prefix, const Recognition& r, const Sce
     if (r.detections.empty()) std::printf("%sno object detected among %zu scene features\n", prefix.c_str(), scene.points.size());
 }
 
-// Every image file of a folder, by name.
-std::vector<std::filesystem::path> imagesIn(const std::string& dir) {
+// An entry of a folder that is not recognised, and why (said on stderr and in the JSON).
+struct SkippedEntry {
+    std::string file, reason;
+};
+
+// Every image file of a folder, by name; every other entry in `skipped`.
+std::vector<std::filesystem::path> imagesIn(const std::string& dir, std::vector<SkippedEntry>& skipped) {
     std::error_code ec;
     if (!std::filesystem::is_directory(dir, ec)) throw Error(dir + ": not a folder of images");
     std::vector<std::filesystem::path> out;
-    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-        if (e.is_regular_file() && cv::haveImageReader(e.path().string())) out.push_back(e.path());
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+        std::error_code typeError;
+        if (!e.is_regular_file(typeError)) skipped.push_back({e.path().string(), "not a regular file"});
+        else if (!cv::haveImageReader(e.path().string())) skipped.push_back({e.path().string(), "not an image OpenCV reads"});
+        else out.push_back(e.path());
+    }
+    if (ec) throw Error(dir + ": cannot list the folder (" + ec.message() + ")");
     std::sort(out.begin(), out.end());
     if (out.empty()) throw Error(dir + ": no image that OpenCV reads");
     return out;
@@ -142,14 +152,21 @@ std::vector<std::filesystem::path> imagesIn(const std::string& dir) {
 
 // recognize --images DIR: the database indexed once, every image of the folder recognised.
 int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDatabase& database) {
-    auto files = imagesIn(args.require("images"));
+    std::vector<SkippedEntry> skipped;
+    auto files = imagesIn(args.require("images"), skipped);
     std::string drawDir = args.get("draw", "");
     makeDrawFolder(drawDir);
     const IndexFile indexFile = indexFileBeside(args.require("db"), database.revision());
     Recognizer recognizer(database.objectFeatures(), settings.recog, &indexFile);
     nlohmann::json images = nlohmann::json::array();
     for (const auto& f : files) {
-        cv::Mat shown = readImage(f.string(), cv::IMREAD_COLOR);
+        cv::Mat shown;
+        try {
+            shown = readImage(f.string(), cv::IMREAD_COLOR);
+        } catch (const Error& e) {  // one bad photo among many: said, and the others recognised
+            skipped.push_back({f.string(), e.what()});
+            continue;
+        }
         SceneFeatures scene = imageSceneOf(shown, settings.sift, recognizer.layoutQuads());
         Recognition r = recognizer.recognize(scene);
         nlohmann::json j = recognitionJson(r, scene);
@@ -158,9 +175,16 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
         if (!drawDir.empty()) draw((std::filesystem::path(drawDir) / (f.stem().string() + ".jpg")).string(), shown.clone(), scene, r);
         printRecognition(f.filename().string() + ": ", r, scene, false);
     }
+    std::sort(skipped.begin(), skipped.end(), [](const auto& a, const auto& b) { return a.file < b.file; });
+    nlohmann::json skippedJson = nlohmann::json::array();
+    for (const auto& e : skipped) {
+        std::fprintf(stderr, "heft recognize: skipped %s: %s\n", e.file.c_str(), e.reason.c_str());
+        skippedJson.push_back({{"file", e.file}, {"reason", e.reason}});
+    }
+    if (images.empty()) throw Error(args.require("images") + ": none of its images could be read (each is named above)");
     writeJson({{"database", args.require("db")}, {"objects_in_database", recognizer.objectNames().size()},
                {"index_source", recognizer.indexSource()},
-               {"database_features", recognizer.featureCount()}, {"images", images}},
+               {"database_features", recognizer.featureCount()}, {"images", images}, {"skipped", skippedJson}},
               args.require("json"));
     return 0;
 }

@@ -3,12 +3,14 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/io/json_strict.h"
 #include "core/io/json_text.h"
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 namespace heft::app {
@@ -40,14 +42,17 @@ std::string readParamsFile(const std::string& path) {
     std::ostringstream text;
     text << in.rdbuf();
     // `heft params --json` writes a list of {name, value, ...}; a session stores {name: value}.
-    nlohmann::json doc = nlohmann::json::parse(text.str(), nullptr, false);
-    if (doc.is_discarded()) throw Error(path + ": not JSON (expected `heft params --json` output or {\"name\": \"value\"})");
+    std::optional<nlohmann::json> parsed = parseJsonStrict(text.str(), path);
+    if (!parsed) throw Error(path + ": not JSON (expected `heft params --json` output or {\"name\": \"value\"})");
+    const nlohmann::json& doc = *parsed;
     if (doc.is_array()) {
         nlohmann::json values = nlohmann::json::object();
         for (const auto& p : doc) {
             if (!p.is_object() || !p.contains("name") || !p["name"].is_string() || !p.contains("value"))
                 throw Error(path + ": each entry of the list needs a name and a value");
-            values[p["name"].get<std::string>()] = p["value"];
+            const std::string name = p["name"].get<std::string>();
+            if (values.contains(name)) throw Error(path + ": the parameter '" + name + "' is listed twice");
+            values[name] = p["value"];
         }
         return values.dump();
     }

@@ -7,6 +7,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include <csignal>
 #include <cstring>
 #include <iostream>
 
@@ -43,6 +44,10 @@ void markdown(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // A file-size limit (ulimit -f) would kill Heft mid-write with SIGXFSZ, with no message and a
+    // temporary left behind; ignored, the write fails with EFBIG, which every writer reports
+    // ("writing failed (File too large); nothing was changed") and cleans up after.
+    std::signal(SIGXFSZ, SIG_IGN);
     if (argc < 2) return heft::app::runGui(argc, argv);
     std::string cmd = argv[1];
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {

@@ -6,6 +6,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +16,14 @@ namespace heft::app {
 cv::Mat readImage(const std::string& path, int flags) {
     cv::Mat m = readImageFile(path, flags);
     if (m.empty()) throw Error(path + ": cannot read the image (missing, or not an image format OpenCV reads)");
+    // The recognizer works on copies of at most 1600 and 512 px on the longer side: a strip
+    // thinner than this would shrink to nothing there.
+    constexpr int kMinSide_px = 16, kMaxAspect = 32;
+    const int shortSide = std::min(m.cols, m.rows), longSide = std::max(m.cols, m.rows);
+    if (shortSide < kMinSide_px || longSide > kMaxAspect * shortSide)
+        throw Error(path + ": the image is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
+                    " px; Heft reads images at least " + std::to_string(kMinSide_px) + " px on each side and at most " +
+                    std::to_string(kMaxAspect) + " times as long as wide");
     return m;
 }
 

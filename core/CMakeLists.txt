@@ -58,11 +58,13 @@ add_library(heft_core STATIC
   io/atomic_file.cpp
   io/yaml_file.cpp
   io/image_file.cpp
+  io/json_strict.cpp
+  io/jpeg_check.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d
                       opencv_flann opencv_imgcodecs Eigen3::Eigen Threads::Threads
-                      SQLite::SQLite3 nlohmann_json::nlohmann_json)
+                      SQLite::SQLite3 nlohmann_json::nlohmann_json JPEG::JPEG)
 
 # heft_rgbd: table-top extraction with PCL, apart so that only what needs PCL compiles against it.
 add_library(heft_rgbd STATIC rgbd/table_top.cpp rgbd/rgbd_pipeline.cpp)

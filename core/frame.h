@@ -18,6 +18,11 @@ struct ArmState {
     bool moving = false;
 };
 
+// No arm's gripper is this far from its base: the longest industrial arms reach about 4 m, a
+// large gantry some tens of metres. A state farther away is a unit error (millimetres sent as
+// metres) or garbage, and every driver refuses it like one that is not finite.
+constexpr double kArmMaxReach_m = 100;
+
 // A camera's pose in the world from its extrinsics (X_camera = R_cw X_world + t_cw).
 inline Eigen::Isometry3d worldFromCamera(const Eigen::Matrix3d& R_cw, const Eigen::Vector3d& t_cw) {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();

@@ -1,12 +1,15 @@
 #include "core/params.h"
 
 #include "core/error.h"
+#include "core/io/json_strict.h"
 
 #include <nlohmann/json.hpp>
 
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace heft {
 
@@ -40,6 +43,14 @@ bool ParamLimits::allows(const std::string& v) const {
     return false;
 }
 
+namespace {
+// A bound as a person writes it: 100000, not the shortest round-trip text 1e+05.
+std::string boundText(double v) {
+    if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(int64_t(v));
+    return paramToString(v);
+}
+}  // namespace
+
 std::string ParamLimits::describe() const {
     if (!choices.empty()) {
         std::string s = "one of ";
@@ -48,9 +59,9 @@ std::string ParamLimits::describe() const {
     }
     if (!bounded()) return "";
     std::string s = zeroAllowed ? "0 or " : "";
-    if (max == kInf) return s + (minExclusive ? "above " : "at least ") + paramToString(min);
-    if (min == -kInf) return s + (maxExclusive ? "below " : "at most ") + paramToString(max);
-    return s + "in " + (minExclusive ? "(" : "[") + paramToString(min) + ", " + paramToString(max) +
+    if (max == kInf) return s + (minExclusive ? "above " : "at least ") + boundText(min);
+    if (min == -kInf) return s + (maxExclusive ? "below " : "at most ") + boundText(max);
+    return s + "in " + (minExclusive ? "(" : "[") + boundText(min) + ", " + boundText(max) +
            (maxExclusive ? ")" : "]");
 }
 
@@ -60,6 +71,7 @@ ParamLimits above(double min) { return {min, kInf, true, false, false, {}}; }
 ParamLimits inRange(double min, double max) { return {min, max, false, false, false, {}}; }
 ParamLimits aboveUpTo(double min, double max) { return {min, max, true, false, false, {}}; }
 ParamLimits zeroOrAtLeast(double min) { return {min, kInf, false, false, true, {}}; }
+ParamLimits zeroOrInRange(double min, double max) { return {min, max, false, false, true, {}}; }
 ParamLimits oneOf(const char* choices) { return {-kInf, kInf, false, false, false, splitBars(choices)}; }
 
 void checkParam(const std::string& name, double value, const ParamLimits& limits) {
@@ -87,11 +99,13 @@ const char* paramTypeName(bool) { return "bool"; }
 const char* paramTypeName(const std::string&) { return "text"; }
 
 void paramParse(std::string_view text, const std::string& name, double& out) {
-    std::string s(text);
-    char* end = nullptr;
-    double v = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0' || !std::isfinite(v))
-        throw Error("parameter " + name + ": '" + s + "' is not a finite number");
+    // Decimal only (from_chars, not strtod): "0x10" is not 16, "inf" and "nan" are not numbers,
+    // and the locale cannot change what a stored session's text means.
+    std::string_view digits = text.size() > 1 && text[0] == '+' ? text.substr(1) : text;
+    double v = 0;
+    auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v, std::chars_format::general);
+    if (digits.empty() || ec != std::errc() || ptr != digits.data() + digits.size() || !std::isfinite(v))
+        throw Error("parameter " + name + ": '" + std::string(text) + "' is not a finite decimal number");
     out = v;
 }
 
@@ -151,8 +165,15 @@ std::pair<std::string, std::string> splitAssignment(std::string_view assignment)
 void ParamSet::setBatch(const std::vector<std::pair<std::string, std::string>>& values, const std::string& what) {
     std::vector<std::pair<size_t, std::string>> before;  // what each touched entry held
     try {
+        std::vector<std::pair<size_t, std::string>> namedAs;  // which name set each entry
         for (const auto& [name, value] : values) {
             size_t i = indexOf(name);
+            // An old name and its new one in one set: which one was meant is not for Heft to guess.
+            for (const auto& [j, asked] : namedAs)
+                if (j == i && asked != name)
+                    throw Error("both '" + asked + "' and '" + name + "' are given, and they are the same parameter " +
+                                infos_[i].name + " (one was renamed): keep one");
+            namedAs.emplace_back(i, name);
             before.emplace_back(i, entries_[i].get());
             entries_[i].set(value);
         }
@@ -197,8 +218,9 @@ std::string ParamSet::valuesJson() const {
 }
 
 void ParamSet::setFromJson(std::string_view text, const std::string& what) {
-    nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) throw Error(what + ": the parameters are not a JSON object of name: value");
+    std::optional<nlohmann::json> parsed = parseJsonStrict(text, what);
+    if (!parsed || !parsed->is_object()) throw Error(what + ": the parameters are not a JSON object of name: value");
+    const nlohmann::json& j = *parsed;
     std::vector<std::pair<std::string, std::string>> values;
     for (const auto& [name, value] : j.items())
         values.emplace_back(name, value.is_string() ? value.get<std::string>() : value.dump());

@@ -43,6 +43,7 @@ ParamLimits above(double min);
 ParamLimits inRange(double min, double max);
 ParamLimits aboveUpTo(double min, double max);
 ParamLimits zeroOrAtLeast(double min);
+ParamLimits zeroOrInRange(double min, double max);
 ParamLimits oneOf(const char* choicesSeparatedByBars);
 
 // Throws heft::Error "NAME must be LIMITS, got VALUE" when the value lies outside its limits.

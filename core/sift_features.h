@@ -11,16 +11,16 @@
 namespace heft {
 
 #define HEFT_SIFT_PARAMS(X)                                                                         \
-    X(int, max_features, 0, atLeast(0), "count", "Keep the strongest N SIFT features per image (0: keep all)") \
-    X(int, octave_layers, 3, atLeast(1), "count", "SIFT scale layers per octave (Lowe: 3)")                    \
-    X(double, contrast_threshold, 0.04, atLeast(0), "1", "SIFT contrast threshold (Lowe: 0.04 for 3 layers)")  \
-    X(double, edge_threshold, 10.0, above(0), "1", "SIFT edge (principal curvature ratio) threshold (Lowe: 10)") \
-    X(double, sigma, 1.6, above(0), "px", "SIFT base blur of the first octave (Lowe: 1.6)")                  \
+    X(int, max_features, 0, inRange(0, 1000000), "count", "Keep the strongest N SIFT features per image (0: keep all) [bound: a million features is more than any image at the working size gives]") \
+    X(int, octave_layers, 3, inRange(1, 12), "count", "SIFT scale layers per octave (Lowe: 3) [bound: each layer is two more images per octave, 12 about 2.5 GB at the doubled 1600 px base]")                    \
+    X(double, contrast_threshold, 0.04, inRange(0, 1), "1", "SIFT contrast threshold (Lowe: 0.04 for 3 layers) [bound: difference-of-Gaussian values lie below 1]")  \
+    X(double, edge_threshold, 10.0, aboveUpTo(0, 1000), "1", "SIFT edge (principal curvature ratio) threshold (Lowe: 10) [bound: beyond 1000 every edge is kept anyway]") \
+    X(double, sigma, 1.6, inRange(0.5, 8), "px", "SIFT base blur of the first octave (Lowe: 1.6) [bound: below 0.5 the camera's own blur is not undone and OpenCV's kernels vanish; above 8 each kernel outgrows the small octaves]")                  \
     X(bool, parallel_pair, true, noLimit(), "", "Extract the left and right images on two threads")             \
-    X(int, max_image_side, 1600, zeroOrAtLeast(64), "px",                                                              \
+    X(int, max_image_side, 1600, zeroOrInRange(64, 16384), "px",                                                              \
       "Working resolution: an image whose longer side exceeds this is downscaled (area averaging) before SIFT and " \
       "its keypoints mapped back to the original pixels. A 12-50 Mpx photo gives tens of thousands of features, "  \
-      "mostly fine texture that a photo from another distance does not repeat, for ten times the time (0: never)")
+      "mostly fine texture that a photo from another distance does not repeat, for ten times the time (0: never) [bound: the largest image Heft reads]")
 
 struct SiftParams {
     HEFT_SIFT_PARAMS(HEFT_PARAM_FIELD)

@@ -19,26 +19,26 @@ namespace heft {
     X(std::string, mode, "paper", oneOf("paper|improved"), "", "paper: Algorithm 1 as published; improved: adds the checks below")     \
     X(double, orientation_threshold_deg, 13.0, inRange(0, 180), "deg",                                                         \
       "Max left/right SIFT orientation difference (paper: mean 3.7 + 3 x sd 3.1)")                            \
-    X(double, descriptor_threshold, 300.0, atLeast(0), "SIFT units",                                                      \
-      "Max left/right descriptor distance (paper: 90% of corresponding pairs lie below)")                     \
-    X(double, row_tolerance_px, 1.0, atLeast(0), "px", "Half-height of the epipolar band around the left feature's row")  \
-    X(double, min_disparity_px, 0.0, atLeast(0), "px", "Disparity must exceed this (positive disparity)")                 \
-    X(double, max_disparity_px, 256.0, above(0), "px", "Largest disparity searched")                                    \
+    X(double, descriptor_threshold, 300.0, inRange(0, 1024), "SIFT units",                                                      \
+      "Max left/right descriptor distance (paper: 90% of corresponding pairs lie below) [bound: SIFT descriptors of norm 512 lie at most 725 apart]")                     \
+    X(double, row_tolerance_px, 1.0, inRange(0, 100), "px", "Half-height of the epipolar band around the left feature's row [bound: a wider band is no epipolar constraint]")  \
+    X(double, min_disparity_px, 0.0, inRange(0, 16384), "px", "Disparity must exceed this (positive disparity) [bound: the widest image]")                 \
+    X(double, max_disparity_px, 256.0, aboveUpTo(0, 16384), "px", "Largest disparity searched [bound: the widest image]")                                    \
     X(double, improved_orientation_threshold_deg, 20.0, inRange(0, 180), "deg",                                                \
       "improved: orientation gate (looser: the geometric checks below guard correctness)")                    \
-    X(double, improved_descriptor_threshold, 400.0, atLeast(0), "SIFT units", "improved: descriptor gate")               \
-    X(double, improved_row_tolerance_px, 1.5, atLeast(0), "px", "improved: half-height of the epipolar band")            \
+    X(double, improved_descriptor_threshold, 400.0, inRange(0, 1024), "SIFT units", "improved: descriptor gate [bound: as stereo.descriptor_threshold]")               \
+    X(double, improved_row_tolerance_px, 1.5, inRange(0, 100), "px", "improved: half-height of the epipolar band [bound: as stereo.row_tolerance_px]")            \
     X(double, uniqueness_ratio, 0.95, aboveUpTo(0, 1), "1", "improved: nearest / second-nearest descriptor distance below this") \
     X(bool, left_right_check, true, noLimit(), "", "improved: the right feature's nearest left feature must be this one") \
     X(bool, subpixel, true, noLimit(), "", "improved: refine the disparity by patch correlation along the row")         \
     X(int, patch_half_size_px, 3, inRange(1, 32), "px", "improved: half size of the correlation patch (7x7 for 3)")             \
     X(double, min_patch_correlation, 0.7, inRange(-1, 1), "1", "improved: least peak NCC of the patches (rejects depth edges)") \
-    X(double, disparity_agreement_px, 1.5, atLeast(0), "px",                                                              \
-      "improved: block matching at the keypoint over the whole disparity range must agree (0: off)")          \
+    X(double, disparity_agreement_px, 1.5, inRange(0, 1000), "px",                                                              \
+      "improved: block matching at the keypoint over the whole disparity range must agree (0: off) [bound: beyond the disparities searched]")          \
     X(int, edge_probe_outliers, 0, inRange(0, 4), "count", "improved: how many of the four probes may disagree")                \
-    X(double, edge_probe_px, 3.0, atLeast(0), "px", "improved: also block-match this far left/right/up/down of the keypoint (0: off)") \
-    X(double, min_depth_m, 0.0, atLeast(0), "m", "improved: nearest depth of interest, limits disparity (0: none)")      \
-    X(double, max_depth_m, 0.0, atLeast(0), "m", "improved: farthest depth of interest, limits disparity (0: none)")
+    X(double, edge_probe_px, 3.0, inRange(0, 64), "px", "improved: also block-match this far left/right/up/down of the keypoint (0: off) [bound: a probe farther than this is another surface]") \
+    X(double, min_depth_m, 0.0, inRange(0, 1000), "m", "improved: nearest depth of interest, limits disparity (0: none) [bound: a kilometre, beyond any table top]")      \
+    X(double, max_depth_m, 0.0, inRange(0, 1000), "m", "improved: farthest depth of interest, limits disparity (0: none) [bound: a kilometre, beyond any table top]")
 
 struct StereoParams {
     HEFT_STEREO_PARAMS(HEFT_PARAM_FIELD)

@@ -3,6 +3,9 @@
 #include "core/db/statement.h"
 
 #include <opencv2/imgcodecs.hpp>
+#include <sqlite3.h>
+
+#include <cmath>
 
 namespace heft::db {
 
@@ -15,10 +18,77 @@ cv::Mat decode(const Statement& q, int col, int flags) {
     return cv::imdecode(cv::Mat(1, int(bytes), CV_8U, const_cast<void*>(b)), flags);
 }
 
+// Numbers as the readers take them: sqlite3_column_double reads text or a blob as 0, and SQLite
+// stores 1e999 as infinity, which export writes as null and import refuses. Every INTEGER column
+// of these tables must hold a whole number and every REAL column a finite one (or NULL where the
+// column allows it); each broken cell is named by table, row id and column, the first few per
+// column (a file broken throughout would otherwise print one line per row).
+void numericCells(sqlite3* db, std::vector<std::string>& problems) {
+    constexpr int64_t kShownPerColumn = 10;
+    for (const char* table : {"sessions", "snapshots", "features", "snapshot_poses", "rgbd_views", "test_images"}) {
+        struct Column {
+            std::string name;
+            bool integer;
+            int64_t broken = 0;
+        };
+        std::vector<Column> columns;
+        {
+            Statement info(db, std::string("PRAGMA table_info(") + table + ")");
+            while (info.step()) {
+                const std::string type = info.text(2);
+                if (info.integer(5) == 0 && (type == "INTEGER" || type == "REAL"))  // the primary key is the row id
+                    columns.push_back({info.text(1), type == "INTEGER"});
+            }
+        }
+        if (columns.empty()) continue;
+        std::string select = "SELECT rowid", where;
+        for (const auto& c : columns) {
+            const std::string q = "\"" + c.name + "\"";
+            select += ", " + q;
+            where += std::string(where.empty() ? "" : " OR ") +
+                     (c.integer ? "typeof(" + q + ") NOT IN ('integer', 'null')"
+                                : "typeof(" + q + ") NOT IN ('integer', 'real', 'null') OR (typeof(" + q +
+                                      ") = 'real' AND abs(" + q + ") = 9e999)");
+        }
+        Statement q(db, select + " FROM " + table + " WHERE " + where + " ORDER BY rowid");
+        while (q.step()) {
+            for (size_t k = 0; k < columns.size(); ++k) {
+                const int col = int(k) + 1;
+                Column& c = columns[k];
+                std::string what;
+                switch (q.type(col)) {
+                case SQLITE_TEXT: what = "text '" + q.text(col).substr(0, 40) + "'"; break;
+                case SQLITE_BLOB: {
+                    size_t bytes = 0;
+                    q.blob(col, &bytes);
+                    what = "a blob of " + std::to_string(bytes) + " bytes";
+                    break;
+                }
+                case SQLITE_FLOAT:
+                    if (std::isinf(q.real(col))) what = q.real(col) > 0 ? "infinity" : "minus infinity";
+                    else if (c.integer) what = "the fraction " + std::to_string(q.real(col));
+                    break;
+                default: break;
+                }
+                if (what.empty()) continue;
+                if (++c.broken <= kShownPerColumn)
+                    problems.push_back(std::string(table) + " row " + std::to_string(q.integer(0)) + ", column " +
+                                       c.name + ": " + what + " where " + (c.integer ? "a whole" : "a finite") +
+                                       " number belongs");
+            }
+        }
+        for (const auto& c : columns)
+            if (c.broken > kShownPerColumn)
+                problems.push_back(std::string(table) + ", column " + c.name + ": " +
+                                   std::to_string(c.broken - kShownPerColumn) + " more rows like these");
+    }
+}
+
 }  // namespace
 
 std::vector<std::string> rowProblems(sqlite3* db) {
     std::vector<std::string> problems;
+    numericCells(db, problems);
     auto rows = [&](const char* sql, const std::string& what) {
         Statement q(db, sql);
         while (q.step()) problems.push_back(what + " " + q.text(0));
@@ -33,13 +103,19 @@ std::vector<std::string> rowProblems(sqlite3* db) {
     // Snapshots and their features
     rows("SELECT session_id FROM snapshots GROUP BY session_id HAVING max(number) + 1 <> count(*) OR min(number) <> 0",
          "snapshot numbers are not 0..n-1 in session");
-    rows("SELECT id FROM snapshots WHERE abs(time_s) > 1e300 OR frame < 0 OR image_width < 0 OR image_height < 0",
-         "snapshot with an infinite time, a negative frame or a negative image size:");
+    rows("SELECT id FROM snapshots WHERE frame < 0 OR image_width < 0 OR image_height < 0",
+         "snapshot with a negative frame or a negative image size:");  // an infinite time: numericCells
     rows("SELECT snapshot_id FROM features GROUP BY snapshot_id HAVING max(ordinal) + 1 <> count(*) OR min(ordinal) <> 0",
          "feature ordinals are not 0..n-1 in snapshot");
     rows("SELECT DISTINCT descriptor_len FROM features WHERE descriptor_len <> 128", "descriptor length is not 128:");
-    rows("SELECT id FROM features WHERE length(descriptor) NOT IN (descriptor_len, 4 * descriptor_len)",
-         "feature whose descriptor blob does not hold its descriptor_len values:");
+    {
+        Statement q(db, "SELECT id, length(descriptor), descriptor_len FROM features WHERE length(descriptor) NOT IN "
+                        "(descriptor_len, 4 * descriptor_len)");
+        while (q.step())
+            problems.push_back("feature " + q.text(0) + ": its descriptor blob is " + q.text(1) + " bytes; its " +
+                               q.text(2) + " values take " + q.text(2) + " bytes (uint8) or " +
+                               std::to_string(4 * q.integer(2)) + " (float32)");
+    }
     rows("SELECT id FROM features WHERE label NOT IN (0, 1, 2)", "feature with an unknown label:");
     rows("SELECT f.id FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON s.session_id = "
          "se.id WHERE se.kind IN ('arm_training', 'object_teaching') AND (f.z IS NULL OR f.z <= 0)",

@@ -4,6 +4,7 @@
 #include "core/db/schema.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
+#include "core/io/json_strict.h"
 #include "core/teach/descriptor.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 
 namespace heft::db {
 
@@ -37,7 +39,7 @@ std::string base64(const std::vector<uint8_t>& in) {
     return out;
 }
 
-std::vector<uint8_t> unbase64(const std::string& in) {
+std::vector<uint8_t> unbase64(const std::string& in, const std::string& what) {
     std::vector<uint8_t> out;
     uint32_t v = 0;
     int bits = 0;
@@ -45,7 +47,7 @@ std::vector<uint8_t> unbase64(const std::string& in) {
         const char* p = c ? std::strchr(kB64, c) : nullptr;
         if (!p) {
             if (c == '=') break;
-            throw Error("invalid base64 image data");
+            throw Error("\"" + what + "\" is not base64");
         }
         v = v << 6 | uint32_t(p - kB64);
         bits += 6;
@@ -61,18 +63,47 @@ std::string pngBase64(const cv::Mat& m) {
     return base64(buf);
 }
 
-cv::Mat fromPngBase64(const std::string& s, int flags) {
-    if (s.empty()) return {};
-    std::vector<uint8_t> buf = unbase64(s);
-    cv::Mat m = cv::imdecode(buf, flags);
-    if (m.empty()) throw Error("an image does not decode as PNG");
+// jt[key] as an image (base64 PNG); empty when the key is absent or empty, unless `required`.
+cv::Mat fromPngBase64(const json& jt, const char* key, int flags, bool required) {
+    const auto it = jt.find(key);
+    if (it == jt.end() || it->is_null()) {
+        if (required) throw Error(std::string("\"") + key + "\" is missing: it holds the image (base64 PNG)");
+        return {};
+    }
+    if (!it->is_string()) throw Error(std::string("\"") + key + "\" must be a base64 PNG in a string");
+    const std::string& s = it->get_ref<const std::string&>();
+    if (s.empty()) {
+        if (required) throw Error(std::string("\"") + key + "\" is empty: it must hold the image (base64 PNG)");
+        return {};
+    }
+    std::vector<uint8_t> buf = unbase64(s, key);
+    cv::Mat m;
+    try {
+        if (!buf.empty()) m = cv::imdecode(buf, flags);
+    } catch (const cv::Exception&) {
+        m.release();  // said below, in Heft's words
+    }
+    if (m.empty())
+        throw Error(std::string("\"") + key + "\" (" + std::to_string(buf.size()) +
+                    " bytes) does not decode as a PNG image");
     return m;
 }
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// A number an export holds: finite (JSON has no infinity, but 1e999 parses as one), or null
+// where the value may be unknown.
+double finite(const json& v, const std::string& what, bool nullable) {
+    if (nullable && v.is_null()) return double(NAN);
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+        throw Error("\"" + what + "\" must be a finite number" + (nullable ? " or null" : "") + ", not " +
+                    jsonText(v).substr(0, 40));
+    return v.get<double>();
+}
+
 double numOr(const json& j, const char* key) {
     auto it = j.find(key);
-    return it == j.end() || it->is_null() ? double(NAN) : it->get<double>();
+    return it == j.end() ? double(NAN) : finite(*it, key, true);
 }
 
 json featureJson(const SnapshotFeature& f, const float* d) {
@@ -116,7 +147,7 @@ SnapshotFeature featureFromJson(const json& j, float* d) {
     const json& r = listOf(j, "right", 2);
     if (!r[0].is_null()) p.xRight = r[0].get<float>(), p.right.pt = {p.xRight, r[1].get<float>()};
     const json& x = listOf(j, "position_m", 3);
-    auto c = [&](int k) { return x[size_t(k)].is_null() ? double(NAN) : x[size_t(k)].get<double>(); };
+    auto c = [&](int k) { return finite(x[size_t(k)], "position_m", true); };
     p.position_m = Eigen::Vector3d(c(0), c(1), c(2));
     f.inWorkspace = j.value("in_workspace", true), f.armMatch = j.value("arm_match", false);
     f.armShape = j.value("arm_shape", false), f.onArmTrajectory = j.value("on_arm_trajectory", false);
@@ -130,7 +161,10 @@ SnapshotFeature featureFromJson(const json& j, float* d) {
     if (!desc.is_array() || desc.size() != size_t(kSiftDescriptorSize))
         throw Error("a descriptor has " + std::to_string(desc.size()) + " values; Heft uses " +
                     std::to_string(kSiftDescriptorSize) + "-value SIFT descriptors");
-    for (int k = 0; k < kSiftDescriptorSize; ++k) d[k] = desc[size_t(k)].get<float>();
+    for (int k = 0; k < kSiftDescriptorSize; ++k) {
+        d[k] = desc[size_t(k)].get<float>();
+        if (!std::isfinite(d[k])) throw Error("descriptor value " + std::to_string(k) + " is not a finite number");
+    }
     return f;
 }
 
@@ -214,9 +248,22 @@ Eigen::Isometry3d gripperPoseFromJson(const json& j) {
 DatabaseContents readJson(const std::string& path) {
     std::ifstream in(path);
     if (!in) throw Error(path + ": cannot read");
-    json j = json::parse(in, nullptr, false);
-    if (j.is_discarded() || !j.is_object() || !j.contains("heft_database"))
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // Strict: a key given twice is refused (nlohmann would keep the last one without a word).
+    std::optional<json> parsed = parseJsonStrict(text, path);
+    if (!parsed) {
+        std::string why;  // where and why, e.g. a number too large for a double (1e999)
+        try {
+            const json again = json::parse(text);  // throws where parseJsonStrict gave up, saying why
+            (void)again;
+        } catch (const json::exception& e) {
+            why = e.what();
+        }
+        throw Error(path + " is not a Heft database export: it is not JSON" + (why.empty() ? "" : " (" + why + ")"));
+    }
+    if (!parsed->is_object() || !parsed->contains("heft_database"))
         throw Error(path + " is not a Heft database export (JSON with \"heft_database\")");
+    json& j = *parsed;
     if (!j["heft_database"].is_number_integer())
         throw Error(path + ": \"heft_database\" must be the export format's number");
     if (j["heft_database"].get<int>() > kJsonFormat)
@@ -253,7 +300,8 @@ DatabaseContents readJson(const std::string& path) {
                 snap.descriptors.create(int(fs.size()), kSiftDescriptorSize, CV_32F);
                 for (size_t i = 0; i < fs.size(); ++i)
                     snap.features.push_back(featureFromJson(fs[i], snap.descriptors.ptr<float>(int(i))));
-                if (jn.contains("image_jpeg_base64")) snap.imageJpeg = unbase64(jn.at("image_jpeg_base64").get<std::string>());
+                if (jn.contains("image_jpeg_base64"))
+                    snap.imageJpeg = unbase64(jn.at("image_jpeg_base64").get<std::string>(), "image_jpeg_base64");
                 if (jn.contains("gripper_pose")) snap.cameraFromGripper = gripperPoseFromJson(jn.at("gripper_pose"));
                 s.snapshots.push_back(std::move(snap));
             }
@@ -264,9 +312,9 @@ DatabaseContents readJson(const std::string& path) {
             t.name = jt.at("name").get<std::string>(), t.source = jt.value("source", "");
             where = "test image '" + t.name + "': ";
             t.calibration = jt.value("calibration", "");
-            t.left = fromPngBase64(jt.at("left_png").get<std::string>(), cv::IMREAD_COLOR);
-            t.right = fromPngBase64(jt.value("right_png", ""), cv::IMREAD_COLOR);
-            t.labels = fromPngBase64(jt.value("labels_png", ""), cv::IMREAD_GRAYSCALE);
+            t.left = fromPngBase64(jt, "left_png", cv::IMREAD_COLOR, true);
+            t.right = fromPngBase64(jt, "right_png", cv::IMREAD_COLOR, false);
+            t.labels = fromPngBase64(jt, "labels_png", cv::IMREAD_GRAYSCALE, false);
             for (auto it = jt.at("classes").begin(); it != jt.at("classes").end(); ++it) {
                 int value = -1;
                 const std::string& k = it.key();
@@ -284,7 +332,8 @@ DatabaseContents readJson(const std::string& path) {
             v.source = jv.value("source", ""), v.orientation = jv.value("orientation", "radial");
             where = "RGB-D view of '" + v.object + "': ";
             const json& p = listOf(jv, "position_m", 3);
-            v.x_m = p[0].get<double>(), v.y_m = p[1].get<double>(), v.z_m = p[2].get<double>();
+            v.x_m = finite(p[0], "position_m", false), v.y_m = finite(p[1], "position_m", false);
+            v.z_m = finite(p[2], "position_m", false);
             auto mat = [](const json& rows, int cols, const std::string& what) {
                 if (!rows.is_array() || rows.empty()) throw Error("the " + what + " descriptors must be a non-empty list");
                 cv::Mat m(int(rows.size()), cols, CV_32F);
@@ -299,7 +348,7 @@ DatabaseContents readJson(const std::string& path) {
             v.color = mat(jv.at("cycolor"), 32, "CyColor");
             if (v.color.rows != v.gray.rows) throw Error("it has " + std::to_string(v.gray.rows) + " Gray-SIFT but " +
                                                          std::to_string(v.color.rows) + " CyColor descriptors");
-            v.image = fromPngBase64(jv.value("image_jpeg_png", ""), cv::IMREAD_COLOR);
+            v.image = fromPngBase64(jv, "image_jpeg_png", cv::IMREAD_COLOR, false);
             c.rgbdViews.push_back(std::move(v));
         }
         where.clear();

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/teach/descriptor.h"
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sqlite3.h>
 
@@ -16,6 +17,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -82,11 +84,60 @@ void decodeDescriptor(const void* blob, size_t bytes, int n, float* out) {
     }
 }
 
-std::vector<uint8_t> png(const cv::Mat& image) {
+std::vector<uint8_t> png(const cv::Mat& image, const std::string& what) {
     std::vector<uint8_t> out;
-    if (!cv::imencode(".png", image, out)) throw Error("cannot encode an image as PNG");
+    bool ok = false;
+    if (!image.empty()) {
+        try {
+            ok = cv::imencode(".png", image, out);
+        } catch (const cv::Exception&) {
+            ok = false;  // an image PNG cannot hold (depth, channels): said below, in Heft's words
+        }
+    }
+    if (!ok && image.empty()) throw Error(what + " has no pixels");
+    if (!ok)
+        throw Error(what + " cannot be encoded as PNG (" + std::to_string(image.cols) + "x" +
+                    std::to_string(image.rows) + ", " + std::to_string(image.channels()) + " channels)");
     return out;
 }
+
+// A descriptor as stored: descriptor_len values in as many bytes (uint8) or four times as many
+// (float32).
+bool descriptorBlobFits(int n, size_t bytes) {
+    return n == kSiftDescriptorSize && (bytes == size_t(n) || bytes == size_t(n) * 4);
+}
+
+// One that does not, named with what it holds and what Heft reads.
+[[noreturn]] void throwDescriptorBlob(const std::string& where, int n, size_t bytes) {
+    if (n != kSiftDescriptorSize)
+        throw Error(where + " has a descriptor of " + std::to_string(n) + " values; Heft uses " +
+                    std::to_string(kSiftDescriptorSize) + "-value SIFT descriptors (run heft db check)");
+    if (bytes != size_t(n) && bytes != size_t(n) * 4)
+        throw Error(where + " has a descriptor blob of " + std::to_string(bytes) + " bytes; Heft stores a " +
+                    std::to_string(n) + "-value descriptor in " + std::to_string(n) + " bytes (uint8) or " +
+                    std::to_string(4 * n) + " bytes (float32) (run heft db check)");
+    throw Error(where + ": its descriptor does not fit");  // not reached: descriptorBlobFits was false
+}
+
+// Several reads as one snapshot of the file: in WAL mode a read transaction sees every commit made
+// before it began and none after, so a session another process is writing, or a replacement that
+// deletes sessions, is seen whole or not at all. Nothing when a transaction is open already.
+class ReadSnapshot {
+public:
+    explicit ReadSnapshot(sqlite3* db) : db_(db), own_(sqlite3_get_autocommit(db) != 0) {
+        if (own_ && sqlite3_exec(db_, "BEGIN", nullptr, nullptr, nullptr) != SQLITE_OK)
+            throwSqlite(db_, "starting a read");
+    }
+    ~ReadSnapshot() {
+        if (own_) sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);  // a read: nothing to commit
+    }
+    ReadSnapshot(const ReadSnapshot&) = delete;
+    ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+
+private:
+    sqlite3* db_;
+    bool own_;
+};
 
 cv::Mat unpng(const void* data, size_t bytes, int flags) {
     if (!data || bytes == 0) return {};
@@ -391,7 +442,8 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
     }
     s.reset();
     auto f = st_->featuresOf.use();
-    const int cLabel = f.column("label"), cTrajectory = f.column("trajectory"), cLx = f.column("left_x");
+    const int cOrdinal = f.column("ordinal"), cLabel = f.column("label"), cTrajectory = f.column("trajectory");
+    const int cLx = f.column("left_x");
     const int cLy = f.column("left_y"), cRx = f.column("right_x"), cRy = f.column("right_y"), cSize = f.column("size");
     const int cAngle = f.column("angle"), cOctave = f.column("octave"), cResponse = f.column("response");
     const int cX = f.column("x"), cY = f.column("y"), cZ = f.column("z"), cFlags = f.column("flags");
@@ -419,11 +471,10 @@ std::vector<Snapshot> ObjectDatabase::snapshotsOf(int64_t sessionId) const {
             size_t bytes = 0;
             const void* blob = f.blob(cDescriptor, &bytes);
             int n = int(f.integer(cLength));
-            if (n != kSiftDescriptorSize || (bytes != size_t(n) && bytes != size_t(n) * 4)) {
-                throw Error(path_ + ": snapshot " + std::to_string(snap.id) + " has a descriptor of " +
-                            std::to_string(n) + " values; Heft uses " + std::to_string(kSiftDescriptorSize) +
-                            "-value SIFT descriptors");
-            }
+            if (!descriptorBlobFits(n, bytes))
+                throwDescriptorBlob(path_ + ": snapshot " + std::to_string(snap.id) + ", feature " +
+                                        std::to_string(f.integer(cOrdinal)),
+                                    n, bytes);
             std::vector<float> row(static_cast<size_t>(n));
             decodeDescriptor(blob, bytes, n, row.data());
             rows.push_back(std::move(row));
@@ -601,11 +652,8 @@ ObjectFeatureSet ObjectDatabase::objectFeatures() const {
         size_t bytes = 0;
         const void* blob = s.blob(cDescriptor, &bytes);
         int n = int(s.integer(cLength));
-        if (n != kSiftDescriptorSize || (bytes != size_t(n) && bytes != size_t(n) * 4)) {
-            throw Error(path_ + ": a feature has a descriptor of " + std::to_string(n) + " values in " +
-                        std::to_string(bytes) + " bytes; Heft uses " + std::to_string(kSiftDescriptorSize) +
-                        " (run heft db check)");
-        }
+        if (!descriptorBlobFits(n, bytes))
+            throwDescriptorBlob(path_ + ": snapshot " + std::to_string(s.integer(cSnapshot)) + ", a feature", n, bytes);
         size_t at = values.size();
         values.resize(at + size_t(n));
         decodeDescriptor(blob, bytes, n, values.data() + at);
@@ -649,7 +697,9 @@ int64_t ObjectDatabase::addTestImage(const TestImage& image) {
 }
 
 int64_t ObjectDatabase::insertTestImage(const TestImage& image, const std::string& name) {
-    std::vector<uint8_t> l = png(image.left), r = image.right.empty() ? std::vector<uint8_t>() : png(image.right);
+    const std::string what = "test image '" + image.name + "': its ";
+    std::vector<uint8_t> l = png(image.left, what + "left image");
+    std::vector<uint8_t> r = image.right.empty() ? std::vector<uint8_t>() : png(image.right, what + "right image");
     auto s = st_->insertTestImage.use();
     s.bind(1, name).bind(2, image.source).bindBlob(3, l.data(), l.size());
     if (r.empty()) s.bindNull(4);
@@ -658,7 +708,7 @@ int64_t ObjectDatabase::insertTestImage(const TestImage& image, const std::strin
         .bind(8, nowIso8601()).run();
     int64_t id = sqlite3_last_insert_rowid(db_);
     if (!image.labels.empty()) {
-        std::vector<uint8_t> m = png(image.labels);
+        std::vector<uint8_t> m = png(image.labels, what + "label mask");
         st_->setLabels.bind(1, id).bindBlob(2, m.data(), m.size()).bind(3, classesJson(image.classes))
             .bind(4, image.labelledBy).bind(5, nowIso8601()).run();
     }
@@ -681,7 +731,7 @@ void ObjectDatabase::setLabels(const std::vector<LabelWrite>& writes) {
             throw Error("the label mask for test image '" + size.text(0) + "' is " + std::to_string(w.labels.cols) + "x" +
                         std::to_string(w.labels.rows) + ", the image " + std::to_string(size.integer(1)) + "x" +
                         std::to_string(size.integer(2)) + " (nothing was changed)");
-        pngs.push_back(png(w.labels));
+        pngs.push_back(png(w.labels, "the label mask for test image '" + size.text(0) + "'"));
     }
     Transaction t(*this);
     for (size_t i = 0; i < writes.size(); ++i)
@@ -786,6 +836,7 @@ std::vector<std::string> ObjectDatabase::check() const {
 }
 
 DatabaseContents ObjectDatabase::contents() const {
+    ReadSnapshot snapshot(db_);  // one consistent state, whatever other processes commit meanwhile
     DatabaseContents c;
     c.objects = objects();
     c.sessions = sessions(true);
@@ -805,52 +856,221 @@ void ObjectDatabase::import(const DatabaseContents& c) {
     }
 }
 
+int64_t ObjectDatabase::insertSession(const SessionRecord& s) {
+    if ((s.kind == SessionKind::ArmTraining) != s.object.empty() && s.kind != SessionKind::Test)
+        throw Error("session " + std::to_string(s.id) + " (" + sessionKindName(s.kind) +
+                    ") and its object do not go together");
+    auto q = st_->insertSession.use();
+    q.bind(1, sessionKindName(s.kind));
+    if (s.object.empty()) q.bindNull(2);
+    else q.bind(2, ensureObject(s.object, "", nowIso8601()));
+    q.bind(3, s.source).bind(4, s.parameters).bind(5, s.started);
+    if (s.ended.empty()) q.bindNull(6);
+    else q.bind(6, s.ended);
+    q.bind(7, s.frames).bind(8, s.frameRate_hz).run();
+    int64_t id = sqlite3_last_insert_rowid(db_);
+    for (const auto& snap : s.snapshots) insertSnapshot(id, snap);
+    return id;
+}
+
+void ObjectDatabase::refuseBrokenRows(const std::string& what) {
+    if (auto problems = rowProblems(db_); !problems.empty()) {
+        std::string list;
+        for (size_t k = 0; k < problems.size() && k < 5; ++k) list += "\n  " + problems[k];
+        if (problems.size() > 5) list += "\n  ... (" + std::to_string(problems.size() - 5) + " more)";
+        throw Error(path_ + ": nothing was " + what + ": the result would break " + std::to_string(problems.size()) +
+                    " of Heft's invariants:" + list);
+    }
+}
+
 void ObjectDatabase::importRows(const DatabaseContents& c) {
     Transaction t(*this);
     for (const auto& o : c.objects) ensureObject(o.name, o.notes, o.created);
     int64_t armSession = 0;
     for (const auto& s : c.sessions) {
-        if ((s.kind == SessionKind::ArmTraining) != s.object.empty() && s.kind != SessionKind::Test)
-            throw Error("session " + std::to_string(s.id) + " (" + sessionKindName(s.kind) +
-                        ") and its object do not go together; nothing was imported");
-        auto q = st_->insertSession.use();
-        q.bind(1, sessionKindName(s.kind));
-        if (s.object.empty()) q.bindNull(2);
-        else q.bind(2, ensureObject(s.object, "", nowIso8601()));
-        q.bind(3, s.source).bind(4, s.parameters).bind(5, s.started);
-        if (s.ended.empty()) q.bindNull(6);
-        else q.bind(6, s.ended);
-        q.bind(7, s.frames).bind(8, s.frameRate_hz).run();
-        int64_t id = sqlite3_last_insert_rowid(db_);
+        int64_t id = insertSession(s);
         if (s.id == c.armSession && armSession == 0) armSession = id;
-        for (const auto& snap : s.snapshots) insertSnapshot(id, snap);
     }
     if (armSession != 0 && info().armSession == 0)
         st_->setMeta.bind(1, "arm_session").bind(2, std::to_string(armSession)).run();
-    for (const auto& img : c.testImages) {
-        std::string name = img.name;
-        for (int k = 2;; ++k) {
-            auto q = st_->testImageByName.use();
-            q.bind(1, name);
-            bool taken = q.step();
-            q.reset();
-            if (!taken) break;
-            name = img.name + " #" + std::to_string(k);
-        }
-        insertTestImage(img, name);
-    }
+    for (const auto& img : c.testImages) insertTestImage(img, freeTestImageName(img.name));
     for (const auto& e : c.experiments)
         st_->insertExperiment.bind(1, e.name).bind(2, e.created).bind(3, e.parameters).bind(4, e.result).run();
     for (const auto& v : c.rgbdViews) insertRgbdView(v);
     // The rows `db check` would reject are refused here, before anything is committed.
-    if (auto problems = rowProblems(db_); !problems.empty()) {
-        std::string list;
-        for (size_t k = 0; k < problems.size() && k < 5; ++k) list += "\n  " + problems[k];
-        if (problems.size() > 5) list += "\n  ... (" + std::to_string(problems.size() - 5) + " more)";
-        throw Error(path_ + ": nothing was imported: the result would break " + std::to_string(problems.size()) +
-                    " of Heft's invariants:" + list);
-    }
+    refuseBrokenRows("imported");
     t.commit();
+}
+
+std::string ObjectDatabase::freeTestImageName(const std::string& base) const {
+    std::string name = base;
+    for (int k = 2;; ++k) {
+        auto q = st_->testImageByName.use();
+        q.bind(1, name);
+        if (!q.step()) return name;
+        q.reset();
+        name = base + " #" + std::to_string(k);
+    }
+}
+
+namespace {
+
+// A session's identity across databases, which merge goes by: what it was (kind, object, source,
+// parameters) and when (started and ended, to the second), with its frame count and rate. All of
+// it has been stored since schema version 1 and export, import and merge carry it unchanged, so it
+// recognises the copies that earlier merges made, before this rule existed, too; a new uid column
+// would need a migration and would not. Not the id (every import renumbers) and not the snapshots
+// or labels: refinement and the operator's review change those in the target after a merge, and it
+// is still the same session. Two sessions that share all of it (one object taught from one source
+// with the same parameters, started and ended in the same seconds, over as many frames) are told
+// apart by count: merge leaves as many as the larger of target and source holds. A session that
+// has not ended has no identity yet: its end, frames and snapshots still change.
+std::string sessionIdentity(const SessionRecord& s) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%.17g", s.frameRate_hz);
+    std::string key;
+    for (const std::string& part : {std::string(sessionKindName(s.kind)), s.object, s.source, s.parameters, s.started,
+                                    s.ended, std::to_string(s.frames), std::string(rate)})
+        key += part, key += '\x1f';
+    return key;
+}
+
+bool samePixels(const cv::Mat& a, const cv::Mat& b) {
+    if (a.size() != b.size() || a.type() != b.type()) return false;
+    return a.empty() || cv::norm(a, b, cv::NORM_INF) == 0;
+}
+
+// A test image the target holds under its own name or, where that was taken, as "name #k".
+bool sameTestImage(const TestImage& held, const TestImage& t) {
+    bool named = held.name == t.name;
+    if (!named && held.name.rfind(t.name + " #", 0) == 0) {
+        const std::string k = held.name.substr(t.name.size() + 2);
+        named = !k.empty() && k.find_first_not_of("0123456789") == std::string::npos;
+    }
+    return named && held.source == t.source && held.calibration == t.calibration && samePixels(held.left, t.left) &&
+           samePixels(held.right, t.right);  // not the labels: the operator may have relabelled it since
+}
+
+bool sameRgbdView(const RgbdViewRecord& a, const RgbdViewRecord& b) {
+    return a.object == b.object && a.created == b.created && a.source == b.source && a.orientation == b.orientation &&
+           a.x_m == b.x_m && a.y_m == b.y_m && a.z_m == b.z_m && samePixels(a.gray, b.gray) &&
+           samePixels(a.color, b.color);
+}
+
+bool sameExperiment(const ExperimentRecord& a, const ExperimentRecord& b) {
+    return a.name == b.name && a.created == b.created && a.parameters == b.parameters && a.result == b.result;
+}
+
+// The first of `held` not yet matched that `same` accepts; marks it matched.
+template <class T, class Same>
+bool matchOne(const std::vector<T>& held, std::vector<bool>& matched, const T& x, Same same) {
+    for (size_t k = 0; k < held.size(); ++k)
+        if (!matched[k] && same(held[k], x)) {
+            matched[k] = true;
+            return true;
+        }
+    return false;
+}
+
+}  // namespace
+
+MergeReport ObjectDatabase::merge(const std::vector<MergeSource>& sources) {
+    MergeReport report;
+    Transaction t(*this);
+    // What the target holds: sessions by identity, the rest as records to compare.
+    std::map<std::string, std::vector<int64_t>> held;
+    for (const auto& s : sessions(false))
+        if (s.complete()) held[sessionIdentity(s)].push_back(s.id);
+    std::vector<TestImage> images = testImages(true);
+    std::vector<ExperimentRecord> results = experiments();
+    std::vector<RgbdViewRecord> views = rgbdViews(false);
+    int64_t armSession = 0;
+    {
+        Statement q(db_, "SELECT coalesce((SELECT CAST(value AS INTEGER) FROM meta WHERE key = 'arm_session'), 0)");
+        if (q.step()) armSession = q.integer(0);
+    }
+    bool changed = false;
+    for (const auto& src : sources) {
+        const DatabaseContents& c = src.contents;
+        try {
+            // Each record of the target answers for at most one of this source's: a source holding a
+            // session twice leaves it twice, merged once or again.
+            std::map<std::string, size_t> matched;
+            std::set<std::string> skippedOnly;  // objects of which the source holds only unfinished sessions
+            for (const auto& s : c.sessions)
+                if (!s.complete() && !s.object.empty()) skippedOnly.insert(s.object);
+            for (const auto& s : c.sessions)
+                if (s.complete()) skippedOnly.erase(s.object);
+            for (const auto& v : c.rgbdViews) skippedOnly.erase(v.object);
+            for (const auto& o : c.objects)
+                if (!skippedOnly.count(o.name) && !object(o.name))
+                    ensureObject(o.name, o.notes, o.created), changed = true;
+            for (const auto& s : c.sessions) {
+                if (!s.complete()) {
+                    report.notes.push_back(
+                        src.name + ": session " + std::to_string(s.id) + " (" + sessionKindName(s.kind) +
+                        (s.object.empty() ? "" : " of '" + s.object + "'") + ", started " + s.started + ", " +
+                        std::to_string(s.snapshots.size()) +
+                        " snapshots) has not ended (another process is still writing it, or it was stopped before "
+                        "it ended): not copied; merge again once it has ended");
+                    continue;
+                }
+                const std::string key = sessionIdentity(s);
+                std::vector<int64_t>& ids = held[key];
+                size_t& m = matched[key];
+                int64_t id = 0;
+                if (m < ids.size()) {
+                    id = ids[m];
+                    ++report.alreadyHere;
+                } else {
+                    id = insertSession(s);
+                    ids.push_back(id);
+                    ++report.sessions, report.snapshots += int64_t(s.snapshots.size()), changed = true;
+                }
+                ++m;
+                if (s.id == c.armSession && armSession == 0) {  // the target had none: the first source's
+                    st_->setMeta.bind(1, "arm_session").bind(2, std::to_string(id)).run();
+                    armSession = id, changed = true;
+                }
+            }
+            std::vector<bool> imageMatched(images.size()), resultMatched(results.size()), viewMatched(views.size());
+            for (const auto& img : c.testImages) {
+                if (matchOne(images, imageMatched, img, sameTestImage)) {
+                    ++report.alreadyHere;
+                    continue;
+                }
+                TestImage copy = img;
+                copy.name = freeTestImageName(img.name);
+                insertTestImage(img, copy.name);
+                images.push_back(std::move(copy)), imageMatched.push_back(true);
+                ++report.testImages, changed = true;
+            }
+            for (const auto& e : c.experiments) {
+                if (matchOne(results, resultMatched, e, sameExperiment)) {
+                    ++report.alreadyHere;
+                    continue;
+                }
+                st_->insertExperiment.bind(1, e.name).bind(2, e.created).bind(3, e.parameters).bind(4, e.result).run();
+                results.push_back(e), resultMatched.push_back(true);
+                ++report.experiments, changed = true;
+            }
+            for (const auto& v : c.rgbdViews) {
+                if (matchOne(views, viewMatched, v, sameRgbdView)) {
+                    ++report.alreadyHere;
+                    continue;
+                }
+                insertRgbdView(v);
+                views.push_back(v), viewMatched.push_back(true);
+                ++report.rgbdViews, changed = true;
+            }
+        } catch (const Error& e) {
+            throw Error(path_ + ": nothing was merged: " + src.name + ": " + e.what());
+        }
+    }
+    if (!changed) return report;  // rolled back: not even the revision moves
+    refuseBrokenRows("merged");
+    t.commit();
+    return report;
 }
 
 }  // namespace heft::db

@@ -84,6 +84,19 @@ struct ObjectFeatureSet {
     std::map<int64_t, std::vector<unsigned char>> pictureOf;
 };
 
+// One database a merge reads: its path (for the messages) and what it holds.
+struct MergeSource {
+    std::string name;
+    DatabaseContents contents;
+};
+
+// What a merge did: what it copied, what the target already held, what it left out and why.
+struct MergeReport {
+    int64_t sessions = 0, snapshots = 0, testImages = 0, experiments = 0, rgbdViews = 0;  // copied
+    int64_t alreadyHere = 0;          // records the target held already (an earlier merge of the same source)
+    std::vector<std::string> notes;   // one line per session left out
+};
+
 class ObjectDatabase {
 public:
     enum class Access { ReadOnly, ReadWrite };  // ReadWrite creates a missing file
@@ -169,6 +182,13 @@ public:
     // Adds everything in `contents` (objects by name: sessions of an object already here are
     // added to it) in one transaction. The arm database becomes `contents`' when this has none.
     void import(const DatabaseContents& contents);
+    // Adds, in one transaction, what the sources hold and this database does not hold yet, so that
+    // merging the same source twice leaves the database as merging it once did. Only sessions that
+    // ended are copied: one without an end is being written by another process, or was stopped or
+    // killed before it ended, and the database does not tell the two apart (see sessionIdentity in
+    // object_database.cpp); each is named in the report's notes. Nothing is committed when nothing
+    // is new, or when the result would break one of `check`'s row invariants.
+    MergeReport merge(const std::vector<MergeSource>& sources);
 
 private:
     struct Statements;
@@ -178,7 +198,10 @@ private:
     void bumpRevision();
     int64_t insertSnapshot(int64_t sessionId, const Snapshot& snapshot);
     void importRows(const DatabaseContents& contents);  // import()'s transaction
+    void refuseBrokenRows(const std::string& what);     // throws when rowProblems finds any
+    int64_t insertSession(const SessionRecord& s);
     int64_t insertTestImage(const TestImage& image, const std::string& name);
+    std::string freeTestImageName(const std::string& name) const;  // name, or "name #k" where it is taken
     void insertRgbdView(const RgbdViewRecord& view);
     int64_t ensureObject(const std::string& name, const std::string& notes, const std::string& created);
     std::vector<Snapshot> snapshotsOf(int64_t sessionId) const;

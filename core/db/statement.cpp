@@ -85,6 +85,7 @@ std::string Statement::text(int col) const {
     return t ? std::string(reinterpret_cast<const char*>(t), size_t(sqlite3_column_bytes(stmt_, col))) : std::string();
 }
 bool Statement::isNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+int Statement::type(int col) const { return sqlite3_column_type(stmt_, col); }
 const void* Statement::blob(int col, size_t* bytes) const {
     const void* p = sqlite3_column_blob(stmt_, col);
     *bytes = size_t(sqlite3_column_bytes(stmt_, col));

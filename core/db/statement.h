@@ -43,6 +43,8 @@ public:
     double real(int col) const;
     std::string text(int col) const;
     bool isNull(int col) const;
+    // The storage class of the value: SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB or SQLITE_NULL.
+    int type(int col) const;
     const void* blob(int col, size_t* bytes) const;
     // The index of a result column by its name (AS alias or column name); throws when absent.
     int column(std::string_view name) const;

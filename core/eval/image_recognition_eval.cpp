@@ -1,6 +1,7 @@
 #include "core/eval/image_recognition_eval.h"
 
 #include "core/error.h"
+#include "core/io/json_strict.h"
 #include "core/recog/verification.h"
 
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 
 namespace heft {
@@ -27,8 +29,41 @@ std::string findImage(const fs::path& dir, const std::string& name) {
     return {};
 }
 
+// Whether segments ab and cd cross or touch (collinear overlaps included).
+bool segmentsMeet(cv::Point2d a, cv::Point2d b, cv::Point2d c, cv::Point2d d) {
+    auto side = [](cv::Point2d p, cv::Point2d q, cv::Point2d r) {
+        double v = (q - p).cross(r - p);
+        return v > 0 ? 1 : v < 0 ? -1 : 0;
+    };
+    auto within = [](cv::Point2d p, cv::Point2d q, cv::Point2d r) {  // r on the line pq: inside the box?
+        return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y && r.y <= std::max(p.y, q.y);
+    };
+    int d1 = side(a, b, c), d2 = side(a, b, d), d3 = side(c, d, a), d4 = side(c, d, b);
+    if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+    return (d1 == 0 && within(a, b, c)) || (d2 == 0 && within(a, b, d)) || (d3 == 0 && within(c, d, a)) ||
+           (d4 == 0 && within(c, d, b));
+}
+
+// The first pair of edges that cross, as "edges i and j" (1-based), or "" for a simple polygon:
+// a bow-tie outline has no inside, so its area and overlap would score nothing the author meant.
+std::string crossingEdges(const std::vector<cv::Point2f>& poly) {
+    const size_t n = poly.size();
+    for (size_t i = 0; i < n; ++i)
+        for (size_t j = i + 1; j < n; ++j) {
+            if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours share a corner
+            if (segmentsMeet(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n]))
+                return "edges " + std::to_string(i + 1) + " and " + std::to_string(j + 1);
+        }
+    return {};
+}
+
 std::vector<cv::Point2f> readOutline(const nlohmann::json& j, const std::string& where) {
+    // A picture's outline is a handful of corners; thousands would make the checks below slow.
+    constexpr size_t kMaxOutlinePoints = 256;
     if (!j.is_array()) throw Error(where + ": the outline must be a list of [x, y] points");
+    if (j.size() > kMaxOutlinePoints)
+        throw Error(where + ": an outline of " + std::to_string(j.size()) + " points; at most " +
+                    std::to_string(kMaxOutlinePoints) + " are read");
     std::vector<cv::Point2f> out;
     for (const auto& p : j) {
         if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
@@ -39,6 +74,8 @@ std::vector<cv::Point2f> readOutline(const nlohmann::json& j, const std::string&
     }
     if (out.size() < 4)
         throw Error(where + ": an outline needs at least 4 points, got " + std::to_string(out.size()));
+    if (std::string crossing = crossingEdges(out); !crossing.empty())
+        throw Error(where + ": the outline crosses itself (" + crossing + "); list its corners in order round it");
     if (outlineIoU(out, out) <= 0) throw Error(where + ": the outline encloses no area");
     return out;
 }
@@ -47,10 +84,13 @@ std::vector<cv::Point2f> readOutline(const nlohmann::json& j, const std::string&
 
 std::vector<TruthImage> loadImageTruth(const std::string& truthPath, const std::string& imagesDir,
                                        const std::vector<std::string>& databaseObjects) {
+    std::error_code regular;
+    if (!fs::is_regular_file(truthPath, regular)) throw Error(truthPath + ": not a truth file (absent, or not a regular file)");
     std::ifstream in(truthPath);
     if (!in) throw Error(truthPath + ": cannot read the truth file");
-    nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
-    if (doc.is_discarded()) throw Error(truthPath + ": not valid JSON");
+    std::optional<nlohmann::json> parsed = parseJsonStrict(in, truthPath);
+    if (!parsed) throw Error(truthPath + ": not valid JSON");
+    nlohmann::json& doc = *parsed;
     if (!doc.is_object() || !doc.contains("queries") || !doc["queries"].is_object())
         throw Error(truthPath + ": expected an object with \"queries\": {image name: [instances]}");
     std::error_code ec;

@@ -1,15 +1,18 @@
 #include "core/recog/index_file.h"
 
-#include "core/io/atomic_file.h"
-
 #include <nlohmann/json.hpp>
 #include <opencv2/flann.hpp>
 
-#include <cstdio>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 namespace heft {
 
@@ -36,18 +39,91 @@ private:
     uint64_t h_ = 0xcbf29ce484222325ull, length_ = 0;
 };
 
-bool checksumOfFile(const std::string& path, uint64_t& out) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
-    Checksum c;
-    std::vector<char> buffer(1 << 20);
-    while (in) {
-        in.read(buffer.data(), std::streamsize(buffer.size()));
-        c.add(reinterpret_cast<const unsigned char*>(buffer.data()), size_t(in.gcount()));
+// Opens `path` for reading only when it is a regular file: O_NONBLOCK so that a FIFO put there
+// cannot block the open, fstat on what was opened so that a symlink to /dev/zero (endless bytes)
+// or to a folder is refused rather than read. -1 when it is absent or not a regular file.
+int openRegularFile(const std::string& path, off_t& size) {
+    int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0) return -1;
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        ::close(fd);
+        return -1;
     }
-    if (in.bad()) return false;
+    size = st.st_size;
+    return fd;
+}
+
+bool checksumOfFile(const std::string& path, uint64_t& out) {
+    off_t size = 0;
+    int fd = openRegularFile(path, size);
+    if (fd < 0) return false;
+    Checksum c;
+    std::vector<unsigned char> buffer(1 << 20);
+    off_t done = 0;
+    bool ok = true;
+    // At most the size fstat gave: a file that grows while it is read is not the one checked.
+    while (done < size) {
+        ssize_t n = ::read(fd, buffer.data(), size_t(std::min<off_t>(off_t(buffer.size()), size - done)));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            ok = false;
+            break;
+        }
+        c.add(buffer.data(), size_t(n));
+        done += n;
+    }
+    ::close(fd);
+    if (!ok) return false;
     out = c.value();
     return true;
+}
+
+// The key file is a few hundred bytes; anything beyond 64 KiB is not one.
+bool readKeyFile(const std::string& path, std::string& out) {
+    constexpr off_t kMaxKeyBytes = 64 * 1024;
+    off_t size = 0;
+    int fd = openRegularFile(path, size);
+    if (fd < 0) return false;
+    bool ok = size <= kMaxKeyBytes;
+    out.assign(ok ? size_t(size) : 0, '\0');
+    for (size_t done = 0; ok && done < out.size();) {
+        ssize_t n = ::read(fd, out.data() + done, out.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) ok = false;
+        else done += size_t(n);
+    }
+    ::close(fd);
+    return ok;
+}
+
+bool isRegularFile(const std::string& path) {
+    off_t size = 0;
+    int fd = openRegularFile(path, size);
+    if (fd >= 0) ::close(fd);
+    return fd >= 0;
+}
+
+// `NAME.tmp-PID` beside the index, left by a process killed while it wrote (kill -9, a crash):
+// removed once that process is gone. A live writer's temporary is left alone.
+void removeStaleTemporaries(const std::string& indexPath) {
+    namespace fs = std::filesystem;
+    const fs::path index(indexPath);
+    fs::path folder = index.parent_path();
+    if (folder.empty()) folder = ".";
+    const std::string prefix = index.filename().string() + ".tmp-";
+    std::error_code ec;
+    for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.compare(0, prefix.size(), prefix) != 0) continue;
+        const std::string pidText = name.substr(prefix.size());
+        if (pidText.empty() || pidText.find_first_not_of("0123456789") != std::string::npos || pidText.size() > 9) continue;
+        const pid_t pid = pid_t(std::stol(pidText));
+        if (pid <= 0 || (::kill(pid, 0) != 0 && errno == ESRCH)) {
+            std::error_code removeError;
+            fs::remove(it->path(), removeError);
+        }
+    }
 }
 
 std::string keyPath(const IndexFile& f) { return f.path + ".json"; }
@@ -73,13 +149,16 @@ uint64_t checksumOf(const cv::Mat& data) {
 
 std::unique_ptr<cv::flann::Index> loadIndexFile(const IndexFile& file, const IndexKey& key, const cv::Mat& data) {
     try {
-        std::ifstream in(keyPath(file));
-        if (!in) return nullptr;
-        nlohmann::json stored = nlohmann::json::parse(in, nullptr, false);
+        removeStaleTemporaries(file.path);
+        removeStaleTemporaries(keyPath(file));
+        std::string keyText;
+        if (!readKeyFile(keyPath(file), keyText)) return nullptr;
+        nlohmann::json stored = nlohmann::json::parse(keyText, nullptr, false);
         if (stored.is_discarded() || !stored.is_object() || !stored.contains("file_checksum")) return nullptr;
         uint64_t fileChecksum = 0;
         if (!checksumOfFile(file.path, fileChecksum)) return nullptr;
         if (stored != keyJson(key, fileChecksum)) return nullptr;  // stale, other parameters, or altered
+        if (!isRegularFile(file.path)) return nullptr;  // swapped since the checksum: FLANN opens by name
         auto index = std::make_unique<cv::flann::Index>();
         if (!index->load(data, file.path)) return nullptr;
         return index;
@@ -91,12 +170,30 @@ std::unique_ptr<cv::flann::Index> loadIndexFile(const IndexFile& file, const Ind
 bool saveIndexFile(cv::flann::Index& index, const IndexFile& file, const IndexKey& key) {
     const std::string temporary = file.path + ".tmp-" + std::to_string(::getpid());
     std::error_code ec;
+    removeStaleTemporaries(file.path);
+    removeStaleTemporaries(keyPath(file));
     try {
         index.save(temporary);
         uint64_t fileChecksum = 0;
         if (!checksumOfFile(temporary, fileChecksum)) throw std::runtime_error("unreadable");
         std::filesystem::rename(temporary, file.path);
-        writeFileAtomically(keyPath(file), keyJson(key, fileChecksum).dump(1) + "\n");
+        // The key as its own temporary renamed into place, not written through what is there: a
+        // symlink or a FIFO in its place is replaced, as the index itself is.
+        const std::string keyTemporary = keyPath(file) + ".tmp-" + std::to_string(::getpid());
+        {
+            std::ofstream out(keyTemporary, std::ios::binary | std::ios::trunc);
+            out << keyJson(key, fileChecksum).dump(1) << "\n";
+            out.close();
+            if (!out) {
+                std::filesystem::remove(keyTemporary, ec);
+                throw std::runtime_error("unwritable");
+            }
+        }
+        std::filesystem::rename(keyTemporary, keyPath(file), ec);
+        if (ec) {
+            std::filesystem::remove(keyTemporary, ec);
+            throw std::runtime_error("unwritable");
+        }
         return true;
     } catch (const std::exception&) {
         std::filesystem::remove(temporary, ec);

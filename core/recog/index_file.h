@@ -5,7 +5,9 @@
 // (what it was built over: the database's revision, the indexed rows' checksum, the index's
 // parameters, and the checksum of DB.flann). An index is used only when every one of those agrees,
 // so an edited database, other parameters, or a truncated or altered file mean a rebuild, never a
-// wrong answer or a crash inside FLANN. Writes go to temporaries renamed into place.
+// wrong answer or a crash inside FLANN. Only regular files are read (a FIFO, a device such as
+// /dev/zero or a folder in their place means a rebuild, never a hang). Writes go to temporaries
+// (DB.flann.tmp-PID) renamed into place; one left by a process that is gone is removed.
 #include <opencv2/core/mat.hpp>
 
 #include <cstdint>

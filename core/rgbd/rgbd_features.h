@@ -15,13 +15,13 @@ namespace heft {
 
 #define HEFT_RGBD_FEATURE_PARAMS(X)                                                                              \
     X(std::string, orientation, "radial", oneOf("radial|local"), "", "Keypoint orientation: radial (paper 2) or local (SIFT's dominant gradient)") \
-    X(double, contrast_threshold, 0.03, atLeast(0), "", "SIFT contrast threshold on the masked grey image")                 \
-    X(int, max_keypoints, 1500, atLeast(10), "count", "Strongest keypoints kept per object view")                           \
-    X(int, mask_erode_px, 6, atLeast(0), "px", "Keypoints are detected this far inside the mask (its filled border holds table)") \
-    X(double, cycolor_radius, 1.5, above(0), "x keypoint size", "CyColor: the patch's half side, in keypoint sizes")     \
+    X(double, contrast_threshold, 0.03, inRange(0, 1), "", "SIFT contrast threshold on the masked grey image [bound: difference-of-Gaussian values lie below 1]")                 \
+    X(int, max_keypoints, 1500, inRange(10, 1000000), "count", "Strongest keypoints kept per object view [bound: more than any view gives]")                           \
+    X(int, mask_erode_px, 6, inRange(0, 1000), "px", "Keypoints are detected this far inside the mask (its filled border holds table) [bound: more than any mask is wide]") \
+    X(double, cycolor_radius, 1.5, aboveUpTo(0, 100), "x keypoint size", "CyColor: the patch's half side, in keypoint sizes [bound: larger than any view]")     \
     X(double, cycolor_grey_saturation, 0.15, inRange(0, 1), "0..1", "CyColor: pixels less saturated than this count as grey") \
-    X(int, vocabulary_gray, 200, atLeast(2), "words", "Bag of Words: Gray-SIFT vocabulary size (k-means)")                 \
-    X(int, vocabulary_color, 100, atLeast(2), "words", "Bag of Words: CyColor vocabulary size (k-means)")                  \
+    X(int, vocabulary_gray, 200, inRange(2, 10000), "words", "Bag of Words: Gray-SIFT vocabulary size (k-means) [bound: k-means time grows with words x descriptors]")                 \
+    X(int, vocabulary_color, 100, inRange(2, 10000), "words", "Bag of Words: CyColor vocabulary size (k-means) [bound: k-means time grows with words x descriptors]")                  \
     X(double, fused_weight_gray, 0.5, inRange(0, 1), "0..1", "Fused: weight of the Gray-SIFT similarity (CyColor: the rest)") \
     X(int, kmeans_seed, 2014, noLimit(), "", "Bag of Words: k-means seed (the vocabulary is deterministic)")
 

@@ -26,15 +26,15 @@ struct Snapshot;
 
 #define HEFT_ARM_PARAMS(X)                                                                                  \
     X(double, ratio, 0.8, aboveUpTo(0, 1), "1", "Lowe's ratio: nearest / second-nearest arm-database distance below this is arm") \
-    X(int, kd_trees, 4, atLeast(1), "count", "FLANN randomised KD-trees of the arm database")                         \
-    X(int, checks, 128, atLeast(1), "count", "FLANN leaves searched per query (more: closer to exact)")             \
-    X(int, neighbours, 24, atLeast(1), "count", "Neighbours fetched per query to find the nearest of another point")  \
-    X(double, same_point_distance, 250.0, atLeast(0), "SIFT units",                                                   \
-      "Database features this close are copies of one point (the paper's tracking threshold, 100 + 3 x 50)")     \
-    X(double, max_distance, 250.0, atLeast(0), "SIFT units",                                                         \
-      "An arm match is also this close (the paper's tracking threshold: the same point seen again; 0: ratio only)") \
-    X(double, shape_radius_m, 0.03, atLeast(0), "m",                                                                 \
-      "A feature this close to where training saw the arm at the same pose is arm (0: descriptors only, as the paper)")
+    X(int, kd_trees, 4, inRange(1, 16), "count", "FLANN randomised KD-trees of the arm database [bound: each tree indexes the whole database: memory]")                         \
+    X(int, checks, 128, inRange(1, 1000000), "count", "FLANN leaves searched per query (more: closer to exact) [bound: time per query grows with it]")             \
+    X(int, neighbours, 24, inRange(1, 1024), "count", "Neighbours fetched per query to find the nearest of another point [bound: each query keeps this many results: memory]")  \
+    X(double, same_point_distance, 250.0, inRange(0, 1024), "SIFT units",                                                   \
+      "Database features this close are copies of one point (the paper's tracking threshold, 100 + 3 x 50) [bound: SIFT descriptors of norm 512 lie at most 725 apart]")     \
+    X(double, max_distance, 250.0, inRange(0, 1024), "SIFT units",                                                         \
+      "An arm match is also this close (the paper's tracking threshold: the same point seen again; 0: ratio only) [bound: SIFT descriptors of norm 512 lie at most 725 apart]") \
+    X(double, shape_radius_m, 0.03, inRange(0, 10), "m",                                                                 \
+      "A feature this close to where training saw the arm at the same pose is arm (0: descriptors only, as the paper) [bound: larger than any workspace]")
 
 // What training stored: each arm feature's descriptor, its training trajectory, and where it was
 // (left camera frame) at which training snapshot.

@@ -19,14 +19,14 @@ namespace heft {
     X(std::string, mode, "gripper", oneOf("gripper|image"), "",                                                    \
       "gripper: detect SIFT only in the projection of a box around the reported gripper position (teaching); "    \
       "image: the whole image (paper). Frames without an arm pose, and recognition, use the whole image")         \
-    X(double, reach_m, 0.15, above(0), "m",                                                                        \
+    X(double, reach_m, 0.15, aboveUpTo(0, 10), "m",                                                                        \
       "Half size of the box: the held object, fingers, palm and marker lie within this of the gripper's "         \
-      "reported position along each axis (default scene: a 12 cm can's bottom 0.09 m below, the palm's top 0.1 m above)") \
-    X(double, latency_s, 0.3, atLeast(0), "s",                                                                     \
-      "The box also grows by the arm's speed times this: the reported pose may be this old (as motion.kinematics_max_lag_s)") \
-    X(int, margin_px, 24, atLeast(0), "px",                                                                        \
+      "reported position along each axis (default scene: a 12 cm can's bottom 0.09 m below, the palm's top 0.1 m above) [bound: larger than any workspace]") \
+    X(double, latency_s, 0.3, inRange(0, 10), "s",                                                                     \
+      "The box also grows by the arm's speed times this: the reported pose may be this old (as motion.kinematics_max_lag_s) [bound: an arm later than this is not connected]") \
+    X(int, margin_px, 24, inRange(0, 16384), "px",                                                                        \
       "Pixels added around each projected box: SIFT's scale space and the descriptor window of a feature near "   \
-      "the box's edge reach beyond it (a 4-sigma window of a 6 px feature is ~ 35 px across)")
+      "the box's edge reach beyond it (a 4-sigma window of a 6 px feature is ~ 35 px across) [bound: the widest image]")
 
 struct RegionParams {
     HEFT_REGION_PARAMS(HEFT_PARAM_FIELD)

@@ -21,17 +21,17 @@ namespace heft {
     X(bool, enabled, true, noLimit(), "", "Compare trajectory paths with the arm's and drop those that differ (paper Table 2)") \
     X(std::string, reference, "arm-features", oneOf("arm-features|kinematics"), "",                                                                  \
       "arm-features: the arm's trajectories (paper); kinematics: the gripper path the arm reports")                \
-    X(double, path_threshold_m, 0.0096, atLeast(0), "m", "Max eq. 3 distance to an arm path (paper: 0.21 + 3 x 0.25 cm)")      \
-    X(int, min_common_frames, 3, atLeast(2), "frames", "Paths are compared over at least this many matching frames")           \
-    X(int, full_common_frames, 6, atLeast(2), "frames",                                                                        \
-      "A trajectory this long must share this many frames with its reference (a short overlap hides a turn)")    \
-    X(int, min_arm_support, 2, atLeast(0), "count",                                                                            \
-      "An arm trajectory is a reference only when this many other arm trajectories move like it")                \
+    X(double, path_threshold_m, 0.0096, inRange(0, 10), "m", "Max eq. 3 distance to an arm path (paper: 0.21 + 3 x 0.25 cm) [bound: larger than any workspace]")      \
+    X(int, min_common_frames, 3, inRange(2, 10000), "frames", "Paths are compared over at least this many matching frames [bound: as tracker.path_window]")           \
+    X(int, full_common_frames, 6, inRange(2, 10000), "frames",                                                                        \
+      "A trajectory this long must share this many frames with its reference (a short overlap hides a turn) [bound: as tracker.path_window]")    \
+    X(int, min_arm_support, 2, inRange(0, 100000), "count",                                                                            \
+      "An arm trajectory is a reference only when this many other arm trajectories move like it [bound: more trajectories than a frame holds]")                \
     X(bool, workspace_filter, true, noLimit(), "", "Drop features outside the workspace volume")                              \
-    X(double, workspace_margin_m, 0.15, atLeast(0), "m", "Workspace volume: the gripper's workspace grown by this on every side") \
-    X(double, kinematics_max_lag_s, 0.3, atLeast(0), "s", "kinematics: latency of the reported gripper pose searched up to this") \
-    X(double, kinematics_lag_step_s, 0.01, above(0), "s", "kinematics: step of the latency search")                          \
-    X(double, kinematics_threshold_m, 0.015, atLeast(0), "m", "kinematics: max eq. 3 distance to the gripper path")
+    X(double, workspace_margin_m, 0.15, inRange(0, 10), "m", "Workspace volume: the gripper's workspace grown by this on every side [bound: larger than any workspace]") \
+    X(double, kinematics_max_lag_s, 0.3, inRange(0, 10), "s", "kinematics: latency of the reported gripper pose searched up to this [bound: with the smallest step, 10,000 latencies searched]") \
+    X(double, kinematics_lag_step_s, 0.01, inRange(0.001, 1), "s", "kinematics: step of the latency search [bound: a finer step makes the search a billion latencies long]")                          \
+    X(double, kinematics_threshold_m, 0.015, inRange(0, 10), "m", "kinematics: max eq. 3 distance to the gripper path [bound: larger than any workspace]")
 
 struct MotionParams {
     HEFT_MOTION_PARAMS(HEFT_PARAM_FIELD)

@@ -21,10 +21,10 @@ namespace heft {
 #define HEFT_REFINE_PARAMS(X)                                                                                  \
     X(bool, enabled, false, noLimit(), "", "teach: refine every stored object against the others after teaching (Table 3)") \
     X(double, ratio, 0.8, aboveUpTo(0, 1), "1", "Lowe's ratio for a feature common to two snapshots")                          \
-    X(double, max_distance, 250.0, atLeast(0), "SIFT units",                                                              \
-      "A common feature is also this close (the paper's tracking threshold; 0: the ratio alone, as the paper)")      \
-    X(int, sampled_snapshots, 0, atLeast(0), "count", "Snapshots of other objects compared with each snapshot (0: all)")  \
-    X(int, min_objects, 1, atLeast(1), "count", "Mark a feature only when it matches snapshots of this many other objects") \
+    X(double, max_distance, 250.0, inRange(0, 1024), "SIFT units",                                                              \
+      "A common feature is also this close (the paper's tracking threshold; 0: the ratio alone, as the paper) [bound: SIFT descriptors of norm 512 lie at most 725 apart]")      \
+    X(int, sampled_snapshots, 0, inRange(0, 1000000), "count", "Snapshots of other objects compared with each snapshot (0: all) [bound: more snapshots than a database holds]")  \
+    X(int, min_objects, 1, inRange(1, 1000000), "count", "Mark a feature only when it matches snapshots of this many other objects [bound: more objects than a database holds]") \
     X(int, seed, 1, noLimit(), "", "Seed of the snapshot sampling")
 
 struct RefineParams {

@@ -19,14 +19,14 @@
 namespace heft {
 
 #define HEFT_SNAPSHOT_PARAMS(X)                                                                  \
-    X(int, interval_frames, 5, atLeast(1), "frames", "A snapshot every this many frames (paper: 5)")         \
-    X(int, turn_interval_frames, 3, atLeast(1), "frames",                                                   \
+    X(int, interval_frames, 5, inRange(1, 100000), "frames", "A snapshot every this many frames (paper: 5) [bound: longer than any session]")         \
+    X(int, turn_interval_frames, 3, inRange(1, 100000), "frames",                                                   \
       "While the gripper turns the object (snapshot.turn_min_deg since the last snapshot) a snapshot every this many " \
-      "frames instead: a turning face's trajectories end before the paper's 5 frames (docs/results.md, aspects)") \
-    X(double, turn_min_deg, 1.0, above(0), "deg",                                                           \
-      "The gripper turned at least this much since the last snapshot: the object is turning (a square never turns)") \
-    X(double, slack_frames, 2.0, atLeast(0), "frames", "The '- 1' of the rule: frames of motion not required") \
-    X(int, max_head_age_frames, 0, atLeast(0), "frames", "Only trajectories seen this recently take part (0: this frame)") \
+      "frames instead: a turning face's trajectories end before the paper's 5 frames (docs/results.md, aspects) [bound: longer than any session]") \
+    X(double, turn_min_deg, 1.0, aboveUpTo(0, 360), "deg",                                                           \
+      "The gripper turned at least this much since the last snapshot: the object is turning (a square never turns) [bound: a whole turn]") \
+    X(double, slack_frames, 2.0, inRange(0, 100000), "frames", "The '- 1' of the rule: frames of motion not required [bound: longer than any session]") \
+    X(int, max_head_age_frames, 0, inRange(0, 100000), "frames", "Only trajectories seen this recently take part (0: this frame) [bound: longer than any session]") \
     X(int, image_quality, 85, inRange(0, 100), "1", "JPEG quality of the left image kept with each snapshot, for review (0: keep none)")
 
 struct SnapshotParams {

@@ -24,16 +24,16 @@
 namespace heft {
 
 #define HEFT_TRACKER_PARAMS(X)                                                                                   \
-    X(double, arm_speed_mps, 0.0, atLeast(0), "m/s",                                                                        \
-      "ArmSpeed of eq. 1 and of the snapshot rule: the fastest the held object moves (0: the arm's commanded speed)") \
-    X(double, position_tolerance_m, 0.01, atLeast(0), "m",                                                                  \
-      "Added to eq. 1's radius: the stereo triangulation noise of a feature (paper: 0)")      \
+    X(double, arm_speed_mps, 0.0, inRange(0, 10), "m/s",                                                                        \
+      "ArmSpeed of eq. 1 and of the snapshot rule: the fastest the held object moves (0: the arm's commanded speed) [bound: faster than any arm]") \
+    X(double, position_tolerance_m, 0.01, inRange(0, 10), "m",                                                                  \
+      "Added to eq. 1's radius: the stereo triangulation noise of a feature (paper: 0) [bound: larger than any workspace]")      \
     X(double, orientation_threshold_deg, 10.0, inRange(0, 180), "deg",                                                          \
       "oriThreshold: above 95% of one-frame drift on the held object (heft track-thresholds: 9.1; paper: 5)")   \
-    X(double, descriptor_threshold, 300.0, atLeast(0), "SIFT units",                                                        \
-      "ftrVecThreshold: above 95% of one-frame drift on the held object (heft track-thresholds: 275; paper: 250)") \
-    X(double, max_unseen_s, 1.0, above(0), "s", "A trajectory not extended for this long is retired (bounds memory)")    \
-    X(int, path_window, 45, atLeast(2), "frames", "3D positions kept per trajectory for the path comparison")
+    X(double, descriptor_threshold, 300.0, inRange(0, 1024), "SIFT units",                                                        \
+      "ftrVecThreshold: above 95% of one-frame drift on the held object (heft track-thresholds: 275; paper: 250) [bound: SIFT descriptors of norm 512 lie at most 725 apart]") \
+    X(double, max_unseen_s, 1.0, aboveUpTo(0, 3600), "s", "A trajectory not extended for this long is retired (bounds memory) [bound: an hour of trajectories kept is the memory limit]")    \
+    X(int, path_window, 45, inRange(2, 10000), "frames", "3D positions kept per trajectory for the path comparison [bound: positions kept per trajectory, memory]")
 
 struct TrackerParams {
     HEFT_TRACKER_PARAMS(HEFT_PARAM_FIELD)

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 
 namespace heft::hw {
 
@@ -93,6 +94,14 @@ ArmReport parseArmReport(const std::string& line) {
         if (!s->is_object()) return r.error = "\"state\" is not an object", r;
         auto p = s->contains("position_m") ? numbers((*s)["position_m"], 3) : std::nullopt;
         if (!p) return r.error = "a state's position_m must be three finite numbers", r;
+        if (!(std::hypot((*p)[0], (*p)[1], (*p)[2]) <= kArmMaxReach_m)) {
+            char buf[200];
+            std::snprintf(buf, sizeof buf,
+                          "a state whose position_m [%.4g, %.4g, %.4g] is farther than %g m from the arm's base "
+                          "(no arm reaches that far: wrong units?)",
+                          (*p)[0], (*p)[1], (*p)[2], kArmMaxReach_m);
+            return r.error = buf, r;
+        }
         r.state.position_m = {(*p)[0], (*p)[1], (*p)[2]};
         if (s->contains("orientation_wxyz")) {
             auto q = numbers((*s)["orientation_wxyz"], 4);

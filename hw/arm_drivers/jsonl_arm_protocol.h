@@ -23,7 +23,7 @@ ArmRequest parseArmRequest(const std::string& line, double defaultAcceleration_m
 
 struct ArmReport {
     enum class Kind { State, Accepted, Refused, Other, Bad } kind = Kind::Bad;
-    ArmState state;              // State: finite position, unit orientation
+    ArmState state;              // State: finite position within kArmMaxReach_m, unit orientation
     std::string arm;             // Accepted hello: the arm's name
     std::string role;            // Accepted hello: "control" or "observe" ("control" when absent)
     std::string error;           // Refused: the arm's reason; Bad: what is wrong

@@ -4,9 +4,11 @@
 #include "hw/arm_drivers/jsonl_arm_protocol.h"
 #include "hw/sim/sim_arm.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <list>
-#include <thread>
+#include <vector>
 
 namespace heft::hw {
 
@@ -18,6 +20,9 @@ double seconds() {
 
 constexpr double kSendTimeout_s = 0.2;  // a client slower than this is dropped
 constexpr size_t kMaxLine = 64 * 1024;  // the protocol's limit
+constexpr double kLinger_s = 1.0;       // a dropped connection's peer has this long to read why
+constexpr size_t kMaxLingering = 64;    // beyond, the oldest is closed at once (a flood holds no more)
+constexpr double kMaxWait_s = 0.02;     // the loop looks at the clocks (idle, watchdog) at least this often
 
 struct Client {
     int id = 0;
@@ -25,6 +30,20 @@ struct Client {
     double lastHeard_s = 0, nextState_s = 0;
     bool greeted = false;
 };
+
+// A connection the server has dropped with a line saying why: its write side is shut and it is
+// read (and the input discarded) until the peer closes or kLinger_s passes, so the line is not
+// lost to the reset that closing on unread input sends.
+struct Lingering {
+    net::TcpSocket socket;
+    double until_s = 0;
+};
+
+std::string secondsText(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", s);
+    return buf;
+}
 
 }  // namespace
 
@@ -38,18 +57,67 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
     sim::SimArm arm(limits, limits.workspace_m.center(), 0.0, 0.0, 1);
     const double t0 = seconds();
     std::list<Client> clients;
+    std::list<Lingering> lingering;
     const Client* controller = nullptr;
     int nextId = 1;
     auto who = [](const Client& c) { return "client " + std::to_string(c.id); };
+    const size_t maxClients = size_t(params_.max_clients);
+    // Before its hello a connection is nobody: it gets the shorter idle limit and is the first to
+    // give its place up, so silent sockets cannot starve a real client.
+    const double helloIdle_s = std::min(params_.hello_idle_s, params_.client_idle_s);
+    auto dropWithReason = [&](net::TcpSocket socket, const std::string& error) {
+        socket.sendAll(armAnswer(false, error) + "\n", 0.0);  // a fresh buffer takes one line at once
+        socket.shutdownWrite();
+        if (lingering.size() >= kMaxLingering) lingering.pop_front();
+        lingering.push_back({std::move(socket), seconds() + kLinger_s});
+    };
 
     while (!stop) {
-        // New clients: wait on the listener only while nobody is being served.
-        if (clients.size() < size_t(params_.max_clients)) {
-            net::TcpSocket s = listener_.accept(clients.empty() ? 0.2 : 0.0);
-            if (s.isOpen()) {
-                clients.push_back({nextId++, std::move(s), seconds(), 0, false});
-                log(who(clients.back()) + " connected");
+        // One poll for everything: a line or a connection is served as soon as it comes (a fixed
+        // sleep here once capped the server at a few hundred lines or connections a second).
+        {
+            double wait = clients.empty() && lingering.empty() ? 0.2 : kMaxWait_s;
+            const double t = seconds();
+            std::vector<const net::TcpSocket*> sockets;
+            for (const Client& c : clients) {
+                sockets.push_back(&c.socket);
+                if (c.greeted) wait = std::min(wait, std::max(0.0, c.nextState_s - t));
             }
+            for (const Lingering& l : lingering) sockets.push_back(&l.socket);
+            net::waitForInput(&listener_, sockets, wait);
+        }
+        // New clients, one a pass so that those already in are read between arrivals (a hello
+        // that has come is answered before a burst of newcomers could take its sender's place).
+        // At the cap, the oldest connection that has not said hello gives its place up; the
+        // controller and the other clients that have said hello keep theirs, and a newcomer with
+        // no place left gets a line saying so rather than a connection that never answers.
+        if (net::TcpSocket s = listener_.accept(0.0); s.isOpen()) {
+            const int id = nextId++;
+            if (clients.size() >= maxClients) {
+                auto silent = std::find_if(clients.begin(), clients.end(), [](const Client& c) { return !c.greeted; });
+                if (silent != clients.end()) {
+                    log(who(*silent) + " had not said hello: dropped for client " + std::to_string(id) +
+                        " (driver.max_clients " + std::to_string(maxClients) + " reached)");
+                    dropWithReason(std::move(silent->socket),
+                                   "dropped: no hello yet and the arm server is full; a newer connection took the place");
+                    clients.erase(silent);
+                }
+            }
+            if (clients.size() < maxClients) {
+                clients.push_back({id, std::move(s), seconds(), 0, false});
+                log(who(clients.back()) + " connected");
+            } else {
+                log("client " + std::to_string(id) + " refused: busy, " + std::to_string(clients.size()) +
+                    " clients connected");
+                dropWithReason(std::move(s), "busy: the arm server has its " + std::to_string(clients.size()) +
+                                                 " clients (driver.max_clients), all past their hello; try again later");
+            }
+        }
+        for (auto it = lingering.begin(); it != lingering.end();) {
+            std::string line;
+            net::TcpSocket::Read r = net::TcpSocket::Read::Ok;
+            for (int n = 0; n < 64 && r == net::TcpSocket::Read::Ok; ++n) r = it->socket.readLine(line, 0.0, kMaxLine);
+            it = r == net::TcpSocket::Read::Closed || seconds() > it->until_s ? lingering.erase(it) : std::next(it);
         }
         const double now = seconds();
         arm.advanceTo(now - t0);
@@ -104,8 +172,13 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
                     break;
                 }
             }
-            if (why.empty() && now - c.lastHeard_s > params_.client_idle_s)
-                why = "silent for " + std::to_string(int(now - c.lastHeard_s)) + " s: dropped";
+            bool tellWhy = false;  // a connection dropped before its hello is told why
+            if (why.empty() && !c.greeted && now - c.lastHeard_s > helloIdle_s) {
+                why = "sent nothing for " + secondsText(now - c.lastHeard_s) + " s and no hello: dropped";
+                tellWhy = true;
+            } else if (why.empty() && now - c.lastHeard_s > params_.client_idle_s) {
+                why = "silent for " + secondsText(now - c.lastHeard_s) + " s: dropped";
+            }
             if (why.empty() && c.greeted && now >= c.nextState_s) {
                 if (!c.socket.sendAll(armStateReport(now - t0, arm.state(), arm.busy()) + "\n", kSendTimeout_s))
                     why = "stopped reading";
@@ -127,9 +200,11 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
             } else {
                 log(who(c) + " " + why);
             }
+            if (tellWhy)
+                dropWithReason(std::move(c.socket), "no hello within driver.hello_idle_s (" +
+                                                        secondsText(helloIdle_s) + " s): dropped");
             it = clients.erase(it);
         }
-        if (!clients.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
 }
 

@@ -6,6 +6,10 @@
 // others observe (states; any client may stop the arm; a move from an observer is refused as
 // busy). The arm stops when the controller's heartbeats stop for the watchdog time or it leaves;
 // a client silent for driver.client_idle_s is dropped; a malformed line gets {"ok":false}.
+// Silent sockets cannot starve a real client: a connection that has not said hello is dropped
+// after driver.hello_idle_s, and at the cap the oldest of those gives its place to a newcomer
+// (the controller and the others past their hello keep theirs); a newcomer with no place gets
+// {"ok":false,"error":"busy: ..."} and is closed.
 #include "hw/arm_drivers/driver_params.h"
 #include "hw/net/tcp_socket.h"
 

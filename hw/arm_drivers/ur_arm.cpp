@@ -81,6 +81,7 @@ bool parseUrRealtime(const std::string& packet, ArmState& out, double& speed) {
         if (!std::isfinite(v[i]) || !std::isfinite(w[i])) return false;
     }
     out.position_m = {v[0], v[1], v[2]};
+    if (!(out.position_m.norm() <= kArmMaxReach_m)) return false;
     Eigen::Vector3d rv(v[3], v[4], v[5]);
     double angle = rv.norm();
     out.orientation = angle > 1e-12 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, rv / angle))

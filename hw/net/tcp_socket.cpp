@@ -11,9 +11,11 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <thread>
 
 namespace heft::hw::net {
 
@@ -45,6 +47,10 @@ void TcpSocket::close() {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
     buffer_.clear();
+}
+
+void TcpSocket::shutdownWrite() {
+    if (fd_ >= 0) ::shutdown(fd_, SHUT_WR);
 }
 
 TcpSocket TcpSocket::connect(const std::string& host, int port, double timeout_s) {
@@ -161,9 +167,12 @@ TcpListener::TcpListener(const std::string& address, int port) {
     a.sin_port = htons(uint16_t(port));
     if (::inet_pton(AF_INET, address.c_str(), &a.sin_addr) != 1) throw Error(where + ": not an IPv4 address");
     fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    // The backlog is the kernel's most (not 4): when the queue of connections not yet accepted is
+    // full, the kernel drops the next SYN and the client retries only after 1 s, so a burst of
+    // connects stalled every few connections.
     int one = 1;
     ::setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-    if (fd_ < 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) < 0 || ::listen(fd_, 4) < 0) {
+    if (fd_ < 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) < 0 || ::listen(fd_, SOMAXCONN) < 0) {
         std::string why = std::strerror(errno);
         if (fd_ >= 0) ::close(fd_);
         throw Error(where + ": cannot listen (" + why + ")");
@@ -184,6 +193,24 @@ TcpSocket TcpListener::accept(double timeout_s) {
     int one = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
     return TcpSocket(fd);
+}
+
+void waitForInput(const TcpListener* listener, const std::vector<const TcpSocket*>& sockets, double timeout_s) {
+    std::vector<pollfd> fds;
+    if (listener && listener->fd_ >= 0) fds.push_back({listener->fd_, POLLIN, 0});
+    for (const TcpSocket* s : sockets) {
+        if (!s || s->fd_ < 0) continue;
+        if (s->buffer_.find('\n') != std::string::npos) timeout_s = 0;  // a line waits to be read
+        fds.push_back({s->fd_, POLLIN, 0});
+    }
+    if (fds.empty()) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::max(0.0, timeout_s)));
+        return;
+    }
+    int r;
+    do {
+        r = ::poll(fds.data(), fds.size(), timeoutMs(timeout_s));
+    } while (r < 0 && errno == EINTR);
 }
 
 }  // namespace heft::hw::net

@@ -3,8 +3,11 @@
 // drivers: nothing here waits without bound, so a slow or dead peer cannot freeze its caller.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace heft::hw::net {
+
+class TcpListener;
 
 class TcpSocket {
 public:
@@ -20,6 +23,9 @@ public:
     static TcpSocket connect(const std::string& host, int port, double timeout_s);
     bool isOpen() const { return fd_ >= 0; }
     void close();
+    // Sends FIN but keeps reading: a peer told why it is dropped gets the line before the close
+    // (closing with its unread data would answer with a reset, which can discard the line).
+    void shutdownWrite();
     // False when the peer is gone or the data could not be sent within the timeout.
     bool sendAll(const std::string& data, double timeout_s);
     enum class Read { Ok, Timeout, Closed };
@@ -29,6 +35,7 @@ public:
     Read readExact(std::string& out, size_t n, double timeout_s);
 
 private:
+    friend void waitForInput(const TcpListener*, const std::vector<const TcpSocket*>&, double);
     Read fill(double timeout_s);
     int fd_ = -1;
     std::string buffer_;
@@ -46,8 +53,13 @@ public:
     TcpSocket accept(double timeout_s);
 
 private:
+    friend void waitForInput(const TcpListener*, const std::vector<const TcpSocket*>&, double);
     int fd_ = -1;
     int port_ = 0;
 };
+
+// Waits until a connection comes to the listener (may be null), one of the sockets has input (or
+// a whole line buffered already) or closes, or the timeout passes: one poll for a server's loop.
+void waitForInput(const TcpListener* listener, const std::vector<const TcpSocket*>& sockets, double timeout_s);
 
 }  // namespace heft::hw::net

@@ -24,16 +24,16 @@ namespace heft::hw::sim {
     X(int, objects, 18, inRange(2, 60), "count", "Objects in the simulated set (paper: 18)")                                    \
     X(int, depth_width, 640, inRange(32, 16384), "px", "Depth sensor resolution")                                                   \
     X(int, depth_height, 480, inRange(32, 16384), "px", "Depth sensor resolution")                                                  \
-    X(double, depth_focal_px, 525.0, above(0), "px", "Depth sensor focal length (Kinect: 525)")                           \
+    X(double, depth_focal_px, 525.0, inRange(1, 100000), "px", "Depth sensor focal length (Kinect: 525) [bound: a telescope]")                           \
     X(int, camera_width, 1600, inRange(32, 16384), "px", "High-resolution camera resolution")                                       \
     X(int, camera_height, 1200, inRange(32, 16384), "px", "High-resolution camera resolution")                                      \
-    X(double, camera_focal_px, 1400.0, above(0), "px", "High-resolution camera focal length")                             \
-    X(double, camera_offset_m, 0.06, noLimit(), "m", "The camera sits this far right of the depth sensor (same mount)")    \
-    X(double, height_m, 0.62, above(0.2), "m", "Sensor height above the table")                                             \
-    X(double, distance_m, 0.15, atLeast(0), "m", "Horizontal distance from the sensor to the scene centre (small: nearly top-down)") \
+    X(double, camera_focal_px, 1400.0, inRange(1, 100000), "px", "High-resolution camera focal length [bound: a telescope]")                             \
+    X(double, camera_offset_m, 0.06, inRange(-10, 10), "m", "The camera sits this far right of the depth sensor (same mount) [bound: larger than any mount]")    \
+    X(double, height_m, 0.62, aboveUpTo(0.2, 10), "m", "Sensor height above the table [bound: beyond any depth sensor]")                                             \
+    X(double, distance_m, 0.15, inRange(0, 10), "m", "Horizontal distance from the sensor to the scene centre (small: nearly top-down) [bound: beyond any depth sensor]") \
     X(bool, depth_noise, true, noLimit(), "", "Kinect depth noise, quantisation and holes (off: exact depth)")             \
     X(double, dropout, 0.01, inRange(0, 0.5), "fraction", "Depth points lost at random")                                         \
-    X(double, image_noise, 2.0, atLeast(0), "grey levels", "Gaussian noise of the colour images")                           \
+    X(double, image_noise, 2.0, inRange(0, 255), "grey levels", "Gaussian noise of the colour images [bound: the whole grey range]")                           \
     X(std::string, textures, "", noLimit(), "", "Folder of photographs for the objects (empty: the built-in procedural set)")
 
 struct RgbdSimParams {

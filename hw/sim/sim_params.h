@@ -7,17 +7,17 @@
 namespace heft::hw::sim {
 
 #define HEFT_SIM_PARAMS(X)                                                                                        \
-    X(int, width, 640, inRange(64, 16384), "px", "Image width of each camera (Bumblebee2: 640)")                                     \
-    X(int, height, 480, inRange(48, 16384), "px", "Image height of each camera (Bumblebee2: 480)")                                   \
-    X(double, focal_px, 500.0, above(0), "px", "Focal length of both rectified cameras")                                   \
-    X(double, baseline_m, 0.12, above(0), "m", "Stereo baseline (Bumblebee2: 0.12 m)")                                     \
+    X(int, width, 640, inRange(64, 4096), "px", "Image width of each camera (Bumblebee2: 640) [bound: the CPU renderer takes seconds a frame beyond 4096 px]")                                     \
+    X(int, height, 480, inRange(48, 4096), "px", "Image height of each camera (Bumblebee2: 480) [bound: as sim.width]")                                   \
+    X(double, focal_px, 500.0, inRange(1, 100000), "px", "Focal length of both rectified cameras [bound: a telescope]")                                   \
+    X(double, baseline_m, 0.12, aboveUpTo(0, 10), "m", "Stereo baseline (Bumblebee2: 0.12 m) [bound: larger than any rig]")                                     \
     X(double, frame_rate_hz, 15.0, aboveUpTo(0, 1000), "Hz", "Frames per second")                                                    \
     X(int, seed, 1, noLimit(), "", "Seed of sensor noise and illumination (the scene's textures have their own seed)")      \
     X(std::string, scene, "", noLimit(), "", "Scene description file (empty: the installed scenes/default.yml)")            \
     X(std::string, textures, "", noLimit(), "", "Folder of photographs for textures (empty: the built-in procedural set)")   \
     X(std::string, object, "cube", oneOf("cube|can|none"), "", "Held object: cube (7 cm, an image per side), can (6.6 x 12 cm), none")   \
-    X(int, object_index, 0, atLeast(0), "", "Which object of the set: chooses its images")                                  \
-    X(double, arm_speed_mps, 0.1, above(0), "m/s", "Gripper speed along the path")                                         \
+    X(int, object_index, 0, inRange(0, 1000000), "", "Which object of the set: chooses its images [bound: more objects than any set]")                                  \
+    X(double, arm_speed_mps, 0.1, inRange(0.005, 10), "m/s", "Gripper speed along the path [bound: slower makes a session of hours]")                                         \
     X(std::string, motion, "square", oneOf("square|turn|all-aspect"), "",                                                    \
       "Teaching motion: square (the paper's, one aspect), turn (the square turning the wrist through a full turn), all-aspect (the turn, then a square tilting towards and away from the camera)") \
     X(double, turn_step_deg, 45.0, inRange(1, 90), "deg", "turn, all-aspect: the wrist's turn per path segment (divides 90)")    \
@@ -26,18 +26,18 @@ namespace heft::hw::sim {
       "How the fingers hold the object: turned about the gripper's vertical axis by this much (0: they hold a cube's +-x faces; 90: its +-y faces). A cube is held by two faces: a multiple of 90") \
     X(double, grasp_pitch_deg, 0.0, inRange(-180, 180), "deg",                                                                 \
       "... and first tipped about the fingers' axis (x) by this much (90: a cube on its side, its top facing the camera's way; a multiple of 90 for a cube, 0 for a can)") \
-    X(double, path_side_m, 0.0, atLeast(0), "m", "Side of the square path (0: the scene file's)")                             \
+    X(double, path_side_m, 0.0, inRange(0, 2), "m", "Side of the square path (0: the scene file's) [bound: larger than the camera sees]")                             \
     X(bool, distractor, false, noLimit(), "", "An object of the same size circles in the middle of the workspace (Table 2)") \
-    X(double, distractor_speed_mps, 0.1, atLeast(0), "m/s", "Speed of the distractor along its circle")                      \
+    X(double, distractor_speed_mps, 0.1, inRange(0, 10), "m/s", "Speed of the distractor along its circle [bound: faster than any arm]")                      \
     X(bool, marker, false, noLimit(), "", "A small textured marker on the gripper (Table 3)")                               \
-    X(double, noise_sigma, 2.0, atLeast(0), "grey levels", "Gaussian sensor noise per pixel and channel")                    \
+    X(double, noise_sigma, 2.0, inRange(0, 255), "grey levels", "Gaussian sensor noise per pixel and channel [bound: the whole grey range]")                    \
     X(double, illumination_variation, 0.06, inRange(0, 1), "1", "Amplitude of the slow illumination change, fraction of gain")  \
-    X(double, illumination_period_s, 9.0, above(0), "s", "Period of the slow illumination change")                         \
-    X(double, illumination_flicker, 0.01, atLeast(0), "1", "Frame-to-frame random gain change, standard deviation")          \
-    X(double, blur_sigma, 0.6, atLeast(0), "px", "Optical blur before the noise")                                            \
-    X(double, gripper_lag_s, 0.0, atLeast(0), "s", "Latency of the gripper pose the arm reports")                            \
-    X(double, gripper_noise_m, 0.0, atLeast(0), "m", "Standard deviation of the noise on the reported gripper position")      \
-    X(int, fail_after_frames, 0, atLeast(0), "frames", "Fault injection: the camera stops delivering after this many frames (0: never)")
+    X(double, illumination_period_s, 9.0, aboveUpTo(0, 1000000), "s", "Period of the slow illumination change [bound: longer than any session]")                         \
+    X(double, illumination_flicker, 0.01, inRange(0, 1), "1", "Frame-to-frame random gain change, standard deviation [bound: the whole gain]")          \
+    X(double, blur_sigma, 0.6, inRange(0, 20), "px", "Optical blur before the noise [bound: OpenCV's kernel grows with it, and 20 px blurs any texture away]")                                            \
+    X(double, gripper_lag_s, 0.0, inRange(0, 10), "s", "Latency of the gripper pose the arm reports [bound: an arm later than this is not connected]")                            \
+    X(double, gripper_noise_m, 0.0, inRange(0, 1), "m", "Standard deviation of the noise on the reported gripper position [bound: larger than the workspace]")      \
+    X(int, fail_after_frames, 0, inRange(0, 100000000), "frames", "Fault injection: the camera stops delivering after this many frames (0: never) [bound: longer than any session]")
 
 struct SimParams {
     HEFT_SIM_PARAMS(HEFT_PARAM_FIELD)

@@ -272,11 +272,13 @@ TEST(CliDb, InfoCheckExportImportMerge) {
     EXPECT_EQ(info["arm_features"], dbInfo(a)["arm_features"]);
     expectCheckPasses(b);
     // Two sources into a new database: session ids of both start at 1, the first one's arm wins.
+    // c is a copy of a's trained arm: their common arm-training session is one session, copied
+    // once (a merge adds only what the target does not hold yet, issue 41).
     auto fresh = dir / "fresh.heftdb";
     ASSERT_EQ(runHeft({"db", "merge", fresh.string(), a.string(), c.string()}).exitCode, 0);
     auto merged = dbInfo(fresh);
     EXPECT_EQ(merged["objects"], 2);
-    EXPECT_EQ(merged["sessions"], 4);
+    EXPECT_EQ(merged["sessions"], 3);
     EXPECT_EQ(merged["arm_features"], dbInfo(a)["arm_features"]);
     expectCheckPasses(fresh);
     auto self = runHeft({"db", "merge", b.string(), b.string()});

@@ -8,7 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
 
 using namespace heft;
 namespace fs = std::filesystem;
@@ -128,4 +132,41 @@ TEST_F(IndexFileTest, ASmallDatabaseIsSearchedExactlyWithNothingToKeep) {
     const IndexFile f = file();
     EXPECT_EQ(Recognizer(std::move(small), RecognitionParams{}, &f).indexSource(), "linear");
     EXPECT_FALSE(fs::exists(f.path));
+}
+
+// Issue 41: a FIFO or a device in the index's place is never read (a FIFO blocked the open
+// forever, /dev/zero was read without end); the index is built and put in its place instead.
+TEST_F(IndexFileTest, AFifoOrADeviceInPlaceOfTheIndexIsRebuiltNeverRead) {
+    const IndexFile f = file();
+    { Recognizer first(features(), RecognitionParams{}, &f); }
+    for (const char* what : {"fifo index", "fifo key", "zero index", "zero key"}) {
+        SCOPED_TRACE(what);
+        const std::string target = std::string(what).find("key") != std::string::npos ? f.path + ".json" : f.path;
+        fs::remove(target);
+        if (std::string(what).find("fifo") != std::string::npos) ASSERT_EQ(::mkfifo(target.c_str(), 0600), 0);
+        else fs::create_symlink("/dev/zero", target);
+        const auto t0 = std::chrono::steady_clock::now();
+        Recognizer again(features(), RecognitionParams{}, &f);
+        EXPECT_EQ(again.indexSource(), "built");
+        EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30);
+        EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(target))) << "the rebuilt index replaces what was there";
+        Recognizer loaded(features(), RecognitionParams{}, &f);
+        EXPECT_EQ(loaded.indexSource(), "loaded");
+    }
+}
+
+// Issue 41: kill -9 while the index was written left DB.flann.tmp-PID (megabytes) for ever.
+TEST_F(IndexFileTest, ATemporaryOfAProcessThatIsGoneIsRemovedALiveOneKept) {
+    const IndexFile f = file();
+    pid_t gone = ::fork();
+    if (gone == 0) ::_exit(0);
+    ASSERT_GT(gone, 0);
+    ::waitpid(gone, nullptr, 0);
+    const std::string stale = f.path + ".tmp-" + std::to_string(gone), live = f.path + ".tmp-" + std::to_string(::getppid());
+    std::ofstream(stale) << "half an index";
+    std::ofstream(live) << "being written";
+    Recognizer r(features(), RecognitionParams{}, &f);
+    EXPECT_FALSE(fs::exists(stale));
+    EXPECT_TRUE(fs::exists(live)) << "its writer (this test's parent) is alive";
+    EXPECT_TRUE(fs::exists(f.path));
 }

@@ -66,11 +66,11 @@ TEST(Params, ValuesOutsideTheirLimitsOrChoicesAreRefusedAndTheOldValueKept) {
     };
     refused("recog.size_check", "bogus", "one of candidates, match, off");
     refused("sim.object", "banana", "one of cube, can, none");
-    refused("sim.width", "-5", "in [64, 16384]");
+    refused("sim.width", "-5", "in [64, 4096]");
     refused("refine.ratio", "5", "in (0, 1]");
     refused("recog.ratio", "0", "in (0, 1]");
-    refused("snapshot.interval_frames", "0", "at least 1");
-    refused("sift.max_image_side", "10", "0 or at least 64");
+    refused("snapshot.interval_frames", "0", "in [1, 100000]");
+    refused("sift.max_image_side", "10", "0 or in [64, 16384]");
     s.registry().set("sift.max_image_side", "0");  // 0: off, allowed outside the range
     EXPECT_EQ(s.sift.max_image_side, 0);
     // A rule between two parameters of a group: the change that breaks it is refused and undone.
