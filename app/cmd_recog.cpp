@@ -62,7 +62,7 @@ int runLearnImage(int argc, char** argv) {
     applySettings(settings, args);
     std::string path = args.require("db"), name = args.require("name"), imagePath = args.require("image");
     if (name.empty()) throw Error("--name needs a name");
-    cv::Mat image = readImage(imagePath, cv::IMREAD_COLOR);
+    cv::Mat image = readPhoto(imagePath);
     cv::Mat mask;
     if (args.has("mask")) {
         mask = readImage(args.require("mask"), cv::IMREAD_GRAYSCALE);
@@ -162,7 +162,7 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
     for (const auto& f : files) {
         cv::Mat shown;
         try {
-            shown = readImage(f.string(), cv::IMREAD_COLOR);
+            shown = readPhoto(f.string());
         } catch (const Error& e) {  // one bad photo among many: said, and the others recognised
             skipped.push_back({f.string(), e.what()});
             continue;
@@ -203,7 +203,7 @@ int runRecognize(int argc, char** argv) {
     SceneFeatures scene;
     cv::Mat shown;
     if (args.has("image")) {
-        shown = readImage(args.require("image"), cv::IMREAD_COLOR);
+        shown = readPhoto(args.require("image"));
     } else {
         cv::Mat left = readImage(args.require("left"), cv::IMREAD_COLOR), right = readImage(args.require("right"), cv::IMREAD_COLOR);
         StereoCalibration calib = StereoCalibration::load(args.require("calib"), left.size());

@@ -101,7 +101,7 @@ int runRecognizeEval(int argc, char** argv) {
     for (size_t n = 0; n < cases.size(); ++n) {
         const TruthImage& truth = cases[n].truth;
         progress("recognize-eval: " + truth.name + " (" + std::to_string(n + 1) + "/" + std::to_string(cases.size()) + ")");
-        cv::Mat image = cases[n].image.empty() ? readImage(truth.path, cv::IMREAD_COLOR) : cases[n].image;
+        cv::Mat image = cases[n].image.empty() ? readPhoto(truth.path) : cases[n].image;
         auto ts = Clock::now();
         double regions_ms = 0;
         SceneFeatures scene = imageSceneOf(image, settings.sift, recognizer.layoutQuads(), &regions_ms);

@@ -16,6 +16,11 @@ namespace heft::app {
 cv::Mat readImage(const std::string& path, int flags) {
     cv::Mat m = readImageFile(path, flags);
     if (m.empty()) throw Error(path + ": cannot read the image (missing, or not an image format OpenCV reads)");
+    return m;
+}
+
+cv::Mat readPhoto(const std::string& path) {
+    cv::Mat m = readImage(path, cv::IMREAD_COLOR);
     // The recognizer works on copies of at most 1600 and 512 px on the longer side: a strip
     // thinner than this would shrink to nothing there.
     constexpr int kMinSide_px = 16, kMaxAspect = 32;

@@ -12,6 +12,9 @@
 namespace heft::app {
 
 cv::Mat readImage(const std::string& path, int flags);  // throws heft::Error naming the file
+// A photo to learn or recognise: as readImage in colour, and refused when it is too thin for the
+// recognizer's working copies (under 16 px a side, or more than 32 times as long as wide).
+cv::Mat readPhoto(const std::string& path);
 // With region parameters (Recognizer::layoutQuads), also the photo's candidate regions for the
 // layout check (core/recog/layout.h), the time finding them took in regions_ms.
 SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const std::optional<QuadParams>& regions,

@@ -26,6 +26,7 @@ add_library(heft_core STATIC
   db/sqlite_error.cpp
   db/schema.cpp
   db/object_database.cpp
+  db/database_merge.cpp
   db/rgbd_views.cpp
   db/db_json.cpp
   db/database_check.cpp

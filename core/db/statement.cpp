@@ -92,4 +92,12 @@ const void* Statement::blob(int col, size_t* bytes) const {
     return p;
 }
 
+ReadSnapshot::ReadSnapshot(sqlite3* db) : db_(db), own_(sqlite3_get_autocommit(db) != 0) {
+    if (own_ && sqlite3_exec(db_, "BEGIN", nullptr, nullptr, nullptr) != SQLITE_OK) throwSqlite(db_, "starting a read");
+}
+
+ReadSnapshot::~ReadSnapshot() {
+    if (own_) sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr);  // a read: nothing to commit
+}
+
 }  // namespace heft::db

@@ -94,4 +94,19 @@ private:
 
 inline Query Statement::use() { return Query(*this); }
 
+// Several reads as one snapshot of the file: in WAL mode a read transaction sees every commit made
+// before it began and none after, so a session another process is writing, or a replacement that
+// deletes sessions, is seen whole or not at all. Nothing when a transaction is open already.
+class ReadSnapshot {
+public:
+    explicit ReadSnapshot(sqlite3* db);  // throws heft::Error when the read cannot start
+    ~ReadSnapshot();
+    ReadSnapshot(const ReadSnapshot&) = delete;
+    ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+
+private:
+    sqlite3* db_;
+    bool own_;
+};
+
 }  // namespace heft::db

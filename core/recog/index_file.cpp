@@ -135,6 +135,28 @@ nlohmann::json keyJson(const IndexKey& k, uint64_t fileChecksum) {
             {"file_checksum", std::to_string(fileChecksum)}};
 }
 
+// FLANN reads a file cut short or garbled as far as it goes and may answer "loaded": behind a key
+// that matches (written by another build, or forged) such trees fail the first search with an
+// assertion, or answer wrongly. Rows of the data, searched for, must be found at distance 0
+// (a tree's descent with a point it holds ends in that point's leaf), or the file is not used.
+bool findsItsOwnRows(cv::flann::Index& index, const cv::Mat& data) {
+    constexpr int kProbes = kIndexProbeRows;
+    const int probes = std::min(kProbes, data.rows);
+    cv::Mat queries(probes, data.cols, data.type());
+    for (int i = 0; i < probes; ++i) data.row(int(int64_t(i) * data.rows / probes)).copyTo(queries.row(i));
+    try {
+        cv::Mat indices, distances;
+        index.knnSearch(queries, indices, distances, 1, cv::flann::SearchParams(32));
+        for (int i = 0; i < probes; ++i) {
+            const int found = indices.at<int>(i, 0);
+            if (found < 0 || found >= data.rows || distances.at<float>(i, 0) != 0) return false;
+        }
+        return true;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
 }  // namespace
 
 IndexFile indexFileBeside(const std::string& databasePath, int64_t revision) { return {databasePath + ".flann", revision}; }
@@ -161,6 +183,7 @@ std::unique_ptr<cv::flann::Index> loadIndexFile(const IndexFile& file, const Ind
         if (!isRegularFile(file.path)) return nullptr;  // swapped since the checksum: FLANN opens by name
         auto index = std::make_unique<cv::flann::Index>();
         if (!index->load(data, file.path)) return nullptr;
+        if (!findsItsOwnRows(*index, data)) return nullptr;
         return index;
     } catch (const std::exception&) {
         return nullptr;  // FLANN refused the file: build anew

@@ -37,6 +37,10 @@ struct IndexKey {
 
 uint64_t checksumOf(const cv::Mat& continuousData);
 
+// A loaded index is used only when these rows of its data, spread evenly (row i * rows / this),
+// find themselves: FLANN's reader accepts some damaged files behind a matching key.
+constexpr int kIndexProbeRows = 32;
+
 // The stored index when it was built over `key` and is intact; null otherwise (absent, stale,
 // altered): the caller builds it. Never throws for a bad file.
 std::unique_ptr<cv::flann::Index> loadIndexFile(const IndexFile& file, const IndexKey& key, const cv::Mat& data);

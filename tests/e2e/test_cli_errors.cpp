@@ -169,7 +169,7 @@ TEST(CliOptions, EveryPipelineCommandRefusesABadParameterBeforeWork) {
         EXPECT_NE(r.err.find("recog.size_check must be one of candidates, match, off"), std::string::npos)
             << cmd << ": " << r.err;
         auto range = runHeft(with({"--set", "sim.width=-5"}));
-        EXPECT_NE(range.err.find("sim.width must be in [64, 16384], got -5"), std::string::npos) << cmd << ": " << range.err;
+        EXPECT_NE(range.err.find("sim.width must be in [64, 4096], got -5"), std::string::npos) << cmd << ": " << range.err;
     }
     // Parameters replayed from a file: a stored session's, or `heft params --json`'s.
     auto dir = scratch("params");

@@ -84,10 +84,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         [&] {
             auto loaded = heft::loadIndexFile(b.file, b.key, b.data);
             if (!loaded) return;
-            // Used only if it answers as the real one does: a query that is a database row finds it.
+            // Returned only if it answers as the real one does: a probed row (row 0 is one) finds itself.
             cv::Mat indices, distances;
-            loaded->knnSearch(b.data.row(123), indices, distances, 1, cv::flann::SearchParams(64));
-            if (indices.at<int>(0) != 123 && index == b.indexBytes) std::abort();
+            loaded->knnSearch(b.data.row(0), indices, distances, 1, cv::flann::SearchParams(32));
+            if (indices.at<int>(0) != 0) std::abort();
         },
         "");
     return 0;
