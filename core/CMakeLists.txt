@@ -43,6 +43,7 @@ add_library(heft_core STATIC
   recog/layout.cpp
   recog/recognizer.cpp
   recog/index_file.cpp
+  recog/kdtree_file.cpp
   recog/test_set.cpp
   recog/comparison.cpp
   label/grab_cut.cpp

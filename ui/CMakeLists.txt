@@ -6,6 +6,7 @@ add_library(heft_ui STATIC
   live_engine.cpp
   main_window.cpp
   main_window_objects.cpp
+  emergency_stop.cpp
   main_window_menus.cpp
   stereo_view.cpp
   point_cloud_view.cpp

@@ -1,4 +1,5 @@
 #include "ui/main_window.h"
+#include "ui/emergency_stop.h"
 
 #include "ui/background.h"
 
@@ -31,7 +32,6 @@
 #include <QScrollArea>
 #include <QScrollBar>
 #include <QSettings>
-#include <QShortcut>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
@@ -80,6 +80,7 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     QSettings saved;
     restoredLayout_ = restoreGeometry(saved.value("window/geometry").toByteArray());
     if (!restoreState(saved.value("window/state").toByteArray())) showFirstDocks();
+    if (auto* session = findChild<QToolBar*>("sessionToolBar")) session->show();
 }
 
 // The operator's first screen: teaching on the left, the 3D view on the right (the RGB-D dock of
@@ -208,19 +209,10 @@ void MainWindow::buildSessionToolBar() {
     matches->setChecked(false);
     connect(matches, &QAction::toggled, view_, &StereoView::setShowMatches);
     stopAction_->setEnabled(false);
-    // Always visible, always enabled: stops the engine and the arm whatever is running.
-    auto* estop = new QPushButton(tr("EMERGENCY STOP"), this);
-    estop->setObjectName("emergencyStop");
-    estop->setStyleSheet("QPushButton { background: #c62828; color: white; font-weight: bold; padding: 4px 12px; }");
-    estop->setToolTip(tr("Stop the arm and the engine at once, whatever is running (Esc; the space bar while a session runs)"));
-    auto* escape = new QShortcut(QKeySequence(Qt::Key_Escape), this, this, &MainWindow::emergencyStop);
-    escape->setContext(Qt::WindowShortcut);  // the main window: dialogs keep Esc for closing
-    // The space bar too, but only while a session runs (a text field that has the focus keeps it).
-    spaceStop_ = new QShortcut(QKeySequence(Qt::Key_Space), this, this, &MainWindow::emergencyStop);
-    spaceStop_->setContext(Qt::WindowShortcut);
-    spaceStop_->setEnabled(false);
-    connect(estop, &QPushButton::clicked, this, &MainWindow::emergencyStop);
-    bar->addWidget(estop);
+    // Start and Stop stay: the toolbar is not in the context menu's list, and comes back if a
+    // saved layout had it hidden (the constructor shows it after restoreState).
+    bar->toggleViewAction()->setVisible(false);
+    emergency_ = new EmergencyStop(this, [this] { emergencyStop(); });
 }
 
 // The engine's signals, and the status bar that shows them.
@@ -229,7 +221,9 @@ void MainWindow::connectEngine() {
         lastMessage_ = msg;
         log(msg);
         showStatus(emergencyStopped_ ? tr("Emergency stop: %1").arg(msg) : msg);
-        setBusy(false);
+        // A session started after a stop, before this (queued) end of the stopped one arrived,
+        // keeps the window busy: the stop stays armed and Start off while it runs.
+        if (!engine_->running()) setBusy(false);
         refreshDatabase();
         emit sessionEnded(true);
     }, Qt::QueuedConnection);
@@ -302,15 +296,10 @@ void MainWindow::log(const QString& line) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
-    if (engine_->running() && !qEnvironmentVariableIsSet("HEFT_NO_DIALOGS")) {
-        auto answer = QMessageBox::question(this, tr("Heft"),
-                                            tr("A session is running. Stop it and close? The snapshots stored so far "
-                                               "are kept; the session is marked incomplete."));
-        if (answer != QMessageBox::Yes) {
-            e->ignore();
-            return;
-        }
-    }
+    // No question while the arm moves (a dialog would hold the window, and the arm would go on
+    // behind it): closing stops first, as the emergency stop does; what was stored is kept and
+    // the session marked incomplete (Resume goes on with it).
+    if (engine_->running()) emergencyStop();
     engine_->stop();
     QSettings saved;
     saved.setValue("window/geometry", saveGeometry());
@@ -496,7 +485,8 @@ QWidget* MainWindow::makeTeachingPanel() {
 void MainWindow::setBusy(bool busy) {
     if (!busy && settingsPanel_) settingsPanel_->setEnabled(true);
     busy_ = busy;
-    spaceStop_->setEnabled(busy);
+    emergency_->setArmed(busy);
+    object_->setEnabled(!busy);  // the name of the object in the gripper cannot change mid-session
     trainButton_->setEnabled(!busy);
     motion_->setEnabled(!busy);  // sim.motion: a running session's rig was built with it
     teachButton_->setEnabled(!busy && hasArmDatabase_);  // teaching needs the arm's features first

@@ -187,7 +187,7 @@ private:
     QListWidget* objects_ = nullptr;
     QString lastMessage_, aboutText_;
     QMenu* recentMenu_ = nullptr;
-    QShortcut* spaceStop_ = nullptr;
+    class EmergencyStop* emergency_ = nullptr;
 };
 
 }  // namespace heft::ui

@@ -1,4 +1,5 @@
 #include "core/recog/index_file.h"
+#include "core/recog/kdtree_file.h"
 
 #include <nlohmann/json.hpp>
 #include <opencv2/flann.hpp>
@@ -181,6 +182,8 @@ std::unique_ptr<cv::flann::Index> loadIndexFile(const IndexFile& file, const Ind
         if (!checksumOfFile(file.path, fileChecksum)) return nullptr;
         if (stored != keyJson(key, fileChecksum)) return nullptr;  // stale, other parameters, or altered
         if (!isRegularFile(file.path)) return nullptr;  // swapped since the checksum: FLANN opens by name
+        // What FLANN's own reader would trust: its counts and pointers (kdtree_file.h).
+        if (!kdTreeFileProblem(file.path, data.rows, data.cols, key.trees).empty()) return nullptr;
         auto index = std::make_unique<cv::flann::Index>();
         if (!index->load(data, file.path)) return nullptr;
         if (!findsItsOwnRows(*index, data)) return nullptr;

@@ -2,7 +2,7 @@
 // source duplicated every session, a merge during a teach copied the session being written, check
 // passed infinite coordinates and text in numeric columns, import failed in OpenCV on an empty
 // image, and a descriptor blob of the wrong size was named by a value count it does not have.
-#include "cli_runner.h"
+#include "cli_expect.h"
 
 #include "core/db/object_database.h"
 
@@ -28,28 +28,8 @@ using nlohmann::json;
 
 namespace {
 
-::testing::AssertionResult refused(const CliResult& r, const std::string& fragment) {
-    if (r.exitCode != 2) return ::testing::AssertionFailure() << "exit code " << r.exitCode << ", stderr: " << r.err;
-    if (r.err.find(fragment) == std::string::npos)
-        return ::testing::AssertionFailure() << "stderr does not name '" << fragment << "': " << r.err;
-    return ::testing::AssertionSuccess();
-}
 
-void sql(const fs::path& db, const std::string& statements) {
-    sqlite3* h = nullptr;
-    ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-    char* err = nullptr;
-    int rc = sqlite3_exec(h, statements.c_str(), nullptr, nullptr, &err);
-    std::string why = err ? err : "";
-    sqlite3_free(err);
-    sqlite3_close(h);
-    ASSERT_EQ(rc, SQLITE_OK) << why;
-}
 
-std::string bytesOf(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), {});
-}
 
 void run(const std::vector<std::string>& args) {
     auto r = runHeft(args);

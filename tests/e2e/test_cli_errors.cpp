@@ -1,5 +1,5 @@
 // Bad input: a clear message naming the file or value, a non-zero exit, no crash.
-#include "cli_runner.h"
+#include "cli_expect.h"
 
 #include <gtest/gtest.h>
 
@@ -9,14 +9,6 @@ using namespace heft::test;
 namespace fs = std::filesystem;
 
 namespace {
-// A refusal: exit code 2 and an error message that names the fragment.
-::testing::AssertionResult refused(const CliResult& r, const std::string& fragment) {
-    if (r.exitCode != 2) return ::testing::AssertionFailure() << "exit code " << r.exitCode << ", stderr: " << r.err;
-    if (r.err.find(fragment) == std::string::npos)
-        return ::testing::AssertionFailure() << "stderr does not name '" << fragment << "': " << r.err;
-    if (r.err.find("error") == std::string::npos) return ::testing::AssertionFailure() << "no error in: " << r.err;
-    return ::testing::AssertionSuccess();
-}
 fs::path smallRecording() {
     auto dir = scratch("err") / "rec";
     auto r = runHeft({"sim-record", "--frames", "2", "--out", dir.string()});

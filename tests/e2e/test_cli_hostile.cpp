@@ -1,6 +1,6 @@
 // Hostile input, third round (issue 41), as a user's command line meets it: each case exit 2 with
 // a message naming the file or value (or the right answer), and nothing stored changed.
-#include "cli_runner.h"
+#include "cli_expect.h"
 
 #include <gtest/gtest.h>
 
@@ -15,17 +15,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-::testing::AssertionResult refused(const CliResult& r, const std::string& fragment) {
-    if (r.exitCode != 2) return ::testing::AssertionFailure() << "exit code " << r.exitCode << ", stderr: " << r.err;
-    if (r.err.find(fragment) == std::string::npos)
-        return ::testing::AssertionFailure() << "stderr does not name '" << fragment << "': " << r.err;
-    return ::testing::AssertionSuccess();
-}
 
-std::string bytesOf(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), {});
-}
 
 // A textured photo, as a JPEG; `keep` of its bytes only (0: all).
 fs::path photo(const fs::path& dir, const std::string& name, size_t keep = 0) {

@@ -1,6 +1,6 @@
 // What a file, a corrupted database or a stray argument can do to Heft (issue 19): each case a
 // clear message naming the file or option, exit 2 (or a non-zero check), and nothing stored changed.
-#include "cli_runner.h"
+#include "cli_expect.h"
 
 #include <gtest/gtest.h>
 
@@ -17,28 +17,8 @@ using nlohmann::json;
 
 namespace {
 
-::testing::AssertionResult refused(const CliResult& r, const std::string& fragment) {
-    if (r.exitCode != 2) return ::testing::AssertionFailure() << "exit code " << r.exitCode << ", stderr: " << r.err;
-    if (r.err.find(fragment) == std::string::npos)
-        return ::testing::AssertionFailure() << "stderr does not name '" << fragment << "': " << r.err;
-    return ::testing::AssertionSuccess();
-}
 
-void sql(const fs::path& db, const std::string& statements) {
-    sqlite3* h = nullptr;
-    ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-    char* err = nullptr;
-    int rc = sqlite3_exec(h, statements.c_str(), nullptr, nullptr, &err);
-    std::string why = err ? err : "";
-    sqlite3_free(err);
-    sqlite3_close(h);
-    ASSERT_EQ(rc, SQLITE_OK) << why;
-}
 
-std::string bytesOf(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), {});
-}
 
 // A database with one image object, and its export.
 fs::path imageDatabase(const fs::path& dir) {

@@ -49,7 +49,4 @@ heft_fuzz(labels LIBS heft_core)
 heft_fuzz(image_truth LIBS heft_core SHARED recognition/museum/truth.json)
 heft_fuzz(depth_image LIBS heft_core)
 heft_fuzz(index_file LIBS heft_core nlohmann_json::nlohmann_json)
-# FLANN's reader leaks a half-read index (OpenCV's, explained in the file); nothing else is suppressed.
-set_property(TEST fuzz.index_file APPEND PROPERTY ENVIRONMENT
-             "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/index_file.lsan.supp")
 heft_fuzz(param_sets LIBS heft_hw heft_core)

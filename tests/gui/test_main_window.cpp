@@ -17,7 +17,8 @@
 #include <QFile>
 #include <QComboBox>
 #include <QSettings>
-#include <QShortcut>
+#include <QMessageBox>
+#include <QToolBar>
 #include <QTemporaryDir>
 #include <QTextBrowser>
 #include <QtTest/QtTest>
@@ -119,21 +120,72 @@ private slots:
         window.setPaused(false);
         QCOMPARE(window.pauseAction()->text(), QString("Pause"));
         window.stop();
-        // The space bar's shortcut: live only while a session runs. (Xvfb has no window manager to
-        // make the window active, which key shortcuts need: the shortcut is fired as a key would.)
-        QShortcut* space = nullptr;
-        for (auto* sc : window.findChildren<QShortcut*>())
-            if (sc->key() == QKeySequence(Qt::Key_Space)) space = sc;
-        QVERIFY(space);
-        QVERIFY(!space->isEnabled());
+        // Issue 40: the stop is no toolbar's, so hiding the toolbars (their context menu) or a
+        // restored layout cannot take it away; the session toolbar is not in that menu at all.
+        auto* estop = window.findChild<QPushButton*>("emergencyStop");
+        QVERIFY(estop);
+        auto* sessionBar = window.findChild<QToolBar*>("sessionToolBar");
+        QVERIFY(sessionBar && !sessionBar->toggleViewAction()->isVisible());
+        for (auto* bar : window.findChildren<QToolBar*>()) bar->hide();
+        QVERIFY(estop->isVisible());
+        sessionBar->show();
+
+        // Not running: the space bar types a space, as in any text field.
+        window.databaseEdit()->setFocus();
+        const QString path = window.databaseEdit()->text();
+        window.databaseEdit()->setCursorPosition(int(path.size()));
+        QTest::keyClick(window.databaseEdit(), Qt::Key_Space);
+        QCOMPARE(window.databaseEdit()->text(), path + " ");
+        window.databaseEdit()->setText(path);
+
+        // Running: the space bar stops whatever has the focus (keys go through the application's
+        // event filter, so Xvfb's missing window manager and its focus do not matter).
         window.trainArm();
         QTRY_VERIFY_WITH_TIMEOUT(window.engine()->running(), 30000);
-        QVERIFY(space->isEnabled());
-        emit space->activated();
+        QVERIFY(!window.objectEdit()->isEnabled());  // the object's name cannot change mid-session
+        QTest::keyClick(window.databaseEdit(), Qt::Key_Space);
         QTRY_VERIFY_WITH_TIMEOUT(!window.engine()->running(), 10000);
+        QCOMPARE(window.databaseEdit()->text(), path);  // stopped, not typed
         QVERIFY(window.logView()->toPlainText().contains("EMERGENCY STOP"));
         QTest::qWait(300);  // a frame the engine had in hand must not hide what happened
         QVERIFY2(window.statusText().contains("Emergency stop"), qPrintable(window.statusText()));
+
+        // A dialog opened during a session is not modal: the stop button behind it works, and
+        // Esc inside it stops the session rather than closing it.
+        window.trainArm();
+        QTRY_VERIFY_WITH_TIMEOUT(window.engine()->running(), 30000);
+        bool wasModal = true, stoppedBehindIt = false, escStopped = false;
+        int ended = 0;
+        connect(&window, &heft::ui::MainWindow::sessionEnded, &window, [&] { ++ended; });
+        QTimer::singleShot(0, &window, [&] {
+            QMessageBox box(QMessageBox::Question, "Heft", "a question during the session", QMessageBox::Yes, &window);
+            QTimer::singleShot(200, &box, [&] {
+                wasModal = box.isModal() || QApplication::activeModalWidget() == &box;
+                QTest::mousePress(estop, Qt::LeftButton);
+                stoppedBehindIt = !window.engine()->running();
+                QTest::mouseRelease(estop, Qt::LeftButton);
+                // Once that session has ended, another; once it runs, Esc in the dialog.
+                auto* poll = new QTimer(&box);
+                QObject::connect(poll, &QTimer::timeout, &box, [&, poll] {
+                    if (ended == 1 && !window.engine()->running()) {
+                        window.trainArm();
+                        ++ended;
+                    } else if (ended == 2 && window.engine()->running()) {
+                        poll->stop();
+                        QTest::keyClick(&box, Qt::Key_Escape);
+                        escStopped = !window.engine()->running() && box.isVisible();
+                        box.done(0);
+                    }
+                });
+                poll->start(20);
+            });
+            box.exec();
+        });
+        QTRY_VERIFY_WITH_TIMEOUT(escStopped || !wasModal || !stoppedBehindIt, 60000);
+        QTRY_VERIFY_WITH_TIMEOUT(!window.engine()->running(), 10000);
+        QVERIFY(!wasModal);
+        QVERIFY(stoppedBehindIt);
+        QVERIFY(escStopped);
     }
 };
 

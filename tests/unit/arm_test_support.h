@@ -1,6 +1,9 @@
 #pragma once
 // What the arm driver tests share: driver timing fast enough for a test, and waiting for a condition.
 #include "hw/arm_drivers/driver_params.h"
+#include "hw/arm_drivers/jsonl_arm_server.h"
+
+#include <atomic>
 
 #include <chrono>
 #include <functional>
@@ -25,5 +28,20 @@ inline bool waitUntil(const std::function<bool()>& f, double seconds) {
     }
     return f();
 }
+
+// The simulated arm served over heft-arm/1 on a free loopback port, on its own thread, for as
+// long as this object lives.
+struct ServedArm {
+    explicit ServedArm(hw::DriverParams p = fastDriverParams()) : server("127.0.0.1", 0, p) {
+        thread = std::thread([this] { server.run(stop, [](const std::string&) {}); });
+    }
+    ~ServedArm() {
+        stop = true;
+        thread.join();
+    }
+    hw::JsonLinesArmServer server;
+    std::atomic<bool> stop{false};
+    std::thread thread;
+};
 
 }  // namespace heft::test

@@ -25,18 +25,7 @@ namespace {
 
 DriverParams fastParams() { return test::fastDriverParams(); }
 
-struct Server {
-    explicit Server(DriverParams p = fastParams()) : server("127.0.0.1", 0, p) {
-        thread = std::thread([this] { server.run(stop, [](const std::string&) {}); });
-    }
-    ~Server() {
-        stop = true;
-        thread.join();
-    }
-    JsonLinesArmServer server;
-    std::atomic<bool> stop{false};
-    std::thread thread;
-};
+using Server = test::ServedArm;
 
 // A raw client: sends one line, returns the first answer that is not a state.
 struct RawClient {

@@ -28,18 +28,7 @@ namespace {
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-struct Server {
-    explicit Server(DriverParams p) : server("127.0.0.1", 0, p) {
-        thread = std::thread([this] { server.run(stop, [](const std::string&) {}); });
-    }
-    ~Server() {
-        stop = true;
-        thread.join();
-    }
-    JsonLinesArmServer server;
-    std::atomic<bool> stop{false};
-    std::thread thread;
-};
+using Server = test::ServedArm;
 
 const std::string kHello = std::string(R"({"cmd":"hello","protocol":")") + kArmProtocol + "\"}";
 

@@ -28,15 +28,10 @@ namespace {
 
 fs::path scratchDb(const std::string& name) {
     static const fs::path dir = heft::test::scratchDir("db-merge");
-    fs::path p = dir / (name + ".heftdb");
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
-    return p;
+    return heft::test::freshDatabasePath(dir, name);
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::string slurp(const fs::path& p) { return heft::test::fileBytes(p); }
 
 // A stereo snapshot of n features with whole-number descriptors (stored as bytes).
 Snapshot makeSnapshot(int number, int n, unsigned seed, bool armTraining = false) {
@@ -131,11 +126,9 @@ bool anyHolds(const std::vector<std::string>& lines, const std::string& a, const
     return false;
 }
 
-}  // namespace
-
-// Issue 41: a second merge of the same source duplicated every session (23 -> 31 snapshots).
-TEST(DbMerge, MergingTheSameSourceTwiceEqualsMergingItOnce) {
-    auto b = scratchDb("twice-b"), a = scratchDb("twice-a");
+// A source filled by fillSource and a target that holds one cup session of its own.
+std::pair<fs::path, fs::path> sourceAndTarget(const std::string& name) {
+    auto b = scratchDb(name + "-b"), a = scratchDb(name + "-a");
     {
         ObjectDatabase db(b, ObjectDatabase::Access::ReadWrite);
         fillSource(db);
@@ -144,6 +137,14 @@ TEST(DbMerge, MergingTheSameSourceTwiceEqualsMergingItOnce) {
         ObjectDatabase db(a, ObjectDatabase::Access::ReadWrite);
         session(db, SessionKind::ObjectTeaching, "cup", 2, 9, ObjectDatabase::OtherSessions::Replace);
     }
+    return {b, a};
+}
+
+}  // namespace
+
+// Issue 41: a second merge of the same source duplicated every session (23 -> 31 snapshots).
+TEST(DbMerge, MergingTheSameSourceTwiceEqualsMergingItOnce) {
+    auto [b, a] = sourceAndTarget("twice");
     MergeReport first = mergeInto(a, {b});
     EXPECT_EQ(first.sessions, 5);
     EXPECT_EQ(first.snapshots, 14);
@@ -308,15 +309,7 @@ TEST(DbCheck, NonFiniteNumbersAndTextInNumericColumnsAreBrokenRows) {
 // A row the target's invariants reject is refused by the merge, and the target stays as it was
 // (`heft db merge` checks each source first and names the broken cell: tests/e2e).
 TEST(DbMerge, ASourceWithAnInfiniteCoordinateIsRefusedAndTheTargetUnchanged) {
-    auto b = scratchDb("inf-b"), a = scratchDb("inf-a");
-    {
-        ObjectDatabase db(b, ObjectDatabase::Access::ReadWrite);
-        fillSource(db);
-    }
-    {
-        ObjectDatabase db(a, ObjectDatabase::Access::ReadWrite);
-        session(db, SessionKind::ObjectTeaching, "cup", 2, 9, ObjectDatabase::OtherSessions::Replace);
-    }
+    auto [b, a] = sourceAndTarget("inf");
     rawExec(b, "UPDATE features SET z = 1e999 WHERE id = (SELECT max(id) FROM features);");
     const std::string before = exported(a, "inf-before");
     std::string e = errorOf([&] { mergeInto(a, {b}); });

@@ -1,9 +1,11 @@
 // The recognizer's index kept beside the database (issue 17): built once, loaded while the
 // database and the parameters are the same, rebuilt (never trusted) when anything differs.
 #include "core/recog/index_file.h"
+#include "core/recog/kdtree_file.h"
 #include "core/recog/recognizer.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -13,6 +15,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
+#include <iterator>
 
 using namespace heft;
 namespace fs = std::filesystem;
@@ -169,4 +173,40 @@ TEST_F(IndexFileTest, ATemporaryOfAProcessThatIsGoneIsRemovedALiveOneKept) {
     EXPECT_FALSE(fs::exists(stale));
     EXPECT_TRUE(fs::exists(live)) << "its writer (this test's parent) is alive";
     EXPECT_TRUE(fs::exists(f.path));
+}
+
+// Issue 41: FLANN's reader trusts the file's counts and pointers. Behind a key forged to match
+// (the checksum of the altered file written into DB.flann.json), a tree count of 2^30 allocated
+// 8 GB, and a tree cut short loaded and asserted in the first search; both are rebuilt now.
+TEST_F(IndexFileTest, AFileForgedToMatchItsKeyIsCheckedBeforeFlannReadsIt) {
+    const IndexFile f = file();
+    { Recognizer first(features(), RecognitionParams{}, &f); }
+    std::string original;
+    {
+        std::ifstream in(f.path, std::ios::binary);
+        original.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const auto data = features().descriptors;
+    EXPECT_EQ(kdTreeFileProblem(f.path, data.rows, data.cols, RecognitionParams{}.kd_trees), "");
+    auto forge = [&](std::string bytes) {
+        std::ofstream(f.path, std::ios::binary | std::ios::trunc) << bytes;
+        nlohmann::json key = nlohmann::json::parse(std::ifstream(f.path + ".json"));
+        key["file_checksum"] = std::to_string(checksumOf(cv::Mat(1, int(bytes.size()), CV_8U, bytes.data())));
+        std::ofstream(f.path + ".json", std::ios::trunc) << key.dump(1);
+    };
+    std::string manyTrees = original;
+    const int32_t huge = 1 << 30;
+    std::memcpy(manyTrees.data() + 60, &huge, 4);  // after the 56-byte header and the distance
+    forge(manyTrees);
+    EXPECT_NE(kdTreeFileProblem(f.path, data.rows, data.cols, 4), "");
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &f).indexSource(), "built");
+    forge(original.substr(0, original.size() / 3));
+    EXPECT_NE(kdTreeFileProblem(f.path, data.rows, data.cols, 4).find("cut short"), std::string::npos);
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &f).indexSource(), "built");
+    std::string garbage = original;
+    for (size_t i = 64; i < garbage.size(); ++i) garbage[i] = char(0x5a);  // every child "present"
+    forge(garbage);
+    EXPECT_NE(kdTreeFileProblem(f.path, data.rows, data.cols, 4), "");
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &f).indexSource(), "built");
+    EXPECT_EQ(Recognizer(features(), RecognitionParams{}, &f).indexSource(), "loaded") << "the rebuilt one is whole";
 }

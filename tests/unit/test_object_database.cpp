@@ -22,15 +22,10 @@ namespace {
 
 fs::path scratchDb(const std::string& name) {
     static const fs::path dir = heft::test::scratchDir("db");
-    fs::path p = dir / (name + ".heftdb");
-    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix);
-    return p;
+    return heft::test::freshDatabasePath(dir, name);
 }
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+std::string slurp(const fs::path& p) { return heft::test::fileBytes(p); }
 
 // A snapshot of n features: SIFT-like integral descriptors, labels cycling arm/object/background
 // (arm/background only for an arm-training snapshot).

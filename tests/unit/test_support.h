@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace heft::test {
@@ -21,6 +22,18 @@ inline std::filesystem::path scratchDir(const std::string& name) {
 
 inline void writeText(const std::filesystem::path& p, const std::string& text) {
     std::ofstream(p) << text;
+}
+
+// NAME.heftdb in `dir`, with no database (nor its -wal and -shm) there yet.
+inline std::filesystem::path freshDatabasePath(const std::filesystem::path& dir, const std::string& name) {
+    std::filesystem::path p = dir / (name + ".heftdb");
+    for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(p.string() + suffix);
+    return p;
+}
+
+inline std::string fileBytes(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 }  // namespace heft::test
