@@ -5,7 +5,10 @@
 #include <QKeyEvent>
 #include <QMainWindow>
 #include <QMenuBar>
+#include <QMouseEvent>
 #include <QPushButton>
+
+#include <utility>
 
 namespace heft::ui {
 
@@ -17,8 +20,13 @@ EmergencyStop::EmergencyStop(QMainWindow* window, std::function<void()> stop)
     button_->setToolTip(tr("Stop the arm and the engine at once, whatever is running (Esc; the space bar while a "
                            "session runs, whatever has the focus)"));
     button_->setFocusPolicy(Qt::NoFocus);  // a click never takes the focus from what the operator typed in
-    // On press, not release: the arm stops when the finger goes down.
-    connect(button_, &QPushButton::pressed, this, [this] { stop_(); });
+    // On press, not release, and before the button repaints itself (QAbstractButton repaints
+    // before it emits pressed, and a repaint that composes the 3D view can take a busy machine
+    // hundreds of milliseconds): a mouse press is acted on in the event filter, as it arrives.
+    // A click that comes some other way (accessibility, click()) still stops through pressed.
+    connect(button_, &QPushButton::pressed, this, [this] {
+        if (!std::exchange(pressHandled_, false)) stop_();
+    });
     window->menuBar()->setCornerWidget(button_, Qt::TopRightCorner);
     qApp->installEventFilter(this);
 }
@@ -26,6 +34,12 @@ EmergencyStop::EmergencyStop(QMainWindow* window, std::function<void()> stop)
 EmergencyStop::~EmergencyStop() { qApp->removeEventFilter(this); }
 
 bool EmergencyStop::eventFilter(QObject* watched, QEvent* event) {
+    if (watched == button_ && event->type() == QEvent::MouseButtonPress &&
+        static_cast<QMouseEvent*>(event)->button() == Qt::LeftButton && button_->isEnabled()) {
+        stop_();
+        pressHandled_ = true;  // the pressed() that follows is this press
+        return false;          // the button still shows it is pressed
+    }
     if (event->type() == QEvent::Show && armed_) {
         // Sent before the window is shown (QWidgetPrivate::show_helper): the dialog's own event
         // loop still runs, but the main window and its stop button stay usable behind it.

@@ -33,6 +33,7 @@ private:
     QPushButton* button_;
     std::function<void()> stop_;
     bool armed_ = false;
+    bool pressHandled_ = false;  // a mouse press already stopped: its pressed() signal does not again
 };
 
 }  // namespace heft::ui

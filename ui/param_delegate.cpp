@@ -3,20 +3,15 @@
 #include "core/params.h"
 
 #include <QComboBox>
-#include <QDoubleSpinBox>
-#include <QSpinBox>
+#include <QLineEdit>
 
 #include <algorithm>
-#include <climits>
-#include <cmath>
 
 namespace heft::ui {
 
 namespace {
 // The parameter's full name, kept in column 0's user data by the settings panel.
 std::string nameAt(const QModelIndex& index) { return index.siblingAtColumn(0).data(Qt::UserRole).toString().toStdString(); }
-
-double finiteOr(double v, double fallback) { return std::isfinite(v) ? v : fallback; }
 }  // namespace
 
 ParamDelegate::ParamDelegate(const ParamSet& registry, QObject* parent) : QStyledItemDelegate(parent), registry_(registry) {}
@@ -30,53 +25,43 @@ QWidget* ParamDelegate::createEditor(QWidget* parent, const QStyleOptionViewItem
         auto* box = new QComboBox(parent);
         if (p.type == "bool") box->addItems({"true", "false"});
         for (const auto& c : l.choices) box->addItem(QString::fromStdString(c));
+        box->setSizeAdjustPolicy(QComboBox::AdjustToContents);
         return box;
     }
-    if (p.type == "integer") {
-        auto* spin = new QSpinBox(parent);
-        double lo = finiteOr(l.min + (l.minExclusive ? 1 : 0), INT_MIN), hi = finiteOr(l.max - (l.maxExclusive ? 1 : 0), INT_MAX);
-        if (l.zeroAllowed) lo = std::min(lo, 0.0), hi = std::max(hi, 0.0);
-        spin->setRange(int(std::max<double>(lo, INT_MIN)), int(std::min<double>(hi, INT_MAX)));
-        return spin;
-    }
-    if (p.type == "real") {
-        auto* spin = new QDoubleSpinBox(parent);
-        double lo = finiteOr(l.min, -1e9), hi = finiteOr(l.max, 1e9);
-        if (l.zeroAllowed) lo = std::min(lo, 0.0);
-        spin->setRange(lo, hi);  // open bounds: the registry refuses the bound itself with its message
-        return spin;
+    if (p.type == "integer" || p.type == "real") {
+        auto* edit = new QLineEdit(parent);
+        const QString allowed = QString::fromStdString(l.describe());
+        edit->setPlaceholderText(allowed);
+        edit->setToolTip(allowed.isEmpty() ? QString() : tr("%1 (a value outside is refused, not changed)").arg(allowed));
+        return edit;
     }
     return QStyledItemDelegate::createEditor(parent, option, index);
 }
 
 void ParamDelegate::setEditorData(QWidget* editor, const QModelIndex& index) const {
     QString text = index.data(Qt::EditRole).toString();
-    if (auto* box = qobject_cast<QComboBox*>(editor)) {
-        box->setCurrentText(text);
-    } else if (auto* spin = qobject_cast<QSpinBox*>(editor)) {
-        spin->setValue(text.toInt());
-    } else if (auto* dspin = qobject_cast<QDoubleSpinBox*>(editor)) {
-        double v = text.toDouble();
-        // About four significant digits (0.0096 shows as 0.0096000), and an untouched value is
-        // never rounded by opening its editor (setModelData below).
-        int magnitude = v != 0 ? int(std::floor(std::log10(std::abs(v)))) : 0;
-        dspin->setDecimals(std::clamp(4 - magnitude, 2, 12));
-        dspin->setSingleStep(v != 0 ? std::pow(10.0, magnitude) / 10 : 0.1);
-        dspin->setValue(v);
-    } else {
-        QStyledItemDelegate::setEditorData(editor, index);
-    }
+    if (auto* box = qobject_cast<QComboBox*>(editor)) box->setCurrentText(text);
+    else if (auto* edit = qobject_cast<QLineEdit*>(editor)) edit->setText(text);  // the registry's own text
+    else QStyledItemDelegate::setEditorData(editor, index);
 }
 
 void ParamDelegate::setModelData(QWidget* editor, QAbstractItemModel* model, const QModelIndex& index) const {
-    if (auto* box = qobject_cast<QComboBox*>(editor)) model->setData(index, box->currentText());
-    else if (auto* spin = qobject_cast<QSpinBox*>(editor)) model->setData(index, QString::number(spin->value()));
-    else if (auto* dspin = qobject_cast<QDoubleSpinBox*>(editor)) {
-        double before = index.data(Qt::EditRole).toString().toDouble();
-        if (std::abs(dspin->value() - before) < 0.5 * std::pow(10.0, -dspin->decimals())) return;  // not edited
-        model->setData(index, QString::number(dspin->value(), 'g', 12));
+    QString before = index.data(Qt::EditRole).toString();
+    QString after;
+    if (auto* box = qobject_cast<QComboBox*>(editor)) after = box->currentText();
+    else if (auto* edit = qobject_cast<QLineEdit*>(editor)) after = edit->text().trimmed();
+    else return QStyledItemDelegate::setModelData(editor, model, index);
+    if (after != before) model->setData(index, after);  // what was typed, as typed: the registry judges it
+}
+
+void ParamDelegate::updateEditorGeometry(QWidget* editor, const QStyleOptionViewItem& option, const QModelIndex& index) const {
+    QStyledItemDelegate::updateEditorGeometry(editor, option, index);
+    // A narrow value column must not cut a choice box to "pa": it is as wide as its longest choice.
+    if (auto* box = qobject_cast<QComboBox*>(editor)) {
+        QRect r = editor->geometry();
+        r.setWidth(std::max(r.width(), box->sizeHint().width()));
+        editor->setGeometry(r);
     }
-    else QStyledItemDelegate::setModelData(editor, model, index);
 }
 
 }  // namespace heft::ui

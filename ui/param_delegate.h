@@ -1,7 +1,9 @@
 #pragma once
 // Editors for the settings tree made from each parameter's type and limits (core/params.h): a
-// combo box for choices and booleans, a spin box bounded by the range for numbers. The registry
-// still has the last word (open bounds, rules between parameters) when the value is committed.
+// combo box for choices and booleans, at least as wide as its longest choice; a text field for
+// numbers, with the allowed range as its hint. A number is never clamped or rounded by its
+// editor (a spin box turned -100 into 100 without a word): the registry has the only word when
+// the value is committed, and the settings panel shows its refusal and keeps the old value.
 #include <QStyledItemDelegate>
 
 namespace heft { class ParamSet; }
@@ -15,6 +17,7 @@ public:
     QWidget* createEditor(QWidget* parent, const QStyleOptionViewItem& option, const QModelIndex& index) const override;
     void setEditorData(QWidget* editor, const QModelIndex& index) const override;
     void setModelData(QWidget* editor, QAbstractItemModel* model, const QModelIndex& index) const override;
+    void updateEditorGeometry(QWidget* editor, const QStyleOptionViewItem& option, const QModelIndex& index) const override;
 
 private:
     const ParamSet& registry_;

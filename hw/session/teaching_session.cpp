@@ -322,6 +322,9 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     FeedRecorder recorder(out, maxSnapshots, scoreWithTruth, bool(hooks.onFrame), store);
     const EngineRunner* running = nullptr;  // set before the first frame is pushed: its drop count
     auto listener = [&](std::shared_ptr<const FrameResult> r) {
+        // Once a stop is asked for, what the engine still finishes (its queued frames) is not
+        // recorded: the operator's stop is where the session ends, not a few snapshots later.
+        if (hooks.stopRequested && hooks.stopRequested()) return;
         auto rec = recorder.record(*r);
         if (hooks.progress) hooks.progress(progressLine(request_.progressLabel, *r, rec.snapshots));
         if (hooks.onFrame && rec.frame)

@@ -65,7 +65,9 @@ struct SessionFrame {
 struct SessionHooks {
     std::function<void(const SessionFrame&)> onFrame;  // engine thread; must not block for long
     std::function<void(const std::string&)> progress;  // one line per frame
-    std::function<bool()> stopRequested;  // polled between frames: the session stops (SessionStopped)
+    // Polled between frames (the session stops: SessionStopped) and, on the engine's thread, before
+    // each result is recorded (nothing is stored after a stop): must be safe from any thread.
+    std::function<bool()> stopRequested;
     std::function<bool()> paused;         // while true no frames are taken (the simulated arm holds too)
 };
 

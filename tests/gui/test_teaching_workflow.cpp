@@ -21,16 +21,44 @@
 #include <QPlainTextEdit>
 #include <QTreeWidget>
 #include <QListWidget>
+#include <QProcess>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QElapsedTimer>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QSpinBox>
+#include <QComboBox>
 #include <QTemporaryDir>
 #include <QtTest/QtTest>
 
+#include <memory>
+#include <vector>
+
 using namespace heft;
+
+// How long a press of the emergency stop takes to stop the engine, before the button repaints:
+// an application filter installed last sees the press first (the clock starts), and a filter on
+// the button itself sees it after every application filter, the window's stop among them, and
+// before the button's own handler repaints it (the clock stops, the engine's state is read).
+struct PressToStop : QObject {
+    PressToStop(QPushButton* button, ui::LiveEngine* engine) : button_(button), engine_(engine) {
+        qApp->installEventFilter(this);
+        button->installEventFilter(this);
+    }
+    ~PressToStop() override { qApp->removeEventFilter(this); }
+    bool eventFilter(QObject* watched, QEvent* e) override {
+        if (e->type() != QEvent::MouseButtonPress || watched != button_) return false;
+        if (!clock.isValid()) clock.start();  // the application's filter: first
+        else ms = clock.elapsed(), stopped = !engine_->running();  // the button's: after the stop
+        return false;
+    }
+    QPushButton* button_;
+    ui::LiveEngine* engine_;
+    QElapsedTimer clock;
+    qint64 ms = -1;
+    bool stopped = false;
+};
 
 class TeachingWorkflowTest : public QObject {
     Q_OBJECT
@@ -183,15 +211,16 @@ private slots:
         {
             // The emergency stop while an object is taught: the window's state changes within
             // 100 ms of the click (on the GUI thread), then the engine stops the session and the arm.
+            // It acts on the press, before the button repaints (which on Xvfb's software GL
+            // composes the whole window with the 3D view): PressToStop times exactly that.
             auto* estop = window.findChild<QPushButton*>("emergencyStop");
-            // The button acts on release (Qt's clicked); the press repaints it at once, which on
-            // Xvfb's software GL composes the whole window with the 3D view: not the stop's time.
-            QTest::mousePress(estop, Qt::LeftButton);
-            QElapsedTimer clock;
-            clock.start();
+            {
+                PressToStop timing(estop, window.engine());
+                QTest::mousePress(estop, Qt::LeftButton);
+                QVERIFY(timing.stopped);
+                QVERIFY2(timing.ms >= 0 && timing.ms < 100, qPrintable(QString("the emergency stop took %1 ms").arg(timing.ms)));
+            }
             QTest::mouseRelease(estop, Qt::LeftButton);
-            const qint64 reacted_ms = clock.elapsed();
-            QVERIFY2(reacted_ms < 100, qPrintable(QString("the emergency stop took %1 ms").arg(reacted_ms)));
             QVERIFY(window.statusText().contains("Emergency stop"));
             QVERIFY(window.findChild<QPushButton*>("resumeObject"));
         }
@@ -296,6 +325,38 @@ private slots:
         }
         QCOMPARE(settings.sim.object, std::string("cube"));
         QCOMPARE(settings.sim.width, 640);
+
+        // Through the editors themselves (issue 40): what is typed reaches the registry as typed.
+        // Spin boxes turned -100 into 0 or 100 and 1.5 into 1 without a word.
+        window.show();
+        const std::pair<const char*, const char*> typed[] = {
+            {"sift.max_features", "-100"}, {"stereo.uniqueness_ratio", "1.5"}, {"stereo.max_depth_m", "-2"}};
+        for (const auto& [name, text] : typed) {
+            QTreeWidgetItem* it = item(name);
+            QVERIFY2(it, name);
+            const QString before = it->text(1);
+            const int count = refused.count();
+            tree->scrollToItem(it);
+            tree->editItem(it, 1);
+            auto* edit = qobject_cast<QLineEdit*>(tree->indexWidget(tree->indexFromItem(it, 1)));
+            QVERIFY2(edit, name);
+            QVERIFY2(!edit->placeholderText().isEmpty(), name);  // the allowed range as the field's hint
+            edit->selectAll();
+            QTest::keyClicks(edit, text);
+            QTest::keyClick(edit, Qt::Key_Return);
+            QTRY_COMPARE(refused.count(), count + 1);
+            QVERIFY2(refused.last().at(0).toString().contains("must be"), qPrintable(refused.last().at(0).toString()));
+            QCOMPARE(it->text(1), before);
+            QCOMPARE(QString::fromStdString(settings.registry().get(name)), before);
+        }
+        // A choice box is as wide as its longest choice, whatever the column's width.
+        QTreeWidgetItem* mode = item("stereo.mode");
+        tree->setColumnWidth(1, 30);
+        tree->scrollToItem(mode);
+        tree->editItem(mode, 1);
+        auto* box = qobject_cast<QComboBox*>(tree->indexWidget(tree->indexFromItem(mode, 1)));
+        QVERIFY(box);
+        QVERIFY2(box->width() >= box->sizeHint().width(), qPrintable(QString::number(box->width())));
     }
 
     void emergencyStopStopsASession() {
@@ -318,13 +379,23 @@ private slots:
         window.pauseAction()->trigger();
         QVERIFY(!window.engine()->paused());
         QTRY_VERIFY_WITH_TIMEOUT(window.engine()->framesProcessed() > held + 1, 30000);
-        QTest::mousePress(estop, Qt::LeftButton);  // the press only repaints the button (see above)
-        QElapsedTimer clock;
-        clock.start();
+        {
+            // Both cores busy with another process, as on an operator's loaded machine (issue 40).
+            std::vector<std::unique_ptr<QProcess>> load;
+            for (int i = 0; i < 2; ++i) {
+                load.push_back(std::make_unique<QProcess>());
+                load.back()->start("sh", {"-c", "while :; do :; done"});
+                QVERIFY(load.back()->waitForStarted(5000));
+            }
+            QTest::qWait(300);
+            PressToStop timing(estop, window.engine());
+            QTest::mousePress(estop, Qt::LeftButton);  // the stop acts on the press
+            for (auto& p : load) p->kill(), p->waitForFinished(5000);
+            QVERIFY2(timing.stopped, "the engine still ran when the press reached the button");
+            QVERIFY2(timing.ms >= 0 && timing.ms < 100, qPrintable(QString("the emergency stop took %1 ms").arg(timing.ms)));
+        }
         QTest::mouseRelease(estop, Qt::LeftButton);
-        qint64 reacted_ms = clock.elapsed();
         QVERIFY(!window.engine()->running());
-        QVERIFY2(reacted_ms < 100, qPrintable(QString("the emergency stop took %1 ms").arg(reacted_ms)));
         QVERIFY(window.statusText().contains("Emergency stop"));
         QTRY_VERIFY_WITH_TIMEOUT(window.lastSessionMessage().contains("stopped"), 10000);  // the engine stopped too
         db::ObjectDatabase stored(dir.filePath("objects.heftdb").toStdString(), db::ObjectDatabase::Access::ReadOnly);

@@ -150,3 +150,24 @@ TEST(TeachingSession, AStopKeepsWhatWasStoredAndMarksTheSessionIncomplete) {
     EXPECT_FALSE(database.armFeatures().has_value());  // an interrupted training is not the arm database
     EXPECT_TRUE(database.check().empty());
 }
+
+// Issue 40: one more snapshot was stored after the operator's stop (6 -> 7): the frames the engine
+// still had queued were recorded. What it finishes after a stop is asked for is not stored.
+TEST(TeachingSession, NothingIsStoredAfterTheStopIsAskedFor) {
+    hw::Settings settings;
+    settings.snapshot.interval_frames = 1;  // a snapshot at every frame that moved: each queued frame would add one
+    auto path = scratchDb("nothing-after-stop");
+    db::ObjectDatabase database(path.string(), db::ObjectDatabase::Access::ReadWrite);
+    hw::TeachingSession session(settings, armTraining(0));
+    std::atomic<bool> stop{false};
+    std::atomic<size_t> storedAtStop{0};
+    hw::SessionHooks hooks;
+    hooks.onFrame = [&](const hw::SessionFrame& f) {
+        if (!stop && f.snapshots >= 3) storedAtStop = f.snapshots, stop = true;  // the click, as that snapshot is stored
+    };
+    hooks.stopRequested = [&] { return bool(stop); };
+    EXPECT_THROW(session.runInto(database, hooks), hw::SessionStopped);
+    auto sessions = database.sessions(true);
+    ASSERT_EQ(sessions.size(), 1u);
+    EXPECT_EQ(sessions[0].snapshots.size(), storedAtStop.load());
+}
