@@ -42,9 +42,13 @@ int runGuiApplication(int argc, char** argv, const std::string& aboutText) {
     QApplication app(qargc, argv);
     MainWindow window(settings);
     window.setAboutText(QString::fromStdString(aboutText));
-    // A first start (or a script's screenshots) fills the screen; later starts restore the operator's layout.
-    if (!window.restoredLayout() || !script.isEmpty()) window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());
-    window.show();
+    // A first start (or a script's screenshots) fills the screen; later starts restore the operator's
+    // layout. Maximised by the window manager, so that its frame (title bar, borders) is inside the
+    // work area too; without one, the geometry alone is the available area.
+    const bool firstStart = !window.restoredLayout() || !script.isEmpty();
+    if (firstStart) window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());
+    if (firstStart && script.isEmpty()) window.showMaximized();
+    else window.show();
     if (script.isEmpty()) return app.exec();
     qputenv("HEFT_NO_DIALOGS", "1");  // unattended: messages go to the log and stderr
     try {
