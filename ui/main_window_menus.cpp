@@ -23,6 +23,7 @@
 #include <QInputDialog>
 #include <QLabel>
 #include <QMenu>
+#include <QDockWidget>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
@@ -135,6 +136,9 @@ void MainWindow::buildViewMenu() {
     viewMenu->addAction(tr("Fit images (reset zoom)"), QKeySequence(Qt::Key_0), view_, &StereoView::resetZoom);
     viewMenu->addSeparator();
     viewMenu->addAction(tr("Reset 3D view"), cloud_, &PointCloudView::resetView);
+    // Every panel, so that one closed with its X can be opened again (the docks are built first).
+    QMenu* panels = viewMenu->addMenu(tr("Panels"));
+    for (auto* dock : findChildren<QDockWidget*>()) panels->addAction(dock->toggleViewAction());
 }
 
 void MainWindow::buildToolsMenu() {

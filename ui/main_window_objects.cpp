@@ -110,7 +110,9 @@ bool MainWindow::editSelected(const std::function<QString(db::ObjectDatabase&, c
     if (name.isEmpty() || engine_->running()) return false;
     try {
         db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadWrite);
-        log(edit(database, name.toStdString()));
+        const QString done = edit(database, name.toStdString());
+        log(done), showStatus(done);  // the status bar says what was done last, not an older stop
+        emergencyStopped_ = false;
     } catch (const std::exception& e) {
         lastMessage_ = QString::fromStdString(e.what());
         log(lastMessage_), showStatus(lastMessage_);

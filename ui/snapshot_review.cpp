@@ -247,9 +247,9 @@ void SnapshotReview::refreshCurrent() {
     canvas_->show(images_[size_t(row)], QSize(s.imageSize.width, s.imageSize.height), std::move(marks), dropped);
     drop_->setText(dropped ? tr("Keep snapshot") : tr("Drop snapshot"));
     summary_->setText(tr("'%1', snapshot %2 of %3 (frame %4, t = %5 s): click a feature to change its label "
-                         "(object, background, arm); %6 changes pending")
+                         "(object, background, arm); %6 pending")
                           .arg(object_).arg(row + 1).arg(snapshotCount()).arg(s.frame).arg(s.time_s, 0, 'f', 2)
-                          .arg(pendingChanges()));
+                          .arg(counted(pendingChanges(), tr("change"), tr("changes"))));
 }
 
 SnapshotCanvas::SnapshotCanvas(QWidget* parent) : QWidget(parent) {

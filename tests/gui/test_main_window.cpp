@@ -9,7 +9,9 @@
 
 #include <QAction>
 #include <QDialog>
+#include <QDockWidget>
 #include <QLineEdit>
+#include <QMenu>
 #include <QMenuBar>
 #include <QPlainTextEdit>
 #include <QPushButton>
@@ -120,6 +122,20 @@ private slots:
         window.setPaused(false);
         QCOMPARE(window.pauseAction()->text(), QString("Pause"));
         window.stop();
+        // Issue 40: a panel closed with its X comes back from View > Panels.
+        auto* logDock = window.findChild<QDockWidget*>("dockLog");
+        QVERIFY(logDock);
+        logDock->close();
+        QVERIFY(!logDock->isVisible());
+        QAction* reopen = nullptr;
+        for (auto* menu : window.menuBar()->findChildren<QMenu*>())
+            if (menu->title() == "Panels")
+                for (auto* a : menu->actions())
+                    if (a->text() == logDock->windowTitle()) reopen = a;
+        QVERIFY(reopen);
+        reopen->trigger();
+        QVERIFY(logDock->isVisible());
+
         // Issue 40: the stop is no toolbar's, so hiding the toolbars (their context menu) or a
         // restored layout cannot take it away; the session toolbar is not in that menu at all.
         auto* estop = window.findChild<QPushButton*>("emergencyStop");
