@@ -188,6 +188,21 @@ void MainWindow::connectRigPanel() {
         log(m), showStatus(m);
     });
     connect(settingsPanel_, &SettingsPanel::refused, this, [this](const QString& m) { log(m), showStatus(m); });
+    connect(settingsPanel_, &SettingsPanel::changed, this, &MainWindow::showHeldObject);
+    connect(rig_, &RigPanel::sourceChanged, this, &MainWindow::showHeldObject);
+    showHeldObject();
+}
+
+void MainWindow::showHeldObject() {
+    if (!held_) return;
+    if (rig_->sourceSpec() != "sim") {
+        held_->setText(tr("In the gripper: whatever the real gripper holds"));
+        return;
+    }
+    const QString object = QString::fromStdString(settings_.sim.object);
+    held_->setText(object == "none" ? tr("In the simulated gripper: nothing (sim.object)")
+                                    : tr("In the simulated gripper: the %1 (sim.object, object %2 of the set; Settings)")
+                                          .arg(object).arg(settings_.sim.object_index));
 }
 
 // Start, Stop, Pause, Recognize, correspondences, and the emergency stop.
@@ -283,6 +298,7 @@ bool MainWindow::setParameter(const QString& assignment) {
         // The Teaching panel's motion choice shows the parameter it sets.
         if (int i = motion_->findData(QString::fromStdString(settings_.registry().get("sim.motion"))); i >= 0)
             motion_->setCurrentIndex(i);
+        showHeldObject();
         return true;
     } catch (const std::exception& e) {
         lastMessage_ = QString::fromStdString(e.what());
@@ -418,6 +434,12 @@ QWidget* MainWindow::makeTeachingPanel() {
     teachRow->addWidget(object_);
     teachRow->addWidget(teachButton_);
     layout->addLayout(teachRow);
+    // The name is the operator's; what the arm holds is the rig's: said beside it (issue 40: a
+    // new name taught the simulated cube again without a word).
+    held_ = new QLabel(panel);
+    held_->setObjectName("heldObject");
+    held_->setWordWrap(true);
+    layout->addWidget(held_);
     refineButton_ = new QPushButton(tr("3. Refine across the taught objects"), panel);
     refineButton_->setObjectName("refine");
     connect(refineButton_, &QPushButton::clicked, this, &MainWindow::refineObjects);

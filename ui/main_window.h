@@ -71,6 +71,8 @@ public:
     void showComparison();
     void showRgbd();
     QLabel* pickLabel() const { return pickInfo_; }
+    // What the arm holds for the next session: the simulator's sim.object, or the real gripper's.
+    QLabel* heldObjectLabel() const { return held_; }
     QLabel* statusLabel() const { return stats_; }
 
     // The teaching controls (for tests and scripting).
@@ -181,6 +183,8 @@ private:
     QComboBox* motion_ = nullptr;
     AspectsPlot* aspectsPlot_ = nullptr;
     QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr, *resumeButton_ = nullptr;
+    QLabel* held_ = nullptr;
+    void showHeldObject();
     bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false, sizeDocksOnShow_ = false, emergencyStopped_ = false;
     QProgressBar* progress_ = nullptr;
     QLabel* counts_ = nullptr;

@@ -75,6 +75,7 @@ void SettingsPanel::onChanged(QTreeWidgetItem* item, int column) {
     try {
         settings_.registry().set(name, value);
         QSettings().setValue("parameters/" + QString::fromStdString(name), QString::fromStdString(value));
+        emit changed(QString::fromStdString(name));
     } catch (const Error& e) {
         filling_ = true;
         item->setText(kValueColumn, QString::fromStdString(settings_.registry().get(name)));

@@ -20,6 +20,7 @@ public:
 
 signals:
     void refused(QString message);
+    void changed(QString name);  // a value the registry took
 
 private:
     void onChanged(QTreeWidgetItem* item, int column);

@@ -10,6 +10,7 @@
 #include <QAction>
 #include <QDialog>
 #include <QDockWidget>
+#include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
@@ -122,6 +123,12 @@ private slots:
         window.setPaused(false);
         QCOMPARE(window.pauseAction()->text(), QString("Pause"));
         window.stop();
+        // Issue 40: what the simulated arm holds is said beside the object's name.
+        QVERIFY2(window.heldObjectLabel()->text().contains("cube"), qPrintable(window.heldObjectLabel()->text()));
+        QVERIFY(window.setParameter("sim.object=can"));
+        QVERIFY2(window.heldObjectLabel()->text().contains("can"), qPrintable(window.heldObjectLabel()->text()));
+        QVERIFY(window.setParameter("sim.object=cube"));
+
         // Issue 40: a panel closed with its X comes back from View > Panels.
         auto* logDock = window.findChild<QDockWidget*>("dockLog");
         QVERIFY(logDock);
