@@ -266,6 +266,10 @@ TEST(UrArm, ParsesTheRealtimeStream) {
     EXPECT_TRUE(s.moving);
     std::string shortPacket = urPacket(0, 0, 0, 0, 0).substr(0, 200);
     EXPECT_FALSE(parseUrRealtime(shortPacket, s, speed));
+    // Issue 41: a position no arm reaches (a unit error, garbage) is no state.
+    EXPECT_FALSE(parseUrRealtime(urPacket(5e87, 0, 0.3, 0, 0), s, speed));
+    EXPECT_FALSE(parseUrRealtime(urPacket(0, 0, kArmMaxReach_m + 1, 0, 0), s, speed));
+    EXPECT_TRUE(parseUrRealtime(urPacket(3.5, 0, 0.3, 0, 0), s, speed));  // a long arm's reach
 }
 
 TEST(UrArm, ScriptCarriesTheMotionAndTheWatchdog) {
