@@ -216,12 +216,17 @@ public:
         std::lock_guard lock(mutex_);
         if (score_ && truth) truthOf_.emplace(frame.index, *truth);
         if (keepFrames_) frameOf_.emplace(frame.index, frame);  // images are shared, not copied
+        deliveredBy_.emplace(frame.index, ++delivered_);
     }
 
     struct Recorded {
         std::optional<StereoFrame> frame;  // when kept
         size_t snapshots = 0;              // taken so far
         int64_t processed = 0;             // frames so far, this one included
+        // Frames delivered before this one that were never processed: the queue is first in, first
+        // out and drops its oldest, so processed + dropped is every frame delivered up to this one
+        // (the runner's own count also has the later frames dropped while this one was worked on).
+        int64_t dropped = 0;
     };
 
     // Engine thread: one result, with the frame it belongs to and the counts so far.
@@ -254,7 +259,10 @@ public:
         std::optional<StereoFrame> frame;
         if (auto it = frameOf_.find(r.frame); it != frameOf_.end()) frame = std::move(it->second);
         frameOf_.erase(frameOf_.begin(), frameOf_.upper_bound(r.frame));
-        return {std::move(frame), taken_, processed_};
+        int64_t deliveredUpToThis = processed_;
+        if (auto it = deliveredBy_.find(r.frame); it != deliveredBy_.end()) deliveredUpToThis = it->second;
+        deliveredBy_.erase(deliveredBy_.begin(), deliveredBy_.upper_bound(r.frame));
+        return {std::move(frame), taken_, processed_, std::max<int64_t>(0, deliveredUpToThis - processed_)};
     }
 
     size_t taken() const {
@@ -290,6 +298,8 @@ private:
     mutable std::mutex mutex_;
     std::map<int64_t, GroundTruth> truthOf_;  // frames queued but not yet processed
     std::map<int64_t, StereoFrame> frameOf_;
+    std::map<int64_t, int64_t> deliveredBy_;  // frame index -> frames delivered up to it, while queued
+    int64_t delivered_ = 0;
     StageTimings sum_;
     int64_t processed_ = 0;
     size_t taken_ = 0;
@@ -320,7 +330,6 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     if (src.surfaces()) out.surfaces = *src.surfaces();
     const bool scoreWithTruth = request_.scoreWithTruth && (rig_ || recording_->hasGroundTruth());
     FeedRecorder recorder(out, maxSnapshots, scoreWithTruth, bool(hooks.onFrame), store);
-    const EngineRunner* running = nullptr;  // set before the first frame is pushed: its drop count
     auto listener = [&](std::shared_ptr<const FrameResult> r) {
         // Once a stop is asked for, what the engine still finishes (its queued frames) is not
         // recorded: the operator's stop is where the session ends, not a few snapshots later.
@@ -329,7 +338,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         if (hooks.progress) hooks.progress(progressLine(request_.progressLabel, *r, rec.snapshots));
         if (hooks.onFrame && rec.frame)
             hooks.onFrame(SessionFrame{*rec.frame, *r, rec.snapshots, planned, rig_.get(), motion.speed_mps,
-                                       rec.processed, running ? running->dropped() : 0});
+                                       rec.processed, rec.dropped});
     };
     const char* kept = store ? " (those stored stay stored; the session is marked incomplete)" : "";
     auto stopMessage = [&] {
@@ -343,7 +352,6 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     std::optional<double> firstFrame_s;
     {
         EngineRunner runner(engine, live ? kLiveQueuedFrames : kQueuedFrames, listener);
-        running = &runner;
         try {
             bool first = true;
             auto enough = [&] { return maxSnapshots > 0 && recorder.taken() >= size_t(maxSnapshots); };

@@ -59,7 +59,8 @@ struct SessionFrame {
     const sim::SimRig* rig = nullptr; // the simulated rig, when that is the source
     double commandedSpeed_mps = 0;
     int64_t processedFrames = 0;      // so far, this one included
-    int64_t droppedFrames = 0;        // so far: delivered by the source, never processed (live sources)
+    int64_t droppedFrames = 0;        // delivered before this one, never processed (live sources): with
+                                      // processedFrames, every frame delivered up to this one
 };
 
 struct SessionHooks {

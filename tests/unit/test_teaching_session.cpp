@@ -171,3 +171,26 @@ TEST(TeachingSession, NothingIsStoredAfterTheStopIsAskedFor) {
     ASSERT_EQ(sessions.size(), 1u);
     EXPECT_EQ(sessions[0].snapshots.size(), storedAtStop.load());
 }
+
+// Issue 40: "frame 98 ... 76 processed, 35 dropped": the drop count was the runner's at the time
+// the result came, later frames included. Each frame's counts now add up to the frames delivered
+// up to it.
+TEST(TeachingSession, ProcessedAndDroppedAddUpToTheFramesDeliveredSoFar) {
+    hw::Settings settings;
+    settings.region.mode = "image";  // SIFT over whole images: slower than 15 Hz here, so frames drop
+    hw::TeachingRequest request = armTraining(3);
+    request.realTime = true, request.nativeRate = true;  // a 15 Hz camera
+    hw::TeachingSession session(settings, request);
+    std::atomic<int64_t> first{-1}, checked{0}, mismatches{0}, dropped{0};
+    hw::SessionHooks hooks;
+    hooks.onFrame = [&](const hw::SessionFrame& f) {
+        if (first < 0) first = f.frame.index;
+        const int64_t delivered = f.frame.index - first + 1;
+        mismatches += f.processedFrames + f.droppedFrames != delivered;
+        dropped = f.droppedFrames;
+        ++checked;
+    };
+    session.run(hooks);
+    EXPECT_GT(checked.load(), 5);
+    EXPECT_EQ(mismatches.load(), 0) << "of " << checked.load() << " frames (" << dropped.load() << " dropped by the last)";
+}
