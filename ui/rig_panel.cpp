@@ -369,14 +369,16 @@ bool RigPanel::loadCalibration(const QString& path) {
 }
 
 void RigPanel::showFrame(const LiveFrame& f) {
-    // Measured over the frames the GUI received (frames it skipped count as well).
-    double t = clock_.elapsed() / 1000.0;
-    if (lastFrame_ >= 0 && f.index > lastFrame_ && t > 0) {
-        double inst = double(f.index - lastFrame_) / t;
-        fps_ = fps_ > 0 ? 0.8 * fps_ + 0.2 * inst : inst;
-    }
-    lastFrame_ = f.index;
-    clock_.restart();
+    // Over the last second of the frames the GUI received (frames it skipped count as well): in
+    // a session the frames the engine processed, so a burst of deliveries never reads as more
+    // than the camera's rate.
+    const double t = clock_.elapsed() / 1000.0;
+    const qint64 counted = f.processedFrames > 0 ? f.processedFrames : f.index;
+    if (!recent_.empty() && counted < recent_.back().second) recent_.clear();  // a new session
+    recent_.emplace_back(t, counted);
+    while (recent_.size() > 2 && t - recent_[1].first >= 1.0) recent_.pop_front();
+    const double span = t - recent_.front().first;
+    if (span > 0.2) fps_ = double(counted - recent_.front().second) / span;
     lastLeft_ = f.left, lastRight_ = f.right;
     if (f.recordedFrames > 0)
         recordState_->setText(tr("recording into %1: %2 frames").arg(f.recordingDir).arg(f.recordedFrames));

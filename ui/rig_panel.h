@@ -9,7 +9,9 @@
 #include <QImage>
 #include <QWidget>
 
+#include <deque>
 #include <memory>
+#include <utility>
 
 class QComboBox;
 class QLabel;
@@ -83,8 +85,11 @@ private:
     QImage lastLeft_, lastRight_;
     void updateDriverState();
     QString calibrationFile_, message_;
-    QElapsedTimer clock_;
-    qint64 lastFrame_ = -1;
+    QElapsedTimer clock_;  // runs from the panel's first frame
+    // (seconds, frames counted) over the last second: the processed rate during a session (the
+    // frames the engine took, not those the camera delivered and the queue dropped), the
+    // delivered rate otherwise.
+    std::deque<std::pair<double, qint64>> recent_;
     double fps_ = 0;
 };
 

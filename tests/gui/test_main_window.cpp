@@ -4,11 +4,13 @@
 #include "ui/aspects_plot.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
+#include "ui/rig_panel.h"
 #include "ui/stereo_view.h"
 #include "isolated_home.h"
 
 #include <QAction>
 #include <QDialog>
+#include <QElapsedTimer>
 #include <QDockWidget>
 #include <QLabel>
 #include <QLineEdit>
@@ -19,6 +21,7 @@
 #include <QCheckBox>
 #include <QFile>
 #include <QComboBox>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QMessageBox>
 #include <QToolBar>
@@ -29,6 +32,43 @@
 class MainWindowTest : public QObject {
     Q_OBJECT
 private slots:
+    // Issue 40: at the camera's rate (frames dropped when the engine is late) the numbers add up:
+    // processed + dropped is every frame delivered up to the one shown, and the rate shown is the
+    // processed one, never above the camera's (it read 23 fps beside a 15 Hz camera).
+    void cameraRateCountsAddUp() {
+        QTemporaryDir dir;
+        heft::hw::Settings settings;
+        heft::ui::MainWindow window(settings);
+        window.show();
+        window.databaseEdit()->setText(dir.filePath("objects.heftdb"));
+        auto* cameraRate = window.findChild<QCheckBox*>("cameraRate");
+        QVERIFY(cameraRate);
+        cameraRate->setChecked(true);
+        QVERIFY(window.setParameter("region.mode=image"));  // slower than the camera: frames drop
+        window.trainArm();
+        const QRegularExpression counts(R"(^frame (\d+) .* (\d+) frames? processed, (\d+) dropped)");
+        qint64 first = -1;
+        int seen = 0, droppedSeen = 0;
+        QElapsedTimer clock;
+        clock.start();
+        while (seen < 40 && clock.elapsed() < 60000) {
+            QTest::qWait(50);
+            auto m = counts.match(window.statusText());
+            if (!m.hasMatch()) continue;
+            const qint64 index = m.captured(1).toLongLong(), processed = m.captured(2).toLongLong(),
+                         dropped = m.captured(3).toLongLong();
+            if (first < 0) first = index - (processed + dropped - 1);
+            QCOMPARE(processed + dropped, index - first + 1);
+            droppedSeen = int(dropped), ++seen;
+        }
+        QVERIFY2(seen >= 10, qPrintable(window.statusText()));
+        QVERIFY2(window.rigPanel()->measuredFps() <= settings.sim.frame_rate_hz * 1.1,
+                 qPrintable(QString("%1 fps shown beside a %2 Hz camera (%3 dropped)")
+                                .arg(window.rigPanel()->measuredFps()).arg(settings.sim.frame_rate_hz).arg(droppedSeen)));
+        window.emergencyStop();
+        QTRY_VERIFY_WITH_TIMEOUT(!window.engine()->running(), 10000);
+    }
+
     void showsLiveFramesWithFeatures() {
         heft::hw::Settings settings;
         heft::ui::MainWindow window(settings);
