@@ -6,7 +6,9 @@ add_library(heft_ui STATIC
   live_engine.cpp
   main_window.cpp
   main_window_objects.cpp
+  main_window_refine.cpp
   emergency_stop.cpp
+  window_placement.cpp
   main_window_menus.cpp
   stereo_view.cpp
   point_cloud_view.cpp

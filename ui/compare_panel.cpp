@@ -1,4 +1,5 @@
 #include "ui/compare_panel.h"
+#include "ui/compact_form.h"
 
 #include "ui/background.h"
 #include "core/io/json_text.h"
@@ -55,7 +56,7 @@ struct ComparisonResult {
 
 ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWidget(parent), settings_(settings) {
     auto* layout = new QVBoxLayout(this);
-    auto* form = new QFormLayout;
+    auto* form = compactForm();
     a_ = new QLineEdit(this), b_ = new QLineEdit(this), testset_ = new QLineEdit(this);
     a_->setPlaceholderText(tr("e.g. the autonomous database (auto.heftdb)"));
     b_->setPlaceholderText(tr("e.g. the manual database (manual.heftdb)"));

@@ -1,4 +1,5 @@
 #include "ui/gui_main.h"
+#include "ui/window_placement.h"
 
 #include "core/error.h"
 #include "hw/settings.h"
@@ -42,13 +43,9 @@ int runGuiApplication(int argc, char** argv, const std::string& aboutText) {
     QApplication app(qargc, argv);
     MainWindow window(settings);
     window.setAboutText(QString::fromStdString(aboutText));
-    // A first start (or a script's screenshots) fills the screen; later starts restore the operator's
-    // layout. Maximised by the window manager, so that its frame (title bar, borders) is inside the
-    // work area too; without one, the geometry alone is the available area.
-    const bool firstStart = !window.restoredLayout() || !script.isEmpty();
-    if (firstStart) window.setGeometry(QGuiApplication::primaryScreen()->availableGeometry());
-    if (firstStart && script.isEmpty()) window.showMaximized();
-    else window.show();
+    // A first start (or a script's screenshots) fills the work area; later starts restore the
+    // operator's layout.
+    showPlaced(window, !window.restoredLayout() || !script.isEmpty());
     if (script.isEmpty()) return app.exec();
     qputenv("HEFT_NO_DIALOGS", "1");  // unattended: messages go to the log and stderr
     try {

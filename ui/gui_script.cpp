@@ -84,7 +84,7 @@ void GuiScript::next() {
         return;  // sessionEnded continues
     } else if (cmd == "refine") {
         waiting_ = true;
-        window_.refineObjects();
+        window_.refineObjects(MainWindow::RefineConfirmation::Unattended);  // the script is the operator's answer
         return;
     } else if (cmd == "recognize") {
         window_.recognizeAction()->setChecked(arg == "on");

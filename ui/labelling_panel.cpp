@@ -128,8 +128,11 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
     tool(tr("Polygon"), QKeySequence(Qt::Key_P), LabelCanvas::Tool::Polygon)->setChecked(true);
     tool(tr("Brush"), QKeySequence(Qt::Key_B), LabelCanvas::Tool::Brush);
     tool(tr("Feature"), QKeySequence(Qt::Key_F), LabelCanvas::Tool::Feature);
-    auto action = [&](const QString& name, const QKeySequence& key, auto slot) {
-        QAction* a = tools->addAction(name);
+    // Short toolbars, one a row, rather than one that overflows a narrow dock: drawing, editing, images.
+    auto* steps = new QToolBar(this);
+    auto* images = new QToolBar(this);
+    auto action = [&](QToolBar* bar, const QString& name, const QKeySequence& key, auto slot) {
+        QAction* a = bar->addAction(name);
         a->setShortcut(key);
         a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
         a->setToolTip(tr("%1 (%2)").arg(name, key.toString()));
@@ -137,16 +140,15 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
         addAction(a);
         return a;
     };
-    action(tr("Grab-cut"), QKeySequence(Qt::Key_G), [this] { grabCut(); });
     tools->addSeparator();
+    action(tools, tr("Grab-cut"), QKeySequence(Qt::Key_G), [this] { grabCut(); });
     undo_ = new QUndoStack(this);
-    action(tr("Undo"), QKeySequence::Undo, [this] { undo_->undo(); });
-    action(tr("Redo"), QKeySequence::Redo, [this] { undo_->redo(); });
-    action(tr("Save"), QKeySequence::Save, [this] { save(); });
-    tools->addSeparator();
-    action(tr("Previous"), QKeySequence(Qt::Key_PageUp), [this] { selectImage(currentImage() - 1); });
-    action(tr("Next"), QKeySequence(Qt::Key_PageDown), [this] { selectImage(currentImage() + 1); });
-    action(tr("Next unlabelled"), QKeySequence(Qt::Key_N), [this] {
+    action(steps, tr("Undo"), QKeySequence::Undo, [this] { undo_->undo(); });
+    action(steps, tr("Redo"), QKeySequence::Redo, [this] { undo_->redo(); });
+    action(steps, tr("Save"), QKeySequence::Save, [this] { save(); });
+    action(images, tr("Previous"), QKeySequence(Qt::Key_PageUp), [this] { selectImage(currentImage() - 1); });
+    action(images, tr("Next"), QKeySequence(Qt::Key_PageDown), [this] { selectImage(currentImage() + 1); });
+    action(images, tr("Next unlabelled"), QKeySequence(Qt::Key_N), [this] {
         for (int i = 1; i <= imageCount(); ++i) {
             int k = (currentImage() + i) % std::max(1, imageCount());
             if (images_[size_t(k)].image.labels.empty()) return void(selectImage(k));
@@ -154,6 +156,8 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
         say(tr("every image is labelled"));
     });
     layout->addWidget(tools);
+    layout->addWidget(steps);
+    layout->addWidget(images);
 
     auto* classRow = new QHBoxLayout;
     classBox_ = new QComboBox(this);

@@ -1,4 +1,5 @@
 #include "ui/main_window.h"
+#include "ui/compact_form.h"
 #include "ui/emergency_stop.h"
 
 #include "ui/background.h"
@@ -64,6 +65,8 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     setWindowTitle(tr("Heft"));
     view_ = new StereoView(this);
     setCentralWidget(view_);
+    // Tabs above the docks: a panel's own buttons at its foot are never mistaken for, or hidden by, the tab bar.
+    setTabPosition(Qt::AllDockWidgetAreas, QTabWidget::North);
     engine_ = new LiveEngine(settings, this);
     cloud_ = new PointCloudView(this);
     // In this order: a later part connects to what an earlier one made.
@@ -110,23 +113,19 @@ void MainWindow::buildDocks() {
     auto* cloudLayout = new QVBoxLayout(cloudPanel);
     cloudLayout->setContentsMargins(0, 0, 0, 0);
     cloudLayout->addWidget(cloud_, 1);
-    auto* legend = new QLabel(cloudPanel);
-    legend->setObjectName("legend3d");
-    legend->setWordWrap(true);
-    legend->setTextFormat(Qt::RichText);
-    auto swatch = [](int label, const QString& what) {
-        return QString("<span style='color:%1'>&#9632;</span> %2").arg(labelColour(label).name(), what);
-    };
-    legend->setText(tr("Preview: stereo features by depth (red near, blue far). Teaching: trajectory heads by label, "
-                       "%1, %2, %3, %4; white: the snapshot's features; yellow: the gripper's path. Blue box: the "
-                       "workspace; grey: the cameras; axes at the left camera, 10 cm: x red, y green, z blue (forward).")
-                        .arg(swatch(1, tr("object")), swatch(0, tr("arm")), swatch(2, tr("rejected")), swatch(-1, tr("not in a snapshot yet"))));
-    cloudLayout->addWidget(legend);
+    legend3d_ = new QLabel(cloudPanel);
+    legend3d_->setObjectName("legend3d");
+    legend3d_->setWordWrap(true);
+    legend3d_->setTextFormat(Qt::RichText);
+    legend3d_->setText(liveLegend());
+    cloudLayout->addWidget(legend3d_);
     pickInfo_ = new QLabel(tr("Click a point to see its feature; drag to rotate, wheel to zoom"), cloudPanel);
     pickInfo_->setWordWrap(true);
     cloudLayout->addWidget(pickInfo_);
     addDock(tr("3D view"), "dock3d", cloudPanel, Qt::RightDockWidgetArea);
-    connect(cloud_, &PointCloudView::picked, this, [this](int index) { pickInfo_->setText(describePoint(index)); });
+    connect(cloud_, &PointCloudView::picked, this, [this](int index) {
+        if (!modelShown_) pickInfo_->setText(describePoint(index));  // a model's points are not the last frame's
+    });
     review_ = new SnapshotReview(this);
     reviewDock_ = addDock(tr("Review"), "dockReview", review_, Qt::RightDockWidgetArea);
     connect(review_, &SnapshotReview::saved, this, [this](const QString& m) {
@@ -282,7 +281,7 @@ QDockWidget* MainWindow::addDock(const QString& title, const char* name, QWidget
         scroll->setFrameShape(QFrame::NoFrame);
         scroll->setWidget(w);
         // As wide as the panel needs, up to a share of a small screen: only what is wider scrolls sideways.
-        constexpr int kMaxDockMinimum_px = 420;
+        constexpr int kMaxDockMinimum_px = 360;
         scroll->setMinimumWidth(std::min(w->minimumSizeHint().width() + scroll->verticalScrollBar()->sizeHint().width(),
                                          kMaxDockMinimum_px));
         dock->setWidget(scroll);
@@ -367,7 +366,7 @@ void MainWindow::setPaused(bool paused) {
 QWidget* MainWindow::makeTeachingPanel() {
     auto* panel = new QWidget(this);
     auto* layout = new QVBoxLayout(panel);
-    auto* form = new QFormLayout;
+    auto* form = compactForm();
     // The database of the last run: an operator must not train into a new empty one unawares.
     database_ = new QLineEdit(QSettings().value("window/database", QDir(userDatabasesDir()).filePath("objects.heftdb")).toString(),
                               panel);
@@ -442,7 +441,7 @@ QWidget* MainWindow::makeTeachingPanel() {
     layout->addWidget(held_);
     refineButton_ = new QPushButton(tr("3. Refine across the taught objects"), panel);
     refineButton_->setObjectName("refine");
-    connect(refineButton_, &QPushButton::clicked, this, &MainWindow::refineObjects);
+    connect(refineButton_, &QPushButton::clicked, this, [this] { refineObjects(); });
     layout->addWidget(refineButton_);
     progress_ = new QProgressBar(panel);
     progress_->setRange(0, 1);
@@ -629,42 +628,6 @@ void MainWindow::emergencyStop() {
     log(tr("EMERGENCY STOP: engine and arm stopped"));
 }
 
-void MainWindow::refineObjects() {
-    if (engine_->running()) return;
-    QString path = database_->text();
-    RefineParams params = settings_.refine;
-    params.enabled = true;
-    setBusy(true);
-    pause_->setEnabled(false);  // nothing to hold: refinement runs to its end or is cancelled
-    progress_->setRange(0, 0);  // busy: refinement reports no steps
-    progress_->setFormat(tr("refining"));
-    log(tr("refinement started (Stop cancels it: nothing is written)"));
-    auto cancel = std::make_shared<std::atomic<bool>>(false);
-    refineCancel_ = cancel;
-    auto message = std::make_shared<QString>();
-    auto ok = std::make_shared<bool>(true);
-    runInBackground(this, [path, params, cancel, message, ok] {
-        try {
-            db::ObjectDatabase database(path.toStdString(), db::ObjectDatabase::Access::ReadWrite);
-            auto refined = db::refineStoredObjects(database, params, [&] { return cancel->load(); });
-            if (!refined) throw Error("refinement compares objects: teach at least two first");
-            *message = MainWindow::tr("refinement across %1 objects: %2 snapshot pairs compared, %3 object features marked arm")
-                           .arg(refined->objects).arg(refined->report.compared).arg(refined->report.marked);
-        } catch (const std::exception& e) {
-            *message = QString::fromStdString(e.what()), *ok = false;
-        }
-    }, [this, message, ok] {
-        lastMessage_ = *message;
-        log(*message), showStatus(*message);
-        refineCancel_.reset();
-        progress_->setRange(0, 1), progress_->setValue(*ok ? 1 : 0);
-        progress_->setFormat(*ok ? tr("refined") : tr("not refined"));
-        setBusy(false);
-        refreshDatabase();
-        emit sessionEnded(*ok);
-    });
-}
-
 void MainWindow::runExperiment(const QString& name, int objects, const QString& jsonOut, const QStringList& extraArgs) {
     if (engine_->running() || experiments_->running()) {
         lastMessage_ = tr("Stop what is running before starting an experiment");
@@ -742,7 +705,25 @@ void MainWindow::onFrameAvailable() {
                     (f->detections.isEmpty() ? QString() : tr("   recognised: %1").arg(f->detections.front().object)));
 }
 
-void MainWindow::updateScene3D(const LiveFrame& f) { cloud_->setScene(sceneOf(f, gripperPath_)); }
+void MainWindow::updateScene3D(const LiveFrame& f) {
+    cloud_->setScene(sceneOf(f, gripperPath_));
+    if (!modelShown_) return;
+    // Back from an object's model: the live scene's camera, colours and legend.
+    modelShown_ = false;
+    cloud_->resetView();
+    legend3d_->setText(liveLegend());
+    pickInfo_->setText(tr("Click a point to see its feature; drag to rotate, wheel to zoom"));
+}
+
+QString MainWindow::liveLegend() const {
+    auto swatch = [](int label, const QString& what) {
+        return QString("<span style='color:%1'>&#9632;</span> %2").arg(labelColour(label).name(), what);
+    };
+    return tr("Preview: stereo features by depth (red near, blue far). Teaching: trajectory heads by label, "
+              "%1, %2, %3, %4; white: the snapshot's features; yellow: the gripper's path. Blue box: the "
+              "workspace; grey: the cameras; axes at the left camera, 10 cm: x red, y green, z blue (forward).")
+        .arg(swatch(1, tr("object")), swatch(0, tr("arm")), swatch(2, tr("rejected")), swatch(-1, tr("not in a snapshot yet")));
+}
 
 QString MainWindow::describePoint(int index) const {
     if (!lastFrame_ || index < 0) return {};

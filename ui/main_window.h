@@ -3,6 +3,7 @@
 #include "hw/sim/sim_params.h"
 
 #include <QMainWindow>
+#include <QPointer>
 #include <QStringList>
 #include <QVector3D>
 
@@ -22,6 +23,7 @@ class QLabel;
 class QLineEdit;
 class QListWidget;
 class QMenu;
+class QMessageBox;
 class QShortcut;
 class QPlainTextEdit;
 class QProgressBar;
@@ -29,7 +31,7 @@ class QPushButton;
 class QSpinBox;
 
 namespace heft::hw { struct Settings; }
-namespace heft::db { class ObjectDatabase; }
+namespace heft::db { class ObjectDatabase; struct RefinementPlan; }
 
 namespace heft::ui {
 
@@ -50,6 +52,8 @@ class MainWindow : public QMainWindow {
 public:
     explicit MainWindow(hw::Settings& settings, QWidget* parent = nullptr);
     ~MainWindow() override;
+    enum class RefineConfirmation { Ask, Unattended };  // see refineObjects()
+    static constexpr size_t kRefineAskAbove = 20;         // object features refinement moves without asking
     StereoView* stereoView() const { return view_; }
     PointCloudView* cloudView() const { return cloud_; }
     RigPanel* rigPanel() const { return rig_; }
@@ -117,11 +121,18 @@ public slots:
     // What is known about point `index` of the 3D view's scene (the last frame shown).
     QString describePoint(int index) const;
     // Cross-object refinement (paper 1, 3.6) over everything the database holds, on a worker
-    // thread; sessionEnded reports it.
-    void refineObjects();
+    // thread; sessionEnded reports it. When it would move more than kRefineAskAbove object
+    // features to the arm, it asks first (refinementProposed, and a question beside the window):
+    // applyRefinement() writes what was planned, discardRefinement() keeps the database. A script
+    // (Unattended) has said so already.
+    void refineObjects(RefineConfirmation confirmation = RefineConfirmation::Ask);
+    void applyRefinement();
+    void discardRefinement();
+    bool refinementPending() const { return bool(pendingRefinement_); }
 
 signals:
     void sessionEnded(bool ok);
+    void refinementProposed(const QString& question);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -153,6 +164,9 @@ private:
     // Runs an edit of the selected object in the database; its message goes to the log.
     bool editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit);
     void updateScene3D(const LiveFrame& f);
+    QString liveLegend() const;  // what the 3D view's colours mean for a live frame
+    QLabel* legend3d_ = nullptr;
+    bool modelShown_ = false;  // the 3D view shows an object's model until the next live frame
     StereoView* view_ = nullptr;
     SnapshotReview* review_ = nullptr;
     QDockWidget* reviewDock_ = nullptr;
@@ -161,6 +175,9 @@ private:
     std::shared_ptr<const LiveFrame> lastFrame_;
     std::vector<QVector3D> gripperPath_;  // this session's, left camera frame
     std::shared_ptr<std::atomic<bool>> refineCancel_;
+    std::shared_ptr<const db::RefinementPlan> pendingRefinement_;
+    QPointer<QMessageBox> refineQuestion_;
+    void finishRefinement(bool ok, const QString& message);
     ExperimentRunner* experiments_ = nullptr;
     LabellingPanel* labelling_ = nullptr;
     ComparePanel* compare_ = nullptr;

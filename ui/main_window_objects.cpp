@@ -3,6 +3,7 @@
 #include "ui/main_window.h"
 
 #include "core/db/object_database.h"
+#include "hw/settings.h"
 #include "ui/counted.h"
 #include "ui/image_convert.h"
 #include "ui/labelling_panel.h"
@@ -14,6 +15,7 @@
 
 #include <QDockWidget>
 #include <QFileInfo>
+#include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
 #include <QPushButton>
@@ -142,8 +144,12 @@ bool MainWindow::showSelectedModel() {
     if (name.isEmpty()) return false;
     try {
         QString summary;
-        cloud_->setScene(objectModelScene(database_->text(), name, summary));
-        cloud_->resetView();
+        cloud_->setScene(objectModelScene(database_->text(), name, settings_.recog, summary));
+        cloud_->resetView();  // fitted to the model; the next live frame fits its own scene again
+        modelShown_ = true;
+        legend3d_->setText(objectModelLegend(name));
+        pickInfo_->setText(summary);
+        if (auto* dock = findChild<QDockWidget*>("dock3d")) dock->show(), dock->raise();
         log(summary), showStatus(summary);
         return true;
     } catch (const std::exception& e) {

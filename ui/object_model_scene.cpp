@@ -12,7 +12,21 @@
 
 namespace heft::ui {
 
-Scene3D objectModelScene(const QString& databasePath, const QString& object, QString& summary) {
+namespace {
+// Hue by the snapshot's place in the session: red first, through yellow and green, violet last.
+constexpr double kLastHue = 0.8;
+QColor snapshotColour(int k, int snapshots) { return QColor::fromHsvF(kLastHue * k / double(std::max(1, snapshots - 1)), 0.85, 0.95); }
+}  // namespace
+
+QString objectModelLegend(const QString& object) {
+    QString ramp;
+    for (int k = 0; k < 5; ++k) ramp += QString("<span style='color:%1'>&#9632;</span>").arg(snapshotColour(k, 5).name());
+    return QObject::tr("Model of '%1' in its own frame (origin at the gripper): features coloured by the snapshot they "
+                       "came from, %2 first to last; white box: the gripper's origin, 1 cm. The next live frame "
+                       "shows the rig again.").arg(object.toHtmlEscaped(), ramp);
+}
+
+Scene3D objectModelScene(const QString& databasePath, const QString& object, const RecognitionParams& params, QString& summary) {
     db::ObjectDatabase database(databasePath.toStdString(), db::ObjectDatabase::Access::ReadOnly);
     db::ObjectFeatureSet set = database.objectFeatures();
     const std::string name = object.toStdString();
@@ -30,7 +44,7 @@ Scene3D objectModelScene(const QString& databasePath, const QString& object, QSt
     for (size_t r = 0; r < set.objectOf.size(); ++r)
         if (set.objectOf[r] == index) snapshotOfRow[r] = order[set.snapshotOf[r]];
     std::map<int, ObjectModelReport> perObject;
-    placeInObjectFrame(set, ObjectModelParams::from(RecognitionParams{}), &perObject);
+    placeInObjectFrame(set, ObjectModelParams::from(params), &perObject);
     const ObjectModelReport report = perObject[index];  // this object's alone
     Scene3D scene;
     std::set<int64_t> points;
@@ -46,7 +60,7 @@ Scene3D objectModelScene(const QString& databasePath, const QString& object, QSt
             ++farAway;
             continue;
         }
-        QColor c = QColor::fromHsvF(0.8 * snapshotOfRow[r] / double(snapshots), 0.85, 0.95);
+        QColor c = snapshotColour(snapshotOfRow[r], snapshots);
         scene.points.push_back({QVector3D(p.x(), p.y(), p.z()), c});
         points.insert(set.pointOf[r]);
     }

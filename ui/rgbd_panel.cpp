@@ -1,4 +1,5 @@
 #include "ui/rgbd_panel.h"
+#include "ui/compact_form.h"
 
 #include "ui/counted.h"
 
@@ -32,7 +33,7 @@ QColor clusterColour(int i) { return QColor::fromHsv((i * 67) % 360, 230, 255); 
 RgbdPanel::RgbdPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), settings_(settings) {
     setObjectName("rgbdPanel");
     auto* layout = new QVBoxLayout(this);
-    auto* form = new QFormLayout;
+    auto* form = compactForm();
     auto* objectRow = new QHBoxLayout;
     object_ = new QSpinBox(this);
     object_->setRange(0, 59);

@@ -1,4 +1,5 @@
 #include "ui/rig_panel.h"
+#include "ui/compact_form.h"
 
 #include "ui/background.h"
 
@@ -29,7 +30,7 @@ namespace heft::ui {
 RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), settings_(settings) {
     auto* layout = new QVBoxLayout(this);
     auto* camera = new QGroupBox(tr("Camera"), this);
-    auto* cf = new QFormLayout(camera);
+    auto* cf = compactForm(camera);
     source_ = new QLabel(tr("simulated stereo rig (not started)"), camera);
     source_->setWordWrap(true);
     resolution_ = new QLabel(QString("%1 x %2").arg(settings_.sim.width).arg(settings_.sim.height), camera);
@@ -120,7 +121,7 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     layout->addWidget(camera);
 
     auto* arm = new QGroupBox(tr("Arm"), this);
-    auto* af = new QFormLayout(arm);
+    auto* af = compactForm(arm);
     armState_ = new QLabel(tr("simulated arm: connected, idle"), arm);
     armState_->setWordWrap(true);
     gripper_ = new QLabel("-", arm);
@@ -166,7 +167,7 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     layout->addWidget(arm);
 
     auto* real = new QGroupBox(tr("Real arm"), this);
-    auto* rf = new QFormLayout(real);
+    auto* rf = compactForm(real);
     driverSpec_ = new QLineEdit(real);
     driverSpec_->setObjectName("armDriver");
     driverSpec_->setPlaceholderText("jsonl:127.0.0.1:7070  or  ur:192.168.1.10");

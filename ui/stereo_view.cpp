@@ -46,7 +46,7 @@ QString xyz(const QVector3D& p) {
 }  // namespace
 
 StereoView::StereoView(QWidget* parent) : QWidget(parent) {
-    setMinimumSize(320, 180);  // the images are fitted to what the window leaves
+    setMinimumSize(280, 180);  // the images are fitted to what the window leaves
     setAutoFillBackground(false);
     setMouseTracking(true);  // hover descriptions
 }

@@ -1,5 +1,7 @@
 // The window runs the engine on its own thread and shows its frames, in 2D and 3D (under Xvfb).
+#include "core/db/object_database.h"
 #include "hw/settings.h"
+#include "../unit/shared_features_fixture.h"
 #include "ui/live_engine.h"
 #include "ui/aspects_plot.h"
 #include "ui/main_window.h"
@@ -27,11 +29,60 @@
 #include <QToolBar>
 #include <QTemporaryDir>
 #include <QTextBrowser>
+#include <QSignalSpy>
 #include <QtTest/QtTest>
 
 class MainWindowTest : public QObject {
     Q_OBJECT
 private slots:
+    // Issue 40: Refine asks before it moves many features to the arm (it moved 1157 of the cube's
+    // without a word), saying per object what would change; nothing is written until the answer,
+    // the question is not modal, and "Keep as it is" keeps the database.
+    void refineAsksBeforeItRelabelsMany() {
+        QTemporaryDir dir;
+        const QString path = dir.filePath("shared.heftdb");
+        {
+            heft::db::ObjectDatabase db(path.toStdString(), heft::db::ObjectDatabase::Access::ReadWrite);
+            heft::test::teachObjectsSharingFeatures(db, {"cube", "mug"}, 10, 25);
+        }
+        auto labelled = [&](const char* object) {
+            return heft::test::objectLabelled(heft::db::ObjectDatabase(path.toStdString(), heft::db::ObjectDatabase::Access::ReadOnly), object);
+        };
+        heft::hw::Settings settings;
+        heft::ui::MainWindow window(settings);
+        window.show();
+        window.openDatabase(path);
+        QSignalSpy proposed(&window, &heft::ui::MainWindow::refinementProposed);
+        QSignalSpy ended(&window, &heft::ui::MainWindow::sessionEnded);
+        qunsetenv("HEFT_NO_DIALOGS");  // the question as the operator sees it
+        window.refineObjects();
+        QTRY_COMPARE_WITH_TIMEOUT(proposed.count(), 1, 30000);
+        qputenv("HEFT_NO_DIALOGS", "1");
+        const QString question = proposed.takeFirst().at(0).toString();
+        QVERIFY2(question.contains("move 50 object features") && question.contains("'cube': 35 -> 10 object features (25 to the arm)"),
+                 qPrintable(question));
+        QVERIFY(window.refinementPending());
+        QCOMPARE(labelled("cube"), size_t(35));  // nothing written yet
+        auto* box = window.findChild<QMessageBox*>("refineQuestion");
+        QVERIFY(box && box->isVisible() && !box->isModal() && QApplication::activeModalWidget() == nullptr);
+        // "Keep as it is": unchanged.
+        for (auto* b : box->buttons())
+            if (b->text() == "Keep as it is") b->click();
+        QTRY_COMPARE(ended.count(), 1);
+        QCOMPARE(ended.takeFirst().at(0).toBool(), false);
+        QVERIFY(!window.refinementPending());
+        QCOMPARE(labelled("cube"), size_t(35));
+        // Asked again and applied: written.
+        window.refineObjects();
+        QTRY_COMPARE_WITH_TIMEOUT(proposed.count(), 1, 30000);
+        window.applyRefinement();
+        QTRY_COMPARE_WITH_TIMEOUT(ended.count(), 1, 30000);
+        QCOMPARE(ended.takeFirst().at(0).toBool(), true);
+        QCOMPARE(labelled("cube"), size_t(10));
+        QCOMPARE(labelled("mug"), size_t(10));
+        QVERIFY2(window.lastSessionMessage().contains("50 object features marked arm"), qPrintable(window.lastSessionMessage()));
+    }
+
     // Issue 40: at the camera's rate (frames dropped when the engine is late) the numbers add up:
     // processed + dropped is every frame delivered up to the one shown, and the rate shown is the
     // processed one, never above the camera's (it read 23 fps beside a 15 Hz camera).

@@ -29,6 +29,7 @@
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QComboBox>
+#include <QDockWidget>
 #include <QTemporaryDir>
 #include <QtTest/QtTest>
 
@@ -183,6 +184,19 @@ private slots:
         QVERIFY(window.cloudView()->pointCount() > 10);
         QVERIFY2(window.logView()->toPlainText().contains("snapshots placed in the object's frame by the gripper pose"),
                  qPrintable(window.logView()->toPlainText()));
+        // The 3D view comes forward with a legend of the model's colours, and the next live frame
+        // brings back the rig's scene and legend.
+        auto* dock3d = window.findChild<QDockWidget*>("dock3d");
+        auto* legend = window.findChild<QLabel*>("legend3d");
+        QVERIFY(dock3d && legend);
+        QApplication::processEvents();
+        QVERIFY(dock3d->isVisible() && !dock3d->visibleRegion().isEmpty());
+        QVERIFY2(legend->text().contains("Model of 'mug'"), qPrintable(legend->text()));
+        window.start();
+        QTRY_VERIFY_WITH_TIMEOUT(legend->text().startsWith("Preview"), 30000);
+        window.stop();
+        QTest::qWait(300);
+        ended.clear();  // the preview's end
 
         // Refinement needs two objects: refused with a message, the database unchanged.
         window.refineObjects();

@@ -1,11 +1,14 @@
-// The window fits the screen it runs on (ctest runs it at 1280x800 and at 1920x1080): its minimum
-// size, and, with each dock shown in turn, every button of that dock fully on the screen (scrolled
-// into view where the dock scrolls), before and during a session. Also the live view's use of
-// its space: the correspondences thinned, the left image alone in a narrow pane.
+// The window fits the screen it runs on (ctest runs it at 1024x768, 1280x800 and 1920x1080, under
+// openbox): its frame inside the work area at first start, after resizing and after a restart, its
+// minimum size, and, with each dock shown in turn, every button of that dock fully on the screen
+// (scrolled into view where the dock scrolls) and no toolbar cut short, before and during a
+// session. Also the live view's use of its space: the correspondences thinned, the left image
+// alone in a narrow pane.
 #include "hw/settings.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
 #include "ui/stereo_view.h"
+#include "ui/window_placement.h"
 #include "isolated_home.h"
 
 #include <QApplication>
@@ -45,13 +48,39 @@ class WindowFitsTest : public QObject {
     Q_OBJECT
     QRect screen_;
 
+    static bool managed() { return qgetenv("HEFT_TEST_WM") == "openbox"; }
+
+    static QString rect(const QRect& r) { return QString("%1x%2 at (%3, %4)").arg(r.width()).arg(r.height()).arg(r.x()).arg(r.y()); }
+
     void checkMinimumSize(ui::MainWindow& window, const char* when) {
         QSize min = window.minimumSizeHint().expandedTo(window.minimumSize());
         QVERIFY2(min.width() <= screen_.width() && min.height() <= screen_.height(),
                  qPrintable(QString("%1: the window needs at least %2x%3 on a %4x%5 screen")
                                 .arg(when).arg(min.width()).arg(min.height()).arg(screen_.width()).arg(screen_.height())));
-        QVERIFY2(window.frameGeometry().width() <= screen_.width() && window.frameGeometry().height() <= screen_.height(),
-                 qPrintable(QString("%1: the window is %2x%3").arg(when).arg(window.width()).arg(window.height())));
+        checkFrameInside(window, when);
+    }
+
+    // The whole frame (title bar and borders too, where a window manager draws them) inside the
+    // screen's work area.
+    void checkFrameInside(QWidget& window, const char* when) {
+        const QRect area = QGuiApplication::primaryScreen()->availableGeometry();
+        QVERIFY2(area.contains(window.frameGeometry()),
+                 qPrintable(QString("%1: the window's frame is %2, the work area %3").arg(when, rect(window.frameGeometry()), rect(area))));
+    }
+
+    // Under a window manager, the frame has arrived (its title bar above the window) and settled.
+    static void waitForFrame(QWidget& window) {
+        if (managed()) QTRY_VERIFY_WITH_TIMEOUT(window.frameGeometry().top() < window.geometry().top(), 5000);
+        QTest::qWait(300);
+    }
+
+    // Every toolbar of the dock shows all its actions: none hidden behind the overflow button.
+    void checkToolBars(QDockWidget* dock) {
+        for (QToolBar* bar : dock->widget()->findChildren<QToolBar*>()) {
+            auto* more = bar->findChild<QWidget*>("qt_toolbar_ext_button");
+            QVERIFY2(!more || !more->isVisible(),
+                     qPrintable(QString("dock '%1': its toolbar overflows (%2 px wide, %3 needed)").arg(dock->windowTitle()).arg(bar->width()).arg(bar->sizeHint().width())));
+        }
     }
 
     // Every visible push button of the dock, scrolled into view, lies wholly on the screen.
@@ -72,6 +101,7 @@ class WindowFitsTest : public QObject {
             QVERIFY2(why.isEmpty(), qPrintable(QString("dock '%1', button %2: %3").arg(dock->windowTitle(), describe(b), why)));
             ++checked;
         }
+        checkToolBars(dock);
         qInfo("%s: %d buttons on screen", qPrintable(dock->windowTitle()), checked);
         // On a full-HD screen nothing needs scrolling.
         if (auto* scroll = qobject_cast<QScrollArea*>(dock->widget()); scroll && screen_.height() >= 1000)
@@ -102,10 +132,12 @@ class WindowFitsTest : public QObject {
         QVERIFY2(why.isEmpty(), qPrintable("EMERGENCY STOP: " + why));
     }
 
+    // As `heft gui` shows it on a first start.
     bool showOnWholeScreen(ui::MainWindow& window) {
-        window.setGeometry(screen_);
-        window.show();
-        return QTest::qWaitForWindowExposed(&window);
+        ui::showPlaced(window, true);
+        if (!QTest::qWaitForWindowExposed(&window)) return false;
+        waitForFrame(window);
+        return true;
     }
 
 private slots:
@@ -125,6 +157,38 @@ private slots:
         checkMinimumSize(window, "during the preview");
         checkEveryDock(window);
         window.stop();
+    }
+
+    // After the operator resizes the window past the screen, and after a restart that restores a
+    // layout saved on a larger screen, the frame is back inside the work area.
+    void frameStaysInsideAfterResizeAndRestart() {
+        hw::Settings settings;
+        QByteArray saved;
+        {
+            ui::MainWindow window(settings);
+            QVERIFY(showOnWholeScreen(window));
+            checkFrameInside(window, "at first start");
+            window.showNormal();
+            QApplication::processEvents();
+            window.setGeometry(QRect(QPoint(-40, -40), screen_.size() + QSize(200, 150)));
+            QTest::qWait(300);
+            ui::keepFrameInsideWorkArea(window);
+            waitForFrame(window);
+            checkFrameInside(window, "after a resize past the screen");
+            window.showMaximized();
+            waitForFrame(window);
+            checkFrameInside(window, "maximised again");
+            window.showNormal();
+            window.setGeometry(QRect(QPoint(-40, -40), screen_.size() + QSize(400, 300)));
+            QTest::qWait(300);
+            saved = window.saveGeometry();
+        }
+        ui::MainWindow window(settings);
+        QVERIFY(window.restoreGeometry(saved));
+        ui::showPlaced(window, false);
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        QTest::qWait(600);  // showPlaced checks the frame once the window manager has framed it
+        checkFrameInside(window, "after a restart");
     }
 
     void stereoViewUsesItsSpace() {
