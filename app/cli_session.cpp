@@ -37,6 +37,7 @@ bool interrupted() { return gInterrupted.load(); }
 hw::SessionHooks cliHooks() {
     hw::SessionHooks hooks;
     hooks.progress = [](const std::string& line) { progress(line); };
+    hooks.note = [](const std::string& line) { note(line); };
     hooks.stopRequested = [] { return interrupted(); };
     return hooks;
 }

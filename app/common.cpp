@@ -102,6 +102,15 @@ void progress(const std::string& line) {
     else std::cerr << line << '\n';
 }
 
+void note(const std::string& line) {
+    if (jsonLines()) {
+        std::cerr << jsonText(nlohmann::json{{"note", line}}, -1) << '\n';
+        return;
+    }
+    static bool tty = isatty(STDERR_FILENO);
+    std::cerr << (tty ? "\r" : "") << line << (tty ? "\x1b[K\n" : "\n") << std::flush;
+}
+
 void progressDone() {
     if (!jsonLines() && isatty(STDERR_FILENO)) std::cerr << '\n';
 }

@@ -24,5 +24,7 @@ void progress(const std::string& line);
 // Where a long command stands, in its own units (sessions, test images): carried by the JSON lines.
 void progressStep(int step, int steps);
 void progressDone();
+// A line said once (not overwritten by the next progress line): where a resumed session goes on.
+void note(const std::string& line);
 
 }  // namespace heft::app

@@ -25,6 +25,8 @@ add_library(heft_hw STATIC
   sim/sim_rig.cpp
   session/next_grasp.cpp
   session/teaching_session.cpp
+  session/snapshot_plan.cpp
+  session/resume_point.cpp
   sim/sim_session.cpp
   sim/texture_set.cpp
 )

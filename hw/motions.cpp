@@ -1,5 +1,7 @@
 #include "hw/motions.h"
 
+#include <algorithm>
+
 #include "core/error.h"
 
 #include <Eigen/Geometry>
@@ -66,6 +68,33 @@ double pathLength(const MotionCommand& motion) {
     for (size_t i = 1; i < motion.waypoints_m.size(); ++i)
         length += (motion.waypoints_m[i] - motion.waypoints_m[i - 1]).norm();
     return length;
+}
+
+MotionCommand motionFrom(const MotionCommand& motion, double distance_m) {
+    MotionCommand rest = motion;
+    rest.waypoints_m.clear(), rest.orientations.clear();
+    const auto& w = motion.waypoints_m;
+    const bool turns = !motion.orientations.empty();
+    if (w.empty()) return rest;
+    double covered = 0;
+    for (size_t i = 1; i < w.size(); ++i) {
+        const double length = (w[i] - w[i - 1]).norm();
+        if (covered + length <= distance_m || length == 0) {
+            covered += length;
+            continue;
+        }
+        const double a = std::max(0.0, distance_m - covered) / length;
+        rest.waypoints_m.push_back(w[i - 1] + a * (w[i] - w[i - 1]));
+        if (turns) rest.orientations.push_back(motion.orientations[i - 1].slerp(a, motion.orientations[i]).normalized());
+        for (size_t k = i; k < w.size(); ++k) {
+            rest.waypoints_m.push_back(w[k]);
+            if (turns) rest.orientations.push_back(motion.orientations[k]);
+        }
+        return rest;
+    }
+    rest.waypoints_m.push_back(w.back());
+    if (turns) rest.orientations.push_back(motion.orientations.back());
+    return rest;
 }
 
 }  // namespace heft::hw

@@ -24,4 +24,10 @@ MotionCommand teachingMotion(const std::string& kind, const Eigen::Vector3d& cen
 // The path length of a motion's waypoints (m).
 double pathLength(const MotionCommand& motion);
 
+// The rest of `motion` from `distance_m` along its path: its first waypoint is the point there
+// (and its orientation the one the wrist has there, turned in proportion as the arm turns it),
+// then the waypoints after it. A resumed session goes on from where the stopped one left off.
+// At or beyond the path's end: the last waypoint alone (nothing left to move).
+MotionCommand motionFrom(const MotionCommand& motion, double distance_m);
+
 }  // namespace heft::hw

@@ -153,6 +153,7 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
         hw::SessionHooks hooks;
         hooks.stopRequested = [this] { return !running_; };
         hooks.paused = [this] { return paused_.load(); };
+        hooks.note = [this](const std::string& line) { emit sessionNote(QString::fromStdString(line)); };
         hooks.onFrame = [&](const hw::SessionFrame& f) {
             const FrameResult& r = f.result;
             auto out = std::make_shared<LiveFrame>();
@@ -184,7 +185,7 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
                 if (it != labelOf.end()) lt.label = it->second.label, lt.why = it->second.why;
                 out->tracks.push_back(std::move(lt));
             }
-            out->snapshots = int(f.snapshots), out->plannedSnapshots = f.plannedSnapshots;
+            out->snapshots = f.earlierSnapshots + int(f.snapshots), out->plannedSnapshots = f.plannedSnapshots;  // the object's total
             out->processedFrames = f.processedFrames, out->droppedFrames = f.droppedFrames;
             if (r.regions) {
                 auto rect = [](const cv::Rect& q) { return QRect(q.x, q.y, q.width, q.height); };

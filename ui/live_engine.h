@@ -67,6 +67,8 @@ signals:
     void sessionFinished(QString summary);
     // A teaching session that ran to its end and is stored complete (the operator reviews it).
     void objectStored(QString object);
+    // What the session says once: where a resumed session goes on, a check it turns off.
+    void sessionNote(QString line);
 
 private:
     void loop(QString recognitionDatabase);

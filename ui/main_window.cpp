@@ -9,6 +9,8 @@
 #include "core/error.h"
 #include "core/teach/refiner.h"
 #include "hw/session/next_grasp.h"
+#include "hw/session/snapshot_plan.h"
+#include "hw/sim/sim_session.h"
 #include "hw/settings.h"
 #include "ui/compare_panel.h"
 #include "ui/counted.h"
@@ -189,7 +191,10 @@ void MainWindow::connectRigPanel() {
     connect(settingsPanel_, &SettingsPanel::refused, this, [this](const QString& m) { log(m), showStatus(m); });
     connect(settingsPanel_, &SettingsPanel::changed, this, &MainWindow::showHeldObject);
     connect(rig_, &RigPanel::sourceChanged, this, &MainWindow::showHeldObject);
+    connect(settingsPanel_, &SettingsPanel::changed, this, &MainWindow::showPlannedSnapshots);
+    connect(rig_, &RigPanel::sourceChanged, this, &MainWindow::showPlannedSnapshots);
     showHeldObject();
+    showPlannedSnapshots();
 }
 
 void MainWindow::showHeldObject() {
@@ -256,6 +261,7 @@ void MainWindow::connectEngine() {
             log(review_->message());
         }
     }, Qt::QueuedConnection);
+    connect(engine_, &LiveEngine::sessionNote, this, [this](const QString& line) { log(line), showStatus(line); }, Qt::QueuedConnection);
     connect(engine_, &LiveEngine::failed, this, [this](const QString& msg) {
         stop();
         lastMessage_ = msg;
@@ -298,6 +304,7 @@ bool MainWindow::setParameter(const QString& assignment) {
         if (int i = motion_->findData(QString::fromStdString(settings_.registry().get("sim.motion"))); i >= 0)
             motion_->setCurrentIndex(i);
         showHeldObject();
+        showPlannedSnapshots();
         return true;
     } catch (const std::exception& e) {
         lastMessage_ = QString::fromStdString(e.what());
@@ -324,6 +331,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
 
 void MainWindow::start() {
     emergencyStopped_ = false;
+    showLiveScene();
     engine_->start(recognize_->isChecked() ? database_->text() : QString());
     startAction_->setEnabled(false);
     stopAction_->setEnabled(true);
@@ -383,7 +391,7 @@ QWidget* MainWindow::makeTeachingPanel() {
     form->addRow(tr("Database"), row);
     snapshots_ = new QSpinBox(panel);
     snapshots_->setRange(0, 100);
-    snapshots_->setSpecialValueText(tr("whole square (18)"));
+    snapshots_->setSpecialValueText(tr("whole path"));  // with its count: showPlannedSnapshots
     // The simulated rig as a camera: frames at its own rate, in real time, those the engine cannot
     // take in time dropped (and counted in the status bar); off, every frame of the paper's
     // 18-snapshot square is processed however long it takes.
@@ -413,7 +421,10 @@ QWidget* MainWindow::makeTeachingPanel() {
     connect(motion_, &QComboBox::currentIndexChanged, this, [this] {
         QSettings().setValue("window/motion", motion_->currentData().toString());
         settings_.registry().set("sim.motion", motion_->currentData().toString().toStdString());
+        showPlannedSnapshots();
     });
+    connect(cameraRate_, &QCheckBox::toggled, this, &MainWindow::showPlannedSnapshots);
+    showPlannedSnapshots();
     // One row for both, so that the panel still fits a 1280x800 screen.
     auto* sessionRow = new QHBoxLayout;
     sessionRow->addWidget(snapshots_, 1);
@@ -561,13 +572,29 @@ void MainWindow::startSession(bool armTraining, bool resume, std::optional<hw::s
     plan.grasp = grasp;
     gripperPath_.clear();
     QDir().mkpath(QFileInfo(plan.database).absolutePath());
-    progress_->setRange(0, plan.maxSnapshots > 0 ? plan.maxSnapshots : 18);
+    progress_->setRange(0, std::max(1, plannedSnapshots()));  // the session's own figure replaces it once it runs
     progress_->setValue(0);
     setBusy(true);
     engine_->startSession(plan);
 }
 
 void MainWindow::trainArm() { startSession(true); }
+
+int MainWindow::plannedSnapshots() const {
+    if (snapshots_->value() > 0) return snapshots_->value();
+    if (rig_->sourceSpec() != "sim") return hw::sim::kSnapshotsPerPath;
+    try {
+        return hw::plannedSimSnapshots(settings_.snapshot, settings_.sim, cameraRate_->isChecked());
+    } catch (const std::exception&) {
+        return hw::sim::kSnapshotsPerPath;  // a scene that does not load: the session will say why
+    }
+}
+
+// "Whole path (60)": what a session with no snapshot limit plans, as its progress bar will count.
+void MainWindow::showPlannedSnapshots() {
+    if (!snapshots_ || !motion_ || !cameraRate_ || !rig_) return;
+    snapshots_->setSpecialValueText(tr("whole path (%1)").arg(plannedSnapshots()));
+}
 
 bool MainWindow::resumeSelected() {
     auto* item = objects_->currentItem();
@@ -706,7 +733,10 @@ void MainWindow::onFrameAvailable() {
 }
 
 void MainWindow::updateScene3D(const LiveFrame& f) {
-    cloud_->setScene(sceneOf(f, gripperPath_));
+    if (!modelShown_) cloud_->setScene(sceneOf(f, gripperPath_));  // an object's model stays until the next start
+}
+
+void MainWindow::showLiveScene() {
     if (!modelShown_) return;
     // Back from an object's model: the live scene's camera, colours and legend.
     modelShown_ = false;

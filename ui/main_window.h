@@ -166,7 +166,10 @@ private:
     void updateScene3D(const LiveFrame& f);
     QString liveLegend() const;  // what the 3D view's colours mean for a live frame
     QLabel* legend3d_ = nullptr;
-    bool modelShown_ = false;  // the 3D view shows an object's model until the next live frame
+    bool modelShown_ = false;  // the 3D view shows an object's model until the next start
+    void showLiveScene();
+    int plannedSnapshots() const;  // what the next session plans, before it starts
+    void showPlannedSnapshots();
     StereoView* view_ = nullptr;
     SnapshotReview* review_ = nullptr;
     QDockWidget* reviewDock_ = nullptr;

@@ -22,8 +22,8 @@ QString objectModelLegend(const QString& object) {
     QString ramp;
     for (int k = 0; k < 5; ++k) ramp += QString("<span style='color:%1'>&#9632;</span>").arg(snapshotColour(k, 5).name());
     return QObject::tr("Model of '%1' in its own frame (origin at the gripper): features coloured by the snapshot they "
-                       "came from, %2 first to last; white box: the gripper's origin, 1 cm. The next live frame "
-                       "shows the rig again.").arg(object.toHtmlEscaped(), ramp);
+                       "came from, %2 first to last; white box: the gripper's origin, 1 cm. The next Start "
+                       "(preview or session) shows the rig again.").arg(object.toHtmlEscaped(), ramp);
 }
 
 Scene3D objectModelScene(const QString& databasePath, const QString& object, const RecognitionParams& params, QString& summary) {

@@ -101,8 +101,10 @@ std::vector<std::string> rowProblems(sqlite3* db) {
     rows("SELECT id FROM sessions WHERE frames < 0 OR frame_rate_hz < 0 OR frame_rate_hz > 1000",
          "session with a negative frame count or a frame rate outside 0-1000 Hz:");
     // Snapshots and their features
-    rows("SELECT session_id FROM snapshots GROUP BY session_id HAVING max(number) + 1 <> count(*) OR min(number) <> 0",
-         "snapshot numbers are not 0..n-1 in session");
+    // A session's snapshots are numbered on without gaps: from 0, or, when it resumed an interrupted
+    // session along its motion, from where that one stopped (hw/session/resume_point.h).
+    rows("SELECT session_id FROM snapshots GROUP BY session_id HAVING max(number) - min(number) + 1 <> count(*) OR min(number) < 0",
+         "snapshot numbers are not consecutive in session");
     rows("SELECT id FROM snapshots WHERE frame < 0 OR image_width < 0 OR image_height < 0",
          "snapshot with a negative frame or a negative image size:");  // an infinite time: numericCells
     rows("SELECT snapshot_id FROM features GROUP BY snapshot_id HAVING max(ordinal) + 1 <> count(*) OR min(ordinal) <> 0",

@@ -27,7 +27,10 @@ bool Snapshotter::due(int64_t framesSinceStart, double turnedSinceLastSnapshot_d
     const int interval = turnedSinceLastSnapshot_deg >= params_.turn_min_deg ? params_.turn_interval_frames
                                                                              : params_.interval_frames;
     if (framesSinceStart <= 0 || framesSinceStart - lastDueFrame_ < interval) return false;
-    lastDueFrame_ = framesSinceStart;
+    // On the interval's grid, not at the frame that came: after a dropped frame the next snapshot
+    // is not pushed later, so the session takes the snapshots it planned. Without drops the two
+    // are the same frame.
+    lastDueFrame_ += interval * ((framesSinceStart - lastDueFrame_) / interval);
     return true;
 }
 

@@ -39,10 +39,11 @@ class Snapshotter {
 public:
     // frameInterval_s: time between frames (1 / frame rate) to turn ArmSpeed into metres per frame.
     Snapshotter(SnapshotParams params, double armSpeed_mps, double frameInterval_s);
-    // Called once per frame (counted from the session's first frame, 0-based): true when it is a
-    // snapshot frame, interval_frames after the last one, or turn_interval_frames after it when the
-    // gripper turned at least turn_min_deg since then. A motion that never turns snapshots every
-    // interval_frames from the start, as the paper does.
+    // Called once per processed frame, with the camera frames since the session's first (0-based:
+    // frames dropped at the camera's rate are counted, so they do not thin the snapshots): true
+    // when it is a snapshot frame, interval_frames after the last one's place on the grid, or
+    // turn_interval_frames after it when the gripper turned at least turn_min_deg since then. A
+    // motion that never turns snapshots every interval_frames from the start, as the paper does.
     bool due(int64_t framesSinceStart, double turnedSinceLastSnapshot_deg = 0);
     // The session's first frame: the first snapshot measures motion since then.
     void begin(int64_t firstFrame) { firstFrame_ = firstFrame, lastSnapshotFrame_ = -1, lastDueFrame_ = 0; }

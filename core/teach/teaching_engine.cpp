@@ -68,7 +68,7 @@ std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& fr
     r->frame = frame.index;
     r->time_s = frame.time_s;
     r->sessionFrame = sessionFrame_;
-    if (sessionFrame_ == 0) snapshotter_.begin(frame.index);
+    if (sessionFrame_ == 0) snapshotter_.begin(frame.index), firstFrameIndex_ = frame.index;
     lastGripper_.reset();
     rememberGripper(frame);
 
@@ -88,7 +88,7 @@ std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& fr
         if (!snapshotOrientation_) snapshotOrientation_ = frame.arm->orientation;
         turned_deg = snapshotOrientation_->angularDistance(frame.arm->orientation) * 180.0 / M_PI;
     }
-    if (snapshotter_.due(sessionFrame_, turned_deg)) {
+    if (snapshotter_.due(frame.index - firstFrameIndex_, turned_deg)) {
         if (frame.arm) snapshotOrientation_ = frame.arm->orientation;
         auto t2 = std::chrono::steady_clock::now();
         auto s = takeSnapshot(frame.index, frame.time_s);
@@ -106,7 +106,7 @@ std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& fr
 
 std::shared_ptr<Snapshot> TeachingEngine::takeSnapshot(int64_t frame, double time_s) {
     auto s = std::make_shared<Snapshot>();
-    s->number = int(snapshots_.size());
+    s->number = setup_.firstSnapshotNumber + int(snapshots_.size());
     s->frame = frame;
     s->time_s = time_s;
     s->imageSize = setup_.calibration.imageSize();

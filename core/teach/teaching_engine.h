@@ -44,6 +44,9 @@ struct SessionSetup {
     std::optional<Eigen::AlignedBox3d> workspace;      // the gripper's workspace, world frame
     std::optional<Eigen::Isometry3d> worldFromCamera;  // pose of the left camera
     std::shared_ptr<const ArmDatabase> armDatabase;    // needed by object sessions
+    // A resumed session numbers its snapshots on from the stopped one's, so that snapshot k is
+    // still taken where the arm training's snapshot k was (the arm's shape check compares them).
+    int firstSnapshotNumber = 0;
 };
 
 // A trajectory extended in this frame, as the live view draws it.
@@ -105,7 +108,8 @@ private:
     // held object has turned since, for the snapshot rule.
     std::optional<Eigen::Quaterniond> snapshotOrientation_;
     std::vector<std::shared_ptr<const Snapshot>> snapshots_;
-    int64_t sessionFrame_ = 0;
+    int64_t sessionFrame_ = 0;     // frames processed
+    int64_t firstFrameIndex_ = 0;  // the camera's index of the session's first frame
 };
 
 }  // namespace heft

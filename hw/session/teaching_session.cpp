@@ -6,6 +6,7 @@
 #include "core/teach/engine_runner.h"
 #include "hw/motions.h"
 #include "hw/recording.h"
+#include "hw/session/snapshot_plan.h"
 #include "hw/sim/sim_rig.h"
 
 #include <nlohmann/json.hpp>
@@ -92,25 +93,8 @@ std::string TeachingSession::storedParameters() const {
 
 int TeachingSession::plannedSnapshots() const {
     if (request_.maxSnapshots > 0) return request_.maxSnapshots;
-    // The frame rate is set by the square (18 snapshots along it); a longer motion (all-aspect:
-    // two squares) gives proportionally more.
-    double squares = 1.0;
-    if (rig_) squares = pathLength(rig_->defaultMotion()) / (4.0 * rig_->scene().pathSide);
-    if (request_.nativeRate && request_.source == "sim") {
-        // At the rig's own rate the square gives more snapshots than the paper's 18: the inverse
-        // of frameRateForSnapshots (live frames that are dropped may make it fewer).
-        double unit = sim::frameRateForSnapshots(sim_, 1, plannedInterval());
-        if (unit > 0) return std::max(1, int(std::lround(squares * sim_.frame_rate_hz / unit)));
-    }
-    // The frame rate gives 18 snapshots per square at interval_frames; a turning motion snapshots
-    // more often (the snapshot rule's turn_interval_frames).
-    const double faster = double(settings_.snapshot.interval_frames) / plannedInterval();
-    return std::max(1, int(std::lround(squares * sim::kSnapshotsPerPath * faster)));
-}
-
-int TeachingSession::plannedInterval() const {
-    // The turning motions turn the gripper all along (hw/motions.cpp), the square never.
-    return rig_ && sim_.motion != "square" ? settings_.snapshot.turn_interval_frames : settings_.snapshot.interval_frames;
+    if (rig_) return plannedSimSnapshots(settings_.snapshot, sim_, request_.nativeRate && request_.source == "sim");
+    return sim::kSnapshotsPerPath;  // a recording: the paper's square
 }
 
 SessionOutcome TeachingSession::run(const SessionHooks& hooks) { return runFeed(hooks, {}); }
@@ -147,6 +131,10 @@ void TeachingSession::checkDatabase(db::ObjectDatabase& database) const {
 SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const SessionHooks& hooks) {
     if (!rig_ && !recording_) throw Error("a teaching session runs once");  // before a session row is written
     checkDatabase(database);
+    auto say = [&](const std::string& line) {
+        if (hooks.note) hooks.note(line);
+        else if (hooks.progress) hooks.progress(line);
+    };
     if (request_.kind == SessionKind::ObjectTeaching) {
         std::optional<ArmFeatures> features = database.armFeatures();
         if (!features)
@@ -159,12 +147,20 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
             std::string trained = armTrainingMotion(database);
             if (trained != sim_.motion) {
                 arm.shape_radius_m = 0;
-                if (hooks.progress)
-                    hooks.progress("the arm was trained with the " + trained + " motion and this session runs " + sim_.motion +
+                say("the arm was trained with the " + trained + " motion and this session runs " + sim_.motion +
                                    ": the arm's shape check (arm.shape_radius_m) is off for it; train the arm with the same motion to use it");
             }
         }
         request_.arm = std::make_shared<const ArmDatabase>(*features, arm);
+        if (request_.resume) {
+            if (rig_) {
+                resume_ = resumePoint(database, request_.object, sim_, pathLength(rig_->defaultMotion()));
+            } else {
+                resume_ = ResumePoint{};
+                resume_->says = "a recording replays from its start";
+            }
+            say("resuming '" + request_.object + "': " + resume_->says);
+        }
     }
     int64_t session = database.beginSession(request_.kind,
                                             request_.kind == SessionKind::ObjectTeaching ? request_.object : std::string(),
@@ -315,8 +311,15 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     SessionSetup setup;
     if (rig_) {
         motion = rig_->defaultMotion();
+        if (resume_ && resume_->distance_m > 0) {
+            // On from where the interrupted session stopped: the gripper there, as it stood.
+            motion = motionFrom(motion, resume_->distance_m);
+            rig_->arm().place(motion.waypoints_m.front(),
+                              motion.orientations.empty() ? rig_->arm().trueOrientation() : motion.orientations.front());
+        }
         rig_->arm().execute(motion);
         setup = sim::sessionSetupFor(*rig_, motion, request_.kind, request_.arm);
+        if (resume_) setup.firstSnapshotNumber = resume_->nextSnapshot;
     } else {
         setup = recordingSetup(*recording_, request_.kind, request_.arm);
     }
@@ -338,7 +341,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         if (hooks.progress) hooks.progress(progressLine(request_.progressLabel, *r, rec.snapshots));
         if (hooks.onFrame && rec.frame)
             hooks.onFrame(SessionFrame{*rec.frame, *r, rec.snapshots, planned, rig_.get(), motion.speed_mps,
-                                       rec.processed, rec.dropped});
+                                       rec.processed, rec.dropped, resume_ ? resume_->earlierSnapshots : 0});
     };
     const char* kept = store ? " (those stored stay stored; the session is marked incomplete)" : "";
     auto stopMessage = [&] {

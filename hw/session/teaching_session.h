@@ -14,6 +14,7 @@
 #include "core/eval/feature_counts.h"
 #include "core/teach/refiner.h"
 #include "core/teach/teaching_engine.h"
+#include "hw/session/resume_point.h"
 #include "hw/settings.h"
 #include "hw/sim/sim_session.h"
 #include "hw/sim/texture_set.h"
@@ -61,11 +62,15 @@ struct SessionFrame {
     int64_t processedFrames = 0;      // so far, this one included
     int64_t droppedFrames = 0;        // delivered before this one, never processed (live sources): with
                                       // processedFrames, every frame delivered up to this one
+    int earlierSnapshots = 0;         // resumed: the interrupted sessions' (the object's total is both)
 };
 
 struct SessionHooks {
     std::function<void(const SessionFrame&)> onFrame;  // engine thread; must not block for long
     std::function<void(const std::string&)> progress;  // one line per frame
+    // What the session says once (where a resumed session goes on, a check it turns off); without
+    // it, those lines go to progress.
+    std::function<void(const std::string&)> note;
     // Polled between frames (the session stops: SessionStopped) and, on the engine's thread, before
     // each result is recorded (nothing is stored after a stop): must be safe from any thread.
     std::function<bool()> stopRequested;
@@ -115,13 +120,15 @@ public:
     // The source as the session records it ("sim (seed 1, object cube #0)", a recording's folder).
     const std::string& sourceDescription() const { return sourceDescription_; }
     int plannedSnapshots() const;
+    // A resumed session, once runInto has read the database: where along the motion it goes on
+    // (hw/session/resume_point.h); also said through hooks.progress.
+    const std::optional<ResumePoint>& resumedFrom() const { return resume_; }
     // The simulated rig's parameters this session runs with (arm training: the arm alone).
     const sim::SimParams& simParams() const { return sim_; }
 
 private:
     SessionOutcome runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store);
     void checkDatabase(db::ObjectDatabase& database) const;
-    int plannedInterval() const;  // frames between snapshots along the simulated motion
     std::string storedParameters() const;  // what the database records the session ran with
 
     const Settings& settings_;
@@ -130,6 +137,7 @@ private:
     std::unique_ptr<sim::SimRig> rig_;
     std::unique_ptr<RecordingSource> recording_;
     std::string sourceDescription_;
+    std::optional<ResumePoint> resume_;
 };
 
 // The source description of a session on the simulated rig with these parameters.

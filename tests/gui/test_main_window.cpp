@@ -21,6 +21,8 @@
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QCheckBox>
+#include <QProgressBar>
+#include <QSpinBox>
 #include <QFile>
 #include <QComboBox>
 #include <QRegularExpression>
@@ -113,6 +115,12 @@ private slots:
             droppedSeen = int(dropped), ++seen;
         }
         QVERIFY2(seen >= 10, qPrintable(window.statusText()));
+        // One figure for the plan: the Teaching panel's "whole path (N)" is the bar's total, and
+        // the session's own (more than the paper's 18 at the camera's rate).
+        const auto planned = QRegularExpression(R"(\((\d+)\))").match(window.snapshotsSpin()->specialValueText());
+        QVERIFY2(planned.hasMatch(), qPrintable(window.snapshotsSpin()->specialValueText()));
+        QCOMPARE(window.progressBar()->maximum(), planned.captured(1).toInt());
+        QVERIFY(window.progressBar()->maximum() > 18);
         QVERIFY2(window.rigPanel()->measuredFps() <= settings.sim.frame_rate_hz * 1.1,
                  qPrintable(QString("%1 fps shown beside a %2 Hz camera (%3 dropped)")
                                 .arg(window.rigPanel()->measuredFps()).arg(settings.sim.frame_rate_hz).arg(droppedSeen)));

@@ -4,12 +4,15 @@
 #include "core/error.h"
 #include "hw/session/next_grasp.h"
 #include "hw/session/teaching_session.h"
+#include "hw/sim/sim_rig.h"
 
 #include "../support/scratch.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <map>
+#include <set>
 
 using namespace heft;
 
@@ -170,6 +173,77 @@ TEST(TeachingSession, NothingIsStoredAfterTheStopIsAskedFor) {
     auto sessions = database.sessions(true);
     ASSERT_EQ(sessions.size(), 1u);
     EXPECT_EQ(sessions[0].snapshots.size(), storedAtStop.load());
+}
+
+// Issue 40: an object resumed three times held 26 snapshots, all from the first part of the square:
+// each resume ran the motion from its start. A session stopped at half the square and resumed
+// goes on from where it stopped, numbering on, and the object ends complete with the snapshots of
+// the whole square: the same places as a session never stopped.
+TEST(TeachingSession, AResumedSessionGoesOnWhereTheStoppedOneLeftOff) {
+    hw::Settings settings;
+    auto path = scratchDb("resume-half");
+    db::ObjectDatabase database(path.string(), db::ObjectDatabase::Access::ReadWrite);
+    hw::TeachingSession(settings, armTraining(2)).runInto(database);
+    auto teach = [&](const std::string& object, bool resume, size_t stopAt) {
+        hw::TeachingRequest r;
+        r.object = object, r.resume = resume;
+        hw::TeachingSession session(settings, r);
+        std::atomic<bool> stop{false};
+        hw::SessionHooks hooks;
+        hooks.onFrame = [&](const hw::SessionFrame& f) {
+            if (stopAt && f.snapshots >= stopAt) stop = true;
+        };
+        hooks.stopRequested = [&] { return bool(stop); };
+        std::string said;
+        hooks.note = [&](const std::string& line) { said += line; };
+        if (stopAt) EXPECT_THROW(session.runInto(database, hooks), hw::SessionStopped);
+        else session.runInto(database, hooks);
+        return std::pair{said, session.resumedFrom()};
+    };
+    teach("whole", false, 0);  // never stopped: where each snapshot should be
+    teach("cube", false, 9);   // half the square's 18
+    auto [said, from] = teach("cube", true, 0);
+    ASSERT_TRUE(from);
+    EXPECT_NE(said.find("goes on along the square from"), std::string::npos) << said;
+    const double side = hw::sim::loadScene(settings.sim).pathSide;
+    EXPECT_NEAR(from->distance_m / (4 * side), 0.5, 0.06) << said;
+    EXPECT_EQ(from->nextSnapshot, 9);
+    EXPECT_EQ(from->earlierSnapshots, 9);
+
+    auto cube = database.taughtObject("cube"), whole = database.taughtObject("whole");
+    ASSERT_TRUE(cube && whole);
+    EXPECT_NEAR(double(cube->snapshots.size()), double(whole->snapshots.size()), 1.0);
+    std::map<int, Eigen::Vector3d> wholeAt;
+    for (const auto& s : whole->snapshots)
+        if (s.cameraFromGripper) wholeAt[s.number] = s.cameraFromGripper->translation();
+    std::set<int> numbers;
+    int compared = 0;
+    for (const auto& s : cube->snapshots) {
+        EXPECT_TRUE(numbers.insert(s.number).second) << "snapshot number " << s.number << " twice";
+        if (!s.cameraFromGripper || !wholeAt.count(s.number)) continue;
+        EXPECT_LT((s.cameraFromGripper->translation() - wholeAt[s.number]).norm(), 0.01) << "snapshot " << s.number;
+        ++compared;
+    }
+    EXPECT_GE(compared, int(whole->snapshots.size()) - 1);
+    EXPECT_GE(*numbers.rbegin(), 16) << "the second half of the square is missing";
+    EXPECT_TRUE(database.check().empty());
+}
+
+// Issue 40: at the camera's rate a complete session took 27 of the 60 snapshots its bar counted:
+// snapshots were counted in processed frames, so every dropped frame pushed the rest later. They
+// are on the grid of camera frames now, and the session ends with the snapshots it planned.
+TEST(TeachingSession, AtTheCameraRateACompleteSessionTakesTheSnapshotsItPlanned) {
+    hw::Settings settings;
+    settings.region.mode = "image";  // slower than the camera here: frames drop
+    settings.sim.arm_speed_mps = 0.25;  // a shorter square (in real time)
+    hw::TeachingRequest request = armTraining(0);
+    request.realTime = true, request.nativeRate = true;
+    hw::TeachingSession session(settings, request);
+    const int planned = session.plannedSnapshots();
+    hw::SessionOutcome out = session.run({});
+    EXPECT_GT(out.droppedFrames, 0) << "nothing dropped: the test shows nothing";
+    EXPECT_NEAR(double(out.snapshots.size()), double(planned), 1.0)
+        << out.frames << " frames, " << out.droppedFrames << " dropped";
 }
 
 // Issue 40: "frame 98 ... 76 processed, 35 dropped": the drop count was the runner's at the time
