@@ -9,6 +9,7 @@
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/recog/object_model.h"
+#include "hw/session/next_grasp.h"
 
 #include <cstdio>
 #include <map>
@@ -82,18 +83,9 @@ void teachOnce(const hw::Settings& settings, const hw::TeachingRequest& req, con
     if (run.truth.size() == run.snapshots.size() && !run.snapshots.empty())
         printCounts("against the simulator's ground truth", counts);
     if (req.resume) {
-        // Each session is one grasp: say whether this one joined the object's model.
-        db::ObjectFeatureSet set = database.objectFeatures();
-        std::map<int, ObjectModelReport> perObject;
-        placeInObjectFrame(set, ObjectModelParams::from(settings.recog), &perObject);
-        for (size_t i = 0; i < set.objectNames.size(); ++i) {
-            if (set.objectNames[i] != req.object) continue;
-            const ObjectModelReport& r = perObject[int(i)];
-            if (r.grasps_registered + r.grasps_apart > 0)
-                std::printf("  its model: %d later grasp(s) registered to the first by the points they share, %d apart%s\n",
-                            r.grasps_registered, r.grasps_apart,
-                            r.grasps_apart ? " (each of those recognised as a view of its own)" : "");
-        }
+        // Each session is one grasp: say whether this one joined the object's model, and why not.
+        if (std::string note = hw::graspsNote(database, req.object, settings.recog); !note.empty())
+            std::printf("  its model: %s\n", note.c_str());
     }
 }
 

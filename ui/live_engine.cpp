@@ -7,6 +7,7 @@
 #include "core/db/object_database.h"
 #include "core/recog/stereo_scene.h"
 #include "hw/recording.h"
+#include "hw/session/next_grasp.h"
 #include "hw/session/teaching_session.h"
 #include "hw/sim/sim_session.h"
 #include "hw/source_spec.h"
@@ -196,6 +197,10 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
             publish(std::move(out));
         };
         hw::SessionOutcome run = session.runInto(database, hooks);
+        if (plan.grasp) {
+            const std::string note = hw::graspsNote(database, plan.object.toStdString(), settings_.recog);
+            emit sessionNote(note.empty() ? tr("its model: one grasp") : tr("its model: %1").arg(QString::fromStdString(note)));
+        }
         if (!plan.armTraining) emit objectStored(plan.object);
         emit sessionFinished(tr("%1: %2 snapshots, %3 object, %4 arm, %5 rejected features stored in %6")
                                  .arg(title).arg(run.snapshots.size()).arg(object).arg(armCount).arg(rejected).arg(plan.database));

@@ -149,12 +149,13 @@ bool stillInGripper(const Eigen::Isometry3d& motion, double tolerance_m) {
 // over; a point of the grasp that agrees with the fit becomes the object's point, the others join
 // as new points. Returns false, changing nothing, when no fit has that support.
 bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, const Model& grasp, int64_t view,
-                   Model& object, ObjectModelReport& report, std::mt19937& rng) {
+                   Model& object, ObjectModelReport& report, std::mt19937& rng, GraspRegistration& detail) {
     const std::vector<size_t>& rows = grasp.rows();
     std::vector<int64_t> match = object.descriptorMatches(rows);
     std::map<int64_t, int64_t> pairOf;  // the grasp's point -> the object's, one pair per point
     for (size_t k = 0; k < rows.size(); ++k)
         if (match[k] >= 0) pairOf.emplace(set.pointOf[rows[k]], match[k]);
+    detail.shared = int(pairOf.size());
     if (int(pairOf.size()) < params.min_grasp_shared) return false;
     Eigen::Matrix3Xd p(3, long(pairOf.size())), m(3, long(pairOf.size()));
     std::vector<std::pair<int64_t, int64_t>> pairs(pairOf.begin(), pairOf.end());
@@ -164,9 +165,9 @@ bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, c
     }
     // Many look-alike matches between faces of one object: more hypotheses than a snapshot needs.
     RigidFit fit;
-    if (!fitRigidRansac(p, m, params.tolerance_m, 4 * kIterations, rng, fit) ||
-        int(fit.inliers.size()) < params.min_grasp_shared)
-        return false;
+    if (!fitRigidRansac(p, m, params.tolerance_m, 4 * kIterations, rng, fit)) return false;
+    detail.agreeing = int(fit.inliers.size());
+    if (int(fit.inliers.size()) < params.min_grasp_shared) return false;
     // Points that stay where they were in the gripper's frame across a regrasp are the gripper's
     // own (finger features the arm separation let through), since a regrasp moves the object in
     // the fingers: when the best fit is (nearly) no motion, the pairs it explains are set aside
@@ -201,6 +202,7 @@ bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, c
             fit.transform = tight.transform, fit.inliers = std::move(inliers);
         }
     }
+    detail.agreeing = int(fit.inliers.size());
     std::map<int64_t, int64_t> joins;  // agreeing pairs only
     for (long k : fit.inliers) joins.emplace(pairs[size_t(k)].first, pairs[size_t(k)].second);
     for (size_t row : rows) {
@@ -218,6 +220,24 @@ bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, c
 }
 
 }  // namespace
+
+std::string describeGrasps(const ObjectModelReport& report, const ObjectModelParams& params) {
+    std::string out;
+    int n = 1;
+    for (const auto& g : report.grasps) {
+        out += (out.empty() ? "" : "; ") + std::string("grasp ") + std::to_string(++n) + " (session " + std::to_string(g.grasp) + ") ";
+        if (g.registered) {
+            out += "registered to the grasps before it by " + std::to_string(g.agreeing) + " of its " + std::to_string(g.shared) +
+                   " shared points";
+        } else {
+            const bool fewShared = g.shared < params.min_grasp_shared;
+            out += "kept apart: " + std::to_string(fewShared ? g.shared : g.agreeing) +
+                   (fewShared ? " points shared with the grasps before it" : " shared points agree on one motion") + ", " +
+                   std::to_string(params.min_grasp_shared) + " needed (it is recognised as a view of its own)";
+        }
+    }
+    return out;
+}
 
 ObjectModelParams ObjectModelParams::from(const RecognitionParams& recog) {
     ObjectModelParams p;
@@ -257,8 +277,11 @@ ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectMode
             const int64_t own = snapshots.begin()->first;
             Model graspModel(set, params);
             placeGrasp(set, params, snapshots, own, graspModel, mine, rng, freshPoint);
-            if (registerGrasp(set, params, graspModel, view, model, mine, rng)) ++mine.grasps_registered;
+            GraspRegistration detail{grasp};
+            detail.registered = registerGrasp(set, params, graspModel, view, model, mine, rng, detail);
+            if (detail.registered) ++mine.grasps_registered;
             else ++mine.grasps_apart;  // its own view: the recognizer aligns views by shared points
+            mine.grasps.push_back(detail);
         }
         report += mine;
         if (perObject) (*perObject)[object] = mine;

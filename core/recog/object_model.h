@@ -15,6 +15,8 @@
 #include "core/recog/recognition_params.h"
 
 #include <map>
+#include <string>
+#include <vector>
 
 namespace heft {
 
@@ -35,16 +37,26 @@ struct ObjectModelParams {
     static ObjectModelParams from(const RecognitionParams& recog);
 };
 
+// A later grasp (teaching session) of an object, registered to the grasps before it or not, and why.
+struct GraspRegistration {
+    int64_t grasp = 0;   // its session
+    int shared = 0;      // its points matched by descriptor to the object's model
+    int agreeing = 0;    // of those, the most one rigid motion explains
+    bool registered = false;  // agreeing >= min_grasp_shared: in the object's frame; else a view of its own
+};
+
 struct ObjectModelReport {
     int placed = 0;   // snapshots placed in their object's frame by the gripper pose
     int refined = 0;  // of them, corrected by the rigid fit
     int merged = 0;   // features joined to a model point by descriptor and position
     int grasps_registered = 0;  // later grasps (teaching sessions) brought into the object's frame
     int grasps_apart = 0;       // later grasps no rigid fit could register: each its own view
+    std::vector<GraspRegistration> grasps;  // each later grasp, in order
 
     ObjectModelReport& operator+=(const ObjectModelReport& o) {
         placed += o.placed, refined += o.refined, merged += o.merged;
         grasps_registered += o.grasps_registered, grasps_apart += o.grasps_apart;
+        grasps.insert(grasps.end(), o.grasps.begin(), o.grasps.end());
         return *this;
     }
 };
@@ -56,5 +68,10 @@ struct ObjectModelReport {
 // perObject, when given, gets each object's share of the report (by object index).
 ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params = {},
                                      std::map<int, ObjectModelReport>* perObject = nullptr);
+
+// What became of an object's later grasps, for an operator: "grasp 2 (session 7) registered to
+// the first by 31 of its 45 shared points" or "... kept apart: 3 points shared, 8 needed (it is
+// recognised as a view of its own)". Empty when the object has one grasp.
+std::string describeGrasps(const ObjectModelReport& report, const ObjectModelParams& params);
 
 }  // namespace heft

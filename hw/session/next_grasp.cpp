@@ -1,5 +1,7 @@
 #include "hw/session/next_grasp.h"
 
+#include "core/recog/object_model.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -40,6 +42,16 @@ std::optional<sim::GraspAngles> nextAllSidesGrasp(const sim::SimParams& sim, con
         if (!seen) return g;
     }
     return std::nullopt;
+}
+
+std::string graspsNote(const db::ObjectDatabase& database, const std::string& object, const RecognitionParams& recog) {
+    db::ObjectFeatureSet set = database.objectFeatures();
+    const ObjectModelParams params = ObjectModelParams::from(recog);
+    std::map<int, ObjectModelReport> perObject;
+    placeInObjectFrame(set, params, &perObject);
+    for (size_t i = 0; i < set.objectNames.size(); ++i)
+        if (set.objectNames[i] == object) return describeGrasps(perObject[int(i)], params);
+    return {};
 }
 
 }  // namespace heft::hw

@@ -2,6 +2,7 @@
 // The window's "Add a grasp" on the simulated rig: which way the fingers hold a taught object
 // next, so that its sessions together show every side whole (sim::kAllSidesGrasps).
 #include "core/db/object_database.h"
+#include "core/recog/recognition_params.h"
 #include "hw/sim/sim_params.h"
 
 #include <optional>
@@ -16,5 +17,9 @@ namespace heft::hw {
 // then stands.
 std::optional<sim::GraspAngles> nextAllSidesGrasp(const sim::SimParams& sim, const db::ObjectDatabase& database,
                                                   const std::string& object);
+
+// After a session that added a grasp: what became of the object's later grasps in its model
+// (core/recog/object_model.h describeGrasps), built as recognition builds it. Empty for one grasp.
+std::string graspsNote(const db::ObjectDatabase& database, const std::string& object, const RecognitionParams& recog);
 
 }  // namespace heft::hw

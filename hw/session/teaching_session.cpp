@@ -92,7 +92,9 @@ std::string TeachingSession::storedParameters() const {
 }
 
 int TeachingSession::plannedSnapshots() const {
-    if (request_.maxSnapshots > 0) return request_.maxSnapshots;
+    // Going on along the motion, the whole path's plan counts the interrupted sessions' snapshots
+    // too; a limit counts only this session's.
+    if (request_.maxSnapshots > 0) return request_.maxSnapshots + (resume_ ? resume_->earlierSnapshots : 0);
     if (rig_) return plannedSimSnapshots(settings_.snapshot, sim_, request_.nativeRate && request_.source == "sim");
     return sim::kSnapshotsPerPath;  // a recording: the paper's square
 }

@@ -119,6 +119,8 @@ public:
     const TeachingRequest& request() const { return request_; }
     // The source as the session records it ("sim (seed 1, object cube #0)", a recording's folder).
     const std::string& sourceDescription() const { return sourceDescription_; }
+    // The object's snapshots when the session ends: the whole motion's (resumed: with those of the
+    // sessions it goes on from) or maxSnapshots more.
     int plannedSnapshots() const;
     // A resumed session, once runInto has read the database: where along the motion it goes on
     // (hw/session/resume_point.h); also said through hooks.progress.

@@ -25,6 +25,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QElapsedTimer>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QSpinBox>
@@ -267,6 +268,10 @@ private slots:
         }
         QVERIFY(!window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->text().contains("incomplete"));
         QVERIFY(window.logView()->toPlainText().contains("resuming 'bowl'"));
+        // It went on along the square from where the stop left it, and the bar counted the object's total.
+        QVERIFY2(window.logView()->toPlainText().contains("goes on along the square from"), qPrintable(window.logView()->toPlainText()));
+        QCOMPARE(window.progressBar()->maximum(), stoppedWith + 3);
+        QCOMPARE(window.progressBar()->value(), stoppedWith + 3);
         // Taught now: the same button teaches it again in another grasp.
         window.objectList()->setCurrentItem(window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front());
         QCOMPARE(resume->text(), QString("Add a grasp"));
@@ -289,6 +294,9 @@ private slots:
             QVERIFY(next && next->yaw_deg == 180.0 && next->pitch_deg == 0.0);
             QVERIFY(grasped.check().empty());
         }
+        // What the grasp became in the object's model, and why: registered or kept apart, with the counts.
+        const QRegularExpression graspNote(R"(its model: grasp 2 \(session \d+\) (registered to the grasps before it by \d+ of its \d+ shared points|kept apart: \d+ .*\d+ needed))");
+        QVERIFY2(graspNote.match(window.logView()->toPlainText()).hasMatch(), qPrintable(window.logView()->toPlainText()));
         QCOMPARE(settings.sim.grasp_yaw_deg, 0.0);  // the window's settings are untouched
     }
 
