@@ -38,4 +38,12 @@ target_link_libraries(heft_ui PUBLIC heft_hw heft_rgbd Qt6::Core Qt6::Gui Qt6::W
                       PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS heft_ui MODULES ${VTK_LIBRARIES})
 # The operator guide, shown by Help > Operator guide: built in, so it matches the executable.
-qt_add_resources(heft_ui "operator_guide" PREFIX "/docs" BASE ${CMAKE_SOURCE_DIR}/docs FILES ${CMAKE_SOURCE_DIR}/docs/gui.md)
+# Its screenshots too: the guide's images are relative paths (screenshots/NAME.png).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/docs/gui.md)
+file(STRINGS ${CMAKE_SOURCE_DIR}/docs/gui.md guide_images REGEX "!\\[[^]]*\\]\\(screenshots/")
+set(guide_files ${CMAKE_SOURCE_DIR}/docs/gui.md)
+foreach(line IN LISTS guide_images)
+  string(REGEX MATCH "screenshots/[^)]+" image "${line}")
+  list(APPEND guide_files ${CMAKE_SOURCE_DIR}/docs/${image})
+endforeach()
+qt_add_resources(heft_ui "operator_guide" PREFIX "/docs" BASE ${CMAKE_SOURCE_DIR}/docs FILES ${guide_files})

@@ -29,6 +29,7 @@ class QPlainTextEdit;
 class QProgressBar;
 class QPushButton;
 class QSpinBox;
+class QTextDocument;
 
 namespace heft::hw { struct Settings; }
 namespace heft::db { class ObjectDatabase; struct RefinementPlan; }
@@ -99,6 +100,7 @@ public slots:
     // Makes `path` the window's database (the next sessions' and the list's), first among the recent ones.
     void openDatabase(const QString& path);
     void showOperatorGuide();
+    static void fitImagesToWidth(QTextDocument& document, int width_px);
     // What Help > About shows under the name: `heft --version`'s report.
     void setAboutText(const QString& text) { aboutText_ = text; }
     bool restoredLayout() const { return restoredLayout_; }  // the last run's geometry was restored

@@ -30,6 +30,12 @@
 #include <QScreen>
 #include <QSettings>
 #include <QTextBrowser>
+#include <QImage>
+#include <QPixmap>
+#include <QTextImageFormat>
+#include <QTextDocument>
+#include <QTextCursor>
+#include <QTextBlock>
 #include <QVBoxLayout>
 
 #include <algorithm>
@@ -98,12 +104,35 @@ void MainWindow::showOperatorGuide() {
     auto* layout = new QVBoxLayout(dialog);
     auto* text = new QTextBrowser(dialog);
     text->setOpenExternalLinks(true);
-    if (guide.open(QIODevice::ReadOnly)) text->setMarkdown(QString::fromUtf8(guide.readAll()));
-    else text->setPlainText(tr("The operator guide is not built into this executable (docs/gui.md)"));
-    layout->addWidget(text);
+    text->setSearchPaths({":/docs"});  // the guide's screenshots are built in beside it
     QRect screen = this->screen() ? this->screen()->availableGeometry() : QRect(0, 0, 1280, 800);
     dialog->resize(std::min(900, screen.width() - 40), std::min(800, screen.height() - 60));
+    if (guide.open(QIODevice::ReadOnly)) {
+        text->setMarkdown(QString::fromUtf8(guide.readAll()));
+        fitImagesToWidth(*text->document(), dialog->width() - 60);
+    } else {
+        text->setPlainText(tr("The operator guide is not built into this executable (docs/gui.md)"));
+    }
+    layout->addWidget(text);
     dialog->show();
+}
+
+// Screenshots taken on a full-HD screen, shown no wider than the guide's page.
+void MainWindow::fitImagesToWidth(QTextDocument& document, int width_px) {
+    for (QTextBlock block = document.begin(); block.isValid(); block = block.next())
+        for (auto it = block.begin(); !it.atEnd(); ++it) {
+            const QTextFragment fragment = it.fragment();
+            if (!fragment.charFormat().isImageFormat()) continue;
+            QTextImageFormat image = fragment.charFormat().toImageFormat();
+            const QVariant loaded = document.resource(QTextDocument::ImageResource, QUrl(image.name()));
+            const QSize size = loaded.value<QImage>().isNull() ? loaded.value<QPixmap>().size() : loaded.value<QImage>().size();
+            if (size.isEmpty() || size.width() <= width_px) continue;
+            image.setWidth(width_px), image.setHeight(double(size.height()) * width_px / size.width());
+            QTextCursor cursor(&document);
+            cursor.setPosition(fragment.position());
+            cursor.setPosition(fragment.position() + fragment.length(), QTextCursor::KeepAnchor);
+            cursor.setCharFormat(image);
+        }
 }
 
 // Overlays and layouts of the stereo view, the 3D view.

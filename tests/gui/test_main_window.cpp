@@ -30,7 +30,10 @@
 #include <QMessageBox>
 #include <QToolBar>
 #include <QTemporaryDir>
+#include <QTextBlock>
 #include <QTextBrowser>
+#include <QTextDocument>
+#include <QTextImageFormat>
 #include <QSignalSpy>
 #include <QtTest/QtTest>
 
@@ -213,6 +216,18 @@ private slots:
         QVERIFY(guide);
         auto* text = guide->findChild<QTextBrowser*>();
         QVERIFY(text && text->toPlainText().contains("Train the arm"));
+        // Issue 40: its screenshots showed as broken images. Each one loads, fitted to the page.
+        int images = 0;
+        for (QTextBlock block = text->document()->begin(); block.isValid(); block = block.next())
+            for (auto it = block.begin(); !it.atEnd(); ++it) {
+                if (!it.fragment().charFormat().isImageFormat()) continue;
+                const QTextImageFormat image = it.fragment().charFormat().toImageFormat();
+                const QVariant loaded = text->document()->resource(QTextDocument::ImageResource, QUrl(image.name()));
+                QVERIFY2(!loaded.value<QImage>().isNull() || !loaded.value<QPixmap>().isNull(), qPrintable(image.name()));
+                QVERIFY2(image.width() > 0 && image.width() <= guide->width(), qPrintable(image.name()));
+                ++images;
+            }
+        QVERIFY2(images >= 5, qPrintable(QString::number(images)));
         guide->close();
 
         window.start();
