@@ -1,4 +1,5 @@
 #include "ui/calibration_dialog.h"
+#include "ui/user_paths.h"
 #include "core/io/image_file.h"
 
 #include "ui/image_convert.h"
@@ -8,6 +9,7 @@
 
 #include <QDialogButtonBox>
 #include <QDoubleSpinBox>
+#include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
@@ -91,13 +93,13 @@ CalibrationDialog::CalibrationDialog(std::function<std::pair<QImage, QImage>()> 
 
     connect(capture, &QPushButton::clicked, this, [this] { captureView(); });
     connect(add, &QPushButton::clicked, this, [this] {
-        QString f = QFileDialog::getOpenFileName(this, tr("Image list (stereo_calib.xml) or any image of a folder"));
+        QString f = QFileDialog::getOpenFileName(this, tr("Image list (stereo_calib.xml) or any image of a folder"), userDataDir());
         if (f.isEmpty()) return;
         addPairsFrom(QFileInfo(f).suffix() == "xml" || QFileInfo(f).suffix() == "yml" ? f : QFileInfo(f).absolutePath());
     });
     connect(calibrate_, &QPushButton::clicked, this, [this] { calibrate(); });
     connect(save_, &QPushButton::clicked, this, [this] {
-        QString f = QFileDialog::getSaveFileName(this, tr("Save the calibration"), "calib.yml",
+        QString f = QFileDialog::getSaveFileName(this, tr("Save the calibration"), QDir(userDataDir()).filePath("calib.yml"),
                                                  tr("OpenCV YAML (*.yml *.yaml)"));
         if (!f.isEmpty()) saveTo(f);
     });

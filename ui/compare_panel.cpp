@@ -1,5 +1,6 @@
 #include "ui/compare_panel.h"
 #include "ui/compact_form.h"
+#include "ui/user_paths.h"
 
 #include "ui/background.h"
 #include "core/io/json_text.h"
@@ -68,7 +69,8 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
         browse->setToolTip(tr("Choose the file"));
         browse->setMaximumWidth(40);
         connect(browse, &QPushButton::clicked, this, [this, edit, title] {
-            QString f = QFileDialog::getOpenFileName(this, title, edit->text(), tr("Heft databases (*.heftdb);;All files (*)"));
+            QString f = QFileDialog::getOpenFileName(this, title, edit->text().isEmpty() ? folderBeside(a_->text()) : edit->text(),
+                                                     tr("Heft databases (*.heftdb);;All files (*)"));
             if (!f.isEmpty()) edit->setText(f);
         });
         row->addWidget(edit, 1);
@@ -152,11 +154,11 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     connect(run_, &QPushButton::clicked, this, &ComparePanel::compare);
     connect(image_, &QComboBox::currentIndexChanged, this, &ComparePanel::showMatches);
     connect(plots, &QPushButton::clicked, this, [this] {
-        QString d = QFileDialog::getExistingDirectory(this, tr("Save the plots to"));
+        QString d = QFileDialog::getExistingDirectory(this, tr("Save the plots to"), folderBeside(a_->text()));
         if (!d.isEmpty()) savePlots(d);
     });
     connect(numbers, &QPushButton::clicked, this, [this] {
-        QString f = QFileDialog::getSaveFileName(this, tr("Save the numbers"), "compare.json", tr("JSON (*.json)"));
+        QString f = QFileDialog::getSaveFileName(this, tr("Save the numbers"), pathBeside(a_->text(), "compare.json"), tr("JSON (*.json)"));
         if (!f.isEmpty()) saveNumbers(f, QString(f).replace(QRegularExpression("\\.json$"), "") + ".csv");
     });
 }

@@ -1,4 +1,5 @@
 #include "ui/labelling_panel.h"
+#include "ui/user_paths.h"
 
 #include "core/label/grab_cut.h"
 #include "core/io/image_file.h"
@@ -82,14 +83,15 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
     connect(open, &QPushButton::clicked, this, [this] { openTestSet(pathEdit_->text()); });
     connect(pathEdit_, &QLineEdit::returnPressed, this, [this] { openTestSet(pathEdit_->text()); });
     connect(add, &QPushButton::clicked, this, [this] {
-        addImages(QFileDialog::getOpenFileNames(this, tr("Test images"), QString(), tr("Images (*.png *.jpg *.jpeg *.bmp *.tif)")));
+        addImages(QFileDialog::getOpenFileNames(this, tr("Test images"), folderBeside(path_.isEmpty() ? teachingDatabase_ : path_),
+                                                tr("Images (*.png *.jpg *.jpeg *.bmp *.tif)")));
     });
     connect(exp, &QPushButton::clicked, this, [this] {
-        QString d = QFileDialog::getExistingDirectory(this, tr("Export labels to"));
+        QString d = QFileDialog::getExistingDirectory(this, tr("Export labels to"), folderBeside(path_));
         if (!d.isEmpty()) exportLabels(d);
     });
     connect(imp, &QPushButton::clicked, this, [this] {
-        QString d = QFileDialog::getExistingDirectory(this, tr("Import labels from"));
+        QString d = QFileDialog::getExistingDirectory(this, tr("Import labels from"), folderBeside(path_));
         if (!d.isEmpty()) importLabels(d);
     });
 
@@ -108,7 +110,8 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
         if (!object.isEmpty()) addSnapshotsOf(teachingDatabase_, object);
     });
     connect(build, &QPushButton::clicked, this, [this] {
-        QString out = QFileDialog::getSaveFileName(this, tr("Manual database"), "manual.heftdb", tr("Heft databases (*.heftdb)"));
+        QString out = QFileDialog::getSaveFileName(this, tr("Manual database"), pathBeside(teachingDatabase_, "manual.heftdb"),
+                                                   tr("Heft databases (*.heftdb)"));
         if (!out.isEmpty()) buildManualDatabase(teachingDatabase_, out);
     });
 

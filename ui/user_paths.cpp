@@ -2,6 +2,7 @@
 
 #include <QCoreApplication>
 #include <QDir>
+#include <QFileInfo>
 #include <QSettings>
 #include <QStandardPaths>
 
@@ -20,5 +21,16 @@ QString userDataDir() {
 QString userDatabasesDir() { return QDir(userDataDir()).filePath("databases"); }
 QString userRecordingsDir() { return QDir(userDataDir()).filePath("recordings"); }
 QString userSettingsFile() { return QSettings().fileName(); }
+
+QString folderBeside(const QString& file) {
+    if (!file.isEmpty()) {
+        const QFileInfo info(file);
+        if (info.isDir()) return info.absoluteFilePath();
+        if (info.absoluteDir().exists()) return info.absolutePath();
+    }
+    return userDatabasesDir();
+}
+
+QString pathBeside(const QString& file, const QString& name) { return QDir(folderBeside(file)).filePath(name); }
 
 }  // namespace heft::ui

@@ -13,4 +13,10 @@ QString userDatabasesDir();  // ~/.local/share/heft/databases
 QString userRecordingsDir(); // ~/.local/share/heft/recordings
 QString userSettingsFile();  // ~/.config/heft/heft.conf
 
+// Where a file dialog opens: the folder of `file` (a database, a test set) when it names one that
+// exists, else the user's databases folder; never the working directory the window was started in.
+QString folderBeside(const QString& file);
+// `name` in that folder: a save dialog's suggestion.
+QString pathBeside(const QString& file, const QString& name);
+
 }  // namespace heft::ui

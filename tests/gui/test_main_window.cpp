@@ -8,10 +8,12 @@
 #include "ui/point_cloud_view.h"
 #include "ui/rig_panel.h"
 #include "ui/stereo_view.h"
+#include "ui/user_paths.h"
 #include "isolated_home.h"
 
 #include <QAction>
 #include <QDialog>
+#include <QDir>
 #include <QElapsedTimer>
 #include <QDockWidget>
 #include <QLabel>
@@ -40,6 +42,17 @@
 class MainWindowTest : public QObject {
     Q_OBJECT
 private slots:
+    // Issue 40: file dialogs opened in the working directory; they open beside the database (or
+    // test set) they belong to, else in the user's databases folder.
+    void fileDialogsOpenBesideTheDatabase() {
+        QTemporaryDir dir;
+        QCOMPARE(heft::ui::folderBeside(dir.filePath("objects.heftdb")), QDir(dir.path()).absolutePath());
+        QCOMPARE(heft::ui::pathBeside(dir.filePath("objects.heftdb"), "manual.heftdb"), QDir(dir.path()).filePath("manual.heftdb"));
+        QCOMPARE(heft::ui::folderBeside(dir.filePath("gone/objects.heftdb")), heft::ui::userDatabasesDir());
+        QCOMPARE(heft::ui::folderBeside(QString()), heft::ui::userDatabasesDir());
+        QVERIFY(heft::ui::folderBeside(QString()) != QDir::currentPath());
+    }
+
     // Issue 40: Refine asks before it moves many features to the arm (it moved 1157 of the cube's
     // without a word), saying per object what would change; nothing is written until the answer,
     // the question is not modal, and "Keep as it is" keeps the database.
