@@ -34,13 +34,18 @@
 #include <QLineSeries>
 #include <QPainter>
 #include <QPointer>
+#include <QProgressBar>
 #include <QPushButton>
 #include <QSvgGenerator>
 #include <QTableWidget>
 #include <QTabWidget>
 #include <QThread>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <QValueAxis>
+
+#include <atomic>
+#include <mutex>
 
 #include <fstream>
 #include <sstream>
@@ -88,10 +93,26 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     auto* plots = new QPushButton(tr("Save plots..."), this);
     auto* numbers = new QPushButton(tr("Save numbers..."), this);
     row->addWidget(run_);
-    row->addStretch(1);
-    row->addWidget(plots);
-    row->addWidget(numbers);
+    cancel_ = new QPushButton(tr("Cancel"), this);
+    cancel_->setObjectName("cancelComparison");
+    cancel_->setEnabled(false);
+    connect(cancel_, &QPushButton::clicked, this, &ComparePanel::cancel);
+    row->addWidget(cancel_);
+    progress_ = new QProgressBar(this);
+    progress_->setObjectName("comparisonProgress");
+    progress_->setVisible(false);
+    row->addWidget(progress_, 1);
+    row->addStretch(0);
     layout->addLayout(row);
+    auto* saveRow = new QHBoxLayout;  // a row of its own: the dock fits a 1024-pixel screen
+    saveRow->addStretch(1);
+    saveRow->addWidget(plots);
+    saveRow->addWidget(numbers);
+    layout->addLayout(saveRow);
+    // The worker writes where it is; the panel reads it while it runs.
+    progressTimer_ = new QTimer(this);
+    progressTimer_->setInterval(100);
+    connect(progressTimer_, &QTimer::timeout, this, &ComparePanel::showProgress);
     summary_ = new QLabel(tr("Pick two databases and a labelled test set"), this);
     summary_->setWordWrap(true);
     layout->addWidget(summary_);
@@ -178,10 +199,25 @@ const DatabaseScore* ComparePanel::score(int which) const {
     return result_ && which >= 0 && which < 2 ? &result_->scores[which] : nullptr;
 }
 
+// Where a comparison's worker is: its phase and step, and whether it is asked to stop.
+struct ComparisonProgress {
+    std::mutex mutex;
+    QString phase;
+    size_t done = 0, total = 0;
+    std::atomic<bool> cancelled{false};
+    // Called by the worker after each step: records it, and ends the work when cancelled.
+    void step(const QString& what, size_t d, size_t t) {
+        if (cancelled) throw Error("comparison cancelled: nothing compared");
+        std::lock_guard lock(mutex);
+        phase = what, done = d, total = t;
+    }
+};
+
 void ComparePanel::compare() {
     if (running_) return;
     running_ = true;
     run_->setEnabled(false);
+    cancel_->setEnabled(true);
     summary_->setText(tr("scoring both databases on the test set..."));
     std::string a = a_->text().toStdString(), b = b_->text().toStdString(), t = testset_->text().toStdString();
     SiftParams sift = settings_.sift;
@@ -189,19 +225,26 @@ void ComparePanel::compare() {
     RecognitionParams recog = settings_.recog;
     auto r = std::make_shared<ComparisonResult>();
     auto error = std::make_shared<QString>();
-    runInBackground(this, [r, error, a, b, t, sift, stereo, recog] {
+    progressState_ = std::make_shared<ComparisonProgress>();
+    auto progress = progressState_;
+    progress_->setRange(0, 0), progress_->setFormat(tr("opening")), progress_->setVisible(true);
+    progressTimer_->start();
+    runInBackground(this, [r, error, progress, a, b, t, sift, stereo, recog] {
         try {
             // Open everything first: a bad file is reported before any work is done.
             db::ObjectDatabase da(a, db::ObjectDatabase::Access::ReadOnly), dbb(b, db::ObjectDatabase::Access::ReadOnly);
             r->testset = QString::fromStdString(t);
-            r->frames = loadTestSet(t, sift, stereo);
+            r->frames = loadTestSet(t, sift, stereo, [&](size_t d, size_t n) { progress->step(tr("test images"), d, n); });
             for (auto& img : db::ObjectDatabase(t, db::ObjectDatabase::Access::ReadOnly).testImages(true))
                 if (!img.labels.empty()) r->images.push_back(std::move(img));
             const db::ObjectDatabase* dbs[2] = {&da, &dbb};
             for (int i = 0; i < 2; ++i) {
-                r->scores[i] = scoreDatabase(*dbs[i], r->frames, recog, i == 0);
+                const QString which = i == 0 ? tr("scoring A") : tr("scoring B");
+                r->scores[i] = scoreDatabase(*dbs[i], r->frames, recog, i == 0,
+                                             [&](size_t d, size_t n) { progress->step(which, d, n); });
                 r->scores[i].trainingImages = testImagesTaughtFrom(*dbs[i], r->images);
                 r->recognizers[i] = std::make_unique<Recognizer>(dbs[i]->objectFeatures(), recog);
+                progress->step(which, 1, 1);  // a cancel between the databases is seen here
             }
         } catch (const std::exception& e) {
             *error = QString::fromStdString(e.what());
@@ -209,6 +252,10 @@ void ComparePanel::compare() {
     }, [this, r, error] {
         running_ = false;
         run_->setEnabled(true);
+        cancel_->setEnabled(false);
+        progressTimer_->stop();
+        progress_->setVisible(false);
+        progressState_.reset();
         if (!error->isEmpty()) {
             summary_->setText(tr("Not compared: %1").arg(*error));
             emit finished(false, *error);
@@ -218,6 +265,21 @@ void ComparePanel::compare() {
         present();
         emit finished(true, summary_->text());
     });
+}
+
+void ComparePanel::cancel() {
+    if (progressState_) progressState_->cancelled = true;
+    cancel_->setEnabled(false);
+    summary_->setText(tr("cancelling the comparison..."));
+}
+
+void ComparePanel::showProgress() {
+    if (!progressState_) return;
+    std::lock_guard lock(progressState_->mutex);
+    if (progressState_->total == 0) return;
+    progress_->setRange(0, int(progressState_->total));
+    progress_->setValue(int(progressState_->done));
+    progress_->setFormat(tr("%1: %v / %m").arg(progressState_->phase));
 }
 
 void ComparePanel::present() {

@@ -12,7 +12,9 @@
 class QComboBox;
 class QLabel;
 class QLineEdit;
+class QProgressBar;
 class QPushButton;
+class QTimer;
 class QTableWidget;
 class QTabWidget;
 QT_FORWARD_DECLARE_CLASS(QChartView)
@@ -39,7 +41,10 @@ public:
     // Scores both on a worker thread with the window's feature and recognition parameters (copied
     // at the start); finished() reports.
     void compare();
+    // Stops a comparison at its next step (a test image, a curve point): finished(false) says so.
+    void cancel();
     bool running() const { return running_; }
+    QProgressBar* progressBar() const { return progress_; }
     const DatabaseScore* score(int which) const;  // 0: A, 1: B; null before a comparison
     QChartView* barChart() const { return bars_; }
     QChartView* curveChart() const { return curve_; }
@@ -57,8 +62,13 @@ signals:
 
 private:
     void present();
+    void showProgress();
     QLineEdit *a_, *b_, *testset_;
     QPushButton* run_;
+    QPushButton* cancel_;
+    QProgressBar* progress_;
+    QTimer* progressTimer_;
+    std::shared_ptr<struct ComparisonProgress> progressState_;
     QLabel* summary_;
     QLabel* warning_;
     QLabel* captions_[4] = {};  // A and B over the confusion tables, then over the matches

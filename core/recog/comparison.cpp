@@ -26,20 +26,25 @@ std::vector<TestFrame> loadTestSet(const std::string& path, const SiftParams& si
 }
 
 DatabaseScore scoreDatabase(const db::ObjectDatabase& database, const std::vector<TestFrame>& frames,
-                            const RecognitionParams& params, bool curve) {
+                            const RecognitionParams& params, bool curve, const std::function<void(size_t, size_t)>& step) {
     DatabaseScore out;
     out.path = database.path();
+    std::vector<TaughtObject> objects;
+    size_t most = 0;
+    if (curve) {
+        objects = database.taughtObjects();
+        for (const auto& o : objects) most = std::max(most, o.snapshots.size());
+    }
     Recognizer all(database.objectFeatures(), params);
     out.objects = all.objectNames().size(), out.features = all.featureCount();
     out.score = scoreTestSet(all, frames);
+    if (step) step(1, 1 + most);
     if (!curve) return out;
-    std::vector<TaughtObject> objects = database.taughtObjects();
-    size_t most = 0;
-    for (const auto& o : objects) most = std::max(most, o.snapshots.size());
     auto arm = database.armFeatures();
     for (size_t k = 1; k <= most; ++k) {
         Recognizer rec(featureSetOf(objects, int(k), arm ? arm->descriptors : cv::Mat()), params);
         out.bySnapshots.push_back(scoreTestSet(rec, frames));
+        if (step) step(1 + k, 1 + most);
     }
     return out;
 }

@@ -16,7 +16,7 @@ namespace heft {
 namespace db { class ObjectDatabase; }
 
 // The labelled test images of a test-set database, their features extracted (unlabelled ones are
-// skipped). Throws heft::Error naming the file when it holds none.
+// skipped). Throws heft::Error naming the file when it holds none. `progress` may throw to cancel.
 std::vector<TestFrame> loadTestSet(const std::string& path, const SiftParams& sift, const StereoParams& stereo,
                                    const std::function<void(size_t done, size_t total)>& progress = {});
 
@@ -35,8 +35,10 @@ struct DatabaseScore {
 std::vector<std::string> testImagesTaughtFrom(const db::ObjectDatabase& database, const std::vector<db::TestImage>& images);
 
 // Scores the database; with curve, also after each number of snapshots up to its largest.
+// `step` is called after each scoring (1 + the curve's points in all); it may throw to cancel.
 DatabaseScore scoreDatabase(const db::ObjectDatabase& database, const std::vector<TestFrame>& frames,
-                            const RecognitionParams& params, bool curve);
+                            const RecognitionParams& params, bool curve,
+                            const std::function<void(size_t done, size_t total)>& step = {});
 
 nlohmann::json scoreJson(const TestSetScore& score);
 // {"path", "objects", "database_features", ...scoreJson, "by_snapshots": [{"snapshots", "detected", "ci95", "false"}],

@@ -30,6 +30,9 @@
 #include <QDockWidget>
 #include <QScrollArea>
 #include <QScrollBar>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QTimer>
 #include <QtTest/QtTest>
 
 #include <opencv2/imgcodecs.hpp>
@@ -229,8 +232,25 @@ private slots:
         ui::ComparePanel* panel = window.comparePanel();
         QSignalSpy done(panel, &ui::ComparePanel::finished);
         panel->setInputs(fig8Dir_ + "/auto.heftdb", fig8Dir_ + "/manual.heftdb", fig8Dir_ + "/testset.heftdb");
+        // Issue 40: Compare had no progress and no cancel. Cancelled, it says so and keeps nothing.
+        panel->compare();
+        QVERIFY(panel->progressBar()->isVisible());
+        auto* cancel = panel->findChild<QPushButton*>("cancelComparison");
+        QVERIFY(cancel && cancel->isEnabled());
+        QTest::mouseClick(cancel, Qt::LeftButton);
+        QVERIFY(done.wait(300000));
+        QCOMPARE(done.first().at(0).toBool(), false);
+        QVERIFY2(done.takeFirst().at(1).toString().contains("cancelled"), qPrintable(panel->summary()->text()));
+        QVERIFY(!panel->score(0) && !panel->progressBar()->isVisible());
+        // Run to its end, the bar counts the steps of each phase.
+        int mostSteps = 0;
+        QTimer watch;
+        connect(&watch, &QTimer::timeout, this, [&] { mostSteps = std::max(mostSteps, panel->progressBar()->maximum()); });
+        watch.start(20);
         panel->compare();
         QVERIFY(done.wait(300000));
+        watch.stop();
+        QVERIFY2(mostSteps >= 2, qPrintable(QString::number(mostSteps)));
         QVERIFY2(done.takeFirst().at(0).toBool(), qPrintable(panel->summary()->text()));
         QVERIFY(panel->curveSeries()->count() == 3);
         QCOMPARE(panel->curveSeries()->at(2).y(), autoFinal);
