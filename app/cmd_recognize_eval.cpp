@@ -6,6 +6,7 @@
 #include "app/common.h"
 #include "app/json_file.h"
 #include "app/recognition_output.h"
+#include "core/db/feature_subset.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/eval/image_recognition_eval.h"
@@ -17,7 +18,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <filesystem>
+#include <memory>
+#include <set>
 
 namespace heft::app {
 
@@ -49,6 +53,45 @@ struct Case {
     cv::Mat image;  // test sets carry their pixels; photographs are read one at a time
 };
 
+// --holdout K: every K-th product of the truth (by name) left out of the database, scored in the
+// same run on the same photos: its photos then show only unknown products.
+struct Holdout {
+    int k = 0;
+    std::vector<std::string> heldOut;
+    std::unique_ptr<Recognizer> recognizer;
+    EvalTotals totals;
+    int photos = 0, photosWithDetection = 0;
+
+    static std::vector<std::string> everyKth(const std::vector<Case>& cases, int k) {
+        std::set<std::string> products;
+        for (const auto& c : cases)
+            for (const auto& i : c.truth.instances)
+                if (!i.object.empty()) products.insert(i.object);
+        std::vector<std::string> sorted(products.begin(), products.end()), out;
+        for (size_t i = size_t(k) - 1; i < sorted.size(); i += size_t(k)) out.push_back(sorted[i]);
+        if (out.empty())
+            throw Error("--holdout " + std::to_string(k) + ": the truth names " + std::to_string(sorted.size()) +
+                        " products, fewer than " + std::to_string(k));
+        return out;
+    }
+
+    void score(const TruthImage& truth, const SceneFeatures& scene, double minIoU) {
+        const TruthImage unknown = withObjectsUnknown({truth}, heldOut).front();
+        const Recognition r = recognizer->recognize(scene);
+        addScore(totals, unknown, scoreImage(unknown, r.detections, minIoU));
+        bool shown = false;
+        for (const auto& i : truth.instances) shown |= std::find(heldOut.begin(), heldOut.end(), i.object) != heldOut.end();
+        if (shown) ++photos, photosWithDetection += !r.detections.empty();
+    }
+
+    nlohmann::json json() const {
+        return {{"k", k}, {"held_out", heldOut}, {"precision", totals.precision()}, {"recall", totals.recall()},
+                {"held_out_photos", photos}, {"held_out_photos_with_detection", photosWithDetection},
+                {"detections", totals.detections}, {"correct", totals.correct}, {"false", totals.falseDetections},
+                {"duplicates", totals.duplicates}, {"known_instances", totals.knownInstances}};
+    }
+};
+
 }  // namespace
 
 int runRecognizeEval(int argc, char** argv) {
@@ -62,6 +105,13 @@ int runRecognizeEval(int argc, char** argv) {
     if (fromTestSet == (args.has("images") || args.has("truth")))
         throw Error("give either --images DIR --truth TRUTH.json or --testset T");
     const std::string drawDir = args.get("draw", "");
+    Holdout holdout;
+    if (args.has("holdout")) {
+        holdout.k = args.getInt("holdout", 0);
+        if (holdout.k < 2 || holdout.k > 1000)
+            throw Error("--holdout must be 2 to 1000 (every K-th product left out), got " + args.get("holdout", ""));
+        if (fromTestSet) throw Error("--holdout scores photographs against a truth file: give --images DIR --truth TRUTH.json");
+    }
     makeDrawFolder(drawDir);
 
     auto t0 = Clock::now();
@@ -91,6 +141,12 @@ int runRecognizeEval(int argc, char** argv) {
         if (c.image.empty() && !cv::haveImageReader(c.truth.path))
             throw Error(c.truth.path + ": not an image format OpenCV reads");
 
+    if (holdout.k) {
+        holdout.heldOut = Holdout::everyKth(cases, holdout.k);
+        // Its own index: the one beside the database holds every object.
+        holdout.recognizer = std::make_unique<Recognizer>(
+            db::withoutObjects(features, std::set<std::string>(holdout.heldOut.begin(), holdout.heldOut.end())), settings.recog);
+    }
     auto t1 = Clock::now();
     Recognizer recognizer(std::move(features), settings.recog, &indexFile);
     const double index_ms = msSince(t1);
@@ -109,12 +165,13 @@ int runRecognizeEval(int argc, char** argv) {
         Recognition r = recognizer.recognize(scene);
         ImageScore score = scoreImage(truth, r.detections, minIoU);
         addScore(totals, truth, score);
+        if (holdout.k) holdout.score(truth, scene, minIoU);
         siftSum += sift_ms, regionsSum += regions_ms, matchSum += r.match_ms, geometrySum += r.geometry_ms;
 
         nlohmann::json dets = nlohmann::json::array(), missed = nlohmann::json::array(), rejected = nlohmann::json::array();
         for (size_t k = 0; k < score.detections.size(); ++k) {
             const auto& d = score.detections[k];
-            nlohmann::json j = {{"object", d.object}, {"verdict", d.correct ? "correct" : "false"}, {"iou", d.iou},
+            nlohmann::json j = {{"object", d.object}, {"verdict", d.correct ? "correct" : d.duplicate ? "duplicate" : "false"}, {"iou", d.iou},
                                 {"inliers", d.inliers}, {"log10_nfa", d.logNfa}, {"corners", outlineJson(d.outline)},
                                 {"matches", r.detections[k].matches}, {"evidence", r.detections[k].evidence}};
             if (std::isfinite(r.detections[k].layoutDistance)) j["layout_distance"] = r.detections[k].layoutDistance;
@@ -145,19 +202,29 @@ int runRecognizeEval(int argc, char** argv) {
     nlohmann::json doc = {
         {"database", dbPath}, {"objects_in_database", recognizer.objectNames().size()},
         {"database_features", recognizer.featureCount()}, {"index_source", recognizer.indexSource()}, {"iou", minIoU},
+        {"scoring", fromTestSet ? std::string("outline") : truthScoring([&] {
+             std::vector<TruthImage> t;
+             for (const auto& c : cases) t.push_back(c.truth);
+             return t;
+         }())},
         {"images", totals.images},
         {"known_instances", totals.knownInstances}, {"unknown_instances", totals.unknownInstances},
         {"detections", totals.detections}, {"correct", totals.correct}, {"false", totals.falseDetections},
-        {"missed", totals.missed}, {"unknown_with_detection", totals.unknownCovered},
+        {"missed", totals.missed}, {"unknown_with_detection", totals.unknownCovered}, {"duplicates", totals.duplicates},
         {"precision", totals.precision()}, {"recall", totals.recall()},
         {"timings_ms", {{"load", load_ms}, {"index", index_ms},
                         {"per_image", {{"sift", siftSum / images}, {"layout_regions", regionsSum / images}, {"match", matchSum / images}, {"geometry", geometrySum / images}}}}},
         {"per_image", perImage}};
+    if (holdout.k) doc["holdout"] = holdout.json();
     writeJson(doc, jsonPath);
     std::printf("%d images, %d known instances: %d detections, %d correct, %d false, %d missed\n", totals.images,
                 totals.knownInstances, totals.detections, totals.correct, totals.falseDetections, totals.missed);
     std::printf("precision %.3f, recall %.3f; %d of %d objects not in the database got a detection\n", totals.precision(),
                 totals.recall(), totals.unknownCovered, totals.unknownInstances);
+    if (holdout.k)
+        std::printf("every %d-th product held out (%zu): precision %.3f, recall %.3f; %d of their %d photos got a detection\n",
+                    holdout.k, holdout.heldOut.size(), holdout.totals.precision(), holdout.totals.recall(),
+                    holdout.photosWithDetection, holdout.photos);
     std::printf("load %.0f ms, index %.0f ms (%s), per image: SIFT %.0f ms, layout regions %.0f ms, matching %.0f ms, "
                 "geometry %.0f ms\n", load_ms, index_ms, recognizer.indexSource().c_str(), siftSum / images,
                 regionsSum / images, matchSum / images, geometrySum / images);

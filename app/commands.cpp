@@ -36,8 +36,9 @@ const std::vector<Command>& commands() {
         {"recognize", "--db DB (--image I | --images DIR | --left L --right R --calib C) --json OUT [--draw OUT.png|DIR]",
          "Find the learned objects: Lowe matching, then a RANSAC homography (image) or rigid 3D transform (stereo)",
          runRecognize},
-        {"recognize-eval", "--db DB (--images DIR --truth TRUTH.json | --testset T) --json OUT [--draw DIR] [--iou 0.5]",
-         "Recognition on photographs scored against outlines: precision and recall over image x object instance, rejected candidates, timings",
+        {"recognize-eval", "--db DB (--images DIR --truth TRUTH.json | --testset T) --json OUT [--draw DIR] [--iou 0.5] [--holdout K]",
+         "Recognition on photographs scored against outlines (or identity-only truth: corners null): precision and recall over "
+         "image x object instance, rejected candidates, timings; --holdout K also scores every K-th product left out",
          runRecognizeEval},
         {"compare", "--db A --db B --testset T --json OUT [--csv OUT] [--curve] [--matches CSV]",
          "Score two databases with the same recognizer on one labelled test set, side by side", runCompare},

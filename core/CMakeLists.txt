@@ -31,6 +31,7 @@ add_library(heft_core STATIC
   db/db_json.cpp
   db/database_check.cpp
   db/refine_stored.cpp
+  db/feature_subset.cpp
   recog/feature_size.cpp
   recog/stereo_scene.cpp
   recog/object_frame.cpp

@@ -111,7 +111,7 @@ std::vector<TruthImage> loadImageTruth(const std::string& truthPath, const std::
             const char* objectKey = e.contains("model") ? "model" : "object";
             const char* outlineKey = e.contains("corners") ? "corners" : "outline";
             if (!e.contains(objectKey)) throw Error(at + ": no \"model\" (an object name, or null for one not in the database)");
-            if (!e.contains(outlineKey)) throw Error(at + ": no \"corners\" (the outline)");
+            if (!e.contains(outlineKey)) throw Error(at + ": no \"corners\" (the outline, or null: the image shows it somewhere)");
             TruthInstance instance;
             if (!e[objectKey].is_null()) {
                 if (!e[objectKey].is_string()) throw Error(at + ": \"model\" must be a name or null");
@@ -120,12 +120,27 @@ std::vector<TruthImage> loadImageTruth(const std::string& truthPath, const std::
                     throw Error(at + ": object '" + instance.object +
                                 "' is not in the database (null marks an object that is not among the models)");
             }
-            instance.outline = readOutline(e[outlineKey], at);
+            if (!e[outlineKey].is_null()) instance.outline = readOutline(e[outlineKey], at);
             t.instances.push_back(std::move(instance));
         }
         images.push_back(std::move(t));
     }
     if (images.empty()) throw Error(truthPath + ": no images in \"queries\"");
+    return images;
+}
+
+std::string truthScoring(const std::vector<TruthImage>& images) {
+    size_t outlined = 0, all = 0;
+    for (const auto& t : images)
+        for (const auto& i : t.instances) outlined += !i.outline.empty(), ++all;
+    return outlined == all ? "outline" : outlined == 0 ? "identity" : "mixed";
+}
+
+std::vector<TruthImage> withObjectsUnknown(std::vector<TruthImage> images, const std::vector<std::string>& leftOut) {
+    const std::set<std::string> out(leftOut.begin(), leftOut.end());
+    for (auto& t : images)
+        for (auto& i : t.instances)
+            if (out.count(i.object)) i.object.clear();
     return images;
 }
 
@@ -158,14 +173,22 @@ ImageScore scoreImage(const TruthImage& truth, const std::vector<Detection>& det
         sd.object = d.object, sd.outline = d.corners, sd.inliers = d.inliers, sd.logNfa = d.logNfa;
         for (size_t k = 0; k < truth.instances.size(); ++k) {
             const auto& t = truth.instances[k];
+            if (t.outline.empty()) continue;
             double iou = d.corners.empty() ? 0.0 : outlineIoU(d.corners, t.outline);
             if (!claimed[k] && t.object == d.object && iou >= minIoU && (sd.truth < 0 || iou > sd.iou)) sd.truth = int(k), sd.iou = iou;
         }
+        // Identity truth: the product named is the photo's, wherever the detection lies.
+        for (size_t k = 0; k < truth.instances.size() && sd.truth < 0; ++k) {
+            const auto& t = truth.instances[k];
+            if (!t.outline.empty() || t.object.empty() || t.object != d.object) continue;
+            if (!claimed[k]) sd.truth = int(k);
+            else sd.duplicate = true;
+        }
         if (sd.truth >= 0) {
-            claimed[size_t(sd.truth)] = true, sd.correct = true;
+            claimed[size_t(sd.truth)] = true, sd.correct = true, sd.duplicate = false;
         } else {
             for (const auto& t : truth.instances)
-                if (!d.corners.empty()) sd.iou = std::max(sd.iou, outlineIoU(d.corners, t.outline));
+                if (!d.corners.empty() && !t.outline.empty()) sd.iou = std::max(sd.iou, outlineIoU(d.corners, t.outline));
         }
         s.detections.push_back(std::move(sd));
     }
@@ -177,8 +200,8 @@ ImageScore scoreImage(const TruthImage& truth, const std::vector<Detection>& det
             continue;
         }
         for (const auto& d : detections)
-            if (!d.corners.empty() && outlineOverlap(d.corners, t.outline) > 0.5) {
-                s.unknownCovered.push_back(int(k));
+            if (t.outline.empty() || (!d.corners.empty() && outlineOverlap(d.corners, t.outline) > 0.5)) {
+                s.unknownCovered.push_back(int(k));  // identity: any detection on its photo
                 break;
             }
     }
@@ -190,7 +213,7 @@ void addScore(EvalTotals& totals, const TruthImage& truth, const ImageScore& sco
     totals.knownInstances += score.known;
     totals.unknownInstances += int(truth.instances.size()) - score.known;
     totals.detections += int(score.detections.size());
-    for (const auto& d : score.detections) (d.correct ? totals.correct : totals.falseDetections)++;
+    for (const auto& d : score.detections) (d.correct ? totals.correct : d.duplicate ? totals.duplicates : totals.falseDetections)++;
     totals.missed += int(score.missed.size());
     totals.unknownCovered += int(score.unknownCovered.size());
 }

@@ -12,6 +12,11 @@
 // "object" and "outline" are accepted for "model" and "corners". Outlines are in the image's own
 // pixels, at least 4 points, and their convex hull is the region. An image with no entry, or with
 // [], shows nothing known.
+//
+// "corners": null is identity-only truth (the grocery set): the photo shows that product somewhere.
+// A detection naming it finds it, wherever it lies; a second detection of the same product is
+// neither right nor false (a shelf shows several cartons); any other product named is false; and
+// on a photo of a product that is not in the database any detection is false.
 #include "core/recog/recognizer.h"
 
 #include <opencv2/core/types.hpp>
@@ -23,7 +28,7 @@ namespace heft {
 
 struct TruthInstance {
     std::string object;  // empty: not among the database's objects
-    std::vector<cv::Point2f> outline;
+    std::vector<cv::Point2f> outline;  // empty: identity-only truth (anywhere in the image)
 };
 
 struct TruthImage {
@@ -39,6 +44,13 @@ struct TruthImage {
 std::vector<TruthImage> loadImageTruth(const std::string& truthPath, const std::string& imagesDir,
                                        const std::vector<std::string>& databaseObjects);
 
+// How the truth scores: "outline" (every instance has one: IoU), "identity" (none has), or "mixed".
+std::string truthScoring(const std::vector<TruthImage>& images);
+
+// The truth as it stands for a database without the objects in `leftOut`: their instances become
+// "not among the models" (a detection on them is false).
+std::vector<TruthImage> withObjectsUnknown(std::vector<TruthImage> images, const std::vector<std::string>& leftOut);
+
 // Truth from a labelled test set (the labelling mode): each object's mask gives its outline (the
 // convex hull of its pixels). Objects the database does not hold are "not among the models".
 TruthImage truthFromLabels(const std::string& name, const cv::Mat& labels,
@@ -53,6 +65,7 @@ struct ScoredDetection {
     int truth = -1;   // the truth instance it claims, -1 none
     double iou = 0;   // with that instance, or the best IoU with any instance
     bool correct = false;
+    bool duplicate = false;  // identity truth: another detection of a product already found (neither)
 };
 
 struct ImageScore {
@@ -69,7 +82,8 @@ ImageScore scoreImage(const TruthImage& truth, const std::vector<Detection>& det
 struct EvalTotals {
     int images = 0, knownInstances = 0, unknownInstances = 0;
     int detections = 0, correct = 0, falseDetections = 0, missed = 0, unknownCovered = 0;
-    double precision() const { return detections ? double(correct) / detections : 1.0; }
+    int duplicates = 0;  // of the detections, neither right nor false (identity truth)
+    double precision() const { return correct + falseDetections ? double(correct) / (correct + falseDetections) : 1.0; }
     double recall() const { return knownInstances ? double(correct) / knownInstances : 1.0; }
 };
 void addScore(EvalTotals& totals, const TruthImage& truth, const ImageScore& score);

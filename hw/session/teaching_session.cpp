@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <optional>
 #include <mutex>
@@ -306,6 +307,17 @@ private:
 
 }  // namespace
 
+// After a stop: what the simulated arm itself reports (its state read again once stopped).
+std::string TeachingSession::armStopReport() {
+    if (!rig_) return {};
+    sim::SimArm& arm = rig_->arm();
+    arm.advanceTo(arm.time());
+    const auto& p = arm.state().position_m;
+    char where[96];
+    std::snprintf(where, sizeof where, " at (%.3f, %.3f, %.3f) m", p.x(), p.y(), p.z());
+    return arm.state().moving ? std::string("; the simulated arm still reports moving") : "; the simulated arm reports it stopped" + std::string(where);
+}
+
 SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store) {
     if (!rig_ && !recording_) throw Error("a teaching session runs once");
     StereoSource& src = rig_ ? static_cast<StereoSource&>(*rig_) : *recording_;
@@ -390,14 +402,14 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
                 ++out.frames;
             }
         } catch (const SessionStopped&) {
+            if (rig_) rig_->arm().stop();  // the arm first, then the engine's queued frames
             runner.cancel();
             runner.wait();
-            if (rig_) rig_->arm().stop();
-            throw SessionStopped(stopMessage());
+            throw SessionStopped(stopMessage() + armStopReport());
         } catch (const Error& e) {
+            if (rig_) rig_->arm().stop();
             runner.cancel();
             runner.wait();
-            if (rig_) rig_->arm().stop();
             throw Error(std::string(e.what()) + "; " + std::to_string(recorder.taken()) + " snapshots were taken" +
                         (store ? kept : " and discarded, nothing was stored"));
         }

@@ -131,6 +131,7 @@ public:
 private:
     SessionOutcome runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store);
     void checkDatabase(db::ObjectDatabase& database) const;
+    std::string armStopReport();
     std::string storedParameters() const;  // what the database records the session ran with
 
     const Settings& settings_;

@@ -193,7 +193,8 @@ TEST(CliTeach, ALiveSourceFasterThanThePipelineDropsAndCountsFrames) {
     const long delivered = std::stol(m[1]), processed = std::stol(m[2]), dropped = std::stol(m[3]);
     EXPECT_GT(dropped, 0);
     EXPECT_EQ(processed + dropped, delivered);
-    EXPECT_GE(processed, 2 * 5);  // a snapshot every fifth processed frame
+    EXPECT_GE(delivered, 2 * 5);  // a snapshot every fifth camera frame, dropped ones counted
+    EXPECT_GE(processed, 2);
     EXPECT_EQ(objectSnapshots(dbInfo(db), "mug"), 2);
 }
 

@@ -278,6 +278,18 @@ private slots:
         QVERIFY(sessionBar && !sessionBar->toggleViewAction()->isVisible());
         for (auto* bar : window.findChildren<QToolBar*>()) bar->hide();
         QVERIFY(estop->isVisible());
+        {
+            // ... nor a restart with that layout saved: the next window has its stop and its
+            // session toolbar.
+            QSettings saved;
+            saved.setValue("window/state", window.saveState());
+            heft::ui::MainWindow restarted(settings);
+            restarted.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&restarted));
+            auto* again = restarted.findChild<QPushButton*>("emergencyStop");
+            QVERIFY(again && again->isVisible());
+            QVERIFY(restarted.findChild<QToolBar*>("sessionToolBar")->isVisible());
+        }
         sessionBar->show();
 
         // Not running: the space bar types a space, as in any text field.

@@ -401,6 +401,14 @@ private slots:
         window.pauseAction()->trigger();
         QVERIFY(!window.engine()->paused());
         QTRY_VERIFY_WITH_TIMEOUT(window.engine()->framesProcessed() > held + 1, 30000);
+        auto storedSnapshots = [&] {
+            size_t n = 0;
+            for (const auto& session : db::ObjectDatabase(dir.filePath("objects.heftdb").toStdString(),
+                                                          db::ObjectDatabase::Access::ReadOnly).sessions(true))
+                n += session.snapshots.size();
+            return n;
+        };
+        size_t storedAtClick = 0;
         {
             // Both cores busy with another process, as on an operator's loaded machine (issue 40).
             std::vector<std::unique_ptr<QProcess>> load;
@@ -412,6 +420,7 @@ private slots:
             QTest::qWait(300);
             PressToStop timing(estop, window.engine());
             QTest::mousePress(estop, Qt::LeftButton);  // the stop acts on the press
+            storedAtClick = storedSnapshots();
             for (auto& p : load) p->kill(), p->waitForFinished(5000);
             QVERIFY2(timing.stopped, "the engine still ran when the press reached the button");
             QVERIFY2(timing.ms >= 0 && timing.ms < 100, qPrintable(QString("the emergency stop took %1 ms").arg(timing.ms)));
@@ -420,6 +429,9 @@ private slots:
         QVERIFY(!window.engine()->running());
         QVERIFY(window.statusText().contains("Emergency stop"));
         QTRY_VERIFY_WITH_TIMEOUT(window.lastSessionMessage().contains("stopped"), 10000);  // the engine stopped too
+        // The simulated arm itself reports it stopped, and nothing was stored after the click.
+        QVERIFY2(window.lastSessionMessage().contains("the simulated arm reports it stopped"), qPrintable(window.lastSessionMessage()));
+        QCOMPARE(storedSnapshots(), storedAtClick);
         db::ObjectDatabase stored(dir.filePath("objects.heftdb").toStdString(), db::ObjectDatabase::Access::ReadOnly);
         QVERIFY(stored.check().empty());
         QVERIFY(!stored.armFeatures());  // the interrupted training is not the arm database
