@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <map>
 
 using namespace heft::test;
 namespace fs = std::filesystem;
@@ -38,7 +40,58 @@ fs::path subsetTruth(const fs::path& dir) {
     return p;
 }
 
+const char* kGrocery = "recognition/grocery";
+
+// Eight products, look-alike pairs among them (the Alpro soy milks, the Arla milks), two photos each.
+const std::vector<std::string> kProducts{"Alpro-Fresh-Soy-Milk", "Alpro-Shelf-Soy-Milk", "Arla-Lactose-Medium-Fat-Milk",
+                                         "Arla-Medium-Fat-Milk", "Bravo-Apple-Juice", "Oatly-Oat-Milk",
+                                         "Tropicana-Mandarin-Morning", "Yoggi-Vanilla-Yoghurt"};
+
 }  // namespace
+
+// Issue 38: the grocery set's identity-only truth ("corners": null) and, in the same run, every
+// 4th product left out of the database: its photos show unknown products.
+TEST(CliRecognizeEval, GroceryIdentityTruthAndHeldOutProducts) {
+    HEFT_SKIP_WITHOUT("recognition/grocery/truth.json");
+    auto dir = scratch("grocery-eval");
+    auto db = (dir / "grocery.heftdb").string();
+    for (const auto& m : kProducts) {
+        auto r = runHeft({"learn-image", "--db", db, "--name", m, "--image", (shared(kGrocery) / "models" / (m + ".jpg")).string()});
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+    }
+    nlohmann::json all = readJson(shared(kGrocery) / "truth.json"), out = {{"queries", nlohmann::json::object()}};
+    std::map<std::string, int> taken;
+    for (const auto& [photo, instances] : all["queries"].items()) {
+        const std::string product = instances[0]["model"].get<std::string>();
+        if (std::find(kProducts.begin(), kProducts.end(), product) != kProducts.end() && taken[product]++ < 2)
+            out["queries"][photo] = instances;
+    }
+    ASSERT_EQ(out["queries"].size(), 16u);
+    std::ofstream(dir / "truth.json") << out.dump();
+    auto json = dir / "eval.json";
+    auto r = runHeft({"recognize-eval", "--db", db, "--images", (shared(kGrocery) / "queries").string(), "--truth",
+                      (dir / "truth.json").string(), "--json", json.string(), "--holdout", "4"});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto j = readJson(json);
+    EXPECT_EQ(j["scoring"], "identity");
+    EXPECT_EQ(j["images"], 16);
+    EXPECT_EQ(j["known_instances"], 16);
+    EXPECT_EQ(j["correct"].get<int>() + j["missed"].get<int>(), 16);
+    EXPECT_GE(j["recall"].get<double>(), 0.5) << r.out;
+    const auto& h = j["holdout"];
+    EXPECT_EQ(h["k"], 4);
+    EXPECT_EQ(h["held_out"], nlohmann::json({"Arla-Medium-Fat-Milk", "Yoggi-Vanilla-Yoghurt"}));
+    EXPECT_EQ(h["held_out_photos"], 4);
+    EXPECT_EQ(h["known_instances"], 12);
+    EXPECT_LE(h["held_out_photos_with_detection"].get<int>(), 4);
+    for (const char* key : {"precision", "recall"}) EXPECT_TRUE(h[key].is_number()) << key;
+    EXPECT_NE(r.out.find("every 4-th product held out (2)"), std::string::npos) << r.out;
+    // Bad values are refused by name.
+    auto bad = runHeft({"recognize-eval", "--db", db, "--images", (shared(kGrocery) / "queries").string(), "--truth",
+                        (dir / "truth.json").string(), "--json", json.string(), "--holdout", "1"});
+    EXPECT_EQ(bad.exitCode, 2);
+    EXPECT_NE(bad.err.find("--holdout must be 2 to 1000"), std::string::npos) << bad.err;
+}
 
 TEST(CliRecognizeEval, MuseumSubsetIsFoundWithoutFalseDetections) {
     HEFT_SKIP_WITHOUT("recognition/museum/truth.json");

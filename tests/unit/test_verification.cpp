@@ -271,6 +271,41 @@ TEST(ImageRecognitionEval, ScoresByObjectAndOutline) {
     EXPECT_FALSE(scoreImage(truth, {det("mona", 60)}, 0.5).detections[0].correct);
 }
 
+// Issue 38: identity-only truth (the grocery set: "corners": null). A detection naming the photo's
+// product finds it wherever it lies, a second one of it is neither right nor false, another
+// product named is false; on a photo of a product not in the database any detection is false.
+TEST(ImageRecognitionEval, IdentityTruthScoresByTheProductNamed) {
+    TruthImage milk{"milk", "", {{"arla-milk", {}}}};
+    auto det = [](const std::string& o, float x) {
+        Detection d;
+        d.object = o;
+        d.corners = {{x, 0}, {x + 100, 0}, {x + 100, 100}, {x, 100}};
+        return d;
+    };
+    ImageScore s = scoreImage(milk, {det("arla-milk", 0), det("arla-milk", 300), det("arla-lactose-milk", 600)}, 0.5);
+    EXPECT_TRUE(s.detections[0].correct);
+    EXPECT_TRUE(s.detections[1].duplicate && !s.detections[1].correct);
+    EXPECT_FALSE(s.detections[2].correct || s.detections[2].duplicate);
+    EXPECT_TRUE(s.missed.empty());
+    EvalTotals t;
+    addScore(t, milk, s);
+    EXPECT_EQ(t.duplicates, 1);
+    EXPECT_DOUBLE_EQ(t.precision(), 0.5);  // one right, one false; the duplicate counts for neither
+    EXPECT_DOUBLE_EQ(t.recall(), 1.0);
+    // Not found: missed.
+    EXPECT_EQ(scoreImage(milk, {}, 0.5).missed.size(), 1u);
+    // Its product left out of the database: now unknown, and any detection on the photo is false.
+    TruthImage unknown = withObjectsUnknown({milk}, {"arla-milk"}).front();
+    ImageScore u = scoreImage(unknown, {det("arla-milk", 0)}, 0.5);
+    EXPECT_FALSE(u.detections[0].correct || u.detections[0].duplicate);
+    EXPECT_EQ(u.unknownCovered.size(), 1u);
+    EXPECT_EQ(u.known, 0);
+    EXPECT_EQ(truthScoring({milk}), "identity");
+    TruthImage outlined{"painting", "", {{"mona", {{0, 0}, {100, 0}, {100, 100}, {0, 100}}}}};
+    EXPECT_EQ(truthScoring({outlined}), "outline");
+    EXPECT_EQ(truthScoring({milk, outlined}), "mixed");
+}
+
 TEST(ImageRecognitionEval, LabelMasksGiveOutlines) {
     cv::Mat labels(100, 200, CV_8U, cv::Scalar(0));
     labels(cv::Rect(10, 20, 50, 40)).setTo(2);   // an object of the database
