@@ -22,6 +22,9 @@ void SiftParams::bind(ParamSet& set, const std::string& prefix) {
 void SiftParams::validate() const {
     const std::string prefix = "sift.";
     HEFT_SIFT_PARAMS(HEFT_PARAM_CHECK)
+    if (min_image_side > 0 && max_image_side > 0 && min_image_side > max_image_side)
+        throw Error("sift.min_image_side (" + std::to_string(min_image_side) + " px) must not exceed sift.max_image_side (" +
+                    std::to_string(max_image_side) + " px)");
 }
 
 namespace {
@@ -54,6 +57,11 @@ ImageFeatures SiftExtractor::extract(const cv::Mat& whole, const cv::Rect* regio
         cv::Mat small;
         cv::resize(grey, small, cv::Size(), 1 / out.pixelScale, 1 / out.pixelScale, cv::INTER_AREA);
         grey = small;
+    } else if (params_.min_image_side > 0 && longSide < params_.min_image_side) {
+        out.pixelScale = double(longSide) / params_.min_image_side;
+        cv::Mat large;
+        cv::resize(grey, large, cv::Size(), 1 / out.pixelScale, 1 / out.pixelScale, cv::INTER_CUBIC);
+        grey = large;
     }
     sift->detectAndCompute(grey, cv::noArray(), out.keypoints, out.descriptors);
     if (out.descriptors.empty()) out.descriptors.create(0, 128, CV_32F);

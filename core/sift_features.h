@@ -20,7 +20,10 @@ namespace heft {
     X(int, max_image_side, 1600, zeroOrInRange(64, 16384), "px",                                                              \
       "Working resolution: an image whose longer side exceeds this is downscaled (area averaging) before SIFT and " \
       "its keypoints mapped back to the original pixels. A 12-50 Mpx photo gives tens of thousands of features, "  \
-      "mostly fine texture that a photo from another distance does not repeat, for ten times the time (0: never) [bound: the largest image Heft reads]")
+      "mostly fine texture that a photo from another distance does not repeat, for ten times the time (0: never) [bound: the largest image Heft reads]") \
+    X(int, min_image_side, 0, zeroOrInRange(64, 4096), "px",                                                               \
+      "An image whose longer side is below this is upsampled (bicubic) before SIFT and its keypoints mapped back: a 200 px "  \
+      "shop-site picture gives few features even at SIFT's own doubled first octave (0: never) [bound: the CPU's time]")
 
 struct SiftParams {
     HEFT_SIFT_PARAMS(HEFT_PARAM_FIELD)

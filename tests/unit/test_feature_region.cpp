@@ -1,5 +1,6 @@
 // The teaching feature region (issue 21): a box around the gripper projected into both images of a
 // known calibration, SIFT on a part of the image, and the engine's use of both.
+#include "core/error.h"
 #include "core/sift_features.h"
 #include "core/teach/feature_region.h"
 #include "core/teach/teaching_engine.h"
@@ -122,6 +123,24 @@ TEST(FeatureRegion, SiftInARegionFindsTheWholeImagesKeypointsThereInWholeImagePi
     }
     ASSERT_GT(inside, 20);
     EXPECT_GE(found, inside * 95 / 100) << found << " of " << inside;
+}
+
+// Issue 38: a small picture (a 198 px shop-site image) upsampled before SIFT gives more features,
+// in its own pixels; the same picture below the size is untouched.
+TEST(FeatureRegion, ASmallImageIsUpsampledBeforeSiftAndItsKeypointsMappedBack) {
+    cv::Mat small;
+    cv::resize(texturedImage(), small, cv::Size(200, 150), 0, 0, cv::INTER_AREA);
+    SiftParams p;
+    ImageFeatures plain = SiftExtractor(p).extract(small);
+    p.min_image_side = 400;
+    ImageFeatures up = SiftExtractor(p).extract(small);
+    EXPECT_DOUBLE_EQ(up.pixelScale, 0.5);
+    EXPECT_GT(up.keypoints.size(), plain.keypoints.size());
+    for (const auto& k : up.keypoints) EXPECT_TRUE(cv::Rect2f(-1, -1, 202, 152).contains(k.pt)) << k.pt;
+    p.min_image_side = 150;  // already larger: as it is
+    EXPECT_EQ(SiftExtractor(p).extract(small).keypoints.size(), plain.keypoints.size());
+    p.min_image_side = 2000, p.max_image_side = 1600;
+    EXPECT_THROW(p.validate(), Error);
 }
 
 TEST(FeatureRegion, SiftInARegionTooSmallOrOutsideTheImageFindsNothing) {
