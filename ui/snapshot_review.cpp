@@ -45,10 +45,8 @@ SnapshotReview::SnapshotReview(QWidget* parent) : QWidget(parent) {
     layout->addWidget(list_);
     auto* right = new QVBoxLayout;
     canvas_ = new SnapshotCanvas(this);
-    right->addWidget(canvas_, 1);
     summary_ = new QLabel(tr("Teach an object, or pick one in the database list and press Review"), this);
     summary_->setWordWrap(true);
-    right->addWidget(summary_);
     auto* buttons = new QHBoxLayout;
     drop_ = new QPushButton(tr("Drop snapshot"), this);
     drop_->setObjectName("dropSnapshot");
@@ -57,15 +55,18 @@ SnapshotReview::SnapshotReview(QWidget* parent) : QWidget(parent) {
     discard_ = new QPushButton(tr("Discard changes"), this);
     drop_->setShortcut(Qt::Key_Delete);
     save_->setShortcut(QKeySequence::Save);
-    // Two rows, so that Save stays on screen in a narrow dock.
+    // Above the snapshot, two rows: on a small screen the dock scrolls, and its foot is what a
+    // scrolled panel hides first; Save stays in view in a narrow dock.
     buttons->addWidget(drop_);
     buttons->addStretch(1);
-    right->addLayout(buttons);
     auto* commit = new QHBoxLayout;
-    commit->addStretch(1);
     commit->addWidget(discard_);
     commit->addWidget(save_);
+    commit->addStretch(1);
     right->addLayout(commit);
+    right->addLayout(buttons);
+    right->addWidget(canvas_, 1);
+    right->addWidget(summary_);
     layout->addLayout(right, 1);
     connect(list_, &QListWidget::currentRowChanged, this, [this] { refreshCurrent(); });
     connect(canvas_, &SnapshotCanvas::clicked, this, [this](QPointF at) { cycleLabelAt(at); });
