@@ -118,8 +118,7 @@ int runAspects(const Args& args, hw::Settings& settings) {
     // The turning motions take a snapshot every snapshot.turn_interval_frames (3), not the
     // paper's 5, by the product's own snapshot rule: the square never turns and keeps the 5 (and
     // Tables 1-3 and Figure 8 with it). --turn-interval-frames is the same parameter.
-    const int turnInterval = args.getInt("turn-interval-frames", settings.snapshot.turn_interval_frames, 1, 1000);
-    settings.snapshot.turn_interval_frames = turnInterval;
+    const int turnInterval = settings.snapshot.turn_interval_frames;  // --turn-interval-frames: applySettings
     std::string jsonPath = args.require("json");
     // --out DIR: the labelled views as a test set (`heft compare --testset`, the window's comparison)
     // and each motion's taught objects as a database.

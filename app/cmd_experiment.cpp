@@ -124,7 +124,10 @@ int runExperiment(int argc, char** argv) {
         table != "rgbd" && table != "radial-shapes")
         throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8, aspects, rgbd, radial-shapes)");
     hw::Settings settings;
-    applySettings(settings, args);
+    // aspects: --turn-interval-frames is snapshot.turn_interval_frames by its old name.
+    applySettings(settings, args, table == "aspects" ? std::vector<std::pair<std::string, std::string>>{
+                                                           {"turn-interval-frames", "snapshot.turn_interval_frames"}}
+                                                     : std::vector<std::pair<std::string, std::string>>{});
     if (table == "fig8") return runFig8(args, settings);
     if (table == "aspects") return runAspects(args, settings);
     if (table == "rgbd") return runRgbdExperiment(args, settings);

@@ -123,12 +123,15 @@ int runRecord(int argc, char** argv) {
 int runTrackEval(int argc, char** argv) {
     Args args = argsFor("track-eval", argc, argv);
     hw::Settings settings;
-    applySettings(settings, args);
+    applySettings(settings, args, {{"speed", "tracker.arm_speed_mps"}});
     std::string spec = args.require("source"), jsonPath = args.require("json");
     int maxFrames = args.getInt("frames", 0);
-    // ArmSpeed of eq. 1: here the fastest a scene point moves relative to the camera.
-    double speed = settings.tracker.arm_speed_mps > 0 ? settings.tracker.arm_speed_mps : args.getDouble("speed", 1.0);
-    if (!(speed > 0)) throw Error("--speed must be positive (m/s)");
+    // ArmSpeed of eq. 1: here the fastest a scene point moves relative to the camera (--speed is
+    // tracker.arm_speed_mps; without either, 1 m/s).
+    constexpr double kSceneSpeed_mps = 1.0;
+    if (args.has("speed") && !(settings.tracker.arm_speed_mps > 0))
+        throw Error("--speed (tracker.arm_speed_mps) must be positive for track-eval, got " + args.get("speed", ""));
+    const double speed = settings.tracker.arm_speed_mps > 0 ? settings.tracker.arm_speed_mps : kSceneSpeed_mps;
     hw::OpenedSource opened = hw::openSource(spec, settings, sourceOptions(args));
     hw::StereoSource& src = *opened.source;
     StereoFeatureExtractor extractor(settings.sift, settings.stereo, src.calibration());

@@ -15,7 +15,7 @@
 
 namespace heft::app {
 
-void applySettings(hw::Settings& s, const Args& args) {
+void applySettings(hw::Settings& s, const Args& args, const std::vector<std::pair<std::string, std::string>>& shorthands) {
     auto& reg = s.registry();
     // A stored session's parameters first (--params FILE), then the shorthands, then every --set:
     // each later one wins; the rules between parameters are checked once all are in.
@@ -29,6 +29,17 @@ void applySettings(hw::Settings& s, const Args& args) {
     if (args.has("scene")) assignments.push_back("sim.scene=" + args.get("scene", ""));
     if (args.has("mode")) assignments.push_back("stereo.mode=" + args.get("mode", ""));
     if (args.has("motion")) assignments.push_back("sim.motion=" + args.get("motion", ""));
+    for (const auto& [option, parameter] : shorthands) {
+        if (!args.has(option)) continue;
+        const std::string assignment = parameter + "=" + args.get(option, "");
+        try {
+            hw::Settings probe;  // the registry's own check, said under the option the user typed
+            probe.registry().setAssignment(assignment);
+        } catch (const Error& e) {
+            throw Error("--" + option + " (" + parameter + "): " + e.what());
+        }
+        assignments.push_back(assignment);
+    }
     for (const auto& a : args.assignments()) assignments.push_back(a);
     reg.setAssignments(assignments);
     s.validate();  // every group, before any work

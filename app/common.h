@@ -12,7 +12,10 @@ namespace heft::app {
 
 // Applies --params FILE, the shorthand options (--seed, --textures, --scene, --mode) and every
 // --set, then validates every parameter: a value a stage would refuse is refused before any work.
-void applySettings(hw::Settings& settings, const Args& args);
+// `shorthands`: this command's own options that are a parameter by another name (option, parameter),
+// applied through the registry (its bounds and messages) before every --set.
+void applySettings(hw::Settings& settings, const Args& args,
+                   const std::vector<std::pair<std::string, std::string>>& shorthands = {});
 // The {name: value} object of a parameters file: `heft params --json` output, a session's stored
 // parameters, or an exported session ({"parameters": {...}}).
 std::string readParamsFile(const std::string& path);

@@ -143,7 +143,8 @@ TEST(CliExperiment, AspectsRefusesBadAngles) {
     EXPECT_NE(r.err.find("by its edges"), std::string::npos) << r.err;
     r = runHeft({"experiment", "aspects", "--turn-interval-frames", "0", "--json", out});
     EXPECT_EQ(r.exitCode, 2);
-    EXPECT_NE(r.err.find("--turn-interval-frames: 0 is out of range"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--turn-interval-frames (snapshot.turn_interval_frames): snapshot.turn_interval_frames must be in [1, 100000], got 0"),
+              std::string::npos) << r.err;
     r = runHeft({"experiment", "aspects", "--views", "sideways", "--json", out});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("'sideways'"), std::string::npos) << r.err;
