@@ -130,25 +130,15 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     motion_->setWordWrap(true);
     limits_ = new QLabel("-", arm);
     limits_->setWordWrap(true);
-    speed_ = new QDoubleSpinBox(arm);
-    speed_->setRange(0.01, 0.5);
-    speed_->setSingleStep(0.01);
-    speed_->setDecimals(2);
-    speed_->setSuffix(" m/s");
-    speed_->setValue(settings_.sim.arm_speed_mps);
-    // The speed of the next session's square path (the workspace's speed limit still applies).
-    connect(speed_, &QDoubleSpinBox::valueChanged, this, [this](double v) { settings_.sim.arm_speed_mps = v; });
-    side_ = new QDoubleSpinBox(arm);
+    // The speed and side of the next session's square path: the registry's parameters, their
+    // limits the registry's (the workspace's speed limit still applies when the arm moves).
+    speed_ = parameterSpin("sim.arm_speed_mps", 0.01, arm);
+    speed_->setObjectName("armSpeed");
+    side_ = parameterSpin("sim.path_side_m", 0.05, arm);
     side_->setObjectName("pathSide");
-    side_->setRange(0, 1.0);
-    side_->setSingleStep(0.05);
-    side_->setDecimals(2);
-    side_->setSuffix(" m");
     side_->setSpecialValueText(tr("the scene's"));
-    side_->setValue(settings_.sim.path_side_m);
     side_->setToolTip(tr("Side of the square path of the next session; the arm refuses a path that leaves its workspace. "
                          "Train the arm and teach with the same path."));
-    connect(side_, &QDoubleSpinBox::valueChanged, this, [this](double v) { settings_.sim.path_side_m = v; });
     pause_ = new QPushButton(tr("Pause"), arm);
     pause_->setObjectName("pauseArm");
     pause_->setCheckable(true);
@@ -342,6 +332,30 @@ void RigPanel::setRunning(bool running, bool paused) {
         pause_->setText(tr("Pause"));
     }
     if (running && paused) armState_->setText(tr("simulated arm: paused (holding)"));
+}
+
+// A spin box over one registry parameter: its range, unit and value from the registry, each change
+// set through it (a refused value is said and the box shows the parameter again).
+QDoubleSpinBox* RigPanel::parameterSpin(const char* name, double step, QWidget* parent) {
+    auto& registry = settings_.registry();
+    const ParamInfo& info = registry.info(name);
+    auto* box = new QDoubleSpinBox(parent);
+    box->setRange(std::isfinite(info.limits.min) ? info.limits.min : -1e9, std::isfinite(info.limits.max) ? info.limits.max : 1e9);
+    box->setSingleStep(step);
+    box->setDecimals(3);
+    if (!info.unit.empty()) box->setSuffix(" " + QString::fromStdString(info.unit));
+    box->setValue(std::stod(registry.get(name)));
+    box->setToolTip(QString::fromStdString(info.description));
+    connect(box, &QDoubleSpinBox::valueChanged, this, [this, box, name = std::string(name)](double v) {
+        try {
+            settings_.registry().set(name, QString::number(v, 'g', 12).toStdString());
+        } catch (const std::exception& e) {
+            emit armMessage(QString::fromStdString(e.what()));
+            QSignalBlocker block(box);
+            box->setValue(std::stod(settings_.registry().get(name)));
+        }
+    });
+    return box;
 }
 
 bool RigPanel::loadCalibration(const QString& path) {

@@ -71,6 +71,7 @@ signals:
     void armMessage(QString message);  // for the log
 
 private:
+    QDoubleSpinBox* parameterSpin(const char* name, double step, QWidget* parent);
     hw::Settings& settings_;
     QLabel *source_, *resolution_, *rate_, *calibration_, *exposure_;
     QLabel *armState_, *gripper_, *motion_, *limits_, *recordState_, *driverState_;

@@ -14,6 +14,7 @@
 #include <QAction>
 #include <QDialog>
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QDockWidget>
 #include <QLabel>
@@ -44,6 +45,23 @@ class MainWindowTest : public QObject {
 private slots:
     // Issue 40: file dialogs opened in the working directory; they open beside the database (or
     // test set) they belong to, else in the user's databases folder.
+    // Issue 39: the rig panel's path spin boxes are the registry's parameters: its limits, its value.
+    void rigPanelSpinsAreTheRegistrysParameters() {
+        heft::hw::Settings settings;
+        heft::ui::MainWindow window(settings);
+        auto* speed = window.rigPanel()->findChild<QDoubleSpinBox*>("armSpeed");
+        auto* side = window.rigPanel()->findChild<QDoubleSpinBox*>("pathSide");
+        QVERIFY(speed && side);
+        const auto& info = settings.registry().info("sim.arm_speed_mps");
+        QCOMPARE(speed->minimum(), info.limits.min);
+        QCOMPARE(speed->maximum(), info.limits.max);
+        speed->setValue(0.25);
+        QCOMPARE(settings.registry().get("sim.arm_speed_mps"), std::string("0.25"));
+        QCOMPARE(settings.sim.arm_speed_mps, 0.25);
+        side->setValue(0.3);
+        QCOMPARE(settings.sim.path_side_m, 0.3);
+    }
+
     void fileDialogsOpenBesideTheDatabase() {
         QTemporaryDir dir;
         QCOMPARE(heft::ui::folderBeside(dir.filePath("objects.heftdb")), QDir(dir.path()).absolutePath());
