@@ -13,34 +13,27 @@
 #include <QMessageBox>
 #include <QScreen>
 
-#include <cstring>
 #include <iostream>
 
 namespace heft::ui {
 
-int runGuiApplication(int argc, char** argv, const std::string& aboutText) {
+int runGuiApplication(const GuiOptions& options, char* program, const std::string& aboutText) {
     hw::Settings settings;
     setApplicationIdentity();
     SettingsPanel::restoreSaved(settings);  // what the operator set last time; --set wins
     // `heft gui --set name=value ...`: the same parameters as the headless commands.
-    QString script, screenshots;
+    const QString script = QString::fromStdString(options.script), screenshots = QString::fromStdString(options.screenshots);
     try {
-        std::vector<std::string> assignments;
-        for (int i = 1; i < argc; ++i) {
-            if (!std::strcmp(argv[i], "--set") && i + 1 < argc) assignments.push_back(argv[++i]);
-            else if (!std::strcmp(argv[i], "--script") && i + 1 < argc) script = argv[++i];
-            else if (!std::strcmp(argv[i], "--screenshot") && i + 1 < argc) screenshots = argv[++i];
-            else if (std::strcmp(argv[i], "gui") != 0) throw heft::Error(std::string("unknown option ") + argv[i]);
-        }
-        settings.registry().setAssignments(assignments);  // all or nothing, rules checked after all
+        settings.registry().setAssignments(options.assignments);  // all or nothing, rules checked after all
         settings.validate();
     } catch (const heft::Error& e) {
         std::cerr << "heft gui: error: " << e.what() << '\n';
         return 2;
     }
     int qargc = 1;
+    char* qargv[] = {program, nullptr};
     PointCloudView::setDefaultSurfaceFormat();  // before the QApplication (VTK needs OpenGL 3.2 core)
-    QApplication app(qargc, argv);
+    QApplication app(qargc, qargv);
     MainWindow window(settings);
     window.setAboutText(QString::fromStdString(aboutText));
     // A first start (or a script's screenshots) fills the work area; later starts restore the
