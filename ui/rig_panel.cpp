@@ -361,10 +361,11 @@ QDoubleSpinBox* RigPanel::parameterSpin(const char* name, double step, QWidget* 
 bool RigPanel::loadCalibration(const QString& path) {
     try {
         StereoCalibration c = StereoCalibration::load(path.toStdString());
-        settings_.sim.focal_px = c.fx();
-        settings_.sim.baseline_m = c.baseline_m();
-        settings_.sim.width = c.imageSize().width;
-        settings_.sim.height = c.imageSize().height;
+        // The simulated rig takes the calibration's camera, through the registry (all or nothing:
+        // a calibration beyond the renderer's limits is refused by name).
+        settings_.registry().setAssignments({"sim.focal_px=" + std::to_string(c.fx()), "sim.baseline_m=" + std::to_string(c.baseline_m()),
+                                             "sim.width=" + std::to_string(c.imageSize().width),
+                                             "sim.height=" + std::to_string(c.imageSize().height)});
         calibrationFile_ = path;
         calibration_->setText(tr("%1: %2 x %3, focal %4 px, baseline %5 m, %6; the simulated rig uses it from its next start")
                                   .arg(QFileInfo(path).fileName()).arg(c.imageSize().width).arg(c.imageSize().height)
