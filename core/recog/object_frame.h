@@ -8,21 +8,24 @@
 // the others. Snapshots are added one by one to a growing model of the object (each point at the
 // mean of its aligned sightings), the best-connected first.
 #include "core/db/object_database.h"
+#include "core/recog/recognition_params.h"
 
 namespace heft {
 
-// The recognizer fills these from its own parameters (recog.*), so each has one definition.
+// Made only from the recognition parameters (recog.*): no second default here.
 struct ObjectFrameParams {
-    double tolerance_m = 0.005;   // a shared point agrees with the transform this closely
+    explicit ObjectFrameParams(const RecognitionParams& recog)
+        : tolerance_m(recog.ransac_m / 2), ratio(recog.ratio), max_distance(recog.max_distance) {}
+    double tolerance_m;           // a shared point agrees with the transform this closely (recog.ransac_m / 2)
     int min_shared = 4;           // corresponding points a snapshot needs with the model (and agreeing)
-    double ratio = 0.8;           // descriptor match: Lowe's ratio against another point (recog.ratio)
-    double max_distance = 0.0;    // descriptor match: SIFT units, 0 for none (recog.max_distance)
+    double ratio;                 // descriptor match: Lowe's ratio against another point (recog.ratio)
+    double max_distance;          // descriptor match: SIFT units, 0 for none (recog.max_distance)
 };
 
 // Rewrites `set` in place: for each object, the positions of every snapshot that could be aligned
 // are in its reference snapshot's frame (the one with most features), and their snapshotOf is the
 // reference's id (one view for the rigid check). Image-learned features (no 3D) are left alone.
 // Returns the number of snapshots merged into another's frame.
-int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& params = {});
+int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& params);
 
 }  // namespace heft

@@ -239,11 +239,9 @@ std::string describeGrasps(const ObjectModelReport& report, const ObjectModelPar
     return out;
 }
 
-ObjectModelParams ObjectModelParams::from(const RecognitionParams& recog) {
-    ObjectModelParams p;
-    p.tolerance_m = recog.ransac_m / 2, p.ratio = recog.ratio, p.max_distance = recog.max_distance;
-    return p;
-}
+// The one place the recognition parameters map to the model's.
+ObjectModelParams::ObjectModelParams(const RecognitionParams& recog)
+    : tolerance_m(recog.ransac_m / 2), ratio(recog.ratio), max_distance(recog.max_distance) {}
 
 ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params,
                                      std::map<int, ObjectModelReport>* perObject) {

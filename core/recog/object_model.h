@@ -20,12 +20,13 @@
 
 namespace heft {
 
-// The recognizer fills the first four from recog.*, so each has one definition.
+// Made only from the recognition parameters (recog.*): the ones mapped have no second default here.
 struct ObjectModelParams {
-    double tolerance_m = 0.01;        // a point agrees with the model this closely (recog.ransac_m / 2)
+    explicit ObjectModelParams(const RecognitionParams& recog);
+    double tolerance_m;               // a point agrees with the model this closely (recog.ransac_m / 2)
     int min_shared = 4;               // points a snapshot must share with the model to be refined
-    double ratio = 0.8;               // descriptor match: Lowe's ratio against another point (recog.ratio)
-    double max_distance = 0.0;        // descriptor match: SIFT units, 0 for none (recog.max_distance)
+    double ratio;                     // descriptor match: Lowe's ratio against another point (recog.ratio)
+    double max_distance;              // descriptor match: SIFT units, 0 for none (recog.max_distance)
     double max_correction_m = 0.02;   // the refinement moves a snapshot at most this far ...
     double max_correction_deg = 10.0; // ... and turns it at most this much (grasp slip, pose error)
     double min_residual_gain = 0.3;   // ... and only when it shrinks its inliers' RMS distance to the
@@ -33,8 +34,8 @@ struct ObjectModelParams {
     int min_grasp_shared = 8;         // points a later grasp's model must share with the object's,
                                       // agreeing with one rigid motion, to be registered to it
 
-    // The model the recognizer builds with these recognition parameters (the one place they map).
-    static ObjectModelParams from(const RecognitionParams& recog);
+    // The model the recognizer builds with these recognition parameters.
+    static ObjectModelParams from(const RecognitionParams& recog) { return ObjectModelParams(recog); }
 };
 
 // A later grasp (teaching session) of an object, registered to the grasps before it or not, and why.
@@ -66,7 +67,7 @@ struct ObjectModelReport {
 // become one view (snapshotOf = the object's first placed snapshot), and pointOf joins the
 // features of one physical point. Rows of other snapshots (no pose, image-learned) are untouched.
 // perObject, when given, gets each object's share of the report (by object index).
-ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params = {},
+ObjectModelReport placeInObjectFrame(db::ObjectFeatureSet& set, const ObjectModelParams& params,
                                      std::map<int, ObjectModelReport>* perObject = nullptr);
 
 // What became of an object's later grasps, for an operator: "grasp 2 (session 7) registered to

@@ -91,7 +91,7 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, 
         // Snapshots with the gripper's pose go into the held object's frame (one all-aspect model);
         // the others are aligned to it, or to each other, by the points they share.
         placeInObjectFrame(set_, ObjectModelParams::from(params_));
-        alignSnapshotsPerObject(set_, {params_.ransac_m / 2, 4, params_.ratio, params_.max_distance});
+        alignSnapshotsPerObject(set_, ObjectFrameParams(params_));
     }
     // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's).
     objectRows_ = set_.descriptors.rows;

@@ -134,7 +134,7 @@ TEST(CliRecord, AnAllAspectSessionReplaysToTheSameModel) {
     // The same model: every object feature at the same place in the object's frame.
     ObjectDatabase da(live.string(), ObjectDatabase::Access::ReadOnly), db(replay.string(), ObjectDatabase::Access::ReadOnly);
     auto ma = da.objectFeatures(), mb = db.objectFeatures();
-    heft::placeInObjectFrame(ma), heft::placeInObjectFrame(mb);
+    heft::placeInObjectFrame(ma, heft::ObjectModelParams(heft::RecognitionParams{})), heft::placeInObjectFrame(mb, heft::ObjectModelParams(heft::RecognitionParams{}));
     ASSERT_EQ(ma.positions_m.size(), mb.positions_m.size());
     ASSERT_GT(ma.positions_m.size(), 20u);
     for (size_t i = 0; i < ma.positions_m.size(); ++i) EXPECT_LT((ma.positions_m[i] - mb.positions_m[i]).norm(), 1e-6f) << i;

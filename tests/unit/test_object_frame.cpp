@@ -55,7 +55,7 @@ TEST(ObjectFrame, SnapshotsSharingTrajectoriesJoinOneFrame) {
     // A wrong sighting in 11: its point 10 is somewhere else (RANSAC leaves it out).
     set.positions_m[20] += Eigen::Vector3f(0.03f, 0, 0);
 
-    EXPECT_EQ(alignSnapshotsPerObject(set), 2);
+    EXPECT_EQ(alignSnapshotsPerObject(set, ObjectFrameParams(RecognitionParams{})), 2);
     for (size_t i = 0; i < set.snapshotOf.size(); ++i) {
         int64_t point = set.pointOf[i];
         if (point >= 1000) {
@@ -86,7 +86,7 @@ TEST(ObjectFrame, ASnapshotWithoutSharedTrajectoriesJoinsByDescriptors) {
     addSnapshot(set, points, 11, moved, 5, 22, 1000);  // other trajectories, the same physical points
     for (size_t i = 0; i < set.pointOf.size(); ++i) set.descriptors.push_back(pointDescriptor.row(int(set.pointOf[i] % 1000)));
 
-    EXPECT_EQ(alignSnapshotsPerObject(set), 1);
+    EXPECT_EQ(alignSnapshotsPerObject(set, ObjectFrameParams(RecognitionParams{})), 1);
     for (size_t i = 0; i < set.pointOf.size(); ++i) {
         EXPECT_EQ(set.snapshotOf[i], 10);
         EXPECT_LT((set.positions_m[i].cast<double>() - points[size_t(set.pointOf[i] % 1000)]).norm(), 1e-4) << "row " << i;
@@ -101,7 +101,7 @@ TEST(ObjectFrame, ImageFeaturesAndSingleSnapshotsAreLeftAlone) {
         set.objectOf.push_back(0), set.snapshotOf.push_back(k < 3 ? 1 : 2), set.pointOf.push_back(k);
         set.positions_m.emplace_back(nan, nan, nan);
     }
-    EXPECT_EQ(alignSnapshotsPerObject(set), 0);
+    EXPECT_EQ(alignSnapshotsPerObject(set, ObjectFrameParams(RecognitionParams{})), 0);
     EXPECT_EQ(set.snapshotOf[4], 2);
 }
 
@@ -119,7 +119,7 @@ TEST(ObjectFrame, ASnapshotThatFailedIsRetriedWhenTheModelGrows) {
     const size_t first12 = 20 + 15;
     for (size_t k = 0; k < 3; ++k) set.positions_m[first12 + k] += Eigen::Vector3f(0.03f * float(k + 1), 0.02f, 0);  // 8..10 wrong
 
-    EXPECT_EQ(alignSnapshotsPerObject(set), 2);
+    EXPECT_EQ(alignSnapshotsPerObject(set, ObjectFrameParams(RecognitionParams{})), 2);
     for (size_t i = 0; i < set.snapshotOf.size(); ++i) {
         EXPECT_EQ(set.snapshotOf[i], 10) << "row " << i;
         if (i >= first12 && i < first12 + 3) continue;

@@ -83,7 +83,7 @@ TEST(ObjectModel, TheGripperPoseRecoversAKnownRotationBetweenSnapshots) {
     Eigen::Isometry3d b = pose({-0.1, 0.05, 0.75}, 90, Eigen::Vector3d::UnitY());
     addSnapshot(set, 1, a, cube.points, cube.descriptors, first);
     addSnapshot(set, 2, b, cube.points, cube.descriptors, second);
-    ObjectModelReport r = placeInObjectFrame(set);
+    ObjectModelReport r = placeInObjectFrame(set, ObjectModelParams(RecognitionParams{}));
     EXPECT_EQ(r.placed, 2);
     for (size_t i = 0; i < 24; ++i) {
         EXPECT_LT((set.positions_m[i].cast<double>() - cube.points[i % 12]).norm(), 1e-6) << i;
@@ -104,7 +104,7 @@ TEST(ObjectModel, ARigidFitCorrectsASlippedGrasp) {
     addSnapshot(set, 1, a, cube.points, cube.descriptors, ids);
     addSnapshot(set, 2, truth, cube.points, cube.descriptors, ids);
     set.cameraFromGripperOf[2] = truth * slip;  // what the arm reported
-    ObjectModelReport r = placeInObjectFrame(set);
+    ObjectModelReport r = placeInObjectFrame(set, ObjectModelParams(RecognitionParams{}));
     EXPECT_EQ(r.refined, 1);
     for (size_t i = 15; i < 30; ++i) EXPECT_LT((set.positions_m[i].cast<double>() - cube.points[i - 15]).norm(), 1e-4) << i;
 }
@@ -121,7 +121,7 @@ TEST(ObjectModel, PointsThatLookAlikeButLieApartStayTwoPoints) {
     for (int i = 0; i < 10; ++i) first.push_back(100 + i), second.push_back(200 + i);
     addSnapshot(set, 1, pose({0, 0, 0.7}, 0, Eigen::Vector3d::UnitX()), cube.points, cube.descriptors, first);
     addSnapshot(set, 2, pose({0, 0, 0.7}, 60, Eigen::Vector3d::UnitX()), otherFace, cube.descriptors, second);
-    ObjectModelReport r = placeInObjectFrame(set);
+    ObjectModelReport r = placeInObjectFrame(set, ObjectModelParams(RecognitionParams{}));
     EXPECT_EQ(r.merged, 0);
     EXPECT_EQ(r.refined, 0);  // the look-alikes disagree with the pose by far more than a slip
     for (size_t i = 0; i < 10; ++i) {
@@ -137,7 +137,7 @@ TEST(ObjectModel, SnapshotsWithoutAPoseAreLeftAlone) {
     addSnapshot(set, 1, pose({0, 0, 0.7}, 30, Eigen::Vector3d::UnitY()), cube.points, cube.descriptors, {1, 2, 3, 4, 5, 6});
     set.cameraFromGripperOf.clear();
     const auto before = set.positions_m;
-    EXPECT_EQ(placeInObjectFrame(set).placed, 0);
+    EXPECT_EQ(placeInObjectFrame(set, ObjectModelParams(RecognitionParams{})).placed, 0);
     for (size_t i = 0; i < before.size(); ++i) EXPECT_EQ(set.positions_m[i], before[i]);
 }
 
@@ -158,7 +158,7 @@ TEST(ObjectModel, AnExactPoseIsNotBentByNoisyPoints) {
     for (int i = 0; i < 3; ++i) noisyB[size_t(i)] += Eigen::Vector3d(0.03, -0.02, 0.01);
     addSnapshot(set, 1, a, noisyA, cube.descriptors, ids);
     addSnapshot(set, 2, b, noisyB, cube.descriptors, ids);
-    ObjectModelReport r = placeInObjectFrame(set);
+    ObjectModelReport r = placeInObjectFrame(set, ObjectModelParams(RecognitionParams{}));
     EXPECT_EQ(r.refined, 0);
     for (size_t i = 20; i < 40; ++i) EXPECT_LT((set.positions_m[i].cast<double>() - noisyB[i - 20]).norm(), 1e-5) << i;
 }
@@ -205,7 +205,7 @@ TEST(ObjectModel, ASecondGraspIsRegisteredToTheFirstWhateverTheTurnBetweenThem) 
     // degrees and a shift, far beyond any correction a snapshot may get.
     Eigen::Isometry3d turn = pose({0.01, -0.02, 0.0}, 90, Eigen::Vector3d::UnitZ()) * pose({0, 0, 0}, 180, Eigen::Vector3d::UnitX());
     TwoGrasps g(turn);
-    ObjectModelReport report = placeInObjectFrame(g.set);
+    ObjectModelReport report = placeInObjectFrame(g.set, ObjectModelParams(RecognitionParams{}));
     EXPECT_EQ(report.grasps_registered, 1);
     EXPECT_EQ(report.grasps_apart, 0);
     std::map<int64_t, std::set<int64_t>> pointsOfTruth;  // the cube's point -> the model's point ids
@@ -227,7 +227,7 @@ TEST(ObjectModel, FeaturesTheGripperCarriesIntoEveryGraspDoNotRegisterTheGrasps)
     // fingers, and the turn is what registers the second grasp.
     Eigen::Isometry3d turn = pose({0.01, -0.02, 0.0}, 90, Eigen::Vector3d::UnitZ());
     TwoGrasps g(turn, 10, 14);
-    ObjectModelReport report = placeInObjectFrame(g.set);
+    ObjectModelReport report = placeInObjectFrame(g.set, ObjectModelParams(RecognitionParams{}));
     EXPECT_EQ(report.grasps_registered, 1);
     const size_t block = 20 + 14;  // rows per snapshot
     ASSERT_EQ(g.set.positions_m.size(), 4 * block);
@@ -243,7 +243,7 @@ TEST(ObjectModel, AGraspThatSharesNothingWithTheModelStaysItsOwnView) {
     // and none is forced on it. It stays a view of its own, in its own gripper's frame.
     Eigen::Isometry3d turn = pose({0, 0, 0}, 90, Eigen::Vector3d::UnitZ());
     TwoGrasps g(turn, 20);
-    ObjectModelReport report = placeInObjectFrame(g.set);
+    ObjectModelReport report = placeInObjectFrame(g.set, ObjectModelParams(RecognitionParams{}));
     EXPECT_EQ(report.grasps_registered, 0);
     EXPECT_EQ(report.grasps_apart, 1);
     for (size_t r = 40; r < 80; ++r) {
