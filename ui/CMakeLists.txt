@@ -7,6 +7,7 @@ add_library(heft_ui STATIC
   main_window.cpp
   main_window_objects.cpp
   main_window_refine.cpp
+  main_window_teaching.cpp
   emergency_stop.cpp
   window_placement.cpp
   main_window_menus.cpp
