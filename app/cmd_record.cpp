@@ -3,6 +3,7 @@
 #include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
+#include "hw/session/session_rig.h"
 #include "app/json_file.h"
 #include "app/cli_session.h"
 #include "core/error.h"
@@ -53,10 +54,8 @@ int runRecord(int argc, char** argv) {
     if (maxFrames < 0) throw Error("--frames must not be negative");
     if (spec == "sim") {
         // The rig exactly as `heft teach` / `heft train-arm` would run it, so the replay can match.
-        if (args.has("arm-training")) settings.sim.object = "none", settings.sim.distractor = false;
-        if (!args.has("native-rate"))
-            settings.sim.frame_rate_hz =
-                hw::sim::frameRateForSnapshots(settings.sim, hw::sim::kSnapshotsPerPath, settings.snapshot.interval_frames);
+        settings.sim = hw::sessionRig(settings.sim, args.has("arm-training") ? SessionKind::ArmTraining : SessionKind::ObjectTeaching,
+                                      args.has("native-rate"), settings.snapshot);
     } else if (args.has("arm-training") || args.has("native-rate")) {
         throw Error("--arm-training and --native-rate apply to --source sim only");
     }

@@ -26,6 +26,7 @@ add_library(heft_hw STATIC
   session/next_grasp.cpp
   session/teaching_session.cpp
   session/snapshot_plan.cpp
+  session/session_rig.cpp
   session/resume_point.cpp
   sim/sim_session.cpp
   sim/texture_set.cpp

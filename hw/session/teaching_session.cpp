@@ -6,6 +6,7 @@
 #include "core/teach/engine_runner.h"
 #include "hw/motions.h"
 #include "hw/recording.h"
+#include "hw/session/session_rig.h"
 #include "hw/session/snapshot_plan.h"
 #include "hw/sim/sim_rig.h"
 
@@ -58,13 +59,7 @@ TeachingSession::TeachingSession(const Settings& settings, TeachingRequest reque
     if (request_.maxSnapshots < 0) throw Error("the number of snapshots must not be negative (0: the whole motion)");
     const std::string& source = request_.source;
     if (source == "sim") {
-        sim_ = request_.sim.value_or(settings_.sim);
-        if (request_.kind == SessionKind::ArmTraining)
-            sim_.object = "none", sim_.distractor = false, sim_.marker = false;
-        else if (sim_.object == "none")
-            throw Error("sim.object is none: the gripper must hold an object to teach it");
-        if (!request_.nativeRate)
-            sim_.frame_rate_hz = sim::frameRateForSnapshots(sim_, sim::kSnapshotsPerPath, settings_.snapshot.interval_frames);
+        sim_ = sessionRig(request_.sim.value_or(settings_.sim), request_.kind, request_.nativeRate, settings_.snapshot);
         sim_.validate();
         rig_ = sim::makeSimRig(sim_, request_.textures);
         sourceDescription_ = simSourceDescription(sim_);

@@ -3,6 +3,7 @@
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "hw/session/next_grasp.h"
+#include "hw/session/session_rig.h"
 #include "hw/session/teaching_session.h"
 #include "hw/sim/sim_rig.h"
 
@@ -39,6 +40,27 @@ TEST(TeachingSession, ArmTrainingShowsTheArmAloneWhateverTheSettingsSay) {
     EXPECT_FALSE(session.simParams().marker);
     EXPECT_FALSE(session.simParams().distractor);
     EXPECT_NE(session.sourceDescription().find("object none"), std::string::npos) << session.sourceDescription();
+}
+
+// Issue 39: `heft record --arm-training` copied the rig rule and had drifted from it (the marker
+// stayed). One definition now serves the session and the recorder.
+TEST(TeachingSession, TheRigRuleIsOneDefinition) {
+    hw::Settings settings;
+    settings.sim.marker = true, settings.sim.distractor = true;
+    const hw::sim::SimParams arm = hw::sessionRig(settings.sim, SessionKind::ArmTraining, true, settings.snapshot);
+    EXPECT_EQ(arm.object, "none");
+    EXPECT_FALSE(arm.distractor);
+    EXPECT_FALSE(arm.marker);
+    EXPECT_EQ(arm.frame_rate_hz, settings.sim.frame_rate_hz);  // at the camera's rate, its own
+    const hw::sim::SimParams object = hw::sessionRig(settings.sim, SessionKind::ObjectTeaching, false, settings.snapshot);
+    EXPECT_EQ(object.object, settings.sim.object);
+    EXPECT_TRUE(object.marker);
+    EXPECT_DOUBLE_EQ(object.frame_rate_hz, hw::sim::frameRateForSnapshots(settings.sim, hw::sim::kSnapshotsPerPath, 5));
+    hw::sim::SimParams empty = settings.sim;
+    empty.object = "none";
+    EXPECT_THROW(hw::sessionRig(empty, SessionKind::ObjectTeaching, true, settings.snapshot), Error);
+    hw::TeachingSession session(settings, armTraining(1));
+    EXPECT_FALSE(session.simParams().marker);
 }
 
 TEST(TeachingSession, BadRequestsAreRefusedBeforeAnythingIsWritten) {
