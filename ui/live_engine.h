@@ -23,7 +23,7 @@ struct SessionPlan {
     bool armTraining = true;
     QString object;      // for object teaching
     QString database;    // path of the object database
-    int maxSnapshots = 0;  // 0: the whole square (18)
+    int maxSnapshots = 0;  // 0: the whole motion (the session plans its snapshots: hw/session/snapshot_plan.h)
     bool resume = false;   // add snapshots to an object the database holds (an incomplete one)
     bool cameraRate = false;  // the rig at its own frame rate in real time, dropping what the engine cannot take
     std::optional<hw::sim::GraspAngles> grasp;  // another grasp of a taught object: how the simulated rig holds it (sim.grasp_yaw_deg, sim.grasp_pitch_deg)
