@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/teach/refiner.h"
 #include "hw/session/next_grasp.h"
+#include "hw/session/teaching_session.h"
 #include "hw/session/snapshot_plan.h"
 #include "hw/sim/sim_session.h"
 #include "hw/settings.h"
@@ -210,13 +211,9 @@ void MainWindow::startSession(bool armTraining, bool resume, std::optional<hw::s
         QString name = object_->text().trimmed();
         try {
             if (QFileInfo::exists(database_->text())) {
-                db::ObjectDatabase database(database_->text().toStdString(), db::ObjectDatabase::Access::ReadOnly);
-                if (database.taught(name.toStdString())) {
-                    lastMessage_ = tr("The database already holds an object named '%1': choose another name").arg(name);
-                    log(lastMessage_), showStatus(lastMessage_);
-                    emit sessionEnded(false);
-                    return;
-                }
+                hw::TeachingRequest request;  // the session's own rule (hw/session/teaching_session.h)
+                request.object = name.toStdString();
+                hw::checkSessionDatabase(request, db::ObjectDatabase(database_->text().toStdString(), db::ObjectDatabase::Access::ReadOnly));
             }
         } catch (const std::exception& e) {
             lastMessage_ = QString::fromStdString(e.what());

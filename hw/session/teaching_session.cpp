@@ -113,18 +113,21 @@ std::string armTrainingMotion(const db::ObjectDatabase& database) {
 
 }  // namespace
 
-void TeachingSession::checkDatabase(db::ObjectDatabase& database) const {
-    if (request_.kind != SessionKind::ObjectTeaching) return;
-    if (request_.object.empty()) throw Error("name the object to teach");
-    if (request_.resume && request_.replace) throw Error("resume adds to an object and replace re-teaches it: choose one");
-    if (request_.resume) {
-        if (!database.object(request_.object))
-            throw Error(database.path() + " holds no object named '" + request_.object + "' to resume");
+void checkSessionDatabase(const TeachingRequest& request, const db::ObjectDatabase& database) {
+    if (request.kind != SessionKind::ObjectTeaching) return;
+    if (request.object.empty()) throw Error("name the object to teach");
+    if (request.resume && request.replace) throw Error("resume adds to an object and replace re-teaches it: choose one");
+    if (request.resume) {
+        if (!database.object(request.object))
+            throw Error(database.path() + " holds no object named '" + request.object + "' to resume");
         return;
     }
-    if (database.taught(request_.object) && !request_.replace)
-        throw Error(database.path() + " already holds an object named '" + request_.object + "' (--replace re-teaches it)");
+    if (database.taught(request.object) && !request.replace)
+        throw Error(database.path() + " already holds an object named '" + request.object +
+                    "' (choose another name, or re-teach it: heft teach --replace)");
 }
+
+void TeachingSession::checkDatabase(db::ObjectDatabase& database) const { checkSessionDatabase(request_, database); }
 
 SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const SessionHooks& hooks) {
     if (!rig_ && !recording_) throw Error("a teaching session runs once");  // before a session row is written

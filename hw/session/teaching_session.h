@@ -143,6 +143,11 @@ private:
     std::optional<ResumePoint> resume_;
 };
 
+// The database's preconditions for an object session, before anything starts: a name, resume and
+// replace not both, the object there to resume, a taught name only with replace (heft::Error
+// saying which). Every front end asks this one definition; runInto asks it again.
+void checkSessionDatabase(const TeachingRequest& request, const db::ObjectDatabase& database);
+
 // The source description of a session on the simulated rig with these parameters.
 std::string simSourceDescription(const sim::SimParams& sim);
 
