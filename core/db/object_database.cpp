@@ -514,8 +514,9 @@ std::vector<TaughtObject> ObjectDatabase::taughtObjects() const {
     return out;
 }
 
-void ObjectDatabase::updateLabels(const std::vector<TaughtObject>& objects) {
+void ObjectDatabase::updateLabels(const std::vector<TaughtObject>& objects, const std::function<void()>& precondition) {
     Transaction t(*this);
+    if (precondition) precondition();
     auto u = st_->updateLabel.use();
     for (const auto& o : objects)
         for (const auto& s : o.snapshots) {

@@ -20,6 +20,7 @@
 #include "core/teach/refiner.h"
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -137,7 +138,9 @@ public:
     // The complete object sessions' snapshots, one TaughtObject per object (snapshots carry ids).
     std::vector<TaughtObject> taughtObjects() const;
     // Writes the labels and refinement flags of these snapshots' features back (one transaction).
-    void updateLabels(const std::vector<TaughtObject>& objects);
+    // `precondition` runs inside the write transaction, before anything is written: it throws to
+    // refuse (what it read cannot change before the write).
+    void updateLabels(const std::vector<TaughtObject>& objects, const std::function<void()>& precondition = {});
     // One object's complete sessions' snapshots (with their images), if it is taught.
     std::optional<TaughtObject> taughtObject(const std::string& name) const;
     // A snapshot's left image (empty when none was kept); imreadFlags as cv::imdecode's, e.g.

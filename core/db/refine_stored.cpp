@@ -46,10 +46,12 @@ std::optional<RefinementPlan> planRefinement(const ObjectDatabase& database, con
 }
 
 void applyRefinement(ObjectDatabase& database, const RefinementPlan& plan) {
-    if (!sameLabels(database.taughtObjects(), plan.before))
-        throw Error(database.path() + " changed since the refinement was planned (a review saved, an object taught or "
-                    "deleted): nothing written; run Refine again");
-    database.updateLabels(plan.after);
+    // Checked and written in one transaction: no other writer can come between.
+    database.updateLabels(plan.after, [&] {
+        if (!sameLabels(database.taughtObjects(), plan.before))
+            throw Error(database.path() + " changed since the refinement was planned (a review saved, an object taught or "
+                        "deleted): nothing written; run Refine again");
+    });
 }
 
 std::optional<StoredRefinement> refineStoredObjects(ObjectDatabase& database, const RefineParams& params,
