@@ -30,6 +30,8 @@ class QProgressBar;
 class QPushButton;
 class QSpinBox;
 class QTextDocument;
+class QFormLayout;
+class QVBoxLayout;
 
 namespace heft::hw { struct Settings; }
 namespace heft::db { class ObjectDatabase; struct RefinementPlan; }
@@ -147,6 +149,8 @@ private:
     void showStatus(const QString& text);
     QDockWidget* addDock(const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area);
     QWidget* makeTeachingPanel();
+    QFormLayout* makeSessionForm(QWidget* panel);
+    void addObjectList(QWidget* panel, QVBoxLayout* layout);
     void buildDocks();
     void showFirstDocks();
     void connectRigPanel();

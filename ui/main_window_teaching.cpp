@@ -61,9 +61,8 @@
 
 namespace heft::ui {
 
-QWidget* MainWindow::makeTeachingPanel() {
-    auto* panel = new QWidget(this);
-    auto* layout = new QVBoxLayout(panel);
+// The database, the snapshot plan, the camera rate and the motion: what the next session runs with.
+QFormLayout* MainWindow::makeSessionForm(QWidget* panel) {
     auto* form = compactForm();
     // The database of the last run: an operator must not train into a new empty one unawares.
     database_ = new QLineEdit(QSettings().value("window/database", QDir(userDatabasesDir()).filePath("objects.heftdb")).toString(),
@@ -121,37 +120,11 @@ QWidget* MainWindow::makeTeachingPanel() {
     sessionRow->addWidget(new QLabel(tr("Motion"), panel));
     sessionRow->addWidget(motion_, 1);
     form->addRow(tr("Snapshots"), sessionRow);
-    layout->addLayout(form);
-    trainButton_ = new QPushButton(tr("1. Train the arm (empty gripper)"), panel);
-    connect(trainButton_, &QPushButton::clicked, this, &MainWindow::trainArm);
-    layout->addWidget(trainButton_);
-    auto* teachRow = new QHBoxLayout;
-    object_ = new QLineEdit(panel);
-    object_->setPlaceholderText(tr("name of the object in the gripper"));
-    teachButton_ = new QPushButton(tr("2. Teach"), panel);
-    connect(teachButton_, &QPushButton::clicked, this, &MainWindow::teachObject);
-    connect(object_, &QLineEdit::returnPressed, this, &MainWindow::teachObject);
-    teachRow->addWidget(object_);
-    teachRow->addWidget(teachButton_);
-    layout->addLayout(teachRow);
-    // The name is the operator's; what the arm holds is the rig's: said beside it (issue 40: a
-    // new name taught the simulated cube again without a word).
-    held_ = new QLabel(panel);
-    held_->setObjectName("heldObject");
-    held_->setWordWrap(true);
-    layout->addWidget(held_);
-    refineButton_ = new QPushButton(tr("3. Refine across the taught objects"), panel);
-    refineButton_->setObjectName("refine");
-    connect(refineButton_, &QPushButton::clicked, this, [this] { refineObjects(); });
-    layout->addWidget(refineButton_);
-    progress_ = new QProgressBar(panel);
-    progress_->setRange(0, 1);
-    progress_->setValue(0);
-    progress_->setFormat(tr("no session yet"));
-    layout->addWidget(progress_);
-    counts_ = new QLabel(panel);
-    counts_->setWordWrap(true);
-    layout->addWidget(counts_);
+    return form;
+}
+
+// The database's objects, with what can be done to the selected one.
+void MainWindow::addObjectList(QWidget* panel, QVBoxLayout* layout) {
     layout->addWidget(new QLabel(tr("Objects in the database:"), panel));
     objects_ = new QListWidget(panel);
     objects_->setIconSize(QSize(80, 60));
@@ -201,6 +174,43 @@ QWidget* MainWindow::makeTeachingPanel() {
     views->addWidget(model);
     views->addStretch(1);
     layout->addLayout(views);
+}
+
+QWidget* MainWindow::makeTeachingPanel() {
+    auto* panel = new QWidget(this);
+    auto* layout = new QVBoxLayout(panel);
+    layout->addLayout(makeSessionForm(panel));
+    trainButton_ = new QPushButton(tr("1. Train the arm (empty gripper)"), panel);
+    connect(trainButton_, &QPushButton::clicked, this, &MainWindow::trainArm);
+    layout->addWidget(trainButton_);
+    auto* teachRow = new QHBoxLayout;
+    object_ = new QLineEdit(panel);
+    object_->setPlaceholderText(tr("name of the object in the gripper"));
+    teachButton_ = new QPushButton(tr("2. Teach"), panel);
+    connect(teachButton_, &QPushButton::clicked, this, &MainWindow::teachObject);
+    connect(object_, &QLineEdit::returnPressed, this, &MainWindow::teachObject);
+    teachRow->addWidget(object_);
+    teachRow->addWidget(teachButton_);
+    layout->addLayout(teachRow);
+    // The name is the operator's; what the arm holds is the rig's: said beside it (issue 40: a
+    // new name taught the simulated cube again without a word).
+    held_ = new QLabel(panel);
+    held_->setObjectName("heldObject");
+    held_->setWordWrap(true);
+    layout->addWidget(held_);
+    refineButton_ = new QPushButton(tr("3. Refine across the taught objects"), panel);
+    refineButton_->setObjectName("refine");
+    connect(refineButton_, &QPushButton::clicked, this, [this] { refineObjects(); });
+    layout->addWidget(refineButton_);
+    progress_ = new QProgressBar(panel);
+    progress_->setRange(0, 1);
+    progress_->setValue(0);
+    progress_->setFormat(tr("no session yet"));
+    layout->addWidget(progress_);
+    counts_ = new QLabel(panel);
+    counts_->setWordWrap(true);
+    layout->addWidget(counts_);
+    addObjectList(panel, layout);
     return panel;
 }
 
