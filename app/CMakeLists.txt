@@ -19,6 +19,7 @@ add_executable(heft
   cmd_aspects.cpp
   grasps.cpp
   cmd_arm.cpp
+  cmd_sim_serve.cpp
   cmd_compare.cpp
   cmd_record.cpp
   cmd_rgbd.cpp

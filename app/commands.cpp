@@ -57,6 +57,10 @@ const std::vector<Command>& commands() {
         {"arm-server", "[--port 7070] [--bind 127.0.0.1]",
          "Serve the simulated arm over Heft's JSON-lines arm protocol (loopback only unless --bind says otherwise)",
          runArmServer},
+        {"sim-serve", "[--arm-port N] [--camera-port N] [--bind 127.0.0.1] [--latency-ms MS] [--jitter-ms MS] [--drop F] [--clock-offset-s S] [--calib-out FILE] [--jpeg-quality Q] [--set sim.NAME=V ...]",
+         "Serve the simulated rig as network devices: its arm over heft-arm/1 and its stereo camera as MJPEG over HTTP, "
+         "with injected latency, jitter, dropped frames and clock offset; prints the arm: and camera: specs",
+         runSimServe},
         {"rgbd-teach", "--db DB --name NAME (--sim-object K | --cloud F.pcd --image I --rgbd-calib C | --tum-rgb R --tum-depth D [--intrinsics FILE]) [--cluster K] [--json OUT]",
          "Learn an object from one RGB-D capture (paper 2): table-top extraction, the cluster's mask in the camera, Gray-SIFT + CyColor",
          runRgbdTeach},

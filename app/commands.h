@@ -43,5 +43,6 @@ int runArm(int argc, char** argv);
 int runRgbdTeach(int argc, char** argv);
 int runRgbdRecognize(int argc, char** argv);
 int runArmServer(int argc, char** argv);
+int runSimServe(int argc, char** argv);
 
 }  // namespace heft::app

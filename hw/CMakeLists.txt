@@ -9,6 +9,7 @@ add_library(heft_hw STATIC
   arm_drivers/jsonl_arm_server.cpp
   arm_drivers/network_arm.cpp
   arm_drivers/ur_arm.cpp
+  net/mjpeg_server.cpp
   net/tcp_socket.cpp
   recording.cpp
   rgbd/rgbd_sim.cpp
@@ -17,6 +18,7 @@ add_library(heft_hw STATIC
   source_spec.cpp
   sources/image_list_source.cpp
   sources/uvc_stereo_source.cpp
+  sources/network_camera.cpp
   sources/v4l2_camera.cpp
   sim/fig8_scenes.cpp
   sim/renderer.cpp
@@ -28,6 +30,7 @@ add_library(heft_hw STATIC
   session/snapshot_plan.cpp
   session/session_rig.cpp
   session/resume_point.cpp
+  sim/sim_server.cpp
   sim/sim_session.cpp
   sim/texture_set.cpp
 )

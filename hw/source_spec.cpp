@@ -8,13 +8,19 @@
 
 namespace heft::hw {
 
+namespace {
+constexpr double kStreamOpenTimeout_s = 5.0;  // s: a network camera that has not answered by then is not there
+constexpr double kStreamReadTimeout_s = 1.0;  // s: a stream silent this long has stalled
+}  // namespace
+
 std::string sourceForms() {
     return "  sim                the simulated rig\n"
            "  recording:DIR      a Heft recording\n"
            "  euroc:DIR          an EuRoC/ASL stereo sequence (mav0/cam0|cam1)\n"
            "  middlebury:DIR     a Middlebury pair (im0.png, im1.png, calib.txt)\n"
            "  folder:DIR         left/ and right/ images with calib.yml (or --calib FILE)\n"
-           "  uvc:DEV[,DEV]      live UVC cameras: two devices, or one side-by-side (needs --calib FILE)\n";
+           "  uvc:DEV[,DEV]      live UVC cameras: two devices, or one side-by-side (needs --calib FILE)\n"
+           "  stream:URL         a network stereo camera, side by side (MJPEG over HTTP, RTSP: what FFmpeg opens; needs --calib FILE)\n";
 }
 
 OpenedSource openSource(const std::string& spec, const Settings& settings, const SourceOptions& options) {
@@ -52,6 +58,15 @@ OpenedSource openSource(const std::string& spec, const Settings& settings, const
         }
         UvcParams p;
         p.width = options.width, p.height = options.height, p.fps = options.cameraFps;
+        out.source = std::make_unique<UvcStereoSource>(std::move(devices), StereoCalibration::load(options.calib), p);
+    } else if (kind == "stream") {
+        if (options.calib.empty())
+            throw Error("--source " + spec + ": a network camera needs its calibration (--calib FILE; `heft calibrate` makes one)");
+        std::vector<std::unique_ptr<CameraDevice>> devices;
+        devices.push_back(makeNetworkCamera(arg, kStreamOpenTimeout_s, kStreamReadTimeout_s, options.cameraFps));
+        UvcParams p;
+        p.kind = "stream";
+        p.reconnect_attempts = 1;  // a stream that stalled for the read timeout gets one reopen
         out.source = std::make_unique<UvcStereoSource>(std::move(devices), StereoCalibration::load(options.calib), p);
     } else {
         throw Error("--source " + spec + ": unknown source kind '" + kind + "'; the forms are\n" + sourceForms());

@@ -6,6 +6,7 @@
 //   middlebury:DIR      a Middlebury 2014 pair (im0.png, im1.png, calib.txt)
 //   folder:DIR          left/ and right/ images (or left*/right* files) with a calibration
 //   uvc:DEV[,DEV]       live UVC cameras (V4L2): two devices, or one side-by-side device
+//   stream:URL          a network stereo camera, side by side (what OpenCV's FFmpeg back end opens)
 #include "hw/settings.h"
 #include "hw/stereo_source.h"
 
@@ -20,7 +21,7 @@ struct SourceOptions {
     std::string calib;          // folder: and uvc: sources (folder: defaults to DIR/calib.yml)
     double frameRate_hz = 15;   // folder: sources, which have no timestamps
     int width = 0, height = 0;  // uvc: requested resolution (0: the device's default)
-    double cameraFps = 0;       // uvc: requested frame rate (0: the device's default)
+    double cameraFps = 0;       // uvc: requested frame rate (0: the device's default); stream: its nominal rate (0: measured)
 };
 
 struct OpenedSource {

@@ -47,14 +47,16 @@ std::string secondsText(double s) {
 
 }  // namespace
 
-JsonLinesArmServer::JsonLinesArmServer(const std::string& address, int port, DriverParams params, double stateRate_hz)
-    : listener_(address, port), params_(params), stateRate_hz_(stateRate_hz) {
+JsonLinesArmServer::JsonLinesArmServer(const std::string& address, int port, DriverParams params, double stateRate_hz,
+                                       ServedSimArm arm)
+    : listener_(address, port), params_(params), stateRate_hz_(stateRate_hz), served_(std::move(arm)) {
     params_.validate();
 }
 
 void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<void(const std::string&)>& log) {
-    ArmLimits limits = params_.limits();
-    sim::SimArm arm(limits, limits.workspace_m.center(), 0.0, 0.0, 1);
+    ArmLimits limits = served_.limits.value_or(params_.limits());
+    sim::SimArm arm(limits, served_.home_m.value_or(limits.workspace_m.center()), served_.lag_s, served_.noise_m,
+                    served_.seed);
     const double t0 = seconds();
     std::list<Client> clients;
     std::list<Lingering> lingering;
@@ -121,6 +123,7 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
         }
         const double now = seconds();
         arm.advanceTo(now - t0);
+        if (served_.onPose) served_.onPose(now, arm.truePosition(), arm.trueOrientation());
         for (auto it = clients.begin(); it != clients.end();) {
             Client& c = *it;
             std::string line, why;

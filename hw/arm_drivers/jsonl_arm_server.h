@@ -13,16 +13,33 @@
 #include "hw/arm_drivers/driver_params.h"
 #include "hw/net/tcp_socket.h"
 
+#include <Eigen/Geometry>
+
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 
 namespace heft::hw {
 
+// The simulated arm the server moves. By default one inside the driver.* limits, at the
+// workspace's centre; `heft sim-serve` gives the rig's limits and home and watches the true pose
+// (its camera renders what the served arm does).
+struct ServedSimArm {
+    std::optional<ArmLimits> limits;
+    std::optional<Eigen::Vector3d> home_m;
+    double lag_s = 0, noise_m = 0;  // of the pose it reports
+    unsigned seed = 1;
+    // After each step of the simulation: the steady clock (seconds, as NetworkArm::now()) and
+    // the gripper's true pose. Runs on the server's thread.
+    std::function<void(double clock_s, const Eigen::Vector3d& position_m, const Eigen::Quaterniond& orientation)> onPose;
+};
+
 class JsonLinesArmServer {
 public:
     // Listens on address:port (port 0: a free one). Heft's defaults listen on loopback only.
-    JsonLinesArmServer(const std::string& address, int port, DriverParams params, double stateRate_hz = 50);
+    JsonLinesArmServer(const std::string& address, int port, DriverParams params, double stateRate_hz = 50,
+                       ServedSimArm arm = {});
     int port() const { return listener_.port(); }
     // Serves clients until `stop` becomes true. `log` receives one line per event.
     void run(const std::atomic<bool>& stop, const std::function<void(const std::string&)>& log);
@@ -31,6 +48,7 @@ private:
     net::TcpListener listener_;
     DriverParams params_;
     double stateRate_hz_;
+    ServedSimArm served_;
 };
 
 }  // namespace heft::hw

@@ -110,6 +110,23 @@ bool TcpSocket::sendAll(const std::string& data, double timeout_s) {
     return fd_ >= 0;
 }
 
+long TcpSocket::sendNow(const char* data, size_t size) {
+    if (fd_ < 0) return -1;
+    size_t sent = 0;
+    while (sent < size) {
+        ssize_t n = ::send(fd_, data + sent, size - sent, MSG_NOSIGNAL | MSG_DONTWAIT);
+        if (n > 0) {
+            sent += size_t(n);
+            continue;
+        }
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
+        close();
+        return -1;
+    }
+    return long(sent);
+}
+
 TcpSocket::Read TcpSocket::fill(double timeout_s) {
     if (fd_ < 0) return Read::Closed;
     if (!waitFor(fd_, POLLIN, timeout_s)) return Read::Timeout;

@@ -28,6 +28,9 @@ public:
     void shutdownWrite();
     // False when the peer is gone or the data could not be sent within the timeout.
     bool sendAll(const std::string& data, double timeout_s);
+    // As much of data as the socket takes now, without waiting: the bytes sent, or -1 when the
+    // peer is gone (the socket is closed). Servers that must not wait on a slow client use it.
+    long sendNow(const char* data, size_t size);
     enum class Read { Ok, Timeout, Closed };
     // One line without its '\n'. Lines longer than maxLength close the socket (a garbage peer).
     Read readLine(std::string& line, double timeout_s, size_t maxLength = 1 << 20);

@@ -15,7 +15,9 @@ namespace heft::hw::sim {
     X(int, seed, 1, noLimit(), "", "Seed of sensor noise and illumination (the scene's textures have their own seed)")      \
     X(std::string, scene, "", noLimit(), "", "Scene description file (empty: the installed scenes/default.yml)")            \
     X(std::string, textures, "", noLimit(), "", "Folder of photographs for textures (empty: the built-in procedural set)")   \
-    X(std::string, object, "cube", oneOf("cube|can|none"), "", "Held object: cube (7 cm, an image per side), can (6.6 x 12 cm), none")   \
+    X(std::string, object, "cube", oneOf("cube|can|none|board"), "", "Held object: cube (7 cm, an image per side), can (6.6 x 12 cm), none, board (a chessboard plate facing the camera: hand-eye calibration)")   \
+    X(std::string, board_corners, "9x6", noLimit(), "", "board: inner corners per row and column (COLSxROWS, as heft calibrate-hand-eye --board)") \
+    X(double, board_square_m, 0.025, inRange(0.002, 0.2), "m", "board: side of one square (as heft calibrate-hand-eye --square) [bound: a board the gripper can hold]") \
     X(int, object_index, 0, inRange(0, 1000000), "", "Which object of the set: chooses its images [bound: more objects than any set]")                                  \
     X(double, arm_speed_mps, 0.1, inRange(0.005, 10), "m/s", "Gripper speed along the path [bound: slower makes a session of hours]")                                         \
     X(std::string, motion, "square", oneOf("square|turn|all-aspect"), "",                                                    \
@@ -43,6 +45,8 @@ struct SimParams {
     HEFT_SIM_PARAMS(HEFT_PARAM_FIELD)
     void bind(ParamSet& set, const std::string& prefix = "sim.");
     void validate() const;  // throws heft::Error
+    // sim.board_corners as numbers; throws heft::Error naming the value when it is not COLSxROWS.
+    std::pair<int, int> boardCorners() const;
 };
 
 // The grasps, in turn, that show every side of a held cube whole (sim.grasp_yaw_deg,

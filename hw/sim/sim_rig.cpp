@@ -38,6 +38,18 @@ void SimParams::validate() const {
     }
     if (object == "can" && grasp_pitch_deg != 0)
         throw Error("sim.grasp_pitch_deg: a can is held upright (0), the fingers across its side");
+    if (object == "board" && (grasp_pitch_deg != 0 || grasp_yaw_deg != 0))
+        throw Error("sim.grasp_yaw_deg, sim.grasp_pitch_deg: the board is held facing the camera (both 0)");
+    boardCorners();
+}
+
+std::pair<int, int> SimParams::boardCorners() const {
+    int cols = 0, rows = 0;
+    char end = 0;
+    if (std::sscanf(board_corners.c_str(), "%dx%d%c", &cols, &rows, &end) != 2 || cols < 2 || rows < 2 || cols > 40 ||
+        rows > 40)
+        throw Error("sim.board_corners: '" + board_corners + "' is not COLSxROWS of inner corners (2 to 40 each), e.g. 9x6");
+    return {cols, rows};
 }
 
 namespace {
@@ -45,6 +57,19 @@ namespace {
 const char* const kTableMaterial = "material:table";
 const char* const kWallMaterial = "material:wall";
 const char* const kFingerMaterial = "material:finger";
+const char* const kBoardMaterial = "material:chessboard";
+constexpr int kBoardTexels = 48;  // per square of the board's texture
+
+// The board's texture: (cols + 1) x (rows + 1) squares inside a white margin of one square, so
+// that its inner corners are cols x rows.
+cv::Mat chessboardImage(int cols, int rows) {
+    const int sq = kBoardTexels;
+    cv::Mat img((rows + 3) * sq, (cols + 3) * sq, CV_8UC3, cv::Scalar(235, 235, 235));
+    for (int j = 0; j <= rows; ++j)
+        for (int i = 0; i <= cols; ++i)
+            if ((i + j) % 2 == 0) img(cv::Rect((i + 1) * sq, (j + 1) * sq, sq, sq)).setTo(cv::Scalar(25, 25, 25));
+    return img;
+}
 
 // Texture roles, fixed by the scene's texture seed: the arm, the gripper and the marker each get
 // an image of their own. The other images are split in two: held objects (and the distractor)
@@ -276,7 +301,14 @@ void SimRig::buildStatic() {
     markerTex_ = tex.pickFrom(roles.marker, rng, scene_.markerSize.x() / scene_.markerSize.y(), 0.5, 0.8);
 
     // Held object: six cells (cube faces; a can uses the first two for side and caps).
-    if (params_.object != "none") {
+    if (params_.object == "board") {
+        boardSurf_ = addSurface(SurfaceClass::HeldObject, "held calibration board");
+        boardTex_.image = tex.find(kBoardMaterial);
+        if (boardTex_.image < 0) throw Error("the texture set has no calibration board (sim.object board needs loadTextures)");
+        boardTex_.region = cv::Rect2d(0, 0, tex.level(boardTex_.image, 0).cols, tex.level(boardTex_.image, 0).rows);
+        boardBackTex_.image = std::max(0, tex.find(kFingerMaterial));
+        boardBackTex_.region = cv::Rect2d(0, 0, tex.level(boardBackTex_.image, 0).cols, tex.level(boardBackTex_.image, 0).rows);
+    } else if (params_.object != "none") {
         const char* faceNames[6] = {"+x", "-x", "+y", "-y", "top", "bottom"};
         for (int f = 0; f < 6; ++f) {
             objectTex_.push_back(objectCell(roles, params_.object_index, f));
@@ -342,6 +374,13 @@ void SimRig::buildDynamic(double t, std::vector<Facet>& out) const {
         out.push_back(makeQuad(c, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), scene_.markerSize.x(),
                                scene_.markerSize.y(), markerTex_, markerSurf_));
     }
+    if (params_.object == "board") {
+        // The plate facing the camera (-y), in front of the fingers; its back a plain material.
+        auto [centre, width, height] = boardPlate(g);
+        out.push_back(makeQuad(centre, -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), width, height, boardTex_, boardSurf_));
+        out.push_back(makeQuad(centre + Eigen::Vector3d(0, 0.002, 0), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), width,
+                               height, boardBackTex_, boardSurf_));
+    }
     if (!objectTex_.empty()) {
         const size_t objectFrom = out.size();
         addHeldObject(out, g, can, hz);
@@ -387,6 +426,30 @@ void SimRig::addArm(std::vector<Facet>& out, const Eigen::Vector3d& palm, const 
     addLink(out, elbow, wrist, scene_.linkWidth * 0.85, 2);
     addLink(out, wrist, palmTop, scene_.linkWidth * 0.6, 3);
 }
+
+SimRig::BoardPlate SimRig::boardPlate(const Eigen::Vector3d& heldCentre) const {
+    auto [cols, rows] = params_.boardCorners();
+    const double sq = params_.board_square_m;
+    return {heldCentre + Eigen::Vector3d(0, -kBoardAhead_m, -kBoardDrop_m), (cols + 3) * sq, (rows + 3) * sq};
+}
+
+Eigen::Isometry3d SimRig::gripperFromBoard() const {
+    // The board's frame as OpenCV's calibration takes it: the origin at the first inner corner
+    // (the texture's top left, two squares in), x along the rows, y down the columns, z into the
+    // board; the gripper's frame is the arm's reported pose (the held object's reference point).
+    auto [centre, width, height] = boardPlate(Eigen::Vector3d::Zero());
+    const double sq = params_.board_square_m;
+    Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
+    Eigen::Matrix3d R;
+    R.col(0) = Eigen::Vector3d::UnitX();
+    R.col(1) = -Eigen::Vector3d::UnitZ();
+    R.col(2) = Eigen::Vector3d::UnitY();
+    g.linear() = R;
+    g.translation() = centre + Eigen::Vector3d(-width / 2 + 2 * sq, 0, height / 2 - 2 * sq);
+    return g;
+}
+
+Eigen::Isometry3d SimRig::baseFromCamera() const { return heft::worldFromCamera(left_.R_cw, left_.t_cw); }
 
 void SimRig::addHeldObject(std::vector<Facet>& out, const Eigen::Vector3d& centre, bool can, double hz) const {
     addObjectShape(out, centre, can, hz, objectTex_, objectSurf_);
@@ -501,6 +564,10 @@ std::shared_ptr<const TextureSet> loadTextures(const SimParams& params, const Sc
                      scene.tableContrast, scene.textureSeed);
     set->addMaterial(kWallMaterial, cv::Scalar(190, 200, 205), 0.6, scene.textureSeed + 1);
     set->addMaterial(kFingerMaterial, cv::Scalar(150, 150, 155), 0.15, scene.textureSeed + 2);
+    if (params.object == "board") {
+        auto [cols, rows] = params.boardCorners();
+        set->addMaterialImage(kBoardMaterial, chessboardImage(cols, rows));
+    }
     return set;
 }
 

@@ -48,6 +48,11 @@ public:
     MotionCommand defaultMotion() const;
     // Pose of the left camera in the world (X_cam = R X_world + t).
     const PinholeCamera& leftCamera() const { return left_; }
+    // Truth for hand-eye calibration: the left camera in the arm's base frame (the world), and
+    // with sim.object board, the board's frame (OpenCV's: origin at the first inner corner) in
+    // the gripper's (the reported arm pose).
+    Eigen::Isometry3d baseFromCamera() const;
+    Eigen::Isometry3d gripperFromBoard() const;
     // Places cubes of other objects in the scene; their surfaces are Distractor-class, named
     // "clutter cube k face f" (k = -1: unknown). Returns the surface ids of each object's faces.
     std::vector<std::vector<uint16_t>> addClutter(const std::vector<ClutterObject>& objects);
@@ -64,6 +69,13 @@ private:
     unsigned sessionSeed() const;
     void buildStatic();
     void buildDynamic(double t, std::vector<Facet>& out) const;
+    struct BoardPlate {
+        Eigen::Vector3d centre;
+        double width_m, height_m;
+    };
+    static constexpr double kBoardAhead_m = 0.025;  // the plate's face in front of the held object's centre
+    static constexpr double kBoardDrop_m = 0.05;    // and its centre below it, clear of the palm
+    BoardPlate boardPlate(const Eigen::Vector3d& heldCentre) const;
     void addHeldObject(std::vector<Facet>& out, const Eigen::Vector3d& centre, bool can, double halfHeight) const;
     void addObjectShape(std::vector<Facet>& out, const Eigen::Vector3d& centre, bool can, double halfHeight,
                         const std::vector<TextureSlot>& tex, const std::vector<uint16_t>& surf) const;
@@ -90,7 +102,8 @@ private:
     // Texture slots and surface ids of the moving parts, fixed at construction.
     std::vector<std::vector<TextureSlot>> linkTex_;
     std::vector<TextureSlot> palmTex_, fingerTex_, objectTex_, distractorTex_;
-    TextureSlot markerTex_;
+    TextureSlot markerTex_, boardTex_, boardBackTex_;
+    uint16_t boardSurf_ = 0;
     uint16_t linkSurf_[4] = {}, palmSurf_ = 0, fingerSurf_ = 0, markerSurf_ = 0, distractorSurf_ = 0;
     std::vector<uint16_t> objectSurf_;
     int64_t index_ = 0;

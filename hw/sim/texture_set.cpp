@@ -107,6 +107,12 @@ int TextureSet::addMaterial(const std::string& name, const cv::Scalar& bgr, doub
     return size() - 1;
 }
 
+int TextureSet::addMaterialImage(const std::string& name, const cv::Mat& bgr) {
+    add(name, bgr);
+    ++materials_;
+    return size() - 1;
+}
+
 int TextureSet::find(const std::string& name) const {
     for (int i = 0; i < size(); ++i)
         if (names_[i] == name) return i;

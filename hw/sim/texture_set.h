@@ -26,6 +26,8 @@ public:
     // Appends a non-repeating fractal-noise material (wood, cloth) of the given BGR colour and
     // relative contrast; returns its index. Such materials are not handed out by pick().
     int addMaterial(const std::string& name, const cv::Scalar& bgr, double contrast, unsigned seed);
+    // Appends an image of its own as a material (the calibration board's pattern); its index.
+    int addMaterialImage(const std::string& name, const cv::Mat& bgr);
     int find(const std::string& name) const;  // -1 when absent
 
     int size() const { return int(levels_.size()); }

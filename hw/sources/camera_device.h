@@ -30,6 +30,12 @@ public:
 // A V4L2 device through cv::VideoCapture: "/dev/videoN" or "N".
 std::unique_ptr<CameraDevice> makeV4l2Camera(const std::string& device);
 
+// A network stream through cv::VideoCapture's FFmpeg back end ("http://HOST:PORT/PATH", "rtsp://...").
+// A read that waits longer than readTimeout_s fails (a stalled camera); nominalFps 0: the rate is
+// measured from the stream.
+std::unique_ptr<CameraDevice> makeNetworkCamera(const std::string& url, double openTimeout_s, double readTimeout_s,
+                                                double nominalFps);
+
 struct VideoDeviceInfo {
     std::string path;  // /dev/videoN
     std::string name;  // from /sys/class/video4linux/videoN/name, when readable

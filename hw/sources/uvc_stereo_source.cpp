@@ -11,6 +11,7 @@
 namespace heft::hw {
 
 namespace {
+std::string deviceList(const UvcParams& p) { return p.kind == "uvc" ? "; " + describeVideoDevices() : std::string(); }
 std::string sizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 }  // namespace
 
@@ -20,7 +21,7 @@ UvcStereoSource::UvcStereoSource(std::vector<std::unique_ptr<CameraDevice>> devi
     if (devices_.empty() || devices_.size() > 2) throw Error("uvc: give one side-by-side device or two devices");
     if (params_.max_pairing_error_s <= 0) throw Error("uvc: the pairing tolerance must be positive");
     for (auto& d : devices_) {
-        if (!d->open()) throw Error("uvc: cannot open " + d->name() + "; " + describeVideoDevices());
+        if (!d->open()) throw Error(params_.kind + ": cannot open " + d->name() + deviceList(params_));
         if (params_.width > 0) d->set(CameraControl::Width, params_.width);
         if (params_.height > 0) d->set(CameraControl::Height, params_.height);
         if (params_.fps > 0) d->set(CameraControl::FrameRate, params_.fps);
@@ -30,7 +31,7 @@ UvcStereoSource::UvcStereoSource(std::vector<std::unique_ptr<CameraDevice>> devi
 }
 
 std::string UvcStereoSource::description() const {
-    std::string s = "uvc ";
+    std::string s = params_.kind + " ";
     for (size_t i = 0; i < devices_.size(); ++i) {
         if (i) s += ',';
         s += devices_[i]->name();
@@ -68,29 +69,29 @@ std::optional<StereoFrame> UvcStereoSource::next() {
     double t[2] = {0, 0};
     for (size_t i = 0; i < devices_.size(); ++i)
         if (!grabFrom(i, raw[i], t[i]))
-            throw Error("uvc: " + devices_[i]->name() + " stopped delivering frames and did not come back after " +
-                        std::to_string(params_.reconnect_attempts) + " reopen attempts; " + describeVideoDevices());
+            throw Error(params_.kind + ": " + devices_[i]->name() + " stopped delivering frames and did not come back after " +
+                        std::to_string(params_.reconnect_attempts) + " reopen attempts" + deviceList(params_));
     if (devices_.size() == 2) {
         // Software pairing: drop the older frame until the two are within the tolerance.
         for (int tries = 0; std::abs(t[0] - t[1]) > params_.max_pairing_error_s; ++tries) {
             if (tries > 10)
-                throw Error("uvc: " + devices_[0]->name() + " and " + devices_[1]->name() +
+                throw Error(params_.kind + ": " + devices_[0]->name() + " and " + devices_[1]->name() +
                             " never deliver frames within " + std::to_string(params_.max_pairing_error_s * 1000) +
                             " ms of each other (last " + std::to_string(std::abs(t[0] - t[1]) * 1000) + " ms)");
             size_t older = t[0] < t[1] ? 0 : 1;
             if (!grabFrom(older, raw[older], t[older]))
-                throw Error("uvc: " + devices_[older]->name() + " stopped delivering frames");
+                throw Error(params_.kind + ": " + devices_[older]->name() + " stopped delivering frames");
         }
     }
     for (size_t i = 0; i < devices_.size(); ++i) {
         if (frameSize_[i].empty()) frameSize_[i] = raw[i].size();
         if (raw[i].size() != frameSize_[i])
-            throw Error("uvc: " + devices_[i]->name() + " changed its frame size from " + sizeText(frameSize_[i]) +
+            throw Error(params_.kind + ": " + devices_[i]->name() + " changed its frame size from " + sizeText(frameSize_[i]) +
                         " to " + sizeText(raw[i].size()) + "; the session stops (the calibration is for one size)");
     }
     cv::Mat left, right;
     if (sideBySide()) {
-        if (raw[0].cols % 2) throw Error("uvc: " + devices_[0]->name() + " side-by-side frame has an odd width");
+        if (raw[0].cols % 2) throw Error(params_.kind + ": " + devices_[0]->name() + " side-by-side frame has an odd width");
         int half = raw[0].cols / 2;
         left = raw[0].colRange(0, half), right = raw[0].colRange(half, raw[0].cols);
     } else {

@@ -17,6 +17,7 @@ struct UvcParams {
     double reconnect_interval_s = 0.25;  // s between the tries
     int width = 0, height = 0;           // px requested of each device (0: its default)
     double fps = 0;                      // Hz requested of each device (0: its default)
+    std::string kind = "uvc";            // the source's kind in its description and errors ("stream": a network camera)
 };
 
 enum class UvcState { Streaming, Reconnecting, Failed };
