@@ -26,6 +26,8 @@ add_executable(heft
   cmd_paths.cpp
   cmd_labels.cpp
   cmd_calibrate.cpp
+  cmd_hand_eye.cpp
+  chessboard_args.cpp
   cmd_extract.cpp
   experiment_rgbd.cpp
   cli_session.cpp

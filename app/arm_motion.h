@@ -9,6 +9,9 @@
 
 namespace heft::app {
 
+// "x,y,z" in metres; throws heft::Error naming `what` (the option) when it is not.
+Eigen::Vector3d parsePoint(const std::string& text, const std::string& what);
+
 // Nothing when neither --square nor --waypoints is given; throws heft::Error on a malformed value.
 std::optional<hw::MotionCommand> motionFromArgs(const Args& args, const hw::Settings& settings, const hw::Arm& arm);
 

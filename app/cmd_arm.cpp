@@ -18,8 +18,6 @@
 
 namespace heft::app {
 
-namespace {
-
 Eigen::Vector3d parsePoint(const std::string& text, const std::string& what) {
     std::stringstream ss(text);
     std::string cell;
@@ -37,7 +35,6 @@ Eigen::Vector3d parsePoint(const std::string& text, const std::string& what) {
     return {v[0], v[1], v[2]};
 }
 
-}  // namespace
 
 std::optional<hw::MotionCommand> motionFromArgs(const Args& args, const hw::Settings& settings, const hw::Arm& arm) {
     hw::MotionCommand m;

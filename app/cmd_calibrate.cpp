@@ -1,4 +1,5 @@
 // heft calibrate: stereo calibration from chessboard pairs (an OpenCV image list or a folder).
+#include "app/chessboard_args.h"
 #include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
@@ -14,12 +15,7 @@ namespace heft::app {
 
 int runCalibrate(int argc, char** argv) {
     Args args = argsFor("calibrate", argc, argv);
-    ChessboardSpec board;
-    std::string b = args.get("board", "9x6");
-    if (std::sscanf(b.c_str(), "%dx%d", &board.innerCorners.width, &board.innerCorners.height) != 2 ||
-        board.innerCorners.width < 2 || board.innerCorners.height < 2)
-        throw Error("--board: '" + b + "' is not COLSxROWS of inner corners, e.g. 9x6");
-    board.square_m = args.getDouble("square", 0.025, 1e-4, 10, "m");
+    ChessboardSpec board = chessboardFromArgs(args);
     board.maxRms_px = args.getDouble("max-rms", board.maxRms_px, 0.01, 100, "px");
     std::string out = args.require("out");
     auto pairs = stereoImagePairs(args.require("images"));

@@ -48,6 +48,10 @@ const std::vector<Command>& commands() {
          "The object database: summary, integrity check, JSON export/import, merging databases", runDb, false},
         {"calibrate", "--images LIST|FOLDER [--board 9x6] [--square 0.025] [--max-rms 2] --out calib.yml [--json OUT] [--ros DIR]",
          "Stereo calibration from chessboard pairs: corners, intrinsics, extrinsics, rectification", runCalibrate, false},
+        {"calibrate-hand-eye", "(--arm SPEC --source CAMERA --calib STEREO.yml | --recording DIR) [--board 9x6] [--square 0.025] [--poses 15] [--centre x,y,z] [--rotate-about xyz|none] [--turn DEG] [--spread M] [--speed V] [--settle-s S] [--camera-fps F] [--max-residual-mm MM] [--max-residual-deg DEG] [--record DIR] --out hand_eye.yml [--json OUT]",
+         "Hand-eye calibration: the camera's pose in the arm's base frame from a board the gripper holds, moved through planned poses "
+         "(OpenCV's methods compared, the best kept); residuals per pose; refused over the limits",
+         runCalibrateHandEye},
         {"extract", "--cloud FILE.pcd [--method euclidean|lccp] --json OUT [--labels-out FILE.pcd]",
          "Table-top objects from a point cloud: voxel grid, RANSAC plane, Euclidean clustering (or LCCP)", runExtract},
         {"extract-eval", "--cloud FILE.pcd [--method euclidean|lccp] --json OUT",

@@ -44,5 +44,6 @@ int runRgbdTeach(int argc, char** argv);
 int runRgbdRecognize(int argc, char** argv);
 int runArmServer(int argc, char** argv);
 int runSimServe(int argc, char** argv);
+int runCalibrateHandEye(int argc, char** argv);
 
 }  // namespace heft::app

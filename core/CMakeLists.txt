@@ -50,6 +50,8 @@ add_library(heft_core STATIC
   label/grab_cut.cpp
   label/label_files.cpp
   label/manual_database.cpp
+  calib/hand_eye.cpp
+  calib/hand_eye_file.cpp
   calib/stereo_calibrator.cpp
   rgbd/extract_params.cpp
   rgbd/bag_of_words.cpp

@@ -9,6 +9,7 @@ add_library(heft_hw STATIC
   arm_drivers/jsonl_arm_server.cpp
   arm_drivers/network_arm.cpp
   arm_drivers/ur_arm.cpp
+  net/http_get.cpp
   net/mjpeg_server.cpp
   net/tcp_socket.cpp
   recording.cpp
@@ -25,6 +26,7 @@ add_library(heft_hw STATIC
   sim/scene.cpp
   sim/sim_arm.cpp
   sim/sim_rig.cpp
+  session/hand_eye_session.cpp
   session/next_grasp.cpp
   session/teaching_session.cpp
   session/snapshot_plan.cpp

@@ -75,12 +75,17 @@ bool JsonLinesArm::sendHeartbeat() { return sendLine(nlohmann::json{{"cmd", "hea
 bool JsonLinesArm::sendMotion(const MotionCommand& c) {
     nlohmann::json w = nlohmann::json::array();
     for (const auto& p : c.waypoints_m) w.push_back({p.x(), p.y(), p.z()});
-    return sendLine(nlohmann::json{{"cmd", "move"},
-                                   {"id", ++seq_},
-                                   {"waypoints", w},
-                                   {"speed_mps", c.speed_mps},
-                                   {"acceleration_mps2", c.acceleration_mps2}}
-                        .dump());
+    nlohmann::json move{{"cmd", "move"},
+                        {"id", ++seq_},
+                        {"waypoints", w},
+                        {"speed_mps", c.speed_mps},
+                        {"acceleration_mps2", c.acceleration_mps2}};
+    if (!c.orientations.empty()) {
+        nlohmann::json o = nlohmann::json::array();
+        for (const auto& q : c.orientations) o.push_back({q.w(), q.x(), q.y(), q.z()});
+        move["orientations_wxyz"] = o;
+    }
+    return sendLine(move.dump());
 }
 
 bool JsonLinesArm::sendStop() { return sendLine(R"({"cmd":"stop"})"); }

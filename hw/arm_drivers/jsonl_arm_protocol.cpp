@@ -70,6 +70,18 @@ ArmRequest parseArmRequest(const std::string& line, double defaultAcceleration_m
             if (!v) return r.error = "move: each waypoint is [x,y,z], three finite numbers in metres", r;
             r.motion.waypoints_m.emplace_back((*v)[0], (*v)[1], (*v)[2]);
         }
+        // Optional: the tool's orientation at each waypoint, turned smoothly along each segment.
+        if (auto o = j.find("orientations_wxyz"); o != j.end()) {
+            if (!o->is_array() || o->size() != r.motion.waypoints_m.size())
+                return r.error = "move: \"orientations_wxyz\" must hold one [w,x,y,z] per waypoint", r;
+            for (const auto& q : *o) {
+                auto v = numbers(q, 4);
+                if (!v) return r.error = "move: each orientation is [w,x,y,z], four finite numbers", r;
+                Eigen::Quaterniond quat((*v)[0], (*v)[1], (*v)[2], (*v)[3]);
+                if (std::abs(quat.norm() - 1) > 1e-3) return r.error = "move: an orientation is not a unit quaternion", r;
+                r.motion.orientations.push_back(quat.normalized());
+            }
+        }
         auto speed = finiteNumber(j, "speed_mps");
         if (!speed) return r.error = "move: \"speed_mps\" must be a finite number", r;
         r.motion.speed_mps = *speed;

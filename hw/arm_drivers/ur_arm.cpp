@@ -55,9 +55,18 @@ std::string urMotionScript(const MotionCommand& c, const DriverParams& p) {
     s += "  end\n";
     s += "  watchdog = run heft_watchdog()\n";
     s += "  tool = get_actual_tcp_pose()\n";
-    for (const auto& w : c.waypoints_m)
-        s += "  movel(p[" + num(w.x()) + ", " + num(w.y()) + ", " + num(w.z()) + ", tool[3], tool[4], tool[5]], a=" +
+    for (size_t i = 0; i < c.waypoints_m.size(); ++i) {
+        const auto& w = c.waypoints_m[i];
+        // The tool's orientation: held, or the command's as a UR rotation vector (axis x angle).
+        std::string rot = "tool[3], tool[4], tool[5]";
+        if (!c.orientations.empty()) {
+            Eigen::AngleAxisd aa(c.orientations[i].normalized());
+            Eigen::Vector3d rv = aa.axis() * aa.angle();
+            rot = num(rv.x()) + ", " + num(rv.y()) + ", " + num(rv.z());
+        }
+        s += "  movel(p[" + num(w.x()) + ", " + num(w.y()) + ", " + num(w.z()) + ", " + rot + "], a=" +
              num(c.acceleration_mps2) + ", v=" + num(c.speed_mps) + ")\n";
+    }
     s += "  kill watchdog\n";
     s += "end\n";
     return s;

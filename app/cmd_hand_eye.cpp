@@ -1,0 +1,156 @@
+// heft calibrate-hand-eye: where the camera stands in the arm's base frame, from a board the
+// gripper holds, moved through poses Heft plans (or from a recording of such samples).
+#include "app/arm_motion.h"
+#include "app/chessboard_args.h"
+#include "app/cli_session.h"
+#include "app/command_args.h"
+#include "app/commands.h"
+#include "app/common.h"
+#include "app/json_file.h"
+#include "core/calib/hand_eye.h"
+#include "core/calib/hand_eye_file.h"
+#include "core/error.h"
+#include "core/io/atomic_file.h"
+#include "hw/arm_drivers/network_arm.h"
+#include "hw/net/http_get.h"
+#include "hw/recording.h"
+#include "hw/session/hand_eye_session.h"
+#include "hw/source_spec.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+namespace heft::app {
+
+namespace {
+
+nlohmann::json matrixJson(const Eigen::Isometry3d& T) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
+    return rows;
+}
+
+// sim-serve says where its camera truly stands beside its stream (…/truth.json); another camera
+// says nothing and the JSON has no truth keys.
+std::optional<Eigen::Isometry3d> servedTruth(const std::string& source) {
+    const std::string prefix = "stream:";
+    if (source.rfind(prefix + "http://", 0) != 0) return std::nullopt;
+    std::string url = source.substr(prefix.size());
+    size_t slash = url.find('/', std::string("http://").size());
+    auto body = hw::net::httpGet(url.substr(0, slash) + "/truth.json", 2.0);
+    if (!body) return std::nullopt;
+    nlohmann::json t = nlohmann::json::parse(*body, nullptr, false);
+    if (!t.is_object() || !t.contains("base_from_camera")) return std::nullopt;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) T.matrix()(r, c) = t["base_from_camera"][size_t(r)][size_t(c)].get<double>();
+    return T;
+}
+
+hw::HandEyePlan planFromArgs(const Args& args) {
+    hw::HandEyePlan p;
+    p.poses = args.getInt("poses", p.poses, 3, 200);
+    p.rotateAbout = args.get("rotate-about", p.rotateAbout);
+    p.turn_deg = args.getDouble("turn", p.turn_deg, 1, 60, "deg");
+    p.spread_m = args.getDouble("spread", p.spread_m, 0, 1, "m");
+    p.speed_mps = args.getDouble("speed", p.speed_mps, 0.001, 1, "m/s");
+    p.settle_s = args.getDouble("settle-s", p.settle_s, 0, 10, "s");
+    return p;
+}
+
+}  // namespace
+
+int runCalibrateHandEye(int argc, char** argv) {
+    Args args = argsFor("calibrate-hand-eye", argc, argv);
+    hw::Settings settings;
+    applySettings(settings, args);
+    ChessboardSpec board = chessboardFromArgs(args);
+    HandEyeLimits limits;
+    limits.maxResidual_mm = args.getDouble("max-residual-mm", limits.maxResidual_mm, 0.01, 1000, "mm");
+    limits.maxResidual_deg = args.getDouble("max-residual-deg", limits.maxResidual_deg, 0.001, 90, "deg");
+    const std::string out = args.require("out");
+    checkWritable(out);
+    if (args.has("json")) checkWritable(args.require("json"));
+    args.refuseTogether("recording", "arm");
+    args.refuseTogether("recording", "source");
+
+    std::vector<HandEyeSample> samples;
+    StereoCalibration calib;
+    std::string armName, cameraName, source;
+    if (args.has("recording")) {
+        hw::RecordingSource rec(args.require("recording"));
+        calib = rec.calibration();
+        samples = hw::handEyeSamplesFrom(rec);
+        armName = "recorded", cameraName = rec.description();
+        if (samples.empty()) throw Error(args.require("recording") + " holds no frame with an arm pose");
+    } else {
+        if (!args.has("arm") || !args.has("source"))
+            throw Error("give the arm and the camera (--arm SPEC --source CAMERA --calib FILE), or --recording DIR");
+        source = args.require("source");
+        hw::SourceOptions o;
+        o.calib = args.get("calib", "");
+        o.cameraFps = args.getDouble("camera-fps", 0, 0, 1000, "Hz");
+        hw::OpenedSource opened = hw::openSource(source, settings, o);
+        if (opened.rig) throw Error("--source sim has its own arm; a hand-eye calibration runs on a live camera and arm (heft sim-serve serves the simulated rig as both)");
+        std::unique_ptr<hw::Arm> arm = hw::connectArm(args.require("arm"), settings.driver);
+        calib = opened.source->calibration().rectifiedGeometry();
+        hw::HandEyePlan plan = planFromArgs(args);
+        const ArmState start = arm->state();
+        Eigen::Vector3d centre = args.has("centre") ? parsePoint(args.require("centre"), "--centre") : start.position_m;
+        // Planned and checked (limits, degeneracy) before anything moves.
+        std::vector<Eigen::Isometry3d> poses = hw::planHandEyePoses(plan, centre, start.orientation, arm->limits());
+        std::unique_ptr<hw::RecordingWriter> record;
+        if (args.has("record")) {
+            hw::RecordingMeta meta;
+            meta.description = opened.source->description() + " (hand-eye samples)";
+            meta.frameRate_hz = opened.source->frameRate_hz();
+            meta.workspace = arm->limits().workspace_m;
+            record = std::make_unique<hw::RecordingWriter>(args.require("record"), opened.source->calibration(), meta, nullptr);
+        }
+        installInterruptHandler();
+        hw::HandEyeHooks hooks;
+        hooks.progress = [](const std::string& l) { progress(l); };
+        hooks.stopRequested = [] { return interrupted(); };
+        samples = hw::captureHandEyeSamples(*arm, *opened.source, poses, plan, hooks, record.get());
+        progressDone();
+        armName = arm->name() + " " + args.require("arm"), cameraName = opened.source->description();
+    }
+    HandEyeResult r = solveHandEye(samples, calib, board, limits);
+    nlohmann::json perPose = nlohmann::json::array();
+    for (const auto& p : r.poses) {
+        nlohmann::json j = {{"pose", p.name}, {"used", p.used}};
+        if (p.used) j.update({{"residual_mm", p.position_mm}, {"residual_deg", p.rotation_deg}, {"right_error_px", p.rightError_px}});
+        else j["skipped"] = p.skipped;
+        perPose.push_back(j);
+        std::fprintf(stderr, "  %-10s %s\n", p.name.c_str(),
+                     p.used ? (std::to_string(p.position_mm).substr(0, 5) + " mm  " + std::to_string(p.rotation_deg).substr(0, 5) + " deg").c_str()
+                            : ("skipped: " + p.skipped).c_str());
+    }
+    nlohmann::json methods = nlohmann::json::array();
+    for (const auto& m : r.methods) methods.push_back({{"method", m.method}, {"residual_mm", m.residual_mm}, {"residual_deg", m.residual_deg}});
+    nlohmann::json doc = {{"poses_used", r.posesUsed},         {"poses_skipped", r.posesSkipped},
+                          {"residual_mm", r.residual_mm},      {"residual_deg", r.residual_deg},
+                          {"method", r.method},                {"methods", methods},
+                          {"poses", perPose},                  {"base_from_camera", matrixJson(r.baseFromCamera)},
+                          {"gripper_from_board", matrixJson(r.gripperFromBoard)}, {"out", r.refused.empty() ? out : ""},
+                          {"refused", r.refused}};
+    if (auto truth = servedTruth(source)) {
+        doc["truth_error_mm"] = translationError_mm(r.baseFromCamera, *truth);
+        doc["truth_error_deg"] = rotationError_deg(r.baseFromCamera, *truth);
+    }
+    if (args.has("json")) writeJson(doc, args.require("json"));
+    if (!r.refused.empty()) throw Error("hand-eye calibration refused, nothing written: " + r.refused);
+    saveHandEye(handEyeFileFor(r, calib, armName, cameraName), out);
+    const Eigen::Vector3d c = r.baseFromCamera.translation();
+    std::printf("hand-eye (%s): the camera at (%.4f, %.4f, %.4f) m in the arm's base frame; %d poses used, %d skipped; "
+                "median residual %.2f mm, %.3f deg; written to %s\n",
+                r.method.c_str(), c.x(), c.y(), c.z(), r.posesUsed, r.posesSkipped, r.residual_mm, r.residual_deg, out.c_str());
+    if (doc.contains("truth_error_mm"))
+        std::printf("against the simulator's truth: %.2f mm, %.3f deg\n", doc["truth_error_mm"].get<double>(),
+                    doc["truth_error_deg"].get<double>());
+    return 0;
+}
+
+}  // namespace heft::app
