@@ -1,6 +1,7 @@
 // train-arm and teach: real teaching sessions on the simulated rig or a recording of one, stored snapshot by snapshot
 // in the object database (one transaction each: a killed session keeps what it committed). The session itself is
 // hw/session/teaching_session.h, the same one the window runs.
+#include "app/arm_motion.h"
 #include "app/cli_session.h"
 #include "app/command_args.h"
 #include "app/commands.h"
@@ -31,6 +32,15 @@ hw::TeachingRequest requestFrom(const Args& args, SessionKind kind) {
     req.source = args.get("source", "sim");
     req.maxSnapshots = args.getInt("snapshots", 0);
     req.nativeRate = req.realTime = args.has("native-rate");
+    // A live camera: its calibration, the arm that moves the object and the hand-eye file.
+    req.live.calib = args.get("calib", "");
+    req.live.cameraFps = args.getDouble("camera-fps", 0, 0, 1000, "Hz");
+    req.live.arm = args.get("arm", "");
+    req.live.handEye = args.get("hand-eye", "");
+    if (args.has("centre")) req.live.centre = parsePoint(args.require("centre"), "--centre");
+    if (!hw::isLiveCamera(req.source))
+        for (const char* o : {"arm", "hand-eye", "centre"})
+            if (args.has(o)) throw Error(std::string("--") + o + " goes with a live camera (--source uvc:... or stream:...); --source " + req.source + " has its arm's states");
     return req;
 }
 

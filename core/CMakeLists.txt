@@ -17,6 +17,7 @@ add_library(heft_core STATIC
   teach/snapshot.cpp
   teach/snapshotter.cpp
   teach/arm_database.cpp
+  teach/clock_offset.cpp
   teach/motion_filter.cpp
   teach/refiner.cpp
   teach/feature_region.cpp
@@ -67,7 +68,7 @@ add_library(heft_core STATIC
   io/jpeg_check.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d
+target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_video
                       opencv_flann opencv_imgcodecs Eigen3::Eigen Threads::Threads
                       SQLite::SQLite3 nlohmann_json::nlohmann_json JPEG::JPEG)
 

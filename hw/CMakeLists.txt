@@ -19,6 +19,7 @@ add_library(heft_hw STATIC
   source_spec.cpp
   sources/image_list_source.cpp
   sources/uvc_stereo_source.cpp
+  sources/continuous_source.cpp
   sources/network_camera.cpp
   sources/v4l2_camera.cpp
   sim/fig8_scenes.cpp
@@ -27,6 +28,7 @@ add_library(heft_hw STATIC
   sim/sim_arm.cpp
   sim/sim_rig.cpp
   session/hand_eye_session.cpp
+  session/live_rig.cpp
   session/next_grasp.cpp
   session/teaching_session.cpp
   session/snapshot_plan.cpp

@@ -4,6 +4,7 @@
 #include "core/db/refine_stored.h"
 #include "core/eval/scorer.h"
 #include "core/teach/engine_runner.h"
+#include "hw/arm_drivers/network_arm.h"
 #include "hw/motions.h"
 #include "hw/recording.h"
 #include "hw/session/session_rig.h"
@@ -69,9 +70,14 @@ TeachingSession::TeachingSession(const Settings& settings, TeachingRequest reque
         recording_ = std::make_unique<RecordingSource>(dir);  // a bad folder fails before the database is touched
         sourceDescription_ = source;
     } else {
-        throw Error("source " + source +
-                    ": a teaching session needs the arm's states with its frames: 'sim' or 'recording:DIR' "
-                    "(a live arm and camera record first with `heft record`)");
+        // A live camera with a live arm: everything checked (hand-eye file, camera, arm) before the
+        // database is touched. The motion's parameters are the rig's (sim.motion, speed, turns).
+        sim_ = request_.sim.value_or(settings_.sim);
+        LiveRigRequest live = request_.live;
+        live.camera = source;
+        live_ = std::make_unique<LiveRig>(live, settings_);
+        sim_.frame_rate_hz = live_->camera().frameRate_hz();
+        sourceDescription_ = live_->description();
     }
 }
 
@@ -92,6 +98,7 @@ int TeachingSession::plannedSnapshots() const {
     // too; a limit counts only this session's.
     if (request_.maxSnapshots > 0) return request_.maxSnapshots + (resume_ ? resume_->earlierSnapshots : 0);
     if (rig_) return plannedSimSnapshots(settings_.snapshot, sim_, request_.nativeRate && request_.source == "sim");
+    if (live_) return plannedSimSnapshots(settings_.snapshot, sim_, true);  // the camera's own rate
     return sim::kSnapshotsPerPath;  // a recording: the paper's square
 }
 
@@ -130,7 +137,7 @@ void checkSessionDatabase(const TeachingRequest& request, const db::ObjectDataba
 void TeachingSession::checkDatabase(db::ObjectDatabase& database) const { checkSessionDatabase(request_, database); }
 
 SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const SessionHooks& hooks) {
-    if (!rig_ && !recording_) throw Error("a teaching session runs once");  // before a session row is written
+    if (!rig_ && !recording_ && !live_) throw Error("a teaching session runs once");  // before a session row is written
     checkDatabase(database);
     auto say = [&](const std::string& line) {
         if (hooks.note) hooks.note(line);
@@ -144,7 +151,7 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
         ArmParams arm = settings_.arm;
         // The arm's shape check compares each snapshot with the training snapshot of the same
         // number, which shows the arm at the same pose only when both ran the same motion.
-        if (rig_ && arm.shape_radius_m > 0) {
+        if ((rig_ || live_) && arm.shape_radius_m > 0) {
             std::string trained = armTrainingMotion(database);
             if (trained != sim_.motion) {
                 arm.shape_radius_m = 0;
@@ -158,7 +165,7 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
                 resume_ = resumePoint(database, request_.object, sim_, pathLength(rig_->defaultMotion()));
             } else {
                 resume_ = ResumePoint{};
-                resume_->says = "a recording replays from its start";
+                resume_->says = live_ ? "a live session runs its motion again from its start" : "a recording replays from its start";
             }
             say("resuming '" + request_.object + "': " + resume_->says);
         }
@@ -307,6 +314,7 @@ private:
 
 // After a stop: what the simulated arm itself reports (its state read again once stopped).
 std::string TeachingSession::armStopReport() {
+    if (live_) return live_->stopReport();
     if (!rig_) return {};
     sim::SimArm& arm = rig_->arm();
     arm.advanceTo(arm.time());
@@ -317,8 +325,10 @@ std::string TeachingSession::armStopReport() {
 }
 
 SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store) {
-    if (!rig_ && !recording_) throw Error("a teaching session runs once");
-    StereoSource& src = rig_ ? static_cast<StereoSource&>(*rig_) : *recording_;
+    if (!rig_ && !recording_ && !live_) throw Error("a teaching session runs once");
+    StereoSource& src = rig_ ? static_cast<StereoSource&>(*rig_) : live_ ? live_->camera() : *recording_;
+    Arm* arm = rig_ ? static_cast<Arm*>(&rig_->arm()) : live_ ? &live_->arm() : nullptr;  // the one the session moves
+    std::optional<double> offset;
     MotionCommand motion;
     SessionSetup setup;
     if (rig_) {
@@ -332,6 +342,19 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         rig_->arm().execute(motion);
         setup = sim::sessionSetupFor(*rig_, motion, request_.kind, request_.arm);
         if (resume_) setup.firstSnapshotNumber = resume_->nextSnapshot;
+    } else if (live_) {
+        motion = live_->teachingMotion(sim_);
+        live_->approach(motion, hooks.stopRequested);
+        ClockOffsetEstimate e = live_->measureOffset(motion.speed_mps, hooks.stopRequested);
+        offset = e.offset_s;
+        char line[160];
+        std::snprintf(line, sizeof line, "camera-arm offset %.3f s (%d points tracked over %d frames, %.2f px RMS): each frame "
+                      "is paired with the arm's state that much earlier", e.offset_s, e.points, e.frames, e.rms_px);
+        if (hooks.note) hooks.note(line);
+        else if (hooks.progress) hooks.progress(line);
+        sourceDescription_ = live_->description();
+        live_->arm().execute(motion);  // refused whole, before anything moves, when it breaks a limit
+        setup = live_->setup(motion, request_.kind, request_.arm);
     } else {
         setup = recordingSetup(*recording_, request_.kind, request_.arm);
     }
@@ -341,9 +364,10 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     SessionOutcome out;
     out.source = src.description();
     out.armSpeed_mps = engine.armSpeed_mps();
+    out.cameraArmOffset_s = offset;
     out.frameRate_hz = setup.frameRate_hz;
     if (src.surfaces()) out.surfaces = *src.surfaces();
-    const bool scoreWithTruth = request_.scoreWithTruth && (rig_ || recording_->hasGroundTruth());
+    const bool scoreWithTruth = request_.scoreWithTruth && (rig_ || (recording_ && recording_->hasGroundTruth()));
     FeedRecorder recorder(out, maxSnapshots, scoreWithTruth, bool(hooks.onFrame), store);
     auto listener = [&](std::shared_ptr<const FrameResult> r) {
         // Once a stop is asked for, what the engine still finishes (its queued frames) is not
@@ -363,7 +387,8 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     auto t0 = std::chrono::steady_clock::now();
     // At its native rate the simulated rig is a camera: each frame is delivered when its time
     // comes, whether or not the engine is ready (then the oldest waiting frame is dropped).
-    const bool live = request_.realTime && rig_;
+    const bool live = (request_.realTime && rig_) || live_;  // frames come at the camera's pace
+    const bool paced = live_ != nullptr;                     // ... by the camera itself
     std::optional<double> firstFrame_s;
     {
         EngineRunner runner(engine, live ? kLiveQueuedFrames : kQueuedFrames, listener);
@@ -373,7 +398,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
             // Enough frames for the snapshots asked for (a live source's dropped frames do not count:
             // there the snapshots taken decide).
             int64_t framesNeeded = maxSnapshots > 0 && !live ? int64_t(maxSnapshots) * std::max(settings_.snapshot.interval_frames, settings_.snapshot.turn_interval_frames) + 1 : 0;
-            while ((first || !rig_ || rig_->arm().busy()) && !enough() && (framesNeeded == 0 || out.frames < framesNeeded)) {
+            while ((first || !arm || arm->busy()) && !enough() && (framesNeeded == 0 || out.frames < framesNeeded)) {
                 first = false;
                 if (std::string e = recorder.sinkError(); !e.empty()) throw Error("storing a snapshot failed: " + e);
                 if (hooks.stopRequested && hooks.stopRequested()) throw SessionStopped(stopMessage());
@@ -383,13 +408,26 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
                     continue;
                 }
                 if (runner.paused()) runner.resume();
+                if (live_ && !arm->connected())
+                    throw Error(arm->name() + ": " + arm->fault() + "; the session stops");
                 auto frame = src.next();
                 if (!frame) {
-                    if (rig_) throw Error("the source ended before the arm finished its motion");
+                    if (arm) throw Error("the source ended before the arm finished its motion");
                     break;  // a recording ends where it ends
                 }
+                if (live_) {
+                    // The arm's state the frame shows: at its capture time, less the measured offset.
+                    const double clock = src.captureClock_s().value_or(NetworkArm::now());
+                    frame->arm = live_->stateFor(clock);
+                    // Its time is when the scene it shows was, on the arm drivers' clock: snapshots
+                    // carry it, and an evaluation can ask a simulator's truth for that moment.
+                    frame->time_s = clock - live_->offset_s().value_or(0.0);
+                    if (!frame->arm) throw Error(arm->name() + " reported no state for the camera's frame " + std::to_string(frame->index));
+                }
                 recorder.queued(*frame, src.groundTruth());
-                if (live) {
+                if (paced) {
+                    if (!runner.pushDroppingOldest(std::move(*frame))) break;
+                } else if (live) {
                     if (!firstFrame_s) firstFrame_s = frame->time_s;
                     std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                            std::chrono::duration<double>(frame->time_s - *firstFrame_s)));
@@ -400,12 +438,12 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
                 ++out.frames;
             }
         } catch (const SessionStopped&) {
-            if (rig_) rig_->arm().stop();  // the arm first, then the engine's queued frames
+            if (arm) arm->stop();  // the arm first, then the engine's queued frames
             runner.cancel();
             runner.wait();
             throw SessionStopped(stopMessage() + armStopReport());
         } catch (const Error& e) {
-            if (rig_) rig_->arm().stop();
+            if (arm) arm->stop();
             runner.cancel();
             runner.wait();
             throw Error(std::string(e.what()) + "; " + std::to_string(recorder.taken()) + " snapshots were taken" +
@@ -416,7 +454,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         out.droppedFrames = runner.dropped();
         if (std::string e = recorder.sinkError(); !e.empty()) throw Error("storing a snapshot failed: " + e);
     }
-    rig_.reset(), recording_.reset();  // one run per session
+    rig_.reset(), recording_.reset(), live_.reset();  // one run per session
     if (maxSnapshots > 0 && out.snapshots.size() > size_t(maxSnapshots)) {
         out.snapshots.resize(size_t(maxSnapshots));
         if (!out.truth.empty()) out.truth.resize(size_t(maxSnapshots)), out.truthSurface.resize(size_t(maxSnapshots));

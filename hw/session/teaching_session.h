@@ -14,6 +14,7 @@
 #include "core/eval/feature_counts.h"
 #include "core/teach/refiner.h"
 #include "core/teach/teaching_engine.h"
+#include "hw/session/live_rig.h"
 #include "hw/session/resume_point.h"
 #include "hw/settings.h"
 #include "hw/sim/sim_session.h"
@@ -34,7 +35,9 @@ class RecordingSource;
 struct TeachingRequest {
     SessionKind kind = SessionKind::ObjectTeaching;
     std::string object;          // object teaching into a database: the object's name
-    std::string source = "sim";  // "sim" (the simulated rig) or "recording:DIR" (a recorded session)
+    std::string source = "sim";  // "sim" (the simulated rig), "recording:DIR" (a recorded session), or a
+                                 // live camera (uvc:, stream:, ...) with a live arm and a hand-eye file (`live`)
+    LiveRigRequest live;         // a live camera's calibration, the arm, the hand-eye file (live.camera is `source`)
     std::optional<sim::SimParams> sim;  // the rig, when not the settings' (experiments vary the object)
     int maxSnapshots = 0;        // stop after this many snapshots (0: at the end of the motion)
     bool nativeRate = false;     // keep sim.frame_rate_hz instead of the paper's 18 snapshots per square
@@ -94,6 +97,7 @@ struct SessionOutcome {
     StageTimings meanTimings;
     std::string source;
     // runInto only:
+    std::optional<double> cameraArmOffset_s;  // live: measured at the start, used to pair frames with the arm
     int64_t sessionId = 0;
     int armFeatures = 0;                       // arm training: features of the new arm database
     std::optional<RefineReport> refinement;    // object teaching with refine.enabled
@@ -139,6 +143,7 @@ private:
     sim::SimParams sim_;  // the rig's parameters for this session (arm training: the arm alone)
     std::unique_ptr<sim::SimRig> rig_;
     std::unique_ptr<RecordingSource> recording_;
+    std::unique_ptr<LiveRig> live_;
     std::string sourceDescription_;
     std::optional<ResumePoint> resume_;
 };

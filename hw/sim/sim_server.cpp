@@ -134,7 +134,8 @@ struct SimServer::Impl {
             cv::hconcat(left, right, side);
             std::vector<uchar> jpeg;
             cv::imencode(".jpg", side, jpeg, {cv::IMWRITE_JPEG_QUALITY, options.jpegQuality});
-            double due = t + options.latency_s + options.clockOffset_s + (options.jitter_s > 0 ? jitter(rng) : 0.0);
+            // Rendered as the arm stood clockOffset_s earlier, sent latency_s after its time.
+            double due = t + options.latency_s + (options.jitter_s > 0 ? jitter(rng) : 0.0);
             due = std::max(due, lastDue);
             lastDue = due;
             std::lock_guard lock(queueMutex);
