@@ -32,6 +32,8 @@ int runSimServe(int argc, char** argv) {
     o.drop = args.getDouble("drop", 0, 0, 0.95, "");
     o.clockOffset_s = args.getDouble("clock-offset-s", 0, 0, 5, "s");
     o.jpegQuality = args.getInt("jpeg-quality", 95, 10, 100);
+    o.stallAfter_s = args.getDouble("stall-after-s", 0, 0, 1e6, "s");
+    o.armDropAfter_s = args.getDouble("arm-drop-after-s", 0, 0, 1e6, "s");
     o.seed = unsigned(settings.sim.seed);
     std::string calibPath = args.get("calib-out", "");
     if (calibPath.empty()) {

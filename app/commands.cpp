@@ -61,7 +61,7 @@ const std::vector<Command>& commands() {
         {"arm-server", "[--port 7070] [--bind 127.0.0.1]",
          "Serve the simulated arm over Heft's JSON-lines arm protocol (loopback only unless --bind says otherwise)",
          runArmServer},
-        {"sim-serve", "[--arm-port N] [--camera-port N] [--bind 127.0.0.1] [--latency-ms MS] [--jitter-ms MS] [--drop F] [--clock-offset-s S] [--calib-out FILE] [--jpeg-quality Q] [--set sim.NAME=V ...]",
+        {"sim-serve", "[--arm-port N] [--camera-port N] [--bind 127.0.0.1] [--latency-ms MS] [--jitter-ms MS] [--drop F] [--clock-offset-s S] [--stall-after-s S] [--arm-drop-after-s S] [--calib-out FILE] [--jpeg-quality Q] [--set sim.NAME=V ...]",
          "Serve the simulated rig as network devices: its arm over heft-arm/1 and its stereo camera as MJPEG over HTTP, "
          "with injected latency, jitter, dropped frames and clock offset; prints the arm: and camera: specs",
          runSimServe},

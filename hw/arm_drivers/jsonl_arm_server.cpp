@@ -93,7 +93,9 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
         // At the cap, the oldest connection that has not said hello gives its place up; the
         // controller and the other clients that have said hello keep theirs, and a newcomer with
         // no place left gets a line saying so rather than a connection that never answers.
-        if (net::TcpSocket s = listener_.accept(0.0); s.isOpen()) {
+        if (net::TcpSocket s = listener_.accept(0.0); s.isOpen() && served_.dropAfter_s > 0 && seconds() - t0 > served_.dropAfter_s) {
+            // after an injected drop nobody gets in (the socket closes unanswered)
+        } else if (s.isOpen()) {
             const int id = nextId++;
             if (clients.size() >= maxClients) {
                 auto silent = std::find_if(clients.begin(), clients.end(), [](const Client& c) { return !c.greeted; });
@@ -122,6 +124,13 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
             it = r == net::TcpSocket::Read::Closed || seconds() > it->until_s ? lingering.erase(it) : std::next(it);
         }
         const double now = seconds();
+        if (served_.dropAfter_s > 0 && now - t0 > served_.dropAfter_s && !clients.empty()) {
+            // A cable pulled: every connection gone without a word, the arm stopped, nobody let in.
+            arm.stop();
+            log("fault injected: all " + std::to_string(clients.size()) + " connections dropped");
+            clients.clear();
+            controller = nullptr;
+        }
         arm.advanceTo(now - t0);
         if (served_.onPose) served_.onPose(now, arm.truePosition(), arm.trueOrientation());
         for (auto it = clients.begin(); it != clients.end();) {

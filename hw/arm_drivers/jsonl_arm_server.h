@@ -30,6 +30,7 @@ struct ServedSimArm {
     std::optional<Eigen::Vector3d> home_m;
     double lag_s = 0, noise_m = 0;  // of the pose it reports
     unsigned seed = 1;
+    double dropAfter_s = 0;  // fault injection: every connection dropped and none taken this long after the start (0: never)
     // After each step of the simulation: the steady clock (seconds, as NetworkArm::now()) and
     // the gripper's true pose. Runs on the server's thread.
     std::function<void(double clock_s, const Eigen::Vector3d& position_m, const Eigen::Quaterniond& orientation)> onPose;

@@ -437,6 +437,9 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
                 }
                 ++out.frames;
             }
+            // A live arm that stopped because its connection dropped or it faulted has not finished.
+            if (live_ && (!arm->connected() || !arm->fault().empty()))
+                throw Error(arm->name() + ": " + arm->fault() + "; the session stops");
         } catch (const SessionStopped&) {
             if (arm) arm->stop();  // the arm first, then the engine's queued frames
             runner.cancel();

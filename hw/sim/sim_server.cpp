@@ -71,6 +71,7 @@ struct SimServer::Impl {
         served.home_m = rig->arm().truePosition();
         served.lag_s = sim.gripper_lag_s, served.noise_m = sim.gripper_noise_m;
         served.seed = unsigned(sim.seed) * 7919u + 13u;
+        served.dropAfter_s = options.armDropAfter_s;
         served.onPose = [this](double clock_s, const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
             std::lock_guard lock(poseMutex);
             poses.push({clock_s, p, q, false});
@@ -124,6 +125,7 @@ struct SimServer::Impl {
                 std::this_thread::sleep_for(std::chrono::milliseconds(2));
             }
             if (!pose) continue;  // nothing served yet
+            if (options.stallAfter_s > 0 && t - start > options.stallAfter_s) continue;  // a stalled camera
             rig->arm().place(pose->position_m, pose->orientation);
             rig->renderAt(t - start, left, right, nullptr);
             ++rendered;

@@ -25,6 +25,8 @@ struct SimServeOptions {
     double jitter_s = 0;       // plus a random delay of this standard deviation (frames stay in order)
     double drop = 0;           // fraction of frames never sent
     double clockOffset_s = 0;  // the camera's clock behind the arm's
+    double stallAfter_s = 0;     // the camera stops sending (its connection stays open) this long after the start (0: never)
+    double armDropAfter_s = 0;   // the arm server drops its connections and takes no more this long after the start (0: never)
     int jpegQuality = 95;
     unsigned seed = 1;         // of the faults
     // The delay a receiver measures between a frame's arrival and the arm states it shows.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 namespace heft::hw {
 
@@ -13,8 +14,8 @@ double steadyNow() {
 }
 }  // namespace
 
-ContinuousSource::ContinuousSource(std::unique_ptr<StereoSource> source, size_t keep)
-    : source_(std::move(source)), keep_(std::max<size_t>(1, keep)), thread_([this] { loop(); }) {}
+ContinuousSource::ContinuousSource(std::unique_ptr<StereoSource> source, size_t keep, double stall_s)
+    : source_(std::move(source)), keep_(std::max<size_t>(1, keep)), stall_s_(stall_s), thread_([this] { loop(); }) {}
 
 ContinuousSource::~ContinuousSource() {
     stop_ = true;
@@ -49,7 +50,11 @@ void ContinuousSource::loop() {
 
 std::optional<StereoFrame> ContinuousSource::next() {
     std::unique_lock lock(mutex_);
-    arrived_.wait(lock, [&] { return !waiting_.empty() || !error_.empty() || ended_; });
+    if (!arrived_.wait_for(lock, std::chrono::duration<double>(stall_s_), [&] { return !waiting_.empty() || !error_.empty() || ended_; })) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.1f s", stall_s_);
+        throw Error("the camera " + source_->description() + " delivered no frame for " + buf + ": it has stalled");
+    }
     if (waiting_.empty()) {
         if (!error_.empty()) throw Error(error_);
         return std::nullopt;

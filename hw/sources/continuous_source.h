@@ -16,7 +16,9 @@ namespace heft::hw {
 
 class ContinuousSource : public StereoSource {
 public:
-    explicit ContinuousSource(std::unique_ptr<StereoSource> source, size_t keep = 4);
+    // A camera that delivers nothing for stall_s has stalled: next() says so (the session stops the
+    // arm at once instead of waiting for the device's own timeouts and reopen attempts).
+    explicit ContinuousSource(std::unique_ptr<StereoSource> source, size_t keep = 4, double stall_s = 1.0);
     ~ContinuousSource() override;
     std::string description() const override { return source_->description(); }
     const StereoCalibration& calibration() const override { return source_->calibration(); }
@@ -32,6 +34,7 @@ private:
     void loop();
     std::unique_ptr<StereoSource> source_;
     size_t keep_;
+    double stall_s_;
     std::mutex mutex_;
     std::condition_variable arrived_;
     std::deque<std::pair<StereoFrame, double>> waiting_;
