@@ -30,6 +30,7 @@ add_executable(heft
   chessboard_args.cpp
   cmd_extract.cpp
   experiment_rgbd.cpp
+  experiment_live.cpp
   cli_session.cpp
   command_args.cpp
 )

@@ -6,6 +6,7 @@
 #include "app/common.h"
 #include "app/experiment_aspects.h"
 #include "app/experiment_fig8.h"
+#include "app/experiment_live.h"
 #include "app/experiment_rgbd.h"
 #include "app/json_file.h"
 #include "app/cli_session.h"
@@ -118,11 +119,11 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
 int runExperiment(int argc, char** argv) {
     Args args = argsFor("experiment", argc, argv, 1, 1);
     if (args.positional().size() != 1)
-        throw Error("name one experiment: table1, table2, table3, fig8, aspects, rgbd or radial-shapes");
+        throw Error("name one experiment: table1, table2, table3, fig8, aspects, rgbd, radial-shapes or live");
     std::string table = args.positional()[0];
     if (table != "table1" && table != "table2" && table != "table3" && table != "fig8" && table != "aspects" &&
-        table != "rgbd" && table != "radial-shapes")
-        throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8, aspects, rgbd, radial-shapes)");
+        table != "rgbd" && table != "radial-shapes" && table != "live")
+        throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8, aspects, rgbd, radial-shapes, live)");
     hw::Settings settings;
     // aspects: --turn-interval-frames is snapshot.turn_interval_frames by its old name.
     applySettings(settings, args, table == "aspects" ? std::vector<std::pair<std::string, std::string>>{
@@ -132,6 +133,7 @@ int runExperiment(int argc, char** argv) {
     if (table == "aspects") return runAspects(args, settings);
     if (table == "rgbd") return runRgbdExperiment(args, settings);
     if (table == "radial-shapes") return runRadialShapes(args, settings);
+    if (table == "live") return runLiveExperiment(args, settings);
     int n = args.getInt("objects", 10);
     if (n < 1) throw Error("--objects must be at least 1");
     if (table == "table3" && n < 2) throw Error("table3 compares objects with each other: --objects must be at least 2");

@@ -12,9 +12,9 @@
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "hw/arm_drivers/network_arm.h"
-#include "hw/net/http_get.h"
 #include "hw/recording.h"
 #include "hw/session/hand_eye_session.h"
+#include "hw/sim/served_truth.h"
 #include "hw/source_spec.h"
 
 #include <nlohmann/json.hpp>
@@ -30,23 +30,6 @@ nlohmann::json matrixJson(const Eigen::Isometry3d& T) {
     nlohmann::json rows = nlohmann::json::array();
     for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
     return rows;
-}
-
-// sim-serve says where its camera truly stands beside its stream (…/truth.json); another camera
-// says nothing and the JSON has no truth keys.
-std::optional<Eigen::Isometry3d> servedTruth(const std::string& source) {
-    const std::string prefix = "stream:";
-    if (source.rfind(prefix + "http://", 0) != 0) return std::nullopt;
-    std::string url = source.substr(prefix.size());
-    size_t slash = url.find('/', std::string("http://").size());
-    auto body = hw::net::httpGet(url.substr(0, slash) + "/truth.json", 2.0);
-    if (!body) return std::nullopt;
-    nlohmann::json t = nlohmann::json::parse(*body, nullptr, false);
-    if (!t.is_object() || !t.contains("base_from_camera")) return std::nullopt;
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) T.matrix()(r, c) = t["base_from_camera"][size_t(r)][size_t(c)].get<double>();
-    return T;
 }
 
 hw::HandEyePlan planFromArgs(const Args& args) {
@@ -77,6 +60,7 @@ int runCalibrateHandEye(int argc, char** argv) {
     args.refuseTogether("recording", "source");
 
     std::vector<HandEyeSample> samples;
+    std::optional<HandEyeResult> solved;
     StereoCalibration calib;
     std::string armName, cameraName, source;
     if (args.has("recording")) {
@@ -92,32 +76,19 @@ int runCalibrateHandEye(int argc, char** argv) {
         hw::SourceOptions o;
         o.calib = args.get("calib", "");
         o.cameraFps = args.getDouble("camera-fps", 0, 0, 1000, "Hz");
-        hw::OpenedSource opened = hw::openSource(source, settings, o);
-        if (opened.rig) throw Error("--source sim has its own arm; a hand-eye calibration runs on a live camera and arm (heft sim-serve serves the simulated rig as both)");
-        std::unique_ptr<hw::Arm> arm = hw::connectArm(args.require("arm"), settings.driver);
-        calib = opened.source->calibration().rectifiedGeometry();
-        hw::HandEyePlan plan = planFromArgs(args);
-        const ArmState start = arm->state();
-        Eigen::Vector3d centre = args.has("centre") ? parsePoint(args.require("centre"), "--centre") : start.position_m;
-        // Planned and checked (limits, degeneracy) before anything moves.
-        std::vector<Eigen::Isometry3d> poses = hw::planHandEyePoses(plan, centre, start.orientation, arm->limits());
-        std::unique_ptr<hw::RecordingWriter> record;
-        if (args.has("record")) {
-            hw::RecordingMeta meta;
-            meta.description = opened.source->description() + " (hand-eye samples)";
-            meta.frameRate_hz = opened.source->frameRate_hz();
-            meta.workspace = arm->limits().workspace_m;
-            record = std::make_unique<hw::RecordingWriter>(args.require("record"), opened.source->calibration(), meta, nullptr);
-        }
+        std::optional<Eigen::Vector3d> centre;
+        if (args.has("centre")) centre = parsePoint(args.require("centre"), "--centre");
         installInterruptHandler();
         hw::HandEyeHooks hooks;
         hooks.progress = [](const std::string& l) { progress(l); };
         hooks.stopRequested = [] { return interrupted(); };
-        samples = hw::captureHandEyeSamples(*arm, *opened.source, poses, plan, hooks, record.get());
+        hw::LiveHandEye live = hw::calibrateHandEyeAt(args.require("arm"), source, o, settings, planFromArgs(args), centre, board,
+                                                      limits, hooks, args.get("record", ""));
         progressDone();
-        armName = arm->name() + " " + args.require("arm"), cameraName = opened.source->description();
+        solved = live.result, calib = live.calibration, armName = live.arm, cameraName = live.camera;
     }
-    HandEyeResult r = solveHandEye(samples, calib, board, limits);
+    if (!solved) solved = solveHandEye(samples, calib, board, limits);
+    const HandEyeResult& r = *solved;
     nlohmann::json perPose = nlohmann::json::array();
     for (const auto& p : r.poses) {
         nlohmann::json j = {{"pose", p.name}, {"used", p.used}};
@@ -136,9 +107,9 @@ int runCalibrateHandEye(int argc, char** argv) {
                           {"poses", perPose},                  {"base_from_camera", matrixJson(r.baseFromCamera)},
                           {"gripper_from_board", matrixJson(r.gripperFromBoard)}, {"out", r.refused.empty() ? out : ""},
                           {"refused", r.refused}};
-    if (auto truth = servedTruth(source)) {
-        doc["truth_error_mm"] = translationError_mm(r.baseFromCamera, *truth);
-        doc["truth_error_deg"] = rotationError_deg(r.baseFromCamera, *truth);
+    if (auto truth = hw::sim::servedTruth(source)) {  // sim-serve says where its camera truly is
+        doc["truth_error_mm"] = translationError_mm(r.baseFromCamera, truth->baseFromCamera);
+        doc["truth_error_deg"] = rotationError_deg(r.baseFromCamera, truth->baseFromCamera);
     }
     if (args.has("json")) writeJson(doc, args.require("json"));
     if (!r.refused.empty()) throw Error("hand-eye calibration refused, nothing written: " + r.refused);

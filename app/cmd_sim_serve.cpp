@@ -34,6 +34,7 @@ int runSimServe(int argc, char** argv) {
     o.jpegQuality = args.getInt("jpeg-quality", 95, 10, 100);
     o.stallAfter_s = args.getDouble("stall-after-s", 0, 0, 1e6, "s");
     o.armDropAfter_s = args.getDouble("arm-drop-after-s", 0, 0, 1e6, "s");
+    o.truthLog = args.get("truth-log", "");
     o.seed = unsigned(settings.sim.seed);
     std::string calibPath = args.get("calib-out", "");
     if (calibPath.empty()) {

@@ -29,7 +29,7 @@ const std::vector<Command>& commands() {
          "Arm training: the motion with an empty gripper; stores the arm feature database", runTrainArm},
         {"teach", "--object NAME --db DB [--source sim|recording:DIR|CAMERA [--calib FILE] [--camera-fps F] --arm SPEC --hand-eye FILE [--centre x,y,z]] [--snapshots N] [--native-rate] [--motion square|turn|all-aspect] [--grasps LIST] [--replace | --resume] [--busy-timeout-ms MS]",
          "Teach one object: snapshots, arm separation, motion filter; stores its labelled features", runTeach},
-        {"experiment", "table1|table2|table3|fig8|aspects|rgbd|radial-shapes [--objects N] [--snapshots N] [--native-rate] [--features-csv OUT] [--scenes N] [--occlusion F] [--out DIR] [--yaw-step DEG] [--pitches LIST] [--motions LIST] [--grasps LIST] [--turn-interval-frames N] [--views free|held] --json OUT",
+        {"experiment", "table1|table2|table3|fig8|aspects|rgbd|radial-shapes|live [--objects N] [--snapshots N] [--native-rate] [--features-csv OUT] [--scenes N] [--occlusion F] [--out DIR] [--yaw-step DEG] [--pitches LIST] [--motions LIST] [--grasps LIST] [--turn-interval-frames N] [--views free|held] [--poses N] --json OUT",
          "The paper's Tables 1-3 and Figure 8 end to end on the simulated rig, scored against ground truth; aspects: all-aspect teaching recognised from every side", runExperiment},
         {"learn-image", "--db DB --name NAME --image I [--mask M] [--replace | --add]",
          "Learn an object from one image (SIFT in the mask, or the whole image)", runLearnImage},
@@ -61,7 +61,7 @@ const std::vector<Command>& commands() {
         {"arm-server", "[--port 7070] [--bind 127.0.0.1]",
          "Serve the simulated arm over Heft's JSON-lines arm protocol (loopback only unless --bind says otherwise)",
          runArmServer},
-        {"sim-serve", "[--arm-port N] [--camera-port N] [--bind 127.0.0.1] [--latency-ms MS] [--jitter-ms MS] [--drop F] [--clock-offset-s S] [--stall-after-s S] [--arm-drop-after-s S] [--calib-out FILE] [--jpeg-quality Q] [--set sim.NAME=V ...]",
+        {"sim-serve", "[--arm-port N] [--camera-port N] [--bind 127.0.0.1] [--latency-ms MS] [--jitter-ms MS] [--drop F] [--clock-offset-s S] [--stall-after-s S] [--arm-drop-after-s S] [--calib-out FILE] [--truth-log CSV] [--jpeg-quality Q] [--set sim.NAME=V ...]",
          "Serve the simulated rig as network devices: its arm over heft-arm/1 and its stereo camera as MJPEG over HTTP, "
          "with injected latency, jitter, dropped frames and clock offset; prints the arm: and camera: specs",
          runSimServe},

@@ -35,6 +35,8 @@ add_library(heft_hw STATIC
   session/session_rig.cpp
   session/resume_point.cpp
   sim/sim_server.cpp
+  sim/sim_serve_process.cpp
+  sim/served_truth.cpp
   sim/sim_session.cpp
   sim/texture_set.cpp
 )

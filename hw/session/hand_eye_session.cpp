@@ -184,6 +184,35 @@ std::vector<HandEyeSample> captureHandEyeSamples(Arm& arm, StereoSource& camera,
     return samples;
 }
 
+LiveHandEye calibrateHandEyeAt(const std::string& armSpec, const std::string& cameraSpec, const SourceOptions& cameraOptions,
+                               const Settings& settings, const HandEyePlan& plan, const std::optional<Eigen::Vector3d>& centre,
+                               const ChessboardSpec& board, const HandEyeLimits& limits, const HandEyeHooks& hooks,
+                               const std::string& recordDir) {
+    OpenedSource opened = openSource(cameraSpec, settings, cameraOptions);
+    if (opened.rig)
+        throw Error("--source sim has its own arm; a hand-eye calibration runs on a live camera and arm "
+                    "(heft sim-serve serves the simulated rig as both)");
+    std::unique_ptr<Arm> arm = connectArm(armSpec, settings.driver);
+    LiveHandEye out;
+    out.calibration = opened.source->calibration().rectifiedGeometry();
+    const ArmState start = arm->state();
+    // Planned and checked (limits, degeneracy) before anything moves.
+    std::vector<Eigen::Isometry3d> poses = planHandEyePoses(plan, centre.value_or(start.position_m), start.orientation, arm->limits());
+    std::unique_ptr<RecordingWriter> record;
+    if (!recordDir.empty()) {
+        RecordingMeta meta;
+        meta.description = opened.source->description() + " (hand-eye samples)";
+        meta.frameRate_hz = opened.source->frameRate_hz();
+        meta.workspace = arm->limits().workspace_m;
+        record = std::make_unique<RecordingWriter>(recordDir, opened.source->calibration(), meta, nullptr);
+    }
+    std::vector<HandEyeSample> samples = captureHandEyeSamples(*arm, *opened.source, poses, plan, hooks, record.get());
+    out.result = solveHandEye(samples, out.calibration, board, limits);
+    out.arm = arm->name() + " " + armSpec;
+    out.camera = opened.source->description();
+    return out;
+}
+
 std::vector<HandEyeSample> handEyeSamplesFrom(StereoSource& recording) {
     std::vector<HandEyeSample> samples;
     while (auto f = recording.next()) {

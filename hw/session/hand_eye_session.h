@@ -5,6 +5,8 @@
 // the arm has stopped and the camera has caught up; then core/calib/hand_eye.h solves.
 #include "core/calib/hand_eye.h"
 #include "hw/arm.h"
+#include "hw/settings.h"
+#include "hw/source_spec.h"
 #include "hw/stereo_source.h"
 
 #include <functional>
@@ -48,6 +50,20 @@ struct HandEyeHooks {
 std::vector<HandEyeSample> captureHandEyeSamples(Arm& arm, StereoSource& camera, const std::vector<Eigen::Isometry3d>& poses,
                                                  const HandEyePlan& plan, const HandEyeHooks& hooks,
                                                  RecordingWriter* record = nullptr);
+
+// The whole live calibration, as `heft calibrate-hand-eye` and `heft experiment live` run it: the
+// camera opened and the arm connected, the poses planned about `centre` (default: where the
+// gripper stands) and checked before anything moves, the samples taken (and recorded into
+// recordDir when given), solved. Throws heft::Error.
+struct LiveHandEye {
+    HandEyeResult result;
+    StereoCalibration calibration;  // of the rectified frames
+    std::string arm, camera;        // as they named themselves
+};
+LiveHandEye calibrateHandEyeAt(const std::string& armSpec, const std::string& cameraSpec, const SourceOptions& camera,
+                               const Settings& settings, const HandEyePlan& plan, const std::optional<Eigen::Vector3d>& centre,
+                               const ChessboardSpec& board, const HandEyeLimits& limits, const HandEyeHooks& hooks,
+                               const std::string& recordDir = {});
 
 // The samples of a recording: every frame with an arm state.
 std::vector<HandEyeSample> handEyeSamplesFrom(StereoSource& recording);

@@ -12,6 +12,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <deque>
 #include <mutex>
@@ -50,6 +51,11 @@ struct SimServer::Impl {
     mutable std::mutex poseMutex;
     ArmStateHistory poses{10.0};  // the served arm's true poses on the steady clock
 
+    struct FileCloser {
+        void operator()(std::FILE* f) const { std::fclose(f); }
+    };
+    std::unique_ptr<std::FILE, FileCloser> truthLog;
+
     struct Outgoing {
         double due_s;
         std::string jpeg;
@@ -78,6 +84,11 @@ struct SimServer::Impl {
         };
         armServer = std::make_unique<JsonLinesArmServer>(options.bind, options.armPort, driver, 50.0, served);
         camera.setDocument(kTruthPath, "application/json", truth().dump(2));
+        if (!options.truthLog.empty()) {
+            truthLog.reset(std::fopen(options.truthLog.c_str(), "w"));
+            if (!truthLog) throw Error("sim-serve: cannot write the truth log " + options.truthLog);
+            std::fprintf(truthLog.get(), "clock_s,x,y,z,qw,qx,qy,qz,sent\n");
+        }
     }
 
     nlohmann::json truth() const {
@@ -129,7 +140,15 @@ struct SimServer::Impl {
             rig->arm().place(pose->position_m, pose->orientation);
             rig->renderAt(t - start, left, right, nullptr);
             ++rendered;
-            if (options.drop > 0 && uniform(rng) < options.drop) {
+            const bool drop = options.drop > 0 && uniform(rng) < options.drop;
+            if (truthLog) {
+                const auto& p = pose->position_m;
+                const auto& q = pose->orientation;
+                std::fprintf(truthLog.get(), "%.6f,%.6f,%.6f,%.6f,%.9f,%.9f,%.9f,%.9f,%d\n", t - options.clockOffset_s, p.x(),
+                             p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), drop ? 0 : 1);
+                std::fflush(truthLog.get());
+            }
+            if (drop) {
                 ++dropped;
                 continue;
             }

@@ -28,6 +28,9 @@ struct SimServeOptions {
     double stallAfter_s = 0;     // the camera stops sending (its connection stays open) this long after the start (0: never)
     double armDropAfter_s = 0;   // the arm server drops its connections and takes no more this long after the start (0: never)
     int jpegQuality = 95;
+    // Evaluation: every rendered frame's scene time (the steady clock the arm's states are on) and
+    // the gripper's true pose in it, one CSV line each (clock_s,x,y,z,qw,qx,qy,qz,sent).
+    std::string truthLog;
     unsigned seed = 1;         // of the faults
     // The delay a receiver measures between a frame's arrival and the arm states it shows.
     double injectedOffset_s(double armLag_s) const { return latency_s + clockOffset_s - armLag_s; }

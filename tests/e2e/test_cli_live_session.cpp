@@ -3,7 +3,7 @@
 // driver, measure the camera-arm offset and pair frames with the arm; a stalled camera, a lost
 // arm connection and a wrong or missing hand-eye file each stop or refuse the session cleanly.
 #include "cli_runner.h"
-#include "sim_serve_process.h"
+#include "sim_serve_fixture.h"
 
 #include <gtest/gtest.h>
 

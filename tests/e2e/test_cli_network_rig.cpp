@@ -2,7 +2,7 @@
 // and its stereo camera as MJPEG over HTTP; `heft record` and `heft calibrate-hand-eye` use them
 // as they would real devices (OpenCV's FFmpeg back end opens the stream), over TCP.
 #include "cli_runner.h"
-#include "sim_serve_process.h"
+#include "sim_serve_fixture.h"
 
 #include <gtest/gtest.h>
 

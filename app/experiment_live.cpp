@@ -1,0 +1,248 @@
+#include "app/experiment_live.h"
+
+#include "app/cli_session.h"
+#include "app/common.h"
+#include "app/json_file.h"
+#include "core/calib/hand_eye_file.h"
+#include "core/db/object_database.h"
+#include "core/error.h"
+#include "core/eval/feature_counts.h"
+#include "core/eval/scorer.h"
+#include "core/io/atomic_file.h"
+#include "hw/session/hand_eye_session.h"
+#include "hw/session/teaching_session.h"
+#include "hw/sim/served_truth.h"
+#include "hw/sim/sim_rig.h"
+#include "hw/sim/sim_serve_process.h"
+
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace heft::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The contract's faults: 80 ms latency, 10 ms jitter, 5% dropped frames, 0.5 s clock offset.
+struct Faults {
+    double latency_ms = 80, jitter_ms = 10, drop = 0.05, clockOffset_s = 0.5;
+    std::vector<std::string> options() const {
+        auto text = [](double v) {
+            std::ostringstream s;
+            s << v;
+            return s.str();
+        };
+        return {"--latency-ms", text(latency_ms), "--jitter-ms", text(jitter_ms), "--drop", text(drop), "--clock-offset-s",
+                text(clockOffset_s)};
+    }
+};
+
+std::string selfExecutable() { return fs::read_symlink("/proc/self/exe").string(); }
+
+// The served rig's options: the experiment's own --set assignments (seed, path, ...) and the
+// object it serves.
+std::vector<std::string> served(const Args& args, const std::string& object, const Faults& faults) {
+    std::vector<std::string> o = faults.options();
+    for (const auto& a : args.assignments()) o.insert(o.end(), {"--set", a});
+    o.insert(o.end(), {"--set", "sim.object=" + object});
+    return o;
+}
+
+// One rendered frame of the served rig: its scene time and the gripper's true pose then.
+struct TruePose {
+    double clock_s;
+    Eigen::Vector3d position;
+    Eigen::Quaterniond orientation;
+};
+
+std::vector<TruePose> readTruthLog(const fs::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    std::vector<TruePose> poses;
+    while (std::getline(in, line)) {
+        double v[9];
+        if (std::sscanf(line.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6],
+                        &v[7], &v[8]) != 9 || v[8] == 0)
+            continue;  // a frame the camera dropped never reached the session
+        poses.push_back({v[0], {v[1], v[2], v[3]}, Eigen::Quaterniond(v[4], v[5], v[6], v[7]).normalized()});
+    }
+    if (poses.empty()) throw Error("experiment live: the served rig's truth log " + path.string() + " is empty");
+    return poses;
+}
+
+// Evaluation of a live session: each snapshot's features labelled with the simulator's truth of
+// the frame it came from, rendered again in-process. The frame is the served one whose scene time
+// is nearest the snapshot's capture less the offset the rig injected (not the one the session
+// estimated: the truth must not lean on what is being checked).
+eval::FeatureCounts scoreLiveSnapshots(const std::vector<Snapshot>& snapshots, double estimatedOffset_s, double injectedOffset_s,
+                                       const std::vector<TruePose>& truth, const hw::sim::SimParams& servedRig) {
+    auto rig = hw::sim::makeSimRig(servedRig);
+    eval::FeatureCounts counts;
+    for (const Snapshot& s : snapshots) {
+        const double sceneTime = s.time_s + estimatedOffset_s - injectedOffset_s;
+        auto nearest = std::min_element(truth.begin(), truth.end(), [&](const TruePose& a, const TruePose& b) {
+            return std::abs(a.clock_s - sceneTime) < std::abs(b.clock_s - sceneTime);
+        });
+        rig->arm().place(nearest->position, nearest->orientation);
+        cv::Mat left, right;
+        GroundTruth gt;
+        rig->renderAt(0.0, left, right, &gt);
+        std::vector<cv::Point2f> pts;
+        for (const auto& f : s.features) pts.push_back(f.feature.left.pt);
+        counts.add(eval::countFeatures(s, eval::Scorer::classesAt(gt, *rig->surfaces(), pts), [](const SnapshotFeature& f) { return f.label; }));
+    }
+    return counts;
+}
+
+eval::FeatureCounts scoreInProcess(const hw::SessionOutcome& run) {
+    eval::FeatureCounts counts;
+    for (size_t i = 0; i < run.truth.size() && i < run.snapshots.size(); ++i)
+        counts.add(eval::countFeatures(run.snapshots[i], run.truth[i], [](const SnapshotFeature& f) { return f.label; }));
+    return counts;
+}
+
+hw::SessionOutcome runSession(const hw::Settings& settings, hw::TeachingRequest request, db::ObjectDatabase& database) {
+    hw::TeachingSession session(settings, request);
+    return runCliSession(session, database);
+}
+
+}  // namespace
+
+int runLiveExperiment(const Args& args, hw::Settings& settings) {
+    const std::string jsonPath = args.require("json");
+    checkWritable(jsonPath);
+    std::vector<std::string> motions;
+    {
+        std::stringstream ss(args.get("motions", "square,all-aspect"));
+        for (std::string m; std::getline(ss, m, ',');)
+            if (!m.empty()) motions.push_back(m);
+    }
+    for (const auto& m : motions) {
+        hw::sim::SimParams p = settings.sim;
+        p.motion = m;
+        p.validate();  // an unknown motion is named before anything starts
+    }
+    const fs::path dir = args.has("out") ? fs::path(args.require("out"))
+                                         : fs::temp_directory_path() / ("heft-experiment-live-" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    const Faults faults;
+    const std::string heft = selfExecutable();
+    installInterruptHandler();
+    nlohmann::json doc = {{"faults", {{"latency_ms", faults.latency_ms}, {"jitter_ms", faults.jitter_ms}, {"drop", faults.drop},
+                                      {"clock_offset_s", faults.clockOffset_s}}}};
+
+    // 1. Hand-eye, on a rig serving the board, the poses about the teaching path's centre.
+    const fs::path handEyePath = dir / "hand_eye.yml";
+    {
+        hw::sim::SimServeProcess rig(heft, dir / "serve-board", served(args, "board", faults));
+        hw::HandEyePlan plan;
+        plan.poses = args.getInt("poses", plan.poses, 3, 200);
+        plan.settle_s = std::max(plan.settle_s, faults.latency_ms / 1000 + faults.clockOffset_s + 0.3);
+        hw::SourceOptions camera;
+        camera.calib = rig.calib;
+        hw::HandEyeHooks hooks;
+        hooks.progress = [](const std::string& l) { progress("live: " + l); };
+        hooks.stopRequested = [] { return interrupted(); };
+        hw::LiveHandEye he = hw::calibrateHandEyeAt(rig.arm, rig.camera, camera, settings, plan, hw::sim::loadScene(settings.sim).pathCentre,
+                                                    ChessboardSpec{}, HandEyeLimits{}, hooks);
+        progressDone();
+        if (!he.result.refused.empty()) throw Error("experiment live: the hand-eye calibration was refused: " + he.result.refused);
+        saveHandEye(handEyeFileFor(he.result, he.calibration, he.arm, he.camera), handEyePath.string());
+        auto truth = hw::sim::servedTruth(rig.truth);
+        if (!truth) throw Error("experiment live: the served rig gave no truth at " + rig.truth);
+        doc["hand_eye"] = {{"truth_error_mm", translationError_mm(he.result.baseFromCamera, truth->baseFromCamera)},
+                           {"truth_error_deg", rotationError_deg(he.result.baseFromCamera, truth->baseFromCamera)},
+                           {"residual_mm", he.result.residual_mm},
+                           {"residual_deg", he.result.residual_deg},
+                           {"poses_used", he.result.posesUsed},
+                           {"poses_skipped", he.result.posesSkipped},
+                           {"method", he.result.method}};
+        std::printf("hand-eye: %.2f mm, %.3f deg from the truth (%d poses, %s)\n", doc["hand_eye"]["truth_error_mm"].get<double>(),
+                    doc["hand_eye"]["truth_error_deg"].get<double>(), he.result.posesUsed, he.result.method.c_str());
+    }
+
+    // 2. Each motion: the arm trained and the cube taught live, then the same in-process.
+    nlohmann::json sessions = nlohmann::json::array();
+    for (const std::string& motion : motions) {
+        hw::Settings& s = settings;  // one registry: the motion set for this round
+        s.sim.motion = motion;
+        const fs::path liveDb = dir / ("live-" + motion + ".db"), simDb = dir / ("in-process-" + motion + ".db");
+        fs::remove(liveDb), fs::remove(simDb);
+        hw::SessionOutcome live;
+        double injected = 0;
+        std::vector<TruePose> truth;
+        {
+            db::ObjectDatabase database(liveDb.string(), db::ObjectDatabase::Access::ReadWrite);
+            std::vector<std::string> motionSet = {"--set", "sim.motion=" + motion};
+            {
+                auto options = served(args, "none", faults);
+                options.insert(options.end(), motionSet.begin(), motionSet.end());
+                hw::sim::SimServeProcess rig(heft, dir / ("serve-arm-" + motion), options);
+                hw::TeachingRequest r;
+                r.kind = SessionKind::ArmTraining, r.source = rig.camera, r.progressLabel = "live train-arm " + motion;
+                r.live = {rig.camera, rig.calib, 0, rig.arm, handEyePath.string(), std::nullopt};
+                runSession(s, r, database);
+            }
+            auto options = served(args, "cube", faults);
+            options.insert(options.end(), motionSet.begin(), motionSet.end());
+            const fs::path truthLog = dir / ("truth-" + motion + ".csv");
+            options.insert(options.end(), {"--truth-log", truthLog.string()});
+            hw::sim::SimServeProcess rig(heft, dir / ("serve-cube-" + motion), options);
+            injected = hw::sim::servedTruth(rig.truth).value_or(hw::sim::ServedTruth{}).injectedOffset_s;
+            hw::TeachingRequest r;
+            r.kind = SessionKind::ObjectTeaching, r.object = "cube", r.source = rig.camera, r.progressLabel = "live teach " + motion;
+            r.live = {rig.camera, rig.calib, 0, rig.arm, handEyePath.string(), std::nullopt};
+            live = runSession(s, r, database);
+            rig.stop();
+            truth = readTruthLog(truthLog);
+        }
+        hw::sim::SimParams servedCube = s.sim;
+        servedCube.object = "cube";
+        eval::FeatureCounts liveCounts = scoreLiveSnapshots(live.snapshots, live.cameraArmOffset_s.value_or(0), injected, truth, servedCube);
+
+        // In-process: the rig at its camera's rate, frame-exact, on the same seed.
+        hw::SessionOutcome inProcess;
+        {
+            db::ObjectDatabase database(simDb.string(), db::ObjectDatabase::Access::ReadWrite);
+            hw::TeachingRequest r;
+            r.kind = SessionKind::ArmTraining, r.nativeRate = true, r.progressLabel = "in-process train-arm " + motion;
+            runSession(s, r, database);
+            r = {};
+            r.kind = SessionKind::ObjectTeaching, r.object = "cube", r.nativeRate = true, r.scoreWithTruth = true;
+            r.progressLabel = "in-process teach " + motion;
+            inProcess = runSession(s, r, database);
+        }
+        eval::FeatureCounts simCounts = scoreInProcess(inProcess);
+        nlohmann::json row = {{"motion", motion},
+                              {"object_precision", liveCounts.objectPrecision()},
+                              {"snapshots", live.snapshots.size()},
+                              {"object_precision_in_process", simCounts.objectPrecision()},
+                              {"snapshots_in_process", inProcess.snapshots.size()},
+                              {"frames", live.frames},
+                              {"processed", live.frames - live.droppedFrames},
+                              {"dropped", live.droppedFrames},
+                              {"estimated_offset_s", live.cameraArmOffset_s.value_or(0)},
+                              {"injected_offset_s", injected}};
+        std::printf("%s: live object precision %.3f over %zu snapshots (in-process %.3f over %zu); %lld of %lld frames processed; "
+                    "camera-arm offset %.3f s (injected %.3f s)\n",
+                    motion.c_str(), liveCounts.objectPrecision(), live.snapshots.size(), simCounts.objectPrecision(),
+                    inProcess.snapshots.size(), static_cast<long long>(live.frames - live.droppedFrames),
+                    static_cast<long long>(live.frames), live.cameraArmOffset_s.value_or(0), injected);
+        sessions.push_back(row);
+    }
+    doc["sessions"] = sessions;
+    doc["out"] = dir.string();
+    writeJson(doc, jsonPath);
+    return 0;
+}
+
+}  // namespace heft::app
