@@ -13,6 +13,7 @@ add_executable(heft
   cmd_experiment.cpp
   cmd_db.cpp
   cmd_recog.cpp
+  cmd_recognize_stream.cpp
   cmd_recognize_eval.cpp
   recognition_output.cpp
   cmd_fig8.cpp

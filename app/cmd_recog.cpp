@@ -5,6 +5,7 @@
 #include "app/common.h"
 #include "app/json_file.h"
 #include "app/recognition_output.h"
+#include "app/recognize_stream.h"
 #include "core/calibration.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
@@ -195,11 +196,15 @@ int runRecognize(int argc, char** argv) {
     Args args = argsFor("recognize", argc, argv);
     hw::Settings settings;
     applySettings(settings, args);
-    const int sources = int(args.has("image")) + int(args.has("images")) + int(args.has("left") || args.has("right"));
-    if (sources != 1) throw Error("give one of --image I, --images DIR, or --left L --right R --calib C");
+    const int sources = int(args.has("image")) + int(args.has("images")) + int(args.has("left") || args.has("right")) +
+                        int(args.has("source"));
+    if (sources != 1) throw Error("give one of --image I, --images DIR, --left L --right R --calib C, or --source CAMERA");
     args.require("json");
     db::ObjectDatabase database(args.require("db"), db::ObjectDatabase::Access::ReadOnly);
     if (args.has("images")) return recognizeFolder(args, settings, database);
+    if (args.has("source")) return recognizeStream(args, settings, database);
+    for (const char* o : {"hand-eye", "serve", "frames"})
+        if (args.has(o)) throw Error(std::string("--") + o + " goes with --source (a stream recognised continuously)");
     SceneFeatures scene;
     cv::Mat shown;
     if (args.has("image")) {

@@ -33,8 +33,9 @@ const std::vector<Command>& commands() {
          "The paper's Tables 1-3 and Figure 8 end to end on the simulated rig, scored against ground truth; aspects: all-aspect teaching recognised from every side", runExperiment},
         {"learn-image", "--db DB --name NAME --image I [--mask M] [--replace | --add]",
          "Learn an object from one image (SIFT in the mask, or the whole image)", runLearnImage},
-        {"recognize", "--db DB (--image I | --images DIR | --left L --right R --calib C) --json OUT [--draw OUT.png|DIR]",
-         "Find the learned objects: Lowe matching, then a RANSAC homography (image) or rigid 3D transform (stereo)",
+        {"recognize", "--db DB (--image I | --images DIR | --left L --right R --calib C | --source CAMERA [--calib C] [--camera-fps F] [--hand-eye FILE] [--serve PORT] [--serve-buffer-kb K] [--bind 127.0.0.1] [--frames N]) --json OUT [--draw OUT.png|DIR]",
+         "Find the learned objects: Lowe matching, then a RANSAC homography (image) or rigid 3D transform (stereo); "
+         "--source recognises a stream continuously, --hand-eye adds the arm's base frame, --serve streams JSON lines to TCP clients",
          runRecognize},
         {"recognize-eval", "--db DB (--images DIR --truth TRUTH.json | --testset T) --json OUT [--draw DIR] [--iou 0.5] [--holdout K]",
          "Recognition on photographs scored against outlines (or identity-only truth: corners null): precision and recall over "

@@ -10,6 +10,7 @@ add_library(heft_hw STATIC
   arm_drivers/network_arm.cpp
   arm_drivers/ur_arm.cpp
   net/http_get.cpp
+  net/line_broadcaster.cpp
   net/mjpeg_server.cpp
   net/tcp_socket.cpp
   recording.cpp

@@ -127,6 +127,10 @@ long TcpSocket::sendNow(const char* data, size_t size) {
     return long(sent);
 }
 
+void TcpSocket::limitSendBuffer(int bytes) {
+    if (fd_ >= 0) ::setsockopt(fd_, SOL_SOCKET, SO_SNDBUF, &bytes, sizeof bytes);
+}
+
 TcpSocket::Read TcpSocket::fill(double timeout_s) {
     if (fd_ < 0) return Read::Closed;
     if (!waitFor(fd_, POLLIN, timeout_s)) return Read::Timeout;

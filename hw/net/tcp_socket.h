@@ -31,6 +31,8 @@ public:
     // As much of data as the socket takes now, without waiting: the bytes sent, or -1 when the
     // peer is gone (the socket is closed). Servers that must not wait on a slow client use it.
     long sendNow(const char* data, size_t size);
+    // Bounds the kernel's send buffer (no autotuning past it): what a slow reader can hold queued.
+    void limitSendBuffer(int bytes);
     enum class Read { Ok, Timeout, Closed };
     // One line without its '\n'. Lines longer than maxLength close the socket (a garbage peer).
     Read readLine(std::string& line, double timeout_s, size_t maxLength = 1 << 20);
