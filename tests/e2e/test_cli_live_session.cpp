@@ -147,3 +147,23 @@ TEST_F(LiveSession, AHandEyeFileIsRequiredAndMustBeForThisCamera) {
     EXPECT_FALSE(fs::exists(db)) << "refused before the database is touched";
     EXPECT_EQ(rig.log().find("move through"), std::string::npos) << "nothing moved:\n" << rig.log();
 }
+
+// `heft experiment live`, small: its own sim-serve processes, the hand-eye against truth, the square
+// taught live and in-process on the same seed, compared.
+TEST(LiveExperiment, TheLiveSessionMatchesTheInProcessOne) {
+    const fs::path dir = scratch("live-experiment");
+    auto r = runHeft({"experiment", "live", "--motions", "square", "--poses", "8", "--set", kSide, "--out", (dir / "work").string(),
+                      "--json", (dir / "live.json").string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto j = readJson(dir / "live.json");
+    EXPECT_LT(j["hand_eye"]["truth_error_mm"].get<double>(), 2.0) << j.dump(1);
+    EXPECT_LT(j["hand_eye"]["truth_error_deg"].get<double>(), 0.3) << j.dump(1);
+    ASSERT_EQ(j["sessions"].size(), 1u);
+    const auto& s = j["sessions"][0];
+    EXPECT_EQ(s["motion"], "square");
+    EXPECT_NEAR(s["object_precision"].get<double>(), s["object_precision_in_process"].get<double>(), 0.05) << s.dump(1);
+    EXPECT_GE(s["snapshots"].get<double>(), 0.85 * s["snapshots_in_process"].get<double>()) << s.dump(1);
+    EXPECT_NEAR(s["estimated_offset_s"].get<double>(), s["injected_offset_s"].get<double>(), 0.02) << s.dump(1);
+    EXPECT_NEAR(s["injected_offset_s"].get<double>(), kInjectedOffset_s, 1e-9);
+    EXPECT_EQ(s["processed"].get<int>() + s["dropped"].get<int>(), s["frames"].get<int>());
+}
