@@ -32,6 +32,7 @@ add_executable(heft
   cmd_extract.cpp
   experiment_rgbd.cpp
   experiment_live.cpp
+  experiment_pick.cpp
   cli_session.cpp
   command_args.cpp
 )

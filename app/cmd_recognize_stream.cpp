@@ -39,7 +39,8 @@ nlohmann::json vectorJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z(
 
 }  // namespace
 
-nlohmann::json detectionLine(double time_s, int64_t frame, const Recognition& r, const std::optional<Eigen::Isometry3d>& baseFromCamera) {
+nlohmann::json detectionLine(double time_s, int64_t frame, const Recognition& r, const std::optional<Eigen::Isometry3d>& baseFromCamera,
+                             const std::function<bool(const Detection&)>& inObjectFrame) {
     nlohmann::json detections = nlohmann::json::array();
     for (const Detection& d : r.detections) {
         nlohmann::json j = {{"object", d.object}, {"inliers", d.inliers}};
@@ -50,6 +51,12 @@ nlohmann::json detectionLine(double time_s, int64_t frame, const Recognition& r,
             if (baseFromCamera) {
                 j["position_base_m"] = vectorJson(*baseFromCamera * *d.position_m);
                 j["pose_base"] = matrixJson(*baseFromCamera * *d.pose);
+            }
+            // Learned with the arm's poses: the pose is the object's own frame (the gripper's as it
+            // held the object), its origin where the gripper held it.
+            if (inObjectFrame && inObjectFrame(d)) {
+                j["object_pose_camera"] = matrixJson(*d.pose);
+                if (baseFromCamera) j["object_pose_base"] = matrixJson(*baseFromCamera * *d.pose);
             }
         }
         detections.push_back(std::move(j));
@@ -78,6 +85,8 @@ int recognizeStream(const Args& args, hw::Settings& settings, const db::ObjectDa
     const IndexFile indexFile = indexFileBeside(args.require("db"), database.revision());
     Recognizer recognizer(database.objectFeatures(), settings.recog, &indexFile);
     StereoFeatureExtractor extractor(settings.sift, settings.stereo, calib);
+    const bool objectFrame = settings.recog.object_frame;
+    auto inObjectFrame = [&](const Detection& d) { return objectFrame && recognizer.features().cameraFromGripperOf.count(d.view) > 0; };
     std::unique_ptr<hw::net::LineBroadcaster> serve;
     if (args.has("serve")) {
         nlohmann::json hello = {{"protocol", kStreamProtocol}, {"database", args.require("db")},
@@ -100,7 +109,7 @@ int recognizeStream(const Args& args, hw::Settings& settings, const db::ObjectDa
         SceneFeatures scene = stereoScene(set, calib.fx(), frame->left.size());
         Recognition r = recognizer.recognize(scene);
         const double time = source->captureClock_s().value_or(frame->time_s);
-        nlohmann::json line = detectionLine(time, frame->index, r, baseFromCamera);
+        nlohmann::json line = detectionLine(time, frame->index, r, baseFromCamera, inObjectFrame);
         if (serve) serve->publish(line.dump());
         ++frames;
         if (!r.detections.empty()) ++withDetection;

@@ -29,7 +29,7 @@ const std::vector<Command>& commands() {
          "Arm training: the motion with an empty gripper; stores the arm feature database", runTrainArm},
         {"teach", "--object NAME --db DB [--source sim|recording:DIR|CAMERA [--calib FILE] [--camera-fps F] --arm SPEC --hand-eye FILE [--centre x,y,z]] [--snapshots N] [--native-rate] [--motion square|turn|all-aspect] [--grasps LIST] [--replace | --resume] [--busy-timeout-ms MS]",
          "Teach one object: snapshots, arm separation, motion filter; stores its labelled features", runTeach},
-        {"experiment", "table1|table2|table3|fig8|aspects|rgbd|radial-shapes|live [--objects N] [--snapshots N] [--native-rate] [--features-csv OUT] [--scenes N] [--occlusion F] [--out DIR] [--yaw-step DEG] [--pitches LIST] [--motions LIST] [--grasps LIST] [--turn-interval-frames N] [--views free|held] [--poses N] --json OUT",
+        {"experiment", "table1|table2|table3|fig8|aspects|rgbd|radial-shapes|live [--objects N] [--snapshots N] [--native-rate] [--features-csv OUT] [--scenes N] [--occlusion F] [--out DIR] [--yaw-step DEG] [--pitches LIST] [--motions LIST] [--grasps LIST] [--turn-interval-frames N] [--views free|held] [--poses N] [--placements N] [--database DB --hand-eye FILE [--max-yaw DEG]] --json OUT",
          "The paper's Tables 1-3 and Figure 8 end to end on the simulated rig, scored against ground truth; aspects: all-aspect teaching recognised from every side", runExperiment},
         {"learn-image", "--db DB --name NAME --image I [--mask M] [--replace | --add]",
          "Learn an object from one image (SIFT in the mask, or the whole image)", runLearnImage},

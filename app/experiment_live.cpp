@@ -2,6 +2,7 @@
 
 #include "app/cli_session.h"
 #include "app/common.h"
+#include "app/experiment_pick.h"
 #include "app/json_file.h"
 #include "core/calib/hand_eye_file.h"
 #include "core/db/object_database.h"
@@ -20,6 +21,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -140,9 +142,12 @@ int runLiveExperiment(const Args& args, hw::Settings& settings) {
     nlohmann::json doc = {{"faults", {{"latency_ms", faults.latency_ms}, {"jitter_ms", faults.jitter_ms}, {"drop", faults.drop},
                                       {"clock_offset_s", faults.clockOffset_s}}}};
 
-    // 1. Hand-eye, on a rig serving the board, the poses about the teaching path's centre.
-    const fs::path handEyePath = dir / "hand_eye.yml";
-    {
+    // 1. Hand-eye, on a rig serving the board, the poses about the teaching path's centre (or the
+    // file given: with --database, only the pick check runs, on what was taught before).
+    const fs::path handEyePath = args.has("hand-eye") ? fs::path(args.require("hand-eye")) : dir / "hand_eye.yml";
+    if (args.has("database") != args.has("hand-eye")) throw Error("--database and --hand-eye go together (the pick check on an earlier session)");
+    if (args.has("database")) motions.clear();
+    if (!args.has("hand-eye")) {
         hw::sim::SimServeProcess rig(heft, dir / "serve-board", served(args, "board", faults));
         hw::HandEyePlan plan;
         plan.poses = args.getInt("poses", plan.poses, 3, 200);
@@ -240,6 +245,29 @@ int runLiveExperiment(const Args& args, hw::Settings& settings) {
         sessions.push_back(row);
     }
     doc["sessions"] = sessions;
+
+    // 3. The pick check: the object taught live (the first motion's database) placed among the
+    // clutter, recognised, and the gripper sent to it.
+    const int placements = args.getInt("placements", 20, 0, 1000);
+    if (placements > 0) {
+        auto options = served(args, "none", faults);
+        hw::sim::SimServeProcess rig(heft, dir / "serve-pick", options);
+        PickCheck check;
+        check.placements = placements, check.seed = unsigned(settings.sim.seed);
+        // The model with the most aspects (the last motion's) meets the placements' turns; one
+        // that saw a single side meets only placements turned little from it.
+        check.database = args.has("database") ? args.require("database") : (dir / ("live-" + motions.back() + ".db")).string();
+        check.handEye = handEyePath.string();
+        if (!args.has("database") && motions.back() == "square") check.maxYaw_deg = 35;
+        if (args.has("database")) check.maxYaw_deg = args.getDouble("max-yaw", 180, 0, 180, "deg");
+        doc["pick"] = runPickCheck(check, rig, settings);
+        const auto& p = doc["pick"];
+        std::printf("pick check: the gripper within 1 cm of the object at %d of %d placements (recognised at %d); base-frame pose "
+                    "error median %.1f mm, %.2f deg\n",
+                    p["within_1cm"].get<int>(), placements, p["recognised"].get<int>(),
+                    p["median_position_error_mm"].is_number() ? p["median_position_error_mm"].get<double>() : NAN,
+                    p["median_rotation_error_deg"].is_number() ? p["median_rotation_error_deg"].get<double>() : NAN);
+    }
     doc["out"] = dir.string();
     writeJson(doc, jsonPath);
     return 0;

@@ -31,6 +31,10 @@ std::shared_ptr<const std::string> response(const std::string& status, const std
 MjpegServer::MjpegServer(const std::string& address, int port, std::string streamPath)
     : listener_(address, port), streamPath_(std::move(streamPath)) {}
 
+void MjpegServer::setHandler(const std::string& path, std::function<Answer(const std::string&)> handler) {
+    handlers_[path] = std::move(handler);
+}
+
 void MjpegServer::setDocument(const std::string& path, const std::string& contentType, std::string body) {
     documents_[path] = {contentType, std::move(body)};
 }
@@ -45,7 +49,8 @@ void MjpegServer::answer(Client& c) {
     std::istringstream line(c.requestLine);
     std::string method, target;
     line >> method >> target;
-    if (auto q = target.find('?'); q != std::string::npos) target.resize(q);
+    std::string query;
+    if (auto q = target.find('?'); q != std::string::npos) query = target.substr(q + 1), target.resize(q);
     if (method != "GET") {
         c.pending = response("405 Method Not Allowed", "text/plain", "only GET\n");
         c.state = Client::State::Closing;
@@ -55,6 +60,10 @@ void MjpegServer::answer(Client& c) {
                         "Content-Type: multipart/x-mixed-replace; boundary=") +
             kBoundary + "\r\n\r\n");
         c.state = Client::State::Streaming;
+    } else if (auto h = handlers_.find(target); h != handlers_.end()) {
+        Answer a = h->second(query);
+        c.pending = response(a.status, a.contentType, a.body);
+        c.state = Client::State::Closing;
     } else if (auto d = documents_.find(target); d != documents_.end()) {
         c.pending = response("200 OK", d->second.first, d->second.second);
         c.state = Client::State::Closing;

@@ -6,6 +6,7 @@
 #include "hw/net/tcp_socket.h"
 
 #include <cstdint>
+#include <functional>
 #include <list>
 #include <map>
 #include <memory>
@@ -21,6 +22,12 @@ public:
     const std::string& streamPath() const { return streamPath_; }
     // A document served at `path` (GET), e.g. a calibration or the simulator's truth.
     void setDocument(const std::string& path, const std::string& contentType, std::string body);
+    // A document made per request from its query ("a=1&b=2"): the status line's code and text, and
+    // the body (sim-serve's /place). Runs on the serving thread.
+    struct Answer {
+        std::string status = "200 OK", contentType = "application/json", body;
+    };
+    void setHandler(const std::string& path, std::function<Answer(const std::string& query)> handler);
     // Accepts connections, answers requests and sends what is pending, waiting up to timeout_s.
     void serve(double timeout_s);
     // One frame to every streaming client that has taken the previous one whole.
@@ -44,6 +51,7 @@ private:
     TcpListener listener_;
     std::string streamPath_;
     std::map<std::string, std::pair<std::string, std::string>> documents_;  // path -> type, body
+    std::map<std::string, std::function<Answer(const std::string&)>> handlers_;
     std::list<Client> clients_;
     int64_t published_ = 0, missed_ = 0;
 };

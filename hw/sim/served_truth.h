@@ -17,5 +17,10 @@ struct ServedTruth {
 // From a camera spec ("stream:http://HOST:PORT/...") or the truth URL itself; nothing when the
 // camera is not a sim-serve one.
 std::optional<ServedTruth> servedTruth(const std::string& cameraSpecOrUrl);
+// Its injected camera-arm offset (0 when it says nothing).
+inline double servedTruthOffset(const std::string& cameraSpecOrUrl) {
+    auto t = servedTruth(cameraSpecOrUrl);
+    return t ? t->injectedOffset_s : 0.0;
+}
 
 }  // namespace heft::hw::sim

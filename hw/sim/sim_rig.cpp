@@ -533,6 +533,14 @@ std::vector<std::vector<uint16_t>> SimRig::addClutter(const std::vector<ClutterO
     return ids;
 }
 
+void SimRig::setPlacedObjects(const std::vector<ClutterObject>& objects) {
+    if (!placedFrom_) placedFrom_ = std::pair{static_.size(), surfaces_.size()};
+    static_.resize(placedFrom_->first);
+    surfaces_.resize(placedFrom_->second);
+    leftRasters_.clear(), rightRasters_.clear();  // the static scene changed
+    addClutter(objects);
+}
+
 StereoFrame SimRig::frameAt(double t) {
     StereoFrame f;
     f.index = int64_t(std::lround(t * params_.frame_rate_hz));

@@ -56,6 +56,9 @@ public:
     // Places cubes of other objects in the scene; their surfaces are Distractor-class, named
     // "clutter cube k face f" (k = -1: unknown). Returns the surface ids of each object's faces.
     std::vector<std::vector<uint16_t>> addClutter(const std::vector<ClutterObject>& objects);
+    // The objects placed in the scene now, in place of those placed before (sim-serve's /place):
+    // the scene as built, plus these.
+    void setPlacedObjects(const std::vector<ClutterObject>& objects);
     // Test views of an object lying in clutter: the held object alone where the gripper holds it,
     // the arm, gripper and marker not drawn.
     void hideArm() { armShown_ = false; }
@@ -108,6 +111,7 @@ private:
     std::vector<uint16_t> objectSurf_;
     int64_t index_ = 0;
     GroundTruth truth_;
+    std::optional<std::pair<size_t, size_t>> placedFrom_;  // static facets and surfaces before setPlacedObjects
 };
 
 // A rig from settings: resolves the scene file and (unless given one loaded for the same params)

@@ -17,6 +17,7 @@
 #include <deque>
 #include <mutex>
 #include <random>
+#include <sstream>
 #include <thread>
 
 namespace heft::hw::sim {
@@ -25,6 +26,7 @@ namespace {
 
 constexpr const char* kStreamPath = "/stereo.mjpg";
 constexpr const char* kTruthPath = "/truth.json";
+constexpr const char* kPlacePath = "/place";
 constexpr double kPoseWait_s = 0.05;  // a frame waits this long at most for the arm's pose at its time
 
 nlohmann::json matrixJson(const Eigen::Isometry3d& T) {
@@ -84,11 +86,40 @@ struct SimServer::Impl {
         };
         armServer = std::make_unique<JsonLinesArmServer>(options.bind, options.armPort, driver, 50.0, served);
         camera.setDocument(kTruthPath, "application/json", truth().dump(2));
+        camera.setHandler(kPlacePath, [this](const std::string& query) { return place(query); });
         if (!options.truthLog.empty()) {
             truthLog.reset(std::fopen(options.truthLog.c_str(), "w"));
             if (!truthLog) throw Error("sim-serve: cannot write the truth log " + options.truthLog);
             std::fprintf(truthLog.get(), "clock_s,x,y,z,qw,qx,qy,qz,sent\n");
         }
+    }
+
+    // GET /place?object=K&x=X&y=Y&yaw=DEG[&object=...]: cubes of the set (K: sim.object_index's
+    // images) standing on the table at (X, Y) m, turned by DEG about the vertical, in place of
+    // those placed before; /place alone clears them. Taken in before the next frame renders.
+    std::mutex placeMutex;
+    std::optional<std::vector<ClutterObject>> toPlace;
+    net::MjpegServer::Answer place(const std::string& query) {
+        std::vector<ClutterObject> objects;
+        std::stringstream ss(query);
+        for (std::string pair; std::getline(ss, pair, '&');) {
+            auto eq = pair.find('=');
+            std::string key = pair.substr(0, eq), value = eq == std::string::npos ? "" : pair.substr(eq + 1);
+            char* end = nullptr;
+            double v = std::strtod(value.c_str(), &end);
+            if (key.empty()) continue;
+            if (value.empty() || *end || !std::isfinite(v))
+                return {"400 Bad Request", "text/plain", "place: " + key + "='" + value + "' is not a number\n"};
+            if (key == "object") objects.push_back({int(v), Eigen::Vector3d(0, 0, rig->scene().cubeSize / 2), 0, 0});
+            else if (objects.empty()) return {"400 Bad Request", "text/plain", "place: object=K comes first\n"};
+            else if (key == "x") objects.back().centre_m.x() = v;
+            else if (key == "y") objects.back().centre_m.y() = v;
+            else if (key == "yaw") objects.back().yaw_deg = v;
+            else return {"400 Bad Request", "text/plain", "place: unknown key '" + key + "' (object, x, y, yaw)\n"};
+        }
+        std::lock_guard lock(placeMutex);
+        toPlace = objects;
+        return {"200 OK", "application/json", "{\"placed\":" + std::to_string(objects.size()) + "}\n"};
     }
 
     nlohmann::json truth() const {
@@ -137,6 +168,10 @@ struct SimServer::Impl {
             }
             if (!pose) continue;  // nothing served yet
             if (options.stallAfter_s > 0 && t - start > options.stallAfter_s) continue;  // a stalled camera
+            {
+                std::lock_guard lock(placeMutex);
+                if (toPlace) rig->setPlacedObjects(*toPlace), toPlace.reset();
+            }
             rig->arm().place(pose->position_m, pose->orientation);
             rig->renderAt(t - start, left, right, nullptr);
             ++rendered;

@@ -1,0 +1,169 @@
+#include "app/experiment_pick.h"
+
+#include "app/cli_session.h"
+#include "app/common.h"
+#include "core/calib/hand_eye_file.h"
+#include "core/db/object_database.h"
+#include "core/error.h"
+#include "core/recog/recognizer.h"
+#include "core/recog/stereo_scene.h"
+#include "core/stereo_matcher.h"
+#include "hw/arm_drivers/network_arm.h"
+#include "hw/net/http_get.h"
+#include "hw/session/hand_eye_session.h"
+#include "hw/sim/served_truth.h"
+#include "hw/sim/sim_rig.h"
+#include "hw/source_spec.h"
+#include "hw/sources/continuous_source.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <thread>
+
+namespace heft::app {
+
+namespace {
+
+constexpr double kPickSpeed_mps = 0.2;
+constexpr int kFramesTried = 10;   // frames looked at after a placement before it counts as not found
+constexpr int kFramesAveraged = 5;  // detections averaged into the pose the gripper is sent to
+// Where the gripper waits while the camera looks: high at the side, out of the view of the table.
+const Eigen::Vector3d kPark(0.3, 0.05, 0.6);
+
+double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Poses of one still object: the median position per axis, the mean rotation (quaternions of
+// one sign).
+Eigen::Isometry3d meanPose(const std::vector<Eigen::Isometry3d>& poses) {
+    std::vector<double> x, y, z;
+    Eigen::Vector4d q = Eigen::Vector4d::Zero();
+    const Eigen::Quaterniond first(poses.front().linear());
+    for (const auto& p : poses) {
+        x.push_back(p.translation().x()), y.push_back(p.translation().y()), z.push_back(p.translation().z());
+        Eigen::Quaterniond qi(p.linear());
+        if (qi.dot(first) < 0) qi.coeffs() *= -1;
+        q += qi.coeffs();
+    }
+    Eigen::Quaterniond mean;
+    mean.coeffs() = q.normalized();
+    Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
+    out.linear() = mean.toRotationMatrix();
+    out.translation() = Eigen::Vector3d(median(x), median(y), median(z));
+    return out;
+}
+
+void moveAndWait(hw::Arm& arm, const Eigen::Vector3d& to) {
+    ArmState s = arm.state();
+    Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+    target.linear() = s.orientation.toRotationMatrix();
+    target.translation() = to;
+    hw::MotionCommand move = hw::moveToPose(s, target, kPickSpeed_mps, arm.limits());
+    arm.execute(move);
+    const double deadline = hw::NetworkArm::now() + 3 * hw::plannedDuration(move, s.position_m) + 5;
+    std::this_thread::sleep_for(std::chrono::milliseconds(80));
+    while (arm.busy() || arm.state().moving) {
+        if (interrupted()) {
+            arm.stop();
+            throw Error("pick check: interrupted");
+        }
+        if (!arm.connected()) throw Error(arm.name() + ": " + arm.fault());
+        if (hw::NetworkArm::now() > deadline) throw Error(arm.name() + " did not arrive in the pick check");
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+}
+
+}  // namespace
+
+nlohmann::json runPickCheck(const PickCheck& check, const hw::sim::SimServeProcess& rig, const hw::Settings& settings) {
+    hw::SourceOptions o;
+    o.calib = rig.calib;
+    hw::OpenedSource opened = hw::openSource(rig.camera, settings, o);
+    const StereoCalibration calib = opened.source->calibration().rectifiedGeometry();
+    hw::ContinuousSource camera(std::move(opened.source), 1);
+    // The served rig's gripper reaches down to 3 cm above the table (its scene's workspace), the
+    // centre of a cube standing there; the driver's default keeps 5 cm.
+    hw::DriverParams driver = settings.driver;
+    driver.workspace_min_z_m = std::min(driver.workspace_min_z_m, 0.03);
+    std::unique_ptr<hw::Arm> arm = hw::connectArm(rig.arm, driver);
+    const HandEyeFile handEye = loadHandEye(check.handEye);
+    db::ObjectDatabase database(check.database, db::ObjectDatabase::Access::ReadOnly);
+    Recognizer recognizer(database.objectFeatures(), settings.recog);
+    StereoFeatureExtractor extractor(settings.sift, settings.stereo, calib);
+    const std::string placeUrl = rig.truth.substr(0, rig.truth.rfind('/')) + "/place";
+    const double settle_s = hw::sim::servedTruthOffset(rig.truth) + 0.4;  // the camera shows the new scene by then
+    const double halfCube = hw::sim::loadScene(settings.sim).cubeSize / 2;
+
+    std::mt19937 rng(check.seed * 7919u + 101u);
+    std::uniform_real_distribution<double> ux(-0.2, 0.2), uy(-0.28, -0.1), uyaw(-check.maxYaw_deg, check.maxYaw_deg);
+    int within1cm = 0, found = 0;
+    std::vector<double> positionErrors_mm, rotationErrors_deg, gripperErrors_mm;
+    nlohmann::json placements = nlohmann::json::array();
+    moveAndWait(*arm, kPark);
+    for (int i = 0; i < check.placements; ++i) {
+        const double x = ux(rng), y = uy(rng), yaw = uyaw(rng);
+        char query[160];
+        std::snprintf(query, sizeof query, "?object=0&x=%.4f&y=%.4f&yaw=%.2f", x, y, yaw);
+        if (!hw::net::httpGet(placeUrl + query, 2.0)) throw Error("pick check: the served rig did not take the placement " + placeUrl + query);
+        std::this_thread::sleep_for(std::chrono::duration<double>(settle_s));
+        camera.discardWaiting();
+        Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+        truth.linear() = Eigen::AngleAxisd(yaw * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        truth.translation() = Eigen::Vector3d(x, y, halfCube);
+        nlohmann::json row = {{"x", x}, {"y", y}, {"yaw_deg", yaw}};
+        // The object stands still: its pose from several frames, averaged.
+        std::vector<Eigen::Isometry3d> seen;
+        for (int f = 0; f < kFramesTried && int(seen.size()) < kFramesAveraged; ++f) {
+            auto frame = camera.next();
+            if (!frame) throw Error("pick check: the camera ended");
+            Recognition r = recognizer.recognize(stereoScene(extractor.process(frame->left, frame->right), calib.fx(), frame->left.size()));
+            for (const Detection& d : r.detections)
+                if (d.object == check.object && d.pose && recognizer.features().cameraFromGripperOf.count(d.view)) {
+                    seen.push_back(handEye.baseFromCamera * *d.pose);  // the object's frame: the gripper's as it held it
+                    break;
+                }
+        }
+        std::optional<Eigen::Isometry3d> detected;
+        if (!seen.empty()) detected = meanPose(seen);
+        if (detected) {
+            ++found;
+            const double e = translationError_mm(*detected, truth), a = rotationError_deg(*detected, truth);
+            positionErrors_mm.push_back(e), rotationErrors_deg.push_back(a);
+            row.update({{"position_error_mm", e}, {"rotation_error_deg", a}});
+            // The gripper sent where the object was recognised; how near the true object it ends.
+            if (arm->limits().workspace_m.contains(detected->translation())) {
+                moveAndWait(*arm, detected->translation());
+                const double g = (arm->state().position_m - truth.translation()).norm() * 1000;
+                gripperErrors_mm.push_back(g);
+                row["gripper_error_mm"] = g;
+                if (g <= 10) ++within1cm;
+                moveAndWait(*arm, kPark);
+            } else {
+                row["gripper_error_mm"] = nullptr;
+                row["why"] = "the recognised position lies outside the arm's workspace";
+            }
+        } else {
+            row["why"] = "not recognised in " + std::to_string(kFramesTried) + " frames";
+        }
+        placements.push_back(row);
+        progress("pick check: placement " + std::to_string(i + 1) + " of " + std::to_string(check.placements) + ", " +
+                 std::to_string(within1cm) + " within 1 cm");
+    }
+    progressDone();
+    return {{"placements", check.placements},
+            {"recognised", found},
+            {"within_1cm", within1cm},
+            {"median_position_error_mm", median(positionErrors_mm)},
+            {"median_rotation_error_deg", median(rotationErrors_deg)},
+            {"median_gripper_error_mm", median(gripperErrors_mm)},
+            {"per_placement", placements}};
+}
+
+}  // namespace heft::app
