@@ -1,5 +1,7 @@
 #include "ui/live_engine.h"
 
+#include "hw/arm.h"
+
 #include "core/error.h"
 #include "core/stereo_matcher.h"
 #include "hw/settings.h"
@@ -143,6 +145,12 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
             req.sim->grasp_yaw_deg = plan.grasp->yaw_deg, req.sim->grasp_pitch_deg = plan.grasp->pitch_deg;
             req.sim->validate();
         }
+        if (!plan.source.isEmpty()) {
+            req.source = plan.source.toStdString();
+            req.live.calib = plan.calib.toStdString();
+            req.live.arm = plan.arm.toStdString();
+            req.live.handEye = plan.handEye.toStdString();
+        }
         hw::TeachingSession session(settings_, req);
         db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);
         struct Verdict {
@@ -155,6 +163,10 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
         hooks.stopRequested = [this] { return !running_; };
         hooks.paused = [this] { return paused_.load(); };
         hooks.note = [this](const std::string& line) { emit sessionNote(QString::fromStdString(line)); };
+        hooks.armReady = [this](hw::Arm* arm) {
+            std::lock_guard lock(liveArmMutex_);
+            liveArm_ = arm;
+        };
         hooks.onFrame = [&](const hw::SessionFrame& f) {
             const FrameResult& r = f.result;
             auto out = std::make_shared<LiveFrame>();
@@ -226,6 +238,9 @@ void LiveEngine::stop() {
 void LiveEngine::requestStop() {
     running_ = false;
     paused_ = false;
+    // A live arm is stopped now, not when the session next looks between two frames.
+    std::lock_guard lock(liveArmMutex_);
+    if (liveArm_) liveArm_->stop();
 }
 
 LiveFramePtr LiveEngine::take() {

@@ -13,7 +13,7 @@
 
 namespace heft { struct StereoFrame; }
 namespace heft::hw { struct Settings; }
-namespace heft::hw { class StereoSource; }
+namespace heft::hw { class StereoSource; class Arm; }
 namespace heft::hw::sim { class SimRig; }
 
 namespace heft::ui {
@@ -26,6 +26,9 @@ struct SessionPlan {
     int maxSnapshots = 0;  // 0: the whole motion (the session plans its snapshots: hw/session/snapshot_plan.h)
     bool resume = false;   // add snapshots to an object the database holds (an incomplete one)
     bool cameraRate = false;  // the rig at its own frame rate in real time, dropping what the engine cannot take
+    // A live camera (hw::isLiveCamera) with the arm that moves the object and the hand-eye file;
+    // empty source: the simulated rig.
+    QString source, calib, arm, handEye;
     std::optional<hw::sim::GraspAngles> grasp;  // another grasp of a taught object: how the simulated rig holds it (sim.grasp_yaw_deg, sim.grasp_pitch_deg)
 };
 
@@ -87,6 +90,9 @@ private:
     QString sourceSpec_ = "sim", sourceCalib_;
     QString recordDir_;  // guarded by mutex_
     std::atomic<double> exposure_{0.0 / 0.0}, gain_{0.0 / 0.0};
+    // A live session's arm while it runs: the emergency stop stops it at once, from the GUI thread.
+    std::mutex liveArmMutex_;
+    hw::Arm* liveArm_ = nullptr;
 };
 
 }  // namespace heft::ui

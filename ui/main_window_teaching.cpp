@@ -1,6 +1,8 @@
 // The window's Teaching panel and its sessions: the database and object fields, the snapshot
 // plan, arm training, teaching, resuming an object or adding a grasp.
 #include "ui/main_window.h"
+
+#include "hw/session/live_rig.h"
 #include "ui/compact_form.h"
 #include "ui/emergency_stop.h"
 #include "ui/background.h"
@@ -245,6 +247,13 @@ void MainWindow::startSession(bool armTraining, bool resume, std::optional<hw::s
     plan.maxSnapshots = snapshots_->value();
     plan.cameraRate = cameraRate_->isChecked();
     plan.grasp = grasp;
+    if (hw::isLiveCamera(rig_->sourceSpec().toStdString())) {
+        // A live camera teaches with the arm of the arm panel and its hand-eye file; the session
+        // takes control of the arm, so the panel lets its own connection go.
+        plan.source = rig_->sourceSpec(), plan.calib = rig_->calibrationFile();
+        plan.arm = rig_->armSpec(), plan.handEye = rig_->handEyeFile();
+        rig_->disconnectArm();
+    }
     gripperPath_.clear();
     QDir().mkpath(QFileInfo(plan.database).absolutePath());
     progress_->setRange(0, std::max(1, plannedSnapshots()));  // the session's own figure replaces it once it runs

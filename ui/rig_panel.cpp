@@ -179,6 +179,12 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     driverRow->addWidget(driverSpec_, 1);
     driverRow->addWidget(connectArm_);
     rf->addRow(tr("Driver"), driverRow);
+    handEye_ = new QLineEdit(real);
+    handEye_->setObjectName("handEyeFile");
+    handEye_->setPlaceholderText(tr("hand_eye.yml (heft calibrate-hand-eye)"));
+    handEye_->setToolTip(tr("Where the camera stands in the arm's base frame: a live camera teaches with the arm "
+                            "above and this file (Teach and Train the arm take them when the source is a live camera)"));
+    rf->addRow(tr("Hand-eye"), handEye_);
     rf->addRow(tr("State"), driverState_);
     rf->addRow(QString(), runArm_);
     layout->addWidget(real);
@@ -265,6 +271,10 @@ void RigPanel::connectArm(const QString& spec) {
         updateDriverState();
     });
 }
+
+QString RigPanel::armSpec() const { return driverSpec_->text().trimmed(); }
+QString RigPanel::handEyeFile() const { return handEye_->text().trimmed(); }
+void RigPanel::setHandEyeFile(const QString& path) { handEye_->setText(path); }
 
 void RigPanel::disconnectArm() {
     if (!driverArm_) return;

@@ -56,6 +56,11 @@ public:
     void connectArm(const QString& spec);
     void disconnectArm();
     hw::Arm* driverArm() const { return driverArm_.get(); }
+    QString armSpec() const;                // the driver field, as typed
+    const QString& calibrationFile() const { return calibrationFile_; }
+    // The hand-eye file a live session with this camera and arm uses (heft calibrate-hand-eye).
+    QString handEyeFile() const;
+    void setHandEyeFile(const QString& path);
     bool runSquareOnArm();  // the path side and speed above, around the arm's current position
     // Stops the real arm now (the window's emergency stop calls this too).
     void emergencyStop();
@@ -78,7 +83,7 @@ private:
     QDoubleSpinBox *speed_, *side_, *exposureSpin_, *gainSpin_;
     QPushButton *start_, *stop_, *pause_, *record_, *connectArm_, *runArm_;
     QComboBox* sourceSpec_;
-    QLineEdit* driverSpec_;
+    QLineEdit *driverSpec_, *handEye_;
     QTimer* armTimer_;
     std::shared_ptr<hw::Arm> driverArm_;
     bool connecting_ = false;  // an arm connection under way (off the GUI thread)

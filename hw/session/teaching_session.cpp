@@ -329,6 +329,14 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     StereoSource& src = rig_ ? static_cast<StereoSource&>(*rig_) : live_ ? live_->camera() : *recording_;
     Arm* arm = rig_ ? static_cast<Arm*>(&rig_->arm()) : live_ ? &live_->arm() : nullptr;  // the one the session moves
     std::optional<double> offset;
+    // The front end holds the live arm from here until this run ends, however it ends.
+    struct ArmRelease {
+        const SessionHooks& hooks;
+        bool held;
+        ~ArmRelease() {
+            if (held && hooks.armReady) hooks.armReady(nullptr);
+        }
+    } release{hooks, live_ != nullptr};
     MotionCommand motion;
     SessionSetup setup;
     if (rig_) {
@@ -343,6 +351,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         setup = sim::sessionSetupFor(*rig_, motion, request_.kind, request_.arm);
         if (resume_) setup.firstSnapshotNumber = resume_->nextSnapshot;
     } else if (live_) {
+        if (hooks.armReady) hooks.armReady(&live_->arm());
         motion = live_->teachingMotion(sim_);
         live_->approach(motion, hooks.stopRequested);
         ClockOffsetEstimate e = live_->measureOffset(motion.speed_mps, hooks.stopRequested);
@@ -437,6 +446,9 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
                 }
                 ++out.frames;
             }
+            // A stop that halted the arm directly (a front end's emergency stop) ends the motion
+            // early: the session was stopped, not finished.
+            if (hooks.stopRequested && hooks.stopRequested()) throw SessionStopped(stopMessage());
             // A live arm that stopped because its connection dropped or it faulted has not finished.
             if (live_ && (!arm->connected() || !arm->fault().empty()))
                 throw Error(arm->name() + ": " + arm->fault() + "; the session stops");
@@ -457,6 +469,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         out.droppedFrames = runner.dropped();
         if (std::string e = recorder.sinkError(); !e.empty()) throw Error("storing a snapshot failed: " + e);
     }
+    if (release.held && hooks.armReady) hooks.armReady(nullptr), release.held = false;  // before the arm goes
     rig_.reset(), recording_.reset(), live_.reset();  // one run per session
     if (maxSnapshots > 0 && out.snapshots.size() > size_t(maxSnapshots)) {
         out.snapshots.resize(size_t(maxSnapshots));

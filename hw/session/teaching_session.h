@@ -78,6 +78,9 @@ struct SessionHooks {
     // each result is recorded (nothing is stored after a stop): must be safe from any thread.
     std::function<bool()> stopRequested;
     std::function<bool()> paused;         // while true no frames are taken (the simulated arm holds too)
+    // A live session's arm once it is connected, and nullptr when the session lets it go: a front
+    // end's emergency stop stops it directly (Arm::stop is safe from any thread).
+    std::function<void(Arm*)> armReady;
 };
 
 // A session stopped on request; what was stored stays stored, marked incomplete.

@@ -1,7 +1,11 @@
 // The operator's teaching workflow through the window's widgets, under Xvfb: train the arm, name
 // and teach an object, see it in the database list; the emergency stop stops a running session
 // and leaves a valid database.
+#include "core/calib/hand_eye_file.h"
 #include "core/db/object_database.h"
+#include "hw/arm_drivers/network_arm.h"
+#include "hw/sim/sim_rig.h"
+#include "hw/sim/sim_serve_process.h"
 #include "hw/session/next_grasp.h"
 #include "hw/settings.h"
 #include "ui/live_engine.h"
@@ -32,6 +36,9 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QTemporaryDir>
+
+#include <chrono>
+#include <thread>
 #include <QtTest/QtTest>
 
 #include <memory>
@@ -435,6 +442,49 @@ private slots:
         db::ObjectDatabase stored(dir.filePath("objects.heftdb").toStdString(), db::ObjectDatabase::Access::ReadOnly);
         QVERIFY(stored.check().empty());
         QVERIFY(!stored.armFeatures());  // the interrupted training is not the arm database
+    }
+
+    // A live session from the window (issue 37): the camera and arm panels on `heft sim-serve` (its
+    // own process), Train the arm; the emergency stop stops the served arm, as the arm itself
+    // reports to another client watching it, within 100 ms of the press.
+    void liveSessionOnTheNetworkRigStopsTheServedArm() {
+        QTemporaryDir dir;
+        // The hand-eye file from the simulator's truth (the calibration command is tested on its own).
+        auto truthRig = hw::sim::makeSimRig(hw::sim::SimParams{});
+        HandEyeResult truth;
+        truth.baseFromCamera = truthRig->baseFromCamera();
+        saveHandEye(handEyeFileFor(truth, truthRig->calibration(), "simulated arm", "sim-serve"), dir.filePath("he.yml").toStdString());
+        hw::sim::SimServeProcess served(HEFT_EXECUTABLE, dir.filePath("serve").toStdString(), {"--set", "sim.object=none"});
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        window.show();
+        window.databaseEdit()->setText(dir.filePath("objects.heftdb"));
+        QVERIFY(window.rigPanel()->loadCalibration(QString::fromStdString(served.calib)));
+        window.rigPanel()->setSourceSpec(QString::fromStdString(served.camera));
+        auto* driver = window.rigPanel()->findChild<QLineEdit*>("armDriver");
+        QVERIFY(driver);
+        driver->setText(QString::fromStdString(served.arm));
+        window.rigPanel()->setHandEyeFile(dir.filePath("he.yml"));
+        window.trainArm();
+        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        // Connected after the session's own connection, this client observes the served arm.
+        std::unique_ptr<hw::Arm> observer = hw::connectArm(served.arm, settings.driver);
+        QTRY_VERIFY_WITH_TIMEOUT(observer->state().moving, 30000);
+        QTest::qWait(500);
+        auto* estop = window.findChild<QPushButton*>("emergencyStop");
+        QVERIFY(estop && estop->isVisible() && estop->isEnabled());
+        QElapsedTimer clock;
+        clock.start();
+        QTest::mousePress(estop, Qt::LeftButton);
+        while (observer->state().moving && clock.elapsed() < 3000) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        const qint64 ms = clock.elapsed();
+        QTest::mouseRelease(estop, Qt::LeftButton);
+        QVERIFY2(!observer->state().moving, "the served arm still moves");
+        qInfo("the served arm reported it stopped %lld ms after the press", static_cast<long long>(ms));
+        QVERIFY2(ms < 100, qPrintable(QString("the served arm reported it stopped %1 ms after the press").arg(ms)));
+        QTRY_VERIFY_WITH_TIMEOUT(window.lastSessionMessage().contains("stopped"), 15000);
+        QVERIFY2(window.lastSessionMessage().contains("reports it stopped"), qPrintable(window.lastSessionMessage()));
+        QVERIFY2(served.log().find("stop from client") != std::string::npos, served.log().c_str());
     }
 
     // An experiment from the Experiments menu runs in a child process: its progress drives the bar,
