@@ -29,7 +29,9 @@ namespace {
 
 constexpr double kPickSpeed_mps = 0.2;
 constexpr int kFramesTried = 10;   // frames looked at after a placement before it counts as not found
-constexpr int kFramesAveraged = 5;  // detections averaged into the pose the gripper is sent to
+constexpr int kFramesAveraged = 5;  // detections looked at for the pose the gripper is sent to
+constexpr double kAgree_mm = 10, kAgree_deg = 10;  // two frames' poses of one still object agree this well
+constexpr int kAgreeing = 3;  // of them, at least this many must agree
 // Where the gripper waits while the camera looks: high at the side, out of the view of the table.
 const Eigen::Vector3d kPark(0.3, 0.05, 0.6);
 
@@ -130,8 +132,18 @@ nlohmann::json runPickCheck(const PickCheck& check, const hw::sim::SimServeProce
                     break;
                 }
         }
+        // The frames must agree: the largest group of poses within kAgree of each other, of at
+        // least kAgreeing frames, is the object; a lone fit is not sent to the arm.
         std::optional<Eigen::Isometry3d> detected;
-        if (!seen.empty()) detected = meanPose(seen);
+        std::vector<Eigen::Isometry3d> best;
+        for (const auto& a : seen) {
+            std::vector<Eigen::Isometry3d> group;
+            for (const auto& b : seen)
+                if (translationError_mm(a, b) < kAgree_mm && rotationError_deg(a, b) < kAgree_deg) group.push_back(b);
+            if (group.size() > best.size()) best = group;
+        }
+        if (int(best.size()) >= kAgreeing) detected = meanPose(best);
+        row["frames_agreeing"] = best.size();
         if (detected) {
             ++found;
             const double e = translationError_mm(*detected, truth), a = rotationError_deg(*detected, truth);
@@ -150,7 +162,9 @@ nlohmann::json runPickCheck(const PickCheck& check, const hw::sim::SimServeProce
                 row["why"] = "the recognised position lies outside the arm's workspace";
             }
         } else {
-            row["why"] = "not recognised in " + std::to_string(kFramesTried) + " frames";
+            row["why"] = seen.empty() ? "not recognised in " + std::to_string(kFramesTried) + " frames"
+                                      : "the frames' poses do not agree (" + std::to_string(best.size()) + " of " +
+                                            std::to_string(seen.size()) + ")";
         }
         placements.push_back(row);
         progress("pick check: placement " + std::to_string(i + 1) + " of " + std::to_string(check.placements) + ", " +

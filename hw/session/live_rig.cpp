@@ -22,7 +22,7 @@ constexpr double kAtStart_m = 0.005;     // the gripper this near the path's sta
 constexpr double kStillBefore_s = 0.3;   // frames of the arm at rest before the measuring move
 }  // namespace
 
-bool isLiveCamera(const std::string& source) { return source != "sim" && source.rfind("recording:", 0) != 0; }
+bool isLiveCamera(const std::string& source) { return source.rfind("uvc:", 0) == 0 || source.rfind("stream:", 0) == 0; }
 
 LiveRig::LiveRig(const LiveRigRequest& request, const Settings& settings) : request_(request) {
     if (request.arm.empty())

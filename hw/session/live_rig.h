@@ -30,7 +30,8 @@ struct LiveRigRequest {
     std::optional<Eigen::Vector3d> centre;  // of the teaching path (default: the gripper stands at its start)
 };
 
-// True when `source` names a live camera (neither the simulator nor a recording).
+// True when `source` names a live camera (uvc:, stream:): one a live arm teaches with. Datasets
+// (euroc:, folder:, ...) carry no arm states and teach nothing.
 bool isLiveCamera(const std::string& source);
 
 class LiveRig {

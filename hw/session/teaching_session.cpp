@@ -69,6 +69,10 @@ TeachingSession::TeachingSession(const Settings& settings, TeachingRequest reque
         if (dir.empty()) throw Error("--source recording: needs a folder (recording:DIR)");
         recording_ = std::make_unique<RecordingSource>(dir);  // a bad folder fails before the database is touched
         sourceDescription_ = source;
+    } else if (!isLiveCamera(source)) {
+        throw Error("source " + source +
+                    ": a teaching session needs the arm's states with its frames: 'sim', 'recording:DIR', or a live camera "
+                    "(uvc:, stream:) with a live arm (--arm) and its hand-eye file (--hand-eye)");
     } else {
         // A live camera with a live arm: everything checked (hand-eye file, camera, arm) before the
         // database is touched. The motion's parameters are the rig's (sim.motion, speed, turns).

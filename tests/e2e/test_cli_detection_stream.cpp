@@ -89,7 +89,7 @@ TEST(DetectionStream, ServesEachFramesDetectionsInTheArmsBaseFrame) {
     const std::string out = (dir / "out.txt").string(), err = (dir / "err.txt").string();
     std::string cmd = std::string("exec '") + HEFT_EXECUTABLE + "' recognize --db '" + db.string() + "' --source '" + served.camera +
                       "' --calib '" + served.calib + "' --hand-eye '" + (dir / "he.yml").string() +
-                      "' --serve 0 --serve-buffer-kb 1 --frames 70 --json '" + (dir / "stream.json").string() + "' > '" + out +
+                      "' --serve 0 --serve-buffer-kb 4 --frames 100 --json '" + (dir / "stream.json").string() + "' > '" + out +
                       "' 2> '" + err + "'";
     const char* argv[] = {"sh", "-c", cmd.c_str(), nullptr};
     pid_t pid = -1;
@@ -140,7 +140,7 @@ TEST(DetectionStream, ServesEachFramesDetectionsInTheArmsBaseFrame) {
     }
     EXPECT_GT(seen, 0) << got[0].size() << " lines";
     auto j = readJson(dir / "stream.json");
-    EXPECT_EQ(j["frames"].get<int>(), 70);
+    EXPECT_EQ(j["frames"].get<int>(), 100);
     EXPECT_GE(j["serve"]["clients_served"].get<int>(), 10);
     EXPECT_GT(j["serve"]["lines_dropped"].get<int>(), 0) << "the slow client's lines are dropped and counted";
 }
