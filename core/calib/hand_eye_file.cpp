@@ -1,28 +1,18 @@
 #include "core/calib/hand_eye_file.h"
 
+#include "core/db/records.h"
 #include "core/error.h"
 #include "core/io/atomic_file.h"
 #include "core/io/yaml_file.h"
 
 #include <opencv2/core/eigen.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 
 namespace heft {
 
 namespace {
-
-std::string nowIso() {
-    std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    return buf;
-}
 
 cv::Mat matOf(const Eigen::Isometry3d& T) {
     cv::Mat m;
@@ -64,7 +54,7 @@ HandEyeFile handEyeFileFor(const HandEyeResult& r, const StereoCalibration& cali
                            const std::string& camera) {
     HandEyeFile f;
     f.baseFromCamera = r.baseFromCamera, f.gripperFromBoard = r.gripperFromBoard;
-    f.method = r.method, f.created = nowIso(), f.arm = arm, f.camera = camera;
+    f.method = r.method, f.created = db::nowIso8601(), f.arm = arm, f.camera = camera;
     f.imageSize = calib.imageSize();
     f.fx = calib.fx(), f.fy = calib.fy(), f.cxLeft = calib.cxLeft(), f.cxRight = calib.cxRight(), f.cy = calib.cy();
     f.baseline_m = calib.baseline_m();

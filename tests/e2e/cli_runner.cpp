@@ -80,6 +80,11 @@ CliResult runInXvfb(const std::string& screen, const std::vector<std::string>& a
     return runShell(dir, cmd);
 }
 
+std::string readText(const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 nlohmann::json readJson(const std::filesystem::path& p) {
     std::ifstream in(p);
     return nlohmann::json::parse(in);

@@ -25,6 +25,7 @@ CliResult runHeftKilledAfter(const std::vector<std::string>& args, const std::st
 CliResult runInXvfb(const std::string& screen, const std::vector<std::string>& args,
                     const std::filesystem::path& configHome);
 nlohmann::json readJson(const std::filesystem::path& p);
+std::string readText(const std::filesystem::path& p);  // the whole file (empty when absent)
 std::filesystem::path scratch(const std::string& name);
 std::filesystem::path shared(const std::string& relative);
 

@@ -27,11 +27,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // A listening client on 127.0.0.1:port; `rcvbuf` > 0 makes its receive buffer that small.
 int connectTo(int port, int rcvbuf = 0) {
     int fd = ::socket(AF_INET, SOCK_STREAM, 0);
@@ -98,9 +93,9 @@ TEST(DetectionStream, ServesEachFramesDetectionsInTheArmsBaseFrame) {
     std::string text;
     for (int i = 0; i < 400 && !std::regex_search(text, m, std::regex("detections: tcp:127.0.0.1:([0-9]+)")); ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        text = slurp(out);
+        text = readText(out);
     }
-    ASSERT_FALSE(m.empty()) << text << slurp(err);
+    ASSERT_FALSE(m.empty()) << text << readText(err);
     const int port = std::stoi(m[1]);
     int slow = connectTo(port, 2048);  // connects and never reads
     ASSERT_GE(slow, 0);
@@ -115,7 +110,7 @@ TEST(DetectionStream, ServesEachFramesDetectionsInTheArmsBaseFrame) {
     for (auto& t : readers) t.join();
     int status = 0;
     ::waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(err);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << readText(err);
     for (int fd : eight) ::close(fd);
     ::close(late), ::close(slow);
 

@@ -16,11 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // An arm database trained once for the tests that need one (4 snapshots: 21 frames).
 fs::path trainedArm() {
     static fs::path db = [] {
@@ -72,11 +67,11 @@ TEST(CliTeach, TrainThenTeachStoresLabelledSnapshots) {
     EXPECT_GT(info["arm_features"].get<int>(), 100);
     expectCheckPasses(db);
     // Teaching it again needs --replace; the refusal leaves the file as it was.
-    std::string stored = slurp(db);
+    std::string stored = readText(db);
     auto again = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "4"});
     EXPECT_NE(again.exitCode, 0);
     EXPECT_NE(again.err.find("--replace"), std::string::npos);
-    EXPECT_EQ(slurp(db), stored);
+    EXPECT_EQ(readText(db), stored);
     // --replace swaps the old session for the new one.
     auto replaced = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string(), "--snapshots", "3",
                              "--replace"});
@@ -115,11 +110,11 @@ TEST(CliTeach, AnArmDatabaseOfAnotherDescriptorSizeIsRefused) {
     ASSERT_EQ(sqlite3_exec(h, "UPDATE features SET descriptor = zeroblob(64), descriptor_len = 64", nullptr, nullptr,
                            nullptr), SQLITE_OK);
     sqlite3_close(h);
-    std::string before = slurp(db);
+    std::string before = readText(db);
     auto r = runHeft({"teach", "--source", "sim", "--object", "mug", "--db", db.string()});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("64 values"), std::string::npos) << r.err;
-    EXPECT_EQ(slurp(db), before);
+    EXPECT_EQ(readText(db), before);
     auto check = runHeft({"db", "check", db.string()});
     EXPECT_EQ(check.exitCode, 1);
     EXPECT_NE(check.err.find("descriptor length is not 128"), std::string::npos) << check.err;
@@ -131,7 +126,7 @@ TEST(CliTeach, AForeignFileIsLeftUntouched) {
     auto r = runHeft({"train-arm", "--source", "sim", "--db", db.string(), "--snapshots", "2"});
     EXPECT_EQ(r.exitCode, 2);
     EXPECT_NE(r.err.find("not an SQLite database"), std::string::npos) << r.err;
-    EXPECT_EQ(slurp(db), "not a database\n");
+    EXPECT_EQ(readText(db), "not a database\n");
 }
 
 TEST(CliTeach, ASourceThatStopsKeepsTheCommittedSnapshots) {
