@@ -117,6 +117,135 @@ hw::SessionOutcome runSession(const hw::Settings& settings, hw::TeachingRequest 
     return runCliSession(session, database);
 }
 
+// What one run of the experiment shares: its options, the executable, its folder, the faults.
+struct LiveRun {
+    const Args& args;
+    hw::Settings& settings;
+    std::string heft;
+    fs::path dir;
+    Faults faults;
+};
+
+// 1. Hand-eye, on a rig serving the board, the poses about the teaching path's centre.
+nlohmann::json calibrateHandEyeLive(const LiveRun& run, const fs::path& handEyePath) {
+    hw::sim::SimServeProcess rig(run.heft, run.dir / "serve-board", served(run.args, "board", run.faults));
+    hw::HandEyePlan plan;
+    plan.poses = run.args.getInt("poses", plan.poses, 3, 200);
+    plan.settle_s = std::max(plan.settle_s, run.faults.latency_ms / 1000 + run.faults.clockOffset_s + 0.3);
+    hw::SourceOptions camera;
+    camera.calib = rig.calib;
+    hw::HandEyeHooks hooks;
+    hooks.progress = [](const std::string& l) { progress("live: " + l); };
+    hooks.stopRequested = [] { return interrupted(); };
+    hw::LiveHandEye he = hw::calibrateHandEyeAt(rig.arm, rig.camera, camera, run.settings, plan,
+                                                hw::sim::loadScene(run.settings.sim).pathCentre, ChessboardSpec{}, HandEyeLimits{}, hooks);
+    progressDone();
+    if (!he.result.refused.empty()) throw Error("experiment live: the hand-eye calibration was refused: " + he.result.refused);
+    saveHandEye(handEyeFileFor(he.result, he.calibration, he.arm, he.camera), handEyePath.string());
+    auto truth = hw::sim::servedTruth(rig.truth);
+    if (!truth) throw Error("experiment live: the served rig gave no truth at " + rig.truth);
+    nlohmann::json j = {{"truth_error_mm", translationError_mm(he.result.baseFromCamera, truth->baseFromCamera)},
+                        {"truth_error_deg", rotationError_deg(he.result.baseFromCamera, truth->baseFromCamera)},
+                        {"residual_mm", he.result.residual_mm},
+                        {"residual_deg", he.result.residual_deg},
+                        {"poses_used", he.result.posesUsed},
+                        {"poses_skipped", he.result.posesSkipped},
+                        {"method", he.result.method}};
+    std::printf("hand-eye: %.2f mm, %.3f deg from the truth (%d poses, %s)\n", j["truth_error_mm"].get<double>(),
+                j["truth_error_deg"].get<double>(), he.result.posesUsed, he.result.method.c_str());
+    return j;
+}
+
+// A live session on a served rig holding `object` (none: arm training), into `database`.
+hw::SessionOutcome liveSession(const LiveRun& run, const std::string& motion, const std::string& object, const fs::path& handEyePath,
+                               db::ObjectDatabase& database, const fs::path& truthLog, double* injected) {
+    auto options = served(run.args, object, run.faults);
+    options.insert(options.end(), {"--set", "sim.motion=" + motion});
+    if (!truthLog.empty()) options.insert(options.end(), {"--truth-log", truthLog.string()});
+    hw::sim::SimServeProcess rig(run.heft, run.dir / ("serve-" + object + "-" + motion), options);
+    if (injected) *injected = hw::sim::servedTruthOffset(rig.truth);
+    hw::TeachingRequest r;
+    r.kind = object == "none" ? SessionKind::ArmTraining : SessionKind::ObjectTeaching;
+    if (object != "none") r.object = object;
+    r.source = rig.camera;
+    r.progressLabel = std::string(object == "none" ? "live train-arm " : "live teach ") + motion;
+    r.live = {rig.camera, rig.calib, 0, rig.arm, handEyePath.string(), std::nullopt};
+    return runSession(run.settings, r, database);
+}
+
+// 2. One motion: the arm trained and the cube taught live, then the same in-process; compared.
+nlohmann::json compareLiveAndInProcess(const LiveRun& run, const std::string& motion, const fs::path& handEyePath) {
+    hw::Settings& s = run.settings;  // one registry: the motion set for this round
+    s.sim.motion = motion;
+    const fs::path liveDb = run.dir / ("live-" + motion + ".db"), simDb = run.dir / ("in-process-" + motion + ".db");
+    const fs::path truthLog = run.dir / ("truth-" + motion + ".csv");
+    fs::remove(liveDb), fs::remove(simDb);
+    hw::SessionOutcome live;
+    double injected = 0;
+    {
+        db::ObjectDatabase database(liveDb.string(), db::ObjectDatabase::Access::ReadWrite);
+        liveSession(run, motion, "none", handEyePath, database, {}, nullptr);
+        live = liveSession(run, motion, "cube", handEyePath, database, truthLog, &injected);
+    }
+    hw::sim::SimParams servedCube = s.sim;
+    servedCube.object = "cube";
+    eval::FeatureCounts liveCounts =
+        scoreLiveSnapshots(live.snapshots, live.cameraArmOffset_s.value_or(0), injected, readTruthLog(truthLog), servedCube);
+    // In-process: the rig at its camera's rate, frame-exact, on the same seed.
+    hw::SessionOutcome inProcess;
+    {
+        db::ObjectDatabase database(simDb.string(), db::ObjectDatabase::Access::ReadWrite);
+        hw::TeachingRequest r;
+        r.kind = SessionKind::ArmTraining, r.nativeRate = true, r.progressLabel = "in-process train-arm " + motion;
+        runSession(s, r, database);
+        r = {};
+        r.kind = SessionKind::ObjectTeaching, r.object = "cube", r.nativeRate = true, r.scoreWithTruth = true;
+        r.progressLabel = "in-process teach " + motion;
+        inProcess = runSession(s, r, database);
+    }
+    eval::FeatureCounts simCounts = scoreInProcess(inProcess);
+    std::printf("%s: live object precision %.3f over %zu snapshots (in-process %.3f over %zu); %lld of %lld frames processed; "
+                "camera-arm offset %.3f s (injected %.3f s)\n",
+                motion.c_str(), liveCounts.objectPrecision(), live.snapshots.size(), simCounts.objectPrecision(),
+                inProcess.snapshots.size(), static_cast<long long>(live.frames - live.droppedFrames),
+                static_cast<long long>(live.frames), live.cameraArmOffset_s.value_or(0), injected);
+    return {{"motion", motion},
+            {"object_precision", liveCounts.objectPrecision()},
+            {"snapshots", live.snapshots.size()},
+            {"object_precision_in_process", simCounts.objectPrecision()},
+            {"snapshots_in_process", inProcess.snapshots.size()},
+            {"frames", live.frames},
+            {"processed", live.frames - live.droppedFrames},
+            {"dropped", live.droppedFrames},
+            {"estimated_offset_s", live.cameraArmOffset_s.value_or(0)},
+            {"injected_offset_s", injected}};
+}
+
+// 3. The pick check: the object taught live placed among the clutter, recognised, the gripper
+// sent to it.
+nlohmann::json pickLive(const LiveRun& run, const std::vector<std::string>& motions, const fs::path& handEyePath, int placements) {
+    hw::sim::SimServeProcess rig(run.heft, run.dir / "serve-pick", served(run.args, "none", run.faults));
+    PickCheck check;
+    check.placements = placements, check.seed = unsigned(run.settings.sim.seed);
+    check.handEye = handEyePath.string();
+    if (run.args.has("database")) {
+        check.database = run.args.require("database");
+        check.maxYaw_deg = run.args.getDouble("max-yaw", 180, 0, 180, "deg");
+    } else {
+        // The model with the most aspects (the last motion's) meets the placements' turns; one
+        // that saw a single side meets only placements turned little from it.
+        check.database = (run.dir / ("live-" + motions.back() + ".db")).string();
+        if (motions.back() == "square") check.maxYaw_deg = 35;
+    }
+    nlohmann::json p = runPickCheck(check, rig, run.settings);
+    std::printf("pick check: the gripper within 1 cm of the object at %d of %d placements (recognised at %d); base-frame pose "
+                "error median %.1f mm, %.2f deg\n",
+                p["within_1cm"].get<int>(), placements, p["recognised"].get<int>(),
+                p["median_position_error_mm"].is_number() ? p["median_position_error_mm"].get<double>() : NAN,
+                p["median_rotation_error_deg"].is_number() ? p["median_rotation_error_deg"].get<double>() : NAN);
+    return p;
+}
+
 }  // namespace
 
 int runLiveExperiment(const Args& args, hw::Settings& settings) {
@@ -133,142 +262,26 @@ int runLiveExperiment(const Args& args, hw::Settings& settings) {
         p.motion = m;
         p.validate();  // an unknown motion is named before anything starts
     }
-    const fs::path dir = args.has("out") ? fs::path(args.require("out"))
-                                         : fs::temp_directory_path() / ("heft-experiment-live-" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    const Faults faults;
-    const std::string heft = selfExecutable();
-    installInterruptHandler();
-    nlohmann::json doc = {{"faults", {{"latency_ms", faults.latency_ms}, {"jitter_ms", faults.jitter_ms}, {"drop", faults.drop},
-                                      {"clock_offset_s", faults.clockOffset_s}}}};
-
-    // 1. Hand-eye, on a rig serving the board, the poses about the teaching path's centre (or the
-    // file given: with --database, only the pick check runs, on what was taught before).
-    const fs::path handEyePath = args.has("hand-eye") ? fs::path(args.require("hand-eye")) : dir / "hand_eye.yml";
+    if (motions.empty()) throw Error("--motions: name at least one (square, turn, all-aspect)");
     if (args.has("database") != args.has("hand-eye")) throw Error("--database and --hand-eye go together (the pick check on an earlier session)");
-    if (args.has("database")) motions.clear();
-    if (!args.has("hand-eye")) {
-        hw::sim::SimServeProcess rig(heft, dir / "serve-board", served(args, "board", faults));
-        hw::HandEyePlan plan;
-        plan.poses = args.getInt("poses", plan.poses, 3, 200);
-        plan.settle_s = std::max(plan.settle_s, faults.latency_ms / 1000 + faults.clockOffset_s + 0.3);
-        hw::SourceOptions camera;
-        camera.calib = rig.calib;
-        hw::HandEyeHooks hooks;
-        hooks.progress = [](const std::string& l) { progress("live: " + l); };
-        hooks.stopRequested = [] { return interrupted(); };
-        hw::LiveHandEye he = hw::calibrateHandEyeAt(rig.arm, rig.camera, camera, settings, plan, hw::sim::loadScene(settings.sim).pathCentre,
-                                                    ChessboardSpec{}, HandEyeLimits{}, hooks);
-        progressDone();
-        if (!he.result.refused.empty()) throw Error("experiment live: the hand-eye calibration was refused: " + he.result.refused);
-        saveHandEye(handEyeFileFor(he.result, he.calibration, he.arm, he.camera), handEyePath.string());
-        auto truth = hw::sim::servedTruth(rig.truth);
-        if (!truth) throw Error("experiment live: the served rig gave no truth at " + rig.truth);
-        doc["hand_eye"] = {{"truth_error_mm", translationError_mm(he.result.baseFromCamera, truth->baseFromCamera)},
-                           {"truth_error_deg", rotationError_deg(he.result.baseFromCamera, truth->baseFromCamera)},
-                           {"residual_mm", he.result.residual_mm},
-                           {"residual_deg", he.result.residual_deg},
-                           {"poses_used", he.result.posesUsed},
-                           {"poses_skipped", he.result.posesSkipped},
-                           {"method", he.result.method}};
-        std::printf("hand-eye: %.2f mm, %.3f deg from the truth (%d poses, %s)\n", doc["hand_eye"]["truth_error_mm"].get<double>(),
-                    doc["hand_eye"]["truth_error_deg"].get<double>(), he.result.posesUsed, he.result.method.c_str());
-    }
-
-    // 2. Each motion: the arm trained and the cube taught live, then the same in-process.
-    nlohmann::json sessions = nlohmann::json::array();
-    for (const std::string& motion : motions) {
-        hw::Settings& s = settings;  // one registry: the motion set for this round
-        s.sim.motion = motion;
-        const fs::path liveDb = dir / ("live-" + motion + ".db"), simDb = dir / ("in-process-" + motion + ".db");
-        fs::remove(liveDb), fs::remove(simDb);
-        hw::SessionOutcome live;
-        double injected = 0;
-        std::vector<TruePose> truth;
-        {
-            db::ObjectDatabase database(liveDb.string(), db::ObjectDatabase::Access::ReadWrite);
-            std::vector<std::string> motionSet = {"--set", "sim.motion=" + motion};
-            {
-                auto options = served(args, "none", faults);
-                options.insert(options.end(), motionSet.begin(), motionSet.end());
-                hw::sim::SimServeProcess rig(heft, dir / ("serve-arm-" + motion), options);
-                hw::TeachingRequest r;
-                r.kind = SessionKind::ArmTraining, r.source = rig.camera, r.progressLabel = "live train-arm " + motion;
-                r.live = {rig.camera, rig.calib, 0, rig.arm, handEyePath.string(), std::nullopt};
-                runSession(s, r, database);
-            }
-            auto options = served(args, "cube", faults);
-            options.insert(options.end(), motionSet.begin(), motionSet.end());
-            const fs::path truthLog = dir / ("truth-" + motion + ".csv");
-            options.insert(options.end(), {"--truth-log", truthLog.string()});
-            hw::sim::SimServeProcess rig(heft, dir / ("serve-cube-" + motion), options);
-            injected = hw::sim::servedTruth(rig.truth).value_or(hw::sim::ServedTruth{}).injectedOffset_s;
-            hw::TeachingRequest r;
-            r.kind = SessionKind::ObjectTeaching, r.object = "cube", r.source = rig.camera, r.progressLabel = "live teach " + motion;
-            r.live = {rig.camera, rig.calib, 0, rig.arm, handEyePath.string(), std::nullopt};
-            live = runSession(s, r, database);
-            rig.stop();
-            truth = readTruthLog(truthLog);
-        }
-        hw::sim::SimParams servedCube = s.sim;
-        servedCube.object = "cube";
-        eval::FeatureCounts liveCounts = scoreLiveSnapshots(live.snapshots, live.cameraArmOffset_s.value_or(0), injected, truth, servedCube);
-
-        // In-process: the rig at its camera's rate, frame-exact, on the same seed.
-        hw::SessionOutcome inProcess;
-        {
-            db::ObjectDatabase database(simDb.string(), db::ObjectDatabase::Access::ReadWrite);
-            hw::TeachingRequest r;
-            r.kind = SessionKind::ArmTraining, r.nativeRate = true, r.progressLabel = "in-process train-arm " + motion;
-            runSession(s, r, database);
-            r = {};
-            r.kind = SessionKind::ObjectTeaching, r.object = "cube", r.nativeRate = true, r.scoreWithTruth = true;
-            r.progressLabel = "in-process teach " + motion;
-            inProcess = runSession(s, r, database);
-        }
-        eval::FeatureCounts simCounts = scoreInProcess(inProcess);
-        nlohmann::json row = {{"motion", motion},
-                              {"object_precision", liveCounts.objectPrecision()},
-                              {"snapshots", live.snapshots.size()},
-                              {"object_precision_in_process", simCounts.objectPrecision()},
-                              {"snapshots_in_process", inProcess.snapshots.size()},
-                              {"frames", live.frames},
-                              {"processed", live.frames - live.droppedFrames},
-                              {"dropped", live.droppedFrames},
-                              {"estimated_offset_s", live.cameraArmOffset_s.value_or(0)},
-                              {"injected_offset_s", injected}};
-        std::printf("%s: live object precision %.3f over %zu snapshots (in-process %.3f over %zu); %lld of %lld frames processed; "
-                    "camera-arm offset %.3f s (injected %.3f s)\n",
-                    motion.c_str(), liveCounts.objectPrecision(), live.snapshots.size(), simCounts.objectPrecision(),
-                    inProcess.snapshots.size(), static_cast<long long>(live.frames - live.droppedFrames),
-                    static_cast<long long>(live.frames), live.cameraArmOffset_s.value_or(0), injected);
-        sessions.push_back(row);
-    }
-    doc["sessions"] = sessions;
-
-    // 3. The pick check: the object taught live (the first motion's database) placed among the
-    // clutter, recognised, and the gripper sent to it.
     const int placements = args.getInt("placements", 20, 0, 1000);
-    if (placements > 0) {
-        auto options = served(args, "none", faults);
-        hw::sim::SimServeProcess rig(heft, dir / "serve-pick", options);
-        PickCheck check;
-        check.placements = placements, check.seed = unsigned(settings.sim.seed);
-        // The model with the most aspects (the last motion's) meets the placements' turns; one
-        // that saw a single side meets only placements turned little from it.
-        check.database = args.has("database") ? args.require("database") : (dir / ("live-" + motions.back() + ".db")).string();
-        check.handEye = handEyePath.string();
-        if (!args.has("database") && motions.back() == "square") check.maxYaw_deg = 35;
-        if (args.has("database")) check.maxYaw_deg = args.getDouble("max-yaw", 180, 0, 180, "deg");
-        doc["pick"] = runPickCheck(check, rig, settings);
-        const auto& p = doc["pick"];
-        std::printf("pick check: the gripper within 1 cm of the object at %d of %d placements (recognised at %d); base-frame pose "
-                    "error median %.1f mm, %.2f deg\n",
-                    p["within_1cm"].get<int>(), placements, p["recognised"].get<int>(),
-                    p["median_position_error_mm"].is_number() ? p["median_position_error_mm"].get<double>() : NAN,
-                    p["median_rotation_error_deg"].is_number() ? p["median_rotation_error_deg"].get<double>() : NAN);
+    LiveRun run{args, settings, selfExecutable(),
+                args.has("out") ? fs::path(args.require("out")) : fs::temp_directory_path() / ("heft-experiment-live-" + std::to_string(::getpid())),
+                Faults{}};
+    fs::create_directories(run.dir);
+    installInterruptHandler();
+    nlohmann::json doc = {{"faults", {{"latency_ms", run.faults.latency_ms}, {"jitter_ms", run.faults.jitter_ms},
+                                      {"drop", run.faults.drop}, {"clock_offset_s", run.faults.clockOffset_s}}}};
+    // With --database (and --hand-eye) only the pick check runs, on what was taught before.
+    const fs::path handEyePath = args.has("hand-eye") ? fs::path(args.require("hand-eye")) : run.dir / "hand_eye.yml";
+    if (!args.has("database")) {
+        doc["hand_eye"] = calibrateHandEyeLive(run, handEyePath);
+        nlohmann::json sessions = nlohmann::json::array();
+        for (const std::string& motion : motions) sessions.push_back(compareLiveAndInProcess(run, motion, handEyePath));
+        doc["sessions"] = sessions;
     }
-    doc["out"] = dir.string();
+    if (placements > 0) doc["pick"] = pickLive(run, motions, handEyePath, placements);
+    doc["out"] = run.dir.string();
     writeJson(doc, jsonPath);
     return 0;
 }

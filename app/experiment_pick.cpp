@@ -62,6 +62,33 @@ Eigen::Isometry3d meanPose(const std::vector<Eigen::Isometry3d>& poses) {
     return out;
 }
 
+// The still object's pose in the base frame from several frames: `seen`, each frame's
+// object-frame detection; `agreeing`, the largest group within kAgree of each other. Nothing
+// unless at least kAgreeing frames agree (a lone fit is not sent to the arm).
+std::optional<Eigen::Isometry3d> recogniseStill(hw::StereoSource& camera, const Recognizer& recognizer,
+                                                const StereoFeatureExtractor& extractor, const StereoCalibration& calib,
+                                                const HandEyeFile& handEye, const std::string& object,
+                                                std::vector<Eigen::Isometry3d>& seen, std::vector<Eigen::Isometry3d>& agreeing) {
+    for (int f = 0; f < kFramesTried && int(seen.size()) < kFramesAveraged; ++f) {
+        auto frame = camera.next();
+        if (!frame) throw Error("pick check: the camera ended");
+        Recognition r = recognizer.recognize(stereoScene(extractor.process(frame->left, frame->right), calib.fx(), frame->left.size()));
+        for (const Detection& d : r.detections)
+            if (d.object == object && d.pose && recognizer.features().cameraFromGripperOf.count(d.view)) {
+                seen.push_back(handEye.baseFromCamera * *d.pose);  // the object's frame: the gripper's as it held it
+                break;
+            }
+    }
+    for (const auto& a : seen) {
+        std::vector<Eigen::Isometry3d> group;
+        for (const auto& b : seen)
+            if (translationError_mm(a, b) < kAgree_mm && rotationError_deg(a, b) < kAgree_deg) group.push_back(b);
+        if (group.size() > agreeing.size()) agreeing = group;
+    }
+    if (int(agreeing.size()) < kAgreeing) return std::nullopt;
+    return meanPose(agreeing);
+}
+
 void moveAndWait(hw::Arm& arm, const Eigen::Vector3d& to) {
     ArmState s = arm.state();
     Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
@@ -120,30 +147,9 @@ nlohmann::json runPickCheck(const PickCheck& check, const hw::sim::SimServeProce
         truth.linear() = Eigen::AngleAxisd(yaw * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         truth.translation() = Eigen::Vector3d(x, y, halfCube);
         nlohmann::json row = {{"x", x}, {"y", y}, {"yaw_deg", yaw}};
-        // The object stands still: its pose from several frames, averaged.
-        std::vector<Eigen::Isometry3d> seen;
-        for (int f = 0; f < kFramesTried && int(seen.size()) < kFramesAveraged; ++f) {
-            auto frame = camera.next();
-            if (!frame) throw Error("pick check: the camera ended");
-            Recognition r = recognizer.recognize(stereoScene(extractor.process(frame->left, frame->right), calib.fx(), frame->left.size()));
-            for (const Detection& d : r.detections)
-                if (d.object == check.object && d.pose && recognizer.features().cameraFromGripperOf.count(d.view)) {
-                    seen.push_back(handEye.baseFromCamera * *d.pose);  // the object's frame: the gripper's as it held it
-                    break;
-                }
-        }
-        // The frames must agree: the largest group of poses within kAgree of each other, of at
-        // least kAgreeing frames, is the object; a lone fit is not sent to the arm.
-        std::optional<Eigen::Isometry3d> detected;
-        std::vector<Eigen::Isometry3d> best;
-        for (const auto& a : seen) {
-            std::vector<Eigen::Isometry3d> group;
-            for (const auto& b : seen)
-                if (translationError_mm(a, b) < kAgree_mm && rotationError_deg(a, b) < kAgree_deg) group.push_back(b);
-            if (group.size() > best.size()) best = group;
-        }
-        if (int(best.size()) >= kAgreeing) detected = meanPose(best);
-        row["frames_agreeing"] = best.size();
+        std::vector<Eigen::Isometry3d> seen, agreeing;
+        std::optional<Eigen::Isometry3d> detected = recogniseStill(camera, recognizer, extractor, calib, handEye, check.object, seen, agreeing);
+        row["frames_agreeing"] = agreeing.size();
         if (detected) {
             ++found;
             const double e = translationError_mm(*detected, truth), a = rotationError_deg(*detected, truth);
@@ -163,7 +169,7 @@ nlohmann::json runPickCheck(const PickCheck& check, const hw::sim::SimServeProce
             }
         } else {
             row["why"] = seen.empty() ? "not recognised in " + std::to_string(kFramesTried) + " frames"
-                                      : "the frames' poses do not agree (" + std::to_string(best.size()) + " of " +
+                                      : "the frames' poses do not agree (" + std::to_string(agreeing.size()) + " of " +
                                             std::to_string(seen.size()) + ")";
         }
         placements.push_back(row);

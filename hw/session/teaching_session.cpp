@@ -328,6 +328,23 @@ std::string TeachingSession::armStopReport() {
     return arm.state().moving ? std::string("; the simulated arm still reports moving") : "; the simulated arm reports it stopped" + std::string(where);
 }
 
+// A live session's start: the gripper to the path's start, the camera-arm offset measured and
+// said, then the motion commanded.
+SessionSetup TeachingSession::startLiveMotion(const SessionHooks& hooks, MotionCommand& motion, std::optional<double>& offset) {
+    motion = live_->teachingMotion(sim_);
+    live_->approach(motion, hooks.stopRequested);
+    ClockOffsetEstimate e = live_->measureOffset(motion.speed_mps, hooks.stopRequested);
+    offset = e.offset_s;
+    char line[200];
+    std::snprintf(line, sizeof line, "camera-arm offset %.3f s (%d points tracked over %d frames, %.2f px RMS): each frame "
+                  "is paired with the arm's state that much earlier", e.offset_s, e.points, e.frames, e.rms_px);
+    if (hooks.note) hooks.note(line);
+    else if (hooks.progress) hooks.progress(line);
+    sourceDescription_ = live_->description();
+    live_->arm().execute(motion);  // refused whole, before anything moves, when it breaks a limit
+    return live_->setup(motion, request_.kind, request_.arm);
+}
+
 SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store) {
     if (!rig_ && !recording_ && !live_) throw Error("a teaching session runs once");
     StereoSource& src = rig_ ? static_cast<StereoSource&>(*rig_) : live_ ? live_->camera() : *recording_;
@@ -356,18 +373,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         if (resume_) setup.firstSnapshotNumber = resume_->nextSnapshot;
     } else if (live_) {
         if (hooks.armReady) hooks.armReady(&live_->arm());
-        motion = live_->teachingMotion(sim_);
-        live_->approach(motion, hooks.stopRequested);
-        ClockOffsetEstimate e = live_->measureOffset(motion.speed_mps, hooks.stopRequested);
-        offset = e.offset_s;
-        char line[160];
-        std::snprintf(line, sizeof line, "camera-arm offset %.3f s (%d points tracked over %d frames, %.2f px RMS): each frame "
-                      "is paired with the arm's state that much earlier", e.offset_s, e.points, e.frames, e.rms_px);
-        if (hooks.note) hooks.note(line);
-        else if (hooks.progress) hooks.progress(line);
-        sourceDescription_ = live_->description();
-        live_->arm().execute(motion);  // refused whole, before anything moves, when it breaks a limit
-        setup = live_->setup(motion, request_.kind, request_.arm);
+        setup = startLiveMotion(hooks, motion, offset);
     } else {
         setup = recordingSetup(*recording_, request_.kind, request_.arm);
     }

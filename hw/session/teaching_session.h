@@ -137,6 +137,7 @@ public:
 
 private:
     SessionOutcome runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store);
+    SessionSetup startLiveMotion(const SessionHooks& hooks, MotionCommand& motion, std::optional<double>& offset);
     void checkDatabase(db::ObjectDatabase& database) const;
     std::string armStopReport();
     std::string storedParameters() const;  // what the database records the session ran with

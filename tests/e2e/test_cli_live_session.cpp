@@ -153,7 +153,7 @@ TEST_F(LiveSession, AHandEyeFileIsRequiredAndMustBeForThisCamera) {
 // taught live and in-process on the same seed, compared.
 TEST(LiveExperiment, TheLiveSessionMatchesTheInProcessOne) {
     const fs::path dir = scratch("live-experiment");
-    auto r = runHeft({"experiment", "live", "--motions", "square", "--poses", "8", "--set", kSide, "--out", (dir / "work").string(),
+    auto r = runHeft({"experiment", "live", "--motions", "square", "--poses", "8", "--placements", "2", "--set", kSide, "--out", (dir / "work").string(),
                       "--json", (dir / "live.json").string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     auto j = readJson(dir / "live.json");
@@ -167,4 +167,9 @@ TEST(LiveExperiment, TheLiveSessionMatchesTheInProcessOne) {
     EXPECT_NEAR(s["estimated_offset_s"].get<double>(), s["injected_offset_s"].get<double>(), 0.02) << s.dump(1);
     EXPECT_NEAR(s["injected_offset_s"].get<double>(), kInjectedOffset_s, 1e-9);
     EXPECT_EQ(s["processed"].get<int>() + s["dropped"].get<int>(), s["frames"].get<int>());
+    // The pick check runs and reports each placement (its figures are the full command's).
+    const auto& pick = j["pick"];
+    EXPECT_EQ(pick["placements"].get<int>(), 2);
+    EXPECT_EQ(pick["per_placement"].size(), 2u);
+    EXPECT_LE(pick["within_1cm"].get<int>(), pick["recognised"].get<int>());
 }
