@@ -40,7 +40,7 @@ if(HEFT_WERROR)
 endif()
 
 # Explicit OpenCV components: a bare find_package(OpenCV) fails together with VTK (opencv_viz).
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d flann imgcodecs videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc features2d calib3d flann imgcodecs videoio video)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
