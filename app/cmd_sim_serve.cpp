@@ -29,7 +29,7 @@ int runSimServe(int argc, char** argv) {
     o.cameraPort = args.getInt("camera-port", 0, 0, 65535);
     o.latency_s = args.getDouble("latency-ms", 0, 0, 5000, "ms") / 1000.0;
     o.jitter_s = args.getDouble("jitter-ms", 0, 0, 1000, "ms") / 1000.0;
-    o.drop = args.getDouble("drop", 0, 0, 0.95, "");
+    o.drop = args.getDouble("drop", 0, 0, 0.95, "of the frames");
     o.clockOffset_s = args.getDouble("clock-offset-s", 0, 0, 5, "s");
     o.jpegQuality = args.getInt("jpeg-quality", 95, 10, 100);
     o.stallAfter_s = args.getDouble("stall-after-s", 0, 0, 1e6, "s");

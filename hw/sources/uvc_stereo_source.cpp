@@ -11,7 +11,10 @@
 namespace heft::hw {
 
 namespace {
-std::string deviceList(const UvcParams& p) { return p.kind == "uvc" ? "; " + describeVideoDevices() : std::string(); }
+std::string deviceList(const UvcParams& p) {
+    if (p.kind == "uvc") return "; " + describeVideoDevices();
+    return " (nothing answered within the open timeout, or it is not a stream FFmpeg reads: is the camera serving?)";
+}
 std::string sizeText(cv::Size s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 }  // namespace
 
