@@ -17,6 +17,8 @@
 #include "hw/sim/served_truth.h"
 #include "hw/source_spec.h"
 
+#include "core/io/transform_json.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
@@ -25,12 +27,6 @@
 namespace heft::app {
 
 namespace {
-
-nlohmann::json matrixJson(const Eigen::Isometry3d& T) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
-    return rows;
-}
 
 hw::HandEyePlan planFromArgs(const Args& args) {
     hw::HandEyePlan p;
@@ -104,8 +100,8 @@ int runCalibrateHandEye(int argc, char** argv) {
     nlohmann::json doc = {{"poses_used", r.posesUsed},         {"poses_skipped", r.posesSkipped},
                           {"residual_mm", r.residual_mm},      {"residual_deg", r.residual_deg},
                           {"method", r.method},                {"methods", methods},
-                          {"poses", perPose},                  {"base_from_camera", matrixJson(r.baseFromCamera)},
-                          {"gripper_from_board", matrixJson(r.gripperFromBoard)}, {"out", r.refused.empty() ? out : ""},
+                          {"poses", perPose},                  {"base_from_camera", transformJson(r.baseFromCamera)},
+                          {"gripper_from_board", transformJson(r.gripperFromBoard)}, {"out", r.refused.empty() ? out : ""},
                           {"refused", r.refused}};
     if (auto truth = hw::sim::servedTruth(source)) {  // sim-serve says where its camera truly is
         doc["truth_error_mm"] = translationError_mm(r.baseFromCamera, truth->baseFromCamera);

@@ -17,6 +17,8 @@
 #include "hw/source_spec.h"
 #include "hw/sources/continuous_source.h"
 
+#include "core/io/transform_json.h"
+
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -28,12 +30,6 @@ namespace heft::app {
 namespace {
 
 constexpr const char* kStreamProtocol = "heft-detections/1";
-
-nlohmann::json matrixJson(const Eigen::Isometry3d& T) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
-    return rows;
-}
 
 nlohmann::json vectorJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -47,16 +43,16 @@ nlohmann::json detectionLine(double time_s, int64_t frame, const Recognition& r,
         if (std::isfinite(d.logNfa)) j["log10_nfa"] = d.logNfa;
         if (d.pose && d.position_m) {
             j["position_camera_m"] = vectorJson(*d.position_m);
-            j["pose_camera"] = matrixJson(*d.pose);
+            j["pose_camera"] = transformJson(*d.pose);
             if (baseFromCamera) {
                 j["position_base_m"] = vectorJson(*baseFromCamera * *d.position_m);
-                j["pose_base"] = matrixJson(*baseFromCamera * *d.pose);
+                j["pose_base"] = transformJson(*baseFromCamera * *d.pose);
             }
             // Learned with the arm's poses: the pose is the object's own frame (the gripper's as it
             // held the object), its origin where the gripper held it.
             if (inObjectFrame && inObjectFrame(d)) {
-                j["object_pose_camera"] = matrixJson(*d.pose);
-                if (baseFromCamera) j["object_pose_base"] = matrixJson(*baseFromCamera * *d.pose);
+                j["object_pose_camera"] = transformJson(*d.pose);
+                if (baseFromCamera) j["object_pose_base"] = transformJson(*baseFromCamera * *d.pose);
             }
         }
         detections.push_back(std::move(j));

@@ -96,17 +96,7 @@ void moveAndWait(hw::Arm& arm, const Eigen::Vector3d& to) {
     target.translation() = to;
     hw::MotionCommand move = hw::moveToPose(s, target, kPickSpeed_mps, arm.limits());
     arm.execute(move);
-    const double deadline = hw::NetworkArm::now() + 3 * hw::plannedDuration(move, s.position_m) + 5;
-    std::this_thread::sleep_for(std::chrono::milliseconds(80));
-    while (arm.busy() || arm.state().moving) {
-        if (interrupted()) {
-            arm.stop();
-            throw Error("pick check: interrupted");
-        }
-        if (!arm.connected()) throw Error(arm.name() + ": " + arm.fault());
-        if (hw::NetworkArm::now() > deadline) throw Error(arm.name() + " did not arrive in the pick check");
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
+    hw::waitUntilStill(arm, 3 * hw::plannedDuration(move, s.position_m) + 5, "the pick check's move", [] { return interrupted(); });
 }
 
 }  // namespace

@@ -1,5 +1,10 @@
 #include "hw/arm.h"
 
+#include "core/error.h"
+
+#include <chrono>
+#include <thread>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -78,6 +83,28 @@ MotionCommand squarePath(const Eigen::Vector3d& c, double side, double speed) {
     m.waypoints_m = {c + Eigen::Vector3d(-h, 0, -h), c + Eigen::Vector3d(h, 0, -h), c + Eigen::Vector3d(h, 0, h),
                      c + Eigen::Vector3d(-h, 0, h), c + Eigen::Vector3d(-h, 0, -h)};
     return m;
+}
+
+void waitUntilStill(Arm& arm, double timeout_s, const std::string& what, const std::function<bool()>& stopRequested,
+                    const std::function<void()>& whileMoving) {
+    using Clock = std::chrono::steady_clock;
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+    // The arm's first report of the move may come a state period after the command.
+    std::this_thread::sleep_for(std::chrono::milliseconds(60));
+    while (arm.busy() || arm.state().moving) {
+        if (stopRequested && stopRequested()) {
+            arm.stop();
+            throw Error(what + ": stopped");
+        }
+        if (!arm.connected()) throw Error(arm.name() + ": " + arm.fault());
+        if (Clock::now() > deadline) {
+            arm.stop();
+            throw Error(arm.name() + " did not finish " + what + " in " + std::to_string(int(timeout_s)) + " s");
+        }
+        if (whileMoving) whileMoving();
+        else std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    if (!arm.fault().empty()) throw Error(arm.name() + ": " + arm.fault());
 }
 
 }  // namespace heft::hw

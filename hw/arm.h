@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -56,5 +57,11 @@ public:
     virtual std::string fault() const { return {}; }
     virtual bool connected() const { return true; }
 };
+
+// Waits until the arm has finished its move and holds still. Throws heft::Error, the arm
+// stopped, when stopRequested() says so, when `what` takes longer than timeout_s, and when the arm
+// faults or loses its connection. `whileMoving` runs between looks (default: a 10 ms sleep).
+void waitUntilStill(Arm& arm, double timeout_s, const std::string& what, const std::function<bool()>& stopRequested = {},
+                    const std::function<void()>& whileMoving = {});
 
 }  // namespace heft::hw

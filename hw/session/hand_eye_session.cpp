@@ -3,14 +3,12 @@
 #include "core/error.h"
 #include "hw/arm_drivers/network_arm.h"
 #include "hw/recording.h"
+#include "hw/sources/continuous_source.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <mutex>
 #include <thread>
 
 namespace heft::hw {
@@ -35,60 +33,6 @@ std::string vectorText(const Eigen::Vector3d& v) {
     std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f) m", v.x(), v.y(), v.z());
     return buf;
 }
-
-// The camera read without pause on a thread of its own (a stream read late gives old frames),
-// the newest frame kept.
-class LatestFrame {
-public:
-    explicit LatestFrame(StereoSource& source) : source_(source), thread_([this] { loop(); }) {}
-    ~LatestFrame() {
-        stop_ = true;
-        thread_.join();
-    }
-    // The first frame captured after `clock_s` (the arm drivers' clock), or heft::Error when the
-    // camera fails or none comes within timeout_s.
-    StereoFrame after(double clock_s, double timeout_s) {
-        std::unique_lock lock(mutex_);
-        bool got = changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
-            return !error_.empty() || ended_ || (frame_ && clock_ >= clock_s);
-        });
-        if (!error_.empty()) throw Error(error_);
-        if (ended_) throw Error(source_.description() + " ended");
-        if (!got) throw Error(source_.description() + " delivered no frame for " + std::to_string(timeout_s) + " s");
-        return *frame_;
-    }
-
-private:
-    void loop() {
-        while (!stop_) {
-            try {
-                auto f = source_.next();
-                std::lock_guard lock(mutex_);
-                if (!f) {
-                    ended_ = true;
-                } else {
-                    frame_ = std::move(f);
-                    clock_ = source_.captureClock_s().value_or(NetworkArm::now());
-                }
-            } catch (const std::exception& e) {
-                std::lock_guard lock(mutex_);
-                error_ = e.what();
-            }
-            changed_.notify_all();
-            if (ended_ || !error_.empty()) return;
-        }
-    }
-
-    StereoSource& source_;
-    std::mutex mutex_;
-    std::condition_variable changed_;
-    std::optional<StereoFrame> frame_;
-    double clock_ = 0;
-    std::string error_;
-    bool ended_ = false;
-    std::atomic<bool> stop_{false};
-    std::thread thread_;
-};
 
 }  // namespace
 
@@ -145,37 +89,27 @@ MotionCommand moveToPose(const ArmState& from, const Eigen::Isometry3d& to, doub
     return m;
 }
 
-std::vector<HandEyeSample> captureHandEyeSamples(Arm& arm, StereoSource& camera, const std::vector<Eigen::Isometry3d>& poses,
-                                                 const HandEyePlan& plan, const HandEyeHooks& hooks,
-                                                 RecordingWriter* record) {
+std::vector<HandEyeSample> captureHandEyeSamples(Arm& arm, ContinuousSource& camera, const std::vector<Eigen::Isometry3d>& poses,
+                                                 const HandEyePlan& plan, const HandEyeHooks& hooks, RecordingWriter* record) {
     std::vector<HandEyeSample> samples;
-    LatestFrame frames(camera);
-    auto say = [&](const std::string& line) {
-        if (hooks.progress) hooks.progress(line);
-    };
     try {
         for (size_t i = 0; i < poses.size(); ++i) {
             MotionCommand move = moveToPose(arm.state(), poses[i], plan.speed_mps, arm.limits());
             arm.execute(move);  // refused whole when it breaks a limit
-            const double deadline = NetworkArm::now() + 3 * plannedDuration(move, arm.state().position_m) + 5.0;
-            std::this_thread::sleep_for(std::chrono::milliseconds(100));
-            while (arm.busy() || arm.state().moving) {
-                if (hooks.stopRequested && hooks.stopRequested()) throw Error("hand-eye calibration stopped");
-                if (!arm.connected() || !arm.fault().empty()) throw Error(arm.name() + ": " + arm.fault());
-                if (NetworkArm::now() > deadline) throw Error(arm.name() + " did not reach hand-eye pose " + std::to_string(i + 1));
-                std::this_thread::sleep_for(std::chrono::milliseconds(20));
-            }
-            if (!arm.fault().empty()) throw Error(arm.name() + ": " + arm.fault());
-            const double stopped = NetworkArm::now();
+            waitUntilStill(arm, 3 * plannedDuration(move, arm.state().position_m) + 5,
+                           "the move to hand-eye pose " + std::to_string(i + 1), hooks.stopRequested);
+            // The camera catches up with the arm at rest; the frames from before are not this pose's.
             std::this_thread::sleep_for(std::chrono::duration<double>(plan.settle_s));
-            StereoFrame frame = frames.after(stopped + plan.settle_s, 5.0);
+            camera.discardWaiting();
+            std::optional<StereoFrame> frame = camera.next();
+            if (!frame) throw Error(camera.description() + " ended");
             ArmState state = arm.state();
-            frame.arm = state;
-            HandEyeSample s{"pose " + std::to_string(i + 1), poseOf(state), frame.left, frame.right};
-            if (record) record->write(frame, nullptr);
+            frame->arm = state;
+            HandEyeSample s{"pose " + std::to_string(i + 1), poseOf(state), frame->left, frame->right};
+            if (record) record->write(*frame, nullptr);
             if (hooks.onSample) hooks.onSample(int(i), s);
             samples.push_back(std::move(s));
-            say("hand-eye: pose " + std::to_string(i + 1) + " of " + std::to_string(poses.size()));
+            if (hooks.progress) hooks.progress("hand-eye: pose " + std::to_string(i + 1) + " of " + std::to_string(poses.size()));
         }
     } catch (...) {
         arm.stop();
@@ -206,10 +140,11 @@ LiveHandEye calibrateHandEyeAt(const std::string& armSpec, const std::string& ca
         meta.workspace = arm->limits().workspace_m;
         record = std::make_unique<RecordingWriter>(recordDir, opened.source->calibration(), meta, nullptr);
     }
-    std::vector<HandEyeSample> samples = captureHandEyeSamples(*arm, *opened.source, poses, plan, hooks, record.get());
+    ContinuousSource camera(std::move(opened.source), 1);  // read without pause: a frame after the settle is fresh
+    std::vector<HandEyeSample> samples = captureHandEyeSamples(*arm, camera, poses, plan, hooks, record.get());
     out.result = solveHandEye(samples, out.calibration, board, limits);
     out.arm = arm->name() + " " + armSpec;
-    out.camera = opened.source->description();
+    out.camera = camera.description();
     return out;
 }
 

@@ -16,6 +16,7 @@
 
 namespace heft::hw {
 
+class ContinuousSource;
 class RecordingWriter;
 
 struct HandEyePlan {
@@ -44,10 +45,11 @@ struct HandEyeHooks {
     std::function<void(int pose, const HandEyeSample&)> onSample;
 };
 
-// Moves the arm through the poses and takes one sample at each. With `record`, each sample's
+// Moves the arm through the poses and takes one sample at each (the first frame after the arm
+// has stopped and plan.settle_s has passed). With `record`, each sample's
 // frame (its arm state with it) is written too, so the calibration can be redone offline
 // (--recording). Throws heft::Error when the arm faults or the camera fails (the arm stopped).
-std::vector<HandEyeSample> captureHandEyeSamples(Arm& arm, StereoSource& camera, const std::vector<Eigen::Isometry3d>& poses,
+std::vector<HandEyeSample> captureHandEyeSamples(Arm& arm, ContinuousSource& camera, const std::vector<Eigen::Isometry3d>& poses,
                                                  const HandEyePlan& plan, const HandEyeHooks& hooks,
                                                  RecordingWriter* record = nullptr);
 

@@ -68,24 +68,6 @@ MotionCommand LiveRig::teachingMotion(const sim::SimParams& p) const {
     return hw::teachingMotion(p.motion, centre, side, p.arm_speed_mps, {p.turn_step_deg, p.tilt_deg});
 }
 
-void LiveRig::waitUntilStill(const std::function<bool()>& stopRequested, double timeout_s, const std::string& what) {
-    const double deadline = NetworkArm::now() + timeout_s;
-    std::this_thread::sleep_for(std::chrono::milliseconds(60));
-    while (arm_->busy() || arm_->state().moving) {
-        if (stopRequested && stopRequested()) {
-            arm_->stop();
-            throw Error(what + ": stopped");
-        }
-        if (!arm_->connected()) throw Error(arm_->name() + ": " + arm_->fault());
-        if (NetworkArm::now() > deadline) {
-            arm_->stop();
-            throw Error(arm_->name() + " did not finish " + what + " in " + std::to_string(int(timeout_s)) + " s");
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    if (!arm_->fault().empty()) throw Error(arm_->name() + ": " + arm_->fault());
-}
-
 void LiveRig::approach(const MotionCommand& motion, const std::function<bool()>& stopRequested) {
     ArmState s = arm_->state();
     const Eigen::Vector3d start = motion.waypoints_m.front();
@@ -96,7 +78,7 @@ void LiveRig::approach(const MotionCommand& motion, const std::function<bool()>&
     to.translation() = start;
     MotionCommand move = moveToPose(s, to, motion.speed_mps, arm_->limits());
     arm_->execute(move);
-    waitUntilStill(stopRequested, 3 * plannedDuration(move, s.position_m) + 5, "the move to the path's start");
+    waitUntilStill(*arm_, 3 * plannedDuration(move, s.position_m) + 5, "the move to the path's start", stopRequested);
 }
 
 ClockOffsetEstimate LiveRig::measureOffset(double speed_mps, const std::function<bool()>& stopRequested, double lift_m) {
@@ -121,20 +103,8 @@ ClockOffsetEstimate LiveRig::measureOffset(double speed_mps, const std::function
     const double t0 = NetworkArm::now();
     while (NetworkArm::now() - t0 < kStillBefore_s) grab();
     arm_->execute(lift);
-    const double deadline = NetworkArm::now() + 3 * plannedDuration(lift, start.position_m) + 5;
-    std::this_thread::sleep_for(std::chrono::milliseconds(60));
-    while (arm_->busy() || arm_->state().moving) {
-        if (stopRequested && stopRequested()) {
-            arm_->stop();
-            throw Error("the camera-arm offset measurement: stopped");
-        }
-        if (!arm_->connected()) throw Error(arm_->name() + ": " + arm_->fault());
-        if (NetworkArm::now() > deadline) {
-            arm_->stop();
-            throw Error(arm_->name() + " did not finish the lift that measures the camera-arm offset");
-        }
-        grab();
-    }
+    waitUntilStill(*arm_, 3 * plannedDuration(lift, start.position_m) + 5, "the lift that measures the camera-arm offset",
+                   stopRequested, grab);  // frames taken all along the move
     // The camera shows the end of the move up to the largest offset later.
     const double stopped = NetworkArm::now();
     while (NetworkArm::now() - stopped < kMaxOffset_s) grab();

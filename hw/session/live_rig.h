@@ -62,7 +62,6 @@ public:
     std::string stopReport();
 
 private:
-    void waitUntilStill(const std::function<bool()>& stopRequested, double timeout_s, const std::string& what);
     std::unique_ptr<ContinuousSource> camera_;
     std::unique_ptr<Arm> arm_;
     HandEyeFile handEye_;

@@ -8,6 +8,8 @@
 #include "hw/net/mjpeg_server.h"
 #include "hw/sim/sim_rig.h"
 
+#include "core/io/transform_json.h"
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -28,12 +30,6 @@ constexpr const char* kStreamPath = "/stereo.mjpg";
 constexpr const char* kTruthPath = "/truth.json";
 constexpr const char* kPlacePath = "/place";
 constexpr double kPoseWait_s = 0.05;  // a frame waits this long at most for the arm's pose at its time
-
-nlohmann::json matrixJson(const Eigen::Isometry3d& T) {
-    nlohmann::json rows = nlohmann::json::array();
-    for (int r = 0; r < 4; ++r) rows.push_back({T(r, 0), T(r, 1), T(r, 2), T(r, 3)});
-    return rows;
-}
 
 void sleepUntil(double clock_s) {
     double left = clock_s - NetworkArm::now();
@@ -123,7 +119,7 @@ struct SimServer::Impl {
     }
 
     nlohmann::json truth() const {
-        nlohmann::json t = {{"base_from_camera", matrixJson(rig->baseFromCamera())},
+        nlohmann::json t = {{"base_from_camera", transformJson(rig->baseFromCamera())},
                             {"frame_rate_hz", sim.frame_rate_hz},
                             {"latency_s", options.latency_s},
                             {"jitter_s", options.jitter_s},
@@ -133,7 +129,7 @@ struct SimServer::Impl {
                             {"object", sim.object},
                             {"seed", sim.seed}};
         if (sim.object == "board") {
-            t["gripper_from_board"] = matrixJson(rig->gripperFromBoard());
+            t["gripper_from_board"] = transformJson(rig->gripperFromBoard());
             t["board_corners"] = sim.board_corners;
             t["board_square_m"] = sim.board_square_m;
         }
