@@ -25,6 +25,12 @@ void printCounts(const char* what, const eval::FeatureCounts& c) {
                 what, c.true_arm, c.true_object, c.false_arm, c.false_object, c.objectPrecision(), c.armPrecision());
 }
 
+void printRecorded(const hw::TeachingRequest& req, const hw::SessionOutcome& run) {
+    if (!req.recordDir.empty())
+        std::printf("  recorded %lld processed frames into %s (replay: --source recording:%s)\n", static_cast<long long>(run.framesRecorded),
+                    req.recordDir.c_str(), req.recordDir.c_str());
+}
+
 // The options train-arm and teach share: --source, --snapshots, --native-rate.
 hw::TeachingRequest requestFrom(const Args& args, SessionKind kind) {
     hw::TeachingRequest req;
@@ -38,6 +44,7 @@ hw::TeachingRequest requestFrom(const Args& args, SessionKind kind) {
     req.live.arm = args.get("arm", "");
     req.live.handEye = args.get("hand-eye", "");
     if (args.has("centre")) req.live.centre = parsePoint(args.require("centre"), "--centre");
+    req.recordDir = args.get("record", "");
     if (!hw::isLiveCamera(req.source))
         for (const char* o : {"arm", "hand-eye", "centre"})
             if (args.has(o)) throw Error(std::string("--") + o + " goes with a live camera (--source uvc:... or stream:...); --source " + req.source + " has its arm's states");
@@ -63,6 +70,7 @@ int runTrainArm(int argc, char** argv) {
                 static_cast<long long>(run.droppedFrames), run.armSpeed_mps, run.snapshots.size(),
                 run.armFeatures, path.c_str(), run.seconds, run.meanTimings.total_ms, run.meanTimings.sift_ms,
                 run.meanTimings.match_ms, run.meanTimings.track_ms);
+    printRecorded(req, run);
     return 0;
 }
 
@@ -90,6 +98,7 @@ void teachOnce(const hw::Settings& settings, const hw::TeachingRequest& req, con
                 static_cast<long long>(run.frames - run.droppedFrames), static_cast<long long>(run.droppedFrames), run.snapshots.size(),
                 objectFeatures, path.c_str(), run.objectsInDatabase, run.seconds, run.meanTimings.total_ms,
                 run.meanTimings.sift_ms, run.meanTimings.match_ms, run.meanTimings.track_ms, run.meanTimings.snapshot_ms);
+    printRecorded(req, run);
     if (run.truth.size() == run.snapshots.size() && !run.snapshots.empty())
         printCounts("against the simulator's ground truth", counts);
     if (req.resume) {

@@ -14,6 +14,7 @@ add_library(heft_hw STATIC
   net/mjpeg_server.cpp
   net/tcp_socket.cpp
   recording.cpp
+  background_recording.cpp
   rgbd/rgbd_sim.cpp
   resources.cpp
   settings.cpp

@@ -378,6 +378,14 @@ int64_t ObjectDatabase::addSnapshot(int64_t sessionId, const Snapshot& snap) {
     return id;
 }
 
+void ObjectDatabase::describeSession(int64_t sessionId, const std::string& source) {
+    Transaction t(*this);
+    Statement update(db_, "UPDATE sessions SET source = ? WHERE id = ?");
+    update.bind(1, source).bind(2, sessionId).run();
+    if (sqlite3_changes(db_) != 1) throw Error(path_ + ": no session " + std::to_string(sessionId));
+    t.commit();
+}
+
 void ObjectDatabase::endSession(int64_t sessionId, int64_t frames, double frameRate_hz, OtherSessions others) {
     auto q = st_->sessionById.use();
     q.bind(1, sessionId);

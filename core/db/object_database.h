@@ -124,6 +124,9 @@ public:
     int64_t beginSession(SessionKind kind, const std::string& object, const std::string& source,
                          const std::string& parametersJson);
     int64_t addSnapshot(int64_t sessionId, const Snapshot& snapshot);
+    // What a session's source turned out to be once it started (a live rig's measured camera-arm
+    // offset); the rest of the session is unchanged.
+    void describeSession(int64_t sessionId, const std::string& source);
     // What ending a session does to the object's other sessions, in the same transaction: keep
     // them as they are, delete them (the new session replaces them), or join them (incomplete ones
     // are marked complete: a resumed object keeps the snapshots of its interrupted sessions).

@@ -50,14 +50,26 @@ LiveRig::~LiveRig() {
     if (arm_ && arm_->busy()) arm_->stop();
 }
 
+// Everything a stored session needs to be understood later without the files: the rectified
+// geometry the frames had, the whole hand-eye transform, and the measured offset.
 std::string LiveRig::description() const {
     char offset[48] = "";
     if (offset_) std::snprintf(offset, sizeof offset, ", camera-arm offset %.3f s", *offset_);
-    const Eigen::Vector3d c = handEye_.baseFromCamera.translation();
-    char where[96];
-    std::snprintf(where, sizeof where, "camera at (%.4f, %.4f, %.4f) m", c.x(), c.y(), c.z());
+    char geometry[128];
+    std::snprintf(geometry, sizeof geometry, " (rectified %dx%d, fx %.2f px, baseline %.5f m)", calibration_.imageSize().width,
+                  calibration_.imageSize().height, calibration_.fx(), calibration_.baseline_m());
+    std::string transform = "base_from_camera [";
+    const Eigen::Matrix4d m = handEye_.baseFromCamera.matrix();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) {
+            char v[32];
+            std::snprintf(v, sizeof v, "%s%.6f", c == 0 ? (r == 0 ? "" : "; ") : " ", m(r, c));
+            transform += v;
+        }
+    transform += "]";
     return "live: camera " + camera_->description() + ", arm " + arm_->name() + " " + request_.arm + ", calibration " +
-           calibration_.origin() + ", hand-eye " + handEye_.path + " (" + handEye_.created + ", " + where + ")" + offset;
+           calibration_.origin() + geometry + ", hand-eye " + handEye_.path + " (" + handEye_.created + ", " + handEye_.method +
+           ", " + transform + ")" + offset;
 }
 
 MotionCommand LiveRig::teachingMotion(const sim::SimParams& p) const {

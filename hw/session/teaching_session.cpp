@@ -1,5 +1,7 @@
 #include "hw/session/teaching_session.h"
 
+#include "hw/background_recording.h"
+
 #include "core/db/object_database.h"
 #include "core/db/refine_stored.h"
 #include "core/eval/scorer.h"
@@ -16,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <mutex>
@@ -59,6 +62,14 @@ TeachingSession::TeachingSession(const Settings& settings, TeachingRequest reque
         throw Error(std::string("a teaching session is arm training or object teaching, not ") + sessionKindName(request_.kind));
     if (request_.maxSnapshots < 0) throw Error("the number of snapshots must not be negative (0: the whole motion)");
     const std::string& source = request_.source;
+    if (!request_.recordDir.empty()) {
+        // Checked before anything moves: the simulator and recordings have their own recorders.
+        if (!isLiveCamera(source))
+            throw Error("--record " + request_.recordDir + " records a live session (a live camera and arm); --source " + source +
+                        (source == "sim" ? " records with `heft sim-record`" : " is a recording already"));
+        if (std::filesystem::exists(std::filesystem::path(request_.recordDir) / "frames.csv"))
+            throw Error("--record " + request_.recordDir + ": already holds a recording; choose another folder");
+    }
     if (source == "sim") {
         sim_ = sessionRig(request_.sim.value_or(settings_.sim), request_.kind, request_.nativeRate, settings_.snapshot);
         sim_.validate();
@@ -106,7 +117,7 @@ int TeachingSession::plannedSnapshots() const {
     return sim::kSnapshotsPerPath;  // a recording: the paper's square
 }
 
-SessionOutcome TeachingSession::run(const SessionHooks& hooks) { return runFeed(hooks, {}); }
+SessionOutcome TeachingSession::run(const SessionHooks& hooks) { return runFeed(hooks, {}, {}); }
 
 namespace {
 
@@ -177,7 +188,9 @@ SessionOutcome TeachingSession::runInto(db::ObjectDatabase& database, const Sess
     int64_t session = database.beginSession(request_.kind,
                                             request_.kind == SessionKind::ObjectTeaching ? request_.object : std::string(),
                                             sourceDescription_, storedParameters());
-    SessionOutcome out = runFeed(hooks, [&](const Snapshot& s) { database.addSnapshot(session, s); });
+    // A live session's source is only whole once it started (the measured camera-arm offset).
+    SessionOutcome out = runFeed(hooks, [&](const Snapshot& s) { database.addSnapshot(session, s); },
+                                 [&](const std::string& source) { database.describeSession(session, source); });
     out.sessionId = session;
     if (request_.kind == SessionKind::ArmTraining) {
         ArmFeatures arm = armFeaturesFrom(out.snapshots, out.source);
@@ -345,7 +358,8 @@ SessionSetup TeachingSession::startLiveMotion(const SessionHooks& hooks, MotionC
     return live_->setup(motion, request_.kind, request_.arm);
 }
 
-SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store) {
+SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store,
+                                        const std::function<void(const std::string&)>& described) {
     if (!rig_ && !recording_ && !live_) throw Error("a teaching session runs once");
     StereoSource& src = rig_ ? static_cast<StereoSource&>(*rig_) : live_ ? live_->camera() : *recording_;
     Arm* arm = rig_ ? static_cast<Arm*>(&rig_->arm()) : live_ ? &live_->arm() : nullptr;  // the one the session moves
@@ -374,8 +388,22 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     } else if (live_) {
         if (hooks.armReady) hooks.armReady(&live_->arm());
         setup = startLiveMotion(hooks, motion, offset);
+        if (described) described(sourceDescription_);
     } else {
         setup = recordingSetup(*recording_, request_.kind, request_.arm);
+    }
+    std::unique_ptr<BackgroundRecording> recording;
+    if (!request_.recordDir.empty()) {
+        // What the replay's engine needs to see the same session: the rectified geometry, the
+        // camera's rate, the commanded speed, the workspace and where the camera stands.
+        RecordingMeta meta;
+        meta.description = sourceDescription_;
+        meta.frameRate_hz = setup.frameRate_hz;
+        const Eigen::Isometry3d cameraFromWorld = setup.worldFromCamera.value_or(Eigen::Isometry3d::Identity()).inverse();
+        meta.R_cw = cameraFromWorld.linear(), meta.t_cw = cameraFromWorld.translation();
+        meta.armSpeed_mps = setup.commandedSpeed_mps;
+        meta.workspace = setup.workspace;
+        recording = std::make_unique<BackgroundRecording>(request_.recordDir, setup.calibration, meta);
     }
     TeachingEngine engine(settings_.teach(), setup);
     const int planned = plannedSnapshots(), maxSnapshots = request_.maxSnapshots;
@@ -387,12 +415,13 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
     out.frameRate_hz = setup.frameRate_hz;
     if (src.surfaces()) out.surfaces = *src.surfaces();
     const bool scoreWithTruth = request_.scoreWithTruth && (rig_ || (recording_ && recording_->hasGroundTruth()));
-    FeedRecorder recorder(out, maxSnapshots, scoreWithTruth, bool(hooks.onFrame), store);
+    FeedRecorder recorder(out, maxSnapshots, scoreWithTruth, hooks.onFrame || recording, store);
     auto listener = [&](std::shared_ptr<const FrameResult> r) {
         // Once a stop is asked for, what the engine still finishes (its queued frames) is not
         // recorded: the operator's stop is where the session ends, not a few snapshots later.
         if (hooks.stopRequested && hooks.stopRequested()) return;
         auto rec = recorder.record(*r);
+        if (recording && rec.frame) recording->add(*rec.frame);  // the frames processed, in their order
         if (hooks.progress) hooks.progress(progressLine(request_.progressLabel, *r, rec.snapshots));
         if (hooks.onFrame && rec.frame)
             hooks.onFrame(SessionFrame{*rec.frame, *r, rec.snapshots, planned, rig_.get(), motion.speed_mps,
@@ -477,6 +506,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         runner.finish();
         runner.wait();
         out.droppedFrames = runner.dropped();
+        if (recording) out.framesRecorded = recording->finish();
         if (std::string e = recorder.sinkError(); !e.empty()) throw Error("storing a snapshot failed: " + e);
     }
     if (release.held && hooks.armReady) hooks.armReady(nullptr), release.held = false;  // before the arm goes

@@ -38,6 +38,8 @@ struct TeachingRequest {
     std::string source = "sim";  // "sim" (the simulated rig), "recording:DIR" (a recorded session), or a
                                  // live camera (uvc:, stream:, ...) with a live arm and a hand-eye file (`live`)
     LiveRigRequest live;         // a live camera's calibration, the arm, the hand-eye file (live.camera is `source`)
+    std::string recordDir;       // a live session: the frames it processes recorded here (replaying the
+                                 // folder gives the same snapshots); empty: none
     std::optional<sim::SimParams> sim;  // the rig, when not the settings' (experiments vary the object)
     int maxSnapshots = 0;        // stop after this many snapshots (0: at the end of the motion)
     bool nativeRate = false;     // keep sim.frame_rate_hz instead of the paper's 18 snapshots per square
@@ -101,6 +103,7 @@ struct SessionOutcome {
     std::string source;
     // runInto only:
     std::optional<double> cameraArmOffset_s;  // live: measured at the start, used to pair frames with the arm
+    int64_t framesRecorded = 0;                // live with recordDir: the frames written there
     int64_t sessionId = 0;
     int armFeatures = 0;                       // arm training: features of the new arm database
     std::optional<RefineReport> refinement;    // object teaching with refine.enabled
@@ -136,7 +139,9 @@ public:
     const sim::SimParams& simParams() const { return sim_; }
 
 private:
-    SessionOutcome runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store);
+    // `store` takes each snapshot, `described` the source's description once a live rig started.
+    SessionOutcome runFeed(const SessionHooks& hooks, const std::function<void(const Snapshot&)>& store,
+                           const std::function<void(const std::string&)>& described);
     SessionSetup startLiveMotion(const SessionHooks& hooks, MotionCommand& motion, std::optional<double>& offset);
     void checkDatabase(db::ObjectDatabase& database) const;
     std::string armStopReport();

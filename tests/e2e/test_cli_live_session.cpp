@@ -94,6 +94,59 @@ TEST_F(LiveSession, TrainsAndTeachesThroughTheNetworkRigWithItsFaults) {
     EXPECT_EQ(j["objects"].get<int>(), 1);
 }
 
+// --record: the frames a live session processed, with their arm states; teaching from the two
+// recordings gives the same database as the live sessions did. The stored session names the
+// rectified camera, the whole hand-eye transform and the measured offset.
+TEST_F(LiveSession, RecordingWhileTeachingReplaysToTheSameDatabase) {
+    const fs::path db = dir_ / "recorded-live.db", replayed = dir_ / "replayed.db";
+    const fs::path armRec = dir_ / "rec-arm", cubeRec = dir_ / "rec-cube";
+    for (const auto& p : {db, replayed, armRec, cubeRec}) fs::remove_all(p);
+    {
+        SimServeProcess rig(with({"--set", "sim.object=none"}, kFaults));
+        ASSERT_TRUE(rig.ready()) << rig.log();
+        auto r = runHeft(with({"train-arm", "--db", db.string(), "--record", armRec.string()}, live(rig)));
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        EXPECT_NE(r.out.find("recorded "), std::string::npos) << r.out;
+    }
+    std::string liveTaught;
+    {
+        SimServeProcess rig(kFaults);
+        ASSERT_TRUE(rig.ready()) << rig.log();
+        auto r = runHeft(with({"teach", "--object", "cube", "--db", db.string(), "--record", cubeRec.string()}, live(rig)));
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        liveTaught = r.out;
+        // A folder that already holds a recording is refused before anything moves.
+        auto again = runHeft(with({"teach", "--object", "cube2", "--db", db.string(), "--record", cubeRec.string()}, live(rig)));
+        EXPECT_EQ(again.exitCode, 2);
+        EXPECT_NE(again.err.find("already holds a recording"), std::string::npos) << again.err;
+    }
+    double processed = number(liveTaught, "\\(([0-9]+) processed"), recorded = number(liveTaught, "recorded ([0-9]+) processed frames");
+    EXPECT_GT(processed, 30) << liveTaught;
+    EXPECT_EQ(recorded, processed) << liveTaught;
+
+    auto r = runHeft({"train-arm", "--db", replayed.string(), "--source", "recording:" + armRec.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = runHeft({"teach", "--object", "cube", "--db", replayed.string(), "--source", "recording:" + cubeRec.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(number(r.out, "([0-9]+) snapshots"), number(liveTaught, "([0-9]+) snapshots")) << r.out << liveTaught;
+    EXPECT_EQ(number(r.out, "([0-9]+) object features"), number(liveTaught, "([0-9]+) object features")) << r.out << liveTaught;
+    nlohmann::json info[2];
+    for (int k = 0; k < 2; ++k) {
+        const fs::path out = dir_ / ("record-info-" + std::to_string(k) + ".json");
+        ASSERT_EQ(runHeft({"db", "info", (k ? replayed : db).string(), "--json", out.string()}).exitCode, 0);
+        info[k] = readJson(out);
+    }
+    for (const char* key : {"snapshots", "features", "object_features", "arm_features", "per_object"})
+        EXPECT_EQ(info[0][key], info[1][key]) << key;
+
+    // The live session as stored: the camera's rectified geometry, the hand-eye transform, the offset.
+    ASSERT_EQ(runHeft({"db", "export", db.string(), "--json", (dir_ / "export.json").string()}).exitCode, 0);
+    std::ifstream in(dir_ / "export.json");
+    const std::string exported((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const char* part : {"rectified 640x480", "base_from_camera [", "camera-arm offset 0."})
+        EXPECT_NE(exported.find(part), std::string::npos) << part;
+}
+
 TEST_F(LiveSession, ACameraThatStallsStopsTheArmAndKeepsTheSession) {
     const fs::path db = dir_ / "stall.db";
     fs::remove(db);
