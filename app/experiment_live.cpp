@@ -47,6 +47,8 @@ struct Faults {
     }
 };
 
+constexpr double kSecondGraspYaw_deg = 90;  // the pick check's second grasp: the faces the first one's fingers hid
+
 std::string selfExecutable() { return fs::read_symlink("/proc/self/exe").string(); }
 
 // The served rig's options: the experiment's own --set assignments (seed, path, ...) and the
@@ -156,11 +158,15 @@ nlohmann::json calibrateHandEyeLive(const LiveRun& run, const fs::path& handEyeP
     return j;
 }
 
-// A live session on a served rig holding `object` (none: arm training), into `database`.
+// A live session on a served rig holding `object` (none: arm training), into `database`. With
+// `graspYaw`, the served gripper holds the object at that wrist yaw and the session is resumed
+// into the object taught before (an operator's regrasp, then `heft teach --resume`).
 hw::SessionOutcome liveSession(const LiveRun& run, const std::string& motion, const std::string& object, const fs::path& handEyePath,
-                               db::ObjectDatabase& database, const fs::path& truthLog, double* injected) {
+                               db::ObjectDatabase& database, const fs::path& truthLog, double* injected,
+                               std::optional<double> graspYaw = std::nullopt) {
     auto options = served(run.args, object, run.faults);
     options.insert(options.end(), {"--set", "sim.motion=" + motion});
+    if (graspYaw) options.insert(options.end(), {"--set", "sim.grasp_yaw_deg=" + std::to_string(*graspYaw)});
     if (!truthLog.empty()) options.insert(options.end(), {"--truth-log", truthLog.string()});
     hw::sim::SimServeProcess rig(run.heft, run.dir / ("serve-" + object + "-" + motion), options);
     if (injected) *injected = hw::sim::servedTruthOffset(rig.truth);
@@ -170,6 +176,7 @@ hw::SessionOutcome liveSession(const LiveRun& run, const std::string& motion, co
     r.source = rig.camera;
     r.progressLabel = std::string(object == "none" ? "live train-arm " : "live teach ") + motion;
     r.live = {rig.camera, rig.calib, 0, rig.arm, handEyePath.string(), std::nullopt};
+    if (graspYaw) r.resume = true, r.progressLabel += " grasp " + std::to_string(int(std::lround(*graspYaw)));
     return runSession(run.settings, r, database);
 }
 
@@ -224,8 +231,8 @@ nlohmann::json compareLiveAndInProcess(const LiveRun& run, const std::string& mo
 // 3. The pick check: the object taught live placed among the clutter, recognised, the gripper
 // sent to it.
 nlohmann::json pickLive(const LiveRun& run, const std::vector<std::string>& motions, const fs::path& handEyePath, int placements) {
-    hw::sim::SimServeProcess rig(run.heft, run.dir / "serve-pick", served(run.args, "none", run.faults));
     PickCheck check;
+    std::vector<double> graspsTaught = {0};
     check.placements = placements, check.seed = unsigned(run.settings.sim.seed);
     check.handEye = handEyePath.string();
     if (run.args.has("database")) {
@@ -235,9 +242,19 @@ nlohmann::json pickLive(const LiveRun& run, const std::vector<std::string>& moti
         // The model with the most aspects (the last motion's) meets the placements' turns; one
         // that saw a single side meets only placements turned little from it.
         check.database = (run.dir / ("live-" + motions.back() + ".db")).string();
-        if (motions.back() == "square") check.maxYaw_deg = 35;
+        if (motions.back() == "square") {
+            check.maxYaw_deg = 35;
+        } else {
+            // The fingers hide the two faces they hold (hw/sim/sim_params.h): a cube turned on the
+            // table shows them, so the object gets its second grasp first, taught live too.
+            db::ObjectDatabase database(check.database, db::ObjectDatabase::Access::ReadWrite);
+            liveSession(run, motions.back(), "cube", handEyePath, database, {}, nullptr, kSecondGraspYaw_deg);
+            graspsTaught.push_back(kSecondGraspYaw_deg);
+        }
     }
+    hw::sim::SimServeProcess rig(run.heft, run.dir / "serve-pick", served(run.args, "none", run.faults));
     nlohmann::json p = runPickCheck(check, rig, run.settings);
+    if (!run.args.has("database")) p["grasps_taught_deg"] = graspsTaught;
     std::printf("pick check: the gripper within 1 cm of the object at %d of %d placements (recognised at %d); base-frame pose "
                 "error median %.1f mm, %.2f deg\n",
                 p["within_1cm"].get<int>(), placements, p["recognised"].get<int>(),

@@ -140,6 +140,9 @@ nlohmann::json runPickCheck(const PickCheck& check, const hw::sim::SimServeProce
         std::vector<Eigen::Isometry3d> seen, agreeing;
         std::optional<Eigen::Isometry3d> detected = recogniseStill(camera, recognizer, extractor, calib, handEye, check.object, seen, agreeing);
         row["frames_agreeing"] = agreeing.size();
+        nlohmann::json frames = nlohmann::json::array();  // each frame's detection against truth
+        for (const auto& p : seen) frames.push_back({{"position_error_mm", translationError_mm(p, truth)}, {"rotation_error_deg", rotationError_deg(p, truth)}});
+        row["frames"] = frames;
         if (detected) {
             ++found;
             const double e = translationError_mm(*detected, truth), a = rotationError_deg(*detected, truth);

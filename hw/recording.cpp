@@ -42,6 +42,7 @@ RecordingWriter::RecordingWriter(const std::string& dir, const StereoCalibration
     cv::eigen2cv(meta.t_cw, t);
     m << "description" << meta.description << "frame_rate_hz" << meta.frameRate_hz << "R_cw" << R << "t_cw" << t;
     if (meta.armSpeed_mps > 0) m << "arm_speed_mps" << meta.armSpeed_mps;
+    if (meta.cameraArmOffset_s) m << "camera_arm_offset_s" << *meta.cameraArmOffset_s;
     if (meta.workspace) {
         cv::Mat lo, hi;
         cv::eigen2cv(Eigen::Vector3d(meta.workspace->min()), lo);
@@ -147,6 +148,10 @@ void readMetaValues(const cv::FileStorage& m, const std::string& path, Recording
     if (!m["arm_speed_mps"].empty()) {
         meta.armSpeed_mps = metaNumber(m["arm_speed_mps"], path + ": arm_speed_mps");
         if (meta.armSpeed_mps < 0 || meta.armSpeed_mps > 10) throw Error(path + ": arm_speed_mps must be 0 to 10 m/s");
+    }
+    if (!m["camera_arm_offset_s"].empty()) {
+        meta.cameraArmOffset_s = metaNumber(m["camera_arm_offset_s"], path + ": camera_arm_offset_s");
+        if (std::abs(*meta.cameraArmOffset_s) > 10) throw Error(path + ": camera_arm_offset_s must be within 10 s");
     }
     if (!m["workspace_min_m"].empty() || !m["workspace_max_m"].empty()) {
         cv::Mat lo = metaMatrix(m["workspace_min_m"], path + ": workspace_min_m");

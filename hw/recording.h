@@ -2,7 +2,9 @@
 // Recordings: plain folders other tools can read.
 //   calib.yml            the rig's calibration (OpenCV stereo YAML: M1 D1 M2 D2 R T, image size)
 //   meta.yml             source description, frame rate, left camera pose in the world (R_cw, t_cw),
-//                        the arm's commanded speed and workspace box when an arm was recorded
+//                        the arm's commanded speed and workspace box when an arm was recorded, and
+//                        camera_arm_offset_s when a live session recorded it (its arm states are
+//                        paired at that measured offset)
 //   frames.csv           index,time_s,arm_x,arm_y,arm_z,arm_qw,arm_qx,arm_qy,arm_qz,arm_moving
 //   left/000000.png      rectified left image of frame 0 (right/ likewise)
 //   gt/labels/000000.png 16-bit surface id of each left pixel (simulated recordings only)
@@ -25,6 +27,9 @@ struct RecordingMeta {
     Eigen::Vector3d t_cw = Eigen::Vector3d::Zero();
     double armSpeed_mps = 0;                      // the commanded speed of the arm's motion (0: none)
     std::optional<Eigen::AlignedBox3d> workspace; // the gripper's workspace, world frame
+    // The arm states were paired with the frames at a measured camera-arm offset (recorded by a
+    // live session): a replay's feature region is the live session's.
+    std::optional<double> cameraArmOffset_s;
 };
 
 class RecordingWriter {

@@ -51,8 +51,10 @@ std::optional<StereoRegions> projectBox(const StereoCalibration& c, const Eigen:
 
 std::optional<StereoRegions> gripperRegions(const RegionParams& p, const StereoCalibration& calibration,
                                             const Eigen::Isometry3d& worldFromCamera,
-                                            const Eigen::Vector3d& gripper_world, double armSpeed_mps) {
-    const double half = p.reach_m + std::max(0.0, armSpeed_mps) * p.latency_s;
+                                            const Eigen::Vector3d& gripper_world, double armSpeed_mps,
+                                            bool pairedAtMeasuredOffset) {
+    const double latency_s = pairedAtMeasuredOffset ? std::min(p.live_latency_s, p.latency_s) : p.latency_s;
+    const double half = p.reach_m + std::max(0.0, armSpeed_mps) * latency_s;
     Eigen::AlignedBox3d box_camera;
     const Eigen::Isometry3d cameraFromWorld = worldFromCamera.inverse();
     for (int k = 0; k < 8; ++k) {

@@ -24,6 +24,8 @@ namespace heft {
       "reported position along each axis (default scene: a 12 cm can's bottom 0.09 m below, the palm's top 0.1 m above) [bound: larger than any workspace]") \
     X(double, latency_s, 0.3, inRange(0, 10), "s",                                                                     \
       "The box also grows by the arm's speed times this: the reported pose may be this old (as motion.kinematics_max_lag_s) [bound: an arm later than this is not connected]") \
+    X(double, live_latency_s, 0.05, inRange(0, 10), "s",                                                               \
+      "In place of latency_s when the source pairs each frame with the arm's state at a measured camera-arm offset (a live session, its recording): what the pairing leaves, the camera's jitter and the estimate's error, stays under this") \
     X(int, margin_px, 24, inRange(0, 16384), "px",                                                                        \
       "Pixels added around each projected box: SIFT's scale space and the descriptor window of a feature near "   \
       "the box's edge reach beyond it (a 4-sigma window of a 6 px feature is ~ 35 px across) [bound: the widest image]")
@@ -43,9 +45,11 @@ std::optional<StereoRegions> projectBox(const StereoCalibration& calibration, co
                                         int marginPx);
 
 // The box around a gripper position (world frame) and its projection: what the teaching engine
-// detects in for a frame whose arm pose is known. armSpeed_mps grows the box by speed x latency.
+// detects in for a frame whose arm pose is known. armSpeed_mps grows the box by speed x latency
+// (params.latency_s, or params.live_latency_s for frames paired at a measured offset).
 std::optional<StereoRegions> gripperRegions(const RegionParams& params, const StereoCalibration& calibration,
                                             const Eigen::Isometry3d& worldFromCamera,
-                                            const Eigen::Vector3d& gripper_world, double armSpeed_mps);
+                                            const Eigen::Vector3d& gripper_world, double armSpeed_mps,
+                                            bool pairedAtMeasuredOffset = false);
 
 }  // namespace heft

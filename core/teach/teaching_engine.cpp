@@ -59,7 +59,8 @@ void TeachingEngine::rememberGripper(const StereoFrame& frame) {
 
 std::optional<StereoRegions> TeachingEngine::regionsFor(const StereoFrame& frame) const {
     if (!params_.region.gripper() || !frame.arm || !setup_.worldFromCamera) return std::nullopt;
-    return gripperRegions(params_.region, setup_.calibration, *setup_.worldFromCamera, frame.arm->position_m, armSpeed_);
+    return gripperRegions(params_.region, setup_.calibration, *setup_.worldFromCamera, frame.arm->position_m, armSpeed_,
+                          setup_.pairedAtMeasuredOffset);
 }
 
 std::shared_ptr<const FrameResult> TeachingEngine::process(const StereoFrame& frame) {

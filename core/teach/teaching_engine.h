@@ -47,6 +47,9 @@ struct SessionSetup {
     // A resumed session numbers its snapshots on from the stopped one's, so that snapshot k is
     // still taken where the arm training's snapshot k was (the arm's shape check compares them).
     int firstSnapshotNumber = 0;
+    // Each frame's arm state was paired with it at a measured camera-arm offset (a live rig, or a
+    // recording of one): the feature region allows region.live_latency_s for it, not latency_s.
+    bool pairedAtMeasuredOffset = false;
 };
 
 // A trajectory extended in this frame, as the live view draws it.

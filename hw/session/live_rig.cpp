@@ -146,6 +146,7 @@ SessionSetup LiveRig::setup(const MotionCommand& motion, SessionKind kind, std::
     s.commandedSpeed_mps = motion.speed_mps;
     s.workspace = arm_->limits().workspace_m;
     s.worldFromCamera = handEye_.baseFromCamera;  // the arm's base frame is the session's world
+    s.pairedAtMeasuredOffset = offset_.has_value();
     s.armDatabase = std::move(armDatabase);
     return s;
 }

@@ -45,6 +45,7 @@ SessionSetup recordingSetup(const RecordingSource& rec, SessionKind kind, std::s
     setup.commandedSpeed_mps = m.armSpeed_mps;
     setup.workspace = m.workspace;
     setup.worldFromCamera = worldFromCamera(m.R_cw, m.t_cw);
+    setup.pairedAtMeasuredOffset = m.cameraArmOffset_s.has_value();
     setup.armDatabase = std::move(arm);
     return setup;
 }
@@ -403,6 +404,7 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         meta.R_cw = cameraFromWorld.linear(), meta.t_cw = cameraFromWorld.translation();
         meta.armSpeed_mps = setup.commandedSpeed_mps;
         meta.workspace = setup.workspace;
+        meta.cameraArmOffset_s = offset;
         recording = std::make_unique<BackgroundRecording>(request_.recordDir, setup.calibration, meta);
     }
     TeachingEngine engine(settings_.teach(), setup);
