@@ -19,6 +19,7 @@ add_library(heft_ui STATIC
   rgbd_panel.cpp
   background.cpp
   calibration_dialog.cpp
+  hand_eye_dialog.cpp
   gui_script.cpp
   user_paths.cpp
   snapshot_review.cpp

@@ -1,6 +1,7 @@
 #include "ui/main_window.h"
 #include "ui/compact_form.h"
 #include "ui/emergency_stop.h"
+#include "ui/hand_eye_dialog.h"
 
 #include "ui/background.h"
 
@@ -404,6 +405,7 @@ void MainWindow::showStatus(const QString& text) {
 
 void MainWindow::emergencyStop() {
     rig_->emergencyStop();  // a real arm first: it is the one that can hurt
+    if (handEye_) handEye_->stop();
     engine_->requestStop();  // never waits: the session stops the simulated arm between two frames
     if (refineCancel_) *refineCancel_ = true;
     experiments_->cancel();

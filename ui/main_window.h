@@ -48,6 +48,7 @@ class ExperimentRunner;
 class LabellingPanel;
 class AspectsPlot;
 class ComparePanel;
+class HandEyeDialog;
 struct LiveFrame;
 
 class MainWindow : public QMainWindow {
@@ -102,6 +103,9 @@ public slots:
     // Makes `path` the window's database (the next sessions' and the list's), first among the recent ones.
     void openDatabase(const QString& path);
     void showOperatorGuide();
+    // Tools > Hand-eye calibration, filled in from the camera and arm panels (nullptr, with the
+    // reason in the log, while a session runs). The window's emergency stop stops its arm too.
+    HandEyeDialog* showHandEyeCalibration();
     static void fitImagesToWidth(QTextDocument& document, int width_px);
     // What Help > About shows under the name: `heft --version`'s report.
     void setAboutText(const QString& text) { aboutText_ = text; }
@@ -186,6 +190,7 @@ private:
     std::shared_ptr<std::atomic<bool>> refineCancel_;
     std::shared_ptr<const db::RefinementPlan> pendingRefinement_;
     QPointer<QMessageBox> refineQuestion_;
+    QPointer<HandEyeDialog> handEye_;
     void finishRefinement(bool ok, const QString& message);
     ExperimentRunner* experiments_ = nullptr;
     LabellingPanel* labelling_ = nullptr;

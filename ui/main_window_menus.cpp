@@ -5,6 +5,10 @@
 #include "hw/settings.h"
 #include "ui/aspects_plot.h"
 #include "ui/experiment_runner.h"
+#include "ui/hand_eye_dialog.h"
+#include "ui/rig_panel.h"
+#include "ui/live_engine.h"
+#include "hw/session/live_rig.h"
 #include "ui/image_convert.h"
 #include "ui/labelling_panel.h"
 #include "ui/live_frame.h"
@@ -170,10 +174,36 @@ void MainWindow::buildViewMenu() {
     for (auto* dock : findChildren<QDockWidget*>()) panels->addAction(dock->toggleViewAction());
 }
 
+HandEyeDialog* MainWindow::showHandEyeCalibration() {
+    if (handEye_) return handEye_;
+    if (busy_ || engine_->running()) {
+        log(tr("Hand-eye calibration: stop the running session first (the calibration moves the arm and reads the camera)"));
+        return nullptr;
+    }
+    HandEyeDialogSetup setup;
+    setup.arm = rig_->armSpec(), setup.calibration = rig_->calibrationFile();
+    if (hw::isLiveCamera(rig_->sourceSpec().toStdString())) setup.camera = rig_->sourceSpec();
+    setup.output = rig_->handEyeFile().isEmpty() ? QDir(userDataDir()).filePath("hand_eye.yml") : rig_->handEyeFile();
+    rig_->disconnectArm();  // the calibration takes control of the arm
+    handEye_ = new HandEyeDialog(settings_, setup, this);
+    handEye_->setAttribute(Qt::WA_DeleteOnClose);
+    connect(handEye_, &HandEyeDialog::saved, this, [this](const QString& path) {
+        rig_->setHandEyeFile(path);
+        log(tr("hand-eye file %1: live sessions with this camera and arm take it").arg(path));
+    });
+    connect(handEye_, &HandEyeDialog::finished, this, [this](bool ok) {
+        if (handEye_) log(tr("hand-eye calibration: %1").arg(ok ? handEye_->summary() : handEye_->message()));
+    });
+    return handEye_;
+}
+
 void MainWindow::buildToolsMenu() {
     QMenu* toolsMenu = menuBar()->addMenu(tr("&Tools"));
     toolsMenu->addAction(tr("Label test images"), QKeySequence(tr("Ctrl+L")), this, &MainWindow::showLabelling);
     toolsMenu->addAction(tr("Compare databases"), QKeySequence(tr("Ctrl+K")), this, &MainWindow::showComparison);
+    toolsMenu->addAction(tr("Hand-eye calibration..."), this, [this] {
+        if (HandEyeDialog* d = showHandEyeCalibration()) d->show();
+    });
     toolsMenu->addAction(tr("Grab the live frame as a test image"), this, [this] {
         if (!lastFrame_ || lastFrame_->left.isNull()) return log(tr("no live frame yet: press Start"));
         const LiveFrame& f = *lastFrame_;

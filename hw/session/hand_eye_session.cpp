@@ -127,6 +127,13 @@ LiveHandEye calibrateHandEyeAt(const std::string& armSpec, const std::string& ca
         throw Error("--source sim has its own arm; a hand-eye calibration runs on a live camera and arm "
                     "(heft sim-serve serves the simulated rig as both)");
     std::unique_ptr<Arm> arm = connectArm(armSpec, settings.driver);
+    struct Held {  // the front end holds the arm until it goes, however this ends
+        const HandEyeHooks& hooks;
+        ~Held() {
+            if (hooks.armReady) hooks.armReady(nullptr);
+        }
+    } held{hooks};
+    if (hooks.armReady) hooks.armReady(arm.get());
     LiveHandEye out;
     out.calibration = opened.source->calibration().rectifiedGeometry();
     const ArmState start = arm->state();

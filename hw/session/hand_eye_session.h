@@ -43,6 +43,9 @@ struct HandEyeHooks {
     std::function<bool()> stopRequested;  // the arm is stopped and heft::Error thrown
     // Each pose's frame as it is taken (the window shows the board seen).
     std::function<void(int pose, const HandEyeSample&)> onSample;
+    // calibrateHandEyeAt: the arm once connected, and nullptr before it goes: a front end's
+    // emergency stop stops it directly (Arm::stop is safe from any thread).
+    std::function<void(Arm*)> armReady;
 };
 
 // Moves the arm through the poses and takes one sample at each (the first frame after the arm

@@ -6,8 +6,10 @@
 #include "hw/arm_drivers/network_arm.h"
 #include "hw/sim/sim_rig.h"
 #include "hw/sim/sim_serve_process.h"
+#include "hw/sim/served_truth.h"
 #include "hw/session/next_grasp.h"
 #include "hw/settings.h"
+#include "ui/hand_eye_dialog.h"
 #include "ui/live_engine.h"
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
@@ -36,6 +38,8 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QTemporaryDir>
+#include <QTableWidget>
+#include <QDoubleSpinBox>
 
 #include <chrono>
 #include <thread>
@@ -485,6 +489,60 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.lastSessionMessage().contains("stopped"), 15000);
         QVERIFY2(window.lastSessionMessage().contains("reports it stopped"), qPrintable(window.lastSessionMessage()));
         QVERIFY2(served.log().find("stop from client") != std::string::npos, served.log().c_str());
+    }
+
+    // Tools > Hand-eye calibration on the network rig (sim-serve, the board in its gripper): filled
+    // in from the panels, the poses' progress and the board seen as it runs, a residual per pose,
+    // the result within 2 mm and 0.3 deg of the served rig's truth, saved as the rig panel's file.
+    void handEyeDialogCalibratesOnTheNetworkRig() {
+        QTemporaryDir dir;
+        hw::sim::SimServeProcess served(HEFT_EXECUTABLE, dir.filePath("serve").toStdString(), {"--set", "sim.object=board"});
+        hw::Settings settings;
+        ui::MainWindow window(settings);
+        window.show();
+        QVERIFY(window.rigPanel()->loadCalibration(QString::fromStdString(served.calib)));
+        window.rigPanel()->setSourceSpec(QString::fromStdString(served.camera));
+        auto* driver = window.rigPanel()->findChild<QLineEdit*>("armDriver");
+        QVERIFY(driver);
+        driver->setText(QString::fromStdString(served.arm));
+        ui::HandEyeDialog* dialog = window.showHandEyeCalibration();
+        QVERIFY(dialog);
+        dialog->show();
+        QCOMPARE(dialog->findChild<QLineEdit*>("handEyeArm")->text(), QString::fromStdString(served.arm));
+        QCOMPARE(dialog->findChild<QLineEdit*>("handEyeCamera")->text(), QString::fromStdString(served.camera));
+        QCOMPARE(dialog->findChild<QLineEdit*>("handEyeCalibration")->text(), QString::fromStdString(served.calib));
+        // A malformed field is named, and nothing moves.
+        dialog->findChild<QLineEdit*>("handEyeCentre")->setText("0,-0.35");
+        QVERIFY(!dialog->start());
+        QVERIFY2(dialog->message().contains("Centre"), qPrintable(dialog->message()));
+        dialog->findChild<QLineEdit*>("handEyeCentre")->setText("0,-0.35,0.33");
+        dialog->findChild<QSpinBox*>("handEyePoses")->setValue(8);
+        dialog->findChild<QDoubleSpinBox*>("handEyeSettle")->setValue(0.6);
+        QSignalSpy finished(dialog, &ui::HandEyeDialog::finished);
+        QVERIFY2(dialog->start(), qPrintable(dialog->message()));
+        auto* progress = dialog->findChild<QProgressBar*>("handEyeProgress");
+        auto* board = dialog->findChild<QLabel*>("handEyeBoard");
+        QTRY_VERIFY_WITH_TIMEOUT(progress->value() >= 1, 60000);
+        QVERIFY2(!board->pixmap().isNull(), "the board seen is shown as the poses are taken");
+        QVERIFY2(board->toolTip().contains("the board seen"), qPrintable(board->toolTip()));
+        QVERIFY(finished.wait(180000));
+        QVERIFY2(finished.takeFirst().at(0).toBool(), qPrintable(dialog->message() + " " + dialog->summary()));
+        QCOMPARE(progress->value(), 8);
+        auto* table = dialog->findChild<QTableWidget*>("handEyeResiduals");
+        QCOMPARE(table->rowCount(), 8);
+        QVERIFY(dialog->summary().contains("median residual"));
+        auto truth = hw::sim::servedTruth(served.truth);
+        QVERIFY(truth);
+        QVERIFY(dialog->result());
+        const double mm = translationError_mm(dialog->result()->baseFromCamera, truth->baseFromCamera);
+        const double deg = rotationError_deg(dialog->result()->baseFromCamera, truth->baseFromCamera);
+        qInfo("hand-eye from the window: %.2f mm, %.3f deg from the truth", mm, deg);
+        QVERIFY2(mm < 2.0 && deg < 0.3, qPrintable(QString("%1 mm, %2 deg").arg(mm).arg(deg)));
+        const QString file = dir.filePath("hand_eye.yml");
+        QVERIFY2(dialog->saveTo(file), qPrintable(dialog->message()));
+        QCOMPARE(window.rigPanel()->handEyeFile(), file);
+        QVERIFY(loadHandEye(file.toStdString()).posesUsed >= 5);
+        QVERIFY2(window.logView()->toPlainText().contains("hand-eye file"), qPrintable(window.logView()->toPlainText()));
     }
 
     // An experiment from the Experiments menu runs in a child process: its progress drives the bar,
