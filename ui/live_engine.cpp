@@ -2,6 +2,7 @@
 
 #include "hw/arm.h"
 
+#include "core/calib/hand_eye_file.h"
 #include "core/error.h"
 #include "core/stereo_matcher.h"
 #include "hw/settings.h"
@@ -262,6 +263,19 @@ void LiveEngine::loop(QString recognitionDatabase) {
         std::unique_ptr<db::ObjectDatabase> database;
         RecognizerCache recognizers(settings_.recog);
         QString note;
+        // Where detections go in the arm's base frame: the rig's own camera pose, or the hand-eye
+        // file of a live camera (refused with the reason when it was made for another camera).
+        std::optional<Eigen::Isometry3d> baseFromCamera;
+        if (rig) baseFromCamera = rig->baseFromCamera();
+        else if (!handEye_.isEmpty() && hw::isLiveCamera(sourceSpec_.toStdString())) {
+            try {
+                HandEyeFile f = loadHandEye(handEye_.toStdString());
+                if (std::string why = handEyeCameraMismatch(f, src.calibration().rectifiedGeometry()); !why.empty()) throw Error(why);
+                baseFromCamera = f.baseFromCamera;
+            } catch (const std::exception& e) {
+                note = tr("no base-frame positions: %1").arg(QString::fromStdString(e.what()));
+            }
+        }
         if (!recognitionDatabase.isEmpty()) {
             try {
                 database = std::make_unique<db::ObjectDatabase>(recognitionDatabase.toStdString(),
@@ -326,7 +340,13 @@ void LiveEngine::loop(QString recognitionDatabase) {
                     LiveDetection ld;
                     ld.object = QString::fromStdString(d.object), ld.matches = d.matches, ld.inliers = d.inliers;
                     for (int i : d.inlierFeatures) ld.inliers_px.push_back(QPointF(scene.points[size_t(i)].x, scene.points[size_t(i)].y));
-                    if (d.position_m) ld.position_m = QVector3D(float(d.position_m->x()), float(d.position_m->y()), float(d.position_m->z()));
+                    if (d.position_m) {
+                        ld.position_m = QVector3D(float(d.position_m->x()), float(d.position_m->y()), float(d.position_m->z()));
+                        if (baseFromCamera) {
+                            const Eigen::Vector3d b = *baseFromCamera * *d.position_m;
+                            ld.inBase = true, ld.positionBase_m = QVector3D(float(b.x()), float(b.y()), float(b.z()));
+                        }
+                    }
                     if (d.pose) {
                         Eigen::AngleAxisd r(d.pose->rotation());
                         ld.rotationAxis = QVector3D(float(r.axis().x()), float(r.axis().y()), float(r.axis().z()));

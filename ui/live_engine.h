@@ -40,6 +40,9 @@ public:
     // The source of the next preview (hw/source_spec.h): "sim" (default), "recording:DIR",
     // "euroc:DIR", "uvc:DEV[,DEV]", ...; calib is the calibration for folder: and uvc: sources.
     void setSource(const QString& spec, const QString& calib = QString());
+    // A live camera's hand-eye file (heft calibrate-hand-eye): the preview's detections are also
+    // placed in the arm's base frame (the simulated rig knows its own). Empty: none.
+    void setHandEye(const QString& path) { handEye_ = path; }  // for the next start
     const QString& sourceSpec() const { return sourceSpec_; }
     // Records the preview's frames into `dir` from the next frame on (a new folder); an empty dir
     // ends the recording. Failures arrive through failed().
@@ -87,7 +90,7 @@ private:
     std::atomic<qint64> processed_{0};
     std::mutex mutex_;
     LiveFramePtr pending_;
-    QString sourceSpec_ = "sim", sourceCalib_;
+    QString sourceSpec_ = "sim", sourceCalib_, handEye_;
     QString recordDir_;  // guarded by mutex_
     std::atomic<double> exposure_{0.0 / 0.0}, gain_{0.0 / 0.0};
     // A live session's arm while it runs: the emergency stop stops it at once, from the GUI thread.

@@ -48,6 +48,10 @@ struct LiveDetection {
     // The rotation from the learned view to the scene, as an axis and an angle.
     QVector3D rotationAxis;
     double rotation_deg = 0;
+    // Where a robot would go for it: the position in the arm's base frame (the simulated rig's
+    // world, or a live camera's hand-eye file), when that is known.
+    bool inBase = false;
+    QVector3D positionBase_m;
 };
 
 struct LiveFrame {

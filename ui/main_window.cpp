@@ -333,6 +333,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
 void MainWindow::start() {
     emergencyStopped_ = false;
     showLiveScene();
+    engine_->setHandEye(rig_->handEyeFile());
     engine_->start(recognize_->isChecked() ? database_->text() : QString());
     startAction_->setEnabled(false);
     stopAction_->setEnabled(true);
@@ -489,7 +490,13 @@ void MainWindow::onFrameAvailable() {
                         .arg(stages)
                         .arg(rig_->measuredFps(), 0, 'f', 1)
                         .arg(view_->lastPaintMs(), 0, 'f', 1) +
-                    (f->detections.isEmpty() ? QString() : tr("   recognised: %1").arg(f->detections.front().object)));
+                    (f->detections.isEmpty() ? QString() : tr("   recognised: %1").arg(f->detections.front().object)) +
+                    (f->detections.isEmpty() || !f->detections.front().inBase
+                         ? QString()
+                         : tr(" at (%1, %2, %3) m in the arm's base frame")
+                               .arg(f->detections.front().positionBase_m.x(), 0, 'f', 3)
+                               .arg(f->detections.front().positionBase_m.y(), 0, 'f', 3)
+                               .arg(f->detections.front().positionBase_m.z(), 0, 'f', 3)));
 }
 
 void MainWindow::updateScene3D(const LiveFrame& f) {

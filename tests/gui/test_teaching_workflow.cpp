@@ -156,6 +156,10 @@ private slots:
         auto detection = window.stereoView()->frame()->detections.front();
         QCOMPARE(detection.object, QString("mug"));
         QVERIFY(detection.position_m.z() > 0.4f && detection.position_m.z() < 1.2f);
+        // In the arm's base frame too (the rig's world): the held mug is by the gripper.
+        QVERIFY(detection.inBase);
+        const float fromGripper = (detection.positionBase_m - window.stereoView()->frame()->gripper_m).length();
+        QVERIFY2(fromGripper < 0.15f, qPrintable(QString("%1 m from the gripper").arg(fromGripper)));
         if (qEnvironmentVariableIsSet("HEFT_GUI_SHOTS"))
             window.grab().save(qEnvironmentVariable("HEFT_GUI_SHOTS") + "/recognition.png");
         window.stop();
