@@ -345,6 +345,12 @@ void LiveEngine::loop(QString recognitionDatabase) {
                         if (baseFromCamera) {
                             const Eigen::Vector3d b = *baseFromCamera * *d.position_m;
                             ld.inBase = true, ld.positionBase_m = QVector3D(float(b.x()), float(b.y()), float(b.z()));
+                            if (d.pose && rec.features().cameraFromGripperOf.count(d.view)) {
+                                const Eigen::Isometry3d object = *baseFromCamera * *d.pose;
+                                const Eigen::Vector3d o = object.translation(), x = object.linear().col(0);
+                                ld.objectPose = true, ld.objectOriginBase_m = QVector3D(float(o.x()), float(o.y()), float(o.z()));
+                                ld.objectYawBase_deg = std::atan2(x.y(), x.x()) * 180.0 / M_PI;
+                            }
                         }
                     }
                     if (d.pose) {

@@ -52,6 +52,12 @@ struct LiveDetection {
     // world, or a live camera's hand-eye file), when that is known.
     bool inBase = false;
     QVector3D positionBase_m;
+    // With a model taught by the arm (its views in the gripper's frame as it held the object): the
+    // object's own frame in the base frame, the gripper's position when it held it and the turn of
+    // its x axis about the base's vertical (what a pick needs from a table).
+    bool objectPose = false;
+    QVector3D objectOriginBase_m;
+    double objectYawBase_deg = 0;
 };
 
 struct LiveFrame {

@@ -274,6 +274,7 @@ void StereoView::paintDetectionLabels(QPainter& p) const {
         QString text = tr("%1: %2 inliers\n%3, turned %4°").arg(d.object).arg(d.inliers).arg(xyz(d.position_m))
                            .arg(d.rotation_deg, 0, 'f', 0);
         if (d.inBase) text += tr("\narm base %1").arg(xyz(d.positionBase_m));
+        if (d.objectPose) text += tr("\nheld at %1, yaw %2°").arg(xyz(d.objectOriginBase_m)).arg(d.objectYawBase_deg, 0, 'f', 0);
         QRect box = metrics.boundingRect(QRect(0, 0, 1000, 200), Qt::AlignLeft, text).adjusted(-5, -3, 5, 3);
         box.moveTopLeft((fromLeftImage(centre) + QPointF(10, -box.height() - 6)).toPoint());
         // Inside the widget: shifted back from whichever edge it crosses.

@@ -160,6 +160,10 @@ private slots:
         QVERIFY(detection.inBase);
         const float fromGripper = (detection.positionBase_m - window.stereoView()->frame()->gripper_m).length();
         QVERIFY2(fromGripper < 0.15f, qPrintable(QString("%1 m from the gripper").arg(fromGripper)));
+        // Taught by the arm, its model is in the gripper's frame: still held, that frame is the gripper.
+        QVERIFY(detection.objectPose);
+        const float originFromGripper = (detection.objectOriginBase_m - window.stereoView()->frame()->gripper_m).length();
+        QVERIFY2(originFromGripper < 0.03f, qPrintable(QString("the object's frame %1 m from the gripper").arg(originFromGripper)));
         if (qEnvironmentVariableIsSet("HEFT_GUI_SHOTS"))
             window.grab().save(qEnvironmentVariable("HEFT_GUI_SHOTS") + "/recognition.png");
         window.stop();
