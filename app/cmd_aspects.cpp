@@ -7,6 +7,7 @@
 #include "app/experiment_aspects.h"
 
 #include "app/cli_session.h"
+#include "hw/session/batch_teaching.h"
 #include "app/grasps.h"
 #include "app/common.h"
 #include "app/json_file.h"
@@ -60,17 +61,15 @@ void writeMotionDatabase(const std::string& path, const hw::Settings& settings, 
                          const std::vector<TaughtObject>& taught, const std::vector<std::vector<GraspRun>>& runs) {
     db::ObjectDatabase d(path, db::ObjectDatabase::Access::ReadWrite);
     const std::string params = settings.json();
-    int64_t armSession = d.beginSession(SessionKind::ArmTraining, "", armRun.source, params);
-    for (const auto& snap : armRun.snapshots) d.addSnapshot(armSession, snap);
-    d.endSession(armSession, armRun.frames, armRun.frameRate_hz, db::ObjectDatabase::OtherSessions::Keep);
+    d.storeSession({SessionKind::ArmTraining, "", armRun.source, params, armRun.frames, armRun.frameRate_hz}, armRun.snapshots,
+                   db::ObjectDatabase::OtherSessions::Keep);
     for (size_t o = 0; o < taught.size(); ++o) {
         const TaughtObject& t = taught[o];
         for (size_t g = 0; g < runs[o].size(); ++g) {
             const size_t from = g == 0 ? 0 : t.graspStarts[g - 1];
             const size_t to = g < t.graspStarts.size() ? t.graspStarts[g] : t.snapshots.size();
-            int64_t id = d.beginSession(SessionKind::ObjectTeaching, t.name, runs[o][g].source, params);
-            for (size_t k = from; k < to; ++k) d.addSnapshot(id, t.snapshots[k]);
-            d.endSession(id, runs[o][g].frames, runs[o][g].frameRate_hz,
+            const std::vector<Snapshot> grasp(t.snapshots.begin() + long(from), t.snapshots.begin() + long(to));
+            d.storeSession({SessionKind::ObjectTeaching, t.name, runs[o][g].source, params, runs[o][g].frames, runs[o][g].frameRate_hz}, grasp,
                          g == 0 ? db::ObjectDatabase::OtherSessions::Replace : db::ObjectDatabase::OtherSessions::Keep);
         }
     }
@@ -168,34 +167,33 @@ int runAspects(const Args& args, hw::Settings& settings) {
     for (const std::string& motion : motions) {
         hw::Settings& s = settings;
         s.sim.motion = motion;  // the arm training and every object of this motion
-        hw::TeachingRequest armReq;
-        armReq.kind = SessionKind::ArmTraining;
-        armReq.textures = textures;
-        armReq.nativeRate = nativeRate;
-        armReq.progressLabel = "aspects " + motion + " arm training";
-        hw::TeachingSession armSession(s, armReq);
-        progressStep(++step, steps);
-        hw::SessionOutcome armRun = runCliSession(armSession);
-        ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
-        auto arm = std::make_shared<const ArmDatabase>(armFeatures, s.arm);
+        std::vector<hw::BatchObject> list;
+        std::vector<hw::sim::GraspAngles> grasps;
+        for (const Grasp& grasp : graspsOf(motion)) grasps.push_back({grasp.yaw, grasp.pitch});
+        for (const auto& object : objects) list.push_back({object.name, hw::sim::fig8ObjectParams(s, object), grasps});
+        hw::BatchTeaching batch;
+        batch.textures = textures, batch.nativeRate = nativeRate;
+        batch.armLabel = "aspects " + motion + " arm training";
+        batch.label = [&](size_t o, size_t g) {
+            const std::vector<Grasp> named = graspsOf(motion);
+            return "aspects " + motion + " teach " + std::to_string(o + 1) + "/" + std::to_string(n) +
+                   (named.size() > 1 ? ", grasp " + named[g].text() : "");
+        };
+        hw::BatchHooks hooks;
+        hooks.run = [](hw::TeachingSession& session) { return runCliSession(session); };
+        hooks.before = [&](int) { progressStep(++step, steps); };
+        hw::TaughtBatch batchRun = hw::teachAll(s, batch, list, hooks);
+        const hw::SessionOutcome& armRun = batchRun.arm;
+        const ArmFeatures& armFeatures = batchRun.armFeatures;
         std::vector<TaughtObject> taught;
         std::vector<std::vector<GraspRun>> runs(objects.size());
         for (size_t o = 0; o < objects.size(); ++o) {
             TaughtObject t{objects[o].name, {}};
-            for (const Grasp& grasp : graspsOf(motion)) {
-                hw::TeachingRequest req;
-                req.kind = SessionKind::ObjectTeaching;
-                req.sim = hw::sim::fig8ObjectParams(s, objects[o]);
-                req.sim->grasp_yaw_deg = grasp.yaw, req.sim->grasp_pitch_deg = grasp.pitch;
-                req.arm = arm, req.textures = textures, req.nativeRate = nativeRate;
-                req.progressLabel = "aspects " + motion + " teach " + std::to_string(o + 1) + "/" + std::to_string(n) +
-                                    (graspsOf(motion).size() > 1 ? ", grasp " + grasp.text() : "");
-                hw::TeachingSession session(s, req);
-                progressStep(++step, steps);
-                hw::SessionOutcome run = runCliSession(session);
+            for (hw::SessionOutcome& run : batchRun.objects[o]) {
                 runs[o].push_back({run.source, run.frames, run.frameRate_hz});
                 if (!t.snapshots.empty()) t.graspStarts.push_back(t.snapshots.size());
-                t.snapshots.insert(t.snapshots.end(), run.snapshots.begin(), run.snapshots.end());
+                t.snapshots.insert(t.snapshots.end(), std::make_move_iterator(run.snapshots.begin()),
+                                   std::make_move_iterator(run.snapshots.end()));
             }
             taught.push_back(std::move(t));
         }

@@ -10,6 +10,7 @@
 #include "app/experiment_rgbd.h"
 #include "app/json_file.h"
 #include "app/cli_session.h"
+#include "hw/session/batch_teaching.h"
 #include "core/error.h"
 #include "core/eval/paper_tables.h"
 #include "core/io/atomic_file.h"
@@ -149,38 +150,34 @@ int runExperiment(int argc, char** argv) {
     installInterruptHandler();
 
     auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
-    hw::TeachingRequest armReq;
-    armReq.kind = SessionKind::ArmTraining;
-    armReq.maxSnapshots = snapshots, armReq.nativeRate = args.has("native-rate"), armReq.textures = textures;
-    armReq.progressLabel = table + " arm training";
-    hw::TeachingSession armSession(settings, armReq);
-    progressStep(0, n + 1);  // sessions: the arm's, then one per object
-    hw::SessionOutcome armRun = runCliSession(armSession);
-    ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
-    auto arm = std::make_shared<const ArmDatabase>(armFeatures, settings.arm);
+    hw::BatchTeaching batch;
+    batch.maxSnapshots = snapshots, batch.nativeRate = args.has("native-rate"), batch.scoreWithTruth = true, batch.textures = textures;
+    batch.armLabel = table + " arm training";
+    batch.label = [&](size_t o, size_t) { return table + " object " + std::to_string(o + 1) + "/" + std::to_string(n); };
+    std::vector<hw::BatchObject> list;
+    for (int i = 0; i < n; ++i) {
+        hw::BatchObject object{"", settings.sim, {}};
+        object.sim.object = i % 2 == 0 ? "cube" : "can";
+        object.sim.object_index = i;
+        object.sim.distractor = table == "table2";
+        object.sim.marker = table == "table3";
+        object.name = object.sim.object + " " + std::to_string(i);
+        list.push_back(std::move(object));
+    }
+    hw::BatchHooks hooks;
+    hooks.run = [](hw::TeachingSession& session) { return runCliSession(session); };
+    hooks.before = [&](int k) { progressStep(k, n + 1); };  // sessions: the arm's, then one per object
+    hw::TaughtBatch taught = hw::teachAll(settings, batch, list, hooks);
+    const hw::SessionOutcome& armRun = taught.arm;
+    const ArmFeatures& armFeatures = taught.armFeatures;
 
     std::vector<TaughtObject> objects;
     std::vector<std::vector<std::vector<SurfaceClass>>> truth;
     nlohmann::json sessions = nlohmann::json::array();
     double seconds = armRun.seconds;
     for (int i = 0; i < n; ++i) {
-        hw::TeachingRequest req;
-        req.kind = SessionKind::ObjectTeaching;
-        req.sim = settings.sim;
-        req.sim->object = i % 2 == 0 ? "cube" : "can";
-        req.sim->object_index = i;
-        req.sim->distractor = table == "table2";
-        req.sim->marker = table == "table3";
-        req.arm = arm;
-        req.maxSnapshots = snapshots;
-        req.nativeRate = args.has("native-rate");
-        req.scoreWithTruth = true;
-        req.textures = textures;
-        req.progressLabel = table + " object " + std::to_string(i + 1) + "/" + std::to_string(n);
-        hw::TeachingSession session(settings, req);
-        progressStep(i + 1, n + 1);
-        hw::SessionOutcome run = runCliSession(session);
-        std::string name = req.sim->object + " " + std::to_string(i);
+        hw::SessionOutcome& run = taught.objects[size_t(i)].front();
+        const std::string& name = list[size_t(i)].name;
         sessions.push_back({{"object", name}, {"frames", run.frames}, {"snapshots", run.snapshots.size()},
                             {"seconds", run.seconds}, {"ms_per_frame", run.meanTimings.total_ms}});
         seconds += run.seconds;

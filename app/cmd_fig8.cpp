@@ -8,6 +8,7 @@
 #include "app/common.h"
 #include "app/json_file.h"
 #include "app/cli_session.h"
+#include "hw/session/batch_teaching.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
 #include "core/recog/test_set.h"
@@ -35,24 +36,19 @@ void writeFig8Databases(const std::string& outDir, const hw::Settings& settings,
     namespace fs = std::filesystem;
     std::string params = settings.json();
     db::ObjectDatabase a((fs::path(outDir) / "auto.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
-    int64_t armSession = a.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
-    for (const auto& s : armRun.snapshots) a.addSnapshot(armSession, s);
-    a.endSession(armSession, armRun.frames, armRun.frameRate_hz, db::ObjectDatabase::OtherSessions::Keep);
-    for (size_t o = 0; o < autoDb.size(); ++o) {
-        int64_t id = a.beginSession(db::SessionKind::ObjectTeaching, autoDb[o].name, objects[o].run.source, params);
-        for (const auto& s : autoDb[o].snapshots) a.addSnapshot(id, s);
-        a.endSession(id, objects[o].run.frames, objects[o].run.frameRate_hz, db::ObjectDatabase::OtherSessions::Replace);
-    }
+    using Others = db::ObjectDatabase::OtherSessions;
+    const db::ObjectDatabase::StoredSession armSession{db::SessionKind::ArmTraining, "", armRun.source, params, armRun.frames, armRun.frameRate_hz};
+    a.storeSession(armSession, armRun.snapshots, Others::Keep);
+    for (size_t o = 0; o < autoDb.size(); ++o)
+        a.storeSession({db::SessionKind::ObjectTeaching, autoDb[o].name, objects[o].run.source, params, objects[o].run.frames,
+                        objects[o].run.frameRate_hz},
+                       autoDb[o].snapshots, Others::Replace);
     db::ObjectDatabase m((fs::path(outDir) / "manual.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
     // The same arm database: both databases are recognised with the arm as a negative.
-    int64_t manualArm = m.beginSession(db::SessionKind::ArmTraining, "", armRun.source, params);
-    for (const auto& s : armRun.snapshots) m.addSnapshot(manualArm, s);
-    m.endSession(manualArm, armRun.frames, armRun.frameRate_hz, db::ObjectDatabase::OtherSessions::Keep);
-    for (const auto& t : manualDb) {
-        int64_t id = m.beginSession(db::SessionKind::Manual, t.name, "ground-truth segmentation of teaching frames", params);
-        for (const auto& s : t.snapshots) m.addSnapshot(id, s);
-        m.endSession(id, 0, 0, db::ObjectDatabase::OtherSessions::Replace);
-    }
+    m.storeSession(armSession, armRun.snapshots, Others::Keep);
+    for (const auto& t : manualDb)
+        m.storeSession({db::SessionKind::Manual, t.name, "ground-truth segmentation of teaching frames", params, 0, 0}, t.snapshots,
+                       Others::Replace);
     db::ObjectDatabase ts((fs::path(outDir) / "testset.heftdb").string(), db::ObjectDatabase::Access::ReadWrite);
     for (const auto& img : testImages) ts.addTestImage(img);
     a.addExperiment("fig8", params, jsonText(doc, -1));
@@ -84,31 +80,26 @@ int runFig8(const Args& args, hw::Settings& settings) {
     installInterruptHandler();
     auto textures = hw::sim::loadTextures(settings.sim, hw::sim::loadScene(settings.sim));
 
-    hw::TeachingRequest armReq;
-    armReq.kind = SessionKind::ArmTraining;
-    armReq.maxSnapshots = snapshots, armReq.nativeRate = nativeRate, armReq.textures = textures;
-    armReq.progressLabel = "fig8 arm training";
-    hw::TeachingSession armSession(settings, armReq);
     const int steps = 1 + n + n + n * scenes;  // arm, objects taught, manual snapshots, test scenes
-    progressStep(0, steps);
-    hw::SessionOutcome armRun = runCliSession(armSession);
-    ArmFeatures armFeatures = armFeaturesFrom(armRun.snapshots, armRun.source);
-    auto arm = std::make_shared<const ArmDatabase>(armFeatures, settings.arm);
-
     std::vector<Taught> objects;
+    std::vector<hw::BatchObject> list;
     for (int i = 0; i < n; ++i) {
         Taught t;
         t.shape = i % 2 == 0 ? "cube" : "can", t.index = i, t.name = t.shape + " " + std::to_string(i);
-        hw::TeachingRequest req;
-        req.kind = SessionKind::ObjectTeaching;
-        req.sim = hw::sim::fig8ObjectParams(settings, t);
-        req.arm = arm, req.maxSnapshots = snapshots, req.nativeRate = nativeRate, req.textures = textures;
-        req.progressLabel = "fig8 teach " + std::to_string(i + 1) + "/" + std::to_string(n);
-        hw::TeachingSession session(settings, req);
-        progressStep(1 + i, steps);
-        t.run = runCliSession(session);
+        list.push_back({t.name, hw::sim::fig8ObjectParams(settings, t), {}});
         objects.push_back(std::move(t));
     }
+    hw::BatchTeaching batch;
+    batch.maxSnapshots = snapshots, batch.nativeRate = nativeRate, batch.textures = textures;
+    batch.armLabel = "fig8 arm training";
+    batch.label = [&](size_t o, size_t) { return "fig8 teach " + std::to_string(o + 1) + "/" + std::to_string(n); };
+    hw::BatchHooks hooks;
+    hooks.run = [](hw::TeachingSession& session) { return runCliSession(session); };
+    hooks.before = [&](int k) { progressStep(k, steps); };
+    hw::TaughtBatch taught = hw::teachAll(settings, batch, list, hooks);
+    const hw::SessionOutcome& armRun = taught.arm;
+    const ArmFeatures& armFeatures = taught.armFeatures;
+    for (int i = 0; i < n; ++i) objects[size_t(i)].run = std::move(taught.objects[size_t(i)].front());
     std::vector<TaughtObject> autoDb;
     for (const auto& t : objects) autoDb.push_back({t.name, t.run.snapshots});
     if (settings.refine.enabled && autoDb.size() > 1) refineAcrossObjects(autoDb, settings.refine);

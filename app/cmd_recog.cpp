@@ -97,9 +97,8 @@ int runLearnImage(int argc, char** argv) {
     if (mask.empty()) view.imageJpeg = pictureJpeg(image);  // the whole image is the object: its layout (core/recog/layout.h)
     view.descriptors.create(int(kept.size()), features.descriptors.cols, CV_32F);
     for (size_t i = 0; i < kept.size(); ++i) features.descriptors.row(kept[i]).copyTo(view.descriptors.row(int(i)));
-    int64_t session = database.beginSession(db::SessionKind::Image, name, imagePath, settings.json());
-    database.addSnapshot(session, view);
-    database.endSession(session, 1, 0, args.has("add") ? db::ObjectDatabase::OtherSessions::Keep : db::ObjectDatabase::OtherSessions::Replace);
+    database.storeSession({db::SessionKind::Image, name, imagePath, settings.json(), 1, 0}, {view},
+                          args.has("add") ? db::ObjectDatabase::OtherSessions::Keep : db::ObjectDatabase::OtherSessions::Replace);
     std::printf("learned '%s' from %s: %zu features -> %s\n", name.c_str(), imagePath.c_str(), view.features.size(),
                 path.c_str());
     return 0;

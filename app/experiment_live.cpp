@@ -10,6 +10,7 @@
 #include "core/eval/feature_counts.h"
 #include "core/eval/scorer.h"
 #include "core/io/atomic_file.h"
+#include "hw/session/batch_teaching.h"
 #include "hw/session/hand_eye_session.h"
 #include "hw/session/teaching_session.h"
 #include "hw/sim/served_truth.h"
@@ -202,13 +203,13 @@ nlohmann::json compareLiveAndInProcess(const LiveRun& run, const std::string& mo
     hw::SessionOutcome inProcess;
     {
         db::ObjectDatabase database(simDb.string(), db::ObjectDatabase::Access::ReadWrite);
-        hw::TeachingRequest r;
-        r.kind = SessionKind::ArmTraining, r.nativeRate = true, r.progressLabel = "in-process train-arm " + motion;
-        runSession(s, r, database);
-        r = {};
-        r.kind = SessionKind::ObjectTeaching, r.object = "cube", r.nativeRate = true, r.scoreWithTruth = true;
-        r.progressLabel = "in-process teach " + motion;
-        inProcess = runSession(s, r, database);
+        hw::BatchTeaching batch;
+        batch.nativeRate = true, batch.scoreWithTruth = true, batch.database = &database;
+        batch.armLabel = "in-process train-arm " + motion;
+        batch.label = [&](size_t, size_t) { return "in-process teach " + motion; };
+        hw::BatchHooks hooks;
+        hooks.run = [&](hw::TeachingSession& session) { return runCliSession(session, database); };
+        inProcess = std::move(hw::teachAll(s, batch, {{"cube", servedCube, {}}}, hooks).objects[0][0]);
     }
     eval::FeatureCounts simCounts = scoreInProcess(inProcess);
     std::printf("%s: live object precision %.3f over %zu snapshots (in-process %.3f over %zu); %lld of %lld frames processed; "

@@ -27,6 +27,9 @@ add_library(heft_core STATIC
   db/sqlite_error.cpp
   db/schema.cpp
   db/object_database.cpp
+  db/object_database_sessions.cpp
+  db/object_database_test_images.cpp
+  db/row_codec.cpp
   db/database_merge.cpp
   db/rgbd_views.cpp
   db/db_json.cpp
@@ -44,6 +47,10 @@ add_library(heft_core STATIC
   recog/rigid_chance.cpp
   recog/layout.cpp
   recog/recognizer.cpp
+  recog/recognizer_image.cpp
+  recog/recognizer_stereo.cpp
+  recog/arbitration.cpp
+  recog/view_matches.cpp
   recog/index_file.cpp
   recog/kdtree_file.cpp
   recog/test_set.cpp

@@ -29,6 +29,7 @@ add_library(heft_hw STATIC
   sim/scene.cpp
   sim/sim_arm.cpp
   sim/sim_rig.cpp
+  session/batch_teaching.cpp
   session/hand_eye_session.cpp
   session/live_rig.cpp
   session/next_grasp.cpp

@@ -134,6 +134,15 @@ public:
     // Marks the session complete and treats the object's other sessions as `others` says (arm
     // training has none). An arm-training session becomes the active arm feature database.
     void endSession(int64_t sessionId, int64_t frames, double frameRate_hz, OtherSessions others);
+    // A whole session built outside the engine (learn-image, an experiment's databases), ended
+    // as endSession ends one: one transaction, all of it or nothing.
+    struct StoredSession {
+        SessionKind kind = SessionKind::ObjectTeaching;
+        std::string object, source, parameters;
+        int64_t frames = 0;
+        double frameRate_hz = 0;
+    };
+    int64_t storeSession(const StoredSession& session, const std::vector<Snapshot>& snapshots, OtherSessions others);
     std::vector<SessionRecord> sessions(bool withSnapshots) const;
 
     // The active arm feature database (its Arm-labelled features), if any.
@@ -203,6 +212,9 @@ private:
     void exec(const char* sql);
     void bumpRevision();
     int64_t insertSnapshot(int64_t sessionId, const Snapshot& snapshot);
+    // The rows of beginSession and endSession, inside the caller's transaction.
+    int64_t openSessionRow(SessionKind kind, const std::string& object, const std::string& source, const std::string& parametersJson);
+    void closeSessionRow(int64_t sessionId, int64_t frames, double frameRate_hz, OtherSessions others);
     void importRows(const DatabaseContents& contents);  // import()'s transaction
     void refuseBrokenRows(const std::string& what);     // throws when rowProblems finds any
     int64_t insertSession(const SessionRecord& s);

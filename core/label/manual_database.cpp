@@ -70,13 +70,10 @@ int buildManualDatabase(const db::ObjectDatabase& source, const std::vector<db::
     int written = 0;
     for (auto& [object, snaps] : perObject) {
         std::sort(snaps.begin(), snaps.end(), [](const Snapshot& a, const Snapshot& b) { return a.number < b.number; });
-        int64_t session = out.beginSession(db::SessionKind::Manual, object, "manual segmentation of " + source.path(), "{}");
-        for (size_t k = 0; k < snaps.size(); ++k) {
-            snaps[k].number = int(k);
-            out.addSnapshot(session, snaps[k]);
-            ++written;
-        }
-        out.endSession(session, 0, 0, db::ObjectDatabase::OtherSessions::Replace);
+        for (size_t k = 0; k < snaps.size(); ++k) snaps[k].number = int(k);
+        out.storeSession({db::SessionKind::Manual, object, "manual segmentation of " + source.path(), "{}", 0, 0}, snaps,
+                         db::ObjectDatabase::OtherSessions::Replace);
+        written += int(snaps.size());
     }
     return written;
 }
