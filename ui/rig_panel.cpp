@@ -29,6 +29,22 @@ namespace heft::ui {
 
 RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), settings_(settings) {
     auto* layout = new QVBoxLayout(this);
+    layout->addWidget(buildCameraBox());
+    layout->addWidget(buildArmBox());
+    layout->addWidget(buildRealArmBox());
+    armTimer_ = new QTimer(this);
+    armTimer_->setInterval(100);
+    connect(armTimer_, &QTimer::timeout, this, &RigPanel::updateDriverState);
+    armTimer_->start();
+    layout->addStretch(1);
+    setRunning(false, false);
+    clock_.start();
+}
+
+
+// The camera: what runs and how (source, resolution, rate, calibration), opening another source,
+// calibrating, exposure and gain, start/stop, recording.
+QGroupBox* RigPanel::buildCameraBox() {
     auto* camera = new QGroupBox(tr("Camera"), this);
     auto* cf = compactForm(camera);
     source_ = new QLabel(tr("simulated stereo rig (not started)"), camera);
@@ -49,6 +65,29 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
                                                  tr("OpenCV calibration (*.yml *.yaml *.xml);;All files (*)"));
         if (!f.isEmpty()) loadCalibration(f);
     });
+    auto* calibrate = new QPushButton(tr("Calibrate..."), camera);
+    calibrate->setObjectName("calibrateCameras");
+    connect(calibrate, &QPushButton::clicked, this, [this] { openCalibrationDialog()->show(); });
+    QHBoxLayout* runRow = buildRunButtons(camera);
+    QHBoxLayout* openRow = buildSourceChoice(camera);
+    buildRecordButton(camera);
+    QHBoxLayout* controls = buildCameraControls(camera);
+    cf->addRow(tr("Open"), sourceSpec_);
+    cf->addRow(QString(), openRow);
+    cf->addRow(tr("Source"), source_);
+    cf->addRow(tr("Resolution"), resolution_);
+    cf->addRow(tr("Frame rate"), rate_);
+    cf->addRow(tr("Calibration"), calibration_);
+    cf->addRow(QString(), loadCalib);
+    cf->addRow(QString(), calibrate);
+    cf->addRow(tr("Exposure, gain"), exposure_);
+    cf->addRow(QString(), controls);
+    cf->addRow(QString(), runRow);
+    cf->addRow(record_, recordState_);
+    return camera;
+}
+
+QHBoxLayout* RigPanel::buildRunButtons(QWidget* camera) {
     auto* runRow = new QHBoxLayout;
     start_ = new QPushButton(tr("Start"), camera);
     stop_ = new QPushButton(tr("Stop"), camera);
@@ -56,6 +95,11 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     runRow->addWidget(stop_);
     connect(start_, &QPushButton::clicked, this, &RigPanel::startRequested);
     connect(stop_, &QPushButton::clicked, this, &RigPanel::stopRequested);
+    return runRow;
+}
+
+// The source of the next start: typed, or a recording or EuRoC folder chosen.
+QHBoxLayout* RigPanel::buildSourceChoice(QWidget* camera) {
     sourceSpec_ = new QComboBox(camera);
     sourceSpec_->setObjectName("sourceSpec");
     sourceSpec_->setEditable(true);
@@ -74,6 +118,10 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
         });
         openRow->addWidget(button);
     }
+    return openRow;
+}
+
+void RigPanel::buildRecordButton(QWidget* camera) {
     record_ = new QPushButton(tr("Record"), camera);
     record_->setObjectName("record");
     record_->setCheckable(true);
@@ -86,9 +134,9 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     recordState_ = new QLabel(tr("not recording"), camera);
     recordState_->setObjectName("recordState");
     recordState_->setWordWrap(true);
-    auto* calibrate = new QPushButton(tr("Calibrate..."), camera);
-    calibrate->setObjectName("calibrateCameras");
-    connect(calibrate, &QPushButton::clicked, this, [this] { openCalibrationDialog()->show(); });
+}
+
+QHBoxLayout* RigPanel::buildCameraControls(QWidget* camera) {
     auto* controls = new QHBoxLayout;
     exposureSpin_ = new QDoubleSpinBox(camera);
     gainSpin_ = new QDoubleSpinBox(camera);
@@ -106,20 +154,11 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     connect(gainSpin_, &QDoubleSpinBox::valueChanged, this, emitControls);
     controls->addWidget(exposureSpin_);
     controls->addWidget(gainSpin_);
-    cf->addRow(tr("Open"), sourceSpec_);
-    cf->addRow(QString(), openRow);
-    cf->addRow(tr("Source"), source_);
-    cf->addRow(tr("Resolution"), resolution_);
-    cf->addRow(tr("Frame rate"), rate_);
-    cf->addRow(tr("Calibration"), calibration_);
-    cf->addRow(QString(), loadCalib);
-    cf->addRow(QString(), calibrate);
-    cf->addRow(tr("Exposure, gain"), exposure_);
-    cf->addRow(QString(), controls);
-    cf->addRow(QString(), runRow);
-    cf->addRow(record_, recordState_);
-    layout->addWidget(camera);
+    return controls;
+}
 
+// The session's arm: its state, the gripper, the next session's path and speed, pause.
+QGroupBox* RigPanel::buildArmBox() {
     auto* arm = new QGroupBox(tr("Arm"), this);
     auto* af = compactForm(arm);
     armState_ = new QLabel(tr("simulated arm: connected, idle"), arm);
@@ -154,8 +193,11 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     af->addRow(tr("Speed"), speed_);
     af->addRow(tr("Limits"), limits_);
     af->addRow(QString(), pause_);
-    layout->addWidget(arm);
+    return arm;
+}
 
+// A real arm through its driver, and the hand-eye file a live camera teaches with.
+QGroupBox* RigPanel::buildRealArmBox() {
     auto* real = new QGroupBox(tr("Real arm"), this);
     auto* rf = compactForm(real);
     driverSpec_ = new QLineEdit(real);
@@ -187,14 +229,7 @@ RigPanel::RigPanel(hw::Settings& settings, QWidget* parent) : QWidget(parent), s
     rf->addRow(tr("Hand-eye"), handEye_);
     rf->addRow(tr("State"), driverState_);
     rf->addRow(QString(), runArm_);
-    layout->addWidget(real);
-    armTimer_ = new QTimer(this);
-    armTimer_->setInterval(100);
-    connect(armTimer_, &QTimer::timeout, this, &RigPanel::updateDriverState);
-    armTimer_->start();
-    layout->addStretch(1);
-    setRunning(false, false);
-    clock_.start();
+    return real;
 }
 
 RigPanel::~RigPanel() {

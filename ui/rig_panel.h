@@ -14,6 +14,8 @@
 #include <utility>
 
 class QComboBox;
+class QGroupBox;
+class QHBoxLayout;
 class QLabel;
 class QLineEdit;
 class QDoubleSpinBox;
@@ -77,6 +79,13 @@ signals:
 
 private:
     QDoubleSpinBox* parameterSpin(const char* name, double step, QWidget* parent);
+    QGroupBox* buildCameraBox();
+    QHBoxLayout* buildRunButtons(QWidget* camera);
+    QHBoxLayout* buildSourceChoice(QWidget* camera);
+    void buildRecordButton(QWidget* camera);
+    QHBoxLayout* buildCameraControls(QWidget* camera);
+    QGroupBox* buildArmBox();
+    QGroupBox* buildRealArmBox();
     hw::Settings& settings_;
     QLabel *source_, *resolution_, *rate_, *calibration_, *exposure_;
     QLabel *armState_, *gripper_, *motion_, *limits_, *recordState_, *driverState_;
