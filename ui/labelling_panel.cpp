@@ -65,6 +65,15 @@ private:
 
 LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
     auto* layout = new QVBoxLayout(this);
+    buildFileRows(layout);
+    buildManualRow(layout);
+    buildToolbars(layout);
+    buildClassRow(layout);
+    buildImageArea(layout);
+}
+
+// The test set: its file, and images and labels in and out.
+void LabellingPanel::buildFileRows(QVBoxLayout* layout) {
     auto* fileRow = new QHBoxLayout;
     pathEdit_ = new QLineEdit(this);
     pathEdit_->setPlaceholderText(tr("test-set database (.heftdb)"));
@@ -94,7 +103,10 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
         QString d = QFileDialog::getExistingDirectory(this, tr("Import labels from"), folderBeside(path_));
         if (!d.isEmpty()) importLabels(d);
     });
+}
 
+// The paper's manual baseline: snapshots to segment, and the database built from them.
+void LabellingPanel::buildManualRow(QVBoxLayout* layout) {
     auto* manualRow = new QHBoxLayout;
     auto* snaps = new QPushButton(tr("Snapshots of an object..."), this);
     snaps->setToolTip(tr("Six snapshots of a taught object of the teaching database become images to segment by hand"));
@@ -114,7 +126,10 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
                                                    tr("Heft databases (*.heftdb)"));
         if (!out.isEmpty()) buildManualDatabase(teachingDatabase_, out);
     });
+}
 
+// Drawing, editing and moving between images: short toolbars, one a row.
+void LabellingPanel::buildToolbars(QVBoxLayout* layout) {
     auto* tools = new QToolBar(this);
     auto* group = new QActionGroup(this);
     auto tool = [&](const QString& name, const QKeySequence& key, LabelCanvas::Tool t) {
@@ -161,7 +176,10 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
     layout->addWidget(tools);
     layout->addWidget(steps);
     layout->addWidget(images);
+}
 
+// The class being drawn, and the brush.
+void LabellingPanel::buildClassRow(QVBoxLayout* layout) {
     auto* classRow = new QHBoxLayout;
     classBox_ = new QComboBox(this);
     classBox_->setObjectName("labelClass");
@@ -184,7 +202,10 @@ LabellingPanel::LabellingPanel(QWidget* parent) : QWidget(parent) {
         QString name = QInputDialog::getText(this, tr("New object"), tr("Object name:")).trimmed();
         if (!name.isEmpty()) setCurrentClass("object", name);
     });
+}
 
+// The images, the canvas and the progress line.
+void LabellingPanel::buildImageArea(QVBoxLayout* layout) {
     auto* body = new QHBoxLayout;
     list_ = new QListWidget(this);
     list_->setMinimumWidth(110);

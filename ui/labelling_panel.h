@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+class QVBoxLayout;
 class QComboBox;
 class QLabel;
 class QLineEdit;
@@ -63,6 +64,11 @@ signals:
     void messageChanged(QString message);
 
 private:
+    void buildFileRows(QVBoxLayout* layout);
+    void buildManualRow(QVBoxLayout* layout);
+    void buildToolbars(QVBoxLayout* layout);
+    void buildClassRow(QVBoxLayout* layout);
+    void buildImageArea(QVBoxLayout* layout);
     void say(const QString& m);
     // Runs work and says its message, or says why it failed; false then.
     bool attempt(const std::function<QString()>& work);
