@@ -249,6 +249,91 @@ LiveFramePtr LiveEngine::take() {
     return std::exchange(pending_, nullptr);
 }
 
+namespace {
+
+// A detection as the window shows it: its inliers in the left image, its position in the camera's
+// frame and, when known, the arm's base frame (and an arm-taught model's own frame there).
+LiveDetection liveDetection(const Detection& d, const SceneFeatures& scene, const std::optional<Eigen::Isometry3d>& baseFromCamera,
+                            const Recognizer& rec) {
+    LiveDetection ld;
+    ld.object = QString::fromStdString(d.object), ld.matches = d.matches, ld.inliers = d.inliers;
+    for (int i : d.inlierFeatures) ld.inliers_px.push_back(QPointF(scene.points[size_t(i)].x, scene.points[size_t(i)].y));
+    if (d.position_m) {
+        ld.position_m = QVector3D(float(d.position_m->x()), float(d.position_m->y()), float(d.position_m->z()));
+        if (baseFromCamera) {
+            const Eigen::Vector3d b = *baseFromCamera * *d.position_m;
+            ld.inBase = true, ld.positionBase_m = QVector3D(float(b.x()), float(b.y()), float(b.z()));
+            if (d.pose && rec.features().cameraFromGripperOf.count(d.view)) {
+                const Eigen::Isometry3d object = *baseFromCamera * *d.pose;
+                const Eigen::Vector3d o = object.translation(), x = object.linear().col(0);
+                ld.objectPose = true, ld.objectOriginBase_m = QVector3D(float(o.x()), float(o.y()), float(o.z()));
+                ld.objectYawBase_deg = std::atan2(x.y(), x.x()) * 180.0 / M_PI;
+            }
+        }
+    }
+    if (d.pose) {
+        Eigen::AngleAxisd r(d.pose->rotation());
+        ld.rotationAxis = QVector3D(float(r.axis().x()), float(r.axis().y()), float(r.axis().z()));
+        ld.rotation_deg = r.angle() * 180.0 / M_PI;
+    }
+    return ld;
+}
+
+// Where detections go in the arm's base frame: the rig's own camera pose, or the hand-eye file of
+// a live camera (refused, with the reason in `note`, when it was made for another camera).
+std::optional<Eigen::Isometry3d> baseFrameOf(const hw::sim::SimRig* rig, const hw::StereoSource& src, const QString& handEye,
+                                             const QString& sourceSpec, QString& note) {
+    if (rig) return rig->baseFromCamera();
+    if (handEye.isEmpty() || !hw::isLiveCamera(sourceSpec.toStdString())) return std::nullopt;
+    try {
+        HandEyeFile f = loadHandEye(handEye.toStdString());
+        if (std::string why = handEyeCameraMismatch(f, src.calibration().rectifiedGeometry()); !why.empty()) throw Error(why);
+        return f.baseFromCamera;
+    } catch (const std::exception& e) {
+        note = QObject::tr("no base-frame positions: %1").arg(QString::fromStdString(e.what()));
+        return std::nullopt;
+    }
+}
+
+}  // namespace
+
+// The preview's recording: a new folder when setRecording asked for one, each frame written; a
+// failure ends it and says why.
+void LiveEngine::recordPreview(const StereoFrame& frame, const hw::StereoSource& src, const hw::sim::SimRig* rig,
+                               std::unique_ptr<hw::RecordingWriter>& writer, QString& writerDir) {
+    QString wantDir;
+    {
+        std::lock_guard lock(mutex_);
+        wantDir = recordDir_;
+    }
+    if (wantDir != writerDir) {
+        writer.reset();
+        writerDir = wantDir;
+        if (!wantDir.isEmpty()) {
+            try {
+                writer = std::make_unique<hw::RecordingWriter>(
+                    wantDir.toStdString(), src.calibration(), hw::sim::recordingMetaFor(src, rig), src.surfaces());
+            } catch (const std::exception& e) {
+                emit failed(tr("recording not started: %1").arg(QString::fromStdString(e.what())));
+                std::lock_guard lock(mutex_);
+                recordDir_.clear();
+                writerDir.clear();
+            }
+        }
+    }
+    if (writer) {
+        try {
+            writer->write(frame, src.groundTruth());
+        } catch (const std::exception& e) {
+            emit failed(tr("recording stopped: %1").arg(QString::fromStdString(e.what())));
+            writer.reset();
+            std::lock_guard lock(mutex_);
+            recordDir_.clear();
+            writerDir.clear();
+        }
+    }
+}
+
 void LiveEngine::loop(QString recognitionDatabase) {
     try {
         hw::SourceOptions options;
@@ -265,17 +350,7 @@ void LiveEngine::loop(QString recognitionDatabase) {
         QString note;
         // Where detections go in the arm's base frame: the rig's own camera pose, or the hand-eye
         // file of a live camera (refused with the reason when it was made for another camera).
-        std::optional<Eigen::Isometry3d> baseFromCamera;
-        if (rig) baseFromCamera = rig->baseFromCamera();
-        else if (!handEye_.isEmpty() && hw::isLiveCamera(sourceSpec_.toStdString())) {
-            try {
-                HandEyeFile f = loadHandEye(handEye_.toStdString());
-                if (std::string why = handEyeCameraMismatch(f, src.calibration().rectifiedGeometry()); !why.empty()) throw Error(why);
-                baseFromCamera = f.baseFromCamera;
-            } catch (const std::exception& e) {
-                note = tr("no base-frame positions: %1").arg(QString::fromStdString(e.what()));
-            }
-        }
+        const std::optional<Eigen::Isometry3d> baseFromCamera = baseFrameOf(rig, src, handEye_, sourceSpec_, note);
         if (!recognitionDatabase.isEmpty()) {
             try {
                 database = std::make_unique<db::ObjectDatabase>(recognitionDatabase.toStdString(),
@@ -297,37 +372,7 @@ void LiveEngine::loop(QString recognitionDatabase) {
                 break;
             }
             ++frames;
-            QString wantDir;
-            {
-                std::lock_guard lock(mutex_);
-                wantDir = recordDir_;
-            }
-            if (wantDir != writerDir) {
-                writer.reset();
-                writerDir = wantDir;
-                if (!wantDir.isEmpty()) {
-                    try {
-                        writer = std::make_unique<hw::RecordingWriter>(
-                            wantDir.toStdString(), src.calibration(), hw::sim::recordingMetaFor(src, rig), src.surfaces());
-                    } catch (const std::exception& e) {
-                        emit failed(tr("recording not started: %1").arg(QString::fromStdString(e.what())));
-                        std::lock_guard lock(mutex_);
-                        recordDir_.clear();
-                        writerDir.clear();
-                    }
-                }
-            }
-            if (writer) {
-                try {
-                    writer->write(*frame, src.groundTruth());
-                } catch (const std::exception& e) {
-                    emit failed(tr("recording stopped: %1").arg(QString::fromStdString(e.what())));
-                    writer.reset();
-                    std::lock_guard lock(mutex_);
-                    recordDir_.clear();
-                    writerDir.clear();
-                }
-            }
+            recordPreview(*frame, src, rig, writer, writerDir);
             StereoFeatureSet set = extractor.process(frame->left, frame->right);
             auto out = std::make_shared<LiveFrame>();
             out->recognitionNote = note;
@@ -336,30 +381,7 @@ void LiveEngine::loop(QString recognitionDatabase) {
                 const Recognizer& rec = recognizers.get(*database);
                 SceneFeatures scene = stereoScene(set, src.calibration().fx(), frame->left.size());
                 Recognition r = rec.recognize(scene);
-                for (const auto& d : r.detections) {
-                    LiveDetection ld;
-                    ld.object = QString::fromStdString(d.object), ld.matches = d.matches, ld.inliers = d.inliers;
-                    for (int i : d.inlierFeatures) ld.inliers_px.push_back(QPointF(scene.points[size_t(i)].x, scene.points[size_t(i)].y));
-                    if (d.position_m) {
-                        ld.position_m = QVector3D(float(d.position_m->x()), float(d.position_m->y()), float(d.position_m->z()));
-                        if (baseFromCamera) {
-                            const Eigen::Vector3d b = *baseFromCamera * *d.position_m;
-                            ld.inBase = true, ld.positionBase_m = QVector3D(float(b.x()), float(b.y()), float(b.z()));
-                            if (d.pose && rec.features().cameraFromGripperOf.count(d.view)) {
-                                const Eigen::Isometry3d object = *baseFromCamera * *d.pose;
-                                const Eigen::Vector3d o = object.translation(), x = object.linear().col(0);
-                                ld.objectPose = true, ld.objectOriginBase_m = QVector3D(float(o.x()), float(o.y()), float(o.z()));
-                                ld.objectYawBase_deg = std::atan2(x.y(), x.x()) * 180.0 / M_PI;
-                            }
-                        }
-                    }
-                    if (d.pose) {
-                        Eigen::AngleAxisd r(d.pose->rotation());
-                        ld.rotationAxis = QVector3D(float(r.axis().x()), float(r.axis().y()), float(r.axis().z()));
-                        ld.rotation_deg = r.angle() * 180.0 / M_PI;
-                    }
-                    out->detections.push_back(std::move(ld));
-                }
+                for (const auto& d : r.detections) out->detections.push_back(liveDetection(d, scene, baseFromCamera, rec));
                 if (rec.featureCount() == 0) out->recognitionNote = tr("the database holds no object features yet");
             }
             out->index = frame->index;

@@ -7,13 +7,14 @@
 #include <QObject>
 
 #include <atomic>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
 
 namespace heft { struct StereoFrame; }
 namespace heft::hw { struct Settings; }
-namespace heft::hw { class StereoSource; class Arm; }
+namespace heft::hw { class StereoSource; class Arm; class RecordingWriter; }
 namespace heft::hw::sim { class SimRig; }
 
 namespace heft::ui {
@@ -78,6 +79,8 @@ signals:
 
 private:
     void loop(QString recognitionDatabase);
+    void recordPreview(const StereoFrame& frame, const hw::StereoSource& src, const hw::sim::SimRig* rig,
+                       std::unique_ptr<hw::RecordingWriter>& writer, QString& writerDir);
     void sessionLoop(SessionPlan plan);
     void publish(std::shared_ptr<LiveFrame> out);
     bool waitWhilePaused();  // true (after a short sleep) while paused
