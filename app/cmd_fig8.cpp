@@ -57,6 +57,65 @@ void writeFig8Databases(const std::string& outDir, const hw::Settings& settings,
                         {"testset", (fs::path(outDir) / "testset.heftdb").string()}};
 }
 
+// The manual baseline: six of the teaching snapshots, evenly spread, segmented by the truth.
+std::vector<TaughtObject> manualBaseline(const hw::Settings& settings, const std::vector<Taught>& objects, bool nativeRate,
+                                         const std::shared_ptr<const hw::sim::TextureSet>& textures, int n, int steps) {
+    std::vector<TaughtObject> manualDb;
+    for (size_t o = 0; o < objects.size(); ++o) {
+        auto rig = hw::sim::fig8Rig(settings, objects[o], nativeRate, textures, settings.sim.seed);
+        TaughtObject m{objects[o].name, {}};
+        size_t have = objects[o].run.snapshots.size();
+        for (int k = 0; k < kManualSnapshots && have > 0; ++k) {
+            size_t at = size_t(k) * have / kManualSnapshots;
+            if (!m.snapshots.empty() && m.snapshots.back().number == objects[o].run.snapshots[at].number) continue;
+            m.snapshots.push_back(hw::sim::fig8ManualSnapshot(settings, *rig, objects[o].run.snapshots[at]));
+            progressStep(1 + n + int(o) + 1, steps);
+            progress("fig8 manual segmentation: object " + std::to_string(o + 1) + ", snapshot " + std::to_string(k + 1));
+        }
+        manualDb.push_back(std::move(m));
+    }
+
+    return manualDb;
+}
+
+// The test scenes: each object among the clutter, partly occluded, the arm in view.
+void renderTestScenes(const hw::Settings& settings, const std::vector<Taught>& objects, int scenes, double occlusion, bool nativeRate,
+                      const std::shared_ptr<const hw::sim::TextureSet>& textures, int n, int steps, std::vector<db::TestImage>& testImages,
+                      std::vector<TestFrame>& frames) {
+    std::vector<hw::sim::Fig8Object> fig8Objects(objects.begin(), objects.end());
+    for (size_t o = 0; o < objects.size(); ++o)
+        for (int k = 0; k < scenes; ++k) {
+            if (interrupted()) throw Error("interrupted: fig8 was cancelled");
+            testImages.push_back(hw::sim::fig8TestScene(settings, fig8Objects, o, k, occlusion, nativeRate, textures));
+            frames.push_back(prepareTestFrame(testImages.back(), settings.sift, settings.stereo));
+            progressStep(1 + 2 * n + int(frames.size()), steps);
+            progress("fig8 test scenes: " + std::to_string(frames.size()) + "/" + std::to_string(objects.size() * size_t(scenes)));
+        }
+}
+
+// The autonomous database's curve: recognised with its first 1, 2, ... snapshots per object;
+// `last` the score with all of them.
+nlohmann::json autoCurve(const hw::Settings& settings, const std::vector<TaughtObject>& autoDb, const ArmFeatures& armFeatures,
+                         const std::vector<TestFrame>& frames, TestSetScore& last) {
+    nlohmann::json autoRows = nlohmann::json::array();
+    int most = 0;
+    for (const auto& t : autoDb) most = std::max(most, int(t.snapshots.size()));
+    for (int k = 1; k <= most; ++k) {
+        Recognizer rec(featureSetOf(autoDb, k, armFeatures.descriptors), settings.recog);
+        TestSetScore s = scoreTestSet(rec, frames);
+        nlohmann::json row = scoreJson(s);
+        row["snapshots"] = k;
+        row["database_features"] = rec.featureCount();
+        row.erase("per_object"), row.erase("confusion");
+        autoRows.push_back(row);
+        std::printf("  %2d snapshots: detected %.3f [%.3f, %.3f], false %.4f; ratio test alone %.3f, false %.4f; "
+                    "inliers alone %.3f (%zu database features)\n", k, s.detected.mean, s.detected.lo, s.detected.hi,
+                    s.falseRate, s.detectedRatioOnly.mean, s.falseRatioOnlyRate, s.detectedConfirmed.mean, rec.featureCount());
+        last = s;
+    }
+    return autoRows;
+}
+
 }  // namespace
 
 int runFig8(const Args& args, hw::Settings& settings) {
@@ -104,52 +163,15 @@ int runFig8(const Args& args, hw::Settings& settings) {
     for (const auto& t : objects) autoDb.push_back({t.name, t.run.snapshots});
     if (settings.refine.enabled && autoDb.size() > 1) refineAcrossObjects(autoDb, settings.refine);
 
-    // The manual baseline: six of the teaching snapshots, evenly spread, segmented by the truth.
-    std::vector<TaughtObject> manualDb;
-    for (size_t o = 0; o < objects.size(); ++o) {
-        auto rig = hw::sim::fig8Rig(settings, objects[o], nativeRate, textures, settings.sim.seed);
-        TaughtObject m{objects[o].name, {}};
-        size_t have = objects[o].run.snapshots.size();
-        for (int k = 0; k < kManualSnapshots && have > 0; ++k) {
-            size_t at = size_t(k) * have / kManualSnapshots;
-            if (!m.snapshots.empty() && m.snapshots.back().number == objects[o].run.snapshots[at].number) continue;
-            m.snapshots.push_back(hw::sim::fig8ManualSnapshot(settings, *rig, objects[o].run.snapshots[at]));
-            progressStep(1 + n + int(o) + 1, steps);
-            progress("fig8 manual segmentation: object " + std::to_string(o + 1) + ", snapshot " + std::to_string(k + 1));
-        }
-        manualDb.push_back(std::move(m));
-    }
+    std::vector<TaughtObject> manualDb = manualBaseline(settings, objects, nativeRate, textures, n, steps);
 
     std::vector<db::TestImage> testImages;
     std::vector<TestFrame> frames;
-    std::vector<hw::sim::Fig8Object> fig8Objects(objects.begin(), objects.end());
-    for (size_t o = 0; o < objects.size(); ++o)
-        for (int k = 0; k < scenes; ++k) {
-            if (interrupted()) throw Error("interrupted: fig8 was cancelled");
-            testImages.push_back(hw::sim::fig8TestScene(settings, fig8Objects, o, k, occlusion, nativeRate, textures));
-            frames.push_back(prepareTestFrame(testImages.back(), settings.sift, settings.stereo));
-            progressStep(1 + 2 * n + int(frames.size()), steps);
-            progress("fig8 test scenes: " + std::to_string(frames.size()) + "/" + std::to_string(objects.size() * size_t(scenes)));
-        }
+    renderTestScenes(settings, objects, scenes, occlusion, nativeRate, textures, n, steps, testImages, frames);
     progressDone();
 
-    nlohmann::json autoRows = nlohmann::json::array();
-    int most = 0;
-    for (const auto& t : autoDb) most = std::max(most, int(t.snapshots.size()));
     TestSetScore last;
-    for (int k = 1; k <= most; ++k) {
-        Recognizer rec(featureSetOf(autoDb, k, armFeatures.descriptors), settings.recog);
-        TestSetScore s = scoreTestSet(rec, frames);
-        nlohmann::json row = scoreJson(s);
-        row["snapshots"] = k;
-        row["database_features"] = rec.featureCount();
-        row.erase("per_object"), row.erase("confusion");
-        autoRows.push_back(row);
-        std::printf("  %2d snapshots: detected %.3f [%.3f, %.3f], false %.4f; ratio test alone %.3f, false %.4f; "
-                    "inliers alone %.3f (%zu database features)\n", k, s.detected.mean, s.detected.lo, s.detected.hi,
-                    s.falseRate, s.detectedRatioOnly.mean, s.falseRatioOnlyRate, s.detectedConfirmed.mean, rec.featureCount());
-        last = s;
-    }
+    nlohmann::json autoRows = autoCurve(settings, autoDb, armFeatures, frames, last);
     Recognizer manualRec(featureSetOf(manualDb, 0, armFeatures.descriptors), settings.recog);
     TestSetScore manual = scoreTestSet(manualRec, frames);
     std::printf("  manual (%d snapshots): detected %.3f [%.3f, %.3f], false %.4f; ratio test alone %.3f, false %.4f "
