@@ -94,6 +94,96 @@ struct Holdout {
 
 }  // namespace
 
+namespace {
+
+// The images to score: a test set's labelled images, or photographs with a truth file; every one
+// readable before any work (a bad file fails at once, not after an hour).
+std::vector<Case> loadCases(const Args& args, const std::vector<std::string>& objectNames, bool fromTestSet) {
+    std::vector<Case> cases;
+    if (fromTestSet) {
+        db::ObjectDatabase testset(args.require("testset"), db::ObjectDatabase::Access::ReadOnly);
+        for (auto& im : testset.testImages(true)) {
+            if (im.labels.empty()) continue;
+            std::vector<std::pair<int, std::string>> objects;
+            for (const auto& [v, c] : im.classes)
+                if (c.kind == "object") objects.emplace_back(v, c.object);
+            Case c{truthFromLabels(im.name, im.labels, objects, objectNames), im.left};
+            c.truth.path = args.require("testset") + "#" + im.name;
+            cases.push_back(std::move(c));
+        }
+        if (cases.empty()) throw Error(args.require("testset") + ": no labelled test image");
+    } else {
+        for (auto& t : loadImageTruth(args.require("truth"), args.require("images"), objectNames))
+            cases.push_back({std::move(t), {}});
+    }
+    // Every image is readable before any work: a bad file fails at once, not after an hour.
+    for (const auto& c : cases)
+        if (c.image.empty() && !cv::haveImageReader(c.truth.path))
+            throw Error(c.truth.path + ": not an image format OpenCV reads");
+
+    return cases;
+}
+
+// One image's entry of the JSON: its detections with their verdicts, the instances missed, the
+// rejections worth reading, the timings.
+nlohmann::json imageJson(const TruthImage& truth, const cv::Mat& image, const SceneFeatures& scene, const ImageScore& score,
+                         const Recognition& r, int minMatches, double sift_ms, double regions_ms) {
+    nlohmann::json dets = nlohmann::json::array(), missed = nlohmann::json::array(), rejected = nlohmann::json::array();
+    for (size_t k = 0; k < score.detections.size(); ++k) {
+        const auto& d = score.detections[k];
+        nlohmann::json j = {{"object", d.object}, {"verdict", d.correct ? "correct" : d.duplicate ? "duplicate" : "false"}, {"iou", d.iou},
+                            {"inliers", d.inliers}, {"log10_nfa", d.logNfa}, {"corners", outlineJson(d.outline)},
+                            {"matches", r.detections[k].matches}, {"evidence", r.detections[k].evidence}};
+        if (std::isfinite(r.detections[k].layoutDistance)) j["layout_distance"] = r.detections[k].layoutDistance;
+        if (d.truth >= 0) j["truth_instance"] = d.truth;
+        dets.push_back(j);
+    }
+    for (int k : score.missed)
+        missed.push_back({{"object", truth.instances[size_t(k)].object}, {"truth_instance", k},
+                          {"corners", outlineJson(truth.instances[size_t(k)].outline)}});
+    for (const auto& d : r.rejected) {
+        // A stray match or two is noise; a layout region's nearest picture is each region's answer.
+        if (d.evidence != "layout" && d.matches < std::max(4, minMatches)) continue;
+        nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"inliers", d.inliers},
+                            {"evidence", d.evidence}, {"reason", d.rejectedBecause}};
+        if (std::isfinite(d.logNfa)) j["log10_nfa"] = d.logNfa;
+        if (!d.corners.empty()) j["corners"] = outlineJson(d.corners);
+        rejected.push_back(j);
+    }
+    return {{"image", truth.name}, {"path", truth.path}, {"width", image.cols}, {"height", image.rows},
+                        {"scene_features", scene.points.size()}, {"known_instances", score.known},
+                        {"detections", dets}, {"missed", missed},
+                        {"unknown_with_detection", score.unknownCovered.size()}, {"rejected", rejected},
+                        {"timings_ms", {{"sift", sift_ms}, {"layout_regions", regions_ms}, {"match", r.match_ms}, {"geometry", r.geometry_ms}}}};
+}
+
+// The figures on stdout: totals, the held-out products, the timings (per image: means).
+void printEvalSummary(const EvalTotals& totals, const Holdout& holdout, double load_ms, double index_ms, const std::string& indexSource,
+                      double sift_ms, double regions_ms, double match_ms, double geometry_ms) {
+    std::printf("%d images, %d known instances: %d detections, %d correct, %d false, %d missed\n", totals.images,
+                totals.knownInstances, totals.detections, totals.correct, totals.falseDetections, totals.missed);
+    std::printf("precision %.3f, recall %.3f; %d of %d objects not in the database got a detection\n", totals.precision(),
+                totals.recall(), totals.unknownCovered, totals.unknownInstances);
+    if (holdout.k)
+        std::printf("every %d-th product held out (%zu): precision %.3f, recall %.3f; %d of their %d photos got a detection\n",
+                    holdout.k, holdout.heldOut.size(), holdout.totals.precision(), holdout.totals.recall(),
+                    holdout.photosWithDetection, holdout.photos);
+    std::printf("load %.0f ms, index %.0f ms (%s), per image: SIFT %.0f ms, layout regions %.0f ms, matching %.0f ms, "
+                "geometry %.0f ms\n", load_ms, index_ms, indexSource.c_str(), sift_ms,
+                regions_ms, match_ms, geometry_ms);
+}
+
+// --holdout K: every K-th product left out of the database (0: none).
+int holdoutFrom(const Args& args, bool fromTestSet) {
+    if (!args.has("holdout")) return 0;
+    const int k = args.getInt("holdout", 0);
+    if (k < 2 || k > 1000) throw Error("--holdout must be 2 to 1000 (every K-th product left out), got " + args.get("holdout", ""));
+    if (fromTestSet) throw Error("--holdout scores photographs against a truth file: give --images DIR --truth TRUTH.json");
+    return k;
+}
+
+}  // namespace
+
 int runRecognizeEval(int argc, char** argv) {
     Args args = argsFor("recognize-eval", argc, argv);
     hw::Settings settings;
@@ -106,12 +196,7 @@ int runRecognizeEval(int argc, char** argv) {
         throw Error("give either --images DIR --truth TRUTH.json or --testset T");
     const std::string drawDir = args.get("draw", "");
     Holdout holdout;
-    if (args.has("holdout")) {
-        holdout.k = args.getInt("holdout", 0);
-        if (holdout.k < 2 || holdout.k > 1000)
-            throw Error("--holdout must be 2 to 1000 (every K-th product left out), got " + args.get("holdout", ""));
-        if (fromTestSet) throw Error("--holdout scores photographs against a truth file: give --images DIR --truth TRUTH.json");
-    }
+    holdout.k = holdoutFrom(args, fromTestSet);
     makeDrawFolder(drawDir);
 
     auto t0 = Clock::now();
@@ -119,27 +204,7 @@ int runRecognizeEval(int argc, char** argv) {
     const IndexFile indexFile = indexFileBeside(dbPath, database.revision());  // read before the features
     db::ObjectFeatureSet features = database.objectFeatures();
     const double load_ms = msSince(t0);
-    std::vector<Case> cases;
-    if (fromTestSet) {
-        db::ObjectDatabase testset(args.require("testset"), db::ObjectDatabase::Access::ReadOnly);
-        for (auto& im : testset.testImages(true)) {
-            if (im.labels.empty()) continue;
-            std::vector<std::pair<int, std::string>> objects;
-            for (const auto& [v, c] : im.classes)
-                if (c.kind == "object") objects.emplace_back(v, c.object);
-            Case c{truthFromLabels(im.name, im.labels, objects, features.objectNames), im.left};
-            c.truth.path = args.require("testset") + "#" + im.name;
-            cases.push_back(std::move(c));
-        }
-        if (cases.empty()) throw Error(args.require("testset") + ": no labelled test image");
-    } else {
-        for (auto& t : loadImageTruth(args.require("truth"), args.require("images"), features.objectNames))
-            cases.push_back({std::move(t), {}});
-    }
-    // Every image is readable before any work: a bad file fails at once, not after an hour.
-    for (const auto& c : cases)
-        if (c.image.empty() && !cv::haveImageReader(c.truth.path))
-            throw Error(c.truth.path + ": not an image format OpenCV reads");
+    std::vector<Case> cases = loadCases(args, features.objectNames, fromTestSet);
 
     if (holdout.k) {
         holdout.heldOut = Holdout::everyKth(cases, holdout.k);
@@ -168,33 +233,7 @@ int runRecognizeEval(int argc, char** argv) {
         if (holdout.k) holdout.score(truth, scene, minIoU);
         siftSum += sift_ms, regionsSum += regions_ms, matchSum += r.match_ms, geometrySum += r.geometry_ms;
 
-        nlohmann::json dets = nlohmann::json::array(), missed = nlohmann::json::array(), rejected = nlohmann::json::array();
-        for (size_t k = 0; k < score.detections.size(); ++k) {
-            const auto& d = score.detections[k];
-            nlohmann::json j = {{"object", d.object}, {"verdict", d.correct ? "correct" : d.duplicate ? "duplicate" : "false"}, {"iou", d.iou},
-                                {"inliers", d.inliers}, {"log10_nfa", d.logNfa}, {"corners", outlineJson(d.outline)},
-                                {"matches", r.detections[k].matches}, {"evidence", r.detections[k].evidence}};
-            if (std::isfinite(r.detections[k].layoutDistance)) j["layout_distance"] = r.detections[k].layoutDistance;
-            if (d.truth >= 0) j["truth_instance"] = d.truth;
-            dets.push_back(j);
-        }
-        for (int k : score.missed)
-            missed.push_back({{"object", truth.instances[size_t(k)].object}, {"truth_instance", k},
-                              {"corners", outlineJson(truth.instances[size_t(k)].outline)}});
-        for (const auto& d : r.rejected) {
-            // A stray match or two is noise; a layout region's nearest picture is each region's answer.
-            if (d.evidence != "layout" && d.matches < std::max(4, settings.recog.min_matches)) continue;
-            nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"inliers", d.inliers},
-                                {"evidence", d.evidence}, {"reason", d.rejectedBecause}};
-            if (std::isfinite(d.logNfa)) j["log10_nfa"] = d.logNfa;
-            if (!d.corners.empty()) j["corners"] = outlineJson(d.corners);
-            rejected.push_back(j);
-        }
-        perImage.push_back({{"image", truth.name}, {"path", truth.path}, {"width", image.cols}, {"height", image.rows},
-                            {"scene_features", scene.points.size()}, {"known_instances", score.known},
-                            {"detections", dets}, {"missed", missed},
-                            {"unknown_with_detection", score.unknownCovered.size()}, {"rejected", rejected},
-                            {"timings_ms", {{"sift", sift_ms}, {"layout_regions", regions_ms}, {"match", r.match_ms}, {"geometry", r.geometry_ms}}}});
+        perImage.push_back(imageJson(truth, image, scene, score, r, settings.recog.min_matches, sift_ms, regions_ms));
         if (!drawDir.empty()) drawScore((std::filesystem::path(drawDir) / (truth.name + ".jpg")).string(), image.clone(), truth, score);
     }
     progressDone();
@@ -217,17 +256,8 @@ int runRecognizeEval(int argc, char** argv) {
         {"per_image", perImage}};
     if (holdout.k) doc["holdout"] = holdout.json();
     writeJson(doc, jsonPath);
-    std::printf("%d images, %d known instances: %d detections, %d correct, %d false, %d missed\n", totals.images,
-                totals.knownInstances, totals.detections, totals.correct, totals.falseDetections, totals.missed);
-    std::printf("precision %.3f, recall %.3f; %d of %d objects not in the database got a detection\n", totals.precision(),
-                totals.recall(), totals.unknownCovered, totals.unknownInstances);
-    if (holdout.k)
-        std::printf("every %d-th product held out (%zu): precision %.3f, recall %.3f; %d of their %d photos got a detection\n",
-                    holdout.k, holdout.heldOut.size(), holdout.totals.precision(), holdout.totals.recall(),
-                    holdout.photosWithDetection, holdout.photos);
-    std::printf("load %.0f ms, index %.0f ms (%s), per image: SIFT %.0f ms, layout regions %.0f ms, matching %.0f ms, "
-                "geometry %.0f ms\n", load_ms, index_ms, recognizer.indexSource().c_str(), siftSum / images,
-                regionsSum / images, matchSum / images, geometrySum / images);
+    printEvalSummary(totals, holdout, load_ms, index_ms, recognizer.indexSource(), siftSum / images, regionsSum / images,
+                     matchSum / images, geometrySum / images);
     return 0;
 }
 
