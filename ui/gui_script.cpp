@@ -67,6 +67,96 @@ void GuiScript::screenshot(const QString& name) {
         window_.aspectsPlot()->grab().save(QDir(dir_).filePath(name + "-aspects.png"));
 }
 
+// Each command that waits for something goes on (next) or fails by itself.
+
+void GuiScript::expectRecognized(const QString& arg) {
+    // Preview until a frame shows NAME recognised, or fail after the seconds given.
+    QString name = arg.section(' ', 0, -2), seconds = arg.section(' ', -1);
+    window_.recognizeAction()->setChecked(true);
+    window_.start();
+    auto* timer = new QTimer(this);
+    auto deadline = std::make_shared<QElapsedTimer>();
+    deadline->start();
+    connect(timer, &QTimer::timeout, this, [this, timer, deadline, name, limit = seconds.toDouble()] {
+        auto f = window_.stereoView()->frame();
+        bool seen = false;
+        if (f)
+            for (const auto& d : f->detections) seen |= d.object == name;
+        if (!seen && deadline->elapsed() < limit * 1000) return;
+        timer->deleteLater();
+        window_.stop();
+        if (!seen) return fail("'" + name + "' was not recognised within " + QString::number(limit) + " s");
+        std::cerr << "heft gui: recognised " << name.toStdString() << '\n';
+        next();
+    });
+    timer->start(100);
+}
+
+// The database list's object NAME selected (the message says when there is none).
+bool GuiScript::selectObject(const QString& name) {
+    auto items = window_.objectList()->findItems(name + ":", Qt::MatchStartsWith);
+    if (items.isEmpty()) return fail("the database list has no object '" + name + "'"), false;
+    window_.objectList()->setCurrentItem(items.front());
+    return true;
+}
+
+// False when it failed (fail() said why).
+bool GuiScript::setView(const QString& arg) {
+    // view auto|both|left|right [ZOOM]: the stereo view's layout and zoom (about its centre).
+    auto* view = window_.stereoView();
+    QString which = arg.section(' ', 0, 0);
+    if (which == "left") view->setLayout(StereoView::Layout::LeftOnly);
+    else if (which == "right") view->setLayout(StereoView::Layout::RightOnly);
+    else if (which == "both") view->setLayout(StereoView::Layout::SideBySide);
+    else if (which == "auto") view->setLayout(StereoView::Layout::Auto);
+    else return fail("view takes auto, both, left or right, not '" + which + "'"), false;
+    if (QString z = arg.section(' ', 1, 1); !z.isEmpty()) view->setZoom(z.toDouble(), QPointF(view->width() / 2.0, view->height() / 2.0));
+    return true;
+}
+
+void GuiScript::compare(const QString& arg) {
+    // compare A B TESTSET: the comparison mode on two databases and a test set; waits for it.
+    QStringList w = arg.split(' ', Qt::SkipEmptyParts);
+    if (w.size() != 3) return fail("compare takes A B TESTSET");
+    window_.showComparison();
+    auto* panel = window_.comparePanel();
+    panel->setInputs(w[0], w[1], w[2]);
+    connect(panel, &ComparePanel::finished, this, [this](bool ok, const QString& m) {
+        if (!ok) return fail(m);
+        QTimer::singleShot(0, this, &GuiScript::next);
+    }, Qt::SingleShotConnection);
+    panel->compare();
+}
+
+void GuiScript::rgbd(const QString& cmd, const QString& arg) {
+    // rgbd-learn K NAME: the RGB-D dock captures simulated object K alone and learns it as NAME
+    // into the window's database; rgbd-scene SCENE OBJECTS: captures a cluttered scene and
+    // names its clusters with the database's RGB-D objects.
+    QStringList w = arg.split(' ', Qt::SkipEmptyParts);
+    if (w.size() < 2) return fail(cmd + (cmd == "rgbd-learn" ? " takes K NAME" : " takes SCENE OBJECTS"));
+    auto* panel = window_.rgbdPanel();
+    window_.showRgbd();
+    const bool learn = cmd == "rgbd-learn";
+    const QString name = w.mid(1).join(' ');
+    if (learn) panel->captureSimulatedObject(w[0].toInt());
+    else panel->captureSimulatedScene(w[0].toInt(), w[1].toInt());
+    auto* timer = new QTimer(this);
+    connect(timer, &QTimer::timeout, this, [this, timer, panel, learn, name] {
+        if (panel->busy()) return;
+        timer->deleteLater();
+        const QString database = window_.databaseEdit()->text();
+        if (panel->clusterCount() < 1) return fail(panel->message());
+        if (learn) {
+            panel->setClusterName(0, name);
+            if (panel->learnNamed(database) < 1) return fail(panel->message());
+        } else if (!panel->recognize(database)) {
+            return fail(panel->message());
+        }
+        next();
+    });
+    timer->start(100);
+}
+
 void GuiScript::next() {
     if (at_ >= lines_.size()) return emit finished(0);
     const QString line = lines_[at_++];
@@ -96,49 +186,17 @@ void GuiScript::next() {
         });
         return;
     } else if (cmd == "expect-recognized") {
-        // Preview until a frame shows NAME recognised, or fail after the seconds given.
-        QString name = arg.section(' ', 0, -2), seconds = arg.section(' ', -1);
-        window_.recognizeAction()->setChecked(true);
-        window_.start();
-        auto* timer = new QTimer(this);
-        auto deadline = std::make_shared<QElapsedTimer>();
-        deadline->start();
-        connect(timer, &QTimer::timeout, this, [this, timer, deadline, name, limit = seconds.toDouble()] {
-            auto f = window_.stereoView()->frame();
-            bool seen = false;
-            if (f)
-                for (const auto& d : f->detections) seen |= d.object == name;
-            if (!seen && deadline->elapsed() < limit * 1000) return;
-            timer->deleteLater();
-            window_.stop();
-            if (!seen) return fail("'" + name + "' was not recognised within " + QString::number(limit) + " s");
-            std::cerr << "heft gui: recognised " << name.toStdString() << '\n';
-            next();
-        });
-        timer->start(100);
-        return;
+        return expectRecognized(arg);
     } else if (cmd == "review") {
         // Opens NAME's snapshots in the review panel, as the browser's Review button does.
-        auto items = window_.objectList()->findItems(arg + ":", Qt::MatchStartsWith);
-        if (items.isEmpty()) return fail("the database list has no object '" + arg + "'");
-        window_.objectList()->setCurrentItem(items.front());
+        if (!selectObject(arg)) return;
         if (!window_.reviewSelected()) return fail(window_.lastSessionMessage());
     } else if (cmd == "model") {
         // Shows NAME's all-aspect model in the 3D view, as the browser's 3D model button does.
-        auto items = window_.objectList()->findItems(arg + ":", Qt::MatchStartsWith);
-        if (items.isEmpty()) return fail("the database list has no object '" + arg + "'");
-        window_.objectList()->setCurrentItem(items.front());
+        if (!selectObject(arg)) return;
         if (!window_.showSelectedModel()) return fail(window_.lastSessionMessage());
     } else if (cmd == "view") {
-        // view auto|both|left|right [ZOOM]: the stereo view's layout and zoom (about its centre).
-        auto* view = window_.stereoView();
-        QString which = arg.section(' ', 0, 0);
-        if (which == "left") view->setLayout(StereoView::Layout::LeftOnly);
-        else if (which == "right") view->setLayout(StereoView::Layout::RightOnly);
-        else if (which == "both") view->setLayout(StereoView::Layout::SideBySide);
-        else if (which == "auto") view->setLayout(StereoView::Layout::Auto);
-        else return fail("view takes auto, both, left or right, not '" + which + "'");
-        if (QString z = arg.section(' ', 1, 1); !z.isEmpty()) view->setZoom(z.toDouble(), QPointF(view->width() / 2.0, view->height() / 2.0));
+        if (!setView(arg)) return;
     } else if (cmd == "experiment") {
         // experiment NAME OBJECTS [more arguments]: runs it as the Experiments menu does, waits.
         QStringList words = arg.split(' ', Qt::SkipEmptyParts);
@@ -155,46 +213,9 @@ void GuiScript::next() {
         // aspects-plot FILE: the plot of an aspects result (heft experiment aspects --json FILE).
         if (!window_.showAspectsPlot(arg)) return fail(arg + " is not an aspects result");
     } else if (cmd == "compare") {
-        // compare A B TESTSET: the comparison mode on two databases and a test set; waits for it.
-        QStringList w = arg.split(' ', Qt::SkipEmptyParts);
-        if (w.size() != 3) return fail("compare takes A B TESTSET");
-        window_.showComparison();
-        auto* panel = window_.comparePanel();
-        panel->setInputs(w[0], w[1], w[2]);
-        connect(panel, &ComparePanel::finished, this, [this](bool ok, const QString& m) {
-            if (!ok) return fail(m);
-            QTimer::singleShot(0, this, &GuiScript::next);
-        }, Qt::SingleShotConnection);
-        panel->compare();
-        return;
+        return compare(arg);
     } else if (cmd == "rgbd-learn" || cmd == "rgbd-scene") {
-        // rgbd-learn K NAME: the RGB-D dock captures simulated object K alone and learns it as NAME
-        // into the window's database; rgbd-scene SCENE OBJECTS: captures a cluttered scene and
-        // names its clusters with the database's RGB-D objects.
-        QStringList w = arg.split(' ', Qt::SkipEmptyParts);
-        if (w.size() < 2) return fail(cmd + (cmd == "rgbd-learn" ? " takes K NAME" : " takes SCENE OBJECTS"));
-        auto* panel = window_.rgbdPanel();
-        window_.showRgbd();
-        const bool learn = cmd == "rgbd-learn";
-        const QString name = w.mid(1).join(' ');
-        if (learn) panel->captureSimulatedObject(w[0].toInt());
-        else panel->captureSimulatedScene(w[0].toInt(), w[1].toInt());
-        auto* timer = new QTimer(this);
-        connect(timer, &QTimer::timeout, this, [this, timer, panel, learn, name] {
-            if (panel->busy()) return;
-            timer->deleteLater();
-            const QString database = window_.databaseEdit()->text();
-            if (panel->clusterCount() < 1) return fail(panel->message());
-            if (learn) {
-                panel->setClusterName(0, name);
-                if (panel->learnNamed(database) < 1) return fail(panel->message());
-            } else if (!panel->recognize(database)) {
-                return fail(panel->message());
-            }
-            next();
-        });
-        timer->start(100);
-        return;
+        return rgbd(cmd, arg);
     } else if (cmd == "set") {
         if (!window_.setParameter(arg)) return fail(window_.lastSessionMessage());
     } else if (cmd == "screenshot") {

@@ -27,6 +27,11 @@ private:
     void next();
     void fail(const QString& why);
     void screenshot(const QString& name);
+    void expectRecognized(const QString& arg);
+    bool selectObject(const QString& name);
+    bool setView(const QString& arg);
+    void compare(const QString& arg);
+    void rgbd(const QString& cmd, const QString& arg);
     MainWindow& window_;
     QStringList lines_;
     QString dir_;
