@@ -60,8 +60,45 @@ struct ComparisonResult {
     std::unique_ptr<Recognizer> recognizers[2];
 };
 
+namespace {
+
+// A table or image under a caption that says whose it is.
+QVBoxLayout* captioned(QWidget* w, QLabel*& caption, const QString& text) {
+    auto* box = new QVBoxLayout;
+    caption = new QLabel(text, w->parentWidget());
+    caption->setWordWrap(true);
+    caption->setStyleSheet("font-weight: bold");
+    box->addWidget(caption);
+    box->addWidget(w, 1);
+    return box;
+}
+
+}  // namespace
+
 ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWidget(parent), settings_(settings) {
     auto* layout = new QVBoxLayout(this);
+    buildInputs(layout);
+    buildButtons(layout);
+    // The worker writes where it is; the panel reads it while it runs.
+    progressTimer_ = new QTimer(this);
+    progressTimer_->setInterval(100);
+    connect(progressTimer_, &QTimer::timeout, this, &ComparePanel::showProgress);
+    summary_ = new QLabel(tr("Pick two databases and a labelled test set"), this);
+    summary_->setWordWrap(true);
+    layout->addWidget(summary_);
+    warning_ = new QLabel(this);
+    warning_->setObjectName("trainingImagesWarning");
+    warning_->setWordWrap(true);
+    warning_->setStyleSheet("color: #b35c00; font-weight: bold");
+    warning_->hide();
+    layout->addWidget(warning_);
+    buildResultTabs(layout);
+    connect(run_, &QPushButton::clicked, this, &ComparePanel::compare);
+    connect(image_, &QComboBox::currentIndexChanged, this, &ComparePanel::showMatches);
+}
+
+// The two databases and the test set, each with a browse button.
+void ComparePanel::buildInputs(QVBoxLayout* layout) {
     auto* form = compactForm();
     a_ = new QLineEdit(this), b_ = new QLineEdit(this), testset_ = new QLineEdit(this);
     a_->setPlaceholderText(tr("e.g. the autonomous database (auto.heftdb)"));
@@ -88,6 +125,10 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
     form->setRowWrapPolicy(QFormLayout::WrapLongRows);
     layout->addLayout(form);
+}
+
+// Compare, Cancel, the progress bar, and saving the plots and numbers.
+void ComparePanel::buildButtons(QVBoxLayout* layout) {
     auto* row = new QHBoxLayout;
     run_ = new QPushButton(tr("Compare"), this);
     auto* plots = new QPushButton(tr("Save plots..."), this);
@@ -109,35 +150,24 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     saveRow->addWidget(plots);
     saveRow->addWidget(numbers);
     layout->addLayout(saveRow);
-    // The worker writes where it is; the panel reads it while it runs.
-    progressTimer_ = new QTimer(this);
-    progressTimer_->setInterval(100);
-    connect(progressTimer_, &QTimer::timeout, this, &ComparePanel::showProgress);
-    summary_ = new QLabel(tr("Pick two databases and a labelled test set"), this);
-    summary_->setWordWrap(true);
-    layout->addWidget(summary_);
-    warning_ = new QLabel(this);
-    warning_->setObjectName("trainingImagesWarning");
-    warning_->setWordWrap(true);
-    warning_->setStyleSheet("color: #b35c00; font-weight: bold");
-    warning_->hide();
-    layout->addWidget(warning_);
+    connect(plots, &QPushButton::clicked, this, [this] {
+        QString d = QFileDialog::getExistingDirectory(this, tr("Save the plots to"), folderBeside(a_->text()));
+        if (!d.isEmpty()) savePlots(d);
+    });
+    connect(numbers, &QPushButton::clicked, this, [this] {
+        QString f = QFileDialog::getSaveFileName(this, tr("Save the numbers"), pathBeside(a_->text(), "compare.json"), tr("JSON (*.json)"));
+        if (!f.isEmpty()) saveNumbers(f, QString(f).replace(QRegularExpression("\\.json$"), "") + ".csv");
+    });
+}
+
+// The results: per object, the Figure 8 curve, the confusion matrices, the matches drawn.
+void ComparePanel::buildResultTabs(QVBoxLayout* layout) {
     tabs_ = new QTabWidget(this);
     bars_ = new QChartView(this), curve_ = new QChartView(this);
     bars_->setRenderHint(QPainter::Antialiasing), curve_->setRenderHint(QPainter::Antialiasing);
     for (auto* chart : {bars_, curve_}) chart->setMinimumSize(240, 200);  // the charts take what the dock gives
     tabs_->addTab(bars_, tr("Per object"));
     tabs_->addTab(curve_, tr("Figure 8"));
-    // Each table or image under a caption that says whose it is.
-    auto captioned = [](QWidget* w, QLabel*& caption, const QString& text) {
-        auto* box = new QVBoxLayout;
-        caption = new QLabel(text, w->parentWidget());
-        caption->setWordWrap(true);
-        caption->setStyleSheet("font-weight: bold");
-        box->addWidget(caption);
-        box->addWidget(w, 1);
-        return box;
-    };
     auto* confusion = new QWidget(this);
     auto* cl = new QHBoxLayout(confusion);
     confusionA_ = new QTableWidget(confusion), confusionB_ = new QTableWidget(confusion);
@@ -172,16 +202,6 @@ ComparePanel::ComparePanel(const hw::Settings& settings, QWidget* parent) : QWid
     tabs_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Ignored);
     tabs_->setMinimumHeight(260);
     layout->addWidget(tabs_, 1);
-    connect(run_, &QPushButton::clicked, this, &ComparePanel::compare);
-    connect(image_, &QComboBox::currentIndexChanged, this, &ComparePanel::showMatches);
-    connect(plots, &QPushButton::clicked, this, [this] {
-        QString d = QFileDialog::getExistingDirectory(this, tr("Save the plots to"), folderBeside(a_->text()));
-        if (!d.isEmpty()) savePlots(d);
-    });
-    connect(numbers, &QPushButton::clicked, this, [this] {
-        QString f = QFileDialog::getSaveFileName(this, tr("Save the numbers"), pathBeside(a_->text(), "compare.json"), tr("JSON (*.json)"));
-        if (!f.isEmpty()) saveNumbers(f, QString(f).replace(QRegularExpression("\\.json$"), "") + ".csv");
-    });
 }
 
 ComparePanel::~ComparePanel() = default;

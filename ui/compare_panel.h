@@ -11,6 +11,7 @@
 
 class QComboBox;
 class QLabel;
+class QVBoxLayout;
 class QLineEdit;
 class QProgressBar;
 class QPushButton;
@@ -61,6 +62,9 @@ signals:
     void finished(bool ok, QString message);
 
 private:
+    void buildInputs(QVBoxLayout* layout);
+    void buildButtons(QVBoxLayout* layout);
+    void buildResultTabs(QVBoxLayout* layout);
     void present();
     void showProgress();
     QLineEdit *a_, *b_, *testset_;
