@@ -1,7 +1,7 @@
 #pragma once
 // Arbitration between detections (a recognition stage): two detections that claim one image
 // region, the one with the stronger evidence keeps it; the other is rejected, saying why.
-#include "core/recog/recognizer.h"
+#include "core/recog/detection.h"
 
 #include <vector>
 
