@@ -115,26 +115,9 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
     std::printf("\n");
 }
 
-}  // namespace
-
-int runExperiment(int argc, char** argv) {
-    Args args = argsFor("experiment", argc, argv, 1, 1);
-    if (args.positional().size() != 1)
-        throw Error("name one experiment: table1, table2, table3, fig8, aspects, rgbd, radial-shapes or live");
-    std::string table = args.positional()[0];
-    if (table != "table1" && table != "table2" && table != "table3" && table != "fig8" && table != "aspects" &&
-        table != "rgbd" && table != "radial-shapes" && table != "live")
-        throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8, aspects, rgbd, radial-shapes, live)");
-    hw::Settings settings;
-    // aspects: --turn-interval-frames is snapshot.turn_interval_frames by its old name.
-    applySettings(settings, args, table == "aspects" ? std::vector<std::pair<std::string, std::string>>{
-                                                           {"turn-interval-frames", "snapshot.turn_interval_frames"}}
-                                                     : std::vector<std::pair<std::string, std::string>>{});
-    if (table == "fig8") return runFig8(args, settings);
-    if (table == "aspects") return runAspects(args, settings);
-    if (table == "rgbd") return runRgbdExperiment(args, settings);
-    if (table == "radial-shapes") return runRadialShapes(args, settings);
-    if (table == "live") return runLiveExperiment(args, settings);
+// Tables 1-3: the arm trained, objects taught (cubes and cans in turn; table2 with a moving
+// distractor, table3 with a marker), each feature scored against the simulator's truth.
+int runPaperTable(const std::string& table, const Args& args, hw::Settings& settings) {
     int n = args.getInt("objects", 10);
     if (n < 1) throw Error("--objects must be at least 1");
     if (table == "table3" && n < 2) throw Error("table3 compares objects with each other: --objects must be at least 2");
@@ -212,6 +195,29 @@ int runExperiment(int argc, char** argv) {
     writeJson(doc, jsonPath);
     std::printf("\n%d sessions in %.0f s -> %s\n", n + 1, seconds, jsonPath.c_str());
     return 0;
+}
+
+}  // namespace
+
+int runExperiment(int argc, char** argv) {
+    Args args = argsFor("experiment", argc, argv, 1, 1);
+    if (args.positional().size() != 1)
+        throw Error("name one experiment: table1, table2, table3, fig8, aspects, rgbd, radial-shapes or live");
+    std::string table = args.positional()[0];
+    if (table != "table1" && table != "table2" && table != "table3" && table != "fig8" && table != "aspects" &&
+        table != "rgbd" && table != "radial-shapes" && table != "live")
+        throw Error("unknown experiment '" + table + "' (table1, table2, table3, fig8, aspects, rgbd, radial-shapes, live)");
+    hw::Settings settings;
+    // aspects: --turn-interval-frames is snapshot.turn_interval_frames by its old name.
+    applySettings(settings, args, table == "aspects" ? std::vector<std::pair<std::string, std::string>>{
+                                                           {"turn-interval-frames", "snapshot.turn_interval_frames"}}
+                                                     : std::vector<std::pair<std::string, std::string>>{});
+    if (table == "fig8") return runFig8(args, settings);
+    if (table == "aspects") return runAspects(args, settings);
+    if (table == "rgbd") return runRgbdExperiment(args, settings);
+    if (table == "radial-shapes") return runRadialShapes(args, settings);
+    if (table == "live") return runLiveExperiment(args, settings);
+    return runPaperTable(table, args, settings);
 }
 
 }  // namespace heft::app
