@@ -405,7 +405,12 @@ SessionOutcome TeachingSession::runFeed(const SessionHooks& hooks, const std::fu
         meta.armSpeed_mps = setup.commandedSpeed_mps;
         meta.workspace = setup.workspace;
         meta.cameraArmOffset_s = offset;
-        recording = std::make_unique<BackgroundRecording>(request_.recordDir, setup.calibration, meta);
+        try {
+            recording = std::make_unique<BackgroundRecording>(request_.recordDir, setup.calibration, meta);
+        } catch (const Error&) {
+            if (arm) arm->stop();  // the motion has started: a folder that cannot be written stops it
+            throw;
+        }
     }
     TeachingEngine engine(settings_.teach(), setup);
     const int planned = plannedSnapshots(), maxSnapshots = request_.maxSnapshots;
