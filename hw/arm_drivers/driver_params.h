@@ -24,6 +24,7 @@ namespace heft::hw {
     X(double, move_time_factor, 2.0, inRange(1, 1000), "", "A move still running after this many times its planned time failed [bound: beyond, a stuck move is never noticed]")    \
     X(double, client_idle_s, 5.0, aboveUpTo(0, 86400), "s", "arm-server drops a client that has sent nothing for this long [bound: a day]")           \
     X(double, hello_idle_s, 1.0, aboveUpTo(0, 60), "s", "arm-server drops a connection that has sent nothing this long and no hello (client_idle_s if shorter) [bound: a minute; silent sockets must not hold the slots longer]") \
+    X(double, hello_grace_s, 0.25, inRange(0, 60), "s", "arm-server: at its client limit a connection without a hello keeps its place this long before a newcomer may take it (the time a client has to say hello) [bound: as driver.hello_idle_s]") \
     X(int, max_clients, 8, inRange(1, 64), "", "arm-server: clients served at once (one controls, the others observe)")           \
     X(int, ur_heartbeat_register, 24, inRange(0, 47), "", "UR: output integer register the heartbeat counts in (24-47 are free)")
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <limits>
 #include <list>
 #include <vector>
 
@@ -27,9 +28,26 @@ constexpr double kMaxWait_s = 0.02;     // the loop looks at the clocks (idle, w
 struct Client {
     int id = 0;
     net::TcpSocket socket;
-    double lastHeard_s = 0, nextState_s = 0;
+    double connected_s = 0, lastHeard_s = 0, nextState_s = 0;
     bool greeted = false;
 };
+
+// At the cap a newcomer takes the place of the oldest connection that has not said hello, once
+// that one has had helloGrace_s to say it: without the grace a burst of reconnections pushed a
+// real client out before its hello, sent right after its connect, was read. Returns end() when
+// none may give its place up yet.
+std::list<Client>::iterator displaceable(std::list<Client>& clients, double now_s, double helloGrace_s) {
+    return std::find_if(clients.begin(), clients.end(),
+                        [&](const Client& c) { return !c.greeted && now_s - c.connected_s >= helloGrace_s; });
+}
+
+// When a connection that has not said hello may give its place up (infinity: none).
+double nextDisplaceable_s(const std::list<Client>& clients, double helloGrace_s) {
+    double t = std::numeric_limits<double>::infinity();
+    for (const Client& c : clients)
+        if (!c.greeted) t = std::min(t, c.connected_s + helloGrace_s);
+    return t;
+}
 
 // A connection the server has dropped with a line saying why: its write side is shut and it is
 // read (and the input discarded) until the peer closes or kLinger_s passes, so the line is not
@@ -67,6 +85,15 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
     // Before its hello a connection is nobody: it gets the shorter idle limit and is the first to
     // give its place up, so silent sockets cannot starve a real client.
     const double helloIdle_s = std::min(params_.hello_idle_s, params_.client_idle_s);
+    const double helloGrace_s = std::min(params_.hello_grace_s, helloIdle_s);
+    // A newcomer is taken when it has a place, when a connection without a hello has had its
+    // grace and gives its place up, or when all are past their hello (it is told busy). Otherwise
+    // it waits in the listen backlog until the oldest silent one's grace is over.
+    auto admitsNewcomer = [&](double now_s) {
+        if (clients.size() < maxClients || (served_.dropAfter_s > 0 && now_s - t0 > served_.dropAfter_s)) return true;
+        return std::all_of(clients.begin(), clients.end(), [](const Client& c) { return c.greeted; }) ||
+               displaceable(clients, now_s, helloGrace_s) != clients.end();
+    };
     auto dropWithReason = [&](net::TcpSocket socket, const std::string& error) {
         socket.sendAll(armAnswer(false, error) + "\n", 0.0);  // a fresh buffer takes one line at once
         socket.shutdownWrite();
@@ -86,20 +113,23 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
                 if (c.greeted) wait = std::min(wait, std::max(0.0, c.nextState_s - t));
             }
             for (const Lingering& l : lingering) sockets.push_back(&l.socket);
-            net::waitForInput(&listener_, sockets, wait);
+            const bool admits = admitsNewcomer(t);
+            if (!admits) wait = std::min(wait, std::max(0.0, nextDisplaceable_s(clients, helloGrace_s) - t));
+            net::waitForInput(admits ? &listener_ : nullptr, sockets, wait);
         }
         // New clients, one a pass so that those already in are read between arrivals (a hello
         // that has come is answered before a burst of newcomers could take its sender's place).
         // At the cap, the oldest connection that has not said hello gives its place up; the
         // controller and the other clients that have said hello keep theirs, and a newcomer with
         // no place left gets a line saying so rather than a connection that never answers.
-        if (net::TcpSocket s = listener_.accept(0.0); s.isOpen() && served_.dropAfter_s > 0 && seconds() - t0 > served_.dropAfter_s) {
+        if (!admitsNewcomer(seconds())) {
+            // it waits in the backlog for a grace to end or a client to leave
+        } else if (net::TcpSocket s = listener_.accept(0.0); s.isOpen() && served_.dropAfter_s > 0 && seconds() - t0 > served_.dropAfter_s) {
             // after an injected drop nobody gets in (the socket closes unanswered)
         } else if (s.isOpen()) {
             const int id = nextId++;
             if (clients.size() >= maxClients) {
-                auto silent = std::find_if(clients.begin(), clients.end(), [](const Client& c) { return !c.greeted; });
-                if (silent != clients.end()) {
+                if (auto silent = displaceable(clients, seconds(), helloGrace_s); silent != clients.end()) {
                     log(who(*silent) + " had not said hello: dropped for client " + std::to_string(id) +
                         " (driver.max_clients " + std::to_string(maxClients) + " reached)");
                     dropWithReason(std::move(silent->socket),
@@ -108,7 +138,7 @@ void JsonLinesArmServer::run(const std::atomic<bool>& stop, const std::function<
                 }
             }
             if (clients.size() < maxClients) {
-                clients.push_back({id, std::move(s), seconds(), 0, false});
+                clients.push_back({id, std::move(s), seconds(), seconds(), 0, false});
                 log(who(clients.back()) + " connected");
             } else {
                 log("client " + std::to_string(id) + " refused: busy, " + std::to_string(clients.size()) +

@@ -8,7 +8,8 @@
 // a client silent for driver.client_idle_s is dropped; a malformed line gets {"ok":false}.
 // Silent sockets cannot starve a real client: a connection that has not said hello is dropped
 // after driver.hello_idle_s, and at the cap the oldest of those gives its place to a newcomer
-// (the controller and the others past their hello keep theirs); a newcomer with no place gets
+// once it has had driver.hello_grace_s to say hello (the controller and the others past their
+// hello keep theirs); a newcomer with no place gets
 // {"ok":false,"error":"busy: ..."} and is closed.
 #include "hw/arm_drivers/driver_params.h"
 #include "hw/net/tcp_socket.h"

@@ -1,5 +1,6 @@
 // The arm server at its client limit (issue 41): silent sockets and an attacker that reconnects
-// never starve a real client, whose hello is answered within 1 s every time; a client over the cap
+// never starve a real client, whose hello is answered within 1 s every time, even when it comes
+// a while after its connect; a client over the cap
 // is told busy; a socket that never says hello is dropped sooner than a client that did; rapid
 // connect/close runs without the 1 s stalls of a full listen backlog. And the driver refuses a
 // state whose position no arm could report (5e87 m).
@@ -108,6 +109,9 @@ TEST(ArmServerLimits, SilentSocketsAndAReconnectingAttackerNeverStarveARealClien
     for (int attempt = 0; attempt < 5; ++attempt) {
         const auto t0 = Clock::now();
         net::TcpSocket real = net::TcpSocket::connect("127.0.0.1", port, 1.0);
+        // Every other client is slow to say hello, as one on a loaded machine is: within
+        // driver.hello_grace_s no reconnection takes its place (without the grace, eight did in a few ms).
+        if (attempt % 2 == 1) std::this_thread::sleep_for(std::chrono::duration<double>(p.hello_grace_s * 0.5));
         ASSERT_TRUE(real.sendAll(kHello + "\n", 1.0));
         auto a = answer(real, 1.0);
         ASSERT_TRUE(a.is_object()) << "attempt " << attempt << ": no answer to hello within 1 s";
