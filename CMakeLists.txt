@@ -45,6 +45,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(PostgreSQL REQUIRED)  # libpq: a lab's shared object store
 find_package(JPEG REQUIRED)  # libjpeg itself: its warnings tell a damaged JPEG that OpenCV decodes as whole
 find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets OpenGLWidgets Charts Svg)
 # PCL for the RGB-D path (paper 2): never its visualization module (Qt5 through VTK).

@@ -1,4 +1,4 @@
-# heft_core: the engine and the algorithms. No Qt here (OpenCV, Eigen, SQLite, PCL only).
+# heft_core: the engine and the algorithms. No Qt here (OpenCV, Eigen, SQLite, libpq, PCL only).
 add_library(heft_core STATIC
   params.cpp
   session_kind.cpp
@@ -23,6 +23,9 @@ add_library(heft_core STATIC
   teach/feature_region.cpp
   teach/teaching_engine.cpp
   teach/engine_runner.cpp
+  db/sql_connection.cpp
+  db/sqlite_connection.cpp
+  db/postgres_connection.cpp
   db/statement.cpp
   db/sqlite_error.cpp
   db/schema.cpp
@@ -77,7 +80,7 @@ add_library(heft_core STATIC
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_video
                       opencv_flann opencv_imgcodecs Eigen3::Eigen Threads::Threads
-                      SQLite::SQLite3 nlohmann_json::nlohmann_json JPEG::JPEG)
+                      SQLite::SQLite3 PostgreSQL::PostgreSQL nlohmann_json::nlohmann_json JPEG::JPEG)
 
 # heft_rgbd: table-top extraction with PCL, apart so that only what needs PCL compiles against it.
 add_library(heft_rgbd STATIC rgbd/table_top.cpp rgbd/rgbd_pipeline.cpp)

@@ -3,7 +3,7 @@
 #include "core/db/statement.h"
 
 #include <opencv2/imgcodecs.hpp>
-#include <sqlite3.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 
@@ -18,54 +18,70 @@ cv::Mat decode(const Statement& q, int col, int flags) {
     return cv::imdecode(cv::Mat(1, int(bytes), CV_8U, const_cast<void*>(b)), flags);
 }
 
-// Numbers as the readers take them: sqlite3_column_double reads text or a blob as 0, and SQLite
-// stores 1e999 as infinity, which export writes as null and import refuses. Every INTEGER column
-// of these tables must hold a whole number and every REAL column a finite one (or NULL where the
-// column allows it); each broken cell is named by table, row id and column, the first few per
-// column (a file broken throughout would otherwise print one line per row).
-void numericCells(sqlite3* db, std::vector<std::string>& problems) {
-    constexpr int64_t kShownPerColumn = 10;
-    for (const char* table : {"sessions", "snapshots", "features", "snapshot_poses", "rgbd_views", "test_images"}) {
-        struct Column {
-            std::string name;
-            bool integer;
-            int64_t broken = 0;
-        };
-        std::vector<Column> columns;
-        {
-            Statement info(db, std::string("PRAGMA table_info(") + table + ")");
-            while (info.step()) {
-                const std::string type = info.text(2);
-                if (info.integer(5) == 0 && (type == "INTEGER" || type == "REAL"))  // the primary key is the row id
-                    columns.push_back({info.text(1), type == "INTEGER"});
-            }
+// The numeric columns of a table, as the store declares them (the primary key, the row id, aside).
+struct NumericColumn {
+    std::string name;
+    bool integer;
+    int64_t broken = 0;
+};
+std::vector<NumericColumn> numericColumns(SqlConnection& db, const std::string& table) {
+    std::vector<NumericColumn> columns;
+    if (db.dialect() == Dialect::SQLite) {
+        Statement info(&db, "PRAGMA table_info(" + table + ")");
+        while (info.step()) {
+            const std::string type = info.text(2);
+            if (info.integer(5) == 0 && (type == "INTEGER" || type == "REAL")) columns.push_back({info.text(1), type == "INTEGER"});
         }
+    } else {
+        // Whole numbers are the column type's there; only a double can hold what no reader takes.
+        Statement info(&db, "SELECT column_name FROM information_schema.columns WHERE table_schema = current_schema() "
+                            "AND table_name = ? AND data_type = 'double precision' ORDER BY ordinal_position");
+        info.bind(1, table);
+        while (info.step()) columns.push_back({info.text(0), false});
+    }
+    return columns;
+}
+
+// Numbers as the readers take them: sqlite3_column_double reads text or a blob as 0, and SQLite
+// stores 1e999 as infinity (PostgreSQL takes 'Infinity' and 'NaN'), which export writes as null
+// and import refuses. Every INTEGER column of these tables must hold a whole number and every
+// REAL column a finite one (or NULL where the column allows it); each broken cell is named by
+// table, row id and column, the first few per column (a file broken throughout would otherwise
+// print one line per row).
+void numericCells(SqlConnection& db, std::vector<std::string>& problems) {
+    constexpr int64_t kShownPerColumn = 10;
+    const bool sqlite = db.dialect() == Dialect::SQLite;
+    for (const char* table : {"sessions", "snapshots", "features", "snapshot_poses", "rgbd_views", "test_images"}) {
+        std::vector<NumericColumn> columns = numericColumns(db, table);
         if (columns.empty()) continue;
-        std::string select = "SELECT rowid", where;
+        const std::string rowId = sqlite ? "rowid" : std::string(table) == "snapshot_poses" ? "snapshot_id" : "id";
+        std::string select = "SELECT " + rowId, where;
         for (const auto& c : columns) {
             const std::string q = "\"" + c.name + "\"";
             select += ", " + q;
             where += std::string(where.empty() ? "" : " OR ") +
-                     (c.integer ? "typeof(" + q + ") NOT IN ('integer', 'null')"
-                                : "typeof(" + q + ") NOT IN ('integer', 'real', 'null') OR (typeof(" + q +
-                                      ") = 'real' AND abs(" + q + ") = 9e999)");
+                     (!sqlite    ? q + " IN ('Infinity', '-Infinity', 'NaN')"
+                      : c.integer ? "typeof(" + q + ") NOT IN ('integer', 'null')"
+                                  : "typeof(" + q + ") NOT IN ('integer', 'real', 'null') OR (typeof(" + q +
+                                        ") = 'real' AND abs(" + q + ") = 9e999)");
         }
-        Statement q(db, select + " FROM " + table + " WHERE " + where + " ORDER BY rowid");
+        Statement q(&db, select + " FROM " + table + " WHERE " + where + " ORDER BY " + rowId);
         while (q.step()) {
             for (size_t k = 0; k < columns.size(); ++k) {
                 const int col = int(k) + 1;
-                Column& c = columns[k];
+                NumericColumn& c = columns[k];
                 std::string what;
                 switch (q.type(col)) {
-                case SQLITE_TEXT: what = "text '" + q.text(col).substr(0, 40) + "'"; break;
-                case SQLITE_BLOB: {
+                case ColumnType::Text: what = "text '" + q.text(col).substr(0, 40) + "'"; break;
+                case ColumnType::Blob: {
                     size_t bytes = 0;
                     q.blob(col, &bytes);
                     what = "a blob of " + std::to_string(bytes) + " bytes";
                     break;
                 }
-                case SQLITE_FLOAT:
+                case ColumnType::Real:
                     if (std::isinf(q.real(col))) what = q.real(col) > 0 ? "infinity" : "minus infinity";
+                    else if (std::isnan(q.real(col))) what = "not a number";
                     else if (c.integer) what = "the fraction " + std::to_string(q.real(col));
                     break;
                 default: break;
@@ -84,11 +100,14 @@ void numericCells(sqlite3* db, std::vector<std::string>& problems) {
     }
 }
 
+bool isJson(const std::string& text) { return nlohmann::json::accept(text); }
+
 }  // namespace
 
-std::vector<std::string> rowProblems(sqlite3* db) {
+std::vector<std::string> rowProblems(SqlConnection& conn) {
+    SqlConnection* db = &conn;
     std::vector<std::string> problems;
-    numericCells(db, problems);
+    numericCells(conn, problems);
     auto rows = [&](const char* sql, const std::string& what) {
         Statement q(db, sql);
         while (q.step()) problems.push_back(what + " " + q.text(0));
@@ -97,7 +116,13 @@ std::vector<std::string> rowProblems(sqlite3* db) {
     rows("SELECT id FROM sessions WHERE kind NOT IN ('arm_training', 'object_teaching', 'image', 'manual', 'test')",
          "session of an unknown kind:");
     rows("SELECT id FROM sessions WHERE ended IS NOT NULL AND ended < started", "session ends before it starts:");
-    rows("SELECT id FROM sessions WHERE json_valid(parameters) = 0", "session parameters are not JSON: session");
+    // JSON is checked here, not in SQL: the two stores' JSON functions differ.
+    auto notJson = [&](const char* sql, const std::string& what) {
+        Statement q(db, sql);
+        while (q.step())
+            if (!isJson(q.text(1)) || (q.isNull(2) ? false : !isJson(q.text(2)))) problems.push_back(what + " " + q.text(0));
+    };
+    notJson("SELECT id, parameters, NULL FROM sessions", "session parameters are not JSON: session");
     rows("SELECT id FROM sessions WHERE frames < 0 OR frame_rate_hz < 0 OR frame_rate_hz > 1000",
          "session with a negative frame count or a frame rate outside 0-1000 Hz:");
     // Snapshots and their features
@@ -158,19 +183,24 @@ std::vector<std::string> rowProblems(sqlite3* db) {
             }
         }
     }
-    Statement labels(db, "SELECT t.name, t.width, t.height, l.mask_png, json_valid(l.classes) FROM test_labels l JOIN "
+    Statement labels(db, "SELECT t.name, t.width, t.height, l.mask_png, l.classes FROM test_labels l JOIN "
                          "test_images t ON l.image_id = t.id");
     while (labels.step()) {
         cv::Mat m = decode(labels, 3, cv::IMREAD_UNCHANGED);
         if (m.empty() || m.type() != CV_8U || m.cols != labels.integer(1) || m.rows != labels.integer(2))
             problems.push_back("label mask of test image '" + labels.text(0) + "' is not an 8-bit mask of its size");
-        if (labels.integer(4) == 0) problems.push_back("label classes of test image '" + labels.text(0) + "' are not JSON");
+        const nlohmann::json classes = nlohmann::json::parse(labels.text(4), nullptr, false);
+        if (classes.is_discarded()) {
+            problems.push_back("label classes of test image '" + labels.text(0) + "' are not JSON");
+            continue;
+        }
+        for (const auto& c : classes)
+            if (c.is_object() && c.contains("kind") &&
+                !(c["kind"] == "background" || c["kind"] == "arm" || c["kind"] == "object"))
+                problems.push_back("label class of an unknown kind in test image " + labels.text(0));
     }
-    rows("SELECT t.name FROM test_labels l JOIN test_images t ON l.image_id = t.id, json_each(l.classes) c WHERE "
-         "json_valid(l.classes) AND json_extract(c.value, '$.kind') NOT IN ('background', 'arm', 'object')",
-         "label class of an unknown kind in test image");
-    rows("SELECT id FROM experiments WHERE json_valid(parameters) = 0 OR json_valid(result) = 0",
-         "experiment whose parameters or result are not JSON: experiment");
+    notJson("SELECT id, parameters, result FROM experiments",
+            "experiment whose parameters or result are not JSON: experiment");
     return problems;
 }
 

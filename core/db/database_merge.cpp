@@ -6,7 +6,6 @@
 #include "core/error.h"
 
 #include <opencv2/core.hpp>
-#include <sqlite3.h>
 
 #include <cstdio>
 #include <map>
@@ -89,7 +88,7 @@ MergeReport ObjectDatabase::merge(const std::vector<MergeSource>& sources) {
     std::vector<RgbdViewRecord> views = rgbdViews(false);
     int64_t armSession = 0;
     {
-        Statement q(db_, "SELECT coalesce((SELECT CAST(value AS INTEGER) FROM meta WHERE key = 'arm_session'), 0)");
+        Statement q(db_.get(), "SELECT coalesce((SELECT CAST(value AS INTEGER) FROM meta WHERE key = 'arm_session'), 0)");
         if (q.step()) armSession = q.integer(0);
     }
     bool changed = false;

@@ -5,14 +5,12 @@
 #include "core/db/object_database_statements.h"
 #include "core/db/row_codec.h"
 #include "core/db/schema.h"
-#include "core/db/sqlite_error.h"
 #include "core/db/statement.h"
 #include "core/error.h"
 #include "core/teach/descriptor.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <sqlite3.h>
 
 #include <nlohmann/json.hpp>
 
@@ -39,100 +37,64 @@ std::string nowIso8601() {
 }
 
 // Every statement the database runs, prepared once per connection.
-ObjectDatabase::ObjectDatabase(const std::string& path, Access access, int busyTimeout_ms) : path_(path) {
-    try {
-        open(access, busyTimeout_ms);
-    } catch (...) {
-        st_.reset();
-        sqlite3_close_v2(db_);
-        throw;
-    }
+ObjectDatabase::ObjectDatabase(const std::string& path, Access access, int busyTimeout_ms) : path_(displayName(path)) {
+    ConnectionOptions options;
+    options.readOnly = access == Access::ReadOnly;
+    options.busyTimeout_ms = busyTimeout_ms;
+    db_ = openConnection(path, options);
+    open(access);
 }
 
-ObjectDatabase::~ObjectDatabase() {
-    st_.reset();
-    sqlite3_close_v2(db_);
-}
+ObjectDatabase::~ObjectDatabase() { st_.reset(); }
 
-void ObjectDatabase::exec(const char* sql) {
-    char* err = nullptr;
-    int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &err);
-    sqlite3_free(err);
-    if (rc != SQLITE_OK) throwSqlite(db_, std::string("running ") + std::string(sql).substr(0, 40), rc);
-}
+void ObjectDatabase::exec(const char* sql) { db_->exec(sql); }
 
-void ObjectDatabase::open(Access access, int busyTimeout_ms) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    bool exists = fs::exists(path_, ec);
-    if (exists && fs::is_directory(path_, ec)) throw Error(path_ + " is a folder, not a Heft database");
-    if (!exists && access == Access::ReadOnly) throw Error(path_ + ": no such database");
-    int flags = access == Access::ReadOnly ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-    if (!exists && !fs::is_directory(fs::absolute(path_, ec).parent_path(), ec))
-        throw Error(path_ + ": cannot create the database: its folder does not exist");
-    if (sqlite3_open_v2(path_.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
-        std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
-        sqlite3_close(db_);
-        db_ = nullptr;
-        throw Error(path_ + ": cannot open the database (" + why + ")");
-    }
-    sqlite3_extended_result_codes(db_, 1);
-    sqlite3_busy_timeout(db_, busyTimeout_ms);
-
-    // Read-only probes first: a foreign file must not be touched.
-    int64_t appId = 0, version = 0, tables = 0;
-    {
-        Statement a(db_, "PRAGMA application_id");
-        if (a.step()) appId = a.integer(0);
-        Statement v(db_, "PRAGMA user_version");
-        if (v.step()) version = v.integer(0);
-        Statement t(db_, "SELECT count(*) FROM sqlite_master");
-        if (t.step()) tables = t.integer(0);
-    }
-    bool fresh = appId == 0 && tables == 0 && version == 0;
-    if (!fresh && appId != kApplicationId)
-        throw Error(path_ + " is an SQLite database but not a Heft database (left untouched)");
-    if (version > currentSchemaVersion())
-        throw Error(path_ + " was written by a newer Heft (schema version " + std::to_string(version) +
-                    ", this program reads up to " + std::to_string(currentSchemaVersion()) + "); left untouched");
+void ObjectDatabase::open(Access access) {
+    // Read-only probes first: a foreign store must not be touched.
+    const SchemaStamp stamp = db_->stamp();
+    const std::string kind = db_->dialect() == Dialect::SQLite ? "an SQLite database" : "a PostgreSQL database";
+    if (!stamp.empty && !stamp.heft) throw Error(path_ + " is " + kind + " but not a Heft database (left untouched)");
+    auto refuseNewer = [&](int version) {
+        if (version > currentSchemaVersion())
+            throw Error(path_ + " was written by a newer Heft (schema version " + std::to_string(version) +
+                        ", this program reads up to " + std::to_string(currentSchemaVersion()) + "); left untouched");
+    };
+    refuseNewer(stamp.version);
     if (access == Access::ReadOnly) {
-        if (fresh) throw Error(path_ + " is empty, not a Heft database");
-        if (version < currentSchemaVersion())
-            throw Error(path_ + " has schema version " + std::to_string(version) + " (current " +
+        if (stamp.empty) throw Error(path_ + " is empty, not a Heft database");
+        if (stamp.version < currentSchemaVersion())
+            throw Error(path_ + " has schema version " + std::to_string(stamp.version) + " (current " +
                         std::to_string(currentSchemaVersion()) + "): run `heft db migrate " + path_ +
                         "` to bring it up to date");
-        exec("PRAGMA foreign_keys = ON");
-        st_ = std::make_unique<Statements>(db_);
+        st_ = std::make_unique<Statements>(db_.get());
         return;
     }
-    // WAL: readers never block the writer, and a killed writer leaves the last commit intact.
-    {
-        Statement wal(db_, "PRAGMA journal_mode = WAL");
-        if (!wal.step() || wal.text(0) != "wal") throw Error(path_ + ": cannot switch the database to WAL mode");
-    }
-    exec("PRAGMA synchronous = NORMAL");
-    exec("PRAGMA foreign_keys = ON");
-    if (version < currentSchemaVersion()) {
-        // All migrations in one transaction: a failure leaves the file at its old version.
-        exec("BEGIN IMMEDIATE");
+    db_->prepareForWrites();
+    if (stamp.version < currentSchemaVersion()) {
+        // All migrations in one transaction, under the writer lock, from the version read inside
+        // it (another process may have migrated meanwhile): a failure leaves the old version.
+        db_->beginWrite();
         try {
-            if (fresh) exec(("PRAGMA application_id = " + std::to_string(kApplicationId)).c_str());
-            for (size_t k = size_t(version); k < migrations().size(); ++k) exec(std::string(migrations()[k]).c_str());
-            exec(("PRAGMA user_version = " + std::to_string(currentSchemaVersion())).c_str());
-            exec("INSERT OR IGNORE INTO meta(key, value) VALUES('revision', '0')");
-            exec("COMMIT");
+            const SchemaStamp locked = db_->stamp();
+            if (!locked.empty && !locked.heft)
+                throw Error(path_ + " is " + kind + " but not a Heft database (left untouched)");
+            refuseNewer(locked.version);
+            for (size_t k = size_t(locked.version); k < migrations().size(); ++k)
+                db_->exec(migrationSql(k, db_->dialect()));
+            db_->writeStamp(currentSchemaVersion());
+            exec("INSERT INTO meta(key, value) VALUES('revision', '0') ON CONFLICT(key) DO NOTHING");
+            db_->commit();
         } catch (...) {
-            sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+            db_->rollback();
             throw;
         }
     }
-    st_ = std::make_unique<Statements>(db_);
+    st_ = std::make_unique<Statements>(db_.get());
 }
 
-int ObjectDatabase::schemaVersion() const {
-    Statement v(db_, "PRAGMA user_version");
-    return v.step() ? int(v.integer(0)) : 0;
-}
+Dialect ObjectDatabase::dialect() const { return db_->dialect(); }
+
+int ObjectDatabase::schemaVersion() const { return db_->stamp().version; }
 
 int64_t ObjectDatabase::revision() const {
     auto s = st_->getMeta.use();
@@ -186,7 +148,7 @@ void ObjectDatabase::deleteObject(const std::string& name) {
 int64_t ObjectDatabase::ensureObject(const std::string& name, const std::string& notes, const std::string& created) {
     if (auto o = object(name)) return o->id;
     st_->insertObject.bind(1, name).bind(2, notes).bind(3, created).run();
-    return sqlite3_last_insert_rowid(db_);
+    return db_->lastInsertId();
 }
 
 std::vector<SessionRecord> ObjectDatabase::sessions(bool withSnapshots) const {
@@ -269,7 +231,7 @@ cv::Mat ObjectDatabase::snapshotImage(int64_t snapshotId, int imreadFlags) const
 
 std::vector<std::pair<int64_t, cv::Size>> ObjectDatabase::snapshotsWithImages() const {
     std::vector<std::pair<int64_t, cv::Size>> out;
-    Statement q(db_, "SELECT s.id, s.image_width, s.image_height FROM snapshots s JOIN snapshot_images i ON i.snapshot_id = s.id "
+    Statement q(db_.get(), "SELECT s.id, s.image_width, s.image_height FROM snapshots s JOIN snapshot_images i ON i.snapshot_id = s.id "
                      "ORDER BY s.id");
     while (q.step()) out.push_back({q.integer(0), cv::Size(int(q.integer(1)), int(q.integer(2)))});
     return out;
@@ -277,7 +239,7 @@ std::vector<std::pair<int64_t, cv::Size>> ObjectDatabase::snapshotsWithImages() 
 
 std::map<std::string, ObjectDatabase::Thumbnail> ObjectDatabase::thumbnails() const {
     std::map<std::string, Thumbnail> out;
-    Statement q(db_, "SELECT o.name, s.id, min(f.left_x), min(f.left_y), max(f.left_x), max(f.left_y), count(f.id) AS n, "
+    Statement q(db_.get(), "SELECT o.name, s.id, min(f.left_x), min(f.left_y), max(f.left_x), max(f.left_y), count(f.id) AS n, "
                      "s.image_width, s.image_height "
                      "FROM snapshots s JOIN snapshot_images i ON i.snapshot_id = s.id "
                      "JOIN sessions se ON s.session_id = se.id JOIN objects o ON se.object_id = o.id "
@@ -314,7 +276,7 @@ void ObjectDatabase::applyReview(const std::vector<SnapshotReview>& edits) {
         }
         for (const auto& [ordinal, label] : e.labels) {
             // The feature's stage verdicts stay as they were; the operator's label wins over them.
-            Statement flags(db_, "SELECT flags FROM features WHERE snapshot_id = ? AND ordinal = ?");
+            Statement flags(db_.get(), "SELECT flags FROM features WHERE snapshot_id = ? AND ordinal = ?");
             flags.bind(1, e.snapshotId).bind(2, int64_t(ordinal));
             if (!flags.step())
                 throw Error(path_ + ": snapshot " + std::to_string(e.snapshotId) + " has no feature " +
@@ -383,7 +345,7 @@ DatabaseInfo ObjectDatabase::info() const {
     DatabaseInfo i;
     i.schemaVersion = schemaVersion();
     auto count = [&](const char* sql) {
-        Statement q(db_, sql);
+        Statement q(db_.get(), sql);
         return q.step() ? q.integer(0) : int64_t(0);
     };
     i.objects = count("SELECT count(*) FROM objects");
@@ -401,35 +363,32 @@ DatabaseInfo ObjectDatabase::info() const {
     i.labelledImages = count("SELECT count(*) FROM test_labels");
     i.experiments = count("SELECT count(*) FROM experiments");
     i.rgbdViews = count("SELECT count(*) FROM rgbd_views");
-    Statement per(db_, "SELECT o.name, (SELECT count(*) FROM sessions WHERE object_id = o.id), (SELECT count(*) FROM "
+    Statement per(db_.get(), "SELECT o.name, (SELECT count(*) FROM sessions WHERE object_id = o.id), (SELECT count(*) FROM "
                        "snapshots s JOIN sessions se ON s.session_id = se.id WHERE se.object_id = o.id), (SELECT "
                        "count(*) FROM features f JOIN snapshots s ON f.snapshot_id = s.id JOIN sessions se ON "
                        "s.session_id = se.id WHERE se.object_id = o.id AND f.label = 1) FROM objects o ORDER BY o.id");
     while (per.step()) i.perObject.push_back({per.text(0), per.integer(1), per.integer(2), per.integer(3)});
-    std::error_code ec;
-    i.fileBytes = int64_t(std::filesystem::file_size(path_, ec));
-    auto wal = std::filesystem::file_size(path_ + "-wal", ec);
-    if (!ec) i.fileBytes += int64_t(wal);
+    i.fileBytes = db_->storedBytes();
     return i;
 }
 
 std::vector<std::string> ObjectDatabase::check() const {
     std::vector<std::string> problems;
-    {
-        Statement q(db_, "PRAGMA integrity_check");
-        while (q.step())
-            if (q.text(0) != "ok") problems.push_back("integrity: " + q.text(0));
-    }
-    {
-        Statement q(db_, "PRAGMA foreign_key_check");
+    if (db_->dialect() == Dialect::SQLite) {  // PostgreSQL enforces both on every write
+        {
+            Statement q(db_.get(), "PRAGMA integrity_check");
+            while (q.step())
+                if (q.text(0) != "ok") problems.push_back("integrity: " + q.text(0));
+        }
+        Statement q(db_.get(), "PRAGMA foreign_key_check");
         while (q.step()) problems.push_back("foreign key: a row of " + q.text(0) + " refers to a missing " + q.text(2));
     }
-    for (auto& p : rowProblems(db_)) problems.push_back(std::move(p));
+    for (auto& p : rowProblems(*db_)) problems.push_back(std::move(p));
     return problems;
 }
 
 DatabaseContents ObjectDatabase::contents() const {
-    ReadSnapshot snapshot(db_);  // one consistent state, whatever other processes commit meanwhile
+    ReadSnapshot snapshot(db_.get());  // one consistent state, whatever other processes commit meanwhile
     DatabaseContents c;
     c.objects = objects();
     c.sessions = sessions(true);
@@ -461,13 +420,13 @@ int64_t ObjectDatabase::insertSession(const SessionRecord& s) {
     if (s.ended.empty()) q.bindNull(6);
     else q.bind(6, s.ended);
     q.bind(7, s.frames).bind(8, s.frameRate_hz).run();
-    int64_t id = sqlite3_last_insert_rowid(db_);
+    int64_t id = db_->lastInsertId();
     for (const auto& snap : s.snapshots) insertSnapshot(id, snap);
     return id;
 }
 
 void ObjectDatabase::refuseBrokenRows(const std::string& what) {
-    if (auto problems = rowProblems(db_); !problems.empty()) {
+    if (auto problems = rowProblems(*db_); !problems.empty()) {
         std::string list;
         for (size_t k = 0; k < problems.size() && k < 5; ++k) list += "\n  " + problems[k];
         if (problems.size() > 5) list += "\n  ... (" + std::to_string(problems.size() - 5) + " more)";

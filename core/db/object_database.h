@@ -1,7 +1,8 @@
 #pragma once
-// The object feature database: one SQLite file (WAL, foreign keys on) holding objects, teaching
-// sessions, snapshots and their features, the arm feature database, test sets with ground-truth
-// labels and experiment results. This class owns the connection and every prepared statement.
+// The object feature database: one SQLite file (WAL, foreign keys on) or a PostgreSQL database
+// (a lab's shared store) holding objects, teaching sessions, snapshots and their features, the
+// arm feature database, test sets with ground-truth labels and experiment results. This class
+// owns the connection (core/db/sql_connection.h) and every prepared statement.
 //
 // Every write that belongs together is one transaction: a snapshot with its features, the end of
 // a session with the removal of the sessions it replaces, a refinement's relabelling, an import.
@@ -27,11 +28,11 @@
 #include <string>
 #include <vector>
 
-struct sqlite3;
-
 namespace heft::db {
 
 class Statement;
+class SqlConnection;
+enum class Dialect;
 
 struct LabelWrite {
     int64_t imageId = 0;
@@ -101,12 +102,14 @@ struct MergeReport {
 class ObjectDatabase {
 public:
     enum class Access { ReadOnly, ReadWrite };  // ReadWrite creates a missing file
+    // `path`: an SQLite file, or a PostgreSQL server's URI (postgresql://..., see sql_connection.h).
     ObjectDatabase(const std::string& path, Access access, int busyTimeout_ms = 5000);
     ~ObjectDatabase();
     ObjectDatabase(const ObjectDatabase&) = delete;
     ObjectDatabase& operator=(const ObjectDatabase&) = delete;
 
-    const std::string& path() const { return path_; }
+    const std::string& path() const { return path_; }  // a URI without its password
+    Dialect dialect() const;
     int schemaVersion() const;
     // Bumped by every committed change (of this or another connection): recognition indexes
     // built at one revision stay valid until it changes.
@@ -208,7 +211,7 @@ public:
 private:
     struct Statements;
     class Transaction;
-    void open(Access access, int busyTimeout_ms);
+    void open(Access access);
     void exec(const char* sql);
     void bumpRevision();
     int64_t insertSnapshot(int64_t sessionId, const Snapshot& snapshot);
@@ -225,7 +228,7 @@ private:
     std::vector<Snapshot> snapshotsOf(int64_t sessionId) const;
 
     std::string path_;
-    sqlite3* db_ = nullptr;
+    std::unique_ptr<SqlConnection> db_;
     std::unique_ptr<Statements> st_;
 };
 

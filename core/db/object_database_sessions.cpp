@@ -7,7 +7,6 @@
 #include "core/error.h"
 #include "core/teach/descriptor.h"
 
-#include <sqlite3.h>
 
 namespace heft::db {
 
@@ -24,7 +23,7 @@ int64_t ObjectDatabase::openSessionRow(SessionKind kind, const std::string& obje
     else s.bind(2, ensureObject(objectName, "", nowIso8601()));
     s.bind(3, source).bind(4, parametersJson).bind(5, nowIso8601()).bindNull(6).bind(7, int64_t(0)).bind(8, 0.0);
     s.run();
-    return sqlite3_last_insert_rowid(db_);
+    return db_->lastInsertId();
 }
 
 void ObjectDatabase::closeSessionRow(int64_t sessionId, int64_t frames, double frameRate_hz, OtherSessions others) {
@@ -38,7 +37,7 @@ void ObjectDatabase::closeSessionRow(int64_t sessionId, int64_t frames, double f
     st_->endSession.bind(1, nowIso8601()).bind(2, frames).bind(3, frameRate_hz).bind(4, sessionId).run();
     if (others == OtherSessions::Replace && objectId) st_->deleteOtherSessions.bind(1, *objectId).bind(2, sessionId).run();
     if (others == OtherSessions::Join && objectId)
-        Statement(db_, "UPDATE sessions SET ended = ? WHERE object_id = ? AND ended IS NULL AND id <> ?")
+        Statement(db_.get(), "UPDATE sessions SET ended = ? WHERE object_id = ? AND ended IS NULL AND id <> ?")
             .bind(1, nowIso8601()).bind(2, *objectId).bind(3, sessionId).run();
     if (kind == "arm_training") st_->setMeta.bind(1, "arm_session").bind(2, std::to_string(sessionId)).run();
 }
@@ -67,9 +66,9 @@ int64_t ObjectDatabase::addSnapshot(int64_t sessionId, const Snapshot& snap) {
 
 void ObjectDatabase::describeSession(int64_t sessionId, const std::string& source) {
     Transaction t(*this);
-    Statement update(db_, "UPDATE sessions SET source = ? WHERE id = ?");
+    Statement update(db_.get(), "UPDATE sessions SET source = ? WHERE id = ?");
     update.bind(1, source).bind(2, sessionId).run();
-    if (sqlite3_changes(db_) != 1) throw Error(path_ + ": no session " + std::to_string(sessionId));
+    if (db_->changes() != 1) throw Error(path_ + ": no session " + std::to_string(sessionId));
     t.commit();
 }
 
@@ -100,7 +99,7 @@ int64_t ObjectDatabase::insertSnapshot(int64_t sessionId, const Snapshot& snap) 
             throw Error("snapshot " + std::to_string(snap.number) + ": a feature's image position or size is not finite");
     st_->insertSnapshot.bind(1, sessionId).bind(2, int64_t(snap.number)).bind(3, snap.frame).bind(4, snap.time_s)
         .bind(5, int64_t(snap.imageSize.width)).bind(6, int64_t(snap.imageSize.height)).run();
-    int64_t snapshotId = sqlite3_last_insert_rowid(db_);
+    int64_t snapshotId = db_->lastInsertId();
     if (!snap.imageJpeg.empty())
         st_->insertImage.bind(1, snapshotId).bindBlob(2, snap.imageJpeg.data(), snap.imageJpeg.size()).run();
     if (snap.cameraFromGripper) {

@@ -7,12 +7,11 @@
 namespace heft::db {
 
 struct ObjectDatabase::Statements {
-    Statements(sqlite3* db)
-        : begin(db, "BEGIN IMMEDIATE"), commit(db, "COMMIT"), rollback(db, "ROLLBACK"),
-          getMeta(db, "SELECT value FROM meta WHERE key = ?"),
+    Statements(SqlConnection* db)
+        : getMeta(db, "SELECT value FROM meta WHERE key = ?"),
           setMeta(db, "INSERT INTO meta(key, value) VALUES(?, ?) ON CONFLICT(key) DO UPDATE SET value = excluded.value"),
           bumpRevision(db, "INSERT INTO meta(key, value) VALUES('revision', '1') ON CONFLICT(key) DO UPDATE SET "
-                           "value = CAST(value AS INTEGER) + 1"),
+                           "value = CAST(meta.value AS INTEGER) + 1"),
           objects(db, "SELECT id, name, notes, created FROM objects ORDER BY id"),
           objectByName(db, "SELECT id, name, notes, created FROM objects WHERE name = ?"),
           insertObject(db, "INSERT INTO objects(name, notes, created) VALUES(?, ?, ?)"),
@@ -80,7 +79,7 @@ struct ObjectDatabase::Statements {
           rgbdViews(db, "SELECT v.id, o.name AS object, v.created, v.source, v.orientation, v.keypoints, v.gray, v.color, v.x_m, "
                         "v.y_m, v.z_m, v.jpeg FROM rgbd_views v JOIN objects o ON o.id = v.object_id ORDER BY v.id") {}
 
-    Statement begin, commit, rollback, getMeta, setMeta, bumpRevision;
+    Statement getMeta, setMeta, bumpRevision;
     Statement objects, objectByName, insertObject, renameObject, deleteObject, taught;
     Statement insertSession, endSession, sessionById, deleteOtherSessions, sessions;
     Statement insertSnapshot, insertFeature, insertImage, insertPose, snapshotsOf, objectPoses, imageViewPictures, snapshotImage;
@@ -94,18 +93,13 @@ struct ObjectDatabase::Statements {
 // BEGIN IMMEDIATE ... COMMIT, rolled back when the scope is left by an exception.
 class ObjectDatabase::Transaction {
 public:
-    explicit Transaction(ObjectDatabase& db) : db_(db) { db_.st_->begin.run(); }
+    explicit Transaction(ObjectDatabase& db) : db_(db) { db_.db_->beginWrite(); }
     ~Transaction() {
-        if (!done_) {
-            try {
-                db_.st_->rollback.run();
-            } catch (...) {
-            }
-        }
+        if (!done_) db_.db_->rollback();
     }
     void commit() {
         db_.bumpRevision();
-        db_.st_->commit.run();
+        db_.db_->commit();
         done_ = true;
     }
 

@@ -6,7 +6,6 @@
 #include "core/error.h"
 
 #include <opencv2/imgcodecs.hpp>
-#include <sqlite3.h>
 
 namespace heft::db {
 
@@ -41,7 +40,7 @@ int64_t ObjectDatabase::insertTestImage(const TestImage& image, const std::strin
     else s.bindBlob(4, r.data(), r.size());
     s.bind(5, image.calibration).bind(6, int64_t(image.left.cols)).bind(7, int64_t(image.left.rows))
         .bind(8, nowIso8601()).run();
-    int64_t id = sqlite3_last_insert_rowid(db_);
+    int64_t id = db_->lastInsertId();
     if (!image.labels.empty()) {
         std::vector<uint8_t> m = png(image.labels, what + "label mask");
         st_->setLabels.bind(1, id).bindBlob(2, m.data(), m.size()).bind(3, classesJson(image.classes))
@@ -59,7 +58,7 @@ void ObjectDatabase::setLabels(const std::vector<LabelWrite>& writes) {
     std::vector<std::vector<uint8_t>> pngs;
     for (const auto& w : writes) {
         if (w.labels.type() != CV_8U) throw Error("a label mask is one 8-bit channel");
-        Statement size(db_, "SELECT name, width, height FROM test_images WHERE id = ?");
+        Statement size(db_.get(), "SELECT name, width, height FROM test_images WHERE id = ?");
         size.bind(1, w.imageId);
         if (!size.step()) throw Error(path_ + ": no test image " + std::to_string(w.imageId) + " (nothing was changed)");
         if (w.labels.cols != size.integer(1) || w.labels.rows != size.integer(2))
@@ -107,7 +106,7 @@ int64_t ObjectDatabase::addExperiment(const std::string& name, const std::string
                                       const std::string& resultJson) {
     Transaction t(*this);
     st_->insertExperiment.bind(1, name).bind(2, nowIso8601()).bind(3, parametersJson).bind(4, resultJson).run();
-    int64_t id = sqlite3_last_insert_rowid(db_);
+    int64_t id = db_->lastInsertId();
     t.commit();
     return id;
 }

@@ -6,7 +6,6 @@
 #include "core/error.h"
 
 #include <opencv2/imgcodecs.hpp>
-#include <sqlite3.h>
 
 namespace heft::db {
 
@@ -41,7 +40,7 @@ void ObjectDatabase::insertRgbdView(const RgbdViewRecord& v) {
 int64_t ObjectDatabase::addRgbdView(const RgbdViewRecord& v) {
     Transaction t(*this);
     insertRgbdView(v);
-    int64_t id = sqlite3_last_insert_rowid(db_);
+    int64_t id = db_->lastInsertId();
     t.commit();
     return id;
 }

@@ -1,5 +1,7 @@
 #include "core/db/schema.h"
 
+#include "core/db/postgres_connection.h"
+
 namespace heft::db {
 
 namespace {
@@ -122,6 +124,11 @@ CREATE TABLE snapshot_poses(
 const std::vector<std::string_view>& migrations() {
     static const std::vector<std::string_view> all{kV1, kV2, kV3, kV4, kV5};
     return all;
+}
+
+std::string migrationSql(size_t k, Dialect dialect) {
+    const std::string_view sql = migrations().at(k);
+    return dialect == Dialect::PostgreSQL ? postgresSchemaSql(sql) : std::string(sql);
 }
 
 }  // namespace heft::db
