@@ -59,7 +59,10 @@ int runCompare(int argc, char** argv) {
     std::string jsonPath = args.require("json");
     // Open everything first: a bad file is reported before any work is done.
     std::vector<std::unique_ptr<db::ObjectDatabase>> open;
-    for (const auto& p : dbs) open.push_back(std::make_unique<db::ObjectDatabase>(p, db::ObjectDatabase::Access::ReadOnly));
+    for (auto& p : dbs) {
+        open.push_back(std::make_unique<db::ObjectDatabase>(p, db::ObjectDatabase::Access::ReadOnly));
+        p = open.back()->path();  // a server's URI as messages name it
+    }
     std::optional<AtomicTextFile> csv, matches;  // paths checked before the work, written whole after it
     if (args.has("csv")) {
         csv.emplace(args.require("csv"));

@@ -1,10 +1,11 @@
-// heft db info|check|export|import|merge|migrate|rename|delete: inspect and maintain object databases.
+// heft db info|check|export|import|merge|copy|migrate|rename|delete: inspect and maintain object databases.
 #include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
 #include "core/db/db_json.h"
 #include "core/db/object_database.h"
+#include "core/db/sql_connection.h"
 #include "core/error.h"
 
 #include <cstdio>
@@ -18,6 +19,65 @@ namespace heft::app {
 namespace {
 
 using db::ObjectDatabase;
+
+// The same file (by the file system), or the same server database (by its URI without password).
+bool sameDatabase(const std::string& a, const std::string& b) {
+    if (db::isServerUri(a) || db::isServerUri(b)) return db::displayName(a) == db::displayName(b);
+    std::error_code ec;
+    return std::filesystem::exists(b) && std::filesystem::equivalent(a, b, ec);
+}
+
+// Refuses a copy's target that holds anything: an existing non-empty file, or a database with
+// Heft's rows (a new server database is given the schema, and nothing else, by the check).
+void refuseFilledTarget(const std::string& dest) {
+    if (!db::isServerUri(dest)) {
+        std::error_code ec;
+        if (std::filesystem::exists(dest, ec) && std::filesystem::file_size(dest, ec) > 0)
+            throw Error(dest + " exists and is not empty; heft db copy writes only a new or empty database "
+                               "(heft db merge adds to one)");
+        return;
+    }
+    ObjectDatabase target(dest, ObjectDatabase::Access::ReadWrite);
+    const db::DatabaseInfo i = target.info();
+    if (i.objects + i.sessions + i.testImages + i.experiments + i.rgbdViews > 0)
+        throw Error(target.path() + " is not empty (" + std::to_string(i.objects) + " objects, " +
+                    std::to_string(i.sessions) + " sessions); heft db copy writes only a new or empty database "
+                    "(heft db merge adds to one)");
+}
+
+// SOURCE -> DEST, either an SQLite file or a PostgreSQL URI each: the source's checked contents,
+// read as one state, written in one transaction (a failure leaves no new file behind).
+int copy(int argc, char** argv) {
+    Args args = argsFor("db", argc, argv, 2, 2);
+    if (args.positional().size() != 2) throw Error("heft db copy SOURCE DEST: name the source and the target");
+    const std::string& from = args.positional()[0];
+    const std::string& to = args.positional()[1];
+    if (sameDatabase(from, to)) throw Error(db::displayName(to) + " is the source database itself");
+    ObjectDatabase source(from, ObjectDatabase::Access::ReadOnly);
+    if (std::vector<std::string> problems = source.check(); !problems.empty())
+        throw Error(source.path() + ": " + std::to_string(problems.size()) + " broken rows (`heft db check " +
+                    source.path() + "` lists them); nothing was copied: " + problems.front());
+    const db::DatabaseContents contents = source.contents();
+    refuseFilledTarget(to);
+    const bool newFile = !db::isServerUri(to) && !std::filesystem::exists(to);
+    try {
+        ObjectDatabase target(to, ObjectDatabase::Access::ReadWrite);
+        target.import(contents);
+        const db::DatabaseInfo i = target.info();
+        std::printf("copied %s -> %s: %lld objects, %lld sessions, %lld snapshots, %lld features, %lld test images, "
+                    "%lld experiment results, %lld RGB-D views\n",
+                    source.path().c_str(), target.path().c_str(), (long long)i.objects, (long long)i.sessions,
+                    (long long)i.snapshots, (long long)i.features, (long long)i.testImages, (long long)i.experiments,
+                    (long long)i.rgbdViews);
+    } catch (...) {
+        std::error_code ec;
+        if (newFile) {
+            for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(to + suffix, ec);
+        }
+        throw;
+    }
+    return 0;
+}
 
 std::string onlyPositional(const Args& args, const char* what) {
     if (args.positional().size() != 1) throw Error(std::string("heft db ") + what + " takes one database: DB");
@@ -40,6 +100,7 @@ int info(int argc, char** argv) {
     Args args = argsFor("db", argc, argv, 2, 1);
     std::string path = onlyPositional(args, "info");
     ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
+    path = database.path();  // a server's URI without its password
     db::DatabaseInfo i = database.info();
     if (args.has("json")) writeJson(infoJson(i, path), args.require("json"));
     std::printf("%s: Heft database, schema version %d, %.1f MiB\n", path.c_str(), i.schemaVersion,
@@ -64,6 +125,7 @@ int check(int argc, char** argv) {
     Args args = argsFor("db", argc, argv, 2, 1);
     std::string path = onlyPositional(args, "check");
     ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
+    path = database.path();
     std::vector<std::string> problems = database.check();
     if (args.has("json")) writeJson({{"path", path}, {"ok", problems.empty()}, {"problems", problems}}, args.require("json"));
     if (problems.empty()) {
@@ -81,6 +143,7 @@ int exportDb(int argc, char** argv) {
     Args args = argsFor("db", argc, argv, 2, 1);
     std::string path = onlyPositional(args, "export");
     ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
+    path = database.path();
     db::writeJson(database.contents(), args.require("json"));
     std::printf("exported %s -> %s\n", path.c_str(), args.require("json").c_str());
     return 0;
@@ -91,6 +154,7 @@ int importDb(int argc, char** argv) {
     std::string path = onlyPositional(args, "import");
     db::DatabaseContents c = db::readJson(args.require("json"));  // read and checked before the database is touched
     ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
+    path = database.path();
     try {
         database.import(c);
     } catch (const Error& e) {
@@ -110,11 +174,9 @@ int merge(int argc, char** argv) {
     std::string path = args.positional()[0];
     std::vector<db::MergeSource> sources;
     for (size_t k = 1; k < args.positional().size(); ++k) {
-        const std::string& src = args.positional()[k];
-        std::error_code ec;
-        if (std::filesystem::exists(path) && std::filesystem::equivalent(src, path, ec))
-            throw Error(src + " is the target database itself");
-        ObjectDatabase source(src, ObjectDatabase::Access::ReadOnly);
+        if (sameDatabase(args.positional()[k], path)) throw Error(db::displayName(args.positional()[k]) + " is the target database itself");
+        ObjectDatabase source(args.positional()[k], ObjectDatabase::Access::ReadOnly);
+        const std::string& src = source.path();
         if (std::vector<std::string> problems = source.check(); !problems.empty()) {
             std::string list;
             for (size_t i = 0; i < problems.size() && i < 5; ++i) list += "\n  " + problems[i];
@@ -124,6 +186,7 @@ int merge(int argc, char** argv) {
         sources.push_back({src, source.contents()});
     }
     ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
+    path = database.path();
     db::MergeReport r = database.merge(sources);
     for (const auto& note : r.notes) std::printf("%s\n", note.c_str());
     std::printf("merged %zu sources into %s: %lld sessions (%lld snapshots), %lld test images, "
@@ -136,9 +199,9 @@ int merge(int argc, char** argv) {
 int migrate(int argc, char** argv) {
     Args args = argsFor("db", argc, argv, 2, 1);
     std::string path = onlyPositional(args, "migrate");
-    if (!std::filesystem::exists(path)) throw Error(path + ": no such database");
+    if (!db::isServerUri(path) && !std::filesystem::exists(path)) throw Error(path + ": no such database");
     ObjectDatabase database(path, ObjectDatabase::Access::ReadWrite);
-    std::printf("%s: schema version %d\n", path.c_str(), database.schemaVersion());
+    std::printf("%s: schema version %d\n", database.path().c_str(), database.schemaVersion());
     return 0;
 }
 
@@ -164,11 +227,12 @@ int runDb(int argc, char** argv) {
         int (*run)(int, char**);
     };
     static const Sub subs[] = {{"info", info},       {"check", check},     {"export", exportDb}, {"import", importDb},
-                               {"merge", merge},     {"migrate", migrate}, {"rename", rename},   {"delete", remove}};
+                               {"merge", merge},     {"copy", copy},       {"migrate", migrate}, {"rename", rename},
+                               {"delete", remove}};
     std::string want = argc > 1 ? argv[1] : "";
     for (const auto& s : subs)
         if (want == s.name) return s.run(argc, argv);
-    throw Error("heft db: unknown subcommand '" + want + "' (info, check, export, import, merge, migrate, rename, delete)");
+    throw Error("heft db: unknown subcommand '" + want + "' (info, check, export, import, merge, copy, migrate, rename, delete)");
 }
 
 }  // namespace heft::app

@@ -45,8 +45,9 @@ const std::vector<Command>& commands() {
          "Score two databases with the same recognizer on one labelled test set, side by side", runCompare},
         {"labels", "export --db T --out DIR | import --db T --dir DIR | add --db T --image I [--right R] [--name N] | agree --db T --truth T2 [--json OUT] | snapshots --db T --from DB --object NAME [--count 6] | manual --db T --from DB --out M",
          "Test images and their ground-truth labels as PNG masks + JSON; agreement of two labellings", runLabels},
-        {"db", "info DB [--json OUT] | check DB [--json OUT] | export DB --json OUT | import DB --json IN | merge DB SOURCE... | migrate DB | rename DB --object NAME --to NEW | delete DB --object NAME",
-         "The object database: summary, integrity check, JSON export/import, merging databases", runDb, false},
+        {"db", "info DB [--json OUT] | check DB [--json OUT] | export DB --json OUT | import DB --json IN | merge DB SOURCE... | copy SOURCE DEST | migrate DB | rename DB --object NAME --to NEW | delete DB --object NAME",
+         "The object database (an SQLite file, or a PostgreSQL server as postgresql://...): summary, integrity check, JSON "
+         "export/import, merging databases, copying between the two kinds", runDb, false},
         {"calibrate", "--images LIST|FOLDER [--board 9x6] [--square 0.025] [--max-rms 2] --out calib.yml [--json OUT] [--ros DIR]",
          "Stereo calibration from chessboard pairs: corners, intrinsics, extrinsics, rectification", runCalibrate, false},
         {"calibrate-hand-eye", "(--arm SPEC --source CAMERA --calib STEREO.yml | --recording DIR) [--board 9x6] [--square 0.025] [--poses 15] [--centre x,y,z] [--rotate-about xyz|none] [--turn DEG] [--spread M] [--speed V] [--settle-s S] [--camera-fps F] [--max-residual-mm MM] [--max-residual-deg DEG] [--record DIR] --out hand_eye.yml [--json OUT]",

@@ -38,6 +38,9 @@ std::string nowIso8601() {
 
 // Every statement the database runs, prepared once per connection.
 ObjectDatabase::ObjectDatabase(const std::string& path, Access access, int busyTimeout_ms) : path_(displayName(path)) {
+    if (path_ != path)
+        throw Error(path_ + ": the URI carries a password; give it in ~/.pgpass or PGPASSWORD instead (a command "
+                            "line is visible to every user of the machine, and settings files are copied)");
     ConnectionOptions options;
     options.readOnly = access == Access::ReadOnly;
     options.busyTimeout_ms = busyTimeout_ms;

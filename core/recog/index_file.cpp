@@ -1,4 +1,6 @@
 #include "core/recog/index_file.h"
+
+#include "core/db/sql_connection.h"
 #include "core/recog/kdtree_file.h"
 
 #include <nlohmann/json.hpp>
@@ -11,6 +13,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -160,7 +164,23 @@ bool findsItsOwnRows(cv::flann::Index& index, const cv::Mat& data) {
 
 }  // namespace
 
-IndexFile indexFileBeside(const std::string& databasePath, int64_t revision) { return {databasePath + ".flann", revision}; }
+IndexFile indexFileBeside(const std::string& databasePath, int64_t revision) {
+    if (!db::isServerUri(databasePath)) return {databasePath + ".flann", revision};
+    // A server's index is cached in the user's cache folder, named by the server and database
+    // (the URI without its password), so each robot keeps its own copy.
+    const char* xdg = std::getenv("XDG_CACHE_HOME");
+    const char* home = std::getenv("HOME");
+    std::filesystem::path dir = xdg && *xdg ? std::filesystem::path(xdg) / "heft"
+                                : std::filesystem::path(home && *home ? home : "/tmp") / ".cache" / "heft";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);  // when it cannot be made, saving fails and the index is rebuilt
+    Checksum c;
+    const std::string name = db::displayName(databasePath);
+    c.add(reinterpret_cast<const unsigned char*>(name.data()), name.size());
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(c.value()));
+    return {(dir / ("server-" + std::string(hex) + ".flann")).string(), revision};
+}
 
 uint64_t checksumOf(const cv::Mat& data) {
     Checksum c;

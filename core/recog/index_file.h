@@ -23,7 +23,8 @@ struct IndexFile {
     int64_t revision = -1;  // the database's revision when its features were read
 };
 
-// Beside the database at `databasePath` (`databasePath`.flann).
+// Beside the database at `databasePath` (`databasePath`.flann); for a PostgreSQL server, in the
+// user's cache folder ($XDG_CACHE_HOME/heft or ~/.cache/heft), named by the URI without its password.
 IndexFile indexFileBeside(const std::string& databasePath, int64_t revision);
 
 // What an index was built over.

@@ -164,17 +164,22 @@ TEST(PostgresStore, BadConnectionsAreRefusedByNameWithoutThePassword) {
     std::string e = errorOf([] { ObjectDatabase("postgresql://heft@/x?host=/nonexistent-heft", ObjectDatabase::Access::ReadWrite); });
     EXPECT_NE(e.find("postgresql://heft@/x?host=/nonexistent-heft"), std::string::npos) << e;
     EXPECT_NE(e.find("cannot connect"), std::string::npos) << e;
-    // A wrong password: refused, and no message repeats it.
-    const std::string wrong = "postgresql://secret:not-the-password@/bad?host=" + pg.socketDir().string();
-    e = errorOf([&] { ObjectDatabase(wrong, ObjectDatabase::Access::ReadWrite); });
+    // A wrong password (from PGPASSWORD, as libpq reads it): refused, and no message repeats it.
+    const std::string guarded = "postgresql://secret@/bad?host=" + pg.socketDir().string();
+    ::setenv("PGPASSWORD", "not-the-password", 1);
+    e = errorOf([&] { ObjectDatabase(guarded, ObjectDatabase::Access::ReadWrite); });
     EXPECT_NE(e.find("password authentication failed"), std::string::npos) << e;
     EXPECT_EQ(e.find("not-the-password"), std::string::npos) << e;
-    EXPECT_EQ(displayName(wrong), "postgresql://secret@/bad?host=" + pg.socketDir().string());
+    ::setenv("PGPASSWORD", "right-password", 1);
+    EXPECT_NO_THROW(ObjectDatabase(guarded, ObjectDatabase::Access::ReadWrite));
+    ::unsetenv("PGPASSWORD");
+    // A password in the URI itself is refused before any connection, without repeating it.
+    const std::string inUri = "postgresql://secret:right-password@/bad?host=" + pg.socketDir().string();
+    e = errorOf([&] { ObjectDatabase(inUri, ObjectDatabase::Access::ReadWrite); });
+    EXPECT_NE(e.find("PGPASSWORD"), std::string::npos) << e;
+    EXPECT_EQ(e.find("right-password"), std::string::npos) << e;
+    EXPECT_EQ(displayName(inUri), guarded);
     EXPECT_EQ(displayName("postgres://u@h/db?password=p1&sslmode=disable"), "postgres://u@h/db?sslmode=disable");
-    // The right one works.
-    ObjectDatabase right("postgresql://secret:right-password@/bad?host=" + pg.socketDir().string(),
-                         ObjectDatabase::Access::ReadWrite);
-    EXPECT_EQ(right.path().find("right-password"), std::string::npos);
     // A database that does not exist on a server that does.
     e = errorOf([&] { ObjectDatabase(pg.uri("nosuchdb"), ObjectDatabase::Access::ReadWrite); });
     EXPECT_NE(e.find("nosuchdb"), std::string::npos) << e;
