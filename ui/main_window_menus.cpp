@@ -60,6 +60,16 @@ void MainWindow::buildFileMenu() {
                                                  tr("Heft databases (*.heftdb);;All files (*)"));
         if (!f.isEmpty()) openDatabase(f);
     });
+    file->addAction(tr("Open &server database..."), this, [this] {
+        bool ok = false;
+        const QString current = isServerDatabase(database_->text()) ? database_->text() : QString("postgresql://");
+        QString uri = QInputDialog::getText(this, tr("Open a PostgreSQL database"),
+                                            tr("The lab's shared store, as a libpq URI (postgresql://user@host:port/dbname). "
+                                               "The password comes from ~/.pgpass or PGPASSWORD, never from here."),
+                                            QLineEdit::Normal, current, &ok)
+                          .trimmed();
+        if (ok && !uri.isEmpty()) openDatabase(uri);
+    });
     recentMenu_ = file->addMenu(tr("Recent databases"));
     connect(recentMenu_, &QMenu::aboutToShow, this, &MainWindow::fillRecentMenu);
     fillRecentMenu();
@@ -71,7 +81,7 @@ void MainWindow::fillRecentMenu() {
     recentMenu_->clear();
     const QStringList recent = QSettings().value("window/recentDatabases").toStringList();
     for (const QString& path : recent)
-        recentMenu_->addAction(path, this, [this, path] { openDatabase(path); })->setEnabled(QFileInfo::exists(path));
+        recentMenu_->addAction(path, this, [this, path] { openDatabase(path); })->setEnabled(databaseExists(path));
     recentMenu_->setEnabled(!recent.isEmpty());
 }
 
@@ -84,7 +94,7 @@ void MainWindow::openDatabase(const QString& path) {
     while (recent.size() > kRecentDatabases) recent.removeLast();
     QSettings().setValue("window/recentDatabases", recent);
     refreshDatabase();
-    log(QFileInfo::exists(path) ? tr("database %1").arg(path) : tr("new database %1: train the arm to create it").arg(path));
+    log(databaseExists(path) ? tr("database %1").arg(path) : tr("new database %1: train the arm to create it").arg(path));
 }
 
 // The operator guide (docs/gui.md, built into the executable) and the versions.

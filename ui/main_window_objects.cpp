@@ -12,6 +12,7 @@
 #include "ui/point_cloud_view.h"
 #include "ui/snapshot_review.h"
 #include "ui/live_engine.h"
+#include "ui/user_paths.h"
 
 #include <QDockWidget>
 #include <QFileInfo>
@@ -31,7 +32,7 @@ void MainWindow::refreshDatabase() {
     QString path = database_->text();
     hasArmDatabase_ = false;
     teachButton_->setEnabled(false);
-    if (!QFileInfo::exists(path)) {
+    if (!databaseExists(path)) {
         objects_->addItem(tr("(no database yet: train the arm to create it)"));
         return;
     }

@@ -222,7 +222,7 @@ void MainWindow::startSession(bool armTraining, bool resume, std::optional<hw::s
         // Refuse what would fail or overwrite before anything starts.
         QString name = object_->text().trimmed();
         try {
-            if (QFileInfo::exists(database_->text())) {
+            if (databaseExists(database_->text())) {
                 hw::TeachingRequest request;  // the session's own rule (hw/session/teaching_session.h)
                 request.object = name.toStdString();
                 hw::checkSessionDatabase(request, db::ObjectDatabase(database_->text().toStdString(), db::ObjectDatabase::Access::ReadOnly));
@@ -255,7 +255,7 @@ void MainWindow::startSession(bool armTraining, bool resume, std::optional<hw::s
         rig_->disconnectArm();
     }
     gripperPath_.clear();
-    QDir().mkpath(QFileInfo(plan.database).absolutePath());
+    if (!isServerDatabase(plan.database)) QDir().mkpath(QFileInfo(plan.database).absolutePath());
     progress_->setRange(0, std::max(1, plannedSnapshots()));  // the session's own figure replaces it once it runs
     progress_->setValue(0);
     setBusy(true);

@@ -1,5 +1,7 @@
 #include "ui/user_paths.h"
 
+#include "core/db/sql_connection.h"
+
 #include <QCoreApplication>
 #include <QDir>
 #include <QFileInfo>
@@ -32,5 +34,9 @@ QString folderBeside(const QString& file) {
 }
 
 QString pathBeside(const QString& file, const QString& name) { return QDir(folderBeside(file)).filePath(name); }
+
+bool isServerDatabase(const QString& database) { return db::isServerUri(database.toStdString()); }
+
+bool databaseExists(const QString& database) { return isServerDatabase(database) || QFileInfo::exists(database); }
 
 }  // namespace heft::ui

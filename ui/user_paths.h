@@ -19,4 +19,9 @@ QString folderBeside(const QString& file);
 // `name` in that folder: a save dialog's suggestion.
 QString pathBeside(const QString& file, const QString& name);
 
+// A database the window can open: an SQLite file that exists, or a PostgreSQL server's URI
+// (postgresql://...; whether the server answers is the connection's to say).
+bool databaseExists(const QString& database);
+bool isServerDatabase(const QString& database);
+
 }  // namespace heft::ui
