@@ -29,8 +29,9 @@ public:
                           " > '" + log_.string() + "' 2>&1";
         const char* argv[] = {"sh", "-c", cmd.c_str(), nullptr};
         posix_spawn(&pid_, "/bin/sh", nullptr, nullptr, const_cast<char**>(argv), environ);
-        for (int i = 0; i < 100 && log().find("Ctrl-C") == std::string::npos; ++i)
+        for (int i = 0; i < 600 && log().find("Ctrl-C") == std::string::npos; ++i)
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        EXPECT_NE(log().find("Ctrl-C"), std::string::npos) << "heft arm-server did not start within 30 s: " << log();
     }
     ~ArmServer() {
         ::kill(pid_, SIGINT);
@@ -81,8 +82,10 @@ TEST(CliArm, DrivesTheServedArmWithinItsLimits) {
 
 TEST(CliArm, CtrlCStopsTheArm) {
     ArmServer server;
-    // A slow square of 0.3 m: Ctrl-C after a second.
-    auto r = runHeftInterrupted({"arm", "--arm", server.spec(), "--square", "0.3", "--speed", "0.05"}, 1.5, "INT");
+    // A slow square of 0.3 m: Ctrl-C once it moves (its first progress line), not after a fixed
+    // delay: on a loaded machine heft may not have installed its handler by then, and a SIGINT to
+    // a background job before that is ignored.
+    auto r = runHeftKilledAfter({"arm", "--arm", server.spec(), "--square", "0.3", "--speed", "0.05"}, "arm: (", 1, "INT");
     EXPECT_EQ(r.exitCode, 3) << r.err;
     EXPECT_NE(r.err.find("emergency stop"), std::string::npos) << r.err;
     for (int i = 0; i < 40 && server.log().find("stop\n") == std::string::npos; ++i)

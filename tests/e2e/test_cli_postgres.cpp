@@ -34,8 +34,10 @@ std::map<std::string, nlohmann::json> perObject(const nlohmann::json& info) {
 }
 
 std::vector<std::string> teach(const std::string& db, int k, int snapshots = 4) {
+    // The writers wait for each other's lock up to 30 s: four at once on two loaded cores.
     return {"teach",       "--source", "sim", "--object", "object" + std::to_string(k), "--db", db,
-            "--snapshots", std::to_string(snapshots), "--set", "sim.object_index=" + std::to_string(k)};
+            "--snapshots", std::to_string(snapshots), "--set", "sim.object_index=" + std::to_string(k),
+            "--busy-timeout-ms", "30000"};
 }
 
 void expectCheckOk(const std::string& db) {

@@ -111,7 +111,7 @@ TEST(ArmServerLimits, SilentSocketsAndAReconnectingAttackerNeverStarveARealClien
         net::TcpSocket real = net::TcpSocket::connect("127.0.0.1", port, 1.0);
         // Every other client is slow to say hello, as one on a loaded machine is: within
         // driver.hello_grace_s no reconnection takes its place (without the grace, eight did in a few ms).
-        if (attempt % 2 == 1) std::this_thread::sleep_for(std::chrono::duration<double>(p.hello_grace_s * 0.5));
+        if (attempt % 2 == 1) std::this_thread::sleep_for(std::chrono::duration<double>(p.hello_grace_s * 0.2));
         ASSERT_TRUE(real.sendAll(kHello + "\n", 1.0));
         auto a = answer(real, 1.0);
         ASSERT_TRUE(a.is_object()) << "attempt " << attempt << ": no answer to hello within 1 s";

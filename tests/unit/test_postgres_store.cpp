@@ -133,7 +133,7 @@ TEST(PostgresStore, FourWritersAtOnceLoseNothing) {
     for (int w = 0; w < 4; ++w)
         writers.emplace_back([&, w] {
             try {
-                ObjectDatabase db(uri, ObjectDatabase::Access::ReadWrite);
+                ObjectDatabase db(uri, ObjectDatabase::Access::ReadWrite, 30000);  // a loaded machine's writers wait
                 int64_t s = db.beginSession(SessionKind::ObjectTeaching, "object" + std::to_string(w), "test", "{}");
                 for (int k = 0; k < 6; ++k) db.addSnapshot(s, makeSnapshot(k, 5 + w, unsigned(10 * w + k)));
                 db.endSession(s, 30, 4.5, ObjectDatabase::OtherSessions::Replace);
