@@ -444,7 +444,7 @@ void ObjectDatabase::importRows(const DatabaseContents& c) {
     int64_t armSession = 0;
     for (const auto& s : c.sessions) {
         int64_t id = insertSession(s);
-        if (s.id == c.armSession && armSession == 0) armSession = id;
+        if (c.armSession != 0 && s.id == c.armSession && armSession == 0) armSession = id;  // 0: none
     }
     if (armSession != 0 && info().armSession == 0)
         st_->setMeta.bind(1, "arm_session").bind(2, std::to_string(armSession)).run();

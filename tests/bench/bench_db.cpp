@@ -4,6 +4,7 @@
 #include "core/db/object_database.h"
 #include "core/recog/recognizer.h"
 #include "core/teach/descriptor.h"
+#include "synthetic_snapshot.h"
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
@@ -17,27 +18,6 @@ using namespace heft;
 namespace fs = std::filesystem;
 
 namespace {
-
-// A snapshot of n object features with SIFT-like whole-number descriptors.
-Snapshot syntheticSnapshot(int number, int n, std::mt19937& rng) {
-    Snapshot s;
-    s.number = number, s.imageSize = {640, 480};
-    s.descriptors.create(n, kSiftDescriptorSize, CV_32F);
-    std::uniform_int_distribution<int> v(0, 60);
-    std::uniform_real_distribution<float> p(-0.1f, 0.1f);
-    for (int i = 0; i < n; ++i) {
-        for (int k = 0; k < kSiftDescriptorSize; ++k) s.descriptors.at<float>(i, k) = float(v(rng));
-        SnapshotFeature f;
-        f.feature.left = cv::KeyPoint(100.f + i, 200.f, 3.f, 10.f);
-        f.feature.right = f.feature.left;
-        f.feature.xRight = 80.f + i;
-        f.feature.position_m = Eigen::Vector3d(p(rng), p(rng), 0.7 + p(rng));
-        f.trajectoryId = number * 1000 + i;
-        f.label = FeatureLabel::Object;
-        s.features.push_back(f);
-    }
-    return s;
-}
 
 fs::path benchDb(const std::string& name) {
     fs::path p = fs::temp_directory_path() / ("heft-bench-" + name + ".heftdb");
@@ -96,7 +76,7 @@ static void BM_DbLoadMillionFeatures(benchmark::State& state) {
         for (int o = 0; o < 100; ++o) {
             db::SessionRecord s;
             s.kind = db::SessionKind::ObjectTeaching, s.object = "object " + std::to_string(o);
-            s.started = s.ended = "2026-01-01T00:00:00Z";
+            s.started = s.ended = "2026-01-01T00:00:00Z", s.parameters = "{}";
             for (int i = 0; i < 200; ++i) s.snapshots.push_back(syntheticSnapshot(i, 50, rng));
             c.sessions.push_back(std::move(s));
         }
