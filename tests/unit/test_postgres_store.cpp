@@ -157,6 +157,28 @@ TEST(PostgresStore, FourWritersAtOnceLoseNothing) {
     EXPECT_TRUE(db.check().empty());
 }
 
+// Two robots teaching one object name at once (docs/cli.md): the first to end is the object, the
+// other is told at its next write, as on SQLite.
+TEST(PostgresStore, TwoTeachingsOfOneNameTheFirstToEndIsTheObject) {
+    HEFT_PRIVATE_POSTGRES(pg);
+    const std::string uri = pg.createDatabase("clash");
+    ObjectDatabase a(uri, ObjectDatabase::Access::ReadWrite), b(uri, ObjectDatabase::Access::ReadWrite);
+    int64_t first = a.beginSession(SessionKind::ObjectTeaching, "mug", "robot a", "{}");
+    int64_t second = b.beginSession(SessionKind::ObjectTeaching, "mug", "robot b", "{}");
+    a.addSnapshot(first, makeSnapshot(0, 4, 1));
+    b.addSnapshot(second, makeSnapshot(0, 4, 2));
+    a.endSession(first, 10, 15, ObjectDatabase::OtherSessions::Replace);
+    std::string e = errorOf([&] { b.addSnapshot(second, makeSnapshot(1, 4, 3)); });
+    EXPECT_NE(e.find("another teaching of the same object finished first"), std::string::npos) << e;
+    EXPECT_THROW(b.endSession(second, 10, 15, ObjectDatabase::OtherSessions::Replace), Error);
+    const auto info = a.info();
+    ASSERT_EQ(info.perObject.size(), 1u);
+    EXPECT_EQ(info.perObject[0].sessions, 1);
+    EXPECT_EQ(info.perObject[0].snapshots, 1);
+    EXPECT_EQ(a.sessions(false).back().source, "robot a");
+    EXPECT_TRUE(a.check().empty());
+}
+
 TEST(PostgresStore, BadConnectionsAreRefusedByNameWithoutThePassword) {
     HEFT_PRIVATE_POSTGRES(pg);
     const std::string uri = pg.createDatabase("bad");
