@@ -238,6 +238,32 @@ int runStereoThresholds(int argc, char** argv) {
     return 0;
 }
 
+namespace {
+
+// Figure 4's rows: the held object's descriptor distances and orientation differences per gap.
+// OpenCV gives one location several orientations: where a point's twin of the same orientation was
+// not detected, the pair found is a sibling of another orientation, hundreds of units away. Those
+// outliers swamp a plain mean + 3 sd, so the spread is the robust one.
+nlohmann::json driftPerGap(const eval::TrackDrift& drift) {
+    nlohmann::json perGap = nlohmann::json::array();
+    for (int k = 1; k <= drift.maxGap(); ++k) {
+        const auto& dv = drift.descriptorDistances()[size_t(k - 1)];
+        const auto& ov = drift.orientationDifferences()[size_t(k - 1)];
+        Distribution d = describe(dv), o = describe(ov);
+        auto [dMed, dSd] = robustSpread(dv);
+        auto [oMed, oSd] = robustSpread(ov);
+        perGap.push_back({{"gap_frames", k}, {"pairs", d.n}, {"descriptor_mean", d.mean}, {"descriptor_sd", d.sd},
+                          {"descriptor_median", dMed}, {"descriptor_robust_sd", dSd},
+                          {"descriptor_p90", percentile(dv, 0.9)}, {"descriptor_p95", percentile(dv, 0.95)}, {"orientation_mean_deg", o.mean},
+                          {"orientation_sd_deg", o.sd}, {"orientation_median_deg", oMed},
+                          {"orientation_robust_sd_deg", oSd}, {"orientation_p90_deg", percentile(ov, 0.9)},
+                          {"orientation_p95_deg", percentile(ov, 0.95)}});
+    }
+    return perGap;
+}
+
+}  // namespace
+
 int runTrackThresholds(int argc, char** argv) {
     Args args = argsFor("track-thresholds", argc, argv);
     hw::Settings settings;
@@ -267,23 +293,6 @@ int runTrackThresholds(int argc, char** argv) {
     if (withArm == 0) throw Error(dir + ": no frame reports the arm's position (frames.csv arm_x..); the study follows the held object");
     if (drift.heldFeatures() == 0)
         throw Error(dir + ": no stereo feature lies on a held object; record a session with an object (sim.object)");
-    // OpenCV gives one location several orientations: where a point's twin of the same orientation
-    // was not detected, the pair found is a sibling of another orientation, hundreds of units away.
-    // Those outliers swamp a plain mean + 3 sd, so the spread is the robust one.
-    nlohmann::json perGap = nlohmann::json::array();
-    for (int k = 1; k <= drift.maxGap(); ++k) {
-        const auto& dv = drift.descriptorDistances()[size_t(k - 1)];
-        const auto& ov = drift.orientationDifferences()[size_t(k - 1)];
-        Distribution d = describe(dv), o = describe(ov);
-        auto [dMed, dSd] = robustSpread(dv);
-        auto [oMed, oSd] = robustSpread(ov);
-        perGap.push_back({{"gap_frames", k}, {"pairs", d.n}, {"descriptor_mean", d.mean}, {"descriptor_sd", d.sd},
-                          {"descriptor_median", dMed}, {"descriptor_robust_sd", dSd},
-                          {"descriptor_p90", percentile(dv, 0.9)}, {"descriptor_p95", percentile(dv, 0.95)}, {"orientation_mean_deg", o.mean},
-                          {"orientation_sd_deg", o.sd}, {"orientation_median_deg", oMed},
-                          {"orientation_robust_sd_deg", oSd}, {"orientation_p90_deg", percentile(ov, 0.9)},
-                          {"orientation_p95_deg", percentile(ov, 0.95)}});
-    }
     const auto& dAt = drift.descriptorDistances()[size_t(gap - 1)];
     const auto& oAt = drift.orientationDifferences()[size_t(gap - 1)];
     auto [dMed, dSd] = robustSpread(dAt);
@@ -301,7 +310,7 @@ int runTrackThresholds(int argc, char** argv) {
     doc["frame_rate_hz"] = rec.frameRate_hz();
     doc["arm_speed_mps"] = meta.armSpeed_mps;
     doc["held_features"] = drift.heldFeatures();
-    doc["figure4"] = std::move(perGap);
+    doc["figure4"] = driftPerGap(drift);
     doc["gap_frames"] = gap;
     doc["suggested"] = {{"descriptor_threshold", dSuggest}, {"orientation_threshold_deg", oSuggest},
                         {"fraction_within_descriptor", fractionWithin(dAt, dSuggest)},

@@ -5,6 +5,7 @@
 #include <QtCore/qglobal.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/core/version.hpp>
+#include <libpq-fe.h>
 #include <sqlite3.h>
 #include <vtkVersion.h>
 #include <Eigen/Core>
@@ -37,6 +38,8 @@ std::string versionReport() {
     r += "  PCL     not found at build time\n";
 #endif
     r += "  SQLite  " + runtimeAndBuilt(sqlite3_libversion(), SQLITE_VERSION) + "\n";
+    const int pq = PQlibVersion();  // e.g. 150018: 15.18
+    r += "  libpq   " + std::to_string(pq / 10000) + "." + std::to_string(pq % 10000) + " (PostgreSQL client)\n";
     r += "  Eigen   " + std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) + "." +
          std::to_string(EIGEN_MINOR_VERSION) + "\n";
     return r;

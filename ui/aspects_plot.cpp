@@ -30,6 +30,33 @@ AspectsPlot::AspectsPlot(QWidget* parent) : QWidget(parent) {
 
 int AspectsPlot::seriesCount() const { return view_->chart() ? int(view_->chart()->series().size()) : 0; }
 
+namespace {
+
+// The result's summary, a line per motion and object.
+QStringList summaryLines(const QJsonObject& doc) {
+    QStringList lines;
+    for (const auto& r : doc.value("summary").toArray()) {
+        QJsonObject s = r.toObject();
+        if (s.value("object").toString() == "all")
+            lines << QObject::tr("%1: detected %2 over every view, false matches %3%")
+                         .arg(s.value("motion").toString())
+                         .arg(s.value("detected").toDouble(), 0, 'f', 3)
+                         .arg(100 * s.value("false").toDouble(), 0, 'f', 2);
+        else
+            // min_detected_over_yaw (every pitch of a yaw together) is absent from results written before it.
+            lines << QObject::tr("  %1 %2: least over yaw %3 (every pitch), %4 at pitch 0; median pose error %5 mm, %6 deg")
+                         .arg(s.value("motion").toString(), s.value("object").toString())
+                         .arg(s.contains("min_detected_over_yaw") ? QString::number(s.value("min_detected_over_yaw").toDouble(), 'f', 2)
+                                                                  : QObject::tr("n/a"))
+                         .arg(s.value("min_detected_over_yaw_at_pitch_0").toDouble(), 0, 'f', 2)
+                         .arg(s.value("median_pose_error_mm").toDouble(), 0, 'f', 1)
+                         .arg(s.value("median_pose_error_deg").toDouble(), 0, 'f', 1);
+    }
+    return lines;
+}
+
+}  // namespace
+
 bool AspectsPlot::load(const QString& jsonFile) {
     QFile f(jsonFile);
     QJsonObject doc;
@@ -93,25 +120,7 @@ bool AspectsPlot::load(const QString& jsonFile) {
     QChart* old = view_->chart();
     view_->setChart(chart);
     delete old;
-    QStringList lines;
-    for (const auto& r : doc.value("summary").toArray()) {
-        QJsonObject s = r.toObject();
-        if (s.value("object").toString() == "all")
-            lines << tr("%1: detected %2 over every view, false matches %3%")
-                         .arg(s.value("motion").toString())
-                         .arg(s.value("detected").toDouble(), 0, 'f', 3)
-                         .arg(100 * s.value("false").toDouble(), 0, 'f', 2);
-        else
-            // min_detected_over_yaw (every pitch of a yaw together) is absent from results written before it.
-            lines << tr("  %1 %2: least over yaw %3 (every pitch), %4 at pitch 0; median pose error %5 mm, %6 deg")
-                         .arg(s.value("motion").toString(), s.value("object").toString())
-                         .arg(s.contains("min_detected_over_yaw") ? QString::number(s.value("min_detected_over_yaw").toDouble(), 'f', 2)
-                                                                  : tr("n/a"))
-                         .arg(s.value("min_detected_over_yaw_at_pitch_0").toDouble(), 0, 'f', 2)
-                         .arg(s.value("median_pose_error_mm").toDouble(), 0, 'f', 1)
-                         .arg(s.value("median_pose_error_deg").toDouble(), 0, 'f', 1);
-    }
-    summary_->setText(lines.join('\n'));
+    summary_->setText(summaryLines(doc).join('\n'));
     return true;
 }
 

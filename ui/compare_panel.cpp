@@ -303,6 +303,18 @@ void ComparePanel::showProgress() {
 }
 
 void ComparePanel::present() {
+    presentSummary();
+    presentBars();
+    presentCurve();
+    presentConfusion();
+    QSignalBlocker block(image_);
+    image_->clear();
+    for (const auto& f : result_->frames) image_->addItem(QString::fromStdString(f.name));
+    showMatches(0);
+    tabs_->setCurrentIndex(1);  // the paper's figure first
+}
+
+void ComparePanel::presentSummary() {
     const auto& A = result_->scores[0];
     const auto& B = result_->scores[1];
     summary_->setText(tr("A %1: detected %2 [%3, %4], false %5\nB %6: detected %7 [%8, %9], false %10  (%11 test images)")
@@ -321,10 +333,16 @@ void ComparePanel::present() {
             warnings << tr("Warning: %1 of the test set are snapshots %2 was taught from (first: %3): its score is optimistic")
                             .arg(counted(qsizetype(s.trainingImages.size()), tr("image"), tr("images")), which,
                                  QString::fromStdString(s.trainingImages.front()));
-        for (int k : {i, i + 2}) captions_[k]->setText(tr("%1: %2").arg(which, QFileInfo(QString::fromStdString(s.path)).fileName()));
+        const QString path = QString::fromStdString(s.path);
+        for (int k : {i, i + 2}) captions_[k]->setText(tr("%1: %2").arg(which, isServerDatabase(path) ? path : QFileInfo(path).fileName()));
     }
     warning_->setText(warnings.join('\n'));
     warning_->setVisible(!warnings.isEmpty());
+}
+
+void ComparePanel::presentBars() {
+    const auto& A = result_->scores[0];
+    const auto& B = result_->scores[1];
     // Per object: detected fraction of each database.
     auto* chart = new QChart;
     barSeries_ = new QBarSeries;
@@ -360,7 +378,11 @@ void ComparePanel::present() {
     QChart* old = bars_->chart();
     bars_->setChart(chart);
     delete old;
+}
 
+void ComparePanel::presentCurve() {
+    const auto& A = result_->scores[0];
+    const auto& B = result_->scores[1];
     // Figure 8: A's curve with its 95% band, B as a line.
     auto* fig = new QChart;
     curveA_ = new QLineSeries;
@@ -389,10 +411,12 @@ void ComparePanel::present() {
     fig->addAxis(x, Qt::AlignBottom), fig->addAxis(y, Qt::AlignLeft);
     for (auto* s : std::initializer_list<QAbstractSeries*>{band, curveA_, lineB_}) s->attachAxis(x), s->attachAxis(y);
     fig->setTitle(tr("Figure 8: recognition vs snapshots"));
-    old = curve_->chart();
+    QChart* old = curve_->chart();
     curve_->setChart(fig);
     delete old;
+}
 
+void ComparePanel::presentConfusion() {
     // Confusion matrices: rows the object shown, columns the object detected (images).
     QTableWidget* tables[2] = {confusionA_, confusionB_};
     for (int i = 0; i < 2; ++i) {
@@ -408,11 +432,6 @@ void ComparePanel::present() {
                 t->setItem(int(r), int(c), new QTableWidgetItem(QString::number(s.confusion[r][c])));
         t->setToolTip(i == 0 ? tr("A: rows the object shown, columns the objects detected") : tr("B: the same"));
     }
-    QSignalBlocker block(image_);
-    image_->clear();
-    for (const auto& f : result_->frames) image_->addItem(QString::fromStdString(f.name));
-    showMatches(0);
-    tabs_->setCurrentIndex(1);  // the paper's figure first
 }
 
 void ComparePanel::showMatches(int index) {

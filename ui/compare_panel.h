@@ -66,6 +66,12 @@ private:
     void buildButtons(QVBoxLayout* layout);
     void buildResultTabs(QVBoxLayout* layout);
     void present();
+    // present()'s parts: the summary and warnings, the per-object bars, Figure 8's curves, the
+    // confusion matrices.
+    void presentSummary();
+    void presentBars();
+    void presentCurve();
+    void presentConfusion();
     void showProgress();
     QLineEdit *a_, *b_, *testset_;
     QPushButton* run_;

@@ -129,37 +129,94 @@ void LiveEngine::describeRig(LiveFrame& out, const hw::sim::SimRig& rig, const S
     }
 }
 
+namespace {
+
+// The window's plan as the session's request (hw/session/teaching_session.h).
+hw::TeachingRequest requestOf(const SessionPlan& plan, const QString& title, const hw::Settings& settings) {
+    hw::TeachingRequest req;
+    req.kind = plan.armTraining ? SessionKind::ArmTraining : SessionKind::ObjectTeaching;
+    req.object = plan.object.toStdString();
+    req.maxSnapshots = plan.maxSnapshots;
+    req.resume = plan.resume;
+    req.nativeRate = req.realTime = plan.cameraRate;
+    req.progressLabel = title.toStdString();
+    if (plan.grasp) {
+        req.sim = settings.sim;
+        req.sim->grasp_yaw_deg = plan.grasp->yaw_deg, req.sim->grasp_pitch_deg = plan.grasp->pitch_deg;
+        req.sim->validate();
+    }
+    if (!plan.source.isEmpty()) {
+        req.source = plan.source.toStdString();
+        req.live.calib = plan.calib.toStdString();
+        req.live.arm = plan.arm.toStdString();
+        req.live.handEye = plan.handEye.toStdString();
+    }
+    return req;
+}
+
+}  // namespace
+
+// What the session's snapshots said so far: each trajectory's verdict (its trail's colour and
+// why), and the features stored by label.
+struct LiveEngine::SessionTally {
+    struct Verdict {
+        int label;
+        QString why;
+    };
+    std::map<int64_t, Verdict> labelOf;
+    int object = 0, arm = 0, rejected = 0;
+};
+
+std::shared_ptr<LiveFrame> LiveEngine::liveFrameOf(const hw::SessionFrame& f, const QString& title, SessionTally& tally) {
+    const FrameResult& r = f.result;
+    auto out = std::make_shared<LiveFrame>();
+    out->index = f.frame.index, out->time_s = f.frame.time_s, out->session = title;
+    out->left = toQImage(f.frame.left), out->right = toQImage(f.frame.right);
+    out->leftSift = int(r.leftFeatures), out->rightSift = int(r.rightFeatures);
+    out->stereoFeatures = int(r.stereoFeatures);
+    out->siftMs = r.timings.sift_ms, out->matchMs = r.timings.match_ms;
+    out->trackMs = r.timings.track_ms, out->snapshotMs = r.timings.snapshot_ms;
+    out->totalMs = r.timings.total_ms;
+    if (r.snapshot) {
+        for (const auto& sf : r.snapshot->features) {
+            tally.labelOf[sf.trajectoryId] = {int(sf.label), QString::fromStdString(labelReason(sf))};
+            const auto& p = sf.feature.position_m;
+            out->snapshot.push_back({QPointF(sf.feature.left.pt.x, sf.feature.left.pt.y),
+                                     QVector3D(float(p.x()), float(p.y()), float(p.z())), int(sf.label)});
+            if (sf.label == FeatureLabel::Object) ++tally.object;
+            else if (sf.label == FeatureLabel::Arm) ++tally.arm;
+            else ++tally.rejected;
+        }
+    }
+    for (const auto& tv : r.tracks) {
+        LiveTrack lt;
+        lt.id = tv.id, lt.head = QPointF(tv.pt.x, tv.pt.y), lt.length = tv.length;
+        lt.head_m = QVector3D(tv.head_m.x(), tv.head_m.y(), tv.head_m.z());
+        for (const auto& q : tv.trail) lt.trail.push_back(QPointF(q.x, q.y));
+        for (const auto& q : tv.trail_m) lt.trail_m.push_back(QVector3D(q.x(), q.y(), q.z()));
+        auto it = tally.labelOf.find(tv.id);
+        if (it != tally.labelOf.end()) lt.label = it->second.label, lt.why = it->second.why;
+        out->tracks.push_back(std::move(lt));
+    }
+    out->snapshots = f.earlierSnapshots + int(f.snapshots), out->plannedSnapshots = f.plannedSnapshots;  // the object's total
+    out->processedFrames = f.processedFrames, out->droppedFrames = f.droppedFrames;
+    if (r.regions) {
+        auto rect = [](const cv::Rect& q) { return QRect(q.x, q.y, q.width, q.height); };
+        out->siftRegionLeft = rect(r.regions->left), out->siftRegionRight = rect(r.regions->right);
+    }
+    out->objectFeatures = tally.object, out->armFeatures = tally.arm, out->rejectedFeatures = tally.rejected;
+    if (f.rig) describeRig(*out, *f.rig, f.frame, f.commandedSpeed_mps);
+    return out;
+}
+
 void LiveEngine::sessionLoop(SessionPlan plan) {
     // The session is hw/session/teaching_session.h, the one `heft teach` runs: this only maps its
     // frames to the live view.
     QString title = plan.armTraining ? tr("arm training") : (plan.resume ? tr("resuming %1") : tr("teaching %1")).arg(plan.object);
     try {
-        hw::TeachingRequest req;
-        req.kind = plan.armTraining ? SessionKind::ArmTraining : SessionKind::ObjectTeaching;
-        req.object = plan.object.toStdString();
-        req.maxSnapshots = plan.maxSnapshots;
-        req.resume = plan.resume;
-        req.nativeRate = req.realTime = plan.cameraRate;
-        req.progressLabel = title.toStdString();
-        if (plan.grasp) {
-            req.sim = settings_.sim;
-            req.sim->grasp_yaw_deg = plan.grasp->yaw_deg, req.sim->grasp_pitch_deg = plan.grasp->pitch_deg;
-            req.sim->validate();
-        }
-        if (!plan.source.isEmpty()) {
-            req.source = plan.source.toStdString();
-            req.live.calib = plan.calib.toStdString();
-            req.live.arm = plan.arm.toStdString();
-            req.live.handEye = plan.handEye.toStdString();
-        }
-        hw::TeachingSession session(settings_, req);
+        hw::TeachingSession session(settings_, requestOf(plan, title, settings_));
         db::ObjectDatabase database(plan.database.toStdString(), db::ObjectDatabase::Access::ReadWrite);
-        struct Verdict {
-            int label;
-            QString why;
-        };
-        std::map<int64_t, Verdict> labelOf;
-        int object = 0, armCount = 0, rejected = 0;
+        SessionTally tally;
         hw::SessionHooks hooks;
         hooks.stopRequested = [this] { return !running_; };
         hooks.paused = [this] { return paused_.load(); };
@@ -168,47 +225,7 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
             std::lock_guard lock(liveArmMutex_);
             liveArm_ = arm;
         };
-        hooks.onFrame = [&](const hw::SessionFrame& f) {
-            const FrameResult& r = f.result;
-            auto out = std::make_shared<LiveFrame>();
-            out->index = f.frame.index, out->time_s = f.frame.time_s, out->session = title;
-            out->left = toQImage(f.frame.left), out->right = toQImage(f.frame.right);
-            out->leftSift = int(r.leftFeatures), out->rightSift = int(r.rightFeatures);
-            out->stereoFeatures = int(r.stereoFeatures);
-            out->siftMs = r.timings.sift_ms, out->matchMs = r.timings.match_ms;
-            out->trackMs = r.timings.track_ms, out->snapshotMs = r.timings.snapshot_ms;
-            out->totalMs = r.timings.total_ms;
-            if (r.snapshot) {
-                for (const auto& sf : r.snapshot->features) {
-                    labelOf[sf.trajectoryId] = {int(sf.label), QString::fromStdString(labelReason(sf))};
-                    const auto& p = sf.feature.position_m;
-                    out->snapshot.push_back({QPointF(sf.feature.left.pt.x, sf.feature.left.pt.y),
-                                             QVector3D(float(p.x()), float(p.y()), float(p.z())), int(sf.label)});
-                    if (sf.label == FeatureLabel::Object) ++object;
-                    else if (sf.label == FeatureLabel::Arm) ++armCount;
-                    else ++rejected;
-                }
-            }
-            for (const auto& tv : r.tracks) {
-                LiveTrack lt;
-                lt.id = tv.id, lt.head = QPointF(tv.pt.x, tv.pt.y), lt.length = tv.length;
-                lt.head_m = QVector3D(tv.head_m.x(), tv.head_m.y(), tv.head_m.z());
-                for (const auto& q : tv.trail) lt.trail.push_back(QPointF(q.x, q.y));
-                for (const auto& q : tv.trail_m) lt.trail_m.push_back(QVector3D(q.x(), q.y(), q.z()));
-                auto it = labelOf.find(tv.id);
-                if (it != labelOf.end()) lt.label = it->second.label, lt.why = it->second.why;
-                out->tracks.push_back(std::move(lt));
-            }
-            out->snapshots = f.earlierSnapshots + int(f.snapshots), out->plannedSnapshots = f.plannedSnapshots;  // the object's total
-            out->processedFrames = f.processedFrames, out->droppedFrames = f.droppedFrames;
-            if (r.regions) {
-                auto rect = [](const cv::Rect& q) { return QRect(q.x, q.y, q.width, q.height); };
-                out->siftRegionLeft = rect(r.regions->left), out->siftRegionRight = rect(r.regions->right);
-            }
-            out->objectFeatures = object, out->armFeatures = armCount, out->rejectedFeatures = rejected;
-            if (f.rig) describeRig(*out, *f.rig, f.frame, f.commandedSpeed_mps);
-            publish(std::move(out));
-        };
+        hooks.onFrame = [&](const hw::SessionFrame& f) { publish(liveFrameOf(f, title, tally)); };
         hw::SessionOutcome run = session.runInto(database, hooks);
         if (plan.grasp) {
             const std::string note = hw::graspsNote(database, plan.object.toStdString(), settings_.recog);
@@ -216,7 +233,12 @@ void LiveEngine::sessionLoop(SessionPlan plan) {
         }
         if (!plan.armTraining) emit objectStored(plan.object);
         emit sessionFinished(tr("%1: %2 snapshots, %3 object, %4 arm, %5 rejected features stored in %6")
-                                 .arg(title).arg(run.snapshots.size()).arg(object).arg(armCount).arg(rejected).arg(plan.database));
+                                 .arg(title)
+                                 .arg(run.snapshots.size())
+                                 .arg(tally.object)
+                                 .arg(tally.arm)
+                                 .arg(tally.rejected)
+                                 .arg(plan.database));
     } catch (const hw::SessionStopped& e) {
         emit sessionFinished(tr("%1 %2").arg(title, QString::fromStdString(e.what())));
     } catch (const std::exception& e) {

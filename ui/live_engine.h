@@ -14,7 +14,7 @@
 
 namespace heft { struct StereoFrame; }
 namespace heft::hw { struct Settings; }
-namespace heft::hw { class StereoSource; class Arm; class RecordingWriter; }
+namespace heft::hw { class StereoSource; class Arm; class RecordingWriter; struct SessionFrame; }
 namespace heft::hw::sim { class SimRig; }
 
 namespace heft::ui {
@@ -85,6 +85,9 @@ private:
     void publish(std::shared_ptr<LiveFrame> out);
     bool waitWhilePaused();  // true (after a short sleep) while paused
     static void describeRig(LiveFrame& out, const hw::sim::SimRig& rig, const StereoFrame& frame, double speed_mps);
+    struct SessionTally;
+    // A session's frame as the live view shows it; `tally` keeps the verdicts of its snapshots.
+    static std::shared_ptr<LiveFrame> liveFrameOf(const hw::SessionFrame& f, const QString& title, SessionTally& tally);
     static void describeSource(LiveFrame& out, const hw::StereoSource& source, const StereoFrame& frame);
     const hw::Settings& settings_;
     std::thread thread_;

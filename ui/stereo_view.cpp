@@ -43,6 +43,15 @@ QString xyz(const QVector3D& p) {
     return QString("(%1, %2, %3) m").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3);
 }
 
+// Aliased cosmetic pens, one state change per colour, primitives in batches: a frame of 2000
+// trails must cost the GUI thread only a few milliseconds (heft_gui_bench).
+QPen cosmeticPen(QColor c, double width) {
+    QPen pen(c);
+    pen.setCosmetic(true);
+    pen.setWidthF(width <= 1 ? 0 : width);  // 0: the rasteriser's one-pixel fast path
+    return pen;
+}
+
 }  // namespace
 
 StereoView::StereoView(QWidget* parent) : QWidget(parent) {
@@ -163,25 +172,32 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.drawText(rect(), Qt::AlignCenter, tr("No frames yet: press Start"));
         return;
     }
-    const double w = frame_->left.width();
-    const Layout shown = shownLayout();
-    const bool leftShown = shown != Layout::RightOnly, rightShown = shown != Layout::LeftOnly;
-    const double rightAt = shown == Layout::SideBySide ? w : 0;  // x of the right image's origin
+    const Layout layout = shownLayout();
+    Shown shown;
+    shown.left = layout != Layout::RightOnly, shown.right = layout != Layout::LeftOnly;
+    shown.sideBySide = layout == Layout::SideBySide;
+    shown.rightAt = shown.sideBySide ? frame_->left.width() : 0;
     const double s = scale();
     p.translate(origin());
     p.scale(s, s);
-    if (leftShown) p.drawImage(QPointF(0, 0), frame_->left);
-    if (rightShown) p.drawImage(QPointF(rightAt, 0), frame_->right);
-    // Aliased cosmetic pens, one state change per colour, primitives in batches: a frame of 2000
-    // trails must cost the GUI thread only a few milliseconds (heft_gui_bench).
-    auto cosmetic = [](QColor c, double width) {
-        QPen pen(c);
-        pen.setCosmetic(true);
-        pen.setWidthF(width <= 1 ? 0 : width);  // 0: the rasteriser's one-pixel fast path
-        return pen;
-    };
-    if (overlay(Workspace) && leftShown && !frame_->workspaceEdges.isEmpty()) {
-        QPen pen = cosmetic(QColor(90, 160, 255), 1);
+    if (shown.left) p.drawImage(QPointF(0, 0), frame_->left);
+    if (shown.right) p.drawImage(QPointF(shown.rightAt, 0), frame_->right);
+    paintRegions(p, shown);
+    paintFeatures(p, shown);
+    if (shown.left) paintTrails(p);
+    p.setRenderHint(QPainter::Antialiasing);
+    if (shown.left) paintInliersAndGripper(p);
+    // Text in widget pixels: readable at any zoom, kept inside the view.
+    p.resetTransform();
+    if (overlay(Detections) && shown.left) paintDetectionLabels(p);
+    paintLegend(p, int(frame_->features.size()));
+}
+
+// The workspace's edges and where SIFT looked this frame (teaching detects around the gripper
+// only, region.mode).
+void StereoView::paintRegions(QPainter& p, const Shown& shown) const {
+    if (overlay(Workspace) && shown.left && !frame_->workspaceEdges.isEmpty()) {
+        QPen pen = cosmeticPen(QColor(90, 160, 255), 1);
         pen.setStyle(Qt::DashLine);
         p.setPen(pen);
         p.save();
@@ -189,44 +205,50 @@ void StereoView::paintEvent(QPaintEvent*) {
         p.drawLines(frame_->workspaceEdges);
         p.restore();
     }
-    // Where SIFT looked this frame (teaching detects around the gripper only, region.mode).
     if (overlay(Workspace) && !frame_->siftRegionLeft.isNull()) {
-        QPen pen = cosmetic(kSiftRegionColour, 1);
+        QPen pen = cosmeticPen(kSiftRegionColour, 1);
         pen.setStyle(Qt::DotLine);
         p.setPen(pen);
         p.setBrush(Qt::NoBrush);
-        if (leftShown) p.drawRect(frame_->siftRegionLeft);
-        if (rightShown) p.drawRect(frame_->siftRegionRight.translated(int(rightAt), 0));
+        if (shown.left) p.drawRect(frame_->siftRegionLeft);
+        if (shown.right) p.drawRect(frame_->siftRegionRight.translated(int(shown.rightAt), 0));
     }
+}
+
+// The stereo features in both images, and (side by side) a sample of their correspondences.
+void StereoView::paintFeatures(QPainter& p, const Shown& shown) {
     matchesDrawn_ = 0;
-    if (showMatches_ && overlay(Features) && shown == Layout::SideBySide && !frame_->features.isEmpty()) {
+    if (showMatches_ && overlay(Features) && shown.sideBySide && !frame_->features.isEmpty()) {
         QVector<QLineF> lines;
         const qsizetype n = frame_->features.size();
         const double step = std::max(1.0, double(n) / kMaxCorrespondences);  // evenly over the list
         for (double k = 0; k < double(n) && lines.size() < kMaxCorrespondences; k += step) {
             const auto& f = frame_->features[qsizetype(k)];
-            lines.push_back(QLineF(f.left, f.right + QPointF(w, 0)));
+            lines.push_back(QLineF(f.left, f.right + QPointF(shown.rightAt, 0)));
         }
         matchesDrawn_ = int(lines.size());
         // Opaque and dim: blending a translucent pen costs 15x as much on the raster engine.
-        p.setPen(cosmetic(QColor(40, 110, 60), 1));
+        p.setPen(cosmeticPen(QColor(40, 110, 60), 1));
         p.drawLines(lines);
     }
     if (overlay(Features) && !frame_->features.isEmpty()) {
         QVector<QRectF> marks;
         marks.reserve(2 * frame_->features.size());
         for (const auto& f : frame_->features) {
-            if (leftShown) marks.push_back(QRectF(f.left - QPointF(2.5, 2.5), QSizeF(5, 5)));
-            if (rightShown) marks.push_back(QRectF(f.right + QPointF(rightAt - 2.5, -2.5), QSizeF(5, 5)));
+            if (shown.left) marks.push_back(QRectF(f.left - QPointF(2.5, 2.5), QSizeF(5, 5)));
+            if (shown.right) marks.push_back(QRectF(f.right + QPointF(shown.rightAt - 2.5, -2.5), QSizeF(5, 5)));
         }
-        p.setPen(cosmetic(QColor(60, 220, 90), 1));
+        p.setPen(cosmeticPen(QColor(60, 220, 90), 1));
         p.setBrush(Qt::NoBrush);
         p.drawRects(marks);
     }
-    // Teaching: trajectory trails coloured by label (paper 1, Figure 5) and the snapshot's features
-    // (left-image positions: drawn where the left image is).
-    for (int label = -1; label <= 2 && leftShown; ++label) {
-        p.setPen(cosmetic(labelColour(label), 1));
+}
+
+// Teaching: trajectory trails coloured by label (paper 1, Figure 5) and the snapshot's features
+// (left-image positions: drawn where the left image is).
+void StereoView::paintTrails(QPainter& p) const {
+    for (int label = -1; label <= 2; ++label) {
+        p.setPen(cosmeticPen(labelColour(label), 1));
         QVector<QRectF> heads;
         QVector<QLineF> segments;
         for (const auto& t : frame_->tracks) {
@@ -241,24 +263,22 @@ void StereoView::paintEvent(QPaintEvent*) {
             if (f.label == label && overlay(Snapshots)) marks.push_back(QRectF(f.at - QPointF(5, 5), QSizeF(10, 10)));
         p.drawRects(marks);
     }
-    p.setRenderHint(QPainter::Antialiasing);
-    // Recognised objects: their inliers (the names are drawn over everything, below).
+}
+
+// Recognised objects' inliers (their names are drawn over everything, after) and the gripper.
+void StereoView::paintInliersAndGripper(QPainter& p) const {
     for (const auto& d : frame_->detections) {
-        if (!overlay(Detections) || !leftShown) break;
+        if (!overlay(Detections)) break;
         QPen in(kDetectionColour);
-        in.setWidthF(2 / s);
+        in.setWidthF(2 / scale());
         p.setPen(in);
         for (const auto& q : d.inliers_px) p.drawEllipse(q, 4, 4);
     }
-    if (overlay(Gripper) && leftShown) {
-        p.setPen(cosmetic(QColor(255, 200, 40), 2));
+    if (overlay(Gripper)) {
+        p.setPen(cosmeticPen(QColor(255, 200, 40), 2));
         p.drawLine(frame_->gripperImage - QPointF(8, 0), frame_->gripperImage + QPointF(8, 0));
         p.drawLine(frame_->gripperImage - QPointF(0, 8), frame_->gripperImage + QPointF(0, 8));
     }
-    // Text in widget pixels: readable at any zoom, kept inside the view.
-    p.resetTransform();
-    if (overlay(Detections) && leftShown) paintDetectionLabels(p);
-    paintLegend(p, int(frame_->features.size()));
 }
 
 // Each detection's name and pose on a dark box near its inliers' centre, inside the view.

@@ -68,6 +68,17 @@ private:
     int matchesDrawn_ = 0;
     void paintLegend(QPainter& p, int correspondences) const;
     void paintDetectionLabels(QPainter& p) const;
+    // paintEvent's layers, in the images' pixels: where the images are (rightAt: x of the right
+    // image's origin), the workspace and SIFT region, the features and their correspondences, the
+    // teaching's trails and snapshot marks, the detections' inliers and the gripper.
+    struct Shown {
+        bool left = true, right = true, sideBySide = true;
+        double rightAt = 0;
+    };
+    void paintRegions(QPainter& p, const Shown& shown) const;
+    void paintFeatures(QPainter& p, const Shown& shown);
+    void paintTrails(QPainter& p) const;
+    void paintInliersAndGripper(QPainter& p) const;
     QSize contentSize() const;  // the images shown, side by side or one
     ZoomPan zoom_;
     std::optional<QPointF> dragFrom_;

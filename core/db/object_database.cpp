@@ -292,6 +292,7 @@ void ObjectDatabase::applyReview(const std::vector<SnapshotReview>& edits) {
 }
 
 ObjectFeatureSet ObjectDatabase::objectFeatures() const {
+    ReadSnapshot snapshot(db_.get());  // features, arm, poses and pictures of one committed state
     ObjectFeatureSet out;
     std::map<int64_t, int> objectIndex;
     std::vector<float> values;

@@ -171,6 +171,17 @@ TEST(CliPostgres, CopyToTheServerAndBackIsTheSameDatabaseAndRecognisesTheSame) {
     // The second run on the server loads the index it cached.
     const auto cached = recognise(server, "server2.json");
     EXPECT_EQ(withoutTimings(cached), withoutTimings(fromFile));
+    // What a robot taught offline, pushed to the server with merge (a second merge adds nothing).
+    auto learned = runHeft({"learn-image", "--db", back, "--name", "bbdd_00182", "--image",
+                            (shared("recognition/museum/models") / "bbdd_00182.jpg").string()});
+    ASSERT_EQ(learned.exitCode, 0) << learned.err;
+    for (int k = 0; k < 2; ++k) {
+        auto merged = runHeft({"db", "merge", server, back});
+        ASSERT_EQ(merged.exitCode, 0) << merged.err;
+        EXPECT_NE(merged.out.find("5 objects now"), std::string::npos) << merged.out;
+    }
+    EXPECT_EQ(infoOf(server)["objects"], 5);
+    expectCheckOk(server);
 }
 
 // A small Figure 8: its automatic database scored from the file and from a server copy, side by side.
@@ -198,6 +209,9 @@ TEST(CliPostgres, BadConnectionsAreClearErrorsAndWriteNothing) {
     EXPECT_EQ(down.exitCode, 2);
     EXPECT_NE(down.err.find("cannot connect to the PostgreSQL server"), std::string::npos) << down.err;
     EXPECT_NE(down.err.find("/nonexistent-heft-socket"), std::string::npos) << down.err;
+    auto malformed = runHeft({"db", "info", "postgresql://heft@/lab?host=" + pg.socketDir().string() + "&port=notaport"});
+    EXPECT_EQ(malformed.exitCode, 2);
+    EXPECT_NE(malformed.err.find("notaport"), std::string::npos) << malformed.err;
     auto noDb = runHeft({"train-arm", "--source", "sim", "--db", pg.uri("nosuch"), "--snapshots", "2"});
     EXPECT_EQ(noDb.exitCode, 2);
     EXPECT_NE(noDb.err.find("nosuch"), std::string::npos) << noDb.err;

@@ -10,6 +10,7 @@
 #include "ui/stereo_view.h"
 #include "ui/user_paths.h"
 #include "isolated_home.h"
+#include "../support/private_postgres.h"
 
 #include <QAction>
 #include <QDialog>
@@ -19,6 +20,7 @@
 #include <QDockWidget>
 #include <QLabel>
 #include <QLineEdit>
+#include <QListWidget>
 #include <QMenu>
 #include <QMenuBar>
 #include <QPlainTextEdit>
@@ -178,6 +180,37 @@ private slots:
         QTRY_VERIFY_WITH_TIMEOUT(window.cloudView()->pointCount() > 100, 10000);  // the 3D view follows
         window.stop();
         QVERIFY(!window.engine()->running());
+    }
+
+    // Issue 42: the window on a lab's server. A PostgreSQL URI opened as the window's database
+    // (File > Open server database... does this) trains the arm and teaches into the server, and
+    // the object list reads it back; the recent databases keep the URI, enabled.
+    void teachesIntoAServerDatabase() {
+        std::string error;
+        auto pg = heft::test::PrivatePostgres::start(error);
+        if (!pg && heft::test::PrivatePostgres::binDir().empty()) QSKIP(qPrintable(QString::fromStdString(error)));
+        QVERIFY2(pg, error.c_str());
+        const QString uri = QString::fromStdString(pg->createDatabase("from_the_window"));
+        heft::hw::Settings settings;
+        heft::ui::MainWindow window(settings);
+        window.show();
+        window.openDatabase(uri);
+        QCOMPARE(window.databaseEdit()->text(), uri);
+        window.snapshotsSpin()->setValue(2);
+        QSignalSpy ended(&window, &heft::ui::MainWindow::sessionEnded);
+        window.trainArm();
+        QVERIFY(ended.wait(180000));
+        QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
+        QVERIFY2(window.objectList()->item(0)->text().startsWith("arm database"), qPrintable(window.objectList()->item(0)->text()));
+        window.objectEdit()->setText("cube");
+        window.teachObject();
+        QVERIFY(ended.wait(180000));
+        QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
+        heft::db::ObjectDatabase stored(uri.toStdString(), heft::db::ObjectDatabase::Access::ReadOnly);
+        QVERIFY(stored.taught("cube"));
+        QVERIFY(stored.info().armFeatures > 0);
+        QTRY_VERIFY_WITH_TIMEOUT(window.objectList()->count() >= 2, 10000);
+        QCOMPARE(QSettings().value("window/recentDatabases").toStringList().value(0), uri);
     }
 
     // File: a database opened is the window's and first among the recent ones; Help: the operator

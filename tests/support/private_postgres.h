@@ -4,10 +4,8 @@
 // superuser `heft` with trust on that socket, and one role `secret` that needs its password.
 // Stopped (immediate) and removed when the object goes. PostgreSQL refuses to run as root (CI
 // runs as root), so there it runs as Debian's `postgres` user. Tests skip when initdb is absent.
-#include "scratch.h"
-
-#include <gtest/gtest.h>
-
+// No test framework here (GoogleTest and Qt Test use it alike); HEFT_PRIVATE_POSTGRES below is
+// GoogleTest's way in.
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,7 +39,12 @@ public:
             error = "no PostgreSQL server installed (/usr/lib/postgresql/*/bin/initdb; packaging/install-deps.sh installs it)";
             return std::nullopt;
         }
-        pg.dir_ = ScratchFolders::instance().make("heft-pg-", std::to_string(::getpid()));
+        std::string pattern = (std::filesystem::temp_directory_path() / "heft-pg-XXXXXX").string();
+        if (!::mkdtemp(pattern.data())) {
+            error = "cannot make a folder under " + std::filesystem::temp_directory_path().string();
+            return std::nullopt;
+        }
+        pg.dir_ = pattern;
         std::filesystem::permissions(pg.dir_, std::filesystem::perms::all);  // the server's user writes here
         pg.asUser_ = ::geteuid() == 0 ? "runuser -u postgres -- " : "";
         const std::string data = (pg.dir_ / "data").string(), sock = pg.dir_.string();
@@ -67,18 +71,21 @@ public:
     PrivatePostgres(PrivatePostgres&& o) noexcept
         : bin_(std::move(o.bin_)), dir_(std::move(o.dir_)), asUser_(std::move(o.asUser_)), running_(o.running_) {
         o.running_ = false;
+        o.dir_.clear();
     }
     PrivatePostgres& operator=(PrivatePostgres&&) = delete;
     ~PrivatePostgres() {
-        if (!running_) return;
         std::string ignored;
-        run("pg_ctl -D " + (dir_ / "data").string() + " -m immediate -w stop", ignored);
+        if (running_) run("pg_ctl -D " + (dir_ / "data").string() + " -m immediate -w stop", ignored);
+        std::error_code ec;
+        if (!dir_.empty() && !std::getenv("HEFT_KEEP_TEST_FILES")) std::filesystem::remove_all(dir_, ec);
     }
 
-    // A new, empty database and its URI (user heft, no password, the private socket).
+    // A new, empty database and its URI (user heft, no password, the private socket); throws
+    // std::runtime_error with psql's words when it cannot.
     std::string createDatabase(const std::string& name) {
         std::string error;
-        EXPECT_TRUE(psql("postgres", "CREATE DATABASE " + name, error)) << error;
+        if (!psql("postgres", "CREATE DATABASE " + name, error)) throw std::runtime_error(error);
         return uri(name);
     }
     std::string uri(const std::string& database, const std::string& user = "heft") const {
@@ -106,8 +113,10 @@ private:
     bool running_ = false;
 };
 
-// Starts the cluster, or skips the test where no server is installed (saying so); a server that
-// is installed and does not start fails the test.
+}  // namespace heft::test
+
+// GoogleTest: starts the cluster, or skips the test where no server is installed (saying so); a
+// server that is installed and does not start fails the test.
 #define HEFT_PRIVATE_POSTGRES(var)                                                     \
     std::string var##Error;                                                            \
     auto var##Started = heft::test::PrivatePostgres::start(var##Error);                \
@@ -115,5 +124,3 @@ private:
         GTEST_SKIP() << "private PostgreSQL: " << var##Error;                          \
     if (!var##Started) FAIL() << "private PostgreSQL did not start: " << var##Error;   \
     heft::test::PrivatePostgres& var = *var##Started
-
-}  // namespace heft::test
