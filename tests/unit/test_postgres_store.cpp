@@ -227,6 +227,30 @@ TEST(PostgresStore, ANewerSchemaOrAForeignDatabaseIsLeftUntouched) {
         << "a table was created in the foreign database: " << error;
 }
 
+// A server database written by an earlier Heft (schema version 3) is brought up to date on its
+// first write, in one transaction, keeping what it holds.
+TEST(PostgresStore, AnOlderSchemaIsMigratedForward) {
+    HEFT_PRIVATE_POSTGRES(pg);
+    const std::string uri = pg.createDatabase("older");
+    {
+        auto c = openConnection(uri, {});
+        c->beginWrite();
+        for (size_t k = 0; k < 3; ++k) c->exec(migrationSql(k, Dialect::PostgreSQL));
+        c->writeStamp(3);
+        c->exec("INSERT INTO meta(key, value) VALUES('revision', '0')");
+        c->exec("INSERT INTO objects(name, notes, created) VALUES('old mug', '', '2026-01-01T00:00:00Z')");
+        c->commit();
+    }
+    std::string e = errorOf([&] { ObjectDatabase(uri, ObjectDatabase::Access::ReadOnly); });
+    EXPECT_NE(e.find("heft db migrate"), std::string::npos) << e;
+    ObjectDatabase db(uri, ObjectDatabase::Access::ReadWrite);
+    EXPECT_EQ(db.schemaVersion(), currentSchemaVersion());
+    ASSERT_EQ(db.objects().size(), 1u);
+    EXPECT_EQ(db.objects()[0].name, "old mug");
+    fillTaught(db, "new cup", 2, 5);  // the tables of versions 4 and 5 are there
+    EXPECT_TRUE(db.check().empty());
+}
+
 TEST(PostgresStore, SchemaTranslationKeepsForeignKeysAndIdentities) {
     const std::string s = postgresSchemaSql("id INTEGER PRIMARY KEY,\n snapshot_id INTEGER PRIMARY KEY REFERENCES "
                                             "snapshots(id), x REAL, jpeg BLOB NOT NULL");
