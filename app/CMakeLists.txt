@@ -13,6 +13,8 @@ add_executable(heft
   cmd_experiment.cpp
   cmd_db.cpp
   cmd_recog.cpp
+  cmd_learn_image.cpp
+  image_folder.cpp
   cmd_recognize_stream.cpp
   cmd_recognize_eval.cpp
   recognition_output.cpp

@@ -1,10 +1,10 @@
-// learn-image and recognize: teach an object from one image, and find learned objects in an
-// image or a stereo pair.
+// recognize: find learned objects in an image, a folder of images or a stereo pair.
 #include "app/command_args.h"
 #include "app/commands.h"
 #include "app/common.h"
 #include "app/json_file.h"
 #include "app/recognition_output.h"
+#include "app/image_folder.h"
 #include "app/recognize_stream.h"
 #include "core/calibration.h"
 #include "core/db/object_database.h"
@@ -42,67 +42,7 @@ void draw(const std::string& path, cv::Mat image, const SceneFeatures& scene, co
     if (!cv::imwrite(path, image)) throw Error("cannot write " + path);
 }
 
-// The learned image as kept in the database: at most 512 px on its longer side (the layout check
-// reads 16 x 16 cells of it; the object browser shows it), JPEG at quality 90.
-std::vector<unsigned char> pictureJpeg(const cv::Mat& image) {
-    constexpr double kPictureSide_px = 512;
-    const double s = std::min(1.0, kPictureSide_px / std::max(image.cols, image.rows));
-    cv::Mat small;
-    cv::resize(image, small, cv::Size(), s, s, cv::INTER_AREA);
-    std::vector<unsigned char> jpeg;
-    cv::imencode(".jpg", small, jpeg, {cv::IMWRITE_JPEG_QUALITY, 90});
-    return jpeg;
-}
-
 }  // namespace
-
-int runLearnImage(int argc, char** argv) {
-    Args args = argsFor("learn-image", argc, argv);
-    args.refuseTogether("replace", "add");
-    hw::Settings settings;
-    applySettings(settings, args);
-    std::string path = args.require("db"), name = args.require("name"), imagePath = args.require("image");
-    if (name.empty()) throw Error("--name needs a name");
-    cv::Mat image = readPhoto(imagePath);
-    cv::Mat mask;
-    if (args.has("mask")) {
-        mask = readImage(args.require("mask"), cv::IMREAD_GRAYSCALE);
-        if (mask.size() != image.size())
-            throw Error(args.require("mask") + ": the mask is " + std::to_string(mask.cols) + "x" +
-                        std::to_string(mask.rows) + ", the image " + std::to_string(image.cols) + "x" +
-                        std::to_string(image.rows));
-    }
-    db::ObjectDatabase database(path, db::ObjectDatabase::Access::ReadWrite);
-    if (database.taught(name) && !args.has("replace") && !args.has("add"))
-        throw Error(path + " already holds an object named '" + name + "' (--replace re-teaches it, --add adds this view)");
-
-    ImageFeatures features = SiftExtractor(settings.sift).extract(image);
-    Snapshot view;
-    view.imageSize = image.size();
-    std::vector<int> kept;
-    for (size_t i = 0; i < features.keypoints.size(); ++i) {
-        const cv::KeyPoint& k = features.keypoints[i];
-        if (!mask.empty() && mask.at<uint8_t>(cv::Point(int(k.pt.x), int(k.pt.y))) == 0) continue;
-        SnapshotFeature f;
-        f.feature.left = f.feature.right = k;
-        f.feature.xRight = NAN;
-        f.feature.position_m = Eigen::Vector3d::Constant(NAN);
-        f.trajectoryId = int64_t(i);
-        f.label = FeatureLabel::Object;
-        view.features.push_back(f);
-        kept.push_back(int(i));
-    }
-    if (view.features.size() < 4) throw Error(imagePath + ": only " + std::to_string(view.features.size()) +
-                                              " SIFT features in the object's region; nothing was stored");
-    if (mask.empty()) view.imageJpeg = pictureJpeg(image);  // the whole image is the object: its layout (core/recog/layout.h)
-    view.descriptors.create(int(kept.size()), features.descriptors.cols, CV_32F);
-    for (size_t i = 0; i < kept.size(); ++i) features.descriptors.row(kept[i]).copyTo(view.descriptors.row(int(i)));
-    database.storeSession({db::SessionKind::Image, name, imagePath, settings.json(), 1, 0}, {view},
-                          args.has("add") ? db::ObjectDatabase::OtherSessions::Keep : db::ObjectDatabase::OtherSessions::Replace);
-    std::printf("learned '%s' from %s: %zu features -> %s\n", name.c_str(), imagePath.c_str(), view.features.size(),
-                path.c_str());
-    return 0;
-}
 
 namespace {
 
@@ -126,28 +66,6 @@ void printRecognition(const std::string& prefix, const Recognition& r, const Sce
         for (const auto& d : r.rejected)
             std::printf("%srejected '%s': %d matches (%s)\n", prefix.c_str(), d.object.c_str(), d.matches, d.rejectedBecause.c_str());
     if (r.detections.empty()) std::printf("%sno object detected among %zu scene features\n", prefix.c_str(), scene.points.size());
-}
-
-// An entry of a folder that is not recognised, and why (said on stderr and in the JSON).
-struct SkippedEntry {
-    std::string file, reason;
-};
-
-// Every image file of a folder, by name; every other entry in `skipped`.
-std::vector<std::filesystem::path> imagesIn(const std::string& dir, std::vector<SkippedEntry>& skipped) {
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) throw Error(dir + ": not a folder of images");
-    std::vector<std::filesystem::path> out;
-    for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-        std::error_code typeError;
-        if (!e.is_regular_file(typeError)) skipped.push_back({e.path().string(), "not a regular file"});
-        else if (!cv::haveImageReader(e.path().string())) skipped.push_back({e.path().string(), "not an image OpenCV reads"});
-        else out.push_back(e.path());
-    }
-    if (ec) throw Error(dir + ": cannot list the folder (" + ec.message() + ")");
-    std::sort(out.begin(), out.end());
-    if (out.empty()) throw Error(dir + ": no image that OpenCV reads");
-    return out;
 }
 
 // recognize --images DIR: the database indexed once, every image of the folder recognised.

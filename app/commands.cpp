@@ -31,8 +31,10 @@ const std::vector<Command>& commands() {
          "Teach one object: snapshots, arm separation, motion filter; stores its labelled features", runTeach},
         {"experiment", "table1|table2|table3|fig8|aspects|rgbd|radial-shapes|live [--objects N] [--snapshots N] [--native-rate] [--features-csv OUT] [--scenes N] [--occlusion F] [--out DIR] [--yaw-step DEG] [--pitches LIST] [--motions LIST] [--grasps LIST] [--turn-interval-frames N] [--views free|held] [--poses N] [--placements N] [--database DB --hand-eye FILE [--max-yaw DEG]] --json OUT",
          "The paper's Tables 1-3 and Figure 8 end to end on the simulated rig, scored against ground truth; aspects: all-aspect teaching recognised from every side", runExperiment},
-        {"learn-image", "--db DB --name NAME --image I [--mask M] [--replace | --add]",
-         "Learn an object from one image (SIFT in the mask, or the whole image)", runLearnImage},
+        {"learn-image", "--db DB (--name NAME --image I [--mask M] | --images DIR [--chunk 25] [--json OUT]) [--replace | --add]",
+         "Learn an object from one image (SIFT in the mask, or the whole image); --images learns every image of a folder "
+         "(names from the file names, NAME.mask.png beside an image its mask), refusing and naming the bad ones, and writes "
+         "the recognition index once", runLearnImage},
         {"recognize", "--db DB (--image I | --images DIR | --left L --right R --calib C | --source CAMERA [--calib C] [--camera-fps F] [--hand-eye FILE] [--serve PORT] [--serve-buffer-kb K] [--bind 127.0.0.1] [--frames N]) --json OUT [--draw OUT.png|DIR]",
          "Find the learned objects: Lowe matching, then a RANSAC homography (image) or rigid 3D transform (stereo); "
          "--source recognises a stream continuously, --hand-eye adds the arm's base frame, --serve streams JSON lines to TCP clients",

@@ -146,6 +146,13 @@ public:
         double frameRate_hz = 0;
     };
     int64_t storeSession(const StoredSession& session, const std::vector<Snapshot>& snapshots, OtherSessions others);
+    // Several whole sessions (a batch of learned images) in one transaction, each ended as
+    // storeSession ends one.
+    struct SessionToStore {
+        StoredSession session;
+        std::vector<Snapshot> snapshots;
+    };
+    void storeSessions(const std::vector<SessionToStore>& sessions, OtherSessions others);
     std::vector<SessionRecord> sessions(bool withSnapshots) const;
 
     // The active arm feature database (its Arm-labelled features), if any.

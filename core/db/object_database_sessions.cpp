@@ -87,6 +87,16 @@ int64_t ObjectDatabase::storeSession(const StoredSession& s, const std::vector<S
     return id;
 }
 
+void ObjectDatabase::storeSessions(const std::vector<SessionToStore>& sessions, OtherSessions others) {
+    Transaction t(*this);
+    for (const SessionToStore& s : sessions) {
+        const int64_t id = openSessionRow(s.session.kind, s.session.object, s.session.source, s.session.parameters);
+        for (const Snapshot& snap : s.snapshots) insertSnapshot(id, snap);
+        closeSessionRow(id, s.session.frames, s.session.frameRate_hz, others);
+    }
+    t.commit();
+}
+
 int64_t ObjectDatabase::insertSnapshot(int64_t sessionId, const Snapshot& snap) {
     if (snap.descriptors.rows != int(snap.features.size()) ||
         (snap.descriptors.rows > 0 && (snap.descriptors.type() != CV_32F || snap.descriptors.cols != kSiftDescriptorSize)))
