@@ -52,15 +52,24 @@ cv::Mat readMask(const std::string& path, const cv::Mat& image) {
 }
 
 // The object's view: SIFT in the mask (or the whole image, which is then kept for the layout
-// check, core/recog/layout.h). Throws heft::Error naming the image when too few features are found.
-Snapshot learnedView(const cv::Mat& image, const cv::Mat& mask, const SiftParams& sift, const std::string& imagePath) {
-    ImageFeatures features = SiftExtractor(sift).extract(image);
+// check, core/recog/layout.h), at most learn.max_features of them, spread over the object.
+// Throws heft::Error naming the image when too few features are found.
+Snapshot learnedView(const cv::Mat& image, const cv::Mat& mask, const hw::Settings& settings, const std::string& imagePath) {
+    ImageFeatures features = SiftExtractor(settings.sift).extract(image);
     Snapshot view;
     view.imageSize = image.size();
-    std::vector<int> kept;
+    std::vector<int> inMask;
+    std::vector<cv::KeyPoint> inMaskPoints;
     for (size_t i = 0; i < features.keypoints.size(); ++i) {
         const cv::KeyPoint& k = features.keypoints[i];
         if (!mask.empty() && mask.at<uint8_t>(cv::Point(int(k.pt.x), int(k.pt.y))) == 0) continue;
+        inMask.push_back(int(i)), inMaskPoints.push_back(k);
+    }
+    std::vector<int> kept;
+    for (int j : strongestSpread(inMaskPoints, settings.learn.max_features, settings.learn.spread_cells))
+        kept.push_back(inMask[size_t(j)]);
+    for (int i : kept) {
+        const cv::KeyPoint& k = features.keypoints[size_t(i)];
         SnapshotFeature f;
         f.feature.left = f.feature.right = k;
         f.feature.xRight = NAN;
@@ -68,7 +77,6 @@ Snapshot learnedView(const cv::Mat& image, const cv::Mat& mask, const SiftParams
         f.trajectoryId = int64_t(i);
         f.label = FeatureLabel::Object;
         view.features.push_back(f);
-        kept.push_back(int(i));
     }
     if (view.features.size() < 4)
         throw Error(imagePath + ": only " + std::to_string(view.features.size()) +
@@ -96,7 +104,7 @@ int learnOne(const Args& args, const hw::Settings& settings) {
     cv::Mat mask = args.has("mask") ? readMask(args.require("mask"), image) : cv::Mat();
     ObjectDatabase database(args.require("db"), ObjectDatabase::Access::ReadWrite);
     refuseTaught(database, name, args);
-    const Snapshot view = learnedView(image, mask, settings.sift, imagePath);
+    const Snapshot view = learnedView(image, mask, settings, imagePath);
     database.storeSession({db::SessionKind::Image, name, imagePath, settings.json(), 1, 0}, {view}, othersOf(args));
     std::printf("learned '%s' from %s: %zu features -> %s\n", name.c_str(), imagePath.c_str(), view.features.size(),
                 database.path().c_str());
@@ -155,7 +163,7 @@ int learnFolder(const Args& args, const hw::Settings& settings) {
             refuseTaught(database, f.name, args);
             cv::Mat image = readPhoto(f.image.string());
             cv::Mat mask = f.mask.empty() ? cv::Mat() : readMask(f.mask.string(), image);
-            Snapshot view = learnedView(image, mask, settings.sift, f.image.string());
+            Snapshot view = learnedView(image, mask, settings, f.image.string());
             features += int64_t(view.features.size());
             learned.push_back({{"name", f.name}, {"image", f.image.string()}, {"features", view.features.size()},
                                {"mask", f.mask.empty() ? nlohmann::json() : nlohmann::json(f.mask.string())}});

@@ -40,6 +40,7 @@ add_library(heft_core STATIC
   db/refine_stored.cpp
   db/feature_subset.cpp
   recog/feature_size.cpp
+  recog/learn_params.cpp
   recog/stereo_scene.cpp
   recog/object_frame.cpp
   recog/object_model.cpp

@@ -13,6 +13,7 @@ void Settings::bindAll() {
     region.bind(registry_);
     refine.bind(registry_);
     recog.bind(registry_);
+    learn.bind(registry_);
     extract.bind(registry_);
     rgbd.bind(registry_);
     sim.bind(registry_);

@@ -2,6 +2,7 @@
 // Every tunable of Heft in one place: each stage's Params, bound into one registry under
 // "<group>.<name>", for --set, `heft params` and the GUI's settings panel.
 #include "core/params.h"
+#include "core/recog/learn_params.h"
 #include "core/recog/recognition_params.h"
 #include "core/rgbd/extract_params.h"
 #include "core/rgbd/rgbd_features.h"
@@ -29,6 +30,7 @@ struct Settings {
     RegionParams region;
     RefineParams refine;
     RecognitionParams recog;
+    LearnParams learn;
     ExtractParams extract;
     RgbdFeatureParams rgbd;
     sim::SimParams sim;
