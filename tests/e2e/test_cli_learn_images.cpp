@@ -34,7 +34,9 @@ TEST(CliLearnImages, AFolderIsLearnedAndItsBadImagesNamed) {
     ASSERT_TRUE(cv::imwrite((images / "flat.png").string(), cv::Mat(80, 80, CV_8UC3, cv::Scalar(128, 128, 128))));
 
     const std::string db = (dir / "museum.heftdb").string();
-    auto r = runHeft({"learn-image", "--db", db, "--images", images.string(), "--chunk", "2", "--json", (dir / "l.json").string()});
+    // Every feature (learn.max_features=0): enough of them for a KD-tree index rather than a linear search.
+    auto r = runHeft({"learn-image", "--db", db, "--images", images.string(), "--chunk", "2", "--json", (dir / "l.json").string(),
+                      "--set", "learn.max_features=0"});
     ASSERT_EQ(r.exitCode, 0) << r.err;
     const auto j = readJson(dir / "l.json");
     std::set<std::string> learned, refused;

@@ -75,7 +75,12 @@ TEST(CliRecognition, GraffitiHomographyAgainstTheGroundTruth) {
     HEFT_SKIP_WITHOUT("recognition/graf1.png");
     auto dir = scratch("graf");
     auto db = (dir / "objects.heftdb").string();
-    ASSERT_EQ(runHeft({"learn-image", "--db", db, "--name", "graf", "--image", shared("recognition/graf1.png").string()}).exitCode, 0);
+    // Every feature of the reference (learn.max_features=0), as the criteria were set; the
+    // default cap is checked after.
+    ASSERT_EQ(runHeft({"learn-image", "--db", db, "--name", "graf", "--image", shared("recognition/graf1.png").string(),
+                       "--set", "learn.max_features=0"})
+                  .exitCode,
+              0);
     auto out = dir / "r.json";
     auto r = runHeft({"recognize", "--db", db, "--image", shared("recognition/graf3.png").string(), "--json", out.string()});
     ASSERT_EQ(r.exitCode, 0) << r.err;
@@ -102,6 +107,23 @@ TEST(CliRecognition, GraffitiHomographyAgainstTheGroundTruth) {
     EXPECT_GE(d["inliers"].get<int>(), 300);
     EXPECT_GE(fraction, 0.90);
     EXPECT_LT(sum / n, 1.5);
+
+    // With the default cap (learn.max_features, 500 of graf1's features): fewer inliers, the same
+    // homography within the same bounds.
+    auto capped = (dir / "capped.heftdb").string();
+    ASSERT_EQ(runHeft({"learn-image", "--db", capped, "--name", "graf", "--image", shared("recognition/graf1.png").string()}).exitCode, 0);
+    ASSERT_EQ(runHeft({"recognize", "--db", capped, "--image", shared("recognition/graf3.png").string(), "--json", out.string()}).exitCode, 0);
+    auto c = readJson(out);
+    ASSERT_EQ(c["detections"].size(), 1u);
+    double cappedSum = 0;
+    for (int x = 0; x < 800; x += 20)
+        for (int y = 0; y < 640; y += 20) {
+            Point a = apply(c["detections"][0]["homography"], x, y), b = apply(G, x, y);
+            cappedSum += std::hypot(a.x - b.x, a.y - b.y);
+        }
+    std::cout << "[ graf, capped ] " << c["detections"][0]["inliers"] << " inliers, mean homography error " << cappedSum / n << " px\n";
+    EXPECT_GE(c["detections"][0]["inliers"].get<int>(), 60);
+    EXPECT_LT(cappedSum / n, 1.5);
 }
 
 TEST(CliRecognition, BadInputIsAClearError) {

@@ -23,7 +23,9 @@ namespace {
 // A database with one image object, and its export.
 fs::path imageDatabase(const fs::path& dir) {
     auto db = dir / "objects.heftdb";
-    auto r = runHeft({"learn-image", "--db", db.string(), "--name", "board", "--image", shared("textures/board.jpg").string()});
+    // Every feature (learn.max_features=0): the export must outgrow the full-disk test's limit.
+    auto r = runHeft({"learn-image", "--db", db.string(), "--name", "board", "--image", shared("textures/board.jpg").string(),
+                      "--set", "learn.max_features=0"});
     EXPECT_EQ(r.exitCode, 0) << r.err;
     return db;
 }
