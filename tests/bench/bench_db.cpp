@@ -71,17 +71,8 @@ BENCHMARK(BM_DbInsertBatched)->Unit(benchmark::kMillisecond);
 static void BM_DbLoadMillionFeatures(benchmark::State& state) {
     auto path = fs::temp_directory_path() / "heft-bench-million.heftdb";
     if (!fs::exists(path)) {
-        std::mt19937 rng(3);
-        db::DatabaseContents c;
-        for (int o = 0; o < 100; ++o) {
-            db::SessionRecord s;
-            s.kind = db::SessionKind::ObjectTeaching, s.object = "object " + std::to_string(o);
-            s.started = s.ended = "2026-01-01T00:00:00Z", s.parameters = "{}";
-            for (int i = 0; i < 200; ++i) s.snapshots.push_back(syntheticSnapshot(i, 50, rng));
-            c.sessions.push_back(std::move(s));
-        }
         db::ObjectDatabase database(path.string(), db::ObjectDatabase::Access::ReadWrite);
-        database.import(c);
+        database.import(syntheticContents(100, 200, 50, 3));
     }
     db::ObjectDatabase database(path.string(), db::ObjectDatabase::Access::ReadOnly);
     size_t rows = 0;

@@ -74,17 +74,8 @@ void storeFeatureLoad(benchmark::State& state, bool server) {
     if (skipWithoutServer(state, server)) return;
     const std::string store = freshStore(server, "load");
     {
-        std::mt19937 rng(6);
-        db::DatabaseContents c;
-        for (int o = 0; o < 20; ++o) {
-            db::SessionRecord s;
-            s.kind = db::SessionKind::ObjectTeaching, s.object = "object " + std::to_string(o);
-            s.started = s.ended = "2026-01-01T00:00:00Z", s.parameters = "{}";
-            for (int i = 0; i < 100; ++i) s.snapshots.push_back(syntheticSnapshot(i, 50, rng));
-            c.sessions.push_back(std::move(s));
-        }
         db::ObjectDatabase database(store, db::ObjectDatabase::Access::ReadWrite);
-        database.import(c);
+        database.import(syntheticContents(20, 100, 50, 6));
     }
     db::ObjectDatabase database(store, db::ObjectDatabase::Access::ReadOnly);
     size_t rows = 0;

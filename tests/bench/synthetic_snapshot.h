@@ -1,6 +1,7 @@
 #pragma once
 // Synthetic teaching output for the database benchmarks.
 #include "core/teach/descriptor.h"
+#include "core/db/records.h"
 #include "core/teach/snapshot.h"
 
 #include <opencv2/core.hpp>
@@ -28,6 +29,20 @@ inline Snapshot syntheticSnapshot(int number, int n, std::mt19937& rng) {
         s.features.push_back(f);
     }
     return s;
+}
+
+// A database of `objects` taught objects, `snapshots` of `features` each, as an import takes it.
+inline db::DatabaseContents syntheticContents(int objects, int snapshots, int features, unsigned seed) {
+    std::mt19937 rng(seed);
+    db::DatabaseContents c;
+    for (int o = 0; o < objects; ++o) {
+        db::SessionRecord s;
+        s.kind = db::SessionKind::ObjectTeaching, s.object = "object " + std::to_string(o);
+        s.started = s.ended = "2026-01-01T00:00:00Z", s.parameters = "{}";
+        for (int i = 0; i < snapshots; ++i) s.snapshots.push_back(syntheticSnapshot(i, features, rng));
+        c.sessions.push_back(std::move(s));
+    }
+    return c;
 }
 
 }  // namespace heft

@@ -22,6 +22,7 @@
 
 using namespace heft;
 using namespace heft::db;
+using heft::test::errorOf;
 namespace fs = std::filesystem;
 
 namespace {
@@ -109,15 +110,6 @@ void rawExec(const fs::path& p, const std::string& sql) {
     EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
     sqlite3_free(err);
     sqlite3_close(db);
-}
-
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
 }
 
 bool anyHolds(const std::vector<std::string>& lines, const std::string& a, const std::string& b = "") {

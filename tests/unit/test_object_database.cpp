@@ -19,6 +19,7 @@ using namespace heft;
 using namespace heft::db;
 using heft::test::fillTaught;
 using heft::test::makeSnapshot;
+using heft::test::errorOf;
 namespace fs = std::filesystem;
 
 namespace {
@@ -60,15 +61,6 @@ void rawExec(const fs::path& p, const std::string& sql) {
     EXPECT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
     sqlite3_free(err);
     sqlite3_close(db);
-}
-
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
 }
 
 }  // namespace

@@ -24,18 +24,10 @@ using namespace heft;
 using namespace heft::db;
 using heft::test::fillTaught;
 using heft::test::makeSnapshot;
+using heft::test::errorOf;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string errorOf(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
 
 // An arm training, two taught objects (one resumed), a labelled test image and an experiment.
 void fillEverything(ObjectDatabase& db) {

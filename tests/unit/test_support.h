@@ -1,11 +1,13 @@
 #pragma once
 // Small helpers shared by the unit tests.
 #include "../support/scratch.h"
+#include "core/error.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <string>
 
@@ -18,6 +20,16 @@ inline std::filesystem::path sharedData(const std::string& relative) {
 // A fresh, empty folder under the system temp directory, removed when the test process ends.
 inline std::filesystem::path scratchDir(const std::string& name) {
     return ScratchFolders::instance().make("heft-test-", name);
+}
+
+// What f throws as heft::Error (empty when it throws nothing).
+inline std::string errorOf(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
 }
 
 inline void writeText(const std::filesystem::path& p, const std::string& text) {
