@@ -7,7 +7,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <map>
 #include <optional>
 #include <regex>
 #include <vector>
@@ -90,7 +89,7 @@ public:
         result_ = Result();
         executed_ = false;
         row_ = 0;
-        decoded_.clear();
+        decodedRow_.assign(decodedRow_.size(), -1);
         for (auto& v : values_) v.reset();
     }
     int64_t integer(int col) const override {
@@ -147,8 +146,10 @@ private:
     Result result_;
     bool executed_ = false;
     int row_ = 0;
-    mutable std::map<int, std::vector<unsigned char>> decoded_;  // this row's bytea cells
-    mutable int decodedRow_ = -1;
+    // The bytea cells decoded, by column, and the row each holds (-1: none): a column's buffer is
+    // reused row after row, so reading every descriptor of a large result allocates once per column.
+    mutable std::vector<std::vector<unsigned char>> decoded_;
+    mutable std::vector<int> decodedRow_;
 };
 
 class PostgresConnection final : public SqlConnection {
@@ -261,7 +262,8 @@ bool PostgresCursor::step() {
     c_.noteChanges(result_.get());
     executed_ = true;
     row_ = 0;
-    decodedRow_ = -1;
+    decoded_.resize(size_t(PQnfields(result_.get())));
+    decodedRow_.assign(decoded_.size(), -1);
     return row_ < PQntuples(result_.get());
 }
 
@@ -273,17 +275,17 @@ const void* PostgresCursor::blob(int col, size_t* bytes) const {
         *bytes = size_t(PQgetlength(result_.get(), row_, col));
         return v;
     }
-    if (decodedRow_ != row_) decoded_.clear(), decodedRow_ = row_;
-    auto it = decoded_.find(col);
-    if (it == decoded_.end()) {
+    std::vector<unsigned char>& cell = decoded_.at(size_t(col));
+    if (decodedRow_[size_t(col)] != row_) {
         size_t n = 0;
         unsigned char* raw = PQunescapeBytea(reinterpret_cast<const unsigned char*>(v), &n);
         if (!raw) throw Error(c_.name() + ": a blob of \"" + sql_.substr(0, 60) + "\" does not decode");
-        it = decoded_.emplace(col, std::vector<unsigned char>(raw, raw + n)).first;
+        cell.assign(raw, raw + n);
         PQfreemem(raw);
+        decodedRow_[size_t(col)] = row_;
     }
-    *bytes = it->second.size();
-    return it->second.data();
+    *bytes = cell.size();
+    return cell.data();
 }
 
 }  // namespace

@@ -75,13 +75,7 @@ static void BM_DbLoadMillionFeatures(benchmark::State& state) {
         database.import(syntheticContents(100, 200, 50, 3));
     }
     db::ObjectDatabase database(path.string(), db::ObjectDatabase::Access::ReadOnly);
-    size_t rows = 0;
-    for (auto _ : state) {
-        db::ObjectFeatureSet set = database.objectFeatures();
-        rows = size_t(set.descriptors.rows);
-        benchmark::DoNotOptimize(set.descriptors.data);
-    }
-    state.counters["features"] = double(rows);
+    loadObjectFeatures(state, database);
     state.counters["file_MiB"] = double(fs::file_size(path)) / (1024.0 * 1024.0);
 }
 BENCHMARK(BM_DbLoadMillionFeatures)->Unit(benchmark::kMillisecond)->Iterations(3);

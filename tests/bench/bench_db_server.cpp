@@ -78,13 +78,7 @@ void storeFeatureLoad(benchmark::State& state, bool server) {
         database.import(syntheticContents(20, 100, 50, 6));
     }
     db::ObjectDatabase database(store, db::ObjectDatabase::Access::ReadOnly);
-    size_t rows = 0;
-    for (auto _ : state) {
-        db::ObjectFeatureSet set = database.objectFeatures();
-        rows = size_t(set.descriptors.rows);
-        benchmark::DoNotOptimize(set.descriptors.data);
-    }
-    state.counters["features"] = double(rows);
+    loadObjectFeatures(state, database);
     state.SetLabel(server ? "PostgreSQL" : "SQLite");
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // Synthetic teaching output for the database benchmarks.
 #include "core/teach/descriptor.h"
+#include "core/db/object_database.h"
 #include "core/db/records.h"
 #include "core/teach/snapshot.h"
 
+#include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
 #include <random>
@@ -43,6 +45,18 @@ inline db::DatabaseContents syntheticContents(int objects, int snapshots, int fe
         c.sessions.push_back(std::move(s));
     }
     return c;
+}
+
+// Every object feature of `database` loaded once per iteration, as recognition loads them; the
+// rows loaded go into the "features" counter.
+inline void loadObjectFeatures(benchmark::State& state, const db::ObjectDatabase& database) {
+    size_t rows = 0;
+    for (auto _ : state) {
+        db::ObjectFeatureSet set = database.objectFeatures();
+        rows = size_t(set.descriptors.rows);
+        benchmark::DoNotOptimize(set.descriptors.data);
+    }
+    state.counters["features"] = double(rows);
 }
 
 }  // namespace heft

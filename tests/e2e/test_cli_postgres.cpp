@@ -2,6 +2,7 @@
 // database at once (a private cluster this test starts on a Unix socket of its own), a teacher
 // killed mid-session, `heft db copy` both ways, recognition identical on both kinds of store, and
 // bad connections refused by name with exit 2.
+#include "../support/json_without.h"
 #include "../support/private_postgres.h"
 #include "cli_runner.h"
 
@@ -15,6 +16,7 @@
 #include <thread>
 
 using namespace heft::test;
+using heft::test::withoutKeys;
 namespace fs = std::filesystem;
 
 namespace {
@@ -45,16 +47,9 @@ void expectCheckOk(const std::string& db) {
     EXPECT_EQ(r.exitCode, 0) << r.out << r.err;
 }
 
-nlohmann::json withoutTimings(nlohmann::json j) {
-    if (j.is_object()) {
-        for (const char* k : {"timings_ms", "index_source", "database", "db", "created", "path",
-                              "recognition_ms_per_image"})
-            j.erase(k);
-        for (auto& [key, value] : j.items()) value = withoutTimings(value);
-    } else if (j.is_array()) {
-        for (auto& v : j) v = withoutTimings(v);
-    }
-    return j;
+// A result without what differs between two stores and two runs: timings, paths, creation times.
+nlohmann::json withoutTimings(const nlohmann::json& j) {
+    return withoutKeys(j, {"timings_ms", "index_source", "database", "db", "created", "path", "recognition_ms_per_image"});
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "core/db/sql_connection.h"
 #include "core/error.h"
 #include "db_fixtures.h"
+#include "../support/json_without.h"
 #include "../support/private_postgres.h"
 #include "test_support.h"
 
@@ -54,17 +55,8 @@ std::string exported(ObjectDatabase& db, const fs::path& file) {
     return test::fileBytes(file);
 }
 
-// The export without the clock's times (created, started, ended, updated), which differ between
-// two databases written one after the other.
-nlohmann::json withoutTimes(nlohmann::json j) {
-    if (j.is_object()) {
-        for (const char* k : {"created", "started", "ended", "updated"}) j.erase(k);
-        for (auto& [key, value] : j.items()) value = withoutTimes(value);
-    } else if (j.is_array()) {
-        for (auto& v : j) v = withoutTimes(v);
-    }
-    return j;
-}
+// The export without the clock's times, which differ between two databases written one after the other.
+nlohmann::json withoutTimes(const nlohmann::json& j) { return test::withoutKeys(j, {"created", "started", "ended", "updated"}); }
 
 }  // namespace
 
