@@ -182,10 +182,10 @@ int learnFolder(const Args& args, const hw::Settings& settings) {
                      (r.reason.rfind(r.file, 0) == 0 ? r.reason : r.file + ": " + r.reason).c_str());
     const double learn_s = std::chrono::duration<double>(Clock::now() - t0).count();
     if (learned.empty()) throw Error(dir + ": no image was learned (" + std::to_string(refused.size()) + " refused)");
-    // The recognition index, once for the whole batch (recognize then opens it instead of building it).
+    // The feature store and the recognition index, once for the whole batch (recognize then opens
+    // them instead of reading and indexing the database).
     const auto ti = Clock::now();
-    const IndexFile indexFile = indexFileBeside(args.require("db"), database.revision());
-    Recognizer recognizer(database.objectFeatures(), settings.recog, &indexFile);
+    Recognizer::forDatabase(database, settings.recog);
     const double index_s = std::chrono::duration<double>(Clock::now() - ti).count();
     nlohmann::json refusedJson = nlohmann::json::array();
     for (const auto& r : refused) refusedJson.push_back({{"file", r.file}, {"reason", r.reason}});

@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <cstdio>
@@ -74,8 +75,8 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
     auto files = imagesIn(args.require("images"), skipped);
     std::string drawDir = args.get("draw", "");
     makeDrawFolder(drawDir);
-    const IndexFile indexFile = indexFileBeside(args.require("db"), database.revision());
-    Recognizer recognizer(database.objectFeatures(), settings.recog, &indexFile);
+    const std::unique_ptr<Recognizer> opened = Recognizer::forDatabase(database, settings.recog);
+    const Recognizer& recognizer = *opened;
     nlohmann::json images = nlohmann::json::array();
     for (const auto& f : files) {
         cv::Mat shown;
@@ -101,7 +102,7 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
     }
     if (images.empty()) throw Error(args.require("images") + ": none of its images could be read (each is named above)");
     writeJson({{"database", args.require("db")}, {"objects_in_database", recognizer.objectNames().size()},
-               {"index_source", recognizer.indexSource()},
+               {"index_source", recognizer.indexSource()}, {"feature_store", recognizer.storeSource()},
                {"database_features", recognizer.featureCount()}, {"images", images}, {"skipped", skippedJson}},
               args.require("json"));
     return 0;
@@ -135,16 +136,24 @@ int runRecognize(int argc, char** argv) {
         scene = stereoScene(set, calib.fx(), l.size());
         shown = l;
     }
-    const IndexFile indexFile = indexFileBeside(args.require("db"), database.revision());
-    Recognizer recognizer(database.objectFeatures(), settings.recog, &indexFile);
+    const auto t1 = std::chrono::steady_clock::now();
+    const std::unique_ptr<Recognizer> opened = Recognizer::forDatabase(database, settings.recog);
+    const Recognizer& recognizer = *opened;
+    const auto t2 = std::chrono::steady_clock::now();
     // An image's regions for the layout check only where the database can use them.
     if (args.has("image")) scene = imageSceneOf(shown, settings.sift, recognizer.layoutQuads());
     scene.imageSize = shown.size();
+    const auto t3 = std::chrono::steady_clock::now();
     Recognition r = recognizer.recognize(scene);
     nlohmann::json doc = recognitionJson(r, scene);
+    // What opening the library costs beside the photo's own work (issue 44's figures).
+    auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    doc["timings_ms"]["open"] = ms(t1, t2);
+    doc["timings_ms"]["scene"] = ms(t2, t3);
     doc["database"] = args.require("db");
     doc["objects_in_database"] = recognizer.objectNames().size();
     doc["index_source"] = recognizer.indexSource();
+    doc["feature_store"] = recognizer.storeSource();
     doc["database_features"] = recognizer.featureCount();
     writeJson(doc, args.require("json"));
     if (args.has("draw")) draw(args.require("draw"), shown.clone(), scene, r);

@@ -201,19 +201,21 @@ int runRecognizeEval(int argc, char** argv) {
 
     auto t0 = Clock::now();
     db::ObjectDatabase database(dbPath, db::ObjectDatabase::Access::ReadOnly);
-    const IndexFile indexFile = indexFileBeside(dbPath, database.revision());  // read before the features
-    db::ObjectFeatureSet features = database.objectFeatures();
+    // load: the library opened (its feature store mapped, or the features read and prepared) and
+    // indexed; index: the held-out library's own recognizer, built from the database's features.
+    std::unique_ptr<Recognizer> opened = Recognizer::forDatabase(database, settings.recog);
+    const Recognizer& recognizer = *opened;
     const double load_ms = msSince(t0);
-    std::vector<Case> cases = loadCases(args, features.objectNames, fromTestSet);
+    std::vector<Case> cases = loadCases(args, recognizer.objectNames(), fromTestSet);
 
+    auto t1 = Clock::now();
     if (holdout.k) {
         holdout.heldOut = Holdout::everyKth(cases, holdout.k);
         // Its own index: the one beside the database holds every object.
         holdout.recognizer = std::make_unique<Recognizer>(
-            db::withoutObjects(features, std::set<std::string>(holdout.heldOut.begin(), holdout.heldOut.end())), settings.recog);
+            db::withoutObjects(database.objectFeatures(), std::set<std::string>(holdout.heldOut.begin(), holdout.heldOut.end())),
+            settings.recog);
     }
-    auto t1 = Clock::now();
-    Recognizer recognizer(std::move(features), settings.recog, &indexFile);
     const double index_ms = msSince(t1);
 
     EvalTotals totals;
@@ -240,7 +242,8 @@ int runRecognizeEval(int argc, char** argv) {
     const double images = double(std::max<size_t>(1, cases.size()));
     nlohmann::json doc = {
         {"database", dbPath}, {"objects_in_database", recognizer.objectNames().size()},
-        {"database_features", recognizer.featureCount()}, {"index_source", recognizer.indexSource()}, {"iou", minIoU},
+        {"database_features", recognizer.featureCount()}, {"index_source", recognizer.indexSource()},
+        {"feature_store", recognizer.storeSource()}, {"iou", minIoU},
         {"scoring", fromTestSet ? std::string("outline") : truthScoring([&] {
              std::vector<TruthImage> t;
              for (const auto& c : cases) t.push_back(c.truth);

@@ -78,8 +78,8 @@ int recognizeStream(const Args& args, hw::Settings& settings, const db::ObjectDa
         baseFromCamera = f.baseFromCamera;
     }
     const int maxFrames = args.getInt("frames", 0);
-    const IndexFile indexFile = indexFileBeside(args.require("db"), database.revision());
-    Recognizer recognizer(database.objectFeatures(), settings.recog, &indexFile);
+    const std::unique_ptr<Recognizer> library = Recognizer::forDatabase(database, settings.recog);  // once for the stream
+    const Recognizer& recognizer = *library;
     StereoFeatureExtractor extractor(settings.sift, settings.stereo, calib);
     const bool objectFrame = settings.recog.object_frame;
     auto inObjectFrame = [&](const Detection& d) { return objectFrame && recognizer.features().cameraFromGripperOf.count(d.view) > 0; };

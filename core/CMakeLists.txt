@@ -56,6 +56,7 @@ add_library(heft_core STATIC
   recog/arbitration.cpp
   recog/view_matches.cpp
   recog/index_file.cpp
+  recog/feature_store.cpp
   recog/kdtree_file.cpp
   recog/test_set.cpp
   recog/comparison.cpp
@@ -73,6 +74,7 @@ add_library(heft_core STATIC
   rgbd/rgbd_features.cpp
   rgbd/pcd_header.cpp
   io/atomic_file.cpp
+  io/mapped_file.cpp
   io/yaml_file.cpp
   io/image_file.cpp
   io/json_strict.cpp

@@ -21,6 +21,7 @@
 #include <ctime>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <set>
 
 namespace heft::db {
@@ -106,7 +107,32 @@ int64_t ObjectDatabase::revision() const {
     return r;
 }
 
-void ObjectDatabase::bumpRevision() { st_->bumpRevision.run(); }
+void ObjectDatabase::bumpRevision() {
+    st_->bumpRevision.run();
+    // A database gets its id with its first change: a file built from another database (or from
+    // a copy made before either changed) then never passes for this one's.
+    std::random_device random;
+    char id[33];
+    std::snprintf(id, sizeof id, "%08x%08x%08x%08x", random(), random(), random(), random());
+    st_->giveId.bind(1, std::string(id)).run();
+}
+
+ObjectDatabase::Identity ObjectDatabase::identity() const {
+    ReadSnapshot snapshot(db_.get());  // the four of one committed state
+    Identity out;
+    out.revision = revision();
+    auto id = st_->getMeta.use();
+    id.bind(1, "database_id");
+    if (id.step()) out.id = id.text(0);
+    id.reset();
+    auto last = st_->lastIds.use();
+    if (last.step()) {
+        out.lastSnapshot = last.isNull(0) ? 0 : last.integer(0);
+        out.lastFeature = last.isNull(1) ? 0 : last.integer(1);
+    }
+    last.reset();
+    return out;
+}
 
 std::vector<ObjectRecord> ObjectDatabase::objects() const {
     std::vector<ObjectRecord> out;

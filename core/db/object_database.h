@@ -114,6 +114,15 @@ public:
     // Bumped by every committed change (of this or another connection): recognition indexes
     // built at one revision stay valid until it changes.
     int64_t revision() const;
+    // What a file built from this database at one moment is checked against (the recognizer's
+    // feature store): its revision, a random id it got at its first change (empty for one not
+    // changed since), and its newest snapshot and feature ids. Each an indexed lookup, no scan.
+    struct Identity {
+        std::string id;
+        int64_t revision = 0, lastSnapshot = 0, lastFeature = 0;
+        bool operator==(const Identity&) const = default;
+    };
+    Identity identity() const;
 
     // Objects
     std::vector<ObjectRecord> objects() const;

@@ -12,6 +12,8 @@ struct ObjectDatabase::Statements {
           setMeta(db, "INSERT INTO meta(key, value) VALUES(?, ?) ON CONFLICT(key) DO UPDATE SET value = excluded.value"),
           bumpRevision(db, "INSERT INTO meta(key, value) VALUES('revision', '1') ON CONFLICT(key) DO UPDATE SET "
                            "value = CAST(meta.value AS INTEGER) + 1"),
+          giveId(db, "INSERT INTO meta(key, value) VALUES('database_id', ?) ON CONFLICT(key) DO NOTHING"),
+          lastIds(db, "SELECT (SELECT max(id) FROM snapshots), (SELECT max(id) FROM features)"),
           objects(db, "SELECT id, name, notes, created FROM objects ORDER BY id"),
           objectByName(db, "SELECT id, name, notes, created FROM objects WHERE name = ?"),
           insertObject(db, "INSERT INTO objects(name, notes, created) VALUES(?, ?, ?)"),
@@ -79,7 +81,7 @@ struct ObjectDatabase::Statements {
           rgbdViews(db, "SELECT v.id, o.name AS object, v.created, v.source, v.orientation, v.keypoints, v.gray, v.color, v.x_m, "
                         "v.y_m, v.z_m, v.jpeg FROM rgbd_views v JOIN objects o ON o.id = v.object_id ORDER BY v.id") {}
 
-    Statement getMeta, setMeta, bumpRevision;
+    Statement getMeta, setMeta, bumpRevision, giveId, lastIds;
     Statement objects, objectByName, insertObject, renameObject, deleteObject, taught;
     Statement insertSession, endSession, sessionById, deleteOtherSessions, sessions;
     Statement insertSnapshot, insertFeature, insertImage, insertPose, snapshotsOf, objectPoses, imageViewPictures, snapshotImage;

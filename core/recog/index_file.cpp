@@ -1,6 +1,7 @@
 #include "core/recog/index_file.h"
 
 #include "core/db/sql_connection.h"
+#include "core/io/checksum.h"
 #include "core/recog/kdtree_file.h"
 
 #include <nlohmann/json.hpp>
@@ -22,27 +23,6 @@
 namespace heft {
 
 namespace {
-
-// 64-bit FNV-1a over 8-byte words (then the tail bytes): fast enough for a gigabyte, and any
-// change of a value or of the length changes it.
-class Checksum {
-public:
-    void add(const unsigned char* p, size_t n) {
-        size_t words = n / 8;
-        for (size_t i = 0; i < words; ++i) {
-            uint64_t w;
-            std::memcpy(&w, p + 8 * i, 8);
-            h_ = (h_ ^ w) * kPrime;
-        }
-        for (size_t i = words * 8; i < n; ++i) h_ = (h_ ^ p[i]) * kPrime;
-        length_ += n;
-    }
-    uint64_t value() const { return (h_ ^ length_) * kPrime; }
-
-private:
-    static constexpr uint64_t kPrime = 0x100000001b3ull;
-    uint64_t h_ = 0xcbf29ce484222325ull, length_ = 0;
-};
 
 // Opens `path` for reading only when it is a regular file: O_NONBLOCK so that a FIFO put there
 // cannot block the open, fstat on what was opened so that a symlink to /dev/zero (endless bytes)
@@ -176,7 +156,7 @@ IndexFile indexFileBeside(const std::string& databasePath, int64_t revision) {
     std::filesystem::create_directories(dir, ec);  // when it cannot be made, saving fails and the index is rebuilt
     Checksum c;
     const std::string name = db::displayName(databasePath);
-    c.add(reinterpret_cast<const unsigned char*>(name.data()), name.size());
+    c.add(name.data(), name.size());
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(c.value()));
     return {(dir / ("server-" + std::string(hex) + ".flann")).string(), revision};

@@ -16,6 +16,7 @@
 #include <opencv2/core/mat.hpp>
 #include <opencv2/core/types.hpp>
 
+#include <cstdint>
 #include <vector>
 
 namespace heft {
@@ -44,6 +45,17 @@ struct LayoutRegion {
     cv::Mat layout;
     double aspect = 1;
 };
+// The image-learned views' layouts (rows of a CV_32F matrix), their objects, views and width over
+// height, and the distances between the layouts of different objects (sorted): what unrelated
+// pictures give. The recognizer learns them once and keeps them in its feature store.
+struct LearnedLayouts {
+    cv::Mat layouts;
+    std::vector<int> object;
+    std::vector<int64_t> view;
+    std::vector<double> aspect;
+    std::vector<float> unrelatedDistances;
+};
+
 // quadProposals' regions of an image with their layouts (flat ones left out).
 std::vector<LayoutRegion> layoutRegions(const cv::Mat& image, const QuadParams& params);
 

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/recog/arbitration.h"
 #include "core/recog/feature_size.h"
+#include "core/recog/feature_store.h"
 #include "core/recog/object_frame.h"
 #include "core/recog/object_model.h"
 #include "core/recog/pair_distances.h"
@@ -63,28 +64,98 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, 
     if (set_.descriptors.rows > 0 && set_.descriptors.cols != kSiftDescriptorSize)
         throw Error("the object database's descriptors have " + std::to_string(set_.descriptors.cols) +
                     " values; Heft uses " + std::to_string(kSiftDescriptorSize));
+    prepare();
+    index(indexFile);
+}
+
+Recognizer::Recognizer(PreparedFeatures prepared, RecognitionParams params, const IndexFile* indexFile)
+    : mapping_(std::move(prepared.mapping)), set_(std::move(prepared.set)), params_(params) {
+    params_.validate();
+    sizes_m_ = std::move(prepared.sizes_m);
+    layouts_ = std::move(prepared.layouts);
+    storeSource_ = "loaded";
+    index(indexFile);
+}
+
+namespace {
+
+// SIFT's descriptors are whole numbers in [0, 255] (OpenCV rounds them): kept as such, a quarter
+// of the memory, and each value the same when read back as float.
+cv::Mat asBytesWhenWhole(const cv::Mat& m) {
+    if (m.empty() || m.type() != CV_32F) return m;
+    for (int r = 0; r < m.rows; ++r) {
+        const float* p = m.ptr<float>(r);
+        for (int c = 0; c < m.cols; ++c)
+            if (!(p[c] >= 0 && p[c] <= 255 && p[c] == std::floor(p[c]))) return m;
+    }
+    cv::Mat bytes;
+    m.convertTo(bytes, CV_8U);
+    return bytes;
+}
+
+// The key a feature store is written and opened under: the database's state and the parameters
+// that shape the preparation (the object frame's, the layouts', the arm's negatives).
+std::string storeKey(const db::ObjectDatabase::Identity& id, const RecognitionParams& p) {
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "database %s revision %lld snapshots<=%lld features<=%lld | object_frame %d layout %d arm_negatives %d "
+                  "ransac_m %.17g ratio %.17g max_distance %.17g",
+                  id.id.c_str(), static_cast<long long>(id.revision), static_cast<long long>(id.lastSnapshot),
+                  static_cast<long long>(id.lastFeature), int(p.object_frame), int(p.layout), int(p.arm_negatives),
+                  p.ransac_m, p.ratio, p.max_distance);
+    return text;
+}
+
+}  // namespace
+
+std::unique_ptr<Recognizer> Recognizer::forDatabase(const db::ObjectDatabase& database, RecognitionParams params) {
+    params.validate();
+    // The identity before the features: a change committed in between makes the store stale
+    // (rebuilt next time), never a store that passes for a state it does not hold.
+    const db::ObjectDatabase::Identity identity = database.identity();
+    const IndexFile indexFile = indexFileBeside(database.path(), identity.revision);
+    const std::string storePath = featureStorePath(database.path()), key = storeKey(identity, params);
+    if (params.keep_index) {
+        PreparedFeatures prepared;
+        if (openFeatureStore(storePath, key, prepared))
+            return std::unique_ptr<Recognizer>(new Recognizer(std::move(prepared), params, &indexFile));
+    }
+    auto recognizer = std::make_unique<Recognizer>(database.objectFeatures(), params, &indexFile);
+    recognizer->storeSource_ = params.keep_index && writeFeatureStore(storePath, key, recognizer->set_, recognizer->sizes_m_,
+                                                                    recognizer->layouts_)
+                                   ? "written"
+                                   : "read";
+    return recognizer;
+}
+
+void Recognizer::prepare() {
     if (params_.layout) learnLayouts();
+    set_.pictureOf.clear();  // the layouts are all that is needed of them
     sizes_m_ = physicalSizes(set_);
-    if (set_.descriptors.rows < 2) return;
-    if (params_.object_frame) {
+    if (set_.descriptors.rows >= 2 && params_.object_frame) {
         // Snapshots with the gripper's pose go into the held object's frame (one all-aspect model);
         // the others are aligned to it, or to each other, by the points they share.
         placeInObjectFrame(set_, ObjectModelParams::from(params_));
         alignSnapshotsPerObject(set_, ObjectFrameParams(params_));
     }
-    // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's).
+    set_.descriptors = asBytesWhenWhole(set_.descriptors);
+    set_.negatives = asBytesWhenWhole(set_.negatives);
+}
+
+void Recognizer::index(const IndexFile* indexFile) {
+    if (set_.descriptors.rows < 2) return;
+    // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's). FLANN searches floats.
     objectRows_ = set_.descriptors.rows;
     for (int r = 0; r < objectRows_; ++r) rowsOfView_[set_.snapshotOf[size_t(r)]].push_back(r);
-    if (params_.arm_negatives && set_.negatives.rows > 0 && set_.negatives.cols == set_.descriptors.cols)
-        cv::vconcat(set_.descriptors, set_.negatives, indexed_);
-    else
-        indexed_ = set_.descriptors;
+    const bool negatives = params_.arm_negatives && set_.negatives.rows > 0 && set_.negatives.cols == set_.descriptors.cols;
+    indexed_.create(objectRows_ + (negatives ? set_.negatives.rows : 0), set_.descriptors.cols, CV_32F);
+    set_.descriptors.convertTo(indexed_.rowRange(0, objectRows_), CV_32F);
+    if (negatives) set_.negatives.convertTo(indexed_.rowRange(objectRows_, indexed_.rows), CV_32F);
     if (indexed_.rows < kLinearBelow) {
         index_ = std::make_unique<cv::flann::Index>(indexed_, cv::flann::LinearIndexParams());
         indexSource_ = "linear";
         return;
     }
-    if (!indexed_.isContinuous()) indexed_ = indexed_.clone();
     const bool keep = indexFile && params_.keep_index;
     IndexKey key;
     if (keep) {
@@ -261,8 +332,7 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
 const Recognizer& RecognizerCache::get(const db::ObjectDatabase& database) {
     int64_t revision = database.revision();
     if (!recognizer_ || path_ != database.path() || revision != revision_) {
-        const IndexFile file = indexFileBeside(database.path(), revision);
-        recognizer_ = std::make_unique<Recognizer>(database.objectFeatures(), params_, &file);
+        recognizer_ = Recognizer::forDatabase(database, params_);
         path_ = database.path(), revision_ = revision;
         ++builds_;
     }

@@ -10,6 +10,7 @@
 // so the second nearest feature overall would usually be the same point again.
 #include "core/db/object_database.h"
 #include "core/recog/detection.h"
+#include "core/recog/feature_store.h"
 #include "core/recog/index_file.h"
 #include "core/recog/layout.h"
 #include "core/recog/recognition_params.h"
@@ -37,6 +38,11 @@ public:
     // With an index file (index_file.h) and recog.keep_index, an index stored there for these
     // features is loaded instead, and one built is stored there for the next run.
     Recognizer(db::ObjectFeatureSet features, RecognitionParams params, const IndexFile* indexFile = nullptr);
+    // The recognizer of a database as it stands: opened from its feature store (feature_store.h)
+    // when one was written for this state of the database and these parameters, without reading
+    // the database's features; otherwise built from them, and (recog.keep_index) the store and the
+    // index written for the next run. Throws heft::Error on bad params or an unreadable database.
+    static std::unique_ptr<Recognizer> forDatabase(const db::ObjectDatabase& database, RecognitionParams params);
     ~Recognizer();
     Recognition recognize(const SceneFeatures& scene) const;
     const std::vector<std::string>& objectNames() const { return set_.objectNames; }
@@ -46,11 +52,18 @@ public:
     // How the index came to be: "built", "loaded" (from the index file), "linear" (small database:
     // an exact search, nothing to keep) or "none" (fewer than two features).
     const std::string& indexSource() const { return indexSource_; }
+    // How the prepared features came to be: "loaded" (mapped from the feature store), "written"
+    // (read from the database and stored for the next run), "read" (from the database, nothing
+    // stored: recog.keep_index off or the folder not writable) or "given" (built from a set in memory).
+    const std::string& storeSource() const { return storeSource_; }
     // The region finder's parameters when the layout check can accept anything here (recog.layout
     // and pairs of learned images to know chance by); none: a photo's regions would not be used.
     std::optional<QuadParams> layoutQuads() const;
 
 private:
+    Recognizer(PreparedFeatures prepared, RecognitionParams params, const IndexFile* indexFile);
+    void prepare();  // layouts, physical sizes, the object frame, descriptors as bytes
+    void index(const IndexFile* indexFile);
     // nearest: each scene feature's match by Lowe's ratio (recog.ratio), -1 none; loose: the same
     // up to recog.fit_ratio (for the rigid check's second try).
     void matchAll(const SceneFeatures& scene, std::vector<int>& nearest, std::vector<int>& loose, Recognition& r) const;
@@ -80,6 +93,7 @@ private:
     void vetoContradictedMatches(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
                                  std::vector<uint8_t>& vetoed) const;
 
+    std::shared_ptr<const MappedFile> mapping_;  // the feature store set_'s descriptors point into, if any
     db::ObjectFeatureSet set_;
     RecognitionParams params_;
     std::unique_ptr<cv::flann::Index> index_;
@@ -87,14 +101,8 @@ private:
     int objectRows_ = 0;
     std::map<int64_t, std::vector<int>> rowsOfView_;  // learned view (after recog.object_frame) -> its rows
     std::vector<float> sizes_m_;                      // per object row: physical size, 0 unknown
-    std::string indexSource_ = "none";
-    // The image-learned views' layouts (rows), their objects, views and width over height, and the
-    // distances between the layouts of different objects (sorted): what unrelated pictures give.
-    cv::Mat layouts_;
-    std::vector<int> layoutObject_;
-    std::vector<int64_t> layoutView_;
-    std::vector<double> layoutAspect_;
-    std::vector<float> unrelatedDistances_;
+    std::string indexSource_ = "none", storeSource_ = "given";
+    LearnedLayouts layouts_;
 };
 
 // A recognizer for a database, rebuilt only when the database's revision changes.

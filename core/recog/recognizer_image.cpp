@@ -148,23 +148,22 @@ void Recognizer::learnLayouts() {
         if (picture.empty()) continue;  // heft db check names it
         cv::Mat layout = layoutOf(picture);
         if (layout.empty()) continue;
-        layouts_.push_back(layout);
-        layoutObject_.push_back(it->second), layoutView_.push_back(view);
-        layoutAspect_.push_back(double(picture.cols) / picture.rows);
+        layouts_.layouts.push_back(layout);
+        layouts_.object.push_back(it->second), layouts_.view.push_back(view);
+        layouts_.aspect.push_back(double(picture.cols) / picture.rows);
     }
-    set_.pictureOf.clear();  // the layouts are all that is needed of them
     constexpr size_t kAllPairsUpTo = 1000;
-    unrelatedDistances_ = sortedPairDistances(
-        size_t(layouts_.rows),
+    layouts_.unrelatedDistances = sortedPairDistances(
+        size_t(layouts_.layouts.rows),
         [&](size_t i, size_t j) -> std::optional<float> {
-            if (layoutObject_[i] == layoutObject_[j]) return std::nullopt;  // two views of one object are related
-            return float(layoutDistance(layouts_.row(int(i)), layouts_.row(int(j))));
+            if (layouts_.object[i] == layouts_.object[j]) return std::nullopt;  // two views of one object are related
+            return float(layoutDistance(layouts_.layouts.row(int(i)), layouts_.layouts.row(int(j))));
         },
         kAllPairsUpTo, 2014u);
 }
 
 std::optional<QuadParams> Recognizer::layoutQuads() const {
-    if (!params_.layout || unrelatedDistances_.empty()) return std::nullopt;
+    if (!params_.layout || layouts_.unrelatedDistances.empty()) return std::nullopt;
     return QuadParams{params_.layout_min_area, params_.layout_max_corner_deg};
 }
 
@@ -172,8 +171,8 @@ std::optional<QuadParams> Recognizer::layoutQuads() const {
 // features are too few or too alike (layout.h): the learned image whose layout is closest (of the
 // right width over height) is its answer when unrelated pictures are rarely that close.
 void Recognizer::detectByLayout(const SceneFeatures& scene, Recognition& r) const {
-    if (scene.regions.empty() || unrelatedDistances_.empty()) return;
-    const int tests = layouts_.rows * int(scene.regions.size());
+    if (scene.regions.empty() || layouts_.unrelatedDistances.empty()) return;
+    const int tests = layouts_.layouts.rows * int(scene.regions.size());
     const double maxLogAspect = std::log(params_.layout_aspect_tolerance);
     std::vector<Detection> found;
     for (const LayoutRegion& region : scene.regions) {
@@ -183,25 +182,25 @@ void Recognizer::detectByLayout(const SceneFeatures& scene, Recognition& r) cons
             continue;
         int best = -1;
         double bestDistance = INFINITY;
-        for (int i = 0; i < layouts_.rows; ++i) {
-            if (std::abs(std::log(region.aspect / layoutAspect_[size_t(i)])) > maxLogAspect) continue;
-            const double d = layoutDistance(region.layout, layouts_.row(i));
+        for (int i = 0; i < layouts_.layouts.rows; ++i) {
+            if (std::abs(std::log(region.aspect / layouts_.aspect[size_t(i)])) > maxLogAspect) continue;
+            const double d = layoutDistance(region.layout, layouts_.layouts.row(i));
             if (d < bestDistance) bestDistance = d, best = i;
         }
         if (best < 0) continue;
-        const size_t closer = size_t(std::upper_bound(unrelatedDistances_.begin(), unrelatedDistances_.end(), float(bestDistance)) -
-                                     unrelatedDistances_.begin());
+        const size_t closer = size_t(std::upper_bound(layouts_.unrelatedDistances.begin(), layouts_.unrelatedDistances.end(), float(bestDistance)) -
+                                     layouts_.unrelatedDistances.begin());
         Detection d;
-        d.objectIndex = layoutObject_[size_t(best)], d.object = set_.objectNames[size_t(d.objectIndex)];
-        d.view = layoutView_[size_t(best)];
+        d.objectIndex = layouts_.object[size_t(best)], d.object = set_.objectNames[size_t(d.objectIndex)];
+        d.view = layouts_.view[size_t(best)];
         d.evidence = "layout";
         d.corners = region.outline;
         d.layoutDistance = bestDistance;
-        d.logNfa = std::log10(double(tests) * double(std::max<size_t>(closer, 1)) / double(unrelatedDistances_.size()));
+        d.logNfa = std::log10(double(tests) * double(std::max<size_t>(closer, 1)) / double(layouts_.unrelatedDistances.size()));
         if (d.logNfa > params_.max_log_nfa) {
             char text[200];
             std::snprintf(text, sizeof text, "layout: unrelated pictures come as close (distance %.3f; %zu of %zu pairs), "
-                          "log10 NFA %.1f > %.1f", bestDistance, closer, unrelatedDistances_.size(), d.logNfa, params_.max_log_nfa);
+                          "log10 NFA %.1f > %.1f", bestDistance, closer, layouts_.unrelatedDistances.size(), d.logNfa, params_.max_log_nfa);
             d.rejectedBecause = text;
             r.rejected.push_back(std::move(d));
             continue;

@@ -163,6 +163,15 @@ void Recognizer::matchTopDown(const SceneFeatures& scene, Detection& d, std::vec
     const float tol = float(stereo ? params_.ransac_m : params_.ransac_px * scene.pixelScale), tol2 = tol * tol;
     const float maxDescriptor2 = float(params_.top_down_distance * params_.top_down_distance);
     lo.array() -= tol, hi.array() += tol;
+    // The stored descriptors may be bytes (the feature store's): each compared as float.
+    const cv::Mat& stored = set_.descriptors;
+    float row[kSiftDescriptorSize];
+    auto distance2 = [&](const float* sd, int r) {
+        if (stored.type() == CV_32F) return cv::hal::normL2Sqr_(sd, stored.ptr<float>(r), stored.cols);
+        const uint8_t* b = stored.ptr<uint8_t>(r);
+        for (int c = 0; c < stored.cols; ++c) row[c] = float(b[c]);
+        return cv::hal::normL2Sqr_(sd, row, stored.cols);
+    };
     for (int i = 0; i < scene.descriptors.rows; ++i) {
         if (recognized[size_t(i)] >= 0) continue;
         float best = INFINITY;
@@ -172,13 +181,13 @@ void Recognizer::matchTopDown(const SceneFeatures& scene, Detection& d, std::vec
             if (!q.allFinite() || (q.array() < lo.array()).any() || (q.array() > hi.array()).any()) continue;
             for (size_t k = 0; k < rows.size(); ++k)
                 if ((placed[k] - q).squaredNorm() < tol2)
-                    best = std::min(best, cv::hal::normL2Sqr_(sd, set_.descriptors.ptr<float>(rows[k]), set_.descriptors.cols));
+                    best = std::min(best, distance2(sd, rows[k]));
         } else {
             cv::Point2f q = scene.points[size_t(i)];
             for (size_t k = 0; k < rows.size(); ++k) {
                 cv::Point2f e = projected[k] - q;
                 if (e.dot(e) < tol2)
-                    best = std::min(best, cv::hal::normL2Sqr_(sd, set_.descriptors.ptr<float>(rows[k]), set_.descriptors.cols));
+                    best = std::min(best, distance2(sd, rows[k]));
             }
         }
         if (best <= maxDescriptor2) recognized[size_t(i)] = d.objectIndex, ++d.topDownMatches;

@@ -52,6 +52,7 @@ TEST(CliLearnImages, AFolderIsLearnedAndItsBadImagesNamed) {
         EXPECT_NE(r.err.find(named), std::string::npos) << named << " was not named: " << r.err;
     EXPECT_EQ(j["objects_in_database"], 4);
     EXPECT_TRUE(fs::exists(db + ".flann")) << "the index was not written";
+    EXPECT_TRUE(fs::exists(db + ".features")) << "the feature store was not written";
     auto check = runHeft({"db", "check", db});
     EXPECT_EQ(check.exitCode, 0) << check.out << check.err;
 
@@ -62,6 +63,7 @@ TEST(CliLearnImages, AFolderIsLearnedAndItsBadImagesNamed) {
     ASSERT_EQ(found.exitCode, 0) << found.err;
     const auto rec = readJson(dir / "r.json");
     EXPECT_EQ(rec["index_source"], "loaded");
+    EXPECT_EQ(rec["feature_store"], "loaded") << "the features were read from the database again";
     std::set<std::string> detected;
     for (const auto& d : rec["images"][0]["detections"]) detected.insert(d["object"].get<std::string>());
     EXPECT_TRUE(detected.count("bbdd_00048")) << rec["images"][0].dump().substr(0, 500);

@@ -49,7 +49,7 @@ void expectCheckOk(const std::string& db) {
 
 // A result without what differs between two stores and two runs: timings, paths, creation times.
 nlohmann::json withoutTimings(const nlohmann::json& j) {
-    return withoutKeys(j, {"timings_ms", "index_source", "database", "db", "created", "path", "recognition_ms_per_image"});
+    return withoutKeys(j, {"timings_ms", "index_source", "feature_store", "database", "db", "created", "path", "recognition_ms_per_image"});
 }
 
 }  // namespace
@@ -166,6 +166,7 @@ TEST(CliPostgres, CopyToTheServerAndBackIsTheSameDatabaseAndRecognisesTheSame) {
     // The second run on the server loads the index it cached.
     const auto cached = recognise(server, "server2.json");
     EXPECT_EQ(withoutTimings(cached), withoutTimings(fromFile));
+    EXPECT_EQ(cached["feature_store"], "loaded") << "the server's features are mapped from the cache, not read again";
     // What a robot taught offline, pushed to the server with merge (a second merge adds nothing).
     auto learned = runHeft({"learn-image", "--db", back, "--name", "bbdd_00182", "--image",
                             (shared("recognition/museum/models") / "bbdd_00182.jpg").string()});

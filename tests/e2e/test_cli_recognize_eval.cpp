@@ -122,7 +122,9 @@ TEST(CliRecognizeEval, MuseumSubsetIsFoundWithoutFalseDetections) {
     EXPECT_NE(r.out.find("precision"), std::string::npos);
     // The first run built the KD-trees and kept them beside the database.
     EXPECT_EQ(j["index_source"], "built");
+    EXPECT_EQ(j["feature_store"], "written");
     EXPECT_TRUE(fs::exists(db + ".flann"));
+    EXPECT_TRUE(fs::exists(db + ".features"));
 
     // The same photos one by one through `recognize --images`: the same paintings.
     auto batch = dir / "batch.json";
@@ -136,6 +138,7 @@ TEST(CliRecognizeEval, MuseumSubsetIsFoundWithoutFalseDetections) {
     for (const auto& im : bj["images"]) found += im["detections"].size();
     EXPECT_EQ(found, size_t(j["detections"].get<int>()));
     EXPECT_EQ(bj["index_source"], "loaded") << "the database is unchanged: its index is reused";
+    EXPECT_EQ(bj["feature_store"], "loaded") << "and its features mapped, not read again";
 
     // The same evaluation again loads the index and finds the same; a changed database rebuilds it.
     auto again = dir / "again.json";
@@ -150,6 +153,7 @@ TEST(CliRecognizeEval, MuseumSubsetIsFoundWithoutFalseDetections) {
     ASSERT_EQ(runHeft({"recognize-eval", "--db", db, "--images", (shared(kMuseum) / "queries").string(), "--truth",
                        truth.string(), "--json", again.string()}).exitCode, 0);
     EXPECT_EQ(readJson(again)["index_source"], "built");
+    EXPECT_EQ(readJson(again)["feature_store"], "written") << "a changed database: its store is stale";
 }
 
 TEST(CliRecognizeEval, BadTruthFilesAreRefused) {

@@ -88,6 +88,34 @@ TEST(ObjectDatabase, SnapshotsRoundTripExactly) {
     EXPECT_TRUE(sessions[0].complete());
 }
 
+// What a feature store is keyed by (issue 44): changed by every write, never shared with another database.
+TEST(ObjectDatabase, IdentityChangesWithEveryWriteAndDiffersBetweenDatabases) {
+    auto a = scratchDb("identity_a"), b = scratchDb("identity_b");
+    ObjectDatabase::Identity first, second;
+    {
+        ObjectDatabase db(a, ObjectDatabase::Access::ReadWrite);
+        first = db.identity();
+        int64_t s = db.beginSession(SessionKind::ObjectTeaching, "mug", "test", "{}");
+        db.addSnapshot(s, makeSnapshot(0, 12, 3));
+        db.endSession(s, 10, 4.5, ObjectDatabase::OtherSessions::Replace);
+        second = db.identity();
+        EXPECT_FALSE(second.id.empty());
+        EXPECT_NE(second, first);
+        EXPECT_GT(second.lastFeature, 0);
+        EXPECT_GT(second.lastSnapshot, 0);
+        db.renameObject("mug", "cup");
+        const auto third = db.identity();
+        EXPECT_EQ(third.id, second.id) << "the id stays";
+        EXPECT_GT(third.revision, second.revision);
+    }
+    ObjectDatabase other(b, ObjectDatabase::Access::ReadWrite);
+    int64_t s = other.beginSession(SessionKind::ObjectTeaching, "mug", "test", "{}");
+    other.addSnapshot(s, makeSnapshot(0, 12, 3));
+    other.endSession(s, 10, 4.5, ObjectDatabase::OtherSessions::Replace);
+    EXPECT_NE(other.identity().id, second.id);
+    EXPECT_EQ(ObjectDatabase(a, ObjectDatabase::Access::ReadOnly).identity().id, second.id);
+}
+
 TEST(ObjectDatabase, NonIntegralDescriptorsAreStoredAsFloats) {
     auto p = scratchDb("floats");
     Snapshot s = makeSnapshot(0, 3, 1);
