@@ -47,6 +47,8 @@ find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(PostgreSQL REQUIRED)  # libpq: a lab's shared object store
 find_package(JPEG REQUIRED)  # libjpeg itself: its warnings tell a damaged JPEG that OpenCV decodes as whole
+# hnswlib (header only, libhnswlib-dev): the recognizer's nearest-neighbour graph over SIFT's bytes.
+find_path(HNSWLIB_INCLUDE_DIR hnswlib/hnswlib.h REQUIRED)
 find_package(Qt6 6.2 REQUIRED COMPONENTS Core Gui Widgets OpenGLWidgets Charts Svg)
 # PCL for the RGB-D path (paper 2): never its visualization module (Qt5 through VTK).
 # Before VTK: PCL's own find_package(VTK) rewrites VTK_LIBRARIES, which the 3D view links.

@@ -185,7 +185,7 @@ int learnFolder(const Args& args, const hw::Settings& settings) {
     // The feature store and the recognition index, once for the whole batch (recognize then opens
     // them instead of reading and indexing the database).
     const auto ti = Clock::now();
-    Recognizer::forDatabase(database, settings.recog);
+    openRecognizer(database, settings.recog);
     const double index_s = std::chrono::duration<double>(Clock::now() - ti).count();
     nlohmann::json refusedJson = nlohmann::json::array();
     for (const auto& r : refused) refusedJson.push_back({{"file", r.file}, {"reason", r.reason}});

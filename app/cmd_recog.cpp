@@ -75,7 +75,7 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
     auto files = imagesIn(args.require("images"), skipped);
     std::string drawDir = args.get("draw", "");
     makeDrawFolder(drawDir);
-    const std::unique_ptr<Recognizer> opened = Recognizer::forDatabase(database, settings.recog);
+    const std::unique_ptr<Recognizer> opened = openRecognizer(database, settings.recog);
     const Recognizer& recognizer = *opened;
     nlohmann::json images = nlohmann::json::array();
     for (const auto& f : files) {
@@ -102,7 +102,8 @@ int recognizeFolder(const Args& args, hw::Settings& settings, const db::ObjectDa
     }
     if (images.empty()) throw Error(args.require("images") + ": none of its images could be read (each is named above)");
     writeJson({{"database", args.require("db")}, {"objects_in_database", recognizer.objectNames().size()},
-               {"index_source", recognizer.indexSource()}, {"feature_store", recognizer.storeSource()},
+               {"index_source", recognizer.indexSource()}, {"index_library", recognizer.indexLibrary()},
+               {"feature_store", recognizer.storeSource()},
                {"database_features", recognizer.featureCount()}, {"images", images}, {"skipped", skippedJson}},
               args.require("json"));
     return 0;
@@ -137,7 +138,7 @@ int runRecognize(int argc, char** argv) {
         shown = l;
     }
     const auto t1 = std::chrono::steady_clock::now();
-    const std::unique_ptr<Recognizer> opened = Recognizer::forDatabase(database, settings.recog);
+    const std::unique_ptr<Recognizer> opened = openRecognizer(database, settings.recog);
     const Recognizer& recognizer = *opened;
     const auto t2 = std::chrono::steady_clock::now();
     // An image's regions for the layout check only where the database can use them.
@@ -153,6 +154,7 @@ int runRecognize(int argc, char** argv) {
     doc["database"] = args.require("db");
     doc["objects_in_database"] = recognizer.objectNames().size();
     doc["index_source"] = recognizer.indexSource();
+    doc["index_library"] = recognizer.indexLibrary();
     doc["feature_store"] = recognizer.storeSource();
     doc["database_features"] = recognizer.featureCount();
     writeJson(doc, args.require("json"));

@@ -203,7 +203,7 @@ int runRecognizeEval(int argc, char** argv) {
     db::ObjectDatabase database(dbPath, db::ObjectDatabase::Access::ReadOnly);
     // load: the library opened (its feature store mapped, or the features read and prepared) and
     // indexed; index: the held-out library's own recognizer, built from the database's features.
-    std::unique_ptr<Recognizer> opened = Recognizer::forDatabase(database, settings.recog);
+    std::unique_ptr<Recognizer> opened = openRecognizer(database, settings.recog);
     const Recognizer& recognizer = *opened;
     const double load_ms = msSince(t0);
     std::vector<Case> cases = loadCases(args, recognizer.objectNames(), fromTestSet);
@@ -243,6 +243,7 @@ int runRecognizeEval(int argc, char** argv) {
     nlohmann::json doc = {
         {"database", dbPath}, {"objects_in_database", recognizer.objectNames().size()},
         {"database_features", recognizer.featureCount()}, {"index_source", recognizer.indexSource()},
+        {"index_library", recognizer.indexLibrary()},
         {"feature_store", recognizer.storeSource()}, {"iou", minIoU},
         {"scoring", fromTestSet ? std::string("outline") : truthScoring([&] {
              std::vector<TruthImage> t;

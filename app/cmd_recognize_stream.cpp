@@ -78,7 +78,7 @@ int recognizeStream(const Args& args, hw::Settings& settings, const db::ObjectDa
         baseFromCamera = f.baseFromCamera;
     }
     const int maxFrames = args.getInt("frames", 0);
-    const std::unique_ptr<Recognizer> library = Recognizer::forDatabase(database, settings.recog);  // once for the stream
+    const std::unique_ptr<Recognizer> library = openRecognizer(database, settings.recog);  // once for the stream
     const Recognizer& recognizer = *library;
     StereoFeatureExtractor extractor(settings.sift, settings.stereo, calib);
     const bool objectFrame = settings.recog.object_frame;

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 
@@ -88,6 +89,12 @@ void makeDrawFolder(const std::string& dir) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw Error(dir + ": cannot create the folder for --draw (" + ec.message() + ")");
+}
+
+std::unique_ptr<Recognizer> openRecognizer(const db::ObjectDatabase& database, const RecognitionParams& params) {
+    auto recognizer = Recognizer::forDatabase(database, params);
+    for (const std::string& note : recognizer->notes()) std::fprintf(stderr, "heft: %s\n", note.c_str());
+    return recognizer;
 }
 
 }  // namespace heft::app

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -21,6 +22,9 @@ SceneFeatures imageSceneOf(const cv::Mat& image, const SiftParams& sift, const s
                            double* regions_ms = nullptr);
 nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene);
 nlohmann::json outlineJson(const std::vector<cv::Point2f>& outline);
+// The database's recognizer (Recognizer::forDatabase), what could not be used beside the database
+// said on stderr.
+std::unique_ptr<Recognizer> openRecognizer(const db::ObjectDatabase& database, const RecognitionParams& params);
 // Creates the folder --draw names (nothing when empty); throws heft::Error naming it.
 void makeDrawFolder(const std::string& dir);
 

@@ -57,6 +57,7 @@ add_library(heft_core STATIC
   recog/view_matches.cpp
   recog/index_file.cpp
   recog/feature_store.cpp
+  recog/hnsw_index.cpp
   recog/kdtree_file.cpp
   recog/test_set.cpp
   recog/comparison.cpp
@@ -81,6 +82,7 @@ add_library(heft_core STATIC
   io/jpeg_check.cpp
 )
 target_include_directories(heft_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(heft_core SYSTEM PRIVATE ${HNSWLIB_INCLUDE_DIR})
 target_link_libraries(heft_core PUBLIC opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_video
                       opencv_flann opencv_imgcodecs Eigen3::Eigen Threads::Threads
                       SQLite::SQLite3 PostgreSQL::PostgreSQL nlohmann_json::nlohmann_json JPEG::JPEG)

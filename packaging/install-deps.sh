@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git
-  libopencv-dev libeigen3-dev libsqlite3-dev libpq-dev nlohmann-json3-dev
+  libopencv-dev libeigen3-dev libsqlite3-dev libpq-dev nlohmann-json3-dev libhnswlib-dev
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev libgl-dev libvtk9-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri openbox

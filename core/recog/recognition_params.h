@@ -85,11 +85,16 @@ namespace heft {
     X(int, ransac_iterations, 2000, inRange(1, 1000000), "count", "RANSAC iterations of the rigid 3D check [bound: a million take about a second per object]")                       \
     X(double, pose_depth_noise, 6.0, inRange(1, 1000), "factor",                                                              \
       "Stereo pose: a point's noise along its viewing ray over that across it, for the pose's refit (depth / baseline: 0.7 m / 0.12 m; 1: plain least squares) [bound: beyond, depth is ignored anyway]") \
+    X(std::string, index, "hnsw", oneOf("hnsw|flann"), "",                                                             \
+      "Nearest-neighbour search over a database of 4000 features or more (fewer: exact): hnsw (hnswlib's graph over SIFT's bytes) or flann (OpenCV's randomised KD-trees over floats); docs/results.md compares them") \
+    X(int, hnsw_m, 16, inRange(4, 64), "links", "hnsw: links per node and layer [bound: memory grows with it]")                                            \
+    X(int, hnsw_ef_construction, 100, inRange(8, 2000), "count", "hnsw: candidates kept while building the graph [bound: build time grows with it]")      \
+    X(int, hnsw_ef, 64, inRange(8, 100000), "count", "hnsw: candidates kept while searching, at least recog.neighbours are [bound: time per query grows with it]") \
     X(int, kd_trees, 4, inRange(1, 16), "count", "FLANN randomised KD-trees over the database [bound: each tree indexes the whole database: memory]")                              \
     X(int, checks, 256, inRange(1, 1000000), "count", "FLANN leaves searched per query [bound: time per query grows with it]")                                         \
     X(int, neighbours, 32, inRange(2, 1024), "count", "Neighbours fetched to find the nearest of another object [bound: each query keeps this many results: memory]") \
     X(bool, keep_index, true, noLimit(), "",                                                                           \
-      "Keep the KD-trees beside the database (DB.flann, DB.flann.json) and reuse them until the database or the " \
+      "Keep the prepared features and the search index beside the database (DB.features, DB.hnsw or DB.flann) and reuse them until the database or the " \
       "index parameters change: building them is most of a large database's start-up")
 
 struct RecognitionParams {

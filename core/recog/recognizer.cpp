@@ -4,6 +4,7 @@
 #include "core/recog/arbitration.h"
 #include "core/recog/feature_size.h"
 #include "core/recog/feature_store.h"
+#include "core/recog/hnsw_index.h"
 #include "core/recog/object_frame.h"
 #include "core/recog/object_model.h"
 #include "core/recog/pair_distances.h"
@@ -58,8 +59,8 @@ constexpr uint64_t kIndexSeed = 0x5eed2011u;  // any fixed value: the KD-trees o
 
 }  // namespace
 
-Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, const IndexFile* indexFile)
-    : set_(std::move(features)), params_(params) {
+Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, const IndexFile* indexFile, std::string dataKey)
+    : set_(std::move(features)), params_(params), dataKey_(std::move(dataKey)) {
     params_.validate();
     if (set_.descriptors.rows > 0 && set_.descriptors.cols != kSiftDescriptorSize)
         throw Error("the object database's descriptors have " + std::to_string(set_.descriptors.cols) +
@@ -68,8 +69,8 @@ Recognizer::Recognizer(db::ObjectFeatureSet features, RecognitionParams params, 
     index(indexFile);
 }
 
-Recognizer::Recognizer(PreparedFeatures prepared, RecognitionParams params, const IndexFile* indexFile)
-    : mapping_(std::move(prepared.mapping)), set_(std::move(prepared.set)), params_(params) {
+Recognizer::Recognizer(PreparedFeatures prepared, RecognitionParams params, const IndexFile* indexFile, std::string dataKey)
+    : mapping_(std::move(prepared.mapping)), set_(std::move(prepared.set)), params_(params), dataKey_(std::move(dataKey)) {
     params_.validate();
     sizes_m_ = std::move(prepared.sizes_m);
     layouts_ = std::move(prepared.layouts);
@@ -115,12 +116,15 @@ std::unique_ptr<Recognizer> Recognizer::forDatabase(const db::ObjectDatabase& da
     const db::ObjectDatabase::Identity identity = database.identity();
     const IndexFile indexFile = indexFileBeside(database.path(), identity.revision);
     const std::string storePath = featureStorePath(database.path()), key = storeKey(identity, params);
+    std::string problem;
     if (params.keep_index) {
         PreparedFeatures prepared;
-        if (openFeatureStore(storePath, key, prepared))
-            return std::unique_ptr<Recognizer>(new Recognizer(std::move(prepared), params, &indexFile));
+        if (openFeatureStore(storePath, key, prepared, &problem))
+            return std::unique_ptr<Recognizer>(new Recognizer(std::move(prepared), params, &indexFile, key));
     }
-    auto recognizer = std::make_unique<Recognizer>(database.objectFeatures(), params, &indexFile);
+    auto recognizer = std::make_unique<Recognizer>(database.objectFeatures(), params, &indexFile, key);
+    if (params.keep_index && problem != "absent" && problem != "stale")
+        recognizer->notes_.push_back(storePath + ": " + problem + "; written anew");
     recognizer->storeSource_ = params.keep_index && writeFeatureStore(storePath, key, recognizer->set_, recognizer->sizes_m_,
                                                                     recognizer->layouts_)
                                    ? "written"
@@ -142,13 +146,41 @@ void Recognizer::prepare() {
     set_.negatives = asBytesWhenWhole(set_.negatives);
 }
 
+// The hnswlib graph over the descriptors as bytes, loaded from beside the database when it was
+// built over these, else built (and kept). False when it cannot serve: the descriptors are not bytes.
+bool Recognizer::indexWithHnsw(const IndexFile* indexFile) {
+    const bool negatives = params_.arm_negatives && set_.negatives.rows > 0 && set_.negatives.cols == set_.descriptors.cols;
+    if (set_.descriptors.type() != CV_8U || (negatives && set_.negatives.type() != CV_8U)) return false;
+    if (negatives) cv::vconcat(set_.descriptors, set_.negatives, indexed_);
+    else indexed_ = set_.descriptors;  // the store's own bytes: nothing copied
+    const HnswParams hp{params_.hnsw_m, params_.hnsw_ef_construction, std::max(params_.hnsw_ef, params_.neighbours)};
+    const bool keep = indexFile && params_.keep_index;
+    const std::string path = keep ? indexFile->path.substr(0, indexFile->path.size() - std::string(".flann").size()) + ".hnsw" : "";
+    const std::string key = (dataKey_.empty() ? "descriptors " + std::to_string(checksumOf(indexed_)) : dataKey_) +
+                            " | rows " + std::to_string(indexed_.rows) + " negatives " + std::to_string(int(negatives));
+    std::string problem;
+    if (keep) hnsw_ = HnswIndex::load(path, key, indexed_.rows, hp, &problem);
+    if (keep && !hnsw_ && problem != "absent" && problem != "stale") notes_.push_back(path + ": " + problem + "; built anew");
+    indexSource_ = hnsw_ ? "loaded" : "built";
+    if (!hnsw_) {
+        hnsw_ = HnswIndex::build(indexed_, hp);
+        if (keep) hnsw_->save(path, key);
+    }
+    indexLibrary_ = "hnswlib";
+    return true;
+}
+
 void Recognizer::index(const IndexFile* indexFile) {
     if (set_.descriptors.rows < 2) return;
-    // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's). FLANN searches floats.
+    // Rows [0, objectRows_) are the objects', the rest the negatives (the arm's).
     objectRows_ = set_.descriptors.rows;
     for (int r = 0; r < objectRows_; ++r) rowsOfView_[set_.snapshotOf[size_t(r)]].push_back(r);
     const bool negatives = params_.arm_negatives && set_.negatives.rows > 0 && set_.negatives.cols == set_.descriptors.cols;
-    indexed_.create(objectRows_ + (negatives ? set_.negatives.rows : 0), set_.descriptors.cols, CV_32F);
+    indexedRows_ = objectRows_ + (negatives ? set_.negatives.rows : 0);
+    if (indexedRows_ >= kLinearBelow && params_.index == "hnsw" && indexWithHnsw(indexFile)) return;
+    // FLANN searches floats.
+    indexLibrary_ = "flann";
+    indexed_.create(indexedRows_, set_.descriptors.cols, CV_32F);
     set_.descriptors.convertTo(indexed_.rowRange(0, objectRows_), CV_32F);
     if (negatives) set_.negatives.convertTo(indexed_.rowRange(objectRows_, indexed_.rows), CV_32F);
     if (indexed_.rows < kLinearBelow) {
@@ -188,8 +220,8 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest,
     r.nearestRow.assign(size_t(n), -1);
     r.nearestDistance.assign(size_t(n), INFINITY);
     r.nearestRatio.assign(size_t(n), 1.f);
-    if (!index_ || n == 0) return;
-    int k = std::min(params_.neighbours, indexed_.rows);
+    if ((!index_ && !hnsw_) || n == 0) return;
+    int k = std::min(params_.neighbours, indexedRows_);
     cv::Mat idx(n, k, CV_32S), dist(n, k, CV_32F);
     // Queries are independent and the index is only read: blocks of them on the cores, each
     // writing its own rows (the same neighbours as one call, in a fraction of the time).
@@ -197,7 +229,8 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest,
     runTasks(blocks, [&](int b) {
         const int r0 = n * b / blocks, r1 = n * (b + 1) / blocks;
         cv::Mat idxPart = idx.rowRange(r0, r1), distPart = dist.rowRange(r0, r1);
-        index_->knnSearch(scene.descriptors.rowRange(r0, r1), idxPart, distPart, k, cv::flann::SearchParams(params_.checks));
+        if (hnsw_) hnsw_->knn(scene.descriptors.rowRange(r0, r1), k, idxPart, distPart);
+        else index_->knnSearch(scene.descriptors.rowRange(r0, r1), idxPart, distPart, k, cv::flann::SearchParams(params_.checks));
     });
     // Lowe's second nearest: of another object (his 7.1), or of another physical point (strict);
     // with one object only the latter exists.

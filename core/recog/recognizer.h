@@ -28,6 +28,8 @@
 
 namespace cv::flann { class Index; }
 
+namespace heft { class HnswIndex; }
+
 namespace heft {
 
 class RigidChance;
@@ -37,7 +39,8 @@ public:
     // Builds the FLANN index over every object feature once. Throws heft::Error on bad params.
     // With an index file (index_file.h) and recog.keep_index, an index stored there for these
     // features is loaded instead, and one built is stored there for the next run.
-    Recognizer(db::ObjectFeatureSet features, RecognitionParams params, const IndexFile* indexFile = nullptr);
+    Recognizer(db::ObjectFeatureSet features, RecognitionParams params, const IndexFile* indexFile = nullptr,
+               std::string dataKey = {});
     // The recognizer of a database as it stands: opened from its feature store (feature_store.h)
     // when one was written for this state of the database and these parameters, without reading
     // the database's features; otherwise built from them, and (recog.keep_index) the store and the
@@ -50,20 +53,26 @@ public:
     const db::ObjectFeatureSet& features() const { return set_; }  // as indexed (after recog.object_frame)
     const std::vector<float>& physicalSizes_m() const { return sizes_m_; }  // per row of features(), 0: unknown
     // How the index came to be: "built", "loaded" (from the index file), "linear" (small database:
-    // an exact search, nothing to keep) or "none" (fewer than two features).
+    // an exact search, nothing to keep) or "none" (fewer than two features); which library searches
+    // it: "hnswlib" or "flann" (recog.index; flann for descriptors that are not SIFT's bytes).
     const std::string& indexSource() const { return indexSource_; }
+    const std::string& indexLibrary() const { return indexLibrary_; }
     // How the prepared features came to be: "loaded" (mapped from the feature store), "written"
     // (read from the database and stored for the next run), "read" (from the database, nothing
     // stored: recog.keep_index off or the folder not writable) or "given" (built from a set in memory).
     const std::string& storeSource() const { return storeSource_; }
+    // Files beside the database that were there but could not be used, and why ("DB.features: its
+    // keypoints section was altered; written anew"): for the operator, who may wonder at the time.
+    const std::vector<std::string>& notes() const { return notes_; }
     // The region finder's parameters when the layout check can accept anything here (recog.layout
     // and pairs of learned images to know chance by); none: a photo's regions would not be used.
     std::optional<QuadParams> layoutQuads() const;
 
 private:
-    Recognizer(PreparedFeatures prepared, RecognitionParams params, const IndexFile* indexFile);
+    Recognizer(PreparedFeatures prepared, RecognitionParams params, const IndexFile* indexFile, std::string dataKey);
     void prepare();  // layouts, physical sizes, the object frame, descriptors as bytes
     void index(const IndexFile* indexFile);
+    bool indexWithHnsw(const IndexFile* indexFile);
     // nearest: each scene feature's match by Lowe's ratio (recog.ratio), -1 none; loose: the same
     // up to recog.fit_ratio (for the rigid check's second try).
     void matchAll(const SceneFeatures& scene, std::vector<int>& nearest, std::vector<int>& loose, Recognition& r) const;
@@ -97,11 +106,16 @@ private:
     db::ObjectFeatureSet set_;
     RecognitionParams params_;
     std::unique_ptr<cv::flann::Index> index_;
-    cv::Mat indexed_;     // what index_ searches: the objects' descriptors, then the negatives
+    std::unique_ptr<HnswIndex> hnsw_;
+    cv::Mat indexed_;     // what index_ or hnsw_ searches: the objects' descriptors, then the negatives
+    int indexedRows_ = 0;
+    // What the descriptors are, for the index file's key: the feature store's key, or their checksum.
+    std::string dataKey_;
     int objectRows_ = 0;
     std::map<int64_t, std::vector<int>> rowsOfView_;  // learned view (after recog.object_frame) -> its rows
     std::vector<float> sizes_m_;                      // per object row: physical size, 0 unknown
-    std::string indexSource_ = "none", storeSource_ = "given";
+    std::string indexSource_ = "none", indexLibrary_ = "none", storeSource_ = "given";
+    std::vector<std::string> notes_;
     LearnedLayouts layouts_;
 };
 

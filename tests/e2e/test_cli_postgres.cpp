@@ -49,7 +49,7 @@ void expectCheckOk(const std::string& db) {
 
 // A result without what differs between two stores and two runs: timings, paths, creation times.
 nlohmann::json withoutTimings(const nlohmann::json& j) {
-    return withoutKeys(j, {"timings_ms", "index_source", "feature_store", "database", "db", "created", "path", "recognition_ms_per_image"});
+    return withoutKeys(j, {"timings_ms", "index_source", "index_library", "feature_store", "database", "db", "created", "path", "recognition_ms_per_image"});
 }
 
 }  // namespace

@@ -1,0 +1,224 @@
+#include "core/recog/hnsw_index.h"
+
+#include "core/io/mapped_file.h"
+#include "core/teach/descriptor.h"
+
+#include <hnswlib/hnswlib.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace heft {
+
+namespace {
+
+constexpr const char* kFormat = "heft-hnsw-index/1";
+constexpr size_t kSeed = 100;  // hnswlib's level draws: any fixed value gives one graph per data
+
+// hnswlib 0.6.2's file: this header, then every node's bottom layer (links, vector, label), then
+// per node its upper layers (a byte count and the links).
+struct FileHeader {
+    size_t offsetLevel0, maxElements, count, bytesPerNode, labelOffset, dataOffset;
+    int maxLevel;
+    unsigned int entryPoint;
+    size_t maxM, maxM0, m;
+    double mult;
+    size_t efConstruction;
+};
+constexpr size_t kHeaderBytes = 96;
+
+FileHeader readHeader(const unsigned char* p) {
+    FileHeader h {};
+    auto take = [&p](auto& v) {
+        std::memcpy(&v, p, sizeof v);
+        p += sizeof v;
+    };
+    take(h.offsetLevel0), take(h.maxElements), take(h.count), take(h.bytesPerNode), take(h.labelOffset);
+    take(h.dataOffset), take(h.maxLevel), take(h.entryPoint), take(h.maxM), take(h.maxM0), take(h.m);
+    take(h.mult), take(h.efConstruction);
+    return h;
+}
+
+// What hnswlib's reader would trust, checked against what this build writes for `rows` rows.
+std::string headerProblem(const MappedFile& file, int rows, const HnswParams& p) {
+    if (file.size() < kHeaderBytes) return "its header is cut short";
+    const FileHeader h = readHeader(file.data());
+    const size_t links0 = size_t(2 * p.m) * sizeof(hnswlib::tableint) + sizeof(hnswlib::linklistsizeint);
+    const size_t node = links0 + kSiftDescriptorSize + sizeof(hnswlib::labeltype);
+    if (h.offsetLevel0 != 0 || h.count != size_t(rows) || h.maxElements != size_t(rows)) return "built over another number of rows";
+    if (h.m != size_t(p.m) || h.maxM != size_t(p.m) || h.maxM0 != size_t(2 * p.m) || h.efConstruction != size_t(p.efConstruction))
+        return "built with other parameters";
+    if (h.bytesPerNode != node || h.dataOffset != links0 || h.labelOffset != links0 + kSiftDescriptorSize)
+        return "its nodes are not of 128 bytes";
+    if (h.maxLevel < 0 || h.maxLevel > 64 || (rows > 0 && h.entryPoint >= unsigned(rows))) return "its entry point is outside";
+    if ((file.size() - kHeaderBytes) / node < size_t(rows)) return "its nodes are cut short";
+    return {};
+}
+
+}  // namespace
+
+struct HnswIndex::Graph {
+    hnswlib::L2SpaceI space{size_t(kSiftDescriptorSize)};  // before the graph: it points into this
+    std::shared_ptr<const MappedFile> mapping;             // an opened graph's nodes and links are in it
+    std::unique_ptr<hnswlib::HierarchicalNSW<int>> hnsw;
+
+    ~Graph() {
+        if (!mapping || !hnsw) return;
+        // The mapping's memory is not hnswlib's to free.
+        hnsw->data_level0_memory_ = nullptr;
+        std::fill(hnsw->element_levels_.begin(), hnsw->element_levels_.end(), 0);
+    }
+
+    // The graph in `file` (its header checked by headerProblem) as hnswlib's own, without copying
+    // it: the nodes and their upper layers point into the mapping, which search only reads.
+    // hnswlib's reader would copy every node, look each label up in a hash map and take a lock
+    // per node, all of which search never uses: seconds for a million nodes.
+    std::string open(std::shared_ptr<const MappedFile> file) {
+        const FileHeader h = readHeader(file->data());
+        auto g = std::make_unique<hnswlib::HierarchicalNSW<int>>(&space);  // hnswlib's empty graph: every field set below
+        g->max_elements_ = h.maxElements, g->cur_element_count = h.count, g->size_data_per_element_ = h.bytesPerNode;
+        g->M_ = h.m, g->maxM_ = h.maxM, g->maxM0_ = h.maxM0, g->ef_construction_ = h.efConstruction, g->ef_ = 10;
+        g->mult_ = h.mult, g->revSize_ = 1.0 / h.mult, g->maxlevel_ = h.maxLevel, g->enterpoint_node_ = h.entryPoint;
+        g->size_links_per_element_ = h.maxM * sizeof(hnswlib::tableint) + sizeof(hnswlib::linklistsizeint);
+        g->size_links_level0_ = h.maxM0 * sizeof(hnswlib::tableint) + sizeof(hnswlib::linklistsizeint);
+        g->offsetData_ = h.dataOffset, g->offsetLevel0_ = h.offsetLevel0, g->label_offset_ = h.labelOffset;
+        g->num_deleted_ = 0, g->metric_hops = 0, g->metric_distance_computations = 0;
+        g->data_size_ = space.get_data_size(), g->fstdistfunc_ = space.get_dist_func();
+        g->dist_func_param_ = space.get_dist_func_param();
+        g->visited_list_pool_ = new hnswlib::VisitedListPool(1, int(std::max<size_t>(1, h.count)));
+        g->linkLists_ = static_cast<char**>(std::calloc(std::max<size_t>(1, h.count), sizeof(char*)));
+        g->element_levels_.assign(h.count, 0);
+        g->data_level0_memory_ = const_cast<char*>(reinterpret_cast<const char*>(file->data() + kHeaderBytes));
+        mapping = file;
+        hnsw = std::move(g);
+        if (!hnsw->linkLists_) return "out of memory";
+        // The upper layers: per node a byte count and its links, the counts checked before use.
+        size_t at = kHeaderBytes + h.count * h.bytesPerNode;
+        for (size_t i = 0; i < h.count; ++i) {
+            uint32_t bytes = 0;
+            if (file->size() - at < sizeof bytes) return "its upper layers are cut short";
+            std::memcpy(&bytes, file->data() + at, sizeof bytes);
+            at += sizeof bytes;
+            if (bytes % hnsw->size_links_per_element_ != 0 || bytes / hnsw->size_links_per_element_ > size_t(h.maxLevel) ||
+                bytes > file->size() - at)
+                return "a node's upper layers are not what its count says";
+            if (bytes) {
+                hnsw->linkLists_[i] = const_cast<char*>(reinterpret_cast<const char*>(file->data() + at));
+                hnsw->element_levels_[i] = int(bytes / hnsw->size_links_per_element_);
+            }
+            at += bytes;
+        }
+        if (at != file->size()) return "it has bytes after its last node";
+        return problem();
+    }
+
+    // Every node's layers and links within bounds, and its label its row (hnswlib's search
+    // follows them without a check).
+    std::string problem() const {
+        const auto& g = *hnsw;
+        const size_t n = g.cur_element_count;
+        for (size_t i = 0; i < n; ++i) {
+            const int level = g.element_levels_[i];
+            if (level < 0 || level > g.maxlevel_) return "a node has a layer beyond the graph's";
+            if (g.getExternalLabel(hnswlib::tableint(i)) != i) return "a node is labelled with another row";
+            for (int l = 0; l <= level; ++l) {
+                const hnswlib::linklistsizeint* list = g.get_linklist_at_level(hnswlib::tableint(i), l);
+                const size_t count = g.getListCount(const_cast<hnswlib::linklistsizeint*>(list));
+                if (count > (l == 0 ? g.maxM0_ : g.maxM_)) return "a node has more links than allowed";
+                const auto* ids = reinterpret_cast<const hnswlib::tableint*>(list + 1);
+                for (size_t k = 0; k < count; ++k)
+                    if (ids[k] >= n) return "a link leads outside the graph";
+            }
+        }
+        return {};
+    }
+};
+
+HnswIndex::HnswIndex(std::unique_ptr<Graph> graph) : graph_(std::move(graph)) {}
+HnswIndex::~HnswIndex() = default;
+
+int HnswIndex::rows() const { return int(graph_->hnsw->cur_element_count); }
+
+std::unique_ptr<HnswIndex> HnswIndex::build(const cv::Mat& data, const HnswParams& params) {
+    CV_Assert(data.type() == CV_8U && data.cols == kSiftDescriptorSize);
+    auto graph = std::make_unique<Graph>();
+    graph->hnsw = std::make_unique<hnswlib::HierarchicalNSW<int>>(&graph->space, size_t(std::max(1, data.rows)), size_t(params.m),
+                                                                   size_t(params.efConstruction), kSeed);
+    for (int r = 0; r < data.rows; ++r) graph->hnsw->addPoint(data.ptr(r), hnswlib::labeltype(r));
+    graph->hnsw->setEf(size_t(params.ef));
+    return std::unique_ptr<HnswIndex>(new HnswIndex(std::move(graph)));
+}
+
+std::unique_ptr<HnswIndex> HnswIndex::load(const std::string& path, const std::string& key, int rows, const HnswParams& params,
+                                           std::string* problem) {
+    auto fail = [&](std::string why) -> std::unique_ptr<HnswIndex> {
+        if (problem) *problem = std::move(why);
+        return nullptr;
+    };
+    const auto keyFile = MappedFile::open(path + ".json");
+    if (!keyFile) return fail("absent");
+    const auto stored = nlohmann::json::parse(keyFile->data(), keyFile->data() + keyFile->size(), nullptr, false);
+    if (stored.is_discarded() || !stored.is_object() || stored.value("format", "") != kFormat ||
+        stored.value("key", "") != key || stored.value("rows", -1) != rows)
+        return fail("stale");
+    const auto file = MappedFile::open(path);  // a FIFO or a device in its place is never read
+    if (!file) return fail("absent");
+    if (std::string bad = headerProblem(*file, rows, params); !bad.empty()) return fail(bad);
+    if (stored.value("file_bytes", uint64_t(0)) != file->size()) return fail("its size is not what was written");
+    auto graph = std::make_unique<Graph>();
+    if (std::string bad = graph->open(file); !bad.empty()) return fail(bad);
+    graph->hnsw->setEf(size_t(params.ef));
+    return std::unique_ptr<HnswIndex>(new HnswIndex(std::move(graph)));
+}
+
+bool HnswIndex::save(const std::string& path, const std::string& key) const {
+    const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
+    const std::string keyTemporary = path + ".json.tmp-" + std::to_string(::getpid());
+    std::error_code ec;
+    try {
+        graph_->hnsw->saveIndex(temporary);
+        const auto size = std::filesystem::file_size(temporary);
+        const auto& g = *graph_->hnsw;
+        const nlohmann::json k = {{"format", kFormat}, {"key", key}, {"rows", rows()}, {"m", g.M_},
+                                  {"ef_construction", g.ef_construction_}, {"file_bytes", size}};
+        std::ofstream out(keyTemporary, std::ios::binary | std::ios::trunc);
+        out << k.dump(1) << "\n";
+        out.close();
+        if (!out) throw std::runtime_error("unwritable");
+        std::filesystem::rename(temporary, path);
+        std::filesystem::rename(keyTemporary, path + ".json");
+        return true;
+    } catch (const std::exception&) {
+        std::filesystem::remove(temporary, ec);
+        std::filesystem::remove(keyTemporary, ec);
+        return false;
+    }
+}
+
+void HnswIndex::knn(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances) const {
+    indices.create(queries.rows, k, CV_32S);
+    distances.create(queries.rows, k, CV_32F);
+    indices.setTo(-1);
+    distances.setTo(INFINITY);
+    uint8_t q[kSiftDescriptorSize];
+    for (int i = 0; i < queries.rows; ++i) {
+        const float* f = queries.ptr<float>(i);
+        for (int c = 0; c < kSiftDescriptorSize; ++c) q[c] = cv::saturate_cast<uint8_t>(f[c]);  // SIFT's values are bytes
+        auto found = graph_->hnsw->searchKnn(q, size_t(k));
+        // Farthest first out of the queue: filled from the back.
+        for (int at = int(found.size()) - 1; at >= 0; --at) {
+            indices.at<int>(i, at) = int(found.top().second);
+            distances.at<float>(i, at) = float(found.top().first);
+            found.pop();
+        }
+    }
+}
+
+}  // namespace heft
