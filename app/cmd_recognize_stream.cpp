@@ -4,6 +4,7 @@
 #include "app/cli_session.h"
 #include "app/common.h"
 #include "app/json_file.h"
+#include "app/recognition_output.h"
 #include "app/recognize_stream.h"
 #include "core/calib/hand_eye_file.h"
 #include "core/error.h"
