@@ -7,6 +7,7 @@
 #include "core/db/object_database.h"
 #include "core/db/sql_connection.h"
 #include "core/error.h"
+#include "core/recog/feature_store.h"
 
 #include <cstdio>
 #include <cstdint>
@@ -127,7 +128,18 @@ int check(int argc, char** argv) {
     ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
     path = database.path();
     std::vector<std::string> problems = database.check();
-    if (args.has("json")) writeJson({{"path", path}, {"ok", problems.empty()}, {"problems", problems}}, args.require("json"));
+    // The recognizer's feature store beside it, every byte (on open only its small sections are
+    // checked): a damaged one is not the database's problem, but the operator is told to remove it.
+    const std::string store = featureStorePath(path);
+    nlohmann::json storeJson = nullptr;
+    if (std::filesystem::exists(store)) {
+        const std::string storeProblem = featureStoreProblem(store);
+        storeJson = {{"path", store}, {"ok", storeProblem.empty()}, {"problem", storeProblem}};
+        if (storeProblem.empty()) std::printf("%s: ok\n", store.c_str());
+        else std::fprintf(stderr, "%s: %s (remove it: the next recognition writes it anew)\n", store.c_str(), storeProblem.c_str());
+    }
+    if (args.has("json"))
+        writeJson({{"path", path}, {"ok", problems.empty()}, {"problems", problems}, {"feature_store", storeJson}}, args.require("json"));
     if (problems.empty()) {
         db::DatabaseInfo i = database.info();
         std::printf("%s: ok (%lld snapshots, %lld features; %lld incomplete sessions)\n", path.c_str(),

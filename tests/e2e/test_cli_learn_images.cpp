@@ -51,10 +51,11 @@ TEST(CliLearnImages, AFolderIsLearnedAndItsBadImagesNamed) {
     for (const char* named : {"cut.jpg", "notes.txt", "orphan.mask.png", "flat.png"})
         EXPECT_NE(r.err.find(named), std::string::npos) << named << " was not named: " << r.err;
     EXPECT_EQ(j["objects_in_database"], 4);
-    EXPECT_TRUE(fs::exists(db + ".flann")) << "the index was not written";
+    EXPECT_TRUE(fs::exists(db + ".hnsw")) << "the index was not written";
     EXPECT_TRUE(fs::exists(db + ".features")) << "the feature store was not written";
     auto check = runHeft({"db", "check", db});
     EXPECT_EQ(check.exitCode, 0) << check.out << check.err;
+    EXPECT_NE(check.out.find(".features: ok"), std::string::npos) << check.out;
 
     // recognize opens the index written by the batch, and finds the paintings.
     fs::create_directories(dir / "photos");
@@ -67,6 +68,16 @@ TEST(CliLearnImages, AFolderIsLearnedAndItsBadImagesNamed) {
     std::set<std::string> detected;
     for (const auto& d : rec["images"][0]["detections"]) detected.insert(d["object"].get<std::string>());
     EXPECT_TRUE(detected.count("bbdd_00048")) << rec["images"][0].dump().substr(0, 500);
+
+    // A descriptor byte of the store changed (not checked on open): db check finds it.
+    {
+        std::fstream store(db + ".features", std::ios::in | std::ios::out | std::ios::binary);
+        store.seekp(64 + 1000);
+        store.put('\x7f');
+    }
+    auto damaged = runHeft({"db", "check", db});
+    EXPECT_EQ(damaged.exitCode, 0) << "the database itself is whole";
+    EXPECT_NE(damaged.err.find("descriptors section was altered (remove it"), std::string::npos) << damaged.err;
 
     // Again without --replace: every image is refused as taught, nothing changes (exit 2).
     auto again = runHeft({"learn-image", "--db", db, "--images", images.string()});

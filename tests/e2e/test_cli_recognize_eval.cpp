@@ -123,7 +123,8 @@ TEST(CliRecognizeEval, MuseumSubsetIsFoundWithoutFalseDetections) {
     // The first run built the KD-trees and kept them beside the database.
     EXPECT_EQ(j["index_source"], "built");
     EXPECT_EQ(j["feature_store"], "written");
-    EXPECT_TRUE(fs::exists(db + ".flann"));
+    EXPECT_EQ(j["index_library"], "hnswlib");
+    EXPECT_TRUE(fs::exists(db + ".hnsw"));
     EXPECT_TRUE(fs::exists(db + ".features"));
 
     // The same photos one by one through `recognize --images`: the same paintings.
