@@ -4,9 +4,10 @@
 //
 // References are tiles of the shared photographs that never overlap (sourcesIn): each is cut into
 // bands, each band into square tiles of one side (96, 128, 160 or 192 px in turn: distinct
-// scales of the paintings' content), tiles with few SIFT features left out. Past the tiles there are, the tiles
-// mirrored left to right follow (SIFT is not mirror-invariant: a mirrored tile is another
-// reference). Each photo shows one reference warped by a random perspective, turned, lit
+// scales of the paintings' content), tiles with few SIFT features left out. Past the tiles there
+// are, the tiles mirrored left to right follow, the last tile's first (SIFT is not
+// mirror-invariant: a mirrored tile is another reference; the photographed ones, the first, keep
+// no mirrored twin). Each photo shows one reference warped by a random perspective, turned, lit
 // differently, with noise and JPEG artefacts, on a background cut from the grocery shop photos
 // (in no library), and its truth is the reference's outline there.
 //
@@ -185,8 +186,10 @@ int main(int argc, char** argv) {
     }
     std::mt19937 rng(seed);
     std::shuffle(tiles.begin(), tiles.end(), rng);
+    // Mirror images from the last tile back: the photographed references (the first ones) keep
+    // no mirrored twin in the library, whose symmetric features would be their look-alikes.
     const size_t unique = tiles.size();
-    for (size_t i = 0; i < unique && tiles.size() < size_t(refs); ++i) tiles.push_back({tiles[i].source, tiles[i].rect, true});
+    for (size_t i = unique; i-- > 0 && tiles.size() < size_t(refs);) tiles.push_back({tiles[i].source, tiles[i].rect, true});
     if (tiles.size() < size_t(refs))
         return usage(("the shared photographs give " + std::to_string(tiles.size()) + " references, fewer than --refs").c_str());
     tiles.resize(size_t(refs));
