@@ -34,25 +34,19 @@ struct Section {
     bool checked;  // its checksum verified on every open (all but the descriptors: the bulk)
 };
 
-bool wholeBytes(const cv::Mat& m) {
-    if (m.empty()) return true;
-    if (m.type() == CV_8U) return true;
-    if (m.type() != CV_32F) return false;
-    for (int r = 0; r < m.rows; ++r) {
-        const float* p = m.ptr<float>(r);
-        for (int c = 0; c < m.cols; ++c)
-            if (!(p[c] >= 0 && p[c] <= 255 && p[c] == std::floor(p[c]))) return false;
+// A descriptor matrix as stored: bytes (SIFT's own, as the recognizer keeps them) or float32,
+// continuous; any other type as float32.
+cv::Mat storable(const cv::Mat& m) {
+    if (m.empty()) return cv::Mat(0, kSiftDescriptorSize, CV_8U);
+    if (m.type() != CV_8U && m.type() != CV_32F) {
+        cv::Mat f;
+        m.convertTo(f, CV_32F);
+        return f;
     }
-    return true;
+    return m.isContinuous() ? m : m.clone();
 }
 
-// Descriptors as stored: bytes when they are bytes (SIFT's own), else float32.
-cv::Mat compact(const cv::Mat& m, bool bytes) {
-    if (m.empty()) return cv::Mat(0, kSiftDescriptorSize, bytes ? CV_8U : CV_32F);
-    cv::Mat out;
-    m.convertTo(out, bytes ? CV_8U : CV_32F);
-    return out.isContinuous() ? out : out.clone();
-}
+const char* typeName(const cv::Mat& m) { return m.type() == CV_8U ? "u8" : "f32"; }
 
 std::string hex(uint64_t v) {
     char text[17];
@@ -96,8 +90,7 @@ std::vector<T> copyOf(const unsigned char* p, size_t bytes) {
 }  // namespace
 
 std::string featureStorePath(const std::string& databasePath) {
-    std::string flann = indexFileBeside(databasePath, 0).path;  // DB.flann, or the cache's server-*.flann
-    return flann.substr(0, flann.size() - std::string(".flann").size()) + ".features";
+    return indexFileBeside(databasePath, 0).beside(".features");
 }
 
 bool writeFeatureStore(const std::string& path, const std::string& key, const db::ObjectFeatureSet& s,
@@ -107,8 +100,7 @@ bool writeFeatureStore(const std::string& path, const std::string& key, const db
         s.keypoints.size() != rows || s.sizes_px.size() != rows || s.positions_m.size() != rows ||
         s.imageSizeOf.size() != rows || sizes_m.size() != rows)
         return false;  // not a prepared set: nothing to keep
-    const bool bytes = wholeBytes(s.descriptors) && wholeBytes(s.negatives);
-    const cv::Mat descriptors = compact(s.descriptors, bytes), negatives = compact(s.negatives, bytes);
+    const cv::Mat descriptors = storable(s.descriptors), negatives = storable(s.negatives);
     const cv::Mat layouts = l.layouts.empty() ? cv::Mat(0, kLayoutSide * kLayoutSide, CV_32F) : l.layouts.clone();
     const size_t L = size_t(layouts.rows);
     if (l.object.size() != L || l.view.size() != L || l.aspect.size() != L) return false;
@@ -140,7 +132,8 @@ bool writeFeatureStore(const std::string& path, const std::string& key, const db
                              {"negative_rows", negatives.rows},
                              {"layout_rows", L},
                              {"unrelated", l.unrelatedDistances.size()},
-                             {"descriptor_type", bytes ? "u8" : "f32"},
+                             {"descriptor_type", typeName(descriptors)},
+                             {"negative_type", typeName(negatives)},
                              {"object_names", s.objectNames},
                              {"camera_from_gripper", poses},
                              {"sections", nlohmann::json::object()}};
@@ -191,14 +184,15 @@ bool openStore(const std::string& path, const std::string* key, bool everyByte, 
         if (key && h.at("key").get<std::string>() != *key) return fail("stale");
         const size_t rows = h.at("rows").get<size_t>(), negRows = h.at("negative_rows").get<size_t>();
         const size_t L = h.at("layout_rows").get<size_t>(), U = h.at("unrelated").get<size_t>();
-        const std::string type = h.at("descriptor_type").get<std::string>();
-        if (type != "u8" && type != "f32") return fail("its descriptors are of an unknown type");
-        const size_t d = type == "u8" ? 1 : sizeof(float);
+        const std::string type = h.at("descriptor_type").get<std::string>(), negType = h.at("negative_type").get<std::string>();
+        for (const std::string& t : {type, negType})
+            if (t != "u8" && t != "f32") return fail("its descriptors are of an unknown type");
+        const size_t d = type == "u8" ? 1 : sizeof(float), dn = negType == "u8" ? 1 : sizeof(float);
         // Counts beyond what the file holds are refused before any size is multiplied out.
         if (rows > file->size() || negRows > file->size() || L > file->size() || U > file->size())
             return fail("its counts exceed the file");
         const std::vector<std::pair<std::string, size_t>> expected = {
-            {"descriptors", rows * kSiftDescriptorSize * d}, {"negatives", negRows * kSiftDescriptorSize * d},
+            {"descriptors", rows * kSiftDescriptorSize * d}, {"negatives", negRows * kSiftDescriptorSize * dn},
             {"object_of", rows * sizeof(int)}, {"snapshot_of", rows * sizeof(int64_t)}, {"point_of", rows * sizeof(int64_t)},
             {"keypoints", rows * sizeof(cv::Point2f)}, {"sizes_px", rows * sizeof(float)},
             {"positions_m", rows * sizeof(Eigen::Vector3f)}, {"image_size", rows * sizeof(cv::Size)},
@@ -222,9 +216,9 @@ bool openStore(const std::string& path, const std::string* key, bool everyByte, 
         PreparedFeatures p;
         db::ObjectFeatureSet& set = p.set;
         set.objectNames = h.at("object_names").get<std::vector<std::string>>();
-        const int dtype = type == "u8" ? CV_8U : CV_32F;
-        set.descriptors = cv::Mat(int(rows), kSiftDescriptorSize, dtype, const_cast<unsigned char*>(at["descriptors"]));
-        set.negatives = cv::Mat(int(negRows), kSiftDescriptorSize, dtype, const_cast<unsigned char*>(at["negatives"]));
+        auto cvType = [](const std::string& t) { return t == "u8" ? CV_8U : CV_32F; };
+        set.descriptors = cv::Mat(int(rows), kSiftDescriptorSize, cvType(type), const_cast<unsigned char*>(at["descriptors"]));
+        set.negatives = cv::Mat(int(negRows), kSiftDescriptorSize, cvType(negType), const_cast<unsigned char*>(at["negatives"]));
         set.objectOf = copyOf<int>(at["object_of"], rows * sizeof(int));
         set.snapshotOf = copyOf<int64_t>(at["snapshot_of"], rows * sizeof(int64_t));
         set.pointOf = copyOf<int64_t>(at["point_of"], rows * sizeof(int64_t));

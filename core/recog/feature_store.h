@@ -30,7 +30,7 @@ struct PreparedFeatures {
     // The store this was read from, if any: set's descriptors and negatives point into it, so it
     // travels with them (whoever moves the set out keeps this alive as long).
     std::shared_ptr<const MappedFile> mapping;
-    db::ObjectFeatureSet set;   // descriptors and negatives CV_8U when every value is a byte; no pictures
+    db::ObjectFeatureSet set;   // descriptors and negatives kept as given (CV_8U or CV_32F); no pictures
     std::vector<float> sizes_m; // per row: physical size, 0 unknown
     LearnedLayouts layouts;
 };

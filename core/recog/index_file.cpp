@@ -19,6 +19,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string_view>
 
 namespace heft {
 
@@ -160,6 +161,12 @@ IndexFile indexFileBeside(const std::string& databasePath, int64_t revision) {
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(c.value()));
     return {(dir / ("server-" + std::string(hex) + ".flann")).string(), revision};
+}
+
+std::string IndexFile::beside(const std::string& suffix) const {
+    constexpr std::string_view kFlann = ".flann";
+    const bool flann = path.size() >= kFlann.size() && path.compare(path.size() - kFlann.size(), kFlann.size(), kFlann) == 0;
+    return (flann ? path.substr(0, path.size() - kFlann.size()) : path) + suffix;
 }
 
 uint64_t checksumOf(const cv::Mat& data) {

@@ -21,6 +21,8 @@ namespace heft {
 struct IndexFile {
     std::string path;       // DB.flann
     int64_t revision = -1;  // the database's revision when its features were read
+    // Another file the recognizer keeps in the same place: beside(".hnsw") is DB.hnsw.
+    std::string beside(const std::string& suffix) const;
 };
 
 // Beside the database at `databasePath` (`databasePath`.flann); for a PostgreSQL server, in the

@@ -155,7 +155,7 @@ bool Recognizer::indexWithHnsw(const IndexFile* indexFile) {
     else indexed_ = set_.descriptors;  // the store's own bytes: nothing copied
     const HnswParams hp{params_.hnsw_m, params_.hnsw_ef_construction, std::max(params_.hnsw_ef, params_.neighbours)};
     const bool keep = indexFile && params_.keep_index;
-    const std::string path = keep ? indexFile->path.substr(0, indexFile->path.size() - std::string(".flann").size()) + ".hnsw" : "";
+    const std::string path = keep ? indexFile->beside(".hnsw") : "";
     const std::string key = (dataKey_.empty() ? "descriptors " + std::to_string(checksumOf(indexed_)) : dataKey_) +
                             " | rows " + std::to_string(indexed_.rows) + " negatives " + std::to_string(int(negatives));
     std::string problem;

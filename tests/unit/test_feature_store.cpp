@@ -37,6 +37,10 @@ PreparedFeatures prepared(int n, bool wholeNumbers) {
         p.sizes_m.push_back(0.01f * float(i % 5));
     }
     s.negatives = s.descriptors.rowRange(0, std::min(n, 5)).clone();
+    if (wholeNumbers) {  // as the recognizer keeps SIFT's descriptors: bytes
+        s.descriptors.convertTo(s.descriptors, CV_8U);
+        s.negatives.convertTo(s.negatives, CV_8U);
+    }
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.translation() = Eigen::Vector3d(0.1, -0.2, 0.7);
     pose.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
@@ -77,7 +81,7 @@ struct FeatureStoreTest : ::testing::Test {
 
 }  // namespace
 
-TEST_F(FeatureStoreTest, WhatIsWrittenIsMappedBackWithDescriptorsAsBytes) {
+TEST_F(FeatureStoreTest, WhatIsWrittenIsMappedBackWithItsBytes) {
     const PreparedFeatures p = prepared(300, true);
     ASSERT_TRUE(write(path, "k", p));
     PreparedFeatures back;
@@ -85,9 +89,7 @@ TEST_F(FeatureStoreTest, WhatIsWrittenIsMappedBackWithDescriptorsAsBytes) {
     const auto& mapping = back.mapping;
     EXPECT_EQ(back.set.objectNames, p.set.objectNames);
     ASSERT_EQ(back.set.descriptors.type(), CV_8U);
-    cv::Mat asFloat;
-    back.set.descriptors.convertTo(asFloat, CV_32F);
-    EXPECT_EQ(cv::norm(asFloat, p.set.descriptors, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(back.set.descriptors, p.set.descriptors, cv::NORM_INF), 0);
     // The descriptors are the file's own bytes, not a copy.
     EXPECT_GE(back.set.descriptors.data, mapping->data());
     EXPECT_LT(back.set.descriptors.data, mapping->data() + mapping->size());
