@@ -7,7 +7,6 @@
 #include "app/experiment_aspects.h"
 #include "app/experiment_fig8.h"
 #include "app/experiment_live.h"
-#include "app/experiment_rgbd.h"
 #include "app/json_file.h"
 #include "app/cli_session.h"
 #include "hw/session/batch_teaching.h"
@@ -199,7 +198,7 @@ int runPaperTable(const std::string& table, const Args& args, hw::Settings& sett
 
 }  // namespace
 
-int runExperiment(int argc, char** argv) {
+int runExperiment(int argc, char** argv, const RgbdExperiments& rgbd) {
     Args args = argsFor("experiment", argc, argv, 1, 1);
     if (args.positional().size() != 1)
         throw Error("name one experiment: table1, table2, table3, fig8, aspects, rgbd, radial-shapes or live");
@@ -214,8 +213,8 @@ int runExperiment(int argc, char** argv) {
                                                      : std::vector<std::pair<std::string, std::string>>{});
     if (table == "fig8") return runFig8(args, settings);
     if (table == "aspects") return runAspects(args, settings);
-    if (table == "rgbd") return runRgbdExperiment(args, settings);
-    if (table == "radial-shapes") return runRadialShapes(args, settings);
+    if (table == "rgbd") return rgbd.rgbd(args, settings);
+    if (table == "radial-shapes") return rgbd.radialShapes(args, settings);
     if (table == "live") return runLiveExperiment(args, settings);
     return runPaperTable(table, args, settings);
 }

@@ -1,10 +1,27 @@
 #include "app/commands.h"
 
+#include "app/heft_full.h"
+#ifdef HEFT_FULL_BUILD
+#include "app/experiment_rgbd.h"
+#endif
+
 namespace heft::app {
+
+namespace {
+
+// The RGB-D experiments need PCL: heft-full runs them.
+#ifdef HEFT_FULL_BUILD
+int experiment(int argc, char** argv) { return runExperiment(argc, argv, {runRgbdExperiment, runRadialShapes}); }
+#else
+int inHeftFull(const Args&, hw::Settings&) { return runInHeftFull(0, nullptr); }
+int experiment(int argc, char** argv) { return runExperiment(argc, argv, {inHeftFull, inHeftFull}); }
+#endif
+
+}  // namespace
 
 const std::vector<Command>& commands() {
     static const std::vector<Command> table = {
-        {"gui", "[--set name=value ...] [--script FILE] [--screenshot DIR]", "Open the Heft window (the default with no command)", runGui, false},
+        {"gui", "[--set name=value ...] [--script FILE] [--screenshot DIR]", "Open the Heft window (the default with no command)", HEFT_IN_FULL(runGui), false},
         {"demo", "[--frames N] [--json OUT]",
          "The main job on the simulated rig: a short session with stereo features per frame and a summary", runDemo},
         {"stereo-match", "--calib FILE --left L --right R [--gt-disparity PFM [--tolerance PX]] --json OUT",
@@ -30,7 +47,7 @@ const std::vector<Command>& commands() {
         {"teach", "--object NAME --db DB [--source sim|recording:DIR|CAMERA [--calib FILE] [--camera-fps F] --arm SPEC --hand-eye FILE [--centre x,y,z] [--record DIR]] [--snapshots N] [--native-rate] [--motion square|turn|all-aspect] [--grasps LIST] [--replace | --resume] [--busy-timeout-ms MS]",
          "Teach one object: snapshots, arm separation, motion filter; stores its labelled features", runTeach},
         {"experiment", "table1|table2|table3|fig8|aspects|rgbd|radial-shapes|live [--objects N] [--snapshots N] [--native-rate] [--features-csv OUT] [--scenes N] [--occlusion F] [--out DIR] [--yaw-step DEG] [--pitches LIST] [--motions LIST] [--grasps LIST] [--turn-interval-frames N] [--views free|held] [--poses N] [--placements N] [--database DB --hand-eye FILE [--max-yaw DEG]] --json OUT",
-         "The paper's Tables 1-3 and Figure 8 end to end on the simulated rig, scored against ground truth; aspects: all-aspect teaching recognised from every side", runExperiment},
+         "The paper's Tables 1-3 and Figure 8 end to end on the simulated rig, scored against ground truth; aspects: all-aspect teaching recognised from every side", experiment},
         {"learn-image", "--db DB (--name NAME --image I [--mask M] | --images DIR [--chunk 25] [--json OUT]) [--replace | --add]",
          "Learn an object from one image (SIFT in the mask, or the whole image); --images learns every image of a folder "
          "(names from the file names, NAME.mask.png beside an image its mask), refusing and naming the bad ones, and writes "
@@ -57,9 +74,9 @@ const std::vector<Command>& commands() {
          "(OpenCV's methods compared, the best kept); residuals per pose; refused over the limits",
          runCalibrateHandEye},
         {"extract", "--cloud FILE.pcd [--method euclidean|lccp] --json OUT [--labels-out FILE.pcd]",
-         "Table-top objects from a point cloud: voxel grid, RANSAC plane, Euclidean clustering (or LCCP)", runExtract},
+         "Table-top objects from a point cloud: voxel grid, RANSAC plane, Euclidean clustering (or LCCP)", HEFT_IN_FULL(runExtract)},
         {"extract-eval", "--cloud FILE.pcd [--method euclidean|lccp] --json OUT",
-         "The extraction scored against the cloud's per-point labels (mOSD): recall50, precision50, IoU", runExtractEval},
+         "The extraction scored against the cloud's per-point labels (mOSD): recall50, precision50, IoU", HEFT_IN_FULL(runExtractEval)},
         {"arm", "--arm jsonl:HOST:PORT|ur:HOST [--state] [--square SIDE [--centre x,y,z] | --waypoints \"x,y,z;...\"] [--speed V] [--timeout S]",
          "Drive a real arm through its driver: limits checked before sending, watchdog, Ctrl-C stops it", runArm},
         {"arm-server", "[--port 7070] [--bind 127.0.0.1]",
@@ -71,12 +88,12 @@ const std::vector<Command>& commands() {
          runSimServe},
         {"rgbd-teach", "--db DB --name NAME (--sim-object K | --cloud F.pcd --image I --rgbd-calib C | --tum-rgb R --tum-depth D [--intrinsics FILE]) [--cluster K] [--json OUT]",
          "Learn an object from one RGB-D capture (paper 2): table-top extraction, the cluster's mask in the camera, Gray-SIFT + CyColor",
-         runRgbdTeach},
+         HEFT_IN_FULL(runRgbdTeach)},
         {"rgbd-recognize", "--db DB (--sim-scene S [--count N] | --cloud F.pcd --image I --rgbd-calib C | --tum-rgb R --tum-depth D [--intrinsics FILE]) [--feature fused|gray|cycolor] --json OUT",
          "Name every table-top object of an RGB-D capture (Bag of Words, histogram intersection) with its 3D position",
-         runRgbdRecognize},
+         HEFT_IN_FULL(runRgbdRecognize)},
         {"params", "[--json OUT]", "Every parameter with its value, default, unit, allowed values and description", runParams},
-        {"paths", "[--json OUT]", "Where Heft finds its resources and keeps databases, recordings and settings", runPaths, false},
+        {"paths", "[--json OUT]", "Where Heft finds its resources and keeps databases, recordings and settings", HEFT_IN_FULL(runPaths), false},
     };
     return table;
 }

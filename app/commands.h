@@ -25,7 +25,19 @@ int runSimRecord(int argc, char** argv);
 int runDemo(int argc, char** argv);
 int runTrainArm(int argc, char** argv);
 int runTeach(int argc, char** argv);
-int runExperiment(int argc, char** argv);
+class Args;
+}  // namespace heft::app
+namespace heft::hw {
+struct Settings;
+}  // namespace heft::hw
+namespace heft::app {
+
+// The experiments that need PCL (app/experiment_rgbd.h), given by the executable that has them.
+struct RgbdExperiments {
+    int (*rgbd)(const Args& args, hw::Settings& settings);
+    int (*radialShapes)(const Args& args, hw::Settings& settings);
+};
+int runExperiment(int argc, char** argv, const RgbdExperiments& rgbd);
 int runGui(int argc, char** argv);
 int runDb(int argc, char** argv);
 int runLearnImage(int argc, char** argv);

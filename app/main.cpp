@@ -1,7 +1,8 @@
-// heft: one executable, a table of named commands. `heft` or `heft gui` opens the window;
-// `heft <command>` runs headless and needs no display.
+// heft and heft-full: one table of named commands (app/heft_full.h says which of the two runs
+// what). `heft` or `heft gui` opens the window; `heft <command>` runs headless, needs no display.
 #include "app/command_args.h"
 #include "app/commands.h"
+#include "app/heft_full.h"
 #include "app/version.h"
 #include "core/error.h"
 
@@ -41,6 +42,27 @@ void markdown(std::ostream& out) {
             << (c.pipeline ? "" : " (no pipeline options)") << " |\n";
 }
 
+// A command's run, its failures printed as "heft NAME: error: ..." with exit 2.
+int guarded(const char* name, int (*run)(int, char**), int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const heft::Error& e) {
+        std::cerr << "heft " << name << ": error: " << e.what() << '\n';
+    } catch (const cv::Exception& e) {
+        std::cerr << "heft " << name << ": error (OpenCV): " << e.what() << '\n';
+    } catch (const std::exception& e) {
+        std::cerr << "heft " << name << ": error: " << e.what() << '\n';
+    }
+    return 2;
+}
+
+#ifdef HEFT_FULL_BUILD
+int printVersion(int, char**) {
+    std::cout << heft::app::versionReport();
+    return 0;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -48,17 +70,15 @@ int main(int argc, char** argv) {
     // temporary left behind; ignored, the write fails with EFBIG, which every writer reports
     // ("writing failed (File too large); nothing was changed") and cleans up after.
     std::signal(SIGXFSZ, SIG_IGN);
-    if (argc < 2) return heft::app::runGui(argc, argv);
+    heft::app::rememberProcessArguments(argc, argv);
+    if (argc < 2) return guarded("gui", HEFT_IN_FULL(heft::app::runGui), argc, argv);
     std::string cmd = argv[1];
     if (cmd == "--help" || cmd == "-h" || cmd == "help") {
         if (argc > 2 && !std::strcmp(argv[2], "--markdown")) markdown(std::cout);
         else usage(std::cout);
         return 0;
     }
-    if (cmd == "--version") {
-        std::cout << heft::app::versionReport();
-        return 0;
-    }
+    if (cmd == "--version") return guarded("--version", HEFT_IN_FULL(printVersion), argc, argv);
     for (const auto& c : heft::app::commands()) {
         if (cmd != c.name) continue;
         for (int i = 2; i < argc; ++i)
@@ -69,18 +89,7 @@ int main(int argc, char** argv) {
                               << "\n  (`heft params` lists every parameter, its unit and allowed values)\n";
                 return 0;
             }
-        try {
-            return c.run(argc - 1, argv + 1);
-        } catch (const heft::Error& e) {
-            std::cerr << "heft " << c.name << ": error: " << e.what() << '\n';
-            return 2;
-        } catch (const cv::Exception& e) {
-            std::cerr << "heft " << c.name << ": error (OpenCV): " << e.what() << '\n';
-            return 2;
-        } catch (const std::exception& e) {
-            std::cerr << "heft " << c.name << ": error: " << e.what() << '\n';
-            return 2;
-        }
+        return guarded(c.name, c.run, argc - 1, argv + 1);
     }
     std::cerr << "heft: unknown command '" << cmd << "'\n\n";
     usage(std::cerr);
