@@ -8,10 +8,13 @@
 #include "core/db/sql_connection.h"
 #include "core/error.h"
 #include "core/recog/feature_store.h"
+#include "core/recog/hnsw_index.h"
+#include "core/recog/index_file.h"
 
 #include <cstdio>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -128,18 +131,19 @@ int check(int argc, char** argv) {
     ObjectDatabase database(path, ObjectDatabase::Access::ReadOnly);
     path = database.path();
     std::vector<std::string> problems = database.check();
-    // The recognizer's feature store beside it, every byte (on open only its small sections are
-    // checked): a damaged one is not the database's problem, but the operator is told to remove it.
-    const std::string store = featureStorePath(path);
-    nlohmann::json storeJson = nullptr;
-    if (std::filesystem::exists(store)) {
-        const std::string storeProblem = featureStoreProblem(store);
-        storeJson = {{"path", store}, {"ok", storeProblem.empty()}, {"problem", storeProblem}};
-        if (storeProblem.empty()) std::printf("%s: ok\n", store.c_str());
-        else std::fprintf(stderr, "%s: %s (remove it: the next recognition writes it anew)\n", store.c_str(), storeProblem.c_str());
-    }
+    // The recognizer's files beside it, every byte (on open only their small parts are checked):
+    // a damaged one is not the database's problem, but the operator is told to remove it.
+    auto checkBeside = [](const std::string& file, const std::function<std::string(const std::string&)>& problemOf) {
+        if (!std::filesystem::exists(file)) return nlohmann::json(nullptr);
+        const std::string problem = problemOf(file);
+        if (problem.empty()) std::printf("%s: ok\n", file.c_str());
+        else std::fprintf(stderr, "%s: %s (remove it: the next recognition writes it anew)\n", file.c_str(), problem.c_str());
+        return nlohmann::json{{"path", file}, {"ok", problem.empty()}, {"problem", problem}};
+    };
+    const nlohmann::json storeJson = checkBeside(featureStorePath(path), featureStoreProblem);
+    const nlohmann::json graphJson = checkBeside(indexFileBeside(path, 0).beside(".hnsw"), HnswIndex::fileProblem);
     if (args.has("json"))
-        writeJson({{"path", path}, {"ok", problems.empty()}, {"problems", problems}, {"feature_store", storeJson}}, args.require("json"));
+        writeJson({{"path", path}, {"ok", problems.empty()}, {"problems", problems}, {"feature_store", storeJson}, {"hnsw_index", graphJson}}, args.require("json"));
     if (problems.empty()) {
         db::DatabaseInfo i = database.info();
         std::printf("%s: ok (%lld snapshots, %lld features; %lld incomplete sessions)\n", path.c_str(),

@@ -16,6 +16,7 @@
 // state); several threads or processes each open their own on the same file, and SQLite's WAL
 // and busy timeout serialise their writes. The teaching session writes from the engine thread
 // while the window reads through another ObjectDatabase of its own.
+#include "core/io/column.h"
 #include "core/db/records.h"
 #include "core/teach/arm_database.h"
 #include "core/teach/refiner.h"
@@ -67,13 +68,14 @@ struct DatabaseInfo {
 struct ObjectFeatureSet {
     std::vector<std::string> objectNames;  // index = object index below
     cv::Mat descriptors;                   // CV_32F x 128
-    std::vector<int> objectOf;             // per row
-    std::vector<int64_t> snapshotOf;       // per row: snapshot id (a rigid view of the object)
-    std::vector<int64_t> pointOf;          // per row: one id per physical point (session, trajectory)
-    std::vector<cv::Point2f> keypoints;    // left image positions
-    std::vector<float> sizes_px;           // per row: the keypoint's diameter in its image (0: unknown)
-    std::vector<Eigen::Vector3f> positions_m;  // left camera frame; NaN for image-learned features
-    std::vector<cv::Size> imageSizeOf;     // per row: the snapshot's image size
+    // Per row; a column views a mapped feature store's section when opened from one (column.h).
+    Column<int> objectOf;
+    Column<int64_t> snapshotOf;            // snapshot id (a rigid view of the object)
+    Column<int64_t> pointOf;               // one id per physical point (session, trajectory)
+    Column<cv::Point2f> keypoints;         // left image positions
+    Column<float> sizes_px;                // the keypoint's diameter in its image (0: unknown)
+    Column<Eigen::Vector3f> positions_m;   // left camera frame; NaN for image-learned features
+    Column<cv::Size> imageSizeOf;          // the snapshot's image size
     cv::Mat negatives;  // CV_32F x 128: features known to be no object's (the arm database), may be empty
     // Snapshot id -> the gripper pose the arm reported then (left camera frame), where known: the
     // recognizer places those snapshots in their object's own frame (recog.object_frame).

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <type_traits>
 
 namespace heft {
 
@@ -31,8 +32,15 @@ struct Section {
     std::string name;
     const void* data;
     size_t bytes;
-    bool checked;  // its checksum verified on every open (all but the descriptors: the bulk)
 };
+
+// The per-row values: read where a search touches them, so not checksummed on every open (a
+// changed byte there changes a distance or a position, not a control path); `heft db check`
+// verifies them. The object of each row is checked on every open: it indexes arrays.
+bool perRowValues(const std::string& name) {
+    return name == "descriptors" || name == "snapshot_of" || name == "point_of" || name == "keypoints" ||
+           name == "sizes_px" || name == "positions_m" || name == "image_size" || name == "sizes_m";
+}
 
 // A descriptor matrix as stored: bytes (SIFT's own, as the recognizer keeps them) or float32,
 // continuous; any other type as float32.
@@ -67,7 +75,7 @@ bool writeFile(const std::string& path, const std::vector<Section>& sections, nl
         ok = ok && writeAll(f, zeros.data(), pad);
         at += pad;
         header["sections"][s.name] = {{"offset", at}, {"bytes", s.bytes}, {"checksum", hex(Checksum::of(s.data, s.bytes))},
-                                      {"checked_on_open", s.checked}};
+                                      {"checked_on_open", !perRowValues(s.name)}};
         ok = ok && writeAll(f, s.data, s.bytes);
         at += s.bytes;
     }
@@ -94,7 +102,7 @@ std::string featureStorePath(const std::string& databasePath) {
 }
 
 bool writeFeatureStore(const std::string& path, const std::string& key, const db::ObjectFeatureSet& s,
-                       const std::vector<float>& sizes_m, const LearnedLayouts& l) {
+                       const Column<float>& sizes_m, const LearnedLayouts& l) {
     const size_t rows = size_t(s.descriptors.rows);
     if (s.objectOf.size() != rows || s.snapshotOf.size() != rows || s.pointOf.size() != rows ||
         s.keypoints.size() != rows || s.sizes_px.size() != rows || s.positions_m.size() != rows ||
@@ -105,21 +113,21 @@ bool writeFeatureStore(const std::string& path, const std::string& key, const db
     const size_t L = size_t(layouts.rows);
     if (l.object.size() != L || l.view.size() != L || l.aspect.size() != L) return false;
     std::vector<Section> sections = {
-        {"descriptors", descriptors.data, descriptors.total() * descriptors.elemSize(), false},
-        {"negatives", negatives.data, negatives.total() * negatives.elemSize(), true},
-        {"object_of", s.objectOf.data(), rows * sizeof(int), true},
-        {"snapshot_of", s.snapshotOf.data(), rows * sizeof(int64_t), true},
-        {"point_of", s.pointOf.data(), rows * sizeof(int64_t), true},
-        {"keypoints", s.keypoints.data(), rows * sizeof(cv::Point2f), true},
-        {"sizes_px", s.sizes_px.data(), rows * sizeof(float), true},
-        {"positions_m", s.positions_m.data(), rows * sizeof(Eigen::Vector3f), true},
-        {"image_size", s.imageSizeOf.data(), rows * sizeof(cv::Size), true},
-        {"sizes_m", sizes_m.data(), rows * sizeof(float), true},
-        {"layouts", layouts.data, layouts.total() * layouts.elemSize(), true},
-        {"layout_object", l.object.data(), L * sizeof(int), true},
-        {"layout_view", l.view.data(), L * sizeof(int64_t), true},
-        {"layout_aspect", l.aspect.data(), L * sizeof(double), true},
-        {"unrelated", l.unrelatedDistances.data(), l.unrelatedDistances.size() * sizeof(float), true},
+        {"descriptors", descriptors.data, descriptors.total() * descriptors.elemSize()},
+        {"negatives", negatives.data, negatives.total() * negatives.elemSize()},
+        {"object_of", s.objectOf.data(), rows * sizeof(int)},
+        {"snapshot_of", s.snapshotOf.data(), rows * sizeof(int64_t)},
+        {"point_of", s.pointOf.data(), rows * sizeof(int64_t)},
+        {"keypoints", s.keypoints.data(), rows * sizeof(cv::Point2f)},
+        {"sizes_px", s.sizes_px.data(), rows * sizeof(float)},
+        {"positions_m", s.positions_m.data(), rows * sizeof(Eigen::Vector3f)},
+        {"image_size", s.imageSizeOf.data(), rows * sizeof(cv::Size)},
+        {"sizes_m", sizes_m.data(), rows * sizeof(float)},
+        {"layouts", layouts.data, layouts.total() * layouts.elemSize()},
+        {"layout_object", l.object.data(), L * sizeof(int)},
+        {"layout_view", l.view.data(), L * sizeof(int64_t)},
+        {"layout_aspect", l.aspect.data(), L * sizeof(double)},
+        {"unrelated", l.unrelatedDistances.data(), l.unrelatedDistances.size() * sizeof(float)},
     };
     nlohmann::json poses = nlohmann::json::array();
     for (const auto& [view, pose] : s.cameraFromGripperOf) {
@@ -208,7 +216,7 @@ bool openStore(const std::string& path, const std::string* key, bool everyByte, 
                 return fail("its " + name + " section lies outside the file (cut short?)");
             // Only the sections written as checked on open may be skipped then: an altered header
             // cannot exempt the others.
-            const bool skip = !everyByte && name == "descriptors" && !s.at("checked_on_open").get<bool>();
+            const bool skip = !everyByte && perRowValues(name) && !s.at("checked_on_open").get<bool>();
             if (!skip && s.at("checksum").get<std::string>() != hex(Checksum::of(file->data() + offset, length)))
                 return fail("its " + name + " section was altered");
             at[name] = file->data() + offset;
@@ -219,14 +227,19 @@ bool openStore(const std::string& path, const std::string* key, bool everyByte, 
         auto cvType = [](const std::string& t) { return t == "u8" ? CV_8U : CV_32F; };
         set.descriptors = cv::Mat(int(rows), kSiftDescriptorSize, cvType(type), const_cast<unsigned char*>(at["descriptors"]));
         set.negatives = cv::Mat(int(negRows), kSiftDescriptorSize, cvType(negType), const_cast<unsigned char*>(at["negatives"]));
-        set.objectOf = copyOf<int>(at["object_of"], rows * sizeof(int));
-        set.snapshotOf = copyOf<int64_t>(at["snapshot_of"], rows * sizeof(int64_t));
-        set.pointOf = copyOf<int64_t>(at["point_of"], rows * sizeof(int64_t));
-        set.keypoints = copyOf<cv::Point2f>(at["keypoints"], rows * sizeof(cv::Point2f));
-        set.sizes_px = copyOf<float>(at["sizes_px"], rows * sizeof(float));
-        set.positions_m = copyOf<Eigen::Vector3f>(at["positions_m"], rows * sizeof(Eigen::Vector3f));
-        set.imageSizeOf = copyOf<cv::Size>(at["image_size"], rows * sizeof(cv::Size));
-        p.sizes_m = copyOf<float>(at["sizes_m"], rows * sizeof(float));
+        // The per-row columns view the mapping: nothing copied, pages read where touched.
+        auto view = [&](const char* name, auto& column) {
+            using T = std::remove_const_t<std::remove_pointer_t<decltype(column.data())>>;
+            column = std::remove_reference_t<decltype(column)>::view(reinterpret_cast<const T*>(at[name]), rows);
+        };
+        view("object_of", set.objectOf);
+        view("snapshot_of", set.snapshotOf);
+        view("point_of", set.pointOf);
+        view("keypoints", set.keypoints);
+        view("sizes_px", set.sizes_px);
+        view("positions_m", set.positions_m);
+        view("image_size", set.imageSizeOf);
+        view("sizes_m", p.sizes_m);
         const int objects = int(set.objectNames.size());
         for (int o : set.objectOf)
             if (o < 0 || o >= objects) return fail("a feature names object " + std::to_string(o) + " of " + std::to_string(objects));

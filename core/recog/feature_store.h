@@ -8,12 +8,14 @@
 //
 // A store is used only for the database state and preparation it was written for: its key (the
 // database's identity, ObjectDatabase::identity, and the parameters that shape the preparation)
-// must equal the caller's. Every section but the descriptors carries a checksum, checked on
-// open, and every count and index is checked against the header: a stale, truncated, altered or
-// foreign file is refused (rebuilt by the caller), never used and never a crash. The descriptors
-// (the bulk) are not read on open: a changed byte there changes a distance, not a control path;
-// `heft db check` verifies them whole. Writes go to a temporary renamed into place, so a process
-// that has the old store mapped keeps reading the old, whole file.
+// must equal the caller's. Every section carries a checksum. Checked on every open: the header,
+// every count and index against it, the objects of the rows (they index arrays), the negatives
+// and the layouts; a stale, truncated, altered or foreign file is refused (rebuilt by the
+// caller), never used and never a crash. The per-row values (descriptors, views, positions,
+// sizes: the bulk) are not read on open, only where a search touches them, and the set's columns
+// view the mapping (core/io/column.h): a changed byte there changes a distance or a position,
+// not a control path, and `heft db check` verifies them whole. Writes go to a temporary renamed
+// into place, so a process that has the old store mapped keeps reading the old, whole file.
 #include "core/db/object_database.h"
 #include "core/recog/layout.h"
 
@@ -31,7 +33,7 @@ struct PreparedFeatures {
     // travels with them (whoever moves the set out keeps this alive as long).
     std::shared_ptr<const MappedFile> mapping;
     db::ObjectFeatureSet set;   // descriptors and negatives kept as given (CV_8U or CV_32F); no pictures
-    std::vector<float> sizes_m; // per row: physical size, 0 unknown
+    Column<float> sizes_m;      // per row: physical size, 0 unknown
     LearnedLayouts layouts;
 };
 
@@ -41,7 +43,7 @@ std::string featureStorePath(const std::string& databasePath);
 // Writes `prepared` under `key` (any text: compared whole on open). False, and nothing left
 // behind, when the folder cannot be written.
 bool writeFeatureStore(const std::string& path, const std::string& key, const db::ObjectFeatureSet& set,
-                       const std::vector<float>& sizes_m, const LearnedLayouts& layouts);
+                       const Column<float>& sizes_m, const LearnedLayouts& layouts);
 
 // True when the store at `path` was written under `key` and is intact: `out` filled (its
 // descriptors and negatives pointing into out.mapping). False otherwise, `out` untouched, with

@@ -1,5 +1,6 @@
 #include "core/recog/hnsw_index.h"
 
+#include "core/error.h"
 #include "core/io/mapped_file.h"
 #include "core/teach/descriptor.h"
 
@@ -14,6 +15,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <queue>
+#include <vector>
 
 namespace heft {
 
@@ -68,6 +71,7 @@ struct HnswIndex::Graph {
     hnswlib::L2SpaceI space{size_t(kSiftDescriptorSize)};  // before the graph: it points into this
     std::shared_ptr<const MappedFile> mapping;             // an opened graph's nodes and links are in it
     std::unique_ptr<hnswlib::HierarchicalNSW<int>> hnsw;
+    std::string path;                                      // the file it was opened from, for messages
 
     ~Graph() {
         if (!mapping || !hnsw) return;
@@ -116,28 +120,101 @@ struct HnswIndex::Graph {
             at += bytes;
         }
         if (at != file->size()) return "it has bytes after its last node";
-        return problem();
+        return problem(1);
     }
 
-    // Every node's layers and links within bounds, and its label its row (hnswlib's search
-    // follows them without a check).
-    std::string problem() const {
+    // Every node's layers from `fromLevel` up: their links within bounds and to nodes that have
+    // the layer (the greedy descent follows them); with 0 also the bottom layer and the labels.
+    // On open only the upper layers (a node in 2M has any) are checked: the bottom layer, the
+    // bulk, is checked where a search follows it (search), and whole by `heft db check`.
+    std::string problem(int fromLevel) const {
         const auto& g = *hnsw;
         const size_t n = g.cur_element_count;
         for (size_t i = 0; i < n; ++i) {
             const int level = g.element_levels_[i];
             if (level < 0 || level > g.maxlevel_) return "a node has a layer beyond the graph's";
-            if (g.getExternalLabel(hnswlib::tableint(i)) != i) return "a node is labelled with another row";
-            for (int l = 0; l <= level; ++l) {
+            if (fromLevel == 0 && g.getExternalLabel(hnswlib::tableint(i)) != i) return "a node is labelled with another row";
+            for (int l = fromLevel; l <= level; ++l) {
                 const hnswlib::linklistsizeint* list = g.get_linklist_at_level(hnswlib::tableint(i), l);
                 const size_t count = g.getListCount(const_cast<hnswlib::linklistsizeint*>(list));
                 if (count > (l == 0 ? g.maxM0_ : g.maxM_)) return "a node has more links than allowed";
                 const auto* ids = reinterpret_cast<const hnswlib::tableint*>(list + 1);
                 for (size_t k = 0; k < count; ++k)
-                    if (ids[k] >= n) return "a link leads outside the graph";
+                    if (ids[k] >= n || g.element_levels_[ids[k]] < l) return "a link leads outside the graph";
             }
         }
+        if (g.element_levels_.size() > size_t(g.enterpoint_node_) && g.element_levels_[g.enterpoint_node_] != g.maxlevel_)
+            return "its entry point is not on its top layer";
         return {};
+    }
+
+    [[noreturn]] void damaged(const char* why) const {
+        throw Error(path + ": " + why + " (remove it: the next recognition builds it anew)");
+    }
+
+    // hnswlib's searchKnn (0.6.2) step for step, so the same neighbours, with what it trusts
+    // checked as it is followed: a bottom-layer node's link count and every link and label.
+    // The k nearest rows of `q` into idx and dist, nearest first.
+    void search(const uint8_t* q, size_t k, int* idx, float* dist) const {
+        const auto& g = *hnsw;
+        const size_t n = g.cur_element_count;
+        if (n == 0) return;
+        auto distance = [&](hnswlib::tableint id) { return g.fstdistfunc_(q, g.getDataByInternalId(id), g.dist_func_param_); };
+        hnswlib::tableint current = g.enterpoint_node_;
+        int currentDistance = distance(current);
+        for (int level = g.maxlevel_; level > 0; --level)  // upper layers: checked on open
+            for (bool changed = true; changed;) {
+                changed = false;
+                const auto* list = reinterpret_cast<const unsigned int*>(g.get_linklist(current, level));
+                const int size = g.getListCount(const_cast<unsigned int*>(list));
+                for (int i = 0; i < size; ++i)
+                    if (const int d = distance(list[1 + i]); d < currentDistance)
+                        currentDistance = d, current = list[1 + i], changed = true;
+            }
+        using Candidate = std::pair<int, hnswlib::tableint>;
+        struct ByFirst {
+            bool operator()(const Candidate& a, const Candidate& b) const { return a.first < b.first; }
+        };
+        std::priority_queue<Candidate, std::vector<Candidate>, ByFirst> top, candidates;
+        const size_t ef = std::max(g.ef_, k);
+        hnswlib::VisitedList* visited = g.visited_list_pool_->getFreeVisitedList();
+        struct Release {
+            hnswlib::VisitedListPool* pool;
+            hnswlib::VisitedList* list;
+            ~Release() { pool->releaseVisitedList(list); }
+        } release{g.visited_list_pool_, visited};
+        const hnswlib::vl_type tag = visited->curV;
+        int lowerBound = currentDistance;
+        top.emplace(currentDistance, current);
+        candidates.emplace(-currentDistance, current);
+        visited->mass[current] = tag;
+        while (!candidates.empty()) {
+            const Candidate nearest = candidates.top();
+            if (-nearest.first > lowerBound) break;
+            candidates.pop();
+            const auto* list = reinterpret_cast<const unsigned int*>(g.get_linklist0(nearest.second));
+            const size_t size = g.getListCount(const_cast<unsigned int*>(list));
+            if (size > g.maxM0_) damaged("a node has more links than allowed");
+            for (size_t j = 1; j <= size; ++j) {
+                const hnswlib::tableint id = list[j];
+                if (id >= n) damaged("a link leads outside the graph");
+                if (j < size && list[j + 1] < n) __builtin_prefetch(g.getDataByInternalId(list[j + 1]));
+                if (visited->mass[id] == tag) continue;
+                visited->mass[id] = tag;
+                const int d = distance(id);
+                if (top.size() < ef || lowerBound > d) {
+                    candidates.emplace(-d, id);
+                    top.emplace(d, id);
+                    if (top.size() > ef) top.pop();
+                    if (!top.empty()) lowerBound = top.top().first;
+                }
+            }
+        }
+        while (top.size() > k) top.pop();
+        for (int at = int(top.size()) - 1; at >= 0; --at, top.pop()) {
+            if (g.getExternalLabel(top.top().second) != top.top().second) damaged("a node is labelled with another row");
+            idx[at] = int(top.top().second), dist[at] = float(top.top().first);
+        }
     }
 };
 
@@ -173,6 +250,7 @@ std::unique_ptr<HnswIndex> HnswIndex::load(const std::string& path, const std::s
     if (std::string bad = headerProblem(*file, rows, params); !bad.empty()) return fail(bad);
     if (stored.value("file_bytes", uint64_t(0)) != file->size()) return fail("its size is not what was written");
     auto graph = std::make_unique<Graph>();
+    graph->path = path;
     if (std::string bad = graph->open(file); !bad.empty()) return fail(bad);
     graph->hnsw->setEf(size_t(params.ef));
     return std::unique_ptr<HnswIndex>(new HnswIndex(std::move(graph)));
@@ -211,13 +289,25 @@ void HnswIndex::knn(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& di
     for (int i = 0; i < queries.rows; ++i) {
         const float* f = queries.ptr<float>(i);
         for (int c = 0; c < kSiftDescriptorSize; ++c) q[c] = cv::saturate_cast<uint8_t>(f[c]);  // SIFT's values are bytes
-        auto found = graph_->hnsw->searchKnn(q, size_t(k));
-        // Farthest first out of the queue: filled from the back.
-        for (int at = int(found.size()) - 1; at >= 0; --at) {
-            indices.at<int>(i, at) = int(found.top().second);
-            distances.at<float>(i, at) = float(found.top().first);
-            found.pop();
-        }
+        graph_->search(q, size_t(k), indices.ptr<int>(i), distances.ptr<float>(i));
+    }
+}
+
+std::string HnswIndex::fileProblem(const std::string& path) {
+    const auto keyFile = MappedFile::open(path + ".json");
+    if (!keyFile) return "its key file " + path + ".json is missing";
+    const auto stored = nlohmann::json::parse(keyFile->data(), keyFile->data() + keyFile->size(), nullptr, false);
+    if (stored.is_discarded() || !stored.is_object() || !stored.contains("m") || !stored.contains("ef_construction") ||
+        !stored.contains("rows") || !stored.contains("key"))
+        return "its key file " + path + ".json is not what Heft writes";
+    try {
+        HnswParams params;
+        params.m = stored.at("m").get<int>(), params.efConstruction = stored.at("ef_construction").get<int>();
+        std::string problem;
+        auto index = load(path, stored.at("key").get<std::string>(), stored.at("rows").get<int>(), params, &problem);
+        return index ? index->graph_->problem(0) : problem;
+    } catch (const nlohmann::json::exception&) {
+        return "its key file " + path + ".json is not what Heft writes";
     }
 }
 

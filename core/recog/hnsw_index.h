@@ -4,9 +4,10 @@
 // files by measurement, docs/results.md). Built once over the database's descriptors and kept
 // beside it (DB.hnsw, with DB.hnsw.json saying what it was built over) and opened by mapping the
 // file: its nodes are searched where they lie, shared between processes, nothing copied. A file is
-// used only when its key matches and its structure holds: every count and every link within
-// bounds, checked on open (hnswlib's search trusts them), so a stale, cut short or forged file
-// means a rebuild, never a wrong neighbour list or a crash. Built by one thread in insertion
+// used only when its key matches and its structure holds: its header, size and upper layers are
+// checked on open, and its bottom layer (the bulk: hnswlib's search trusts it) where the search
+// follows it, so a stale or cut short file means a rebuild and a forged link an Error naming the
+// file, never a wrong neighbour list or a crash; `heft db check` checks every link. Built by one thread in insertion
 // order: the same descriptors give the same graph, and so the same neighbours, in every process.
 #include <opencv2/core/mat.hpp>
 
@@ -35,8 +36,11 @@ public:
 
     // The k nearest rows of each query (float rows of SIFT's values, rounded to bytes), nearest
     // first: row numbers (-1 where fewer exist) and squared L2 distances. Safe from many threads.
+    // An Error when the search meets a damaged link of an opened file.
     void knn(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances) const;
     int rows() const;
+    // "" when the graph at `path` (with its key file) opens and every link and label of it is whole.
+    static std::string fileProblem(const std::string& path);
 
 private:
     struct Graph;

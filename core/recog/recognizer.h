@@ -51,7 +51,7 @@ public:
     const std::vector<std::string>& objectNames() const { return set_.objectNames; }
     size_t featureCount() const { return size_t(set_.descriptors.rows); }
     const db::ObjectFeatureSet& features() const { return set_; }  // as indexed (after recog.object_frame)
-    const std::vector<float>& physicalSizes_m() const { return sizes_m_; }  // per row of features(), 0: unknown
+    const Column<float>& physicalSizes_m() const { return sizes_m_; }  // per row of features(), 0: unknown
     // How the index came to be: "built", "loaded" (from the index file), "linear" (small database:
     // an exact search, nothing to keep) or "none" (fewer than two features); which library searches
     // it: "hnswlib" or "flann" (recog.index; flann for descriptors that are not SIFT's bytes).
@@ -113,7 +113,7 @@ private:
     std::string dataKey_;
     int objectRows_ = 0;
     std::map<int64_t, std::vector<int>> rowsOfView_;  // learned view (after recog.object_frame) -> its rows
-    std::vector<float> sizes_m_;                      // per object row: physical size, 0 unknown
+    Column<float> sizes_m_;                           // per object row: physical size, 0 unknown
     std::string indexSource_ = "none", indexLibrary_ = "none", storeSource_ = "given";
     std::vector<std::string> notes_;
     LearnedLayouts layouts_;

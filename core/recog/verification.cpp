@@ -46,7 +46,7 @@ std::string fixed(double v, int digits) {
 }  // namespace
 
 std::vector<Correspondence> oneToOne(std::vector<Correspondence> pairs, const std::vector<cv::Point2f>& scenePoints,
-                                     const std::vector<cv::Point2f>& rowPoints, const std::vector<int64_t>& rowView,
+                                     std::span<const cv::Point2f> rowPoints, std::span<const int64_t> rowView,
                                      bool modelSideToo) {
     std::stable_sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return a.distance < b.distance; });
     std::set<std::pair<long, long>> sceneUsed;

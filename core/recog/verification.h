@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <string>
+#include <span>
 #include <vector>
 
 namespace heft {
@@ -31,7 +32,7 @@ struct Correspondence {
 // model location). The image path keeps the model side for after its fit: an object shown twice
 // gives each model point two right matches, one per instance.
 std::vector<Correspondence> oneToOne(std::vector<Correspondence> pairs, const std::vector<cv::Point2f>& scenePoints,
-                                     const std::vector<cv::Point2f>& rowPoints, const std::vector<int64_t>& rowView,
+                                     std::span<const cv::Point2f> rowPoints, std::span<const int64_t> rowView,
                                      bool modelSideToo = true);
 
 struct HomographyLimits {

@@ -6,7 +6,7 @@
 namespace heft {
 
 std::vector<Correspondence> viewMatches(const std::vector<Correspondence>& all,
-                                        const std::vector<int64_t>& snapshotOf, int rank, int64_t* view) {
+                                        std::span<const int64_t> snapshotOf, int rank, int64_t* view) {
     std::map<int64_t, int> counts;
     for (const auto& c : all) ++counts[snapshotOf[size_t(c.row)]];
     std::vector<std::pair<int, int64_t>> order;

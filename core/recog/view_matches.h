@@ -4,12 +4,13 @@
 #include "core/recog/verification.h"
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace heft {
 
 // Empty, with *view untouched, when fewer than rank + 1 views have matches.
-std::vector<Correspondence> viewMatches(const std::vector<Correspondence>& all, const std::vector<int64_t>& snapshotOf, int rank,
+std::vector<Correspondence> viewMatches(const std::vector<Correspondence>& all, std::span<const int64_t> snapshotOf, int rank,
                                         int64_t* view);
 
 }  // namespace heft

@@ -93,6 +93,11 @@ TEST_F(FeatureStoreTest, WhatIsWrittenIsMappedBackWithItsBytes) {
     // The descriptors are the file's own bytes, not a copy.
     EXPECT_GE(back.set.descriptors.data, mapping->data());
     EXPECT_LT(back.set.descriptors.data, mapping->data() + mapping->size());
+    // So are the per-row columns (core/io/column.h): viewed in place, not copied.
+    for (bool viewed : {back.set.objectOf.viewed(), back.set.snapshotOf.viewed(), back.set.pointOf.viewed(),
+                        back.set.keypoints.viewed(), back.set.sizes_px.viewed(), back.set.positions_m.viewed(),
+                        back.set.imageSizeOf.viewed(), back.sizes_m.viewed()})
+        EXPECT_TRUE(viewed);
     EXPECT_EQ(back.set.negatives.rows, 5);
     EXPECT_EQ(back.set.objectOf, p.set.objectOf);
     EXPECT_EQ(back.set.snapshotOf, p.set.snapshotOf);

@@ -1,5 +1,6 @@
 // The hnswlib graph the recognizer searches (issue 44): the neighbours it finds, the same graph
 // from the same data, and a stored graph used only when it is the one asked for and whole.
+#include "core/error.h"
 #include "core/recog/hnsw_index.h"
 #include "core/recog/recognizer.h"
 
@@ -108,7 +109,7 @@ TEST_F(HnswIndexTest, AnotherKeyOtherRowsOrOtherParametersAreNotLoaded) {
     EXPECT_EQ(why, "built with other parameters");
 }
 
-TEST_F(HnswIndexTest, ACutShortOrForgedFileIsRefusedBeforeHnswlibTrustsIt) {
+TEST_F(HnswIndexTest, ACutShortFileIsRefusedAndAForgedLinkNeverFollowed) {
     const cv::Mat data = bytes(4000, 4);
     ASSERT_TRUE(HnswIndex::build(data, {})->save(path, "k"));
     const std::string whole = bytesOf(path), key = bytesOf(path + ".json");
@@ -126,14 +127,36 @@ TEST_F(HnswIndexTest, ACutShortOrForgedFileIsRefusedBeforeHnswlibTrustsIt) {
     forgedKey.replace(at, std::to_string(whole.size()).size(), std::to_string(cut.size()));
     std::ofstream(path + ".json", std::ios::binary | std::ios::trunc) << forgedKey;
     EXPECT_EQ(HnswIndex::load(path, "k", data.rows, {}, &why), nullptr);
-    // A link of the first node pointed outside the graph, the size and key as written.
+    // A bottom-layer link of the first node pointed outside the graph, the size and key as
+    // written: the bulk is not read on open, so it opens, and the search that follows the link
+    // stops with an Error naming the file (never reading outside); db check's full check finds it.
     std::string forged = whole;
     const uint32_t outside = 1000000;
     std::memcpy(forged.data() + 96 + 4, &outside, 4);
     std::ofstream(path, std::ios::binary | std::ios::trunc) << forged;
     std::ofstream(path + ".json", std::ios::binary | std::ios::trunc) << key;
-    EXPECT_EQ(HnswIndex::load(path, "k", data.rows, {}, &why), nullptr);
-    EXPECT_EQ(why, "a link leads outside the graph");
+    auto opened = HnswIndex::load(path, "k", data.rows, {}, &why);
+    ASSERT_NE(opened, nullptr) << why;
+    cv::Mat query, indices, distances;
+    data.row(0).convertTo(query, CV_32F);
+    try {
+        opened->knn(query, 8, indices, distances);
+        ADD_FAILURE() << "a search through the forged link";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(path + ": a link leads outside the graph"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(HnswIndex::fileProblem(path), "a link leads outside the graph");
+    // Its link count beyond the layer's: the same.
+    forged = whole;
+    const uint32_t count = 0xffff;
+    std::memcpy(forged.data() + 96, &count, 4);
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << forged;
+    opened = HnswIndex::load(path, "k", data.rows, {}, &why);
+    ASSERT_NE(opened, nullptr) << why;
+    EXPECT_THROW(opened->knn(query, 8, indices, distances), Error);
+    EXPECT_EQ(HnswIndex::fileProblem(path), "a node has more links than allowed");
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << whole;
+    EXPECT_EQ(HnswIndex::fileProblem(path), "") << "the graph as written is whole";
     // A row count in the header that is not the data's.
     forged = whole;
     const size_t rows = 5000000;
