@@ -244,8 +244,9 @@ bool openStore(const std::string& path, const std::string* key, bool everyByte, 
         for (int o : set.objectOf)
             if (o < 0 || o >= objects) return fail("a feature names object " + std::to_string(o) + " of " + std::to_string(objects));
         LearnedLayouts& l = p.layouts;
-        l.layouts = cv::Mat(int(L), kLayoutSide * kLayoutSide, CV_32F);
-        if (L) std::memcpy(l.layouts.data, at["layouts"], L * kLayoutSide * kLayoutSide * sizeof(float));
+        // The layouts view the mapping too (a learned view's is 1 KB: 10 MB for 10,000 views).
+        l.layouts = L ? cv::Mat(int(L), kLayoutSide * kLayoutSide, CV_32F, const_cast<unsigned char*>(at["layouts"]))
+                      : cv::Mat(0, kLayoutSide * kLayoutSide, CV_32F);
         l.object = copyOf<int>(at["layout_object"], L * sizeof(int));
         l.view = copyOf<int64_t>(at["layout_view"], L * sizeof(int64_t));
         l.aspect = copyOf<double>(at["layout_aspect"], L * sizeof(double));

@@ -73,11 +73,36 @@ struct HnswIndex::Graph {
     std::unique_ptr<hnswlib::HierarchicalNSW<int>> hnsw;
     std::string path;                                      // the file it was opened from, for messages
 
+    // The nodes with upper layers (about one in M), in id order, with their layer counts and
+    // links: hnswlib keeps a pointer and a count per node (12 bytes each), which search never needs.
+    std::vector<hnswlib::tableint> upperIds;
+    std::vector<int> upperLevels;
+    std::vector<const char*> upperLinks;
+
     ~Graph() {
         if (!mapping || !hnsw) return;
-        // The mapping's memory is not hnswlib's to free.
+        // The mapping's memory is not hnswlib's to free, and it was given no per-node arrays.
         hnsw->data_level0_memory_ = nullptr;
-        std::fill(hnsw->element_levels_.begin(), hnsw->element_levels_.end(), 0);
+        hnsw->cur_element_count = 0;
+    }
+
+    int levelOf(hnswlib::tableint id) const {
+        const auto it = std::lower_bound(upperIds.begin(), upperIds.end(), id);
+        return it != upperIds.end() && *it == id ? upperLevels[size_t(it - upperIds.begin())] : 0;
+    }
+    // A node's links at a layer it has: a count, then the ids.
+    const unsigned int* linksAt(hnswlib::tableint id, int level) const {
+        if (level == 0) return reinterpret_cast<const unsigned int*>(hnsw->get_linklist0(id));
+        const size_t u = size_t(std::lower_bound(upperIds.begin(), upperIds.end(), id) - upperIds.begin());
+        return reinterpret_cast<const unsigned int*>(upperLinks[u] + size_t(level - 1) * hnsw->size_links_per_element_);
+    }
+
+    // A graph hnswlib built: its upper layers as above.
+    void listUpperLayers() {
+        for (size_t i = 0; i < hnsw->cur_element_count; ++i)
+            if (hnsw->element_levels_[i] > 0)
+                upperIds.push_back(hnswlib::tableint(i)), upperLevels.push_back(hnsw->element_levels_[i]),
+                    upperLinks.push_back(hnsw->linkLists_[i]);
     }
 
     // The graph in `file` (its header checked by headerProblem) as hnswlib's own, without copying
@@ -97,12 +122,10 @@ struct HnswIndex::Graph {
         g->data_size_ = space.get_data_size(), g->fstdistfunc_ = space.get_dist_func();
         g->dist_func_param_ = space.get_dist_func_param();
         g->visited_list_pool_ = new hnswlib::VisitedListPool(1, int(std::max<size_t>(1, h.count)));
-        g->linkLists_ = static_cast<char**>(std::calloc(std::max<size_t>(1, h.count), sizeof(char*)));
-        g->element_levels_.assign(h.count, 0);
+        g->linkLists_ = nullptr;
         g->data_level0_memory_ = const_cast<char*>(reinterpret_cast<const char*>(file->data() + kHeaderBytes));
         mapping = file;
         hnsw = std::move(g);
-        if (!hnsw->linkLists_) return "out of memory";
         // The upper layers: per node a byte count and its links, the counts checked before use.
         size_t at = kHeaderBytes + h.count * h.bytesPerNode;
         for (size_t i = 0; i < h.count; ++i) {
@@ -114,37 +137,39 @@ struct HnswIndex::Graph {
                 bytes > file->size() - at)
                 return "a node's upper layers are not what its count says";
             if (bytes) {
-                hnsw->linkLists_[i] = const_cast<char*>(reinterpret_cast<const char*>(file->data() + at));
-                hnsw->element_levels_[i] = int(bytes / hnsw->size_links_per_element_);
+                upperIds.push_back(hnswlib::tableint(i)), upperLevels.push_back(int(bytes / hnsw->size_links_per_element_));
+                upperLinks.push_back(reinterpret_cast<const char*>(file->data() + at));
             }
             at += bytes;
         }
         if (at != file->size()) return "it has bytes after its last node";
-        return problem(1);
+        return problem(false);
     }
 
-    // Every node's layers from `fromLevel` up: their links within bounds and to nodes that have
-    // the layer (the greedy descent follows them); with 0 also the bottom layer and the labels.
-    // On open only the upper layers (a node in 2M has any) are checked: the bottom layer, the
-    // bulk, is checked where a search follows it (search), and whole by `heft db check`.
-    std::string problem(int fromLevel) const {
+    // Every node's upper layers: their links within bounds and to nodes that have the layer (the
+    // greedy descent follows them); with `bottom` also the bottom layer and the labels. On open
+    // only the upper layers (a node in M has any) are checked: the bottom layer, the bulk, is
+    // checked where a search follows it (search), and whole by `heft db check`.
+    std::string problem(bool bottom) const {
         const auto& g = *hnsw;
         const size_t n = g.cur_element_count;
-        for (size_t i = 0; i < n; ++i) {
-            const int level = g.element_levels_[i];
-            if (level < 0 || level > g.maxlevel_) return "a node has a layer beyond the graph's";
-            if (fromLevel == 0 && g.getExternalLabel(hnswlib::tableint(i)) != i) return "a node is labelled with another row";
-            for (int l = fromLevel; l <= level; ++l) {
-                const hnswlib::linklistsizeint* list = g.get_linklist_at_level(hnswlib::tableint(i), l);
-                const size_t count = g.getListCount(const_cast<hnswlib::linklistsizeint*>(list));
-                if (count > (l == 0 ? g.maxM0_ : g.maxM_)) return "a node has more links than allowed";
-                const auto* ids = reinterpret_cast<const hnswlib::tableint*>(list + 1);
-                for (size_t k = 0; k < count; ++k)
-                    if (ids[k] >= n || g.element_levels_[ids[k]] < l) return "a link leads outside the graph";
-            }
+        auto linksProblem = [&](const unsigned int* list, int level) -> std::string {
+            const size_t count = g.getListCount(const_cast<unsigned int*>(list));
+            if (count > (level == 0 ? g.maxM0_ : g.maxM_)) return "a node has more links than allowed";
+            for (size_t k = 1; k <= count; ++k)
+                if (list[k] >= n || (level > 0 && levelOf(list[k]) < level)) return "a link leads outside the graph";
+            return {};
+        };
+        for (size_t u = 0; u < upperIds.size(); ++u) {
+            if (upperLevels[u] > g.maxlevel_) return "a node has a layer beyond the graph's";
+            for (int l = 1; l <= upperLevels[u]; ++l)
+                if (std::string bad = linksProblem(linksAt(upperIds[u], l), l); !bad.empty()) return bad;
         }
-        if (g.element_levels_.size() > size_t(g.enterpoint_node_) && g.element_levels_[g.enterpoint_node_] != g.maxlevel_)
-            return "its entry point is not on its top layer";
+        if (n > 0 && levelOf(g.enterpoint_node_) != g.maxlevel_) return "its entry point is not on its top layer";
+        for (size_t i = 0; bottom && i < n; ++i) {
+            if (g.getExternalLabel(hnswlib::tableint(i)) != i) return "a node is labelled with another row";
+            if (std::string bad = linksProblem(linksAt(hnswlib::tableint(i), 0), 0); !bad.empty()) return bad;
+        }
         return {};
     }
 
@@ -165,7 +190,7 @@ struct HnswIndex::Graph {
         for (int level = g.maxlevel_; level > 0; --level)  // upper layers: checked on open
             for (bool changed = true; changed;) {
                 changed = false;
-                const auto* list = reinterpret_cast<const unsigned int*>(g.get_linklist(current, level));
+                const unsigned int* list = linksAt(current, level);
                 const int size = g.getListCount(const_cast<unsigned int*>(list));
                 for (int i = 0; i < size; ++i)
                     if (const int d = distance(list[1 + i]); d < currentDistance)
@@ -230,6 +255,7 @@ std::unique_ptr<HnswIndex> HnswIndex::build(const cv::Mat& data, const HnswParam
                                                                    size_t(params.efConstruction), kSeed);
     for (int r = 0; r < data.rows; ++r) graph->hnsw->addPoint(data.ptr(r), hnswlib::labeltype(r));
     graph->hnsw->setEf(size_t(params.ef));
+    graph->listUpperLayers();
     return std::unique_ptr<HnswIndex>(new HnswIndex(std::move(graph)));
 }
 
@@ -257,6 +283,7 @@ std::unique_ptr<HnswIndex> HnswIndex::load(const std::string& path, const std::s
 }
 
 bool HnswIndex::save(const std::string& path, const std::string& key) const {
+    if (graph_->mapping) return false;  // an opened graph is its file already (and has no hnswlib arrays to write)
     const std::string temporary = path + ".tmp-" + std::to_string(::getpid());
     const std::string keyTemporary = path + ".json.tmp-" + std::to_string(::getpid());
     std::error_code ec;
@@ -305,7 +332,7 @@ std::string HnswIndex::fileProblem(const std::string& path) {
         params.m = stored.at("m").get<int>(), params.efConstruction = stored.at("ef_construction").get<int>();
         std::string problem;
         auto index = load(path, stored.at("key").get<std::string>(), stored.at("rows").get<int>(), params, &problem);
-        return index ? index->graph_->problem(0) : problem;
+        return index ? index->graph_->problem(true) : problem;
     } catch (const nlohmann::json::exception&) {
         return "its key file " + path + ".json is not what Heft writes";
     }

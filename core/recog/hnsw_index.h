@@ -31,7 +31,8 @@ public:
     static std::unique_ptr<HnswIndex> load(const std::string& path, const std::string& key, int rows,
                                            const HnswParams& params, std::string* problem = nullptr);
     ~HnswIndex();
-    // Best effort: false (and nothing left behind) when the folder cannot be written.
+    // Best effort: false (and nothing left behind) when the folder cannot be written. A built
+    // index only: an opened one is its file.
     bool save(const std::string& path, const std::string& key) const;
 
     // The k nearest rows of each query (float rows of SIFT's values, rounded to bytes), nearest

@@ -70,6 +70,11 @@ namespace heft {
     X(double, min_inside, 0.4, inRange(0, 1), "1", "Homography check: fraction of the outline's area inside the scene image") \
     X(double, max_overlap, 0.5, aboveUpTo(0, 1), "1",                                                                         \
       "Two detections whose outlines share more than this fraction of the smaller claim one region: the weaker is rejected") \
+    X(int, second_look_votes, 0, inRange(0, 100000), "count",                                                         \
+      "Image path: an object with at least this many ratio-test matches and no detection gets a second look, in which a " \
+      "scene feature whose nearest in the database is the object's also matches it when it passes Lowe's test within that " \
+      "learned view (recog.ratio): in a large library a look-alike of another object (a tile of the same painting, a sibling " \
+      "product) fails the ratio test of features that are the object's own (0: off; docs/results.md measures 2)")        \
     X(bool, layout, true, noLimit(), "",                                                                              \
       "Image path: a region of the photo no feature detection explains (a convex quadrilateral: a frame, a panel) is " \
       "compared with the learned images' global layouts (layout.h: a plain canvas has too few distinctive SIFT features); " \

@@ -339,6 +339,7 @@ Recognition Recognizer::recognize(const SceneFeatures& scene) const {
             detectImageInstances(scene, nearest, r, std::move(d), tests, r.detections, r.rejected);
         }
     }
+    if (!stereo && params_.second_look_votes > 0) secondLook(scene, nearest, votes, tests, r);
     if (!stereo) arbitrate(r.detections, r.rejected, params_.max_overlap);
     if (!stereo && params_.layout) detectByLayout(scene, r);
     for (const auto& d : r.detections)

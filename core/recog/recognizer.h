@@ -76,6 +76,10 @@ private:
     // nearest: each scene feature's match by Lowe's ratio (recog.ratio), -1 none; loose: the same
     // up to recog.fit_ratio (for the rigid check's second try).
     void matchAll(const SceneFeatures& scene, std::vector<int>& nearest, std::vector<int>& loose, Recognition& r) const;
+    // recog.second_look_votes: objects with some evidence and no detection, tried again with the
+    // matches that are unambiguous within their learned view.
+    void secondLook(const SceneFeatures& scene, const std::vector<int>& nearest, const std::vector<int>& votes, int tests,
+                    Recognition& r) const;
     // Image path: every instance of one object among its remaining matches, accepted ones first.
     void detectImageInstances(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
                               Detection candidate, int tests, std::vector<Detection>& accepted,

@@ -31,6 +31,20 @@ namespace heft {
 
 namespace {
 
+// Squared L2 between row i of a (float) and row j of b (bytes or float).
+float squaredDistance(const cv::Mat& a, int i, const cv::Mat& b, int j) {
+    const float* p = a.ptr<float>(i);
+    float sum = 0;
+    if (b.type() == CV_8U) {
+        const uint8_t* q = b.ptr<uint8_t>(j);
+        for (int c = 0; c < a.cols; ++c) sum += (p[c] - float(q[c])) * (p[c] - float(q[c]));
+    } else {
+        const float* q = b.ptr<float>(j);
+        for (int c = 0; c < a.cols; ++c) sum += (p[c] - q[c]) * (p[c] - q[c]);
+    }
+    return sum;
+}
+
 std::vector<double> reprojectionErrors(const cv::Mat& H, const std::vector<cv::Point2f>& src,
                                        const std::vector<cv::Point2f>& dst) {
     std::vector<cv::Point2f> proj;
@@ -132,6 +146,68 @@ void Recognizer::detectImageInstances(const SceneFeatures& scene, const std::vec
             return used.count(c.scene) || cv::pointPolygonTest(d.corners, scene.points[size_t(c.scene)], false) >= 0;
         });
         accepted.push_back(std::move(d));
+    }
+}
+
+// In a large library the ratio test fails features that are an object's own: their second
+// nearest is a look-alike of another object (a neighbouring tile of the same painting, a sibling
+// product's shared artwork), nearly as close. An object with some evidence (recog.second_look_votes
+// ratio-test matches) and no detection is looked at again with Lowe's test between two images: a
+// scene feature whose nearest in the whole database is the object's also matches it when, in
+// that learned view, its nearest feature is nearer than the next by recog.ratio. Whether the
+// other object is the better answer is then for the geometry and the arbitration to say; each
+// second look is one more hypothesis for the false alarms. Measured in docs/results.md (off by
+// default: it finds more of a library's small references and more of the grocery products, and
+// as many more siblings on the shelves, until siblings compete).
+void Recognizer::secondLook(const SceneFeatures& scene, const std::vector<int>& nearest, const std::vector<int>& votes,
+                            int tests, Recognition& r) const {
+    std::vector<int> objects;
+    for (size_t o = 0; o < votes.size(); ++o)
+        if (votes[o] >= params_.second_look_votes &&
+            std::none_of(r.detections.begin(), r.detections.end(), [&](const Detection& d) { return d.objectIndex == int(o); }))
+            objects.push_back(int(o));
+    if (objects.empty()) return;
+    const int looks = tests + int(objects.size());
+    const float ratio2 = float(params_.ratio * params_.ratio);
+    const int n = int(nearest.size());
+    Recognition look;  // what objectMatches reads of a recognition: each match's distance
+    look.nearestDistance.assign(size_t(n), INFINITY);
+    for (int o : objects) {
+        std::vector<int> matched(size_t(n), -1);
+        int count = 0;
+        for (int i = 0; i < n; ++i) {
+            if (nearest[size_t(i)] >= 0) {  // the ratio test's answer stands
+                if (set_.objectOf[size_t(nearest[size_t(i)])] == o)
+                    matched[size_t(i)] = nearest[size_t(i)], look.nearestDistance[size_t(i)] = r.nearestDistance[size_t(i)], ++count;
+                continue;
+            }
+            // The object's feature is the nearest of all (the ratio test failed it against another's).
+            const int first = r.nearestRow[size_t(i)];
+            if (first < 0 || set_.objectOf[size_t(first)] != o) continue;
+            // Lowe's two-image test against the learned view the neighbour is of, exactly: its
+            // nearest and next nearest feature (a small view's next is rarely among the k).
+            const auto view = rowsOfView_.find(set_.snapshotOf[size_t(first)]);
+            if (view == rowsOfView_.end()) continue;
+            int best = -1;
+            float nearestInView = INFINITY, nextInView = INFINITY;
+            for (int row : view->second) {
+                const float e = squaredDistance(scene.descriptors, i, set_.descriptors, row);
+                if (e < nearestInView) nextInView = nearestInView, nearestInView = e, best = row;
+                else if (e < nextInView) nextInView = e;
+            }
+            if (best < 0 || !(nearestInView < ratio2 * nextInView)) continue;
+            const float distance = std::sqrt(nearestInView);
+            if (params_.max_distance > 0 && distance > params_.max_distance) continue;
+            matched[size_t(i)] = best, look.nearestDistance[size_t(i)] = distance, ++count;
+        }
+        if (count < std::max(params_.min_matches, votes[size_t(o)] + 1)) continue;  // nothing new to look at
+        Detection d;
+        d.object = set_.objectNames[size_t(o)], d.objectIndex = o, d.matches = count;
+        std::vector<Detection> found, refused;
+        detectImageInstances(scene, matched, look, std::move(d), looks, found, refused);
+        if (found.empty()) continue;
+        std::erase_if(r.rejected, [&](const Detection& x) { return x.objectIndex == o && x.evidence == "features"; });
+        for (auto& f : found) r.detections.push_back(std::move(f));
     }
 }
 
