@@ -320,6 +320,22 @@ void HnswIndex::knn(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& di
     }
 }
 
+void HnswIndex::knnByHnswlib(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances) const {
+    CV_Assert(!graph_->mapping);
+    indices.create(queries.rows, k, CV_32S);
+    distances.create(queries.rows, k, CV_32F);
+    indices.setTo(-1);
+    distances.setTo(INFINITY);
+    uint8_t q[kSiftDescriptorSize];
+    for (int i = 0; i < queries.rows; ++i) {
+        const float* f = queries.ptr<float>(i);
+        for (int c = 0; c < kSiftDescriptorSize; ++c) q[c] = cv::saturate_cast<uint8_t>(f[c]);
+        auto found = graph_->hnsw->searchKnn(q, size_t(k));
+        for (int at = int(found.size()) - 1; at >= 0; --at, found.pop())
+            indices.at<int>(i, at) = int(found.top().second), distances.at<float>(i, at) = float(found.top().first);
+    }
+}
+
 std::string HnswIndex::fileProblem(const std::string& path) {
     const auto keyFile = MappedFile::open(path + ".json");
     if (!keyFile) return "its key file " + path + ".json is missing";

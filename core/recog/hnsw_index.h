@@ -39,6 +39,9 @@ public:
     // first: row numbers (-1 where fewer exist) and squared L2 distances. Safe from many threads.
     // An Error when the search meets a damaged link of an opened file.
     void knn(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances) const;
+    // The same with hnswlib's own searchKnn (no checks), for an index built here only (an opened
+    // one has not hnswlib's per-node arrays): the benchmark's reference (heft_bench HnswSearch).
+    void knnByHnswlib(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances) const;
     int rows() const;
     // "" when the graph at `path` (with its key file) opens and every link and label of it is whole.
     static std::string fileProblem(const std::string& path);
