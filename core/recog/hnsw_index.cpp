@@ -307,7 +307,11 @@ bool HnswIndex::save(const std::string& path, const std::string& key) const {
     }
 }
 
-void HnswIndex::knn(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances) const {
+namespace {
+
+// Each query (a row of SIFT's values as floats) as bytes, searched into its rows of the outputs.
+template <class Search>
+void searchEach(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances, const Search& search) {
     indices.create(queries.rows, k, CV_32S);
     distances.create(queries.rows, k, CV_32F);
     indices.setTo(-1);
@@ -316,24 +320,22 @@ void HnswIndex::knn(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& di
     for (int i = 0; i < queries.rows; ++i) {
         const float* f = queries.ptr<float>(i);
         for (int c = 0; c < kSiftDescriptorSize; ++c) q[c] = cv::saturate_cast<uint8_t>(f[c]);  // SIFT's values are bytes
-        graph_->search(q, size_t(k), indices.ptr<int>(i), distances.ptr<float>(i));
+        search(q, indices.ptr<int>(i), distances.ptr<float>(i));
     }
+}
+
+}  // namespace
+
+void HnswIndex::knn(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances) const {
+    searchEach(queries, k, indices, distances, [&](const uint8_t* q, int* idx, float* dist) { graph_->search(q, size_t(k), idx, dist); });
 }
 
 void HnswIndex::knnByHnswlib(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances) const {
     CV_Assert(!graph_->mapping);
-    indices.create(queries.rows, k, CV_32S);
-    distances.create(queries.rows, k, CV_32F);
-    indices.setTo(-1);
-    distances.setTo(INFINITY);
-    uint8_t q[kSiftDescriptorSize];
-    for (int i = 0; i < queries.rows; ++i) {
-        const float* f = queries.ptr<float>(i);
-        for (int c = 0; c < kSiftDescriptorSize; ++c) q[c] = cv::saturate_cast<uint8_t>(f[c]);
+    searchEach(queries, k, indices, distances, [&](const uint8_t* q, int* idx, float* dist) {
         auto found = graph_->hnsw->searchKnn(q, size_t(k));
-        for (int at = int(found.size()) - 1; at >= 0; --at, found.pop())
-            indices.at<int>(i, at) = int(found.top().second), distances.at<float>(i, at) = float(found.top().first);
-    }
+        for (int at = int(found.size()) - 1; at >= 0; --at, found.pop()) idx[at] = int(found.top().second), dist[at] = float(found.top().first);
+    });
 }
 
 std::string HnswIndex::fileProblem(const std::string& path) {
