@@ -29,6 +29,7 @@ std::string heftFullPath() {
 }
 
 int runInHeftFull(int, char**) {
+    if (processArguments.empty()) throw Error("internal: the command line was not kept before handing it to heft-full");
     const std::string path = heftFullPath();
     std::vector<char*> argv = processArguments;
     argv.push_back(nullptr);

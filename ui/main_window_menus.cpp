@@ -229,7 +229,11 @@ void MainWindow::buildToolsMenu() {
 // The paper's evaluation, run from the window on the simulated rig (in a child process).
 void MainWindow::buildExperimentsMenu() {
     // The paper's evaluation, run from the window on the simulated rig.
-    heftExecutable_ = QCoreApplication::applicationFilePath();
+    // In `heft` when it is beside this heft-full (app/heft_full.h): the experiments need none of
+    // the window's libraries, and start faster without them.
+    const QFileInfo self(QCoreApplication::applicationFilePath());
+    const QFileInfo lean(self.dir().filePath("heft"));
+    heftExecutable_ = lean.isExecutable() && lean.fileName() != self.fileName() ? lean.filePath() : self.filePath();
     experiments_ = new ExperimentRunner(this);
     QMenu* expMenu = menuBar()->addMenu(tr("&Experiments"));
     const std::pair<const char*, const char*> runs[] = {{"table1", QT_TR_NOOP("Table 1: arm and object features...")},

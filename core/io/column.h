@@ -2,8 +2,9 @@
 // A column of per-row values that is either owned (a vector, as built from the database) or a
 // view of memory that someone else keeps alive (a mapped feature store's section): opening a
 // library of a million features then copies none of its columns, and only the pages a search
-// touches are read. Reading is the same either way; the first change to a viewed column copies
-// it into its own vector (copy on write), so a writer never writes into a read-only mapping.
+// touches are read. Reading is the same either way (operator[], const only); the first change
+// to a viewed column (mut, push_back, ...) copies it into its own vector (copy on write), so a
+// writer never writes into a read-only mapping.
 #include <algorithm>
 #include <cstddef>
 #include <initializer_list>
@@ -37,7 +38,9 @@ public:
     const T& back() const { return data()[size() - 1]; }
     operator std::span<const T>() const { return {data(), size()}; }  // NOLINT: read as a span
 
-    T& operator[](size_t i) { return own()[i]; }
+    // A value to change: a viewed column is copied first. Named, so that no read through a
+    // non-const column copies a mapped one by accident (reads use the const operator[]).
+    T& mut(size_t i) { return own()[i]; }
     void push_back(const T& v) { own().push_back(v); }
     template <class... A>
     T& emplace_back(A&&... a) { return own().emplace_back(std::forward<A>(a)...); }

@@ -173,9 +173,7 @@ struct HnswIndex::Graph {
         return {};
     }
 
-    [[noreturn]] void damaged(const char* why) const {
-        throw Error(path + ": " + why + " (remove it: the next recognition builds it anew)");
-    }
+    [[noreturn]] void damaged(const char* why) const { throw HnswIndex::Damaged(path + ": " + why); }
 
     // hnswlib's searchKnn (0.6.2) step for step, so the same neighbours, with what it trusts
     // checked as it is followed: a bottom-layer node's link count and every link and label.
@@ -236,9 +234,13 @@ struct HnswIndex::Graph {
             }
         }
         while (top.size() > k) top.pop();
-        for (int at = int(top.size()) - 1; at >= 0; --at, top.pop()) {
-            if (g.getExternalLabel(top.top().second) != top.top().second) damaged("a node is labelled with another row");
-            idx[at] = int(top.top().second), dist[at] = float(top.top().first);
+        // hnswlib hands these over in a queue ordered by distance, then row: so are ties here.
+        std::vector<Candidate> found;
+        for (; !top.empty(); top.pop()) found.push_back(top.top());
+        std::sort(found.begin(), found.end());
+        for (size_t at = 0; at < found.size(); ++at) {
+            if (g.getExternalLabel(found[at].second) != found[at].second) damaged("a node is labelled with another row");
+            idx[at] = int(found[at].second), dist[at] = float(found[at].first);
         }
     }
 };

@@ -9,6 +9,8 @@
 // follows it, so a stale or cut short file means a rebuild and a forged link an Error naming the
 // file, never a wrong neighbour list or a crash; `heft db check` checks every link. Built by one thread in insertion
 // order: the same descriptors give the same graph, and so the same neighbours, in every process.
+#include "core/error.h"
+
 #include <opencv2/core/mat.hpp>
 
 #include <cstdint>
@@ -25,6 +27,11 @@ struct HnswParams {
 
 class HnswIndex {
 public:
+    // What a search of an opened graph throws when it meets a damaged link or label: the
+    // recognizer builds the graph anew (Recognizer::matchAll).
+    struct Damaged : Error {
+        using Error::Error;
+    };
     // `data`: rows of 128 bytes (CV_8U), kept by the caller as long as the index.
     static std::unique_ptr<HnswIndex> build(const cv::Mat& data, const HnswParams& params);
     // The index stored at `path` for `rows` rows under `key`; null when absent, stale or not intact.
@@ -37,7 +44,7 @@ public:
 
     // The k nearest rows of each query (float rows of SIFT's values, rounded to bytes), nearest
     // first: row numbers (-1 where fewer exist) and squared L2 distances. Safe from many threads.
-    // An Error when the search meets a damaged link of an opened file.
+    // Damaged when the search meets a damaged link of an opened file.
     void knn(const cv::Mat& queries, int k, cv::Mat& indices, cv::Mat& distances) const;
     // The same with hnswlib's own searchKnn (no checks), for an index built here only (an opened
     // one has not hnswlib's per-node arrays): the benchmark's reference (heft_bench HnswSearch).

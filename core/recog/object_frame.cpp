@@ -109,8 +109,8 @@ int alignSnapshotsPerObject(db::ObjectFeatureSet& set, const ObjectFrameParams& 
         for (const auto& [s, T] : pose) {
             if (s == ref) continue;
             for (size_t i : snapshots[s]) {
-                set.positions_m[i] = (T * set.positions_m[i].cast<double>()).cast<float>();
-                set.snapshotOf[i] = ref;
+                set.positions_m.mut(i) = (T * set.positions_m[i].cast<double>()).cast<float>();
+                set.snapshotOf.mut(i) = ref;
             }
         }
     }

@@ -128,9 +128,9 @@ void placeGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, cons
                 point = byDescriptor[k];  // seen again after the trajectory was lost (a turn)
                 ++report.merged;
             }
-            set.pointOf[row] = point;
-            set.positions_m[row] = q[k].cast<float>();
-            set.snapshotOf[row] = view;
+            set.pointOf.mut(row) = point;
+            set.positions_m.mut(row) = q[k].cast<float>();
+            set.snapshotOf.mut(row) = view;
             model.add(row, point, q[k]);
         }
     }
@@ -209,11 +209,11 @@ bool registerGrasp(db::ObjectFeatureSet& set, const ObjectModelParams& params, c
         Eigen::Vector3d q = fit.transform * set.positions_m[row].cast<double>();
         auto j = joins.find(set.pointOf[row]);
         if (j != joins.end()) {
-            set.pointOf[row] = j->second;
+            set.pointOf.mut(row) = j->second;
             ++report.merged;
         }
-        set.positions_m[row] = q.cast<float>();
-        set.snapshotOf[row] = view;
+        set.positions_m.mut(row) = q.cast<float>();
+        set.snapshotOf.mut(row) = view;
         object.add(row, set.pointOf[row], q);
     }
     return true;

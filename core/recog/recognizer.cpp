@@ -24,6 +24,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -159,12 +160,14 @@ bool Recognizer::indexWithHnsw(const IndexFile* indexFile) {
     const std::string key = (dataKey_.empty() ? "descriptors " + std::to_string(checksumOf(indexed_)) : dataKey_) +
                             " | rows " + std::to_string(indexed_.rows) + " negatives " + std::to_string(int(negatives));
     std::string problem;
+    graphPath_ = path, graphKey_ = key, graphParams_ = hp;
     if (keep) hnsw_ = HnswIndex::load(path, key, indexed_.rows, hp, &problem);
     if (keep && !hnsw_ && problem != "absent" && problem != "stale") notes_.push_back(path + ": " + problem + "; built anew");
     indexSource_ = hnsw_ ? "loaded" : "built";
     if (!hnsw_) {
-        hnsw_ = HnswIndex::build(indexed_, hp);
-        if (keep) hnsw_->save(path, key);
+        auto built = HnswIndex::build(indexed_, hp);
+        if (keep) built->save(path, key);
+        hnsw_ = std::move(built);
     }
     indexLibrary_ = "hnswlib";
     return true;
@@ -210,6 +213,23 @@ void Recognizer::index(const IndexFile* indexFile) {
     }
 }
 
+std::shared_ptr<const HnswIndex> Recognizer::graph() const {
+    std::lock_guard lock(graphMutex_);
+    return hnsw_;
+}
+
+// A graph file is checked on open but for its bottom layer, which its searches check where they
+// go: one that meets a damaged link is built anew from the descriptors (and kept in place of the
+// file), once, by the first search to meet it; the others wait and use the new one.
+void Recognizer::rebuildGraph(const std::shared_ptr<const HnswIndex>& damaged, const std::string& why) const {
+    std::lock_guard lock(graphMutex_);
+    if (hnsw_ != damaged) return;  // another search rebuilt it already
+    std::fprintf(stderr, "heft: %s; building the search graph anew\n", why.c_str());
+    auto built = HnswIndex::build(indexed_, graphParams_);
+    if (!graphPath_.empty()) built->save(graphPath_, graphKey_);
+    hnsw_ = std::move(built);
+}
+
 Recognizer::~Recognizer() = default;
 
 void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest, std::vector<int>& loose,
@@ -220,18 +240,27 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest,
     r.nearestRow.assign(size_t(n), -1);
     r.nearestDistance.assign(size_t(n), INFINITY);
     r.nearestRatio.assign(size_t(n), 1.f);
-    if ((!index_ && !hnsw_) || n == 0) return;
+    const std::shared_ptr<const HnswIndex> graph = this->graph();
+    if ((!index_ && !graph) || n == 0) return;
     int k = std::min(params_.neighbours, indexedRows_);
     cv::Mat idx(n, k, CV_32S), dist(n, k, CV_32F);
     // Queries are independent and the index is only read: blocks of them on the cores, each
     // writing its own rows (the same neighbours as one call, in a fraction of the time).
     const int blocks = std::clamp(n / kQueriesPerBlock, 1, std::max(1, cv::getNumThreads()));
-    runTasks(blocks, [&](int b) {
-        const int r0 = n * b / blocks, r1 = n * (b + 1) / blocks;
-        cv::Mat idxPart = idx.rowRange(r0, r1), distPart = dist.rowRange(r0, r1);
-        if (hnsw_) hnsw_->knn(scene.descriptors.rowRange(r0, r1), k, idxPart, distPart);
-        else index_->knnSearch(scene.descriptors.rowRange(r0, r1), idxPart, distPart, k, cv::flann::SearchParams(params_.checks));
-    });
+    auto search = [&](const HnswIndex* g) {
+        runTasks(blocks, [&](int b) {
+            const int r0 = n * b / blocks, r1 = n * (b + 1) / blocks;
+            cv::Mat idxPart = idx.rowRange(r0, r1), distPart = dist.rowRange(r0, r1);
+            if (g) g->knn(scene.descriptors.rowRange(r0, r1), k, idxPart, distPart);
+            else index_->knnSearch(scene.descriptors.rowRange(r0, r1), idxPart, distPart, k, cv::flann::SearchParams(params_.checks));
+        });
+    };
+    try {
+        search(graph.get());
+    } catch (const HnswIndex::Damaged& e) {
+        rebuildGraph(graph, e.what());
+        search(this->graph().get());
+    }
     // Lowe's second nearest: of another object (his 7.1), or of another physical point (strict);
     // with one object only the latter exists.
     bool byPoint = params_.second_nearest == "point" || set_.objectNames.size() < 2;

@@ -11,6 +11,7 @@
 #include "core/db/object_database.h"
 #include "core/recog/detection.h"
 #include "core/recog/feature_store.h"
+#include "core/recog/hnsw_index.h"
 #include "core/recog/index_file.h"
 #include "core/recog/layout.h"
 #include "core/recog/recognition_params.h"
@@ -22,13 +23,13 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace cv::flann { class Index; }
 
-namespace heft { class HnswIndex; }
 
 namespace heft {
 
@@ -110,7 +111,14 @@ private:
     db::ObjectFeatureSet set_;
     RecognitionParams params_;
     std::unique_ptr<cv::flann::Index> index_;
-    std::unique_ptr<HnswIndex> hnsw_;
+    // The graph, replaced when a search finds its file damaged (rebuildGraph): a search holds its
+    // own reference, so a replacement never pulls it from under another thread.
+    mutable std::mutex graphMutex_;
+    mutable std::shared_ptr<const HnswIndex> hnsw_;
+    std::string graphPath_, graphKey_;  // where it is kept ("" when not kept) and under what key
+    HnswParams graphParams_;
+    std::shared_ptr<const HnswIndex> graph() const;
+    void rebuildGraph(const std::shared_ptr<const HnswIndex>& damaged, const std::string& why) const;
     cv::Mat indexed_;     // what index_ or hnsw_ searches: the objects' descriptors, then the negatives
     int indexedRows_ = 0;
     // What the descriptors are, for the index file's key: the feature store's key, or their checksum.

@@ -195,7 +195,8 @@ void Recognizer::secondLook(const SceneFeatures& scene, const std::vector<int>& 
                 if (e < nearestInView) nextInView = nearestInView, nearestInView = e, best = row;
                 else if (e < nextInView) nextInView = e;
             }
-            if (best < 0 || !(nearestInView < ratio2 * nextInView)) continue;
+            // A view of one feature has no next nearest to be unambiguous against.
+            if (best < 0 || !std::isfinite(nextInView) || !(nearestInView < ratio2 * nextInView)) continue;
             const float distance = std::sqrt(nearestInView);
             if (params_.max_distance > 0 && distance > params_.max_distance) continue;
             matched[size_t(i)] = best, look.nearestDistance[size_t(i)] = distance, ++count;

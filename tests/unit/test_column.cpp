@@ -20,7 +20,7 @@ TEST(Column, AViewReadsInPlaceAndItsFirstChangeCopies) {
     for (int v : c) sum += v;
     EXPECT_EQ(sum, 15);
     EXPECT_TRUE(c.viewed()) << "reading never copies";
-    c[0] = 40;
+    c.mut(0) = 40;
     EXPECT_FALSE(c.viewed());
     EXPECT_EQ(source[0], 4) << "the viewed memory is untouched";
     EXPECT_EQ(c.toVector(), (std::vector<int>{40, 5, 6}));

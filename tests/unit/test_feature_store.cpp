@@ -167,7 +167,7 @@ TEST_F(FeatureStoreTest, AnAlteredSectionIsRefusedButAlteredDescriptorsOnlyByThe
 
 TEST_F(FeatureStoreTest, AFeatureOfAnObjectThatIsNotThereIsRefused) {
     PreparedFeatures p = prepared(30, true);
-    p.set.objectOf[7] = 2;  // two names
+    p.set.objectOf.mut(7) = 2;  // two names
     ASSERT_TRUE(write(path, "k", p));
     EXPECT_NE(refusal().find("object 2 of 2"), std::string::npos) << refusal();
 }

@@ -109,6 +109,13 @@ TEST_F(HnswIndexTest, AnotherKeyOtherRowsOrOtherParametersAreNotLoaded) {
     EXPECT_EQ(why, "built with other parameters");
 }
 
+// A file replaced as Heft replaces one (a new file renamed into place): a graph mapped from the
+// old one keeps reading the old, whole file.
+void replaceWith(const std::string& path, const std::string& bytes) {
+    std::ofstream(path + ".new", std::ios::binary | std::ios::trunc) << bytes;
+    fs::rename(path + ".new", path);
+}
+
 TEST_F(HnswIndexTest, ACutShortFileIsRefusedAndAForgedLinkNeverFollowed) {
     const cv::Mat data = bytes(4000, 4);
     ASSERT_TRUE(HnswIndex::build(data, {})->save(path, "k"));
@@ -133,7 +140,7 @@ TEST_F(HnswIndexTest, ACutShortFileIsRefusedAndAForgedLinkNeverFollowed) {
     std::string forged = whole;
     const uint32_t outside = 1000000;
     std::memcpy(forged.data() + 96 + 4, &outside, 4);
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << forged;
+    replaceWith(path, forged);
     std::ofstream(path + ".json", std::ios::binary | std::ios::trunc) << key;
     auto opened = HnswIndex::load(path, "k", data.rows, {}, &why);
     ASSERT_NE(opened, nullptr) << why;
@@ -150,12 +157,13 @@ TEST_F(HnswIndexTest, ACutShortFileIsRefusedAndAForgedLinkNeverFollowed) {
     forged = whole;
     const uint32_t count = 0xffff;
     std::memcpy(forged.data() + 96, &count, 4);
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << forged;
+    replaceWith(path, forged);
     opened = HnswIndex::load(path, "k", data.rows, {}, &why);
     ASSERT_NE(opened, nullptr) << why;
     EXPECT_THROW(opened->knn(query, 8, indices, distances), Error);
     EXPECT_EQ(HnswIndex::fileProblem(path), "a node has more links than allowed");
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << whole;
+    opened.reset();
+    replaceWith(path, whole);
     EXPECT_EQ(HnswIndex::fileProblem(path), "") << "the graph as written is whole";
     // A row count in the header that is not the data's.
     forged = whole;
@@ -208,4 +216,41 @@ TEST_F(HnswIndexTest, TheRecognizerKeepsItsGraphBesideTheDatabase) {
     int itself = 0;
     for (size_t i = 0; i < a.nearestRow.size(); ++i) itself += a.nearestRow[i] == int(i * 60);
     EXPECT_GE(itself, int(0.95 * a.nearestRow.size()));
+}
+
+// A graph file whose bottom layer was damaged after it was written opens (that layer is not read
+// on open); the first search to meet the damage builds the graph anew, keeps it in place of the
+// file, and gives the neighbours an intact graph gives.
+TEST_F(HnswIndexTest, ARecognizerWhoseGraphFileIsDamagedBuildsItAnewAndRecognises) {
+    db::ObjectFeatureSet set;
+    set.objectNames = {"a", "b"};
+    bytes(6000, 8).convertTo(set.descriptors, CV_32F);
+    for (int i = 0; i < set.descriptors.rows; ++i) {
+        set.objectOf.push_back(i % 2), set.snapshotOf.push_back(i % 2), set.pointOf.push_back(i);
+        set.keypoints.emplace_back(float(i % 640), float(i % 480));
+        set.sizes_px.push_back(4);
+        set.positions_m.push_back(Eigen::Vector3f::Constant(NAN));
+        set.imageSizeOf.emplace_back(640, 480);
+    }
+    const IndexFile file = indexFileBeside((dir / "objects.heftdb").string(), 3);
+    SceneFeatures scene;
+    scene.descriptors = queriesNear(bytes(6000, 8), 60);
+    for (int i = 0; i < scene.descriptors.rows; ++i) scene.points.emplace_back(float(i), float(i));
+    scene.imageSize = {640, 480};
+    const Recognition intact = Recognizer(set, RecognitionParams{}, &file).recognize(scene);
+    // Every bottom-layer node's first link pointed outside, written as a new file renamed into
+    // place (as Heft writes), so that no mapping of the old one is cut short.
+    const std::string graph = (dir / "objects.heftdb.hnsw").string(), whole = bytesOf(graph);
+    std::string forged = whole;
+    const size_t node = 4 + 32 * 4 + 128 + 8;  // links (count, 2M ids), the descriptor, the label (size_t)
+    const uint32_t outside = 1000000;
+    for (size_t at = 96; at + node <= 96 + 6000 * node; at += node) std::memcpy(forged.data() + at + 4, &outside, 4);
+    std::ofstream(graph + ".forged", std::ios::binary | std::ios::trunc) << forged;
+    fs::rename(graph + ".forged", graph);
+    Recognizer damaged(set, RecognitionParams{}, &file);
+    EXPECT_EQ(damaged.indexSource(), "loaded") << "the bottom layer is not read on open";
+    const Recognition rebuilt = damaged.recognize(scene);
+    EXPECT_EQ(rebuilt.nearestRow, intact.nearestRow);
+    EXPECT_EQ(bytesOf(graph), whole) << "the rebuilt graph (one thread: the same graph) replaced the file";
+    EXPECT_EQ(HnswIndex::fileProblem(graph), "");
 }

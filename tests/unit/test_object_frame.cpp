@@ -53,7 +53,7 @@ TEST(ObjectFrame, SnapshotsSharingTrajectoriesJoinOneFrame) {
     addSnapshot(set, points, 12, moved(30, 0.05), 20, 29);               // shares 20..25 with 11 only
     addSnapshot(set, points, 13, moved(45, 0.08), 0, 9, 1000);           // other trajectories, no descriptors: nothing shared
     // A wrong sighting in 11: its point 10 is somewhere else (RANSAC leaves it out).
-    set.positions_m[20] += Eigen::Vector3f(0.03f, 0, 0);
+    set.positions_m.mut(20) += Eigen::Vector3f(0.03f, 0, 0);
 
     EXPECT_EQ(alignSnapshotsPerObject(set, ObjectFrameParams(RecognitionParams{})), 2);
     for (size_t i = 0; i < set.snapshotOf.size(); ++i) {
@@ -117,7 +117,7 @@ TEST(ObjectFrame, ASnapshotThatFailedIsRetriedWhenTheModelGrows) {
     addSnapshot(set, points, 12, moved(30, 0.04), 8, 13);                // shares 8..13 with it: 6, ...
     addSnapshot(set, points, 12, moved(30, 0.04), 20, 29);               // ... and 20..29 with 11 only
     const size_t first12 = 20 + 15;
-    for (size_t k = 0; k < 3; ++k) set.positions_m[first12 + k] += Eigen::Vector3f(0.03f * float(k + 1), 0.02f, 0);  // 8..10 wrong
+    for (size_t k = 0; k < 3; ++k) set.positions_m.mut(first12 + k) += Eigen::Vector3f(0.03f * float(k + 1), 0.02f, 0);  // 8..10 wrong
 
     EXPECT_EQ(alignSnapshotsPerObject(set, ObjectFrameParams(RecognitionParams{})), 2);
     for (size_t i = 0; i < set.snapshotOf.size(); ++i) {
