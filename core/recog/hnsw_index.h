@@ -6,8 +6,9 @@
 // file: its nodes are searched where they lie, shared between processes, nothing copied. A file is
 // used only when its key matches and its structure holds: its header, size and upper layers are
 // checked on open, and its bottom layer (the bulk: hnswlib's search trusts it) where the search
-// follows it, so a stale or cut short file means a rebuild and a forged link an Error naming the
-// file, never a wrong neighbour list or a crash; `heft db check` checks every link. Built by one thread in insertion
+// follows it, so a stale or cut short file means a rebuild and a damaged link a Damaged error
+// (the recognizer then rebuilds), never a wrong neighbour list or a crash; `heft db check`
+// checks every link. Built by one thread in insertion
 // order: the same descriptors give the same graph, and so the same neighbours, in every process.
 #include "core/error.h"
 
