@@ -111,7 +111,7 @@ TEST_F(HnswIndexTest, AnotherKeyOtherRowsOrOtherParametersAreNotLoaded) {
 
 // A file replaced as Heft replaces one (a new file renamed into place): a graph mapped from the
 // old one keeps reading the old, whole file.
-void replaceWith(const std::string& path, const std::string& bytes) {
+static void replaceWith(const std::string& path, const std::string& bytes) {
     std::ofstream(path + ".new", std::ios::binary | std::ios::trunc) << bytes;
     fs::rename(path + ".new", path);
 }
@@ -184,12 +184,13 @@ TEST_F(HnswIndexTest, AFifoInPlaceOfTheGraphIsNeverRead) {
     EXPECT_EQ(why, "absent");
 }
 
-// The recognizer over SIFT's bytes: hnswlib searches them, and its graph is kept and reused.
-TEST_F(HnswIndexTest, TheRecognizerKeepsItsGraphBesideTheDatabase) {
+namespace {
+
+// Two objects over 6,000 rows of bytes(6000, seed), alternating; image-learned (no positions).
+db::ObjectFeatureSet twoObjects(unsigned seed) {
     db::ObjectFeatureSet set;
     set.objectNames = {"a", "b"};
-    set.descriptors = cv::Mat();
-    bytes(6000, 6).convertTo(set.descriptors, CV_32F);
+    bytes(6000, seed).convertTo(set.descriptors, CV_32F);
     for (int i = 0; i < set.descriptors.rows; ++i) {
         set.objectOf.push_back(i % 2), set.snapshotOf.push_back(i % 2), set.pointOf.push_back(i);
         set.keypoints.emplace_back(float(i % 640), float(i % 480));
@@ -197,6 +198,23 @@ TEST_F(HnswIndexTest, TheRecognizerKeepsItsGraphBesideTheDatabase) {
         set.positions_m.push_back(Eigen::Vector3f::Constant(NAN));
         set.imageSizeOf.emplace_back(640, 480);
     }
+    return set;
+}
+
+// A photo whose features are near every 60th of those rows.
+SceneFeatures photoNear(unsigned seed) {
+    SceneFeatures scene;
+    scene.descriptors = queriesNear(bytes(6000, seed), 60);
+    for (int i = 0; i < scene.descriptors.rows; ++i) scene.points.emplace_back(float(i), float(i));
+    scene.imageSize = {640, 480};
+    return scene;
+}
+
+}  // namespace
+
+// The recognizer over SIFT's bytes: hnswlib searches them, and its graph is kept and reused.
+TEST_F(HnswIndexTest, TheRecognizerKeepsItsGraphBesideTheDatabase) {
+    const db::ObjectFeatureSet set = twoObjects(6);
     const IndexFile file = indexFileBeside((dir / "objects.heftdb").string(), 3);
     Recognizer first(set, RecognitionParams{}, &file);
     EXPECT_EQ(first.indexLibrary(), "hnswlib");
@@ -207,10 +225,7 @@ TEST_F(HnswIndexTest, TheRecognizerKeepsItsGraphBesideTheDatabase) {
     RecognitionParams flann;
     flann.index = "flann";
     EXPECT_EQ(Recognizer(set, flann, &file).indexLibrary(), "flann");
-    SceneFeatures scene;
-    scene.descriptors = queriesNear(bytes(6000, 6), 60);
-    for (int i = 0; i < scene.descriptors.rows; ++i) scene.points.emplace_back(float(i), float(i));
-    scene.imageSize = {640, 480};
+    const SceneFeatures scene = photoNear(6);
     const Recognition a = first.recognize(scene), b = second.recognize(scene);
     EXPECT_EQ(a.nearestRow, b.nearestRow);
     int itself = 0;
@@ -222,21 +237,9 @@ TEST_F(HnswIndexTest, TheRecognizerKeepsItsGraphBesideTheDatabase) {
 // on open); the first search to meet the damage builds the graph anew, keeps it in place of the
 // file, and gives the neighbours an intact graph gives.
 TEST_F(HnswIndexTest, ARecognizerWhoseGraphFileIsDamagedBuildsItAnewAndRecognises) {
-    db::ObjectFeatureSet set;
-    set.objectNames = {"a", "b"};
-    bytes(6000, 8).convertTo(set.descriptors, CV_32F);
-    for (int i = 0; i < set.descriptors.rows; ++i) {
-        set.objectOf.push_back(i % 2), set.snapshotOf.push_back(i % 2), set.pointOf.push_back(i);
-        set.keypoints.emplace_back(float(i % 640), float(i % 480));
-        set.sizes_px.push_back(4);
-        set.positions_m.push_back(Eigen::Vector3f::Constant(NAN));
-        set.imageSizeOf.emplace_back(640, 480);
-    }
+    const db::ObjectFeatureSet set = twoObjects(8);
     const IndexFile file = indexFileBeside((dir / "objects.heftdb").string(), 3);
-    SceneFeatures scene;
-    scene.descriptors = queriesNear(bytes(6000, 8), 60);
-    for (int i = 0; i < scene.descriptors.rows; ++i) scene.points.emplace_back(float(i), float(i));
-    scene.imageSize = {640, 480};
+    const SceneFeatures scene = photoNear(8);
     const Recognition intact = Recognizer(set, RecognitionParams{}, &file).recognize(scene);
     // Every bottom-layer node's first link pointed outside, written as a new file renamed into
     // place (as Heft writes), so that no mapping of the old one is cut short.
