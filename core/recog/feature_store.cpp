@@ -15,7 +15,6 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
-#include <type_traits>
 
 namespace heft {
 
@@ -86,6 +85,12 @@ bool writeFile(const std::string& path, const std::vector<Section>& sections, nl
     ok = ok && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
     ok = (std::fclose(f) == 0) && ok;
     return ok;
+}
+
+// `rows` values of a section in place (the section checked to hold them, 64-byte aligned).
+template <class T>
+Column<T> viewOf(const unsigned char* p, size_t rows) {
+    return Column<T>::view(reinterpret_cast<const T*>(p), rows);
 }
 
 template <class T>
@@ -228,18 +233,14 @@ bool openStore(const std::string& path, const std::string* key, bool everyByte, 
         set.descriptors = cv::Mat(int(rows), kSiftDescriptorSize, cvType(type), const_cast<unsigned char*>(at["descriptors"]));
         set.negatives = cv::Mat(int(negRows), kSiftDescriptorSize, cvType(negType), const_cast<unsigned char*>(at["negatives"]));
         // The per-row columns view the mapping: nothing copied, pages read where touched.
-        auto view = [&](const char* name, auto& column) {
-            using T = std::remove_const_t<std::remove_pointer_t<decltype(column.data())>>;
-            column = std::remove_reference_t<decltype(column)>::view(reinterpret_cast<const T*>(at[name]), rows);
-        };
-        view("object_of", set.objectOf);
-        view("snapshot_of", set.snapshotOf);
-        view("point_of", set.pointOf);
-        view("keypoints", set.keypoints);
-        view("sizes_px", set.sizes_px);
-        view("positions_m", set.positions_m);
-        view("image_size", set.imageSizeOf);
-        view("sizes_m", p.sizes_m);
+        set.objectOf = viewOf<int>(at["object_of"], rows);
+        set.snapshotOf = viewOf<int64_t>(at["snapshot_of"], rows);
+        set.pointOf = viewOf<int64_t>(at["point_of"], rows);
+        set.keypoints = viewOf<cv::Point2f>(at["keypoints"], rows);
+        set.sizes_px = viewOf<float>(at["sizes_px"], rows);
+        set.positions_m = viewOf<Eigen::Vector3f>(at["positions_m"], rows);
+        set.imageSizeOf = viewOf<cv::Size>(at["image_size"], rows);
+        p.sizes_m = viewOf<float>(at["sizes_m"], rows);
         const int objects = int(set.objectNames.size());
         for (int o : set.objectOf)
             if (o < 0 || o >= objects) return fail("a feature names object " + std::to_string(o) + " of " + std::to_string(objects));

@@ -24,9 +24,9 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numeric>
 #include <random>

@@ -30,7 +30,6 @@
 
 namespace cv::flann { class Index; }
 
-
 namespace heft {
 
 class RigidChance;

@@ -31,18 +31,10 @@ namespace heft {
 
 namespace {
 
-// Squared L2 between row i of a (float) and row j of b (bytes or float).
-float squaredDistance(const cv::Mat& a, int i, const cv::Mat& b, int j) {
-    const float* p = a.ptr<float>(i);
-    float sum = 0;
-    if (b.type() == CV_8U) {
-        const uint8_t* q = b.ptr<uint8_t>(j);
-        for (int c = 0; c < a.cols; ++c) sum += (p[c] - float(q[c])) * (p[c] - float(q[c]));
-    } else {
-        const float* q = b.ptr<float>(j);
-        for (int c = 0; c < a.cols; ++c) sum += (p[c] - q[c]) * (p[c] - q[c]);
-    }
-    return sum;
+// Squared L2 between row i of the scene's (float) descriptors and row j of the database's (bytes or float).
+float squaredDistance(const cv::Mat& scene, int i, const cv::Mat& database, int j) {
+    return database.type() == CV_8U ? descriptorDistanceSq(scene.ptr<float>(i), database.ptr<unsigned char>(j))
+                                    : descriptorDistanceSq(scene.ptr<float>(i), database.ptr<float>(j));
 }
 
 std::vector<double> reprojectionErrors(const cv::Mat& H, const std::vector<cv::Point2f>& src,
