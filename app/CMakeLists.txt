@@ -22,6 +22,7 @@ add_library(heft_app STATIC
   recognition_output.cpp
   cmd_fig8.cpp
   cmd_aspects.cpp
+  experiment_cli.cpp
   grasps.cpp
   cmd_arm.cpp
   cmd_sim_serve.cpp
@@ -36,7 +37,7 @@ add_library(heft_app STATIC
   cli_session.cpp
   command_args.cpp
 )
-target_link_libraries(heft_app PUBLIC heft_hw heft_core nlohmann_json::nlohmann_json)
+target_link_libraries(heft_app PUBLIC heft_experiments heft_hw heft_core nlohmann_json::nlohmann_json)
 target_include_directories(heft_app PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${HEFT_GENERATED_DIR})
 target_compile_definitions(heft_app PRIVATE HEFT_VERSION="${PROJECT_VERSION}"
                            HEFT_FULL_INSTALLED="${CMAKE_INSTALL_FULL_BINDIR}/heft-full")

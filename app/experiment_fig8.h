@@ -1,10 +1,7 @@
 #pragma once
 // heft experiment fig8 (paper 1, Figure 8).
 #include "app/cli_args.h"
-#include "core/recog/comparison.h"
 #include "hw/settings.h"
-
-#include <nlohmann/json.hpp>
 
 namespace heft::app {
 

@@ -21,11 +21,7 @@ std::string allSidesGraspList() {
     return out;
 }
 
-std::string Grasp::text() const {
-    char t[48];
-    std::snprintf(t, sizeof t, pitch != 0 ? "yaw %g deg, pitch %g deg" : "at %g deg", yaw, pitch);
-    return t;
-}
+std::string Grasp::text() const { return hw::sim::graspText({yaw, pitch}); }
 
 std::vector<double> anglesFrom(const std::string& text, const char* option) {
     std::vector<double> out;

@@ -46,3 +46,14 @@ add_library(heft_hw STATIC
 target_link_libraries(heft_hw PUBLIC heft_core PRIVATE opencv_videoio nlohmann_json::nlohmann_json)
 target_compile_definitions(heft_hw PRIVATE HEFT_SOURCE_RESOURCES="${PROJECT_SOURCE_DIR}/resources"
                                           HEFT_BUILD_DIR="${PROJECT_BINARY_DIR}")
+
+# The experiments both front ends run (`heft experiment`, the window's Experiments menu): each a
+# function from typed options to a typed result, its JSON written by the library.
+add_library(heft_experiments STATIC
+  experiments/experiment_hooks.cpp
+  experiments/paper_tables_experiment.cpp
+  experiments/fig8_experiment.cpp
+  experiments/aspects_experiment.cpp
+  experiments/aspects_result_json.cpp
+)
+target_link_libraries(heft_experiments PUBLIC heft_hw heft_core nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 // Options of the simulated rig (the scene's geometry lives in its scene file).
 #include "core/params.h"
 
+#include <cstdio>
 #include <string>
 
 namespace heft::hw::sim {
@@ -58,6 +59,12 @@ struct SimParams {
 struct GraspAngles {
     double yaw_deg = 0, pitch_deg = 0;
 };
+// "at 90 deg", or "yaw 0 deg, pitch 90 deg" when tipped: a grasp as progress lines name it.
+inline std::string graspText(const GraspAngles& g) {
+    char t[48];
+    std::snprintf(t, sizeof t, g.pitch_deg != 0 ? "yaw %g deg, pitch %g deg" : "at %g deg", g.yaw_deg, g.pitch_deg);
+    return t;
+}
 inline constexpr GraspAngles kAllSidesGrasps[] = {{0, 0}, {90, 0}, {180, 0}, {-90, 0}, {0, 90}};
 
 }  // namespace heft::hw::sim
