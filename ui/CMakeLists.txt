@@ -30,13 +30,14 @@ add_library(heft_ui STATIC
   aspects_plot.cpp
   object_model_scene.cpp
   experiment_runner.cpp
+  experiments_controller.cpp
   object_thumbnail.cpp
   live_frame.h
   live_engine.h
   main_window.h
   stereo_view.h
 )
-target_link_libraries(heft_ui PUBLIC heft_hw heft_rgbd Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg
+target_link_libraries(heft_ui PUBLIC heft_experiments heft_hw heft_rgbd Qt6::Core Qt6::Gui Qt6::Widgets Qt6::OpenGLWidgets Qt6::Charts Qt6::Svg
                       PRIVATE ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS heft_ui MODULES ${VTK_LIBRARIES})
 # The operator guide, shown by Help > Operator guide: built in, so it matches the executable.

@@ -1,11 +1,15 @@
 #include "ui/aspects_plot.h"
 
+#include "core/error.h"
+#include "core/io/json_strict.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <optional>
+
 #include <QChart>
 #include <QChartView>
-#include <QFile>
-#include <QJsonArray>
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <QLabel>
 #include <QLineSeries>
 #include <QMap>
@@ -32,25 +36,21 @@ int AspectsPlot::seriesCount() const { return view_->chart() ? int(view_->chart(
 
 namespace {
 
+QString number(const std::optional<double>& v, int decimals) {
+    return v ? QString::number(*v, 'f', decimals) : QObject::tr("n/a");
+}
+
 // The result's summary, a line per motion and object.
-QStringList summaryLines(const QJsonObject& doc) {
+QStringList summaryLines(const hw::experiments::AspectsResult& result) {
     QStringList lines;
-    for (const auto& r : doc.value("summary").toArray()) {
-        QJsonObject s = r.toObject();
-        if (s.value("object").toString() == "all")
-            lines << QObject::tr("%1: detected %2 over every view, false matches %3%")
-                         .arg(s.value("motion").toString())
-                         .arg(s.value("detected").toDouble(), 0, 'f', 3)
-                         .arg(100 * s.value("false").toDouble(), 0, 'f', 2);
-        else
-            // min_detected_over_yaw (every pitch of a yaw together) is absent from results written before it.
+    for (const auto& m : result.motions) {
+        const QString motion = QString::fromStdString(m.motion);
+        for (const auto& s : m.objects)
             lines << QObject::tr("  %1 %2: least over yaw %3 (every pitch), %4 at pitch 0; median pose error %5 mm, %6 deg")
-                         .arg(s.value("motion").toString(), s.value("object").toString())
-                         .arg(s.contains("min_detected_over_yaw") ? QString::number(s.value("min_detected_over_yaw").toDouble(), 'f', 2)
-                                                                  : QObject::tr("n/a"))
-                         .arg(s.value("min_detected_over_yaw_at_pitch_0").toDouble(), 0, 'f', 2)
-                         .arg(s.value("median_pose_error_mm").toDouble(), 0, 'f', 1)
-                         .arg(s.value("median_pose_error_deg").toDouble(), 0, 'f', 1);
+                         .arg(motion, QString::fromStdString(s.object), number(s.minDetectedOverYaw, 2),
+                              number(s.minDetectedAtPitch0, 2), number(s.medianPoseError_mm, 1), number(s.medianPoseError_deg, 1));
+        lines << QObject::tr("%1: detected %2 over every view, false matches %3%")
+                     .arg(motion).arg(m.detected, 0, 'f', 3).arg(100 * m.falseRate, 0, 'f', 2);
     }
     return lines;
 }
@@ -58,13 +58,21 @@ QStringList summaryLines(const QJsonObject& doc) {
 }  // namespace
 
 bool AspectsPlot::load(const QString& jsonFile) {
-    QFile f(jsonFile);
-    QJsonObject doc;
-    if (f.open(QIODevice::ReadOnly)) doc = QJsonDocument::fromJson(f.readAll()).object();
-    if (doc.value("experiment").toString() != "aspects") {
-        summary_->setText(tr("%1 is not a result of `heft experiment aspects`").arg(jsonFile));
+    try {
+        const std::string path = jsonFile.toStdString();
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw Error(path + ": cannot be read");
+        std::optional<nlohmann::json> doc = parseJsonStrict(in, path);
+        if (!doc) throw Error(path + " is not JSON");
+        show(hw::experiments::aspectsFromJson(*doc, path));
+        return true;
+    } catch (const std::exception& e) {
+        summary_->setText(QString::fromStdString(e.what()));
         return false;
     }
+}
+
+void AspectsPlot::show(const hw::experiments::AspectsResult& result) {
     // motion -> yaw -> (sum, count), at pitch 0 and over every pitch
     struct Mean {
         double sum = 0;
@@ -72,15 +80,15 @@ bool AspectsPlot::load(const QString& jsonFile) {
     };
     QMap<QString, QMap<double, Mean>> atLevel, overAll;
     QStringList motions;
-    for (const auto& r : doc.value("rows").toArray()) {
-        QJsonObject row = r.toObject();
-        QString motion = row.value("motion").toString();
-        if (!motions.contains(motion)) motions << motion;
-        if (row.value("detected").isNull()) continue;  // the view showed none of the object's features
-        double yaw = row.value("yaw_deg").toDouble(), detected = row.value("detected").toDouble();
-        auto add = [&](QMap<double, Mean>& m) { m[yaw].sum += detected, ++m[yaw].n; };
-        add(overAll[motion]);
-        if (row.value("pitch_deg").toDouble() == 0) add(atLevel[motion]);
+    for (const auto& m : result.motions) {
+        const QString motion = QString::fromStdString(m.motion);
+        motions << motion;
+        for (const auto& row : m.views) {
+            if (!row.detected) continue;  // the view showed none of the object's features
+            auto add = [&](QMap<double, Mean>& means) { means[row.yaw_deg].sum += *row.detected, ++means[row.yaw_deg].n; };
+            add(overAll[motion]);
+            if (row.pitch_deg == 0) add(atLevel[motion]);
+        }
     }
     auto* chart = new QChart;
     const QColor colours[] = {QColor(200, 80, 40), QColor(40, 110, 210), QColor(60, 160, 80)};
@@ -116,12 +124,11 @@ bool AspectsPlot::load(const QString& jsonFile) {
     }
     for (auto* axis : chart->axes(Qt::Vertical))
         static_cast<QValueAxis*>(axis)->setRange(0, 1), axis->setTitleText(tr("object features recognised"));
-    chart->setTitle(tr("Recognition from every side: %1 objects").arg(doc.value("objects").toInt()));
+    chart->setTitle(tr("Recognition from every side: %1 objects").arg(result.options.objects));
     QChart* old = view_->chart();
     view_->setChart(chart);
     delete old;
-    summary_->setText(summaryLines(doc).join('\n'));
-    return true;
+    summary_->setText(summaryLines(result).join('\n'));
 }
 
 }  // namespace heft::ui

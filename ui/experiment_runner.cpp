@@ -1,99 +1,108 @@
 #include "ui/experiment_runner.h"
 
-#include <QFile>
-#include <QJsonArray>
-#include <QJsonDocument>
-#include <QJsonObject>
-#include <QProcessEnvironment>
+#include "core/io/atomic_file.h"
+#include "core/io/json_text.h"
+
+#include <nlohmann/json.hpp>
+
+#include <QMetaObject>
 
 namespace heft::ui {
 
-ExperimentRunner::ExperimentRunner(QObject* parent) : QObject(parent) {
-    process_.setProcessChannelMode(QProcess::SeparateChannels);
-    connect(&process_, &QProcess::readyReadStandardError, this, &ExperimentRunner::readProgress);
-    connect(&process_, &QProcess::readyReadStandardOutput, this, [this] { process_.readAllStandardOutput(); });
-    connect(&process_, &QProcess::finished, this, [this](int code, QProcess::ExitStatus status) {
-        readProgress();
-        if (cancelled_) emit finished(false, tr("%1 cancelled (its output file was not written)").arg(name_));
-        else if (status != QProcess::NormalExit || code != 0)
-            emit finished(false, tr("%1 failed (exit %2): %3").arg(name_).arg(code).arg(lastLine_));
-        else emit finished(true, tr("%1 written to %2\n%3").arg(name_, jsonOut_, summarise(jsonOut_)));
-    });
-    connect(&process_, &QProcess::errorOccurred, this, [this](QProcess::ProcessError e) {
-        if (e == QProcess::FailedToStart)
-            emit finished(false, tr("%1 did not start: %2").arg(name_, process_.errorString()));
-    });
+namespace hx = hw::experiments;
+
+QString experimentName(const ExperimentOptions& options) {
+    if (auto* t = std::get_if<hx::PaperTableOptions>(&options)) return QString::fromStdString(t->table);
+    return std::holds_alternative<hx::Fig8Options>(options) ? QString("fig8") : QString("aspects");
 }
+
+ExperimentRunner::ExperimentRunner(QObject* parent) : QObject(parent) {}
 
 ExperimentRunner::~ExperimentRunner() {
-    if (running()) {
-        process_.kill();
-        process_.waitForFinished(3000);
-    }
+    stop_ = true;
+    if (worker_.joinable()) worker_.join();
 }
 
-void ExperimentRunner::start(const QString& program, const QString& name, const QStringList& args,
+void ExperimentRunner::start(const ExperimentOptions& options, const std::vector<std::string>& assignments,
                              const QString& jsonOut) {
-    if (running()) return;
-    name_ = name, jsonOut_ = jsonOut, partial_.clear(), lastLine_.clear(), cancelled_ = false;
-    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
-    env.insert("HEFT_PROGRESS", "jsonl");  // structured progress, not text to parse
-    process_.setProcessEnvironment(env);
-    process_.start(program, QStringList{"experiment", name} + args + QStringList{"--json", jsonOut});
+    if (running_) return;
+    if (worker_.joinable()) worker_.join();  // the last one has finished: its thread is ending
+    name_ = experimentName(options), jsonOut_ = jsonOut, result_ = {};
+    stop_ = false, running_ = true;
+    worker_ = std::thread([this, options, assignments] { run(options, assignments); });
 }
 
 void ExperimentRunner::cancel() {
-    if (!running()) return;
-    cancelled_ = true;
-    process_.kill();  // the command writes its JSON only at the end: nothing half-written remains
+    if (running_) stop_ = true;  // polled between frames, scenes and steps
 }
 
-void ExperimentRunner::readProgress() {
-    partial_ += QString::fromUtf8(process_.readAllStandardError());
-    qsizetype end;
-    while ((end = partial_.indexOf('\n')) >= 0) {
-        QString line = partial_.left(end).trimmed();
-        partial_.remove(0, end + 1);
-        if (line.isEmpty()) continue;
-        // Progress arrives as JSON lines (HEFT_PROGRESS=jsonl); anything else is a message (an error).
-        QJsonObject j = line.startsWith('{') ? QJsonDocument::fromJson(line.toUtf8()).object() : QJsonObject();
-        if (j.contains("progress")) {
-            lastLine_ = j.value("progress").toString();
-            emit progress(j.value("step").toInt(), j.value("steps").toInt(), lastLine_);
+void ExperimentRunner::run(ExperimentOptions options, std::vector<std::string> assignments) {
+    auto result = std::make_shared<ExperimentResult>();
+    hx::ExperimentHooks hooks;
+    hooks.progress = [this](int step, int steps, const std::string& line) {
+        QMetaObject::invokeMethod(this, [this, step, steps, l = QString::fromStdString(line)] {
+            emit progress(step, steps, l);
+        }, Qt::QueuedConnection);
+    };
+    hooks.report = [this](const std::string& line) {
+        QMetaObject::invokeMethod(this, [this, l = QString::fromStdString(line)] { emit reported(l); }, Qt::QueuedConnection);
+    };
+    hooks.stopRequested = [this] { return stop_.load(); };
+    try {
+        hw::Settings settings;
+        settings.registry().setAssignments(assignments);
+        settings.validate();
+        nlohmann::json doc;
+        if (auto* t = std::get_if<hx::PaperTableOptions>(&options)) {
+            *result = hx::runPaperTable(*t, settings, hooks);
+            doc = hx::toJson(std::get<hx::PaperTableResult>(*result));
+        } else if (auto* f = std::get_if<hx::Fig8Options>(&options)) {
+            *result = hx::runFig8(*f, settings, hooks);
+            doc = hx::toJson(std::get<hx::Fig8Result>(*result));
         } else {
-            lastLine_ = line;
-            emit progress(0, 0, line);
+            *result = hx::runAspects(std::get<hx::AspectsOptions>(options), settings, hooks);
+            doc = hx::toJson(std::get<hx::AspectsResult>(*result));
         }
+        writeFileAtomically(jsonOut_.toStdString(), jsonText(doc, 2) + "\n");  // as `heft experiment --json` writes it
+        done(true, tr("%1 written to %2\n%3").arg(name_, jsonOut_, summarise(*result)), result);
+    } catch (const hx::ExperimentStopped&) {
+        done(false, tr("%1 cancelled (its output file was not written)").arg(name_), nullptr);
+    } catch (const hw::SessionStopped&) {
+        done(false, tr("%1 cancelled (its output file was not written)").arg(name_), nullptr);
+    } catch (const std::exception& e) {
+        done(false, tr("%1 failed: %2").arg(name_, QString::fromStdString(e.what())), nullptr);
     }
 }
 
-QString ExperimentRunner::summarise(const QString& jsonFile) {
-    QFile f(jsonFile);
-    if (!f.open(QIODevice::ReadOnly)) return tr("(no result file)");
-    QJsonObject doc = QJsonDocument::fromJson(f.readAll()).object();
+void ExperimentRunner::done(bool ok, const QString& message, std::shared_ptr<ExperimentResult> result) {
+    QMetaObject::invokeMethod(this, [this, ok, message, result] {
+        if (result) result_ = std::move(*result);
+        running_ = false;
+        emit finished(ok, message);
+    }, Qt::QueuedConnection);
+}
+
+QString ExperimentRunner::summarise(const ExperimentResult& result) {
     QStringList lines;
-    if (doc.value("experiment").toString() == "aspects") {
-        for (const auto& r : doc.value("summary").toArray()) {
-            QJsonObject s = r.toObject();
-            if (s.value("object").toString() == "all")
-                lines << tr("  %1: detected %2 over every view, false %3").arg(s.value("motion").toString())
-                             .arg(s.value("detected").toDouble(), 0, 'f', 3).arg(s.value("false").toDouble(), 0, 'f', 4);
+    if (auto* a = std::get_if<hx::AspectsResult>(&result)) {
+        for (const auto& m : a->motions)
+            lines << tr("  %1: detected %2 over every view, false %3").arg(QString::fromStdString(m.motion))
+                         .arg(m.detected, 0, 'f', 3).arg(m.falseRate, 0, 'f', 4);
+    } else if (auto* t = std::get_if<hx::PaperTableResult>(&result)) {
+        for (const auto& row : t->rows) {
+            const eval::FeatureCounts c = row.total.scaled(1.0 / t->options.objects);
+            lines << tr("  %1: true arm %2, true object %3, false arm %4, false object %5 (object precision %6)")
+                         .arg(QString::fromStdString(row.config))
+                         .arg(c.true_arm, 0, 'f', 1).arg(c.true_object, 0, 'f', 1)
+                         .arg(c.false_arm, 0, 'f', 1).arg(c.false_object, 0, 'f', 1)
+                         .arg(c.objectPrecision(), 0, 'f', 3);
         }
-        return lines.join('\n');
-    }
-    for (const auto& r : doc.value("rows").toArray()) {
-        QJsonObject row = r.toObject();
-        lines << tr("  %1: true arm %2, true object %3, false arm %4, false object %5 (object precision %6)")
-                     .arg(row.value("config").toString())
-                     .arg(row.value("true_arm").toDouble(), 0, 'f', 1).arg(row.value("true_object").toDouble(), 0, 'f', 1)
-                     .arg(row.value("false_arm").toDouble(), 0, 'f', 1).arg(row.value("false_object").toDouble(), 0, 'f', 1)
-                     .arg(row.value("object_precision").toDouble(), 0, 'f', 3);
-    }
-    if (doc.contains("auto_final")) {
-        QJsonObject a = doc.value("auto_final").toObject(), m = doc.value("manual").toObject();
+    } else if (auto* f = std::get_if<hx::Fig8Result>(&result)) {
+        const TestSetScore& a = f->autoFinal();
+        const TestSetScore& m = f->manual.score;
         lines << tr("  autonomous: detected %1, false %2; manual: detected %3, false %4")
-                     .arg(a.value("detected").toDouble(), 0, 'f', 3).arg(a.value("false").toDouble(), 0, 'f', 4)
-                     .arg(m.value("detected").toDouble(), 0, 'f', 3).arg(m.value("false").toDouble(), 0, 'f', 4);
+                     .arg(a.detected.mean, 0, 'f', 3).arg(a.falseRate, 0, 'f', 4)
+                     .arg(m.detected.mean, 0, 'f', 3).arg(m.falseRate, 0, 'f', 4);
     }
     return lines.join('\n');
 }

@@ -4,6 +4,7 @@
 #include "ui/main_window.h"
 #include "ui/point_cloud_view.h"
 #include "ui/aspects_plot.h"
+#include "ui/experiments_controller.h"
 #include "ui/compare_panel.h"
 #include "ui/labelling_panel.h"
 #include "ui/rgbd_panel.h"
@@ -63,8 +64,8 @@ void GuiScript::screenshot(const QString& name) {
     if (window_.labellingPanel()->isVisible()) window_.labellingPanel()->grab().save(QDir(dir_).filePath(name + "-labelling.png"));
     if (window_.comparePanel()->isVisible()) window_.comparePanel()->grab().save(QDir(dir_).filePath(name + "-compare.png"));
     if (window_.rgbdPanel()->isVisible()) window_.rgbdPanel()->grab().save(QDir(dir_).filePath(name + "-rgbd.png"));
-    if (window_.aspectsPlot() && window_.aspectsPlot()->isVisible())
-        window_.aspectsPlot()->grab().save(QDir(dir_).filePath(name + "-aspects.png"));
+    if (window_.experiments()->aspectsPlot() && window_.experiments()->aspectsPlot()->isVisible())
+        window_.experiments()->aspectsPlot()->grab().save(QDir(dir_).filePath(name + "-aspects.png"));
 }
 
 // Each command that waits for something goes on (next) or fails by itself.
@@ -198,12 +199,30 @@ void GuiScript::next() {
     } else if (cmd == "view") {
         if (!setView(arg)) return;
     } else if (cmd == "experiment") {
-        // experiment NAME OBJECTS [more arguments]: runs it as the Experiments menu does, waits.
+        // experiment NAME OBJECTS [SNAPSHOTS]: runs it as the Experiments menu does, waits.
         QStringList words = arg.split(' ', Qt::SkipEmptyParts);
-        if (words.size() < 2) return fail("experiment takes NAME OBJECTS");
+        bool objectsOk = false, snapshotsOk = true;
+        const int objects = words.size() >= 2 ? words[1].toInt(&objectsOk) : 0;
+        const int snapshots = words.size() >= 3 ? words[2].toInt(&snapshotsOk) : 0;
+        if (words.size() < 2 || words.size() > 3 || !objectsOk || !snapshotsOk) return fail("experiment takes NAME OBJECTS [SNAPSHOTS]");
+        ExperimentOptions options;
+        if (words[0] == "fig8") {
+            hw::experiments::Fig8Options f;
+            f.objects = objects;
+            if (snapshots > 0) f.snapshots = snapshots;
+            options = f;
+        } else if (words[0] == "aspects") {
+            hw::experiments::AspectsOptions a;
+            a.objects = objects;
+            options = a;
+        } else {
+            hw::experiments::PaperTableOptions t;
+            t.table = words[0].toStdString(), t.objects = objects, t.snapshots = snapshots;
+            options = t;
+        }
         QString out = QDir(dir_.isEmpty() ? QDir::tempPath() : dir_).filePath(words[0] + ".json");
         waiting_ = true;
-        window_.runExperiment(words[0], words[1].toInt(), out, words.mid(2));
+        window_.runExperiment(options, out);
         return;
     } else if (cmd == "labelling") {
         // labelling TESTSET: opens the test set in the labelling mode.
@@ -211,7 +230,7 @@ void GuiScript::next() {
         if (!window_.labellingPanel()->openTestSet(arg)) return fail(window_.labellingPanel()->message());
     } else if (cmd == "aspects-plot") {
         // aspects-plot FILE: the plot of an aspects result (heft experiment aspects --json FILE).
-        if (!window_.showAspectsPlot(arg)) return fail(arg + " is not an aspects result");
+        if (!window_.experiments()->showAspectsPlot(arg)) return fail(arg + " is not an aspects result");
     } else if (cmd == "compare") {
         return compare(arg);
     } else if (cmd == "rgbd-learn" || cmd == "rgbd-scene") {

@@ -15,7 +15,7 @@
 #include "hw/settings.h"
 #include "ui/compare_panel.h"
 #include "ui/counted.h"
-#include "ui/experiment_runner.h"
+#include "ui/experiments_controller.h"
 #include "ui/labelling_panel.h"
 #include "ui/label_colours.h"
 #include "ui/live_engine.h"
@@ -79,7 +79,7 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     buildFileMenu();
     buildViewMenu();
     buildToolsMenu();
-    buildExperimentsMenu();
+    connectExperiments();
     buildHelpMenu();
     connectEngine();
     refreshDatabase();
@@ -416,27 +416,7 @@ void MainWindow::emergencyStop() {
     log(tr("EMERGENCY STOP: engine and arm stopped"));
 }
 
-void MainWindow::runExperiment(const QString& name, int objects, const QString& jsonOut, const QStringList& extraArgs) {
-    if (engine_->running() || experiments_->running()) {
-        lastMessage_ = tr("Stop what is running before starting an experiment");
-        log(lastMessage_), showStatus(lastMessage_);
-        emit sessionEnded(false);
-        return;
-    }
-    QDir().mkpath(QFileInfo(jsonOut).absolutePath());
-    setBusy(true);
-    pause_->setEnabled(false);
-    progress_->setRange(0, 0);
-    progress_->setFormat(tr("starting"));
-    log(tr("experiment %1 with %2 objects started (Stop cancels it)").arg(name).arg(objects));
-    // The experiment runs with the parameters as the window has them: every one changed is passed on.
-    QStringList args{"--objects", QString::number(objects)};
-    for (const auto& p : settings_.registry().list())
-        if (std::string v = settings_.registry().get(p.name); v != p.defaultValue)
-            args << "--set" << QString::fromStdString(p.name + "=" + v);
-    args << extraArgs;
-    experiments_->start(heftExecutable_, name, args, jsonOut);
-}
+void MainWindow::runExperiment(const ExperimentOptions& options, const QString& jsonOut) { experiments_->run(options, jsonOut); }
 
 // Labelling and comparison want room: their dock takes half the window when shown from the menu.
 void MainWindow::showLabelling() {

@@ -1,6 +1,7 @@
 #pragma once
 // The Heft window: for now the live stereo view of the simulated rig with its statistics.
 #include "hw/sim/sim_params.h"
+#include "ui/experiment_runner.h"
 
 #include <QMainWindow>
 #include <QPointer>
@@ -44,9 +45,8 @@ class PointCloudView;
 class RigPanel;
 class SettingsPanel;
 class SnapshotReview;
-class ExperimentRunner;
+class ExperimentsController;
 class LabellingPanel;
-class AspectsPlot;
 class ComparePanel;
 class HandEyeDialog;
 struct LiveFrame;
@@ -70,10 +70,8 @@ public:
     SnapshotReview* snapshotReview() const { return review_; }
     LabellingPanel* labellingPanel() const { return labelling_; }
     ComparePanel* comparePanel() const { return compare_; }
-    // The plot of an aspects result (null until one was shown).
-    AspectsPlot* aspectsPlot() const { return aspectsPlot_; }
-    // Shows `heft experiment aspects`' JSON result as a plot; false when it is not one.
-    bool showAspectsPlot(const QString& jsonFile);
+    // The Experiments menu: its runner, the aspects plot.
+    ExperimentsController* experiments() const { return experiments_; }
     // Shows and raises the labelling or comparison mode.
     void showLabelling();
     void showComparison();
@@ -120,11 +118,9 @@ public slots:
     // Teaches more snapshots into the selected incomplete object (heft teach --resume).
     bool resumeSelected();
     void setPaused(bool paused);
-    // One of the paper's experiments (table1, table2, table3, fig8) with `objects` objects, run
-    // by the heft executable in a child process; the result JSON goes to jsonOut. sessionEnded
-    // reports it; Stop cancels it.
-    void runExperiment(const QString& name, int objects, const QString& jsonOut, const QStringList& extraArgs = {});
-    void setHeftExecutable(const QString& path) { heftExecutable_ = path; }
+    // An experiment of the Experiments menu (Tables 1-3, Figure 8, aspects) with these options,
+    // unless a session runs; the result JSON goes to jsonOut. sessionEnded reports it; Stop cancels it.
+    void runExperiment(const ExperimentOptions& options, const QString& jsonOut);
     QProgressBar* progressBar() const { return progress_; }
     // What is known about point `index` of the 3D view's scene (the last frame shown).
     QString describePoint(int index) const;
@@ -164,7 +160,7 @@ private:
     void buildHelpMenu();
     void buildViewMenu();
     void buildToolsMenu();
-    void buildExperimentsMenu();
+    void connectExperiments();
     void connectEngine();
     // grasp: another grasp of a taught object (SessionPlan::grasp).
     void startSession(bool armTraining, bool resume = false, std::optional<hw::sim::GraspAngles> grasp = std::nullopt);
@@ -192,11 +188,10 @@ private:
     QPointer<QMessageBox> refineQuestion_;
     QPointer<HandEyeDialog> handEye_;
     void finishRefinement(bool ok, const QString& message);
-    ExperimentRunner* experiments_ = nullptr;
+    ExperimentsController* experiments_ = nullptr;
     LabellingPanel* labelling_ = nullptr;
     ComparePanel* compare_ = nullptr;
     QDockWidget *labellingDock_ = nullptr, *compareDock_ = nullptr;
-    QString heftExecutable_;
     PointCloudView* cloud_ = nullptr;
     RigPanel* rig_ = nullptr;
     class RgbdPanel* rgbd_ = nullptr;
@@ -212,7 +207,6 @@ private:
     QSpinBox* snapshots_ = nullptr;
     QCheckBox* cameraRate_ = nullptr;
     QComboBox* motion_ = nullptr;
-    AspectsPlot* aspectsPlot_ = nullptr;
     QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr, *resumeButton_ = nullptr;
     QLabel* held_ = nullptr;
     void showHeldObject();

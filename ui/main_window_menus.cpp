@@ -1,10 +1,9 @@
 // The window's menus: File (databases), View (overlays and layouts), Tools (labelling,
-// comparison), Experiments (the paper's evaluation in a child process) and Help.
+// comparison), Experiments (ui/experiments_controller.h) and Help.
 #include "ui/main_window.h"
 
 #include "hw/settings.h"
-#include "ui/aspects_plot.h"
-#include "ui/experiment_runner.h"
+#include "ui/experiments_controller.h"
 #include "ui/hand_eye_dialog.h"
 #include "ui/rig_panel.h"
 #include "ui/live_engine.h"
@@ -226,78 +225,38 @@ void MainWindow::buildToolsMenu() {
     });
 }
 
-// The paper's evaluation, run from the window on the simulated rig (in a child process).
-void MainWindow::buildExperimentsMenu() {
-    // The paper's evaluation, run from the window on the simulated rig.
-    // In `heft` when it is beside this heft-full (app/heft_full.h): the experiments need none of
-    // the window's libraries, and start faster without them.
-    const QFileInfo self(QCoreApplication::applicationFilePath());
-    const QFileInfo lean(self.dir().filePath("heft"));
-    heftExecutable_ = lean.isExecutable() && lean.fileName() != self.fileName() ? lean.filePath() : self.filePath();
-    experiments_ = new ExperimentRunner(this);
-    QMenu* expMenu = menuBar()->addMenu(tr("&Experiments"));
-    const std::pair<const char*, const char*> runs[] = {{"table1", QT_TR_NOOP("Table 1: arm and object features...")},
-                                                        {"table2", QT_TR_NOOP("Table 2: a moving distractor...")},
-                                                        {"table3", QT_TR_NOOP("Table 3: refinement across objects...")},
-                                                        {"fig8", QT_TR_NOOP("Figure 8: autonomous vs manual database...")}};
-    for (const auto& [name, label] : runs)
-        expMenu->addAction(tr(label), this, [this, name = QString(name)] {
-            bool ok = true;
-            int objects = 3;
-            if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS"))
-                objects = QInputDialog::getInt(this, tr("Experiment %1").arg(name),
-                                               tr("Objects to teach, 2 to 10 (the paper: 10; more take longer):"), 3, 2, 10, 1, &ok);
-            if (!ok) return;
-            QString out = QDir(userDataDir()).filePath(
-                QString("experiments/%1-%2.json").arg(name, QDateTime::currentDateTime().toString("yyyyMMdd-hhmmss")));
-            runExperiment(name, objects, out);
-        });
-    // Issue 22: every object taught with the square and with the all-aspect motion, recognised
-    // from every side; the result is plotted.
-    expMenu->addSeparator();
-    expMenu->addAction(tr("Aspects: recognition from every side..."), this, [this] {
-        bool ok = true;
-        int objects = 2;
-        if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS"))
-            objects = QInputDialog::getInt(this, tr("Experiment aspects"),
-                                           tr("Cubes to teach with both motions, 1 to 10 (each takes a few minutes):"), 2, 1, 10, 1, &ok);
-        if (!ok) return;
-        QString out = QDir(userDataDir()).filePath(
-            QString("experiments/aspects-%1.json").arg(QDateTime::currentDateTime().toString("yyyyMMdd-hhmmss")));
-        runExperiment("aspects", objects, out);
+// The Experiments menu (ui/experiments_controller.h) drives the window's progress bar and log.
+void MainWindow::connectExperiments() {
+    experiments_ = new ExperimentsController(settings_, this);
+    experiments_->buildMenu(menuBar());
+    experiments_->setBusyReason([this] { return engine_->running() ? tr("a session runs") : QString(); });
+    connect(experiments_, &ExperimentsController::refused, this, [this](const QString& why) {
+        lastMessage_ = why;
+        log(why), showStatus(why);
+        emit sessionEnded(false);
     });
-    expMenu->addAction(tr("Aspects plot of a result..."), this, [this] {
-        QString f = QFileDialog::getOpenFileName(this, tr("Aspects result"), QDir(userDataDir()).filePath("experiments"),
-                                                 tr("Experiment results (*.json)"));
-        if (!f.isEmpty() && !showAspectsPlot(f)) showStatus(tr("%1 is not an aspects result").arg(f));
+    connect(experiments_, &ExperimentsController::started, this, [this](const QString& line) {
+        setBusy(true);
+        pause_->setEnabled(false);
+        progress_->setRange(0, 0);
+        progress_->setFormat(tr("starting"));
+        log(line);
     });
-    connect(experiments_, &ExperimentRunner::progress, this, [this](int value, int maximum, const QString& line) {
+    connect(experiments_, &ExperimentsController::progress, this, [this](int value, int maximum, const QString& line) {
         if (maximum > 0) progress_->setRange(0, maximum), progress_->setValue(value);
         progress_->setFormat(tr("step %v of %m"));
-        counts_->setText(line);
+        if (!line.isEmpty()) counts_->setText(line);
     });
-    connect(experiments_, &ExperimentRunner::finished, this, [this](bool ok, const QString& message) {
+    connect(experiments_, &ExperimentsController::reported, this, [this](const QString& line) { log(line); });
+    connect(experiments_, &ExperimentsController::finished, this, [this](bool ok, const QString& message) {
         lastMessage_ = message;
         log(message), showStatus(message.section('\n', 0, 0));
         counts_->setText(message);
         progress_->setRange(0, 1), progress_->setValue(ok ? 1 : 0);
         progress_->setFormat(ok ? tr("done") : tr("not done"));
-        if (ok && experiments_->lastName() == "aspects") showAspectsPlot(experiments_->lastResult());
         setBusy(false);
         emit sessionEnded(ok);
     });
-}
-
-bool MainWindow::showAspectsPlot(const QString& jsonFile) {
-    if (!aspectsPlot_) {
-        aspectsPlot_ = new AspectsPlot(this);
-        aspectsPlot_->setWindowFlag(Qt::Window);
-        aspectsPlot_->setWindowTitle(tr("Heft: recognition from every side"));
-        aspectsPlot_->resize(900, 600);
-    }
-    bool ok = aspectsPlot_->load(jsonFile);
-    aspectsPlot_->show(), aspectsPlot_->raise();
-    return ok;
 }
 
 }  // namespace heft::ui

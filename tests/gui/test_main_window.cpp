@@ -5,6 +5,9 @@
 #include "ui/live_engine.h"
 #include "ui/aspects_plot.h"
 #include "ui/main_window.h"
+#include "ui/experiments_controller.h"
+
+#include <nlohmann/json.hpp>
 #include "ui/point_cloud_view.h"
 #include "ui/rig_panel.h"
 #include "ui/stereo_view.h"
@@ -251,28 +254,43 @@ private slots:
         motion->setCurrentIndex(motion->findData("square"));
         QCOMPARE(QSettings().value("window/motion").toString(), QString("square"));
 
-        // An aspects result is plotted: a series per motion and pitch set, and the 60% line.
+        // An aspects result is plotted from its typed result: a series per motion and pitch set,
+        // and the 60% line; a saved one is read back into the same result.
         {
+            namespace hx = heft::hw::experiments;
+            hx::AspectsResult result;
+            result.options.objects = 1;
+            for (const char* motion : {"square", "all-aspect"}) {
+                hx::AspectsMotion m;
+                m.motion = motion;
+                for (double yaw : {0.0, 90.0}) {
+                    hx::AspectsView v;
+                    v.motion = motion, v.object = "cube 0", v.yaw_deg = yaw, v.detected = yaw == 0 ? 0.9 : 0.7;
+                    m.views.push_back(v);
+                }
+                m.detected = 0.8, m.falseRate = 0.001;
+                result.motions.push_back(m);
+            }
+            window.experiments()->showAspectsPlot(result);
+            QVERIFY(window.experiments()->aspectsPlot() && window.experiments()->aspectsPlot()->isVisible());
+            QCOMPARE(window.experiments()->aspectsPlot()->seriesCount(), 5);  // two motions x (pitch 0, every pitch), the goal
             QTemporaryDir dir;
-            QString result = dir.filePath("aspects.json");
-            QFile f(result);
+            QString saved = dir.filePath("aspects.json");
+            QFile f(saved);
             QVERIFY(f.open(QIODevice::WriteOnly));
-            f.write(R"({"experiment": "aspects", "objects": 1, "rows": [
-                {"motion": "square", "object": "cube 0", "yaw_deg": 0, "pitch_deg": 0, "detected": 0.9},
-                {"motion": "square", "object": "cube 0", "yaw_deg": 90, "pitch_deg": 0, "detected": 0.0},
-                {"motion": "all-aspect", "object": "cube 0", "yaw_deg": 0, "pitch_deg": 0, "detected": 0.8},
-                {"motion": "all-aspect", "object": "cube 0", "yaw_deg": 90, "pitch_deg": 0, "detected": 0.7}],
-                "summary": [{"motion": "all-aspect", "object": "all", "detected": 0.75, "false": 0.001}]})");
+            f.write(QByteArray::fromStdString(hx::toJson(result).dump(2)));
             f.close();
-            QVERIFY(window.showAspectsPlot(result));
-            QVERIFY(window.aspectsPlot() && window.aspectsPlot()->isVisible());
-            QCOMPARE(window.aspectsPlot()->seriesCount(), 5);  // two motions x (pitch 0, every pitch), the goal
+            result.motions.pop_back();
+            window.experiments()->showAspectsPlot(result);
+            QCOMPARE(window.experiments()->aspectsPlot()->seriesCount(), 3);
+            QVERIFY(window.experiments()->showAspectsPlot(saved));
+            QCOMPARE(window.experiments()->aspectsPlot()->seriesCount(), 5);
             QFile other(dir.filePath("table1.json"));
             QVERIFY(other.open(QIODevice::WriteOnly));
             other.write(R"({"rows": []})");
             other.close();
-            QVERIFY(!window.showAspectsPlot(other.fileName()));
-            window.aspectsPlot()->close();
+            QVERIFY(!window.experiments()->showAspectsPlot(other.fileName()));
+            window.experiments()->aspectsPlot()->close();
         }
 
         window.showOperatorGuide();

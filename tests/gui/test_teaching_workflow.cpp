@@ -12,6 +12,8 @@
 #include "ui/hand_eye_dialog.h"
 #include "ui/live_engine.h"
 #include "ui/main_window.h"
+#include "ui/experiments_controller.h"
+#include "ui/aspects_plot.h"
 #include "ui/point_cloud_view.h"
 #include "ui/rig_panel.h"
 #include "ui/settings_panel.h"
@@ -553,25 +555,45 @@ private slots:
         QVERIFY2(window.logView()->toPlainText().contains("hand-eye file"), qPrintable(window.logView()->toPlainText()));
     }
 
-    // An experiment from the Experiments menu runs in a child process: its progress drives the bar,
-    // its result lands in the log; Stop cancels another one at once and leaves no result file.
+    // An experiment from the Experiments menu runs the library's function on a worker thread: its
+    // progress drives the bar, its typed result lands in the log and (aspects) in the plot; Stop
+    // cancels another one within a frame or a step and leaves no result file.
     void experimentFromTheWindow() {
+        namespace hx = heft::hw::experiments;
         QTemporaryDir dir;
         hw::Settings settings;
         ui::MainWindow window(settings);
-        window.setHeftExecutable(HEFT_EXECUTABLE);
         window.show();
         QSignalSpy ended(&window, &ui::MainWindow::sessionEnded);
         QString out = dir.filePath("table1.json");
-        window.runExperiment("table1", 2, out, {"--snapshots", "3"});
+        hx::PaperTableOptions table;
+        table.objects = 2, table.snapshots = 3;
+        window.runExperiment(table, out);
         QTRY_VERIFY_WITH_TIMEOUT(window.progressBar()->maximum() > 0 && window.progressBar()->value() > 0, 120000);
         QVERIFY(ended.wait(300000));
         QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
         QVERIFY(QFileInfo::exists(out));
         QVERIFY2(window.logView()->toPlainText().contains("baseline: true arm"), qPrintable(window.logView()->toPlainText()));
+        const auto* tables = std::get_if<hx::PaperTableResult>(&window.experiments()->runner()->lastResult());
+        QVERIFY(tables && tables->rows.size() == 1 && tables->sessions.size() == 2);
+
+        // Aspects, small: one cube, the square, two level views; the plot is of the typed result.
+        settings.registry().setAssignment("sim.arm_speed_mps=0.25");
+        hx::AspectsOptions aspects;
+        aspects.objects = 1, aspects.yawStep_deg = 180, aspects.pitches_deg = {0}, aspects.motions = {"square"};
+        window.runExperiment(aspects, dir.filePath("aspects.json"));
+        QVERIFY(ended.wait(300000));
+        QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
+        const auto* result = std::get_if<hx::AspectsResult>(&window.experiments()->runner()->lastResult());
+        QVERIFY(result && result->motions.size() == 1 && result->motions[0].views.size() == 2);
+        QVERIFY(window.experiments()->aspectsPlot() && window.experiments()->aspectsPlot()->isVisible());
+        QCOMPARE(window.experiments()->aspectsPlot()->seriesCount(), 3);  // the square at pitch 0, every pitch; the goal
+        window.experiments()->aspectsPlot()->close();
 
         QString cancelled = dir.filePath("fig8.json");
-        window.runExperiment("fig8", 2, cancelled);
+        hx::Fig8Options fig8;
+        fig8.objects = 2;
+        window.runExperiment(fig8, cancelled);
         QTest::qWait(500);
         window.stop();
         QVERIFY(ended.wait(30000));
