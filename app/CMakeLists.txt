@@ -49,7 +49,7 @@ target_link_libraries(heft PRIVATE heft_app)
 add_executable(heft-full main.cpp commands.cpp version_report.cpp cmd_gui.cpp cmd_paths.cpp cmd_extract.cpp cmd_rgbd.cpp
                          experiment_rgbd.cpp)
 target_compile_definitions(heft-full PRIVATE HEFT_FULL_BUILD)
-target_link_libraries(heft-full PRIVATE heft_app heft_ui heft_rgbd Qt6::Core VTK::CommonCore)
+target_link_libraries(heft-full PRIVATE heft_app heft_ui heft_experiments_rgbd heft_rgbd Qt6::Core VTK::CommonCore)
 if(PCL_FOUND)
   target_include_directories(heft-full SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_definitions(heft-full PRIVATE HEFT_HAVE_PCL_HEADERS)

@@ -5,6 +5,7 @@
 #include "app/cli_args.h"
 #include "core/rgbd/rgbd_pipeline.h"
 #include "hw/rgbd/rgbd_sim.h"
+#include "hw/experiments/rgbd_experiment.h"
 #include "hw/settings.h"
 
 namespace heft::app {
@@ -14,8 +15,6 @@ int runRadialShapes(const Args& args, hw::Settings& settings);
 
 // One simulated capture as the pipeline sees it (ground truth stays in the capture).
 RgbdFrame rgbdFrameOf(const hw::sim::RgbdCapture& capture);
-// The ground-truth object (index) a segment covers: the majority of its cluster's points, when at
-// least half of them belong to one object; -1 otherwise. Evaluation only.
-int truthOfSegment(const hw::sim::RgbdCapture& capture, const Extraction& extraction, int cluster);
+using hw::experiments::truthOfSegment;
 
 }  // namespace heft::app

@@ -57,3 +57,6 @@ add_library(heft_experiments STATIC
   experiments/aspects_result_json.cpp
 )
 target_link_libraries(heft_experiments PUBLIC heft_hw heft_core nlohmann_json::nlohmann_json)
+# The RGB-D experiments need the PCL stage (heft_rgbd): only heft-full links them.
+add_library(heft_experiments_rgbd STATIC experiments/rgbd_experiment.cpp experiments/radial_shapes_experiment.cpp)
+target_link_libraries(heft_experiments_rgbd PUBLIC heft_experiments heft_rgbd)
