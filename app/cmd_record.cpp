@@ -10,6 +10,7 @@
 #include "core/teach/trajectory_tracker.h"
 #include "hw/arm_drivers/network_arm.h"
 #include "hw/recording.h"
+#include "hw/session/frame_loop.h"
 #include "hw/sim/sim_rig.h"
 #include "hw/sim/sim_session.h"
 #include "hw/source_spec.h"
@@ -78,40 +79,19 @@ int runRecord(int argc, char** argv) {
     hw::RecordingWriter writer(out, src.calibration(), meta, src.surfaces());
     installInterruptHandler();
     if (motion) arm->execute(*motion);  // refused before anything moves when it breaks a limit
-    auto stopArm = [&] {
-        if (arm && arm->busy()) arm->stop();
-    };
     auto t0 = std::chrono::steady_clock::now();
-    bool first = true;
-    while (maxFrames == 0 || writer.framesWritten() < maxFrames) {
-        // The simulated session lasts while the arm moves, as a teaching session does.
-        if (opened.rig && !first && !opened.rig->arm().busy()) break;
-        if (motion && !first && !arm->busy()) break;  // the arm's motion is the session
-        first = false;
-        if (interrupted()) {
-            stopArm();
-            std::cerr << "record: interrupted" << (arm ? " (arm stopped)" : "") << "; the " << writer.framesWritten()
-                      << " frames written are kept\n";
-            break;
-        }
-        std::optional<StereoFrame> frame;
-        try {
-            frame = src.next();
-        } catch (const std::exception&) {
-            stopArm();  // the cameras failed: the arm does not go on alone
-            throw;
-        }
-        if (!frame) break;
-        if (arm) {
-            if (!arm->connected()) throw Error(arm->name() + ": " + arm->fault() + "; the recording stops here");
-            double t = src.captureClock_s().value_or(hw::NetworkArm::now());
-            frame->arm = arm->stateAt(t);
-        }
-        writer.write(*frame, src.groundTruth());
+    hw::FrameLoopHooks hooks;
+    hooks.stopRequested = [] { return interrupted(); };
+    hooks.onFrame = [&](StereoFrame& frame) {
+        writer.write(frame, src.groundTruth());
         progress("record: frame " + std::to_string(writer.framesWritten()));
-    }
+    };
+    hw::FrameLoopResult loop = hw::runFrameLoop(src, opened.rig, arm.get(), motion.has_value(), {maxFrames, true}, hooks);
+    if (loop.end == hw::FrameLoopEnd::Stopped)
+        std::cerr << "record: interrupted" << (arm ? " (arm stopped)" : "") << "; the " << writer.framesWritten()
+                  << " frames written are kept\n";
     progressDone();
-    stopArm();
+    if (arm && arm->busy()) arm->stop();
     if (writer.framesWritten() == 0) throw Error("--source " + spec + " delivered no frames; " + out + " holds none");
     double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("recorded %lld frames of %s at %.2f Hz to %s in %.1f s\n", static_cast<long long>(writer.framesWritten()),

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/eval/scorer.h"
 #include "hw/recording.h"
+#include "hw/session/frame_loop.h"
 #include "hw/sim/sim_session.h"
 
 #include <chrono>
@@ -34,11 +35,13 @@ int runSimRecord(int argc, char** argv) {
     auto rig = startRig(settings);
     hw::RecordingWriter writer(out, rig->calibration(), hw::sim::recordingMetaFor(*rig, rig.get()), rig->surfaces());
     auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < frames; ++i) {
-        auto frame = rig->next();
-        writer.write(*frame, rig->groundTruth());
-        progress("sim-record: frame " + std::to_string(i + 1) + "/" + std::to_string(frames));
-    }
+    hw::FrameLoopHooks hooks;
+    hooks.onFrame = [&](StereoFrame& frame) {
+        writer.write(frame, rig->groundTruth());
+        progress("sim-record: frame " + std::to_string(writer.framesWritten()) + "/" + std::to_string(frames));
+    };
+    // Exactly --frames frames: the rig keeps rendering once its arm has stopped.
+    hw::runFrameLoop(*rig, rig.get(), nullptr, false, {frames, false}, hooks);
     progressDone();
     double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << "recorded " << frames << " frames (" << frames / settings.sim.frame_rate_hz << " s of session) to "

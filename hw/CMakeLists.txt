@@ -30,6 +30,7 @@ add_library(heft_hw STATIC
   sim/sim_arm.cpp
   sim/sim_rig.cpp
   session/batch_teaching.cpp
+  session/frame_loop.cpp
   session/hand_eye_session.cpp
   session/live_rig.cpp
   session/next_grasp.cpp

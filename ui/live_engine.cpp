@@ -10,6 +10,7 @@
 #include "core/db/object_database.h"
 #include "core/recog/stereo_scene.h"
 #include "hw/recording.h"
+#include "hw/session/frame_loop.h"
 #include "hw/session/next_grasp.h"
 #include "hw/session/teaching_session.h"
 #include "hw/sim/sim_session.h"
@@ -301,6 +302,23 @@ LiveDetection liveDetection(const Detection& d, const SceneFeatures& scene, cons
     return ld;
 }
 
+// The frame's images, SIFT counts, timings and stereo features, as the view shows them.
+void describeFrame(LiveFrame& out, const StereoFrame& frame, const StereoFeatureSet& set) {
+    out.index = frame.index;
+    out.time_s = frame.time_s;
+    out.left = toQImage(frame.left);
+    out.right = toQImage(frame.right);
+    out.leftSift = int(set.leftCount);
+    out.rightSift = int(set.rightCount);
+    out.stereoFeatures = int(set.features.size());
+    out.siftMs = set.sift_ms;
+    out.matchMs = set.match_ms;
+    out.totalMs = set.sift_ms + set.match_ms;
+    for (const auto& f : set.features)
+        out.features.push_back({QPointF(f.left.pt.x, f.left.pt.y), QPointF(f.xRight, f.right.pt.y), float(f.position_m.z()),
+                                QVector3D(float(f.position_m.x()), float(f.position_m.y()), float(f.position_m.z()))});
+}
+
 // Where detections go in the arm's base frame: the rig's own camera pose, or the hand-eye file of
 // a live camera (refused, with the reason in `note`, when it was made for another camera).
 std::optional<Eigen::Isometry3d> baseFrameOf(const hw::sim::SimRig* rig, const hw::StereoSource& src, const QString& handEye,
@@ -381,51 +399,39 @@ void LiveEngine::loop(QString recognitionDatabase) {
                 note = QString::fromStdString(e.what());
             }
         }
-        qint64 frames = 0;
-        while (running_) {
-            if (waitWhilePaused()) continue;
+        // The preview runs the one frame loop (hw/session/frame_loop.h) until Stop or the source's end.
+        hw::FrameLoopHooks hooks;
+        hooks.stopRequested = [this] { return !running_; };
+        hooks.beforeFrame = [&] {
+            while (running_ && waitWhilePaused()) {
+            }
             if (auto* uvc = dynamic_cast<hw::UvcStereoSource*>(&src)) {
                 if (double e = exposure_; !std::isnan(e) && e != exposure) uvc->setControl(hw::CameraControl::Exposure, exposure = e);
                 if (double g = gain_; !std::isnan(g) && g != gain) uvc->setControl(hw::CameraControl::Gain, gain = g);
             }
-            auto frame = src.next();
-            if (!frame) {
-                emit sessionFinished(tr("the source %1 ended after %2 frames").arg(sourceSpec_).arg(frames));
-                break;
-            }
-            ++frames;
-            recordPreview(*frame, src, rig, writer, writerDir);
-            StereoFeatureSet set = extractor.process(frame->left, frame->right);
+        };
+        hooks.onFrame = [&](StereoFrame& frame) {
+            recordPreview(frame, src, rig, writer, writerDir);
+            StereoFeatureSet set = extractor.process(frame.left, frame.right);
             auto out = std::make_shared<LiveFrame>();
             out->recognitionNote = note;
             if (database) {
                 // Rebuilt only when the database changed (a teaching session elsewhere).
                 const Recognizer& rec = recognizers.get(*database);
-                SceneFeatures scene = stereoScene(set, src.calibration().fx(), frame->left.size());
+                SceneFeatures scene = stereoScene(set, src.calibration().fx(), frame.left.size());
                 Recognition r = rec.recognize(scene);
                 for (const auto& d : r.detections) out->detections.push_back(liveDetection(d, scene, baseFromCamera, rec));
                 if (rec.featureCount() == 0) out->recognitionNote = tr("the database holds no object features yet");
             }
-            out->index = frame->index;
-            out->time_s = frame->time_s;
-            out->left = toQImage(frame->left);
-            out->right = toQImage(frame->right);
-            out->leftSift = int(set.leftCount);
-            out->rightSift = int(set.rightCount);
-            out->stereoFeatures = int(set.features.size());
-            out->siftMs = set.sift_ms;
-            out->matchMs = set.match_ms;
-            out->totalMs = set.sift_ms + set.match_ms;
-            for (const auto& f : set.features)
-                out->features.push_back({QPointF(f.left.pt.x, f.left.pt.y), QPointF(f.xRight, f.right.pt.y),
-                                         float(f.position_m.z()),
-                                         QVector3D(float(f.position_m.x()), float(f.position_m.y()),
-                                                   float(f.position_m.z()))});
-            if (rig) describeRig(*out, *rig, *frame, rig->defaultMotion().speed_mps);
-            else describeSource(*out, src, *frame);
+            describeFrame(*out, frame, set);
+            if (rig) describeRig(*out, *rig, frame, rig->defaultMotion().speed_mps);
+            else describeSource(*out, src, frame);
             if (writer) out->recordingDir = writerDir, out->recordedFrames = writer->framesWritten();
             publish(std::move(out));
-        }
+        };
+        hw::FrameLoopResult loop = hw::runFrameLoop(src, rig, nullptr, false, {0, false}, hooks);
+        if (loop.end == hw::FrameLoopEnd::SourceEnded)
+            emit sessionFinished(tr("the source %1 ended after %2 frames").arg(sourceSpec_).arg(loop.frames));
     } catch (const std::exception& e) {
         emit failed(QString::fromStdString(e.what()));
     }
