@@ -145,7 +145,8 @@ nlohmann::json imageJson(const TruthImage& truth, const cv::Mat& image, const Sc
         // A stray match or two is noise; a layout region's nearest picture is each region's answer.
         if (d.evidence != "layout" && d.matches < std::max(4, minMatches)) continue;
         nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"inliers", d.inliers},
-                            {"evidence", d.evidence}, {"reason", d.rejectedBecause}};
+                            {"evidence", d.evidence}, {"reason", d.rejectedBecause},
+                            {"stage", d.rejectedBy}};
         if (std::isfinite(d.logNfa)) j["log10_nfa"] = d.logNfa;
         if (!d.corners.empty()) j["corners"] = outlineJson(d.corners);
         rejected.push_back(j);

@@ -62,7 +62,7 @@ nlohmann::json detectionJson(const Detection& d, const SceneFeatures& scene) {
     nlohmann::json j = {{"object", d.object}, {"matches", d.matches}, {"view_matches", d.viewMatches},
                         {"inliers", d.inliers}, {"top_down_matches", d.topDownMatches}, {"view", d.view}};
     if (std::isfinite(d.logNfa)) j["log10_nfa"] = d.logNfa;
-    if (!d.rejectedBecause.empty()) j["reason"] = d.rejectedBecause;
+    if (!d.rejectedBecause.empty()) j["reason"] = d.rejectedBecause, j["stage"] = d.rejectedBy;
     if (d.pose) {
         Eigen::Matrix3d R = d.pose->linear();
         Eigen::Vector3d t = d.pose->translation();

@@ -47,6 +47,12 @@ add_library(heft_core STATIC
   recog/pose_refine.cpp
   recog/rigid_ransac.cpp
   recog/verification.cpp
+  recog/acceptance/pipelines.cpp
+  recog/acceptance/enough_homography_inliers.cpp
+  recog/acceptance/plausible_homography.cpp
+  recog/acceptance/homography_not_chance.cpp
+  recog/acceptance/enough_rigid_inliers.cpp
+  recog/acceptance/rigid_not_chance.cpp
   recog/pair_distances.cpp
   recog/rigid_chance.cpp
   recog/layout.cpp

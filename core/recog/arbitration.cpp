@@ -1,5 +1,6 @@
 #include "core/recog/arbitration.h"
 
+#include "core/recog/acceptance/acceptance_test.h"
 #include "core/recog/verification.h"
 
 #include <algorithm>
@@ -29,7 +30,7 @@ void arbitrate(std::vector<Detection>& detections, std::vector<Detection>& rejec
         std::snprintf(text, sizeof text, "claims the region of '%s' (%.0f%% of the smaller outline), whose evidence is "
                       "stronger (log10 NFA %.1f, %d inliers against %.1f, %d)", winner->object.c_str(), 100 * overlap,
                       winner->logNfa, winner->inliers, d.logNfa, d.inliers);
-        d.rejectedBecause = text;
+        reject(d, kStageArbitration, text);
         rejected.push_back(std::move(d));
     }
     detections = std::move(kept);

@@ -37,6 +37,7 @@ struct Detection {
     int64_t view = 0;       // the learned snapshot the geometry was fitted to (with recog.object_frame,
                             // its object's reference snapshot, whose frame the aligned ones share)
     std::string rejectedBecause;  // empty when detected
+    std::string rejectedBy;       // the stage that rejected it (acceptance/acceptance_test.h), empty when detected
     // What the detection rests on: "features" (matched features and their geometry) or "layout"
     // (image path: a region's global layout, layout.h; no inliers, the outline is the region's).
     std::string evidence = "features";

@@ -1,6 +1,7 @@
 #include "core/recog/recognizer.h"
 
 #include "core/error.h"
+#include "core/recog/acceptance/acceptance_test.h"
 #include "core/recog/arbitration.h"
 #include "core/recog/feature_size.h"
 #include "core/recog/feature_store.h"
@@ -320,74 +321,107 @@ std::vector<Correspondence> Recognizer::objectMatches(const SceneFeatures& scene
     return params_.one_to_one ? oneToOne(std::move(all), scene.points, set_.keypoints, set_.snapshotOf, needDepth) : all;
 }
 
-Recognition Recognizer::recognize(const SceneFeatures& scene) const {
-    if (scene.descriptors.rows != int(scene.points.size()))
-        throw Error("recognition: descriptors and points differ in number");
-    bool stereo = !scene.positions_m.empty();
-    if (stereo && scene.positions_m.size() != scene.points.size())
-        throw Error("recognition: 3D positions and points differ in number");
-    Recognition r;
-    auto t0 = std::chrono::steady_clock::now();
-    std::vector<int> nearest, loose;
-    matchAll(scene, nearest, loose, r);
-    r.matchedObject.assign(nearest.size(), -1);
-    r.confirmedObject.assign(nearest.size(), -1);
-    std::vector<int> votes(set_.objectNames.size(), 0);
-    for (size_t i = 0; i < nearest.size(); ++i)
-        if (nearest[i] >= 0) r.matchedObject[i] = set_.objectOf[size_t(nearest[i])], ++votes[size_t(r.matchedObject[i])];
-    r.match_ms = msSince(t0);
-    auto t1 = std::chrono::steady_clock::now();
-    // Multiple testing: every object with enough matches is a hypothesis the scene is tried for.
-    int tests = 0;
-    for (int v : votes) tests += v >= params_.min_matches;
-    const bool looser = stereo && params_.fit_ratio > params_.ratio;
+// The first stage of both pipelines: each scene feature's match by the ratio test, the votes per
+// object, and the hypotheses the scene is tried for (multiple testing: every object with enough
+// matches is one).
+Recognizer::Candidates Recognizer::matchCandidates(const SceneFeatures& scene, Recognition& r) const {
+    Candidates c;
+    matchAll(scene, c.nearest, c.loose, r);
+    r.matchedObject.assign(c.nearest.size(), -1);
+    r.confirmedObject.assign(c.nearest.size(), -1);
+    c.votes.assign(set_.objectNames.size(), 0);
+    for (size_t i = 0; i < c.nearest.size(); ++i)
+        if (c.nearest[i] >= 0) r.matchedObject[i] = set_.objectOf[size_t(c.nearest[i])], ++c.votes[size_t(r.matchedObject[i])];
+    for (int v : c.votes) c.tests += v >= params_.min_matches;
+    return c;
+}
+
+namespace {
+std::string tooFewMatches(int votes, int need) {
+    return "too few matches (" + std::to_string(votes) + " < " + std::to_string(need) + ")";
+}
+}  // namespace
+
+// The stereo pipeline: per candidate object a rigid transform (with the looser matches when the
+// sure ones cannot fit one), its acceptance tests, then further instances.
+void Recognizer::detectStereo(const SceneFeatures& scene, const Candidates& c, Recognition& r) const {
+    const bool looser = params_.fit_ratio > params_.ratio;
     // The scene's chances for the rigid check's false alarms, once per frame and only when needed.
     std::optional<RigidChance> chance;
-    if (stereo && std::any_of(votes.begin(), votes.end(), [&](int v) { return v >= std::min(params_.min_matches, params_.min_ratio_inliers); }))
+    if (std::any_of(c.votes.begin(), c.votes.end(), [&](int v) { return v >= std::min(params_.min_matches, params_.min_ratio_inliers); }))
         chance.emplace(scene.positions_m, params_.ransac_m);
-    for (size_t o = 0; o < votes.size(); ++o) {
-        if (votes[o] == 0) continue;
+    for (size_t o = 0; o < c.votes.size(); ++o) {
+        if (c.votes[o] == 0) continue;
         Detection d;
-        d.object = set_.objectNames[o], d.objectIndex = int(o), d.matches = votes[o];
-        if (stereo) {
-            if (votes[o] >= params_.min_matches) checkRigid(scene, objectMatches(scene, nearest, r, int(o), true), *chance, tests, d);
-            else d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
-            if (!d.rejectedBecause.empty() && looser && votes[o] >= params_.min_ratio_inliers)
-                checkRigidWithLooserMatches(scene, objectMatches(scene, loose, r, int(o), true), nearest, r.nearestRatio,
-                                            *chance, tests, d);
-            if (!d.rejectedBecause.empty()) {
-                r.rejected.push_back(std::move(d));
-                continue;
-            }
-            r.detections.push_back(std::move(d));
-            findFurtherRigidInstances(scene, objectMatches(scene, nearest, r, int(o), true), *chance, tests, r.detections);
-        } else if (votes[o] < params_.min_matches) {
-            d.rejectedBecause = "too few matches (" + std::to_string(votes[o]) + " < " + std::to_string(params_.min_matches) + ")";
+        d.object = set_.objectNames[o], d.objectIndex = int(o), d.matches = c.votes[o];
+        if (c.votes[o] >= params_.min_matches) checkRigid(scene, objectMatches(scene, c.nearest, r, int(o), true), *chance, c.tests, d);
+        else reject(d, kStageMatches, tooFewMatches(c.votes[o], params_.min_matches));
+        if (!d.rejectedBecause.empty() && looser && c.votes[o] >= params_.min_ratio_inliers)
+            checkRigidWithLooserMatches(scene, objectMatches(scene, c.loose, r, int(o), true), c.nearest, r.nearestRatio, *chance,
+                                        c.tests, d);
+        if (!d.rejectedBecause.empty()) {
+            r.rejected.push_back(std::move(d));
+            continue;
+        }
+        r.detections.push_back(std::move(d));
+        findFurtherRigidInstances(scene, objectMatches(scene, c.nearest, r, int(o), true), *chance, c.tests, r.detections);
+    }
+}
+
+// The image pipeline: per candidate object its instances by homography and acceptance tests, the
+// second look, arbitration between detections that claim one region, then the layout check.
+void Recognizer::detectImage(const SceneFeatures& scene, const Candidates& c, Recognition& r) const {
+    for (size_t o = 0; o < c.votes.size(); ++o) {
+        if (c.votes[o] == 0) continue;
+        Detection d;
+        d.object = set_.objectNames[o], d.objectIndex = int(o), d.matches = c.votes[o];
+        if (c.votes[o] < params_.min_matches) {
+            reject(d, kStageMatches, tooFewMatches(c.votes[o], params_.min_matches));
             r.rejected.push_back(std::move(d));
         } else {
-            detectImageInstances(scene, nearest, r, std::move(d), tests, r.detections, r.rejected);
+            detectImageInstances(scene, c.nearest, r, std::move(d), c.tests, r.detections, r.rejected);
         }
     }
-    if (!stereo && params_.second_look_votes > 0) secondLook(scene, nearest, votes, tests, r);
-    if (!stereo) arbitrate(r.detections, r.rejected, params_.max_overlap);
-    if (!stereo && params_.layout) detectByLayout(scene, r);
+    if (params_.second_look_votes > 0) secondLook(scene, c.nearest, c.votes, c.tests, r);
+    arbitrate(r.detections, r.rejected, params_.max_overlap);
+    if (params_.layout) detectByLayout(scene, r);
+}
+
+// The last stage of both: the best detection claims its features first (its inliers, then what
+// top-down matching finds where its pose puts the object's points); elsewhere the ratio test's
+// answer stands, unless an accepted pose of its object contradicts it.
+void Recognizer::claimFeatures(const SceneFeatures& scene, const std::vector<int>& nearest, Recognition& r) const {
     for (const auto& d : r.detections)
         for (int i : d.inlierFeatures) r.confirmedObject[size_t(i)] = d.objectIndex;
     auto byInliers = [](const Detection& a, const Detection& b) { return a.inliers != b.inliers ? a.inliers > b.inliers : a.matches > b.matches; };
     std::sort(r.detections.begin(), r.detections.end(), byInliers);
     std::sort(r.rejected.begin(), r.rejected.end(), byInliers);
-    // The best detection claims its features first.
     r.recognizedObject.assign(nearest.size(), -1);
     for (auto& d : r.detections) {
         for (int i : d.inlierFeatures)
             if (r.recognizedObject[size_t(i)] < 0) r.recognizedObject[size_t(i)] = d.objectIndex;
         if (params_.top_down) matchTopDown(scene, d, r.recognizedObject);
     }
-    // Where no pose speaks, Lowe's ratio test (with the size check) is the answer.
     std::vector<uint8_t> vetoed(nearest.size(), 0);
     if (params_.pose_veto) vetoContradictedMatches(scene, nearest, r, vetoed);
     for (size_t i = 0; i < nearest.size(); ++i)
         if (r.recognizedObject[i] < 0 && !vetoed[i]) r.recognizedObject[i] = r.matchedObject[i];
+}
+
+Recognition Recognizer::recognize(const SceneFeatures& scene) const {
+    if (scene.descriptors.rows != int(scene.points.size()))
+        throw Error("recognition: descriptors and points differ in number");
+    const bool stereo = !scene.positions_m.empty();
+    if (stereo && scene.positions_m.size() != scene.points.size())
+        throw Error("recognition: 3D positions and points differ in number");
+    Recognition r;
+    auto t0 = std::chrono::steady_clock::now();
+    const Candidates c = matchCandidates(scene, r);
+    r.match_ms = msSince(t0);
+    auto t1 = std::chrono::steady_clock::now();
+    if (stereo) detectStereo(scene, c, r);
+    else detectImage(scene, c, r);
+    claimFeatures(scene, c.nearest, r);
     r.geometry_ms = msSince(t1);
     return r;
 }

@@ -73,6 +73,17 @@ private:
     void prepare();  // layouts, physical sizes, the object frame, descriptors as bytes
     void index(const IndexFile* indexFile);
     bool indexWithHnsw(const IndexFile* indexFile);
+    // The pipelines' shared stages, in order: candidate matching, then the stereo or the image
+    // path's geometry and acceptance tests (acceptance/acceptance_test.h), then the features claimed.
+    struct Candidates {
+        std::vector<int> nearest, loose;  // per scene feature (matchAll)
+        std::vector<int> votes;           // per object: the ratio test's matches
+        int tests = 0;                    // objects with recog.min_matches votes: the hypotheses tried
+    };
+    Candidates matchCandidates(const SceneFeatures& scene, Recognition& r) const;
+    void detectStereo(const SceneFeatures& scene, const Candidates& c, Recognition& r) const;
+    void detectImage(const SceneFeatures& scene, const Candidates& c, Recognition& r) const;
+    void claimFeatures(const SceneFeatures& scene, const std::vector<int>& nearest, Recognition& r) const;
     // nearest: each scene feature's match by Lowe's ratio (recog.ratio), -1 none; loose: the same
     // up to recog.fit_ratio (for the rigid check's second try).
     void matchAll(const SceneFeatures& scene, std::vector<int>& nearest, std::vector<int>& loose, Recognition& r) const;

@@ -3,6 +3,7 @@
 #include "core/recog/recognizer.h"
 
 #include "core/error.h"
+#include "core/recog/acceptance/acceptance_test.h"
 #include "core/recog/arbitration.h"
 #include "core/recog/feature_size.h"
 #include "core/recog/object_frame.h"
@@ -53,7 +54,7 @@ void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<Corres
     d.viewMatches = int(pairs.size());
     const int need = std::max(4, params_.min_matches);
     if (d.viewMatches < need) {
-        d.rejectedBecause = "too few matches in one view (" + std::to_string(d.viewMatches) + " < " + std::to_string(need) + ")";
+        reject(d, kStageMatches, "too few matches in one view (" + std::to_string(d.viewMatches) + " < " + std::to_string(need) + ")");
         return;
     }
     const double px = scene.pixelScale;  // the thresholds are in the scene's working pixels
@@ -65,7 +66,7 @@ void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<Corres
     cv::Mat mask;
     cv::Mat H = cv::findHomography(src, dst, cv::USAC_ACCURATE, params_.model_px * px, mask, 10000, 0.9999);
     if (H.empty()) {
-        d.rejectedBecause = "no homography fits the matches";
+        reject(d, kStageFit, "no homography fits the matches");
         return;
     }
     // An inlier lies where the homography puts it and has the size it predicts: SIFT's scale is
@@ -101,23 +102,7 @@ void Recognizer::checkImage(const SceneFeatures& scene, const std::vector<Corres
         if (own.size() >= 3) cv::convexHull(own, corners);
     }
     cv::perspectiveTransform(corners, d.corners, H);
-    if (d.inliers < params_.min_homography_inliers) {
-        d.rejectedBecause = "too few inliers (" + std::to_string(d.inliers) + " < " +
-                            std::to_string(params_.min_homography_inliers) + ")";
-        return;
-    }
-    HomographyLimits limits{params_.max_anisotropy, params_.max_perspective, params_.max_scale, params_.min_outline_px,
-                            params_.min_inside};
-    d.rejectedBecause = implausibleHomography(H, sz, scene.imageSize, px, limits);
-    if (!d.rejectedBecause.empty()) return;
-    const double area = outlineArea(clipToImage(d.corners, scene.imageSize));
-    d.logNfa = logNfaHomography(d.viewMatches, d.inliers, params_.ransac_px * px, area, tests);
-    if (d.logNfa > params_.max_log_nfa) {
-        char text[160];
-        std::snprintf(text, sizeof text, "the inliers could be chance: %d of %d matches, log10 NFA %.1f > %.1f",
-                      d.inliers, d.viewMatches, d.logNfa, params_.max_log_nfa);
-        d.rejectedBecause = text;
-    }
+    runAcceptance(imageAcceptanceTests(), d, {scene, params_, sz, tests});
 }
 
 void Recognizer::detectImageInstances(const SceneFeatures& scene, const std::vector<int>& nearest, const Recognition& r,
@@ -270,7 +255,7 @@ void Recognizer::detectByLayout(const SceneFeatures& scene, Recognition& r) cons
             char text[200];
             std::snprintf(text, sizeof text, "layout: unrelated pictures come as close (distance %.3f; %zu of %zu pairs), "
                           "log10 NFA %.1f > %.1f", bestDistance, closer, layouts_.unrelatedDistances.size(), d.logNfa, params_.max_log_nfa);
-            d.rejectedBecause = text;
+            reject(d, kStageLayout, text);
             r.rejected.push_back(std::move(d));
             continue;
         }

@@ -2,6 +2,8 @@
 // and top-down matches, further instances, and the veto of contradicted matches.
 #include "core/recog/recognizer.h"
 
+#include "core/recog/acceptance/acceptance_test.h"
+
 #include "core/error.h"
 #include "core/recog/arbitration.h"
 #include "core/recog/feature_size.h"
@@ -55,9 +57,9 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Corres
         auto pairs = viewMatches(all, set_.snapshotOf, rank, &view);
         if (int(pairs.size()) < params_.min_matches) {
             if (rank == 0)
-                d.viewMatches = int(pairs.size()), d.rejectedBecause = "too few matches in one view (" +
-                                                                       std::to_string(pairs.size()) + " < " +
-                                                                       std::to_string(params_.min_matches) + ")";
+                d.viewMatches = int(pairs.size()), reject(d, kStageMatches, "too few matches in one view (" +
+                                                                          std::to_string(pairs.size()) + " < " +
+                                                                          std::to_string(params_.min_matches) + ")");
             break;
         }
         Eigen::Matrix3Xd P(3, long(pairs.size())), Q(3, long(pairs.size()));
@@ -82,19 +84,13 @@ void Recognizer::checkRigid(const SceneFeatures& scene, const std::vector<Corres
         d.pose = polishedPose(P, Q, fit, params_.ransac_m / 2, params_.pose_depth_noise);
         d.position_m = centroid / std::max(1, n);
         d.logNfa = logNfaOfFit(P, Q, fit, chance, tests);
-        d.rejectedBecause.clear();
+        d.rejectedBecause.clear(), d.rejectedBy.clear();
     }
-    if (bestInliers >= 0 && d.inliers < params_.min_inliers) {
-        d.rejectedBecause = "too few inliers of a rigid transform (" + std::to_string(d.inliers) + " < " +
-                            std::to_string(params_.min_inliers) + ")";
-    } else if (bestInliers < 0 && d.rejectedBecause.empty()) {
-        d.rejectedBecause = "no rigid transform fits the matches";
-    } else if (bestInliers >= 0 && d.logNfa > params_.max_log_nfa) {
-        char text[160];
-        std::snprintf(text, sizeof text, "the inliers could be chance: %d of %d matches, log10 NFA %.1f > %.1f",
-                      d.inliers, d.viewMatches, d.logNfa, params_.max_log_nfa);
-        d.rejectedBecause = text;
+    if (bestInliers < 0) {
+        if (d.rejectedBecause.empty()) reject(d, kStageFit, "no rigid transform fits the matches");
+        return;
     }
+    runAcceptance(rigidAcceptanceTests(), d, {scene, params_, {}, tests});
 }
 
 // A rigid check the ratio test's matches cannot pass alone (two of a small face's, say) may take
@@ -107,7 +103,7 @@ void Recognizer::checkRigidWithLooserMatches(const SceneFeatures& scene, const s
                                              const std::vector<int>& nearest, const std::vector<float>& ratios,
                                              const RigidChance& chance, int tests, Detection& d) const {
     Detection trial = d;
-    trial.rejectedBecause.clear();
+    trial.rejectedBecause.clear(), trial.rejectedBy.clear();
     checkRigid(scene, all, chance, tests, trial);
     if (!trial.rejectedBecause.empty()) return;
     int sure = 0;
