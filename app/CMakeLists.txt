@@ -33,7 +33,6 @@ add_library(heft_app STATIC
   cmd_hand_eye.cpp
   chessboard_args.cpp
   experiment_live.cpp
-  experiment_pick.cpp
   cli_session.cpp
   command_args.cpp
 )

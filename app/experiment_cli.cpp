@@ -21,6 +21,7 @@ hw::experiments::ExperimentHooks cliExperimentHooks() {
     };
     hooks.stopRequested = [] { return interrupted(); };
     hooks.runSession = [](hw::TeachingSession& session) { return runCliSession(session); };
+    hooks.runSessionInto = [](hw::TeachingSession& session, db::ObjectDatabase& database) { return runCliSession(session, database); };
     return hooks;
 }
 

@@ -56,6 +56,8 @@ add_library(heft_experiments STATIC
   experiments/fig8_experiment.cpp
   experiments/aspects_experiment.cpp
   experiments/aspects_result_json.cpp
+  experiments/live_experiment.cpp
+  experiments/pick_check.cpp
 )
 target_link_libraries(heft_experiments PUBLIC heft_hw heft_core nlohmann_json::nlohmann_json)
 # The RGB-D experiments need the PCL stage (heft_rgbd): only heft-full links them.

@@ -23,10 +23,20 @@ void ExperimentProgress::stopIfAsked() {
 SessionOutcome ExperimentProgress::run(TeachingSession& session) {
     stopIfAsked();
     if (hooks_.runSession) return hooks_.runSession(session);
+    return session.run(sessionHooks());
+}
+
+SessionOutcome ExperimentProgress::runInto(TeachingSession& session, db::ObjectDatabase& database) {
+    stopIfAsked();
+    if (hooks_.runSessionInto) return hooks_.runSessionInto(session, database);
+    return session.runInto(database, sessionHooks());
+}
+
+SessionHooks ExperimentProgress::sessionHooks() {
     SessionHooks s;
     s.progress = [this](const std::string& text) { line(text); };
     s.stopRequested = hooks_.stopRequested;
-    return session.run(s);
+    return s;
 }
 
 }  // namespace heft::hw::experiments

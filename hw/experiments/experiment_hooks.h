@@ -20,6 +20,8 @@ struct ExperimentHooks {
     // How each teaching session runs (the command line: its progress lines and Ctrl-C); without
     // it, TeachingSession::run with the hooks above.
     std::function<SessionOutcome(TeachingSession&)> runSession;
+    // The same for a session stored into a database as it runs (TeachingSession::runInto).
+    std::function<SessionOutcome(TeachingSession&, db::ObjectDatabase&)> runSessionInto;
 };
 
 // A stop asked through ExperimentHooks::stopRequested: nothing the experiment writes at its end
@@ -39,9 +41,12 @@ public:
     void report(const std::string& text);   // a result line
     void stopIfAsked();                     // ExperimentStopped "interrupted: NAME was cancelled"
     SessionOutcome run(TeachingSession& session);
+    SessionOutcome runInto(TeachingSession& session, db::ObjectDatabase& database);
+    bool stopRequested() const { return hooks_.stopRequested && hooks_.stopRequested(); }
     const ExperimentHooks& hooks() const { return hooks_; }
 
 private:
+    SessionHooks sessionHooks();
     const ExperimentHooks& hooks_;
     std::string experiment_;
     int steps_ = 0, done_ = 0;

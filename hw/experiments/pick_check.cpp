@@ -1,7 +1,5 @@
-#include "app/experiment_pick.h"
+#include "hw/experiments/pick_check.h"
 
-#include "app/cli_session.h"
-#include "app/common.h"
 #include "core/calib/hand_eye_file.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
@@ -16,6 +14,8 @@
 #include "hw/source_spec.h"
 #include "hw/sources/continuous_source.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -23,7 +23,7 @@
 #include <random>
 #include <thread>
 
-namespace heft::app {
+namespace heft::hw::experiments {
 
 namespace {
 
@@ -65,7 +65,7 @@ Eigen::Isometry3d meanPose(const std::vector<Eigen::Isometry3d>& poses) {
 // The still object's pose in the base frame from several frames: `seen`, each frame's
 // object-frame detection; `agreeing`, the largest group within kAgree of each other. Nothing
 // unless at least kAgreeing frames agree (a lone fit is not sent to the arm).
-std::optional<Eigen::Isometry3d> recogniseStill(hw::StereoSource& camera, const Recognizer& recognizer,
+std::optional<Eigen::Isometry3d> recogniseStill(StereoSource& camera, const Recognizer& recognizer,
                                                 const StereoFeatureExtractor& extractor, const StereoCalibration& calib,
                                                 const HandEyeFile& handEye, const std::string& object,
                                                 std::vector<Eigen::Isometry3d>& seen, std::vector<Eigen::Isometry3d>& agreeing) {
@@ -89,94 +89,112 @@ std::optional<Eigen::Isometry3d> recogniseStill(hw::StereoSource& camera, const 
     return meanPose(agreeing);
 }
 
-void moveAndWait(hw::Arm& arm, const Eigen::Vector3d& to) {
+void moveAndWait(Arm& arm, const Eigen::Vector3d& to, ExperimentProgress& progress) {
     ArmState s = arm.state();
     Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
     target.linear() = s.orientation.toRotationMatrix();
     target.translation() = to;
-    hw::MotionCommand move = hw::moveToPose(s, target, kPickSpeed_mps, arm.limits());
+    MotionCommand move = moveToPose(s, target, kPickSpeed_mps, arm.limits());
     arm.execute(move);
-    hw::waitUntilStill(arm, 3 * hw::plannedDuration(move, s.position_m) + 5, "the pick check's move", [] { return interrupted(); });
+    waitUntilStill(arm, 3 * plannedDuration(move, s.position_m) + 5, "the pick check's move", [&progress] { return progress.stopRequested(); });
 }
 
 }  // namespace
 
-nlohmann::json runPickCheck(const PickCheck& check, const hw::sim::SimServeProcess& rig, const hw::Settings& settings) {
-    hw::SourceOptions o;
+PickResult runPickCheck(const PickCheck& check, const sim::SimServeProcess& rig, const Settings& settings, ExperimentProgress& progress) {
+    SourceOptions o;
     o.calib = rig.calib;
-    hw::OpenedSource opened = hw::openSource(rig.camera, settings, o);
+    OpenedSource opened = openSource(rig.camera, settings, o);
     const StereoCalibration calib = opened.source->calibration().rectifiedGeometry();
-    hw::ContinuousSource camera(std::move(opened.source), 1);
+    ContinuousSource camera(std::move(opened.source), 1);
     // The served rig's gripper reaches down to 3 cm above the table (its scene's workspace), the
     // centre of a cube standing there; the driver's default keeps 5 cm.
-    hw::DriverParams driver = settings.driver;
+    DriverParams driver = settings.driver;
     driver.workspace_min_z_m = std::min(driver.workspace_min_z_m, 0.03);
-    std::unique_ptr<hw::Arm> arm = hw::connectArm(rig.arm, driver);
+    std::unique_ptr<Arm> arm = connectArm(rig.arm, driver);
     const HandEyeFile handEye = loadHandEye(check.handEye);
     db::ObjectDatabase database(check.database, db::ObjectDatabase::Access::ReadOnly);
     Recognizer recognizer(database.objectFeatures(), settings.recog);
     StereoFeatureExtractor extractor(settings.sift, settings.stereo, calib);
     const std::string placeUrl = rig.truth.substr(0, rig.truth.rfind('/')) + "/place";
-    const double settle_s = hw::sim::servedTruthOffset(rig.truth) + 0.4;  // the camera shows the new scene by then
-    const double halfCube = hw::sim::loadScene(settings.sim).cubeSize / 2;
+    const double settle_s = sim::servedTruthOffset(rig.truth) + 0.4;  // the camera shows the new scene by then
+    const double halfCube = sim::loadScene(settings.sim).cubeSize / 2;
 
     std::mt19937 rng(check.seed * 7919u + 101u);
     std::uniform_real_distribution<double> ux(-0.2, 0.2), uy(-0.28, -0.1), uyaw(-check.maxYaw_deg, check.maxYaw_deg);
-    int within1cm = 0, found = 0;
+    PickResult result;
+    result.placements = check.placements;
     std::vector<double> positionErrors_mm, rotationErrors_deg, gripperErrors_mm;
-    nlohmann::json placements = nlohmann::json::array();
-    moveAndWait(*arm, kPark);
+    moveAndWait(*arm, kPark, progress);
     for (int i = 0; i < check.placements; ++i) {
         const double x = ux(rng), y = uy(rng), yaw = uyaw(rng);
         char query[160];
         std::snprintf(query, sizeof query, "?object=0&x=%.4f&y=%.4f&yaw=%.2f", x, y, yaw);
-        if (!hw::net::httpGet(placeUrl + query, 2.0)) throw Error("pick check: the served rig did not take the placement " + placeUrl + query);
+        if (!net::httpGet(placeUrl + query, 2.0)) throw Error("pick check: the served rig did not take the placement " + placeUrl + query);
         std::this_thread::sleep_for(std::chrono::duration<double>(settle_s));
         camera.discardWaiting();
         Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
         truth.linear() = Eigen::AngleAxisd(yaw * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
         truth.translation() = Eigen::Vector3d(x, y, halfCube);
-        nlohmann::json row = {{"x", x}, {"y", y}, {"yaw_deg", yaw}};
+        progress.stopIfAsked();
+        PickPlacement row;
+        row.x = x, row.y = y, row.yaw_deg = yaw;
         std::vector<Eigen::Isometry3d> seen, agreeing;
         std::optional<Eigen::Isometry3d> detected = recogniseStill(camera, recognizer, extractor, calib, handEye, check.object, seen, agreeing);
-        row["frames_agreeing"] = agreeing.size();
-        nlohmann::json frames = nlohmann::json::array();  // each frame's detection against truth
-        for (const auto& p : seen) frames.push_back({{"position_error_mm", translationError_mm(p, truth)}, {"rotation_error_deg", rotationError_deg(p, truth)}});
-        row["frames"] = frames;
+        row.framesAgreeing = agreeing.size();
+        for (const auto& p : seen) row.frames.emplace_back(translationError_mm(p, truth), rotationError_deg(p, truth));
         if (detected) {
-            ++found;
+            ++result.recognised;
             const double e = translationError_mm(*detected, truth), a = rotationError_deg(*detected, truth);
             positionErrors_mm.push_back(e), rotationErrors_deg.push_back(a);
-            row.update({{"position_error_mm", e}, {"rotation_error_deg", a}});
+            row.positionError_mm = e, row.rotationError_deg = a;
             // The gripper sent where the object was recognised; how near the true object it ends.
             if (arm->limits().workspace_m.contains(detected->translation())) {
-                moveAndWait(*arm, detected->translation());
+                moveAndWait(*arm, detected->translation(), progress);
                 const double g = (arm->state().position_m - truth.translation()).norm() * 1000;
                 gripperErrors_mm.push_back(g);
-                row["gripper_error_mm"] = g;
-                if (g <= 10) ++within1cm;
-                moveAndWait(*arm, kPark);
+                row.gripperSent = true, row.gripperError_mm = g;
+                if (g <= 10) ++result.within1cm;
+                moveAndWait(*arm, kPark, progress);
             } else {
-                row["gripper_error_mm"] = nullptr;
-                row["why"] = "the recognised position lies outside the arm's workspace";
+                row.why = "the recognised position lies outside the arm's workspace";
             }
         } else {
-            row["why"] = seen.empty() ? "not recognised in " + std::to_string(kFramesTried) + " frames"
+            row.why = seen.empty() ? "not recognised in " + std::to_string(kFramesTried) + " frames"
                                       : "the frames' poses do not agree (" + std::to_string(agreeing.size()) + " of " +
                                             std::to_string(seen.size()) + ")";
         }
-        placements.push_back(row);
-        progress("pick check: placement " + std::to_string(i + 1) + " of " + std::to_string(check.placements) + ", " +
-                 std::to_string(within1cm) + " within 1 cm");
+        result.perPlacement.push_back(std::move(row));
+        progress.line("pick check: placement " + std::to_string(i + 1) + " of " + std::to_string(check.placements) + ", " +
+                      std::to_string(result.within1cm) + " within 1 cm");
     }
-    progressDone();
-    return {{"placements", check.placements},
-            {"recognised", found},
-            {"within_1cm", within1cm},
-            {"median_position_error_mm", median(positionErrors_mm)},
-            {"median_rotation_error_deg", median(rotationErrors_deg)},
-            {"median_gripper_error_mm", median(gripperErrors_mm)},
-            {"per_placement", placements}};
+    result.medianPositionError_mm = median(positionErrors_mm), result.medianRotationError_deg = median(rotationErrors_deg);
+    result.medianGripperError_mm = median(gripperErrors_mm);
+    return result;
 }
 
-}  // namespace heft::app
+nlohmann::json toJson(const PickResult& r) {
+    nlohmann::json placements = nlohmann::json::array();
+    for (const PickPlacement& p : r.perPlacement) {
+        nlohmann::json row = {{"x", p.x}, {"y", p.y}, {"yaw_deg", p.yaw_deg}, {"frames_agreeing", p.framesAgreeing}};
+        nlohmann::json frames = nlohmann::json::array();  // each frame's detection against truth
+        for (const auto& [mm, deg] : p.frames) frames.push_back({{"position_error_mm", mm}, {"rotation_error_deg", deg}});
+        row["frames"] = frames;
+        if (p.positionError_mm) row.update({{"position_error_mm", *p.positionError_mm}, {"rotation_error_deg", *p.rotationError_deg}});
+        if (p.gripperError_mm) row["gripper_error_mm"] = *p.gripperError_mm;
+        else if (p.positionError_mm) row["gripper_error_mm"] = nullptr;
+        if (!p.why.empty()) row["why"] = p.why;
+        placements.push_back(row);
+    }
+    nlohmann::json j = {{"placements", r.placements},
+                        {"recognised", r.recognised},
+                        {"within_1cm", r.within1cm},
+                        {"median_position_error_mm", r.medianPositionError_mm},
+                        {"median_rotation_error_deg", r.medianRotationError_deg},
+                        {"median_gripper_error_mm", r.medianGripperError_mm},
+                        {"per_placement", placements}};
+    if (r.graspsTaught_deg) j["grasps_taught_deg"] = *r.graspsTaught_deg;
+    return j;
+}
+
+}  // namespace heft::hw::experiments
