@@ -31,6 +31,7 @@ add_library(heft_ui STATIC
   object_model_scene.cpp
   experiment_runner.cpp
   experiments_controller.cpp
+  refine_controller.cpp
   object_thumbnail.cpp
   live_frame.h
   live_engine.h

@@ -158,6 +158,33 @@ void GuiScript::rgbd(const QString& cmd, const QString& arg) {
     timer->start(100);
 }
 
+// experiment NAME OBJECTS [SNAPSHOTS]: runs it as the Experiments menu does, waits.
+void GuiScript::experiment(const QString& arg) {
+    QStringList words = arg.split(' ', Qt::SkipEmptyParts);
+    bool objectsOk = false, snapshotsOk = true;
+    const int objects = words.size() >= 2 ? words[1].toInt(&objectsOk) : 0;
+    const int snapshots = words.size() >= 3 ? words[2].toInt(&snapshotsOk) : 0;
+    if (words.size() < 2 || words.size() > 3 || !objectsOk || !snapshotsOk) return fail("experiment takes NAME OBJECTS [SNAPSHOTS]");
+    ExperimentOptions options;
+    if (words[0] == "fig8") {
+        hw::experiments::Fig8Options f;
+        f.objects = objects;
+        if (snapshots > 0) f.snapshots = snapshots;
+        options = f;
+    } else if (words[0] == "aspects") {
+        hw::experiments::AspectsOptions a;
+        a.objects = objects;
+        options = a;
+    } else {
+        hw::experiments::PaperTableOptions t;
+        t.table = words[0].toStdString(), t.objects = objects, t.snapshots = snapshots;
+        options = t;
+    }
+    QString out = QDir(dir_.isEmpty() ? QDir::tempPath() : dir_).filePath(words[0] + ".json");
+    waiting_ = true;
+    window_.runExperiment(options, out);
+}
+
 void GuiScript::next() {
     if (at_ >= lines_.size()) return emit finished(0);
     const QString line = lines_[at_++];
@@ -175,7 +202,7 @@ void GuiScript::next() {
         return;  // sessionEnded continues
     } else if (cmd == "refine") {
         waiting_ = true;
-        window_.refineObjects(MainWindow::RefineConfirmation::Unattended);  // the script is the operator's answer
+        window_.refineObjects(RefineController::Confirmation::Unattended);  // the script is the operator's answer
         return;
     } else if (cmd == "recognize") {
         window_.recognizeAction()->setChecked(arg == "on");
@@ -199,31 +226,7 @@ void GuiScript::next() {
     } else if (cmd == "view") {
         if (!setView(arg)) return;
     } else if (cmd == "experiment") {
-        // experiment NAME OBJECTS [SNAPSHOTS]: runs it as the Experiments menu does, waits.
-        QStringList words = arg.split(' ', Qt::SkipEmptyParts);
-        bool objectsOk = false, snapshotsOk = true;
-        const int objects = words.size() >= 2 ? words[1].toInt(&objectsOk) : 0;
-        const int snapshots = words.size() >= 3 ? words[2].toInt(&snapshotsOk) : 0;
-        if (words.size() < 2 || words.size() > 3 || !objectsOk || !snapshotsOk) return fail("experiment takes NAME OBJECTS [SNAPSHOTS]");
-        ExperimentOptions options;
-        if (words[0] == "fig8") {
-            hw::experiments::Fig8Options f;
-            f.objects = objects;
-            if (snapshots > 0) f.snapshots = snapshots;
-            options = f;
-        } else if (words[0] == "aspects") {
-            hw::experiments::AspectsOptions a;
-            a.objects = objects;
-            options = a;
-        } else {
-            hw::experiments::PaperTableOptions t;
-            t.table = words[0].toStdString(), t.objects = objects, t.snapshots = snapshots;
-            options = t;
-        }
-        QString out = QDir(dir_.isEmpty() ? QDir::tempPath() : dir_).filePath(words[0] + ".json");
-        waiting_ = true;
-        window_.runExperiment(options, out);
-        return;
+        return experiment(arg);
     } else if (cmd == "labelling") {
         // labelling TESTSET: opens the test set in the labelling mode.
         window_.showLabelling();

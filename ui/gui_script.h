@@ -31,6 +31,7 @@ private:
     bool selectObject(const QString& name);
     bool setView(const QString& arg);
     void compare(const QString& arg);
+    void experiment(const QString& arg);
     void rgbd(const QString& cmd, const QString& arg);
     MainWindow& window_;
     QStringList lines_;

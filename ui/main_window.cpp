@@ -80,6 +80,7 @@ MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(pa
     buildViewMenu();
     buildToolsMenu();
     connectExperiments();
+    connectRefinement();
     buildHelpMenu();
     connectEngine();
     refreshDatabase();
@@ -343,7 +344,7 @@ void MainWindow::start() {
 
 void MainWindow::stop() {
     engine_->stop();
-    if (refineCancel_) *refineCancel_ = true;
+    refinement_->cancel();
     experiments_->cancel();
     startAction_->setEnabled(true);
     stopAction_->setEnabled(false);
@@ -408,7 +409,7 @@ void MainWindow::emergencyStop() {
     rig_->emergencyStop();  // a real arm first: it is the one that can hurt
     if (handEye_) handEye_->stop();
     engine_->requestStop();  // never waits: the session stops the simulated arm between two frames
-    if (refineCancel_) *refineCancel_ = true;
+    refinement_->cancel();
     experiments_->cancel();
     setBusy(false);
     showStatus(tr("Emergency stop: engine and arm stopped"));

@@ -2,6 +2,7 @@
 // The Heft window: for now the live stereo view of the simulated rig with its statistics.
 #include "hw/sim/sim_params.h"
 #include "ui/experiment_runner.h"
+#include "ui/refine_controller.h"
 
 #include <QMainWindow>
 #include <QPointer>
@@ -56,8 +57,6 @@ class MainWindow : public QMainWindow {
 public:
     explicit MainWindow(hw::Settings& settings, QWidget* parent = nullptr);
     ~MainWindow() override;
-    enum class RefineConfirmation { Ask, Unattended };  // see refineObjects()
-    static constexpr size_t kRefineAskAbove = 20;         // object features refinement moves without asking
     StereoView* stereoView() const { return view_; }
     PointCloudView* cloudView() const { return cloud_; }
     RigPanel* rigPanel() const { return rig_; }
@@ -124,19 +123,13 @@ public slots:
     QProgressBar* progressBar() const { return progress_; }
     // What is known about point `index` of the 3D view's scene (the last frame shown).
     QString describePoint(int index) const;
-    // Cross-object refinement (paper 1, 3.6) over everything the database holds, on a worker
-    // thread; sessionEnded reports it. When it would move more than kRefineAskAbove object
-    // features to the arm, it asks first (refinementProposed, and a question beside the window):
-    // applyRefinement() writes what was planned, discardRefinement() keeps the database. A script
-    // (Unattended) has said so already.
-    void refineObjects(RefineConfirmation confirmation = RefineConfirmation::Ask);
-    void applyRefinement();
-    void discardRefinement();
-    bool refinementPending() const { return bool(pendingRefinement_); }
+    // Cross-object refinement of the window's database (ui/refine_controller.h); sessionEnded
+    // reports it, refinement() asks and applies.
+    void refineObjects(RefineController::Confirmation confirmation = RefineController::Confirmation::Ask);
+    RefineController* refinement() const { return refinement_; }
 
 signals:
     void sessionEnded(bool ok);
-    void refinementProposed(const QString& question);
 
 protected:
     void closeEvent(QCloseEvent* e) override;
@@ -183,11 +176,9 @@ private:
     QAction* pause_ = nullptr;
     std::shared_ptr<const LiveFrame> lastFrame_;
     std::vector<QVector3D> gripperPath_;  // this session's, left camera frame
-    std::shared_ptr<std::atomic<bool>> refineCancel_;
-    std::shared_ptr<const db::RefinementPlan> pendingRefinement_;
-    QPointer<QMessageBox> refineQuestion_;
+    RefineController* refinement_ = nullptr;
+    void connectRefinement();
     QPointer<HandEyeDialog> handEye_;
-    void finishRefinement(bool ok, const QString& message);
     ExperimentsController* experiments_ = nullptr;
     LabellingPanel* labelling_ = nullptr;
     ComparePanel* compare_ = nullptr;

@@ -93,7 +93,7 @@ private slots:
         heft::ui::MainWindow window(settings);
         window.show();
         window.openDatabase(path);
-        QSignalSpy proposed(&window, &heft::ui::MainWindow::refinementProposed);
+        QSignalSpy proposed(window.refinement(), &heft::ui::RefineController::proposed);
         QSignalSpy ended(&window, &heft::ui::MainWindow::sessionEnded);
         qunsetenv("HEFT_NO_DIALOGS");  // the question as the operator sees it
         window.refineObjects();
@@ -102,7 +102,7 @@ private slots:
         const QString question = proposed.takeFirst().at(0).toString();
         QVERIFY2(question.contains("move 50 object features") && question.contains("'cube': 35 -> 10 object features (25 to the arm)"),
                  qPrintable(question));
-        QVERIFY(window.refinementPending());
+        QVERIFY(window.refinement()->pending());
         QCOMPARE(labelled("cube"), size_t(35));  // nothing written yet
         auto* box = window.findChild<QMessageBox*>("refineQuestion");
         QVERIFY(box && box->isVisible() && !box->isModal() && QApplication::activeModalWidget() == nullptr);
@@ -111,12 +111,12 @@ private slots:
             if (b->text() == "Keep as it is") b->click();
         QTRY_COMPARE(ended.count(), 1);
         QCOMPARE(ended.takeFirst().at(0).toBool(), false);
-        QVERIFY(!window.refinementPending());
+        QVERIFY(!window.refinement()->pending());
         QCOMPARE(labelled("cube"), size_t(35));
         // Asked again and applied: written.
         window.refineObjects();
         QTRY_COMPARE_WITH_TIMEOUT(proposed.count(), 1, 30000);
-        window.applyRefinement();
+        window.refinement()->apply();
         QTRY_COMPARE_WITH_TIMEOUT(ended.count(), 1, 30000);
         QCOMPARE(ended.takeFirst().at(0).toBool(), true);
         QCOMPARE(labelled("cube"), size_t(10));
