@@ -5,9 +5,7 @@ add_library(heft_ui STATIC
   image_convert.cpp
   live_engine.cpp
   main_window.cpp
-  main_window_objects.cpp
   main_window_refine.cpp
-  main_window_teaching.cpp
   emergency_stop.cpp
   window_placement.cpp
   main_window_menus.cpp
@@ -32,6 +30,9 @@ add_library(heft_ui STATIC
   experiment_runner.cpp
   experiments_controller.cpp
   refine_controller.cpp
+  database_controller.cpp
+  teaching_controller.cpp
+  scene_panel.cpp
   object_thumbnail.cpp
   live_frame.h
   live_engine.h

@@ -2,6 +2,9 @@
 
 #include "core/error.h"
 #include "ui/main_window.h"
+#include "ui/database_controller.h"
+#include "ui/teaching_controller.h"
+#include "ui/scene_panel.h"
 #include "ui/point_cloud_view.h"
 #include "ui/aspects_plot.h"
 #include "ui/experiments_controller.h"
@@ -57,13 +60,13 @@ void GuiScript::fail(const QString& why) {
 void GuiScript::screenshot(const QString& name) {
     if (dir_.isEmpty()) return;
     window_.grab().save(QDir(dir_).filePath(name + "-window.png"));
-    window_.stereoView()->grab().save(QDir(dir_).filePath(name + "-stereo.png"));
-    window_.cloudView()->grabFramebuffer().save(QDir(dir_).filePath(name + "-3d.png"));
-    if (window_.snapshotReview()->snapshotCount() > 0)
-        window_.snapshotReview()->grab().save(QDir(dir_).filePath(name + "-review.png"));
-    if (window_.labellingPanel()->isVisible()) window_.labellingPanel()->grab().save(QDir(dir_).filePath(name + "-labelling.png"));
-    if (window_.comparePanel()->isVisible()) window_.comparePanel()->grab().save(QDir(dir_).filePath(name + "-compare.png"));
-    if (window_.rgbdPanel()->isVisible()) window_.rgbdPanel()->grab().save(QDir(dir_).filePath(name + "-rgbd.png"));
+    window_.panels().view->grab().save(QDir(dir_).filePath(name + "-stereo.png"));
+    window_.panels().scene->cloud()->grabFramebuffer().save(QDir(dir_).filePath(name + "-3d.png"));
+    if (window_.panels().review->snapshotCount() > 0)
+        window_.panels().review->grab().save(QDir(dir_).filePath(name + "-review.png"));
+    if (window_.panels().labelling->isVisible()) window_.panels().labelling->grab().save(QDir(dir_).filePath(name + "-labelling.png"));
+    if (window_.panels().compare->isVisible()) window_.panels().compare->grab().save(QDir(dir_).filePath(name + "-compare.png"));
+    if (window_.panels().rgbd->isVisible()) window_.panels().rgbd->grab().save(QDir(dir_).filePath(name + "-rgbd.png"));
     if (window_.experiments()->aspectsPlot() && window_.experiments()->aspectsPlot()->isVisible())
         window_.experiments()->aspectsPlot()->grab().save(QDir(dir_).filePath(name + "-aspects.png"));
 }
@@ -79,7 +82,7 @@ void GuiScript::expectRecognized(const QString& arg) {
     auto deadline = std::make_shared<QElapsedTimer>();
     deadline->start();
     connect(timer, &QTimer::timeout, this, [this, timer, deadline, name, limit = seconds.toDouble()] {
-        auto f = window_.stereoView()->frame();
+        auto f = window_.panels().view->frame();
         bool seen = false;
         if (f)
             for (const auto& d : f->detections) seen |= d.object == name;
@@ -95,16 +98,16 @@ void GuiScript::expectRecognized(const QString& arg) {
 
 // The database list's object NAME selected (the message says when there is none).
 bool GuiScript::selectObject(const QString& name) {
-    auto items = window_.objectList()->findItems(name + ":", Qt::MatchStartsWith);
+    auto items = window_.database()->objectList()->findItems(name + ":", Qt::MatchStartsWith);
     if (items.isEmpty()) return fail("the database list has no object '" + name + "'"), false;
-    window_.objectList()->setCurrentItem(items.front());
+    window_.database()->objectList()->setCurrentItem(items.front());
     return true;
 }
 
 // False when it failed (fail() said why).
 bool GuiScript::setView(const QString& arg) {
     // view auto|both|left|right [ZOOM]: the stereo view's layout and zoom (about its centre).
-    auto* view = window_.stereoView();
+    auto* view = window_.panels().view;
     QString which = arg.section(' ', 0, 0);
     if (which == "left") view->setLayout(StereoView::Layout::LeftOnly);
     else if (which == "right") view->setLayout(StereoView::Layout::RightOnly);
@@ -120,7 +123,7 @@ void GuiScript::compare(const QString& arg) {
     QStringList w = arg.split(' ', Qt::SkipEmptyParts);
     if (w.size() != 3) return fail("compare takes A B TESTSET");
     window_.showComparison();
-    auto* panel = window_.comparePanel();
+    auto* panel = window_.panels().compare;
     panel->setInputs(w[0], w[1], w[2]);
     connect(panel, &ComparePanel::finished, this, [this](bool ok, const QString& m) {
         if (!ok) return fail(m);
@@ -135,7 +138,7 @@ void GuiScript::rgbd(const QString& cmd, const QString& arg) {
     // names its clusters with the database's RGB-D objects.
     QStringList w = arg.split(' ', Qt::SkipEmptyParts);
     if (w.size() < 2) return fail(cmd + (cmd == "rgbd-learn" ? " takes K NAME" : " takes SCENE OBJECTS"));
-    auto* panel = window_.rgbdPanel();
+    auto* panel = window_.panels().rgbd;
     window_.showRgbd();
     const bool learn = cmd == "rgbd-learn";
     const QString name = w.mid(1).join(' ');
@@ -145,7 +148,7 @@ void GuiScript::rgbd(const QString& cmd, const QString& arg) {
     connect(timer, &QTimer::timeout, this, [this, timer, panel, learn, name] {
         if (panel->busy()) return;
         timer->deleteLater();
-        const QString database = window_.databaseEdit()->text();
+        const QString database = window_.database()->pathEdit()->text();
         if (panel->clusterCount() < 1) return fail(panel->message());
         if (learn) {
             panel->setClusterName(0, name);
@@ -191,14 +194,14 @@ void GuiScript::next() {
     const QString cmd = line.section(' ', 0, 0), arg = line.section(' ', 1).trimmed();
     std::cerr << "heft gui: " << line.toStdString() << '\n';
     if (cmd == "database") {
-        window_.databaseEdit()->setText(arg);
-        window_.refreshDatabase();
+        window_.database()->pathEdit()->setText(arg);
+        window_.database()->refresh();
     } else if (cmd == "snapshots") {
-        window_.snapshotsSpin()->setValue(arg.toInt());
+        window_.teaching()->snapshotsSpin()->setValue(arg.toInt());
     } else if (cmd == "train-arm" || cmd == "teach") {
         waiting_ = true;
-        if (cmd == "teach") window_.objectEdit()->setText(arg), window_.teachObject();
-        else window_.trainArm();
+        if (cmd == "teach") window_.teaching()->objectEdit()->setText(arg), window_.teaching()->teachObject();
+        else window_.teaching()->trainArm();
         return;  // sessionEnded continues
     } else if (cmd == "refine") {
         waiting_ = true;
@@ -218,11 +221,11 @@ void GuiScript::next() {
     } else if (cmd == "review") {
         // Opens NAME's snapshots in the review panel, as the browser's Review button does.
         if (!selectObject(arg)) return;
-        if (!window_.reviewSelected()) return fail(window_.lastSessionMessage());
+        if (!window_.database()->reviewSelected()) return fail(window_.lastSessionMessage());
     } else if (cmd == "model") {
         // Shows NAME's all-aspect model in the 3D view, as the browser's 3D model button does.
         if (!selectObject(arg)) return;
-        if (!window_.showSelectedModel()) return fail(window_.lastSessionMessage());
+        if (!window_.database()->showSelectedModel()) return fail(window_.lastSessionMessage());
     } else if (cmd == "view") {
         if (!setView(arg)) return;
     } else if (cmd == "experiment") {
@@ -230,7 +233,7 @@ void GuiScript::next() {
     } else if (cmd == "labelling") {
         // labelling TESTSET: opens the test set in the labelling mode.
         window_.showLabelling();
-        if (!window_.labellingPanel()->openTestSet(arg)) return fail(window_.labellingPanel()->message());
+        if (!window_.panels().labelling->openTestSet(arg)) return fail(window_.panels().labelling->message());
     } else if (cmd == "aspects-plot") {
         // aspects-plot FILE: the plot of an aspects result (heft experiment aspects --json FILE).
         if (!window_.experiments()->showAspectsPlot(arg)) return fail(arg + " is not an aspects result");

@@ -1,64 +1,40 @@
+// The window: the stereo view, the docks around it, the controllers wired to its busy state,
+// log and status bar (ui/main_window.h).
 #include "ui/main_window.h"
-#include "ui/compact_form.h"
-#include "ui/emergency_stop.h"
-#include "ui/hand_eye_dialog.h"
 
-#include "ui/background.h"
-
-#include "core/db/object_database.h"
-#include "core/db/refine_stored.h"
-#include "core/error.h"
-#include "core/teach/refiner.h"
-#include "hw/session/next_grasp.h"
-#include "hw/session/snapshot_plan.h"
-#include "hw/sim/sim_session.h"
 #include "hw/settings.h"
 #include "ui/compare_panel.h"
 #include "ui/counted.h"
+#include "ui/database_controller.h"
+#include "ui/emergency_stop.h"
 #include "ui/experiments_controller.h"
+#include "ui/hand_eye_dialog.h"
 #include "ui/labelling_panel.h"
-#include "ui/label_colours.h"
 #include "ui/live_engine.h"
 #include "ui/point_cloud_view.h"
 #include "ui/rgbd_panel.h"
 #include "ui/rig_panel.h"
-#include "ui/scene_of_frame.h"
+#include "ui/scene_panel.h"
 #include "ui/settings_panel.h"
 #include "ui/snapshot_review.h"
-#include "ui/user_paths.h"
 #include "ui/stereo_view.h"
+#include "ui/teaching_controller.h"
 
 #include <QAction>
-#include <QElapsedTimer>
 #include <QCloseEvent>
 #include <QDateTime>
+#include <QDockWidget>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMenuBar>
+#include <QMessageBox>
 #include <QPlainTextEdit>
+#include <QProgressBar>
 #include <QScrollArea>
 #include <QScrollBar>
 #include <QSettings>
-#include <QCheckBox>
-#include <QComboBox>
-#include <QDir>
-#include <QFileDialog>
-#include <QFileInfo>
-#include <QFormLayout>
-#include <QHBoxLayout>
-#include <QInputDialog>
-#include <QLineEdit>
-#include <QListWidget>
-#include <QPointer>
-#include <QThread>
-#include <QApplication>
-#include <QProgressBar>
-#include <QPushButton>
-#include <QSpinBox>
-#include <QVBoxLayout>
-#include <QDockWidget>
-#include <QLabel>
-#include <QMessageBox>
 #include <QStatusBar>
 #include <QToolBar>
-
 
 #include <algorithm>
 
@@ -66,29 +42,31 @@ namespace heft::ui {
 
 MainWindow::MainWindow(hw::Settings& settings, QWidget* parent) : QMainWindow(parent), settings_(settings) {
     setWindowTitle(tr("Heft"));
-    view_ = new StereoView(this);
-    setCentralWidget(view_);
+    panels_.view = new StereoView(this);
+    setCentralWidget(panels_.view);
     // Tabs above the docks: a panel's own buttons at its foot are never mistaken for, or hidden by, the tab bar.
     setTabPosition(Qt::AllDockWidgetAreas, QTabWidget::North);
     engine_ = new LiveEngine(settings, this);
-    cloud_ = new PointCloudView(this);
     // In this order: a later part connects to what an earlier one made.
     buildDocks();
+    connectControllers();
     connectRigPanel();
     buildSessionToolBar();
-    buildFileMenu();
+    database_->addFileMenu(menuBar());
     buildViewMenu();
     buildToolsMenu();
     connectExperiments();
     connectRefinement();
     buildHelpMenu();
     connectEngine();
-    refreshDatabase();
+    database_->refresh();
     QSettings saved;
     restoredLayout_ = restoreGeometry(saved.value("window/geometry").toByteArray());
     if (!restoreState(saved.value("window/state").toByteArray())) showFirstDocks();
     if (auto* session = findChild<QToolBar*>("sessionToolBar")) session->show();
 }
+
+MainWindow::~MainWindow() { engine_->stop(); }
 
 // The operator's first screen: teaching on the left, the 3D view on the right (the RGB-D dock of
 // the second paper, labelling and comparison are a tab or a menu away).
@@ -109,106 +87,141 @@ void MainWindow::showEvent(QShowEvent* e) {
     resizeDocks({left, right}, {int(kLeftShare * width()), int(kRightShare * width())}, Qt::Horizontal);
 }
 
-// The docks around the stereo view: 3D view, review, teaching, camera and arm, settings, log,
-// labelling, comparison, RGB-D.
+// The docks around the stereo view: 3D view, review, teaching, camera and arm, settings, log.
 void MainWindow::buildDocks() {
-    cloud_->setMinimumSize(240, 200);
-    auto* cloudPanel = new QWidget(this);
-    auto* cloudLayout = new QVBoxLayout(cloudPanel);
-    cloudLayout->setContentsMargins(0, 0, 0, 0);
-    cloudLayout->addWidget(cloud_, 1);
-    legend3d_ = new QLabel(cloudPanel);
-    legend3d_->setObjectName("legend3d");
-    legend3d_->setWordWrap(true);
-    legend3d_->setTextFormat(Qt::RichText);
-    legend3d_->setText(liveLegend());
-    cloudLayout->addWidget(legend3d_);
-    pickInfo_ = new QLabel(tr("Click a point to see its feature; drag to rotate, wheel to zoom"), cloudPanel);
-    pickInfo_->setWordWrap(true);
-    cloudLayout->addWidget(pickInfo_);
-    addDock(tr("3D view"), "dock3d", cloudPanel, Qt::RightDockWidgetArea);
-    connect(cloud_, &PointCloudView::picked, this, [this](int index) {
-        if (!modelShown_) pickInfo_->setText(describePoint(index));  // a model's points are not the last frame's
-    });
-    review_ = new SnapshotReview(this);
-    reviewDock_ = addDock(tr("Review"), "dockReview", review_, Qt::RightDockWidgetArea);
-    connect(review_, &SnapshotReview::saved, this, [this](const QString& m) {
+    panels_.scene = new ScenePanel(this);
+    addDock(tr("3D view"), "dock3d", panels_.scene, Qt::RightDockWidgetArea);
+    panels_.review = new SnapshotReview(this);
+    panels_.reviewDock = addDock(tr("Review"), "dockReview", panels_.review, Qt::RightDockWidgetArea);
+    connect(panels_.review, &SnapshotReview::saved, this, [this](const QString& m) {
         lastMessage_ = m;
         log(m);
-        refreshDatabase();
+        database_->refresh();
     });
-    addDock(tr("Teaching"), "dockTeaching", makeTeachingPanel(), Qt::LeftDockWidgetArea);
-    rig_ = new RigPanel(settings_, this);
-    auto* rigDock = addDock(tr("Camera and arm"), "dockRig", rig_, Qt::LeftDockWidgetArea);
-    settingsPanel_ = new SettingsPanel(settings_, this);
-    auto* settingsDock = addDock(tr("Settings"), "dockSettings", settingsPanel_, Qt::RightDockWidgetArea);
-    log_ = new QPlainTextEdit(this);
-    log_->setReadOnly(true);
-    log_->setMaximumBlockCount(2000);
-    auto* logDock = addDock(tr("Log"), "dockLog", log_, Qt::BottomDockWidgetArea);
+    panels_.rig = new RigPanel(settings_, this);
+    database_ = new DatabaseController(this);
+    teaching_ = new TeachingController(settings_, engine_, panels_.rig, database_, this);
+    addDock(tr("Teaching"), "dockTeaching", teaching_->makePanel(), Qt::LeftDockWidgetArea);
+    auto* rigDock = addDock(tr("Camera and arm"), "dockRig", panels_.rig, Qt::LeftDockWidgetArea);
+    panels_.settings = new SettingsPanel(settings_, this);
+    auto* settingsDock = addDock(tr("Settings"), "dockSettings", panels_.settings, Qt::RightDockWidgetArea);
+    panels_.log = new QPlainTextEdit(this);
+    panels_.log->setReadOnly(true);
+    panels_.log->setMaximumBlockCount(2000);
+    auto* logDock = addDock(tr("Log"), "dockLog", panels_.log, Qt::BottomDockWidgetArea);
     resizeDocks({logDock}, {110}, Qt::Vertical);  // the stereo view gets the height (until the layout is restored)
     tabifyDockWidget(rigDock, findChild<QDockWidget*>("dockTeaching"));
     tabifyDockWidget(settingsDock, findChild<QDockWidget*>("dock3d"));
-    tabifyDockWidget(findChild<QDockWidget*>("dock3d"), reviewDock_);
-    // Labelling and comparison: modes of the window, as docks (Tools menu).
-    labelling_ = new LabellingPanel(this);
-    labellingDock_ = addDock(tr("Labelling"), "dockLabelling", labelling_, Qt::RightDockWidgetArea);
-    compare_ = new ComparePanel(settings_, this);
-    compareDock_ = addDock(tr("Compare"), "dockCompare", compare_, Qt::RightDockWidgetArea);
-    rgbd_ = new RgbdPanel(settings_, this);
-    auto* rgbdDock = addDock(tr("RGB-D"), "dockRgbd", rgbd_, Qt::RightDockWidgetArea);
-    tabifyDockWidget(reviewDock_, labellingDock_);
-    tabifyDockWidget(labellingDock_, compareDock_);
-    tabifyDockWidget(compareDock_, rgbdDock);
-    rgbd_->setDatabase(database_->text());
-    connect(database_, &QLineEdit::textChanged, rgbd_, &RgbdPanel::setDatabase);
-    connect(rgbd_, &RgbdPanel::messageChanged, this, [this](const QString& m) { log(m), showStatus(m); });
-    connect(rgbd_, &RgbdPanel::objectsLearned, this, [this] { refreshDatabase(); });
-    connect(labelling_, &LabellingPanel::messageChanged, this, [this](const QString& m) { log(m), showStatus(m); });
-    connect(compare_, &ComparePanel::finished, this, [this](bool ok, const QString& m) {
+    tabifyDockWidget(findChild<QDockWidget*>("dock3d"), panels_.reviewDock);
+    buildModeDocks();
+}
+
+// Labelling, comparison and RGB-D: modes of the window, as docks (Tools menu).
+void MainWindow::buildModeDocks() {
+    panels_.labelling = new LabellingPanel(this);
+    panels_.labellingDock = addDock(tr("Labelling"), "dockLabelling", panels_.labelling, Qt::RightDockWidgetArea);
+    panels_.compare = new ComparePanel(settings_, this);
+    panels_.compareDock = addDock(tr("Compare"), "dockCompare", panels_.compare, Qt::RightDockWidgetArea);
+    panels_.rgbd = new RgbdPanel(settings_, this);
+    auto* rgbdDock = addDock(tr("RGB-D"), "dockRgbd", panels_.rgbd, Qt::RightDockWidgetArea);
+    tabifyDockWidget(panels_.reviewDock, panels_.labellingDock);
+    tabifyDockWidget(panels_.labellingDock, panels_.compareDock);
+    tabifyDockWidget(panels_.compareDock, rgbdDock);
+    panels_.rgbd->setDatabase(database_->path());
+    connect(database_, &DatabaseController::pathChanged, panels_.rgbd, &RgbdPanel::setDatabase);
+    connect(panels_.rgbd, &RgbdPanel::messageChanged, this, [this](const QString& m) { log(m), showStatus(m); });
+    connect(panels_.rgbd, &RgbdPanel::objectsLearned, database_, &DatabaseController::refresh);
+    connect(panels_.labelling, &LabellingPanel::messageChanged, this, [this](const QString& m) { log(m), showStatus(m); });
+    connect(panels_.compare, &ComparePanel::finished, this, [this](bool ok, const QString& m) {
         lastMessage_ = m;
         log(ok ? tr("comparison: %1").arg(m) : tr("comparison refused: %1").arg(m));
     });
 }
 
+// The teaching and database controllers: their sessions, edits and messages.
+void MainWindow::connectControllers() {
+    connect(teaching_, &TeachingController::starting, this, [this](const QString& line) {
+        emergencyStopped_ = false;
+        panels_.settings->setEnabled(false);  // the engine reads the parameters while it runs
+        log(line);
+        gripperPath_.clear();
+        setBusy(true);
+    });
+    connect(teaching_, &TeachingController::refused, this, &MainWindow::refuse);
+    connect(teaching_, &TeachingController::failed, this, [this](const QString& why) {
+        lastMessage_ = why;
+        log(why), showStatus(why);
+    });
+    connect(teaching_, &TeachingController::logged, this, &MainWindow::log);
+    connect(teaching_, &TeachingController::refineRequested, this, [this] { refineObjects(); });
+    connect(database_, &DatabaseController::said, this, [this](const QString& line) {
+        log(line), showStatus(line);  // the status bar says what was done last, not an older stop
+        emergencyStopped_ = false;
+    });
+    connect(database_, &DatabaseController::failed, this, [this](const QString& why) {
+        lastMessage_ = why;
+        log(why), showStatus(why);
+    });
+    connect(database_, &DatabaseController::logged, this, &MainWindow::log);
+    connect(database_, &DatabaseController::listed, this, [this](const QStringList& objects, const QString& path) {
+        panels_.labelling->setKnownObjects(objects);
+        panels_.labelling->setTeachingDatabase(path);
+    });
+    DatabaseController::Actions actions;
+    actions.review = [this](const QString& object) { return reviewObject(object); };
+    actions.showModel = [this](const QString& object) { return showObjectModel(object); };
+    actions.resume = [this](const QString& object, bool incomplete) { return teaching_->resume(object, incomplete); };
+    actions.mayEdit = [this] { return !engine_->running(); };
+    database_->setActions(actions);
+}
+
+bool MainWindow::reviewObject(const QString& object) {
+    if (!panels_.review->load(database_->path(), object)) {
+        lastMessage_ = panels_.review->message();
+        log(lastMessage_), showStatus(lastMessage_);
+        return false;
+    }
+    panels_.reviewDock->show(), panels_.reviewDock->raise();
+    log(panels_.review->message());
+    return true;
+}
+
+bool MainWindow::showObjectModel(const QString& object) {
+    try {
+        const QString summary = panels_.scene->showModel(database_->path(), object, settings_.recog);
+        if (auto* dock = findChild<QDockWidget*>("dock3d")) dock->show(), dock->raise();
+        log(summary), showStatus(summary);
+        return true;
+    } catch (const std::exception& e) {
+        lastMessage_ = QString::fromStdString(e.what());
+        log(lastMessage_), showStatus(lastMessage_);
+        return false;
+    }
+}
+
 void MainWindow::connectRigPanel() {
-    connect(rig_, &RigPanel::startRequested, this, &MainWindow::start);
-    connect(rig_, &RigPanel::stopRequested, this, &MainWindow::stop);
-    connect(rig_, &RigPanel::sourceChanged, this, [this](const QString& spec, const QString& calib) {
+    RigPanel* rig = panels_.rig;
+    connect(rig, &RigPanel::startRequested, this, &MainWindow::start);
+    connect(rig, &RigPanel::stopRequested, this, &MainWindow::stop);
+    connect(rig, &RigPanel::sourceChanged, this, [this](const QString& spec, const QString& calib) {
         engine_->setSource(spec, calib);
         log(tr("source for the next start: %1").arg(spec));
     });
-    connect(rig_, &RigPanel::recordingRequested, this, [this](const QString& dir) {
+    connect(rig, &RigPanel::recordingRequested, this, [this](const QString& dir) {
         engine_->setRecording(dir);
         log(dir.isEmpty() ? tr("recording stopped") : tr("recording into %1").arg(dir));
     });
-    connect(rig_, &RigPanel::cameraControlsChanged, this,
-            [this](double exposure, double gain) { engine_->setCameraControls(exposure, gain); });
-    connect(rig_, &RigPanel::armMessage, this, [this](const QString& m) { log(m); });
-    connect(rig_, &RigPanel::pauseRequested, this, &MainWindow::setPaused);
-    connect(rig_, &RigPanel::calibrationChanged, this, [this](const QString& m) {
+    connect(rig, &RigPanel::cameraControlsChanged, this, [this](double exposure, double gain) { engine_->setCameraControls(exposure, gain); });
+    connect(rig, &RigPanel::armMessage, this, &MainWindow::log);
+    connect(rig, &RigPanel::pauseRequested, this, &MainWindow::setPaused);
+    connect(rig, &RigPanel::calibrationChanged, this, [this](const QString& m) {
         lastMessage_ = m;
         log(m), showStatus(m);
     });
-    connect(settingsPanel_, &SettingsPanel::refused, this, [this](const QString& m) { log(m), showStatus(m); });
-    connect(settingsPanel_, &SettingsPanel::changed, this, &MainWindow::showHeldObject);
-    connect(rig_, &RigPanel::sourceChanged, this, &MainWindow::showHeldObject);
-    connect(settingsPanel_, &SettingsPanel::changed, this, &MainWindow::showPlannedSnapshots);
-    connect(rig_, &RigPanel::sourceChanged, this, &MainWindow::showPlannedSnapshots);
-    showHeldObject();
-    showPlannedSnapshots();
-}
-
-void MainWindow::showHeldObject() {
-    if (!held_) return;
-    if (rig_->sourceSpec() != "sim") {
-        held_->setText(tr("In the gripper: whatever the real gripper holds"));
-        return;
-    }
-    const QString object = QString::fromStdString(settings_.sim.object);
-    held_->setText(object == "none" ? tr("In the simulated gripper: nothing (sim.object)")
-                                    : tr("In the simulated gripper: the %1 (sim.object, object %2 of the set; Settings)")
-                                          .arg(object).arg(settings_.sim.object_index));
+    connect(panels_.settings, &SettingsPanel::refused, this, [this](const QString& m) { log(m), showStatus(m); });
+    connect(panels_.settings, &SettingsPanel::changed, teaching_, &TeachingController::showParameters);
+    connect(rig, &RigPanel::sourceChanged, teaching_, &TeachingController::showParameters);
+    teaching_->showParameters();
 }
 
 // Start, Stop, Pause, Recognize, correspondences, and the emergency stop.
@@ -228,7 +241,7 @@ void MainWindow::buildSessionToolBar() {
     auto* matches = bar->addAction(tr("Show correspondences"));
     matches->setCheckable(true);
     matches->setChecked(false);
-    connect(matches, &QAction::toggled, view_, &StereoView::setShowMatches);
+    connect(matches, &QAction::toggled, panels_.view, &StereoView::setShowMatches);
     stopAction_->setEnabled(false);
     // Start and Stop stay: the toolbar is not in the context menu's list, and comes back if a
     // saved layout had it hidden (the constructor shows it after restoreState).
@@ -245,7 +258,7 @@ void MainWindow::connectEngine() {
         // A session started after a stop, before this (queued) end of the stopped one arrived,
         // keeps the window busy: the stop stays armed and Start off while it runs.
         if (!engine_->running()) setBusy(false);
-        refreshDatabase();
+        database_->refresh();
         emit sessionEnded(true);
     }, Qt::QueuedConnection);
     stats_ = new QLabel(tr("Simulated rig ready"), this);
@@ -256,11 +269,11 @@ void MainWindow::connectEngine() {
     connect(engine_, &LiveEngine::frameAvailable, this, &MainWindow::onFrameAvailable, Qt::QueuedConnection);
     connect(engine_, &LiveEngine::objectStored, this, [this](const QString& object) {
         // The operator reviews what was just stored: labels to override, snapshots to drop.
-        if (review_->load(database_->text(), object)) {
-            reviewDock_->show(), reviewDock_->raise();
-            log(tr("review the %1 snapshots of '%2' (Snapshot review), then Save review").arg(review_->snapshotCount()).arg(object));
+        if (panels_.review->load(database_->path(), object)) {
+            panels_.reviewDock->show(), panels_.reviewDock->raise();
+            log(tr("review the %1 snapshots of '%2' (Snapshot review), then Save review").arg(panels_.review->snapshotCount()).arg(object));
         } else {
-            log(review_->message());
+            log(panels_.review->message());
         }
     }, Qt::QueuedConnection);
     connect(engine_, &LiveEngine::sessionNote, this, [this](const QString& line) { log(line), showStatus(line); }, Qt::QueuedConnection);
@@ -274,8 +287,6 @@ void MainWindow::connectEngine() {
         if (!qEnvironmentVariableIsSet("HEFT_NO_DIALOGS")) QMessageBox::critical(this, tr("Heft"), msg);
     }, Qt::QueuedConnection);
 }
-
-MainWindow::~MainWindow() { engine_->stop(); }
 
 QDockWidget* MainWindow::addDock(const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area) {
     auto* dock = new QDockWidget(title, this);
@@ -302,11 +313,7 @@ bool MainWindow::setParameter(const QString& assignment) {
     try {
         settings_.registry().setAssignment(assignment.toStdString());
         log(tr("set %1").arg(assignment));
-        // The Teaching panel's motion choice shows the parameter it sets.
-        if (int i = motion_->findData(QString::fromStdString(settings_.registry().get("sim.motion"))); i >= 0)
-            motion_->setCurrentIndex(i);
-        showHeldObject();
-        showPlannedSnapshots();
+        teaching_->showParameters();  // the Teaching panel's motion, held object and plan show it
         return true;
     } catch (const std::exception& e) {
         lastMessage_ = QString::fromStdString(e.what());
@@ -315,8 +322,14 @@ bool MainWindow::setParameter(const QString& assignment) {
     }
 }
 
+void MainWindow::refuse(const QString& why) {
+    lastMessage_ = why;
+    log(why), showStatus(why);
+    emit sessionEnded(false);
+}
+
 void MainWindow::log(const QString& line) {
-    log_->appendPlainText(QDateTime::currentDateTime().toString("hh:mm:ss  ") + line);
+    panels_.log->appendPlainText(QDateTime::currentDateTime().toString("hh:mm:ss  ") + line);
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {
@@ -333,13 +346,13 @@ void MainWindow::closeEvent(QCloseEvent* e) {
 
 void MainWindow::start() {
     emergencyStopped_ = false;
-    showLiveScene();
-    engine_->setHandEye(rig_->handEyeFile());
-    engine_->start(recognize_->isChecked() ? database_->text() : QString());
+    panels_.scene->showLive();
+    engine_->setHandEye(panels_.rig->handEyeFile());
+    engine_->start(recognize_->isChecked() ? database_->path() : QString());
     startAction_->setEnabled(false);
     stopAction_->setEnabled(true);
     pause_->setEnabled(true);
-    rig_->setRunning(true, false);
+    panels_.rig->setRunning(true, false);
 }
 
 void MainWindow::stop() {
@@ -354,7 +367,7 @@ void MainWindow::stop() {
         showPaused(false);
     }
     pause_->setEnabled(false);
-    rig_->setRunning(false, false);
+    panels_.rig->setRunning(false, false);
 }
 
 void MainWindow::showPaused(bool paused) {
@@ -370,31 +383,25 @@ void MainWindow::setPaused(bool paused) {
         pause_->setChecked(paused);
     }
     showPaused(paused);
-    rig_->setRunning(engine_->running(), paused);
+    panels_.rig->setRunning(engine_->running(), paused);
     log(paused ? tr("paused: the session and the arm hold") : tr("resumed"));
 }
 
 void MainWindow::setBusy(bool busy) {
-    if (!busy && settingsPanel_) settingsPanel_->setEnabled(true);
+    if (!busy && panels_.settings) panels_.settings->setEnabled(true);
     busy_ = busy;
     emergency_->setArmed(busy);
-    object_->setEnabled(!busy);  // the name of the object in the gripper cannot change mid-session
-    trainButton_->setEnabled(!busy);
-    motion_->setEnabled(!busy);  // sim.motion: a running session's rig was built with it
-    teachButton_->setEnabled(!busy && hasArmDatabase_);  // teaching needs the arm's features first
-    refineButton_->setEnabled(!busy);
-    updateObjectActions();
+    teaching_->setBusy(busy);
     startAction_->setEnabled(!busy);
     stopAction_->setEnabled(busy);
     pause_->setEnabled(busy);
-    rig_->setRunning(busy, false);
+    panels_.rig->setRunning(busy, false);
     if (!busy) {
         QSignalBlocker block(pause_);
         pause_->setChecked(false);
         showPaused(false);
     }
 }
-
 
 QString MainWindow::statusText() const { return stats_->text(); }
 
@@ -406,7 +413,7 @@ void MainWindow::showStatus(const QString& text) {
 }
 
 void MainWindow::emergencyStop() {
-    rig_->emergencyStop();  // a real arm first: it is the one that can hurt
+    panels_.rig->emergencyStop();  // a real arm first: it is the one that can hurt
     if (handEye_) handEye_->stop();
     engine_->requestStop();  // never waits: the session stops the simulated arm between two frames
     refinement_->cancel();
@@ -421,8 +428,8 @@ void MainWindow::runExperiment(const ExperimentOptions& options, const QString& 
 
 // Labelling and comparison want room: their dock takes half the window when shown from the menu.
 void MainWindow::showLabelling() {
-    labellingDock_->show(), labellingDock_->raise();
-    resizeDocks({labellingDock_}, {width() / 2}, Qt::Horizontal);
+    panels_.labellingDock->show(), panels_.labellingDock->raise();
+    resizeDocks({panels_.labellingDock}, {width() / 2}, Qt::Horizontal);
 }
 
 void MainWindow::showRgbd() {
@@ -431,32 +438,37 @@ void MainWindow::showRgbd() {
 }
 
 void MainWindow::showComparison() {
-    compare_->suggestInputs(database_->text(), labelling_->testSetPath());
-    compareDock_->show(), compareDock_->raise();
-    resizeDocks({compareDock_}, {width() / 2}, Qt::Horizontal);
+    panels_.compare->suggestInputs(database_->path(), panels_.labelling->testSetPath());
+    panels_.compareDock->show(), panels_.compareDock->raise();
+    resizeDocks({panels_.compareDock}, {width() / 2}, Qt::Horizontal);
 }
 
 void MainWindow::onFrameAvailable() {
     LiveFramePtr f = engine_->take();
     if (!f) return;
-    lastFrame_ = f;
-    view_->showFrame(f);
-    rig_->showFrame(*f);
+    panels_.view->showFrame(f);
+    panels_.rig->showFrame(*f);
     if (!f->session.isEmpty()) {
-        progress_->setFormat(tr("%v / %m snapshots"));
-        if (f->plannedSnapshots > 0) progress_->setMaximum(f->plannedSnapshots);  // more at the camera's rate
-        progress_->setValue(std::min(f->snapshots, progress_->maximum()));
-        counts_->setText(tr("%1: %2 object, %3 arm, %4 rejected features so far")
-                             .arg(f->session).arg(f->objectFeatures).arg(f->armFeatures).arg(f->rejectedFeatures));
+        QProgressBar* progress = teaching_->progressBar();
+        progress->setFormat(tr("%v / %m snapshots"));
+        if (f->plannedSnapshots > 0) progress->setMaximum(f->plannedSnapshots);  // more at the camera's rate
+        progress->setValue(std::min(f->snapshots, progress->maximum()));
+        teaching_->countsLabel()->setText(tr("%1: %2 object, %3 arm, %4 rejected features so far")
+                                              .arg(f->session).arg(f->objectFeatures).arg(f->armFeatures).arg(f->rejectedFeatures));
         if (gripperPath_.size() < 5000) gripperPath_.push_back(f->gripperCamera_m);
     }
-    updateScene3D(*f);
+    panels_.scene->showFrame(f, gripperPath_);
     if (emergencyStopped_) return;
+    showFrameStatus(*f);
+}
+
+// Per-stage timings of the engine for this frame, the rate the GUI receives, what drawing costs.
+void MainWindow::showFrameStatus(const LiveFrame& frame) {
+    const LiveFrame* f = &frame;
     if (!f->recognitionNote.isEmpty()) {
         showStatus(tr("recognition off: %1").arg(f->recognitionNote));
         return;
     }
-    // Per-stage timings of the engine for this frame, the rate the GUI receives, what drawing costs.
     QString stages = tr("SIFT %1 ms, matching %2 ms").arg(f->siftMs, 0, 'f', 0).arg(f->matchMs, 0, 'f', 1);
     if (!f->session.isEmpty())
         stages += tr(", tracking %1 ms, snapshot %2 ms, total %3 ms; %4 processed, %5 dropped")
@@ -469,8 +481,8 @@ void MainWindow::onFrameAvailable() {
                         .arg(f->rightSift)
                         .arg(f->stereoFeatures)
                         .arg(stages)
-                        .arg(rig_->measuredFps(), 0, 'f', 1)
-                        .arg(view_->lastPaintMs(), 0, 'f', 1) +
+                        .arg(panels_.rig->measuredFps(), 0, 'f', 1)
+                        .arg(panels_.view->lastPaintMs(), 0, 'f', 1) +
                     (f->detections.isEmpty() ? QString() : tr("   recognised: %1").arg(f->detections.front().object)) +
                     (f->detections.isEmpty() || !f->detections.front().inBase
                          ? QString()
@@ -480,53 +492,5 @@ void MainWindow::onFrameAvailable() {
                                .arg(f->detections.front().positionBase_m.z(), 0, 'f', 3)));
 }
 
-void MainWindow::updateScene3D(const LiveFrame& f) {
-    if (!modelShown_) cloud_->setScene(sceneOf(f, gripperPath_));  // an object's model stays until the next start
-}
-
-void MainWindow::showLiveScene() {
-    if (!modelShown_) return;
-    // Back from an object's model: the live scene's camera, colours and legend.
-    modelShown_ = false;
-    cloud_->resetView();
-    legend3d_->setText(liveLegend());
-    pickInfo_->setText(tr("Click a point to see its feature; drag to rotate, wheel to zoom"));
-}
-
-QString MainWindow::liveLegend() const {
-    auto swatch = [](int label, const QString& what) {
-        return QString("<span style='color:%1'>&#9632;</span> %2").arg(labelColour(label).name(), what);
-    };
-    return tr("Preview: stereo features by depth (red near, blue far). Teaching: trajectory heads by label, "
-              "%1, %2, %3, %4; white: the snapshot's features; yellow: the gripper's path. Blue box: the "
-              "workspace; grey: the cameras; axes at the left camera, 10 cm: x red, y green, z blue (forward).")
-        .arg(swatch(1, tr("object")), swatch(0, tr("arm")), swatch(2, tr("rejected")), swatch(-1, tr("not in a snapshot yet")));
-}
-
-QString MainWindow::describePoint(int index) const {
-    if (!lastFrame_ || index < 0) return {};
-    const LiveFrame& f = *lastFrame_;
-    auto xyz = [](const QVector3D& p) {
-        return QString("(%1, %2, %3) m").arg(p.x(), 0, 'f', 3).arg(p.y(), 0, 'f', 3).arg(p.z(), 0, 'f', 3);
-    };
-    if (f.session.isEmpty()) {
-        if (index >= f.features.size()) return {};
-        const auto& p = f.features[index];
-        return tr("stereo feature at (%1, %2) px, disparity %3 px, 3D %4")
-            .arg(p.left.x(), 0, 'f', 1).arg(p.left.y(), 0, 'f', 1).arg(p.left.x() - p.right.x(), 0, 'f', 1)
-            .arg(xyz(p.position_m));
-    }
-    if (index < f.tracks.size()) {
-        const auto& t = f.tracks[index];
-        return tr("trajectory %1 (%2 features) at %3; %4")
-            .arg(t.id).arg(t.length).arg(xyz(t.head_m))
-            .arg(t.why.isEmpty() ? tr("not in a snapshot yet") : t.why);
-    }
-    index -= int(f.tracks.size());
-    if (index < f.snapshot.size())
-        return tr("snapshot feature at %1, labelled %2").arg(xyz(f.snapshot[index].position_m))
-            .arg(QString(featureLabelName(FeatureLabel(f.snapshot[index].label))));
-    return {};
-}
 
 }  // namespace heft::ui

@@ -1,55 +1,32 @@
 #pragma once
-// The Heft window: for now the live stereo view of the simulated rig with its statistics.
-#include "hw/sim/sim_params.h"
+// The Heft window: the live stereo view in the middle, docks around it, and the controllers that
+// hold the state and the actions (teaching, the database, refinement, experiments); the window
+// builds the docks and menus and wires the controllers to its busy state, log and status bar.
 #include "ui/experiment_runner.h"
 #include "ui/refine_controller.h"
+#include "ui/window_panels.h"
 
 #include <QMainWindow>
 #include <QPointer>
-#include <QStringList>
 #include <QVector3D>
 
-#include <atomic>
+#include <memory>
 #include <vector>
 
-#include <functional>
-#include <memory>
-#include <optional>
-#include <string>
-
 class QAction;
-class QCheckBox;
-class QComboBox;
-class QDockWidget;
 class QLabel;
-class QLineEdit;
-class QListWidget;
-class QMenu;
-class QMessageBox;
-class QShortcut;
-class QPlainTextEdit;
-class QProgressBar;
-class QPushButton;
-class QSpinBox;
 class QTextDocument;
-class QFormLayout;
-class QVBoxLayout;
 
 namespace heft::hw { struct Settings; }
-namespace heft::db { class ObjectDatabase; struct RefinementPlan; }
 
 namespace heft::ui {
 
-class LiveEngine;
-class StereoView;
-class PointCloudView;
-class RigPanel;
-class SettingsPanel;
-class SnapshotReview;
+class DatabaseController;
+class EmergencyStop;
 class ExperimentsController;
-class LabellingPanel;
-class ComparePanel;
 class HandEyeDialog;
+class LiveEngine;
+class TeachingController;
 struct LiveFrame;
 
 class MainWindow : public QMainWindow {
@@ -57,157 +34,81 @@ class MainWindow : public QMainWindow {
 public:
     explicit MainWindow(hw::Settings& settings, QWidget* parent = nullptr);
     ~MainWindow() override;
-    StereoView* stereoView() const { return view_; }
-    PointCloudView* cloudView() const { return cloud_; }
-    RigPanel* rigPanel() const { return rig_; }
-    class RgbdPanel* rgbdPanel() const { return rgbd_; }
-    SettingsPanel* settingsPanel() const { return settingsPanel_; }
-    QPlainTextEdit* logView() const { return log_; }
+    const WindowPanels& panels() const { return panels_; }
     LiveEngine* engine() const { return engine_; }
     QAction* recognizeAction() const { return recognize_; }
     QAction* pauseAction() const { return pause_; }
-    SnapshotReview* snapshotReview() const { return review_; }
-    LabellingPanel* labellingPanel() const { return labelling_; }
-    ComparePanel* comparePanel() const { return compare_; }
-    // The Experiments menu: its runner, the aspects plot.
+    TeachingController* teaching() const { return teaching_; }
+    DatabaseController* database() const { return database_; }
     ExperimentsController* experiments() const { return experiments_; }
-    // Shows and raises the labelling or comparison mode.
+    RefineController* refinement() const { return refinement_; }
+    QLabel* statusLabel() const { return stats_; }
+    QString statusText() const;
+    const QString& lastSessionMessage() const { return lastMessage_; }
+    bool setParameter(const QString& assignment);  // "name=value"; false (and lastSessionMessage) when refused
     void showLabelling();
     void showComparison();
     void showRgbd();
-    QLabel* pickLabel() const { return pickInfo_; }
-    // What the arm holds for the next session: the simulator's sim.object, or the real gripper's.
-    QLabel* heldObjectLabel() const { return held_; }
-    QLabel* statusLabel() const { return stats_; }
-
-    // The teaching controls (for tests and scripting).
-    QLineEdit* databaseEdit() const { return database_; }
-    QLineEdit* objectEdit() const { return object_; }
-    QSpinBox* snapshotsSpin() const { return snapshots_; }
-    QListWidget* objectList() const { return objects_; }
-    const QString& lastSessionMessage() const { return lastMessage_; }
-    QString statusText() const;
-    // "name=value" into the parameter registry; false (and lastSessionMessage) when refused.
-    bool setParameter(const QString& assignment);
+    // An experiment of the Experiments menu with these options; the result JSON goes to jsonOut.
+    void runExperiment(const ExperimentOptions& options, const QString& jsonOut);
+    void refineObjects(RefineController::Confirmation confirmation = RefineController::Confirmation::Ask);
+    void setAboutText(const QString& text) { aboutText_ = text; }  // Help > About: `heft --version`'s report
+    bool restoredLayout() const { return restoredLayout_; }     // the last run's geometry was restored
+    static void fitImagesToWidth(QTextDocument& document, int width_px);
 
 public slots:
     void start();
     void stop();
-    void trainArm();
-    void teachObject();
     void emergencyStop();
-    void refreshDatabase();
-    // Makes `path` the window's database (the next sessions' and the list's), first among the recent ones.
-    void openDatabase(const QString& path);
-    void showOperatorGuide();
-    // Tools > Hand-eye calibration, filled in from the camera and arm panels (nullptr, with the
-    // reason in the log, while a session runs). The window's emergency stop stops its arm too.
-    HandEyeDialog* showHandEyeCalibration();
-    static void fitImagesToWidth(QTextDocument& document, int width_px);
-    // What Help > About shows under the name: `heft --version`'s report.
-    void setAboutText(const QString& text) { aboutText_ = text; }
-    bool restoredLayout() const { return restoredLayout_; }  // the last run's geometry was restored
-    // The selected object of the database list, renamed or deleted (after the operator confirms).
-    bool renameSelected(const QString& to);
-    bool deleteSelected();
-    // Shows the selected object's all-aspect model in the 3D view (its own frame).
-    bool showSelectedModel();
-    // Opens the selected object's snapshots in the review panel.
-    bool reviewSelected();
-    // Teaches more snapshots into the selected incomplete object (heft teach --resume).
-    bool resumeSelected();
     void setPaused(bool paused);
-    // An experiment of the Experiments menu (Tables 1-3, Figure 8, aspects) with these options,
-    // unless a session runs; the result JSON goes to jsonOut. sessionEnded reports it; Stop cancels it.
-    void runExperiment(const ExperimentOptions& options, const QString& jsonOut);
-    QProgressBar* progressBar() const { return progress_; }
-    // What is known about point `index` of the 3D view's scene (the last frame shown).
-    QString describePoint(int index) const;
-    // Cross-object refinement of the window's database (ui/refine_controller.h); sessionEnded
-    // reports it, refinement() asks and applies.
-    void refineObjects(RefineController::Confirmation confirmation = RefineController::Confirmation::Ask);
-    RefineController* refinement() const { return refinement_; }
+    void showOperatorGuide();
+    // Tools > Hand-eye calibration (nullptr, with the reason in the log, while a session runs).
+    HandEyeDialog* showHandEyeCalibration();
 
 signals:
-    void sessionEnded(bool ok);
+    void sessionEnded(bool ok);  // a session, an experiment, a refinement or a refusal ended
 
 protected:
     void closeEvent(QCloseEvent* e) override;
     void showEvent(QShowEvent* e) override;
 
 private:
-    static constexpr int kIncompleteRole = Qt::UserRole + 1;  // on an object list item: its session was interrupted
-    void onFrameAvailable();
     void log(const QString& line);
     void showStatus(const QString& text);
-    QDockWidget* addDock(const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area);
-    QWidget* makeTeachingPanel();
-    QFormLayout* makeSessionForm(QWidget* panel);
-    void addObjectList(QWidget* panel, QVBoxLayout* layout);
+    void refuse(const QString& why);  // the last message, the log, the status bar; the session ended not done
+    void setBusy(bool busy);
+    void showPaused(bool paused);
+    class QDockWidget* addDock(const QString& title, const char* name, QWidget* w, Qt::DockWidgetArea area);
     void buildDocks();
+    void buildModeDocks();
     void showFirstDocks();
     void connectRigPanel();
+    void connectControllers();
+    void connectRefinement();
+    void connectExperiments();
+    void connectEngine();
     void buildSessionToolBar();
-    void buildFileMenu();
-    void fillRecentMenu();
     void buildHelpMenu();
     void buildViewMenu();
     void buildToolsMenu();
-    void connectExperiments();
-    void connectEngine();
-    // grasp: another grasp of a taught object (SessionPlan::grasp).
-    void startSession(bool armTraining, bool resume = false, std::optional<hw::sim::GraspAngles> grasp = std::nullopt);
-    void updateObjectActions();
-    void showPaused(bool paused);
-    void setBusy(bool busy);
-    // Runs an edit of the selected object in the database; its message goes to the log.
-    bool editSelected(const std::function<QString(db::ObjectDatabase&, const std::string&)>& edit);
-    void updateScene3D(const LiveFrame& f);
-    QString liveLegend() const;  // what the 3D view's colours mean for a live frame
-    QLabel* legend3d_ = nullptr;
-    bool modelShown_ = false;  // the 3D view shows an object's model until the next start
-    void showLiveScene();
-    int plannedSnapshots() const;  // what the next session plans, before it starts
-    void showPlannedSnapshots();
-    StereoView* view_ = nullptr;
-    SnapshotReview* review_ = nullptr;
-    QDockWidget* reviewDock_ = nullptr;
-    QLabel* pickInfo_ = nullptr;
-    QAction* pause_ = nullptr;
-    std::shared_ptr<const LiveFrame> lastFrame_;
-    std::vector<QVector3D> gripperPath_;  // this session's, left camera frame
-    RefineController* refinement_ = nullptr;
-    void connectRefinement();
-    QPointer<HandEyeDialog> handEye_;
-    ExperimentsController* experiments_ = nullptr;
-    LabellingPanel* labelling_ = nullptr;
-    ComparePanel* compare_ = nullptr;
-    QDockWidget *labellingDock_ = nullptr, *compareDock_ = nullptr;
-    PointCloudView* cloud_ = nullptr;
-    RigPanel* rig_ = nullptr;
-    class RgbdPanel* rgbd_ = nullptr;
-    SettingsPanel* settingsPanel_ = nullptr;
-    QPlainTextEdit* log_ = nullptr;
+    void onFrameAvailable();
+    void showFrameStatus(const LiveFrame& f);
+    bool reviewObject(const QString& object);
+    bool showObjectModel(const QString& object);
     hw::Settings& settings_;
+    WindowPanels panels_;
     LiveEngine* engine_ = nullptr;
+    TeachingController* teaching_ = nullptr;
+    DatabaseController* database_ = nullptr;
+    ExperimentsController* experiments_ = nullptr;
+    RefineController* refinement_ = nullptr;
+    QPointer<HandEyeDialog> handEye_;
+    EmergencyStop* emergency_ = nullptr;
+    QAction *startAction_ = nullptr, *stopAction_ = nullptr, *pause_ = nullptr, *recognize_ = nullptr;
     QLabel* stats_ = nullptr;
-    QAction* startAction_ = nullptr;
-    QAction* stopAction_ = nullptr;
-    QAction* recognize_ = nullptr;
-    QLineEdit *database_ = nullptr, *object_ = nullptr;
-    QSpinBox* snapshots_ = nullptr;
-    QCheckBox* cameraRate_ = nullptr;
-    QComboBox* motion_ = nullptr;
-    QPushButton *trainButton_ = nullptr, *teachButton_ = nullptr, *refineButton_ = nullptr, *resumeButton_ = nullptr;
-    QLabel* held_ = nullptr;
-    void showHeldObject();
-    bool busy_ = false, hasArmDatabase_ = false, restoredLayout_ = false, sizeDocksOnShow_ = false, emergencyStopped_ = false;
-    QProgressBar* progress_ = nullptr;
-    QLabel* counts_ = nullptr;
-    QListWidget* objects_ = nullptr;
+    std::vector<QVector3D> gripperPath_;  // this session's, left camera frame
     QString lastMessage_, aboutText_;
-    QMenu* recentMenu_ = nullptr;
-    class EmergencyStop* emergency_ = nullptr;
+    bool busy_ = false, restoredLayout_ = false, sizeDocksOnShow_ = false, emergencyStopped_ = false;
 };
 
 }  // namespace heft::ui

@@ -1,9 +1,11 @@
-// The window's menus: File (databases), View (overlays and layouts), Tools (labelling,
-// comparison), Experiments (ui/experiments_controller.h) and Help.
+// The window's menus: View (overlays and layouts), Tools (labelling,
+// comparison), Experiments (ui/experiments_controller.h) and Help; File is the database controller's.
 #include "ui/main_window.h"
 
 #include "hw/settings.h"
 #include "ui/experiments_controller.h"
+#include "ui/scene_panel.h"
+#include "ui/teaching_controller.h"
 #include "ui/hand_eye_dialog.h"
 #include "ui/rig_panel.h"
 #include "ui/live_engine.h"
@@ -44,57 +46,6 @@
 #include <algorithm>
 
 namespace heft::ui {
-
-// Databases: new, open, the recent ones; quit.
-void MainWindow::buildFileMenu() {
-    QMenu* file = menuBar()->addMenu(tr("&File"));
-    auto* newDb = file->addAction(tr("&New database..."), QKeySequence::New, this, [this] {
-        QString f = QFileDialog::getSaveFileName(this, tr("New object database"), QDir(userDatabasesDir()).filePath("objects.heftdb"),
-                                                 tr("Heft databases (*.heftdb)"));
-        if (!f.isEmpty()) openDatabase(f);
-    });
-    newDb->setToolTip(tr("Choose where the next arm training creates a database"));
-    file->addAction(tr("&Open database..."), QKeySequence::Open, this, [this] {
-        QString f = QFileDialog::getOpenFileName(this, tr("Open object database"), QFileInfo(database_->text()).absolutePath(),
-                                                 tr("Heft databases (*.heftdb);;All files (*)"));
-        if (!f.isEmpty()) openDatabase(f);
-    });
-    file->addAction(tr("Open &server database..."), this, [this] {
-        bool ok = false;
-        const QString current = isServerDatabase(database_->text()) ? database_->text() : QString("postgresql://");
-        QString uri = QInputDialog::getText(this, tr("Open a PostgreSQL database"),
-                                            tr("The lab's shared store, as a libpq URI (postgresql://user@host:port/dbname). "
-                                               "The password comes from ~/.pgpass or PGPASSWORD, never from here."),
-                                            QLineEdit::Normal, current, &ok)
-                          .trimmed();
-        if (ok && !uri.isEmpty()) openDatabase(uri);
-    });
-    recentMenu_ = file->addMenu(tr("Recent databases"));
-    connect(recentMenu_, &QMenu::aboutToShow, this, &MainWindow::fillRecentMenu);
-    fillRecentMenu();
-    file->addSeparator();
-    file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
-}
-
-void MainWindow::fillRecentMenu() {
-    recentMenu_->clear();
-    const QStringList recent = QSettings().value("window/recentDatabases").toStringList();
-    for (const QString& path : recent)
-        recentMenu_->addAction(path, this, [this, path] { openDatabase(path); })->setEnabled(databaseExists(path));
-    recentMenu_->setEnabled(!recent.isEmpty());
-}
-
-void MainWindow::openDatabase(const QString& path) {
-    database_->setText(path);  // remembered as the window's database (textChanged)
-    QStringList recent = QSettings().value("window/recentDatabases").toStringList();
-    recent.removeAll(path);
-    recent.prepend(path);
-    constexpr int kRecentDatabases = 8;
-    while (recent.size() > kRecentDatabases) recent.removeLast();
-    QSettings().setValue("window/recentDatabases", recent);
-    refreshDatabase();
-    log(databaseExists(path) ? tr("database %1").arg(path) : tr("new database %1: train the arm to create it").arg(path));
-}
 
 // The operator guide (docs/gui.md, built into the executable) and the versions.
 void MainWindow::buildHelpMenu() {
@@ -160,7 +111,7 @@ void MainWindow::buildViewMenu() {
         QAction* a = viewMenu->addAction(tr(label));
         a->setCheckable(true);
         a->setChecked(true);
-        connect(a, &QAction::toggled, view_, [this, o = overlay](bool on) { view_->setOverlay(o, on); });
+        connect(a, &QAction::toggled, panels_.view, [this, o = overlay](bool on) { panels_.view->setOverlay(o, on); });
     }
     viewMenu->addSeparator();
     auto* layouts = new QActionGroup(this);
@@ -173,11 +124,11 @@ void MainWindow::buildViewMenu() {
         a->setCheckable(true);
         a->setChecked(l == StereoView::Layout::Auto);
         layouts->addAction(a);
-        connect(a, &QAction::triggered, view_, [this, l = l] { view_->setLayout(l); });
+        connect(a, &QAction::triggered, panels_.view, [this, l = l] { panels_.view->setLayout(l); });
     }
-    viewMenu->addAction(tr("Fit images (reset zoom)"), QKeySequence(Qt::Key_0), view_, &StereoView::resetZoom);
+    viewMenu->addAction(tr("Fit images (reset zoom)"), QKeySequence(Qt::Key_0), panels_.view, &StereoView::resetZoom);
     viewMenu->addSeparator();
-    viewMenu->addAction(tr("Reset 3D view"), cloud_, &PointCloudView::resetView);
+    viewMenu->addAction(tr("Reset 3D view"), panels_.scene->cloud(), &PointCloudView::resetView);
     // Every panel, so that one closed with its X can be opened again (the docks are built first).
     QMenu* panels = viewMenu->addMenu(tr("Panels"));
     for (auto* dock : findChildren<QDockWidget*>()) panels->addAction(dock->toggleViewAction());
@@ -190,14 +141,14 @@ HandEyeDialog* MainWindow::showHandEyeCalibration() {
         return nullptr;
     }
     HandEyeDialogSetup setup;
-    setup.arm = rig_->armSpec(), setup.calibration = rig_->calibrationFile();
-    if (hw::isLiveCamera(rig_->sourceSpec().toStdString())) setup.camera = rig_->sourceSpec();
-    setup.output = rig_->handEyeFile().isEmpty() ? QDir(userDataDir()).filePath("hand_eye.yml") : rig_->handEyeFile();
-    rig_->disconnectArm();  // the calibration takes control of the arm
+    setup.arm = panels_.rig->armSpec(), setup.calibration = panels_.rig->calibrationFile();
+    if (hw::isLiveCamera(panels_.rig->sourceSpec().toStdString())) setup.camera = panels_.rig->sourceSpec();
+    setup.output = panels_.rig->handEyeFile().isEmpty() ? QDir(userDataDir()).filePath("hand_eye.yml") : panels_.rig->handEyeFile();
+    panels_.rig->disconnectArm();  // the calibration takes control of the arm
     handEye_ = new HandEyeDialog(settings_, setup, this);
     handEye_->setAttribute(Qt::WA_DeleteOnClose);
     connect(handEye_, &HandEyeDialog::saved, this, [this](const QString& path) {
-        rig_->setHandEyeFile(path);
+        panels_.rig->setHandEyeFile(path);
         log(tr("hand-eye file %1: live sessions with this camera and arm take it").arg(path));
     });
     connect(handEye_, &HandEyeDialog::finished, this, [this](bool ok) {
@@ -214,13 +165,14 @@ void MainWindow::buildToolsMenu() {
         if (HandEyeDialog* d = showHandEyeCalibration()) d->show();
     });
     toolsMenu->addAction(tr("Grab the live frame as a test image"), this, [this] {
-        if (!lastFrame_ || lastFrame_->left.isNull()) return log(tr("no live frame yet: press Start"));
-        const LiveFrame& f = *lastFrame_;
+        const auto last = panels_.scene->lastFrame();
+        if (!last || last->left.isNull()) return log(tr("no live frame yet: press Start"));
+        const LiveFrame& f = *last;
         std::string calib = QString("{\"fx\": %1, \"fy\": %1, \"cx\": %2, \"cy\": %3, \"baseline_m\": %4}")
                                 .arg(f.focal_px).arg((f.resolution.width() - 1) / 2.0).arg((f.resolution.height() - 1) / 2.0)
                                 .arg(f.baseline_m).toStdString();
         showLabelling();
-        labelling_->addFrame(toBgrMat(f.left), toBgrMat(f.right), calib,
+        panels_.labelling->addFrame(toBgrMat(f.left), toBgrMat(f.right), calib,
                              QString("live frame %1").arg(f.index).toStdString());
     });
 }
@@ -238,22 +190,22 @@ void MainWindow::connectExperiments() {
     connect(experiments_, &ExperimentsController::started, this, [this](const QString& line) {
         setBusy(true);
         pause_->setEnabled(false);
-        progress_->setRange(0, 0);
-        progress_->setFormat(tr("starting"));
+        teaching_->progressBar()->setRange(0, 0);
+        teaching_->progressBar()->setFormat(tr("starting"));
         log(line);
     });
     connect(experiments_, &ExperimentsController::progress, this, [this](int value, int maximum, const QString& line) {
-        if (maximum > 0) progress_->setRange(0, maximum), progress_->setValue(value);
-        progress_->setFormat(tr("step %v of %m"));
-        if (!line.isEmpty()) counts_->setText(line);
+        if (maximum > 0) teaching_->progressBar()->setRange(0, maximum), teaching_->progressBar()->setValue(value);
+        teaching_->progressBar()->setFormat(tr("step %v of %m"));
+        if (!line.isEmpty()) teaching_->countsLabel()->setText(line);
     });
     connect(experiments_, &ExperimentsController::reported, this, [this](const QString& line) { log(line); });
     connect(experiments_, &ExperimentsController::finished, this, [this](bool ok, const QString& message) {
         lastMessage_ = message;
         log(message), showStatus(message.section('\n', 0, 0));
-        counts_->setText(message);
-        progress_->setRange(0, 1), progress_->setValue(ok ? 1 : 0);
-        progress_->setFormat(ok ? tr("done") : tr("not done"));
+        teaching_->countsLabel()->setText(message);
+        teaching_->progressBar()->setRange(0, 1), teaching_->progressBar()->setValue(ok ? 1 : 0);
+        teaching_->progressBar()->setFormat(ok ? tr("done") : tr("not done"));
         setBusy(false);
         emit sessionEnded(ok);
     });

@@ -11,6 +11,9 @@
 #include "ui/calibration_dialog.h"
 #include "ui/live_engine.h"
 #include "ui/main_window.h"
+#include "ui/database_controller.h"
+#include "ui/teaching_controller.h"
+#include "ui/scene_panel.h"
 #include "ui/point_cloud_view.h"
 #include "ui/rgbd_panel.h"
 #include "ui/rig_panel.h"
@@ -77,7 +80,7 @@ private slots:
         auto* rig = window.findChild<heft::ui::RigPanel*>();
         QVERIFY(rig);
         window.start();
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() != nullptr, 60000);
         QString dir = scratch_.filePath("rec");
         rig->startRecording(dir);
         // Frames keep their index (the recording starts wherever the preview is).
@@ -91,7 +94,7 @@ private slots:
         // Replayed as the window's source: its frames arrive, described as the recording.
         rig->setSourceSpec("recording:" + dir);
         window.start();
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() && window.stereoView()->frame()->source.contains("recording"),
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() && window.panels().view->frame()->source.contains("recording"),
                                  60000);
         window.stop();
         // A source that does not open: a message, no crash.
@@ -178,7 +181,7 @@ private slots:
         heft::ui::MainWindow window(settings);
         window.resize(1600, 1000);
         window.show();
-        auto* panel = window.rgbdPanel();
+        auto* panel = window.panels().rgbd;
         QVERIFY(panel);
         QString db = scratch_.filePath("rgbd.heftdb");
         QCOMPARE(panel->learnNamed(db), -1);  // nothing captured yet: a message, no crash

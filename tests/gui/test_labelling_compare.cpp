@@ -10,6 +10,9 @@
 #include "ui/label_canvas.h"
 #include "ui/labelling_panel.h"
 #include "ui/main_window.h"
+#include "ui/database_controller.h"
+#include "ui/teaching_controller.h"
+#include "ui/scene_panel.h"
 #include "ui/point_cloud_view.h"
 
 #include <QApplication>
@@ -82,7 +85,7 @@ private slots:
         window.showLabelling();
         window.activateWindow();
         QVERIFY(QTest::qWaitForWindowActive(&window));  // shortcuts need an active window
-        ui::LabellingPanel* panel = window.labellingPanel();
+        ui::LabellingPanel* panel = window.panels().labelling;
         QString db = dir_.filePath("labelled.heftdb");
         QVERIFY2(panel->openTestSet(db), qPrintable(panel->message()));
         // An image that no longer exists is refused by name; the good one is added.
@@ -176,7 +179,7 @@ private slots:
         ui::MainWindow window(settings);
         showLarge(window);
         window.showLabelling();
-        ui::LabellingPanel* panel = window.labellingPanel();
+        ui::LabellingPanel* panel = window.panels().labelling;
         QString source = fig8Dir_ + "/auto.heftdb";
         db::ObjectDatabase src(source.toStdString(), db::ObjectDatabase::Access::ReadOnly);
         std::string object = src.taughtObjects().front().name;
@@ -229,7 +232,7 @@ private slots:
         ui::MainWindow window(settings);
         showLarge(window);
         window.showComparison();
-        ui::ComparePanel* panel = window.comparePanel();
+        ui::ComparePanel* panel = window.panels().compare;
         QSignalSpy done(panel, &ui::ComparePanel::finished);
         panel->setInputs(fig8Dir_ + "/auto.heftdb", fig8Dir_ + "/manual.heftdb", fig8Dir_ + "/testset.heftdb");
         // Issue 40: Compare had no progress and no cancel. Cancelled, it says so and keeps nothing.

@@ -5,6 +5,9 @@
 #include "ui/live_engine.h"
 #include "ui/aspects_plot.h"
 #include "ui/main_window.h"
+#include "ui/database_controller.h"
+#include "ui/teaching_controller.h"
+#include "ui/scene_panel.h"
 #include "ui/experiments_controller.h"
 
 #include <nlohmann/json.hpp>
@@ -54,8 +57,8 @@ private slots:
     void rigPanelSpinsAreTheRegistrysParameters() {
         heft::hw::Settings settings;
         heft::ui::MainWindow window(settings);
-        auto* speed = window.rigPanel()->findChild<QDoubleSpinBox*>("armSpeed");
-        auto* side = window.rigPanel()->findChild<QDoubleSpinBox*>("pathSide");
+        auto* speed = window.panels().rig->findChild<QDoubleSpinBox*>("armSpeed");
+        auto* side = window.panels().rig->findChild<QDoubleSpinBox*>("pathSide");
         QVERIFY(speed && side);
         const auto& info = settings.registry().info("sim.arm_speed_mps");
         QCOMPARE(speed->minimum(), info.limits.min);
@@ -92,7 +95,7 @@ private slots:
         heft::hw::Settings settings;
         heft::ui::MainWindow window(settings);
         window.show();
-        window.openDatabase(path);
+        window.database()->open(path);
         QSignalSpy proposed(window.refinement(), &heft::ui::RefineController::proposed);
         QSignalSpy ended(&window, &heft::ui::MainWindow::sessionEnded);
         qunsetenv("HEFT_NO_DIALOGS");  // the question as the operator sees it
@@ -132,12 +135,12 @@ private slots:
         heft::hw::Settings settings;
         heft::ui::MainWindow window(settings);
         window.show();
-        window.databaseEdit()->setText(dir.filePath("objects.heftdb"));
+        window.database()->pathEdit()->setText(dir.filePath("objects.heftdb"));
         auto* cameraRate = window.findChild<QCheckBox*>("cameraRate");
         QVERIFY(cameraRate);
         cameraRate->setChecked(true);
         QVERIFY(window.setParameter("region.mode=image"));  // slower than the camera: frames drop
-        window.trainArm();
+        window.teaching()->trainArm();
         const QRegularExpression counts(R"(^frame (\d+) .* (\d+) frames? processed, (\d+) dropped)");
         qint64 first = -1;
         int seen = 0, droppedSeen = 0;
@@ -156,13 +159,13 @@ private slots:
         QVERIFY2(seen >= 10, qPrintable(window.statusText()));
         // One figure for the plan: the Teaching panel's "whole path (N)" is the bar's total, and
         // the session's own (more than the paper's 18 at the camera's rate).
-        const auto planned = QRegularExpression(R"(\((\d+)\))").match(window.snapshotsSpin()->specialValueText());
-        QVERIFY2(planned.hasMatch(), qPrintable(window.snapshotsSpin()->specialValueText()));
-        QCOMPARE(window.progressBar()->maximum(), planned.captured(1).toInt());
-        QVERIFY(window.progressBar()->maximum() > 18);
-        QVERIFY2(window.rigPanel()->measuredFps() <= settings.sim.frame_rate_hz * 1.1,
+        const auto planned = QRegularExpression(R"(\((\d+)\))").match(window.teaching()->snapshotsSpin()->specialValueText());
+        QVERIFY2(planned.hasMatch(), qPrintable(window.teaching()->snapshotsSpin()->specialValueText()));
+        QCOMPARE(window.teaching()->progressBar()->maximum(), planned.captured(1).toInt());
+        QVERIFY(window.teaching()->progressBar()->maximum() > 18);
+        QVERIFY2(window.panels().rig->measuredFps() <= settings.sim.frame_rate_hz * 1.1,
                  qPrintable(QString("%1 fps shown beside a %2 Hz camera (%3 dropped)")
-                                .arg(window.rigPanel()->measuredFps()).arg(settings.sim.frame_rate_hz).arg(droppedSeen)));
+                                .arg(window.panels().rig->measuredFps()).arg(settings.sim.frame_rate_hz).arg(droppedSeen)));
         window.emergencyStop();
         QTRY_VERIFY_WITH_TIMEOUT(!window.engine()->running(), 10000);
     }
@@ -172,15 +175,15 @@ private slots:
         heft::ui::MainWindow window(settings);
         window.resize(1280, 520);
         window.show();
-        QVERIFY(!window.stereoView()->frame());
+        QVERIFY(!window.panels().view->frame());
         window.start();
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
-        auto frame = window.stereoView()->frame();
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() != nullptr, 60000);
+        auto frame = window.panels().view->frame();
         QCOMPARE(frame->left.size(), QSize(640, 480));
         QVERIFY(frame->features.size() > 100);
         QImage shot = window.grab().toImage();
         QVERIFY(!shot.isNull());
-        QTRY_VERIFY_WITH_TIMEOUT(window.cloudView()->pointCount() > 100, 10000);  // the 3D view follows
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().scene->cloud()->pointCount() > 100, 10000);  // the 3D view follows
         window.stop();
         QVERIFY(!window.engine()->running());
     }
@@ -197,22 +200,22 @@ private slots:
         heft::hw::Settings settings;
         heft::ui::MainWindow window(settings);
         window.show();
-        window.openDatabase(uri);
-        QCOMPARE(window.databaseEdit()->text(), uri);
-        window.snapshotsSpin()->setValue(2);
+        window.database()->open(uri);
+        QCOMPARE(window.database()->pathEdit()->text(), uri);
+        window.teaching()->snapshotsSpin()->setValue(2);
         QSignalSpy ended(&window, &heft::ui::MainWindow::sessionEnded);
-        window.trainArm();
+        window.teaching()->trainArm();
         QVERIFY(ended.wait(180000));
         QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
-        QVERIFY2(window.objectList()->item(0)->text().startsWith("arm database"), qPrintable(window.objectList()->item(0)->text()));
-        window.objectEdit()->setText("cube");
-        window.teachObject();
+        QVERIFY2(window.database()->objectList()->item(0)->text().startsWith("arm database"), qPrintable(window.database()->objectList()->item(0)->text()));
+        window.teaching()->objectEdit()->setText("cube");
+        window.teaching()->teachObject();
         QVERIFY(ended.wait(180000));
         QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
         heft::db::ObjectDatabase stored(uri.toStdString(), heft::db::ObjectDatabase::Access::ReadOnly);
         QVERIFY(stored.taught("cube"));
         QVERIFY(stored.info().armFeatures > 0);
-        QTRY_VERIFY_WITH_TIMEOUT(window.objectList()->count() >= 2, 10000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.database()->objectList()->count() >= 2, 10000);
         QCOMPARE(QSettings().value("window/recentDatabases").toStringList().value(0), uri);
     }
 
@@ -230,8 +233,8 @@ private slots:
         QCOMPARE(menus.first(), QString("File"));
         QCOMPARE(menus.last(), QString("Help"));
         const QString db = dir.filePath("lab.heftdb");
-        window.openDatabase(db);
-        QCOMPARE(window.databaseEdit()->text(), db);
+        window.database()->open(db);
+        QCOMPARE(window.database()->pathEdit()->text(), db);
         QCOMPARE(QSettings().value("window/recentDatabases").toStringList().value(0), db);
         QCOMPARE(QSettings().value("window/database").toString(), db);
 
@@ -313,16 +316,16 @@ private slots:
         guide->close();
 
         window.start();
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() != nullptr, 60000);
         window.setPaused(true);
         QCOMPARE(window.pauseAction()->text(), QString("Continue"));
         window.setPaused(false);
         QCOMPARE(window.pauseAction()->text(), QString("Pause"));
         window.stop();
         // Issue 40: what the simulated arm holds is said beside the object's name.
-        QVERIFY2(window.heldObjectLabel()->text().contains("cube"), qPrintable(window.heldObjectLabel()->text()));
+        QVERIFY2(window.teaching()->heldObjectLabel()->text().contains("cube"), qPrintable(window.teaching()->heldObjectLabel()->text()));
         QVERIFY(window.setParameter("sim.object=can"));
-        QVERIFY2(window.heldObjectLabel()->text().contains("can"), qPrintable(window.heldObjectLabel()->text()));
+        QVERIFY2(window.teaching()->heldObjectLabel()->text().contains("can"), qPrintable(window.teaching()->heldObjectLabel()->text()));
         QVERIFY(window.setParameter("sim.object=cube"));
 
         // Issue 40: a panel closed with its X comes back from View > Panels.
@@ -362,28 +365,28 @@ private slots:
         sessionBar->show();
 
         // Not running: the space bar types a space, as in any text field.
-        window.databaseEdit()->setFocus();
-        const QString path = window.databaseEdit()->text();
-        window.databaseEdit()->setCursorPosition(int(path.size()));
-        QTest::keyClick(window.databaseEdit(), Qt::Key_Space);
-        QCOMPARE(window.databaseEdit()->text(), path + " ");
-        window.databaseEdit()->setText(path);
+        window.database()->pathEdit()->setFocus();
+        const QString path = window.database()->pathEdit()->text();
+        window.database()->pathEdit()->setCursorPosition(int(path.size()));
+        QTest::keyClick(window.database()->pathEdit(), Qt::Key_Space);
+        QCOMPARE(window.database()->pathEdit()->text(), path + " ");
+        window.database()->pathEdit()->setText(path);
 
         // Running: the space bar stops whatever has the focus (keys go through the application's
         // event filter, so Xvfb's missing window manager and its focus do not matter).
-        window.trainArm();
+        window.teaching()->trainArm();
         QTRY_VERIFY_WITH_TIMEOUT(window.engine()->running(), 30000);
-        QVERIFY(!window.objectEdit()->isEnabled());  // the object's name cannot change mid-session
-        QTest::keyClick(window.databaseEdit(), Qt::Key_Space);
+        QVERIFY(!window.teaching()->objectEdit()->isEnabled());  // the object's name cannot change mid-session
+        QTest::keyClick(window.database()->pathEdit(), Qt::Key_Space);
         QTRY_VERIFY_WITH_TIMEOUT(!window.engine()->running(), 10000);
-        QCOMPARE(window.databaseEdit()->text(), path);  // stopped, not typed
-        QVERIFY(window.logView()->toPlainText().contains("EMERGENCY STOP"));
+        QCOMPARE(window.database()->pathEdit()->text(), path);  // stopped, not typed
+        QVERIFY(window.panels().log->toPlainText().contains("EMERGENCY STOP"));
         QTest::qWait(300);  // a frame the engine had in hand must not hide what happened
         QVERIFY2(window.statusText().contains("Emergency stop"), qPrintable(window.statusText()));
 
         // A dialog opened during a session is not modal: the stop button behind it works, and
         // Esc inside it stops the session rather than closing it.
-        window.trainArm();
+        window.teaching()->trainArm();
         QTRY_VERIFY_WITH_TIMEOUT(window.engine()->running(), 30000);
         bool wasModal = true, stoppedBehindIt = false, escStopped = false;
         int ended = 0;
@@ -399,7 +402,7 @@ private slots:
                 auto* poll = new QTimer(&box);
                 QObject::connect(poll, &QTimer::timeout, &box, [&, poll] {
                     if (ended == 1 && !window.engine()->running()) {
-                        window.trainArm();
+                        window.teaching()->trainArm();
                         ++ended;
                     } else if (ended == 2 && window.engine()->running()) {
                         poll->stop();

@@ -12,6 +12,9 @@
 #include "ui/hand_eye_dialog.h"
 #include "ui/live_engine.h"
 #include "ui/main_window.h"
+#include "ui/database_controller.h"
+#include "ui/teaching_controller.h"
+#include "ui/scene_panel.h"
 #include "ui/experiments_controller.h"
 #include "ui/aspects_plot.h"
 #include "ui/point_cloud_view.h"
@@ -86,30 +89,30 @@ private slots:
         window.show();
         QVERIFY(QTest::qWaitForWindowExposed(&window));
         QString db = dir.filePath("objects.heftdb");
-        window.databaseEdit()->setText(db);
-        window.snapshotsSpin()->setValue(3);
+        window.database()->pathEdit()->setText(db);
+        window.teaching()->snapshotsSpin()->setValue(3);
         QSignalSpy ended(&window, &ui::MainWindow::sessionEnded);
 
         // Teaching before the arm is trained is refused with a message.
-        window.objectEdit()->setText("mug");
-        window.teachObject();
+        window.teaching()->objectEdit()->setText("mug");
+        window.teaching()->teachObject();
         QVERIFY(ended.wait(60000));
         QCOMPARE(ended.takeFirst().at(0).toBool(), false);
         QVERIFY2(window.lastSessionMessage().contains("train the arm"), qPrintable(window.lastSessionMessage()));
 
         auto* train = window.findChild<QPushButton*>();
         QVERIFY(train);
-        window.trainArm();
+        window.teaching()->trainArm();
         QVERIFY(ended.wait(180000));
         QCOMPARE(ended.takeFirst().at(0).toBool(), true);
-        QVERIFY(window.objectList()->item(0)->text().startsWith("arm database"));
+        QVERIFY(window.database()->objectList()->item(0)->text().startsWith("arm database"));
 
-        window.teachObject();
+        window.teaching()->teachObject();
         // Trails and snapshot markers appear while it runs.
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() && !window.stereoView()->frame()->tracks.isEmpty(), 60000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() && !window.panels().view->frame()->tracks.isEmpty(), 60000);
         {
             // Hovering a trajectory's head describes it; the wheel zooms about the cursor.
-            ui::StereoView* view = window.stereoView();
+            ui::StereoView* view = window.panels().view;
             ui::LiveFramePtr shown = view->frame();
             QPointF at = view->fromLeftImage(shown->tracks.front().head);
             QVERIFY2(view->describeAt(at).startsWith("trajectory"), qPrintable(view->describeAt(at)));
@@ -125,9 +128,9 @@ private slots:
         QVERIFY(ended.wait(180000));
         QCOMPARE(ended.takeFirst().at(0).toBool(), true);
         QVERIFY2(window.lastSessionMessage().contains("3 snapshots"), qPrintable(window.lastSessionMessage()));
-        QCOMPARE(window.objectList()->count(), 2);
-        QVERIFY(window.objectList()->item(1)->text().startsWith("mug: 3 snapshots"));
-        QVERIFY(window.cloudView()->pointCount() > 10);
+        QCOMPARE(window.database()->objectList()->count(), 2);
+        QVERIFY(window.database()->objectList()->item(1)->text().startsWith("mug: 3 snapshots"));
+        QVERIFY(window.panels().scene->cloud()->pointCount() > 10);
         if (qEnvironmentVariableIsSet("HEFT_GUI_SHOTS"))
             window.grab().save(qEnvironmentVariable("HEFT_GUI_SHOTS") + "/teaching.png");
 
@@ -137,34 +140,34 @@ private slots:
         QVERIFY(stored.check().empty());
 
         // The rig panel followed the arm; the log has the sessions.
-        QVERIFY(window.rigPanel()->gripperLabel()->text().startsWith("x "));
-        QVERIFY(window.logView()->toPlainText().contains("teaching 'mug' started"));
+        QVERIFY(window.panels().rig->gripperLabel()->text().startsWith("x "));
+        QVERIFY(window.panels().log->toPlainText().contains("teaching 'mug' started"));
         // A duplicate name and an empty one are refused at once, before anything runs.
-        window.teachObject();
+        window.teaching()->teachObject();
         QCOMPARE(ended.count(), 1);
         QCOMPARE(ended.takeFirst().at(0).toBool(), false);
         QVERIFY(!window.engine()->running());
         QVERIFY2(window.lastSessionMessage().contains("already holds an object named 'mug'"),
                  qPrintable(window.lastSessionMessage()));
-        window.objectEdit()->setText("  ");
-        window.teachObject();
+        window.teaching()->objectEdit()->setText("  ");
+        window.teaching()->teachObject();
         QCOMPARE(ended.takeFirst().at(0).toBool(), false);
         QVERIFY(window.lastSessionMessage().contains("Name the object"));
 
         // The preview with recognition on finds the object the rig holds, by name, with a position.
         window.recognizeAction()->setChecked(true);
         window.start();
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() && !window.stereoView()->frame()->detections.isEmpty(), 60000);
-        auto detection = window.stereoView()->frame()->detections.front();
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() && !window.panels().view->frame()->detections.isEmpty(), 60000);
+        auto detection = window.panels().view->frame()->detections.front();
         QCOMPARE(detection.object, QString("mug"));
         QVERIFY(detection.position_m.z() > 0.4f && detection.position_m.z() < 1.2f);
         // In the arm's base frame too (the rig's world): the held mug is by the gripper.
         QVERIFY(detection.inBase);
-        const float fromGripper = (detection.positionBase_m - window.stereoView()->frame()->gripper_m).length();
+        const float fromGripper = (detection.positionBase_m - window.panels().view->frame()->gripper_m).length();
         QVERIFY2(fromGripper < 0.15f, qPrintable(QString("%1 m from the gripper").arg(fromGripper)));
         // Taught by the arm, its model is in the gripper's frame: still held, that frame is the gripper.
         QVERIFY(detection.objectPose);
-        const float originFromGripper = (detection.objectOriginBase_m - window.stereoView()->frame()->gripper_m).length();
+        const float originFromGripper = (detection.objectOriginBase_m - window.panels().view->frame()->gripper_m).length();
         QVERIFY2(originFromGripper < 0.03f, qPrintable(QString("the object's frame %1 m from the gripper").arg(originFromGripper)));
         if (qEnvironmentVariableIsSet("HEFT_GUI_SHOTS"))
             window.grab().save(qEnvironmentVariable("HEFT_GUI_SHOTS") + "/recognition.png");
@@ -172,8 +175,8 @@ private slots:
 
         // The database browser shows a thumbnail; the review panel opened on the new object. A click
         // on a feature changes its label, a snapshot is dropped, Save writes both.
-        QVERIFY(!window.objectList()->item(1)->icon().isNull());
-        ui::SnapshotReview* review = window.snapshotReview();
+        QVERIFY(!window.database()->objectList()->item(1)->icon().isNull());
+        ui::SnapshotReview* review = window.panels().review;
         QCOMPARE(review->object(), QString("mug"));
         QCOMPARE(review->snapshotCount(), 3);
         review->selectSnapshot(0);
@@ -198,14 +201,14 @@ private slots:
             QVERIFY(mug.snapshots[0].features[0].operatorSet);
             QVERIFY(reviewed.check().empty());
         }
-        QVERIFY(window.objectList()->item(1)->text().startsWith("mug: 2 snapshots"));
+        QVERIFY(window.database()->objectList()->item(1)->text().startsWith("mug: 2 snapshots"));
 
         // The object's all-aspect model in the 3D view: every snapshot placed by the gripper pose.
-        window.objectList()->setCurrentRow(1);
-        QVERIFY2(window.showSelectedModel(), qPrintable(window.lastSessionMessage()));
-        QVERIFY(window.cloudView()->pointCount() > 10);
-        QVERIFY2(window.logView()->toPlainText().contains("snapshots placed in the object's frame by the gripper pose"),
-                 qPrintable(window.logView()->toPlainText()));
+        window.database()->objectList()->setCurrentRow(1);
+        QVERIFY2(window.database()->showSelectedModel(), qPrintable(window.lastSessionMessage()));
+        QVERIFY(window.panels().scene->cloud()->pointCount() > 10);
+        QVERIFY2(window.panels().log->toPlainText().contains("snapshots placed in the object's frame by the gripper pose"),
+                 qPrintable(window.panels().log->toPlainText()));
         // The 3D view comes forward with a legend of the model's colours, and the next live frame
         // brings back the rig's scene and legend.
         auto* dock3d = window.findChild<QDockWidget*>("dock3d");
@@ -227,21 +230,21 @@ private slots:
         QVERIFY2(window.lastSessionMessage().contains("at least two"), qPrintable(window.lastSessionMessage()));
 
         // The database browser renames (a taken name is refused) and deletes.
-        window.objectList()->setCurrentRow(1);
-        QVERIFY(window.renameSelected("blue mug"));
-        QVERIFY(window.objectList()->item(1)->text().startsWith("blue mug: 2 snapshots"));
-        window.objectList()->setCurrentRow(1);
-        QVERIFY(window.deleteSelected());
-        QCOMPARE(window.objectList()->count(), 1);
+        window.database()->objectList()->setCurrentRow(1);
+        QVERIFY(window.database()->renameSelected("blue mug"));
+        QVERIFY(window.database()->objectList()->item(1)->text().startsWith("blue mug: 2 snapshots"));
+        window.database()->objectList()->setCurrentRow(1);
+        QVERIFY(window.database()->deleteSelected());
+        QCOMPARE(window.database()->objectList()->count(), 1);
         db::ObjectDatabase after(db.toStdString(), db::ObjectDatabase::Access::ReadOnly);
         QVERIFY(after.objects().empty());
         QVERIFY(after.armFeatures());  // the arm database stays
 
         // An object whose session is stopped early is marked incomplete; Resume teaches more
         // snapshots into it, and its stopped session's snapshots join the object.
-        window.objectEdit()->setText("bowl");
-        window.teachObject();
-        QTRY_VERIFY_WITH_TIMEOUT(window.progressBar()->value() >= 1, 120000);
+        window.teaching()->objectEdit()->setText("bowl");
+        window.teaching()->teachObject();
+        QTRY_VERIFY_WITH_TIMEOUT(window.teaching()->progressBar()->value() >= 1, 120000);
         // The status bar counts the frames the engine processed and dropped.
         QTRY_VERIFY2_WITH_TIMEOUT(window.statusText().contains(" processed, 0 dropped"), qPrintable(window.statusText()), 5000);
         {
@@ -263,7 +266,7 @@ private slots:
         QVERIFY(ended.wait(30000));
         QVERIFY(!window.engine()->running());
         ended.clear();
-        auto bowlItems = window.objectList()->findItems("bowl:", Qt::MatchStartsWith);
+        auto bowlItems = window.database()->objectList()->findItems("bowl:", Qt::MatchStartsWith);
         QCOMPARE(bowlItems.size(), 1);
         QVERIFY2(bowlItems.front()->text().contains("incomplete"), qPrintable(bowlItems.front()->text()));
         int stoppedWith = 0;
@@ -272,9 +275,9 @@ private slots:
         QVERIFY(stoppedWith >= 1);
         auto* resume = window.findChild<QPushButton*>("resumeObject");
         QVERIFY(resume);
-        window.objectList()->setCurrentRow(0);  // the arm database: nothing to resume
+        window.database()->objectList()->setCurrentRow(0);  // the arm database: nothing to resume
         QVERIFY(!resume->isEnabled());
-        window.objectList()->setCurrentItem(bowlItems.front());
+        window.database()->objectList()->setCurrentItem(bowlItems.front());
         QVERIFY(resume->isEnabled());
         QTest::mouseClick(resume, Qt::LeftButton);
         QVERIFY(ended.wait(180000));
@@ -287,24 +290,24 @@ private slots:
             QCOMPARE(int(bowl->snapshots.size()), stoppedWith + 3);
             QVERIFY(resumed.check().empty());
         }
-        QVERIFY(!window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->text().contains("incomplete"));
-        QVERIFY(window.logView()->toPlainText().contains("resuming 'bowl'"));
+        QVERIFY(!window.database()->objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->text().contains("incomplete"));
+        QVERIFY(window.panels().log->toPlainText().contains("resuming 'bowl'"));
         // It went on along the square from where the stop left it, and the bar counted the object's total.
-        QVERIFY2(window.logView()->toPlainText().contains("goes on along the square from"), qPrintable(window.logView()->toPlainText()));
-        QCOMPARE(window.progressBar()->maximum(), stoppedWith + 3);
-        QCOMPARE(window.progressBar()->value(), stoppedWith + 3);
+        QVERIFY2(window.panels().log->toPlainText().contains("goes on along the square from"), qPrintable(window.panels().log->toPlainText()));
+        QCOMPARE(window.teaching()->progressBar()->maximum(), stoppedWith + 3);
+        QCOMPARE(window.teaching()->progressBar()->value(), stoppedWith + 3);
         // Taught now: the same button teaches it again in another grasp.
-        window.objectList()->setCurrentItem(window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front());
+        window.database()->objectList()->setCurrentItem(window.database()->objectList()->findItems("bowl:", Qt::MatchStartsWith).front());
         QCOMPARE(resume->text(), QString("Add a grasp"));
         QVERIFY(resume->isEnabled());
-        QVERIFY(!window.objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->icon().isNull());  // its thumbnail
+        QVERIFY(!window.database()->objectList()->findItems("bowl:", Qt::MatchStartsWith).front()->icon().isNull());  // its thumbnail
         // Its sessions so far held it at 0 degrees: the rig grips it a quarter turn round next,
         // and the session records the grasp it ran with.
         QTest::mouseClick(resume, Qt::LeftButton);
         QVERIFY(ended.wait(180000));
         QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
-        QVERIFY2(window.logView()->toPlainText().contains("this session grips it turned by 90 deg"),
-                 qPrintable(window.logView()->toPlainText()));
+        QVERIFY2(window.panels().log->toPlainText().contains("this session grips it turned by 90 deg"),
+                 qPrintable(window.panels().log->toPlainText()));
         {
             db::ObjectDatabase grasped(db.toStdString(), db::ObjectDatabase::Access::ReadOnly);
             auto sessions = grasped.sessions(false);
@@ -317,14 +320,14 @@ private slots:
         }
         // What the grasp became in the object's model, and why: registered or kept apart, with the counts.
         const QRegularExpression graspNote(R"(its model: grasp 2 \(session \d+\) (registered to the grasps before it by \d+ of its \d+ shared points|kept apart: \d+ .*\d+ needed))");
-        QVERIFY2(graspNote.match(window.logView()->toPlainText()).hasMatch(), qPrintable(window.logView()->toPlainText()));
+        QVERIFY2(graspNote.match(window.panels().log->toPlainText()).hasMatch(), qPrintable(window.panels().log->toPlainText()));
         QCOMPARE(settings.sim.grasp_yaw_deg, 0.0);  // the window's settings are untouched
     }
 
     void settingsPanelRefusesBadValues() {
         hw::Settings settings;
         ui::MainWindow window(settings);
-        QTreeWidget* tree = window.settingsPanel()->tree();
+        QTreeWidget* tree = window.panels().settings->tree();
         QTreeWidgetItem* ratio = nullptr;
         for (int g = 0; g < tree->topLevelItemCount(); ++g)
             for (int i = 0; i < tree->topLevelItem(g)->childCount(); ++i)
@@ -334,7 +337,7 @@ private slots:
         QCOMPARE(ratio->text(2), QString("1"));
         ratio->setText(1, "0.7");
         QCOMPARE(settings.arm.ratio, 0.7);
-        QSignalSpy refused(window.settingsPanel(), &ui::SettingsPanel::refused);
+        QSignalSpy refused(window.panels().settings, &ui::SettingsPanel::refused);
         ratio->setText(1, "lots");
         QCOMPARE(refused.count(), 1);
         QCOMPARE(ratio->text(1), QString("0.7"));  // reverted
@@ -407,9 +410,9 @@ private slots:
         hw::Settings settings;
         ui::MainWindow window(settings);
         window.show();
-        window.databaseEdit()->setText(dir.filePath("objects.heftdb"));
-        window.trainArm();  // the whole square
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        window.database()->pathEdit()->setText(dir.filePath("objects.heftdb"));
+        window.teaching()->trainArm();  // the whole square
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() != nullptr, 60000);
         auto* estop = window.findChild<QPushButton*>("emergencyStop");
         QVERIFY(estop && estop->isVisible() && estop->isEnabled());
         // Pause holds the session (no frames taken, the arm holds); resume goes on.
@@ -472,15 +475,15 @@ private slots:
         hw::Settings settings;
         ui::MainWindow window(settings);
         window.show();
-        window.databaseEdit()->setText(dir.filePath("objects.heftdb"));
-        QVERIFY(window.rigPanel()->loadCalibration(QString::fromStdString(served.calib)));
-        window.rigPanel()->setSourceSpec(QString::fromStdString(served.camera));
-        auto* driver = window.rigPanel()->findChild<QLineEdit*>("armDriver");
+        window.database()->pathEdit()->setText(dir.filePath("objects.heftdb"));
+        QVERIFY(window.panels().rig->loadCalibration(QString::fromStdString(served.calib)));
+        window.panels().rig->setSourceSpec(QString::fromStdString(served.camera));
+        auto* driver = window.panels().rig->findChild<QLineEdit*>("armDriver");
         QVERIFY(driver);
         driver->setText(QString::fromStdString(served.arm));
-        window.rigPanel()->setHandEyeFile(dir.filePath("he.yml"));
-        window.trainArm();
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        window.panels().rig->setHandEyeFile(dir.filePath("he.yml"));
+        window.teaching()->trainArm();
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() != nullptr, 60000);
         // Connected after the session's own connection, this client observes the served arm.
         std::unique_ptr<hw::Arm> observer = hw::connectArm(served.arm, settings.driver);
         QTRY_VERIFY_WITH_TIMEOUT(observer->state().moving, 30000);
@@ -510,9 +513,9 @@ private slots:
         hw::Settings settings;
         ui::MainWindow window(settings);
         window.show();
-        QVERIFY(window.rigPanel()->loadCalibration(QString::fromStdString(served.calib)));
-        window.rigPanel()->setSourceSpec(QString::fromStdString(served.camera));
-        auto* driver = window.rigPanel()->findChild<QLineEdit*>("armDriver");
+        QVERIFY(window.panels().rig->loadCalibration(QString::fromStdString(served.calib)));
+        window.panels().rig->setSourceSpec(QString::fromStdString(served.camera));
+        auto* driver = window.panels().rig->findChild<QLineEdit*>("armDriver");
         QVERIFY(driver);
         driver->setText(QString::fromStdString(served.arm));
         ui::HandEyeDialog* dialog = window.showHandEyeCalibration();
@@ -550,9 +553,9 @@ private slots:
         QVERIFY2(mm < 2.0 && deg < 0.3, qPrintable(QString("%1 mm, %2 deg").arg(mm).arg(deg)));
         const QString file = dir.filePath("hand_eye.yml");
         QVERIFY2(dialog->saveTo(file), qPrintable(dialog->message()));
-        QCOMPARE(window.rigPanel()->handEyeFile(), file);
+        QCOMPARE(window.panels().rig->handEyeFile(), file);
         QVERIFY(loadHandEye(file.toStdString()).posesUsed >= 5);
-        QVERIFY2(window.logView()->toPlainText().contains("hand-eye file"), qPrintable(window.logView()->toPlainText()));
+        QVERIFY2(window.panels().log->toPlainText().contains("hand-eye file"), qPrintable(window.panels().log->toPlainText()));
     }
 
     // An experiment from the Experiments menu runs the library's function on a worker thread: its
@@ -569,11 +572,11 @@ private slots:
         hx::PaperTableOptions table;
         table.objects = 2, table.snapshots = 3;
         window.runExperiment(table, out);
-        QTRY_VERIFY_WITH_TIMEOUT(window.progressBar()->maximum() > 0 && window.progressBar()->value() > 0, 120000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.teaching()->progressBar()->maximum() > 0 && window.teaching()->progressBar()->value() > 0, 120000);
         QVERIFY(ended.wait(300000));
         QVERIFY2(ended.takeFirst().at(0).toBool(), qPrintable(window.lastSessionMessage()));
         QVERIFY(QFileInfo::exists(out));
-        QVERIFY2(window.logView()->toPlainText().contains("baseline: true arm"), qPrintable(window.logView()->toPlainText()));
+        QVERIFY2(window.panels().log->toPlainText().contains("baseline: true arm"), qPrintable(window.panels().log->toPlainText()));
         const auto* tables = std::get_if<hx::PaperTableResult>(&window.experiments()->runner()->lastResult());
         QVERIFY(tables && tables->rows.size() == 1 && tables->sessions.size() == 2);
 
@@ -607,16 +610,16 @@ private slots:
         hw::Settings settings;
         ui::MainWindow window(settings);
         double focal = settings.sim.focal_px;
-        QVERIFY(!window.rigPanel()->loadCalibration("/nonexistent/calib.yml"));
-        QVERIFY2(window.rigPanel()->message().contains("/nonexistent/calib.yml"), qPrintable(window.rigPanel()->message()));
+        QVERIFY(!window.panels().rig->loadCalibration("/nonexistent/calib.yml"));
+        QVERIFY2(window.panels().rig->message().contains("/nonexistent/calib.yml"), qPrintable(window.panels().rig->message()));
         QCOMPARE(settings.sim.focal_px, focal);
         QVERIFY(window.statusLabel()->text().contains("did not load"));
         QString calib = QString(HEFT_SHARED_DATA) + "/stereo/middlebury-motorcycle/calib.txt";
         if (!QFileInfo::exists(calib)) QSKIP("../shared/data/stereo/middlebury-motorcycle is absent");
-        QVERIFY2(window.rigPanel()->loadCalibration(calib), qPrintable(window.rigPanel()->message()));
+        QVERIFY2(window.panels().rig->loadCalibration(calib), qPrintable(window.panels().rig->message()));
         QCOMPARE(settings.sim.focal_px, 994.978);  // the file's
         QCOMPARE(settings.sim.width, 741);
-        QVERIFY(window.rigPanel()->calibrationLabel()->text().contains("calib.txt"));
+        QVERIFY(window.panels().rig->calibrationLabel()->text().contains("calib.txt"));
     }
 };
 

@@ -6,6 +6,9 @@
 // alone in a narrow pane.
 #include "hw/settings.h"
 #include "ui/main_window.h"
+#include "ui/database_controller.h"
+#include "ui/teaching_controller.h"
+#include "ui/scene_panel.h"
 #include "ui/point_cloud_view.h"
 #include "ui/stereo_view.h"
 #include "ui/window_placement.h"
@@ -152,7 +155,7 @@ private slots:
         if (QTest::currentTestFailed()) return;
 
         window.start();  // the preview: per-frame statistics in the status bar must not widen the window
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() != nullptr, 60000);
         QTest::qWait(1500);
         checkMinimumSize(window, "during the preview");
         checkEveryDock(window);
@@ -196,8 +199,8 @@ private slots:
         ui::MainWindow window(settings);
         QVERIFY(showOnWholeScreen(window));
         window.start();
-        QTRY_VERIFY_WITH_TIMEOUT(window.stereoView()->frame() != nullptr, 60000);
-        ui::StereoView* view = window.stereoView();
+        QTRY_VERIFY_WITH_TIMEOUT(window.panels().view->frame() != nullptr, 60000);
+        ui::StereoView* view = window.panels().view;
         // A narrow pane shows the left image alone, a wide one both.
         view->resize(640, 700);
         QCOMPARE(view->shownLayout(), ui::StereoView::Layout::LeftOnly);
