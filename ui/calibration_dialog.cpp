@@ -40,6 +40,15 @@ CalibrationDialog::CalibrationDialog(std::function<std::pair<QImage, QImage>()> 
     setWindowTitle(tr("Stereo calibration"));
     setObjectName("calibrationDialog");
     auto* layout = new QVBoxLayout(this);
+    layout->addLayout(makeBoardForm());
+    layout->addLayout(makeButtons());
+    addViews(layout);
+    resize(820, 520);
+    refresh();
+}
+
+// The chessboard: inner corners and square size.
+QFormLayout* CalibrationDialog::makeBoardForm() {
     auto* form = new QFormLayout;
     auto* boardRow = new QHBoxLayout;
     cols_ = new QSpinBox(this), rows_ = new QSpinBox(this);
@@ -53,8 +62,11 @@ CalibrationDialog::CalibrationDialog(std::function<std::pair<QImage, QImage>()> 
     square_->setRange(1, 500), square_->setDecimals(1), square_->setValue(25.0), square_->setSuffix(" mm");
     form->addRow(tr("Chessboard"), boardRow);
     form->addRow(tr("Square"), square_);
-    layout->addLayout(form);
+    return form;
+}
 
+// Capture, Add image pairs, Calibrate, Save.
+QHBoxLayout* CalibrationDialog::makeButtons() {
     auto* buttons = new QHBoxLayout;
     auto* capture = new QPushButton(tr("Capture view"), this);
     capture->setObjectName("captureView");
@@ -66,8 +78,23 @@ CalibrationDialog::CalibrationDialog(std::function<std::pair<QImage, QImage>()> 
     save_ = new QPushButton(tr("Save..."), this);
     save_->setObjectName("saveCalibration");
     for (auto* b : {capture, add, calibrate_, save_}) buttons->addWidget(b);
-    layout->addLayout(buttons);
+    connect(capture, &QPushButton::clicked, this, [this] { captureView(); });
+    connect(add, &QPushButton::clicked, this, [this] {
+        QString f = QFileDialog::getOpenFileName(this, tr("Image list (stereo_calib.xml) or any image of a folder"), userDataDir());
+        if (f.isEmpty()) return;
+        addPairsFrom(QFileInfo(f).suffix() == "xml" || QFileInfo(f).suffix() == "yml" ? f : QFileInfo(f).absolutePath());
+    });
+    connect(calibrate_, &QPushButton::clicked, this, [this] { calibrate(); });
+    connect(save_, &QPushButton::clicked, this, [this] {
+        QString f = QFileDialog::getSaveFileName(this, tr("Save the calibration"), QDir(userDataDir()).filePath("calib.yml"),
+                                                 tr("OpenCV YAML (*.yml *.yaml)"));
+        if (!f.isEmpty()) saveTo(f);
+    });
+    return buttons;
+}
 
+// The views with their corners and errors, where the board has been, the summary; Close.
+void CalibrationDialog::addViews(QVBoxLayout* layout) {
     auto* middle = new QHBoxLayout;
     table_ = new QTableWidget(0, 3, this);
     table_->setObjectName("views");
@@ -91,20 +118,6 @@ CalibrationDialog::CalibrationDialog(std::function<std::pair<QImage, QImage>()> 
     connect(close, &QDialogButtonBox::rejected, this, &QDialog::reject);
     layout->addWidget(close);
 
-    connect(capture, &QPushButton::clicked, this, [this] { captureView(); });
-    connect(add, &QPushButton::clicked, this, [this] {
-        QString f = QFileDialog::getOpenFileName(this, tr("Image list (stereo_calib.xml) or any image of a folder"), userDataDir());
-        if (f.isEmpty()) return;
-        addPairsFrom(QFileInfo(f).suffix() == "xml" || QFileInfo(f).suffix() == "yml" ? f : QFileInfo(f).absolutePath());
-    });
-    connect(calibrate_, &QPushButton::clicked, this, [this] { calibrate(); });
-    connect(save_, &QPushButton::clicked, this, [this] {
-        QString f = QFileDialog::getSaveFileName(this, tr("Save the calibration"), QDir(userDataDir()).filePath("calib.yml"),
-                                                 tr("OpenCV YAML (*.yml *.yaml)"));
-        if (!f.isEmpty()) saveTo(f);
-    });
-    resize(820, 520);
-    refresh();
 }
 
 ChessboardSpec CalibrationDialog::board() const {

@@ -18,6 +18,10 @@ class QDoubleSpinBox;
 class QTableWidget;
 class QPushButton;
 
+class QFormLayout;
+class QHBoxLayout;
+class QVBoxLayout;
+
 namespace heft::ui {
 
 class CalibrationDialog : public QDialog {
@@ -39,6 +43,9 @@ signals:
     void saved(QString path);
 
 private:
+    QFormLayout* makeBoardForm();
+    QHBoxLayout* makeButtons();
+    void addViews(QVBoxLayout* layout);
     bool addView(const cv::Mat& left, const cv::Mat& right, const QString& name);
     ChessboardSpec board() const;
     void refresh();

@@ -60,6 +60,13 @@ HandEyeDialog::HandEyeDialog(const hw::Settings& settings, const HandEyeDialogSe
     setWindowTitle(tr("Hand-eye calibration"));
     setObjectName("handEyeDialog");
     auto* layout = new QVBoxLayout(this);
+    layout->addLayout(makeForm(setup));
+    layout->addLayout(makeButtons());
+    addResults(layout);
+}
+
+// The arm, the camera and its calibration, the board, the plan of poses, where the file goes.
+QFormLayout* HandEyeDialog::makeForm(const HandEyeDialogSetup& setup) {
     QFormLayout* form = compactForm();
     arm_ = new QLineEdit(setup.arm, this), camera_ = new QLineEdit(setup.camera, this);
     calibration_ = new QLineEdit(setup.calibration, this), output_ = new QLineEdit(setup.output, this);
@@ -94,19 +101,26 @@ HandEyeDialog::HandEyeDialog(const hw::Settings& settings, const HandEyeDialogSe
     form->addRow(tr("Poses"), planRow);
     form->addRow(tr("Centre"), centre_);
     form->addRow(tr("Save as"), output_);
-    layout->addLayout(form);
+    return form;
+}
 
+// Calibrate, Stop, Save.
+QHBoxLayout* HandEyeDialog::makeButtons() {
     auto* buttons = new QHBoxLayout;
     start_ = new QPushButton(tr("Calibrate"), this), stop_ = new QPushButton(tr("Stop"), this), save_ = new QPushButton(tr("Save"), this);
     start_->setObjectName("handEyeStart"), stop_->setObjectName("handEyeStop"), save_->setObjectName("handEyeSave");
     start_->setToolTip(tr("Moves the arm through the planned poses: the board in the gripper, facing the camera"));
     stop_->setEnabled(false), save_->setEnabled(false);
     buttons->addWidget(start_), buttons->addWidget(stop_), buttons->addWidget(save_);
-    layout->addLayout(buttons);
     connect(start_, &QPushButton::clicked, this, [this] { start(); });
     connect(stop_, &QPushButton::clicked, this, [this] { stop(); });
     connect(save_, &QPushButton::clicked, this, [this] { saveTo(output_->text()); });
 
+    return buttons;
+}
+
+// The progress, the board as the camera sees it, each pose's residuals, the result.
+void HandEyeDialog::addResults(QVBoxLayout* layout) {
     progress_ = new QProgressBar(this);
     progress_->setObjectName("handEyeProgress");
     progress_->setFormat(tr("pose %v of %m"));

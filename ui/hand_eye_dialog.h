@@ -22,6 +22,10 @@ class QSpinBox;
 class QDoubleSpinBox;
 class QTableWidget;
 
+class QFormLayout;
+class QHBoxLayout;
+class QVBoxLayout;
+
 namespace heft::hw { struct Settings; class Arm; }
 
 namespace heft::ui {
@@ -54,6 +58,9 @@ signals:
     void saved(QString path); // the hand-eye file written
 
 private:
+    QFormLayout* makeForm(const HandEyeDialogSetup& setup);
+    QHBoxLayout* makeButtons();
+    void addResults(QVBoxLayout* layout);
     void showSample(int pose, const cv::Mat& left);
     void showResult();
     void fail(const QString& why);
