@@ -41,6 +41,9 @@ inline void reject(Detection& d, const char* stage, std::string reason) {
     d.rejectedBy = stage, d.rejectedBecause = std::move(reason);
 }
 
+// Both chance tests' answer: empty when d.logNfa is within maxLogNfa, else what chance could give.
+std::string chanceReason(const Detection& d, double maxLogNfa);
+
 // Runs `tests` in order; the first that refuses rejects `d`. True when all pass.
 bool runAcceptance(std::span<const AcceptanceTest> tests, Detection& d, const AcceptanceInput& in);
 

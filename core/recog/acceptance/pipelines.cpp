@@ -1,6 +1,8 @@
 // Which acceptance tests each path runs, in order (cheap and telling first).
 #include "core/recog/acceptance/acceptance_test.h"
 
+#include <cstdio>
+
 namespace heft {
 
 AcceptanceTest enoughHomographyInliers();  // enough_homography_inliers.cpp
@@ -17,6 +19,14 @@ std::span<const AcceptanceTest> imageAcceptanceTests() {
 std::span<const AcceptanceTest> rigidAcceptanceTests() {
     static const AcceptanceTest tests[] = {enoughRigidInliers(), rigidNotChance()};
     return tests;
+}
+
+std::string chanceReason(const Detection& d, double maxLogNfa) {
+    if (!(d.logNfa > maxLogNfa)) return {};
+    char text[160];
+    std::snprintf(text, sizeof text, "the inliers could be chance: %d of %d matches, log10 NFA %.1f > %.1f", d.inliers, d.viewMatches,
+                  d.logNfa, maxLogNfa);
+    return text;
 }
 
 bool runAcceptance(std::span<const AcceptanceTest> tests, Detection& d, const AcceptanceInput& in) {
