@@ -12,7 +12,9 @@
 #include "core/error.h"
 #include "hw/experiments/paper_tables_experiment.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <sstream>
 
 namespace heft::app {
 
@@ -49,8 +51,19 @@ void printTable(const std::string& table, const std::vector<Row>& rows, int n) {
     std::printf("\n");
 }
 
-// Tables 1-3 (hw/experiments/paper_tables_experiment.h), printed beside the paper's.
-int runPaperTable(const std::string& table, const Args& args, const hw::Settings& settings) {
+// --textures A,B,C: the texture folders of a sweep (one: no sweep).
+std::vector<std::string> textureSets(const std::string& textures) {
+    std::vector<std::string> sets;
+    std::stringstream in(textures);
+    for (std::string t; std::getline(in, t, ',');)
+        if (!t.empty()) sets.push_back(t);
+    return sets;
+}
+
+// Tables 1-3 (hw/experiments/paper_tables_experiment.h), printed beside the paper's. With several
+// texture folders (--textures A,B,C) each is one run on the same seed, its table printed and its
+// rows reported, so that how teaching holds on other backgrounds is one command.
+int runPaperTable(const std::string& table, const Args& args, hw::Settings& settings) {
     hw::experiments::PaperTableOptions o;
     o.table = table;
     o.objects = args.getInt("objects", 10);
@@ -59,13 +72,30 @@ int runPaperTable(const std::string& table, const Args& args, const hw::Settings
     o.featuresCsv = args.get("features-csv", "");
     o.validate();
     const std::string jsonPath = args.require("json");
-    hw::experiments::PaperTableResult r = hw::experiments::runPaperTable(o, settings, cliExperimentHooks());
-    if (r.refinement)
-        std::fprintf(stderr, "refinement: %zu snapshot pairs compared, %zu object features marked arm\n",
-                     r.refinement->compared, r.refinement->marked);
-    printTable(table, r.rows, o.objects);
-    writeJson(hw::experiments::toJson(r), jsonPath);
-    std::printf("\n%d sessions in %.0f s -> %s\n", o.objects + 1, r.seconds, jsonPath.c_str());
+    const std::vector<std::string> sets = textureSets(settings.sim.textures);
+    if (sets.size() > 1 && !o.featuresCsv.empty()) throw Error("--features-csv takes one texture folder, not a sweep of " + std::to_string(sets.size()));
+    nlohmann::json sweep = nlohmann::json::array(), summary = nlohmann::json::array();
+    double seconds = 0;
+    for (const std::string& set : sets.size() > 1 ? sets : std::vector<std::string>{settings.sim.textures}) {
+        if (sets.size() > 1) settings.registry().set("sim.textures", set), std::printf("\ntextures %s\n", set.c_str());
+        hw::experiments::PaperTableResult r = hw::experiments::runPaperTable(o, settings, cliExperimentHooks());
+        if (r.refinement)
+            std::fprintf(stderr, "refinement: %zu snapshot pairs compared, %zu object features marked arm\n",
+                         r.refinement->compared, r.refinement->marked);
+        printTable(table, r.rows, o.objects);
+        seconds += r.seconds;
+        sweep.push_back(hw::experiments::toJson(r));
+        for (const auto& row : r.rows)
+            summary.push_back({{"textures", r.textures}, {"config", row.config}, {"object_precision", row.total.objectPrecision()},
+                               {"arm_precision", row.total.armPrecision()}});
+    }
+    // One folder: the run's own JSON, as before; a sweep: each run's under "sweep", and a row per
+    // folder and configuration.
+    writeJson(sets.size() > 1 ? nlohmann::json{{"experiment", table}, {"texture_sets", sets}, {"seed", settings.sim.seed},
+                                               {"sweep", sweep}, {"summary", summary}, {"seconds", seconds}}
+                              : sweep.front(),
+              jsonPath);
+    std::printf("\n%zu sessions in %.0f s -> %s\n", size_t(o.objects + 1) * std::max<size_t>(1, sets.size()), seconds, jsonPath.c_str());
     return 0;
 }
 

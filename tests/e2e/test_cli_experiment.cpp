@@ -44,6 +44,29 @@ TEST(CliExperiment, Table1SeparatesObjectFromArm) {
     EXPECT_GE(v(r, "arm_precision"), 0.95);
 }
 
+// Issue 43: several texture folders in one run, each its own table on the same seed.
+TEST(CliExperiment, Table1SweepsTextureFolders) {
+    HEFT_SKIP_WITHOUT("textures");
+    HEFT_SKIP_WITHOUT("recognition/grocery/models");
+    const auto out = scratch("exp-sweep") / "out.json";
+    const std::string sets = shared("textures").string() + "," + shared("recognition/grocery/models").string();
+    auto r = runHeft({"experiment", "table1", "--objects", "2", "--snapshots", "4", "--textures", sets, "--json", out.string()});
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    auto j = readJson(out);
+    ASSERT_EQ(j["sweep"].size(), 2u);
+    ASSERT_EQ(j["summary"].size(), 2u);  // table1: one configuration per folder
+    EXPECT_EQ(j["sweep"][1]["textures"], shared("recognition/grocery/models").string());
+    for (const auto& row : j["summary"]) {
+        EXPECT_GE(v(row, "object_precision"), 0.8) << row.dump();
+        EXPECT_GE(v(row, "arm_precision"), 0.9) << row.dump();
+    }
+    EXPECT_EQ(r.out.find("textures " + shared("textures").string()) != std::string::npos, true) << r.out;
+    auto refused = runHeft({"experiment", "table1", "--objects", "2", "--textures", sets, "--features-csv",
+                            (scratch("exp-sweep") / "f.csv").string(), "--json", out.string()});
+    EXPECT_EQ(refused.exitCode, 2);
+    EXPECT_NE(refused.err.find("--features-csv takes one texture folder"), std::string::npos) << refused.err;
+}
+
 TEST(CliExperiment, Table2TheMotionFilterRemovesTheDistractor) {
     HEFT_SKIP_WITHOUT("textures");
     auto j = experiment("table2");
