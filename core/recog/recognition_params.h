@@ -12,6 +12,8 @@ namespace heft {
       "A match is also this close (the tracker's threshold: the same point seen again; 0: the ratio alone, as the paper) [bound: SIFT descriptors of norm 512 lie at most 725 apart]") \
     X(std::string, second_nearest, "object", oneOf("object|point"), "",                                                             \
       "Lowe's second nearest: of another object (object) or of another physical point (point, stricter)")   \
+    X(int, ratio_rank, 1, inRange(1, 8), "rank",                                                                                 \
+      "The ratio's denominator: the nearest of the rank-th other object (1: Lowe's; 2 lets one look-alike in a large library pass) [bound: recog.neighbours must reach that many objects]") \
     X(std::string, size_check, "match", oneOf("candidates|match|off"), "",                                                            \
       "Stereo: a database feature whose physical size (feature_size.h) differs from the scene feature's by more than " \
       "recog.size_tolerance is no candidate (candidates), or the match is refused (match), or sizes are ignored (off)") \

@@ -284,6 +284,7 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest,
         int first = id[at];
         if (first < 0 || first >= objectRows_) continue;  // nearest to nothing, or to the arm
         float second = d2[k - 1];  // a lower bound when no other object is among the k: conservative
+        int seen[8], othersSeen = 0;  // recog.ratio_rank: the rank-th other object's nearest
         for (int j = at + 1; j < k; ++j) {
             int c = id[j];
             if (c < 0) break;
@@ -291,7 +292,12 @@ void Recognizer::matchAll(const SceneFeatures& scene, std::vector<int>& nearest,
             bool other = c >= objectRows_ ||
                          (byPoint ? set_.pointOf[size_t(c)] != set_.pointOf[size_t(first)]
                                   : set_.objectOf[size_t(c)] != set_.objectOf[size_t(first)]);
-            if (other) {
+            if (!other) continue;
+            const int otherObject = c >= objectRows_ ? -1 : set_.objectOf[size_t(c)];
+            if (!byPoint && otherObject >= 0 && std::find(seen, seen + othersSeen, otherObject) != seen + othersSeen) continue;
+            if (othersSeen < 8) seen[othersSeen] = otherObject;
+            ++othersSeen;
+            if (byPoint || otherObject == -1 || othersSeen >= params_.ratio_rank) {
                 second = d2[j];
                 break;
             }

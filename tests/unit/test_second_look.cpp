@@ -1,5 +1,6 @@
-// The image path's second look (recog.second_look_votes): a reference whose features have a
-// look-alike in another reference (a neighbouring tile of the same painting) fails the ratio
+// The image path's second look (recog.second_look_votes) and the ratio's rank (recog.ratio_rank):
+// a reference whose features have a look-alike in another reference (a neighbouring tile of the
+// same painting) fails the ratio
 // test with all but its distinctive features; looked at again with Lowe's test within its own
 // learned view, it is found, and the look-alike is not.
 #include "core/recog/recognizer.h"
@@ -104,4 +105,21 @@ TEST(SecondLook, AReferenceWhoseFeaturesHaveALookAlikeIsFoundWithinItsView) {
     RecognitionParams more = on;
     more.second_look_votes = kDistinctive + 1;  // the tile's evidence is below what a second look needs
     EXPECT_FALSE(detected(Recognizer(s.set, more).recognize(s.scene), "tile"));
+}
+
+// recog.ratio_rank 2: the ratio's denominator is the nearest of the second other object, so one
+// look-alike (the neighbour) no longer fails the tile's features; with Lowe's rank 1 it does.
+TEST(RatioRank, OneLookAlikeDoesNotHideAReferenceAtRankTwo) {
+    const Scene s = tileWithALookAlike();
+    RecognitionParams lowe;
+    lowe.layout = false;
+    EXPECT_FALSE(detected(Recognizer(s.set, lowe).recognize(s.scene), "tile"));
+    RecognitionParams rank2 = lowe;
+    rank2.ratio_rank = 2;
+    const Recognition r = Recognizer(s.set, rank2).recognize(s.scene);
+    int tileMatches = 0;
+    for (int o : r.matchedObject) tileMatches += o == 0;
+    EXPECT_GE(tileMatches, kFeatures - 2);
+    EXPECT_TRUE(detected(r, "tile"));
+    EXPECT_FALSE(detected(r, "neighbour"));
 }
