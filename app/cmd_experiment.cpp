@@ -69,7 +69,7 @@ int runPaperTable(const std::string& table, const Args& args, hw::Settings& sett
     o.objects = args.getInt("objects", 10);
     o.snapshots = args.getInt("snapshots", 0);
     o.nativeRate = args.has("native-rate");
-    o.featuresCsv = args.get("features-csv", "");
+    if (args.has("features-csv")) o.featuresCsv = args.require("features-csv");
     o.validate();
     const std::string jsonPath = args.require("json");
     const std::vector<std::string> sets = textureSets(settings.sim.textures);

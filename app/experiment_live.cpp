@@ -26,7 +26,7 @@ int runLiveExperiment(const Args& args, hw::Settings& settings) {
     o.placements = args.getInt("placements", 20, 0, 1000);
     o.database = args.get("database", ""), o.handEye = args.get("hand-eye", "");
     if (args.has("database")) o.maxYaw_deg = args.getDouble("max-yaw", 180, 0, 180, "deg");
-    o.outDir = args.get("out", "");
+    if (args.has("out")) o.outDir = args.require("out");
     o.validate(settings);
     writeJson(hw::experiments::toJson(hw::experiments::runLiveExperiment(o, settings, cliExperimentHooks())), jsonPath);
     return 0;

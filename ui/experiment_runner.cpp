@@ -63,6 +63,8 @@ void ExperimentRunner::run(ExperimentOptions options, std::vector<std::string> a
             *result = hx::runAspects(std::get<hx::AspectsOptions>(options), settings, hooks);
             doc = hx::toJson(std::get<hx::AspectsResult>(*result));
         }
+        // A stop during the last step (scoring, which has no stop point) still counts: nothing is written.
+        if (stop_) throw hx::ExperimentStopped("stopped at its end");
         writeFileAtomically(jsonOut_.toStdString(), jsonText(doc, 2) + "\n");  // as `heft experiment --json` writes it
         done(true, tr("%1 written to %2\n%3").arg(name_, jsonOut_, summarise(*result)), result);
     } catch (const hx::ExperimentStopped&) {
@@ -71,6 +73,8 @@ void ExperimentRunner::run(ExperimentOptions options, std::vector<std::string> a
         done(false, tr("%1 cancelled (its output file was not written)").arg(name_), nullptr);
     } catch (const std::exception& e) {
         done(false, tr("%1 failed: %2").arg(name_, QString::fromStdString(e.what())), nullptr);
+    } catch (...) {  // nothing may leave the worker thread: it would end the window
+        done(false, tr("%1 failed: an unexpected error").arg(name_), nullptr);
     }
 }
 

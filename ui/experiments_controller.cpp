@@ -72,7 +72,7 @@ void ExperimentsController::buildMenu(QMenuBar* bar) {
     menu->addAction(tr("Aspects plot of a result..."), this, [this] {
         QString f = QFileDialog::getOpenFileName(window_, tr("Aspects result"), QDir(userDataDir()).filePath("experiments"),
                                                  tr("Experiment results (*.json)"));
-        if (!f.isEmpty()) showAspectsPlot(f);
+        if (!f.isEmpty() && !showAspectsPlot(f)) emit notice(tr("%1 is not an aspects result").arg(f));
     });
 }
 

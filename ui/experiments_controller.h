@@ -41,6 +41,7 @@ signals:
     void refused(const QString& why);
     void progress(int value, int maximum, const QString& line);
     void reported(const QString& line);
+    void notice(const QString& line);  // for the status bar too
     void finished(bool ok, const QString& message);
 
 private:

@@ -338,6 +338,7 @@ void MainWindow::closeEvent(QCloseEvent* e) {
     // the session marked incomplete (Resume goes on with it).
     if (engine_->running()) emergencyStop();
     engine_->stop();
+    experiments_->cancel(), refinement_->cancel();  // an experiment stops at its next frame or step
     QSettings saved;
     saved.setValue("window/geometry", saveGeometry());
     saved.setValue("window/state", saveState());

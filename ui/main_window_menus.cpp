@@ -200,13 +200,14 @@ void MainWindow::connectExperiments() {
         if (!line.isEmpty()) teaching_->countsLabel()->setText(line);
     });
     connect(experiments_, &ExperimentsController::reported, this, [this](const QString& line) { log(line); });
+    connect(experiments_, &ExperimentsController::notice, this, [this](const QString& line) { log(line), showStatus(line); });
     connect(experiments_, &ExperimentsController::finished, this, [this](bool ok, const QString& message) {
         lastMessage_ = message;
         log(message), showStatus(message.section('\n', 0, 0));
         teaching_->countsLabel()->setText(message);
         teaching_->progressBar()->setRange(0, 1), teaching_->progressBar()->setValue(ok ? 1 : 0);
         teaching_->progressBar()->setFormat(ok ? tr("done") : tr("not done"));
-        setBusy(false);
+        if (!engine_->running()) setBusy(false);  // a session started after an emergency stop keeps it busy
         emit sessionEnded(ok);
     });
 }
