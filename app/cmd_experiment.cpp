@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 namespace heft::app {
@@ -74,6 +75,8 @@ int runPaperTable(const std::string& table, const Args& args, hw::Settings& sett
     const std::string jsonPath = args.require("json");
     const std::vector<std::string> sets = textureSets(settings.sim.textures);
     if (sets.size() > 1 && !o.featuresCsv.empty()) throw Error("--features-csv takes one texture folder, not a sweep of " + std::to_string(sets.size()));
+    for (const std::string& set : sets)  // every folder before the first run: a sweep takes minutes
+        if (sets.size() > 1 && !std::filesystem::is_directory(set)) throw Error("--textures: " + set + " is not a folder");
     nlohmann::json sweep = nlohmann::json::array(), summary = nlohmann::json::array();
     double seconds = 0;
     for (const std::string& set : sets.size() > 1 ? sets : std::vector<std::string>{settings.sim.textures}) {

@@ -17,6 +17,13 @@ Distribution describe(const std::vector<float>& v) {
     return d;
 }
 
+double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
 double percentile(std::vector<float> v, double q) {
     if (v.empty()) return 0;
     std::sort(v.begin(), v.end());

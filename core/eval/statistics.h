@@ -14,6 +14,8 @@ struct Distribution {
 Distribution describe(const std::vector<float>& v);
 // The q-quantile (0..1) by nearest rank; 0 for no samples.
 double percentile(std::vector<float> v, double q);
+// The median (the mean of the middle two for an even count); NaN for no samples.
+double median(std::vector<double> v);
 // The share of samples at or below t.
 double fractionWithin(const std::vector<float>& v, double t);
 // Median and robust sd (1.4826 x the median absolute deviation): a Gaussian's mean and sd, untouched

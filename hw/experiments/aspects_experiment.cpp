@@ -1,6 +1,7 @@
 #include "hw/experiments/aspects_experiment.h"
 
 #include "core/db/object_database.h"
+#include "core/eval/statistics.h"
 #include "core/recog/test_set.h"
 #include "hw/session/batch_teaching.h"
 #include "hw/sim/fig8_scenes.h"
@@ -25,14 +26,7 @@ namespace fs = std::filesystem;
 // detected against 0.36 at 4.5 Hz). Both motions are taught at the same rate.
 constexpr bool kNativeRate = true;
 
-double median(std::vector<double> v) {
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    size_t n = v.size();
-    return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
-
-std::optional<double> medianOf(const std::vector<double>& v) { return v.empty() ? std::nullopt : std::optional(median(v)); }
+std::optional<double> medianOf(const std::vector<double>& v) { return v.empty() ? std::nullopt : std::optional(eval::median(v)); }
 
 struct View {
     size_t object;

@@ -85,17 +85,22 @@ void renderTestScenes(const Settings& settings, const Fig8Options& options, cons
         }
 }
 
-std::string scoreLine(const char* what, const Fig8Score& s, bool inliers) {
+// A point of the autonomous curve, as the command line prints it.
+std::string curveLine(const Fig8Score& s) {
     char line[400];
     const TestSetScore& t = s.score;
-    if (inliers)
-        std::snprintf(line, sizeof line, "  %2d snapshots: detected %.3f [%.3f, %.3f], false %.4f; ratio test alone %.3f, false %.4f; "
-                      "inliers alone %.3f (%zu database features)", s.snapshots, t.detected.mean, t.detected.lo, t.detected.hi,
-                      t.falseRate, t.detectedRatioOnly.mean, t.falseRatioOnlyRate, t.detectedConfirmed.mean, s.databaseFeatures);
-    else
-        std::snprintf(line, sizeof line, "  %s (%d snapshots): detected %.3f [%.3f, %.3f], false %.4f; ratio test alone %.3f, false %.4f "
-                      "(%zu database features)", what, s.snapshots, t.detected.mean, t.detected.lo, t.detected.hi,
-                      t.falseRate, t.detectedRatioOnly.mean, t.falseRatioOnlyRate, s.databaseFeatures);
+    std::snprintf(line, sizeof line, "  %2d snapshots: detected %.3f [%.3f, %.3f], false %.4f; ratio test alone %.3f, false %.4f; "
+                  "inliers alone %.3f (%zu database features)", s.snapshots, t.detected.mean, t.detected.lo, t.detected.hi,
+                  t.falseRate, t.detectedRatioOnly.mean, t.falseRatioOnlyRate, t.detectedConfirmed.mean, s.databaseFeatures);
+    return line;
+}
+
+std::string manualLine(const Fig8Score& s) {
+    char line[400];
+    const TestSetScore& t = s.score;
+    std::snprintf(line, sizeof line, "  manual (%d snapshots): detected %.3f [%.3f, %.3f], false %.4f; ratio test alone %.3f, false %.4f "
+                  "(%zu database features)", s.snapshots, t.detected.mean, t.detected.lo, t.detected.hi, t.falseRate,
+                  t.detectedRatioOnly.mean, t.falseRatioOnlyRate, s.databaseFeatures);
     return line;
 }
 
@@ -162,11 +167,11 @@ Fig8Result runFig8(const Fig8Options& options, const Settings& settings, const E
         progress.stopIfAsked();
         Recognizer rec(featureSetOf(autoDb, k, taught.armFeatures.descriptors), settings.recog);
         result.autonomous.push_back({k, rec.featureCount(), scoreTestSet(rec, frames)});
-        progress.report(scoreLine("", result.autonomous.back(), true));
+        progress.report(curveLine(result.autonomous.back()));
     }
     Recognizer manualRec(featureSetOf(manualDb, 0, taught.armFeatures.descriptors), settings.recog);
     result.manual = {kFig8ManualSnapshots, manualRec.featureCount(), scoreTestSet(manualRec, frames)};
-    progress.report(scoreLine("manual", result.manual, false));
+    progress.report(manualLine(result.manual));
     progress.report("  paper: autonomous 0.65 after 18 snapshots, manual 0.56, no false matches");
     if (!options.outDir.empty()) {
         writeDatabases(result, settings, taught.arm, objects, autoDb, manualDb, testImages);

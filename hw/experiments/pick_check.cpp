@@ -3,6 +3,7 @@
 #include "core/calib/hand_eye_file.h"
 #include "core/db/object_database.h"
 #include "core/error.h"
+#include "core/eval/statistics.h"
 #include "core/recog/recognizer.h"
 #include "core/recog/stereo_scene.h"
 #include "core/stereo_matcher.h"
@@ -35,13 +36,6 @@ constexpr int kAgreeing = 3;  // of them, at least this many must agree
 // Where the gripper waits while the camera looks: high at the side, out of the view of the table.
 const Eigen::Vector3d kPark(0.3, 0.05, 0.6);
 
-double median(std::vector<double> v) {
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // Poses of one still object: the median position per axis, the mean rotation (quaternions of
 // one sign).
 Eigen::Isometry3d meanPose(const std::vector<Eigen::Isometry3d>& poses) {
@@ -58,7 +52,7 @@ Eigen::Isometry3d meanPose(const std::vector<Eigen::Isometry3d>& poses) {
     mean.coeffs() = q.normalized();
     Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
     out.linear() = mean.toRotationMatrix();
-    out.translation() = Eigen::Vector3d(median(x), median(y), median(z));
+    out.translation() = Eigen::Vector3d(eval::median(x), eval::median(y), eval::median(z));
     return out;
 }
 
@@ -168,8 +162,8 @@ PickResult runPickCheck(const PickCheck& check, const sim::SimServeProcess& rig,
         progress.line("pick check: placement " + std::to_string(i + 1) + " of " + std::to_string(check.placements) + ", " +
                       std::to_string(result.within1cm) + " within 1 cm");
     }
-    result.medianPositionError_mm = median(positionErrors_mm), result.medianRotationError_deg = median(rotationErrors_deg);
-    result.medianGripperError_mm = median(gripperErrors_mm);
+    result.medianPositionError_mm = eval::median(positionErrors_mm), result.medianRotationError_deg = eval::median(rotationErrors_deg);
+    result.medianGripperError_mm = eval::median(gripperErrors_mm);
     return result;
 }
 

@@ -65,6 +65,10 @@ TEST(CliExperiment, Table1SweepsTextureFolders) {
                             (scratch("exp-sweep") / "f.csv").string(), "--json", out.string()});
     EXPECT_EQ(refused.exitCode, 2);
     EXPECT_NE(refused.err.find("--features-csv takes one texture folder"), std::string::npos) << refused.err;
+    auto missing = runHeft({"experiment", "table1", "--objects", "2", "--textures", sets + ",/nonexistent", "--json", out.string()});
+    EXPECT_EQ(missing.exitCode, 2);
+    EXPECT_NE(missing.err.find("--textures: /nonexistent is not a folder"), std::string::npos) << missing.err;
+    EXPECT_EQ(missing.out.find("textures "), std::string::npos) << "nothing ran before the refusal";
 }
 
 TEST(CliExperiment, Table2TheMotionFilterRemovesTheDistractor) {
