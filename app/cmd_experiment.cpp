@@ -74,13 +74,15 @@ int runPaperTable(const std::string& table, const Args& args, hw::Settings& sett
     o.validate();
     const std::string jsonPath = args.require("json");
     const std::vector<std::string> sets = textureSets(settings.sim.textures);
-    if (sets.size() > 1 && !o.featuresCsv.empty()) throw Error("--features-csv takes one texture folder, not a sweep of " + std::to_string(sets.size()));
-    for (const std::string& set : sets)  // every folder before the first run: a sweep takes minutes
-        if (sets.size() > 1 && !std::filesystem::is_directory(set)) throw Error("--textures: " + set + " is not a folder");
+    const bool isSweep = sets.size() > 1;
+    if (isSweep && !o.featuresCsv.empty()) throw Error("--features-csv takes one texture folder, not a sweep of " + std::to_string(sets.size()));
+    if (isSweep)  // every folder before the first run: a sweep takes minutes
+        for (const std::string& set : sets)
+            if (!std::filesystem::is_directory(set)) throw Error("--textures: " + set + " is not a folder");
     nlohmann::json sweep = nlohmann::json::array(), summary = nlohmann::json::array();
     double seconds = 0;
-    for (const std::string& set : sets.size() > 1 ? sets : std::vector<std::string>{settings.sim.textures}) {
-        if (sets.size() > 1) settings.registry().set("sim.textures", set), std::printf("\ntextures %s\n", set.c_str());
+    for (const std::string& set : isSweep ? sets : std::vector<std::string>{settings.sim.textures}) {
+        if (isSweep) settings.registry().set("sim.textures", set), std::printf("\ntextures %s\n", set.c_str());
         hw::experiments::PaperTableResult r = hw::experiments::runPaperTable(o, settings, cliExperimentHooks());
         if (r.refinement)
             std::fprintf(stderr, "refinement: %zu snapshot pairs compared, %zu object features marked arm\n",
@@ -94,11 +96,11 @@ int runPaperTable(const std::string& table, const Args& args, hw::Settings& sett
     }
     // One folder: the run's own JSON, as before; a sweep: each run's under "sweep", and a row per
     // folder and configuration.
-    writeJson(sets.size() > 1 ? nlohmann::json{{"experiment", table}, {"texture_sets", sets}, {"seed", settings.sim.seed},
+    writeJson(isSweep ? nlohmann::json{{"experiment", table}, {"texture_sets", sets}, {"seed", settings.sim.seed},
                                                {"sweep", sweep}, {"summary", summary}, {"seconds", seconds}}
                               : sweep.front(),
               jsonPath);
-    std::printf("\n%zu sessions in %.0f s -> %s\n", size_t(o.objects + 1) * std::max<size_t>(1, sets.size()), seconds, jsonPath.c_str());
+    std::printf("\n%zu sessions in %.0f s -> %s\n", size_t(o.objects + 1) * sweep.size(), seconds, jsonPath.c_str());
     return 0;
 }
 
