@@ -31,7 +31,9 @@ namespace heft {
     X(double, workspace_margin_m, 0.15, inRange(0, 10), "m", "Workspace volume: the gripper's workspace grown by this on every side [bound: larger than any workspace]") \
     X(double, kinematics_max_lag_s, 0.3, inRange(0, 10), "s", "kinematics: latency of the reported gripper pose searched up to this [bound: with the smallest step, 10,000 latencies searched]") \
     X(double, kinematics_lag_step_s, 0.01, inRange(0.001, 1), "s", "kinematics: step of the latency search [bound: a finer step makes the search a billion latencies long]")                          \
-    X(double, kinematics_threshold_m, 0.015, inRange(0, 10), "m", "kinematics: max eq. 3 distance to the gripper path [bound: larger than any workspace]")
+    X(double, kinematics_threshold_m, 0.015, inRange(0, 10), "m", "kinematics: max eq. 3 distance to the gripper path [bound: larger than any workspace]") \
+    X(bool, kinematics_fallback, true, noLimit(), "",                                                                \
+      "arm-features: a trajectory that no arm trajectory in view shares enough frames with is compared with the reported gripper path, at path_threshold_m (false: the paper's rule: dropped, or kept when no arm is in view at all)")
 
 struct MotionParams {
     HEFT_MOTION_PARAMS(HEFT_PARAM_FIELD)
@@ -80,6 +82,17 @@ public:
     // With `gripper` (the reported poses), a turning gripper's trajectories are compared as one rigid body.
     std::vector<const Trajectory*> consistentArm(const std::vector<const Trajectory*>& armTrajectories,
                                                  const std::deque<GripperSample>& gripper = {}) const;
+    // The filter's verdict on one trajectory: its distance to the reference it was compared with
+    // (the arm's trajectories, or the reported gripper path where none of them shares enough
+    // frames with it and kinematics_fallback is on) and whether that is within the reference's
+    // threshold. Nothing when nothing could be compared.
+    struct Verdict {
+        double distance_m = 0;
+        bool kept = false;
+        bool byKinematics = false;
+    };
+    std::optional<Verdict> judge(const Trajectory& t, const std::vector<const Trajectory*>& armTrajectories,
+                                 const std::deque<GripperSample>& gripper) const;
     double threshold_m() const { return params_.kinematics() ? params_.kinematics_threshold_m : params_.path_threshold_m; }
     const MotionParams& params() const { return params_; }
     const std::optional<Eigen::Isometry3d>& worldFromCamera() const { return worldFromCamera_; }

@@ -192,3 +192,28 @@ TEST(MotionFilter, WithoutATurnTheRigidComparisonIsEqTwo) {
     std::deque<GripperSample> reported = still.samples(10);
     EXPECT_EQ(*normalisedPathDistance(a, b, 3, &reported), *normalisedPathDistance(a, b, 3));
 }
+
+TEST(MotionFilter, WithTheArmOutOfViewTheReportedGripperPathJudges) {
+    // The gripper moves right; no arm trajectory is in view. A point on the held object moves
+    // with the reported gripper and is kept, a second object moving up is dropped.
+    std::deque<GripperSample> reported;
+    for (int f = 0; f < 10; ++f) reported.push_back({f / 10.0, Eigen::Vector3d(0.01 * f, 0, 1)});
+    Trajectory held = trajectory(1, line(0, 10, {0.1f, 0.05f, 0.95f}, {0.01f, 0, 0}));
+    Trajectory other = trajectory(2, line(0, 10, {0.3f, 0, 1}, {0, -0.01f, 0}));
+    MotionFilter filter({}, std::nullopt, std::nullopt);
+    auto onHeld = filter.judge(held, {}, reported), onOther = filter.judge(other, {}, reported);
+    ASSERT_TRUE(onHeld && onOther);
+    EXPECT_TRUE(onHeld->byKinematics);
+    EXPECT_TRUE(onHeld->kept);
+    EXPECT_FALSE(onOther->kept);
+    // An arm trajectory in view is the reference, as in the paper.
+    Trajectory arm = trajectory(3, line(0, 10, {0, 0, 1}, {0.01f, 0, 0}));
+    auto byArm = filter.judge(held, {&arm}, reported);
+    ASSERT_TRUE(byArm);
+    EXPECT_FALSE(byArm->byKinematics);
+    EXPECT_TRUE(byArm->kept);
+    // The paper's rule: nothing to compare with.
+    MotionParams paper;
+    paper.kinematics_fallback = false;
+    EXPECT_FALSE(MotionFilter(paper, std::nullopt, std::nullopt).judge(held, {}, reported));
+}
