@@ -169,7 +169,8 @@ std::optional<MotionFilter::Verdict> MotionFilter::judge(const Trajectory& t, co
     if (auto d = distanceToArm(t, arm, gripper)) return Verdict{*d, *d <= threshold_m(), params_.kinematics()};
     // The arm out of view (behind the object, outside the image) leaves no path to compare with;
     // the arm still reports where its gripper is. The same eq. 3 distance, so the paper's threshold.
-    if (params_.kinematics() || !params_.kinematics_fallback || gripper.empty()) return std::nullopt;
+    // While any arm trajectory is in view the paper's rule stands.
+    if (!arm.empty() || params_.kinematics() || !params_.kinematics_fallback || gripper.empty()) return std::nullopt;
     auto d = kinematicPathDistance(t.path, gripper, params_.min_common_frames, params_.kinematics_max_lag_s,
                                    params_.kinematics_lag_step_s);
     if (!d) return std::nullopt;

@@ -33,7 +33,7 @@ namespace heft {
     X(double, kinematics_lag_step_s, 0.01, inRange(0.001, 1), "s", "kinematics: step of the latency search [bound: a finer step makes the search a billion latencies long]")                          \
     X(double, kinematics_threshold_m, 0.015, inRange(0, 10), "m", "kinematics: max eq. 3 distance to the gripper path [bound: larger than any workspace]") \
     X(bool, kinematics_fallback, true, noLimit(), "",                                                                \
-      "arm-features: a trajectory that no arm trajectory in view shares enough frames with is compared with the reported gripper path, at path_threshold_m (false: the paper's rule: dropped, or kept when no arm is in view at all)")
+      "arm-features: while no arm trajectory is in view, trajectories are compared with the reported gripper path, at path_threshold_m (false: the paper's rule: everything is kept then)")
 
 struct MotionParams {
     HEFT_MOTION_PARAMS(HEFT_PARAM_FIELD)
@@ -83,9 +83,9 @@ public:
     std::vector<const Trajectory*> consistentArm(const std::vector<const Trajectory*>& armTrajectories,
                                                  const std::deque<GripperSample>& gripper = {}) const;
     // The filter's verdict on one trajectory: its distance to the reference it was compared with
-    // (the arm's trajectories, or the reported gripper path where none of them shares enough
-    // frames with it and kinematics_fallback is on) and whether that is within the reference's
-    // threshold. Nothing when nothing could be compared.
+    // (the arm's trajectories, or the reported gripper path while no arm trajectory is in view and
+    // kinematics_fallback is on) and whether that is within the threshold. Nothing when nothing
+    // could be compared.
     struct Verdict {
         double distance_m = 0;
         bool kept = false;

@@ -194,7 +194,8 @@ TEST(MotionFilter, WithoutATurnTheRigidComparisonIsEqTwo) {
 }
 
 TEST(MotionFilter, WithTheArmOutOfViewTheReportedGripperPathJudges) {
-    // The gripper moves right; no arm trajectory is in view. A point on the held object moves
+    // The gripper moves right; no arm trajectory is in view (behind the object, out of the
+    // image). A point on the held object moves
     // with the reported gripper and is kept, a second object moving up is dropped.
     std::deque<GripperSample> reported;
     for (int f = 0; f < 10; ++f) reported.push_back({f / 10.0, Eigen::Vector3d(0.01 * f, 0, 1)});
@@ -212,6 +213,9 @@ TEST(MotionFilter, WithTheArmOutOfViewTheReportedGripperPathJudges) {
     ASSERT_TRUE(byArm);
     EXPECT_FALSE(byArm->byKinematics);
     EXPECT_TRUE(byArm->kept);
+    // An arm trajectory in view that shares too few frames: the paper's rule (nothing compared).
+    Trajectory brief = trajectory(4, line(8, 2, {0, 0, 1}, {0.01f, 0, 0}));
+    EXPECT_FALSE(filter.judge(held, {&brief}, reported));
     // The paper's rule: nothing to compare with.
     MotionParams paper;
     paper.kinematics_fallback = false;
