@@ -171,7 +171,8 @@ void TeachingEngine::label(Snapshot& s) {
                 f.pathKept = v->kept;
             } else {
                 // No arm path shares enough frames with it: it cannot be shown to move with the
-                // arm. With no reference at all the filter has nothing to judge by and keeps it.
+                // arm. With no reference at all (no arm in view, and no reported gripper path to
+                // fall back on) the filter has nothing to judge by and keeps it.
                 f.pathKept = !haveReference;
             }
         }
