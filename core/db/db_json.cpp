@@ -116,6 +116,7 @@ json featureJson(const SnapshotFeature& f, const float* d) {
             {"in_workspace", f.inWorkspace}, {"arm_ratio", num(f.armRatio)}, {"arm_match", f.armMatch},
             {"arm_shape", f.armShape}, {"on_arm_trajectory", f.onArmTrajectory},
             {"path_distance_m", num(f.pathDistance_m)}, {"path_frames", f.pathFrames}, {"path_kept", f.pathKept},
+            {"path_by_gripper", f.pathByGripper},
             {"refined_away", f.refinedAway}, {"operator_set", f.operatorSet}, {"trajectory_arm_votes", f.trajectoryArmVotes},
             {"trajectory_votes", f.trajectoryVotes}, {"descriptor", desc}};
 }
@@ -152,7 +153,7 @@ SnapshotFeature featureFromJson(const json& j, float* d) {
     f.inWorkspace = j.value("in_workspace", true), f.armMatch = j.value("arm_match", false);
     f.armShape = j.value("arm_shape", false), f.onArmTrajectory = j.value("on_arm_trajectory", false);
     f.pathKept = j.value("path_kept", true), f.refinedAway = j.value("refined_away", false);
-    f.operatorSet = j.value("operator_set", false);
+    f.operatorSet = j.value("operator_set", false), f.pathByGripper = j.value("path_by_gripper", false);
     f.armRatio = float(numOr(j, "arm_ratio")), f.pathDistance_m = float(numOr(j, "path_distance_m"));
     f.pathFrames = j.value("path_frames", int16_t(0));
     f.trajectoryArmVotes = j.value("trajectory_arm_votes", int16_t(0));

@@ -15,13 +15,14 @@ namespace heft::db::rows {
 int flagsOf(const SnapshotFeature& f) {
     return (f.inWorkspace ? kInWorkspace : 0) | (f.armMatch ? kArmMatch : 0) | (f.armShape ? kArmShape : 0) |
            (f.onArmTrajectory ? kOnArmTrajectory : 0) | (f.pathKept ? kPathKept : 0) |
-           (f.refinedAway ? kRefinedAway : 0) | (f.operatorSet ? kOperatorSet : 0);
+           (f.refinedAway ? kRefinedAway : 0) | (f.operatorSet ? kOperatorSet : 0) |
+           (f.pathByGripper ? kPathByGripper : 0);
 }
 
 void setFlags(SnapshotFeature& f, int flags) {
     f.inWorkspace = flags & kInWorkspace, f.armMatch = flags & kArmMatch, f.armShape = flags & kArmShape;
     f.onArmTrajectory = flags & kOnArmTrajectory, f.pathKept = flags & kPathKept, f.refinedAway = flags & kRefinedAway;
-    f.operatorSet = flags & kOperatorSet;
+    f.operatorSet = flags & kOperatorSet, f.pathByGripper = flags & kPathByGripper;
 }
 
 // OpenCV's SIFT descriptors are whole numbers in [0, 255]: stored as bytes when they are, which

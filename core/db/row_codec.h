@@ -33,6 +33,7 @@ enum FeatureFlag : int {
     kPathKept = 16,
     kRefinedAway = 32,
     kOperatorSet = 64,
+    kPathByGripper = 128,
 };
 
 int flagsOf(const SnapshotFeature& f);

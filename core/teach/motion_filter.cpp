@@ -164,17 +164,22 @@ std::optional<double> MotionFilter::distanceToArm(const Trajectory& t, const std
     return best;
 }
 
-std::optional<MotionFilter::Verdict> MotionFilter::judge(const Trajectory& t, const std::vector<const Trajectory*>& arm,
-                                                        const std::deque<GripperSample>& gripper) const {
-    if (auto d = distanceToArm(t, arm, gripper)) return Verdict{*d, *d <= threshold_m(), params_.kinematics()};
+MotionFilter::Verdict MotionFilter::judge(const Trajectory& t, const std::vector<const Trajectory*>& arm,
+                                         const std::deque<GripperSample>& gripper) const {
+    const bool kinematics = params_.kinematics();
+    if (auto d = distanceToArm(t, arm, gripper)) return {*d, *d <= threshold_m(), kinematics};
     // The arm out of view (behind the object, outside the image) leaves no path to compare with;
     // the arm still reports where its gripper is. The same eq. 3 distance, so the paper's threshold.
     // While any arm trajectory is in view the paper's rule stands.
-    if (!arm.empty() || params_.kinematics() || !params_.kinematics_fallback || gripper.empty()) return std::nullopt;
-    auto d = kinematicPathDistance(t.path, gripper, params_.min_common_frames, params_.kinematics_max_lag_s,
-                                   params_.kinematics_lag_step_s);
-    if (!d) return std::nullopt;
-    return Verdict{*d, *d <= params_.path_threshold_m, true};
+    const bool fallback = !kinematics && params_.kinematics_fallback && arm.empty() && !gripper.empty();
+    if (fallback)
+        if (auto d = kinematicPathDistance(t.path, gripper, params_.min_common_frames, params_.kinematics_max_lag_s,
+                                           params_.kinematics_lag_step_s))
+            return {*d, *d <= params_.path_threshold_m, true};
+    const bool haveReference = kinematics || fallback ? !gripper.empty() : !arm.empty();
+    Verdict notCompared;
+    notCompared.kept = !haveReference;
+    return notCompared;
 }
 
 }  // namespace heft

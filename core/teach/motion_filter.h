@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include <deque>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -82,17 +83,19 @@ public:
     // With `gripper` (the reported poses), a turning gripper's trajectories are compared as one rigid body.
     std::vector<const Trajectory*> consistentArm(const std::vector<const Trajectory*>& armTrajectories,
                                                  const std::deque<GripperSample>& gripper = {}) const;
-    // The filter's verdict on one trajectory: its distance to the reference it was compared with
-    // (the arm's trajectories, or the reported gripper path while no arm trajectory is in view and
-    // kinematics_fallback is on) and whether that is within the threshold. Nothing when nothing
-    // could be compared.
+    // The filter's verdict on one trajectory. Compared with a reference (the arm's trajectories, or
+    // the reported gripper path: with motion.reference=kinematics, or while no arm trajectory is
+    // in view and kinematics_fallback is on): kept within its threshold. Not compared (distance
+    // NaN): a trajectory no reference shares enough frames with cannot be shown to move with the
+    // arm and is dropped, unless there is no reference at all, when nothing can judge it and it
+    // is kept.
     struct Verdict {
-        double distance_m = 0;
-        bool kept = false;
-        bool byKinematics = false;
+        double distance_m = std::numeric_limits<double>::quiet_NaN();
+        bool kept = true;
+        bool byGripperPath = false;
     };
-    std::optional<Verdict> judge(const Trajectory& t, const std::vector<const Trajectory*>& armTrajectories,
-                                 const std::deque<GripperSample>& gripper) const;
+    Verdict judge(const Trajectory& t, const std::vector<const Trajectory*>& armTrajectories,
+                  const std::deque<GripperSample>& gripper) const;
     double threshold_m() const { return params_.kinematics() ? params_.kinematics_threshold_m : params_.path_threshold_m; }
     const MotionParams& params() const { return params_; }
     const std::optional<Eigen::Isometry3d>& worldFromCamera() const { return worldFromCamera_; }

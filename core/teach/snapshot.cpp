@@ -25,8 +25,8 @@ std::string labelReason(const SnapshotFeature& f) {
     char buf[160];
     auto path = [&] {
         if (std::isnan(f.pathDistance_m)) return std::string("its path was not compared");
-        std::snprintf(buf, sizeof buf, "its path is %.1f cm from the arm's over %d frames", 100 * f.pathDistance_m,
-                      int(f.pathFrames));
+        std::snprintf(buf, sizeof buf, "its path is %.1f cm from %s over %d frames", 100 * f.pathDistance_m,
+                      f.pathByGripper ? "the gripper's reported path" : "the arm's", int(f.pathFrames));
         return std::string(buf);
     };
     std::string name = featureLabelName(f.label);

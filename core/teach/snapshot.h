@@ -32,6 +32,7 @@ struct SnapshotFeature {
     float pathDistance_m = NAN;   // eq. 3 to the nearest reference path (NaN: not compared)
     int16_t pathFrames = 0;       // frames in its trajectory's path window
     bool pathKept = true;         // within the motion filter's threshold (true when not compared)
+    bool pathByGripper = false;   // compared with the reported gripper path, not the arm's trajectories
     bool refinedAway = false;     // marked arm by cross-object refinement
     bool operatorSet = false;     // `label` is the operator's (snapshot review): it wins over every stage
 };

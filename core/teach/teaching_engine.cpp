@@ -134,47 +134,37 @@ void TeachingEngine::label(Snapshot& s) {
         return;
     }
     // Arm separation (section 3.4), and the arm votes that find the arm's trajectories (3.5).
-    const ArmDatabase& armDb = *setup_.armDatabase;
-    std::vector<RatioMatch> m = armDb.match(s.descriptors);
-    std::vector<Eigen::Vector3f> positions;
-    for (const auto& f : s.features) positions.push_back(f.feature.position_m.cast<float>());
-    std::optional<ArmDatabase::ShapeFrame> shape = armDb.alignShape(s.number, m, positions);
+    std::vector<RatioMatch> m = setup_.armDatabase->match(s.descriptors);
     for (size_t i = 0; i < s.features.size(); ++i) {
         auto& f = s.features[i];
         f.armRatio = m[i].ratio;
-        f.armMatch = armDb.isArm(m[i]);
+        f.armMatch = setup_.armDatabase->isArm(m[i]);
         Trajectory* t = tracker_.find(f.trajectoryId);
         ++t->votes;
         t->armVotes += f.armMatch;
         f.trajectoryArmVotes = int16_t(std::min(t->armVotes, 32767));
         f.trajectoryVotes = int16_t(std::min(t->votes, 32767));
     }
-    if (shape)
+    std::vector<Eigen::Vector3f> positions;
+    for (const auto& f : s.features) positions.push_back(f.feature.position_m.cast<float>());
+    if (auto shape = setup_.armDatabase->alignShape(s.number, m, positions))
         for (size_t i = 0; i < s.features.size(); ++i)
-            if (!s.features[i].armMatch) s.features[i].armShape = armDb.onArmShape(*shape, positions[i]);
+            if (!s.features[i].armMatch) s.features[i].armShape = setup_.armDatabase->onArmShape(*shape, positions[i]);
     std::vector<const Trajectory*> arm;
     int64_t recent = s.frame - params_.tracker.path_window;
     tracker_.forEach([&](const Trajectory& t) {
         if (t.isArm() && t.headFrame >= recent) arm.push_back(&t);
     });
     if (!params_.motion.kinematics()) arm = motion_.consistentArm(arm, gripper_);
-    bool haveReference = params_.motion.kinematics()
-                             ? !gripper_.empty()
-                             : !arm.empty() || (params_.motion.kinematics_fallback && !gripper_.empty());
     for (auto& f : s.features) {
         if (f.inWorkspace && !f.armMatch && !f.armShape) {
             const Trajectory* t = tracker_.find(f.trajectoryId);
             f.onArmTrajectory = t->isArm();
             f.pathFrames = int16_t(t->path.size());
-            if (auto v = motion_.judge(*t, arm, gripper_)) {
-                f.pathDistance_m = float(v->distance_m);
-                f.pathKept = v->kept;
-            } else {
-                // No arm path shares enough frames with it: it cannot be shown to move with the
-                // arm. With no reference at all (no arm in view, and no reported gripper path to
-                // fall back on) the filter has nothing to judge by and keeps it.
-                f.pathKept = !haveReference;
-            }
+            const MotionFilter::Verdict v = motion_.judge(*t, arm, gripper_);
+            f.pathDistance_m = float(v.distance_m);
+            f.pathKept = v.kept;
+            f.pathByGripper = v.byGripperPath;
         }
         f.label = labelWith(f, params_.motion.enabled);
     }

@@ -25,7 +25,7 @@ void writeFeatureRows(std::ostream& out, const std::string& object, const Sessio
                 << featureLabelName(f.label) << ',' << surfaceClassName(run.truth[si][k]) << ",\"" << surface << "\","
                 << f.armRatio << ',' << f.armMatch << ',' << f.armShape << ',' << f.inWorkspace << ','
                 << f.pathDistance_m << ',' << f.pathFrames << ',' << f.pathKept << ',' << f.trajectoryArmVotes << ','
-                << f.trajectoryVotes << '\n';
+                << f.trajectoryVotes << ',' << f.pathByGripper << '\n';
         }
 }
 
@@ -60,7 +60,8 @@ PaperTableResult runPaperTable(const PaperTableOptions& options, const Settings&
     if (!options.featuresCsv.empty()) {
         csv.emplace(options.featuresCsv);
         csv->stream() << "object,snapshot,x_px,y_px,depth_m,size_px,trajectory,label,truth,surface,arm_ratio,arm_match,"
-                "arm_shape,in_workspace,path_distance_m,path_frames,path_kept,trajectory_arm_votes,trajectory_votes\n";
+                "arm_shape,in_workspace,path_distance_m,path_frames,path_kept,trajectory_arm_votes,trajectory_votes,"
+                "path_by_gripper\n";
     }
     ExperimentProgress progress(hooks, table, n + 1);  // sessions: the arm's, then one per object
 

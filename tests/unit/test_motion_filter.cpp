@@ -1,7 +1,11 @@
 #include "core/error.h"
+#include "core/db/row_codec.h"
 #include "core/teach/motion_filter.h"
+#include "core/teach/snapshot.h"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 using namespace heft;
 
@@ -195,29 +199,45 @@ TEST(MotionFilter, WithoutATurnTheRigidComparisonIsEqTwo) {
 
 TEST(MotionFilter, WithTheArmOutOfViewTheReportedGripperPathJudges) {
     // The gripper moves right; no arm trajectory is in view (behind the object, out of the
-    // image). A point on the held object moves
-    // with the reported gripper and is kept, a second object moving up is dropped.
+    // image). A point on the held object moves with the reported gripper and is kept, a second
+    // object moving up is dropped.
     std::deque<GripperSample> reported;
     for (int f = 0; f < 10; ++f) reported.push_back({f / 10.0, Eigen::Vector3d(0.01 * f, 0, 1)});
     Trajectory held = trajectory(1, line(0, 10, {0.1f, 0.05f, 0.95f}, {0.01f, 0, 0}));
     Trajectory other = trajectory(2, line(0, 10, {0.3f, 0, 1}, {0, -0.01f, 0}));
     MotionFilter filter({}, std::nullopt, std::nullopt);
     auto onHeld = filter.judge(held, {}, reported), onOther = filter.judge(other, {}, reported);
-    ASSERT_TRUE(onHeld && onOther);
-    EXPECT_TRUE(onHeld->byKinematics);
-    EXPECT_TRUE(onHeld->kept);
-    EXPECT_FALSE(onOther->kept);
+    EXPECT_TRUE(onHeld.byGripperPath);
+    EXPECT_NEAR(onHeld.distance_m, 0.0, 1e-6);
+    EXPECT_TRUE(onHeld.kept);
+    EXPECT_FALSE(onOther.kept);
     // An arm trajectory in view is the reference, as in the paper.
     Trajectory arm = trajectory(3, line(0, 10, {0, 0, 1}, {0.01f, 0, 0}));
     auto byArm = filter.judge(held, {&arm}, reported);
-    ASSERT_TRUE(byArm);
-    EXPECT_FALSE(byArm->byKinematics);
-    EXPECT_TRUE(byArm->kept);
-    // An arm trajectory in view that shares too few frames: the paper's rule (nothing compared).
+    EXPECT_FALSE(byArm.byGripperPath);
+    EXPECT_TRUE(byArm.kept);
+    // An arm trajectory in view that shares too few frames: the paper's rule, not compared and
+    // dropped (it cannot be shown to move with the arm).
     Trajectory brief = trajectory(4, line(8, 2, {0, 0, 1}, {0.01f, 0, 0}));
-    EXPECT_FALSE(filter.judge(held, {&brief}, reported));
-    // The paper's rule: nothing to compare with.
+    auto unshown = filter.judge(held, {&brief}, reported);
+    EXPECT_TRUE(std::isnan(unshown.distance_m));
+    EXPECT_FALSE(unshown.kept);
+    // The paper's rule with no arm in view: nothing to judge by, kept.
     MotionParams paper;
     paper.kinematics_fallback = false;
-    EXPECT_FALSE(MotionFilter(paper, std::nullopt, std::nullopt).judge(held, {}, reported));
+    auto unjudged = MotionFilter(paper, std::nullopt, std::nullopt).judge(other, {}, reported);
+    EXPECT_TRUE(std::isnan(unjudged.distance_m));
+    EXPECT_TRUE(unjudged.kept);
+}
+
+TEST(MotionFilter, AFeatureJudgedByTheGripperPathSaysSoAndKeepsItThroughTheStore) {
+    SnapshotFeature f;
+    f.pathDistance_m = 0.004f, f.pathFrames = 6, f.pathByGripper = true;
+    f.label = labelWith(f, true);
+    EXPECT_NE(labelReason(f).find("the gripper's reported path"), std::string::npos) << labelReason(f);
+    SnapshotFeature stored;
+    db::rows::setFlags(stored, db::rows::flagsOf(f));
+    EXPECT_TRUE(stored.pathByGripper);
+    f.pathByGripper = false;
+    EXPECT_NE(labelReason(f).find("from the arm's"), std::string::npos) << labelReason(f);
 }
